@@ -1,0 +1,70 @@
+"""Records that compare a derived result with what the paper prints.
+
+Each theory module exposes ``equation_checks() -> list[Check]``; ``ringtheory
+derive`` prints them and the claims ledger (``ringtheory paper``) reuses them.
+"""
+from __future__ import annotations
+
+import textwrap
+from dataclasses import asdict, dataclass, field
+
+__all__ = ["Check", "VERDICTS", "format_checks"]
+
+#: ``confirmed``: the derivation or measurement agrees with the printed form;
+#: ``corrected``: it disagrees and ``derived`` holds the corrected form;
+#: ``differs``: it disagrees in a way that is not a simple correction (say why);
+#: ``not reproduced``: a measured claim that the toolkit could not reproduce.
+VERDICTS = ("confirmed", "corrected", "differs", "not reproduced")
+
+
+@dataclass(frozen=True)
+class Check:
+    """One printed equation or number, set beside the toolkit's result.
+
+    Attributes
+    ----------
+    id : str
+        ``"eq15"``, ``"A4"``, ``"tau_nu"``, ...
+    title : str
+        A few words naming the result.
+    printed : str
+        The paper's printed form (plain text or SymPy ``str``).
+    derived : str
+        The toolkit's form / value, obtained by computation in this run.
+    verdict : str
+        One of :data:`VERDICTS`.
+    note : str
+        Why: the evidence, the size of a dropped term, the corrected factor.
+    """
+
+    id: str
+    title: str
+    printed: str
+    derived: str
+    verdict: str
+    note: str = ""
+    data: dict = field(default_factory=dict, compare=False)
+
+    def __post_init__(self):
+        if self.verdict not in VERDICTS:
+            raise ValueError(f"verdict must be one of {VERDICTS}, got {self.verdict!r}")
+
+    def as_dict(self):
+        return asdict(self)
+
+
+def format_checks(checks, width=100):
+    """Plain-text block: one entry per check, printed beside derived, verdict."""
+    lines = []
+    for c in checks:
+        lines.append(f"[{c.id}] {c.title}")
+        lines.append(f"    printed : {c.printed}")
+        lines.append(f"    derived : {c.derived}")
+        lines.append(f"    verdict : {c.verdict.upper()}")
+        if c.note:
+            lines.extend(
+                textwrap.wrap(c.note, width=width, initial_indent="    why     : ",
+                              subsequent_indent="              ")
+            )
+        lines.append("")
+    return "\n".join(lines)

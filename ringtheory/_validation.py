@@ -1,0 +1,117 @@
+"""Input checks shared by every module.
+
+Every public function validates its arguments with these helpers so that bad
+input (NaN, inf, non-positive where a positive is required, wrong shapes,
+non-integers) raises a ``ValueError`` that names the offending argument,
+instead of propagating a silent NaN.
+"""
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+__all__ = [
+    "as_finite",
+    "as_positive",
+    "as_nonnegative",
+    "as_integer",
+    "finite_scalar",
+    "positive_scalar",
+    "nonnegative_scalar",
+    "integer_scalar",
+    "check_shape",
+]
+
+
+def as_finite(x, name, *, dtype=float):
+    """Return ``x`` as an ndarray of ``dtype``; raise if any entry is not finite.
+
+    ``dtype=complex`` accepts complex input.  Non-numeric input raises too.
+    """
+    try:
+        arr = np.asarray(x, dtype=dtype)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be numeric, got {x!r}") from exc
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite (no NaN or inf), got {x!r}")
+    return arr
+
+
+def as_positive(x, name, *, dtype=float):
+    """Finite array with every entry > 0."""
+    arr = as_finite(x, name, dtype=dtype)
+    if not np.all(arr > 0):
+        raise ValueError(f"{name} must be > 0, got {x!r}")
+    return arr
+
+
+def as_nonnegative(x, name, *, dtype=float):
+    """Finite array with every entry >= 0."""
+    arr = as_finite(x, name, dtype=dtype)
+    if not np.all(arr >= 0):
+        raise ValueError(f"{name} must be >= 0, got {x!r}")
+    return arr
+
+
+def as_integer(x, name):
+    """Integer ndarray; floats are accepted only if they are whole numbers.
+
+    Booleans are refused (``True`` is not a wave number).
+    """
+    arr = np.asarray(x)
+    if arr.dtype == bool:
+        raise ValueError(f"{name} must be an integer, got a boolean {x!r}")
+    if np.issubdtype(arr.dtype, np.integer):
+        return arr.astype(np.int64, copy=False)
+    arr = as_finite(arr, name)
+    if not np.all(arr == np.round(arr)):
+        raise ValueError(f"{name} must be an integer (or integer array), got {x!r}")
+    return arr.astype(np.int64)
+
+
+def _scalar(arr, name, x):
+    if arr.ndim != 0:
+        raise ValueError(f"{name} must be a scalar, got shape {arr.shape}")
+    return arr[()]
+
+
+def finite_scalar(x, name):
+    """Finite Python float."""
+    return float(_scalar(as_finite(x, name), name, x))
+
+
+def positive_scalar(x, name):
+    """Finite Python float > 0."""
+    return float(_scalar(as_positive(x, name), name, x))
+
+
+def nonnegative_scalar(x, name):
+    """Finite Python float >= 0."""
+    return float(_scalar(as_nonnegative(x, name), name, x))
+
+
+def integer_scalar(x, name, *, minimum=None):
+    """Python int, optionally ``>= minimum``."""
+    if isinstance(x, bool):
+        raise ValueError(f"{name} must be an integer, got a boolean {x!r}")
+    if not isinstance(x, (numbers.Integral, np.integer)):
+        val = _scalar(as_integer(x, name), name, x)
+    else:
+        val = x
+    val = int(val)
+    if minimum is not None and val < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {val}")
+    return val
+
+
+def check_shape(arr, name, shape):
+    """Raise unless ``arr.shape`` matches ``shape`` (``None`` entries are free)."""
+    arr = np.asarray(arr)
+    ok = arr.ndim == len(shape) and all(
+        want is None or want == got for want, got in zip(shape, arr.shape)
+    )
+    if not ok:
+        want = "(" + ", ".join("any" if s is None else str(s) for s in shape) + ")"
+        raise ValueError(f"{name} must have shape {want}, got {arr.shape}")
+    return arr
