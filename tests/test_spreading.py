@@ -21,7 +21,9 @@ def test_initial_surface_density_eq1_peak_and_window():
     # independent evaluation with math.exp, point by point
     want = np.array([math.exp(-((x - 0.85) / 0.025) ** 2) if a else 0.0
                      for x, a in zip(r, inside)])
-    np.testing.assert_array_equal(got, want)
+    # libm and NumPy exp may differ in the last ulp
+    np.testing.assert_allclose(got, want, rtol=4e-16, atol=0)
+    np.testing.assert_array_equal(got == 0, ~inside)
     assert initial_surface_density(0.85, **FIG1) == 1.0
     # the edges belong to "elsewhere" in (1)
     assert initial_surface_density(0.8, **FIG1) == 0.0
