@@ -1,0 +1,233 @@
+"""The claims ledger: every quantitative statement of the paper, checked.
+
+One module per group of claims:
+
+``theory``       equations (2), (5)-(8), (11)-(20), wrapping the theory modules'
+                 ``equation_checks()``;
+``numbers``      printed numbers checked by arithmetic: the rotation period 5.4
+                 and the instability time scale tau_nu;
+``ring``         the single ring: measured linear growth rates, the noise-seeded
+                 break-up (onset) and Fig. 2;
+``double_ring``  two rings closer and farther than 2h;
+``annulus``      the spreading annulus: Fig. 1, nu = alpha h c / 8, the inner-edge
+                 break-up.
+
+Each claim is a function ``claim_fn(config) -> Claim``; :data:`REGISTRY` lists
+them in the paper's order.  A :class:`Claim` carries exactly the ledger fields
+``id, claim, paper_value, toolkit_value, verdict, evidence`` (what the JSON
+report holds) plus ``data`` (numbers behind the evidence) and ``figures``
+(PNG file names written into the report directory).
+"""
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import pathlib
+import sys
+from dataclasses import dataclass, field
+
+__all__ = [
+    "Claim",
+    "LedgerConfig",
+    "LEDGER_FIELDS",
+    "LEDGER_VERDICTS",
+    "REGISTRY",
+    "claim_from_check",
+    "get_claim_function",
+]
+
+#: the fields of one ledger entry, in order (the JSON report holds exactly these)
+LEDGER_FIELDS = ("id", "claim", "paper_value", "toolkit_value", "verdict", "evidence")
+
+#: ``confirmed``: the toolkit's computation agrees with the printed statement;
+#: ``corrected``: it disagrees and ``toolkit_value`` is the corrected form;
+#: ``not reproduced``: the toolkit's simulation/computation does not show what is
+#: claimed (``evidence`` says why).
+LEDGER_VERDICTS = ("confirmed", "corrected", "not reproduced")
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One claim of the paper beside the toolkit's result.
+
+    Compatible with :class:`ringtheory._report.Check` (``id``; ``claim`` ~
+    ``title``; ``paper_value`` ~ ``printed``; ``toolkit_value`` ~ ``derived``;
+    ``evidence`` ~ ``note``) but restricted to the three ledger verdicts.
+
+    Attributes
+    ----------
+    id : str
+        ``"eq15"``, ``"period_5.4"``, ...
+    claim : str
+        The statement, in words.
+    paper_value : str
+        What the paper prints.
+    toolkit_value : str
+        What the toolkit computed, in this run.
+    verdict : str
+        One of :data:`LEDGER_VERDICTS`.
+    evidence : str
+        How the toolkit value was obtained and why the verdict follows.
+    data : dict
+        Numbers behind the evidence (JSON-serialisable), not part of the ledger entry.
+    figures : tuple of str
+        PNG file names (relative to the report directory).
+    """
+
+    id: str
+    claim: str
+    paper_value: str
+    toolkit_value: str
+    verdict: str
+    evidence: str
+    data: dict = field(default_factory=dict, compare=False)
+    figures: tuple = field(default=(), compare=False)
+
+    def __post_init__(self):
+        if self.verdict not in LEDGER_VERDICTS:
+            raise ValueError(f"verdict must be one of {LEDGER_VERDICTS}, got {self.verdict!r}")
+
+    # Check-compatible aliases
+    @property
+    def title(self):
+        return self.claim
+
+    @property
+    def printed(self):
+        return self.paper_value
+
+    @property
+    def derived(self):
+        return self.toolkit_value
+
+    @property
+    def note(self):
+        return self.evidence
+
+    def ledger_entry(self):
+        """The six ledger fields as a dict (the JSON report's entry)."""
+        return {name: getattr(self, name) for name in LEDGER_FIELDS}
+
+    def as_dict(self):
+        """Every field, for the resumable per-claim result file."""
+        out = dataclasses.asdict(self)
+        out["figures"] = list(self.figures)
+        return out
+
+    @classmethod
+    def from_dict(cls, d):
+        d = dict(d)
+        d["figures"] = tuple(d.get("figures", ()))
+        names = {f.name for f in dataclasses.fields(cls)}
+        return cls(**{k: v for k, v in d.items() if k in names})
+
+
+def claim_from_check(check, *, id=None, claim=None, extra_evidence=""):
+    """Turn a derive-level ``Check`` into a ledger :class:`Claim`.
+
+    The derive verdicts ``confirmed``, ``corrected`` and ``not reproduced``
+    carry over.  ``differs`` (a disagreement that is not a simple correction)
+    becomes ``corrected`` when the check holds the toolkit's own form in
+    ``derived`` -- the ledger then states that form as the correct one -- and
+    ``not reproduced`` when it does not; the evidence says which.
+    """
+    verdict = check.verdict
+    evidence = check.note or ""
+    if verdict == "differs":
+        if str(check.derived).strip():
+            verdict = "corrected"
+            evidence = ("derive verdict 'differs' (not a one-factor correction); the ledger "
+                        "gives the toolkit's derived form as the corrected statement. " + evidence)
+        else:
+            verdict = "not reproduced"
+            evidence = "derive verdict 'differs' and no derived form to offer. " + evidence
+    if extra_evidence:
+        evidence = (evidence + " " + extra_evidence).strip()
+    return Claim(
+        id=id or check.id,
+        claim=claim or check.title,
+        paper_value=str(check.printed),
+        toolkit_value=str(check.derived),
+        verdict=verdict,
+        evidence=evidence.strip(),
+        data=dict(getattr(check, "data", {}) or {}),
+    )
+
+
+@dataclass
+class LedgerConfig:
+    """How much work each claim may do, and where it writes.
+
+    Attributes
+    ----------
+    full : bool
+        ``False`` (quick default): reduced resolution / duration, stated in
+        each claim's evidence.  ``True``: the paper's resolution.
+    out : pathlib.Path
+        Report directory (PNGs are written here; SPH runs cached in ``out/runs``).
+    progress : bool
+        Progress lines on ``stream`` (stderr by default).
+    tiny : bool
+        A framework-test configuration: the smallest runs that exercise every
+        code path (verdicts from it are not meant to be read).
+    """
+
+    full: bool = False
+    out: pathlib.Path = pathlib.Path("paper_report")
+    progress: bool = True
+    tiny: bool = False
+    stream: object = None
+
+    def __post_init__(self):
+        self.out = pathlib.Path(self.out)
+
+    @property
+    def mode(self):
+        return "tiny" if self.tiny else ("full" if self.full else "quick")
+
+    def log(self, msg):
+        if self.progress:
+            print(msg, file=self.stream or sys.stderr, flush=True)
+
+    @property
+    def run_dir(self):
+        path = self.out / "runs"
+        path.mkdir(parents=True, exist_ok=True)
+        return path
+
+
+#: (claim id, module under ringtheory.claims, function name), in the paper's order
+REGISTRY = (
+    ("eq2", "theory", "claim_eq2"),
+    ("eq5", "theory", "claim_eq5"),
+    ("eq6", "theory", "claim_eq6"),
+    ("eq7", "theory", "claim_eq7"),
+    ("eq8", "theory", "claim_eq8"),
+    ("eq11", "theory", "claim_eq11"),
+    ("eq12", "theory", "claim_eq12"),
+    ("eq13", "theory", "claim_eq13"),
+    ("eq14", "theory", "claim_eq14"),
+    ("eq15", "theory", "claim_eq15"),
+    ("eq16", "theory", "claim_eq16"),
+    ("eq17", "theory", "claim_eq17"),
+    ("eq18", "theory", "claim_eq18"),
+    ("eq19", "theory", "claim_eq19"),
+    ("eq20", "theory", "claim_eq20"),
+    ("tau_nu", "numbers", "claim_tau_nu"),
+    ("period_5.4", "numbers", "claim_period"),
+    ("ring_growth_sph", "ring", "claim_ring_growth"),
+    ("ring_onset", "ring", "claim_ring_onset"),
+    ("fig2", "ring", "claim_fig2"),
+    ("double_ring_2h", "double_ring", "claim_double_ring_2h"),
+    ("fig1", "annulus", "claim_fig1"),
+    ("nu_alpha_h_c_over_8", "annulus", "claim_nu"),
+    ("inner_edge_onset", "annulus", "claim_inner_edge_onset"),
+)
+
+
+def get_claim_function(claim_id):
+    """The function computing claim ``claim_id`` (imports its module)."""
+    for cid, module, name in REGISTRY:
+        if cid == claim_id:
+            return getattr(importlib.import_module(f"ringtheory.claims.{module}"), name)
+    raise ValueError(f"claim_id must be one of {[c for c, _, _ in REGISTRY]}, got {claim_id!r}")

@@ -1,0 +1,112 @@
+"""The claims-ledger framework: records, JSON/Markdown report, resume, CLI.
+
+These use only the cheap arithmetic claims (and fake claim functions), so they
+run in well under a second; the full quick ledger is ``tests/test_paper.py::
+test_quick_ledger_runs`` (slow).
+"""
+import json
+import subprocess
+import sys
+
+import pytest
+
+from ringtheory import claims as claims_pkg
+from ringtheory import paper
+from ringtheory._report import Check
+from ringtheory.claims import LEDGER_FIELDS, LEDGER_VERDICTS, Claim, LedgerConfig, claim_from_check
+
+REQUIRED_IDS = {"eq2", "eq5", "eq6", *(f"eq{n}" for n in range(11, 21)), "tau_nu",
+                "nu_alpha_h_c_over_8", "period_5.4", "ring_onset", "double_ring_2h", "fig1",
+                "fig2", "inner_edge_onset"}
+
+
+def test_registry_covers_every_required_id():
+    ids = [cid for cid, _, _ in claims_pkg.REGISTRY]
+    assert len(ids) == len(set(ids))
+    assert REQUIRED_IDS <= set(ids), REQUIRED_IDS - set(ids)
+    for cid in ids:  # every registered function exists (imports its module)
+        assert callable(claims_pkg.get_claim_function(cid))
+
+
+def test_claim_rejects_unknown_verdict_and_unknown_id():
+    with pytest.raises(ValueError, match="verdict"):
+        Claim("x", "c", "p", "t", "differs", "e")
+    with pytest.raises(ValueError, match="claim_id"):
+        claims_pkg.get_claim_function("eq99")
+
+
+@pytest.mark.parametrize("derived, want", [("3 i g Phi", "corrected"), ("", "not reproduced")])
+def test_differs_maps_to_an_honest_ledger_verdict(derived, want):
+    chk = Check(id="eq18", title="t", printed="-3 i g Phi", derived=derived, verdict="differs",
+                note="sign")
+    got = claim_from_check(chk)
+    assert got.verdict == want and "differs" in got.evidence and "sign" in got.evidence
+
+
+def test_check_verdicts_carry_over():
+    for v in ("confirmed", "corrected", "not reproduced"):
+        chk = Check(id="eq5", title="t", printed="p", derived="d", verdict=v, note="n")
+        assert claim_from_check(chk).verdict == v
+
+
+def test_report_json_has_exactly_the_ledger_fields(tmp_path):
+    config = LedgerConfig(out=tmp_path, progress=False)
+    got = paper.run_ledger(config, ["period_5.4", "tau_nu"])
+    json_path, md_path = paper.write_report(got, config)
+    entries = json.loads(json_path.read_text())
+    assert [e["id"] for e in entries] == ["period_5.4", "tau_nu"]
+    for e in entries:
+        assert tuple(e) == LEDGER_FIELDS
+        assert e["verdict"] in LEDGER_VERDICTS
+        assert all(isinstance(e[f], str) and e[f] for f in LEDGER_FIELDS)
+    md = md_path.read_text()
+    assert "| period_5.4 |" in md and "## tau_nu" in md
+
+
+def test_resume_reuses_saved_results_and_retries_failures(tmp_path, monkeypatch):
+    config = LedgerConfig(out=tmp_path, progress=False)
+    first = paper.run_ledger(config, ["period_5.4"])
+    calls = []
+
+    def must_not_run(cfg):
+        calls.append(1)
+        raise AssertionError("a saved claim was recomputed")
+
+    monkeypatch.setattr("ringtheory.claims.numbers.claim_period", must_not_run)
+    again = paper.run_ledger(config, ["period_5.4"])
+    assert again == first and not calls
+    # a different mode does not reuse the quick result
+    full = LedgerConfig(out=tmp_path, progress=False, full=True)
+    failed = paper.run_ledger(full, ["period_5.4"])
+    assert calls and failed[0].verdict == "not reproduced" and "AssertionError" in failed[0].evidence
+    # a failed claim is retried on the next resume, not frozen into the ledger
+    monkeypatch.undo()
+    retried = paper.run_ledger(full, ["period_5.4"])
+    assert retried[0].verdict == "confirmed"
+
+
+def test_interrupted_run_keeps_finished_claims(tmp_path, monkeypatch):
+    config = LedgerConfig(out=tmp_path, progress=False)
+
+    def interrupted(cfg):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("ringtheory.claims.numbers.claim_tau_nu", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        paper.run_ledger(config, ["period_5.4", "tau_nu"])
+    assert (tmp_path / "results" / "period_5.4.json").exists()
+    assert not (tmp_path / "results" / "tau_nu.json").exists()
+
+
+def test_cli_writes_report_and_summary(tmp_path):
+    out = tmp_path / "rep"
+    proc = subprocess.run(
+        [sys.executable, "-m", "ringtheory", "paper", "--out", str(out), "--only", "period_5.4"],
+        capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "period_5.4" in proc.stdout and "summary:" in proc.stdout
+    assert "computing" in proc.stderr  # progress goes to stderr
+    assert (out / "ledger.json").exists() and (out / "ledger.md").exists()
+    bad = subprocess.run([sys.executable, "-m", "ringtheory", "paper", "--only", "nope",
+                          "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "ids must" in bad.stderr
