@@ -1,1 +1,70 @@
-"""A compact vectorised 2D SPH integrator (issue 5): placeholder until it lands."""
+"""A compact vectorised 2D SPH integrator for the paper's rings and annulus (issue 5).
+
+Code units G M = 1, central point mass at the origin.  The paper's Gaussian
+kernel ``W = exp(-r^2/h^2)/(pi h^2)`` cut at ``KERNEL_SUPPORT * h``, summation
+density, the viscous force of section 2 on all pairs (options: Monaghan's
+switch, the beta term, isothermal pressure), KDK leapfrog with a velocity
+predictor, cKDTree pair lists with a skin.
+
+>>> from ringtheory import sph
+>>> scene = sph.ring(n=200, radius=0.9, alpha=0.07, c=0.05, noise=1e-4, seed=1)
+>>> state = sph.run(scene, t_end=2 * 3.14159 * 0.9**1.5, progress=False)
+>>> sph.angular_momentum(state)            # conserved to round-off       # doctest: +SKIP
+"""
+from .diagnostics import (
+    FourierAmplitudes,
+    angular_momentum,
+    binned_surface_density,
+    eccentricities,
+    energy,
+    fourier_amplitudes,
+    linear_momentum,
+    ring_displacements,
+    ring_width,
+    total_mass,
+)
+from .forces import central_gravity, sph_accelerations, summation_density
+from .integrator import (
+    NonFiniteStateError,
+    State,
+    initial_state,
+    load_snapshot,
+    run,
+    save_snapshot,
+    stability_limits,
+)
+from .kernel import KERNEL_SUPPORT, kernel, truncation_cost
+from .neighbours import PairList, build_pairs
+from .scenes import Scene, annulus, double_ring, ring
+
+__all__ = [
+    "KERNEL_SUPPORT",
+    "kernel",
+    "truncation_cost",
+    "Scene",
+    "ring",
+    "double_ring",
+    "annulus",
+    "State",
+    "NonFiniteStateError",
+    "initial_state",
+    "run",
+    "stability_limits",
+    "save_snapshot",
+    "load_snapshot",
+    "PairList",
+    "build_pairs",
+    "central_gravity",
+    "summation_density",
+    "sph_accelerations",
+    "total_mass",
+    "linear_momentum",
+    "angular_momentum",
+    "energy",
+    "eccentricities",
+    "ring_displacements",
+    "fourier_amplitudes",
+    "FourierAmplitudes",
+    "ring_width",
+    "binned_surface_density",
+]

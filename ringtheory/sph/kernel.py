@@ -1,0 +1,86 @@
+"""The paper's 2D Gaussian SPH kernel, its gradient and its truncation.
+
+.. math::
+
+    W(r, h) = \\frac{e^{-r^2/h^2}}{\\pi h^2}, \\qquad
+    \\nabla_i W_{ij} = -\\frac{2\\,\\mathbf r_{ij}}{h^2} W_{ij}
+
+(section 2 of Maddison, Murray & Monaghan 1995).  The Gaussian has no
+compact support; the integrator cuts it at ``r = KERNEL_SUPPORT * h``
+(sharply: W is used unmodified inside, zero outside).  What the cut costs is
+measured by :func:`truncation_cost`:
+
+* the kernel's missing normalisation, ``exp(-R^2)`` for ``R = r_cut/h``;
+* the missing share of the continuum shear viscosity ``nu = alpha h c / 8``,
+  which comes from the moment ``int r^3 e^{-r^2/h^2} dr`` of the kernel
+  (expand v to second order in the viscous sum and integrate):
+  ``Gamma(2, R^2)/Gamma(2) = e^{-R^2}(1 + R^2)``;
+* the relative number of pairs, ``(R / 3)^2`` against a 3h cut.
+
+With ``KERNEL_SUPPORT = 4`` the kernel loses 1.1e-7 of its mass and the
+viscosity 1.9e-6 of its value, far below the 1 % at which growth rates are
+compared with linear theory; a 3h cut would lose 1.2e-3 of the viscosity and
+the paper's "radius of influence 2h" would lose 9.2 % of it (and 1.8 % of the
+kernel's mass).  The price of 4h over 3h is (4/3)^2 = 1.8 times more pairs.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._validation import positive_scalar
+
+__all__ = ["KERNEL_SUPPORT", "kernel", "kernel_gradient_factor", "truncation_cost"]
+
+#: Cut-off radius of the Gaussian kernel in units of h (see module docstring).
+KERNEL_SUPPORT = 4.0
+
+
+def kernel(r2, h):
+    """Gaussian kernel W from squared separations (section 2).
+
+    Parameters
+    ----------
+    r2 : array, any shape
+        Squared separations ``|r_ij|^2``.
+    h : float
+        Smoothing length.
+
+    Returns
+    -------
+    array, shape of ``r2``
+        ``exp(-r2/h^2) / (pi h^2)`` (no truncation applied here).
+    """
+    return np.exp(-np.asarray(r2) / (h * h)) / (math.pi * h * h)
+
+
+def kernel_gradient_factor(h):
+    """The scalar ``-2/h^2`` with ``grad_i W_ij = (-2/h^2) W_ij r_ij`` (section 2)."""
+    return -2.0 / (h * h)
+
+
+def truncation_cost(support=KERNEL_SUPPORT):
+    """What cutting the Gaussian at ``support * h`` costs.
+
+    Parameters
+    ----------
+    support : float
+        Cut-off radius in units of h.
+
+    Returns
+    -------
+    dict
+        ``missing_mass``: ``exp(-R^2)``, the kernel's lost normalisation;
+        ``missing_viscosity``: ``exp(-R^2)(1 + R^2)``, the lost share of
+        the continuum shear viscosity;
+        ``relative_pairs``: ``(R/3)^2``, pair count against a 3h cut.
+    """
+    R = positive_scalar(support, "support")
+    R2 = R * R
+    return {
+        "support": R,
+        "missing_mass": math.exp(-R2),
+        "missing_viscosity": math.exp(-R2) * (1.0 + R2),
+        "relative_pairs": (R / 3.0) ** 2,
+    }

@@ -1,0 +1,412 @@
+"""The paper's three scenes as data: a ring, a double ring, the annulus.
+
+A :class:`Scene` is positions, velocities, masses and the SPH parameters,
+plus the labels a diagnostic needs (which ring each particle belongs to, its
+unperturbed azimuth Theta_i and the rings' unperturbed radii).  The integrator
+knows nothing about scenes beyond these fields.
+
+Resolution: each builder takes the particle numbers as arguments and defaults
+to the paper's case (200 particles per ring; 21 rings and 22,420 particles for
+the annulus).  The smoothing length h is not stated in the paper; the ring's
+default is the particle spacing ``2 pi a / n`` (which gives epsilon = 0.564;
+the paper's epsilon ~ 4/9 corresponds to h ~ 0.79 spacing).
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .. import _validation as V
+from .kernel import KERNEL_SUPPORT
+
+__all__ = ["Scene", "ring", "double_ring", "annulus"]
+
+
+def _frozen(a, dtype=float):
+    a = np.array(a, dtype=dtype, copy=True)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """Initial conditions and parameters of an SPH run (code units, G M = 1).
+
+    Attributes
+    ----------
+    name : str
+        ``"ring"``, ``"double_ring"``, ``"annulus"`` or a user's label.
+    positions, velocities : (n, 2) arrays (read-only)
+    masses : (n,) array (read-only)
+    h, alpha, c : float
+        Smoothing length, viscosity coefficient, (isothermal) sound speed.
+    eta2 : float
+        eta^2 of the viscous term, absolute (code units); default 0.01 h^2.
+    beta : float
+        Quadratic viscosity coefficient (0: the paper's force).
+    switch : bool
+        Monaghan's (1992) switch: viscosity only between approaching pairs.
+    pressure : bool
+        Isothermal pressure P = c^2 rho (the paper has none).
+    softening : float
+        Softening length of the central mass.
+    support : float
+        Kernel cut-off in units of h.
+    ring_index : (n,) int array
+        Ring to which each particle belongs (0 for a single ring).
+    theta0 : (n,) array
+        Unperturbed azimuth Theta_i of each particle at t = 0.
+    ring_radii : (nrings,) array
+        Unperturbed radius of each ring.
+    params : dict
+        The builder's arguments (for the record and for snapshots).
+    """
+
+    name: str
+    positions: np.ndarray
+    velocities: np.ndarray
+    masses: np.ndarray
+    h: float
+    alpha: float
+    c: float
+    eta2: float
+    beta: float = 0.0
+    switch: bool = False
+    pressure: bool = False
+    softening: float = 0.0
+    support: float = KERNEL_SUPPORT
+    ring_index: np.ndarray = None
+    theta0: np.ndarray = None
+    ring_radii: np.ndarray = None
+    params: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        pos = V.check_shape(V.as_finite(self.positions, "positions"), "positions", (None, 2))
+        n = len(pos)
+        vel = V.check_shape(V.as_finite(self.velocities, "velocities"), "velocities", (n, 2))
+        m = V.check_shape(V.as_positive(self.masses, "masses"), "masses", (n,))
+        set_ = object.__setattr__
+        set_(self, "positions", _frozen(pos))
+        set_(self, "velocities", _frozen(vel))
+        set_(self, "masses", _frozen(m))
+        set_(self, "h", V.positive_scalar(self.h, "h"))
+        set_(self, "alpha", V.nonnegative_scalar(self.alpha, "alpha"))
+        set_(self, "c", V.nonnegative_scalar(self.c, "c"))
+        set_(self, "eta2", V.nonnegative_scalar(self.eta2, "eta2"))
+        set_(self, "beta", V.nonnegative_scalar(self.beta, "beta"))
+        set_(self, "softening", V.nonnegative_scalar(self.softening, "softening"))
+        set_(self, "support", V.positive_scalar(self.support, "support"))
+        set_(self, "switch", bool(self.switch))
+        set_(self, "pressure", bool(self.pressure))
+        if self.pressure and self.c == 0:
+            raise ValueError("c must be > 0 when pressure=True")
+        ri = np.zeros(n, int) if self.ring_index is None else V.as_integer(self.ring_index, "ring_index")
+        set_(self, "ring_index", _frozen(V.check_shape(ri, "ring_index", (n,)), dtype=np.int64))
+        if self.theta0 is None:
+            th = np.arctan2(pos[:, 1], pos[:, 0])
+        else:
+            th = V.check_shape(V.as_finite(self.theta0, "theta0"), "theta0", (n,))
+        set_(self, "theta0", _frozen(th))
+        if self.ring_radii is None:
+            rr = [np.hypot(*pos[ri == k].T).mean() for k in range(int(ri.max()) + 1)] if n else []
+        else:
+            rr = V.as_positive(self.ring_radii, "ring_radii")
+        set_(self, "ring_radii", _frozen(np.atleast_1d(rr)))
+        set_(self, "params", dict(self.params))
+
+    @property
+    def n(self):
+        """Number of particles."""
+        return len(self.masses)
+
+    def with_(self, **changes):
+        """A copy with some fields replaced (``dataclasses.replace``)."""
+        return replace(self, **changes)
+
+    def physics(self):
+        """The keyword arguments of :func:`~.forces.sph_accelerations`."""
+        return dict(h=self.h, alpha=self.alpha, c=self.c, eta2=self.eta2, beta=self.beta,
+                    switch=self.switch, pressure=self.pressure, softening=self.softening,
+                    support=self.support)
+
+    def params_json(self):
+        return json.dumps(self.params, sort_keys=True, default=float)
+
+
+def _eta2(eta2, h):
+    return 0.01 * h * h if eta2 is None else V.nonnegative_scalar(eta2, "eta2")
+
+
+def _ring_particles(n, radius, theta_offset=0.0):
+    theta = theta_offset + 2.0 * math.pi * np.arange(n) / n
+    return theta
+
+
+def _place(radius, theta, q, sigma, dq, dsigma):
+    """Positions and velocities from the paper's ring variables (section 2).
+
+    ``r = a(1+q)``, ``phi = Theta + sigma``; dq, dsigma are d/dtau with
+    tau = t sqrt(GM/a^3), so ``v_r = a Omega dq``, ``v_phi = r Omega (1 + dsigma)``.
+    """
+    omega = radius ** -1.5
+    r = radius * (1.0 + q)
+    phi = theta + sigma
+    vr = radius * omega * dq
+    vphi = r * omega * (1.0 + dsigma)
+    cphi, sphi = np.cos(phi), np.sin(phi)
+    pos = np.stack((r * cphi, r * sphi), axis=1)
+    vel = np.stack((vr * cphi - vphi * sphi, vr * sphi + vphi * cphi), axis=1)
+    return pos, vel
+
+
+def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, amplitude,
+                       eta2_is_default):
+    q = np.zeros(n)
+    sigma = np.zeros(n)
+    dq = np.zeros(n)
+    dsigma = np.zeros(n)
+    if noise:
+        rng = np.random.default_rng(seed)
+        q += noise * rng.standard_normal(n)
+        sigma += noise * rng.standard_normal(n)
+    info = {}
+    if mode is not None:
+        from ringtheory.spectrum import eigenmode
+
+        em = eigenmode(n, radius, h, alpha, c, mode, eta2=None if eta2_is_default else eta2,
+                       model="full")
+        phase = np.exp(1j * mode * theta)
+        iw = 1j * complex(em.omega)
+        q += amplitude * np.real(em.A * phase)
+        sigma += amplitude * np.real(em.B * phase)
+        dq += amplitude * np.real(iw * em.A * phase)
+        dsigma += amplitude * np.real(iw * em.B * phase)
+        info = {"mode_omega": [complex(em.omega).real, complex(em.omega).imag],
+                "mode_growth_rate": float(em.growth_rate)}
+    return q, sigma, dq, dsigma, info
+
+
+def _common(alpha, c, beta, softening, support):
+    return dict(alpha=V.nonnegative_scalar(alpha, "alpha"), c=V.nonnegative_scalar(c, "c"),
+                beta=V.nonnegative_scalar(beta, "beta"),
+                softening=V.nonnegative_scalar(softening, "softening"),
+                support=V.positive_scalar(support, "support"))
+
+
+def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0, seed=None,
+         mode=None, amplitude=1e-6, mass=None, beta=0.0, switch=False, pressure=False,
+         softening=0.0, support=KERNEL_SUPPORT):
+    """A single ring of ``n`` equally spaced equal-mass particles (sections 2-3).
+
+    Parameters
+    ----------
+    n : int >= 2
+        Number of particles (paper: about 200).
+    radius : float
+        Ring radius a (paper: 0.9, period ``2 pi a^1.5 = 5.36``).
+    h : float, optional
+        Smoothing length; default the particle spacing ``2 pi a / n``.
+    alpha, c : float
+        Viscosity coefficient and sound speed (paper: 0.07 and 0.05).
+    eta2 : float, optional
+        eta^2 in code units; default ``0.01 h^2``.
+    noise : float
+        Relative amplitude of random displacements: ``q_i`` and ``sigma_i``
+        (radial displacement / a and azimuthal shift in radians) drawn from
+        ``noise * N(0, 1)``; velocities keep ``dq = dsigma = 0``.
+    seed : int or None
+        Seed of the local ``numpy.random.default_rng`` for ``noise``.
+    mode : int, optional
+        Seed the linear eigenmode of wave number k = ``mode`` from
+        :func:`ringtheory.spectrum.eigenmode` (model "full"):
+        ``q_i = amplitude Re(A e^{i k Theta_i})``, ``sigma_i = amplitude Re(B e^{i k Theta_i})``
+        and the matching velocities ``d/dtau = i omega``.
+    amplitude : float
+        Amplitude of the seeded eigenmode (``max(|A|, |B|) = 1`` in the mode).
+    mass : float, optional
+        Particle mass; default ``1/n`` (no self-gravity, so only the ratios
+        ``m/rho`` matter).
+    beta, switch, pressure, softening, support
+        See :class:`Scene`.
+
+    Returns
+    -------
+    Scene
+        ``params`` holds radius, n, noise, seed, mode, amplitude, epsilon.
+    """
+    n = V.integer_scalar(n, "n", minimum=2)
+    radius = V.positive_scalar(radius, "radius")
+    h = 2.0 * math.pi * radius / n if h is None else V.positive_scalar(h, "h")
+    eta2_default = eta2 is None
+    eta2 = _eta2(eta2, h)
+    noise = V.nonnegative_scalar(noise, "noise")
+    amplitude = V.finite_scalar(amplitude, "amplitude")
+    if seed is not None:
+        seed = V.integer_scalar(seed, "seed", minimum=0)
+    if mode is not None:
+        mode = V.integer_scalar(mode, "mode", minimum=0)
+        if mode > n // 2:
+            raise ValueError(f"mode must be <= n//2 = {n // 2}, got {mode}")
+    mass = 1.0 / n if mass is None else V.positive_scalar(mass, "mass")
+    com = _common(alpha, c, beta, softening, support)
+    theta = _ring_particles(n, radius)
+    q, sigma, dq, dsigma, info = _ring_perturbation(n, radius, h, com["alpha"], com["c"], eta2,
+                                                    theta, noise, seed, mode, amplitude,
+                                                    eta2_default)
+    pos, vel = _place(radius, theta, q, sigma, dq, dsigma)
+    d = 2.0 * radius * np.sin(math.pi * np.arange(1, n) / n)
+    epsilon = (1.0 + np.sum(np.exp(-(d / h) ** 2)[d < com["support"] * h])) / math.pi
+    params = dict(radius=radius, n=n, noise=noise, seed=seed, mode=mode, amplitude=amplitude,
+                  epsilon=float(epsilon), **info)
+    return Scene("ring", pos, vel, np.full(n, mass), h=h, eta2=eta2, switch=switch,
+                 pressure=pressure, ring_index=np.zeros(n, int), theta0=theta,
+                 ring_radii=[radius], params=params, **com)
+
+
+def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None,
+                noise=0.0, seed=None, beta=0.0, switch=False, pressure=False, softening=0.0,
+                support=KERNEL_SUPPORT):
+    """Two concentric rings ``separation * h`` apart, centred on ``radius`` (section 3).
+
+    Parameters
+    ----------
+    separation : float > 0
+        Radial distance between the rings in units of h (the paper compares
+        separations below and above 2h).
+    n : int
+        Particles per ring.
+    radius : float
+        Mean radius; the rings sit at ``radius -+ separation h / 2``.
+    h : float, optional
+        Default the particle spacing ``2 pi radius / n``.
+    alpha, c, eta2, noise, seed, beta, switch, pressure, softening, support
+        As for :func:`ring` (noise draws independent displacements for all 2n).
+
+    Returns
+    -------
+    Scene
+        ``ring_index`` 0 for the inner ring and 1 for the outer.
+    """
+    separation = V.positive_scalar(separation, "separation")
+    n = V.integer_scalar(n, "n", minimum=2)
+    radius = V.positive_scalar(radius, "radius")
+    h = 2.0 * math.pi * radius / n if h is None else V.positive_scalar(h, "h")
+    eta2 = _eta2(eta2, h)
+    noise = V.nonnegative_scalar(noise, "noise")
+    if seed is not None:
+        seed = V.integer_scalar(seed, "seed", minimum=0)
+    com = _common(alpha, c, beta, softening, support)
+    radii = np.array([radius - 0.5 * separation * h, radius + 0.5 * separation * h])
+    if radii[0] <= 0:
+        raise ValueError(f"separation too large: inner ring radius {radii[0]} <= 0")
+    rng = np.random.default_rng(seed)
+    theta = _ring_particles(n, radius)
+    pos, vel = [], []
+    for a in radii:
+        q = noise * rng.standard_normal(n) if noise else np.zeros(n)
+        s = noise * rng.standard_normal(n) if noise else np.zeros(n)
+        p, v = _place(a, theta, q, s, np.zeros(n), np.zeros(n))
+        pos.append(p)
+        vel.append(v)
+    params = dict(separation=separation, radius=radius, n=n, noise=noise, seed=seed)
+    return Scene("double_ring", np.concatenate(pos), np.concatenate(vel), np.full(2 * n, 1.0 / n),
+                 h=h, eta2=eta2, switch=switch, pressure=pressure,
+                 ring_index=np.repeat([0, 1], n), theta0=np.tile(theta, 2), ring_radii=radii,
+                 params=params, **com)
+
+
+def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025, nu=2.5e-4,
+            alpha=1.0, h=None, eta2=None, radial_velocity=True, stagger=True, beta=0.0,
+            switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT):
+    """The spreading Gaussian annulus of section 1 (figure 1).
+
+    ``n_rings`` concentric rings at the midpoints ``r_k = r1 + (k + 1/2) dr``
+    of equal-width cells ``dr = (r2 - r1)/n_rings``; ring k holds
+    ``N_k ~ n_particles r_k / sum r`` particles (largest-remainder rounding to
+    the exact total), which gives a uniform number density (azimuthal spacing
+    ``2 pi sum(r)/n_particles``, about dr).  Each particle of ring k has mass
+    ``m_k = Sigma0(r_k) 2 pi r_k dr / N_k`` so that Sigma binned on the cells
+    equals eq. (1) (peak 1) at t = 0, the normalisation of
+    :mod:`ringtheory.spreading`.  Velocities are Keplerian plus Pringle's v_r
+    (:func:`ringtheory.spreading.initial_radial_velocity`).
+
+    The choice of SPH parameters (not stated in the paper): ``h = dr`` (one
+    ring spacing, so neighbouring rings interact through ~e^{-1} of the
+    kernel), ``alpha = 1`` and then ``c = 8 nu / (alpha h)`` so that the
+    continuum viscosity is ``nu = alpha h c / 8`` (for the paper's case
+    c = 0.42).  Only the product ``alpha c h`` enters the force when there is
+    no pressure.
+
+    Parameters
+    ----------
+    n_rings : int >= 1
+    n_particles : int >= n_rings
+        Paper: 21 rings, 22,420 particles.
+    r1, r2, r0, l : float
+        Annulus edges, Gaussian centre and width of eq. (1).
+    nu : float > 0
+        Kinematic viscosity (paper 2.5e-4).
+    alpha : float > 0
+    h : float, optional
+        Default ``dr``.
+    eta2 : float, optional
+        Default ``0.01 h^2``.
+    radial_velocity : bool
+        Add Pringle's v_r (True, as in the paper).
+    stagger : bool
+        Rotate every other ring by half its azimuthal spacing.
+    beta, switch, pressure, softening, support
+        See :class:`Scene`.
+
+    Returns
+    -------
+    Scene
+        ``params`` holds r1, r2, r0, l, nu, dr, n_per_ring and the ring radii.
+    """
+    from ringtheory.spreading import initial_radial_velocity, initial_surface_density
+
+    n_rings = V.integer_scalar(n_rings, "n_rings", minimum=1)
+    n_particles = V.integer_scalar(n_particles, "n_particles", minimum=n_rings)
+    r1 = V.positive_scalar(r1, "r1")
+    r2 = V.positive_scalar(r2, "r2")
+    if not r1 < r2:
+        raise ValueError(f"r1 must be < r2, got r1={r1}, r2={r2}")
+    r0 = V.finite_scalar(r0, "r0")
+    l = V.positive_scalar(l, "l")
+    nu = V.positive_scalar(nu, "nu")
+    alpha = V.positive_scalar(alpha, "alpha")
+    dr = (r2 - r1) / n_rings
+    h = dr if h is None else V.positive_scalar(h, "h")
+    eta2 = _eta2(eta2, h)
+    c = 8.0 * nu / (alpha * h)
+    radii = r1 + (np.arange(n_rings) + 0.5) * dr
+    share = n_particles * radii / radii.sum()
+    counts = np.floor(share).astype(int)
+    short = n_particles - counts.sum()
+    counts[np.argsort(-(share - counts), kind="stable")[:short]] += 1
+    if counts.min() < 2:
+        raise ValueError(f"n_particles={n_particles} too small for {n_rings} rings")
+    sigma0 = initial_surface_density(radii, r0=r0, l=l, r1=r1, r2=r2)
+    vr = initial_radial_velocity(radii, nu=nu, r0=r0, l=l) if radial_velocity else np.zeros(n_rings)
+    pos, vel, mass, index, theta0 = [], [], [], [], []
+    for k, (a, nk) in enumerate(zip(radii, counts)):
+        offset = math.pi / nk if (stagger and k % 2) else 0.0
+        theta = _ring_particles(nk, a, offset)
+        p, v = _place(a, theta, np.zeros(nk), np.zeros(nk), np.zeros(nk), np.zeros(nk))
+        cth, sth = np.cos(theta), np.sin(theta)
+        v = v + vr[k] * np.stack((cth, sth), axis=1)
+        pos.append(p)
+        vel.append(v)
+        mass.append(np.full(nk, sigma0[k] * 2.0 * math.pi * a * dr / nk))
+        index.append(np.full(nk, k))
+        theta0.append(theta)
+    params = dict(n_rings=n_rings, n_particles=n_particles, r1=r1, r2=r2, r0=r0, l=l, nu=nu,
+                  dr=dr, n_per_ring=[int(x) for x in counts], radial_velocity=bool(radial_velocity),
+                  stagger=bool(stagger))
+    return Scene("annulus", np.concatenate(pos), np.concatenate(vel), np.concatenate(mass),
+                 h=h, alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch, pressure=pressure,
+                 softening=softening, support=support, ring_index=np.concatenate(index),
+                 theta0=np.concatenate(theta0), ring_radii=radii, params=params)

@@ -1,0 +1,160 @@
+"""Vectorised SPH forces against an explicit double loop, and their symmetries."""
+import math
+
+import numpy as np
+import pytest
+import mpmath
+
+from ringtheory import sph
+from ringtheory.sph.forces import brute_force_accelerations, sph_accelerations
+from ringtheory.sph.neighbours import brute_force_pairs, build_pairs
+
+
+def _small_scene(seed=3, n=24, **kw):
+    """Two noisy rings, random velocities: every pair geometry occurs."""
+    rng = np.random.default_rng(seed)
+    sc = sph.double_ring(1.5, n=n, radius=0.9, noise=0.02, seed=seed, **kw)
+    v = sc.velocities + 0.05 * rng.standard_normal(sc.velocities.shape)
+    m = sc.masses * rng.uniform(0.5, 1.5, sc.n)
+    return sc.with_(velocities=v, masses=m)
+
+
+OPTIONS = [
+    dict(),
+    dict(switch=True),
+    dict(beta=2.0),
+    dict(beta=2.0, switch=True),
+    dict(pressure=True, softening=0.05),
+    dict(support=2.0),
+]
+
+
+@pytest.mark.parametrize("opts", OPTIONS, ids=[str(o) for o in OPTIONS])
+def test_vectorised_forces_match_double_loop(opts):
+    sc = _small_scene(**opts)
+    pairs = build_pairs(sc.positions, sc.support * sc.h, 0.5 * sc.h)
+    acc, rho = sph_accelerations(sc.positions, sc.velocities, sc.masses, pairs, **sc.physics())
+    acc_bf, rho_bf = brute_force_accelerations(sc.positions, sc.velocities, sc.masses,
+                                               **sc.physics())
+    # the two differ only in the order of summation: round-off, ~1e-15 relative
+    np.testing.assert_allclose(rho, rho_bf, rtol=1e-12, atol=0)
+    scale = np.abs(acc_bf).max()
+    np.testing.assert_allclose(acc, acc_bf, rtol=0, atol=1e-12 * scale)
+    # viscous/pressure part alone, on its own scale (gravity dominates acc)
+    a_sph, _ = sph_accelerations(sc.positions, sc.velocities, sc.masses, pairs,
+                                 **sc.physics(), gravity=False)
+    a_sph_bf, _ = brute_force_accelerations(sc.positions, sc.velocities, sc.masses,
+                                            **sc.physics(), gravity=False)
+    assert np.abs(a_sph_bf).max() > 0
+    np.testing.assert_allclose(a_sph, a_sph_bf, rtol=0, atol=1e-12 * np.abs(a_sph_bf).max())
+
+
+def test_pair_list_is_complete_and_skin_reuse_is_safe():
+    sc = _small_scene()
+    cut = sc.support * sc.h
+    pl = build_pairs(sc.positions, cut, 0.5 * sc.h)
+    got = set(zip(pl.i.tolist(), pl.j.tolist()))
+    want = set(map(tuple, brute_force_pairs(sc.positions, cut + 0.5 * sc.h).tolist()))
+    assert got == want
+    # rotate everything rigidly by a large angle and jiggle by < skin/4: the
+    # list must still be judged valid and contain every pair within the cut
+    rng = np.random.default_rng(0)
+    ang = 1.3
+    R = np.array([[math.cos(ang), -math.sin(ang)], [math.sin(ang), math.cos(ang)]])
+    x = sc.positions @ R.T + rng.uniform(-1, 1, sc.positions.shape) * 0.125 * sc.h / math.sqrt(2)
+    assert pl.valid_for(x)
+    need = set(map(tuple, brute_force_pairs(x, cut).tolist()))
+    assert need <= got
+    # a displacement larger than skin/2 invalidates it
+    x[0] += 0.3 * sc.h
+    assert not pl.valid_for(x)
+
+
+def test_viscous_force_conserves_momenta_to_round_off():
+    sc = _small_scene()
+    pairs = build_pairs(sc.positions, sc.support * sc.h, 0.5 * sc.h)
+    a, _ = sph_accelerations(sc.positions, sc.velocities, sc.masses, pairs, **sc.physics(),
+                             gravity=False)
+    m = sc.masses
+    scale = np.sum(m * np.hypot(*a.T))
+    x = sc.positions
+    # sum m a = 0 and sum m x cross a = 0: pairwise antisymmetric, central forces
+    assert np.abs(m @ a).max() < 1e-14 * scale
+    torque = np.sum(m * (x[:, 0] * a[:, 1] - x[:, 1] * a[:, 0]))
+    assert abs(torque) < 1e-14 * scale
+
+
+def test_ring_density_is_paper_epsilon():
+    # rho_i h^2 / m = epsilon = (1/pi) sum_j exp(-r_ij^2/h^2) for an equal-mass ring
+    sc = sph.ring(n=200, radius=0.9)
+    rho = sph.summation_density(sc.positions, sc.masses,
+                                build_pairs(sc.positions, sc.support * sc.h, 0.0), sc.h)
+    eps = rho * sc.h ** 2 / sc.masses
+    n, a = 200, 0.9
+    d = 2 * a * np.sin(np.pi * np.arange(n) / n)        # chord lengths, j = i + 0..n-1
+    direct = np.exp(-(d / sc.h) ** 2)[d < sc.support * sc.h].sum() / np.pi
+    np.testing.assert_allclose(eps, direct, rtol=1e-13)
+    np.testing.assert_allclose(eps, sc.params["epsilon"], rtol=1e-13)
+
+
+def test_unperturbed_ring_has_zero_viscous_force():
+    # v_ij . r_ij = 0 exactly for rigid circular motion: the force is round-off
+    sc = sph.ring(n=200, radius=0.9)
+    pairs = build_pairs(sc.positions, sc.support * sc.h, 0.5 * sc.h)
+    a_visc, _ = sph_accelerations(sc.positions, sc.velocities, sc.masses, pairs,
+                                  **sc.physics(), gravity=False)
+    # one pair term has size ~ alpha c (m/rho) |v| |grad W|; compare with it
+    pair_scale = sc.alpha * sc.c * sc.h ** 2 / sc.params["epsilon"] * (2 / sc.h) / (np.pi * sc.h ** 2)
+    assert np.abs(a_visc).max() < 1e-13 * pair_scale
+    # and a perturbed ring does feel it, at the pair scale
+    sc2 = sph.ring(n=200, radius=0.9, noise=1e-3, seed=1)
+    sc2 = sc2.with_(velocities=sc2.velocities * (1 + 1e-3 * np.cos(np.arange(200)))[:, None])
+    a2, _ = sph_accelerations(sc2.positions, sc2.velocities, sc2.masses, pairs, **sc2.physics(),
+                              gravity=False)
+    assert np.abs(a2).max() > 1e-6 * pair_scale
+
+
+@pytest.mark.parametrize("support", [2.0, 3.0, 4.0])
+def test_truncation_cost_matches_quadrature(support):
+    cost = sph.truncation_cost(support)
+    # kernel mass outside R h, by 30-digit quadrature of 2 pi r W(r) with h = 1
+    with mpmath.workdps(30):
+        tail = mpmath.quad(lambda r: 2 * r * mpmath.exp(-r * r), [support, mpmath.inf])
+        # viscosity moment int r^3 exp(-r^2) dr, tail over total
+        m3 = lambda a, b: mpmath.quad(lambda r: r ** 3 * mpmath.exp(-r * r), [a, b])
+        visc = m3(support, mpmath.inf) / m3(0, mpmath.inf)
+    # closed forms in double precision: agreement to a few ulp
+    np.testing.assert_allclose(cost["missing_mass"], float(tail), rtol=1e-13)
+    np.testing.assert_allclose(cost["missing_viscosity"], float(visc), rtol=1e-13)
+
+
+@pytest.mark.parametrize("support", [2.0, 3.0])
+def test_truncated_viscous_force_loses_the_predicted_share_of_nu(support):
+    """Continuum check: shear flow v_y = x^2 on a fine lattice gives a_y = 2 nu,
+    nu = alpha h c / 8, times (1 - missing_viscosity) when the kernel is cut."""
+    h, dxl = 1.0, 0.05
+    g = np.arange(-7.0, 7.0 + dxl / 2, dxl)
+    X, Y = np.meshgrid(g, g, indexing="ij")
+    pos = np.stack((X.ravel(), Y.ravel()), axis=1)
+    vel = np.stack((np.zeros(len(pos)), pos[:, 0] ** 2), axis=1)
+    k0 = np.argmin(np.hypot(*pos.T))
+    alpha, c = 1.0, 1.0
+    out = {}
+    for R in (support, 6.5):
+        d = pos - pos[k0]
+        r2 = np.sum(d * d, axis=1)
+        sel = (r2 > 0) & (r2 < (R * h) ** 2)
+        W = np.exp(-r2[sel] / h ** 2) / (np.pi * h ** 2)
+        vr = np.sum((vel[k0] - vel[sel]) * d[sel], axis=1)
+        # m_j / rho_j = lattice cell area (the continuum limit), eta = 0
+        a = np.sum((dxl ** 2) * alpha * c * h * (vr / r2[sel])[:, None]
+                   * (-2 * d[sel] / h ** 2) * W[:, None], axis=0)
+        out[R] = a
+    nu = alpha * h * c / 8
+    # the untruncated lattice sum reproduces 2 nu to the lattice's accuracy
+    # (spacing h/20; the integrand x^2 y^2/r^2 has a kink at r = 0, so the
+    # lattice sum converges algebraically: 1.2e-6 measured)
+    np.testing.assert_allclose(out[6.5][1], 2 * nu, rtol=1e-5)
+    ratio = out[support][1] / out[6.5][1]
+    np.testing.assert_allclose(1 - ratio, sph.truncation_cost(support)["missing_viscosity"],
+                               rtol=2e-2)  # the lattice resolves the sharp cut to ~1 %
