@@ -210,3 +210,435 @@ def initial_radial_velocity(r, *, nu, r0, l):
     l = V.positive_scalar(l, "l")
     r = V.as_positive(r, "r")
     return np.asarray(_vr_numeric()(r, nu, r0, l), dtype=float) * np.ones_like(r)
+
+
+# --------------------------------------------------------------------------
+# the Green's-function solution: shared geometry of the integrand
+# --------------------------------------------------------------------------
+#: e-folds below the integrand's maximum at which the fast quadrature stops:
+#: what is dropped is < exp(-50) ~ 2e-22 of the peak times a few widths, far
+#: below the 1e-12 target (the slow factors r'^(3/2) g(x) vary by O(1) only).
+_FAST_EFOLDS = 50.0
+#: composite Gauss-Legendre rule of the fast path: panels x nodes per panel.
+#: 4 x 20 = 80 nodes resolve a Gaussian over +-7 widths, or 50 e-folds of an
+#: exponential edge, to ~1e-16 (measured against mpmath in the tests).
+_FAST_PANELS = 4
+_FAST_NODES = 20
+_GAMMA_5_4 = math.gamma(1.25)
+#: points per chunk in the vectorised evaluation (bounds memory to ~ 10 MB)
+_CHUNK = 8192
+
+
+def _window_geometry(r, s2, r0, l, r1, r2, efolds, xp=np):
+    """Where the integrand of the Green's-function solution lives in r'.
+
+    The two Gaussian factors combine exactly (the I_{1/4} factor is handled
+    exponentially scaled), ``E(r') = -(r'-r0)^2/l^2 - (r'-r)^2/s2`` with
+    ``s2 = 12 nu t``, ``E = -(r'-m)^2/w2 - (r-r0)^2/(l^2+s2)``.
+
+    Returns ``c`` (the maximiser of E on [r1, r2]), ``cm = c - m``, ``w2``,
+    ``Emax = E(c)`` and the offsets ``(lo, hi)`` from c of the part of the
+    window where ``E > Emax - efolds``, i.e. ``[c + lo, c + hi]``.  Every
+    difference (``c - m``, ``r1 - c``, ``r2 - c``) is formed from the exact
+    differences ``r_i - r0`` and ``r_i - r``, never from a rounded m: at small
+    t the kernel width sqrt(s2) can be 1e-8 and a rounding of m by 1e-16
+    would already cost 1e-8 relative accuracy at the window edges.  Works
+    elementwise on arrays (``xp=np``) or on mpmath scalars (``xp=None``).
+    """
+    l2 = l * l
+    den = l2 + s2
+    w2 = l2 * s2 / den
+    num1 = (r1 - r0) * s2 + (r1 - r) * l2      # den * (r1 - m)
+    num2 = (r2 - r0) * s2 + (r2 - r) * l2      # den * (r2 - m)
+    if xp is np:
+        below, above = num1 > 0, num2 < 0
+        c = np.where(below, r1, np.where(above, r2, (r0 * s2 + r * l2) / den))
+        cm = np.where(below, num1 / den, np.where(above, num2 / den, 0.0))
+        sqrt, amax, amin = np.sqrt, np.maximum, np.minimum
+    else:
+        import mpmath as mp
+        if num1 > 0:
+            c, cm = r1, num1 / den
+        elif num2 < 0:
+            c, cm = r2, num2 / den
+        else:
+            c, cm = (r0 * s2 + r * l2) / den, mp.mpf(0)
+        sqrt, amax, amin = mp.sqrt, max, min
+    # r1 - c and r2 - c: (r_i - m) - (c - m), exact zero when c is that edge
+    r1c = num1 / den - cm
+    r2c = num2 / den - cm
+    Emax = -(r - r0) ** 2 / den - cm * cm / w2
+    d = abs(cm)
+    half = sqrt(d * d + efolds * w2)
+    delta = efolds * w2 / (half + d)       # stable form of half - d
+    lo = amax(r1c, -delta)
+    hi = amin(r2c, delta)
+    return c, cm, w2, Emax, lo, hi
+
+
+@functools.cache
+def _gauss_legendre(panels, nodes):
+    """Composite GL nodes and weights on [0, 1]: arrays (panels*nodes,)."""
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    edges = np.linspace(0.0, 1.0, panels + 1)
+    X = ((x[None, :] + 1) / 2 * np.diff(edges)[:, None] + edges[:-1, None]).ravel()
+    W = (w[None, :] / 2 * np.diff(edges)[:, None]).ravel()
+    return X, W
+
+
+#: above this argument ``_bessel_ratio`` uses the Hankel asymptotic series
+#: (scipy's ``ive(0.25, x)`` returns NaN from x ~ 1.08e9 on); with
+#: ``_HANKEL_TERMS`` terms the first omitted one is < 1e-18 at x = 1e3
+_X_HANKEL = 1e3
+_HANKEL_TERMS = 7
+
+
+@functools.cache
+def _hankel_coefficients(order=0.25, terms=_HANKEL_TERMS):
+    """``a_k`` in ``exp(-x) I_v(x) ~ (2 pi x)^{-1/2} sum_k (-1)^k a_k / x^k``,
+    ``a_k = prod_{j=1..k} (4 v^2 - (2j-1)^2) / (k! 8^k)`` (DLMF 10.40.1)."""
+    mu = 4 * order * order
+    a, out = 1.0, [1.0]
+    for k in range(1, terms):
+        a *= (mu - (2 * k - 1) ** 2) / (k * 8)
+        out.append(a * (-1) ** k)
+    return np.array(out)
+
+
+def _bessel_ratio(x):
+    """``g(x) = exp(-x) I_{1/4}(x) / (x/2)^{1/4}``, finite at x = 0.
+
+    Exponentially scaled ``scipy.special.ive`` for 1e-6 <= x < 1e3; below,
+    the series ``exp(-x) (1 + x^2/5) / Gamma(5/4)`` (next term ~ x^4/45 <
+    1e-25); above, the Hankel expansion (DLMF 10.40.1), which also avoids the
+    NaN scipy returns for x > ~1.08e9.
+    """
+    import scipy.special as sc
+
+    x = np.asarray(x, dtype=float)
+    small = x < 1e-6
+    large = x >= _X_HANKEL
+    mid = ~(small | large)
+    out = np.empty(x.shape)
+    xs = x[small]
+    out[small] = np.exp(-xs) * (1 + xs * xs / 5) / _GAMMA_5_4
+    xm = x[mid]
+    out[mid] = sc.ive(0.25, xm) / (xm / 2) ** 0.25
+    xl = x[large]
+    inv = 1.0 / xl
+    series = np.zeros_like(xl)
+    for a_k in _hankel_coefficients()[::-1]:
+        series = series * inv + a_k
+    out[large] = series / np.sqrt(2 * np.pi * xl) / (xl / 2) ** 0.25
+    return out
+
+
+def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
+    """Green's-function solution (``kind="greens"``) or the small-t form (2)
+    (``kind="small_t"``) at t > 0, for 1-D arrays r, t of the same length.
+
+    Both integrands are ``slow(r') * exp(E(r'))`` with the combined Gaussian
+    exponent E of :func:`_window_geometry`; the sum is done relative to
+    ``exp(Emax)`` and the prefactors are added in log space, so nothing
+    overflows and the result underflows to 0.0 only below the float range.
+    """
+    s2 = 12.0 * nu * t
+    c, cm, w2, Emax, lo, hi = _window_geometry(r, s2, r0, l, r1, r2, _FAST_EFOLDS)
+    X, W = _gauss_legendre(_FAST_PANELS, _FAST_NODES)
+    # offsets tau = r' - c keep r' - c exact for the narrow small-t kernel;
+    # near r' = 0 the factors r'^(3/2), r'^(3/4) are not polynomial: there
+    # integrate in u = r'^(1/4) (dr' = 4 u^3 du makes both polynomial in u).
+    a, b = c + lo, c + hi
+    use_u = (a < (b - a))[:, None]
+    ua, ub = a ** 0.25, b ** 0.25
+    u = ua[:, None] + (ub - ua)[:, None] * X[None, :]
+    u4 = (u * u) * (u * u)
+    tau = np.where(use_u, u4 - c[:, None], lo[:, None] + (hi - lo)[:, None] * X[None, :])
+    rp = np.where(use_u, u4, c[:, None] + tau)
+    jac = np.where(use_u, 4.0 * u ** 3 * (ub - ua)[:, None], (hi - lo)[:, None])
+    dE = -tau * (tau + 2.0 * cm[:, None]) / w2[:, None]
+    if kind == "greens":
+        # r'^{5/4} r^{-1/4} I_{1/4}(x) e^{-x} = r'^{3/2} (12 nu t)^{-1/4} g(x)
+        x = r[:, None] * rp / (6.0 * nu * t[:, None])
+        f = rp ** 1.5 * _bessel_ratio(x) * np.exp(dE)
+        with np.errstate(divide="ignore"):
+            logpre = math.log(2.0) - 1.25 * np.log(s2)
+    else:
+        f = rp ** 0.75 * np.exp(dE)
+        with np.errstate(divide="ignore"):
+            logpre = -0.75 * np.log(r) - 0.5 * np.log(np.pi * s2)
+    total = np.sum(W[None, :] * jac * f, axis=1)
+    with np.errstate(divide="ignore"):
+        return np.exp(logpre + Emax + np.log(total))
+
+
+def _evaluate_fast(r, t, nu, r0, l, r1, r2, kind):
+    r, t = np.broadcast_arrays(r, t)
+    shape = r.shape
+    rf, tf = r.ravel(), t.ravel()
+    out = np.empty(rf.shape, dtype=float)
+    zero = tf == 0
+    out[zero] = initial_surface_density(rf[zero], r0=r0, l=l, r1=r1, r2=r2)
+    idx = np.flatnonzero(~zero)
+    for start in range(0, idx.size, _CHUNK):
+        j = idx[start:start + _CHUNK]
+        out[j] = _integral_fast_flat(rf[j], tf[j], nu, r0, l, r1, r2, kind)
+    return out.reshape(shape)
+
+
+def _surface_density_fast(r, t, nu, r0, l, r1, r2):
+    return _evaluate_fast(r, t, nu, r0, l, r1, r2, "greens")
+
+
+def _surface_density_quad(r, t, nu, r0, l, r1, r2, *, epsrel=1e-13, naive=False):
+    """Per-point ``scipy.integrate.quad``: the baseline of the benchmark.
+
+    ``naive=True`` is the obvious transcription of the printed integrand
+    (unscaled ``scipy.special.iv`` times ``exp(-(r^2+r'^2)/12 nu t)``, over
+    [r1, r2] with quad's defaults): it returns inf/NaN where ``iv`` overflows
+    and misses the narrow small-t kernel.  ``naive=False`` uses the scaled
+    integrand of the fast path, tells quad where the peak is and asks for
+    ``epsrel``: per-point quad done well.
+    """
+    import scipy.integrate as si
+    import scipy.special as sc
+
+    r, t = np.broadcast_arrays(np.asarray(r, dtype=float), np.asarray(t, dtype=float))
+    out = np.empty(r.shape)
+    for k in np.ndindex(r.shape):
+        rk, tk = float(r[k]), float(t[k])
+        if tk == 0:
+            out[k] = float(initial_surface_density(rk, r0=r0, l=l, r1=r1, r2=r2))
+            continue
+        s2 = 12 * nu * tk
+        if naive:
+            def f(rp):
+                return (rp ** 1.25 * math.exp(-((rp - r0) / l) ** 2)
+                        * np.exp(-(rk * rk + rp * rp) / s2) * sc.iv(0.25, rk * rp / (s2 / 2))
+                        / (rk ** 0.25 * s2 / 2))
+            with np.errstate(all="ignore"):
+                out[k] = si.quad(f, r1, r2, limit=200)[0]
+            continue
+        c, cm, w2, Emax, lo, hi = (float(np.ravel(v)[0]) for v in _window_geometry(
+            np.array([rk]), s2, r0, l, r1, r2, _FAST_EFOLDS))
+
+        def f(tau):
+            rp = c + tau
+            return (rp ** 1.5 * float(_bessel_ratio(np.array(rk * rp / (s2 / 2))))
+                    * math.exp(-tau * (tau + 2 * cm) / w2))
+        lo_, hi_ = r1 - c, r2 - c
+        pts = [p for p in (lo, 0.0, hi) if lo_ < p < hi_]
+        val = si.quad(f, lo_, hi_, points=pts or None, epsabs=0.0, epsrel=epsrel,
+                      limit=200)[0]
+        out[k] = math.exp(math.log(2.0) - 1.25 * math.log(s2) + Emax + math.log(val)) \
+            if val > 0 else 0.0
+    return out[()] if out.ndim == 0 else out
+
+
+# --------------------------------------------------------------------------
+# arbitrary precision with a cross-validated error
+# --------------------------------------------------------------------------
+#: extra working digits of the mpmath path beyond the requested dps
+_MP_GUARD = 15
+#: sub-intervals of the integrand's support [a, b] given to mpmath.quad
+_MP_SPLITS = 2
+
+
+def _mp_integrand(r, t, nu, r0, l, shift=0):
+    """The Green's-function integrand at arbitrary precision, times ``exp(-shift)``.
+
+    Identical to the printed integrand, regrouped so that the two Gaussian
+    exponents are added before exponentiating (``E(r')`` from differences)
+    and ``I_{1/4}(x)`` is multiplied by ``exp(-x)`` evaluated at the same x;
+    at r = 0 the limit ``r^{-1/4} I_{1/4}(r r'/6 nu t) ->
+    (r'/12 nu t)^{1/4} / Gamma(5/4)`` is used.  ``shift`` (normally the
+    maximum of E on the window) scales the integrand to O(1): mpmath.quad
+    judges convergence by an *absolute* tolerance, so an unscaled integrand of
+    size 1e-366 is declared converged after a handful of nodes.
+    """
+    import mpmath as mp
+
+    six_nt = 6 * nu * t
+    s2 = 2 * six_nt
+    quarter = mp.mpf(1) / 4
+
+    def f(rp):
+        E = -((rp - r0) / l) ** 2 - (rp - r) ** 2 / s2 - shift
+        if r == 0:
+            bes = (rp / s2) ** quarter / mp.gamma(1 + quarter)
+        else:
+            x = r * rp / six_nt
+            bes = mp.besseli(quarter, x) * mp.exp(-x) / r ** quarter
+        return rp ** (5 * quarter) * mp.exp(E) * bes / six_nt
+
+    return f
+
+
+def _sigma_mpmath_point(r, t, nu, r0, l, r1, r2, dps, *, splits=_MP_SPLITS,
+                        max_tries=3):
+    """One value at ``dps`` digits and the evidence that it has them.
+
+    The integral over the whole window ``[r1, r2]`` is computed twice at
+    ``dps + _MP_GUARD`` working digits, by tanh-sinh and by Gauss-Legendre
+    quadrature, with break points at the integrand's support ``[a, b]``
+    (``_window_geometry`` with ``ln(10) * (dps + guard) + 5`` e-folds) cut into
+    ``splits`` pieces.  The value is accepted when the two schemes agree to
+    ``10**-(dps - 2)`` relative, three digits more than the promised
+    ``dps - 5``; otherwise the splits are doubled and the degree raised.
+
+    Returns
+    -------
+    value : mpmath.mpf (at ``dps`` digits)
+    info : dict
+        ``tanh_sinh``, ``gauss_legendre`` (the two values), ``est_tanh_sinh``,
+        ``est_gauss_legendre`` (their own error estimates), ``rel_diff``,
+        ``tries``.
+    """
+    import mpmath as mp
+
+    wp = dps + _MP_GUARD
+    with mp.workdps(wp):
+        r, t, nu, r0, l, r1, r2 = (mp.mpf(v) for v in (r, t, nu, r0, l, r1, r2))
+        if t == 0:
+            val = mp.exp(-((r - r0) / l) ** 2) if r1 < r < r2 else mp.mpf(0)
+            with mp.workdps(dps):
+                return +val, {"rel_diff": mp.mpf(0), "tries": 0}
+        efolds = mp.log(10) * wp + 5
+        c, cm, w2, Emax, lo, hi = _window_geometry(r, 12 * nu * t, r0, l, r1, r2,
+                                                   efolds, xp=None)
+        a, b = c + lo, c + hi
+        f = _mp_integrand(r, t, nu, r0, l, shift=Emax)
+        tol = mp.mpf(10) ** (-(dps - 2))
+        for tries in range(1, max_tries + 1):
+            n = splits * 2 ** (tries - 1)
+            pts = [r1] + [a + (b - a) * k / n for k in range(n + 1)] + [r2]
+            pts = sorted(set(pts))
+            deg = 6 + 2 * (tries - 1)
+            ts, ets = mp.quad(f, pts, method="tanh-sinh", error=True, maxdegree=deg)
+            gl, egl = mp.quad(f, pts, method="gauss-legendre", error=True,
+                              maxdegree=deg)
+            diff = abs(ts - gl) / abs(ts) if ts != 0 else abs(gl)
+            if diff <= tol:
+                break
+        else:
+            raise RuntimeError(
+                f"mpmath path could not validate {dps} digits at r={r}, t={t}: "
+                f"tanh-sinh and Gauss-Legendre differ by {mp.nstr(diff, 3)} relative")
+        ts, gl = ts * mp.exp(Emax), gl * mp.exp(Emax)
+        info = {"tanh_sinh": ts, "gauss_legendre": gl, "est_tanh_sinh": ets * mp.exp(Emax),
+                "est_gauss_legendre": egl * mp.exp(Emax), "rel_diff": diff, "tries": tries}
+    with mp.workdps(dps):
+        return +ts, info
+
+
+def _surface_density_mpmath(r, t, nu, r0, l, r1, r2, dps):
+    r, t = np.broadcast_arrays(np.asarray(r, dtype=float), np.asarray(t, dtype=float))
+    out = np.empty(r.shape, dtype=object)
+    for k in np.ndindex(r.shape):
+        out[k] = _sigma_mpmath_point(float(r[k]), float(t[k]), nu, r0, l, r1, r2, dps)[0]
+    return out[()] if out.ndim == 0 else out
+
+
+# --------------------------------------------------------------------------
+# public evaluators
+# --------------------------------------------------------------------------
+_METHODS = ("fast", "mpmath", "quad")
+
+
+def surface_density(r, t, *, nu, r0, l, r1, r2, method="fast", dps=30):
+    """Surface density of the spreading annulus, the solution after eq. (1).
+
+    .. math:: \\Sigma(r,t) = \\frac{1}{r^{1/4}6\\nu t}\\int_{r_1}^{r_2}
+              r'^{5/4} e^{-((r'-r_0)/l)^2} e^{-(r^2+r'^2)/(12\\nu t)}
+              I_{1/4}\\!\\left(\\frac{r'r}{6\\nu t}\\right)dr'
+
+    (Lynden-Bell & Pringle's Green's function, zero torque at r = 0,
+    convolved over the truncated Gaussian (1) of peak 1.)  At ``t = 0`` the
+    value is :func:`initial_surface_density` exactly.  At ``r = 0`` the limit
+    ``r^{-1/4} I_{1/4}(r r'/6 nu t) -> (r'/12 nu t)^{1/4}/Gamma(5/4)`` is used.
+
+    Parameters
+    ----------
+    r : array_like, >= 0
+        Radii; broadcast against ``t``.
+    t : array_like, >= 0
+        Times (code units; a period at radius r is ``2 pi r**1.5``).
+    nu : float > 0
+        Constant kinematic viscosity.
+    r0, l, r1, r2 : float
+        The Gaussian of (1): centre, width (> 0) and window ``0 <= r1 < r2``.
+    method : {"fast", "mpmath", "quad"}
+        ``"fast"``: vectorised float64; the two Gaussian exponents are combined
+        analytically, ``I_{1/4}`` is exponentially scaled
+        (``scipy.special.ive``, its series at x < 1e-6, its Hankel expansion
+        at x >= 1e3) and an 80-node composite Gauss-Legendre rule is placed
+        on the part of ``[r1, r2]`` within 50 e-folds of the integrand's
+        maximum; prefactors are summed in log space.  No overflow for any
+        t > 0; relative error <= 1e-12 wherever the value exceeds 1e-300
+        (tested against ``"mpmath"``); values below the float range are 0.0.
+        ``"mpmath"``: arbitrary precision; accurate to at least ``dps - 5``
+        significant digits, cross-validated by two quadrature schemes
+        (tanh-sinh and Gauss-Legendre must agree to ``dps - 2`` digits, else
+        RuntimeError); no underflow (values like 1e-3000 are returned).
+        ``"quad"``: the same scaled integrand by per-point
+        ``scipy.integrate.quad`` (the benchmark's baseline; slow).
+    dps : int >= 10
+        Decimal digits for ``method="mpmath"``.
+
+    Returns
+    -------
+    ndarray of float, shape ``broadcast(r, t)`` (``"fast"``, ``"quad"``), or
+    mpmath.mpf / object ndarray of mpf (``"mpmath"``).
+    """
+    nu = V.positive_scalar(nu, "nu")
+    r0, l, r1, r2 = _check_profile(r0, l, r1, r2)
+    r = V.as_nonnegative(r, "r")
+    t = V.as_nonnegative(t, "t")
+    try:
+        np.broadcast_shapes(r.shape, t.shape)
+    except ValueError as exc:
+        raise ValueError(f"r and t must broadcast, got shapes {r.shape} and {t.shape}") from exc
+    if method not in _METHODS:
+        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
+    dps = V.integer_scalar(dps, "dps", minimum=10)
+    if method == "fast":
+        return _surface_density_fast(r, t, nu, r0, l, r1, r2)
+    if method == "quad":
+        return _surface_density_quad(r, t, nu, r0, l, r1, r2)
+    return _surface_density_mpmath(r, t, nu, r0, l, r1, r2, dps)
+
+
+def surface_density_small_t(r, t, *, nu, r0, l, r1, r2):
+    """The small-t approximation (2), with the square root settled.
+
+    .. math:: \\Sigma(r,t) \\approx \\frac{1}{r^{3/4}\\sqrt{12\\pi\\nu t}}
+              \\int_{r_1}^{r_2} r'^{3/4} e^{-((r'-r_0)/l)^2}
+              e^{-(r'-r)^2/(12\\nu t)}\\,dr'  \\qquad (2)
+
+    obtained (:func:`small_t_kernel_expression`) by replacing ``I_{1/4}(x)``
+    with ``e^x/sqrt(2 pi x)``.  The paper prints ``sqrt(pi) 12 nu t`` in the
+    denominator; the derivation, and the limit t -> 0 (which must return
+    Sigma_0), require ``sqrt(pi) sqrt(12 nu t)``.  Evaluated with the fast
+    path's quadrature (float64, overflow-safe, 0.0 below the float range).
+
+    Parameters
+    ----------
+    r : array_like, > 0
+        (2) is singular at r = 0, where its asymptotic premise x >> 1 fails.
+    t : array_like, >= 0
+    nu, r0, l, r1, r2 : float
+        As in :func:`surface_density`.
+
+    Returns
+    -------
+    ndarray, shape ``broadcast(r, t)``
+    """
+    nu = V.positive_scalar(nu, "nu")
+    r0, l, r1, r2 = _check_profile(r0, l, r1, r2)
+    r = V.as_positive(r, "r")
+    t = V.as_nonnegative(t, "t")
+    try:
+        np.broadcast_shapes(r.shape, t.shape)
+    except ValueError as exc:
+        raise ValueError(f"r and t must broadcast, got shapes {r.shape} and {t.shape}") from exc
+    return _evaluate_fast(r, t, nu, r0, l, r1, r2, "small_t")
