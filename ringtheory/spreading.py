@@ -229,51 +229,55 @@ _GAMMA_5_4 = math.gamma(1.25)
 _CHUNK = 8192
 
 
-def _window_geometry(r, s2, r0, l, r1, r2, efolds, xp=np):
+def _window_geometry(r, s, r0, l, r1, r2, efolds, xp=np):
     """Where the integrand of the Green's-function solution lives in r'.
 
     The two Gaussian factors combine exactly (the I_{1/4} factor is handled
-    exponentially scaled), ``E(r') = -(r'-r0)^2/l^2 - (r'-r)^2/s2`` with
-    ``s2 = 12 nu t``, ``E = -(r'-m)^2/w2 - (r-r0)^2/(l^2+s2)``.
+    exponentially scaled): with the kernel width ``s = sqrt(12 nu t)``,
+    ``E(r') = -(r'-r0)^2/l^2 - (r'-r)^2/s^2 = -(r'-m)^2/w^2 - (r-r0)^2/(l^2+s^2)``,
+    ``m = phi r0 + (1-phi) r``, ``phi = s^2/(l^2+s^2)``, ``w = l s/hypot(l, s)``.
 
-    Returns ``c`` (the maximiser of E on [r1, r2]), ``cm = c - m``, ``w2``,
+    Returns ``c`` (the maximiser of E on [r1, r2]), ``cm = c - m``, ``w``,
     ``Emax = E(c)`` and the offsets ``(lo, hi)`` from c of the part of the
     window where ``E > Emax - efolds``, i.e. ``[c + lo, c + hi]``.  Every
     difference (``c - m``, ``r1 - c``, ``r2 - c``) is formed from the exact
     differences ``r_i - r0`` and ``r_i - r``, never from a rounded m: at small
-    t the kernel width sqrt(s2) can be 1e-8 and a rounding of m by 1e-16
-    would already cost 1e-8 relative accuracy at the window edges.  Works
+    t the kernel width can be 1e-8 and a rounding of m by 1e-16 would already
+    cost 1e-8 relative accuracy at the window edges.  Only ratios to
+    ``hypot(l, s)`` are formed, so nothing overflows for huge t.  Works
     elementwise on arrays (``xp=np``) or on mpmath scalars (``xp=None``).
     """
-    l2 = l * l
-    den = l2 + s2
-    w2 = l2 * s2 / den
-    num1 = (r1 - r0) * s2 + (r1 - r) * l2      # den * (r1 - m)
-    num2 = (r2 - r0) * s2 + (r2 - r) * l2      # den * (r2 - m)
     if xp is np:
-        below, above = num1 > 0, num2 < 0
-        c = np.where(below, r1, np.where(above, r2, (r0 * s2 + r * l2) / den))
-        cm = np.where(below, num1 / den, np.where(above, num2 / den, 0.0))
+        hyp = np.hypot(l, s)
         sqrt, amax, amin = np.sqrt, np.maximum, np.minimum
     else:
         import mpmath as mp
-        if num1 > 0:
-            c, cm = r1, num1 / den
-        elif num2 < 0:
-            c, cm = r2, num2 / den
-        else:
-            c, cm = (r0 * s2 + r * l2) / den, mp.mpf(0)
+        hyp = mp.hypot(l, s)
         sqrt, amax, amin = mp.sqrt, max, min
-    # r1 - c and r2 - c: (r_i - m) - (c - m), exact zero when c is that edge
-    r1c = num1 / den - cm
-    r2c = num2 / den - cm
-    Emax = -(r - r0) ** 2 / den - cm * cm / w2
+    phi = (s / hyp) ** 2
+    psi = (l / hyp) ** 2                    # 1 - phi without cancellation
+    w = l * (s / hyp)
+    d1 = (r1 - r0) * phi + (r1 - r) * psi   # r1 - m
+    d2 = (r2 - r0) * phi + (r2 - r) * psi   # r2 - m
+    if xp is np:
+        below, above = d1 > 0, d2 < 0
+        c = np.where(below, r1, np.where(above, r2, r0 * phi + r * psi))
+        cm = np.where(below, d1, np.where(above, d2, 0.0))
+    else:
+        if d1 > 0:
+            c, cm = r1, d1
+        elif d2 < 0:
+            c, cm = r2, d2
+        else:
+            c, cm = r0 * phi + r * psi, mp.mpf(0)
+    Emax = -((r - r0) / hyp) ** 2 - (cm / w) ** 2
     d = abs(cm)
-    half = sqrt(d * d + efolds * w2)
-    delta = efolds * w2 / (half + d)       # stable form of half - d
-    lo = amax(r1c, -delta)
-    hi = amin(r2c, delta)
-    return c, cm, w2, Emax, lo, hi
+    root_e = sqrt(efolds)
+    half = sqrt(d * d + (root_e * w) ** 2)
+    delta = root_e * w * (root_e * w / (half + d))   # stable form of half - d
+    lo = amax(d1 - cm, -delta)              # r1 - c, exact 0 when c = r1
+    hi = amin(d2 - cm, delta)
+    return c, cm, w, Emax, lo, hi
 
 
 @functools.cache
@@ -333,17 +337,44 @@ def _bessel_ratio(x):
     return out
 
 
+def _log_bessel_ratio(logx):
+    """``log g(x)`` from ``log x``, ``g(x) = exp(-x) I_{1/4}(x) / (x/2)^{1/4}``.
+
+    Works from log x so that x = 2 r r'/s^2 may exceed the float range.
+    """
+    small = logx < math.log(1e-6)
+    large = logx >= math.log(_X_HANKEL)
+    mid = ~(small | large)
+    out = np.empty(logx.shape)
+    with np.errstate(under="ignore"):
+        xs = np.exp(logx[small])
+    out[small] = np.log1p(xs * xs / 5) - xs - math.log(_GAMMA_5_4)
+    out[mid] = np.log(_bessel_ratio(np.exp(logx[mid])))
+    lx = logx[large]
+    inv = np.exp(-lx)
+    series = np.zeros_like(lx)
+    for a_k in _hankel_coefficients()[::-1]:
+        series = series * inv + a_k
+    out[large] = (np.log(series) - 0.5 * math.log(2 * math.pi) - 0.75 * lx
+                  + 0.25 * math.log(2.0))
+    return out
+
+
 def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     """Green's-function solution (``kind="greens"``) or the small-t form (2)
     (``kind="small_t"``) at t > 0, for 1-D arrays r, t of the same length.
 
     Both integrands are ``slow(r') * exp(E(r'))`` with the combined Gaussian
-    exponent E of :func:`_window_geometry`; the sum is done relative to
-    ``exp(Emax)`` and the prefactors are added in log space, so nothing
-    overflows and the result underflows to 0.0 only below the float range.
+    exponent E of :func:`_window_geometry`.  Everything is summed in log
+    space (log of the slow factors, E relative to its maximum, a shift by the
+    largest node term), so no intermediate overflows for any r, t, r0, l;
+    the result underflows to 0.0 only below the float range.  If the kernel
+    width ``sqrt(12 nu t)`` itself underflows, the t -> 0+ limit is returned
+    (Sigma0 inside, Sigma0/2 on an edge r1 > 0 or r2, the error being
+    O(sqrt(12 nu t)/l) < 1e-140).
     """
-    s2 = 12.0 * nu * t
-    c, cm, w2, Emax, lo, hi = _window_geometry(r, s2, r0, l, r1, r2, _FAST_EFOLDS)
+    s = math.sqrt(12.0 * nu) * np.sqrt(t)
+    c, cm, w, Emax, lo, hi = _window_geometry(r, s, r0, l, r1, r2, _FAST_EFOLDS)
     X, W = _gauss_legendre(_FAST_PANELS, _FAST_NODES)
     # offsets tau = r' - c keep r' - c exact for the narrow small-t kernel;
     # near r' = 0 the factors r'^(3/2), r'^(3/4) are not polynomial: there
@@ -355,21 +386,38 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     u4 = (u * u) * (u * u)
     tau = np.where(use_u, u4 - c[:, None], lo[:, None] + (hi - lo)[:, None] * X[None, :])
     rp = np.where(use_u, u4, c[:, None] + tau)
-    jac = np.where(use_u, 4.0 * u ** 3 * (ub - ua)[:, None], (hi - lo)[:, None])
-    dE = -tau * (tau + 2.0 * cm[:, None]) / w2[:, None]
-    if kind == "greens":
-        # r'^{5/4} r^{-1/4} I_{1/4}(x) e^{-x} = r'^{3/2} (12 nu t)^{-1/4} g(x)
-        x = r[:, None] * rp / (6.0 * nu * t[:, None])
-        f = rp ** 1.5 * _bessel_ratio(x) * np.exp(dE)
-        with np.errstate(divide="ignore"):
-            logpre = math.log(2.0) - 1.25 * np.log(s2)
-    else:
-        f = rp ** 0.75 * np.exp(dE)
-        with np.errstate(divide="ignore"):
-            logpre = -0.75 * np.log(r) - 0.5 * np.log(np.pi * s2)
-    total = np.sum(W[None, :] * jac * f, axis=1)
     with np.errstate(divide="ignore"):
-        return np.exp(logpre + Emax + np.log(total))
+        logjac = np.where(use_u, math.log(4.0) + 3 * np.log(u) + np.log(ub - ua)[:, None],
+                          np.log(hi - lo)[:, None])
+        wcol = w[:, None]
+        dE = -(tau / wcol) * ((tau + 2.0 * cm[:, None]) / wcol)
+        logrp = np.log(rp)
+        logs = np.log(s)
+        if kind == "greens":
+            # r'^{5/4} r^{-1/4} I_{1/4}(x) e^{-x} = r'^{3/2} (s^2)^{-1/4} g(x),
+            # x = 2 r r'/s^2; prefactor 1/(6 nu t) = 2/s^2
+            logx = math.log(2.0) + (np.log(r) - 2 * logs)[:, None] + logrp
+            lf = 1.5 * logrp + _log_bessel_ratio(logx.ravel()).reshape(logx.shape)
+            logpre = math.log(2.0) - 2.5 * logs
+        else:
+            lf = 0.75 * logrp
+            logpre = -0.75 * np.log(r) - 0.5 * math.log(math.pi) - logs
+        lf = lf + dE + logjac
+        top = np.max(lf, axis=1)
+        safe = np.isfinite(top)
+        shift = np.where(safe, top, 0.0)
+        total = np.sum(W[None, :] * np.exp(lf - shift[:, None]), axis=1)
+        out = np.exp(logpre + Emax + shift + np.log(total))
+    out = np.where(safe, out, 0.0)
+    # kernel narrower than the float range: the t -> 0+ limit
+    tiny = ~(w > 1e-300)
+    if np.any(tiny):
+        inside = (r > r1) & (r < r2)
+        edge = ((r == r1) & (r1 > 0)) | (r == r2)
+        g0 = np.exp(-((r - r0) / l) ** 2)
+        lim = np.where(inside | ((r == 0) & (r1 == 0)), g0, np.where(edge, g0 / 2, 0.0))
+        out = np.where(tiny, lim, out)
+    return out
 
 
 def _evaluate_fast(r, t, nu, r0, l, r1, r2, kind):
@@ -380,9 +428,12 @@ def _evaluate_fast(r, t, nu, r0, l, r1, r2, kind):
     zero = tf == 0
     out[zero] = initial_surface_density(rf[zero], r0=r0, l=l, r1=r1, r2=r2)
     idx = np.flatnonzero(~zero)
-    for start in range(0, idx.size, _CHUNK):
-        j = idx[start:start + _CHUNK]
-        out[j] = _integral_fast_flat(rf[j], tf[j], nu, r0, l, r1, r2, kind)
+    # overflow to inf / underflow to 0 of intermediate exponentials is part of
+    # the design (they only ever enter as exp(-inf) = 0); invalid stays loud
+    with np.errstate(over="ignore", under="ignore", divide="ignore"):
+        for start in range(0, idx.size, _CHUNK):
+            j = idx[start:start + _CHUNK]
+            out[j] = _integral_fast_flat(rf[j], tf[j], nu, r0, l, r1, r2, kind)
     return out.reshape(shape)
 
 
@@ -419,13 +470,13 @@ def _surface_density_quad(r, t, nu, r0, l, r1, r2, *, epsrel=1e-13, naive=False)
             with np.errstate(all="ignore"):
                 out[k] = si.quad(f, r1, r2, limit=200)[0]
             continue
-        c, cm, w2, Emax, lo, hi = (float(np.ravel(v)[0]) for v in _window_geometry(
-            np.array([rk]), s2, r0, l, r1, r2, _FAST_EFOLDS))
+        c, cm, w, Emax, lo, hi = (float(np.ravel(v)[0]) for v in _window_geometry(
+            np.array([rk]), math.sqrt(s2), r0, l, r1, r2, _FAST_EFOLDS))
 
         def f(tau):
             rp = c + tau
             return (rp ** 1.5 * float(_bessel_ratio(np.array(rk * rp / (s2 / 2))))
-                    * math.exp(-tau * (tau + 2 * cm) / w2))
+                    * math.exp(-(tau / w) * ((tau + 2 * cm) / w)))
         lo_, hi_ = r1 - c, r2 - c
         pts = [p for p in (lo, 0.0, hi) if lo_ < p < hi_]
         val = si.quad(f, lo_, hi_, points=pts or None, epsabs=0.0, epsrel=epsrel,
@@ -504,8 +555,8 @@ def _sigma_mpmath_point(r, t, nu, r0, l, r1, r2, dps, *, splits=_MP_SPLITS,
             with mp.workdps(dps):
                 return +val, {"rel_diff": mp.mpf(0), "tries": 0}
         efolds = mp.log(10) * wp + 5
-        c, cm, w2, Emax, lo, hi = _window_geometry(r, 12 * nu * t, r0, l, r1, r2,
-                                                   efolds, xp=None)
+        c, cm, w, Emax, lo, hi = _window_geometry(r, mp.sqrt(12 * nu * t), r0, l,
+                                                  r1, r2, efolds, xp=None)
         a, b = c + lo, c + hi
         f = _mp_integrand(r, t, nu, r0, l, shift=Emax)
         tol = mp.mpf(10) ** (-(dps - 2))
