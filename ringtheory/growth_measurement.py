@@ -44,6 +44,7 @@ __all__ = [
     "fit_exponential_rate",
     "measure_growth_rate",
     "measure_growth",
+    "keep_modes",
 ]
 
 
@@ -182,6 +183,10 @@ class GrowthMeasurement:
     steps : int
     seconds : float
         Wall time of the run.
+    filters : int
+        How many times the ring was filtered back to modes 0, +-k (:func:`keep_modes`).
+    filter_interval : float
+        Code time between filters.
     """
 
     k: int
@@ -196,3 +201,212 @@ class GrowthMeasurement:
     dt: float
     steps: int
     seconds: float
+    filters: int = 0
+    filter_interval: float = math.inf
+
+def _ring_state_variables(positions, velocities, t, radius, theta):
+    """q, sigma, dq/dtau, dsigma/dtau of every particle (eqs. 9-10, appendix A2)."""
+    omega = radius**-1.5
+    x, y = positions[:, 0], positions[:, 1]
+    r = np.hypot(x, y)
+    phi = np.arctan2(y, x)
+    vr = (x * velocities[:, 0] + y * velocities[:, 1]) / r
+    vphi = (x * velocities[:, 1] - y * velocities[:, 0]) / r
+    q = r / radius - 1.0
+    sigma = np.angle(np.exp(1j * (phi - omega * t - theta)))
+    return q, sigma, vr / (radius * omega), vphi / (r * omega) - 1.0
+
+
+def _place_ring(q, sigma, dq, dsigma, t, radius, theta):
+    """Positions and velocities from the ring variables (inverse of the above)."""
+    omega = radius**-1.5
+    r = radius * (1.0 + q)
+    phi = theta + omega * t + sigma
+    vr = radius * omega * dq
+    vphi = r * omega * (1.0 + dsigma)
+    cphi, sphi = np.cos(phi), np.sin(phi)
+    pos = np.stack((r * cphi, r * sphi), axis=1)
+    vel = np.stack((vr * cphi - vphi * sphi, vr * sphi + vphi * cphi), axis=1)
+    return pos, vel
+
+
+def keep_modes(positions, velocities, t, radius, k, theta=None):
+    """Remove every azimuthal Fourier component except 0 and +-k from a ring.
+
+    Applied to the four ring variables ``q, sigma, dq/dtau, dsigma/dtau``
+    (eqs. 9-10).  In the linear regime the modes evolve independently, so this
+    leaves the evolution of mode k untouched and only removes the round-off
+    seeded parasites (the fastest mode, k ~ n/2, grows by e^40 in ~70 code time
+    on the paper's ring and would otherwise swamp a slow mode).
+
+    Parameters
+    ----------
+    positions, velocities : (n, 2) arrays
+    t : float
+        Code time (the reference angle is ``Omega t``).
+    radius : float
+    k : int
+    theta : (n,) array, optional
+        Unperturbed azimuths; default ``2 pi i / n``.
+
+    Returns
+    -------
+    positions, velocities : (n, 2) arrays
+    """
+    positions = check_shape(np.asarray(positions, dtype=float), "positions", (None, 2))
+    n = positions.shape[0]
+    velocities = check_shape(np.asarray(velocities, dtype=float), "velocities", (n, 2))
+    theta = 2.0 * np.pi * np.arange(n) / n if theta is None else np.asarray(theta, float)
+    phase = np.exp(1j * k * theta)
+    kept = []
+    for x in _ring_state_variables(positions, velocities, t, radius, theta):
+        xk = np.mean(x * np.conj(phase))
+        factor = 1.0 if 2 * k == n else 2.0
+        kept.append(np.mean(x) + factor * np.real(xk * phase))
+    return _place_ring(*kept, t, radius, theta)
+
+
+def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efolds=3.0,
+                   skip_efolds=0.5, samples=100, dt=None, filter_efolds=10.0, progress=False):
+    """Run the SPH ring seeded with eigenmode k and fit its growth (sections 2-3).
+
+    Parameters
+    ----------
+    n : int >= 4
+        Particles in the ring (paper: 200).
+    radius : float
+        Ring radius a in code units (paper: 0.9).
+    h : float
+        Smoothing length, code units.
+    alpha, c : float
+        Viscosity coefficient and sound speed (paper: 0.07, 0.05).
+    k : int
+        Azimuthal wave number, ``1 <= k <= n/2``.
+    eta2 : float, optional
+        eta^2 in code units; default ``0.01 h^2``.
+    amplitude : float
+        Seed amplitude (``max(|A|, |B|) = 1``); 1e-7 keeps the run linear:
+        after ``efolds`` e-foldings it is ~2e-6, and the neglected second-order
+        terms are that much smaller than the first-order ones.
+    efolds : float
+        Run length in predicted e-folding times (``1 / growth_rate`` of the
+        ``model="full"`` eigenmode).
+    skip_efolds : float
+        Initial part (in e-folding times, at least one orbit) left out of the
+        fit, so that any transient from the seeding has decayed.
+    samples : int >= 10
+        Number of amplitude samples over the run.
+    dt : float, optional
+        Time step; default the integrator's (200 steps per orbit).
+    filter_efolds : float
+        Every ``filter_efolds / max_rate`` code time (``max_rate`` the fastest
+        growth rate of the ring, ``growth_rates(..., model="full")``) the ring
+        is filtered back to its Fourier modes 0 and +-k (:func:`keep_modes`),
+        so that modes seeded by round-off (1e-16) stay below ~1e-16 e^10 of the
+        radius, far under the 1e-7 seed.  Runs shorter than that are not filtered.
+    progress : bool
+        A progress line on stderr per sample block.
+
+    Returns
+    -------
+    GrowthMeasurement
+    """
+    import time
+
+    from ringtheory.spectrum import eigenmode, growth_rates
+    from ringtheory.sph.integrator import run
+    from ringtheory.sph.scenes import ring
+
+    n = integer_scalar(n, "n", minimum=4)
+    radius = positive_scalar(radius, "radius")
+    h = positive_scalar(h, "h")
+    alpha = positive_scalar(alpha, "alpha")
+    c = positive_scalar(c, "c")
+    k = integer_scalar(k, "k", minimum=1)
+    if k > n // 2:
+        raise ValueError(f"k must be <= n/2 = {n // 2}, got {k}")
+    if eta2 is not None:
+        eta2 = nonnegative_scalar(eta2, "eta2")
+    amplitude = positive_scalar(amplitude, "amplitude")
+    efolds = positive_scalar(efolds, "efolds")
+    skip_efolds = nonnegative_scalar(skip_efolds, "skip_efolds")
+    samples = integer_scalar(samples, "samples", minimum=10)
+    filter_efolds = positive_scalar(filter_efolds, "filter_efolds")
+    if dt is not None:
+        dt = positive_scalar(dt, "dt")
+
+    mode = eigenmode(n, radius, h, alpha, c, k, eta2=eta2, model="full")
+    predicted = float(mode.growth_rate)
+    if not predicted > 0:
+        raise ValueError(f"mode k={k} does not grow (predicted rate {predicted}); nothing to fit")
+    period = 2.0 * math.pi * radius**1.5
+    t_skip = max(skip_efolds / predicted, period)
+    t_end = t_skip + efolds / predicted
+    scene = ring(n, radius, h=h, alpha=alpha, c=c, eta2=eta2, mode=k, amplitude=amplitude)
+    A, B = complex(mode.A), complex(mode.B)
+    steps = steps_at_restart = 0
+
+    # round-off seeds every other mode; the fastest grows at max_rate.  Filter the
+    # ring back to modes 0, +-k whenever it has had time to grow by e^filter_efolds.
+    max_rate = float(np.max(growth_rates(n, radius, h, alpha, c, eta2=eta2,
+                                         model="full").growth_rate))
+    filter_interval = filter_efolds / max_rate if max_rate > 0 else math.inf
+    times = np.linspace(0.0, t_end, samples + 1)
+    amps = np.empty(times.size, dtype=complex)
+    amps[0] = mode_amplitude(scene.positions, 0.0, radius, k, A, B)
+    theta = np.asarray(scene.theta0)
+    state, offset, last_filter, filters = scene, 0.0, 0.0, 0
+    t0 = time.perf_counter()
+    for s, t in enumerate(times[1:], 1):
+        state = run(state, float(t) - offset, dt=dt, progress=False)
+        dt = state.dt
+        steps += state.step - steps_at_restart
+        steps_at_restart = state.step
+        now = offset + state.time
+        amps[s] = mode_amplitude(state.positions, now, radius, k, A, B)
+        if s < samples and now - last_filter >= filter_interval:
+            pos, vel = keep_modes(state.positions, state.velocities, now, radius, k, theta)
+            state = scene.with_(positions=pos, velocities=vel)
+            offset, last_filter, steps_at_restart = now, now, 0
+            filters += 1
+        if progress and (s % max(1, samples // 10) == 0 or s == samples):
+            import sys
+
+            print(f"  growth k={k}: t={now:.4g}/{t_end:.4g}  |c|={abs(amps[s]):.3e}",
+                  file=sys.stderr, flush=True)
+    seconds = time.perf_counter() - t0
+    sel = times >= t_skip
+    rate, err = fit_exponential_rate(times[sel], amps[sel])
+    return GrowthMeasurement(k=k, rate=rate, rate_stderr=err, predicted_rate=predicted,
+                             model="full", times=times, amplitude=amps,
+                             window=(float(t_skip), float(t_end)), t_end=float(t_end),
+                             dt=float(dt), steps=int(steps), seconds=seconds, filters=filters,
+                             filter_interval=float(filter_interval))
+
+
+def measure_growth_rate(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efolds=3.0,
+                        skip_efolds=0.5, samples=100, dt=None, progress=False):
+    """Measured growth rate (per code time) of linear mode k of the SPH ring.
+
+    Seeds ``ringtheory.sph.ring(..., mode=k, amplitude=amplitude)`` with the
+    eigenmode of ``ringtheory.spectrum.eigenmode`` (full linearisation), runs
+    ``ringtheory.sph.run`` for ``skip_efolds + efolds`` predicted e-folding
+    times, projects the displacements on the mode (module docstring) and fits
+    ``log|c_k(t)|`` by least squares after the first ``skip_efolds``.  To be
+    compared with ``growth_rates(...).growth_rate[k]`` (eq. 15) -- the
+    measurement itself does not assume either model beyond the seeding and
+    the run length.
+
+    Parameters
+    ----------
+    n, radius, h, alpha, c, k, eta2, amplitude, efolds, skip_efolds, samples, dt, progress
+        See :func:`measure_growth`.
+
+    Returns
+    -------
+    float
+        The fitted growth rate, per unit code time.
+    """
+    return measure_growth(n, radius, h, alpha, c, k, eta2=eta2, amplitude=amplitude,
+                          efolds=efolds, skip_efolds=skip_efolds, samples=samples, dt=dt,
+                          progress=progress).rate

@@ -73,42 +73,30 @@ def claim_period(config):
 
 
 def claim_tau_nu(config):
-    """``tau_nu``: tau_nu ~ eps sqrt(pi) dTheta / (6 alpha c) ~ 1.178 rotation periods."""
+    """``tau_nu``: tau_nu ~ eps sqrt(pi) dTheta / (6 alpha c) ~ 1.178 rotation periods.
+
+    The derivation (unit of tau, the factor 4 of (19), c in ring units, the exact
+    spectrum) is ``ringtheory.lattice``'s ``tau_nu`` check; the ledger adds the
+    arithmetic of the printed formula.
+    """
+    from ringtheory.claims import claim_from_check
+    from ringtheory.claims.theory import checks_for
+
     p = PAPER_RING
-    dtheta = 2.0 * math.pi / p["n"]
-    tau = tau_nu_printed_formula(p["alpha"], p["c"], p["epsilon"], dtheta)
-    periods = tau / (2.0 * math.pi)
-    code_time = tau * p["radius"] ** 1.5
-    evidence = [
-        f"With eps = 4/9, dTheta = 2 pi/200, alpha = 0.07, c = 0.05 the printed formula gives "
-        f"{tau:.4f}: the arithmetic matches the printed 1.178, but the formula follows from (20), "
-        f"where omega is in units of Omega, so the time is in units of 1/Omega = sqrt(a^3/GM), "
-        f"not rotation periods. One rotation period is 2 pi such units, so tau_nu = {periods:.4f} "
-        f"rotation periods ({code_time:.3f} code time units at a = 0.9).",
-    ]
-    data = {"tau_ring_units": tau, "tau_periods": periods, "tau_code_time": code_time}
-    # the time scale the toolkit's spectrum actually gives (exact (15), exact lattice sums)
-    try:
-        from ringtheory.spectrum import growth_rates
-    except ImportError as exc:  # pragma: no cover - depends on issue 3 being present
-        evidence.append(f"(spectrum comparison skipped: {exc})")
-    else:
-        spacing = 2.0 * math.pi * p["radius"] / p["n"]
-        for factor in (1.0, 1.5):
-            spec = growth_rates(p["n"], p["radius"], factor * spacing, p["alpha"], p["c"])
-            fastest = float(spec.efolding_periods)
-            data[f"fastest_efolding_periods_h{factor}"] = fastest
-            evidence.append(
-                f"The toolkit's spectrum (eq. 15 with exact lattice sums, h = {factor} x spacing) "
-                f"has its fastest mode k = {int(spec.fastest_k)} e-folding in {fastest:.4f} "
-                f"rotation periods.")
-    return Claim(
-        id="tau_nu",
-        claim="Time scale of the long-wavelength viscous instability, tau_nu ~ eps sqrt(pi) "
-              "dTheta/(6 alpha c), is about 1.178 rotation periods",
-        paper_value="tau_nu ~ 1.178 rotation periods",
-        toolkit_value=f"tau_nu = {tau:.4f} / Omega = {periods:.4f} rotation periods",
-        verdict="corrected",
-        evidence=" ".join(evidence),
-        data=data,
-    )
+    tau = tau_nu_printed_formula(p["alpha"], p["c"], p["epsilon"], 2.0 * math.pi / p["n"])
+    found = checks_for("tau_nu", "ringtheory.lattice")
+    arithmetic = (f"Ledger arithmetic: eps sqrt(pi) dTheta/(6 alpha c) with eps = 4/9, "
+                  f"dTheta = 2 pi/200, alpha = 0.07, c = 0.05 is {tau:.4f}, the printed 1.178, "
+                  f"but in units of 1/Omega (the roots of (7)-(8) are omega = +-1 = the orbital "
+                  f"frequency), i.e. {tau / (2 * math.pi):.4f} rotation periods.")
+    statement = ("Time scale of the long-wavelength viscous instability, tau_nu ~ eps sqrt(pi) "
+                 "dTheta/(6 alpha c), is about 1.178 rotation periods")
+    if not found:
+        return Claim(id="tau_nu", claim=statement,
+                     paper_value="tau_nu ~ 1.178 rotation periods",
+                     toolkit_value=f"{tau:.4f} / Omega = {tau / (2 * math.pi):.4f} rotation periods",
+                     verdict="corrected", evidence=arithmetic + " (ringtheory.lattice has no "
+                     "tau_nu check, so the exact spectrum is not compared here.)",
+                     data={"tau_ring_units": tau})
+    claim = claim_from_check(found[0], id="tau_nu", claim=statement, extra_evidence=arithmetic)
+    return claim

@@ -18,7 +18,8 @@ from ringtheory.claims import Claim, claim_from_check
 
 __all__ = ["PROVIDER_OF", "provider_checks", "checks_for", "equation_claim"] + [
     f"claim_eq{n}" for n in (2, 5, 6, 7, 8, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20)
-]
+] + ["claim_A4", "claim_stability_minus", "claim_stability_plus", "claim_epsilon",
+     "claim_short_wavelength"]
 
 #: equation id -> theory module whose equation_checks() covers it (INTERFACES.md)
 PROVIDER_OF = {
@@ -26,6 +27,12 @@ PROVIDER_OF = {
     **{f"eq{n}": "ringtheory.linear" for n in (5, 6, 7, 8, 11, 12, 13, 14, 15, 16, 17, 18)},
     "eq19": "ringtheory.lattice",
     "eq20": "ringtheory.lattice",
+    # further statements of section 2 and the appendix
+    "A4": "ringtheory.linear",
+    "stability_2Phi_minus_Psi": "ringtheory.lattice",
+    "stability_2Phi_plus_Psi": "ringtheory.lattice",
+    "epsilon_4_9": "ringtheory.lattice",
+    "short_wavelength_fastest": "ringtheory.lattice",
 }
 
 #: the statement each equation makes, for the ledger
@@ -45,6 +52,12 @@ STATEMENTS = {
     "eq18": "Perturbative unstable root near omega = 0: gamma = -3 i g Phi",
     "eq19": "Long-wavelength lattice sum Phi ~ k^2 h / (sqrt(pi) dTheta)",
     "eq20": "Long-wavelength growth omega ~ -6 alpha i c (hk)^2 / (eps sqrt(pi) dTheta)",
+    "A4": "Appendix: s = v_ij.r_ij = (q_i' + q_j')(1 - cos zeta) + (sigma_j' - sigma_i') sin zeta, "
+          "first term negligible",
+    "stability_2Phi_minus_Psi": "2 Phi - Psi >= 0 for all k: the omega = 1 + gamma mode is stable",
+    "stability_2Phi_plus_Psi": "2 Phi + Psi >= 0 for all k: the omega = -1 + gamma mode is stable",
+    "epsilon_4_9": "In the models run, epsilon ~ 4/9",
+    "short_wavelength_fastest": "Instabilities with wavelength about a particle spacing grow fastest",
 }
 
 _RANK = {"confirmed": 0, "corrected": 1, "not reproduced": 2}
@@ -123,3 +136,8 @@ claim_eq17 = _make("eq17")
 claim_eq18 = _make("eq18")
 claim_eq19 = _make("eq19")
 claim_eq20 = _make("eq20")
+claim_A4 = _make("A4")
+claim_stability_minus = _make("stability_2Phi_minus_Psi")
+claim_stability_plus = _make("stability_2Phi_plus_Psi")
+claim_epsilon = _make("epsilon_4_9")
+claim_short_wavelength = _make("short_wavelength_fastest")
