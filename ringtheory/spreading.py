@@ -379,7 +379,7 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     # offsets tau = r' - c keep r' - c exact for the narrow small-t kernel;
     # near r' = 0 the factors r'^(3/2), r'^(3/4) are not polynomial: there
     # integrate in u = r'^(1/4) (dr' = 4 u^3 du makes both polynomial in u).
-    a, b = c + lo, c + hi
+    a, b = np.maximum(c + lo, r1), np.minimum(c + hi, r2)   # clamp the rounding
     use_u = (a < (b - a))[:, None]
     ua, ub = a ** 0.25, b ** 0.25
     u = ua[:, None] + (ub - ua)[:, None] * X[None, :]
@@ -389,8 +389,11 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     with np.errstate(divide="ignore"):
         logjac = np.where(use_u, math.log(4.0) + 3 * np.log(u) + np.log(ub - ua)[:, None],
                           np.log(hi - lo)[:, None])
-        wcol = w[:, None]
-        dE = -(tau / wcol) * ((tau + 2.0 * cm[:, None]) / wcol)
+        tiny = ~(w > 1e-300)                 # handled by the limit below
+        wcol = np.where(tiny, 1.0, w)[:, None]
+        with np.errstate(invalid="ignore"):       # 0 * inf where tau == 0
+            dE = -(tau / wcol) * ((tau + 2.0 * cm[:, None]) / wcol)
+        dE = np.where(tau == 0, 0.0, dE)
         logrp = np.log(rp)
         logs = np.log(s)
         if kind == "greens":
@@ -410,7 +413,6 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
         out = np.exp(logpre + Emax + shift + np.log(total))
     out = np.where(safe, out, 0.0)
     # kernel narrower than the float range: the t -> 0+ limit
-    tiny = ~(w > 1e-300)
     if np.any(tiny):
         inside = (r > r1) & (r < r2)
         edge = ((r == r1) & (r1 > 0)) | (r == r2)
