@@ -101,12 +101,17 @@ def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT):
     return _density(masses, i, j, np.exp(r2 * (-1.0 / (h * h))), h)
 
 
+def _scatter(idx, weights, n):
+    """``out[k] = sum of weights where idx == k`` (float even when empty)."""
+    return np.bincount(idx, weights=weights, minlength=n).astype(float, copy=False)
+
+
 def _density(masses, i, j, e, h):
     n = len(masses)
     norm = 1.0 / (math.pi * h * h)
-    rho = np.bincount(i, weights=masses[j] * e, minlength=n)
-    rho += np.bincount(j, weights=masses[i] * e, minlength=n)
-    rho += masses          # self term, W(0) = norm
+    rho = np.array(masses, dtype=float)          # self term, W(0) = norm
+    rho += _scatter(i, masses[j] * e, n)
+    rho += _scatter(j, masses[i] * e, n)
     rho *= norm
     return rho
 
@@ -165,8 +170,8 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     # pair term: a_i += m_j f r_ij, a_j -= m_i f r_ij
     fi = masses[j] * f
     fj = masses[i] * f
-    ax = np.bincount(i, weights=fi * dx, minlength=n) - np.bincount(j, weights=fj * dx, minlength=n)
-    ay = np.bincount(i, weights=fi * dy, minlength=n) - np.bincount(j, weights=fj * dy, minlength=n)
+    ax = _scatter(i, fi * dx, n) - _scatter(j, fj * dx, n)
+    ay = _scatter(i, fi * dy, n) - _scatter(j, fj * dy, n)
     acc = np.stack((ax, ay), axis=1)
     if gravity:
         acc += central_gravity(positions, softening)

@@ -22,7 +22,7 @@ conditions give stability exactly for ``0 <= z <= 1``.  So the step must obey
 ``dt <= 1 / lambda_max`` with lambda_max the largest eigenvalue of the
 (mass-weighted symmetric, negative semi-definite) Jacobian of the viscous
 acceleration with respect to the velocities; :func:`stability_limits` finds
-it by power iteration on per-pair arrays.  The orbital part (epicyclic
+it by Lanczos iteration (``eigsh``) on per-pair arrays.  The orbital part (epicyclic
 frequency Omega = r^{-3/2}) is a leapfrog oscillator, unstable for
 ``Omega dt >= 2``.  :func:`run` refuses a dt beyond either limit.
 
@@ -49,7 +49,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import _validation as V
-from .forces import sph_accelerations
+from .forces import _scatter, sph_accelerations
 from .neighbours import PairList, build_pairs
 from .scenes import Scene
 
@@ -68,6 +68,8 @@ __all__ = [
 
 #: Pair-list skin in units of h.
 DEFAULT_SKIN = 0.5
+#: Safety factor on the Lanczos estimate of lambda_max.
+VISCOUS_MARGIN = 1.01
 #: Default number of steps per orbit at the innermost particle.
 STEPS_PER_ORBIT = 200
 
@@ -195,28 +197,29 @@ def _viscous_jacobian_matvec(state, w):
     n = len(m)
     out = np.empty((n, 2))
     for axis, d in ((0, dx), (1, dy)):
-        out[:, axis] = (np.bincount(i, weights=m[j] * f * d, minlength=n)
-                        - np.bincount(j, weights=m[i] * f * d, minlength=n))
+        out[:, axis] = (_scatter(i, m[j] * f * d, n) - _scatter(j, m[i] * f * d, n))
     return out
 
 
-def stability_limits(scene_or_state, *, iterations=60, seed=0, skin=DEFAULT_SKIN):
+def stability_limits(scene_or_state, *, iterations=1000, seed=0, skin=DEFAULT_SKIN):
     """Explicit step limits of the KDK-predictor scheme for this state.
 
     Parameters
     ----------
     scene_or_state : Scene or State
     iterations : int
-        Power iterations for the viscous Jacobian's largest eigenvalue.
+        Lanczos iterations allowed (``scipy.sparse.linalg.eigsh``) for the
+        viscous Jacobian's largest eigenvalue (at least 20 n are allowed).
     seed : int
-        Seed of the power iteration's random start vector.
+        Seed of the Lanczos start vector.
 
     Returns
     -------
     dict
         ``viscous_rate``: lambda_max, largest eigenvalue magnitude of
-        d a_visc / d v (per code time, power iteration);
-        ``dt_viscous`` = 1/lambda_max (the scheme is unstable above it);
+        d a_visc / d v (per code time, Lanczos on per-pair arrays);
+        ``dt_viscous`` = 1/(1.01 lambda_max) (the scheme is unstable above
+        1/lambda_max; 1 % margin);
         ``omega_max``: max r^{-3/2}; ``dt_orbital`` = 2/omega_max (leapfrog limit);
         ``dt_max`` the smaller of the two; ``dt_default`` the default step.
     """
@@ -224,24 +227,29 @@ def stability_limits(scene_or_state, *, iterations=60, seed=0, skin=DEFAULT_SKIN
     iterations = V.integer_scalar(iterations, "iterations", minimum=1)
     _ensure_forces(state, skin)
     n = state.n
-    sqm = np.sqrt(state.masses)[:, None]
-    rng = np.random.default_rng(seed)
-    # J = M^{-1} S with S symmetric: iterate on the symmetric M^{1/2} J M^{-1/2}
-    u = rng.standard_normal((n, 2))
-    u /= np.linalg.norm(u)
     lam = 0.0
     if (state.scene.alpha or state.scene.beta) and len(state.pairs.i):
-        for _ in range(iterations):
-            w = sqm * _viscous_jacobian_matvec(state, u / sqm)
-            lam = float(np.linalg.norm(w))
-            if lam == 0.0:
-                break
-            u = w / lam
+        from scipy.sparse.linalg import LinearOperator, eigsh
+
+        # J = M^{-1} S with S symmetric: M^{1/2} J M^{-1/2} is symmetric
+        # (negative semi-definite); Lanczos finds its largest |eigenvalue|
+        sqm = np.sqrt(state.masses)[:, None]
+
+        def matvec(u):
+            u = np.asarray(u).reshape(n, 2)
+            return (sqm * _viscous_jacobian_matvec(state, u / sqm)).ravel()
+
+        op = LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
+        v0 = np.random.default_rng(seed).standard_normal(2 * n)
+        lam = float(abs(eigsh(op, k=1, which="LM", v0=v0, tol=1e-8,
+                              maxiter=max(iterations, 20 * n), return_eigenvectors=False)[0]))
     r = np.hypot(state.positions[:, 0], state.positions[:, 1])
     r_min = float(r.min())
     omega_max = r_min ** -1.5
     dt_orb = 2.0 / omega_max
-    dt_visc = math.inf if lam == 0 else 1.0 / lam
+    # Lanczos to tol 1e-8 (checked against dense eigenvalues in the tests);
+    # the 1 % margin keeps the refusal on the safe side
+    dt_visc = math.inf if lam == 0 else 1.0 / (VISCOUS_MARGIN * lam)
     dt_default = min(2.0 * math.pi * r_min ** 1.5 / STEPS_PER_ORBIT, 0.5 * dt_visc)
     return {"viscous_rate": lam, "dt_viscous": dt_visc, "omega_max": omega_max,
             "dt_orbital": dt_orb, "dt_max": min(dt_orb, dt_visc), "dt_default": dt_default}
