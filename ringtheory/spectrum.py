@@ -1,0 +1,574 @@
+r"""Growth-rate spectrum of a viscous SPH ring: the exact roots of (15) for every k.
+
+Paper, section 2, (13)-(20).  The linear theory is written in *ring units*
+(lengths / a, times / :math:`T_0 = \sqrt{a^3/GM}`, frequencies in units of the
+orbital frequency :math:`\Omega = a^{-3/2}` for G M = 1); the functions here take
+*code units* (G M = 1, ``radius`` = a and ``h`` in code lengths, ``c`` in code
+velocity) and convert:
+
+.. math::
+
+    \tilde h = h/a,\qquad \tilde c = c\,\sqrt{a/GM},\qquad
+    \tilde\eta^2 = \eta^2/a^2,\qquad
+    g = \frac{2\alpha\,\tilde c\,\tilde h}{\epsilon}
+      = \frac{2\alpha\,(c\sqrt{a})\,(h/a)}{\epsilon},
+
+because the viscous acceleration scales as :math:`a/T_0^2` while
+:math:`\alpha c h \nabla W` carries :math:`c h/a^2`, so
+:math:`(a^2/GM)F = (2\alpha/\epsilon)\,c\,(h/a)\,\sqrt{a/GM}\times` (the sum in
+ring units).  A perturbation goes as :math:`e^{i\omega\tau}` with
+:math:`\tau = t/T_0`, so a root :math:`\omega` grows at the rate
+:math:`-\mathrm{Im}\,\omega` per unit :math:`\tau`, i.e.
+:math:`-\mathrm{Im}\,\omega \cdot a^{-3/2}` per unit code time; one rotation
+period is :math:`2\pi a^{3/2}` code time units.
+"""
+from __future__ import annotations
+
+import functools
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ringtheory._validation import (
+    integer_scalar,
+    nonnegative_scalar,
+    positive_scalar,
+)
+from ringtheory.lattice import lattice_sums, ring_epsilon
+
+__all__ = [
+    "ring_g",
+    "ring_units",
+    "growth_rates",
+    "GrowthSpectrum",
+    "eigenmode",
+    "Eigenmode",
+    "predict_onset",
+    "OnsetPrediction",
+    "first_order_growth",
+    "h_range_prediction",
+]
+
+_MODELS = ("paper", "full")
+#: continuation steps in g used to order the matrix roots like dispersion_roots
+_CONTINUATION_STEPS = 48
+
+
+def _check_model(model):
+    if model not in _MODELS:
+        raise ValueError(f"model must be one of {_MODELS}, got {model!r}")
+    return model
+
+
+def _params(n, radius, h, alpha, c, eta2):
+    n = integer_scalar(n, "n", minimum=3)
+    radius = positive_scalar(radius, "radius")
+    h = positive_scalar(h, "h")
+    alpha = positive_scalar(alpha, "alpha")
+    c = positive_scalar(c, "c")
+    eta2 = 0.01 * h**2 if eta2 is None else nonnegative_scalar(eta2, "eta2")
+    return n, radius, h, alpha, c, eta2
+
+
+def ring_units(n, radius, h, alpha, c, eta2=None):
+    """Ring-unit parameters of a ring given in code units.
+
+    Returns
+    -------
+    dict
+        ``h`` (h/a), ``eta2`` (eta^2/a^2, default 0.01 h^2), ``c`` (c sqrt(a)),
+        ``epsilon`` (:func:`ringtheory.lattice.ring_epsilon`), ``g``
+        (:func:`ring_g`), ``Omega`` (a^{-3/2}, code units), ``period`` (2 pi a^{3/2}).
+    """
+    n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
+    hr = h / radius
+    eps = ring_epsilon(n, hr)
+    cr = c * math.sqrt(radius)
+    return {"n": n, "h": hr, "eta2": eta2 / radius**2, "c": cr, "epsilon": eps,
+            "g": 2.0 * alpha * cr * hr / eps, "Omega": radius ** -1.5,
+            "period": 2.0 * math.pi * radius**1.5}
+
+
+def ring_g(n, radius, h, alpha, c):
+    r"""The viscous coefficient :math:`g = 2\alpha c h/\epsilon` of (11)-(12), in ring units.
+
+    .. math::
+
+        g = \frac{2\alpha\,(c\sqrt{a})\,(h/a)}{\epsilon(n, h/a)}
+
+    with code-unit inputs (G M = 1): ``radius`` = a, ``h`` and ``c`` in code
+    units, and :math:`\epsilon` from the summation density
+    (:func:`ringtheory.lattice.ring_epsilon`).  See the module docstring for
+    the scaling.
+
+    Returns
+    -------
+    float
+    """
+    return ring_units(n, radius, h, alpha, c, 0.0)["g"]
+
+
+def _freeze(*arrays):
+    for a in arrays:
+        if isinstance(a, np.ndarray):
+            a.setflags(write=False)
+
+
+@dataclass(frozen=True, eq=False)
+class GrowthSpectrum:
+    """Mode frequencies of a viscous ring for k = 0 … n//2 (result of :func:`growth_rates`).
+
+    Attributes
+    ----------
+    k : int array (n//2+1,)
+    omega : complex array (n//2+1, 3)
+        Roots of (15) (or of the full mode matrix), in units of the orbital
+        frequency, ordered [omega ~ gamma, omega ~ 1 + gamma, omega ~ -1 + gamma].
+    growth_rate : float array (n//2+1,)
+        Largest growth rate of the three modes, :math:`\\max(-\\mathrm{Im}\\,\\omega)\\,a^{-3/2}`,
+        per unit code time (negative if all three decay).
+    fastest_k : int
+        The k (>= 1) of the largest growth rate.
+    efolding_periods : float
+        E-folding time of the fastest mode in rotation periods
+        :math:`2\\pi a^{3/2}`.
+    Phi, Psi : float arrays (n//2+1,)
+        Exact lattice sums used (with the eta factor).
+    n, radius, h, alpha, c, eta2, model, g, epsilon
+        Inputs (code units) and derived ring-unit g and epsilon.
+    """
+
+    k: np.ndarray
+    omega: np.ndarray
+    growth_rate: np.ndarray
+    fastest_k: int
+    efolding_periods: float
+    Phi: np.ndarray
+    Psi: np.ndarray
+    n: int
+    radius: float
+    h: float
+    alpha: float
+    c: float
+    eta2: float
+    model: str
+    g: float
+    epsilon: float
+
+    def __post_init__(self):
+        _freeze(self.k, self.omega, self.growth_rate, self.Phi, self.Psi)
+
+    @property
+    def period(self):
+        """Rotation period at the ring, 2 pi radius^1.5 (code time)."""
+        return 2.0 * math.pi * self.radius**1.5
+
+    @property
+    def efolding_time(self):
+        """E-folding time of the fastest mode, code time."""
+        return self.efolding_periods * self.period
+
+    @property
+    def mode_growth_rates(self):
+        """Growth rate of each of the three modes, (n//2+1, 3), per unit code time."""
+        return -self.omega.imag * self.radius ** -1.5
+
+
+def _permutation_match(prev, new):
+    """Reorder ``new`` (K, 3) to be closest to ``prev`` (K, 3) (best of the 6 permutations)."""
+    perms = np.array(list(itertools.permutations(range(3))))          # (6, 3)
+    cand = new[:, perms]                                              # (K, 6, 3)
+    cost = np.abs(cand - prev[:, None, :]).sum(-1)                    # (K, 6)
+    best = np.argmin(cost, axis=1)
+    return cand[np.arange(new.shape[0]), best]
+
+
+def _reduced(M):
+    """Drop the B row/column of a mode matrix (..., 4, 4) whose B column is zero.
+
+    The forces depend only on velocities and the Coriolis/tidal terms on A and the
+    velocities, so column 1 (B) vanishes: a static azimuthal displacement pattern
+    is an equilibrium, eigenvalue 0 exactly, and the other three eigenvalues are
+    those of the remaining 3x3 block (expansion of det along that column).
+    """
+    col = np.abs(M[..., :, 1]).max()
+    if col > 1e-12 * max(1.0, np.abs(M).max()):
+        raise RuntimeError(f"mode matrix has a non-zero B column (max {col:.3g}); cannot factor "
+                           "out the omega = 0 root")
+    idx = [0, 2, 3]
+    return M[..., idx, :][..., :, idx]
+
+
+def _matrix_roots(k, n, h, g, eta2, model):
+    """Eigen-frequencies omega = -i lambda of the reduced mode matrix, (K, 3), ordered.
+
+    Ordered like ``dispersion_roots``: each root is followed by continuation from
+    g = 0, where the roots are exactly (0, 1, -1).
+    """
+    from ringtheory.linear import mode_matrix
+
+    k = np.asarray(k)
+    prev = np.broadcast_to(np.array([0.0, 1.0, -1.0], dtype=complex), k.shape + (3,)).copy()
+    for t in np.linspace(0.0, 1.0, _CONTINUATION_STEPS + 1)[1:] ** 2:
+        M = _reduced(mode_matrix(k, n, h, g * t, eta2=eta2, model=model))
+        om = -1j * np.linalg.eigvals(M)
+        prev = _permutation_match(prev, om)
+    return prev
+
+
+def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper"):
+    r"""Exact mode frequencies of a ring of ``n`` SPH particles for every k = 0 … n//2.
+
+    ``model="paper"``: the three roots of the cubic (15),
+
+    .. math:: \omega^3 - ig\Phi\omega^2 + (2ig\Psi - 1)\omega - 3ig\Phi = 0,
+
+    with the exact lattice sums :math:`\Phi(k), \Psi(k)`
+    (:func:`ringtheory.lattice.lattice_sums`, including the
+    :math:`r^2/(r^2+\eta^2)` factor; pass ``eta2=0`` for the paper's
+    :math:`\eta = 0`), the exact :math:`\epsilon` from the summation density
+    and :math:`g` in ring units (:func:`ring_g`), solved by
+    ``ringtheory.dispersion.dispersion_roots``.
+
+    ``model="full"``: the eigenvalues :math:`\lambda = i\omega` of
+    ``ringtheory.linear.mode_matrix(model="full")``, which keeps the first term
+    of (A4) that the paper drops, and :math:`\eta`; the structural root
+    :math:`\omega = 0` is factored out exactly and the other three are ordered by
+    continuation in g from (0, 1, -1).
+
+    Units (G M = 1): ``radius`` = a, ``h`` in code lengths, ``c`` in code
+    velocity, ``eta2`` in code lengths squared.  Ring units are
+    :math:`\tilde h = h/a`, :math:`\tilde\eta^2 = \eta^2/a^2`, and
+
+    .. math:: g = 2\alpha\,(c\sqrt{a/GM})\,(h/a)/\epsilon,
+
+    since forces per unit mass scale with :math:`a/T_0^2`, :math:`T_0 = \sqrt{a^3/GM}`.
+    A perturbation :math:`\propto e^{i\omega\tau}` (:math:`\tau = t/T_0`) grows at
+    :math:`-\mathrm{Im}\,\omega` per unit :math:`\tau`, i.e.
+    :math:`-\mathrm{Im}\,\omega\; a^{-3/2}` per unit code time.
+
+    Parameters
+    ----------
+    n : int, >= 3
+    radius, h, alpha, c : float > 0
+    eta2 : float >= 0, optional
+        :math:`\eta^2` in code units; default ``0.01 * h**2``.
+    model : {"paper", "full"}
+
+    Returns
+    -------
+    GrowthSpectrum
+        ``k`` (n//2+1,), ``omega`` (n//2+1, 3) in orbital-frequency units,
+        ``growth_rate`` (n//2+1,) per code time, ``fastest_k``,
+        ``efolding_periods``.
+    """
+    _check_model(model)
+    n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
+    ru = ring_units(n, radius, h, alpha, c, eta2)
+    k = np.arange(n // 2 + 1)
+    Phi, Psi = lattice_sums(k, n, ru["h"], eta2=ru["eta2"])
+    if model == "paper":
+        from ringtheory.dispersion import dispersion_roots
+
+        omega = np.asarray(dispersion_roots(ru["g"], Phi, Psi), dtype=complex)
+    else:
+        omega = _matrix_roots(k, n, ru["h"], ru["g"], ru["eta2"], model)
+    rate = np.max(-omega.imag, axis=-1) * ru["Omega"]
+    fastest = int(1 + np.argmax(rate[1:]))
+    efold = 1.0 / (rate[fastest] * ru["period"]) if rate[fastest] > 0 else math.inf
+    return GrowthSpectrum(k=k, omega=omega, growth_rate=rate, fastest_k=fastest,
+                          efolding_periods=float(efold), Phi=np.asarray(Phi), Psi=np.asarray(Psi),
+                          n=n, radius=radius, h=h, alpha=alpha, c=c, eta2=eta2, model=model,
+                          g=ru["g"], epsilon=ru["epsilon"])
+
+
+def first_order_growth(spectrum):
+    r"""First-order growth rate (18), :math:`3g\Phi(k)\,a^{-3/2}`, per code time, (n//2+1,).
+
+    From ``ringtheory.dispersion.perturbative_roots`` (the :math:`\omega \approx \gamma`
+    root, :math:`\gamma = -3ig\Phi`), with the spectrum's exact :math:`\Phi`, g.
+    """
+    from ringtheory.dispersion import perturbative_roots
+
+    roots = np.asarray(perturbative_roots(spectrum.g, spectrum.Phi, spectrum.Psi), dtype=complex)
+    return -roots[..., 0].imag * spectrum.radius ** -1.5
+
+
+@dataclass(frozen=True, eq=False)
+class Eigenmode:
+    """One linear eigenmode of the ring (result of :func:`eigenmode`).
+
+    Attributes
+    ----------
+    k : int
+    omega : complex
+        Frequency in orbital-frequency units (the fastest-growing root for k);
+        the mode goes as :math:`e^{i(k\\Theta + \\omega\\tau)}`.
+    A, B : complex
+        Amplitudes of q (radial, relative) and sigma (azimuthal, radians),
+        normalised to ``max(|A|, |B|) = 1`` with the larger one real positive.
+    growth_rate : float
+        :math:`-\\mathrm{Im}\\,\\omega\\;a^{-3/2}`, per unit code time.
+    n, radius, model
+    """
+
+    k: int
+    omega: complex
+    A: complex
+    B: complex
+    growth_rate: float
+    n: int
+    radius: float
+    model: str
+
+    def perturbation(self, theta, amplitude=1.0):
+        """q, sigma and their tau-derivatives on angles ``theta`` (m,), at tau = 0.
+
+        ``q = Re(amp A e^{ik theta})``, ``sigma = Re(amp B e^{ik theta})``,
+        ``dq/dtau = Re(i omega amp A e^{ik theta})`` (multiply by a^{-3/2} for
+        code time).  Returns four (m,) arrays.
+        """
+        theta = np.asarray(theta, dtype=float)
+        ph = amplitude * np.exp(1j * self.k * theta)
+        iw = 1j * self.omega
+        return (np.real(self.A * ph), np.real(self.B * ph),
+                np.real(iw * self.A * ph), np.real(iw * self.B * ph))
+
+
+def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full"):
+    r"""The fastest-growing linear eigenmode of wave number k (for seeding an SPH ring).
+
+    Solves the mode matrix ``ringtheory.linear.mode_matrix(k, n, h/a, g, eta2/a^2,
+    model)`` (:math:`d/d\tau\,[A, B, \dot A, \dot B] = M[A, B, \dot A, \dot B]`),
+    drops the structural :math:`\omega = 0` root (static azimuthal pattern),
+    and returns the eigenvector of the eigenvalue with the largest real part.
+    For ``model="paper"`` the frequency is a root of (15) and
+    :math:`A = B(\omega - ig\Phi)/(2i)` (from (14)).  Units as in :func:`growth_rates`.
+
+    Parameters
+    ----------
+    n : int >= 3
+    radius, h, alpha, c : float > 0 (code units)
+    k : int, 1 <= k <= n - 1
+    eta2 : float >= 0, optional (default 0.01 h^2, code units)
+    model : {"full", "paper"}
+
+    Returns
+    -------
+    Eigenmode
+    """
+    from ringtheory.linear import mode_matrix
+
+    _check_model(model)
+    n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
+    k = integer_scalar(k, "k", minimum=1)
+    if k > n - 1:
+        raise ValueError(f"k must be <= n - 1 = {n - 1}, got {k}")
+    ru = ring_units(n, radius, h, alpha, c, eta2)
+    M = _reduced(mode_matrix(k, n, ru["h"], ru["g"], eta2=ru["eta2"], model=model))
+    lam, vec = np.linalg.eig(M)
+    i = int(np.argmax(lam.real))
+    lam_i = lam[i]
+    A, dA, dB = vec[:, i]
+    B = dB / lam_i
+    scale = A if abs(A) >= abs(B) else B
+    A, B = A / scale, B / scale
+    omega = complex(-1j * lam_i)
+    return Eigenmode(k=k, omega=omega, A=complex(A), B=complex(B),
+                     growth_rate=float(lam_i.real * ru["Omega"]), n=n, radius=radius, model=model)
+
+
+# --------------------------------------------------------------------------
+# onset prediction
+# --------------------------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class OnsetPrediction:
+    """When a noisy ring's RMS radial width reaches ``width`` (result of :func:`predict_onset`).
+
+    Attributes
+    ----------
+    time : float
+        Predicted time (code units); ``inf`` if not reached before ``t_max``.
+    periods : float
+        The same in rotation periods 2 pi a^{3/2}.
+    width : float
+        Target RMS radial width (code lengths).
+    initial_width : float
+        Expected RMS radial width at t = 0.
+    amplitude, azimuthal_amplitude : float
+    model : str
+    radius : float
+    """
+
+    time: float
+    periods: float
+    width: float
+    initial_width: float
+    amplitude: float
+    azimuthal_amplitude: float
+    model: str
+    radius: float
+    _lam: np.ndarray = field(repr=False)
+    _cq: np.ndarray = field(repr=False)
+    _cs: np.ndarray = field(repr=False)
+
+    def width_at(self, t):
+        """Expected RMS radial width (code lengths) at code times ``t`` (any shape)."""
+        t = np.asarray(t, dtype=float)
+        tau = t * self.radius ** -1.5
+        e = np.exp(self._lam[None, :, :] * tau.reshape(-1, 1, 1))        # (T, K, 4)
+        pq = np.abs((self._cq[None] * e).sum(-1)) ** 2                   # |P_AA|^2, (T, K)
+        ps = np.abs((self._cs[None] * e).sum(-1)) ** 2                   # |P_AB|^2
+        n = self._lam.shape[0] + 1
+        ms = (self.amplitude**2 * pq + self.azimuthal_amplitude**2 * ps).sum(-1) / n
+        return (self.radius * np.sqrt(ms)).reshape(t.shape)
+
+
+def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max=None):
+    r"""Predict when a ring seeded with white noise reaches a given RMS radial width.
+
+    Model (linear theory, every mode at its exact rate):
+
+    * at t = 0 every particle has an independent random relative radial
+      displacement :math:`q_i` of RMS ``amplitude`` and azimuthal displacement
+      :math:`\sigma_i` of RMS ``azimuthal_amplitude`` (default ``amplitude``),
+      and no velocity perturbation (:math:`\dot q_i = \dot\sigma_i = 0`);
+    * the noise spreads evenly over the Fourier modes k = 1 … n-1:
+      :math:`E|Q_k|^2 = \text{amplitude}^2/n`, independently per k;
+    * each mode evolves with its exact linear propagator
+      :math:`e^{M_k\tau}` (``ringtheory.linear.mode_matrix`` of the spectrum's
+      model, all four roots, so transients and decaying modes are included);
+      the radial part is :math:`Q_k(\tau) = P_{AA}Q_k(0) + P_{AB}S_k(0)`;
+    * the RMS radial width about the mean radius is
+      :math:`w(t) = a\,[\sum_{k=1}^{n-1} E|Q_k(\tau)|^2]^{1/2}`, the expected
+      RMS of :math:`r_i - \bar r` (k = 0, the mean radius, is left out).
+
+    The predicted onset is the first t with :math:`w(t) = ` ``width``.  Linear
+    theory only: it says when the fastest modes have grown to ``width``, not
+    what happens after (non-linear saturation, orbit crossing).
+
+    Parameters
+    ----------
+    spectrum : GrowthSpectrum or dict
+        A :func:`growth_rates` result, or a dict of its arguments
+        (``n, radius, h, alpha, c`` and optionally ``eta2, model``).
+    amplitude : float > 0
+        RMS relative radial displacement :math:`\delta r/a` at t = 0.
+    width : float > 0
+        Target RMS radial width, code lengths.
+    azimuthal_amplitude : float >= 0, optional
+        RMS azimuthal displacement (radians); default ``amplitude``.
+    t_max : float > 0, optional
+        Search horizon (code time); default 60 e-folding times of the fastest
+        mode beyond the time the pure exponential would need, at most 10^4 periods.
+
+    Returns
+    -------
+    OnsetPrediction
+        ``time``, ``periods``, and ``width_at(t)`` for the whole predicted curve.
+    """
+    from scipy.optimize import brentq
+
+    from ringtheory.linear import mode_matrix
+
+    if isinstance(spectrum, dict):
+        spectrum = growth_rates(**spectrum)
+    if not isinstance(spectrum, GrowthSpectrum):
+        raise ValueError(f"spectrum must be a GrowthSpectrum or a dict of growth_rates arguments, "
+                         f"got {type(spectrum).__name__}")
+    amplitude = positive_scalar(amplitude, "amplitude")
+    width = positive_scalar(width, "width")
+    az = amplitude if azimuthal_amplitude is None else nonnegative_scalar(
+        azimuthal_amplitude, "azimuthal_amplitude")
+    s = spectrum
+    ru = ring_units(s.n, s.radius, s.h, s.alpha, s.c, s.eta2)
+    k = np.arange(1, s.n)
+    M = mode_matrix(k, s.n, ru["h"], ru["g"], eta2=ru["eta2"], model=s.model)     # (K, 4, 4)
+    lam, V = np.linalg.eig(M)
+    Vinv = np.linalg.inv(V)
+    cq = V[:, 0, :] * Vinv[:, :, 0]          # P_AA = sum_m V[0,m] e^{lam_m tau} Vinv[m,0]
+    cs = V[:, 0, :] * Vinv[:, :, 1]          # P_AB
+    pred = OnsetPrediction(time=math.nan, periods=math.nan, width=width, initial_width=math.nan,
+                           amplitude=amplitude, azimuthal_amplitude=az, model=s.model,
+                           radius=s.radius, _lam=lam, _cq=cq, _cs=cs)
+    w0 = float(pred.width_at(0.0))
+    rate = float(np.max(lam.real)) * ru["Omega"]
+    if t_max is None:
+        if rate > 0:
+            t_max = (max(math.log(width / w0), 0.0) + 60.0) / rate
+        else:
+            t_max = 1e4 * ru["period"]
+        t_max = min(t_max, 1e4 * ru["period"])
+    else:
+        t_max = positive_scalar(t_max, "t_max")
+    if w0 >= width:
+        t_on = 0.0
+    else:
+        grid = np.linspace(0.0, t_max, 2001)
+        f = np.log(pred.width_at(grid) / width)
+        above = np.nonzero(f >= 0)[0]
+        if above.size == 0:
+            t_on = math.inf
+        else:
+            j = int(above[0])
+            t_on = brentq(lambda t: math.log(float(pred.width_at(t)) / width),
+                          grid[j - 1], grid[j], xtol=1e-12 * grid[j], rtol=1e-12)
+    return OnsetPrediction(time=float(t_on), periods=float(t_on / ru["period"]), width=width,
+                           initial_width=w0, amplitude=amplitude, azimuthal_amplitude=az,
+                           model=s.model, radius=s.radius, _lam=lam, _cq=cq, _cs=cs)
+
+
+# --------------------------------------------------------------------------
+# the paper's ring over a range of h
+# --------------------------------------------------------------------------
+
+@functools.cache
+def _h_range_prediction(h_over_dtheta, n, radius, alpha, c, models):
+    from ringtheory.lattice import h_for_epsilon
+
+    rows = []
+    dth = 2 * math.pi / n
+    hrs = list(h_over_dtheta)
+    h49 = h_for_epsilon(n, 4 / 9) / dth
+    if not any(abs(x - h49) < 1e-9 for x in hrs):
+        hrs.append(h49)
+    for hr in sorted(hrs):
+        h = hr * dth * radius
+        row = {"h_over_dtheta": hr, "h": h}
+        for model in models:
+            sp_ = growth_rates(n, radius, h, alpha, c, model=model)
+            key = "" if model == "paper" else "_" + model
+            row["epsilon"] = sp_.epsilon
+            row["g"] = sp_.g
+            row["fastest_k" + key] = sp_.fastest_k
+            row["growth_rate" + key] = float(sp_.growth_rate[sp_.fastest_k])
+            row["efolding_periods" + key] = sp_.efolding_periods
+            if model == "paper":
+                row["first_order_periods"] = float(
+                    1 / (3 * sp_.g * sp_.Phi[sp_.fastest_k] * radius ** -1.5 * sp_.period))
+        rows.append(row)
+    return rows
+
+
+def h_range_prediction(h_over_dtheta=(0.5, 0.75, 1.0, 1.5, 2.0, 3.0), n=200, radius=0.9,
+                       alpha=0.07, c=0.05, models=("paper", "full")):
+    """Exact spectrum of the paper's ring (section 3) over a range of smoothing lengths.
+
+    The paper does not state h; this covers ``h_over_dtheta`` (h in units of the
+    particle spacing a ΔΘ) plus the h at which epsilon = 4/9.  eta^2 = 0.01 h^2.
+
+    Returns
+    -------
+    list of dict
+        Per h: ``h_over_dtheta``, ``h`` (code), ``epsilon``, ``g``, and per model
+        (suffix ``_full`` for the full model) ``fastest_k``, ``growth_rate``
+        (per code time), ``efolding_periods``; ``first_order_periods`` from (18).
+    """
+    hs = tuple(float(positive_scalar(x, "h_over_dtheta")) for x in np.atleast_1d(h_over_dtheta))
+    return [dict(r) for r in _h_range_prediction(hs, integer_scalar(n, "n", minimum=3),
+                                                 positive_scalar(radius, "radius"),
+                                                 positive_scalar(alpha, "alpha"),
+                                                 positive_scalar(c, "c"), tuple(models))]
