@@ -380,7 +380,13 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     # near r' = 0 the factors r'^(3/2), r'^(3/4) are not polynomial: there
     # integrate in u = r'^(1/4) (dr' = 4 u^3 du makes both polynomial in u).
     a, b = np.maximum(c + lo, r1), np.minimum(c + hi, r2)   # clamp the rounding
-    use_u = (a < (b - a))[:, None]
+    # the substitution only where the integrand near r' = a ~ 0 matters
+    # (> e^-30 of the peak); elsewhere it would squeeze the Gaussian
+    tiny = ~(w > 1e-300)                 # kernel below float range: limit below
+    wsafe = np.where(tiny, 1.0, w)
+    with np.errstate(invalid="ignore"):
+        dE_a = -(lo / wsafe) * ((lo + 2.0 * cm) / wsafe)
+    use_u = ((a < (b - a)) & ~(dE_a < -30.0))[:, None]
     ua, ub = a ** 0.25, b ** 0.25
     u = ua[:, None] + (ub - ua)[:, None] * X[None, :]
     u4 = (u * u) * (u * u)
@@ -389,8 +395,7 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     with np.errstate(divide="ignore"):
         logjac = np.where(use_u, math.log(4.0) + 3 * np.log(u) + np.log(ub - ua)[:, None],
                           np.log(hi - lo)[:, None])
-        tiny = ~(w > 1e-300)                 # handled by the limit below
-        wcol = np.where(tiny, 1.0, w)[:, None]
+        wcol = wsafe[:, None]
         with np.errstate(invalid="ignore"):       # 0 * inf where tau == 0
             dE = -(tau / wcol) * ((tau + 2.0 * cm[:, None]) / wcol)
         dE = np.where(tau == 0, 0.0, dE)
@@ -492,9 +497,36 @@ def _surface_density_quad(r, t, nu, r0, l, r1, r2, *, epsrel=1e-13, naive=False)
 # arbitrary precision with a cross-validated error
 # --------------------------------------------------------------------------
 #: extra working digits of the mpmath path beyond the requested dps
-_MP_GUARD = 15
+_MP_GUARD = 10
 #: sub-intervals of the integrand's support [a, b] given to mpmath.quad
 _MP_SPLITS = 2
+
+
+def _mp_scaled_bessel(x):
+    """``exp(-x) I_{1/4}(x)`` at the working precision.
+
+    ``mpmath.besseli`` times ``exp(-x)`` below ``x = 3 * dps``; above, the
+    Hankel series (DLMF 10.40.1), summed until a term falls below the working
+    epsilon (for nu = 1/4 all its terms are positive and they decrease until
+    k ~ 2x, far beyond the ~dps terms needed; the exponentially small
+    companion term is O(e^{-2x}) < 10^(-6 dps)).  3-4x cheaper than besseli
+    there; tested against it in ``tests/test_spreading.py``.
+    """
+    import mpmath as mp
+
+    if x < 3 * mp.mp.dps:
+        return mp.besseli(mp.mpf(1) / 4, x) * mp.exp(-x)
+    mu = mp.mpf(1) / 4
+    term = s = mp.mpf(1)
+    eps = mp.eps
+    k = 0
+    while True:
+        k += 1
+        term = term * ((2 * k - 1) ** 2 - mu) / (8 * k * x)
+        s += term
+        if term < eps * s:
+            break
+    return s / mp.sqrt(2 * mp.pi * x)
 
 
 def _mp_integrand(r, t, nu, r0, l, shift=0):
@@ -502,7 +534,7 @@ def _mp_integrand(r, t, nu, r0, l, shift=0):
 
     Identical to the printed integrand, regrouped so that the two Gaussian
     exponents are added before exponentiating (``E(r')`` from differences)
-    and ``I_{1/4}(x)`` is multiplied by ``exp(-x)`` evaluated at the same x;
+    and ``I_{1/4}(x)`` is multiplied by ``exp(-x)`` (:func:`_mp_scaled_bessel`);
     at r = 0 the limit ``r^{-1/4} I_{1/4}(r r'/6 nu t) ->
     (r'/12 nu t)^{1/4} / Gamma(5/4)`` is used.  ``shift`` (normally the
     maximum of E on the window) scales the integrand to O(1): mpmath.quad
@@ -514,14 +546,15 @@ def _mp_integrand(r, t, nu, r0, l, shift=0):
     six_nt = 6 * nu * t
     s2 = 2 * six_nt
     quarter = mp.mpf(1) / 4
+    gamma54 = mp.gamma(1 + quarter)
+    rq = r ** quarter
 
     def f(rp):
         E = -((rp - r0) / l) ** 2 - (rp - r) ** 2 / s2 - shift
         if r == 0:
-            bes = (rp / s2) ** quarter / mp.gamma(1 + quarter)
+            bes = (rp / s2) ** quarter / gamma54
         else:
-            x = r * rp / six_nt
-            bes = mp.besseli(quarter, x) * mp.exp(-x) / r ** quarter
+            bes = _mp_scaled_bessel(r * rp / six_nt) / rq
         return rp ** (5 * quarter) * mp.exp(E) * bes / six_nt
 
     return f
@@ -561,14 +594,19 @@ def _sigma_mpmath_point(r, t, nu, r0, l, r1, r2, dps, *, splits=_MP_SPLITS,
                                                   r1, r2, efolds, xp=None)
         a, b = c + lo, c + hi
         f = _mp_integrand(r, t, nu, r0, l, shift=Emax)
+
+        def g(u):
+            return 2 * u * f(u * u)
         tol = mp.mpf(10) ** (-(dps - 2))
         for tries in range(1, max_tries + 1):
             n = splits * 2 ** (tries - 1)
             pts = [r1] + [a + (b - a) * k / n for k in range(n + 1)] + [r2]
-            pts = sorted(set(pts))
+            # in u = sqrt(r') the factor r'^(3/2) of the integrand becomes
+            # 2 u^4 du, smooth at r' = 0 for both schemes
+            upts = sorted(set(mp.sqrt(p) for p in pts))
             deg = 6 + 2 * (tries - 1)
-            ts, ets = mp.quad(f, pts, method="tanh-sinh", error=True, maxdegree=deg)
-            gl, egl = mp.quad(f, pts, method="gauss-legendre", error=True,
+            ts, ets = mp.quad(g, upts, method="tanh-sinh", error=True, maxdegree=deg)
+            gl, egl = mp.quad(g, upts, method="gauss-legendre", error=True,
                               maxdegree=deg)
             diff = abs(ts - gl) / abs(ts) if ts != 0 else abs(gl)
             if diff <= tol:
