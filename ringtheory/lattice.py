@@ -821,10 +821,19 @@ def _tau_nu_check():
         rows = h_range_prediction()
         data["exact"] = rows
         txt = "; ".join(f"h/dTheta={r['h_over_dtheta']:.2f}: eps={r['epsilon']:.3f}, fastest k="
-                        f"{r['fastest_k']}, e-folding {r['efolding_periods']:.3f} periods"
+                        f"{r['fastest_k']} (hk={r['fastest_k'] * r['h'] / 0.9:.2f}), e-folding "
+                        f"{r['efolding_periods']:.3f} periods "
+                        f"(full model: k={r['fastest_k_full']}, {r['efolding_periods_full']:.3f}; "
+                        f"first order (18) at that k: {r['first_order_periods']:.3f})"
                         for r in rows)
+        best = min(r["efolding_periods"] for r in rows)
+        worst = max(r["efolding_periods"] for r in rows)
         note += (" Exact roots of (15) for the paper's ring (n=200, r=0.9, alpha=0.07, c=0.05, "
-                 "eta^2=0.01 h^2, epsilon from the summation density): " + txt + ".")
+                 "eta^2=0.01 h^2, epsilon from the summation density): " + txt + ". "
+                 f"So the fastest mode (wavelength {min(200 / r['fastest_k'] for r in rows):.1f}-"
+                 f"{max(200 / r['fastest_k'] for r in rows):.1f} particle spacings) e-folds in "
+                 f"{best:.2f}-{worst:.2f} rotation periods over this range of h, at hk > 1, "
+                 "far outside the hk << 1 regime of tau_nu.")
     return _check(
         id="tau_nu", title="viscous time scale tau_nu ~ 1.178 rotation periods",
         printed="tau_nu ~ eps sqrt(pi) dTheta/(6 alpha c) ~ 1.178 rotation periods",
