@@ -227,3 +227,102 @@ def test_one_quadratures_own_error_estimate_is_not_to_be_trusted():
         val, est = mp.quad(f, [P["r1"], P["r2"]], method="tanh-sinh", error=True)
         assert abs(val - truth_in) > 1e3 * est
         assert abs(val - truth_in) / truth_in > 0.5
+
+
+# ---------------------------------------------------------------- physics
+def _radial_integral(P, t, weight_power, n_panels=400, nodes=16):
+    """Int_0^R 2 pi r^p Sigma(r, t) dr by composite Gauss-Legendre in
+    u = sqrt(r) (r^p dr = 2 u^(2p+1) du is smooth at 0), R far beyond the
+    spread, with the fast path as integrand."""
+    s = math.sqrt(12 * P["nu"] * max(t, 1e-300))
+    R = P["r2"] + 40 * P["l"] + 12 * s
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    edges = np.linspace(0.0, math.sqrt(R), n_panels + 1)
+    h = np.diff(edges)
+    u = ((x[None, :] + 1) / 2 * h[:, None] + edges[:-1, None]).ravel()
+    wu = (w[None, :] / 2 * h[:, None]).ravel()
+    sig = surface_density(u * u, t, **P)
+    return float(np.sum(wu * 2 * np.pi * 2 * u ** (2 * weight_power + 1) * sig))
+
+
+def _initial_integral(P, weight_power):
+    # independent reference: scipy quad of the Gaussian over the window
+    f = lambda r: 2 * np.pi * r ** weight_power * math.exp(-((r - P["r0"]) / P["l"]) ** 2)
+    return si.quad(f, P["r1"], P["r2"], epsabs=0, epsrel=1e-13, limit=200,
+                   points=[P["r0"]] if P["r1"] < P["r0"] < P["r2"] else None)[0]
+
+
+@pytest.mark.parametrize("name", ["fig1", "wide_from_0", "broad_window"])
+@pytest.mark.parametrize("t_over_visc", [1e-3, 0.1, 1.0, 10.0])
+def test_angular_momentum_is_conserved(name, t_over_visc):
+    # J = Int 2 pi r^(3/2) Sigma dr (G M = 1); zero torque at r = 0 and none
+    # at infinity, so J is constant while mass drains inward.  Tolerance
+    # 1e-10: the r-quadrature of the smooth Sigma is good to ~1e-13 and the
+    # fast path to 1e-12 pointwise.
+    P = PARAMS[name]
+    t = t_over_visc * P["r0"] ** 2 / P["nu"]
+    J0 = _initial_integral(P, 1.5)
+    J = _radial_integral(P, t, 1.5)
+    assert abs(J / J0 - 1) < 1e-10, (name, t, J, J0)
+
+
+def test_mass_drains_through_r0_only_once_the_spread_reaches_it():
+    # dM/dt = -3 pi nu Sigma(0, t): the mass flux 6 pi nu (r dSigma/dr + Sigma/2) at r = 0.
+    P = PARAMS["fig1"]
+    M0 = _initial_integral(P, 1.0)
+
+    def drained(t):
+        # 3 pi nu Int_0^t Sigma(0, t') dt' by GL in log t' (integrand -> 0 fast)
+        x, w = np.polynomial.legendre.leggauss(200)
+        lt = np.log(1e-12) + (np.log(t) - np.log(1e-12)) * (x + 1) / 2
+        jac = (np.log(t) - np.log(1e-12)) / 2
+        tt = np.exp(lt)
+        return 3 * np.pi * P["nu"] * float(np.sum(w * jac * tt * surface_density(0.0, tt, **P)))
+
+    # before the spread reaches r = 0 (sqrt(12 nu t) << r1) nothing is lost
+    t_early = 1.0
+    assert surface_density(0.0, t_early, **P) < 1e-80
+    assert drained(t_early) < 1e-80 * M0
+    assert abs(_radial_integral(P, t_early, 1.0) / M0 - 1) < 1e-12
+    # later the loss is large and equals the integrated inner flux
+    for t in (1e3, 3e3, 1e4):
+        M = _radial_integral(P, t, 1.0)
+        loss = M0 - M
+        assert loss > 1e-3 * M0
+        assert abs(drained(t) / loss - 1) < 1e-6, (t, drained(t), loss)
+
+
+def test_sigma_tends_to_sigma0_linearly_in_t():
+    P = PARAMS["fig1"]
+    prof = {k: P[k] for k in ("r0", "l", "r1", "r2")}
+    r = np.linspace(0.81, 0.89, 17)
+    s0 = initial_surface_density(r, **prof)
+    dev = [np.max(np.abs(surface_density(r, t, **P) - s0)) for t in (1e-3, 1e-4, 1e-5)]
+    # O(t): each decade in t gives a decade in the deviation (to 5%)
+    assert 9.5 < dev[0] / dev[1] < 10.5 and 9.5 < dev[1] / dev[2] < 10.5, dev
+    assert dev[2] < 1e-4
+    # on an edge the limit is half the one-sided value (the kernel is a
+    # Gaussian of width sqrt(12 nu t) cut in half)
+    edge = surface_density(0.8, 1e-10, **P)
+    assert abs(edge / (0.5 * math.exp(-4.0)) - 1) < 1e-3
+
+
+def test_sigma_stays_positive():
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        l = 10 ** rng.uniform(-3, 0)
+        r1 = rng.uniform(0, 2)
+        r2 = r1 + 10 ** rng.uniform(-3, 0.5)
+        r0 = rng.uniform(r1, r2)
+        nu = 10 ** rng.uniform(-6, -1)
+        P = dict(nu=nu, r0=r0, l=l, r1=r1, r2=r2)
+        s = l * 10 ** rng.uniform(-3, 2, size=50)
+        t = s * s / (12 * nu)
+        # points within a few widths of the peak (true value > ~1e-10):
+        # strictly positive, whatever the kernel width
+        r = np.clip(r0 + np.minimum(s, l) * rng.uniform(-3, 3, size=50), 0, None)
+        got = surface_density(r, t, **P)
+        assert np.all(got > 0), P
+        # anywhere: non-negative
+        far = surface_density(rng.uniform(0, 10, size=50), t, **P)
+        assert np.all(far >= 0)
