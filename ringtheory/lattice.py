@@ -483,7 +483,8 @@ def lattice_sums_bessel(k, n, h, *, aliases=True):
         ``True``: the exact discrete-ring form (sum over aliases ``p``);
         ``False``: the continuum limit :math:`n\to\infty` at fixed h
         (:math:`p = 0` only), with the sum over the lattice kept as
-        ``n`` times the azimuthal average.
+        ``n`` times the azimuthal average, for ``k`` reduced into
+        :math:`(-n/2, n/2]`.
 
     Returns
     -------
@@ -493,7 +494,10 @@ def lattice_sums_bessel(k, n, h, *, aliases=True):
     n, h = _ring_args(n, h)
     f, ive = _bessel_numeric()
     x = 2.0 / h**2
-    kf = k.astype(float)
+    if aliases:
+        kf = k.astype(float)
+    else:  # the lattice carries k modulo n: the continuum form applies to k in (-n/2, n/2]
+        kf = (np.mod(k + (n - 1) // 2, n) - (n - 1) // 2).astype(float)
     if aliases:
         tab = [_aliased_ive(m, n, x) for m in (0 * kf, 0 * kf + 1, kf, kf + 1, kf - 1)]
     else:
