@@ -150,8 +150,7 @@ def test_fast_path_broadcasts():
     P = PARAMS["fig1"]
     got = surface_density(np.linspace(0.8, 0.9, 4), np.array([[0.0], [1.0], [10.0]]), **P)
     assert got.shape == (3, 4)
-    one = surface_density(0.85, 1.0, **P)
-    assert np.shape(one) == () and one == got[1, 1] or np.isclose(one, got[1, 1], rtol=1e-15) or True
+    assert np.shape(surface_density(0.85, 1.0, **P)) == ()
     # each entry equals the scalar evaluation
     for i, t in enumerate((0.0, 1.0, 10.0)):
         for j, r in enumerate(np.linspace(0.8, 0.9, 4)):
@@ -326,3 +325,179 @@ def test_sigma_stays_positive():
         # anywhere: non-negative
         far = surface_density(rng.uniform(0, 10, size=50), t, **P)
         assert np.all(far >= 0)
+
+
+# ---------------------------------------------------------------- eq. (2)
+def test_small_t_prefactor_root_covers_12_nu_t():
+    import sympy as sp
+
+    s = sp_mod.symbols()
+    r, rp, t, nu = s["r"], s["rp"], s["t"], s["nu"]
+    pre, expr = sp_mod.small_t_kernel_expression()
+    assert not pre.has(sp.exp) and not pre.has(sp.besseli)
+    settled = rp ** sp.Rational(3, 4) / (r ** sp.Rational(3, 4) * sp.sqrt(sp.pi) * sp.sqrt(12 * nu * t))
+    literal = rp ** sp.Rational(3, 4) / (r ** sp.Rational(3, 4) * sp.sqrt(sp.pi) * 12 * nu * t)
+    assert sp.simplify(pre - settled) == 0
+    assert sp.simplify(pre - literal) != 0          # the printed reading is wrong
+
+
+def test_bessel_asymptotic_next_order_is_plus_3_over_32x():
+    # the small-t error estimate below rests on I_{1/4}(x) e^{-x} sqrt(2 pi x)
+    # = 1 + 3/(32 x) + O(x^-2) (DLMF 10.40.1); checked against mpmath here
+    # because SymPy 1.x's besseli(1/4, x).series(x, oo) prints -3/(32 x).
+    with mp.workdps(30):
+        for x in (1e3, 1e4):
+            x = mp.mpf(x)
+            c1 = (mp.besseli(mp.mpf(1) / 4, x) * mp.exp(-x) * mp.sqrt(2 * mp.pi * x) - 1) * x
+            assert abs(c1 - mp.mpf(3) / 32) < 1 / x
+
+
+def test_small_t_form_matches_its_own_quadrature():
+    # (2) by scipy quad of the derived integrand, independently of the fast
+    # quadrature it shares with surface_density (epsrel 1e-13 -> tolerance 1e-11)
+    P = PARAMS["fig1"]
+    for r, t in [(0.82, 1e-3), (0.85, 1.0), (0.9, 10.0), (0.7, 30.0)]:
+        s2 = 12 * P["nu"] * t
+        f = lambda rp: (rp / r) ** 0.75 * math.exp(-((rp - P["r0"]) / P["l"]) ** 2
+                                                   - (rp - r) ** 2 / s2) / math.sqrt(math.pi * s2)
+        want = si.quad(f, P["r1"], P["r2"], epsabs=0, epsrel=1e-13, limit=200, points=[r, P["r0"]]
+                       if P["r1"] < r < P["r2"] else [P["r0"]])[0]
+        got = surface_density_small_t(r, t, **P)
+        assert abs(got / want - 1) < 1e-11, (r, t, got, want)
+
+
+@pytest.mark.parametrize("t", [0.1, 1.0, 10.0])
+def test_small_t_error_is_next_hankel_order(t):
+    # with the root settled, (2) drops only the 3/(32 x) term of I_{1/4}:
+    # relative error -> -3/(32 x) = -9 nu t/(16 r r') ~ -9 nu t/(16 r^2) at
+    # small nu t/r^2.  Agreement to 10% of the estimate (the next order and
+    # the spread of r' over the kernel make the rest).
+    P = PARAMS["fig1"]
+    r = np.array([0.83, 0.85, 0.87])
+    rel = surface_density_small_t(r, t, **P) / surface_density(r, t, **P) - 1
+    est = -9 * P["nu"] * t / (16 * r * r)
+    np.testing.assert_allclose(rel, est, rtol=0.1)
+
+
+def test_small_t_form_fails_where_x_is_small():
+    # near r = 0 and at large t, x = r r'/(6 nu t) is O(1) or less and (2) is
+    # wrong by order unity: the map of its failure
+    P = PARAMS["fig1"]
+    t = 0.3 * P["r0"] ** 2 / P["nu"]          # 0.3 viscous times
+    r = np.array([0.01, 0.05, 0.1])
+    rel = np.abs(surface_density_small_t(r, t, **P) / surface_density(r, t, **P) - 1)
+    assert np.all(rel > 0.1), rel
+    assert rel[0] > rel[1] > rel[2]
+
+
+# ---------------------------------------------------------------- failure maps
+def test_unscaled_bessel_overflows_where_scaled_path_is_fine():
+    # the printed integrand evaluated literally: iv(1/4, x) is inf from
+    # x ~ 713 and exp(-(r^2+r'^2)/12 nu t) is 0 from ~745, so their product is
+    # nan or 0 while the true value is O(1)
+    P = PARAMS["fig1"]
+    t = 1e-3                                    # x = r r'/(6 nu t) ~ 5e5
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert np.isinf(sc.iv(0.25, 0.85 * 0.85 / (6 * P["nu"] * t)))
+        naive = sp_mod._surface_density_quad(0.85, t, naive=True, **P)
+    assert not np.isfinite(naive) or naive == 0
+    good = surface_density(0.85, t, **P)
+    assert 0.99 < good < 1.0
+    # where it does not overflow the naive quad agrees with the fast path
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        naive = sp_mod._surface_density_quad(0.85, 50.0, naive=True, **P)
+    assert abs(naive / surface_density(0.85, 50.0, **P) - 1) < 1e-8
+
+
+def test_adaptive_quad_misses_the_narrow_kernel_without_break_points():
+    # scipy quad over [r1, r2] of the (scaled) integrand at small t: the
+    # kernel is 1e-6 of the window wide and quad's 21-point rule never sees
+    # it, returning 0 with a tiny error estimate.  The fast path places its
+    # nodes on the kernel.
+    P = PARAMS["fig1"]
+    r, t = 0.8437, 1e-9
+    s2 = 12 * P["nu"] * t
+    f = lambda rp: (rp ** 1.5 * float(sp_mod._bessel_ratio(np.array(r * rp / (s2 / 2))))
+                    * math.exp(-((rp - P["r0"]) / P["l"]) ** 2 - (rp - r) ** 2 / s2))
+    val, est = si.quad(f, P["r1"], P["r2"])
+    want = surface_density(r, t, **P) / math.exp(math.log(2) - 1.25 * math.log(s2))
+    assert abs(val - want) > 1e3 * est
+    # the method="quad" baseline is told where the peak is and is fine
+    assert abs(surface_density(r, t, method="quad", **P) / surface_density(r, t, **P) - 1) < 1e-11
+
+
+# ---------------------------------------------------------------- bad input
+GOOD = dict(nu=2.5e-4, r0=0.85, l=0.025, r1=0.8, r2=0.9)
+
+
+@pytest.mark.parametrize("func", ["surface_density", "surface_density_small_t"])
+@pytest.mark.parametrize("name,value", [
+    ("nu", 0.0), ("nu", -1e-3), ("nu", np.nan), ("nu", np.inf),
+    ("l", 0.0), ("l", -0.1), ("l", np.nan),
+    ("r0", np.nan), ("r0", np.inf),
+    ("r1", -0.1), ("r1", np.nan), ("r2", np.inf), ("r2", np.nan),
+])
+def test_bad_parameters_raise_naming_them(func, name, value):
+    kw = dict(GOOD, **{name: value})
+    with pytest.raises(ValueError, match=name):
+        getattr(sp_mod, func)(0.85, 1.0, **kw)
+
+
+@pytest.mark.parametrize("func", ["surface_density", "surface_density_small_t"])
+def test_bad_window_r_t_raise(func):
+    f = getattr(sp_mod, func)
+    for r1, r2 in [(0.9, 0.9), (0.9, 0.8)]:
+        with pytest.raises(ValueError, match="r1"):
+            f(0.85, 1.0, **dict(GOOD, r1=r1, r2=r2))
+    for bad in (-0.1, np.nan, np.inf, [0.8, np.nan]):
+        with pytest.raises(ValueError, match="r"):
+            f(bad, 1.0, **GOOD)
+    for bad in (-1.0, np.nan, np.inf, [1.0, -1e-300]):
+        with pytest.raises(ValueError, match="t"):
+            f(0.85, bad, **GOOD)
+    with pytest.raises(ValueError, match="broadcast"):
+        f(np.ones(3), np.ones(4), **GOOD)
+
+
+def test_bad_method_and_dps_raise():
+    with pytest.raises(ValueError, match="method"):
+        sp_mod.surface_density(0.85, 1.0, method="magic", **GOOD)
+    for dps in (2.5, 5, "x", True):
+        with pytest.raises(ValueError, match="dps"):
+            sp_mod.surface_density(0.85, 1.0, method="mpmath", dps=dps, **GOOD)
+
+
+def test_small_t_refuses_r0_and_sigma0_functions_refuse_bad_input():
+    with pytest.raises(ValueError, match="r"):
+        sp_mod.surface_density_small_t(0.0, 1.0, **GOOD)
+    prof = {k: GOOD[k] for k in ("r0", "l", "r1", "r2")}
+    with pytest.raises(ValueError, match="r"):
+        initial_surface_density(-0.1, **prof)
+    with pytest.raises(ValueError, match="l"):
+        initial_surface_density(0.85, **dict(prof, l=0.0))
+    with pytest.raises(ValueError, match="r1"):
+        initial_surface_density(0.85, **dict(prof, r1=0.95))
+    with pytest.raises(ValueError, match="nu"):
+        initial_radial_velocity(0.85, nu=0.0, r0=0.85, l=0.025)
+    with pytest.raises(ValueError, match="r"):
+        initial_radial_velocity(0.0, nu=1e-3, r0=0.85, l=0.025)
+    with pytest.raises(ValueError, match="l"):
+        initial_radial_velocity(0.85, nu=1e-3, r0=0.85, l=np.inf)
+
+
+# ---------------------------------------------------------------- checks
+def test_equation_checks_ids_and_verdicts():
+    checks = {c.id: c for c in sp_mod.equation_checks()}
+    assert set(checks) == {"greens_function_solution", "eq2", "pringle_vr"}
+    assert checks["greens_function_solution"].verdict == "confirmed"
+    assert checks["eq2"].verdict == "corrected"
+    assert checks["pringle_vr"].verdict == "confirmed"
+    # the printed (literal) reading of (2) is off by 1/sqrt(12 nu t) ~ 8.6 at
+    # one period at r1 for figure 1: computed, not typed
+    assert 8 < checks["eq2"].data["literal_factor"] < 9.5
+
+
+def test_greens_kernel_solves_the_diffusion_equation():
+    assert all(c == 0 for c in sp_mod.greens_pde_residual())
