@@ -90,7 +90,14 @@ def _ddt(expr, t):
 
 
 def _tsimp(expr):
-    return sp.simplify(sp.expand_trig(sp.expand(expr)))
+    """Canonical form of a trigonometric polynomial: via exponentials, expanded, back to cos/sin."""
+    e = sp.expand(sp.expand(expr).rewrite(sp.exp))
+    return sp.expand(sp.expand_complex(e.rewrite(sp.cos)))
+
+
+def _is_zero_trig(expr):
+    """Exact zero test for trigonometric polynomials (exponential form cancels identically)."""
+    return sp.expand(sp.expand(expr).rewrite(sp.exp)) == 0
 
 
 # ----------------------------------------------------------------------------- (A1)-(A4)
@@ -146,7 +153,7 @@ def appendix_kinematics():
     s = _tsimp(s_full.subs({t: 0, th_i: 0}))
     rij2 = at0((ri - rj).dot(ri - rj))
     # rotation invariance: s at general (t, Theta_i) equals s at (0, 0)
-    invariant = sp.simplify(sp.expand_trig(s_full - s)) == 0
+    invariant = _is_zero_trig(s_full - s)
     printed_line1 = ((qdj - sj) * (1 + qi) + (1 + qj + sdj) * si) * sp.cos(zeta)
     return {
         "v_i": v_i,
