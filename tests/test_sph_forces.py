@@ -56,18 +56,28 @@ def test_pair_list_is_complete_and_skin_reuse_is_safe():
     got = set(zip(pl.i.tolist(), pl.j.tolist()))
     want = set(map(tuple, brute_force_pairs(sc.positions, cut + 0.5 * sc.h).tolist()))
     assert got == want
-    # rotate everything rigidly by a large angle and jiggle by < skin/4: the
-    # list must still be judged valid and contain every pair within the cut
+    # advect by Kepler rotation for a time tau and jiggle: while the
+    # documented criterion says valid, every pair within the cut is listed
     rng = np.random.default_rng(0)
-    ang = 1.3
-    R = np.array([[math.cos(ang), -math.sin(ang)], [math.sin(ang), math.cos(ang)]])
-    x = sc.positions @ R.T + rng.uniform(-1, 1, sc.positions.shape) * 0.125 * sc.h / math.sqrt(2)
-    assert pl.valid_for(x)
-    need = set(map(tuple, brute_force_pairs(x, cut).tolist()))
-    assert need <= got
-    # a displacement larger than skin/2 invalidates it
+    rho = np.hypot(*sc.positions.T)
+    results = {}
+    for tau in (0.0, 0.002, 0.005, 0.02, 0.5):
+        th = rho ** -1.5 * tau
+        c, s = np.cos(th), np.sin(th)
+        x = np.stack((c * sc.positions[:, 0] - s * sc.positions[:, 1],
+                      s * sc.positions[:, 0] + c * sc.positions[:, 1]), axis=1)
+        x += rng.uniform(-1, 1, x.shape) * 0.1 * sc.h / math.sqrt(2)
+        valid = pl.valid_for(x, tau)
+        need = set(map(tuple, brute_force_pairs(x, cut).tolist()))
+        if valid:
+            assert need <= got, tau
+        results[tau] = valid
+    # small jiggles keep it valid; half a time unit of shear does not
+    assert results[0.0] and results[0.002] and not results[0.5], results
+    # a displacement larger than skin/2 invalidates it at once
+    x = np.array(sc.positions)
     x[0] += 0.3 * sc.h
-    assert not pl.valid_for(x)
+    assert not pl.valid_for(x, 0.0)
 
 
 def test_viscous_force_conserves_momenta_to_round_off():

@@ -211,8 +211,8 @@ def test_power_iteration_finds_the_stiffest_viscous_rate():
     sc = sph.ring(n=60, radius=0.9, alpha=5.0, c=1.0)
     lam_dense = -np.linalg.eigvals(_dense_velocity_jacobian(sc)).real.min()
     lim = sph.stability_limits(sc)
-    # Lanczos (eigsh) to its tolerance 1e-8
-    np.testing.assert_allclose(lim["viscous_rate"], lam_dense, rtol=1e-6)
+    # Lanczos, stopped at a relative change 1e-5 of the extreme Ritz value
+    np.testing.assert_allclose(lim["viscous_rate"], lam_dense, rtol=1e-4)
     # and the step limit with its 1 % margin lies below the true 1/lambda
     assert lim["dt_viscous"] < 1.0 / lam_dense
 

@@ -22,7 +22,7 @@ conditions give stability exactly for ``0 <= z <= 1``.  So the step must obey
 ``dt <= 1 / lambda_max`` with lambda_max the largest eigenvalue of the
 (mass-weighted symmetric, negative semi-definite) Jacobian of the viscous
 acceleration with respect to the velocities; :func:`stability_limits` finds
-it by Lanczos iteration (``eigsh``) on per-pair arrays.  The orbital part (epicyclic
+it by Lanczos iteration on per-pair arrays.  The orbital part (epicyclic
 frequency Omega = r^{-3/2}) is a leapfrog oscillator, unstable for
 ``Omega dt >= 2``.  :func:`run` refuses a dt beyond either limit.
 
@@ -167,14 +167,18 @@ def _ensure_forces(state, skin):
     """Build the pair list and a(x, v) if the state has none yet."""
     sc = state.scene
     if state.pairs is None:
-        state.pairs = build_pairs(state.positions, sc.support * sc.h, skin * sc.h)
+        state.pairs = build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time)
     if state.acceleration is None:
         state.acceleration, state.density = sph_accelerations(
             state.positions, state.velocities, state.masses, state.pairs, **sc.physics())
 
 
-def _viscous_jacobian_matvec(state, w):
-    """(d a_visc / d v) applied to a velocity field w, (n, 2), on per-pair arrays."""
+def _viscous_jacobian(state):
+    """A function applying (d a_visc / d v) to a velocity field w (n, 2), per pair.
+
+    a_i = sum_j m_j f'_ij (w_ij . r_ij) r_ij with f' the derivative of the
+    pair coefficient with respect to v_ij . r_ij (beta adds 2 beta |mu|).
+    """
     sc = state.scene
     x, m, rho = state.positions, state.masses, state.density
     pl = state.pairs
@@ -192,24 +196,59 @@ def _viscous_jacobian_matvec(state, w):
         coeff = coeff + 2.0 * sc.beta * np.abs(mu)
     fprime = (coeff * h / (r2 + sc.eta2) * (2.0 / (rho[i] + rho[j]))
               * np.exp(-r2 / h ** 2) * (-2.0 / (math.pi * h ** 4)))
-    wr = (w[i, 0] - w[j, 0]) * dx + (w[i, 1] - w[j, 1]) * dy
-    f = fprime * wr
     n = len(m)
-    out = np.empty((n, 2))
-    for axis, d in ((0, dx), (1, dy)):
-        out[:, axis] = (_scatter(i, m[j] * f * d, n) - _scatter(j, m[i] * f * d, n))
-    return out
+    fx_i, fy_i = m[j] * fprime * dx, m[j] * fprime * dy
+    fx_j, fy_j = m[i] * fprime * dx, m[i] * fprime * dy
+
+    def apply(w):
+        wr = (w[i, 0] - w[j, 0]) * dx + (w[i, 1] - w[j, 1]) * dy
+        out = np.empty((n, 2))
+        out[:, 0] = _scatter(i, fx_i * wr, n) - _scatter(j, fx_j * wr, n)
+        out[:, 1] = _scatter(i, fy_i * wr, n) - _scatter(j, fy_j * wr, n)
+        return out
+
+    return apply
 
 
-def stability_limits(scene_or_state, *, iterations=1000, seed=0, skin=DEFAULT_SKIN):
+def _lanczos_largest(apply, shape, iterations, seed, rtol=1e-5):
+    """Largest |eigenvalue| of a symmetric operator by Lanczos with full
+    reorthogonalisation, stopped when the extreme Ritz value changes by < rtol.
+
+    The extreme Ritz value approaches the eigenvalue from below; with the
+    stop at 1e-5 it is within ~1e-5 of it (tests compare with dense eigenvalues)."""
+    rng = np.random.default_rng(seed)
+    size = int(np.prod(shape))
+    Q = np.empty((iterations + 1, size))
+    q = rng.standard_normal(size)
+    Q[0] = q / np.linalg.norm(q)
+    alphas, betas = [], []
+    prev = None
+    lam = 0.0
+    for k in range(iterations):
+        w = np.asarray(apply(Q[k].reshape(shape)), dtype=float).ravel()
+        alphas.append(float(Q[k] @ w))
+        for _ in range(2):                 # classical Gram-Schmidt, twice
+            w -= (Q[:k + 1] @ w) @ Q[:k + 1]
+        beta = float(np.linalg.norm(w))
+        T = np.diag(alphas) + np.diag(betas, 1) + np.diag(betas, -1)
+        lam = float(np.abs(np.linalg.eigvalsh(T)).max())
+        if beta <= 1e-14 * lam or (prev is not None and abs(lam - prev) <= rtol * lam and k >= 10):
+            break
+        prev = lam
+        betas.append(beta)
+        Q[k + 1] = w / beta
+    return lam
+
+
+def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKIN):
     """Explicit step limits of the KDK-predictor scheme for this state.
 
     Parameters
     ----------
     scene_or_state : Scene or State
     iterations : int
-        Lanczos iterations allowed (``scipy.sparse.linalg.eigsh``) for the
-        viscous Jacobian's largest eigenvalue (at least 20 n are allowed).
+        Most Lanczos iterations for the viscous Jacobian's largest eigenvalue
+        (it stops when the extreme Ritz value changes by < 1e-5).
     seed : int
         Seed of the Lanczos start vector.
 
@@ -217,7 +256,7 @@ def stability_limits(scene_or_state, *, iterations=1000, seed=0, skin=DEFAULT_SK
     -------
     dict
         ``viscous_rate``: lambda_max, largest eigenvalue magnitude of
-        d a_visc / d v (per code time, Lanczos on per-pair arrays);
+        d a_visc / d v (per code time, Lanczos on per-pair arrays, relative accuracy ~1e-5);
         ``dt_viscous`` = 1/(1.01 lambda_max) (the scheme is unstable above
         1/lambda_max; 1 % margin);
         ``omega_max``: max r^{-3/2}; ``dt_orbital`` = 2/omega_max (leapfrog limit);
@@ -229,25 +268,16 @@ def stability_limits(scene_or_state, *, iterations=1000, seed=0, skin=DEFAULT_SK
     n = state.n
     lam = 0.0
     if (state.scene.alpha or state.scene.beta) and len(state.pairs.i):
-        from scipy.sparse.linalg import LinearOperator, eigsh
-
         # J = M^{-1} S with S symmetric: M^{1/2} J M^{-1/2} is symmetric
         # (negative semi-definite); Lanczos finds its largest |eigenvalue|
         sqm = np.sqrt(state.masses)[:, None]
-
-        def matvec(u):
-            u = np.asarray(u).reshape(n, 2)
-            return (sqm * _viscous_jacobian_matvec(state, u / sqm)).ravel()
-
-        op = LinearOperator((2 * n, 2 * n), matvec=matvec, dtype=float)
-        v0 = np.random.default_rng(seed).standard_normal(2 * n)
-        lam = float(abs(eigsh(op, k=1, which="LM", v0=v0, tol=1e-8,
-                              maxiter=max(iterations, 20 * n), return_eigenvectors=False)[0]))
+        jac = _viscous_jacobian(state)
+        lam = _lanczos_largest(lambda u: sqm * jac(u / sqm), (n, 2), iterations, seed)
     r = np.hypot(state.positions[:, 0], state.positions[:, 1])
     r_min = float(r.min())
     omega_max = r_min ** -1.5
     dt_orb = 2.0 / omega_max
-    # Lanczos to tol 1e-8 (checked against dense eigenvalues in the tests);
+    # Lanczos to ~1e-5 (checked against dense eigenvalues in the tests);
     # the 1 % margin keeps the refusal on the safe side
     dt_visc = math.inf if lam == 0 else 1.0 / (VISCOUS_MARGIN * lam)
     dt_default = min(2.0 * math.pi * r_min ** 1.5 / STEPS_PER_ORBIT, 0.5 * dt_visc)
@@ -256,7 +286,11 @@ def stability_limits(scene_or_state, *, iterations=1000, seed=0, skin=DEFAULT_SK
 
 
 def step(state, dt, skin=DEFAULT_SKIN):
-    """Advance ``state`` in place by one KDK-predictor step of length ``dt``."""
+    """Advance ``state`` in place by one KDK-predictor step of length ``dt``.
+
+    ``state.time`` is left to the caller (``run`` sets it so that the time
+    of a resumed run is bit-identical).
+    """
     sc = state.scene
     _ensure_forces(state, skin)
     a = state.acceleration
@@ -265,8 +299,9 @@ def step(state, dt, skin=DEFAULT_SKIN):
     x = state.positions + dt * v_half
     v_pred = v_half + half * a
     pl = state.pairs
-    if not pl.valid_for(x):
-        pl = build_pairs(x, sc.support * sc.h, pl.skin, builds=pl.builds + 1)
+    t_new = state.time + dt
+    if not pl.valid_for(x, t_new):
+        pl = build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1)
     a_new, rho = sph_accelerations(x, v_pred, state.masses, pl, **sc.physics())
     state.positions = x
     state.velocities = v_half + half * a_new
@@ -462,7 +497,7 @@ def save_snapshot(state, path):
         pl = state.pairs
         data.update(pairs_i=pl.i, pairs_j=pl.j, pairs_reference=pl.reference,
                     pairs_cutoff=np.array(pl.cutoff), pairs_skin=np.array(pl.skin),
-                    pairs_builds=np.array(pl.builds))
+                    pairs_time=np.array(pl.time), pairs_builds=np.array(pl.builds))
     tmp = path.with_name(path.name + ".tmp.npz")
     np.savez(tmp, **data)
     os.replace(tmp, path)
@@ -487,7 +522,7 @@ def load_snapshot(path):
         if "pairs_i" in f:
             pairs = PairList(i=f["pairs_i"], j=f["pairs_j"], reference=f["pairs_reference"],
                              cutoff=float(f["pairs_cutoff"]), skin=float(f["pairs_skin"]),
-                             builds=int(f["pairs_builds"]))
+                             time=float(f["pairs_time"]), builds=int(f["pairs_builds"]))
         return State(time=float(f["time"]), positions=f["positions"], velocities=f["velocities"],
                      masses=f["masses"], scene=scene, step=int(f["step"]),
                      dt=None if math.isnan(dt) else dt,

@@ -1,17 +1,30 @@
 """Pair lists from ``scipy.spatial.cKDTree`` with a skin, reused while valid.
 
-A :class:`PairList` holds every pair closer than ``cutoff + skin`` at the
-moment it was built (the *reference* positions).  It stays valid while it is
-guaranteed to contain every pair that is now closer than ``cutoff``.  Orbiting
-particles move far in the lab frame but little relative to each other, so the
-test is made after removing a rigid rotation: with ``theta`` the mean angle
-turned since the build and ``d_i = x_i - R(theta) x_ref_i``, a rotation keeps
-every distance, so ``|r_ij| >= |r_ij,ref| - |d_i| - |d_j|`` and the list is
-valid while ``2 max|d_i| < skin``.
+A :class:`PairList` holds every pair closer than ``C + S`` (cutoff C, skin S)
+at the moment it was built (the *reference* positions p_i at time t_0).  It
+stays valid while it is guaranteed to contain every pair now closer than C.
 
-The pair arrays (and the reference positions) are part of the integrator's
-state, saved in snapshots: a sum over pairs depends on their order in the
-last bits, so a resumed run must use the same list to be bit-identical.
+Orbiting particles move far in the lab frame but little relative to the
+Keplerian flow, so displacements are measured from the reference advected by
+Kepler rotation, ``T(p) = R(theta(|p|)) p`` with ``theta(rho) = rho^{-3/2} tau``,
+``tau = t - t_0`` (G M = 1): ``d_i = x_i - T(p_i)``.  For a pair with
+reference separation ``s``, ``|theta_a - theta_b| <= L |rho_a - rho_b|`` with
+``L = 1.5 tau rho_min^{-5/2}``, so
+
+    |x_a - x_b| >= s - L rho_max min(s, Delta rho) - 2 max|d|,
+
+(Delta rho the spread of reference radii), increasing in s.  Every pair that
+was farther than C + S is therefore still farther than C while
+
+    2 max|d| + L rho_max min(C + S, Delta rho) < S      and   L rho_max < 1.
+
+A rigidly rotating Keplerian ring (Delta rho ~ 0) keeps its list for long; a
+shearing annulus keeps it for ~S / (1.5 Omega_max (C + S)) in time.
+
+The pair arrays (and the reference positions and time) are part of the
+integrator's state, saved in snapshots: a sum over pairs depends on their
+order in the last bits, so a resumed run must use the same list to be
+bit-identical.
 """
 from __future__ import annotations
 
@@ -33,6 +46,8 @@ class PairList:
     reference : (n, 2) array
         Positions at build time.
     cutoff, skin : float
+    time : float
+        Time t_0 of the reference positions.
     builds : int
         How many times a list has been built in this run (diagnostic).
     """
@@ -42,27 +57,38 @@ class PairList:
     reference: np.ndarray
     cutoff: float
     skin: float
+    time: float = 0.0
     builds: int = 1
 
-    def max_displacement(self, positions):
-        """Largest ``|x_i - R(theta) x_ref_i|`` after removing the mean rotation."""
+    def __post_init__(self):
+        self._rho = np.hypot(self.reference[:, 0], self.reference[:, 1])
+
+    def max_displacement(self, positions, time):
+        """Largest ``|x_i - T(p_i)|`` from the Kepler-advected reference."""
+        if len(self._rho) == 0:
+            return 0.0
         ref = self.reference
-        # the rotation that best maps the reference onto the current positions
-        # (angle of sum_i conj(z_ref_i) z_i): removing it keeps all distances
-        cross = ref[:, 0] * positions[:, 1] - ref[:, 1] * positions[:, 0]
-        dot = ref[:, 0] * positions[:, 0] + ref[:, 1] * positions[:, 1]
-        theta = np.arctan2(cross.sum(), dot.sum())
+        theta = self._rho ** -1.5 * (time - self.time)
         c, s = np.cos(theta), np.sin(theta)
         dx = positions[:, 0] - (c * ref[:, 0] - s * ref[:, 1])
         dy = positions[:, 1] - (s * ref[:, 0] + c * ref[:, 1])
-        return float(np.sqrt(np.max(dx * dx + dy * dy))) if len(ref) else 0.0
+        return float(np.sqrt(np.max(dx * dx + dy * dy)))
 
-    def valid_for(self, positions):
+    def valid_for(self, positions, time):
         """True while every pair now closer than ``cutoff`` is in the list."""
-        return 2.0 * self.max_displacement(positions) < self.skin
+        if len(self._rho) < 2:
+            return True
+        rho_min, rho_max = float(self._rho.min()), float(self._rho.max())
+        if rho_min == 0.0:
+            return False
+        shear = 1.5 * abs(time - self.time) * rho_min ** -2.5 * rho_max
+        if shear >= 1.0:
+            return False
+        slack = shear * min(self.cutoff + self.skin, rho_max - rho_min)
+        return 2.0 * self.max_displacement(positions, time) + slack < self.skin
 
 
-def build_pairs(positions, cutoff, skin, builds=1):
+def build_pairs(positions, cutoff, skin, time=0.0, builds=1):
     """Build a :class:`PairList` of all pairs closer than ``cutoff + skin``.
 
     Parameters
@@ -72,18 +98,18 @@ def build_pairs(positions, cutoff, skin, builds=1):
         Interaction radius (``KERNEL_SUPPORT * h``).
     skin : float
         Extra radius that lets the list be reused while particles move.
+    time : float
+        Time of ``positions`` (the validity test advects them by Kepler rotation).
     """
     positions = np.ascontiguousarray(positions, dtype=float)
     tree = cKDTree(positions)
     pairs = tree.query_pairs(cutoff + skin, output_type="ndarray")
+    # (the tree's order is deterministic for given positions; snapshots store
+    # the list itself, so no sorting is needed for bit-identical resumes)
     pairs = pairs.astype(np.int64, copy=False)
-    # a fixed order (sorted by i, then j) makes the list independent of how
-    # the tree happened to be walked
-    order = np.lexsort((pairs[:, 1], pairs[:, 0])) if len(pairs) else np.zeros(0, int)
-    pairs = pairs[order]
     return PairList(i=np.ascontiguousarray(pairs[:, 0]), j=np.ascontiguousarray(pairs[:, 1]),
                     reference=positions.copy(), cutoff=float(cutoff), skin=float(skin),
-                    builds=builds)
+                    time=float(time), builds=builds)
 
 
 def brute_force_pairs(positions, cutoff):
