@@ -162,8 +162,7 @@ def _place(radius, theta, q, sigma, dq, dsigma):
     return pos, vel
 
 
-def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, amplitude,
-                       eta2_is_default):
+def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, amplitude):
     q = np.zeros(n)
     sigma = np.zeros(n)
     dq = np.zeros(n)
@@ -176,8 +175,7 @@ def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, a
     if mode is not None:
         from ringtheory.spectrum import eigenmode
 
-        em = eigenmode(n, radius, h, alpha, c, mode, eta2=None if eta2_is_default else eta2,
-                       model="full")
+        em = eigenmode(n, radius, h, alpha, c, mode, eta2=eta2, model="full")
         phase = np.exp(1j * mode * theta)
         iw = 1j * complex(em.omega)
         q += amplitude * np.real(em.A * phase)
@@ -223,7 +221,8 @@ def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0,
         Seed the linear eigenmode of wave number k = ``mode`` from
         :func:`ringtheory.spectrum.eigenmode` (model "full"):
         ``q_i = amplitude Re(A e^{i k Theta_i})``, ``sigma_i = amplitude Re(B e^{i k Theta_i})``
-        and the matching velocities ``d/dtau = i omega``.
+        and the matching velocities ``d/dtau = i omega``; 1 <= mode <= n - 1.
+        The mode's omega and growth rate are recorded in ``params``.
     amplitude : float
         Amplitude of the seeded eigenmode (``max(|A|, |B|) = 1`` in the mode).
     mass : float, optional
@@ -240,22 +239,20 @@ def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0,
     n = V.integer_scalar(n, "n", minimum=2)
     radius = V.positive_scalar(radius, "radius")
     h = 2.0 * math.pi * radius / n if h is None else V.positive_scalar(h, "h")
-    eta2_default = eta2 is None
     eta2 = _eta2(eta2, h)
     noise = V.nonnegative_scalar(noise, "noise")
     amplitude = V.finite_scalar(amplitude, "amplitude")
     if seed is not None:
         seed = V.integer_scalar(seed, "seed", minimum=0)
     if mode is not None:
-        mode = V.integer_scalar(mode, "mode", minimum=0)
-        if mode > n // 2:
-            raise ValueError(f"mode must be <= n//2 = {n // 2}, got {mode}")
+        mode = V.integer_scalar(mode, "mode", minimum=1)
+        if mode > n - 1:
+            raise ValueError(f"mode must be <= n - 1 = {n - 1}, got {mode}")
     mass = 1.0 / n if mass is None else V.positive_scalar(mass, "mass")
     com = _common(alpha, c, beta, softening, support)
     theta = _ring_particles(n, radius)
     q, sigma, dq, dsigma, info = _ring_perturbation(n, radius, h, com["alpha"], com["c"], eta2,
-                                                    theta, noise, seed, mode, amplitude,
-                                                    eta2_default)
+                                                    theta, noise, seed, mode, amplitude)
     pos, vel = _place(radius, theta, q, sigma, dq, dsigma)
     d = 2.0 * radius * np.sin(math.pi * np.arange(1, n) / n)
     epsilon = (1.0 + np.sum(np.exp(-(d / h) ** 2)[d < com["support"] * h])) / math.pi
