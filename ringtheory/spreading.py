@@ -225,6 +225,12 @@ _FAST_EFOLDS = 50.0
 _FAST_PANELS = 4
 _FAST_NODES = 20
 _GAMMA_5_4 = math.gamma(1.25)
+#: the fast path integrates in u = r'^(1/2) (which makes r'^(3/2) dr'
+#: polynomial; r'^(1/4) for the r'^(3/4) of (2)) only where the integrand at
+#: r' = a ~ 0 exceeds e^_U_SWITCH of its peak: below that the endpoint
+#: singularity is negligible, while the substitution would squeeze a Gaussian
+#: sitting far from 0 into too few nodes (r'^(1/4) there gave 8e-12 errors)
+_U_SWITCH = -30.0
 #: points per chunk in the vectorised evaluation (bounds memory to ~ 10 MB)
 _CHUNK = 8192
 
@@ -377,23 +383,24 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     c, cm, w, Emax, lo, hi = _window_geometry(r, s, r0, l, r1, r2, _FAST_EFOLDS)
     X, W = _gauss_legendre(_FAST_PANELS, _FAST_NODES)
     # offsets tau = r' - c keep r' - c exact for the narrow small-t kernel;
-    # near r' = 0 the factors r'^(3/2), r'^(3/4) are not polynomial: there
-    # integrate in u = r'^(1/4) (dr' = 4 u^3 du makes both polynomial in u).
+    # near r' = 0 the factor r'^(3/2) (r'^(3/4) for (2)) is not polynomial:
+    # there integrate in u = r'^(1/p), p = 2 (4), which makes it so.
     a, b = np.maximum(c + lo, r1), np.minimum(c + hi, r2)   # clamp the rounding
     # the substitution only where the integrand near r' = a ~ 0 matters
-    # (> e^-30 of the peak); elsewhere it would squeeze the Gaussian
+    # (> e^_U_SWITCH of the peak); elsewhere it would squeeze the Gaussian
     tiny = ~(w > 1e-300)                 # kernel below float range: limit below
     wsafe = np.where(tiny, 1.0, w)
     with np.errstate(invalid="ignore"):
         dE_a = -(lo / wsafe) * ((lo + 2.0 * cm) / wsafe)
-    use_u = ((a < (b - a)) & ~(dE_a < -30.0))[:, None]
-    ua, ub = a ** 0.25, b ** 0.25
+    use_u = ((a < (b - a)) & ~(dE_a < _U_SWITCH))[:, None]
+    p = 2 if kind == "greens" else 4
+    ua, ub = a ** (1.0 / p), b ** (1.0 / p)
     u = ua[:, None] + (ub - ua)[:, None] * X[None, :]
-    u4 = (u * u) * (u * u)
-    tau = np.where(use_u, u4 - c[:, None], lo[:, None] + (hi - lo)[:, None] * X[None, :])
-    rp = np.where(use_u, u4, c[:, None] + tau)
+    up = u * u if p == 2 else (u * u) * (u * u)
+    tau = np.where(use_u, up - c[:, None], lo[:, None] + (hi - lo)[:, None] * X[None, :])
+    rp = np.where(use_u, up, c[:, None] + tau)
     with np.errstate(divide="ignore"):
-        logjac = np.where(use_u, math.log(4.0) + 3 * np.log(u) + np.log(ub - ua)[:, None],
+        logjac = np.where(use_u, math.log(p) + (p - 1) * np.log(u) + np.log(ub - ua)[:, None],
                           np.log(hi - lo)[:, None])
         wcol = wsafe[:, None]
         with np.errstate(invalid="ignore"):       # 0 * inf where tau == 0

@@ -125,6 +125,17 @@ def test_fast_path_within_1e12_of_mpmath(name):
     _check_fast_against_mpmath(P, _points(P, widths=(1e-4, 0.3, 30.0)), 16)
 
 
+@pytest.mark.parametrize("r0,l", [(1.0, 0.5), (0.1, 0.05)])
+def test_fast_path_within_1e12_of_mpmath_near_r_zero(r0, l):
+    # window reaching r' = 0: where the fast path switches to u = sqrt(r')
+    # (regression: a r'^(1/4) map squeezed the Gaussian, 4e-11 errors at
+    # r = 3 sqrt(12 nu t))
+    P = dict(nu=1e-3, r0=r0, l=l, r1=0.0, r2=3 * r0)
+    pts = [(k * frac * l, (frac * l) ** 2 / (12 * P["nu"]))
+           for frac in (0.1, 1.0) for k in (0.0, 1.0, 3.0, 6.0)]
+    _check_fast_against_mpmath(P, pts, 16)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("seed", range(4))
 @pytest.mark.parametrize("name", list(PARAMS))
