@@ -1,0 +1,157 @@
+"""``ringtheory simulate ring|double-ring|annulus [options]``: run a scene, write
+snapshots (.npz) and a PNG.
+
+Examples::
+
+    ringtheory simulate ring --orbits 6 --noise 1e-4 --seed 1 --out sph_ring
+    ringtheory simulate ring --mode 50 --amplitude 1e-7 --orbits 1
+    ringtheory simulate double-ring --separation 3 --orbits 8
+    ringtheory simulate annulus --n-rings 7 --n-particles 2500 --orbits 1
+    ringtheory simulate ring --resume sph_ring/snapshots/snapshot_00000400.npz --orbits 8
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+__all__ = ["main", "build_parser"]
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="ringtheory simulate",
+                                description="Run one of the paper's SPH scenes.")
+    p.add_argument("scene", choices=["ring", "double-ring", "annulus"])
+    p.add_argument("--n", type=int, default=200, help="particles per ring (ring, double-ring)")
+    p.add_argument("--radius", type=float, default=0.9, help="ring radius (ring, double-ring)")
+    p.add_argument("--separation", type=float, default=3.0,
+                   help="double-ring separation in units of h")
+    p.add_argument("--h", type=float, default=None, help="smoothing length (default: spacing)")
+    p.add_argument("--alpha", type=float, default=None,
+                   help="viscosity coefficient (ring default 0.07, annulus 1)")
+    p.add_argument("--c", type=float, default=0.05, help="sound speed (ring, double-ring)")
+    p.add_argument("--eta2", type=float, default=None, help="eta^2 (default 0.01 h^2)")
+    p.add_argument("--beta", type=float, default=0.0)
+    p.add_argument("--switch", action="store_true", help="Monaghan's approaching-pairs switch")
+    p.add_argument("--pressure", action="store_true", help="isothermal pressure P = c^2 rho")
+    p.add_argument("--noise", type=float, default=0.0, help="relative random displacement")
+    p.add_argument("--seed", type=int, default=None)
+    p.add_argument("--mode", type=int, default=None, help="seed linear eigenmode k (ring)")
+    p.add_argument("--amplitude", type=float, default=1e-6, help="eigenmode amplitude")
+    p.add_argument("--n-rings", type=int, default=21, help="annulus rings")
+    p.add_argument("--n-particles", type=int, default=22420, help="annulus particles")
+    p.add_argument("--nu", type=float, default=2.5e-4, help="annulus viscosity")
+    p.add_argument("--orbits", type=float, default=1.0,
+                   help="run length in orbits at the ring radius (annulus: at r1)")
+    p.add_argument("--t-end", type=float, default=None, help="run length in code time")
+    p.add_argument("--dt", type=float, default=None, help="fixed step (default: automatic)")
+    p.add_argument("--snapshot-every", type=int, default=100, help="steps between snapshots")
+    p.add_argument("--out", default="sph_output", help="output directory")
+    p.add_argument("--resume", default=None, help="continue from this snapshot .npz")
+    p.add_argument("--no-progress", action="store_true")
+    return p
+
+
+def _scene(args):
+    from ringtheory import sph
+
+    common = dict(h=args.h, eta2=args.eta2, beta=args.beta, switch=args.switch,
+                  pressure=args.pressure)
+    if args.scene == "ring":
+        alpha = 0.07 if args.alpha is None else args.alpha
+        return sph.ring(args.n, args.radius, alpha=alpha, c=args.c, noise=args.noise,
+                        seed=args.seed, mode=args.mode, amplitude=args.amplitude, **common)
+    if args.scene == "double-ring":
+        alpha = 0.07 if args.alpha is None else args.alpha
+        return sph.double_ring(args.separation, args.n, args.radius, alpha=alpha, c=args.c,
+                               noise=args.noise, seed=args.seed, **common)
+    alpha = 1.0 if args.alpha is None else args.alpha
+    return sph.annulus(args.n_rings, args.n_particles, nu=args.nu, alpha=alpha, **common)
+
+
+def _reference_radius(scene):
+    if scene.name == "annulus":
+        return float(scene.params["r1"])
+    return float(scene.params.get("radius", scene.ring_radii.min()))
+
+
+def plot_state(scene, state, path):
+    """Two panels (t = 0 and now) of particle positions, plus Sigma(r) for an annulus."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ringtheory import sph
+
+    panels = 3 if scene.name == "annulus" else 2
+    fig, axes = plt.subplots(1, panels, figsize=(5 * panels, 5))
+    for ax, obj, label in ((axes[0], scene, "t = 0"), (axes[1], state, f"t = {state.time:.4g}")):
+        x = obj.positions
+        ax.scatter(x[:, 0], x[:, 1], s=1, c=scene.ring_index, cmap="viridis")
+        ax.set_aspect("equal")
+        ax.set_title(f"{scene.name}, {label}")
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
+    if scene.name == "annulus":
+        from ringtheory.spreading import surface_density
+
+        p = scene.params
+        r, S = sph.binned_surface_density(state, bins=1)
+        ax = axes[2]
+        ax.plot(r, S, "ko", label="SPH")
+        rr = r if state.time > 0 else None
+        if rr is not None:
+            theory = surface_density(rr, state.time, nu=p["nu"], r0=p["r0"], l=p["l"],
+                                     r1=p["r1"], r2=p["r2"])
+            ax.plot(rr, theory, "-", label="Lynden-Bell & Pringle")
+        ax.set_xlabel("r")
+        ax.set_ylabel("Sigma")
+        ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    from ringtheory import sph
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        if args.resume:
+            start = sph.load_snapshot(args.resume)
+            scene = start.scene
+        else:
+            scene = _scene(args)
+            start = scene
+        a = _reference_radius(scene)
+        t_end = args.t_end if args.t_end is not None else args.orbits * 2 * math.pi * a ** 1.5
+        t0 = time.perf_counter()
+        state = sph.run(start, t_end, dt=args.dt, progress=not args.no_progress,
+                        snapshot_every=args.snapshot_every, snapshot_path=out / "snapshots")
+    except ValueError as exc:
+        print(f"ringtheory simulate: {exc}", file=sys.stderr)
+        return 2
+    except sph.NonFiniteStateError as exc:
+        print(f"ringtheory simulate: {exc}", file=sys.stderr)
+        return 3
+    wall = time.perf_counter() - t0
+    png = plot_state(scene, state, out / f"{scene.name}.png")
+    L0, L1 = sph.angular_momentum(scene), sph.angular_momentum(state)
+    print(f"scene {scene.name}: {scene.n} particles, h = {scene.h:.4g}, alpha = {scene.alpha:.4g}, "
+          f"c = {scene.c:.4g}, eta^2 = {scene.eta2:.3g}")
+    print(f"ran to t = {state.time:.6g} ({state.time / (2 * math.pi * a ** 1.5):.3f} orbits at "
+          f"r = {a:.3g}) in {state.step} steps of dt = {state.dt:.4g}; wall {wall:.1f} s; "
+          f"pair lists built {state.pairs.builds} times")
+    print(f"L_z relative change {L1 / L0 - 1:.2e}; ring widths {sph.ring_width(state)}")
+    print(f"snapshots in {out / 'snapshots'}; picture {png}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
