@@ -1,0 +1,62 @@
+"""Where the explicit scheme goes unstable, against the linearised viscous ring
+operator of ringtheory.linear (issue 2)."""
+import numpy as np
+import pytest
+
+from ringtheory import sph
+from ringtheory.sph.scenes import _place
+
+linear = pytest.importorskip("ringtheory.linear")
+spectrum = pytest.importorskip("ringtheory.spectrum")
+
+N, A, ALPHA, C = 60, 0.9, 5.0, 1.0        # a strongly viscous ring: stiff, fast to test
+
+
+def _stiffest():
+    sc = sph.ring(n=N, radius=A, alpha=ALPHA, c=C)
+    ru = spectrum.ring_units(N, A, sc.h, ALPHA, C, sc.eta2)
+    L = linear.ring_linear_operator(N, ru["h"], ru["g"], ru["eta2"], model="full")
+    w, vecs = np.linalg.eig(L)
+    top = np.argmin(w.real)
+    # ring units (1/tau) -> code units: times Omega = a^{-3/2}
+    return sc, -w[top].real * A ** -1.5, vecs[:, top].real
+
+
+def test_lanczos_viscous_rate_matches_linear_operator():
+    sc, lam_L, _ = _stiffest()
+    lam = sph.stability_limits(sc)["viscous_rate"]
+    # the linear operator includes the orbital (Coriolis, tidal) terms that the
+    # Cartesian velocity Jacobian does not: they shift the stiff eigenvalue by
+    # O(Omega^2 / lambda) ~ 2e-4 relative (measured 7e-4)
+    np.testing.assert_allclose(lam, lam_L, rtol=2e-3)
+
+
+def _growth_per_step(sc, mode, dt, steps=(10, 30)):
+    """Per-step factor of the seeded perturbation, against the unseeded run."""
+    q, s, dq, ds = np.split(mode / np.abs(mode).max() * 1e-10, 4)
+    pos, vel = _place(A, sc.theta0, q, s, dq, ds)
+    seeded = sc.with_(positions=pos, velocities=vel)
+    d = []
+    for start in (seeded, sc):
+        a = sph.run(start, steps[0] * dt, dt=dt, allow_unstable=True, progress=False)
+        b = sph.run(a, steps[1] * dt, allow_unstable=True, progress=False)
+        d.append((a.velocities, b.velocities))
+    d0 = np.abs(d[0][0] - d[1][0]).max()
+    d1 = np.abs(d[0][1] - d[1][1]).max()
+    return (d1 / d0) ** (1.0 / (steps[1] - steps[0]))
+
+
+def test_measured_instability_threshold_matches_linear_operator():
+    """Seed the linear operator's stiffest eigenvector, measure its per-step growth
+    just above the predicted limit and extrapolate to where it is 1."""
+    sc, lam_L, mode = _stiffest()
+    zs = np.array([1.1, 1.2])
+    g = np.array([_growth_per_step(sc, mode, z / lam_L) for z in zs])
+    assert np.all(g > 1.05), g
+    # linear extrapolation of |g|(dt) to |g| = 1; the curvature of the exact
+    # |g(z)| makes this land 0.2 % below z = 1 (1.1347, 1.2718 -> z = 0.998)
+    dts = zs / lam_L
+    dt_star = dts[0] - (g[0] - 1.0) * (dts[1] - dts[0]) / (g[1] - g[0])
+    np.testing.assert_allclose(dt_star, 1.0 / lam_L, rtol=2e-2)
+    # the refusal threshold of run() sits just below it
+    assert sph.stability_limits(sc)["dt_viscous"] < dt_star
