@@ -55,6 +55,8 @@ __all__ = [
     "phi_long_wavelength",
     "lattice_sums_bessel",
     "lattice_sums_local",
+    "lattice_sums_line",
+    "derived_line_sums",
     "ring_epsilon_bessel",
     "h_for_epsilon",
     "stability_scan",
@@ -342,6 +344,97 @@ def lattice_sums_local(k, n, h):
     kr = (np.mod(k + (n - 1) // 2, n) - (n - 1) // 2).astype(float)
     phi, psi = _local_numeric()(np.abs(kr), h, 2 * np.pi / n)
     return np.asarray(phi * np.ones_like(kr))[()], np.asarray(np.sign(kr) * psi)[()]
+
+
+@functools.cache
+def derived_line_sums():
+    r"""Infinite-lattice limit: a straight line of particles at spacing :math:`\Delta\Theta` (SymPy).
+
+    For :math:`h \ll 1` curvature drops out (:math:`1+\cos\zeta\to2`,
+    :math:`\sin\zeta\to\zeta`, :math:`r\to|\zeta|`) but the lattice stays
+    discrete.  Poisson summation, :math:`\sum_j f(j\Delta\Theta) =
+    \Delta\Theta^{-1}\sum_p \hat f(2\pi p/\Delta\Theta)` with
+    :math:`\hat f(q) = \int f(\zeta)\cos q\zeta\,d\zeta`, the Gaussian transform
+    :math:`G(m) = \int\cos m\zeta\,e^{-\zeta^2/h^2}d\zeta` (SymPy) and
+    :math:`\int\zeta\sin k\zeta\cos q\zeta\,e^{-\zeta^2/h^2} = -\partial_k\tfrac12[G(k+q)+G(k-q)]`
+    give, with :math:`q = np` (:math:`2\pi/\Delta\Theta = n`),
+
+    .. math::
+
+        \Phi = \frac{1}{\sqrt\pi h\Delta\Theta}\sum_{p}
+               \big[e^{-(hnp)^2/4} - e^{-h^2(k+np)^2/4}\big],\qquad
+        \Psi = \sum_p \frac{h(k+np)\,e^{-h^2(k+np)^2/4}}{4\sqrt\pi\,\Delta\Theta},
+
+    i.e. the local continuum forms (:func:`derived_local_sums`) summed over the
+    aliases :math:`k \to k+np`; the :math:`p = 0` term is the local limit.
+
+    Returns
+    -------
+    (Phi_p, Psi_p) : SymPy expressions in ``k, h, DeltaTheta`` and ``q`` (= n p),
+        the p-th terms; sum them over p with ``q = n p`` (both sums are over
+        all integers p, and each term pair p, -p is combined by the caller).
+    """
+    import sympy as sp
+
+    s = symbols()
+    k, h, d, z = s["k"], s["h"], s["dTheta"], s["zeta"]
+    q = sp.Symbol("q", real=True)
+    m = sp.Symbol("m", positive=True)
+    G = sp.integrate(sp.cos(m * z) * sp.exp(-z**2 / h**2), (z, -sp.oo, sp.oo))
+
+    def Gm(arg):                           # G is even in m: valid for any real argument
+        return G.subs(m, arg)
+
+    half = sp.Rational(1, 2)
+    pref = 1 / (sp.pi * h**2 * d)          # W = e^{-z^2/h^2}/(pi h^2), sum -> (1/dTheta) sum_p
+    # Phi: (1/2)(1 - cos k z) * 2 * cos q z = cos q z - cos(k+q)z/2 - cos(k-q)z/2
+    phi_q = pref * (Gm(q) - half * Gm(k + q) - half * Gm(k - q))
+    # Psi: (1/2) z sin(k z) cos(q z)
+    psi_q = pref * half * (-sp.diff(half * (G.subs(m, k + q) + G.subs(m, k - q)), k))
+    # expanded into a sum of single Gaussians (power_exp=False: no exp(x) exp(-y) products
+    # that overflow for large q)
+    return (sp.expand(phi_q, power_exp=False), sp.expand(psi_q, power_exp=False))
+
+
+@functools.cache
+def _line_numeric():
+    import sympy as sp
+
+    from ringtheory._lambdify import numeric
+
+    s = symbols()
+    phi_q, psi_q = derived_line_sums()
+    q = sp.Symbol("q", real=True)
+    return numeric([s["k"], q, s["h"], s["dTheta"]], [phi_q, psi_q])
+
+
+def lattice_sums_line(k, n, h):
+    r"""Infinite-lattice (straight line, discrete) limit of :math:`(\Phi, \Psi)`, :func:`derived_line_sums`.
+
+    Valid for :math:`h \ll 1` at any :math:`h/\Delta\Theta`: it keeps the
+    discreteness (aliases) that the continuum forms lose and drops only the
+    curvature of the ring (relative corrections :math:`O(h^2)`).
+
+    Returns
+    -------
+    Phi, Psi : float arrays with the shape of ``k`` (no :math:`\eta`)
+    """
+    k = as_integer(k, "k")
+    n, h = _ring_args(n, h)
+    f = _line_numeric()
+    kf = k.astype(float)
+    d = 2 * np.pi / n
+    phi, psi = (np.asarray(v, dtype=float) * np.ones_like(kf) for v in f(kf, 0.0, h, d))
+    p = 1
+    while True:
+        a1, b1 = f(kf, n * p, h, d)
+        a2, b2 = f(kf, -n * p, h, d)
+        add_phi, add_psi = a1 + a2, b1 + b2
+        phi, psi = phi + add_phi, psi + add_psi
+        scale = np.abs(phi) + np.abs(psi) + 1e-300
+        if np.all(np.abs(add_phi) + np.abs(add_psi) <= 1e-17 * scale) or p > 100_000:
+            return phi[()], psi[()]
+        p += 1
 
 
 # --------------------------------------------------------------------------
@@ -668,9 +761,10 @@ def equation_checks():
     Returns
     -------
     list of ringtheory._report.Check
-        ids ``Phi_Psi``, ``Phi_Psi_bessel``, ``eq19``, ``eq20``,
+        ids ``Phi_Psi``, ``Phi_Psi_bessel``, ``continuum_limits``, ``eq19``, ``eq20``,
         ``stability_2Phi_minus_Psi``, ``stability_2Phi_plus_Psi``,
-        ``epsilon_4_9``, ``tau_nu``, ``short_wavelength_fastest``.
+        ``epsilon_4_9``, ``tau_nu``, ``A4_spectrum`` (if ``ringtheory.spectrum``
+        can run), ``short_wavelength_fastest``.
     """
     import sympy as sp
 
@@ -707,6 +801,29 @@ def equation_checks():
         verdict="confirmed",
         note="From exp(x cos z) = sum_l I_l(x) exp(i l z) and the discrete orthogonality of "
              "exp(i m z_j); the p=0 term is the continuum limit n -> infinity."))
+
+    # --- where the continuum limits hold (paper's ring, n = 200, h = 0.79 dTheta)
+    n5, h5 = 200, 0.79 * 2 * np.pi / 200
+    k5 = np.arange(1, 101)
+    ph5, _ = lattice_sums(k5, n5, h5)
+    err_cont = np.max(np.abs(lattice_sums_bessel(k5, n5, h5, aliases=False)[0] / ph5 - 1))
+    err_loc = np.max(np.abs(lattice_sums_local(k5, n5, h5)[0] / ph5 - 1))
+    err_line = np.max(np.abs(lattice_sums_line(k5, n5, h5)[0] / ph5 - 1))
+    err_19 = np.abs(phi_long_wavelength(k5, n5, h5) / ph5 - 1)
+    k_10 = int(k5[np.argmax(err_19 > 0.1)])
+    checks.append(_check(
+        id="continuum_limits", title="where the continuum approximations of the sums hold",
+        printed="only nearby particles contribute; sum replaced by an infinite sum, then by an integral",
+        derived=f"n=200, h=0.79 dTheta, k=1..100: largest relative error of Phi from the ring "
+                f"continuum (Bessel p=0) {err_cont:.2f}, the local continuum {err_loc:.2f}, the "
+                f"infinite straight lattice (aliases kept) {err_line:.1e}; derived (19) is off by "
+                f">10% from k = {k_10} (hk = {k_10 * h5:.2f}) on",
+        verdict="differs",
+        note="The infinite-sum step (straight discrete lattice) is excellent (curvature O(h^2)); the "
+             "integral step fails at short wavelengths unless h/dTheta >~ 2 (aliasing error "
+             "~exp(-(pi h/dTheta)^2/4)), and the paper's ring (epsilon = 4/9 means h = 0.78 dTheta) "
+             "is not in that regime. The fastest-growing modes are exactly those short waves.",
+        data={"continuum": err_cont, "local": err_loc, "line": err_line, "k_19_10pct": k_10}))
 
     # --- (19)
     printed = printed_phi_19()
@@ -782,8 +899,11 @@ def equation_checks():
              "spacing, consistent with the paper's 'particle spacing of order h'.",
         data={"h_over_dtheta": h49 / dth, "h": h49}))
 
-    # --- tau_nu
+    # --- tau_nu, and the A4 term in the spectrum
     checks.append(_tau_nu_check())
+    a4 = _a4_spectrum_check()
+    if a4 is not None:
+        checks.append(a4)
 
     # --- short wavelengths grow fastest
     n4 = 200
@@ -843,6 +963,31 @@ def _tau_nu_check():
         printed="tau_nu ~ eps sqrt(pi) dTheta/(6 alpha c) ~ 1.178 rotation periods",
         derived=f"{tau:.4f} (units of 1/Omega) = {tau / (2 * np.pi):.4f} rotation periods",
         verdict="corrected", note=note, data=data)
+
+
+def _a4_spectrum_check():
+    """Effect on the spectrum of the A4 term the paper drops (needs ringtheory.spectrum)."""
+    try:
+        from ringtheory.spectrum import growth_rates
+        sp_ = growth_rates(200, 0.9, 0.79 * 2 * np.pi / 200 * 0.9, 0.07, 0.05, model="paper")
+    except ImportError:
+        return None
+    sf = growth_rates(200, 0.9, 0.79 * 2 * np.pi / 200 * 0.9, 0.07, 0.05, model="full")
+    grow = float(np.max(np.abs(sf.growth_rate[1:] / sp_.growth_rate[1:] - 1)))
+    d_p = -sp_.omega[1, 1:].imag
+    d_f = -sf.omega[1, 1:].imag
+    return _check(
+        id="A4_spectrum", title="dropping the first term of (A4): effect on the mode frequencies",
+        printed="0 < zeta << 1, so the first term of (A4) can be neglected",
+        derived=f"n=200, r=0.9, h=0.79 dTheta: unstable-mode growth rates change by at most "
+                f"{grow:.1e} (relative, all k); at k=1 the omega~+1 / omega~-1 growth rates go from "
+                f"{d_p[0]:.3e} / {d_p[1]:.3e} (paper) to {d_f[0]:.3e} / {d_f[1]:.3e} (full) per 1/Omega",
+        verdict="differs",
+        note="For the unstable omega ~ gamma mode the drop is harmless. For the epicyclic "
+             "omega ~ +-1 modes at long wavelength it is not: (sigma'_j - sigma'_i) sin z ~ k z^2 and "
+             "(q'_i + q'_j)(1 - cos z) ~ z^2 are of the same order when k ~ 1, so zeta << 1 alone does "
+             "not justify it; their damping changes by a factor ~2 at k = 1 (both stay damped).",
+        data={"growth_rel_change": grow})
 
 
 def _sums_from_sph_force(k, n, h, eta2, alpha=0.07, c=0.05):

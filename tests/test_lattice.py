@@ -283,7 +283,7 @@ def test_tau_nu_printed_arithmetic():
 def test_equation_checks():
     checks = {c.id: c for c in L.equation_checks()}
     for cid in ("Phi_Psi", "eq19", "eq20", "stability_2Phi_minus_Psi", "stability_2Phi_plus_Psi",
-                "epsilon_4_9", "tau_nu"):
+                "epsilon_4_9", "tau_nu", "continuum_limits", "short_wavelength_fastest"):
         assert cid in checks
     assert checks["eq19"].verdict == "corrected"
     assert checks["eq20"].verdict == "corrected"
@@ -292,6 +292,9 @@ def test_equation_checks():
     assert checks["stability_2Phi_minus_Psi"].verdict == "confirmed"
     assert checks["stability_2Phi_plus_Psi"].verdict == "confirmed"
     assert abs(checks["epsilon_4_9"].data["h_over_dtheta"] - 0.784) < 0.01
+    # the paper's ring is outside the continuum regime; the straight discrete lattice is not
+    assert checks["continuum_limits"].data["continuum"] > 0.1
+    assert checks["continuum_limits"].data["line"] < 1e-3
 
 
 # ------------------------------------------------------------------ bad input
@@ -327,3 +330,62 @@ def test_bad_input_epsilon():
     for args, name in (((2, 0.1), "n"), ((10, 0.0), "h"), ((10, np.nan), "h"), ((10.5, 0.1), "n")):
         with pytest.raises(ValueError, match=name):
             L.ring_epsilon(*args)
+
+
+# ------------------------------------------------------------------ infinite-lattice (straight line) limit
+def test_line_sums_symbolic_p0_is_local_limit():
+    s = L.symbols()
+    phi_q, psi_q = L.derived_line_sums()
+    q = sp.Symbol("q", real=True)
+    phi_loc, psi_loc = L.derived_local_sums()
+    assert sp.simplify(phi_q.subs(q, 0) - phi_loc) == 0
+    assert sp.simplify(psi_q.subs(q, 0) - psi_loc) == 0
+    # and the Poisson transform is right: compare with a direct quadrature at one point
+    import scipy.integrate as si
+    kv, qv, hv, dv = 3.0, 5.0, 0.4, 0.1
+    f = sp.lambdify((s["k"], q, s["h"], s["dTheta"]), phi_q)
+    ref, _ = si.quad(lambda z: (1 - np.cos(kv * z)) * np.cos(qv * z) * np.exp(-z**2 / hv**2)
+                     / (np.pi * hv**2 * dv), -10 * hv, 10 * hv, epsabs=1e-14, epsrel=1e-13)
+    assert math.isclose(f(kv, qv, hv, dv), ref, rel_tol=1e-10)
+
+
+@pytest.mark.parametrize("hr", [0.5, 0.79, 2.0])
+def test_line_limit_keeps_discreteness(hr):
+    # h << 1 (n = 20000): the straight discrete line matches the exact ring for every k
+    # to the curvature correction O(h^2) ~ 1e-8, while the continuum (no aliases) form
+    # misses the short waves when h/dTheta is below ~2
+    n = 20000
+    h = hr * 2 * np.pi / n
+    k = np.arange(1, n // 2 + 1)
+    phi, psi = L.lattice_sums(k, n, h)
+    pl, ql = L.lattice_sums_line(k, n, h)
+    assert np.max(np.abs(pl / phi - 1)) < 1e-6
+    assert np.max(np.abs(ql - psi)) < 1e-6 * np.max(np.abs(psi))
+    pc, _ = L.lattice_sums_local(k, n, h)
+    if hr < 1:
+        assert np.max(np.abs(pc / phi - 1)) > 0.1
+
+
+def test_line_limit_error_is_curvature():
+    # at fixed h/dTheta the line form's error falls as h^2 (curvature): n x10 -> error /100
+    hr = 0.79
+    errs = []
+    for n in (200, 2000):
+        h = hr * 2 * np.pi / n
+        k = np.arange(1, n // 2 + 1)
+        phi, _ = L.lattice_sums(k, n, h)
+        pl, _ = L.lattice_sums_line(k, n, h)
+        errs.append(np.max(np.abs(pl / phi - 1)))
+    assert 50 < errs[0] / errs[1] < 200, errs
+
+
+def test_continuum_form_reduces_k():
+    # the lattice carries k mod n, so the continuum form is taken at k in (-n/2, n/2]
+    n, h = 40, 2.5 * 2 * np.pi / 40
+    k = np.arange(1, n)
+    pc, qc = L.lattice_sums_bessel(k, n, h, aliases=False)
+    np.testing.assert_allclose(pc, pc[::-1], rtol=1e-12)        # Phi(n - k) = Phi(k)
+    # Psi(n - k) = -Psi(k), except at k = n/2 where the exact Psi vanishes but the
+    # continuum form (taken at +n/2, not averaged with -n/2) does not
+    odd = k != n // 2
+    np.testing.assert_allclose(qc[odd], -qc[::-1][odd], rtol=1e-12, atol=1e-12 * np.abs(qc).max())
