@@ -297,10 +297,11 @@ def _gauss_legendre(panels, nodes):
 
 
 #: above this argument ``_bessel_ratio`` uses the Hankel asymptotic series
-#: (scipy's ``ive(0.25, x)`` returns NaN from x ~ 1.08e9 on); with
-#: ``_HANKEL_TERMS`` terms the first omitted one is < 1e-18 at x = 1e3
-_X_HANKEL = 1e3
-_HANKEL_TERMS = 7
+#: (scipy's ``ive(0.25, x)`` returns NaN from x ~ 1.08e9 on, and costs ~4x
+#: the 15-term Horner sum); with ``_HANKEL_TERMS`` = 15 terms the first
+#: omitted one (all terms are positive for order 1/4) is 1e-19 at x = 40
+_X_HANKEL = 40.0
+_HANKEL_TERMS = 15
 
 
 @functools.cache
@@ -318,7 +319,7 @@ def _hankel_coefficients(order=0.25, terms=_HANKEL_TERMS):
 def _bessel_ratio(x):
     """``g(x) = exp(-x) I_{1/4}(x) / (x/2)^{1/4}``, finite at x = 0.
 
-    Exponentially scaled ``scipy.special.ive`` for 1e-6 <= x < 1e3; below,
+    Exponentially scaled ``scipy.special.ive`` for 1e-6 <= x < 40; below,
     the series ``exp(-x) (1 + x^2/5) / Gamma(5/4)`` (next term ~ x^4/45 <
     1e-25); above, the Hankel expansion (DLMF 10.40.1), which also avoids the
     NaN scipy returns for x > ~1.08e9.
@@ -355,7 +356,10 @@ def _log_bessel_ratio(logx):
     with np.errstate(under="ignore"):
         xs = np.exp(logx[small])
     out[small] = np.log1p(xs * xs / 5) - xs - math.log(_GAMMA_5_4)
-    out[mid] = np.log(_bessel_ratio(np.exp(logx[mid])))
+    xm = np.exp(logx[mid])
+    import scipy.special as sc
+
+    out[mid] = np.log(sc.ive(0.25, xm)) - 0.25 * (logx[mid] - math.log(2.0))
     lx = logx[large]
     inv = np.exp(-lx)
     series = np.zeros_like(lx)
@@ -462,9 +466,13 @@ def _surface_density_quad(r, t, nu, r0, l, r1, r2, *, epsrel=1e-13, naive=False)
     (unscaled ``scipy.special.iv`` times ``exp(-(r^2+r'^2)/12 nu t)``, over
     [r1, r2] with quad's defaults): it returns inf/NaN where ``iv`` overflows
     and misses the narrow small-t kernel.  ``naive=False`` uses the scaled
-    integrand of the fast path, tells quad where the peak is and asks for
-    ``epsrel``: per-point quad done well.
+    integrand of the fast path (scalar ``scipy.special.ive`` calls, the two
+    Gaussian exponents combined and shifted by their maximum), tells quad
+    where the peak and the support are and asks for ``epsrel`` (quad refuses
+    below 50 eps ~ 1.1e-14): per-point quad done well.
     """
+    import warnings
+
     import scipy.integrate as si
     import scipy.special as sc
 
@@ -486,15 +494,29 @@ def _surface_density_quad(r, t, nu, r0, l, r1, r2, *, epsrel=1e-13, naive=False)
             continue
         c, cm, w, Emax, lo, hi = (float(np.ravel(v)[0]) for v in _window_geometry(
             np.array([rk]), math.sqrt(s2), r0, l, r1, r2, _FAST_EFOLDS))
+        half_s2 = s2 / 2
+        hankel = _hankel_coefficients()[::-1].tolist()
 
-        def f(tau):
-            rp = c + tau
-            return (rp ** 1.5 * float(_bessel_ratio(np.array(rk * rp / (s2 / 2))))
-                    * math.exp(-(tau / w) * ((tau + 2 * cm) / w)))
-        lo_, hi_ = r1 - c, r2 - c
-        pts = [p for p in (lo, 0.0, hi) if lo_ < p < hi_]
-        val = si.quad(f, lo_, hi_, points=pts or None, epsabs=0.0, epsrel=epsrel,
-                      limit=200)[0]
+        def f(rp):
+            # r'^(3/2) g(x) exp(E(r') - Emax), scalar calls only
+            E = -(((rp - r0) / l) ** 2) - (rp - rk) ** 2 / s2 - Emax
+            x = rk * rp / half_s2
+            if x < 1e-6:
+                g = math.exp(-x) * (1 + x * x / 5) / _GAMMA_5_4
+            elif x < _X_HANKEL:
+                g = sc.ive(0.25, x) / (x / 2) ** 0.25
+            else:                     # scipy's ive is NaN beyond x ~ 1.08e9
+                inv, acc = 1.0 / x, 0.0
+                for a_k in hankel:
+                    acc = acc * inv + a_k
+                g = acc / math.sqrt(2 * math.pi * x) / (x / 2) ** 0.25
+            return rp ** 1.5 * g * math.exp(E)
+
+        pts = [p for p in (c + lo, c, c + hi) if r1 < p < r2]
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", si.IntegrationWarning)
+            val = si.quad(f, r1, r2, points=pts or None, epsabs=0.0, epsrel=epsrel,
+                          limit=200)[0]
         out[k] = math.exp(math.log(2.0) - 1.25 * math.log(s2) + Emax + math.log(val)) \
             if val > 0 else 0.0
     return out[()] if out.ndim == 0 else out

@@ -512,3 +512,28 @@ def test_equation_checks_ids_and_verdicts():
 
 def test_greens_kernel_solves_the_diffusion_equation():
     assert all(c == 0 for c in sp_mod.greens_pde_residual())
+
+
+def test_scaled_bessel_ratio_against_mpmath_on_every_branch():
+    # g(x) = e^-x I_1/4(x) / (x/2)^1/4 by series (x < 1e-6), scipy ive, and the
+    # 15-term Hankel sum (x >= 40; scipy's ive is NaN beyond ~1.08e9);
+    # 5e-14: ive's own worst error measured against mpmath is 2.5e-14
+    x = np.concatenate([np.geomspace(1e-12, 1e-6, 5), np.geomspace(1e-6, 40, 30),
+                        np.geomspace(40, 1e15, 30), [39.999999, 40.0, 1e300]])
+    got = np.exp(sp_mod._log_bessel_ratio(np.log(x)))
+    with mp.workdps(30):
+        for xi, gi in zip(x, got):
+            X = mp.mpf(xi)
+            if xi < 1e200:
+                ref = mp.besseli(mp.mpf(1) / 4, X) * mp.exp(-X) / (X / 2) ** (mp.mpf(1) / 4)
+            else:     # leading Hankel term is exact to 1e-300 there
+                ref = 1 / mp.sqrt(2 * mp.pi * X) / (X / 2) ** (mp.mpf(1) / 4)
+            assert abs(gi / ref - 1) < 5e-14, (xi, gi, ref)
+
+
+def test_mpmath_hankel_branch_matches_besseli():
+    with mp.workdps(40):
+        for x in (121, 500, 1e4, 1e8):
+            X = mp.mpf(x)
+            ref = mp.besseli(mp.mpf(1) / 4, X) * mp.exp(-X)
+            assert abs(sp_mod._mp_scaled_bessel(X) / ref - 1) < mp.mpf(10) ** -38
