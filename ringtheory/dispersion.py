@@ -212,7 +212,7 @@ def first_order_error(gPhi, gPsi):
     return np.where(np.abs(gam) > 0, err, np.inf)
 
 
-def error_crossing(ratio, level, branch, *, gPhi_max=1e3, n_grid=400):
+def error_crossing(ratio, level, branch, *, gPhi_max=1e3, n_grid=200):
     """Smallest ``g Phi`` along the ray ``Psi = ratio * Phi`` where :func:`first_order_error` passes ``level``.
 
     Parameters
@@ -226,7 +226,8 @@ def error_crossing(ratio, level, branch, *, gPhi_max=1e3, n_grid=400):
     gPhi_max : float
         Upper end of the search (log grid from 1e-6).
     n_grid : int
-        Number of grid points (the crossing is then refined by bisection).
+        Number of grid points (the crossing is then refined by 20 bisections in
+        log g Phi, i.e. to a relative precision of about 1e-7).
 
     Returns
     -------
@@ -249,7 +250,7 @@ def error_crossing(ratio, level, branch, *, gPhi_max=1e3, n_grid=400):
     if j == 0:
         return float(xs[0])
     lo, hi = np.log(xs[j - 1]), np.log(xs[j])
-    for _ in range(40):
+    for _ in range(20):
         mid = 0.5 * (lo + hi)
         e = first_order_error(np.exp(mid), ratio * np.exp(mid))[branch]
         lo, hi = (mid, hi) if e <= level else (lo, mid)
