@@ -861,6 +861,7 @@ def equation_checks():
              f"are in ring units (h/a, c sqrt(a/GM))."))
 
     # --- stability conditions
+    exact_roots = _exact_root_signs()
     sym = stability_continuum_symbolic()
     scan = stability_scan()
     scan_eta = stability_scan(n_values=(12, 200), eta2_over_h2=0.01)
@@ -870,6 +871,16 @@ def equation_checks():
         worst, where = scan[name]
         n_counter = sum(1 for cc in scan["counterexamples"] + scan_eta["counterexamples"] if cc[0] == name)
         verdict = "confirmed" if (diff == 0 and n_counter == 0) else "differs"
+        branch = 1 if name == "minus" else 2
+        if exact_roots is not None:
+            worst_rate = exact_roots[branch]
+            text_exact = (f" Exact roots of (15) (paper's ring, n=200, r=0.9, h/dTheta in 0.5, 0.79, 2; "
+                          f"all k >= 1): largest growth rate of this branch {worst_rate:.3e} per 1/Omega "
+                          f"({'all damped' if worst_rate < 0 else 'SOME GROW'}).")
+            if worst_rate >= 0:
+                verdict = "differs"
+        else:
+            text_exact = ""
         checks.append(_check(
             id=cid, title=f"stability condition {text.split(' for')[0]}",
             printed=text,
@@ -880,7 +891,7 @@ def equation_checks():
             verdict=verdict,
             note="Continuum proof: I_m(x) decreases in m >= 0. The discrete scan covers n in "
                  "(6, 12, 50, 200, 1000), h/dTheta in 0.2..5, all k = 1..n-1, and eta^2 = 0.01 h^2 "
-                 "for n in (12, 200).",
+                 "for n in (12, 200)." + text_exact,
             data={"scan": scan, "scan_eta": scan_eta}))
 
     # --- epsilon = 4/9
@@ -963,6 +974,19 @@ def _tau_nu_check():
         printed="tau_nu ~ eps sqrt(pi) dTheta/(6 alpha c) ~ 1.178 rotation periods",
         derived=f"{tau:.4f} (units of 1/Omega) = {tau / (2 * np.pi):.4f} rotation periods",
         verdict="corrected", note=note, data=data)
+
+
+def _exact_root_signs():
+    """Largest -Im(omega) over k >= 1 per root branch of (15) for the paper's ring, or None."""
+    try:
+        from ringtheory.spectrum import growth_rates
+        worst = np.full(3, -np.inf)
+        for hr in (0.5, 0.79, 2.0):
+            sp_ = growth_rates(200, 0.9, hr * 2 * np.pi / 200 * 0.9, 0.07, 0.05, model="paper")
+            worst = np.maximum(worst, np.max(-sp_.omega[1:].imag, axis=0))
+    except ImportError:
+        return None
+    return worst
 
 
 def _a4_spectrum_check():

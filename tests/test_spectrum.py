@@ -338,3 +338,17 @@ def test_bad_input_onset():
         S.predict_onset([1, 2], 1e-3, 0.1)
     with pytest.raises(ValueError, match="n"):
         S.ring_g(2, 0.9, 0.02, 0.07, 0.05)
+
+
+@pytest.mark.parametrize("model", ["paper", "full"])
+@pytest.mark.parametrize("hr", [0.5, 0.79, 3.0])
+def test_exact_branches_one_grows_two_decay(model, hr):
+    # (16)-(18) read exactly: for every k >= 1 the omega ~ gamma root grows and the
+    # omega ~ +-1 roots are damped (this test fails if any k breaks that)
+    if model == "paper":
+        _need_dispersion()
+    s = S.growth_rates(N, RADIUS, hr * DTH * RADIUS, ALPHA, C, model=model)
+    rates = s.mode_growth_rates[1:]
+    assert np.all(rates[:, 0] > 0)
+    assert np.all(rates[:, 1:] < 0)
+    np.testing.assert_array_equal(s.growth_rate[1:], rates[:, 0])
