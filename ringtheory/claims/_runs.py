@@ -1,0 +1,90 @@
+"""Checkpointed SPH runs for the claims: resumable, with progress.
+
+:func:`checkpointed_series` integrates a scene through a list of times and
+records a diagnostic dict at each; after every checkpoint the SPH state
+(``ringtheory.sph.save_snapshot``) and the records so far are written to
+``<report>/runs/<key>/``, so an interrupted ledger resumed with the same
+``--out`` continues from the last checkpoint and never repeats finished work.
+"""
+from __future__ import annotations
+
+import json
+import os
+import time
+
+__all__ = ["checkpointed_series", "save_json", "load_json"]
+
+
+def save_json(path, obj):
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(obj, indent=1, default=float))
+    os.replace(tmp, path)
+
+
+def load_json(path, default=None):
+    try:
+        return json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError):
+        return default
+
+
+def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None):
+    """Run ``make_scene()`` through ``times``, recording ``diagnose(state)`` at each.
+
+    Parameters
+    ----------
+    config : ringtheory.claims.LedgerConfig
+    key : str
+        Directory name under ``config.out/runs``; must encode every parameter
+        of the run (a different run needs a different key).
+    make_scene : callable () -> ringtheory.sph.Scene
+    times : sequence of float
+        Increasing checkpoint times (code units).
+    diagnose : callable (State) -> dict
+        JSON-serialisable record; ``"t"``, ``"step"`` and ``"wall"`` (cumulative
+        wall time of the run, over resumed sessions too) are added.
+    label : str, optional
+        Name in the progress lines.
+
+    Returns
+    -------
+    records : list of dict
+        One per checkpoint time, in order.
+    seconds : float
+        Wall time spent integrating in this call (0 when all was resumed).
+    """
+    from ringtheory.sph import load_snapshot, run, save_snapshot
+
+    folder = config.run_dir / key
+    folder.mkdir(parents=True, exist_ok=True)
+    rec_path, snap_path = folder / "records.json", folder / "state.npz"
+    records = load_json(rec_path, default=[]) or []
+    times = [float(t) for t in times]
+    done = len(records)
+    if done and not all(abs(r["t"] - t) < 1e-12 for r, t in zip(records, times)):
+        records, done = [], 0  # a different checkpoint list: start again
+    state = None
+    if done:
+        if done == len(times):
+            return records[: len(times)], 0.0
+        if snap_path.exists():
+            state = load_snapshot(snap_path)
+            config.log(f"    {label or key}: resuming at t = {state.time:.4g} "
+                       f"({done}/{len(times)} checkpoints done)")
+        else:
+            records, done = [], 0
+    if state is None:
+        state = make_scene()
+    t0 = time.perf_counter()
+    wall0 = records[-1].get("wall", 0.0) if records else 0.0
+    for number, t in enumerate(times[done:], done + 1):
+        state = run(state, t, progress=False)
+        rec = dict(diagnose(state))
+        rec["t"], rec["step"] = float(state.time), int(state.step)
+        rec["wall"] = wall0 + time.perf_counter() - t0  # cumulative integration wall time
+        records.append(rec)
+        save_snapshot(state, snap_path)
+        save_json(rec_path, records)
+        config.log(f"    {label or key}: checkpoint {number}/{len(times)} t = {t:.4g} "
+                   f"step {state.step} ({time.perf_counter() - t0:.1f} s)")
+    return records, time.perf_counter() - t0

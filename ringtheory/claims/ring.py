@@ -1,0 +1,385 @@
+"""The single ring of sections 2-3: measured growth rates, noisy break-up, Fig. 2.
+
+* ``ring_growth_sph``: the SPH ring seeded with linear eigenmodes
+  (:func:`ringtheory.growth_measurement.measure_growth`) grows at the rate of
+  the dispersion relation (15); the first-order rate 3 g Phi (18) beside it.
+* ``ring_onset``: a noise-seeded ring breaks up when the linear prediction
+  (:func:`ringtheory.spectrum.predict_onset`) says; the noise amplitude that
+  gives the paper's onset of about four rotation periods.
+* ``fig2``: the paper's ring at 0.2, 4.1 and 5.8 rotation periods.
+
+The paper's ring: n = 200 at radius 0.9, alpha = 0.07, c = 0.05.  It states
+epsilon ~ 4/9 but not h; the break-up runs use the h that gives epsilon = 4/9
+(``ringtheory.lattice.h_for_epsilon``, 0.784 particle spacings); the growth
+rates use h = 1 and 1.5 spacings as the issue asks.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ringtheory.claims import Claim
+from ringtheory.claims._runs import checkpointed_series, load_json, save_json
+
+__all__ = [
+    "PAPER_RING",
+    "paper_ring_h",
+    "growth_table",
+    "onset_time",
+    "claim_ring_growth",
+    "claim_ring_onset",
+    "claim_fig2",
+]
+
+PAPER_RING = {"n": 200, "radius": 0.9, "alpha": 0.07, "c": 0.05}
+#: onset = the ring's rms radial width reaches this fraction of h (the fastest modes are
+#: mostly azimuthal, |sigma| ~ 3 |q|, so at 0.1 h the azimuthal displacements are ~1/4
+#: of the particle spacing: still close to linear, already visible as a broadened ring)
+ONSET_WIDTH_OVER_H = 0.1
+FIG2_PERIODS = (0.2, 4.1, 5.8)
+
+
+def period(radius=PAPER_RING["radius"]):
+    return 2.0 * math.pi * radius**1.5
+
+
+def paper_ring_h():
+    """h (code units) giving the paper's epsilon = 4/9 on the n = 200 ring at radius 0.9."""
+    from ringtheory.lattice import h_for_epsilon
+
+    return h_for_epsilon(PAPER_RING["n"], 4.0 / 9.0) * PAPER_RING["radius"]
+
+
+# --------------------------------------------------------------------------------------
+# linear growth rates
+# --------------------------------------------------------------------------------------
+
+def _growth_settings(config):
+    if config.tiny:
+        return {"h_factors": (1.0,), "ks": (50, 100)}
+    return {"h_factors": (1.0, 1.5), "ks": (5, 10, 20, 50, 100)}
+
+
+def growth_table(config):
+    """Measured and predicted growth rates for every (h, k) of the mode's settings.
+
+    Each measurement is cached in ``out/runs/growth_*.json`` as it completes.
+
+    Returns
+    -------
+    list of dict
+        ``h_factor, k, measured, stderr, paper, full, first_order, seconds, steps, filters``.
+    """
+    from ringtheory.growth_measurement import measure_growth
+    from ringtheory.spectrum import first_order_growth, growth_rates
+
+    p = PAPER_RING
+    spacing = 2.0 * math.pi * p["radius"] / p["n"]
+    s = _growth_settings(config)
+    rows = []
+    for f in s["h_factors"]:
+        h = f * spacing
+        spec_paper = growth_rates(p["n"], p["radius"], h, p["alpha"], p["c"], model="paper")
+        spec_full = growth_rates(p["n"], p["radius"], h, p["alpha"], p["c"], model="full")
+        first = first_order_growth(spec_paper)
+        for k in s["ks"]:
+            path = config.run_dir / f"growth_n{p['n']}_h{f:g}_k{k}.json"
+            saved = load_json(path)
+            if saved is None:
+                config.log(f"    growth h={f:g} spacing, k={k}: running")
+                m = measure_growth(p["n"], p["radius"], h, p["alpha"], p["c"], k,
+                                   progress=config.progress)
+                saved = {"measured": m.rate, "stderr": m.rate_stderr, "seconds": m.seconds,
+                         "steps": m.steps, "filters": m.filters, "dt": m.dt,
+                         "window": list(m.window)}
+                save_json(path, saved)
+            rows.append({"h_factor": f, "k": k, **saved,
+                         "paper": float(spec_paper.growth_rate[k]),
+                         "full": float(spec_full.growth_rate[k]),
+                         "first_order": float(first[k])})
+    return rows
+
+
+def _plot_growth(config, rows):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ringtheory.spectrum import first_order_growth, growth_rates
+
+    p = PAPER_RING
+    spacing = 2.0 * math.pi * p["radius"] / p["n"]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for f, col in zip(sorted({r["h_factor"] for r in rows}), ("C0", "C1")):
+        spec = growth_rates(p["n"], p["radius"], f * spacing, p["alpha"], p["c"], model="paper")
+        kk = spec.k[1:]
+        ax.loglog(kk, spec.growth_rate[1:], color=col, lw=1.2, label=f"(15), h = {f:g} spacing")
+        ax.loglog(kk, first_order_growth(spec)[1:], color=col, lw=1, ls="--",
+                  label=f"3 g Phi (18), h = {f:g}")
+        sel = [r for r in rows if r["h_factor"] == f]
+        ax.loglog([r["k"] for r in sel], [r["measured"] for r in sel], "o", color=col,
+                  label=f"SPH measured, h = {f:g}")
+    ax.set_xlabel("k")
+    ax.set_ylabel("growth rate per code time")
+    ax.set_title("Single ring (n=200, a=0.9, alpha=0.07, c=0.05): linear growth")
+    ax.legend(fontsize=7)
+    name = "ring_growth_rates.png"
+    fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return name
+
+
+def claim_ring_growth(config):
+    """``ring_growth_sph``: SPH-measured growth rates against (15) and (18)."""
+    rows = growth_table(config)
+    fig = _plot_growth(config, rows)
+    dev_paper = [r["measured"] / r["paper"] - 1 for r in rows]
+    dev_full = [r["measured"] / r["full"] - 1 for r in rows]
+    dev_first = [r["first_order"] / r["full"] - 1 for r in rows]
+    worst_paper = max(abs(d) for d in dev_paper)
+    worst_full = max(abs(d) for d in dev_full)
+    table = "; ".join(
+        f"h={r['h_factor']:g}, k={r['k']}: measured {r['measured']:.6g} (+-{r['stderr']:.1g}), "
+        f"(15) paper {r['paper']:.6g} ({dp:+.2e}), full {r['full']:.6g} ({df:+.2e}), "
+        f"3gPhi {r['first_order']:.6g} ({d1:+.1%} vs exact)"
+        for r, dp, df, d1 in zip(rows, dev_paper, dev_full, dev_first))
+    # 1 %: the issue's tolerance; the measurement itself reaches ~0.2 % at the default
+    # dt (200 steps per orbit; halving dt brings k = 5 from -0.19 % to -0.03 %)
+    verdict = "confirmed" if worst_paper <= 0.01 else (
+        "corrected" if worst_full <= 0.01 else "not reproduced")
+    return Claim(
+        id="ring_growth_sph",
+        claim="Linear stability of the viscous SPH ring: the omega ~ gamma mode is unstable for "
+              "every k, at the rate of the dispersion relation (15); the simulation confirms it",
+        paper_value="unstable mode exp(3 g Phi t) (18) from (15); 'predictions confirmed by the "
+                    "simulation'",
+        toolkit_value=f"measured/(15) - 1 within {worst_paper:.2e} (model 'paper'), "
+                      f"{worst_full:.2e} (model 'full'); first-order 3gPhi off by up to "
+                      f"{max(abs(d) for d in dev_first):.0%}",
+        verdict=verdict,
+        evidence=("SPH ring n=200, a=0.9, alpha=0.07, c=0.05, eta^2=0.01 h^2, seeded with the "
+                  "eigenmode k at amplitude 1e-7, run for 0.5 + 3 predicted e-foldings with the "
+                  "ring filtered back to modes 0, +-k every 10 e-foldings of the fastest mode "
+                  "(round-off would otherwise seed k ~ 100 and swamp slow modes); rate = "
+                  "least-squares slope of log|c_k|. " + table
+                  + ". Both the paper's (15) (first term of (A4) dropped) and the full "
+                  "linearisation agree with the measurement to 1 %: the dropped term changes the "
+                  "rate by less than the measurement error here. The first-order 3 g Phi (18) is "
+                  "good at long wavelength but overestimates the short-wavelength rates."),
+        data={"rows": rows},
+        figures=(fig,),
+    )
+
+
+# --------------------------------------------------------------------------------------
+# noise-seeded break-up and Fig. 2
+# --------------------------------------------------------------------------------------
+
+def _ring_record(state):
+    from ringtheory.sph import eccentricities, ring_width
+
+    return {"width": float(ring_width(state, 0)),
+            "ecc_rms": float(np.sqrt(np.mean(eccentricities(state) ** 2)))}
+
+
+def onset_time(records, width):
+    """First time the recorded ring width reaches ``width`` (log-linear interpolation).
+
+    Returns
+    -------
+    float or None
+    """
+    t = np.array([r["t"] for r in records])
+    w = np.array([r["width"] for r in records])
+    above = np.flatnonzero(w >= width)
+    if not above.size:
+        return None
+    i = above[0]
+    if i == 0:
+        return float(t[0])
+    a, b = math.log(max(w[i - 1], 1e-300)), math.log(w[i])
+    frac = (math.log(width) - a) / (b - a) if b != a else 1.0
+    return float(t[i - 1] + frac * (t[i] - t[i - 1]))
+
+
+def _ring_spectrum(h):
+    from ringtheory.spectrum import growth_rates
+
+    p = PAPER_RING
+    return growth_rates(p["n"], p["radius"], h, p["alpha"], p["c"], model="full")
+
+
+def noise_for_onset(periods, h, width):
+    """Noise amplitude whose predicted onset (``predict_onset``) is ``periods`` rotations."""
+    from scipy.optimize import brentq
+
+    from ringtheory.spectrum import predict_onset
+
+    spec = _ring_spectrum(h)
+
+    def gap(log_amp):
+        return predict_onset(spec, math.exp(log_amp), width).periods - periods
+
+    return math.exp(brentq(gap, math.log(1e-15), math.log(width / PAPER_RING["radius"] / 2),
+                           xtol=1e-4))
+
+
+def _noisy_ring_series(config, noise, seed, n_periods, h, label):
+    from ringtheory.sph import ring
+
+    p = PAPER_RING
+    per = period()
+    samples = int(round(n_periods / 0.05))
+    times = [per * 0.05 * i for i in range(1, samples + 1)]
+    key = f"ring_noise{noise:.6e}_seed{seed}_h{h:.8g}_T{n_periods:g}"
+    return checkpointed_series(
+        config, key,
+        lambda: ring(p["n"], p["radius"], h=h, alpha=p["alpha"], c=p["c"], noise=noise, seed=seed),
+        times, _ring_record, label=label)[0]
+
+
+def _onset_settings(config):
+    if config.tiny:
+        return {"amplitudes": (1e-4,), "seeds": (1,), "periods": 3.0}
+    return {"amplitudes": (1e-9, 1e-6, None), "seeds": (1, 2), "periods": 7.0}
+
+
+def _onset_results(config):
+    from ringtheory.spectrum import predict_onset
+
+    h = paper_ring_h()
+    width = ONSET_WIDTH_OVER_H * h
+    s = _onset_settings(config)
+    amp4 = noise_for_onset(4.0, h, width)
+    spec = _ring_spectrum(h)
+    rows = []
+    for amp in s["amplitudes"]:
+        a = amp4 if amp is None else amp
+        pred = predict_onset(spec, a, width)
+        for seed in s["seeds"]:
+            recs = _noisy_ring_series(config, a, seed, s["periods"], h,
+                                      f"noisy ring {a:.2e} seed {seed}")
+            t_on = onset_time(recs, width)
+            rows.append({"amplitude": a, "seed": seed, "predicted_periods": pred.periods,
+                         "measured_periods": None if t_on is None else t_on / period(),
+                         "is_4_orbit_amplitude": amp is None})
+    return {"h": h, "width": width, "amp4": amp4, "rows": rows, "periods": s["periods"]}
+
+
+def claim_ring_onset(config):
+    """``ring_onset``: the noisy ring's instability sets in after ~4 rotation periods."""
+    res = _onset_results(config)
+    rows = res["rows"]
+    devs = [(r["measured_periods"] / r["predicted_periods"] - 1) if r["measured_periods"]
+            else math.inf for r in rows]
+    worst = max(abs(d) for d in devs)
+    four = [r for r in rows if r["is_4_orbit_amplitude"]]
+    measured4 = [r["measured_periods"] for r in four]
+    table = "; ".join(
+        f"noise {r['amplitude']:.3g} (seed {r['seed']}): measured "
+        + ("never" if r["measured_periods"] is None else f"{r['measured_periods']:.3f}")
+        + f", predicted {r['predicted_periods']:.3f} periods"
+        for r in rows)
+    # 10 %: the onset is a threshold crossing of a noisy, finite-n sum over modes
+    # (seed-to-seed scatter of a few %), of which the prediction gives the expectation
+    ok = worst <= 0.10 and 1e-13 <= res["amp4"] <= 1e-2
+    verdict = "confirmed" if ok else "not reproduced"
+    return Claim(
+        id="ring_onset",
+        claim="A single ring of ~200 particles at r = 0.9 (alpha=0.07, c=0.05) becomes unstable "
+              "after approximately four rotation periods",
+        paper_value="onset after ~4 rotation periods (ring broadened); noise level not stated",
+        toolkit_value=(f"noise amplitude {res['amp4']:.3g} (rms q and sigma) gives onset at "
+                       + ", ".join(f"{m:.2f}" for m in measured4 if m is not None)
+                       + " periods (predicted 4.00); measured/predicted within "
+                       f"{worst:.1%} over all amplitudes"),
+        verdict=verdict,
+        evidence=(f"Ring n=200, a=0.9, h = {res['h']:.5f} (epsilon = 4/9), eta^2 = 0.01 h^2, "
+                  f"white noise of rms `noise` in q_i and sigma_i (ringtheory.sph.ring), no "
+                  f"velocity noise. Onset = the rms radial width reaching {ONSET_WIDTH_OVER_H} h "
+                  f"= {res['width']:.3g}; prediction = ringtheory.spectrum.predict_onset (every "
+                  f"mode with its exact linear propagator, model 'full'). " + table
+                  + ". The onset time depends on the unstated noise only logarithmically "
+                  "(about one e-folding of the fastest mode, 0.2 periods, per factor e). Verdict "
+                  "rule: confirmed if every measured onset is within 10 % of its prediction and "
+                  "the noise that gives 4 periods is a plausible set-up noise (1e-13 .. 1e-2)."),
+        data=res,
+    )
+
+
+def claim_fig2(config):
+    """``fig2``: the noisy ring at 0.2, 4.1 and 5.8 rotation periods."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ringtheory.sph import eccentricities, ring, run
+
+    p = PAPER_RING
+    h = paper_ring_h()
+    width = ONSET_WIDTH_OVER_H * h
+    amp = noise_for_onset(4.0, h, width)
+    per = period()
+    fig_periods = FIG2_PERIODS if not config.tiny else (0.2, 1.0)
+    scene = ring(p["n"], p["radius"], h=h, alpha=p["alpha"], c=p["c"], noise=amp, seed=1)
+    records = checkpointed_series(config, f"fig2_noise{amp:.6e}_h{h:.8g}",
+                                  lambda: scene, [per * x for x in fig_periods], _ring_record,
+                                  label="Fig. 2 ring")[0]
+    # positions for the plot (cheap: the same run again, in memory)
+    states = []
+    state = scene
+    for x in fig_periods:
+        state = run(state, per * x, progress=False)
+        states.append((x, np.array(state.positions), float(np.sqrt(np.mean(
+            eccentricities(state) ** 2)))))
+    fig, axes = plt.subplots(2, len(fig_periods), figsize=(4 * len(fig_periods), 7.5))
+    for col, (x, pos, ecc) in enumerate(states):
+        ax = axes[0, col]
+        ax.plot(pos[:, 0], pos[:, 1], ".", ms=3)
+        ax.set_aspect("equal")
+        ax.set_xlim(-1.1, 1.1)
+        ax.set_ylim(-1.1, 1.1)
+        ax.set_title(f"{x:g} rotation periods")
+        ax2 = axes[1, col]
+        phi = np.arctan2(pos[:, 1], pos[:, 0])
+        ax2.plot(phi, np.hypot(pos[:, 0], pos[:, 1]) - p["radius"], ".", ms=3)
+        ax2.set_xlabel("azimuth")
+        ax2.set_ylabel("r - a")
+        ax2.set_title(f"rms width {records[col]['width']:.2e}, rms e {ecc:.2e}", fontsize=9)
+    fig.suptitle(f"Fig. 2: single ring, n=200, a=0.9, alpha=0.07, c=0.05, noise {amp:.2e}")
+    name = "fig2_ring.png"
+    fig.savefig(config.out / name, dpi=100, bbox_inches="tight")
+    plt.close(fig)
+    w = [r["width"] for r in records]
+    e = [r["ecc_rms"] for r in records]
+    if config.tiny:
+        verdict = "confirmed" if w[-1] > w[0] else "not reproduced"
+    else:
+        # the paper's sequence: intact at 0.2, broadened at ~4 (onset width reached near
+        # 4.1), broadened significantly at 5.8 with eccentric orbits.  The rms osculating
+        # eccentricity has a floor ~3e-4 from the leapfrog's shadow orbit ((Omega dt)^2),
+        # so "eccentric" is measured against the 0.2-period value.
+        verdict = ("confirmed" if (w[0] < width <= 2 * w[1] and w[2] >= 3 * w[1]
+                                   and e[2] >= 3 * e[0]) else "not reproduced")
+    return Claim(
+        id="fig2",
+        claim="Fig. 2: the ring at 0.2, 4.1 and 5.8 rotation periods: slight oscillation, "
+              "broadened, then broadened significantly with particles on eccentric orbits",
+        paper_value="snapshots at 0.2, 4.1, 5.8 rotation periods",
+        toolkit_value="rms width " + ", ".join(f"{x:.2e}" for x in w) + "; rms eccentricity "
+                      + ", ".join(f"{x:.2e}" for x in e) + " at " + ", ".join(
+                          f"{x:g}" for x in fig_periods) + " periods",
+        verdict=verdict,
+        evidence=(f"Noise {amp:.3g} (the amplitude whose predicted onset is 4 periods, see "
+                  f"ring_onset), seed 1, h = {h:.5f}. Onset width {width:.3g}. Verdict rule: "
+                  "confirmed if the ring is narrower than the onset width at 0.2 periods, at "
+                  "least half of it at 4.1, its width grows 3x or more from 4.1 to 5.8 periods "
+                  "and its rms eccentricity is 3x or more the 0.2-period value (the leapfrog's "
+                  "shadow-orbit floor, ~3e-4) at 5.8. The growth after 4.1 periods is "
+                  "non-linear and not fixed by the choice of noise."),
+        data={"width": w, "ecc_rms": e, "noise": amp},
+        figures=(name,),
+    )
