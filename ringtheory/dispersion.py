@@ -226,8 +226,9 @@ def error_crossing(ratio, level, branch, *, gPhi_max=1e3, n_grid=200):
     gPhi_max : float
         Upper end of the search (log grid from 1e-6).
     n_grid : int
-        Number of grid points (the crossing is then refined by 20 bisections in
-        log g Phi, i.e. to a relative precision of about 1e-7).
+        Number of grid points; the bracketing interval is then resampled on 129
+        points and log(error) interpolated linearly in log(g Phi) (relative
+        precision of the crossing ~1e-5 for a smooth error).
 
     Returns
     -------
@@ -249,9 +250,12 @@ def error_crossing(ratio, level, branch, *, gPhi_max=1e3, n_grid=200):
     j = above[0]
     if j == 0:
         return float(xs[0])
-    lo, hi = np.log(xs[j - 1]), np.log(xs[j])
-    for _ in range(20):
-        mid = 0.5 * (lo + hi)
-        e = first_order_error(np.exp(mid), ratio * np.exp(mid))[branch]
-        lo, hi = (mid, hi) if e <= level else (lo, mid)
-    return float(np.exp(0.5 * (lo + hi)))
+    # refine inside the bracket on a fine grid, then interpolate log(error) linearly in log(g Phi)
+    fine = np.geomspace(xs[j - 1], xs[j], 129)
+    ef = first_order_error(fine, ratio * fine)[:, branch]
+    m = int(np.nonzero(ef > level)[0][0])
+    if m == 0:
+        return float(fine[0])
+    a, b = np.log(ef[m - 1]), np.log(ef[m])
+    t = (np.log(level) - a) / (b - a)
+    return float(np.exp(np.log(fine[m - 1]) + t * (np.log(fine[m]) - np.log(fine[m - 1]))))

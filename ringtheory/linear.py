@@ -95,6 +95,13 @@ def _tsimp(expr):
     return sp.expand(sp.expand_complex(e.rewrite(sp.cos)))
 
 
+def _canonical_exp(expr):
+    """Merge exp() factors and simplify their (trigonometric) arguments, so equal kernels
+    are recognised as equal generators by cancel()."""
+    expr = sp.powsimp(expr, combine="exp")
+    return expr.replace(sp.exp, lambda a: sp.exp(sp.expand(sp.trigsimp(sp.expand(a)))))
+
+
 def _is_zero_trig(expr):
     """Exact zero test for trigonometric polynomials (exponential form cancels identically)."""
     return sp.expand(sp.expand(expr).rewrite(sp.exp)) == 0
@@ -298,7 +305,7 @@ def pair_force(model="full"):
     rho = eps_ * m / h**2
     F = (m / rho) * alpha * c * h * s / (r2 + eta**2) * grad
     F = F.subs(alpha, g * eps_ / (2 * c * h))             # g = 2 alpha c h / epsilon
-    return tuple(sp.simplify(sp.expand_trig(comp)) for comp in F)
+    return tuple(_canonical_exp(sp.factor_terms(sp.cancel(comp))) for comp in F)
 
 
 @functools.cache
@@ -377,7 +384,7 @@ def mode_sum_densities(model="full"):
            sdi: sp.I * omega * B, sdj: sp.I * omega * B * e}
     out = {"weight": w}
     for name, F in (("radial", Fr), ("tangential", Ft)):
-        ratio = sp.simplify(F.subs(sub, simultaneous=True) / w)
+        ratio = sp.cancel(_canonical_exp(F.subs(sub, simultaneous=True) / w))
         if ratio.has(h) or ratio.has(eta):
             raise ArithmeticError(f"{name} pair term does not carry the weight w: {ratio}")
         out[name + "_even"], out[name + "_odd"] = _even_odd_XY(_to_XY(ratio))
