@@ -68,9 +68,9 @@ def test_annulus_paper_case_counts_and_surface_density():
     counts = np.array(p["n_per_ring"])
     share = 22420 * sc.ring_radii / sc.ring_radii.sum()
     assert np.all(np.abs(counts - share) < 1)
-    # nu = alpha h c / 8 with the documented choice h = dr, alpha = 1
+    # nu = alpha h c / 8 with the documented choice h = 1.5 dr, alpha = 1
     np.testing.assert_allclose(sc.alpha * sc.h * sc.c / 8, 2.5e-4, rtol=1e-14)
-    assert sc.h == pytest.approx(0.1 / 21)
+    assert sc.h == pytest.approx(1.5 * 0.1 / 21)
     # binned Sigma on the ring cells equals eq. (1) at the cell centres (exactly:
     # each cell's area is 2 pi r_k dr), normalised to peak 1 like the spreading module
     r, S = sph.binned_surface_density(sc)
@@ -94,6 +94,67 @@ def test_small_annulus_mass_and_angular_momentum_in_a_run():
     st = sph.run(sc, 0.2, progress=False)
     assert sph.total_mass(st) == sph.total_mass(sc)
     np.testing.assert_allclose(sph.angular_momentum(st), sph.angular_momentum(sc), rtol=1e-13)
+
+
+def _azimuthal_viscous_force_ratio(sc):
+    """Per-ring mean SPH azimuthal viscous acceleration over the continuum
+    (1/(Sigma r^2)) d/dr(nu Sigma r^3 dOmega/dr) of a Keplerian disc, at t = 0."""
+    from ringtheory.sph.forces import sph_accelerations
+    from ringtheory.sph.neighbours import build_pairs
+
+    p = sc.params
+    pl = build_pairs(sc.positions, sc.support * sc.h, 0.0)
+    a, _ = sph_accelerations(sc.positions, sc.velocities, sc.masses, pl, **sc.physics(),
+                             gravity=False)
+    x = sc.positions
+    r = np.hypot(*x.T)
+    aphi = (x[:, 0] * a[:, 1] - x[:, 1] * a[:, 0]) / r
+    R = sc.ring_radii
+    nu, r0, l = p["nu"], p["r0"], p["l"]
+    # d/dr (Sigma r^{1/2}) analytically for the Gaussian
+    S = np.exp(-((R - r0) / l) ** 2)
+    dS = S * (0.5 * R ** -0.5 - 2 * (R - r0) / l ** 2 * R ** 0.5)
+    F = -1.5 * nu * dS / (S * R ** 2)
+    per_ring = np.array([aphi[sc.ring_index == k].mean() for k in range(len(R))])
+    mid = slice(len(R) // 2 - 5, len(R) // 2 + 6)          # the well-resolved centre
+    return per_ring[mid] / F[mid]
+
+
+@pytest.mark.parametrize("h_over_dr, lo, hi", [(1.0, 0.85, 0.92), (1.5, 0.96, 1.08)])
+def test_annulus_viscosity_against_continuum_torque(h_over_dr, lo, hi):
+    """The paper's nu = alpha h c / 8 is the continuum value; the discrete annulus
+    with h = dr carries only 0.87-0.90 of the continuum viscous torque (the
+    spacing is not << h), h = 1.5 dr (the default) 0.98-1.06.  Measured ranges
+    over the central rings; the bounds allow ~2 % either side."""
+    pytest.importorskip("ringtheory.spreading")
+    sc = sph.annulus(radial_velocity=False, h=h_over_dr * 0.1 / 21)
+    ratio = _azimuthal_viscous_force_ratio(sc)
+    assert lo < ratio.min() and ratio.max() < hi, ratio
+
+
+def test_square_lattice_viscosity_at_h_equal_spacing():
+    """nu = alpha h c / 8 (section 2) needs spacing << h: the shear flow
+    v_y = x^2 on a square lattice gives a_y = 2 nu_eff with nu_eff / nu =
+    0.80 at spacing h, 0.95 at 0.7 h and 0.99 at 0.1 h (eta^2 = 0.01 h^2
+    removes the last 1 %)."""
+    h = 1.0
+    out = {}
+    for dxl in (1.0, 0.1):
+        g = np.arange(-int(7 / dxl) * dxl, 7 + dxl / 2, dxl)
+        X, Y = np.meshgrid(g, g, indexing="ij")
+        pos = np.stack((X.ravel(), Y.ravel()), axis=1)
+        vel = np.stack((np.zeros(len(pos)), pos[:, 0] ** 2), axis=1)
+        k0 = np.argmin(np.hypot(*pos.T))
+        d = pos - pos[k0]
+        r2 = np.sum(d * d, axis=1)
+        sel = (r2 > 0) & (r2 < 36)
+        W = np.exp(-r2[sel]) / np.pi
+        vr = np.sum((vel[k0] - vel[sel]) * d[sel], axis=1)
+        a = np.sum(dxl ** 2 * h * (vr / (r2[sel] + 0.01))[:, None] * (-2 * d[sel]) * W[:, None],
+                   axis=0)
+        out[dxl] = a[1] / (2 * h / 8)
+    assert 0.78 < out[1.0] < 0.82, out
+    assert 0.985 < out[0.1] < 0.995, out
 
 
 def test_fourier_amplitudes_recover_a_planted_mode():

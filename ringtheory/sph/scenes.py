@@ -330,12 +330,18 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
     :mod:`ringtheory.spreading`.  Velocities are Keplerian plus Pringle's v_r
     (:func:`ringtheory.spreading.initial_radial_velocity`).
 
-    The choice of SPH parameters (not stated in the paper): ``h = dr`` (one
-    ring spacing, so neighbouring rings interact through ~e^{-1} of the
-    kernel), ``alpha = 1`` and then ``c = 8 nu / (alpha h)`` so that the
-    continuum viscosity is ``nu = alpha h c / 8`` (for the paper's case
-    c = 0.42).  Only the product ``alpha c h`` enters the force when there is
-    no pressure.
+    The choice of SPH parameters (not stated in the paper): ``h = 1.5 dr``,
+    ``alpha = 1`` and then ``c = 8 nu / (alpha h)`` so that the continuum
+    viscosity is ``nu = alpha h c / 8`` (paper case: h = 0.00714, c = 0.28).
+    Only the product ``alpha c h`` enters the force when there is no pressure.
+    Why 1.5 dr: the discrete SPH shear viscosity equals ``alpha h c / 8`` only
+    when the particle spacing is << h and h << l.  Measured on this annulus
+    at t = 0 (azimuthal viscous force per ring against the continuum
+    ``(1/(Sigma r^2)) d/dr(nu Sigma r^3 dOmega/dr)``, tests/test_sph_scenes.py):
+    h = dr gives 0.87-0.90 of it (spacing-limited, the same at 42 rings),
+    h = 1.5 dr gives 0.98-1.06, h = 2 dr 1.00-1.14 (smoothing over h/l).
+    1.5 dr is also the cheapest per orbit (the viscous step limit scales as
+    h^2 / nu).
 
     Parameters
     ----------
@@ -348,7 +354,7 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
         Kinematic viscosity (paper 2.5e-4).
     alpha : float > 0
     h : float, optional
-        Default ``dr``.
+        Default ``1.5 dr``.
     eta2 : float, optional
         Default ``0.01 h^2``.
     radial_velocity : bool
@@ -376,7 +382,7 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
     nu = V.positive_scalar(nu, "nu")
     alpha = V.positive_scalar(alpha, "alpha")
     dr = (r2 - r1) / n_rings
-    h = dr if h is None else V.positive_scalar(h, "h")
+    h = 1.5 * dr if h is None else V.positive_scalar(h, "h")
     eta2 = _eta2(eta2, h)
     c = 8.0 * nu / (alpha * h)
     radii = r1 + (np.arange(n_rings) + 0.5) * dr
