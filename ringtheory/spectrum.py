@@ -52,8 +52,6 @@ __all__ = [
 ]
 
 _MODELS = ("paper", "full")
-#: continuation steps in g used to order the matrix roots like dispersion_roots
-_CONTINUATION_STEPS = 48
 
 
 def _check_model(model):
@@ -177,10 +175,11 @@ class GrowthSpectrum:
 
 
 def _permutation_match(prev, new):
-    """Reorder ``new`` (K, 3) to be closest to ``prev`` (K, 3) (best of the 6 permutations)."""
+    """Reorder ``new`` (K, 3) to be closest to ``prev`` (K, 3) (best of the 6 permutations,
+    squared distances, as ``ringtheory.dispersion`` does)."""
     perms = np.array(list(itertools.permutations(range(3))))          # (6, 3)
     cand = new[:, perms]                                              # (K, 6, 3)
-    cost = np.abs(cand - prev[:, None, :]).sum(-1)                    # (K, 6)
+    cost = (np.abs(cand - prev[:, None, :]) ** 2).sum(-1)             # (K, 6)
     best = np.argmin(cost, axis=1)
     return cand[np.arange(new.shape[0]), best]
 
@@ -204,16 +203,30 @@ def _reduced(M):
 def _matrix_roots(k, n, h, g, eta2, model):
     """Eigen-frequencies omega = -i lambda of the reduced mode matrix, (K, 3), ordered.
 
-    Ordered like ``dispersion_roots``: each root is followed by continuation from
-    g = 0, where the roots are exactly (0, 1, -1).
+    Ordered like ``dispersion_roots``: each root is followed from g = 0, where the
+    roots are exactly (0, 1, -1), along s g for s from ~1e-3/|force terms| to 1 in
+    geometric steps (40 per decade, the schedule of ``ringtheory.dispersion``),
+    matching nearest roots at each step.  The mode matrix is affine in g (every
+    force term carries g), so M(s g) = M(0) + s [M(g) - M(0)]; this is checked at
+    s = 1/2.  Where two branches collide on the path, the labelling past the
+    collision is a convention (as for ``dispersion_roots``).
     """
     from ringtheory.linear import mode_matrix
 
     k = np.asarray(k)
+    M0 = _reduced(mode_matrix(k, n, h, 0.0, eta2=eta2, model=model))
+    M1 = _reduced(mode_matrix(k, n, h, g, eta2=eta2, model=model))
+    dM = M1 - M0
+    if g > 0:
+        Mh = _reduced(mode_matrix(k, n, h, 0.5 * g, eta2=eta2, model=model))
+        if not np.allclose(Mh, M0 + 0.5 * dM, rtol=1e-12, atol=1e-14 * max(1.0, np.abs(M1).max())):
+            raise RuntimeError("mode matrix is not affine in g; continuation schedule invalid")
     prev = np.broadcast_to(np.array([0.0, 1.0, -1.0], dtype=complex), k.shape + (3,)).copy()
-    for t in np.linspace(0.0, 1.0, _CONTINUATION_STEPS + 1)[1:] ** 2:
-        M = _reduced(mode_matrix(k, n, h, g * t, eta2=eta2, model=model))
-        om = -1j * np.linalg.eigvals(M)
+    size = float(np.abs(dM).max()) if dM.size else 0.0
+    s_min = min(1.0, 1e-3 / max(size, 1e-300))
+    steps = max(2, int(np.ceil(40 * np.log10(1.0 / s_min))) + 1) if s_min < 1 else 1
+    for t in np.geomspace(s_min, 1.0, steps):
+        om = -1j * np.linalg.eigvals(M0 + t * dM)
         prev = _permutation_match(prev, om)
     return prev
 

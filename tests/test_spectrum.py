@@ -352,3 +352,24 @@ def test_exact_branches_one_grows_two_decay(model, hr):
     assert np.all(rates[:, 0] > 0)
     assert np.all(rates[:, 1:] < 0)
     np.testing.assert_array_equal(s.growth_rate[1:], rates[:, 0])
+
+
+@pytest.mark.parametrize("alpha,c", [(0.07, 0.05), (1.0, 1.0), (5.0, 3.0)])
+def test_continuation_order_equals_dispersion_roots_order(alpha, c):
+    # the full model's roots are ordered by continuation from g = 0; applied to the
+    # paper's mode matrix it must reproduce dispersion_roots' order [gamma, 1+gamma, -1+gamma]
+    # element by element, also at large g where the roots move far from (0, 1, -1)
+    disp = _need_dispersion()
+    n, h = 60, 0.9 * (2 * np.pi / 60) * RADIUS
+    ru = S.ring_units(n, RADIUS, h, alpha, c, 0.0)
+    k = np.arange(n // 2 + 1)
+    phi, psi = L.lattice_sums(k, n, ru["h"])
+    ref = disp.dispersion_roots(ru["g"], phi, psi)
+    got = S._matrix_roots(k, n, ru["h"], ru["g"], 0.0, "paper")
+    # past a collision of the omega ~ +-1 branches (at k = n/2, Psi = 0, they meet on the
+    # imaginary axis and stay there) which one is called "+1" is a convention: compare sets
+    collided = np.all(np.abs(ref[:, 1:].real) < 1e-9, axis=1)
+    np.testing.assert_allclose(got[~collided], ref[~collided], atol=1e-9)
+    np.testing.assert_allclose(np.sort_complex(got[collided]), np.sort_complex(ref[collided]), atol=1e-9)
+    if alpha < 0.1:
+        assert not collided.any()     # the paper's parameters are far from any collision
