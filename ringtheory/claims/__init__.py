@@ -198,7 +198,9 @@ class LedgerConfig:
 
 #: (claim id, module under ringtheory.claims, function name), in the paper's order
 REGISTRY = (
+    ("greens_function_solution", "theory", "claim_greens_function"),
     ("eq2", "theory", "claim_eq2"),
+    ("pringle_vr", "theory", "claim_pringle_vr"),
     ("eq5", "theory", "claim_eq5"),
     ("eq6", "theory", "claim_eq6"),
     ("eq7", "theory", "claim_eq7"),
@@ -208,6 +210,8 @@ REGISTRY = (
     ("eq13", "theory", "claim_eq13"),
     ("eq14", "theory", "claim_eq14"),
     ("eq15", "theory", "claim_eq15"),
+    ("eq15_full", "theory", "claim_eq15_full"),
+    ("k0_force", "theory", "claim_k0_force"),
     ("eq16", "theory", "claim_eq16"),
     ("eq17", "theory", "claim_eq17"),
     ("eq18", "theory", "claim_eq18"),
@@ -218,6 +222,7 @@ REGISTRY = (
     ("epsilon_4_9", "theory", "claim_epsilon"),
     ("short_wavelength_fastest", "theory", "claim_short_wavelength"),
     ("A4", "theory", "claim_A4"),
+    ("A4_reduction", "theory", "claim_A4_reduction"),
     ("tau_nu", "numbers", "claim_tau_nu"),
     ("period_5.4", "numbers", "claim_period"),
     ("ring_growth_sph", "ring", "claim_ring_growth"),

@@ -19,7 +19,8 @@ from ringtheory.claims import Claim, claim_from_check
 __all__ = ["PROVIDER_OF", "provider_checks", "checks_for", "equation_claim"] + [
     f"claim_eq{n}" for n in (2, 5, 6, 7, 8, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20)
 ] + ["claim_A4", "claim_stability_minus", "claim_stability_plus", "claim_epsilon",
-     "claim_short_wavelength"]
+     "claim_short_wavelength", "claim_A4_reduction", "claim_eq15_full", "claim_k0_force",
+     "claim_greens_function", "claim_pringle_vr"]
 
 #: equation id -> theory module whose equation_checks() covers it (INTERFACES.md)
 PROVIDER_OF = {
@@ -33,6 +34,11 @@ PROVIDER_OF = {
     "stability_2Phi_plus_Psi": "ringtheory.lattice",
     "epsilon_4_9": "ringtheory.lattice",
     "short_wavelength_fastest": "ringtheory.lattice",
+    "A4_reduction": "ringtheory.linear",
+    "eq15_full": "ringtheory.linear",
+    "k0_force": "ringtheory.linear",
+    "greens_function_solution": "ringtheory.spreading",
+    "pringle_vr": "ringtheory.spreading",
 }
 
 #: the statement each equation makes, for the ledger
@@ -58,6 +64,15 @@ STATEMENTS = {
     "stability_2Phi_plus_Psi": "2 Phi + Psi >= 0 for all k: the omega = -1 + gamma mode is stable",
     "epsilon_4_9": "In the models run, epsilon ~ 4/9",
     "short_wavelength_fastest": "Instabilities with wavelength about a particle spacing grow fastest",
+    "A4_reduction": "Since 0 < zeta << 1 the first term of (A4) can be neglected: "
+                    "s ~ (sigma_j' - sigma_i') sin zeta",
+    "eq15_full": "(15) is the dispersion relation of the SPH ring (with the first term of (A4) "
+                 "kept)",
+    "k0_force": "If k = 0 both Psi and Phi vanish, thus F_r = F_phi = 0",
+    "greens_function_solution": "The Green's-function integral is the solution for the "
+                                "initial annulus (1) with constant nu",
+    "pringle_vr": "Initial radial velocity v_r = -3/(Sigma R^1/2) d/dR[nu Sigma R^1/2] "
+                  "(Pringle 1981)",
 }
 
 _RANK = {"confirmed": 0, "corrected": 1, "not reproduced": 2}
@@ -70,15 +85,28 @@ def provider_checks(module_name):
     return tuple(module.equation_checks())
 
 
+#: provider check ids that also cover a ledger id they do not start with
+ALIASES = {"eq8": ("eq7_8",), "eq7": ("eq7_8",)}
+
+#: ledger ids that must match the provider's id exactly (their longer relatives are
+#: separate ledger entries)
+EXACT = {"A4", "eq15"}
+
+
 def checks_for(eq_id, module_name=None):
     """Every check of the provider whose id is ``eq_id`` or starts with it.
 
     ``eq1`` does not match ``eq15``: after the equation id the next character
-    must not be a digit.
+    must not be a digit.  ``eq8`` also takes the ``eq7_8...`` checks
+    (:data:`ALIASES`); the ids in :data:`EXACT` take only their own check.
     """
     module_name = module_name or PROVIDER_OF[eq_id]
+    if eq_id in EXACT:
+        return [c for c in provider_checks(module_name) if str(c.id) == eq_id]
     pattern = re.compile(rf"^{re.escape(eq_id)}(?!\d)", re.IGNORECASE)
-    return [c for c in provider_checks(module_name) if pattern.match(str(c.id))]
+    alias = ALIASES.get(eq_id, ())
+    return [c for c in provider_checks(module_name)
+            if pattern.match(str(c.id)) or (alias and str(c.id).startswith(alias))]
 
 
 def equation_claim(eq_id):
@@ -141,3 +169,8 @@ claim_stability_minus = _make("stability_2Phi_minus_Psi")
 claim_stability_plus = _make("stability_2Phi_plus_Psi")
 claim_epsilon = _make("epsilon_4_9")
 claim_short_wavelength = _make("short_wavelength_fastest")
+claim_A4_reduction = _make("A4_reduction")
+claim_eq15_full = _make("eq15_full")
+claim_k0_force = _make("k0_force")
+claim_greens_function = _make("greens_function_solution")
+claim_pringle_vr = _make("pringle_vr")
