@@ -886,9 +886,9 @@ def equation_checks():
     for eid, w0 in (("eq16", 1), ("eq17", -1), ("eq18", 0)):
         ok = sp.expand(gam1[w0][0] - gp_[w0]) == 0
         out.append(Check(eid, f"first-order root near omega = {w0}", f"gamma = {gp_[w0]}",
-                         f"gamma = {gam1[w0][0]}  (+ {gam2[w0][1]} at second order)",
+                         f"gamma = {gam1[w0][0]}  + ({gam2[w0][1]}) at second order",
                          "confirmed" if ok else "differs",
-                         f"full linearisation: gamma = {gam_full[w0][0]} + {gam_full[w0][1]}"))
+                         f"full linearisation: gamma = {gam_full[w0][0]} + ({gam_full[w0][1]})"))
     stab = stability_conditions()
     stab_full = stability_conditions("full")
     ok = (sp.simplify(stab[1] + g * (2 * Phi - Psi)) == 0 and sp.simplify(stab[-1] + g * (2 * Phi + Psi)) == 0
@@ -933,6 +933,24 @@ def equation_checks():
                      "eigenvalues of the mode matrix for the representative ring; the first-order growth "
                      "3 g Phi is the same in both models, the difference is O(g^2) for small g",
                      data={"relative_difference": float(rel)}))
+
+    ks = np.arange(1, n_ // 2 + 1)
+    damp = {}
+    for model in MODELS:
+        lam = np.linalg.eigvals(mode_matrix(ks, n_, h_, g_, 0.0, model))
+        near_plus1 = np.abs(lam.imag - 1) < 0.5          # the omega ~ 1 + gamma branch (lambda = i omega)
+        damp[model] = np.nanmax(np.where(near_plus1, -lam.real, np.nan), axis=-1)
+    ratio_k = damp["full"] / damp["paper"]
+    out.append(Check("epicyclic_damping", "damping of the omega ~ 1 + gamma branch, paper vs full force",
+                     "gamma = i g (2 Phi - Psi)   (16)",
+                     f"full: gamma = {gam_full[1][0]}; representative ring: full/paper damping rate "
+                     f"{ratio_k[0]:.4f} at k = 1, {ratio_k[9]:.4f} at k = 10, {ratio_k[-1]:.6f} at k = {ks[-1]}",
+                     "differs",
+                     "the dropped (A4) term changes the first-order damping of the epicyclic branches from "
+                     "2 Phi -+ Psi to 2 Phi + Phi_q/2 -+ 2 Psi; for long waves (k << 1/h) the two differ by a "
+                     "factor ~2 (eigenvalues of the mode matrix). The unstable branch (18) is unaffected "
+                     "at first order",
+                     data={"ratio_k1": float(ratio_k[0]), "ratio_kmax": float(ratio_k[-1])}))
 
     visc = continuum_viscosity(True)
     sy = visc["symbols"]

@@ -262,6 +262,18 @@ def test_equation_checks_cover_the_required_ids(checks):
     assert verdicts["A4_reduction"] == "differs"
     assert verdicts["k0_force"] == "differs"
     assert verdicts["eq15_full"] == "differs"
+    assert verdicts["epicyclic_damping"] == "differs"
+
+
+def test_epicyclic_damping_ratio_matches_first_order_formulas(checks):
+    """The full/paper damping ratio at k = 1 from the eigenvalues equals the first-order formulas."""
+    c = next(c for c in checks if c.id == "epicyclic_damping")
+    ring = L.representative_ring()
+    Phi, Psi, Phiq = ring_sums(1, ring["n"], ring["h"])
+    predicted = (2 * Phi + Phiq / 2 - 2 * Psi) / (2 * Phi - Psi)
+    # g Phi ~ 1e-7 at k = 1: second-order corrections are ~1e-7 relative
+    assert c.data["ratio_k1"] == pytest.approx(predicted, rel=1e-5)
+    assert abs(c.data["ratio_k1"] - 1) > 0.1           # a factor, not a rounding difference
 
 
 def test_k0_check_uses_the_independent_sum(checks):
