@@ -216,14 +216,19 @@ def initial_radial_velocity(r, *, nu, r0, l):
 # the Green's-function solution: shared geometry of the integrand
 # --------------------------------------------------------------------------
 #: e-folds below the integrand's maximum at which the fast quadrature stops:
-#: what is dropped is < exp(-50) ~ 2e-22 of the peak times a few widths, far
-#: below the 1e-12 target (the slow factors r'^(3/2) g(x) vary by O(1) only).
-_FAST_EFOLDS = 50.0
-#: composite Gauss-Legendre rule of the fast path: panels x nodes per panel.
-#: 4 x 20 = 80 nodes resolve a Gaussian over +-7 widths, or 50 e-folds of an
-#: exponential edge, to ~1e-16 (measured against mpmath in the tests).
-_FAST_PANELS = 4
-_FAST_NODES = 20
+#: what is dropped is < e^-36 ~ 2e-16 of the peak times the decay length,
+#: i.e. < ~2e-16 of the integral (the slow factors r'^(3/2) g(x) vary by O(1)
+#: only).  A narrower support needs fewer nodes: measured, 36 e-folds with
+#: 3 x 16 nodes beat 50 e-folds with 4 x 20.
+_FAST_EFOLDS = 36.0
+#: composite Gauss-Legendre rule of the fast path: panels x nodes per panel,
+#: for the plain branch (offsets from the peak) and the u-substituted branch
+#: near r' = 0.  Chosen by measurement against an 8 x 40 rule on 20000
+#: points over five parameter sets: 3 x 16 / 4 x 16 reach the ~1e-13 floor
+#: of log-space rounding, 2 x 16 / 3 x 16 do not (6e-11).
+_FAST_PANELS = 3
+_FAST_PANELS_U = 4
+_FAST_NODES = 16
 _GAMMA_5_4 = math.gamma(1.25)
 #: the fast path integrates in u = r'^(1/2) (which makes r'^(3/2) dr'
 #: polynomial; r'^(1/4) for the r'^(3/4) of (2)) only where the integrand at
@@ -370,6 +375,29 @@ def _log_bessel_ratio(logx):
     return out
 
 
+def _log_node_sum(r, logs, tau, rp, logjac, cm, w, W, kind):
+    """``log sum_i W_i f(r'_i)`` for one quadrature branch: rows are points,
+    columns nodes; ``f`` is the integrand divided by ``exp(Emax)``."""
+    with np.errstate(invalid="ignore"):           # 0 * inf where tau == 0
+        dE = -(tau / w[:, None]) * ((tau + 2.0 * cm[:, None]) / w[:, None])
+    dE = np.where(tau == 0, 0.0, dE)
+    logrp = np.log(rp)
+    if kind == "greens":
+        # r'^{5/4} r^{-1/4} I_{1/4}(x) e^{-x} = r'^{3/2} (s^2)^{-1/4} g(x),
+        # x = 2 r r'/s^2
+        logx = math.log(2.0) + (np.log(r) - 2 * logs)[:, None] + logrp
+        lf = 1.5 * logrp + _log_bessel_ratio(logx.ravel()).reshape(logx.shape)
+    else:
+        lf = 0.75 * logrp
+    lf += dE
+    lf += logjac
+    top = np.max(lf, axis=1)
+    safe = np.isfinite(top)
+    shift = np.where(safe, top, 0.0)
+    total = np.sum(W[None, :] * np.exp(lf - shift[:, None]), axis=1)
+    return np.where(safe, shift + np.log(total), -np.inf)
+
+
 def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     """Green's-function solution (``kind="greens"``) or the small-t form (2)
     (``kind="small_t"``) at t > 0, for 1-D arrays r, t of the same length.
@@ -385,49 +413,42 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     """
     s = math.sqrt(12.0 * nu) * np.sqrt(t)
     c, cm, w, Emax, lo, hi = _window_geometry(r, s, r0, l, r1, r2, _FAST_EFOLDS)
-    X, W = _gauss_legendre(_FAST_PANELS, _FAST_NODES)
-    # offsets tau = r' - c keep r' - c exact for the narrow small-t kernel;
-    # near r' = 0 the factor r'^(3/2) (r'^(3/4) for (2)) is not polynomial:
-    # there integrate in u = r'^(1/p), p = 2 (4), which makes it so.
     a, b = np.maximum(c + lo, r1), np.minimum(c + hi, r2)   # clamp the rounding
-    # the substitution only where the integrand near r' = a ~ 0 matters
-    # (> e^_U_SWITCH of the peak); elsewhere it would squeeze the Gaussian
     tiny = ~(w > 1e-300)                 # kernel below float range: limit below
-    wsafe = np.where(tiny, 1.0, w)
+    w = np.where(tiny, 1.0, w)
+    logs = np.log(s)
+    # near r' = 0 the factor r'^(3/2) (r'^(3/4) for (2)) is not polynomial:
+    # there integrate in u = r'^(1/p), p = 2 (4), which makes it so; only
+    # where the integrand at r' = a ~ 0 matters (> e^_U_SWITCH of the peak),
+    # elsewhere the map would squeeze the Gaussian
     with np.errstate(invalid="ignore"):
-        dE_a = -(lo / wsafe) * ((lo + 2.0 * cm) / wsafe)
-    use_u = ((a < (b - a)) & ~(dE_a < _U_SWITCH))[:, None]
-    p = 2 if kind == "greens" else 4
-    ua, ub = a ** (1.0 / p), b ** (1.0 / p)
-    u = ua[:, None] + (ub - ua)[:, None] * X[None, :]
-    up = u * u if p == 2 else (u * u) * (u * u)
-    tau = np.where(use_u, up - c[:, None], lo[:, None] + (hi - lo)[:, None] * X[None, :])
-    rp = np.where(use_u, up, c[:, None] + tau)
-    with np.errstate(divide="ignore"):
-        logjac = np.where(use_u, math.log(p) + (p - 1) * np.log(u) + np.log(ub - ua)[:, None],
-                          np.log(hi - lo)[:, None])
-        wcol = wsafe[:, None]
-        with np.errstate(invalid="ignore"):       # 0 * inf where tau == 0
-            dE = -(tau / wcol) * ((tau + 2.0 * cm[:, None]) / wcol)
-        dE = np.where(tau == 0, 0.0, dE)
-        logrp = np.log(rp)
-        logs = np.log(s)
-        if kind == "greens":
-            # r'^{5/4} r^{-1/4} I_{1/4}(x) e^{-x} = r'^{3/2} (s^2)^{-1/4} g(x),
-            # x = 2 r r'/s^2; prefactor 1/(6 nu t) = 2/s^2
-            logx = math.log(2.0) + (np.log(r) - 2 * logs)[:, None] + logrp
-            lf = 1.5 * logrp + _log_bessel_ratio(logx.ravel()).reshape(logx.shape)
-            logpre = math.log(2.0) - 2.5 * logs
-        else:
-            lf = 0.75 * logrp
-            logpre = -0.75 * np.log(r) - 0.5 * math.log(math.pi) - logs
-        lf = lf + dE + logjac
-        top = np.max(lf, axis=1)
-        safe = np.isfinite(top)
-        shift = np.where(safe, top, 0.0)
-        total = np.sum(W[None, :] * np.exp(lf - shift[:, None]), axis=1)
-        out = np.exp(logpre + Emax + shift + np.log(total))
-    out = np.where(safe, out, 0.0)
+        dE_a = -(lo / w) * ((lo + 2.0 * cm) / w)
+    use_u = (a < (b - a)) & ~(dE_a < _U_SWITCH)
+    logI = np.empty(r.shape)
+    # linear branch: offsets tau = r' - c keep r' - c exact for the narrow
+    # small-t kernel
+    j = np.flatnonzero(~use_u)
+    if j.size:
+        X, W = _gauss_legendre(_FAST_PANELS, _FAST_NODES)
+        tau = lo[j, None] + (hi - lo)[j, None] * X[None, :]
+        rp = c[j, None] + tau
+        logjac = np.log(hi - lo)[j, None]
+        logI[j] = _log_node_sum(r[j], logs[j], tau, rp, logjac, cm[j], w[j], W, kind)
+    j = np.flatnonzero(use_u)
+    if j.size:
+        X, W = _gauss_legendre(_FAST_PANELS_U, _FAST_NODES)
+        p = 2 if kind == "greens" else 4
+        ua, ub = a[j] ** (1.0 / p), b[j] ** (1.0 / p)
+        u = ua[:, None] + (ub - ua)[:, None] * X[None, :]
+        rp = u * u if p == 2 else (u * u) * (u * u)
+        tau = rp - c[j, None]
+        logjac = math.log(p) + (p - 1) * np.log(u) + np.log(ub - ua)[:, None]
+        logI[j] = _log_node_sum(r[j], logs[j], tau, rp, logjac, cm[j], w[j], W, kind)
+    if kind == "greens":
+        logpre = math.log(2.0) - 2.5 * logs              # 2/s^2 * (s^2)^(-1/4)
+    else:
+        logpre = -0.75 * np.log(r) - 0.5 * math.log(math.pi) - logs
+    out = np.exp(logpre + Emax + logI)
     # kernel narrower than the float range: the t -> 0+ limit
     if np.any(tiny):
         inside = (r > r1) & (r < r2)

@@ -435,8 +435,13 @@ def test_adaptive_quad_misses_the_narrow_kernel_without_break_points():
     val, est = si.quad(f, P["r1"], P["r2"])
     want = surface_density(r, t, **P) / math.exp(math.log(2) - 1.25 * math.log(s2))
     assert abs(val - want) > 1e3 * est
-    # the method="quad" baseline is told where the peak is and is fine
-    assert abs(surface_density(r, t, method="quad", **P) / surface_density(r, t, **P) - 1) < 1e-11
+    # the method="quad" baseline is told where the peak is and gets it, but
+    # with a kernel 2e-6 of the window its adaptive rule stops at ~3e-11
+    # (measured against mpmath), while the fast path stays at ~2e-14
+    ref, _ = _mp_value(r, t, P, 20)
+    q = surface_density(r, t, method="quad", **P)
+    assert 1e-13 < abs(q / ref - 1) < 1e-9
+    assert abs(surface_density(r, t, **P) / ref - 1) < 1e-12
 
 
 # ---------------------------------------------------------------- bad input
