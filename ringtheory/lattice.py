@@ -71,8 +71,8 @@ __all__ = [
     "equation_checks",
 ]
 
-#: number of k values per block in :func:`lattice_sums` (memory ~ block * n)
-_BLOCK = 2048
+#: (k, neighbour) pairs per block in :func:`lattice_sums` (~32 MB per float array)
+_BLOCK_ELEMENTS = 4_000_000
 
 
 def _ring_args(n, h):
@@ -140,12 +140,13 @@ def lattice_sums(k, n, h, eta2=0.0):
     uniq, inverse = np.unique(kk, return_inverse=True)
     phi_u = np.empty(uniq.shape)
     psi_u = np.empty(uniq.shape)
-    for start in range(0, uniq.size, _BLOCK):
-        ks = uniq[start:start + _BLOCK]
+    block = max(1, _BLOCK_ELEMENTS // max(j.size, 1))
+    for start in range(0, uniq.size, block):
+        ks = uniq[start:start + block]
         m = np.mod(ks[:, None] * j[None, :], n)  # exact integer k j mod n
         s = np.sin(np.pi * m / n)
-        phi_u[start:start + _BLOCK] = (2.0 * s**2) @ w_phi
-        psi_u[start:start + _BLOCK] = np.sin(2.0 * np.pi * m / n) @ w_psi
+        phi_u[start:start + block] = (2.0 * s**2) @ w_phi
+        psi_u[start:start + block] = np.sin(2.0 * np.pi * m / n) @ w_psi
     phi = phi_u[inverse].reshape(k.shape)
     psi = psi_u[inverse].reshape(k.shape)
     return phi[()], psi[()]
