@@ -24,6 +24,9 @@ What this module derives (and :func:`equation_checks` reports):
 * an exact closed form in modified Bessel functions (aliasing sum, Poisson),
   whose :math:`p = 0` term is the continuum limit :math:`n\to\infty`
   (:func:`lattice_sums_bessel`);
+* the infinite straight lattice (:math:`h \ll 1`, discrete; Poisson sum over
+  aliases, :func:`lattice_sums_line`), accurate to :math:`O(h^2)` at any
+  :math:`h/\Delta\Theta`;
 * the local (straight-line, :math:`h \ll 1`) continuum limit
   :math:`\Phi \approx (1-e^{-(hk)^2/4})/(\sqrt\pi h\Delta\Theta)` and its
   long-wavelength form :math:`\Phi \approx k^2 h/(4\sqrt\pi\Delta\Theta)`
@@ -41,7 +44,6 @@ import math
 import numpy as np
 
 from ringtheory._validation import (
-    as_finite,
     as_integer,
     as_positive,
     integer_scalar,
