@@ -915,9 +915,9 @@ def equation_checks():
 
     # --- tau_nu, and the A4 term in the spectrum
     checks.append(_tau_nu_check())
-    a4 = _a4_spectrum_check()
-    if a4 is not None:
-        checks.append(a4)
+    for extra in (_a4_spectrum_check(), _gamma_small_check()):
+        if extra is not None:
+            checks.append(extra)
 
     # --- short wavelengths grow fastest
     n4 = 200
@@ -990,6 +990,36 @@ def _exact_root_signs():
     except ImportError:
         return None
     return worst
+
+
+def _gamma_small_check():
+    """The consistency condition after (20), |gamma| << 1, on the exact spectrum (or None)."""
+    try:
+        from ringtheory.spectrum import first_order_growth, growth_rates
+        n, radius, alpha, c = 200, 0.9, 0.07, 0.05
+        h = h_for_epsilon(n, 4 / 9) * radius
+        sp_ = growth_rates(n, radius, h, alpha, c, model="paper")
+        fo = first_order_growth(sp_)
+    except ImportError:
+        return None
+    dth = 2 * np.pi / n
+    printed_value = alpha * c / (4 / 9 * math.sqrt(math.pi) * dth)
+    kf = sp_.fastest_k
+    gam = float(-sp_.omega[kf, 0].imag)
+    err = float(fo[kf] / sp_.growth_rate[kf] - 1)
+    return _check(
+        id="gamma_small", title="consistency condition |gamma| << 1 after (20)",
+        printed="alpha c / (epsilon sqrt(pi) dTheta) << 1",
+        derived=f"with the printed inputs alpha c/(eps sqrt(pi) dTheta) = {printed_value:.3f}; but at "
+                f"the fastest mode of the paper's ring (h = {h / radius / dth:.2f} dTheta, k = {kf}, "
+                f"hk = {kf * h / radius:.2f}) the exact |Im gamma| = {gam:.3f}, and (18) is off by "
+                f"{err:+.1%}",
+        verdict="differs",
+        note="|gamma| from (20) is 6 (3/2 once (19) is corrected) (hk)^2 alpha c/(eps sqrt(pi) "
+             "dTheta); the printed condition drops both the numerical factor and the (hk)^2. The "
+             "fastest modes have hk > 2, where gamma is not small and the first-order root (18) "
+             "overestimates the growth.",
+        data={"printed_condition": printed_value, "gamma_fastest": gam, "first_order_error": err})
 
 
 def _a4_spectrum_check():

@@ -292,6 +292,8 @@ def test_equation_checks():
     assert checks["stability_2Phi_minus_Psi"].verdict == "confirmed"
     assert checks["stability_2Phi_plus_Psi"].verdict == "confirmed"
     assert abs(checks["epsilon_4_9"].data["h_over_dtheta"] - 0.784) < 0.01
+    if "gamma_small" in checks:      # present when ringtheory.dispersion (issue 2) is importable
+        assert checks["gamma_small"].data["gamma_fastest"] > 0.1
     # the paper's ring is outside the continuum regime; the straight discrete lattice is not
     assert checks["continuum_limits"].data["continuum"] > 0.1
     assert checks["continuum_limits"].data["line"] < 1e-3
