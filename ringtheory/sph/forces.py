@@ -67,16 +67,26 @@ def central_gravity(positions, softening=0.0):
     return np.stack((f * x, f * y), axis=1)
 
 
-def _pair_geometry(positions, pairs, cutoff):
-    """Pairs now closer than ``cutoff``: (i, j, dx, dy, r2)."""
+def _pair_geometry(positions, pairs, cutoff, h):
+    """Per-pair (i, j, dx, dy, r2, e) over the candidate list, with
+    ``e = exp(-r2/h^2)`` inside the cut-off and exactly 0 outside.
+
+    Pairs beyond the cut are kept with zero weight rather than compressed
+    away: a boolean compress of five pair arrays costs more than the
+    arithmetic on the ~30 % extra pairs that the skin brings.
+    """
     i, j = pairs.i, pairs.j
-    dx = positions[i, 0] - positions[j, 0]
-    dy = positions[i, 1] - positions[j, 1]
-    r2 = dx * dx + dy * dy
-    keep = r2 < cutoff * cutoff
-    if not keep.all():
-        i, j, dx, dy, r2 = i[keep], j[keep], dx[keep], dy[keep], r2[keep]
-    return i, j, dx, dy, r2
+    xs = np.ascontiguousarray(positions[:, 0])
+    ys = np.ascontiguousarray(positions[:, 1])
+    dx = np.take(xs, i)
+    dx -= np.take(xs, j)
+    dy = np.take(ys, i)
+    dy -= np.take(ys, j)
+    r2 = dx * dx
+    r2 += dy * dy
+    e = np.exp(r2 * (-1.0 / (h * h)))
+    e *= r2 < cutoff * cutoff
+    return i, j, dx, dy, r2, e
 
 
 def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT):
@@ -97,8 +107,8 @@ def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT):
     (n,) array
         For an equal-mass ring, ``rho h^2 / m`` is the paper's epsilon.
     """
-    i, j, _, _, r2 = _pair_geometry(positions, pairs, support * h)
-    return _density(masses, i, j, np.exp(r2 * (-1.0 / (h * h))), h)
+    i, j, _, _, _, e = _pair_geometry(positions, pairs, support * h, h)
+    return _density(masses, i, j, e, h)
 
 
 def _scatter(idx, weights, n):
@@ -149,24 +159,39 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
         Summation density.
     """
     n = len(masses)
-    i, j, dx, dy, r2 = _pair_geometry(positions, pairs, support * h)
-    e = np.exp(r2 * (-1.0 / (h * h)))
+    i, j, dx, dy, r2, e = _pair_geometry(positions, pairs, support * h, h)
     rho = _density(masses, i, j, e, h)
-    # -2/h^2 W_ij: grad_i W_ij = gw * r_ij
-    gw = e * (-2.0 / (math.pi * h ** 4))
     f = np.zeros_like(r2)
     if alpha != 0.0 or beta != 0.0:
-        vr = (velocities[i, 0] - velocities[j, 0]) * dx + (velocities[i, 1] - velocities[j, 1]) * dy
-        mu = vr * h / (r2 + eta2)
+        vx = np.ascontiguousarray(velocities[:, 0])
+        vy = np.ascontiguousarray(velocities[:, 1])
+        mu = np.take(vx, i)
+        mu -= np.take(vx, j)
+        mu *= dx
+        t = np.take(vy, i)
+        t -= np.take(vy, j)
+        t *= dy
+        mu += t                                   # v_ij . r_ij
+        r2 += eta2
+        mu *= h
+        mu /= r2                                  # mu_ij = h v.r / (r^2 + eta^2)
         if switch:
-            mu = np.minimum(mu, 0.0)
-        coeff = alpha * c
+            np.minimum(mu, 0.0, out=mu)
         if beta != 0.0:
-            coeff = coeff + beta * np.abs(mu)
-        f = coeff * mu * (2.0 / (rho[i] + rho[j]))
+            coeff = alpha * c + beta * np.abs(mu)
+            mu *= coeff
+        else:
+            mu *= alpha * c
+        rbar = np.take(rho, i)
+        rbar += np.take(rho, j)                   # 2 rho_bar
+        mu /= rbar
+        mu *= 2.0
+        f = mu
     if pressure:
-        f = f - (c * c) * (1.0 / rho[i] + 1.0 / rho[j])
-    f *= gw
+        f -= (c * c) * (1.0 / np.take(rho, i) + 1.0 / np.take(rho, j))
+    # grad_i W_ij = (-2/h^2) W_ij r_ij = gw r_ij
+    e *= -2.0 / (math.pi * h ** 4)
+    f *= e
     # pair term: a_i += m_j f r_ij, a_j -= m_i f r_ij
     fi = masses[j] * f
     fj = masses[i] * f

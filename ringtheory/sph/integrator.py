@@ -49,7 +49,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import _validation as V
-from .forces import _scatter, sph_accelerations
+from .forces import _pair_geometry, _scatter, sph_accelerations
 from .neighbours import PairList, build_pairs
 from .scenes import Scene
 
@@ -181,13 +181,7 @@ def _viscous_jacobian(state):
     """
     sc = state.scene
     x, m, rho = state.positions, state.masses, state.density
-    pl = state.pairs
-    i, j = pl.i, pl.j
-    dx = x[i, 0] - x[j, 0]
-    dy = x[i, 1] - x[j, 1]
-    r2 = dx * dx + dy * dy
-    keep = r2 < (sc.support * sc.h) ** 2
-    i, j, dx, dy, r2 = i[keep], j[keep], dx[keep], dy[keep], r2[keep]
+    i, j, dx, dy, r2, e = _pair_geometry(x, state.pairs, sc.support * sc.h, sc.h)
     h = sc.h
     coeff = sc.alpha * sc.c
     if sc.beta:
@@ -195,7 +189,7 @@ def _viscous_jacobian(state):
         mu = h * ((v[i, 0] - v[j, 0]) * dx + (v[i, 1] - v[j, 1]) * dy) / (r2 + sc.eta2)
         coeff = coeff + 2.0 * sc.beta * np.abs(mu)
     fprime = (coeff * h / (r2 + sc.eta2) * (2.0 / (rho[i] + rho[j]))
-              * np.exp(-r2 / h ** 2) * (-2.0 / (math.pi * h ** 4)))
+              * e * (-2.0 / (math.pi * h ** 4)))
     n = len(m)
     fx_i, fy_i = m[j] * fprime * dx, m[j] * fprime * dy
     fx_j, fy_j = m[i] * fprime * dx, m[i] * fprime * dy
@@ -355,7 +349,9 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
     dt : float, optional
         Fixed step.  Default: the state's dt if it has one (a resumed run),
         else ``min(2 pi r_min^1.5 / 200, 0.5 / lambda_max)`` (see the module
-        docstring).  The last step is shortened to land on ``t_end``.
+        docstring).  The last step is shortened to land on ``t_end``.  A new
+        dt is checked against :func:`stability_limits` (refused beyond them);
+        a continuing run with its own dt is not re-checked.
     progress : bool
         Progress bar on stderr.
     snapshot_every : int, optional
@@ -404,7 +400,9 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         dt = V.positive_scalar(dt, "dt")
     elif state.dt is not None:
         dt = state.dt
-    if dt is None or not allow_unstable:
+    # a continuing run keeps the dt that was checked when it was chosen
+    continuing = state.dt is not None and dt == state.dt
+    if dt is None or not (allow_unstable or continuing):
         lim = stability_limits(state, skin=skin)
         if dt is None:
             dt = lim["dt_default"]
