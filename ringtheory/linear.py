@@ -44,7 +44,9 @@ __all__ = [
     "appendix_kinematics", "equations_of_motion", "inviscid_roots", "kernel_gradient",
     "pair_force", "viscous_force_terms", "mode_sum_densities", "mode_equations",
     "dispersion_quartic", "dispersion_cubic", "printed_cubic", "perturbative_gammas",
-    "stability_conditions", "continuum_viscosity", "dropped_term_ratio",
+    "stability_conditions", "continuum_viscosity", "shear_stress_viscosity", "dropped_term_ratio",
+    "printed_appendix", "printed_equations_of_motion", "printed_mode_equations", "printed_gammas",
+    "representative_ring",
     # numbers
     "pair_coefficients", "mode_matrix", "ring_linear_operator", "equation_checks",
     "MODELS",
@@ -587,6 +589,43 @@ def continuum_viscosity(with_eta=True):
     return out
 
 
+@functools.cache
+def shear_stress_viscosity(with_eta=True):
+    r"""nu from the momentum flux of a linear shear flow ``v = (S y, 0)`` (an independent route).
+
+    The x-force per unit length that the medium above ``y = 0`` exerts on the
+    medium below is, with ``u = r_j - r_i`` and the overlap measure ``u_y`` of
+    pairs straddling the line,
+
+    .. math:: \sigma_{xy} = \rho\,\alpha c h \int_{u_y>0} u_y \frac{v_{ij}\cdot r_{ij}}{u^2+\eta^2}
+              \,\partial_{x_i} W \, d^2u,
+
+    and Navier-Stokes gives ``sigma_xy = rho nu S``.
+
+    Returns
+    -------
+    sympy.Expr
+        ``nu`` in ``alpha, c, h`` (and ``eta`` if ``with_eta``); symbols as in
+        :func:`continuum_viscosity`.
+    """
+    alpha, c = sp.symbols("alpha c", positive=True)
+    rr, th, S = sp.symbols("r theta S", positive=True)
+    ux, uy = rr * sp.cos(th), rr * sp.sin(th)
+    s = S * uy * ux                                   # v_ij.r_ij = (-S u_y xhat).(-u)
+    W = sp.exp(-rr**2 / h**2) / (sp.pi * h**2)
+    dWx = 2 * ux / h**2 * W                           # d/dx_i W(r_i - r_j) at r_i - r_j = -u
+    e2 = eta**2 if with_eta else 0
+    ang = sp.integrate(sp.expand(uy * s * dWx * rr / S), (th, 0, sp.pi))   # rr: polar measure
+    # the integrand (with 1/(u^2+eta^2)) is angular * r^5 exp(-r^2/h^2)/(r^2+eta^2)
+    angular = sp.simplify(ang / (rr**5 * sp.exp(-rr**2 / h**2)))
+    if angular.has(rr):
+        raise ArithmeticError("unexpected radial dependence in the shear stress")
+    uu = sp.Symbol("u", positive=True)
+    J = sp.integrate(uu**2 / (uu + e2) * sp.exp(-uu / h**2) / 2, (uu, 0, sp.oo), conds="none")
+    # sigma_xy / (rho S) = alpha c h * angular * J
+    return sp.simplify(alpha * c * h * angular * J)
+
+
 # ----------------------------------------------------------------------------- numbers
 @functools.cache
 def _pair_coefficient_function(model):
@@ -957,11 +996,15 @@ def equation_checks():
     nu_print = sy["alpha"] * sy["h"] * sy["c"] / 8
     e = 0.01
     factor = float(sp.N((visc["nu"] / nu_print).subs(eta, sp.sqrt(e) * h)))
+    nu_shear = shear_stress_viscosity(True)
+    two_routes = sp.simplify(nu_shear - visc["nu"]) == 0
     out.append(Check("nu_alpha_h_c_over_8", "continuum shear viscosity of the SPH viscous term",
                      "nu = alpha h c / 8", f"nu = {visc['nu_eta0']} (eta = 0); nu(eta) = {visc['nu']}",
-                     "confirmed" if sp.simplify(visc["nu_eta0"] - nu_print) == 0 else "differs",
-                     "sum_j m_j/rho_j -> integral d^2r' over a uniform medium (rho the true density), "
-                     "quadratic velocity field, force matched to nu lap v + zeta_b grad div v (2D): bulk "
+                     "confirmed" if sp.simplify(visc["nu_eta0"] - nu_print) == 0 and two_routes else "differs",
+                     "sum_j m_j/rho_j -> integral d^2r' over a uniform medium (rho the true density); two "
+                     "routes agree exactly (" + str(two_routes) + "): the momentum flux of a linear shear "
+                     "flow, sigma_xy = rho nu S, and the force of a quadratic velocity field matched to "
+                     "nu lap v + zeta_b grad div v (2D): bulk "
                      f"kinematic viscosity zeta_b = {visc['zeta_bulk_eta0']} = 2 nu (2D, traceless-shear "
                      f"convention). With eta^2 = 0.01 h^2: nu = {factor:.4f} alpha h c/8",
                      data={"eta_factor_0.01": factor}))

@@ -213,6 +213,13 @@ def test_continuum_viscosity_symbolic():
     assert sp.simplify(v["zeta_bulk"] - 2 * v["nu"]) == 0
 
 
+def test_shear_stress_route_gives_the_same_nu():
+    v = L.continuum_viscosity(True)
+    assert sp.simplify(L.shear_stress_viscosity(True) - v["nu"]) == 0
+    al, c, h = (v["symbols"][s] for s in ("alpha", "c", "h"))
+    assert sp.simplify(L.shear_stress_viscosity(False) - al * h * c / 8) == 0
+
+
 @pytest.mark.parametrize("eta2_over_h2", [0.0, 0.01])
 def test_continuum_viscosity_against_lattice_sum(eta2_over_h2):
     """Sum the SPH viscous force over a fine square lattice with a quadratic velocity field."""
