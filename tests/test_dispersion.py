@@ -165,3 +165,17 @@ def test_first_order_error_bad_input():
         error_crossing(1.0, 0.01, 3)
     with pytest.raises(ValueError, match="level"):
         error_crossing(1.0, -0.01, 0)
+
+
+@pytest.mark.parametrize("g,Phi,Psi", [("1/100", "3/2", "1/3"), ("1/5", "1", "-7/10"), ("3", "2", "1")])
+def test_lambdified_roots_equal_sympy_closed_form_at_30_digits(g, Phi, Psi):
+    """The closed form evaluated by SymPy at 30 digits (no lambdify, no float Cardano)."""
+    import sympy as sp
+
+    w = sp.Symbol("omega")
+    gs, Ps, Ss = (sp.Rational(v) for v in (g, Phi, Psi))
+    printed = w**3 - sp.I * gs * Ps * w**2 + (2 * sp.I * gs * Ss - 1) * w - 3 * sp.I * gs * Ps
+    ref = np.array([complex(sp.N(r, 30)) for r in sp.solve(printed, w)])
+    ours = dispersion_roots(float(gs), float(Ps), float(Ss))
+    d = np.abs(ours[:, None] - ref[None, :]).min(axis=1)
+    assert np.all(d <= 1e-13 * (1 + np.abs(ours))), (ours, ref)
