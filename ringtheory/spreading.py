@@ -284,7 +284,7 @@ def _window_geometry(r, s, r0, l, r1, r2, efolds, xp=np):
     Emax = -((r - r0) / hyp) ** 2 - (cm / w) ** 2
     d = abs(cm)
     root_e = sqrt(efolds)
-    half = sqrt(d * d + (root_e * w) ** 2)
+    half = np.hypot(d, root_e * w) if xp is np else mp.hypot(d, root_e * w)
     delta = root_e * w * (root_e * w / (half + d))   # stable form of half - d
     lo = amax(d1 - cm, -delta)              # r1 - c, exact 0 when c = r1
     hi = amin(d2 - cm, delta)
@@ -342,10 +342,12 @@ def _bessel_ratio(x):
     out[mid] = sc.ive(0.25, xm) / (xm / 2) ** 0.25
     xl = x[large]
     inv = 1.0 / xl
-    series = np.zeros_like(xl)
-    for a_k in _hankel_coefficients()[::-1]:
+    series = np.full_like(xl, _hankel_coefficients()[-1])
+    for a_k in _hankel_coefficients()[-2::-1]:
         series = series * inv + a_k
-    out[large] = series / np.sqrt(2 * np.pi * xl) / (xl / 2) ** 0.25
+    # (2 pi x)^(-1/2) (x/2)^(-1/4) = 2^(1/4) (2 pi)^(-1/2) x^(-3/4)
+    sq = np.sqrt(xl)
+    out[large] = series * (2 ** 0.25 / math.sqrt(2 * math.pi)) / (sq * np.sqrt(sq))
     return out
 
 
@@ -376,26 +378,57 @@ def _log_bessel_ratio(logx):
 
 
 def _log_node_sum(r, logs, tau, rp, logjac, cm, w, W, kind):
-    """``log sum_i W_i f(r'_i)`` for one quadrature branch: rows are points,
-    columns nodes; ``f`` is the integrand divided by ``exp(Emax)``."""
+    """``log sum_i W_i f(r'_i) J_i`` for one quadrature branch: rows are
+    points, columns nodes; ``f`` is the integrand divided by ``exp(Emax)``,
+    ``logjac`` the log of the Jacobian (a column or a full array).
+
+    Rows whose Bessel arguments x = 2 r r'/s^2 are all below 1e290 are summed
+    directly (``(r'/r'_max)^(3/2) g(x) e^dE``: every factor is in [tiny, 1]);
+    the rest, which only occur for absurdly large r/s, in log space.
+    """
     with np.errstate(invalid="ignore"):           # 0 * inf where tau == 0
         dE = -(tau / w[:, None]) * ((tau + 2.0 * cm[:, None]) / w[:, None])
     dE = np.where(tau == 0, 0.0, dE)
-    logrp = np.log(rp)
+    out = np.empty(r.shape)
+    pw = 1.5 if kind == "greens" else 0.75
     if kind == "greens":
-        # r'^{5/4} r^{-1/4} I_{1/4}(x) e^{-x} = r'^{3/2} (s^2)^{-1/4} g(x),
-        # x = 2 r r'/s^2
-        logx = math.log(2.0) + (np.log(r) - 2 * logs)[:, None] + logrp
-        lf = 1.5 * logrp + _log_bessel_ratio(logx.ravel()).reshape(logx.shape)
+        logx_row = math.log(2.0) + np.log(r) - 2 * logs + np.log(np.max(rp, axis=1))
+        direct = logx_row < math.log(1e290)
     else:
-        lf = 0.75 * logrp
-    lf += dE
-    lf += logjac
-    top = np.max(lf, axis=1)
-    safe = np.isfinite(top)
-    shift = np.where(safe, top, 0.0)
-    total = np.sum(W[None, :] * np.exp(lf - shift[:, None]), axis=1)
-    return np.where(safe, shift + np.log(total), -np.inf)
+        direct = np.ones(r.shape, dtype=bool)
+    i = np.flatnonzero(direct)
+    if i.size:
+        rpi = rp[i]
+        top = np.max(rpi, axis=1)
+        q = rpi / top[:, None]
+        f = q * np.sqrt(q) if kind == "greens" else np.sqrt(q * np.sqrt(q))
+        if kind == "greens":
+            sv = np.exp(logs[i])[:, None]
+            x = 2.0 * (r[i, None] / sv) * (rpi / sv)
+            f *= _bessel_ratio(x.ravel()).reshape(x.shape)
+        lj = logjac[i] if logjac.shape[0] == r.shape[0] else logjac
+        if lj.shape[1] == 1:
+            total = np.sum(W[None, :] * f * np.exp(dE[i]), axis=1)
+            with np.errstate(divide="ignore"):
+                out[i] = np.log(total) + pw * np.log(top) + lj[:, 0]
+        else:
+            ljmax = np.max(lj, axis=1)
+            total = np.sum(W[None, :] * f * np.exp(dE[i] + lj - ljmax[:, None]), axis=1)
+            with np.errstate(divide="ignore"):
+                out[i] = np.log(total) + pw * np.log(top) + ljmax
+    i = np.flatnonzero(~direct)
+    if i.size:
+        logrp = np.log(rp[i])
+        logx = math.log(2.0) + (np.log(r[i]) - 2 * logs[i])[:, None] + logrp
+        lf = pw * logrp + _log_bessel_ratio(logx.ravel()).reshape(logx.shape)
+        lf += dE[i]
+        lf += logjac[i] if logjac.shape[0] == r.shape[0] else logjac
+        top = np.max(lf, axis=1)
+        safe = np.isfinite(top)
+        shift = np.where(safe, top, 0.0)
+        total = np.sum(W[None, :] * np.exp(lf - shift[:, None]), axis=1)
+        out[i] = np.where(safe, shift + np.log(total), -np.inf)
+    return out
 
 
 def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
@@ -424,10 +457,11 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     with np.errstate(invalid="ignore"):
         dE_a = -(lo / w) * ((lo + 2.0 * cm) / w)
     use_u = (a < (b - a)) & ~(dE_a < _U_SWITCH)
-    logI = np.empty(r.shape)
+    logI = np.full(r.shape, -np.inf)     # rows with a tiny kernel stay -inf
+    use_u &= ~tiny
     # linear branch: offsets tau = r' - c keep r' - c exact for the narrow
     # small-t kernel
-    j = np.flatnonzero(~use_u)
+    j = np.flatnonzero(~use_u & ~tiny)
     if j.size:
         X, W = _gauss_legendre(_FAST_PANELS, _FAST_NODES)
         tau = lo[j, None] + (hi - lo)[j, None] * X[None, :]

@@ -173,7 +173,10 @@ def test_fast_path_overflow_safe_everywhere():
     # printed integrand's iv(1/4, x) and exp(-(r^2+r'^2)/12 nu t) are inf and 0
     r = np.concatenate([[0.0, 1e-300, 0.8, 0.9], np.geomspace(1e-5, 1e300, 25)])
     t = np.concatenate([[5e-324, 1e-300], np.geomspace(1e-200, 1.7e308, 30)])
-    for P in PARAMS.values():
+    extreme = [dict(nu=1.0, r0=1e3, l=1e-5, r1=0.0, r2=1e4),
+               dict(nu=1e-10, r0=0.0, l=10.0, r1=0.0, r2=1e-3),
+               dict(nu=1e-3, r0=1e200, l=1e100, r1=0.0, r2=1e300)]
+    for P in list(PARAMS.values()) + extreme:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             got = surface_density(r[:, None], t[None, :], **P)
