@@ -179,3 +179,21 @@ def test_lambdified_roots_equal_sympy_closed_form_at_30_digits(g, Phi, Psi):
     ours = dispersion_roots(float(gs), float(Ps), float(Ss))
     d = np.abs(ours[:, None] - ref[None, :]).min(axis=1)
     assert np.all(d <= 1e-13 * (1 + np.abs(ours))), (ours, ref)
+
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+
+@settings(max_examples=60, deadline=None)
+@given(g=st.floats(0.0, 2.0), Phi=st.floats(0.0, 5.0), Psi=st.floats(-5.0, 5.0))
+def test_vieta_relations_hold(g, Phi, Psi):
+    """Sum, pairwise sum and product of the roots against the coefficients of (15)."""
+    r = dispersion_roots(g, Phi, Psi)
+    s1 = r.sum()
+    s2 = r[0] * r[1] + r[0] * r[2] + r[1] * r[2]
+    s3 = r.prod()
+    scale = (1 + np.abs(r).max()) ** 3
+    # polished double-precision roots: Vieta sums are accurate to a few ulp of the largest term
+    assert abs(s1 - 1j * g * Phi) <= 1e-12 * scale
+    assert abs(s2 - (2j * g * Psi - 1)) <= 1e-12 * scale
+    assert abs(s3 - 3j * g * Phi) <= 1e-12 * scale
