@@ -168,3 +168,15 @@ def test_truncated_viscous_force_loses_the_predicted_share_of_nu(support):
     ratio = out[support][1] / out[6.5][1]
     np.testing.assert_allclose(1 - ratio, sph.truncation_cost(support)["missing_viscosity"],
                                rtol=2e-2)  # the lattice resolves the sharp cut to ~1 %
+
+
+def test_paper_radius_of_influence_2h_is_not_the_gaussian_support():
+    """Section 3 calls 2h "the radius of influence of the SPH kernel".  For the
+    Gaussian, pairs beyond 2h still carry 1.8 % of the kernel's mass and 9.2 %
+    of the continuum shear viscosity (5e^-4); the lattice check above confirms
+    the viscosity share to 2 %.  Stated, with the integrator's 4h cut for contrast."""
+    at2 = sph.truncation_cost(2.0)
+    np.testing.assert_allclose(at2["missing_mass"], math.exp(-4), rtol=1e-15)
+    np.testing.assert_allclose(at2["missing_viscosity"], 5 * math.exp(-4), rtol=1e-15)
+    assert at2["missing_viscosity"] > 0.09
+    assert sph.truncation_cost(sph.KERNEL_SUPPORT)["missing_viscosity"] < 2e-6

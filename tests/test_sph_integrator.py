@@ -276,3 +276,15 @@ def test_run_rejects_bad_input(bad, tmp_path):
         sph.run(sph.ring(n=20), progress=False, **kw)
     with pytest.raises(ValueError, match="scene_or_state"):
         sph.run(42, 1.0)
+
+
+def test_scheme_is_second_order_with_the_velocity_dependent_force():
+    # a strongly viscous noisy ring, three steps against a 1/1600 reference:
+    # the error falls by 4 per halving (measured 4.01, 4.05); a first-order
+    # treatment of the velocity dependence would give 2
+    sc = sph.ring(n=50, alpha=2.0, c=0.5, noise=1e-3, seed=3)
+    ref = sph.run(sc, 1.0, dt=1 / 1600, progress=False)
+    errs = [np.abs(sph.run(sc, 1.0, dt=dt, progress=False).velocities - ref.velocities).max()
+            for dt in (1 / 50, 1 / 100, 1 / 200)]
+    for a, b in zip(errs, errs[1:]):
+        assert 3.6 < a / b < 4.4, errs

@@ -98,15 +98,23 @@ def plot_state(scene, state, path):
     if scene.name == "annulus":
         from ringtheory.spreading import surface_density
 
+        import numpy as np
+
         p = scene.params
-        r, S = sph.binned_surface_density(state, bins=1)
+        rr = np.hypot(*state.positions.T)
+        lo, hi = min(rr.min(), p["r1"]), max(rr.max(), p["r2"])
+        # bins of the initial cell width over the particles' current extent
+        nb = max(1, int(round((hi - lo) / p["dr"])))
+        edges = np.linspace(lo, hi * (1 + 1e-12), nb + 1)
+        r, S = sph.binned_surface_density(state, edges=edges)
         ax = axes[2]
-        ax.plot(r, S, "ko", label="SPH")
-        rr = r if state.time > 0 else None
-        if rr is not None:
-            theory = surface_density(rr, state.time, nu=p["nu"], r0=p["r0"], l=p["l"],
+        ax.plot(r, S, "ko", ms=3, label="SPH (cells of width dr)")
+        grid = np.linspace(lo, hi, 400)
+        if state.time > 0:
+            theory = surface_density(grid, state.time, nu=p["nu"], r0=p["r0"], l=p["l"],
                                      r1=p["r1"], r2=p["r2"])
-            ax.plot(rr, theory, "-", label="Lynden-Bell & Pringle")
+            ax.plot(grid, theory, "-", label="Lynden-Bell & Pringle")
+        ax.set_title(f"Sigma(r), t = {state.time:.4g}")
         ax.set_xlabel("r")
         ax.set_ylabel("Sigma")
         ax.legend()
