@@ -13,8 +13,10 @@ separations 1, 1.5 (< 2h) and 2.5, 3 (> 2h), to 10 rotation periods.
 
 Measured per ring: onset (rms radial width about the ring's own mean radius
 reaching 0.1 h), in rotation periods at 0.9 and in the ring's own periods;
-"indistinguishable": the first time the two rings' mean radii are closer
-than their combined rms widths, ``|R_1 - R_0| < sqrt(w_0^2 + w_1^2)``.
+"indistinguishable": the first time the two rings' radial distributions
+merge into one peak.  Two equal Gaussians of rms w are unimodal exactly when
+their centres are at most 2w apart; with two widths the criterion used is
+``|R_1 - R_0| <= 2 sqrt((w_0^2 + w_1^2)/2)``.
 """
 from __future__ import annotations
 
@@ -90,7 +92,7 @@ def claim_double_ring_2h(config):
         radii = (0.9 - 0.5 * sep * h, 0.9 + 0.5 * sep * h)
         on = [_crossing(t, w[:, k], width) for k in (0, 1)]
         dist = np.abs(R[:, 1] - R[:, 0])
-        merged = np.flatnonzero(dist < np.sqrt(w[:, 0] ** 2 + w[:, 1] ** 2))
+        merged = np.flatnonzero(dist <= 2.0 * np.sqrt(0.5 * (w[:, 0] ** 2 + w[:, 1] ** 2)))
         t_merge = float(t[merged[0]]) if merged.size else None
         rows.append({
             "separation_h": sep,
@@ -100,6 +102,8 @@ def claim_double_ring_2h(config):
             "indistinguishable_periods": None if t_merge is None else t_merge / per,
             "final_separation_h": float(dist[-1] / h),
             "max_separation_h": float(dist.max() / h),
+            "final_distance_over_widths": float(dist[-1] / np.sqrt(0.5 * (w[-1, 0] ** 2
+                                                                         + w[-1, 1] ** 2))),
         })
     below = [r for r in rows if r["separation_h"] < 2]
     above = [r for r in rows if r["separation_h"] > 2]
@@ -131,7 +135,8 @@ def claim_double_ring_2h(config):
             f"{fmt(r['onset_periods'][0])}/{fmt(r['onset_periods'][1])} periods at 0.9 "
             f"({fmt(r['onset_own_periods'][0])}/{fmt(r['onset_own_periods'][1])} own periods), "
             f"indistinguishable at {fmt(r['indistinguishable_periods'])} periods, ring distance "
-            f"max {r['max_separation_h']:.2f} h, final {r['final_separation_h']:.2f} h")
+            f"max {r['max_separation_h']:.2f} h, final {r['final_separation_h']:.2f} h = "
+            f"{r['final_distance_over_widths']:.2f} rms widths")
     if config.tiny:
         verdict = "confirmed" if rows else "not reproduced"
     else:
@@ -158,7 +163,7 @@ def claim_double_ring_2h(config):
                   + ". Verdict rule: confirmed if below 2h the two onsets agree within 10 % and "
                   "the rings never drift more than 2h apart (one band), and above 2h the inner "
                   "ring goes first, both onsets agree within 15 % in their own rotation periods "
-                  "and the rings become indistinguishable (|R1 - R0| < sqrt(w0^2 + w1^2)) within "
-                  "10 periods."),
+                  "and the rings become indistinguishable (one radial peak: |R1 - R0| <= 2 sqrt((w0^2 "
+                  "+ w1^2)/2)) within 10 periods."),
         data={"rows": rows, "h": h, "noise": noise},
     )

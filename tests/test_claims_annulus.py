@@ -1,0 +1,135 @@
+"""Annulus claims (Fig. 1, nu = alpha h c / 8, inner-edge onset): verdicts re-obtained independently.
+
+Independent routes: the cumulative mass profile M(<r) (no surface-density
+estimate at all) for Fig. 1; the growth of the radial mass variance, compared
+with the same moment of the exact solution, for nu; the SPH module's own
+``ring_width`` for the inner-edge break-up.  All on a 5-ring annulus (1271
+particles), the cheapest that resolves the Gaussian (l = 0.025 = 1.25 dr).
+"""
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from ringtheory import sph
+from ringtheory.claims import LedgerConfig
+from ringtheory.spreading import surface_density
+
+P = dict(r0=0.85, l=0.025, r1=0.80, r2=0.90)
+NU = 2.5e-4
+N_RINGS = 5
+REV_R1 = 2 * math.pi * 0.8**1.5
+
+
+@pytest.fixture(scope="module")
+def annulus_run():
+    scene = sph.annulus(N_RINGS, 1271, nu=NU, **P)
+    states = {0.0: scene}
+    state = scene
+    for t in (0.5, 1.0):
+        state = sph.run(state, t, progress=False)
+        states[t] = state
+    return states
+
+
+def _exact_mass_within(r, t):
+    # mass of the exact solution inside r (2 pi r Sigma dr), quadrature
+    if t == 0:
+        f = lambda x: 2 * math.pi * x * math.exp(-((x - P["r0"]) / P["l"]) ** 2) * (P["r1"] < x < P["r2"])
+        return quad(f, P["r1"], min(max(r, P["r1"]), P["r2"]), limit=200)[0]
+    g = lambda x: 2 * math.pi * x * float(surface_density(np.array([x]), t, nu=NU, **P)[0])
+    return quad(g, 0.5, r, limit=200, points=[P["r0"]])[0]
+
+
+def _sph_radii_masses(state):
+    x = np.asarray(state.positions)
+    return np.hypot(x[:, 0], x[:, 1]), np.asarray(state.masses)
+
+
+@pytest.mark.parametrize("t", [0.5, 1.0])
+def test_fig1_confirmed_by_cumulative_mass(annulus_run, t):
+    # Fig. 1 'confirmed' at the ledger's Fig. 1 times: the SPH mass inside r between the
+    # rings follows the exact solution's.  Between rings k and k+1 the SPH M(<r) is flat,
+    # so compare at the midpoints of the ring radii.
+    r, m = _sph_radii_masses(annulus_run[t])
+    idx = np.asarray(annulus_run[t].scene.ring_index)
+    R = np.array([r[idx == k].mean() for k in range(N_RINGS)])
+    mids = 0.5 * (R[1:] + R[:-1])
+    total = m.sum()
+    sph_frac = np.array([m[r < x].sum() for x in mids]) / total
+    exact_total = _exact_mass_within(1.2, t)
+    exact_frac = np.array([_exact_mass_within(x, t) for x in mids]) / exact_total
+    # 0.03: the ring discretisation of a 5-ring Gaussian (midpoint vs. true cell edge)
+    assert np.max(np.abs(sph_frac - exact_frac)) < 0.03, (sph_frac, exact_frac)
+
+
+def test_nu_confirmed_by_variance_growth():
+    # d var(r) / dt of the mass distribution, SPH against the exact solution (same moment,
+    # so curvature terms cancel): the ratio is nu_eff / nu.  7 rings (2491 particles): at
+    # 5 rings the rings' own discreteness (Sheppard's dr^2/12, changing as they spread)
+    # still biases the variance by ~9 %; at 7 and 11 rings the ratio is 1.03 and 0.98.
+    def var_sph(state):
+        r, m = _sph_radii_masses(state)
+        mean = np.sum(m * r) / m.sum()
+        return np.sum(m * (r - mean) ** 2) / m.sum()
+
+    def var_exact(t):
+        rr = np.linspace(0.55, 1.15, 6001)
+        s = surface_density(rr, t, nu=NU, **P) * 2 * np.pi * rr
+        mean = np.trapezoid(s * rr, rr) / np.trapezoid(s, rr)
+        return np.trapezoid(s * (rr - mean) ** 2, rr) / np.trapezoid(s, rr)
+
+    scene = sph.annulus(7, 2491, nu=NU, **P)
+    later = sph.run(scene, 0.5, progress=False)
+    ratio = (var_sph(later) - var_sph(scene)) / (var_exact(0.5) - var_exact(1e-6))
+    # 5 %: the claim's tolerance
+    assert abs(ratio - 1) < 0.05, ratio
+
+
+def test_inner_edge_breaks_up_long_before_ten_revolutions():
+    # inner_edge_onset is 'not reproduced': with h = ring spacing, the rings separate by
+    # more than 2h within ~0.3 revolutions and then break up as single rings, at ~2
+    # revolutions at r1, not 10
+    scene = sph.annulus(N_RINGS, 1271, nu=NU, **P)
+    dr = 0.1 / N_RINGS
+    state, onset = scene, None
+    for x in np.arange(0.25, 5.01, 0.25):
+        state = sph.run(state, x * REV_R1, progress=False)
+        if sph.ring_width(state, 0) > 0.1 * dr:
+            onset = x
+            break
+    assert onset is not None and onset < 10 / 1.5, onset
+
+
+def test_lagrangian_profile_of_uniform_rings():
+    from ringtheory.claims.annulus import lagrangian_profile
+
+    R = np.linspace(1.0, 2.0, 11)
+    dR = R[1] - R[0]
+    masses = 2 * np.pi * R * dR * 3.0  # Sigma = 3 everywhere
+    assert np.allclose(lagrangian_profile(R, masses)[1:-1], 3.0)
+    with pytest.raises(ValueError, match="R must"):
+        lagrangian_profile([1.0], [1.0])
+
+
+def test_tiny_annulus_claims_run(tmp_path):
+    from ringtheory.claims.annulus import claim_fig1, claim_inner_edge_onset, claim_nu
+
+    config = LedgerConfig(out=tmp_path, progress=False, tiny=True)
+    for fn in (claim_fig1, claim_nu, claim_inner_edge_onset):
+        got = fn(config)
+        assert got.verdict in ("confirmed", "corrected", "not reproduced") and got.evidence
+        for fig in got.figures:
+            assert (tmp_path / fig).stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_ledger_annulus_verdicts_quick(tmp_path):
+    # `python -m pytest -m slow tests/test_claims_annulus.py` (about a minute)
+    from ringtheory.claims.annulus import claim_fig1, claim_inner_edge_onset, claim_nu
+
+    config = LedgerConfig(out=tmp_path, progress=False)
+    assert claim_fig1(config).verdict == "confirmed"
+    assert claim_nu(config).verdict == "confirmed"
+    assert claim_inner_edge_onset(config).verdict == "not reproduced"
