@@ -180,3 +180,29 @@ def test_paper_radius_of_influence_2h_is_not_the_gaussian_support():
     np.testing.assert_allclose(at2["missing_viscosity"], 5 * math.exp(-4), rtol=1e-15)
     assert at2["missing_viscosity"] > 0.09
     assert sph.truncation_cost(sph.KERNEL_SUPPORT)["missing_viscosity"] < 2e-6
+
+
+def test_reused_pair_lists_never_miss_a_pair_during_a_run():
+    """Along a shearing annulus run (Pringle's v_r, differential rotation), the
+    force from the reused skin list equals the force from a fresh list without
+    skin at every step, to round-off: no interacting pair was ever missing."""
+    pytest.importorskip("ringtheory.spreading")
+    from ringtheory.sph.integrator import _ensure_forces, step
+
+    sc = sph.annulus(n_rings=5, n_particles=600)
+    st = sph.initial_state(sc)
+    _ensure_forces(st, 0.5)
+    dt = sph.stability_limits(sc)["dt_default"]
+    reused = 0
+    for _ in range(60):
+        before = st.pairs
+        step(st, dt)
+        st.time += dt
+        reused += st.pairs is before
+        fresh = build_pairs(st.positions, sc.support * sc.h, 0.0)
+        a_fresh, _ = sph_accelerations(st.positions, st.velocities, sc.masses, fresh,
+                                       **sc.physics(), gravity=False)
+        a_list, _ = sph_accelerations(st.positions, st.velocities, sc.masses, st.pairs,
+                                      **sc.physics(), gravity=False)
+        np.testing.assert_allclose(a_list, a_fresh, rtol=0, atol=1e-12 * np.abs(a_fresh).max())
+    assert reused > 10          # the lists were in fact reused

@@ -1,5 +1,9 @@
 """Time integration: KDK leapfrog with a velocity predictor, snapshots, resume.
 
+The equations of motion are the paper's (3)-(4) in Cartesian form,
+``dv/dt = -x/|x|^3 + F`` (G M = 1, optional softening) with F the SPH viscous
+force of section 2 (:mod:`.forces`).
+
 The scheme (second order for velocity-dependent forces, as in Phantom or
 Gadget's predictor): with ``a_n = a(x_n, v*_n)`` kept from the previous step,
 
