@@ -226,3 +226,55 @@ def test_eq2_prefactor_is_one_over_sqrt_12_pi_nu_t(config):
     assert abs(corrected / exact - 1) < 2e-3
     assert abs(printed / exact - 1) > 0.5
     assert ledger_verdict("eq2", config) == "corrected"
+
+
+def test_A4_reduction_and_k0_force_corrected(config):
+    # "Since 0 < zeta << 1 we can neglect the first term": both terms of (A4) are O(zeta^2)
+    # for a mode (sigma_j - sigma_i ~ i k zeta B), so zeta << 1 does not justify the drop;
+    # and with the first term kept a uniform expansion (k = 0) feels a radial force.
+    z, A, B, k = sp.symbols("zeta A B k", positive=True)
+    dropped = 2 * A * (1 - sp.cos(z))                          # (qdot_i + qdot_j)(1 - cos z), qdot = A
+    kept = (sp.exp(I * k * z) - 1) * B * sp.sin(z)             # (sigma_j' - sigma_i') sin z
+    ratio = sp.limit(dropped / kept, z, 0)
+    assert sp.simplify(ratio - A / (I * k * B)) == 0           # finite: not small in zeta
+    s1, (qi, si, qj, sj, t, zz) = _pair_s_linear()
+    uniform = s1.subs({qj: qi, sj: si}).doit()
+    assert sp.simplify(uniform - 2 * qi.diff(t) * (1 - sp.cos(zz))) == 0  # != 0 for k = 0
+    assert ledger_verdict("A4_reduction", config) == "corrected"
+    assert ledger_verdict("k0_force", config) == "corrected"
+
+
+@pytest.mark.slow
+def test_quick_ledger_runs(tmp_path):
+    """The whole quick ledger, as `ringtheory paper` runs it (about 3 minutes on one core).
+
+    Run alone with ``python -m pytest -m slow tests/test_paper.py::test_quick_ledger_runs``.
+    """
+    import json
+
+    from ringtheory import paper
+
+    out = tmp_path / "report"
+    assert paper.main(["--out", str(out), "--quiet"]) == 0
+    entries = json.loads((out / "ledger.json").read_text())
+    ids = {e["id"]: e for e in entries}
+    required = {"eq2", "eq5", "eq6", *(f"eq{n}" for n in range(11, 21)), "tau_nu",
+                "nu_alpha_h_c_over_8", "period_5.4", "ring_onset", "double_ring_2h", "fig1",
+                "fig2", "inner_edge_onset"}
+    assert required <= set(ids)
+    for e in entries:
+        assert set(e) == {"id", "claim", "paper_value", "toolkit_value", "verdict", "evidence"}
+        assert e["verdict"] in ("confirmed", "corrected", "not reproduced")
+    # each of these is re-obtained independently in tests/test_claims_*.py and above
+    expected = {"period_5.4": "confirmed", "tau_nu": "corrected", "eq2": "corrected",
+                "eq19": "corrected", "eq20": "corrected", "eq15": "confirmed",
+                "ring_growth_sph": "confirmed", "ring_onset": "confirmed", "fig2": "confirmed",
+                "double_ring_2h": "not reproduced", "fig1": "confirmed",
+                "nu_alpha_h_c_over_8": "confirmed", "inner_edge_onset": "not reproduced"}
+    assert {k: ids[k]["verdict"] for k in expected} == expected
+    for png in ("fig1_annulus.png", "fig2_ring.png", "ring_growth_rates.png",
+                "annulus_resolution.png", "annulus_inner_edge.png"):
+        assert (out / png).stat().st_size > 0
+    # resume: a second run recomputes nothing and gives the same ledger
+    assert paper.main(["--out", str(out), "--quiet"]) == 0
+    assert json.loads((out / "ledger.json").read_text()) == entries
