@@ -1009,7 +1009,31 @@ def equation_checks():
                      f"convention). With eta^2 = 0.01 h^2: nu = {factor:.4f} alpha h c/8",
                      data={"eta_factor_0.01": factor}))
 
-    from ringtheory.dispersion import error_crossing
+    from ringtheory.dispersion import dispersion_roots, error_crossing
+
+    # exact roots of (15): does the omega ~ gamma branch grow for every k, and how fast?
+    zs = sp.Symbol("z", real=True)
+    p_psi0 = sp.expand(sp.I * dispersion_cubic("paper").subs({omega: -sp.I * zs, Psi: 0}))
+    p_at = (sp.expand(p_psi0.subs(zs, 0)), sp.factor(p_psi0.subs(zs, 3 * g * Phi)))
+    xg = np.geomspace(1e-4, 1e2, 40)
+    yg = np.concatenate([-np.geomspace(1e2, 1e-5, 30), [0.0], np.geomspace(1e-5, 1e2, 30)])
+    XX, YY = np.meshgrid(xg, yg)
+    rts = dispersion_roots(1.0, XX, YY)
+    n_growing = np.sum(-rts.imag > 0, axis=-1)
+    ratio0 = -rts[..., 0].imag / (3 * XX)
+    out.append(Check("eq18_exact", "the omega ~ gamma branch from the exact roots of (15)",
+                     "exp{3 g Phi t}: unstable for all values of k (from the first-order root)",
+                     f"on a {XX.size}-point grid of g Phi in [1e-4, 100], g Psi in [-100, 100]: at least "
+                     f"{int(n_growing.min())} growing root everywhere; growth of the gamma branch / "
+                     f"(3 g Phi) in [{ratio0.min():.3g}, {ratio0.max():.8f}]",
+                     "confirmed" if n_growing.min() >= 1 and ratio0.min() > 0 else "differs",
+                     "the instability does not depend on the first-order approximation, and 3 g Phi is an "
+                     "upper bound of the exact growth rate on the grid. Proof for Psi = 0: with omega = "
+                     f"-i z, i x (15) = {p_psi0}, which is {p_at[0]} at z = 0 and {p_at[1]} at z = 3 g Phi: "
+                     "opposite signs for g Phi > 0, so a real growth rate 0 < z < 3 g Phi exists",
+                     data={"min_growing": int(n_growing.min()), "ratio_min": float(ratio0.min()),
+                           "ratio_max": float(ratio0.max())}))
+
     x1 = error_crossing(1.0, 0.01, 0)
     x10 = error_crossing(1.0, 0.1, 0)
     out.append(Check("eq18_validity", "where the first-order growth root (18) fails",

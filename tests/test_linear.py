@@ -283,6 +283,17 @@ def test_epicyclic_damping_ratio_matches_first_order_formulas(checks):
     assert abs(c.data["ratio_k1"] - 1) > 0.1           # a factor, not a rounding difference
 
 
+def test_eq18_exact_growth_is_positive_and_bounded_by_first_order(checks):
+    c = next(c for c in checks if c.id == "eq18_exact")
+    assert c.verdict == "confirmed"
+    assert c.data["min_growing"] >= 1 and 0 < c.data["ratio_min"] and c.data["ratio_max"] <= 1 + 1e-12
+    # independent spot check with numpy.roots at Psi = 0: a purely imaginary root -i z, 0 < z < 3 g Phi
+    for x in (1e-3, 0.1, 1.0, 30.0):
+        r = np.roots([1, -1j * x, -1, -3j * x])
+        z = -r[np.abs(r.real) < 1e-9 * (1 + np.abs(r))].imag      # purely growing/decaying roots
+        assert np.any((z > 0) & (z < 3 * x)), r
+
+
 def test_k0_check_uses_the_independent_sum(checks):
     c = next(c for c in checks if c.id == "k0_force")
     n, h = c.data["n"], c.data["h"]
