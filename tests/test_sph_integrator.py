@@ -140,9 +140,26 @@ def test_unstable_dt_is_refused():
     with pytest.raises(ValueError, match="unstable"):
         sph.run(sc, 1.0, dt=1.2 * lim["dt_viscous"], progress=False)
     with pytest.raises(ValueError, match="unstable"):
-        sph.run(_kepler_scene(), 10.0, dt=2.5, progress=False)
+        sph.run(_kepler_scene(), 10.0, dt=1.05, progress=False)
     # just below the limit is accepted
     sph.run(sc, 0.9 * lim["dt_viscous"] * 3, dt=0.9 * lim["dt_viscous"], progress=False)
+
+
+@pytest.mark.parametrize("omega_dt, bound", [(0.5, True), (1.0, True), (1.1, False),
+                                              (1.2, False)])
+def test_orbital_step_limit_measured(omega_dt, bound):
+    """The orbital refusal (Omega dt < 1) against the measurement: a circular
+    Kepler orbit under KDK stays bound over 1000 steps up to Omega dt = 1.0 and
+    reaches positive energy from 1.1 (not the harmonic limit 2)."""
+    sc = _kepler_scene(0.0)
+    energies = []
+    st = sph.initial_state(sc)
+    for k in range(1, 101):
+        st = sph.run(st, 10 * k * omega_dt, dt=omega_dt, allow_unstable=True, progress=False)
+        energies.append(sph.energy(st))
+    assert (max(energies) < 0) == bound, max(energies)
+    lim = sph.stability_limits(sc)
+    assert (omega_dt < lim["dt_orbital"]) == (omega_dt < 1.0)
 
 
 def test_non_finite_state_stops_and_keeps_last_good_snapshot(tmp_path, monkeypatch):

@@ -26,9 +26,13 @@ conditions give stability exactly for ``0 <= z <= 1``.  So the step must obey
 ``dt <= 1 / lambda_max`` with lambda_max the largest eigenvalue of the
 (mass-weighted symmetric, negative semi-definite) Jacobian of the viscous
 acceleration with respect to the velocities; :func:`stability_limits` finds
-it by Lanczos iteration on per-pair arrays.  The orbital part (epicyclic
-frequency Omega = r^{-3/2}) is a leapfrog oscillator, unstable for
-``Omega dt >= 2``.  :func:`run` refuses a dt beyond either limit.
+it by Lanczos iteration on per-pair arrays.  The orbital part: for a
+harmonic oscillator leapfrog is stable up to ``omega dt = 2``, but the Kepler
+problem is not harmonic -- measured (tests/test_sph_integrator.py) a circular
+orbit stays bound for 1000 steps up to ``Omega dt = 1.0`` and escapes to
+positive energy from ``Omega dt = 1.1``.  The orbital limit is therefore
+``dt < 1 / Omega_max``.  :func:`run` refuses a dt beyond either limit (such a
+dt is also useless for accuracy: at ``Omega dt = 1`` the radius wanders by 40 %).
 
 The default dt (``dt=None``) is fixed for the run:
 ``dt = min(2 pi r_min^{3/2} / 200, 0.5 / lambda_max)`` -- 200 steps per orbit at
@@ -257,7 +261,8 @@ def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKI
         d a_visc / d v (per code time, Lanczos on per-pair arrays, relative accuracy ~1e-5);
         ``dt_viscous`` = 1/(1.01 lambda_max) (the scheme is unstable above
         1/lambda_max; 1 % margin);
-        ``omega_max``: max r^{-3/2}; ``dt_orbital`` = 2/omega_max (leapfrog limit);
+        ``omega_max``: max r^{-3/2}; ``dt_orbital`` = 1/omega_max (measured
+        escape of Kepler orbits above ~1.05/omega_max);
         ``dt_max`` the smaller of the two; ``dt_default`` the default step.
     """
     state = _as_state(scene_or_state)
@@ -274,7 +279,7 @@ def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKI
     r = np.hypot(state.positions[:, 0], state.positions[:, 1])
     r_min = float(r.min())
     omega_max = r_min ** -1.5
-    dt_orb = 2.0 / omega_max
+    dt_orb = 1.0 / omega_max
     # Lanczos to ~1e-5 (checked against dense eigenvalues in the tests);
     # the 1 % margin keeps the refusal on the safe side
     dt_visc = math.inf if lam == 0 else 1.0 / (VISCOUS_MARGIN * lam)
@@ -413,8 +418,9 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         elif not allow_unstable:
             if dt >= lim["dt_orbital"]:
                 raise ValueError(
-                    f"dt={dt:.4g} is unstable: Omega_max dt = {dt * lim['omega_max']:.3g} >= 2, "
-                    f"the leapfrog limit (dt must be < {lim['dt_orbital']:.4g})")
+                    f"dt={dt:.4g} is unstable: Omega_max dt = {dt * lim['omega_max']:.3g} >= 1; "
+                    f"Kepler orbits escape under KDK leapfrog from Omega dt ~ 1.05 "
+                    f"(dt must be < {lim['dt_orbital']:.4g})")
             if dt > lim["dt_viscous"]:
                 raise ValueError(
                     f"dt={dt:.4g} is unstable: lambda_max dt = {dt * lim['viscous_rate']:.3g} > 1, "
