@@ -7,7 +7,12 @@ knows nothing about scenes beyond these fields.
 
 Resolution: each builder takes the particle numbers as arguments and defaults
 to the paper's case (200 particles per ring; 21 rings and 22,420 particles for
-the annulus).  The smoothing length h is not stated in the paper; the ring's
+the annulus).  The ring's particle number is its physics (the spectrum depends
+on n), so it is not a resolution knob.  For the annulus, 7 rings (2,491
+particles) already follow Lynden-Bell & Pringle's width to 3 % over 0.2
+orbits; at t = 2.5 the Kolmogorov distance to LBP falls 0.175 -> 0.121 ->
+0.105 for 7 -> 14 -> 21 rings (tests/test_sph_resolution.py), so questions
+about early spreading need no more than ~2,500 particles.  The smoothing length h is not stated in the paper; the ring's
 default is the particle spacing ``2 pi a / n`` (which gives epsilon = 0.564;
 the paper's epsilon ~ 4/9 corresponds to h ~ 0.79 spacing).
 """
@@ -162,7 +167,8 @@ def _place(radius, theta, q, sigma, dq, dsigma):
     return pos, vel
 
 
-def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, amplitude):
+def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, amplitude,
+                       mode_model="full"):
     q = np.zeros(n)
     sigma = np.zeros(n)
     dq = np.zeros(n)
@@ -175,7 +181,7 @@ def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, a
     if mode is not None:
         from ringtheory.spectrum import eigenmode
 
-        em = eigenmode(n, radius, h, alpha, c, mode, eta2=eta2, model="full")
+        em = eigenmode(n, radius, h, alpha, c, mode, eta2=eta2, model=mode_model)
         phase = np.exp(1j * mode * theta)
         iw = 1j * complex(em.omega)
         q += amplitude * np.real(em.A * phase)
@@ -195,8 +201,8 @@ def _common(alpha, c, beta, softening, support):
 
 
 def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0, seed=None,
-         mode=None, amplitude=1e-6, mass=None, beta=0.0, switch=False, pressure=False,
-         softening=0.0, support=KERNEL_SUPPORT):
+         mode=None, amplitude=1e-6, mode_model="full", mass=None, beta=0.0, switch=False,
+         pressure=False, softening=0.0, support=KERNEL_SUPPORT):
     """A single ring of ``n`` equally spaced equal-mass particles (sections 2-3).
 
     Parameters
@@ -225,6 +231,8 @@ def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0,
         The mode's omega and growth rate are recorded in ``params``.
     amplitude : float
         Amplitude of the seeded eigenmode (``max(|A|, |B|) = 1`` in the mode).
+    mode_model : {"full", "paper"}
+        Linear model of the seeded eigenmode (``ringtheory.spectrum.eigenmode``).
     mass : float, optional
         Particle mass; default ``1/n`` (no self-gravity, so only the ratios
         ``m/rho`` matter).
@@ -252,12 +260,14 @@ def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0,
     com = _common(alpha, c, beta, softening, support)
     theta = _ring_particles(n, radius)
     q, sigma, dq, dsigma, info = _ring_perturbation(n, radius, h, com["alpha"], com["c"], eta2,
-                                                    theta, noise, seed, mode, amplitude)
+                                                    theta, noise, seed, mode, amplitude,
+                                                    mode_model)
     pos, vel = _place(radius, theta, q, sigma, dq, dsigma)
     d = 2.0 * radius * np.sin(math.pi * np.arange(1, n) / n)
     epsilon = (1.0 + np.sum(np.exp(-(d / h) ** 2)[d < com["support"] * h])) / math.pi
     params = dict(radius=radius, n=n, noise=noise, seed=seed, mode=mode, amplitude=amplitude,
-                  epsilon=float(epsilon), **info)
+                  mode_model=mode_model if mode is not None else None, epsilon=float(epsilon),
+                  **info)
     return Scene("ring", pos, vel, np.full(n, mass), h=h, eta2=eta2, switch=switch,
                  pressure=pressure, ring_index=np.zeros(n, int), theta0=theta,
                  ring_radii=[radius], params=params, **com)
