@@ -25,10 +25,14 @@ _PUBLIC = {
     # symbolic linear theory and the dispersion relation (paper section 2)
     "dispersion_roots": "ringtheory.dispersion",
     "perturbative_roots": "ringtheory.dispersion",
+    "first_order_error": "ringtheory.dispersion",
+    "mode_matrix": "ringtheory.linear",
+    "ring_linear_operator": "ringtheory.linear",
     # lattice sums and the growth-rate spectrum
     "lattice_sums": "ringtheory.lattice",
     "ring_epsilon": "ringtheory.lattice",
     "phi_long_wavelength": "ringtheory.lattice",
+    "ring_g": "ringtheory.spectrum",
     "growth_rates": "ringtheory.spectrum",
     "GrowthSpectrum": "ringtheory.spectrum",
     "eigenmode": "ringtheory.spectrum",
