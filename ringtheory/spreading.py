@@ -301,12 +301,16 @@ def _gauss_legendre(panels, nodes):
     return X, W
 
 
-#: above this argument ``_bessel_ratio`` uses the Hankel asymptotic series
-#: (scipy's ``ive(0.25, x)`` returns NaN from x ~ 1.08e9 on, and costs ~4x
-#: the 15-term Horner sum); with ``_HANKEL_TERMS`` = 15 terms the first
-#: omitted one (all terms are positive for order 1/4) is 1e-19 at x = 40
-_X_HANKEL = 40.0
-_HANKEL_TERMS = 15
+#: ``g(x) = exp(-x) I_{1/4}(x) / (x/2)^{1/4}`` is evaluated by its power
+#: series below ``_X_HANKEL`` and by the Hankel expansion above; both are
+#: Horner sums in plain NumPy.  scipy's ``ive(0.25, x)`` is accurate (2.5e-14)
+#: but costs ~5x the 36-term sum, and returns NaN from x ~ 1.08e9 on.
+#: Measured against mpmath (tests): 36 series terms reach 2e-16 up to x = 20;
+#: 25 Hankel terms reach 2e-16 from x = 20 (all terms are positive for order
+#: 1/4; the exponentially small companion term is e^-2x < 5e-18 there).
+_X_HANKEL = 20.0
+_HANKEL_TERMS = 25
+_SERIES_TERMS = 36
 
 
 @functools.cache
@@ -321,30 +325,42 @@ def _hankel_coefficients(order=0.25, terms=_HANKEL_TERMS):
     return np.array(out)
 
 
+@functools.cache
+def _series_coefficients(terms=_SERIES_TERMS):
+    """``1/(k! Gamma(k + 5/4))``: ``I_{1/4}(x)/(x/2)^{1/4} = sum_k c_k (x^2/4)^k``
+    (DLMF 10.25.2)."""
+    return np.array([1.0 / (math.factorial(k) * math.gamma(k + 1.25)) for k in range(terms)])
+
+
+def _horner(coeffs, z):
+    acc = np.full_like(z, coeffs[-1])
+    for c in coeffs[-2::-1]:
+        acc *= z
+        acc += c
+    return acc
+
+
 def _bessel_ratio(x):
-    """``g(x) = exp(-x) I_{1/4}(x) / (x/2)^{1/4}``, finite at x = 0.
+    """``g(x) = exp(-x) I_{1/4}(x) / (x/2)^{1/4}``, finite at x = 0 (g(0) = 1/Gamma(5/4)).
 
-    Exponentially scaled ``scipy.special.ive`` for 1e-6 <= x < 40; below,
-    the series ``exp(-x) (1 + x^2/5) / Gamma(5/4)`` (next term ~ x^4/45 <
-    1e-25); above, the Hankel expansion (DLMF 10.40.1), which also avoids the
-    NaN scipy returns for x > ~1.08e9.
+    Power series (DLMF 10.25.2) times ``exp(-x)`` for x < 20, Hankel
+    expansion (DLMF 10.40.1) above; see ``_X_HANKEL``.
+
+    Parameters
+    ----------
+    x : ndarray, >= 0, any shape
+
+    Returns
+    -------
+    ndarray, shape of x
     """
-    import scipy.special as sc
-
     x = np.asarray(x, dtype=float)
-    small = x < 1e-6
     large = x >= _X_HANKEL
-    mid = ~(small | large)
     out = np.empty(x.shape)
-    xs = x[small]
-    out[small] = np.exp(-xs) * (1 + xs * xs / 5) / _GAMMA_5_4
-    xm = x[mid]
-    out[mid] = sc.ive(0.25, xm) / (xm / 2) ** 0.25
+    xs = x[~large]
+    out[~large] = _horner(_series_coefficients(), xs * xs / 4) * np.exp(-xs)
     xl = x[large]
-    inv = 1.0 / xl
-    series = np.full_like(xl, _hankel_coefficients()[-1])
-    for a_k in _hankel_coefficients()[-2::-1]:
-        series = series * inv + a_k
+    series = _horner(_hankel_coefficients(), 1.0 / xl)
     # (2 pi x)^(-1/2) (x/2)^(-1/4) = 2^(1/4) (2 pi)^(-1/2) x^(-3/4)
     sq = np.sqrt(xl)
     out[large] = series * (2 ** 0.25 / math.sqrt(2 * math.pi)) / (sq * np.sqrt(sq))
@@ -352,26 +368,17 @@ def _bessel_ratio(x):
 
 
 def _log_bessel_ratio(logx):
-    """``log g(x)`` from ``log x``, ``g(x) = exp(-x) I_{1/4}(x) / (x/2)^{1/4}``.
+    """``log g(x)`` from ``log x`` (same branches as :func:`_bessel_ratio`).
 
     Works from log x so that x = 2 r r'/s^2 may exceed the float range.
     """
-    small = logx < math.log(1e-6)
     large = logx >= math.log(_X_HANKEL)
-    mid = ~(small | large)
     out = np.empty(logx.shape)
     with np.errstate(under="ignore"):
-        xs = np.exp(logx[small])
-    out[small] = np.log1p(xs * xs / 5) - xs - math.log(_GAMMA_5_4)
-    xm = np.exp(logx[mid])
-    import scipy.special as sc
-
-    out[mid] = np.log(sc.ive(0.25, xm)) - 0.25 * (logx[mid] - math.log(2.0))
+        xs = np.exp(logx[~large])
+    out[~large] = np.log(_horner(_series_coefficients(), xs * xs / 4)) - xs
     lx = logx[large]
-    inv = np.exp(-lx)
-    series = np.zeros_like(lx)
-    for a_k in _hankel_coefficients()[::-1]:
-        series = series * inv + a_k
+    series = _horner(_hankel_coefficients(), np.exp(-lx))
     out[large] = (np.log(series) - 0.5 * math.log(2 * math.pi) - 0.75 * lx
                   + 0.25 * math.log(2.0))
     return out

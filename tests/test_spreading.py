@@ -523,20 +523,24 @@ def test_greens_kernel_solves_the_diffusion_equation():
 
 
 def test_scaled_bessel_ratio_against_mpmath_on_every_branch():
-    # g(x) = e^-x I_1/4(x) / (x/2)^1/4 by series (x < 1e-6), scipy ive, and the
-    # 15-term Hankel sum (x >= 40; scipy's ive is NaN beyond ~1.08e9);
-    # 5e-14: ive's own worst error measured against mpmath is 2.5e-14
-    x = np.concatenate([np.geomspace(1e-12, 1e-6, 5), np.geomspace(1e-6, 40, 30),
-                        np.geomspace(40, 1e15, 30), [39.999999, 40.0, 1e300]])
+    # g(x) = e^-x I_1/4(x) / (x/2)^1/4 by the 36-term power series (x < 20)
+    # and the 25-term Hankel sum (x >= 20), directly and from log x; 5e-15:
+    # a Horner sum of ~30 positive terms and one exp, measured ~2e-16
+    x = np.concatenate([np.geomspace(1e-12, 1e-6, 5), np.geomspace(1e-6, 20, 40),
+                        np.geomspace(20, 1e15, 30), [19.999999, 20.0, 1e300]])
     got = np.exp(sp_mod._log_bessel_ratio(np.log(x)))
+    direct = sp_mod._bessel_ratio(x[:-1])
     with mp.workdps(30):
-        for xi, gi in zip(x, got):
+        for xi, gi, di in zip(x, got, list(direct) + [None]):
             X = mp.mpf(xi)
             if xi < 1e200:
                 ref = mp.besseli(mp.mpf(1) / 4, X) * mp.exp(-X) / (X / 2) ** (mp.mpf(1) / 4)
             else:     # leading Hankel term is exact to 1e-300 there
                 ref = 1 / mp.sqrt(2 * mp.pi * X) / (X / 2) ** (mp.mpf(1) / 4)
+            # from log x: exp(log g) adds |log g| eps ~ 1e-14 at x = 1e15
             assert abs(gi / ref - 1) < 5e-14, (xi, gi, ref)
+            if di is not None:
+                assert abs(di / ref - 1) < 5e-15, (xi, di, ref)
 
 
 def test_mpmath_hankel_branch_matches_besseli():
