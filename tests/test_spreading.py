@@ -1,12 +1,17 @@
 """Tests of ringtheory.spreading (issue 4): eq. (1), Pringle's v_r, the
 Green's-function solution, the small-t form (2) and their failure maps."""
 import math
+import warnings
 
+import mpmath as mp
 import numpy as np
 import pytest
+import scipy.integrate as si
+import scipy.special as sc
 
 from ringtheory import spreading as sp_mod
-from ringtheory.spreading import (initial_radial_velocity, initial_surface_density)
+from ringtheory import surface_density, surface_density_small_t
+from ringtheory.spreading import initial_radial_velocity, initial_surface_density
 
 # the paper's figure-1 annulus
 FIG1 = dict(r0=0.85, l=0.025, r1=0.80, r2=0.90)
@@ -67,13 +72,6 @@ def test_pringle_vr_shape_and_scalar():
 
 
 # ---------------------------------------------------------------- helpers
-import warnings
-
-import mpmath as mp
-import scipy.integrate as si
-import scipy.special as sc
-
-from ringtheory import surface_density, surface_density_small_t
 
 PARAMS = {
     "fig1": dict(nu=2.5e-4, r0=0.85, l=0.025, r1=0.80, r2=0.90),
@@ -549,3 +547,20 @@ def test_mpmath_hankel_branch_matches_besseli():
             X = mp.mpf(x)
             ref = mp.besseli(mp.mpf(1) / 4, X) * mp.exp(-X)
             assert abs(sp_mod._mp_scaled_bessel(X) / ref - 1) < mp.mpf(10) ** -38
+
+
+def test_mpmath_path_refuses_when_the_two_schemes_disagree(monkeypatch):
+    # the cross-validation is live: perturb the Gauss-Legendre result by one
+    # part in 1e12 and the path must refuse rather than return 20 digits
+    real_quad = mp.quad
+
+    def skewed(f, pts, method="tanh-sinh", **kw):
+        val, err = real_quad(f, pts, method=method, **kw)
+        return (val * (1 + mp.mpf("1e-12")), err) if method == "gauss-legendre" else (val, err)
+
+    monkeypatch.setattr(mp, "quad", skewed)
+    with pytest.raises(RuntimeError, match="could not validate"):
+        _mp_value(0.85, 1.0, PARAMS["fig1"], 20)
+    # at dps 10 (validated to 8 digits) the same skew is tolerated
+    v, info = _mp_value(0.85, 1.0, PARAMS["fig1"], 10)
+    assert info["rel_diff"] > 0
