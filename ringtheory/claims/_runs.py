@@ -28,7 +28,7 @@ def load_json(path, default=None):
         return default
 
 
-def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None):
+def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None, stop=None):
     """Run ``make_scene()`` through ``times``, recording ``diagnose(state)`` at each.
 
     Parameters
@@ -45,6 +45,10 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None)
         wall time of the run, over resumed sessions too) are added.
     label : str, optional
         Name in the progress lines.
+    stop : callable (list of records) -> bool, optional
+        Checked after each checkpoint; True ends the run early (the question is
+        answered).  An early end is remembered, so a resumed run returns the
+        same, shorter list.
 
     Returns
     -------
@@ -58,7 +62,10 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None)
     folder = config.run_dir / key
     folder.mkdir(parents=True, exist_ok=True)
     rec_path, snap_path = folder / "records.json", folder / "state.npz"
+    done_path = folder / "stopped_early"
     records = load_json(rec_path, default=[]) or []
+    if records and done_path.exists():
+        return records, 0.0
     times = [float(t) for t in times]
     done = len(records)
     if done and not all(abs(r["t"] - t) < 1e-12 for r, t in zip(records, times)):
@@ -87,4 +94,8 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None)
         save_json(rec_path, records)
         config.log(f"    {label or key}: checkpoint {number}/{len(times)} t = {t:.4g} "
                    f"step {state.step} ({time.perf_counter() - t0:.1f} s)")
+        if stop is not None and stop(records):
+            done_path.write_text(f"stopped at t = {t}\n")
+            config.log(f"    {label or key}: stopped early at t = {t:.4g} (question answered)")
+            break
     return records, time.perf_counter() - t0
