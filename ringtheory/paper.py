@@ -12,11 +12,16 @@ writes into the report directory (``--out DIR``, default ``paper_report``):
 ``results/``      one JSON file per finished claim (the resume state);
 ``runs/``         cached SPH runs.
 
-Each claim's result is saved the moment it completes, so an interrupted run
-resumed with the same ``--out`` recomputes only what is missing.  The quick
-default (a few minutes on one core) uses reduced resolution / duration, stated
-in each claim's evidence; ``--full`` uses the paper's resolution.  Progress
-goes to stderr, the summary to stdout.
+Each claim's result is saved the moment it completes, and every SPH run is
+checkpointed as it goes, so an interrupted run resumed with the same ``--out``
+recomputes only what is missing.  The quick default (about 1 minute on an
+idle core, 2-3 minutes on a busy one) uses reduced resolution, stated in each
+claim's evidence: the annulus with 5, 7 and 11 rings (Fig. 1 at 11) and the
+break-up at 7.  ``--full`` uses the paper's resolution: Fig. 1 with 21 rings
+(22,420 particles), the resolution study at 11, 21 and 41 rings (85,000
+particles) and the break-up at 21 -- several hours on one core (estimated
+from the measured cost per step; not part of the test suite).  Progress goes
+to stderr, the summary to stdout.
 """
 from __future__ import annotations
 
@@ -172,7 +177,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="ringtheory paper", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--full", action="store_true",
-                        help="paper resolution (long); default: quick reduced runs")
+                        help="paper resolution (several hours); default: quick reduced runs")
     parser.add_argument("--out", default="paper_report", metavar="DIR",
                         help="report directory (default: paper_report); reuse it to resume")
     parser.add_argument("--only", action="append", metavar="ID",
