@@ -384,10 +384,35 @@ def _log_bessel_ratio(logx):
     return out
 
 
-def _log_node_sum(r, logs, tau, rp, logjac, cm, w, W, kind):
+#: Chebyshev points at which the Bessel factor is evaluated, per point, on
+#: supports far from r' = 0 (a >= 2 (b - a)); it is then interpolated to the
+#: Gauss nodes.  g(x) is analytic there with its nearest singularity (x = 0
+#: of the x^(-3/4) behaviour) >= 5 half-widths away, so 16 points interpolate
+#: to (5 + sqrt 24)^-16 ~ 1e-16.
+_BESSEL_CHEB = 16
+
+
+@functools.cache
+def _cheb_to_nodes(m, X):
+    """(len(X), m) barycentric interpolation matrix from m Chebyshev points
+    of the first kind on [0, 1] to the points X, and those Chebyshev points."""
+    X = np.asarray(X)
+    k = np.arange(m)
+    xi = (1 - np.cos((2 * k + 1) * np.pi / (2 * m))) / 2
+    wb = (-1.0) ** k * np.sin((2 * k + 1) * np.pi / (2 * m))
+    d = X[:, None] - xi[None, :]
+    M = wb[None, :] / d
+    M /= M.sum(axis=1, keepdims=True)
+    return M, xi
+
+
+def _log_node_sum(r, logs, tau, rp, logjac, cm, w, W, kind, affine=None):
     """``log sum_i W_i f(r'_i) J_i`` for one quadrature branch: rows are
     points, columns nodes; ``f`` is the integrand divided by ``exp(Emax)``,
     ``logjac`` the log of the Jacobian (a column or a full array).
+    ``affine = (X, lo_end, hi_end)``: the nodes are ``lo_end + (hi_end -
+    lo_end) X``, which lets the Bessel factor be interpolated (see
+    ``_BESSEL_CHEB``) on rows far from r' = 0.
 
     Rows whose Bessel arguments x = 2 r r'/s^2 are all below 1e290 are summed
     directly (``(r'/r'_max)^(3/2) g(x) e^dE``: every factor is in [tiny, 1]);
@@ -411,8 +436,23 @@ def _log_node_sum(r, logs, tau, rp, logjac, cm, w, W, kind):
         f = q * np.sqrt(q) if kind == "greens" else np.sqrt(q * np.sqrt(q))
         if kind == "greens":
             sv = np.exp(logs[i])[:, None]
-            x = 2.0 * (r[i, None] / sv) * (rpi / sv)
-            f *= _bessel_ratio(x.ravel()).reshape(x.shape)
+            scale = 2.0 * (r[i, None] / sv) / sv
+            if affine is not None:
+                Xn, e0, e1 = affine
+                e0, e1 = e0[i], e1[i]
+                far = e0 >= 2.0 * (e1 - e0)
+            else:
+                far = np.zeros(i.size, dtype=bool)
+            g = np.empty(rpi.shape)
+            if np.any(far):
+                M, xi = _cheb_to_nodes(_BESSEL_CHEB, tuple(Xn))
+                rc = e0[far, None] + (e1 - e0)[far, None] * xi[None, :]
+                xc = scale[far] * rc
+                g[far] = _bessel_ratio(xc.ravel()).reshape(xc.shape) @ M.T
+            if not np.all(far):
+                xn = scale[~far] * rpi[~far]
+                g[~far] = _bessel_ratio(xn.ravel()).reshape(xn.shape)
+            f *= g
         lj = logjac[i] if logjac.shape[0] == r.shape[0] else logjac
         if lj.shape[1] == 1:
             total = np.sum(W[None, :] * f * np.exp(dE[i]), axis=1)
@@ -474,7 +514,8 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
         tau = lo[j, None] + (hi - lo)[j, None] * X[None, :]
         rp = c[j, None] + tau
         logjac = np.log(hi - lo)[j, None]
-        logI[j] = _log_node_sum(r[j], logs[j], tau, rp, logjac, cm[j], w[j], W, kind)
+        logI[j] = _log_node_sum(r[j], logs[j], tau, rp, logjac, cm[j], w[j], W, kind,
+                                affine=(X, (c + lo)[j], (c + hi)[j]))
     j = np.flatnonzero(use_u)
     if j.size:
         X, W = _gauss_legendre(_FAST_PANELS_U, _FAST_NODES)
