@@ -78,11 +78,11 @@ def annulus_settings(config):
                 "breakup_times": tuple(rev * np.arange(0.5, 2.01, 0.5))}
     if config.full:
         return {"fig_rings": 21, "fig_times": (0.25, 0.5, 1.0), "late_times": (2.0, 4.0),
-                "resolution": (11, 21, 41),
+                "resolution": (11, 21, 41), "h_study_rings": 21, "h_study": (1.0, 2.0, 3.0),
                 "breakup_rings": 21, "breakup_h": (1.0, 2.0),
                 "breakup_times": tuple(rev * np.arange(0.25, 15.01, 0.25))}
     return {"fig_rings": 11, "fig_times": (0.25, 0.5, 1.0), "late_times": (2.0, 4.0),
-            "resolution": (5, 7, 11),
+            "resolution": (5, 7, 11), "h_study_rings": 7, "h_study": (1.0, 2.0, 3.0),
             "breakup_rings": 7, "breakup_h": (1.0, 2.0),
             "breakup_times": tuple(rev * np.arange(0.25, 15.01, 0.25))}
 
@@ -191,10 +191,11 @@ def _l1(R, rho, model):
     return float(np.sum(np.abs(rho - model)) / np.sum(np.abs(model)))
 
 
-def _fig_series(config, n_rings, times):
-    key = f"annulus_fig_n{n_rings}_t" + "_".join(f"{t:g}" for t in times)
-    return checkpointed_series(config, key, lambda: _make_scene(n_rings), times, ring_profile,
-                               label=f"annulus {n_rings} rings")
+def _fig_series(config, n_rings, times, h_factor=1.0):
+    key = (f"annulus_fig_n{n_rings}" + ("" if h_factor == 1.0 else f"_h{h_factor:g}dr")
+           + "_t" + "_".join(f"{t:g}" for t in times))
+    return checkpointed_series(config, key, lambda: _make_scene(n_rings, h_factor), times,
+                               ring_profile, label=f"annulus {n_rings} rings h={h_factor:g}dr")
 
 
 def lagrangian_profile(R, ring_masses):
@@ -216,10 +217,10 @@ def lagrangian_profile(R, ring_masses):
     return np.asarray(ring_masses, float) / (2.0 * math.pi * R * np.gradient(R))
 
 
-def _analyse_fig(config, n_rings, times):
+def _analyse_fig(config, n_rings, times, h_factor=1.0):
     """L1 errors and nu fits of one resolution at the Fig. 1 (and late) times."""
-    records, _ = _fig_series(config, n_rings, times)
-    scene = _make_scene(n_rings)
+    records, _ = _fig_series(config, n_rings, times, h_factor)
+    scene = _make_scene(n_rings, h_factor)
     h, nu = scene.h, PAPER_ANNULUS["nu"]
     idx = np.asarray(scene.ring_index)
     masses = np.bincount(idx, weights=np.asarray(scene.masses))
@@ -250,6 +251,16 @@ def _fig_results(config):
             res[nr] = _analyse_fig(config, nr, times)
         _CACHE[key] = res
     return _CACHE[key]
+
+
+def _h_study(config):
+    """Fig. 1 errors at one resolution for several h / dr (the paper states no h)."""
+    s = annulus_settings(config)
+    nr = s.get("h_study_rings")
+    if not nr:
+        return {}
+    times = tuple(s["fig_times"]) + tuple(s["late_times"])
+    return {f: _analyse_fig(config, nr, times, f) for f in s["h_study"]}
 
 
 def _plot_fig1(config, result, times):
@@ -336,6 +347,10 @@ def claim_fig1(config):
     # discretisation error, (dr/l)^2/12 ~ 1 % at 11 rings, leaves room for the
     # dynamics), and no growth of the error with resolution
     verdict = "confirmed" if (worst <= 0.05 and converging) else "not reproduced"
+    hs = _h_study(config)
+    h_txt = "; ".join(
+        f"h = {f:g} dr: L1 = " + ", ".join(f"{r['L1']:.3f}" for r in res["rows"])
+        for f, res in hs.items())
     times = ", ".join(f"{r['t']:g}" for r in early)
     late_txt = "; ".join(f"t = {r['t']:g}: L1 = {r['L1']:.3f}, largest gap {r['max_gap_over_h']:.2f} h"
                          for r in late)
@@ -360,10 +375,18 @@ def claim_fig1(config):
                   + " Beyond t ~ 1 (0.2 revolutions at r1) neighbouring rings drift more than "
                   "2h apart, the viscous coupling between them is lost and the SPH profile stops "
                   "spreading (the rings' epicyclic motion takes them back): the paper's own "
-                  "remark that rings must stay within ~2h of each other. Verdict rule: "
+                  "remark that rings must stay within ~2h of each other. "
+                  + (f"Smoothing-length study at {s['h_study_rings']} rings (t = "
+                     + ", ".join(f"{r['t']:g}" for r in main["rows"]) + f"): {h_txt} -- a larger "
+                     "h keeps the rings coupled longer but, once h exceeds the Gaussian's width "
+                     "l, misrepresents the early profile: no single h follows the solution to "
+                     "t = 4 at this resolution. " if hs else "")
+                  + "Verdict rule: "
                   "confirmed if every Fig. 1 time has L1 <= 0.05 and the error does not grow "
                   "with resolution."),
-        data={"results": {str(n): {"n_particles": r["n_particles"], "h": r["h"],
+        data={"h_study": {str(f): [{k: v for k, v in row.items() if k not in ("R", "rho")}
+                                   for row in res["rows"]] for f, res in hs.items()},
+              "results": {str(n): {"n_particles": r["n_particles"], "h": r["h"],
                                    "rows": [{k: v for k, v in row.items() if k not in ("R", "rho")}
                                             for row in r["rows"]]}
                           for n, r in results.items()}},
