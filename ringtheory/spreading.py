@@ -483,10 +483,11 @@ def _integral_fast_flat(r, t, nu, r0, l, r1, r2, kind):
     (``kind="small_t"``) at t > 0, for 1-D arrays r, t of the same length.
 
     Both integrands are ``slow(r') * exp(E(r'))`` with the combined Gaussian
-    exponent E of :func:`_window_geometry`.  Everything is summed in log
-    space (log of the slow factors, E relative to its maximum, a shift by the
-    largest node term), so no intermediate overflows for any r, t, r0, l;
-    the result underflows to 0.0 only below the float range.  If the kernel
+    exponent E of :func:`_window_geometry`.  The node sum is taken relative to
+    ``exp(Emax)`` and the slow factors relative to their largest value (in
+    log space for rows with absurd x = 2 r r'/s^2 > 1e290), and prefactors
+    are added in log space, so no intermediate overflows for any r, t, r0,
+    l; the result underflows to 0.0 only below the float range.  If the kernel
     width ``sqrt(12 nu t)`` itself underflows, the t -> 0+ limit is returned
     (Sigma0 inside, Sigma0/2 on an edge r1 > 0 or r2, the error being
     O(sqrt(12 nu t)/l) < 1e-140).
@@ -792,13 +793,15 @@ def surface_density(r, t, *, nu, r0, l, r1, r2, method="fast", dps=30):
         The Gaussian of (1): centre, width (> 0) and window ``0 <= r1 < r2``.
     method : {"fast", "mpmath", "quad"}
         ``"fast"``: vectorised float64; the two Gaussian exponents are combined
-        analytically, ``I_{1/4}`` is exponentially scaled
-        (``scipy.special.ive``, its series at x < 1e-6, its Hankel expansion
-        at x >= 1e3) and an 80-node composite Gauss-Legendre rule is placed
-        on the part of ``[r1, r2]`` within 50 e-folds of the integrand's
-        maximum; prefactors are summed in log space.  No overflow for any
-        t > 0; relative error <= 1e-12 wherever the value exceeds 1e-300
-        (tested against ``"mpmath"``); values below the float range are 0.0.
+        analytically (from exact differences), ``I_{1/4}`` enters
+        exponentially scaled as ``g(x) = e^{-x} I_{1/4}(x)/(x/2)^{1/4}`` (power
+        series below x = 20, Hankel expansion above), and a 48-node
+        composite Gauss-Legendre rule (64 in ``u = sqrt(r')`` near r' = 0) is
+        placed on the part of ``[r1, r2]`` within 36 e-folds of the
+        integrand's maximum; prefactors are summed in log space.  No overflow
+        for any t > 0; relative error <= 1e-12 wherever the value exceeds
+        1e-300 (tested against ``"mpmath"``, worst seen 1.6e-13); values
+        below the float range are 0.0.
         ``"mpmath"``: arbitrary precision; accurate to at least ``dps - 5``
         significant digits, cross-validated by two quadrature schemes
         (tanh-sinh and Gauss-Legendre must agree to ``dps - 2`` digits, else
