@@ -418,9 +418,13 @@ def _log_node_sum(r, logs, tau, rp, logjac, cm, w, W, kind, affine=None):
     directly (``(r'/r'_max)^(3/2) g(x) e^dE``: every factor is in [tiny, 1]);
     the rest, which only occur for absurdly large r/s, in log space.
     """
+    inv_w = (1.0 / w)[:, None]
+    tw = tau * inv_w
     with np.errstate(invalid="ignore"):           # 0 * inf where tau == 0
-        dE = -(tau / w[:, None]) * ((tau + 2.0 * cm[:, None]) / w[:, None])
-    dE = np.where(tau == 0, 0.0, dE)
+        dE = tw * (tw + 2.0 * cm[:, None] * inv_w)
+    np.negative(dE, out=dE)
+    if not np.all(np.isfinite(dE)):
+        dE = np.where(tau == 0, 0.0, dE)
     out = np.empty(r.shape)
     pw = 1.5 if kind == "greens" else 0.75
     if kind == "greens":
@@ -428,39 +432,48 @@ def _log_node_sum(r, logs, tau, rp, logjac, cm, w, W, kind, affine=None):
         direct = logx_row < math.log(1e290)
     else:
         direct = np.ones(r.shape, dtype=bool)
-    i = np.flatnonzero(direct)
-    if i.size:
+    every = bool(np.all(direct))
+    i = slice(None) if every else np.flatnonzero(direct)
+    if every or i.size:
         rpi = rp[i]
         top = np.max(rpi, axis=1)
         q = rpi / top[:, None]
         f = q * np.sqrt(q) if kind == "greens" else np.sqrt(q * np.sqrt(q))
         if kind == "greens":
             sv = np.exp(logs[i])[:, None]
-            scale = 2.0 * (r[i, None] / sv) / sv
+            scale = 2.0 * (r[i][:, None] / sv) / sv
             if affine is not None:
                 Xn, e0, e1 = affine
                 e0, e1 = e0[i], e1[i]
                 far = e0 >= 2.0 * (e1 - e0)
             else:
-                far = np.zeros(i.size, dtype=bool)
-            g = np.empty(rpi.shape)
-            if np.any(far):
-                M, xi = _cheb_to_nodes(_BESSEL_CHEB, tuple(Xn))
-                rc = e0[far, None] + (e1 - e0)[far, None] * xi[None, :]
-                xc = scale[far] * rc
-                g[far] = _bessel_ratio(xc.ravel()).reshape(xc.shape) @ M.T
-            if not np.all(far):
+                far = np.zeros(rpi.shape[0], dtype=bool)
+            M, xi = _cheb_to_nodes(_BESSEL_CHEB, tuple(Xn)) if affine is not None else (None, None)
+            if np.all(far):
+                xc = scale * (e0[:, None] + (e1 - e0)[:, None] * xi[None, :])
+                g = _bessel_ratio(xc.ravel()).reshape(xc.shape) @ M.T
+            else:
+                g = np.empty(rpi.shape)
+                if np.any(far):
+                    rc = e0[far, None] + (e1 - e0)[far, None] * xi[None, :]
+                    xc = scale[far] * rc
+                    g[far] = _bessel_ratio(xc.ravel()).reshape(xc.shape) @ M.T
                 xn = scale[~far] * rpi[~far]
                 g[~far] = _bessel_ratio(xn.ravel()).reshape(xn.shape)
             f *= g
         lj = logjac[i] if logjac.shape[0] == r.shape[0] else logjac
+        dEi = dE[i]
         if lj.shape[1] == 1:
-            total = np.sum(W[None, :] * f * np.exp(dE[i]), axis=1)
+            if every:                   # dE is not needed after this
+                f *= np.exp(dEi, out=dEi)
+            else:
+                f *= np.exp(dEi)
+            total = f @ W
             with np.errstate(divide="ignore"):
                 out[i] = np.log(total) + pw * np.log(top) + lj[:, 0]
         else:
             ljmax = np.max(lj, axis=1)
-            total = np.sum(W[None, :] * f * np.exp(dE[i] + lj - ljmax[:, None]), axis=1)
+            total = (f * np.exp(dEi + lj - ljmax[:, None])) @ W
             with np.errstate(divide="ignore"):
                 out[i] = np.log(total) + pw * np.log(top) + ljmax
     i = np.flatnonzero(~direct)
