@@ -113,6 +113,7 @@ def test_lagrangian_profile_of_uniform_rings():
         lagrangian_profile([1.0], [1.0])
 
 
+@pytest.mark.slow  # the quick ledger (tests/test_paper.py) covers this path
 def test_tiny_annulus_claims_run(tmp_path):
     from ringtheory.claims.annulus import claim_fig1, claim_inner_edge_onset, claim_nu
 

@@ -54,6 +54,7 @@ def test_rings_farther_than_2h_still_two_peaks_after_ten_periods():
     assert (r1 - r0) > 2.0 * np.sqrt(0.5 * (w0**2 + w1**2)), (r1 - r0, w0, w1)
 
 
+@pytest.mark.slow  # the quick ledger (tests/test_paper.py) covers this path
 def test_tiny_double_ring_claim_runs(tmp_path):
     from ringtheory.claims.double_ring import claim_double_ring_2h
 

@@ -95,6 +95,7 @@ def test_fig2_sequence_confirmed():
     assert widths[2] >= 3 * widths[1] and ecc[2] >= 3 * ecc[0], (widths, ecc)
 
 
+@pytest.mark.slow  # the quick ledger (tests/test_paper.py) covers this path
 def test_tiny_ring_claims_run(tmp_path):
     # the claim code end to end on the smallest configuration (framework check only)
     from ringtheory.claims.ring import claim_fig2, claim_ring_growth, claim_ring_onset

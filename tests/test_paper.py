@@ -244,11 +244,11 @@ def test_A4_reduction_and_k0_force_corrected(config):
     assert ledger_verdict("k0_force", config) == "corrected"
 
 
-@pytest.mark.slow
 def test_quick_ledger_runs(tmp_path):
-    """The whole quick ledger, as `ringtheory paper` runs it (about 3 minutes on one core).
+    """The whole quick ledger, as `ringtheory paper` runs it (40 s on an idle core, ~70 s
+    on a busy one; in the default suite because it stays under the 2-minute line).
 
-    Run alone with ``python -m pytest -m slow tests/test_paper.py::test_quick_ledger_runs``.
+    Run alone with ``python -m pytest tests/test_paper.py::test_quick_ledger_runs``.
     """
     import json
 
