@@ -84,7 +84,8 @@ def run_ledger(config, ids=None, *, fresh=False):
     ids : sequence of str, optional
         Only these claim ids (default: all of :data:`REGISTRY`).
     fresh : bool
-        Ignore saved results in ``config.out/results``.
+        Ignore saved claim results in ``config.out/results`` (the SPH runs
+        checkpointed in ``config.out/runs`` are still reused).
     """
     known = [cid for cid, _, _ in REGISTRY]
     ids = known if ids is None else list(ids)
@@ -92,6 +93,10 @@ def run_ledger(config, ids=None, *, fresh=False):
         if cid not in known:
             raise ValueError(f"ids must name registered claims ({known}), got {cid!r}")
     config.out.mkdir(parents=True, exist_ok=True)
+    if fresh:
+        from ringtheory.claims import annulus
+
+        annulus._CACHE.clear()  # in-process analysis cache of the annulus runs
     claims = []
     t_all = time.perf_counter()
     for number, cid in enumerate(ids, 1):
@@ -183,7 +188,9 @@ def main(argv=None):
     parser.add_argument("--only", action="append", metavar="ID",
                         help="compute only this claim id (repeatable)")
     parser.add_argument("--fresh", action="store_true",
-                        help="ignore saved results in DIR and recompute everything")
+                        help="ignore the saved claim results in DIR and recompute every claim "
+                             "(SPH runs checkpointed in DIR/runs are reused: delete that folder "
+                             "to rerun the simulations)")
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
     parser.add_argument("--tiny", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
