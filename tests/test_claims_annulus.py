@@ -134,3 +134,16 @@ def test_ledger_annulus_verdicts_quick(tmp_path):
     assert claim_fig1(config).verdict == "confirmed"
     assert claim_nu(config).verdict == "confirmed"
     assert claim_inner_edge_onset(config).verdict == "not reproduced"
+
+
+@pytest.mark.parametrize("crossing, first, want", [
+    ([1.0, 1.2, 1.5, 1.9, 2.4], [0], "marches outward from the inner edge"),
+    ([2.4, 1.9, 1.5, 1.2, 1.0], [4], "marches inward from the outer edge"),
+    ([0.25, 0.5, 2.0, 2.2, 0.4, 0.25], [0, 5], "both edges before the middle"),
+    ([2.0, 1.0, 2.1, 0.9, 2.2], [3], "no order across the rings"),
+    ([1.0, None, 2.0], [0], "not every ring broke up"),
+])
+def test_breakup_pattern_is_read_from_the_crossing_times(crossing, first, want):
+    from ringtheory.claims.annulus import breakup_pattern
+
+    assert breakup_pattern(crossing, first) == want

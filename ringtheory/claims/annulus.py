@@ -352,6 +352,18 @@ def claim_fig1(config):
         f"h = {f:g} dr: L1 = " + ", ".join(f"{r['L1']:.3f}" for r in res["rows"])
         for f, res in hs.items())
     times = ", ".join(f"{r['t']:g}" for r in early)
+    # from the data: when neighbouring rings first stand more than 2h apart, and which
+    # smoothing length of the h study is closest to the solution at the first and last time
+    apart = [r["t"] for r in main["rows"] if r["max_gap_over_h"] > 2.0]
+    apart_txt = (f"Neighbouring rings stand more than 2h apart from t = {apart[0]:g} on "
+                 f"(largest gap / h above), where the paper itself says rings must stay within "
+                 f"~2h of each other for the viscous coupling. " if apart else
+                 "Neighbouring rings stay within 2h of each other at every saved time. ")
+    if hs:
+        best = {i: min(hs, key=lambda f: hs[f]["rows"][i]["L1"]) for i in (0, -1)}
+        t_first, t_last = (hs[best[0]]["rows"][i]["t"] for i in (0, -1))
+        h_best_txt = (f" -- closest to the solution: h = {best[0]:g} dr at t = {t_first:g}, "
+                      f"h = {best[-1]:g} dr at t = {t_last:g}. ")
     late_txt = "; ".join(f"t = {r['t']:g}: L1 = {r['L1']:.3f}, largest gap {r['max_gap_over_h']:.2f} h"
                          for r in late)
     return Claim(
@@ -362,8 +374,9 @@ def claim_fig1(config):
                     "nu=2.5e-4; 22,420 particles in 21 rings); times and errors not stated",
         toolkit_value=f"{s['fig_rings']} rings: L1 = "
                       + ", ".join(f"{r['L1']:.4f}" for r in early) + f" at t = {times}"
-                      + (f"; later the SPH rings stop following the solution ({late_txt})"
-                         if late else ""),
+                      + ((f"; later the SPH rings depart from the solution ({late_txt})"
+                          if max(r["L1"] for r in late) > 0.05 else
+                          f"; later too ({late_txt})") if late else ""),
         verdict=verdict,
         evidence=(f"Mode {config.mode}. SPH profile = Lagrangian ring surface density M_k/(2 pi "
                   f"R_k dR_k); exact = spreading.surface_density at R_k; L1 = sum|S_sph - S| / "
@@ -372,15 +385,10 @@ def claim_fig1(config):
                   + f". Mean L1 over the Fig. 1 times by resolution "
                   + ", ".join(f"{n}: {e:.4f}" for n, e in zip(ns, mean_l1)) + " -- "
                   + ("does not grow with resolution." if converging else "GROWS with resolution.")
-                  + " Beyond t ~ 1 (0.2 revolutions at r1) neighbouring rings drift more than "
-                  "2h apart, the viscous coupling between them is lost and the SPH profile stops "
-                  "spreading (the rings' epicyclic motion takes them back): the paper's own "
-                  "remark that rings must stay within ~2h of each other. "
+                  + " " + apart_txt
                   + (f"Smoothing-length study at {s['h_study_rings']} rings (t = "
-                     + ", ".join(f"{r['t']:g}" for r in main["rows"]) + f"): {h_txt} -- a larger "
-                     "h keeps the rings coupled longer but, once h exceeds the Gaussian's width "
-                     "l, misrepresents the early profile: no single h follows the solution to "
-                     "t = 4 at this resolution. " if hs else "")
+                     + ", ".join(f"{r['t']:g}" for r in main["rows"]) + f"): {h_txt}"
+                     + h_best_txt if hs else "")
                   + "Verdict rule: "
                   "confirmed if every Fig. 1 time has L1 <= 0.05 and the error does not grow "
                   "with resolution."),
@@ -517,6 +525,9 @@ def _breakup_variant(config, nr, h_factor, times):
         first.append(inner_edge_onset(sub, dr))
     crossing = [(t_, k) for k, t_ in enumerate(first) if t_ is not None]
     first_ring = min(crossing)[1] if crossing else None
+    # every ring that crosses together with the first one (ties at a sample time)
+    first_rings = ([k for t_, k in crossing if t_ <= min(crossing)[0] * (1 + 1e-12)]
+                   if crossing else [])
     gap_at = None
     if onset is not None and nr > 1:
         i = min(int(np.searchsorted([r["t"] for r in records], onset)), len(records) - 1)
@@ -525,8 +536,45 @@ def _breakup_variant(config, nr, h_factor, times):
             "records": records, "onset": onset,
             "onset_revolutions": None if onset is None else onset / rev,
             "crossing_revolutions": [None if t_ is None else t_ / rev for t_ in first],
-            "first_ring": first_ring, "gap_over_h": gap_at,
+            "first_ring": first_ring, "first_rings": first_rings, "gap_over_h": gap_at,
+            "first_sample_revolutions": records[0]["t"] / rev,
             "t_run": records[-1]["t"]}
+
+
+def breakup_pattern(crossing, first_rings):
+    """Describe, from the data, how the break-up runs across the rings.
+
+    Parameters
+    ----------
+    crossing : sequence of float or None
+        Crossing time of each ring, innermost first (None: never crossed).
+    first_rings : sequence of int
+        The rings that cross first (more than one when they tie at a sample).
+
+    Returns
+    -------
+    str
+        One of "marches outward from the inner edge", "marches inward from the outer
+        edge", "both edges before the middle", "no order across the rings", or
+        "not every ring broke up".
+    """
+    from scipy.stats import spearmanr
+
+    t = [x for x in crossing if x is not None]
+    n = len(crossing)
+    if len(t) < n or n < 3:
+        return "not every ring broke up" if len(t) < n else "too few rings to order"
+    rho = spearmanr(np.arange(n), t).statistic
+    # |rho| >= 0.8: the crossing times follow the ring order closely (a few local
+    # inversions allowed); the edges-first case is told by the first rings
+    if rho >= 0.8 and 0 in first_rings:
+        return "marches outward from the inner edge"
+    if rho <= -0.8 and n - 1 in first_rings:
+        return "marches inward from the outer edge"
+    mid = float(np.median(t))
+    if crossing[0] < mid and crossing[-1] < mid:
+        return "both edges before the middle"
+    return "no order across the rings"
 
 
 def claim_inner_edge_onset(config):
@@ -542,6 +590,16 @@ def claim_inner_edge_onset(config):
     def fmt(x):
         return "-" if x is None else f"{x:.2f}"
 
+    def fmt_onset(v):
+        # a crossing already at the first saved time is only bounded above by it
+        r = v["onset_revolutions"]
+        if r is not None and r <= v["first_sample_revolutions"] * (1 + 1e-12):
+            return f"<= {r:.2f}"
+        return fmt(r)
+
+    patterns = {v["h_factor"]: breakup_pattern(v["crossing_revolutions"], v["first_rings"])
+                for v in variants}
+
     def ok(v):
         # "after ten revolutions": the inner ring goes first and the onset lies within a
         # factor 1.5 of ten revolutions (the paper gives one figure)
@@ -552,13 +610,15 @@ def claim_inner_edge_onset(config):
     for v in variants:
         lines.append(
             f"h = {v['h_factor']:g} dr ({v['n_particles']} particles, run to "
-            f"{v['t_run'] / rev:.1f} revolutions): inner-ring onset {fmt(v['onset_revolutions'])} "
-            f"revolutions at r1, first ring to break {v['first_ring']}, crossing times by ring "
+            f"{v['t_run'] / rev:.1f} revolutions): inner-ring onset {fmt_onset(v)} "
+            f"revolutions at r1, first to break: ring(s) "
+            + ", ".join(str(k) for k in v["first_rings"]) + ", crossing times by ring "
             + ", ".join(fmt(x) for x in v["crossing_revolutions"])
-            + (f", gap rings 0-1 at onset {v['gap_over_h']:.2f} h" if v["gap_over_h"] else ""))
+            + (f", gap rings 0-1 at onset {v['gap_over_h']:.2f} h" if v["gap_over_h"] else "")
+            + f"; order of break-up: {patterns[v['h_factor']]}")
     verdict = "confirmed" if any(ok(v) for v in variants) else "not reproduced"
-    value = "; ".join(f"h = {v['h_factor']:g} dr: {fmt(v['onset_revolutions'])} revolutions at "
-                      f"r1 (first ring {v['first_ring']})" for v in variants) + f" ({nr} rings)"
+    value = "; ".join(f"h = {v['h_factor']:g} dr: {fmt_onset(v)} revolutions at r1, "
+                      f"{patterns[v['h_factor']]}" for v in variants) + f" ({nr} rings)"
     return Claim(
         id="inner_edge_onset",
         claim="After ten revolutions at r = r1 the inner edge of the annulus starts to break up "
@@ -571,10 +631,8 @@ def claim_inner_edge_onset(config):
                   f"scatter of each ring about its mean radius, in units of the initial ring "
                   f"spacing dr; break-up = scatter > {BREAKUP_SCATTER} dr; a run stops once every "
                   f"ring is beyond one dr. " + "; ".join(lines)
-                  + ". The paper states no h; with h = dr the rings first drift beyond 2h apart "
-                  "and then break up like single rings, all at about the same time; with a "
-                  "larger h the inner edge goes first and the break-up marches outward as the "
-                  "paper describes, but after a few revolutions, not ten. Verdict rule: "
+                  + ". The paper states no h, and says the break-up starts at the inner edge "
+                  "and marches outward. Verdict rule: "
                   "confirmed if, for an examined h, the innermost ring crosses first and within "
                   "a factor 1.5 of 10 revolutions."),
         data={"variants": [{k: v for k, v in var.items() if k != "records"} for var in variants]},
