@@ -19,8 +19,9 @@ idle core, 2-3 minutes on a busy one) uses reduced resolution, stated in each
 claim's evidence: the annulus with 5, 7 and 11 rings (Fig. 1 at 11) and the
 break-up at 7.  ``--full`` uses the paper's resolution: Fig. 1 with 21 rings
 (22,420 particles), the resolution study at 11, 21 and 41 rings (85,000
-particles) and the break-up at 21 -- several hours on one core (estimated
-from the measured cost per step; not part of the test suite).  Progress goes
+particles) and the break-up at 21 -- about 17 minutes on one core (measured:
+940 s for the three annulus claims, of which 569 s is the 41-ring run, and
+under a minute for the rest; not part of the test suite).  Progress goes
 to stderr, the summary to stdout.
 """
 from __future__ import annotations
@@ -182,7 +183,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="ringtheory paper", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--full", action="store_true",
-                        help="paper resolution (several hours); default: quick reduced runs")
+                        help="paper resolution (about 17 minutes); default: quick reduced runs")
     parser.add_argument("--out", default="paper_report", metavar="DIR",
                         help="report directory (default: paper_report); reuse it to resume")
     parser.add_argument("--only", action="append", metavar="ID",
