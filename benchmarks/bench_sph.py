@@ -16,10 +16,14 @@ It checks that the three give the same accelerations (to 1e-10 relative),
 reports particle-steps/s and their ratios (timings are noisy on a shared
 machine; only in-run ratios mean anything) and extrapolates the wall time of
 the paper's run, 10 orbits at r1 (t = 10 * 2 pi r1^1.5), from the measured
-steps (the number of pair-list rebuilds per step is measured too).
+steps (the number of pair-list rebuilds per step is measured too).  With
+``--run-10-orbits`` it also runs those 10 orbits and reports the measured wall
+time beside the extrapolation: the extrapolation uses the cost per step at
+t = 0, while the spreading annulus has fewer neighbours per particle later
+(measured once: 237 s against an extrapolated 8.5 min).
 
-Run:  python benchmarks/bench_sph.py [--steps 30] [--baseline-steps 2] [--n-rings 21 --n-particles 22420]
-Takes about a minute at paper resolution.
+Run:  python benchmarks/bench_sph.py [--steps 30] [--baseline-steps 2] [--n-rings 21 --n-particles 22420] [--run-10-orbits]
+Takes about a minute at paper resolution (plus about 4 minutes with --run-10-orbits).
 """
 from __future__ import annotations
 
@@ -102,6 +106,8 @@ def main(argv=None):
     p.add_argument("--n-rings", type=int, default=21)
     p.add_argument("--n-particles", type=int, default=22420)
     p.add_argument("--skin", type=float, default=DEFAULT_SKIN)
+    p.add_argument("--run-10-orbits", action="store_true",
+                   help="also run the 10 orbits at r1 and report the measured wall time")
     args = p.parse_args(argv)
 
     sc = sph.annulus(args.n_rings, args.n_particles)
@@ -155,6 +161,13 @@ def main(argv=None):
           f"{dt:.4g}; extrapolated from {args.steps} measured steps: "
           f"{nsteps * t_ours / args.steps / 60:.1f} min (baseline: "
           f"{nsteps * t_base / args.baseline_steps / 3600:.1f} h)")
+    if args.run_10_orbits:
+        t0 = time.perf_counter()
+        end = sph.run(sc, t10, dt=dt, progress=True)
+        wall = time.perf_counter() - t0
+        print(f"paper run, 10 orbits at r1, measured: {wall:.1f} s ({end.step} steps, "
+              f"{wall / end.step * 1e3:.1f} ms/step, {end.pairs.builds} pair-list builds, "
+              f"{len(end.pairs.i)} candidate pairs at the end)")
     return 0
 
 
