@@ -1,0 +1,29 @@
+"""The benchmark scripts run (at a tiny size) and print their ratio lines.
+
+Only that they work is tested here: the speed-ups they report are machine-
+dependent measurements, never asserted in tests."""
+import pathlib
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+
+def _run(args, tmp_path):
+    out = subprocess.run([sys.executable, *args], cwd=tmp_path, capture_output=True,
+                         text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    return out.stdout
+
+
+def test_bench_sph_runs(tmp_path):
+    text = _run([str(ROOT / "benchmarks" / "bench_sph.py"), "--n-rings", "3",
+                 "--n-particles", "300", "--steps", "3", "--baseline-steps", "1"], tmp_path)
+    assert "speed-up vs baseline" in text and "extrapolated" in text
+
+
+def test_bench_spreading_runs(tmp_path):
+    text = _run([str(ROOT / "benchmarks" / "bench_spreading.py"), "--quick",
+                 "--out", str(tmp_path / "bench")], tmp_path)
+    assert "faster per point" in text
+    assert any(p.suffix == ".png" for p in (tmp_path / "bench").iterdir())
