@@ -1,13 +1,14 @@
 """Vectorised SPH forces against an explicit double loop, and their symmetries."""
 import math
 
+import mpmath
 import numpy as np
 import pytest
-import mpmath
+from sph_reference import brute_force_accelerations, brute_force_pairs
 
 from ringtheory import sph
-from ringtheory.sph.forces import brute_force_accelerations, sph_accelerations
-from ringtheory.sph.neighbours import brute_force_pairs, build_pairs
+from ringtheory.sph.forces import sph_accelerations
+from ringtheory.sph.neighbours import build_pairs
 
 
 def _small_scene(seed=3, n=24, **kw):
@@ -186,7 +187,6 @@ def test_reused_pair_lists_never_miss_a_pair_during_a_run():
     """Along a shearing annulus run (Pringle's v_r, differential rotation), the
     force from the reused skin list equals the force from a fresh list without
     skin at every step, to round-off: no interacting pair was ever missing."""
-    pytest.importorskip("ringtheory.spreading")
     from ringtheory.sph.integrator import _ensure_forces, step
 
     sc = sph.annulus(n_rings=5, n_particles=600)

@@ -163,7 +163,7 @@ def test_orbital_step_limit_measured(omega_dt, bound):
 
 
 def test_non_finite_state_stops_and_keeps_last_good_snapshot(tmp_path, monkeypatch):
-    # a blow-up is simulated by a force that turns NaN after 45 evaluations
+    # a blow-up is simulated by a force that turns NaN after 44 step evaluations
     # (real unstable runs fling the particles apart before they overflow);
     # what is tested is the run's handling: stop, report, keep the last good state
     import ringtheory.sph.integrator as integ
@@ -174,7 +174,7 @@ def test_non_finite_state_stops_and_keeps_last_good_snapshot(tmp_path, monkeypat
     def failing(*args, **kw):
         calls["n"] += 1
         acc, rho = real(*args, **kw)
-        if calls["n"] > 45:
+        if calls["n"] > 44:       # counts the steps' calls (the run's first force is in .state)
             acc = acc * np.nan
         return acc, rho
 

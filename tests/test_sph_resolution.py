@@ -3,9 +3,7 @@ agreement converges with resolution (rings at fixed h / dr = 1.5)."""
 import numpy as np
 import pytest
 
-from ringtheory import sph
-
-spreading = pytest.importorskip("ringtheory.spreading")
+from ringtheory import sph, spreading
 
 PAPER = dict(nu=2.5e-4, r0=0.85, l=0.025, r1=0.8, r2=0.9)
 GRID = np.linspace(0.5, 1.2, 3001)

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from ringtheory import sph
+from ringtheory import lattice, sph, spreading
 
 
 def test_ring_geometry_and_defaults():
@@ -24,7 +24,6 @@ def test_ring_geometry_and_defaults():
 
 
 def test_ring_epsilon_matches_lattice_module():
-    lattice = pytest.importorskip("ringtheory.lattice")
     for h_over in (0.787, 1.0):
         sc = sph.ring(n=200, radius=0.9, h=h_over * 2 * math.pi * 0.9 / 200)
         eps = lattice.ring_epsilon(200, sc.h / 0.9)
@@ -60,7 +59,6 @@ def test_double_ring_separation_in_units_of_h():
 
 
 def test_annulus_paper_case_counts_and_surface_density():
-    spreading = pytest.importorskip("ringtheory.spreading")
     sc = sph.annulus()
     p = sc.params
     assert sc.n == 22420 and p["n_rings"] == 21 and len(p["n_per_ring"]) == 21
@@ -89,7 +87,6 @@ def test_annulus_paper_case_counts_and_surface_density():
 
 
 def test_small_annulus_mass_and_angular_momentum_in_a_run():
-    pytest.importorskip("ringtheory.spreading")
     sc = sph.annulus(n_rings=5, n_particles=600)
     st = sph.run(sc, 0.2, progress=False)
     assert sph.total_mass(st) == sph.total_mass(sc)
@@ -126,7 +123,6 @@ def test_annulus_viscosity_against_continuum_torque(h_over_dr, lo, hi):
     with h = dr carries only 0.87-0.90 of the continuum viscous torque (the
     spacing is not << h), h = 1.5 dr (the default) 0.98-1.06.  Measured ranges
     over the central rings; the bounds allow ~2 % either side."""
-    pytest.importorskip("ringtheory.spreading")
     sc = sph.annulus(radial_velocity=False, h=h_over_dr * 0.1 / 21)
     ratio = _azimuthal_viscous_force_ratio(sc)
     assert lo < ratio.min() and ratio.max() < hi, ratio
@@ -198,7 +194,6 @@ def test_seeded_eigenmode_grows_at_the_linear_rate(k):
     """The ring seeded with linear eigenmode k (ringtheory.spectrum, model "full")
     grows in the SPH run at the predicted rate (a short check; the 1 % measurement
     belongs to ringtheory.growth_measurement)."""
-    pytest.importorskip("ringtheory.spectrum")
     sc = sph.ring(n=200, mode=k, amplitude=1e-7)
     rate = sc.params["mode_growth_rate"]
     a0 = abs(sph.fourier_amplitudes(sc).B[k])

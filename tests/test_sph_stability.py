@@ -1,13 +1,9 @@
 """Where the explicit scheme goes unstable, against the linearised viscous ring
-operator of ringtheory.linear (issue 2)."""
+operator of ringtheory.linear."""
 import numpy as np
-import pytest
 
-from ringtheory import sph
+from ringtheory import linear, spectrum, sph
 from ringtheory.sph.scenes import _place
-
-linear = pytest.importorskip("ringtheory.linear")
-spectrum = pytest.importorskip("ringtheory.spectrum")
 
 N, A, ALPHA, C = 60, 0.9, 5.0, 1.0        # a strongly viscous ring: stiff, fast to test
 

@@ -1,10 +1,16 @@
-"""A compact vectorised 2D SPH integrator for the paper's rings and annulus (issue 5).
+"""A compact vectorised 2D SPH integrator for the paper's rings and annulus.
 
 Code units G M = 1, central point mass at the origin.  The paper's Gaussian
 kernel ``W = exp(-r^2/h^2)/(pi h^2)`` cut at ``KERNEL_SUPPORT * h``, summation
 density, the viscous force of section 2 on all pairs (options: Monaghan's
 switch, the beta term, isothermal pressure), KDK leapfrog with a velocity
 predictor, cKDTree pair lists with a skin.
+
+One job per module: :mod:`.kernel` (the kernel and its cut), :mod:`.scenes`
+(initial conditions), :mod:`.neighbours` (pair lists), :mod:`.forces`
+(gravity, density, the viscous pair coefficient), :mod:`.state` (the state of
+a run), :mod:`.integrator` (stepping and ``run``), :mod:`.stability` (the step
+limits), :mod:`.snapshots` (save and resume), :mod:`.diagnostics`.
 
 >>> from ringtheory import sph
 >>> scene = sph.ring(n=200, radius=0.9, alpha=0.07, c=0.05, noise=1e-4, seed=1)
@@ -24,18 +30,13 @@ from .diagnostics import (
     total_mass,
 )
 from .forces import central_gravity, sph_accelerations, summation_density
-from .integrator import (
-    NonFiniteStateError,
-    State,
-    initial_state,
-    load_snapshot,
-    run,
-    save_snapshot,
-    stability_limits,
-)
+from .integrator import NonFiniteStateError, run
 from .kernel import KERNEL_SUPPORT, kernel, truncation_cost
 from .neighbours import PairList, build_pairs
 from .scenes import Scene, annulus, double_ring, ring
+from .snapshots import load_snapshot, save_snapshot
+from .stability import stability_limits
+from .state import State, initial_state
 
 __all__ = [
     "KERNEL_SUPPORT",

@@ -43,7 +43,7 @@ __all__ = [
     "central_gravity",
     "summation_density",
     "sph_accelerations",
-    "brute_force_accelerations",
+    "viscous_pair_coefficient",
 ]
 
 
@@ -126,6 +126,56 @@ def _density(masses, i, j, e, h):
     return rho
 
 
+def viscous_pair_coefficient(vr, r2, rho_i, rho_j, *, h, alpha, c, eta2, beta=0.0,
+                             switch=False, slope=False):
+    """The viscous pair coefficient of section 2 (per pair), or its slope.
+
+    .. code-block:: text
+
+        mu_ij  = h (v_ij . r_ij) / (r_ij^2 + eta^2)
+        Pi_ij  = (alpha c + beta |mu_ij|) mu_ij / rho_bar_ij,   rho_bar_ij = (rho_i + rho_j) / 2
+
+    so that the viscous acceleration is ``a_i = sum_j m_j Pi_ij grad_i W_ij``.
+    With ``switch`` (Monaghan 1992) mu_ij is replaced by ``min(mu_ij, 0)``.
+
+    Parameters
+    ----------
+    vr : array
+        ``v_ij . r_ij`` per pair.
+    r2 : array
+        ``|r_ij|^2`` per pair.
+    rho_i, rho_j : arrays
+        Densities of the pair's two particles.
+    h, alpha, c, eta2, beta : float
+    switch : bool
+    slope : bool
+        Return the slope ``d Pi_ij / d(v_ij . r_ij)`` instead, which is
+        ``(alpha c + 2 beta |mu_ij|) h / ((r_ij^2 + eta^2) rho_bar_ij)``
+        (for the viscous Jacobian, :mod:`.stability`).  The switch is not
+        applied to the slope: counting receding pairs too can only raise the
+        Jacobian's largest eigenvalue, so the step limit stays on the safe side.
+
+    Returns
+    -------
+    array
+        Pi_ij (or its slope) per pair.  No argument is modified.
+    """
+    mu = vr * h
+    mu /= r2 + eta2
+    if slope:
+        coeff = alpha * c + 2.0 * beta * np.abs(mu) if beta != 0.0 else alpha * c
+        return coeff * h / (r2 + eta2) * (2.0 / (rho_i + rho_j))
+    if switch:
+        np.minimum(mu, 0.0, out=mu)
+    if beta != 0.0:
+        mu *= alpha * c + beta * np.abs(mu)
+    else:
+        mu *= alpha * c
+    mu /= rho_i + rho_j                           # 2 rho_bar
+    mu *= 2.0
+    return mu
+
+
 def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2,
                       beta=0.0, switch=False, pressure=False, softening=0.0,
                       support=KERNEL_SUPPORT, gravity=True):
@@ -165,28 +215,15 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     if alpha != 0.0 or beta != 0.0:
         vx = np.ascontiguousarray(velocities[:, 0])
         vy = np.ascontiguousarray(velocities[:, 1])
-        mu = np.take(vx, i)
-        mu -= np.take(vx, j)
-        mu *= dx
+        vr = np.take(vx, i)
+        vr -= np.take(vx, j)
+        vr *= dx
         t = np.take(vy, i)
         t -= np.take(vy, j)
         t *= dy
-        mu += t                                   # v_ij . r_ij
-        r2 += eta2
-        mu *= h
-        mu /= r2                                  # mu_ij = h v.r / (r^2 + eta^2)
-        if switch:
-            np.minimum(mu, 0.0, out=mu)
-        if beta != 0.0:
-            coeff = alpha * c + beta * np.abs(mu)
-            mu *= coeff
-        else:
-            mu *= alpha * c
-        rbar = np.take(rho, i)
-        rbar += np.take(rho, j)                   # 2 rho_bar
-        mu /= rbar
-        mu *= 2.0
-        f = mu
+        vr += t                                   # v_ij . r_ij
+        f = viscous_pair_coefficient(vr, r2, np.take(rho, i), np.take(rho, j), h=h, alpha=alpha,
+                                     c=c, eta2=eta2, beta=beta, switch=switch)
     if pressure:
         f -= (c * c) * (1.0 / np.take(rho, i) + 1.0 / np.take(rho, j))
     # grad_i W_ij = (-2/h^2) W_ij r_ij = gw r_ij
@@ -200,52 +237,4 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     acc = np.stack((ax, ay), axis=1)
     if gravity:
         acc += central_gravity(positions, softening)
-    return acc, rho
-
-
-def brute_force_accelerations(positions, velocities, masses, *, h, alpha, c, eta2,
-                              beta=0.0, switch=False, pressure=False, softening=0.0,
-                              support=KERNEL_SUPPORT, gravity=True):
-    """The same accelerations by an explicit double loop over particles (tests only).
-
-    Written independently of :func:`sph_accelerations` from the formulas in
-    the module docstring, in the paper's per-particle form
-    ``a_i = sum_j m_j Pi_ij grad_i W_ij``.
-    """
-    x = np.asarray(positions, float)
-    v = np.asarray(velocities, float)
-    m = np.asarray(masses, float)
-    n = len(m)
-    rc2 = (support * h) ** 2
-
-    def W(d2):
-        return math.exp(-d2 / h ** 2) / (math.pi * h ** 2)
-
-    rho = np.zeros(n)
-    for a in range(n):
-        for b in range(n):
-            d = x[a] - x[b]
-            d2 = float(d @ d)
-            if d2 < rc2:
-                rho[a] += m[b] * W(d2)
-    acc = np.zeros((n, 2))
-    for a in range(n):
-        for b in range(n):
-            if a == b:
-                continue
-            d = x[a] - x[b]
-            d2 = float(d @ d)
-            if d2 >= rc2:
-                continue
-            gradW = -2.0 * d / h ** 2 * W(d2)
-            mu = h * float((v[a] - v[b]) @ d) / (d2 + eta2)
-            if switch and mu > 0:
-                mu = 0.0
-            visc = (alpha * c + beta * abs(mu)) * mu / (0.5 * (rho[a] + rho[b]))
-            acc[a] += m[b] * visc * gradW
-            if pressure:
-                acc[a] -= m[b] * (c ** 2 / rho[a] + c ** 2 / rho[b]) * gradW
-        if gravity:
-            r2 = float(x[a] @ x[a]) + softening ** 2
-            acc[a] -= x[a] / r2 ** 1.5
     return acc, rho

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-__all__ = ["PairList", "build_pairs", "brute_force_pairs"]
+__all__ = ["PairList", "build_pairs"]
 
 
 @dataclass
@@ -110,16 +110,3 @@ def build_pairs(positions, cutoff, skin, time=0.0, builds=1):
     return PairList(i=np.ascontiguousarray(pairs[:, 0]), j=np.ascontiguousarray(pairs[:, 1]),
                     reference=positions.copy(), cutoff=float(cutoff), skin=float(skin),
                     time=float(time), builds=builds)
-
-
-def brute_force_pairs(positions, cutoff):
-    """All pairs (i < j) with ``|r_ij| < cutoff`` by a double loop (tests only)."""
-    positions = np.asarray(positions, dtype=float)
-    n = len(positions)
-    out = []
-    for a in range(n):
-        for b in range(a + 1, n):
-            d = positions[a] - positions[b]
-            if d @ d < cutoff * cutoff:
-                out.append((a, b))
-    return np.array(out, dtype=np.int64).reshape(-1, 2)

@@ -1,0 +1,146 @@
+"""Explicit step limits of the KDK-predictor scheme: viscous and orbital.
+
+For the viscous damping part ``dv/dt = -lambda v`` the scheme's amplification
+matrix on (v, dt a) is ``[[1 - z/2, (1 - z)/2], [-z, -z]]`` with
+``z = lambda dt``: trace ``1 - 3z/2``, determinant ``-z/2``, and the Jury
+conditions give stability exactly for ``0 <= z <= 1``.  So the step must obey
+``dt <= 1 / lambda_max`` with lambda_max the largest eigenvalue of the
+(mass-weighted symmetric, negative semi-definite) Jacobian of the viscous
+acceleration with respect to the velocities; :func:`stability_limits` finds
+it by Lanczos iteration on per-pair arrays.  The orbital part: for a
+harmonic oscillator leapfrog is stable up to ``omega dt = 2``, but the Kepler
+problem is not harmonic -- measured (tests/test_sph_integrator.py) a circular
+orbit stays bound for 1000 steps up to ``Omega dt = 1.0`` and escapes to
+positive energy from ``Omega dt = 1.1``.  The orbital limit is therefore
+``dt < 1 / Omega_max``.
+
+The default step is ``dt = min(2 pi r_min^{3/2} / 200, 0.5 / lambda_max)``:
+200 steps per orbit at the innermost particle and half the viscous limit.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import _validation as V
+from .forces import _pair_geometry, _scatter, viscous_pair_coefficient
+from .snapshots import _as_state
+from .state import DEFAULT_SKIN, _ensure_forces
+
+__all__ = ["stability_limits", "VISCOUS_MARGIN", "STEPS_PER_ORBIT"]
+
+#: Safety factor on the Lanczos estimate of lambda_max.
+VISCOUS_MARGIN = 1.01
+#: Default number of steps per orbit at the innermost particle.
+STEPS_PER_ORBIT = 200
+
+
+def _viscous_jacobian(state):
+    """A function applying (d a_visc / d v) to a velocity field w (n, 2), per pair.
+
+    ``a_i = sum_j m_j Pi'_ij (-2/h^2) W_ij (w_ij . r_ij) r_ij`` with Pi' the
+    slope of the viscous pair coefficient with respect to ``v_ij . r_ij``
+    (:func:`.forces.viscous_pair_coefficient`).
+    """
+    sc = state.scene
+    x, v, m, rho = state.positions, state.velocities, state.masses, state.density
+    i, j, dx, dy, r2, e = _pair_geometry(x, state.pairs, sc.support * sc.h, sc.h)
+    h = sc.h
+    vr = 0.0
+    if sc.beta:
+        vr = (v[i, 0] - v[j, 0]) * dx + (v[i, 1] - v[j, 1]) * dy
+    slope = viscous_pair_coefficient(vr, r2, rho[i], rho[j], h=h, alpha=sc.alpha, c=sc.c,
+                                     eta2=sc.eta2, beta=sc.beta, switch=sc.switch, slope=True)
+    # grad_i W_ij = (-2/h^2) W_ij r_ij, W_ij = e_ij / (pi h^2)
+    fprime = slope * e * (-2.0 / (math.pi * h ** 4))
+    n = len(m)
+    fx_i, fy_i = m[j] * fprime * dx, m[j] * fprime * dy
+    fx_j, fy_j = m[i] * fprime * dx, m[i] * fprime * dy
+
+    def apply(w):
+        wr = (w[i, 0] - w[j, 0]) * dx + (w[i, 1] - w[j, 1]) * dy
+        out = np.empty((n, 2))
+        out[:, 0] = _scatter(i, fx_i * wr, n) - _scatter(j, fx_j * wr, n)
+        out[:, 1] = _scatter(i, fy_i * wr, n) - _scatter(j, fy_j * wr, n)
+        return out
+
+    return apply
+
+
+def _lanczos_largest(apply, shape, iterations, seed, rtol=1e-5):
+    """Largest |eigenvalue| of a symmetric operator by Lanczos with full
+    reorthogonalisation, stopped when the extreme Ritz value changes by < rtol.
+
+    The extreme Ritz value approaches the eigenvalue from below; with the
+    stop at 1e-5 it is within ~1e-5 of it (tests compare with dense eigenvalues)."""
+    rng = np.random.default_rng(seed)
+    size = int(np.prod(shape))
+    Q = np.empty((iterations + 1, size))
+    q = rng.standard_normal(size)
+    Q[0] = q / np.linalg.norm(q)
+    alphas, betas = [], []
+    prev = None
+    lam = 0.0
+    for k in range(iterations):
+        w = np.asarray(apply(Q[k].reshape(shape)), dtype=float).ravel()
+        alphas.append(float(Q[k] @ w))
+        for _ in range(2):                 # classical Gram-Schmidt, twice
+            w -= (Q[:k + 1] @ w) @ Q[:k + 1]
+        beta = float(np.linalg.norm(w))
+        T = np.diag(alphas) + np.diag(betas, 1) + np.diag(betas, -1)
+        lam = float(np.abs(np.linalg.eigvalsh(T)).max())
+        if beta <= 1e-14 * lam or (prev is not None and abs(lam - prev) <= rtol * lam and k >= 10):
+            break
+        prev = lam
+        betas.append(beta)
+        Q[k + 1] = w / beta
+    return lam
+
+
+def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKIN):
+    """Explicit step limits of the KDK-predictor scheme for this state.
+
+    Parameters
+    ----------
+    scene_or_state : Scene, State or snapshot path
+    iterations : int
+        Most Lanczos iterations for the viscous Jacobian's largest eigenvalue
+        (it stops when the extreme Ritz value changes by < 1e-5).
+    seed : int
+        Seed of the Lanczos start vector.
+    skin : float
+        Pair-list skin in units of h (used if the state has no list yet).
+
+    Returns
+    -------
+    dict
+        ``viscous_rate``: lambda_max, largest eigenvalue magnitude of
+        d a_visc / d v (per code time, Lanczos on per-pair arrays, relative accuracy ~1e-5);
+        ``dt_viscous`` = 1/(1.01 lambda_max) (the scheme is unstable above
+        1/lambda_max; 1 % margin);
+        ``omega_max``: max r^{-3/2}; ``dt_orbital`` = 1/omega_max (measured
+        escape of Kepler orbits above ~1.05/omega_max);
+        ``dt_max`` the smaller of the two; ``dt_default`` the default step.
+    """
+    state = _as_state(scene_or_state)
+    iterations = V.integer_scalar(iterations, "iterations", minimum=1)
+    _ensure_forces(state, skin)
+    n = state.n
+    lam = 0.0
+    if (state.scene.alpha or state.scene.beta) and len(state.pairs.i):
+        # J = M^{-1} S with S symmetric: M^{1/2} J M^{-1/2} is symmetric
+        # (negative semi-definite); Lanczos finds its largest |eigenvalue|
+        sqm = np.sqrt(state.masses)[:, None]
+        jac = _viscous_jacobian(state)
+        lam = _lanczos_largest(lambda u: sqm * jac(u / sqm), (n, 2), iterations, seed)
+    r = np.hypot(state.positions[:, 0], state.positions[:, 1])
+    r_min = float(r.min())
+    omega_max = r_min ** -1.5
+    dt_orb = 1.0 / omega_max
+    # Lanczos to ~1e-5 (checked against dense eigenvalues in the tests);
+    # the 1 % margin keeps the refusal on the safe side
+    dt_visc = math.inf if lam == 0 else 1.0 / (VISCOUS_MARGIN * lam)
+    dt_default = min(2.0 * math.pi * r_min ** 1.5 / STEPS_PER_ORBIT, 0.5 * dt_visc)
+    return {"viscous_rate": lam, "dt_viscous": dt_visc, "omega_max": omega_max,
+            "dt_orbital": dt_orb, "dt_max": min(dt_orb, dt_visc), "dt_default": dt_default}
