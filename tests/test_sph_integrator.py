@@ -168,7 +168,7 @@ def test_non_finite_state_stops_and_keeps_last_good_snapshot(tmp_path, monkeypat
     # what is tested is the run's handling: stop, report, keep the last good state
     import ringtheory.sph.integrator as integ
 
-    real = integ.sph_accelerations
+    real = integ._sph_accelerations
     calls = {"n": 0}
 
     def failing(*args, **kw):
@@ -178,7 +178,7 @@ def test_non_finite_state_stops_and_keeps_last_good_snapshot(tmp_path, monkeypat
             acc = acc * np.nan
         return acc, rho
 
-    monkeypatch.setattr(integ, "sph_accelerations", failing)
+    monkeypatch.setattr(integ, "_sph_accelerations", failing)
     sc = sph.ring(n=40, radius=0.9, noise=1e-3, seed=1)
     with pytest.raises(sph.NonFiniteStateError, match="non-finite") as info:
         sph.run(sc, 10.0, dt=0.05, progress=False, snapshot_every=20, snapshot_path=tmp_path)
@@ -193,7 +193,7 @@ def test_non_finite_state_stops_and_keeps_last_good_snapshot(tmp_path, monkeypat
     assert np.all(np.isfinite(sph.load_snapshot(snaps[-1]).positions))
     # and the saved last good state resumes (with the real force) to the same
     # state as an uninterrupted run
-    monkeypatch.setattr(integ, "sph_accelerations", real)
+    monkeypatch.setattr(integ, "_sph_accelerations", real)
     direct = sph.run(sc, 3.0, dt=0.05, progress=False)
     resumed = sph.run(saved, 3.0, progress=False)
     assert np.array_equal(direct.positions, resumed.positions)

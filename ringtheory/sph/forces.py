@@ -37,7 +37,10 @@ import math
 
 import numpy as np
 
+from .. import _validation as V
+from . import _checks as C
 from .kernel import KERNEL_SUPPORT
+from .neighbours import _check_pair_list
 
 __all__ = [
     "central_gravity",
@@ -60,6 +63,13 @@ def central_gravity(positions, softening=0.0):
     -------
     (n, 2) array
     """
+    positions = C.particle_positions(positions, "positions")
+    softening = V.nonnegative_scalar(softening, "softening")
+    return _central_gravity(positions, softening)
+
+
+def _central_gravity(positions, softening):
+    """:func:`central_gravity` without the checks (the integrator's hot path)."""
     x = positions[:, 0]
     y = positions[:, 1]
     r2 = x * x + y * y + softening * softening
@@ -107,6 +117,12 @@ def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT):
     (n,) array
         For an equal-mass ring, ``rho h^2 / m`` is the paper's epsilon.
     """
+    positions = C.particle_positions(positions, "positions")
+    n = len(positions)
+    masses = V.check_shape(V.as_positive(masses, "masses"), "masses", (n,))
+    h = C.smoothing_length(h, "h")
+    support = V.positive_scalar(support, "support")
+    _check_pair_list(pairs, n, min_cutoff=support * h)
     i, j, _, _, _, e = _pair_geometry(positions, pairs, support * h, h)
     return _density(masses, i, j, e, h)
 
@@ -208,6 +224,30 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     rho : (n,) array
         Summation density.
     """
+    positions = C.particle_positions(positions, "positions")
+    n = len(positions)
+    velocities = C.particle_positions(velocities, "velocities", n)
+    masses = V.check_shape(V.as_positive(masses, "masses"), "masses", (n,))
+    h = C.smoothing_length(h, "h")
+    alpha, c = V.nonnegative_scalar(alpha, "alpha"), V.nonnegative_scalar(c, "c")
+    eta2, beta = V.nonnegative_scalar(eta2, "eta2"), V.nonnegative_scalar(beta, "beta")
+    switch, pressure = C.boolean(switch, "switch"), C.boolean(pressure, "pressure")
+    gravity = C.boolean(gravity, "gravity")
+    softening = V.nonnegative_scalar(softening, "softening")
+    support = V.positive_scalar(support, "support")
+    if pressure and c == 0:
+        raise ValueError("c must be > 0 when pressure=True")
+    _check_pair_list(pairs, n, min_cutoff=support * h)
+    return _sph_accelerations(positions, velocities, masses, pairs, h=h, alpha=alpha, c=c,
+                              eta2=eta2, beta=beta, switch=switch, pressure=pressure,
+                              softening=softening, support=support, gravity=gravity)
+
+
+def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2, beta=0.0,
+                       switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT,
+                       gravity=True):
+    """:func:`sph_accelerations` without the checks (the integrator's hot path: its
+    inputs come from a validated Scene and its own pair lists)."""
     n = len(masses)
     i, j, dx, dy, r2, e = _pair_geometry(positions, pairs, support * h, h)
     rho = _density(masses, i, j, e, h)
@@ -236,5 +276,5 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     ay = _scatter(i, fi * dy, n) - _scatter(j, fj * dy, n)
     acc = np.stack((ax, ay), axis=1)
     if gravity:
-        acc += central_gravity(positions, softening)
+        acc += _central_gravity(positions, softening)
     return acc, rho

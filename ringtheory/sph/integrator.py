@@ -38,11 +38,12 @@ import numpy as np
 
 from .. import _validation as V
 from .._progress import Progress
-from .forces import sph_accelerations
-from .neighbours import build_pairs
+from . import _checks as C
+from .forces import _sph_accelerations
+from .neighbours import _build_pairs
 from .snapshots import _as_state, load_snapshot, save_snapshot
 from .stability import STEPS_PER_ORBIT, stability_limits
-from .state import DEFAULT_SKIN, State, _ensure_forces, initial_state
+from .state import DEFAULT_SKIN, State, _check_state, _ensure_forces, initial_state
 
 __all__ = [
     "NonFiniteStateError",
@@ -50,6 +51,7 @@ __all__ = [
     "step",
     "DEFAULT_SKIN",
     "STEPS_PER_ORBIT",
+    "MAX_STEPS",
     # defined in .state / .stability / .snapshots, importable from here as before
     "State",
     "initial_state",
@@ -57,6 +59,11 @@ __all__ = [
     "save_snapshot",
     "load_snapshot",
 ]
+
+
+#: Default most steps one call of :func:`run` may take (a guard against a dt that
+#: would never finish: 1e8 steps of even a 20-particle ring take about 2 hours).
+MAX_STEPS = 10 ** 8
 
 
 class NonFiniteStateError(RuntimeError):
@@ -72,7 +79,8 @@ def step(state, dt, skin=DEFAULT_SKIN):
     """Advance ``state`` in place by one KDK-predictor step of length ``dt``.
 
     ``state.time`` is left to the caller (``run`` sets it so that the time
-    of a resumed run is bit-identical).
+    of a resumed run is bit-identical).  No input checks (``run`` makes them
+    once); positions that overflow leave the force NaN for ``run`` to report.
     """
     sc = state.scene
     _ensure_forces(state, skin)
@@ -83,9 +91,15 @@ def step(state, dt, skin=DEFAULT_SKIN):
     v_pred = v_half + half * a
     pl = state.pairs
     t_new = state.time + dt
+    if not np.isfinite(x).all():
+        # an overflow: no pair list can be built; the caller sees the non-finite state
+        state.positions, state.velocities = x, v_half
+        state.acceleration = np.full_like(a, np.nan)
+        state.step += 1
+        return
     if not pl.valid_for(x, t_new):
-        pl = build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1)
-    a_new, rho = sph_accelerations(x, v_pred, state.masses, pl, **sc.physics())
+        pl = _build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1)
+    a_new, rho = _sph_accelerations(x, v_pred, state.masses, pl, **sc.physics())
     state.positions = x
     state.velocities = v_half + half * a_new
     state.acceleration = a_new
@@ -95,7 +109,7 @@ def step(state, dt, skin=DEFAULT_SKIN):
 
 
 def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
-        snapshot_path=None, skin=DEFAULT_SKIN, allow_unstable=False):
+        snapshot_path=None, skin=DEFAULT_SKIN, allow_unstable=False, max_steps=MAX_STEPS):
     """Integrate a scene (or continue a state / snapshot) to time ``t_end``.
 
     Parameters
@@ -106,9 +120,12 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
     dt : float, optional
         Fixed step.  Default: the state's dt if it has one (a resumed run),
         else ``min(2 pi r_min^1.5 / 200, 0.5 / lambda_max)`` (see the module
-        docstring).  The last step is shortened to land on ``t_end``.  A new
-        dt is checked against :func:`stability_limits` (refused beyond them);
-        a continuing run with its own dt is not re-checked.
+        docstring).  The last step is shortened to land on ``t_end``.  The dt
+        is checked against :func:`stability_limits` (refused beyond them),
+        also a dt read from a snapshot or set on a State by hand; only a
+        state returned by ``run`` continues with its checked dt unchecked.
+        A dt so small that the clock would stop (below half the float
+        spacing of the times reached) is refused.
     progress : bool
         Progress bar on stderr.
     snapshot_every : int, optional
@@ -120,6 +137,9 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         Pair-list skin in units of h (used when a list is first built).
     allow_unstable : bool
         Skip the refusal of a dt beyond the stability limits (for measuring them).
+    max_steps : int
+        Refuse a run that would take more steps than this (default
+        :data:`MAX_STEPS`), rather than run for ever.
 
     Returns
     -------
@@ -135,51 +155,67 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         The state became non-finite; the last finite state is attached and,
         with ``snapshot_path``, saved as ``last_good.npz`` (earlier snapshots kept).
     """
-    state = _as_state(scene_or_state)
+    state = _check_state(_as_state(scene_or_state))
     t_end = V.finite_scalar(t_end, "t_end")
     if t_end < state.time:
         raise ValueError(f"t_end must be >= the state's time {state.time}, got {t_end}")
     skin = V.positive_scalar(skin, "skin")
+    progress = C.boolean(progress, "progress")
+    allow_unstable = C.boolean(allow_unstable, "allow_unstable")
+    max_steps = V.integer_scalar(max_steps, "max_steps", minimum=1)
     if snapshot_every is not None:
         snapshot_every = V.integer_scalar(snapshot_every, "snapshot_every", minimum=1)
         if snapshot_path is None:
             raise ValueError("snapshot_path is required with snapshot_every")
     if snapshot_path is not None:
         snapshot_path = Path(snapshot_path)
-        snapshot_path.mkdir(parents=True, exist_ok=True)
-    if not np.all(np.isfinite(state.positions)) or not np.all(np.isfinite(state.velocities)):
-        raise ValueError("scene_or_state is not finite")
+        if snapshot_path.exists() and not snapshot_path.is_dir():
+            raise ValueError(f"snapshot_path {str(snapshot_path)!r} exists and is not a directory")
+        try:
+            snapshot_path.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ValueError(f"snapshot_path {str(snapshot_path)!r} cannot be created: "
+                             f"{exc.strerror or exc}") from None
     _ensure_forces(state, skin)
     if not np.all(np.isfinite(state.acceleration)):
         raise ValueError("scene_or_state has a non-finite acceleration (a particle at the "
-                         "unsoftened centre?)")
+                         "unsoftened centre, or two at one point with eta2 = 0?)")
     if dt is not None:
         dt = V.positive_scalar(dt, "dt")
     elif state.dt is not None:
         dt = state.dt
-    # a continuing run keeps the dt that was checked when it was chosen
-    continuing = state.dt is not None and dt == state.dt
+    if dt is not None:
+        _check_clock(dt, state.time, t_end, max_steps)
+    # only a dt that a run has checked continues unchecked
+    continuing = state._checked_dt is not None and dt == state._checked_dt
     if dt is None or not (allow_unstable or continuing):
         lim = stability_limits(state, skin=skin)
         if dt is None:
             dt = lim["dt_default"]
+            _check_clock(dt, state.time, t_end, max_steps)
         elif not allow_unstable:
+            source = "" if dt != state.dt else " (the state's stored dt)"
             if dt >= lim["dt_orbital"]:
                 raise ValueError(
-                    f"dt={dt:.4g} is unstable: Omega_max dt = {dt * lim['omega_max']:.3g} >= 1; "
-                    f"Kepler orbits escape under KDK leapfrog from Omega dt ~ 1.05 "
+                    f"dt={dt:.4g}{source} is unstable: Omega_max dt = {dt * lim['omega_max']:.3g} "
+                    f">= 1; Kepler orbits escape under KDK leapfrog from Omega dt ~ 1.05 "
                     f"(dt must be < {lim['dt_orbital']:.4g})")
             if dt > lim["dt_viscous"]:
                 raise ValueError(
-                    f"dt={dt:.4g} is unstable: lambda_max dt = {dt * lim['viscous_rate']:.3g} > 1, "
-                    f"the KDK-predictor limit for the viscous damping rate lambda_max = "
-                    f"{lim['viscous_rate']:.4g} (dt must be <= {lim['dt_viscous']:.4g})")
+                    f"dt={dt:.4g}{source} is unstable: lambda_max dt = "
+                    f"{dt * lim['viscous_rate']:.3g} > 1, the KDK-predictor limit for the viscous "
+                    f"damping rate lambda_max = {lim['viscous_rate']:.4g} (dt must be <= "
+                    f"{lim['dt_viscous']:.4g})")
+        if not allow_unstable:
+            state._checked_dt = dt
     state.dt = dt
     bar = Progress(state.time, t_end, progress)
     last_path = None
     try:
         while t_end - state.time > 1e-12 * dt:
             good = state.copy()
+            if not state.time + dt > state.time:     # guarded by _check_clock; never loop for ever
+                raise ValueError(f"dt={dt!r} no longer advances the time t = {state.time!r}")
             remaining = t_end - state.time
             if remaining <= dt * (1 + 1e-12):
                 step(state, remaining)
@@ -206,3 +242,16 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
     if snapshot_path is not None and (snapshot_every is None or state.step % snapshot_every):
         save_snapshot(state, snapshot_path / f"snapshot_{state.step:08d}.npz")
     return state
+
+
+def _check_clock(dt, t0, t1, max_steps):
+    """Refuse a dt with which the run from t0 to t1 would never end."""
+    t_hi = max(abs(t0), abs(t1))
+    if not t_hi + dt > t_hi:
+        raise ValueError(f"dt={dt!r} is below half the float spacing of the time t = {t_hi!r} "
+                         f"({np.spacing(t_hi) / 2:.3g}): the clock would stop while the steps go "
+                         f"on (dt must be > {np.spacing(t_hi) / 2:.3g})")
+    steps = (t1 - t0) / dt
+    if steps > max_steps:
+        raise ValueError(f"dt={dt!r} needs {steps:.3g} steps from t = {t0!r} to t_end = {t1!r}, "
+                         f"more than max_steps = {max_steps}: use a larger dt (or max_steps)")

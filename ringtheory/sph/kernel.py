@@ -29,7 +29,7 @@ import math
 
 import numpy as np
 
-from .._validation import positive_scalar
+from .._validation import as_nonnegative, positive_scalar
 
 __all__ = ["KERNEL_SUPPORT", "kernel", "kernel_gradient_factor", "truncation_cost"]
 
@@ -52,12 +52,23 @@ def kernel(r2, h):
     array, shape of ``r2``
         ``exp(-r2/h^2) / (pi h^2)`` (no truncation applied here).
     """
-    return np.exp(-np.asarray(r2) / (h * h)) / (math.pi * h * h)
+    r2 = as_nonnegative(r2, "r2")
+    h = _smoothing_length(h)
+    return np.exp(-r2 / (h * h)) / (math.pi * h * h)
 
 
 def kernel_gradient_factor(h):
     """The scalar ``-2/h^2`` with ``grad_i W_ij = (-2/h^2) W_ij r_ij`` (section 2)."""
+    h = _smoothing_length(h)
     return -2.0 / (h * h)
+
+
+def _smoothing_length(h):
+    """h > 0 with h^2 and 1/h^2 finite non-zero floats."""
+    h = positive_scalar(h, "h")
+    if not 0.0 < h * h < math.inf or not 1.0 / (h * h) < math.inf:
+        raise ValueError(f"h={h!r} is out of range: h^2 and 1/h^2 must be finite non-zero floats")
+    return h
 
 
 def truncation_cost(support=KERNEL_SUPPORT):

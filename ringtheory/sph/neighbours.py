@@ -33,6 +33,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
+from .. import _validation as V
+from . import _checks as C
+
 __all__ = ["PairList", "build_pairs"]
 
 
@@ -100,7 +103,21 @@ def build_pairs(positions, cutoff, skin, time=0.0, builds=1):
         Extra radius that lets the list be reused while particles move.
     time : float
         Time of ``positions`` (the validity test advects them by Kepler rotation).
+    builds : int
+        Number of builds so far in the run, counting this one (diagnostic).
     """
+    positions = C.particle_positions(positions, "positions")
+    cutoff = V.positive_scalar(cutoff, "cutoff")
+    skin = V.nonnegative_scalar(skin, "skin")
+    if not np.isfinite(cutoff + skin):
+        raise ValueError(f"cutoff + skin must be finite, got {cutoff} + {skin}")
+    time = V.finite_scalar(time, "time")
+    builds = V.integer_scalar(builds, "builds", minimum=1)
+    return _build_pairs(positions, cutoff, skin, time, builds)
+
+
+def _build_pairs(positions, cutoff, skin, time=0.0, builds=1):
+    """:func:`build_pairs` without the checks (the integrator's hot path)."""
     positions = np.ascontiguousarray(positions, dtype=float)
     tree = cKDTree(positions)
     pairs = tree.query_pairs(cutoff + skin, output_type="ndarray")
@@ -110,3 +127,30 @@ def build_pairs(positions, cutoff, skin, time=0.0, builds=1):
     return PairList(i=np.ascontiguousarray(pairs[:, 0]), j=np.ascontiguousarray(pairs[:, 1]),
                     reference=positions.copy(), cutoff=float(cutoff), skin=float(skin),
                     time=float(time), builds=builds)
+
+
+def _check_pair_list(pairs, n, name="pairs", min_cutoff=None):
+    """Raise ``ValueError`` unless ``pairs`` is a :class:`PairList` addressing n particles.
+
+    With ``min_cutoff``, the list must have been built with at least that
+    cut-off radius (a shorter list would silently miss interacting pairs).
+    """
+    if not isinstance(pairs, PairList):
+        raise ValueError(f"{name} must be a ringtheory.sph.PairList (from build_pairs), got "
+                         f"{type(pairs).__name__}")
+    i, j = np.asarray(pairs.i), np.asarray(pairs.j)
+    if i.ndim != 1 or j.shape != i.shape or not (np.issubdtype(i.dtype, np.integer)
+                                                 and np.issubdtype(j.dtype, np.integer)):
+        raise ValueError(f"{name}.i and {name}.j must be 1-D integer arrays of equal length, got "
+                         f"{i.dtype}{i.shape} and {j.dtype}{j.shape}")
+    if len(i) and (min(i.min(), j.min()) < 0 or max(i.max(), j.max()) >= n):
+        raise ValueError(f"{name} holds particle indices outside 0..{n - 1} (range "
+                         f"{min(i.min(), j.min())}..{max(i.max(), j.max())}): it was built for "
+                         f"other positions")
+    if np.shape(pairs.reference) != (n, 2):
+        raise ValueError(f"{name}.reference must have shape ({n}, 2), got "
+                         f"{np.shape(pairs.reference)}")
+    if min_cutoff is not None and not pairs.cutoff + pairs.skin >= min_cutoff * (1 - 1e-12):
+        raise ValueError(f"{name} was built with cutoff + skin = {pairs.cutoff + pairs.skin:.6g} "
+                         f"< support * h = {min_cutoff:.6g}: it would miss interacting pairs")
+    return pairs

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .. import _validation as V
+from . import _checks as C
 from .kernel import KERNEL_SUPPORT
 
 __all__ = ["Scene", "ring", "double_ring", "annulus"]
@@ -89,7 +90,9 @@ class Scene:
     params: dict = field(default_factory=dict)
 
     def __post_init__(self):
-        pos = V.check_shape(V.as_finite(self.positions, "positions"), "positions", (None, 2))
+        if not isinstance(self.name, str):
+            raise ValueError(f"name must be a string, got {self.name!r}")
+        pos = C.particle_positions(self.positions, "positions")
         n = len(pos)
         vel = V.check_shape(V.as_finite(self.velocities, "velocities"), "velocities", (n, 2))
         m = V.check_shape(V.as_positive(self.masses, "masses"), "masses", (n,))
@@ -97,29 +100,44 @@ class Scene:
         set_(self, "positions", _frozen(pos))
         set_(self, "velocities", _frozen(vel))
         set_(self, "masses", _frozen(m))
-        set_(self, "h", V.positive_scalar(self.h, "h"))
+        set_(self, "h", C.smoothing_length(self.h, "h"))
         set_(self, "alpha", V.nonnegative_scalar(self.alpha, "alpha"))
         set_(self, "c", V.nonnegative_scalar(self.c, "c"))
         set_(self, "eta2", V.nonnegative_scalar(self.eta2, "eta2"))
         set_(self, "beta", V.nonnegative_scalar(self.beta, "beta"))
         set_(self, "softening", V.nonnegative_scalar(self.softening, "softening"))
         set_(self, "support", V.positive_scalar(self.support, "support"))
-        set_(self, "switch", bool(self.switch))
-        set_(self, "pressure", bool(self.pressure))
+        set_(self, "switch", C.boolean(self.switch, "switch"))
+        set_(self, "pressure", C.boolean(self.pressure, "pressure"))
         if self.pressure and self.c == 0:
             raise ValueError("c must be > 0 when pressure=True")
         ri = np.zeros(n, int) if self.ring_index is None else V.as_integer(self.ring_index, "ring_index")
-        set_(self, "ring_index", _frozen(V.check_shape(ri, "ring_index", (n,)), dtype=np.int64))
+        ri = V.check_shape(ri, "ring_index", (n,))
+        if ri.min() < 0:
+            raise ValueError(f"ring_index must be >= 0 (rings are numbered 0, 1, ...), got "
+                             f"minimum {ri.min()}")
+        n_rings = int(ri.max()) + 1
+        set_(self, "ring_index", _frozen(ri, dtype=np.int64))
         if self.theta0 is None:
             th = np.arctan2(pos[:, 1], pos[:, 0])
         else:
             th = V.check_shape(V.as_finite(self.theta0, "theta0"), "theta0", (n,))
         set_(self, "theta0", _frozen(th))
         if self.ring_radii is None:
-            rr = [np.hypot(*pos[ri == k].T).mean() for k in range(int(ri.max()) + 1)] if n else []
+            empty = sorted(set(range(n_rings)) - set(ri.tolist()))
+            if empty:
+                raise ValueError(f"ring_index leaves rings {empty[:5]} without particles; number "
+                                 f"the rings 0..K-1 without gaps or give ring_radii")
+            rr = [np.hypot(*pos[ri == k].T).mean() for k in range(n_rings)]
         else:
-            rr = V.as_positive(self.ring_radii, "ring_radii")
+            rr = np.atleast_1d(V.as_positive(self.ring_radii, "ring_radii"))
+            if rr.ndim != 1 or len(rr) < n_rings:
+                raise ValueError(f"ring_radii must be a 1-D array with one radius per ring "
+                                 f"(at least {n_rings} for ring_index up to {n_rings - 1}), got "
+                                 f"shape {rr.shape}")
         set_(self, "ring_radii", _frozen(np.atleast_1d(rr)))
+        if not isinstance(self.params, dict):
+            raise ValueError(f"params must be a dict, got {type(self.params).__name__}")
         set_(self, "params", dict(self.params))
 
     @property
@@ -143,6 +161,21 @@ class Scene:
 
 def _eta2(eta2, h):
     return 0.01 * h * h if eta2 is None else V.nonnegative_scalar(eta2, "eta2")
+
+
+def _default_h(h, value, source):
+    """The given h (checked), or the builder's default ``value`` (checked, naming ``source``)."""
+    if h is None:
+        return C.smoothing_length(value, "h", source=source)
+    return C.smoothing_length(h, "h")
+
+
+def _check_placed(pos, vel, inputs):
+    """Refuse non-finite positions or velocities, naming the builder inputs that made them."""
+    for arr, what in ((pos, "positions"), (vel, "velocities")):
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{inputs} give non-finite particle {what} (overflow): choose "
+                             f"smaller values")
 
 
 def _ring_particles(n, radius, theta_offset=0.0):
@@ -245,11 +278,14 @@ def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0,
         ``params`` holds radius, n, noise, seed, mode, amplitude, epsilon.
     """
     n = V.integer_scalar(n, "n", minimum=2)
-    radius = V.positive_scalar(radius, "radius")
-    h = 2.0 * math.pi * radius / n if h is None else V.positive_scalar(h, "h")
+    radius = C.orbit_radius(radius, "radius")
+    h = _default_h(h, 2.0 * math.pi * radius / n, "the default 2 pi radius / n")
     eta2 = _eta2(eta2, h)
     noise = V.nonnegative_scalar(noise, "noise")
     amplitude = V.finite_scalar(amplitude, "amplitude")
+    switch, pressure = C.boolean(switch, "switch"), C.boolean(pressure, "pressure")
+    if mode_model not in ("full", "paper"):
+        raise ValueError(f"mode_model must be 'full' or 'paper', got {mode_model!r}")
     if seed is not None:
         seed = V.integer_scalar(seed, "seed", minimum=0)
     if mode is not None:
@@ -263,6 +299,7 @@ def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0,
                                                     theta, noise, seed, mode, amplitude,
                                                     mode_model)
     pos, vel = _place(radius, theta, q, sigma, dq, dsigma)
+    _check_placed(pos, vel, f"noise={noise!r} and amplitude={amplitude!r}")
     d = 2.0 * radius * np.sin(math.pi * np.arange(1, n) / n)
     epsilon = (1.0 + np.sum(np.exp(-(d / h) ** 2)[d < com["support"] * h])) / math.pi
     params = dict(radius=radius, n=n, noise=noise, seed=seed, mode=mode, amplitude=amplitude,
@@ -299,16 +336,19 @@ def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, et
     """
     separation = V.positive_scalar(separation, "separation")
     n = V.integer_scalar(n, "n", minimum=2)
-    radius = V.positive_scalar(radius, "radius")
-    h = 2.0 * math.pi * radius / n if h is None else V.positive_scalar(h, "h")
+    radius = C.orbit_radius(radius, "radius")
+    h = _default_h(h, 2.0 * math.pi * radius / n, "the default 2 pi radius / n")
     eta2 = _eta2(eta2, h)
     noise = V.nonnegative_scalar(noise, "noise")
+    switch, pressure = C.boolean(switch, "switch"), C.boolean(pressure, "pressure")
     if seed is not None:
         seed = V.integer_scalar(seed, "seed", minimum=0)
     com = _common(alpha, c, beta, softening, support)
     radii = np.array([radius - 0.5 * separation * h, radius + 0.5 * separation * h])
     if radii[0] <= 0:
         raise ValueError(f"separation too large: inner ring radius {radii[0]} <= 0")
+    for a in radii:
+        C.orbit_radius(a, "radius -+ separation h / 2")
     rng = np.random.default_rng(seed)
     theta = _ring_particles(n, radius)
     pos, vel = [], []
@@ -316,6 +356,7 @@ def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, et
         q = noise * rng.standard_normal(n) if noise else np.zeros(n)
         s = noise * rng.standard_normal(n) if noise else np.zeros(n)
         p, v = _place(a, theta, q, s, np.zeros(n), np.zeros(n))
+        _check_placed(p, v, f"noise={noise!r}")
         pos.append(p)
         vel.append(v)
     params = dict(separation=separation, radius=radius, n=n, noise=noise, seed=seed)
@@ -383,18 +424,24 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
 
     n_rings = V.integer_scalar(n_rings, "n_rings", minimum=1)
     n_particles = V.integer_scalar(n_particles, "n_particles", minimum=n_rings)
-    r1 = V.positive_scalar(r1, "r1")
-    r2 = V.positive_scalar(r2, "r2")
+    r1 = C.orbit_radius(r1, "r1")
+    r2 = C.orbit_radius(r2, "r2")
     if not r1 < r2:
         raise ValueError(f"r1 must be < r2, got r1={r1}, r2={r2}")
     r0 = V.finite_scalar(r0, "r0")
     l = V.positive_scalar(l, "l")
     nu = V.positive_scalar(nu, "nu")
     alpha = V.positive_scalar(alpha, "alpha")
+    radial_velocity = C.boolean(radial_velocity, "radial_velocity")
+    stagger = C.boolean(stagger, "stagger")
+    switch, pressure = C.boolean(switch, "switch"), C.boolean(pressure, "pressure")
     dr = (r2 - r1) / n_rings
-    h = 1.5 * dr if h is None else V.positive_scalar(h, "h")
+    h = _default_h(h, 1.5 * dr, "the default 1.5 (r2 - r1) / n_rings")
     eta2 = _eta2(eta2, h)
     c = 8.0 * nu / (alpha * h)
+    if not math.isfinite(c):
+        raise ValueError(f"nu={nu!r}, alpha={alpha!r} and h={h!r} give a non-finite sound speed "
+                         f"c = 8 nu / (alpha h)")
     radii = r1 + (np.arange(n_rings) + 0.5) * dr
     share = n_particles * radii / radii.sum()
     counts = np.floor(share).astype(int)
@@ -403,7 +450,18 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
     if counts.min() < 2:
         raise ValueError(f"n_particles={n_particles} too small for {n_rings} rings")
     sigma0 = initial_surface_density(radii, r0=r0, l=l, r1=r1, r2=r2)
+    # the particle masses follow Sigma0: a ring where eq. (1) underflows would get mass 0
+    cell_mass = sigma0 * 2.0 * math.pi * radii * dr / counts
+    if not np.all(cell_mass > 0):
+        k = int(np.argmin(cell_mass))
+        raise ValueError(f"r0={r0!r} and l={l!r} put the ring at r = {radii[k]:.6g} "
+                         f"{abs(radii[k] - r0) / l:.3g} widths l from r0, where the surface "
+                         f"density of eq. (1) underflows to {sigma0[k]:.3g}: its particles would "
+                         f"have no mass (keep r0 within about 25 l of [r1, r2])")
     vr = initial_radial_velocity(radii, nu=nu, r0=r0, l=l) if radial_velocity else np.zeros(n_rings)
+    if not np.all(np.isfinite(vr)):
+        raise ValueError(f"nu={nu!r}, r0={r0!r} and l={l!r} give a non-finite initial radial "
+                         f"velocity (Pringle's v_r overflows)")
     pos, vel, mass, index, theta0 = [], [], [], [], []
     for k, (a, nk) in enumerate(zip(radii, counts)):
         offset = math.pi / nk if (stagger and k % 2) else 0.0
@@ -414,6 +472,7 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
         pos.append(p)
         vel.append(v)
         mass.append(np.full(nk, sigma0[k] * 2.0 * math.pi * a * dr / nk))
+        _check_placed(p, v, f"r1={r1!r}, r2={r2!r}, nu={nu!r}")
         index.append(np.full(nk, k))
         theta0.append(theta)
     params = dict(n_rings=n_rings, n_particles=n_particles, r1=r1, r2=r2, r0=r0, l=l, nu=nu,

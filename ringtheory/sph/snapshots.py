@@ -11,13 +11,14 @@ from __future__ import annotations
 import json
 import math
 import os
+import zipfile
 from pathlib import Path
 
 import numpy as np
 
 from .neighbours import PairList
 from .scenes import Scene
-from .state import State, initial_state
+from .state import State, _check_state, initial_state
 
 __all__ = ["save_snapshot", "load_snapshot", "SNAPSHOT_FORMAT"]
 
@@ -34,9 +35,15 @@ def save_snapshot(state, path):
     Written to a temporary file and renamed, so an interrupted write never
     replaces a good snapshot.  Returns the path.
     """
+    if not isinstance(state, State):
+        raise ValueError(f"state must be a ringtheory.sph.State, got {type(state).__name__}")
     path = Path(path)
     if path.suffix != ".npz":
         path = path.with_suffix(".npz")
+    if path.is_dir():
+        raise ValueError(f"path {str(path)!r} is a directory")
+    if not path.parent.is_dir():
+        raise ValueError(f"path {str(path)!r}: the directory {str(path.parent)!r} does not exist")
     sc = state.scene
     data = {
         "format": np.array(SNAPSHOT_FORMAT),
@@ -74,29 +81,128 @@ def save_snapshot(state, path):
 
 
 def load_snapshot(path):
-    """Read a :class:`State` written by :func:`save_snapshot`."""
+    """Read a :class:`State` written by :func:`save_snapshot`.
+
+    Raises
+    ------
+    ValueError
+        Naming the path and what is wrong: missing, a directory, not an .npz
+        archive (empty, truncated, damaged), not a ringtheory snapshot, a
+        missing or damaged entry, inconsistent shapes, pair indices out of
+        range, or a stored dt that is not a finite positive number.
+    """
     path = Path(path)
+    where = f"snapshot {str(path)!r}"
     if not path.exists():
         raise ValueError(f"path {str(path)!r} does not exist")
-    with np.load(path, allow_pickle=False) as f:
-        if "format" not in f or str(f["format"]) != SNAPSHOT_FORMAT:
-            raise ValueError(f"path {str(path)!r} is not a ringtheory.sph snapshot")
-        kw = {k: float(f["scene_" + k]) for k in _SCENE_FLOATS}
-        kw.update({k: bool(f["scene_" + k]) for k in _SCENE_BOOLS})
-        scene = Scene(str(f["scene_name"]), f["scene_positions"], f["scene_velocities"],
-                      f["scene_masses"], ring_index=f["ring_index"], theta0=f["theta0"],
-                      ring_radii=f["ring_radii"], params=json.loads(str(f["params_json"])), **kw)
-        dt = float(f["dt"])
-        pairs = None
-        if "pairs_i" in f:
-            pairs = PairList(i=f["pairs_i"], j=f["pairs_j"], reference=f["pairs_reference"],
-                             cutoff=float(f["pairs_cutoff"]), skin=float(f["pairs_skin"]),
-                             time=float(f["pairs_time"]), builds=int(f["pairs_builds"]))
-        return State(time=float(f["time"]), positions=f["positions"], velocities=f["velocities"],
-                     masses=f["masses"], scene=scene, step=int(f["step"]),
-                     dt=None if math.isnan(dt) else dt,
-                     acceleration=f["acceleration"] if "acceleration" in f else None,
-                     density=f["density"] if "density" in f else None, pairs=pairs)
+    if path.is_dir():
+        raise ValueError(f"{where} is a directory, not a snapshot file")
+    try:
+        f = np.load(path, allow_pickle=False)
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile) as exc:
+        raise ValueError(f"{where} cannot be read as an .npz archive (empty, truncated or not a "
+                         f"snapshot): {_reason(exc)}") from None
+    if not isinstance(f, np.lib.npyio.NpzFile):
+        raise ValueError(f"{where} is a single .npy array, not a ringtheory.sph snapshot")
+    with f:
+        try:
+            fmt = str(f["format"]) if "format" in f.files else None
+        except Exception as exc:       # a damaged member: zipfile, zlib, numpy format errors
+            raise ValueError(f"{where}: entry 'format' is damaged: {_reason(exc)}") from None
+        if fmt != SNAPSHOT_FORMAT:
+            raise ValueError(f"path {str(path)!r} is not a ringtheory.sph snapshot (format "
+                             f"{fmt!r}, expected {SNAPSHOT_FORMAT!r})")
+        missing = [k for k in _REQUIRED if k not in f.files]
+        if missing:
+            raise ValueError(f"{where} is missing entries {missing}")
+        data = {}
+        for k in f.files:
+            try:
+                data[k] = f[k]
+            except Exception as exc:   # truncated or corrupted member
+                raise ValueError(f"{where}: entry {k!r} is damaged: {_reason(exc)}") from None
+    try:
+        state = _state_from(data)
+    except (ValueError, TypeError, KeyError, IndexError) as exc:
+        raise ValueError(f"{where}: {_reason(exc)}") from None
+    return state
+
+
+_REQUIRED = ("time", "step", "dt", "positions", "velocities", "masses", "scene_name",
+             "scene_positions", "scene_velocities", "scene_masses", "ring_index", "theta0",
+             "ring_radii", "params_json") + tuple("scene_" + k for k in _SCENE_FLOATS + _SCENE_BOOLS)
+_PAIR_KEYS = ("pairs_i", "pairs_j", "pairs_reference", "pairs_cutoff", "pairs_skin", "pairs_time",
+              "pairs_builds")
+
+
+def _reason(exc):
+    return f"{type(exc).__name__}: {exc}" if not isinstance(exc, ValueError) else str(exc)
+
+
+def _scalar(data, key, kind=float):
+    """A stored 0-d entry as a Python float/int/bool/str, or ValueError naming it."""
+    arr = data[key]
+    if arr.shape != ():
+        raise ValueError(f"entry {key!r} must be a scalar, got shape {arr.shape}")
+    if kind is str:
+        if arr.dtype.kind != "U":
+            raise ValueError(f"entry {key!r} must be a string, got dtype {arr.dtype}")
+        return str(arr)
+    if kind is bool:
+        if arr.dtype != bool:
+            raise ValueError(f"entry {key!r} must be a boolean, got {arr!r}")
+        return bool(arr)
+    if arr.dtype.kind not in "iuf" or (kind is int and arr.dtype.kind == "f"):
+        raise ValueError(f"entry {key!r} must be {'an integer' if kind is int else 'a number'}, "
+                         f"got dtype {arr.dtype}")
+    return kind(arr)
+
+
+def _state_from(data):
+    """The State from the entries of a snapshot (all checked)."""
+    kw = {k: _scalar(data, "scene_" + k) for k in _SCENE_FLOATS}
+    kw.update({k: _scalar(data, "scene_" + k, bool) for k in _SCENE_BOOLS})
+    try:
+        params = json.loads(_scalar(data, "params_json", str))
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"entry 'params_json' is not valid JSON: {exc}") from None
+    try:
+        scene = Scene(_scalar(data, "scene_name", str), data["scene_positions"],
+                      data["scene_velocities"], data["scene_masses"], ring_index=data["ring_index"],
+                      theta0=data["theta0"], ring_radii=data["ring_radii"], params=params, **kw)
+    except ValueError as exc:
+        raise ValueError(f"its scene is invalid: {exc}") from None
+    step = _scalar(data, "step", int)
+    dt = _scalar(data, "dt")
+    if math.isnan(dt):
+        # NaN stores "no dt chosen yet", which only a state before its first step has
+        if step != 0:
+            raise ValueError(f"entry 'dt' is NaN (no step chosen) but the state has taken "
+                             f"{step} steps")
+        dt = None
+    elif not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"entry 'dt' must be a finite number > 0, got {dt!r}")
+    pairs = None
+    if any(k in data for k in _PAIR_KEYS):
+        missing = [k for k in _PAIR_KEYS if k not in data]
+        if missing:
+            raise ValueError(f"the pair list is incomplete: missing entries {missing}")
+        ref = data["pairs_reference"]
+        if ref.ndim != 2 or ref.shape[1:] != (2,):
+            raise ValueError(f"entry 'pairs_reference' must have shape (n, 2), got {ref.shape}")
+        pairs = PairList(i=data["pairs_i"], j=data["pairs_j"], reference=ref,
+                         cutoff=_scalar(data, "pairs_cutoff"), skin=_scalar(data, "pairs_skin"),
+                         time=_scalar(data, "pairs_time"), builds=_scalar(data, "pairs_builds", int))
+    if ("acceleration" in data) != ("density" in data):
+        raise ValueError("entries 'acceleration' and 'density' must be stored together")
+    state = State(time=_scalar(data, "time"), positions=data["positions"],
+                  velocities=data["velocities"], masses=data["masses"], scene=scene, step=step,
+                  dt=dt, acceleration=data.get("acceleration"), density=data.get("density"),
+                  pairs=pairs)
+    _check_state(state, "its state")
+    if state.acceleration is not None and not np.all(np.isfinite(state.acceleration)):
+        raise ValueError("its state: acceleration must be finite")
+    return state
 
 
 def _as_state(obj):

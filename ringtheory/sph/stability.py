@@ -26,7 +26,7 @@ import numpy as np
 from .. import _validation as V
 from .forces import _pair_geometry, _scatter, viscous_pair_coefficient
 from .snapshots import _as_state
-from .state import DEFAULT_SKIN, _ensure_forces
+from .state import DEFAULT_SKIN, _check_state, _ensure_forces
 
 __all__ = ["stability_limits", "VISCOUS_MARGIN", "STEPS_PER_ORBIT"]
 
@@ -123,9 +123,14 @@ def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKI
         escape of Kepler orbits above ~1.05/omega_max);
         ``dt_max`` the smaller of the two; ``dt_default`` the default step.
     """
-    state = _as_state(scene_or_state)
+    state = _check_state(_as_state(scene_or_state))
     iterations = V.integer_scalar(iterations, "iterations", minimum=1)
+    seed = V.integer_scalar(seed, "seed", minimum=0)
+    skin = V.positive_scalar(skin, "skin")
     _ensure_forces(state, skin)
+    if not np.all(np.isfinite(state.acceleration)):
+        raise ValueError("scene_or_state has a non-finite acceleration (a particle at the "
+                         "unsoftened centre, or two at one point with eta2 = 0?)")
     n = state.n
     lam = 0.0
     if (state.scene.alpha or state.scene.beta) and len(state.pairs.i):

@@ -9,12 +9,14 @@ uninterrupted one bit for bit.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .forces import sph_accelerations
-from .neighbours import PairList, build_pairs
+from .. import _validation as V
+from . import _checks as C
+from .forces import _sph_accelerations
+from .neighbours import PairList, _build_pairs, _check_pair_list
 from .scenes import Scene
 
 __all__ = ["State", "initial_state", "DEFAULT_SKIN"]
@@ -55,6 +57,9 @@ class State:
     acceleration: np.ndarray = None
     density: np.ndarray = None
     pairs: PairList = None
+    # the dt that a run checked against the stability limits; not saved in
+    # snapshots, so the dt of a loaded or hand-made state is checked again
+    _checked_dt: float = field(default=None, init=False, repr=False)
 
     # the scene's parameters, for convenience
     @property
@@ -80,8 +85,10 @@ class State:
     def copy(self):
         """A deep copy (arrays copied; the pair list shared read-only)."""
         cp = lambda a: None if a is None else np.array(a, copy=True)  # noqa: E731
-        return replace(self, positions=cp(self.positions), velocities=cp(self.velocities),
-                       acceleration=cp(self.acceleration), density=cp(self.density))
+        new = replace(self, positions=cp(self.positions), velocities=cp(self.velocities),
+                      acceleration=cp(self.acceleration), density=cp(self.density))
+        new._checked_dt = self._checked_dt
+        return new
 
 
 def initial_state(scene):
@@ -96,7 +103,53 @@ def _ensure_forces(state, skin):
     """Build the pair list and a(x, v) if the state has none yet (in place)."""
     sc = state.scene
     if state.pairs is None:
-        state.pairs = build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time)
+        state.pairs = _build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time)
     if state.acceleration is None:
-        state.acceleration, state.density = sph_accelerations(
+        state.acceleration, state.density = _sph_accelerations(
             state.positions, state.velocities, state.masses, state.pairs, **sc.physics())
+
+
+def _check_state(state, name="scene_or_state"):
+    """Raise ``ValueError`` (message starting with ``name``) unless ``state`` is consistent.
+
+    Checks what a step relies on: shapes agree with the scene's particle
+    number, arrays are finite, masses and densities positive, ``dt`` (if set)
+    finite and > 0, a kept acceleration comes with its density, and the
+    pair list addresses these particles with the scene's cut-off.  Costs
+    O(n + pairs), once per call of a public function (never per step).
+    """
+    def bad(what):
+        return ValueError(f"{name}: {what}")
+
+    if not isinstance(state, State):
+        raise bad(f"must be a State, got {type(state).__name__}")
+    if not isinstance(state.scene, Scene):
+        raise bad(f"scene must be a ringtheory.sph.Scene, got {type(state.scene).__name__}")
+    n = state.scene.n
+    try:
+        V.finite_scalar(state.time, "time")
+        if isinstance(state.step, bool) or not isinstance(state.step, (int, np.integer)) \
+                or state.step < 0:
+            raise ValueError(f"step must be an integer >= 0, got {state.step!r}")
+        C.particle_positions(state.positions, "positions", n)
+        C.particle_positions(state.velocities, "velocities", n)
+        V.check_shape(V.as_positive(state.masses, "masses"), "masses", (n,))
+        if state.dt is not None:
+            V.positive_scalar(state.dt, "dt")
+        if state.acceleration is not None:
+            # (without an acceleration both are recomputed, the density too)
+            if state.density is None:
+                raise ValueError("density must be set when acceleration is")
+            V.check_shape(np.asarray(state.acceleration), "acceleration", (n, 2))
+            V.check_shape(V.as_positive(state.density, "density"), "density", (n,))
+        if state.pairs is not None:
+            pl = _check_pair_list(state.pairs, n)
+            cut = state.scene.support * state.scene.h
+            V.nonnegative_scalar(pl.skin, "pairs.skin")
+            V.finite_scalar(pl.time, "pairs.time")
+            if not abs(V.positive_scalar(pl.cutoff, "pairs.cutoff") - cut) <= 1e-12 * cut:
+                raise ValueError(f"pairs.cutoff must be the scene's support * h = {cut!r}, got "
+                                 f"{pl.cutoff!r}")
+    except ValueError as exc:
+        raise bad(str(exc)) from None
+    return state
