@@ -7,12 +7,20 @@ Examples::
     ringtheory simulate ring --mode 50 --amplitude 1e-7 --orbits 1
     ringtheory simulate double-ring --separation 3 --orbits 8
     ringtheory simulate annulus --n-rings 7 --n-particles 2500 --orbits 1
-    ringtheory simulate ring --resume sph_ring/snapshots/snapshot_00000400.npz --orbits 8
+    ringtheory simulate ring --resume sph_ring/snapshots/snapshot_00000400.npz --orbits 8 --out sph_ring
+
+Resuming continues the snapshot's own scene: the scene named on the command
+line must be the snapshot's, and the options that build a scene (--n,
+--alpha, ...) are refused with --resume.  A run never mixes its snapshots
+with another run's: an ``--out`` whose ``snapshots/`` already holds files is
+refused, except when resuming from the latest snapshot in that same folder
+(the continuation then adds later steps only).
 """
 from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 import time
 from pathlib import Path
@@ -71,6 +79,53 @@ def _scene(args):
     return sph.annulus(args.n_rings, args.n_particles, nu=args.nu, alpha=alpha, **common)
 
 
+#: options that build a new scene (refused with --resume, which continues the snapshot's)
+_SCENE_OPTIONS = ("n", "radius", "separation", "h", "alpha", "c", "eta2", "beta", "switch",
+                  "pressure", "noise", "seed", "mode", "amplitude", "n_rings", "n_particles", "nu")
+_SNAPSHOT_NAME = re.compile(r"snapshot_(\d+)\.npz")
+
+
+def _check_resume(parser, args, start):
+    """Refuse a resume whose command line asks for another scene or new scene options."""
+    given = [d for d in _SCENE_OPTIONS if getattr(args, d) != parser.get_default(d)]
+    if given:
+        flags = ", ".join("--" + d.replace("_", "-") for d in given)
+        raise ValueError(f"--resume continues the snapshot's own scene; {flags} would build a new "
+                         f"scene and cannot be combined with it")
+    want = args.scene.replace("-", "_")
+    if start.scene.name != want:
+        raise ValueError(f"--resume {args.resume} holds a {start.scene.name!r} scene, not "
+                         f"{want!r}: run `ringtheory simulate {start.scene.name.replace('_', '-')}"
+                         f" --resume ...` to continue it")
+
+
+def _check_out(out, resume, start):
+    """Refuse an --out whose snapshots/ holds another run's files (see the module docstring)."""
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {str(out)!r} exists and is not a directory")
+    folder = out / "snapshots"
+    if folder.exists() and not folder.is_dir():
+        raise ValueError(f"--out {str(out)!r}: {str(folder)!r} exists and is not a directory")
+    existing = sorted(folder.glob("*.npz")) if folder.is_dir() else []
+    if not existing:
+        return
+    if resume is not None and Path(resume).resolve().parent == folder.resolve():
+        later = []
+        for p in existing:
+            m = _SNAPSHOT_NAME.fullmatch(p.name)
+            same = p.resolve() == Path(resume).resolve()
+            if not same and (m is None or int(m.group(1)) > start.step):
+                later.append(p.name)
+        if not later:
+            return      # a continuation of the latest snapshot: only later steps are added
+        raise ValueError(f"--out {str(out)!r} holds snapshots beyond the resumed step "
+                         f"{start.step} ({', '.join(later[:3])}{', ...' if len(later) > 3 else ''}"
+                         f"); continuing there would mix two runs: choose a new --out")
+    raise ValueError(f"--out {str(out)!r} already holds {len(existing)} snapshot file(s) of an "
+                     f"earlier run in {str(folder)!r}; choose a new --out (or remove them) so "
+                     f"that two runs are not mixed")
+
+
 def _reference_radius(scene):
     if scene.name == "annulus":
         return float(scene.params["r1"])
@@ -125,18 +180,24 @@ def plot_state(scene, state, path):
 
 
 def main(argv=None):
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
     from ringtheory import sph
 
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     try:
         if args.resume:
             start = sph.load_snapshot(args.resume)
+            _check_resume(parser, args, start)
             scene = start.scene
         else:
             scene = _scene(args)
             start = scene
+        _check_out(out, args.resume, start)
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ValueError(f"--out {str(out)!r} cannot be created: {exc.strerror or exc}") from None
         a = _reference_radius(scene)
         t_end = args.t_end if args.t_end is not None else args.orbits * 2 * math.pi * a ** 1.5
         t0 = time.perf_counter()
@@ -148,8 +209,15 @@ def main(argv=None):
     except sph.NonFiniteStateError as exc:
         print(f"ringtheory simulate: {exc}", file=sys.stderr)
         return 3
+    except OSError as exc:         # e.g. a snapshot that cannot be written (disk full)
+        print(f"ringtheory simulate: {exc}", file=sys.stderr)
+        return 2
     wall = time.perf_counter() - t0
-    png = plot_state(scene, state, out / f"{scene.name}.png")
+    try:
+        png = plot_state(scene, state, out / f"{scene.name}.png")
+    except OSError as exc:
+        print(f"ringtheory simulate: the picture could not be written: {exc}", file=sys.stderr)
+        return 2
     L0, L1 = sph.angular_momentum(scene), sph.angular_momentum(state)
     print(f"scene {scene.name}: {scene.n} particles, h = {scene.h:.4g}, alpha = {scene.alpha:.4g}, "
           f"c = {scene.c:.4g}, eta^2 = {scene.eta2:.3g}")
