@@ -10,6 +10,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import _validation as V
+from . import _checks as C
 
 __all__ = [
     "total_mass",
@@ -27,14 +28,15 @@ __all__ = [
 
 def _arrays(obj):
     """(positions, velocities, masses, scene, time) of a Scene or State."""
-    scene = getattr(obj, "scene", None)
-    if scene is None:
-        from .scenes import Scene
+    from .scenes import Scene
+    from .state import State, _check_state
 
-        if not isinstance(obj, Scene):
-            raise ValueError(f"state_or_scene must be a Scene or a State, got {type(obj).__name__}")
+    if isinstance(obj, Scene):
         return obj.positions, obj.velocities, obj.masses, obj, 0.0
-    return obj.positions, obj.velocities, obj.masses, scene, float(obj.time)
+    if not isinstance(obj, State):
+        raise ValueError(f"state_or_scene must be a Scene or a State, got {type(obj).__name__}")
+    _check_state(obj, "state_or_scene")
+    return obj.positions, obj.velocities, obj.masses, obj.scene, float(obj.time)
 
 
 def total_mass(state_or_scene):
@@ -61,6 +63,7 @@ def energy(state_or_scene, *, components=False):
     default).  With ``components=True`` returns ``(kinetic, potential)``.
     """
     x, v, m, scene, _ = _arrays(state_or_scene)
+    components = C.boolean(components, "components")
     kin = 0.5 * float(np.sum(m * np.sum(v * v, axis=1)))
     pot = -float(np.sum(m / np.sqrt(np.sum(x * x, axis=1) + scene.softening ** 2)))
     return (kin, pot) if components else kin + pot
@@ -73,6 +76,9 @@ def eccentricities(state_or_scene):
     """
     x, v, _, _, _ = _arrays(state_or_scene)
     r = np.hypot(x[:, 0], x[:, 1])
+    if np.any(r == 0):
+        raise ValueError(f"state_or_scene has a particle at the origin (index "
+                         f"{int(np.flatnonzero(r == 0)[0])}): its Kepler eccentricity is undefined")
     v2 = np.sum(v * v, axis=1)
     xv = np.sum(x * v, axis=1)
     e = (v2 - 1.0 / r)[:, None] * x - xv[:, None] * v
@@ -192,6 +198,8 @@ def binned_surface_density(state_or_scene, edges=None, bins=None):
     """
     x, _, m, scene, _ = _arrays(state_or_scene)
     r = np.hypot(x[:, 0], x[:, 1])
+    if edges is not None and bins is not None:
+        raise ValueError("give edges or bins, not both (bins would be ignored)")
     if edges is None:
         p = scene.params
         if scene.name == "annulus" and "r1" in p:

@@ -89,6 +89,8 @@ def truncation_cost(support=KERNEL_SUPPORT):
     """
     R = positive_scalar(support, "support")
     R2 = R * R
+    if not math.isfinite(R2):
+        raise ValueError(f"support={R!r} is out of range: support^2 must be a finite float")
     return {
         "support": R,
         "missing_mass": math.exp(-R2),

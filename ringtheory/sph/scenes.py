@@ -131,10 +131,10 @@ class Scene:
             rr = [np.hypot(*pos[ri == k].T).mean() for k in range(n_rings)]
         else:
             rr = np.atleast_1d(V.as_positive(self.ring_radii, "ring_radii"))
-            if rr.ndim != 1 or len(rr) < n_rings:
+            if rr.ndim != 1 or len(rr) != n_rings:
                 raise ValueError(f"ring_radii must be a 1-D array with one radius per ring "
-                                 f"(at least {n_rings} for ring_index up to {n_rings - 1}), got "
-                                 f"shape {rr.shape}")
+                                 f"({n_rings} for ring_index up to {n_rings - 1}), got shape "
+                                 f"{rr.shape}")
         set_(self, "ring_radii", _frozen(np.atleast_1d(rr)))
         if not isinstance(self.params, dict):
             raise ValueError(f"params must be a dict, got {type(self.params).__name__}")
@@ -208,8 +208,9 @@ def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, a
     dsigma = np.zeros(n)
     if noise:
         rng = np.random.default_rng(seed)
-        q += noise * rng.standard_normal(n)
-        sigma += noise * rng.standard_normal(n)
+        with np.errstate(over="ignore"):       # an overflow is reported by ring()
+            q += noise * rng.standard_normal(n)
+            sigma += noise * rng.standard_normal(n)
     info = {}
     if mode is not None:
         from ringtheory.spectrum import eigenmode
@@ -298,7 +299,8 @@ def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0,
     q, sigma, dq, dsigma, info = _ring_perturbation(n, radius, h, com["alpha"], com["c"], eta2,
                                                     theta, noise, seed, mode, amplitude,
                                                     mode_model)
-    pos, vel = _place(radius, theta, q, sigma, dq, dsigma)
+    with np.errstate(over="ignore", invalid="ignore"):      # checked just below
+        pos, vel = _place(radius, theta, q, sigma, dq, dsigma)
     _check_placed(pos, vel, f"noise={noise!r} and amplitude={amplitude!r}")
     d = 2.0 * radius * np.sin(math.pi * np.arange(1, n) / n)
     epsilon = (1.0 + np.sum(np.exp(-(d / h) ** 2)[d < com["support"] * h])) / math.pi
@@ -355,7 +357,8 @@ def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, et
     for a in radii:
         q = noise * rng.standard_normal(n) if noise else np.zeros(n)
         s = noise * rng.standard_normal(n) if noise else np.zeros(n)
-        p, v = _place(a, theta, q, s, np.zeros(n), np.zeros(n))
+        with np.errstate(over="ignore", invalid="ignore"):  # checked just below
+            p, v = _place(a, theta, q, s, np.zeros(n), np.zeros(n))
         _check_placed(p, v, f"noise={noise!r}")
         pos.append(p)
         vel.append(v)
@@ -449,7 +452,8 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
     counts[np.argsort(-(share - counts), kind="stable")[:short]] += 1
     if counts.min() < 2:
         raise ValueError(f"n_particles={n_particles} too small for {n_rings} rings")
-    sigma0 = initial_surface_density(radii, r0=r0, l=l, r1=r1, r2=r2)
+    with np.errstate(over="ignore", under="ignore"):        # an underflow is reported below
+        sigma0 = initial_surface_density(radii, r0=r0, l=l, r1=r1, r2=r2)
     # the particle masses follow Sigma0: a ring where eq. (1) underflows would get mass 0
     cell_mass = sigma0 * 2.0 * math.pi * radii * dr / counts
     if not np.all(cell_mass > 0):
@@ -458,7 +462,9 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
                          f"{abs(radii[k] - r0) / l:.3g} widths l from r0, where the surface "
                          f"density of eq. (1) underflows to {sigma0[k]:.3g}: its particles would "
                          f"have no mass (keep r0 within about 25 l of [r1, r2])")
-    vr = initial_radial_velocity(radii, nu=nu, r0=r0, l=l) if radial_velocity else np.zeros(n_rings)
+    with np.errstate(over="ignore", invalid="ignore"):      # checked just below
+        vr = (initial_radial_velocity(radii, nu=nu, r0=r0, l=l) if radial_velocity
+              else np.zeros(n_rings))
     if not np.all(np.isfinite(vr)):
         raise ValueError(f"nu={nu!r}, r0={r0!r} and l={l!r} give a non-finite initial radial "
                          f"velocity (Pringle's v_r overflows)")
