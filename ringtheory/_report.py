@@ -1,7 +1,9 @@
 """Records that compare a derived result with what the paper prints.
 
-Each theory module exposes ``equation_checks() -> list[Check]``; ``ringtheory
-derive`` prints them and the claims ledger (``ringtheory paper``) reuses them.
+A :class:`Check` is what one row of :mod:`ringtheory.checks` produces: its
+verdict comes from the row's rule (:mod:`ringtheory.checks.rules`), never from
+the caller.  ``ringtheory derive`` prints them and the claims ledger
+(``ringtheory paper``) reuses them.
 """
 from __future__ import annotations
 
@@ -12,9 +14,9 @@ __all__ = ["Check", "VERDICTS", "format_checks"]
 
 #: ``confirmed``: the derivation or measurement agrees with the printed form;
 #: ``corrected``: it disagrees and ``derived`` holds the corrected form;
-#: ``differs``: it disagrees in a way that is not a simple correction (say why);
-#: ``not reproduced``: a measured claim that the toolkit could not reproduce.
-VERDICTS = ("confirmed", "corrected", "differs", "not reproduced")
+#: ``not reproduced``: a stated criterion that the toolkit's computation fails.
+#: The order is from most to least favourable.
+VERDICTS = ("confirmed", "corrected", "not reproduced")
 
 
 @dataclass(frozen=True)

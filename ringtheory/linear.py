@@ -48,7 +48,7 @@ __all__ = [
     "printed_appendix", "printed_equations_of_motion", "printed_mode_equations", "printed_gammas",
     "representative_ring",
     # numbers
-    "pair_coefficients", "mode_matrix", "ring_linear_operator", "equation_checks",
+    "pair_coefficients", "mode_matrix", "ring_linear_operator",
     "MODELS",
 ]
 
@@ -786,260 +786,28 @@ def __getattr__(name):
     raise AttributeError(f"module 'ringtheory.linear' has no attribute {name!r}")
 
 
-# ----------------------------------------------------------------------------- checks
-def _same(a, b):
-    return sp.simplify(sp.expand_trig(sp.expand(a - b))) == 0
-
-
-def representative_ring(n=200, alpha_value=0.07, c_code=0.05, radius=0.9, h_over_spacing=0.79):
+# ----------------------------------------------------------------------------- illustration
+def representative_ring(n=None, alpha_value=None, c_code=None, radius=None, h_over_spacing=0.79):
     """Parameters of a ring like the paper's (section 3), in ring units, for illustrations.
 
-    ``epsilon`` is computed as ``h^2 sum_j W(r_ij)`` (self term included), the
-    SPH density of the ring divided by ``m/h^2``; ``h`` is chosen relative to
-    the spacing so that epsilon is close to the paper's 4/9.
+    Defaults are the paper's ring (:data:`ringtheory.paper_setup.RING`); ``epsilon``
+    is :func:`ringtheory.lattice.ring_epsilon` (the SPH density of the ring divided
+    by ``m/h^2``, self term included), and ``h`` is chosen relative to the spacing
+    so that epsilon is close to the paper's 4/9.
 
     Returns
     -------
     dict with ``n, h, epsilon, g`` (ring units).
     """
-    spacing = 2 * np.pi / n
-    h_ring = h_over_spacing * spacing
-    zz = 2 * np.pi * np.arange(n) / n
-    r2 = 2 * (1 - np.cos(zz))
-    epsilon = float(np.sum(np.exp(-r2 / h_ring**2)) / np.pi)
+    from ringtheory.lattice import ring_epsilon
+    from ringtheory.paper_setup import RING
+
+    n = RING.n if n is None else n
+    alpha_value = RING.alpha if alpha_value is None else alpha_value
+    c_code = RING.c if c_code is None else c_code
+    radius = RING.radius if radius is None else radius
+    h_ring = h_over_spacing * 2 * np.pi / n
+    epsilon = ring_epsilon(n, h_ring)
     c_ring = c_code * np.sqrt(radius)                 # c / sqrt(GM/a)
     g_ring = 2 * alpha_value * c_ring * h_ring / epsilon
     return {"n": n, "h": h_ring, "epsilon": epsilon, "g": g_ring}
-
-
-def _max_growth(n, h_, g_, eta2_, model):
-    ks = np.arange(n // 2 + 1)
-    lam = np.linalg.eigvals(mode_matrix(ks, n, h_, g_, eta2_, model))
-    return lam.real.max(axis=-1)          # growth rate per unit tau, per k
-
-
-def equation_checks():
-    """Every equation of section 2 and the appendix, derived and set beside the printed form.
-
-    Returns
-    -------
-    list of ringtheory._report.Check
-    """
-    from ringtheory._report import Check
-
-    out = []
-    kin, pr = appendix_kinematics(), printed_appendix()
-
-    ok = all(_same(a, b) for a, b in zip(kin["v_i"], pr["v_i"]))
-    ok_lin = all(_same(a, b) for a, b in zip(kin["v_i_linear_position"], pr["v_i"]))
-    out.append(Check("A2", "velocity of particle i to first order",
-                     f"v_i = ({pr['v_i'][0]}) rhat + ({pr['v_i'][1]}) zhat x rhat",
-                     f"v_i = ({kin['v_i'][0]}) rhat + ({kin['v_i'][1]}) zhat x rhat",
-                     "confirmed" if ok and ok_lin else "differs",
-                     "derived from the exact polar position and from the paper's first-order "
-                     "position form; both give the printed components"))
-
-    ok1 = _same(kin["vi_dot_ri"], pr["vi_dot_ri"])
-    ok2 = _same(kin["vj_dot_ri"], pr["vj_dot_ri"])
-    missing = sp.simplify(kin["vj_dot_ri"] - kin["vj_dot_ri_printed_first_line"])
-    out.append(Check("A3", "v_i.r_i and v_j.r_i to first order",
-                     f"v_i.r_i ~ {pr['vi_dot_ri']};  v_j.r_i ~ {pr['vj_dot_ri']}",
-                     f"v_i.r_i = {kin['vi_dot_ri']};  v_j.r_i = {kin['vj_dot_ri']}",
-                     "confirmed" if ok1 and ok2 else "differs",
-                     "both final (first-order) lines confirmed. The intermediate line printed for "
-                     "v_j.r_i, [(qdot_j - sigma_j)(1+q_i) + (1+q_j+sigmadot_j) sigma_i] cos(zeta), is "
-                     f"not v_j.r_i: it lacks {missing} (a typesetting slip; the next line is right)"))
-
-    s_ok = _same(kin["s"], pr["s"])
-    out.append(Check("A4", "s = v_ij.r_ij to first order",
-                     str(pr["s"]), str(kin["s"]), "confirmed" if s_ok else "differs",
-                     "also s = (1/2) d|r_ij|^2/dt from the first-order r_ij^2; rotation invariant: "
-                     f"{kin['rotation_invariant']}"))
-
-    lead_d, lead_k, ratio = dropped_term_ratio()
-    out.append(Check("A4_reduction", "dropping the first term of (A4) because zeta << 1",
-                     "s ~ (sigmadot_j - sigmadot_i) sin(zeta)   (since 0 < zeta << 1)",
-                     f"for a mode: dropped term ~ {lead_d}, kept term ~ {lead_k}; ratio -> {ratio}",
-                     "differs",
-                     "both terms are O(zeta^2) as zeta -> 0, so zeta << 1 does not justify the drop; "
-                     "their ratio tends to A/(i k B), finite. The drop is small only when |A| << k|B| "
-                     "(for the unstable mode A ~ -2 g Phi B, so it changes omega at O(g^2)); "
-                     "see 'k0_force' and 'dropped_term_growth'"))
-
-    out.append(Check("rij2", "r_ij^2", str(pr["rij2"]), f"{kin['rij2']}",
-                     "confirmed" if _same(kin["rij2_zeroth"], pr["rij2"]) else "differs",
-                     "the printed form is the zeroth order; the first-order part multiplies s, whose "
-                     "zeroth order vanishes, so it does not enter the linear force"))
-
-    (d5, d6), (p5, p6) = equations_of_motion(), printed_equations_of_motion()
-    out.append(Check("eq5", "radial equation of motion, linearised", f"{p5} = a^2/GM F_r",
-                     f"{d5} = a^2/GM F_r", "confirmed" if _same(d5, p5) else "differs",
-                     "from (3) with r = a(1+q), phi = Omega t + Theta + sigma, t = tau sqrt(a^3/GM)"))
-    out.append(Check("eq6", "tangential equation of motion, linearised", f"{p6} = a^2/GM F_phi",
-                     f"{d6} = a^2/GM F_phi", "confirmed" if _same(d6, p6) else "differs",
-                     "from (4), same substitution"))
-    roots = inviscid_roots()
-    out.append(Check("eq7_8_roots", "inviscid frequencies", "omega = 0 (double), +1, -1",
-                     f"roots with multiplicity {dict(sorted(roots.items()))}",
-                     "confirmed" if roots == {0: 2, 1: 1, -1: 1} else "differs"))
-
-    gd, gp = kernel_gradient()
-    out.append(Check("gradW", "gradient of the 2D Gaussian kernel", "grad_i W_ij = -2 r_ij W_ij / h^2",
-                     f"{list(gd)}", "confirmed" if all(_same(a, b) for a, b in zip(gd, gp)) else "differs"))
-
-    vt = viscous_force_terms()
-    for eid, i, name in (("eq11", 0, "radial"), ("eq12", 1, "tangential")):
-        ok = _same(vt["derived"][i], vt["printed"][i])
-        extra_ok = _same(vt["full_extra"][i], vt["full_extra_stated"][i])
-        out.append(Check(eid, f"scaled {name} viscous force (pair term)", f"sum_j {vt['printed'][i]}",
-                         f"sum_j {sp.simplify(vt['derived'][i])}", "confirmed" if ok else "differs",
-                         "derived from F_i = sum_j (m_j/rho_j) alpha c h [s/(r^2+eta^2)] grad_i W with "
-                         "rho = epsilon m/h^2, g = 2 alpha c h/epsilon, eta = 0 and the reduced s. The full "
-                         f"(A4) adds sum_j {vt['full_extra_stated'][i]} (verified: {extra_ok})"))
-
-    (d13, d14), (p13, p14) = mode_equations("paper"), printed_mode_equations()
-    f13, f14 = mode_equations("full")
-    out.append(Check("eq13", "radial mode equation", f"{p13} = 0", f"{d13} = 0",
-                     "confirmed" if _same(d13, p13) else "differs",
-                     "odd parts of the pair sums vanish (they are odd under zeta -> -zeta); the even part "
-                     f"is exactly g omega B Psi. Full (A4): {f13} = 0"))
-    out.append(Check("eq14", "tangential mode equation", f"{p14} = 0", f"{d14} = 0",
-                     "confirmed" if _same(d14, p14) else "differs",
-                     f"the even part is -i g omega B Phi. Full (A4): {f14} = 0"))
-
-    quartic = dispersion_quartic("paper")
-    cub, pc = dispersion_cubic("paper"), printed_cubic()
-    cub_full = dispersion_cubic("full")
-    out.append(Check("eq15", "dispersion relation", f"{pc} = 0", f"{cub} = 0",
-                     "confirmed" if sp.expand(cub - pc) == 0 else "differs",
-                     f"quartic = {sp.factor(quartic.as_expr())}: omega = 0 is a root; the cubic is the "
-                     "rest, made monic"))
-    out.append(Check("eq15_full", "dispersion relation of the full linearisation", f"{pc} = 0",
-                     f"{cub_full} = 0", "differs",
-                     "keeping the first term of (A4) adds Phi_q = 1/2 sum (1+cos k zeta)(1-cos zeta) W, "
-                     "doubles the Psi coefficient (2 -> 4, the tangential force on qdot) and adds "
-                     "O(g^2) terms; omega = 0 is still a root of the quartic"))
-
-    gam1, gam2, gp_ = perturbative_gammas(1), perturbative_gammas(2), printed_gammas()
-    gam_full = perturbative_gammas(2, "full")
-    for eid, w0 in (("eq16", 1), ("eq17", -1), ("eq18", 0)):
-        ok = sp.expand(gam1[w0][0] - gp_[w0]) == 0
-        out.append(Check(eid, f"first-order root near omega = {w0}", f"gamma = {gp_[w0]}",
-                         f"gamma = {gam1[w0][0]}  + ({gam2[w0][1]}) at second order",
-                         "confirmed" if ok else "differs",
-                         f"full linearisation: gamma = {gam_full[w0][0]} + ({gam_full[w0][1]})"))
-    stab = stability_conditions()
-    stab_full = stability_conditions("full")
-    ok = (sp.simplify(stab[1] + g * (2 * Phi - Psi)) == 0 and sp.simplify(stab[-1] + g * (2 * Phi + Psi)) == 0
-          and sp.simplify(stab[0] - 3 * g * Phi) == 0)
-    out.append(Check("stability", "growth rates -Im(omega) of the three branches (first order)",
-                     "stable iff 2 Phi - Psi >= 0 (omega ~ 1), 2 Phi + Psi >= 0 (omega ~ -1); "
-                     "omega ~ 0 grows as exp(3 g Phi t)",
-                     f"growth rates {stab[0]}, {stab[1]}, {stab[-1]}", "confirmed" if ok else "differs",
-                     "full linearisation: growth rates "
-                     f"{stab_full[0]}, {sp.factor(stab_full[1])}, {sp.factor(stab_full[-1])}: the "
-                     "omega ~ +-1 conditions become 2 Phi + Phi_q/2 -+ 2 Psi >= 0 (whether they hold "
-                     "for all k is a lattice-sum question)"))
-
-    # k = 0: the paper says F = 0; the full linearisation damps a uniform expansion
-    ring = representative_ring()
-    n_, h_, g_ = ring["n"], ring["h"], ring["g"]
-    M0f = mode_matrix(0, n_, h_, g_, 0.0, "full")
-    M0p = mode_matrix(0, n_, h_, g_, 0.0, "paper")
-    zz = 2 * np.pi * np.arange(1, n_) / n_
-    Phi_q0 = float(np.sum((1 - np.cos(zz)) * np.exp(-2 * (1 - np.cos(zz)) / h_**2) / (np.pi * h_**2)))
-    out.append(Check("k0_force", "the force on a k = 0 perturbation",
-                     "if k = 0 both Psi = 0 and Phi = 0, thus F_r = 0 and F_phi = 0",
-                     f"paper model: dF_r/dqdot = {M0p[2, 2].real:.3g}; full: dF_r/dqdot = "
-                     f"{M0f[2, 2].real:.6g} = -g Phi_q(0) = {-g_ * Phi_q0:.6g}",
-                     "differs",
-                     "true for the reduced s only. With (A4) in full a uniform radial expansion "
-                     "(qdot_i = qdot_j) has s = 2 qdot (1 - cos zeta) != 0 and feels F_r = -g Phi_q qdot, "
-                     f"Phi_q(k=0) = sum (1 - cos zeta) W (representative ring n={n_}, h={h_:.4g}, "
-                     f"g={g_:.3g}, epsilon={ring['epsilon']:.3f})",
-                     data={"Phi_q0": Phi_q0, **ring}))
-
-    gp_rates = _max_growth(n_, h_, g_, 0.0, "paper")
-    gf_rates = _max_growth(n_, h_, g_, 0.0, "full")
-    kf = int(np.argmax(gf_rates))
-    rel = np.max(np.abs(gf_rates - gp_rates)) / np.max(np.abs(gp_rates))
-    out.append(Check("dropped_term_growth", "effect of the dropped (A4) term on the growth rates",
-                     "(11)-(12) with s ~ (sigmadot_j - sigmadot_i) sin(zeta)",
-                     f"max growth rate per tau: paper {gp_rates.max():.6g}, full {gf_rates.max():.6g} "
-                     f"(fastest k: {int(np.argmax(gp_rates))} vs {kf}); max relative difference over k "
-                     f"{rel:.2g}",
-                     "confirmed" if rel < 1e-2 else "differs",
-                     "eigenvalues of the mode matrix for the representative ring; the first-order growth "
-                     "3 g Phi is the same in both models, the difference is O(g^2) for small g",
-                     data={"relative_difference": float(rel)}))
-
-    ks = np.arange(1, n_ // 2 + 1)
-    damp = {}
-    for model in MODELS:
-        lam = np.linalg.eigvals(mode_matrix(ks, n_, h_, g_, 0.0, model))
-        near_plus1 = np.abs(lam.imag - 1) < 0.5          # the omega ~ 1 + gamma branch (lambda = i omega)
-        damp[model] = np.nanmax(np.where(near_plus1, -lam.real, np.nan), axis=-1)
-    ratio_k = damp["full"] / damp["paper"]
-    out.append(Check("epicyclic_damping", "damping of the omega ~ 1 + gamma branch, paper vs full force",
-                     "gamma = i g (2 Phi - Psi)   (16)",
-                     f"full: gamma = {gam_full[1][0]}; representative ring: full/paper damping rate "
-                     f"{ratio_k[0]:.4f} at k = 1, {ratio_k[9]:.4f} at k = 10, {ratio_k[-1]:.6f} at k = {ks[-1]}",
-                     "differs",
-                     "the dropped (A4) term changes the first-order damping of the epicyclic branches from "
-                     "2 Phi -+ Psi to 2 Phi + Phi_q/2 -+ 2 Psi; for long waves (k << 1/h) the two differ by a "
-                     "factor ~2 (eigenvalues of the mode matrix). The unstable branch (18) is unaffected "
-                     "at first order",
-                     data={"ratio_k1": float(ratio_k[0]), "ratio_kmax": float(ratio_k[-1])}))
-
-    visc = continuum_viscosity(True)
-    sy = visc["symbols"]
-    nu_print = sy["alpha"] * sy["h"] * sy["c"] / 8
-    e = 0.01
-    factor = float(sp.N((visc["nu"] / nu_print).subs(eta, sp.sqrt(e) * h)))
-    nu_shear = shear_stress_viscosity(True)
-    two_routes = sp.simplify(nu_shear - visc["nu"]) == 0
-    out.append(Check("nu_alpha_h_c_over_8", "continuum shear viscosity of the SPH viscous term",
-                     "nu = alpha h c / 8", f"nu = {visc['nu_eta0']} (eta = 0); nu(eta) = {visc['nu']}",
-                     "confirmed" if sp.simplify(visc["nu_eta0"] - nu_print) == 0 and two_routes else "differs",
-                     "sum_j m_j/rho_j -> integral d^2r' over a uniform medium (rho the true density); two "
-                     "routes agree exactly (" + str(two_routes) + "): the momentum flux of a linear shear "
-                     "flow, sigma_xy = rho nu S, and the force of a quadratic velocity field matched to "
-                     "nu lap v + zeta_b grad div v (2D): bulk "
-                     f"kinematic viscosity zeta_b = {visc['zeta_bulk_eta0']} = 2 nu (2D, traceless-shear "
-                     f"convention). With eta^2 = 0.01 h^2: nu = {factor:.4f} alpha h c/8",
-                     data={"eta_factor_0.01": factor}))
-
-    from ringtheory.dispersion import dispersion_roots, error_crossing
-
-    # exact roots of (15): does the omega ~ gamma branch grow for every k, and how fast?
-    zs = sp.Symbol("z", real=True)
-    p_psi0 = sp.expand(sp.I * dispersion_cubic("paper").subs({omega: -sp.I * zs, Psi: 0}))
-    p_at = (sp.expand(p_psi0.subs(zs, 0)), sp.factor(p_psi0.subs(zs, 3 * g * Phi)))
-    xg = np.geomspace(1e-4, 1e2, 40)
-    yg = np.concatenate([-np.geomspace(1e2, 1e-5, 30), [0.0], np.geomspace(1e-5, 1e2, 30)])
-    XX, YY = np.meshgrid(xg, yg)
-    rts = dispersion_roots(1.0, XX, YY)
-    n_growing = np.sum(-rts.imag > 0, axis=-1)
-    ratio0 = -rts[..., 0].imag / (3 * XX)
-    out.append(Check("eq18_exact", "the omega ~ gamma branch from the exact roots of (15)",
-                     "exp{3 g Phi t}: unstable for all values of k (from the first-order root)",
-                     f"on a {XX.size}-point grid of g Phi in [1e-4, 100], g Psi in [-100, 100]: at least "
-                     f"{int(n_growing.min())} growing root everywhere; growth of the gamma branch / "
-                     f"(3 g Phi) in [{ratio0.min():.3g}, {ratio0.max():.8f}]",
-                     "confirmed" if n_growing.min() >= 1 and ratio0.min() > 0 else "differs",
-                     "the instability does not depend on the first-order approximation, and 3 g Phi is an "
-                     "upper bound of the exact growth rate on the grid. Proof for Psi = 0: with omega = "
-                     f"-i z, i x (15) = {p_psi0}, which is {p_at[0]} at z = 0 and {p_at[1]} at z = 3 g Phi: "
-                     "opposite signs for g Phi > 0, so a real growth rate 0 < z < 3 g Phi exists",
-                     data={"min_growing": int(n_growing.min()), "ratio_min": float(ratio0.min()),
-                           "ratio_max": float(ratio0.max())}))
-
-    x1 = error_crossing(1.0, 0.01, 0)
-    x10 = error_crossing(1.0, 0.1, 0)
-    out.append(Check("eq18_validity", "where the first-order growth root (18) fails",
-                     "|gamma| << 1", f"along Psi = Phi: relative error of gamma passes 1% at g Phi = "
-                     f"{x1:.3g}, 10% at g Phi = {x10:.3g}", "confirmed",
-                     "the second-order root gives gamma = -3 i g Phi (1 + 2 i g Psi): the relative error "
-                     "is ~ 2 g |Psi| for small g; map: derivations/root_accuracy.py",
-                     data={"x1": x1, "x10": x10}))
-    return out

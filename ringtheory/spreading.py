@@ -18,8 +18,8 @@ the unnumbered equation after (1).  This module evaluates it three ways
 (``method="fast"`` float64 Gauss-Legendre with exponentially scaled Bessel
 functions, ``method="mpmath"`` arbitrary precision with a cross-validated
 error, ``method="quad"`` the obvious per-point ``scipy.integrate.quad``),
-the small-t form (2), Pringle's initial radial velocity, and
-:func:`equation_checks`.  The independent method-of-lines solver lives in
+the small-t form (2) and Pringle's initial radial velocity; the checks
+against the printed forms are :mod:`ringtheory.checks.section1`.  The independent method-of-lines solver lives in
 :mod:`ringtheory.spreading_solver`.
 """
 from __future__ import annotations
@@ -37,7 +37,6 @@ __all__ = [
     "initial_radial_velocity",
     "surface_density",
     "surface_density_small_t",
-    "equation_checks",
     "symbols",
     "initial_profile_expression",
     "radial_velocity_expression",
@@ -884,7 +883,7 @@ def surface_density_small_t(r, t, *, nu, r0, l, r1, r2):
 
 
 # --------------------------------------------------------------------------
-# checks against the printed equations
+# the solution after (1), substituted into the diffusion equation
 # --------------------------------------------------------------------------
 def greens_pde_residual():
     """Residual of the diffusion equation for the Lynden-Bell & Pringle kernel.
@@ -923,114 +922,3 @@ def greens_pde_residual():
                     / G.subs(sp.besseli(q, z), 1))
     return [sp.simplify(res.coeff(A)), sp.simplify(res.coeff(B)),
             sp.simplify(res.subs({A: 0, B: 0}))]
-
-
-def _fig1():
-    return dict(nu=2.5e-4, r0=0.85, l=0.025, r1=0.80, r2=0.90)
-
-
-def equation_checks():
-    """The section-1 results beside the paper's printed forms.
-
-    Returns
-    -------
-    list of ringtheory._report.Check
-        ids ``"greens_function_solution"``, ``"eq2"``, ``"pringle_vr"``.
-    """
-    import sympy as sp
-
-    from ringtheory._report import Check
-
-    s = symbols()
-    P = _fig1()
-    prof = {k: P[k] for k in ("r0", "l", "r1", "r2")}
-    checks = []
-
-    # --- the unnumbered solution after (1)
-    resid = greens_pde_residual()
-    r_in = np.linspace(0.82, 0.88, 13)
-    sig0 = initial_surface_density(r_in, **prof)
-    ts = np.array([1e-2, 1e-3, 1e-4])
-    dev = [float(np.max(np.abs(surface_density(r_in, tk, **P) - sig0))) for tk in ts]
-    solves = all(c == 0 for c in resid)
-    ratios = [dev[i] / dev[i + 1] for i in range(len(dev) - 1)]
-    tends = all(8 < q < 12 for q in ratios)
-    checks.append(Check(
-        id="greens_function_solution",
-        title="Green's-function solution for the truncated Gaussian (after eq. 1)",
-        printed="Sigma = 1/(r^(1/4) 6 nu t) Int_{r1}^{r2} r'^(5/4) exp(-((r'-r0)/l)^2) "
-                "exp(-(r^2+r'^2)/(12 nu t)) I_{1/4}(r' r/(6 nu t)) dr'",
-        derived=("kernel solves dSigma/dt = (3/r) d_r[r^(1/2) d_r(nu Sigma r^(1/2))]: "
-                 f"residual coefficients {[str(c) for c in resid]}; "
-                 f"max|Sigma - Sigma0| on r in [0.82, 0.88] at t = {ts.tolist()}: "
-                 + ", ".join(f"{d:.3g}" for d in dev)),
-        verdict="confirmed" if (solves and tends) else "differs",
-        note=("SymPy substitution, Bessel functions reduced to I_{1/4}, I_{5/4} by the "
-              "recurrence: residual identically 0. The convolution tends to Sigma0 "
-              f"linearly in t (deviation ratios per decade {', '.join(f'{q:.2f}' for q in ratios)};"
-              " figure-1 parameters)."),
-        data={"residual": [str(c) for c in resid], "t": ts.tolist(), "max_dev": dev},
-    ))
-
-    # --- eq. (2): the small-t form and its square root
-    pre, _ = small_t_kernel_expression()
-    r, rp, t, nu = s["r"], s["rp"], s["t"], s["nu"]
-    root_all = rp ** sp.Rational(3, 4) / (r ** sp.Rational(3, 4) * sp.sqrt(sp.pi * 12 * nu * t))
-    root_pi = rp ** sp.Rational(3, 4) / (r ** sp.Rational(3, 4) * sp.sqrt(sp.pi) * 12 * nu * t)
-    ok_all = sp.simplify(pre - root_all) == 0
-    ok_pi = sp.simplify(pre - root_pi) == 0
-    t_period = 2 * np.pi * P["r1"] ** 1.5          # one period at r1, code units
-    literal_factor = 1.0 / math.sqrt(12 * P["nu"] * t_period)   # root_pi / root_all
-    rr = np.array([0.83, 0.85, 0.87])
-    ex = surface_density(rr, t_period, **P)
-    ap = surface_density_small_t(rr, t_period, **P)
-    rel = float(np.max(np.abs(ap / ex - 1)))
-    lead = 9 * P["nu"] * t_period / (16 * 0.85 ** 2)
-    checks.append(Check(
-        id="eq2",
-        title="Small-t form (2) from I_{1/4}(x) ~ e^x / sqrt(2 pi x)",
-        printed="Sigma ~ 1/(r^(3/4) sqrt(pi) 12 nu t) Int r'^(3/4) exp(-((r'-r0)/l)^2) "
-                "exp(-(r'-r)^2/(12 nu t)) dr'   [extent of the root ambiguous]",
-        derived=f"prefactor {sp.sstr(sp.simplify(pre))} = r'^(3/4)/(r^(3/4) sqrt(12 pi nu t))",
-        verdict="corrected" if (ok_all and not ok_pi) else "differs",
-        note=("The root covers 12 nu t: the derived prefactor equals "
-              f"r'^(3/4)/(r^(3/4) sqrt(pi*12 nu t)) (SymPy: {ok_all}) and not "
-              f"r'^(3/4)/(r^(3/4) sqrt(pi) 12 nu t) (SymPy: {ok_pi}); only the former "
-              "makes the t -> 0 limit Sigma0 (the Gaussian in r' integrates to "
-              "sqrt(12 pi nu t)). Read literally, the printed form is too large by "
-              f"1/sqrt(12 nu t) = {literal_factor:.3g} at one period at r1 for the figure-1 "
-              f"parameters. With the root corrected, (2) is low by {rel:.3g} relative "
-              f"there (leading term of the next Hankel order, 9 nu t/(16 r^2) = {lead:.3g})."),
-        data={"literal_factor": literal_factor, "rel_error_one_period": rel,
-              "next_order_estimate": lead},
-    ))
-
-    # --- Pringle's v_r
-    vr = radial_velocity_expression()
-    r0, l = s["r0"], s["l"]
-    closed = -3 * nu * (1 / (2 * r) - 2 * (r - r0) / l**2)
-    same = sp.simplify(vr - closed) == 0
-    # the solution's own dSigma/dt at t -> 0 against -(1/r) d_r(r Sigma0 v_r)
-    rq = np.linspace(0.83, 0.87, 9)
-    Sig0 = sp.exp(-((r - r0) / l) ** 2)
-    cont = numeric((r, nu, r0, l), -sp.diff(r * Sig0 * vr, r) / r)
-    want = np.asarray(cont(rq, P["nu"], P["r0"], P["l"]), dtype=float)
-    dt = 1e-3
-    s0 = initial_surface_density(rq, **prof)
-    d1 = (surface_density(rq, dt, **P) - s0) / dt
-    d2 = (surface_density(rq, dt / 2, **P) - s0) / (dt / 2)
-    rate = 2 * d2 - d1                             # Richardson: O(dt^2)
-    rel_vr = float(np.max(np.abs(rate - want)) / np.max(np.abs(want)))
-    checks.append(Check(
-        id="pringle_vr",
-        title="Pringle's initial radial velocity for the Gaussian",
-        printed="v_r = -3/(Sigma R^(1/2)) d/dR[nu Sigma R^(1/2)]",
-        derived=f"v_r = {sp.sstr(vr)} = -3 nu (1/(2r) - 2(r - r0)/l^2)",
-        verdict="confirmed" if (same and rel_vr < 1e-4) else "differs",
-        note=("Closed form derived by SymPy. With this v_r the continuity equation "
-              "-(1/r) d_r(r Sigma0 v_r) gives the solution's own dSigma/dt at t -> 0 "
-              f"(Richardson from Sigma(r, 1e-3) and Sigma(r, 5e-4), r in [0.83, 0.87]): "
-              f"max relative difference {rel_vr:.2g}."),
-        data={"rel_rate_diff": rel_vr},
-    ))
-    return checks

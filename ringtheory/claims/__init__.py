@@ -2,10 +2,10 @@
 
 One module per group of claims:
 
-``theory``       equations (2), (5)-(8), (11)-(20), wrapping the theory modules'
-                 ``equation_checks()``;
+``theory``       equations (2), (5)-(8), (11)-(20) and the appendix, each resting on
+                 named rows of the checks registry (:mod:`ringtheory.checks`);
 ``numbers``      printed numbers checked by arithmetic: the rotation period 5.4
-                 and the instability time scale tau_nu;
+                 and the instability time scale tau_nu (also checks rows);
 ``ring``         the single ring: measured linear growth rates, the noise-seeded
                  break-up (onset) and Fig. 2;
 ``double_ring``  two rings closer and farther than 2h;
@@ -26,6 +26,8 @@ import pathlib
 import sys
 from dataclasses import dataclass, field
 
+from ringtheory._report import VERDICTS
+
 __all__ = [
     "Claim",
     "LedgerConfig",
@@ -42,8 +44,8 @@ LEDGER_FIELDS = ("id", "claim", "paper_value", "toolkit_value", "verdict", "evid
 #: ``confirmed``: the toolkit's computation agrees with the printed statement;
 #: ``corrected``: it disagrees and ``toolkit_value`` is the corrected form;
 #: ``not reproduced``: the toolkit's simulation/computation does not show what is
-#: claimed (``evidence`` says why).
-LEDGER_VERDICTS = ("confirmed", "corrected", "not reproduced")
+#: claimed (``evidence`` says why).  The same three words as the checks'.
+LEDGER_VERDICTS = VERDICTS
 
 
 @dataclass(frozen=True)
@@ -123,24 +125,13 @@ class Claim:
 
 
 def claim_from_check(check, *, id=None, claim=None, extra_evidence=""):
-    """Turn a derive-level ``Check`` into a ledger :class:`Claim`.
+    """Turn an evaluated check (:class:`ringtheory._report.Check`) into a ledger :class:`Claim`.
 
-    The derive verdicts ``confirmed``, ``corrected`` and ``not reproduced``
-    carry over.  ``differs`` (a disagreement that is not a simple correction)
-    becomes ``corrected`` when the check holds the toolkit's own form in
-    ``derived`` -- the ledger then states that form as the correct one -- and
-    ``not reproduced`` when it does not; the evidence says which.
+    The verdict carries over unchanged: a check's rule already speaks the
+    ledger's vocabulary (:data:`LEDGER_VERDICTS`), so a failed criterion stays
+    ``not reproduced`` and only a comparison can be ``corrected``.
     """
-    verdict = check.verdict
     evidence = check.note or ""
-    if verdict == "differs":
-        if str(check.derived).strip():
-            verdict = "corrected"
-            evidence = ("derive verdict 'differs' (not a one-factor correction); the ledger "
-                        "gives the toolkit's derived form as the corrected statement. " + evidence)
-        else:
-            verdict = "not reproduced"
-            evidence = "derive verdict 'differs' and no derived form to offer. " + evidence
     if extra_evidence:
         evidence = (evidence + " " + extra_evidence).strip()
     return Claim(
@@ -148,7 +139,7 @@ def claim_from_check(check, *, id=None, claim=None, extra_evidence=""):
         claim=claim or check.title,
         paper_value=str(check.printed),
         toolkit_value=str(check.derived),
-        verdict=verdict,
+        verdict=check.verdict,
         evidence=evidence.strip(),
         data=dict(getattr(check, "data", {}) or {}),
     )
@@ -198,7 +189,7 @@ class LedgerConfig:
 
 #: (claim id, module under ringtheory.claims, function name), in the paper's order
 REGISTRY = (
-    ("greens_function_solution", "theory", "claim_greens_function"),
+    ("greens_function_solution", "theory", "claim_greens_function_solution"),
     ("eq2", "theory", "claim_eq2"),
     ("pringle_vr", "theory", "claim_pringle_vr"),
     ("eq5", "theory", "claim_eq5"),
@@ -217,10 +208,10 @@ REGISTRY = (
     ("eq18", "theory", "claim_eq18"),
     ("eq19", "theory", "claim_eq19"),
     ("eq20", "theory", "claim_eq20"),
-    ("stability_2Phi_minus_Psi", "theory", "claim_stability_minus"),
-    ("stability_2Phi_plus_Psi", "theory", "claim_stability_plus"),
-    ("epsilon_4_9", "theory", "claim_epsilon"),
-    ("short_wavelength_fastest", "theory", "claim_short_wavelength"),
+    ("stability_2Phi_minus_Psi", "theory", "claim_stability_2Phi_minus_Psi"),
+    ("stability_2Phi_plus_Psi", "theory", "claim_stability_2Phi_plus_Psi"),
+    ("epsilon_4_9", "theory", "claim_epsilon_4_9"),
+    ("short_wavelength_fastest", "theory", "claim_short_wavelength_fastest"),
     ("A4", "theory", "claim_A4"),
     ("A4_reduction", "theory", "claim_A4_reduction"),
     ("tau_nu", "numbers", "claim_tau_nu"),
@@ -236,7 +227,7 @@ REGISTRY = (
 
 
 def get_claim_function(claim_id):
-    """The function computing claim ``claim_id`` (imports its module)."""
+    """The function ``config -> Claim`` computing claim ``claim_id`` (imports its module)."""
     for cid, module, name in REGISTRY:
         if cid == claim_id:
             return getattr(importlib.import_module(f"ringtheory.claims.{module}"), name)

@@ -1,0 +1,207 @@
+"""Rules that turn evidence into a verdict, and the table row that applies them.
+
+A check is a row ``Row(id, title, derived, printed, rule, describe)``:
+``derived()`` computes the toolkit's result, ``printed()`` returns the paper's
+form, and ``rule(derived, printed)`` returns the verdict.  Nothing else sets a
+verdict.  Two kinds of rule:
+
+* comparisons (:class:`SymbolicEqual`, :class:`Equal`, :class:`Close`):
+  ``confirmed`` when derived equals printed, ``corrected`` when it does not
+  (the derived form is then the correction);
+* criteria (:class:`Holds`): a measured or computed statement passes its
+  stated test (``confirmed``) or fails it (``not reproduced``).
+
+Passing ``derived=`` or ``printed=`` to :meth:`Row.evaluate` replaces the
+computed or printed side, which is how the tests show that each rule can give
+either answer.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from ringtheory._report import VERDICTS, Check
+
+__all__ = [
+    "CONFIRMED", "CORRECTED", "NOT_REPRODUCED",
+    "Close", "Equal", "Holds", "Row", "SymbolicEqual",
+    "comparison", "count_verdicts", "criterion", "least_favourable", "symbolic_equal",
+]
+
+CONFIRMED, CORRECTED, NOT_REPRODUCED = VERDICTS
+
+
+def comparison(equal):
+    """The verdict of a comparison: ``confirmed`` if ``equal``, else ``corrected``."""
+    return CONFIRMED if bool(equal) else CORRECTED
+
+
+def criterion(passes):
+    """The verdict of a criterion: ``confirmed`` if it ``passes``, else ``not reproduced``."""
+    return CONFIRMED if bool(passes) else NOT_REPRODUCED
+
+
+def least_favourable(verdicts):
+    """The worst of several verdicts (confirmed < corrected < not reproduced)."""
+    verdicts = list(verdicts)
+    if not verdicts:
+        raise ValueError("verdicts must not be empty")
+    return max(verdicts, key=VERDICTS.index)
+
+
+def count_verdicts(items):
+    """``{verdict: count}`` over objects with a ``verdict`` attribute, in first-seen order."""
+    counts = {}
+    for item in items:
+        counts[item.verdict] = counts.get(item.verdict, 0) + 1
+    return counts
+
+
+def _pairs(derived, printed):
+    if isinstance(derived, dict) and isinstance(printed, dict):
+        if derived.keys() != printed.keys():
+            return None
+        return [(derived[k], printed[k]) for k in derived]
+    if isinstance(derived, (tuple, list)) and isinstance(printed, (tuple, list)):
+        if len(derived) != len(printed):
+            return None
+        return list(zip(derived, printed))
+    return [(derived, printed)]
+
+
+def symbolic_equal(derived, printed):
+    """Exact equality of SymPy expressions (elementwise for tuples, lists, dicts).
+
+    ``simplify(expand_trig(expand(derived - printed))) == 0``.
+    """
+    import sympy as sp
+
+    pairs = _pairs(derived, printed)
+    if pairs is None:
+        return False
+    for a, b in pairs:
+        if isinstance(a, (tuple, list, dict)):
+            if not symbolic_equal(a, b):
+                return False
+            continue
+        diff = sp.sympify(a) - sp.sympify(b)
+        if sp.expand(diff) != 0 and sp.simplify(sp.expand_trig(sp.expand(diff))) != 0:
+            return False
+    return True
+
+
+@dataclass(frozen=True)
+class SymbolicEqual:
+    """Comparison: derived and printed are the same SymPy expression(s)."""
+
+    def __call__(self, derived, printed):
+        return comparison(symbolic_equal(derived, printed))
+
+    def describe(self):
+        return "confirmed if derived - printed simplifies to 0 (SymPy), else corrected"
+
+
+@dataclass(frozen=True)
+class Equal:
+    """Comparison: ``derived == printed`` (exact: integers, root multiplicities)."""
+
+    def __call__(self, derived, printed):
+        return comparison(derived == printed)
+
+    def describe(self):
+        return "confirmed if derived == printed exactly, else corrected"
+
+
+@dataclass(frozen=True)
+class Close:
+    """Comparison of numbers (or arrays) to a stated tolerance.
+
+    ``max|derived - printed| <= atol + rtol * max|printed|``; ``why`` says
+    where the tolerance comes from.
+    """
+
+    rtol: float = 0.0
+    atol: float = 0.0
+    why: str = ""
+
+    def __call__(self, derived, printed):
+        import numpy as np
+
+        d = np.asarray(derived, dtype=complex)
+        p = np.asarray(printed, dtype=complex)
+        if d.shape != p.shape:
+            return comparison(False)
+        err = float(np.max(np.abs(d - p))) if d.size else 0.0
+        scale = float(np.max(np.abs(p))) if p.size else 0.0
+        return comparison(err <= self.atol + self.rtol * scale)
+
+    def describe(self):
+        return (f"confirmed if max|derived - printed| <= {self.atol:g} + {self.rtol:g} max|printed|"
+                + (f" ({self.why})" if self.why else "") + ", else corrected")
+
+
+@dataclass(frozen=True)
+class Holds:
+    """Criterion: ``test(derived, printed)`` is true.
+
+    ``statement`` says the test in words (it goes into the evidence).
+    """
+
+    test: Callable[[Any, Any], bool]
+    statement: str
+
+    def __call__(self, derived, printed):
+        return criterion(self.test(derived, printed))
+
+    def describe(self):
+        return f"confirmed if {self.statement}, else not reproduced"
+
+
+def _no_data(derived, printed):
+    return {}
+
+
+@dataclass(frozen=True)
+class Row:
+    """One check: the paper's printed form beside the toolkit's, and the rule between them.
+
+    Attributes
+    ----------
+    id, title : str
+    derived : callable () -> object
+        The toolkit's result, computed (SymPy expression, number, or a dict of evidence).
+    printed : callable () -> object
+        The paper's form, in the same shape as ``derived`` for a comparison.
+    rule : callable (derived, printed) -> verdict
+        :class:`SymbolicEqual`, :class:`Equal`, :class:`Close` or :class:`Holds`.
+    describe : callable (derived, printed) -> (printed_text, derived_text, note)
+        The words of the report, built from the same objects the rule saw.
+    data : callable (derived, printed) -> dict
+        Numbers behind the evidence (JSON-serialisable).
+    """
+
+    id: str
+    title: str
+    derived: Callable[[], Any]
+    printed: Callable[[], Any]
+    rule: Callable[[Any, Any], str]
+    describe: Callable[[Any, Any], tuple]
+    data: Callable[[Any, Any], dict] = field(default=_no_data)
+
+    def evaluate(self, *, derived=None, printed=None):
+        """Apply the rule; ``derived=`` / ``printed=`` replace either side (tests use this).
+
+        Returns
+        -------
+        ringtheory._report.Check
+        """
+        d = self.derived() if derived is None else derived
+        p = self.printed() if printed is None else printed
+        verdict = self.rule(d, p)
+        printed_text, derived_text, note = self.describe(d, p)
+        rule_text = self.rule.describe() if hasattr(self.rule, "describe") else ""
+        if rule_text:
+            note = (note + " " if note else "") + f"Rule: {rule_text}."
+        return Check(id=self.id, title=self.title, printed=str(printed_text),
+                     derived=str(derived_text), verdict=verdict, note=note,
+                     data=dict(self.data(d, p)))

@@ -1,0 +1,103 @@
+"""The paper's SPH model, written once: kernel, rotation period, viscous softening.
+
+* The 2D Gaussian kernel (section 2),
+
+  .. math:: W(r, h) = \\frac{e^{-r^2/h^2}}{\\pi h^2},
+
+  as a SymPy expression (:func:`kernel_expression`, for derivations) and as
+  the NumPy function generated from it by :func:`ringtheory._lambdify.numeric`
+  (:func:`kernel`, of the squared separation).
+* The Keplerian rotation period ``2 pi r**1.5`` in code units G M = 1
+  (:func:`rotation_period`).
+* The default viscous softening ``eta**2 = 0.01 h**2`` (:data:`ETA2_OVER_H2`,
+  :func:`default_eta2`); the paper keeps eta only "to prevent singularities".
+
+Nothing here imports SymPy at import time.
+"""
+from __future__ import annotations
+
+import functools
+import math
+
+__all__ = [
+    "ETA2_OVER_H2",
+    "default_eta2",
+    "kernel",
+    "kernel_expression",
+    "kernel_symbols",
+    "rotation_period",
+]
+
+#: eta^2 / h^2 of the viscous softening unless a caller says otherwise
+ETA2_OVER_H2 = 0.01
+
+
+def default_eta2(h):
+    """``eta**2 = 0.01 h**2``: the toolkit's default viscous softening for smoothing length h."""
+    return ETA2_OVER_H2 * h * h
+
+
+def rotation_period(radius):
+    """Keplerian rotation period ``2 pi r**1.5`` in code units (G M = 1).
+
+    Parameters
+    ----------
+    radius : float or array (> 0)
+    """
+    import numpy as np
+
+    from ringtheory._validation import as_positive
+
+    r = as_positive(radius, "radius")
+    out = 2.0 * math.pi * r**1.5
+    return float(out) if np.ndim(out) == 0 else out
+
+
+@functools.cache
+def kernel_symbols():
+    """The symbols of :func:`kernel_expression`: ``(r2, h)``, the squared separation and h."""
+    import sympy as sp
+
+    return sp.Symbol("r2", nonnegative=True), sp.Symbol("h", positive=True)
+
+
+def kernel_expression(r2=None, h=None):
+    """The Gaussian kernel ``exp(-r2/h**2) / (pi h**2)`` as a SymPy expression.
+
+    Parameters
+    ----------
+    r2, h : sympy expressions, optional
+        The squared separation and the smoothing length (default: the symbols
+        of :func:`kernel_symbols`).  Pass e.g. ``x**2 + y**2`` to differentiate.
+    """
+    import sympy as sp
+
+    r2_, h_ = kernel_symbols()
+    r2 = r2_ if r2 is None else r2
+    h = h_ if h is None else h
+    return sp.exp(-r2 / h**2) / (sp.pi * h**2)
+
+
+@functools.cache
+def _kernel_numeric():
+    from ringtheory._lambdify import numeric
+
+    r2, h = kernel_symbols()
+    return numeric((r2, h), kernel_expression(), cse=False)
+
+
+def kernel(r2, h):
+    """The Gaussian kernel W from squared separations, generated from :func:`kernel_expression`.
+
+    Parameters
+    ----------
+    r2 : array, any shape
+        Squared separations ``|r_ij|**2``.
+    h : float or array broadcasting with ``r2``
+        Smoothing length.
+
+    Returns
+    -------
+    array, shape of ``r2``
+    """
+    return _kernel_numeric()(r2, h)
