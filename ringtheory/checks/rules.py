@@ -25,7 +25,8 @@ from ringtheory._report import VERDICTS, Check
 __all__ = [
     "CONFIRMED", "CORRECTED", "NOT_REPRODUCED",
     "Close", "Equal", "Holds", "Row", "SymbolicEqual",
-    "comparison", "count_verdicts", "criterion", "least_favourable", "symbolic_equal",
+    "comparison", "count_verdicts", "criterion", "least_favourable", "measurement",
+    "symbolic_equal",
 ]
 
 CONFIRMED, CORRECTED, NOT_REPRODUCED = VERDICTS
@@ -39,6 +40,18 @@ def comparison(equal):
 def criterion(passes):
     """The verdict of a criterion: ``confirmed`` if it ``passes``, else ``not reproduced``."""
     return CONFIRMED if bool(passes) else NOT_REPRODUCED
+
+
+def measurement(agrees_with_printed, agrees_with_correction=False):
+    """The verdict of a measurement set beside a printed prediction and a corrected one.
+
+    ``confirmed`` if the measurement agrees with the printed prediction;
+    ``corrected`` if it agrees only with the toolkit's corrected prediction;
+    ``not reproduced`` if it agrees with neither.
+    """
+    if bool(agrees_with_printed):
+        return CONFIRMED
+    return CORRECTED if bool(agrees_with_correction) else NOT_REPRODUCED
 
 
 def least_favourable(verdicts):

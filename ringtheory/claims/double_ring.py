@@ -20,14 +20,16 @@ their centres are at most 2w apart; with two widths the criterion used is
 """
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
+from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
 from ringtheory.claims._runs import checkpointed_series
+from ringtheory.model import rotation_period
+from ringtheory.paper_setup import DOUBLE_RING, RING
+from ringtheory.thresholds import first_crossing
 
-__all__ = ["double_ring_run", "claim_double_ring_2h"]
+__all__ = ["double_ring_run", "double_ring_verdict", "claim_double_ring_2h"]
 
 
 def _settings(config):
@@ -48,56 +50,83 @@ def _record(state):
 
 def double_ring_run(config, separation, periods, h, noise, seed=1):
     """Checkpointed double-ring run; records every 0.05 periods (at radius 0.9)."""
-    from ringtheory.claims.ring import PAPER_RING, period
     from ringtheory.sph import double_ring
 
-    p = PAPER_RING
-    per = period()
+    per = rotation_period(RING.radius)
     times = [per * 0.05 * i for i in range(1, int(round(periods / 0.05)) + 1)]
     key = f"double_ring_s{separation:g}_h{h:.8g}_noise{noise:.6e}_seed{seed}_T{periods:g}"
     return checkpointed_series(
         config, key,
-        lambda: double_ring(separation, n=p["n"], radius=p["radius"], h=h, alpha=p["alpha"],
-                            c=p["c"], noise=noise, seed=seed),
+        lambda: double_ring(separation, n=RING.n, radius=RING.radius, h=h, alpha=RING.alpha,
+                            c=RING.c, noise=noise, seed=seed),
         times, _record, label=f"double ring {separation:g} h")[0]
 
 
-def _crossing(t, values, level):
-    above = np.flatnonzero(np.asarray(values) >= level)
-    if not above.size:
-        return None
-    i = above[0]
-    if i == 0:
-        return float(t[0])
-    a, b = math.log(max(values[i - 1], 1e-300)), math.log(values[i])
-    frac = (math.log(level) - a) / (b - a) if b != a else 1.0
-    return float(t[i - 1] + frac * (t[i] - t[i - 1]))
+def _together(r):
+    a, b = r["onset_periods"]
+    return a is not None and b is not None and abs(a - b) <= 0.1 * max(a, b)
+
+
+def _inner_first_same_phase(r):
+    a, b = r["onset_own_periods"]
+    ta, tb = r["onset_periods"]
+    return a is not None and b is not None and ta < tb and abs(a - b) <= 0.15 * a
+
+
+def double_ring_verdict(rows, *, tiny=False):
+    """Verdict of the double-ring runs, and the four tests it combines.
+
+    Below 2h (:data:`ringtheory.paper_setup.DOUBLE_RING`) the two onsets must agree
+    within 10 % and the rings never drift more than 2h apart (one band); above 2h
+    the inner ring goes first, both onsets agree within 15 % in their own rotation
+    periods and the rings become indistinguishable within 10 periods.  ``tiny`` (a
+    framework test): only that there are rows.
+
+    Returns
+    -------
+    (str, dict)
+        The verdict and ``{"together_below", "one_band_below", "phase_above",
+        "merged_above"}``.
+    """
+    two_h = DOUBLE_RING.threshold_h
+    below = [r for r in rows if r["separation_h"] < two_h]
+    above = [r for r in rows if r["separation_h"] > two_h]
+    tests = {
+        "together_below": all(_together(r) for r in below),
+        "one_band_below": all(r["max_separation_h"] < two_h for r in below),
+        "phase_above": all(_inner_first_same_phase(r) for r in above),
+        "merged_above": all(r["indistinguishable_periods"] is not None
+                            and r["indistinguishable_periods"] <= 10.0 for r in above),
+    }
+    if tiny:
+        return criterion(bool(rows)), tests
+    return criterion(all(tests.values())), tests
 
 
 def claim_double_ring_2h(config):
     """``double_ring_2h``: rings < 2h apart act as one; > 2h apart break up inner first."""
-    from ringtheory.claims.ring import ONSET_WIDTH_OVER_H, noise_for_onset, paper_ring_h, period
+    from ringtheory.claims.ring import ONSET_WIDTH_OVER_H, noise_for_onset, paper_ring_h
 
     s = _settings(config)
     h = paper_ring_h()
     width = ONSET_WIDTH_OVER_H * h
-    noise = noise_for_onset(4.0, h, width)
-    per = period()
+    noise = noise_for_onset(RING.onset_periods, h, width)
+    per = rotation_period(RING.radius)
     rows = []
     for sep in s["separations"]:
         recs = double_ring_run(config, sep, s["periods"], h, noise)
         t = np.array([r["t"] for r in recs])
         w = np.array([r["width"] for r in recs])
         R = np.array([r["R"] for r in recs])
-        radii = (0.9 - 0.5 * sep * h, 0.9 + 0.5 * sep * h)
-        on = [_crossing(t, w[:, k], width) for k in (0, 1)]
+        radii = (RING.radius - 0.5 * sep * h, RING.radius + 0.5 * sep * h)
+        on = [first_crossing(t, w[:, k], width) for k in (0, 1)]
         dist = np.abs(R[:, 1] - R[:, 0])
         merged = np.flatnonzero(dist <= 2.0 * np.sqrt(0.5 * (w[:, 0] ** 2 + w[:, 1] ** 2)))
         t_merge = float(t[merged[0]]) if merged.size else None
         rows.append({
             "separation_h": sep,
             "onset_periods": [None if x is None else x / per for x in on],
-            "onset_own_periods": [None if x is None else x / (2 * math.pi * a**1.5)
+            "onset_own_periods": [None if x is None else x / rotation_period(a)
                                   for x, a in zip(on, radii)],
             "indistinguishable_periods": None if t_merge is None else t_merge / per,
             "final_separation_h": float(dist[-1] / h),
@@ -105,29 +134,13 @@ def claim_double_ring_2h(config):
             "final_distance_over_widths": float(dist[-1] / np.sqrt(0.5 * (w[-1, 0] ** 2
                                                                          + w[-1, 1] ** 2))),
         })
-    below = [r for r in rows if r["separation_h"] < 2]
-    above = [r for r in rows if r["separation_h"] > 2]
+    verdict, tests = double_ring_verdict(rows, tiny=config.tiny)
+    together_below, one_band_below = tests["together_below"], tests["one_band_below"]
+    phase_above, merged_above = tests["phase_above"], tests["merged_above"]
 
     def fmt(x):
         return "never" if x is None else f"{x:.2f}"
 
-    def together(r):
-        a, b = r["onset_periods"]
-        return a is not None and b is not None and abs(a - b) <= 0.1 * max(a, b)
-
-    def inner_first_same_phase(r):
-        a, b = r["onset_own_periods"]
-        ta, tb = r["onset_periods"]
-        return (a is not None and b is not None and ta < tb and abs(a - b) <= 0.15 * a)
-
-    # "acted as one": break up together AND stay one band (never more than 2h apart)
-    together_below = all(together(r) for r in below)
-    one_band_below = all(r["max_separation_h"] < 2.0 for r in below)
-    phase_above = all(inner_first_same_phase(r) for r in above)
-    merged_above = all(r["indistinguishable_periods"] is not None
-                       and r["indistinguishable_periods"] <= 10.0 for r in above)
-    ok_below = together_below and one_band_below
-    ok_above = phase_above and merged_above
     lines = []
     for r in rows:
         lines.append(
@@ -137,10 +150,7 @@ def claim_double_ring_2h(config):
             f"indistinguishable at {fmt(r['indistinguishable_periods'])} periods, ring distance "
             f"max {r['max_separation_h']:.2f} h, final {r['final_separation_h']:.2f} h = "
             f"{r['final_distance_over_widths']:.2f} rms widths")
-    if config.tiny:
-        verdict = "confirmed" if rows else "not reproduced"
-    else:
-        verdict = "confirmed" if (ok_below and ok_above) else "not reproduced"
+
     def yn(flag):
         return "yes" if flag else "no"
 

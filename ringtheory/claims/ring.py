@@ -19,36 +19,51 @@ import math
 
 import numpy as np
 
+from ringtheory.checks.rules import criterion, measurement
 from ringtheory.claims import Claim
 from ringtheory.claims._runs import checkpointed_series, load_json, save_json
+from ringtheory.model import rotation_period
+from ringtheory.paper_setup import RING
+from ringtheory.thresholds import first_crossing
 
 __all__ = [
-    "PAPER_RING",
     "paper_ring_h",
     "growth_table",
+    "growth_verdict",
     "onset_time",
+    "onset_verdict",
+    "fig2_verdict",
     "claim_ring_growth",
     "claim_ring_onset",
     "claim_fig2",
 ]
 
-PAPER_RING = {"n": 200, "radius": 0.9, "alpha": 0.07, "c": 0.05}
 #: onset = the ring's rms radial width reaches this fraction of h (the fastest modes are
 #: mostly azimuthal, |sigma| ~ 3 |q|, so at 0.1 h the azimuthal displacements are ~1/4
 #: of the particle spacing: still close to linear, already visible as a broadened ring)
 ONSET_WIDTH_OVER_H = 0.1
-FIG2_PERIODS = (0.2, 4.1, 5.8)
+#: measured growth rates agree with a prediction when within this relative deviation (the
+#: measurement itself reaches ~0.2 % at the default dt: 200 steps per orbit; halving dt
+#: brings k = 5 from -0.19 % to -0.03 %)
+GROWTH_RTOL = 0.01
+#: a measured onset agrees with its prediction within this relative deviation: the onset is
+#: a threshold crossing of a noisy, finite-n sum over modes (seed-to-seed scatter of a few
+#: %), of which the prediction gives the expectation
+ONSET_RTOL = 0.10
+#: noise amplitudes a set-up could plausibly carry (round-off .. visibly perturbed)
+PLAUSIBLE_NOISE = (1e-13, 1e-2)
 
 
-def period(radius=PAPER_RING["radius"]):
-    return 2.0 * math.pi * radius**1.5
+def period():
+    """Rotation period of the paper's ring (code units)."""
+    return rotation_period(RING.radius)
 
 
 def paper_ring_h():
     """h (code units) giving the paper's epsilon = 4/9 on the n = 200 ring at radius 0.9."""
     from ringtheory.lattice import h_for_epsilon
 
-    return h_for_epsilon(PAPER_RING["n"], 4.0 / 9.0) * PAPER_RING["radius"]
+    return h_for_epsilon(RING.n, RING.epsilon) * RING.radius
 
 
 # --------------------------------------------------------------------------------------
@@ -74,21 +89,20 @@ def growth_table(config):
     from ringtheory.growth_measurement import measure_growth
     from ringtheory.spectrum import first_order_growth, growth_rates
 
-    p = PAPER_RING
-    spacing = 2.0 * math.pi * p["radius"] / p["n"]
+    spacing = RING.dtheta * RING.radius
     s = _growth_settings(config)
     rows = []
     for f in s["h_factors"]:
         h = f * spacing
-        spec_paper = growth_rates(p["n"], p["radius"], h, p["alpha"], p["c"], model="paper")
-        spec_full = growth_rates(p["n"], p["radius"], h, p["alpha"], p["c"], model="full")
+        spec_paper = growth_rates(RING.n, RING.radius, h, RING.alpha, RING.c, model="paper")
+        spec_full = growth_rates(RING.n, RING.radius, h, RING.alpha, RING.c, model="full")
         first = first_order_growth(spec_paper)
         for k in s["ks"]:
-            path = config.run_dir / f"growth_n{p['n']}_h{f:g}_k{k}.json"
+            path = config.run_dir / f"growth_n{RING.n}_h{f:g}_k{k}.json"
             saved = load_json(path)
             if saved is None:
                 config.log(f"    growth h={f:g} spacing, k={k}: running")
-                m = measure_growth(p["n"], p["radius"], h, p["alpha"], p["c"], k,
+                m = measure_growth(RING.n, RING.radius, h, RING.alpha, RING.c, k,
                                    progress=config.progress)
                 saved = {"measured": m.rate, "stderr": m.rate_stderr, "seconds": m.seconds,
                          "steps": m.steps, "filters": m.filters, "dt": m.dt,
@@ -109,11 +123,10 @@ def _plot_growth(config, rows):
 
     from ringtheory.spectrum import first_order_growth, growth_rates
 
-    p = PAPER_RING
-    spacing = 2.0 * math.pi * p["radius"] / p["n"]
+    spacing = RING.dtheta * RING.radius
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for f, col in zip(sorted({r["h_factor"] for r in rows}), ("C0", "C1")):
-        spec = growth_rates(p["n"], p["radius"], f * spacing, p["alpha"], p["c"], model="paper")
+        spec = growth_rates(RING.n, RING.radius, f * spacing, RING.alpha, RING.c, model="paper")
         kk = spec.k[1:]
         ax.loglog(kk, spec.growth_rate[1:], color=col, lw=1.2, label=f"(15), h = {f:g} spacing")
         ax.loglog(kk, first_order_growth(spec)[1:], color=col, lw=1, ls="--",
@@ -131,6 +144,18 @@ def _plot_growth(config, rows):
     return name
 
 
+def growth_verdict(rows):
+    """Verdict of the growth measurements: each row's ``measured`` against ``paper`` / ``full``.
+
+    ``confirmed`` if every measured rate is within :data:`GROWTH_RTOL` of (15)
+    (the paper's model), ``corrected`` if only the full linearisation is,
+    ``not reproduced`` otherwise.
+    """
+    worst_paper = max(abs(r["measured"] / r["paper"] - 1) for r in rows)
+    worst_full = max(abs(r["measured"] / r["full"] - 1) for r in rows)
+    return measurement(worst_paper <= GROWTH_RTOL, worst_full <= GROWTH_RTOL)
+
+
 def claim_ring_growth(config):
     """``ring_growth_sph``: SPH-measured growth rates against (15) and (18)."""
     rows = growth_table(config)
@@ -145,10 +170,7 @@ def claim_ring_growth(config):
         f"(15) paper {r['paper']:.6g} ({dp:+.2e}), full {r['full']:.6g} ({df:+.2e}), "
         f"3gPhi {r['first_order']:.6g} ({d1:+.1%} vs exact)"
         for r, dp, df, d1 in zip(rows, dev_paper, dev_full, dev_first))
-    # 1 %: the issue's tolerance; the measurement itself reaches ~0.2 % at the default
-    # dt (200 steps per orbit; halving dt brings k = 5 from -0.19 % to -0.03 %)
-    verdict = "confirmed" if worst_paper <= 0.01 else (
-        "corrected" if worst_full <= 0.01 else "not reproduced")
+    verdict = growth_verdict(rows)
     return Claim(
         id="ring_growth_sph",
         claim="Linear stability of the viscous SPH ring: the omega ~ gamma mode is unstable for "
@@ -185,30 +207,21 @@ def _ring_record(state):
 
 
 def onset_time(records, width):
-    """First time the recorded ring width reaches ``width`` (log-linear interpolation).
+    """First time the recorded ring width reaches ``width``.
+
+    :func:`ringtheory.thresholds.first_crossing`: ``width >= level``, log-linear interpolation.
 
     Returns
     -------
     float or None
     """
-    t = np.array([r["t"] for r in records])
-    w = np.array([r["width"] for r in records])
-    above = np.flatnonzero(w >= width)
-    if not above.size:
-        return None
-    i = above[0]
-    if i == 0:
-        return float(t[0])
-    a, b = math.log(max(w[i - 1], 1e-300)), math.log(w[i])
-    frac = (math.log(width) - a) / (b - a) if b != a else 1.0
-    return float(t[i - 1] + frac * (t[i] - t[i - 1]))
+    return first_crossing([r["t"] for r in records], [r["width"] for r in records], width)
 
 
 def _ring_spectrum(h):
     from ringtheory.spectrum import growth_rates
 
-    p = PAPER_RING
-    return growth_rates(p["n"], p["radius"], h, p["alpha"], p["c"], model="full")
+    return growth_rates(RING.n, RING.radius, h, RING.alpha, RING.c, model="full")
 
 
 def noise_for_onset(periods, h, width):
@@ -222,21 +235,20 @@ def noise_for_onset(periods, h, width):
     def gap(log_amp):
         return predict_onset(spec, math.exp(log_amp), width).periods - periods
 
-    return math.exp(brentq(gap, math.log(1e-15), math.log(width / PAPER_RING["radius"] / 2),
+    return math.exp(brentq(gap, math.log(1e-15), math.log(width / RING.radius / 2),
                            xtol=1e-4))
 
 
 def _noisy_ring_series(config, noise, seed, n_periods, h, label):
     from ringtheory.sph import ring
 
-    p = PAPER_RING
     per = period()
     samples = int(round(n_periods / 0.05))
     times = [per * 0.05 * i for i in range(1, samples + 1)]
     key = f"ring_noise{noise:.6e}_seed{seed}_h{h:.8g}_T{n_periods:g}"
     return checkpointed_series(
         config, key,
-        lambda: ring(p["n"], p["radius"], h=h, alpha=p["alpha"], c=p["c"], noise=noise, seed=seed),
+        lambda: ring(RING.n, RING.radius, h=h, alpha=RING.alpha, c=RING.c, noise=noise, seed=seed),
         times, _ring_record, label=label)[0]
 
 
@@ -252,7 +264,7 @@ def _onset_results(config):
     h = paper_ring_h()
     width = ONSET_WIDTH_OVER_H * h
     s = _onset_settings(config)
-    amp4 = noise_for_onset(4.0, h, width)
+    amp4 = noise_for_onset(RING.onset_periods, h, width)
     spec = _ring_spectrum(h)
     rows = []
     for amp in s["amplitudes"]:
@@ -266,6 +278,16 @@ def _onset_results(config):
                          "measured_periods": None if t_on is None else t_on / period(),
                          "is_4_orbit_amplitude": amp is None})
     return {"h": h, "width": width, "amp4": amp4, "rows": rows, "periods": s["periods"]}
+
+
+def onset_verdict(rows, amp4):
+    """``confirmed`` if every measured onset is within :data:`ONSET_RTOL` of its prediction
+    and the noise ``amp4`` that gives the paper's onset is plausible (:data:`PLAUSIBLE_NOISE`);
+    else ``not reproduced``."""
+    devs = [(r["measured_periods"] / r["predicted_periods"] - 1) if r["measured_periods"]
+            else math.inf for r in rows]
+    lo, hi = PLAUSIBLE_NOISE
+    return criterion(max(abs(d) for d in devs) <= ONSET_RTOL and lo <= amp4 <= hi)
 
 
 def claim_ring_onset(config):
@@ -282,10 +304,7 @@ def claim_ring_onset(config):
         + ("never" if r["measured_periods"] is None else f"{r['measured_periods']:.3f}")
         + f", predicted {r['predicted_periods']:.3f} periods"
         for r in rows)
-    # 10 %: the onset is a threshold crossing of a noisy, finite-n sum over modes
-    # (seed-to-seed scatter of a few %), of which the prediction gives the expectation
-    ok = worst <= 0.10 and 1e-13 <= res["amp4"] <= 1e-2
-    verdict = "confirmed" if ok else "not reproduced"
+    verdict = onset_verdict(rows, res["amp4"])
     return Claim(
         id="ring_onset",
         claim="A single ring of ~200 particles at r = 0.9 (alpha=0.07, c=0.05) becomes unstable "
@@ -309,6 +328,21 @@ def claim_ring_onset(config):
     )
 
 
+def fig2_verdict(width, ecc, onset_width, *, tiny=False):
+    """Verdict of Fig. 2 from the rms widths and eccentricities at the three snapshot times.
+
+    The paper's sequence: intact at 0.2, broadened at ~4 (the onset width reached near
+    4.1), broadened significantly at 5.8 with eccentric orbits.  The rms osculating
+    eccentricity has a floor ~3e-4 from the leapfrog's shadow orbit ((Omega dt)^2), so
+    "eccentric" is measured against the 0.2-period value.  ``tiny`` (two snapshots of
+    a framework test): only that the ring widens.
+    """
+    w, e = list(width), list(ecc)
+    if tiny:
+        return criterion(w[-1] > w[0])
+    return criterion(w[0] < onset_width <= 2 * w[1] and w[2] >= 3 * w[1] and e[2] >= 3 * e[0])
+
+
 def claim_fig2(config):
     """``fig2``: the noisy ring at 0.2, 4.1 and 5.8 rotation periods."""
     import matplotlib
@@ -318,13 +352,12 @@ def claim_fig2(config):
 
     from ringtheory.sph import eccentricities, ring, run
 
-    p = PAPER_RING
     h = paper_ring_h()
     width = ONSET_WIDTH_OVER_H * h
-    amp = noise_for_onset(4.0, h, width)
+    amp = noise_for_onset(RING.onset_periods, h, width)
     per = period()
-    fig_periods = FIG2_PERIODS if not config.tiny else (0.2, 1.0)
-    scene = ring(p["n"], p["radius"], h=h, alpha=p["alpha"], c=p["c"], noise=amp, seed=1)
+    fig_periods = RING.fig2_periods if not config.tiny else (0.2, 1.0)
+    scene = ring(RING.n, RING.radius, h=h, alpha=RING.alpha, c=RING.c, noise=amp, seed=1)
     records = checkpointed_series(config, f"fig2_noise{amp:.6e}_h{h:.8g}",
                                   lambda: scene, [per * x for x in fig_periods], _ring_record,
                                   label="Fig. 2 ring")[0]
@@ -345,7 +378,7 @@ def claim_fig2(config):
         ax.set_title(f"{x:g} rotation periods")
         ax2 = axes[1, col]
         phi = np.arctan2(pos[:, 1], pos[:, 0])
-        ax2.plot(phi, np.hypot(pos[:, 0], pos[:, 1]) - p["radius"], ".", ms=3)
+        ax2.plot(phi, np.hypot(pos[:, 0], pos[:, 1]) - RING.radius, ".", ms=3)
         ax2.set_xlabel("azimuth")
         ax2.set_ylabel("r - a")
         ax2.set_title(f"rms width {records[col]['width']:.2e}, rms e {ecc:.2e}", fontsize=9)
@@ -355,15 +388,7 @@ def claim_fig2(config):
     plt.close(fig)
     w = [r["width"] for r in records]
     e = [r["ecc_rms"] for r in records]
-    if config.tiny:
-        verdict = "confirmed" if w[-1] > w[0] else "not reproduced"
-    else:
-        # the paper's sequence: intact at 0.2, broadened at ~4 (onset width reached near
-        # 4.1), broadened significantly at 5.8 with eccentric orbits.  The rms osculating
-        # eccentricity has a floor ~3e-4 from the leapfrog's shadow orbit ((Omega dt)^2),
-        # so "eccentric" is measured against the 0.2-period value.
-        verdict = ("confirmed" if (w[0] < width <= 2 * w[1] and w[2] >= 3 * w[1]
-                                   and e[2] >= 3 * e[0]) else "not reproduced")
+    verdict = fig2_verdict(w, e, width, tiny=config.tiny)
     return Claim(
         id="fig2",
         claim="Fig. 2: the ring at 0.2, 4.1 and 5.8 rotation periods: slight oscillation, "
