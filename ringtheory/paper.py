@@ -95,9 +95,7 @@ def run_ledger(config, ids=None, *, fresh=False):
             raise ValueError(f"ids must name registered claims ({known}), got {cid!r}")
     config.out.mkdir(parents=True, exist_ok=True)
     if fresh:
-        from ringtheory.claims import annulus
-
-        annulus._CACHE.clear()  # in-process analysis cache of the annulus runs
+        config.clear_cache()  # in-process analysis shared between claims (annulus runs)
     claims = []
     t_all = time.perf_counter()
     for number, cid in enumerate(ids, 1):

@@ -13,6 +13,7 @@ import pytest
 from ringtheory import claims as claims_pkg
 from ringtheory import paper
 from ringtheory._report import Check
+from ringtheory.checks.rules import Close, Holds, Row
 from ringtheory.claims import LEDGER_FIELDS, LEDGER_VERDICTS, Claim, LedgerConfig, claim_from_check
 
 REQUIRED_IDS = {"eq2", "eq5", "eq6", *(f"eq{n}" for n in range(11, 21)), "tau_nu",
@@ -35,12 +36,18 @@ def test_claim_rejects_unknown_verdict_and_unknown_id():
         claims_pkg.get_claim_function("eq99")
 
 
-@pytest.mark.parametrize("derived, want", [("3 i g Phi", "corrected"), ("", "not reproduced")])
-def test_differs_maps_to_an_honest_ledger_verdict(derived, want):
-    chk = Check(id="eq18", title="t", printed="-3 i g Phi", derived=derived, verdict="differs",
-                note="sign")
-    got = claim_from_check(chk)
-    assert got.verdict == want and "differs" in got.evidence and "sign" in got.evidence
+@pytest.mark.parametrize("rule, want, passing", [
+    (Holds(lambda d, p: d < 0.1, "the error is below 10 %"), "not reproduced", 0.05),
+    (Close(rtol=0.1), "corrected", 0.2),
+])
+def test_a_failed_theory_check_keeps_its_kind_of_verdict_in_the_ledger(rule, want, passing):
+    # a failed criterion must reach the ledger as 'not reproduced', a failed comparison
+    # as 'corrected' (the derived form being the correction); the same rows pass when
+    # the evidence agrees
+    row = Row("x", "t", derived=lambda: 0.5, printed=lambda: 0.2, rule=rule,
+              describe=lambda d, p: (str(p), str(d), "why"))
+    assert claim_from_check(row.evaluate()).verdict == want
+    assert claim_from_check(row.evaluate(derived=passing)).verdict == "confirmed"
 
 
 def test_check_verdicts_carry_over():

@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 
 from ringtheory._report import VERDICTS
 
+NOT_REPRODUCED = VERDICTS[-1]
+
 __all__ = [
     "Claim",
     "LedgerConfig",
@@ -35,6 +37,7 @@ __all__ = [
     "LEDGER_VERDICTS",
     "REGISTRY",
     "claim_from_check",
+    "failed_claim",
     "get_claim_function",
 ]
 
@@ -124,6 +127,15 @@ class Claim:
         return cls(**{k: v for k, v in d.items() if k in names})
 
 
+def failed_claim(claim_id, evidence):
+    """The ledger entry of a claim whose computation could not finish (``evidence`` says why).
+
+    A claim the toolkit could not compute is, by definition, not reproduced.
+    """
+    return Claim(id=claim_id, claim=f"(claim {claim_id})", paper_value="", toolkit_value="",
+                 verdict=NOT_REPRODUCED, evidence=evidence)
+
+
 def claim_from_check(check, *, id=None, claim=None, extra_evidence=""):
     """Turn an evaluated check (:class:`ringtheory._report.Check`) into a ledger :class:`Claim`.
 
@@ -161,6 +173,9 @@ class LedgerConfig:
     tiny : bool
         A framework-test configuration: the smallest runs that exercise every
         code path (verdicts from it are not meant to be read).
+    cache : dict
+        In-process results that several claims share (the annulus analysis);
+        :meth:`clear_cache` empties it.
     """
 
     full: bool = False
@@ -168,9 +183,14 @@ class LedgerConfig:
     progress: bool = True
     tiny: bool = False
     stream: object = None
+    cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self):
         self.out = pathlib.Path(self.out)
+
+    def clear_cache(self):
+        """Forget the in-process analysis shared between claims (the runs on disk stay)."""
+        self.cache.clear()
 
     @property
     def mode(self):
