@@ -271,7 +271,8 @@ def _nu_text(d, p):
     L = _L()
     visc = L.continuum_viscosity(True)
     sy = visc["symbols"]
-    factor = float(sp.N((visc["nu"] / p[0]).subs(L.eta, sp.sqrt(ETA2_OVER_H2) * sy["h"])))
+    factor = float(sp.N((visc["nu"] / _nu_printed()[0]).subs(L.eta, sp.sqrt(ETA2_OVER_H2)
+                                                                * sy["h"])))
     two_routes = sp.simplify(L.shear_stress_viscosity(True) - visc["nu"]) == 0
     return ("nu = alpha h c / 8",
             f"nu = {d[0]} (eta = 0, quadratic field), {d[1]} (eta = 0, shear flux); nu(eta) = "
@@ -291,7 +292,7 @@ def _nu_data(d, p):
 
     L = _L()
     visc = L.continuum_viscosity(True)
-    return {"eta_factor_0.01": float(sp.N((visc["nu"] / p[0]).subs(
+    return {"eta_factor_0.01": float(sp.N((visc["nu"] / _nu_printed()[0]).subs(
         L.eta, sp.sqrt(ETA2_OVER_H2) * visc["symbols"]["h"])))}
 
 

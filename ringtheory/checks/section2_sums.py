@@ -147,7 +147,7 @@ def _eq19_text(d, p):
     L = _lat()
     phi_loc, psi_loc = L.derived_local_sums()
     num = _eq19_numbers()
-    ratio = sp.simplify(d / p)
+    ratio = sp.simplify(L.derived_phi_19() / L.printed_phi_19())
     return (str(p), str(d),
             "Derived (SymPy) from the paper's own recipe (1-cos kz ~ k^2 z^2/2, 1+cos z ~ 2, sum -> "
             "integral dz/dTheta, Gaussian W = exp(-z^2/h^2)/(pi h^2)) and as the k^2 term of the "
