@@ -11,7 +11,7 @@ call (no derivation is typed twice):
 5. (15): the quartic, its omega = 0 root, the cubic; the full-force cubic.
 6. (16)-(18) and the next order in g; stability conditions.
 7. nu = alpha h c / 8 and the bulk viscosity, continuum limit of the 2D Gaussian.
-8. The verdict table (``ringtheory.linear.equation_checks``).
+8. The verdict table (``ringtheory.checks.section2`` and ``.appendix``).
 
 Writes ``full_vs_paper_growth.png``: growth rate against k of the paper's ring
 from the mode matrix, paper force (11)-(12) and full linearisation.
@@ -25,6 +25,7 @@ import time
 import numpy as np
 import sympy as sp
 
+from ringtheory import checks as registry
 from ringtheory import linear as L
 from ringtheory._report import format_checks
 
@@ -42,7 +43,8 @@ def show(label, expr):
 
 
 # ------------------------------------------------------------------ 1. appendix
-print("1. Appendix: r_i = (1+q_i)(cos(t+Theta_i+sigma_i), sin(...)), first order, Theta_i = 0, Theta_j = zeta")
+print("1. Appendix: r_i = (1+q_i)(cos(t+Theta_i+sigma_i), sin(...)), first order, "
+      "Theta_i = 0, Theta_j = zeta")
 kin = L.appendix_kinematics()
 show("v_i (rhat, zhat x rhat)   (A2)", kin["v_i"])
 show("v_i.r_i                   (A3)", kin["vi_dot_ri"])
@@ -112,7 +114,8 @@ print()
 
 # ------------------------------------------------------------------ 8. verdicts
 print("8. Verdicts")
-checks = L.equation_checks()
+checks = [registry.result(row.id) for section in ("section2", "appendix")
+          for row in registry.section_rows(section)]
 print(format_checks(checks))
 
 # ------------------------------------------------------------------ plot

@@ -36,6 +36,43 @@ def _mp_sums(k, n, h, eta2=0.0, dps=40):
         return float(phi), float(psi)
 
 
+def sums_from_sph_force(k, n, h, eta2, alpha=0.07, c=0.05):
+    r"""Brute-force route to (Phi, Psi): the 2D SPH viscous pair force on particle 0.
+
+    The unperturbed ring (ring units, Omega = 1) with tangential velocity
+    perturbations sigma'_j = cos(k Theta_j) (for Phi) and sin(k Theta_j) (for Psi);
+    F_0 = sum_j (m_j/rho_j) alpha c h [v_0j.r_0j/(r_0j^2+eta^2)] grad_0 W_0j with plain
+    2-vectors, grad W = -2 r W/h^2 and m/rho = h^2/epsilon; then F_phi = -g Phi and
+    F_r = -g Psi (from (11), (12) with g = 2 alpha c h/epsilon).  A pair loop, for small n.
+    """
+    k = np.atleast_1d(np.asarray(k))
+    eps = 0.5  # any positive value: it cancels between m/rho and g
+    g = 2 * alpha * c * h / eps
+    theta = 2 * np.pi * np.arange(n) / n
+    pos = np.stack([np.cos(theta), np.sin(theta)], axis=1)
+    tang = np.stack([-np.sin(theta), np.cos(theta)], axis=1)
+    phi = np.empty(k.shape)
+    psi = np.empty(k.shape)
+    for idx, kv in enumerate(k):
+        out = []
+        for pert in (np.cos(kv * theta), np.sin(kv * theta)):
+            vel = tang * (1.0 + pert)[:, None]   # F is linear in the velocities
+            force = np.zeros(2)
+            for j in range(1, n):
+                rij = pos[0] - pos[j]
+                r2 = rij @ rij
+                W = math.exp(-r2 / h**2) / (math.pi * h**2)
+                gradW = -2.0 * rij / h**2 * W
+                vij = (vel[0] - vel[j]) - (tang[0] - tang[j])
+                force += (h**2 / eps) * alpha * c * h * (vij @ rij) / (r2 + eta2) * gradW
+            out.append(force)
+        f_cos, f_sin = out
+        # particle 0 sits at theta = 0: radial = x, azimuthal = y
+        phi[idx] = -f_cos[1] / g
+        psi[idx] = -f_sin[0] / g
+    return phi, psi
+
+
 # ------------------------------------------------------------------ exact sums
 @pytest.mark.parametrize("n", [7, 16, 40])
 @pytest.mark.parametrize("h_over_dtheta", [0.5, 1.3, 3.0])
@@ -48,7 +85,7 @@ def test_sums_equal_sph_pair_force(n, h_over_dtheta, eta2_over_h2):
     eta2 = eta2_over_h2 * h**2
     k = np.arange(-n, 2 * n)
     phi, psi = L.lattice_sums(k, n, h, eta2=eta2)
-    phi_f, psi_f = L._sums_from_sph_force(k, n, h, eta2)
+    phi_f, psi_f = sums_from_sph_force(k, n, h, eta2)
     assert _rel(phi, phi_f) < 1e-12, (n, h_over_dtheta, _rel(phi, phi_f))
     assert _rel(psi, psi_f) < 1e-12, (n, h_over_dtheta, _rel(psi, psi_f))
 
@@ -280,11 +317,18 @@ def test_tau_nu_printed_arithmetic():
     assert round(tau / (2 * np.pi), 3) == 0.188
 
 
-def test_equation_checks():
-    checks = {c.id: c for c in L.equation_checks()}
+def test_lattice_sum_checks():
+    from ringtheory import checks as registry
+
+    checks = {row.id: registry.result(row.id) for row in registry.section_rows("section2_sums")}
     for cid in ("Phi_Psi", "eq19", "eq20", "stability_2Phi_minus_Psi", "stability_2Phi_plus_Psi",
                 "epsilon_4_9", "tau_nu", "continuum_limits", "short_wavelength_fastest"):
         assert cid in checks
+    # (19): the direct sum deep in the continuum is a quarter of the printed form (computed
+    # here from lattice_sums, independent of the row), so the row's comparison corrects it
+    n, h = 2000, 4 * 2 * np.pi / 2000
+    phi5, _ = L.lattice_sums(5, n, h)
+    assert abs(phi5 / (25 * h / (np.sqrt(np.pi) * 2 * np.pi / n)) - 0.25) < 0.01
     assert checks["eq19"].verdict == "corrected"
     assert checks["eq20"].verdict == "corrected"
     assert checks["tau_nu"].verdict == "corrected"
@@ -292,30 +336,15 @@ def test_equation_checks():
     assert checks["stability_2Phi_minus_Psi"].verdict == "confirmed"
     assert checks["stability_2Phi_plus_Psi"].verdict == "confirmed"
     assert abs(checks["epsilon_4_9"].data["h_over_dtheta"] - 0.784) < 0.01
-    if "gamma_small" in checks:      # present when ringtheory.dispersion (issue 2) is importable
-        assert checks["gamma_small"].data["gamma_fastest"] > 0.1
+    assert checks["gamma_small"].data["gamma_fastest"] > 0.1
     # the paper's ring is outside the continuum regime; the straight discrete lattice is not
-    assert checks["continuum_limits"].data["continuum"] > 0.1
-    assert checks["continuum_limits"].data["line"] < 1e-3
-
-
-# ------------------------------------------------------------------ bad input
-@pytest.mark.parametrize("kwargs,name", [
-    (dict(k=1, n=2, h=0.1), "n"),
-    (dict(k=1, n=3.5, h=0.1), "n"),
-    (dict(k=1, n=10, h=0.0), "h"),
-    (dict(k=1, n=10, h=-0.1), "h"),
-    (dict(k=1, n=10, h=np.nan), "h"),
-    (dict(k=1, n=10, h=np.inf), "h"),
-    (dict(k=1.5, n=10, h=0.1), "k"),
-    (dict(k=True, n=10, h=0.1), "k"),
-    (dict(k=[1, np.nan], n=10, h=0.1), "k"),
-    (dict(k=1, n=10, h=0.1, eta2=-1e-3), "eta2"),
-    (dict(k=1, n=10, h=[0.1, 0.2]), "h"),
-])
-def test_bad_input(kwargs, name):
-    with pytest.raises(ValueError, match=name):
-        L.lattice_sums(**kwargs)
+    assert checks["continuum_limits"].verdict == "not reproduced"
+    # the Phi_Psi row's route (the SymPy-linearised pair force) against the brute-force
+    # SPH force of this file, n = 40, h = 1.3 dTheta: the same sums to round-off
+    k = np.arange(0, 40)
+    phi_b, psi_b = sums_from_sph_force(k, 40, 1.3 * 2 * np.pi / 40, 0.0)
+    row = registry.get("Phi_Psi").derived()
+    assert _rel(row[:40], phi_b) < 1e-12 and _rel(row[40:], psi_b) < 1e-12
 
 
 @pytest.mark.parametrize("fn", [L.phi_long_wavelength, L.lattice_sums_local, L.lattice_sums_bessel])

@@ -254,10 +254,15 @@ def test_continuum_viscosity_against_lattice_sum(eta2_over_h2):
 # ----------------------------------------------------------------------------- report
 @pytest.fixture(scope="module")
 def checks():
-    return L.equation_checks()
+    from ringtheory import checks as registry
+
+    return [registry.result(row.id) for section in ("section2", "appendix")
+            for row in registry.section_rows(section)]
 
 
-def test_equation_checks_cover_the_required_ids(checks):
+def test_checks_of_section_2_and_the_appendix(checks):
+    from ringtheory import checks as registry
+
     ids = {c.id for c in checks}
     required = {"A2", "A3", "A4", "rij2", "eq5", "eq6", "eq7_8_roots", "eq11", "eq12", "eq13", "eq14",
                 "eq15", "eq16", "eq17", "eq18", "nu_alpha_h_c_over_8"}
@@ -265,11 +270,18 @@ def test_equation_checks_cover_the_required_ids(checks):
     verdicts = {c.id: c.verdict for c in checks}
     for eid in required:
         assert verdicts[eid] == "confirmed", eid
-    # the stated discrepancies
-    assert verdicts["A4_reduction"] == "differs"
-    assert verdicts["k0_force"] == "differs"
-    assert verdicts["eq15_full"] == "differs"
-    assert verdicts["epicyclic_damping"] == "differs"
+    # the stated discrepancies: the derived forms differ from the printed ones (exact
+    # SymPy comparisons here, independent of the rows), so the rows say 'corrected'
+    assert sp.expand(L.dispersion_cubic("full") - L.printed_cubic()) != 0
+    assert sp.expand(L.perturbative_gammas(1, "full")[1][0] - L.printed_gammas()[1]) != 0
+    kin, pr = L.appendix_kinematics(), L.printed_appendix()
+    assert sp.expand(kin["s"] - pr["s_reduced"]) != 0
+    for cid in ("A4_reduction", "k0_force", "eq15_full", "epicyclic_damping"):
+        assert verdicts[cid] == "corrected", cid
+        # and each would be 'confirmed' had the paper printed the derived form
+        row = registry.get(cid)
+        d = row.derived()
+        assert row.evaluate(derived=d, printed=d).verdict == "confirmed", cid
 
 
 def test_epicyclic_damping_ratio_matches_first_order_formulas(checks):

@@ -506,8 +506,10 @@ def test_small_t_refuses_r0_and_sigma0_functions_refuse_bad_input():
 
 
 # ---------------------------------------------------------------- checks
-def test_equation_checks_ids_and_verdicts():
-    checks = {c.id: c for c in sp_mod.equation_checks()}
+def test_section1_checks_ids_and_verdicts():
+    from ringtheory import checks as registry
+
+    checks = {row.id: registry.result(row.id) for row in registry.section_rows("section1")}
     assert set(checks) == {"greens_function_solution", "eq2", "pringle_vr"}
     assert checks["greens_function_solution"].verdict == "confirmed"
     assert checks["eq2"].verdict == "corrected"
