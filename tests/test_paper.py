@@ -57,6 +57,15 @@ def test_tau_nu_arithmetic_matches_but_unit_is_one_over_omega(config):
     periods = float(tau) / (2 * math.pi)
     assert abs(periods - 0.1875) < 1e-3  # not the printed 1.178 rotation periods
     assert ledger_verdict("tau_nu", config) == "corrected"
+    # the ledger's value is the fully corrected time scale: (19) is 4 times too large (see
+    # test_eq19 below) and c must be in ring units, c sqrt(a/GM) at a = 0.9
+    from ringtheory.claims import get_claim_function
+
+    with mpmath.workdps(30):
+        corrected = 4 * tau / mpmath.sqrt(mpmath.mpf("0.9")) / (2 * mpmath.pi)
+    value = get_claim_function("tau_nu")(config).toolkit_value
+    assert abs(float(value.split()[0]) - float(corrected)) < 1e-3, value   # 3 printed decimals
+    assert 0.78 < float(corrected) < 0.80
 
 
 # --------------------------------------------------------------------------------------
@@ -201,6 +210,17 @@ def test_eq19_long_wavelength_phi_is_four_times_too_large(config):
     assert abs(ratio - 0.25) < 0.01, ratio
     assert ledger_verdict("eq19", config) == "corrected"
     assert ledger_verdict("eq20", config) == "corrected"
+    # the ledger's corrected forms are the printed ones times the quarter measured above
+    from ringtheory.claims import get_claim_function
+
+    kk, hh, dT, al, cc, ep = sp.symbols("k h DeltaTheta alpha c epsilon", positive=True)
+    loc = {"k": kk, "h": hh, "DeltaTheta": dT, "alpha": al, "c": cc, "epsilon": ep}
+    quarter = sp.Rational(round(1 / ratio), 1) ** -1
+    printed_19 = kk**2 * hh / (sp.sqrt(sp.pi) * dT)
+    printed_20 = -6 * al * I * cc / (ep * sp.sqrt(sp.pi) * dT) * (hh * kk) ** 2
+    for cid, printed_form in (("eq19", printed_19), ("eq20", printed_20)):
+        toolkit = sp.sympify(get_claim_function(cid)(config).toolkit_value, locals=loc)
+        assert sp.simplify(toolkit - quarter * printed_form) == 0, (cid, toolkit)
 
 
 # --------------------------------------------------------------------------------------
@@ -242,6 +262,20 @@ def test_A4_reduction_and_k0_force_corrected(config):
     assert sp.simplify(uniform - 2 * qi.diff(t) * (1 - sp.cos(zz))) == 0  # != 0 for k = 0
     assert ledger_verdict("A4_reduction", config) == "corrected"
     assert ledger_verdict("k0_force", config) == "corrected"
+    # the verdicts are computed: had the paper printed the toolkit's forms, both rows would
+    # confirm them, and the k = 0 force the ledger reports is -g Phi_q(0) != 0
+    from ringtheory import checks
+
+    for cid in ("A4_reduction", "k0_force"):
+        row = checks.get(cid)
+        d = row.derived()
+        assert row.evaluate(derived=d, printed=d).verdict == "confirmed", cid
+    k0 = checks.result("k0_force").data
+    n, h = k0["n"], k0["h"]
+    zeta = 2 * np.pi * np.arange(1, n) / n
+    r2 = 2 * (1 - np.cos(zeta))
+    phi_q0 = np.sum((1 - np.cos(zeta)) * np.exp(-r2 / h**2) / (np.pi * h**2))
+    assert k0["full"] == pytest.approx(-k0["g"] * phi_q0, rel=1e-9)
 
 
 def test_quick_ledger_runs(tmp_path):
