@@ -36,6 +36,7 @@ from ringtheory._validation import (
     nonnegative_scalar,
     positive_scalar,
 )
+from ringtheory.model import rotation_period
 
 __all__ = [
     "GrowthMeasurement",
@@ -82,7 +83,11 @@ def ring_perturbations(positions, t, radius):
     t = finite_scalar(t, "t")
     radius = positive_scalar(radius, "radius")
     n = positions.shape[0]
-    theta = 2.0 * np.pi * np.arange(n) / n
+    return _q_sigma(positions, t, radius, 2.0 * np.pi * np.arange(n) / n)
+
+
+def _q_sigma(positions, t, radius, theta):
+    """``q_i = r_i/a - 1`` and ``sigma_i = phi_i - Omega t - Theta_i`` wrapped to (-pi, pi]."""
     r = np.hypot(positions[:, 0], positions[:, 1])
     phi = np.arctan2(positions[:, 1], positions[:, 0])
     sigma = np.angle(np.exp(1j * (phi - radius**-1.5 * t - theta)))
@@ -209,11 +214,9 @@ def _ring_state_variables(positions, velocities, t, radius, theta):
     omega = radius**-1.5
     x, y = positions[:, 0], positions[:, 1]
     r = np.hypot(x, y)
-    phi = np.arctan2(y, x)
     vr = (x * velocities[:, 0] + y * velocities[:, 1]) / r
     vphi = (x * velocities[:, 1] - y * velocities[:, 0]) / r
-    q = r / radius - 1.0
-    sigma = np.angle(np.exp(1j * (phi - omega * t - theta)))
+    q, sigma = _q_sigma(positions, t, radius, theta)
     return q, sigma, vr / (radius * omega), vphi / (r * omega) - 1.0
 
 
@@ -339,7 +342,7 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
     predicted = float(mode.growth_rate)
     if not predicted > 0:
         raise ValueError(f"mode k={k} does not grow (predicted rate {predicted}); nothing to fit")
-    period = 2.0 * math.pi * radius**1.5
+    period = rotation_period(radius)
     t_skip = max(skip_efolds / predicted, period)
     t_end = t_skip + efolds / predicted
     scene = ring(n, radius, h=h, alpha=alpha, c=c, eta2=eta2, mode=k, amplitude=amplitude)

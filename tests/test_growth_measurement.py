@@ -54,7 +54,10 @@ def test_ring_perturbations_roundtrip():
     rng = np.random.default_rng(3)
     q, s = 1e-5 * rng.standard_normal(N), 1e-5 * rng.standard_normal(N)
     q2, s2 = ring_perturbations(_ring(q, s, 2.0), 2.0, A_RING)
-    assert np.allclose(q2, q, atol=1e-14) and np.allclose(s2, s, atol=1e-14)
+    # absolute tolerance only (rtol=0): the perturbations are 1e-5 and the round-off of
+    # r = a(1+q) and atan2 at the ring is ~1e-16 absolute, so 1e-14 is a factor ~50 above it
+    np.testing.assert_allclose(q2, q, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(s2, s, rtol=0, atol=1e-14)
 
 
 def test_fit_exponential_rate_exact_and_with_noise():
@@ -80,8 +83,12 @@ def test_keep_modes_keeps_k_and_removes_the_rest():
     vel = np.stack((-r * omega * np.sin(phi), r * omega * np.cos(phi)), axis=1)
     p2, v2 = keep_modes(pos, vel, 1.0, A_RING, k)
     q2, s2 = ring_perturbations(p2, 1.0, A_RING)
-    assert np.allclose(q2, 1e-7 * np.cos(k * theta) + 2e-8, atol=1e-15)
-    assert np.allclose(s2, 1e-7 * np.sin(k * theta), atol=1e-15)
+    # absolute only (rtol=0): the filtered 1e-9 modes must be gone to round-off. The
+    # float64 round-off of positions at radius 0.9 is ~1e-16 per coordinate; the filter
+    # (a sum over 200 particles and back) grows it to ~1.6e-15 (measured), so 5e-15,
+    # still 2e-7 of the removed modes
+    np.testing.assert_allclose(q2, 1e-7 * np.cos(k * theta) + 2e-8, rtol=0, atol=5e-15)
+    np.testing.assert_allclose(s2, 1e-7 * np.sin(k * theta), rtol=0, atol=5e-15)
 
 
 @pytest.mark.parametrize("bad, match", [
