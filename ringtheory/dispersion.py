@@ -21,6 +21,7 @@ import numpy as np
 
 from ringtheory import _validation as _v
 from ringtheory._lambdify import numeric
+from ringtheory.thresholds import first_crossing
 
 __all__ = [
     "dispersion_roots",
@@ -29,6 +30,7 @@ __all__ = [
     "cubic_residual",
     "first_order_error",
     "error_crossing",
+    "match_roots",
     "UNPERTURBED",
 ]
 
@@ -99,8 +101,13 @@ def _unordered_roots(x, y):
     return r
 
 
-def _match(prev, new):
-    """Permute the columns of ``new`` (m, 3) to be nearest to ``prev`` (m, 3)."""
+def match_roots(prev, new):
+    """Root continuation: permute the columns of ``new`` (m, 3) to be nearest to ``prev`` (m, 3).
+
+    Of the six orderings of each row the one with the smallest sum of squared
+    distances to ``prev`` is taken.  Used by :func:`dispersion_roots` and by
+    ``ringtheory.spectrum`` to follow the three branches from (0, 1, -1).
+    """
     cost = np.abs(new[:, _PERMS] - prev[:, None, :]) ** 2          # (m, 6, 3)
     best = _PERMS[np.argmin(cost.sum(-1), axis=1)]                 # (m, 3)
     return np.take_along_axis(new, best, axis=1)
@@ -141,7 +148,7 @@ def dispersion_roots(g, Phi, Psi):
         s_min = min(1.0, 1e-3 / max(size.max(), 1e-300))
         n_steps = max(2, int(np.ceil(40 * np.log10(1.0 / s_min))) + 1) if s_min < 1 else 1
         for s in np.geomspace(s_min, 1.0, n_steps):
-            prev = _match(prev, _unordered_roots(s * x, s * y))
+            prev = match_roots(prev, _unordered_roots(s * x, s * y))
     return prev.reshape(shape + (3,))
 
 
@@ -213,7 +220,10 @@ def first_order_error(gPhi, gPsi):
 
 
 def error_crossing(ratio, level, branch, *, gPhi_max=1e3, n_grid=200):
-    """Smallest ``g Phi`` along the ray ``Psi = ratio * Phi`` where :func:`first_order_error` passes ``level``.
+    """Smallest ``g Phi`` on the ray ``Psi = ratio * Phi`` where :func:`first_order_error` reaches ``level``.
+
+    "Reaches" is ``error >= level``, the convention of
+    :func:`ringtheory.thresholds.first_crossing`.
 
     Parameters
     ----------
@@ -244,18 +254,13 @@ def error_crossing(ratio, level, branch, *, gPhi_max=1e3, n_grid=200):
     n_grid = _v.integer_scalar(n_grid, "n_grid", minimum=10)
     xs = np.geomspace(1e-6, gPhi_max, n_grid)
     err = first_order_error(xs, ratio * xs)[:, branch]
-    above = np.nonzero(err > level)[0]
-    if above.size == 0:
+    reached = np.nonzero(err >= level)[0]
+    if reached.size == 0:
         return float("nan")
-    j = above[0]
+    j = reached[0]
     if j == 0:
         return float(xs[0])
     # refine inside the bracket on a fine grid, then interpolate log(error) linearly in log(g Phi)
     fine = np.geomspace(xs[j - 1], xs[j], 129)
     ef = first_order_error(fine, ratio * fine)[:, branch]
-    m = int(np.nonzero(ef > level)[0][0])
-    if m == 0:
-        return float(fine[0])
-    a, b = np.log(ef[m - 1]), np.log(ef[m])
-    t = (np.log(level) - a) / (b - a)
-    return float(np.exp(np.log(fine[m - 1]) + t * (np.log(fine[m]) - np.log(fine[m - 1]))))
+    return first_crossing(fine, ef, level, log_x=True)

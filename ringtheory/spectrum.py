@@ -25,7 +25,6 @@ period is :math:`2\pi a^{3/2}` code time units.
 from __future__ import annotations
 
 import functools
-import itertools
 import math
 from dataclasses import dataclass, field
 
@@ -174,16 +173,6 @@ class GrowthSpectrum:
         return -self.omega.imag * self.radius ** -1.5
 
 
-def _permutation_match(prev, new):
-    """Reorder ``new`` (K, 3) to be closest to ``prev`` (K, 3) (best of the 6 permutations,
-    squared distances, as ``ringtheory.dispersion`` does)."""
-    perms = np.array(list(itertools.permutations(range(3))))          # (6, 3)
-    cand = new[:, perms]                                              # (K, 6, 3)
-    cost = (np.abs(cand - prev[:, None, :]) ** 2).sum(-1)             # (K, 6)
-    best = np.argmin(cost, axis=1)
-    return cand[np.arange(new.shape[0]), best]
-
-
 def _reduced(M):
     """Drop the B row/column of a mode matrix (..., 4, 4) whose B column is zero.
 
@@ -211,6 +200,7 @@ def _matrix_roots(k, n, h, g, eta2, model):
     s = 1/2.  Where two branches collide on the path, the labelling past the
     collision is a convention (as for ``dispersion_roots``).
     """
+    from ringtheory.dispersion import match_roots
     from ringtheory.linear import mode_matrix
 
     k = np.asarray(k)
@@ -227,7 +217,7 @@ def _matrix_roots(k, n, h, g, eta2, model):
     steps = max(2, int(np.ceil(40 * np.log10(1.0 / s_min))) + 1) if s_min < 1 else 1
     for t in np.geomspace(s_min, 1.0, steps):
         om = -1j * np.linalg.eigvals(M0 + t * dM)
-        prev = _permutation_match(prev, om)
+        prev = match_roots(prev, om)
     return prev
 
 

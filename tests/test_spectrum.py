@@ -13,13 +13,10 @@ import scipy.linalg
 
 from ringtheory import lattice as L
 from ringtheory import spectrum as S
+from ringtheory.dispersion import dispersion_roots
 
 N, RADIUS, ALPHA, C = 200, 0.9, 0.07, 0.05
 DTH = 2 * np.pi / N
-
-
-def _need_dispersion():
-    return pytest.importorskip("ringtheory.dispersion", reason="needs ringtheory.dispersion (issue 2)")
 
 
 # ------------------------------------------------------------------ units
@@ -116,7 +113,6 @@ def test_root_order_continuation():
 # ------------------------------------------------------------------ paper model (needs issue 2)
 @pytest.mark.parametrize("hr", [0.5, 0.79, 2.0])
 def test_paper_roots_satisfy_printed_cubic(hr):
-    _need_dispersion()
     s = S.growth_rates(N, RADIUS, hr * DTH * RADIUS, ALPHA, C, eta2=0.0, model="paper")
     g, Phi, Psi = s.g, s.Phi[:, None], s.Psi[:, None]
     w = s.omega
@@ -133,7 +129,6 @@ def test_paper_roots_equal_paper_mode_matrix(n, hr, eta2_over_h2):
     # two independent routes: roots of (15) with this module's lattice sums versus
     # eigenvalues of linear.mode_matrix(model="paper") (its own pair-force sums).
     # The 4x4 matrix has one extra eigenvalue, exactly 0 (static azimuthal pattern)
-    _need_dispersion()
     from ringtheory.linear import mode_matrix
 
     h = hr * 2 * np.pi / n * RADIUS
@@ -155,7 +150,6 @@ def test_paper_roots_equal_paper_mode_matrix(n, hr, eta2_over_h2):
 def test_paper_and_full_agree_where_the_dropped_term_vanishes():
     # k = n/2 alternates q between neighbours, so (qdot_i + qdot_j)(1 - cos z) nearly
     # cancels in the sums; the two models then agree closely; at k = 1 they differ
-    _need_dispersion()
     h = 0.79 * DTH * RADIUS
     sp_ = S.growth_rates(N, RADIUS, h, ALPHA, C, model="paper")
     sf = S.growth_rates(N, RADIUS, h, ALPHA, C, model="full")
@@ -165,7 +159,6 @@ def test_paper_and_full_agree_where_the_dropped_term_vanishes():
 
 def test_first_order_growth_small_g():
     # (18): 3 g Phi; exact/first-order -> 1 as g -> 0 (error O(g))
-    _need_dispersion()
     h = 0.79 * DTH * RADIUS
     for alpha, tol in ((1e-3, 1e-2), (1e-4, 1e-3)):
         s = S.growth_rates(N, RADIUS, h, alpha, C, eta2=0.0, model="paper")
@@ -201,7 +194,6 @@ def test_eigenmode_is_eigenvector_of_real_space_operator(model, k):
 
 
 def test_eigenmode_paper_satisfies_13_14():
-    _need_dispersion()
     n, h, k = N, 0.79 * DTH * RADIUS, 37
     em = S.eigenmode(n, RADIUS, h, ALPHA, C, k, eta2=0.0, model="paper")
     s = S.growth_rates(n, RADIUS, h, ALPHA, C, eta2=0.0, model="paper")
@@ -231,8 +223,6 @@ def _expected_width_real_space(n, radius, h, alpha, c, amp, az, t, model):
 
 @pytest.mark.parametrize("model", ["full", "paper"])
 def test_predict_onset_against_real_space_expectation(model):
-    if model == "paper":
-        _need_dispersion()
     n, h = 32, 0.8 * (2 * np.pi / 32) * RADIUS
     s = S.growth_rates(n, RADIUS, h, ALPHA, C, model=model)
     amp, az = 1e-4, 3e-4
@@ -345,8 +335,6 @@ def test_bad_input_onset():
 def test_exact_branches_one_grows_two_decay(model, hr):
     # (16)-(18) read exactly: for every k >= 1 the omega ~ gamma root grows and the
     # omega ~ +-1 roots are damped (this test fails if any k breaks that)
-    if model == "paper":
-        _need_dispersion()
     s = S.growth_rates(N, RADIUS, hr * DTH * RADIUS, ALPHA, C, model=model)
     rates = s.mode_growth_rates[1:]
     assert np.all(rates[:, 0] > 0)
@@ -359,12 +347,11 @@ def test_continuation_order_equals_dispersion_roots_order(alpha, c):
     # the full model's roots are ordered by continuation from g = 0; applied to the
     # paper's mode matrix it must reproduce dispersion_roots' order [gamma, 1+gamma, -1+gamma]
     # element by element, also at large g where the roots move far from (0, 1, -1)
-    disp = _need_dispersion()
     n, h = 60, 0.9 * (2 * np.pi / 60) * RADIUS
     ru = S.ring_units(n, RADIUS, h, alpha, c, 0.0)
     k = np.arange(n // 2 + 1)
     phi, psi = L.lattice_sums(k, n, ru["h"])
-    ref = disp.dispersion_roots(ru["g"], phi, psi)
+    ref = dispersion_roots(ru["g"], phi, psi)
     got = S._matrix_roots(k, n, ru["h"], ru["g"], 0.0, "paper")
     # past a collision of the omega ~ +-1 branches (at k = n/2, Psi = 0, they meet on the
     # imaginary axis and stay there) which one is called "+1" is a convention: compare sets
