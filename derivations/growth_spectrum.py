@@ -62,7 +62,8 @@ print(f"  fastest k: paper {spec_p.fastest_k}, full {spec_f.fastest_k}; e-foldin
 print("  k    exact(15)   full      first(18)  (20)derived (20)printed   [growth per rotation period]")
 for kk in (1, 2, 5, 10, 20, 50, 80, 100):
     print(f"  {kk:3d}  {spec_p.growth_rate[kk] * PERIOD:9.4f}  {spec_f.growth_rate[kk] * PERIOD:9.4f}"
-          f"  {first[kk] * PERIOD:9.4f}  {grow20_derived[kk] * PERIOD:9.4f}  {grow20_printed[kk] * PERIOD:9.4f}")
+          f"  {first[kk] * PERIOD:9.4f}  {grow20_derived[kk] * PERIOD:9.4f}"
+          f"  {grow20_printed[kk] * PERIOD:9.4f}")
 rel = np.abs(first[1:] / spec_p.growth_rate[1:] - 1)
 print(f"  first order (18) vs exact: largest relative error {rel.max():.3f} (at k = {1 + np.argmax(rel)})")
 
@@ -72,7 +73,8 @@ rows = S.h_range_prediction(h_over_dtheta=hrs)
 print("\nh/dTheta  epsilon  k_fast  e-fold[periods] paper / full / first order (18)")
 for r in rows:
     print(f"  {r['h_over_dtheta']:5.3f}   {r['epsilon']:6.3f}  {r['fastest_k']:4d}   "
-          f"{r['efolding_periods']:7.4f} / {r['efolding_periods_full']:7.4f} / {r['first_order_periods']:7.4f}")
+          f"{r['efolding_periods']:7.4f} / {r['efolding_periods_full']:7.4f} / "
+          f"{r['first_order_periods']:7.4f}")
 
 # ------------------------------------------------------------------ onset from white noise
 target = h49          # ring broadened to an RMS radial width of one smoothing length

@@ -20,7 +20,15 @@ import time
 
 import numpy as np
 
-from ringtheory.dispersion import error_crossing, first_order_error
+from ringtheory.dispersion import (
+    dispersion_roots,
+    error_crossing,
+    first_order_error,
+    perturbative_roots,
+)
+from ringtheory.lattice import h_for_epsilon, lattice_sums, ring_epsilon
+from ringtheory.paper_setup import RING
+from ringtheory.spectrum import ring_g
 
 # ------------------------------------------------------------------ setup
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -58,35 +66,27 @@ print("Small-g law (second order of ringtheory.linear.perturbative_gammas):")
 print("   growth branch: error ~ 2 |g Psi|;  +-1 branches: error ~ |4x^2 -+ 3xy + y^2/2| / |2x -+ y|")
 print("   (x = g Phi, y = g Psi): (16) fails near Psi = 2 Phi, where its first-order shift vanishes.\n")
 
-# the paper's ring, for orientation
-try:
-    from ringtheory.lattice import lattice_sums, ring_epsilon
-    from ringtheory.spectrum import ring_g
-    n, radius, alpha, c = 200, 0.9, 0.07, 0.05
-    # h with epsilon = 4/9 (the paper's value), found from the lattice's own epsilon
-    from ringtheory.lattice import h_for_epsilon
-    h_ring = float(h_for_epsilon(n, 4.0 / 9.0))
-    g = float(ring_g(n, radius, h_ring * radius, alpha, c))
-    ks = np.arange(1, n // 2 + 1)
-    Phi, Psi = lattice_sums(ks, n, h_ring)
-    gx, gy = g * np.asarray(Phi), g * np.asarray(Psi)
-    e_ring = first_order_error(gx, gy)
-    kmax = int(ks[np.argmax(gx)])
-    print(f"paper's ring (n={n}, h/a={h_ring:.4g}, epsilon={float(ring_epsilon(n, h_ring)):.3f}, g={g:.3g}):")
-    print(f"   max g Phi = {gx.max():.3g} at k = {kmax}; max |g Psi| = {np.abs(gy).max():.3g}")
-    print(f"   max first-order error over k: growth {e_ring[:, 0].max():.2%}, "
-          f"1+gamma {e_ring[:, 1].max():.2%}, -1+gamma {e_ring[:, 2].max():.2%}")
-    from ringtheory.dispersion import dispersion_roots, perturbative_roots
-    j = int(np.argmax(gx))
-    exact = -dispersion_roots(g, Phi[j], Psi[j])[0].imag
-    first = -perturbative_roots(g, Phi[j], Psi[j])[0].imag
-    print(f"   at k = {kmax}: growth rate per tau exact {exact:.5g}, first order 3 g Phi = {first:.5g} "
-          f"(ratio {first / exact:.4f})")
-    inside = (gy >= y[0]) & (gx >= x[0])
-    ring_pts = (gx[inside], gy[inside])
-except ImportError as exc:                # lattice / spectrum are issue 3's modules
-    print(f"paper's ring skipped: {exc}")
-    ring_pts = None
+# the paper's ring (ringtheory.paper_setup.RING), for orientation
+n, radius, alpha, c = RING.n, RING.radius, RING.alpha, RING.c
+# h with epsilon = 4/9 (the paper's value), found from the lattice's own epsilon
+h_ring = float(h_for_epsilon(n, RING.epsilon))
+g = float(ring_g(n, radius, h_ring * radius, alpha, c))
+ks = np.arange(1, n // 2 + 1)
+Phi, Psi = lattice_sums(ks, n, h_ring)
+gx, gy = g * np.asarray(Phi), g * np.asarray(Psi)
+e_ring = first_order_error(gx, gy)
+kmax = int(ks[np.argmax(gx)])
+print(f"paper's ring (n={n}, h/a={h_ring:.4g}, epsilon={float(ring_epsilon(n, h_ring)):.3f}, g={g:.3g}):")
+print(f"   max g Phi = {gx.max():.3g} at k = {kmax}; max |g Psi| = {np.abs(gy).max():.3g}")
+print(f"   max first-order error over k: growth {e_ring[:, 0].max():.2%}, "
+      f"1+gamma {e_ring[:, 1].max():.2%}, -1+gamma {e_ring[:, 2].max():.2%}")
+j = int(np.argmax(gx))
+exact = -dispersion_roots(g, Phi[j], Psi[j])[0].imag
+first = -perturbative_roots(g, Phi[j], Psi[j])[0].imag
+print(f"   at k = {kmax}: growth rate per tau exact {exact:.5g}, first order 3 g Phi = {first:.5g} "
+      f"(ratio {first / exact:.4f})")
+inside = (gy >= y[0]) & (gx >= x[0])
+ring_pts = (gx[inside], gy[inside])
 
 # ------------------------------------------------------------------ plot
 import matplotlib

@@ -19,8 +19,8 @@ the unnumbered equation after (1).  This module evaluates it three ways
 functions, ``method="mpmath"`` arbitrary precision with a cross-validated
 error, ``method="quad"`` the obvious per-point ``scipy.integrate.quad``),
 the small-t form (2) and Pringle's initial radial velocity; the checks
-against the printed forms are :mod:`ringtheory.checks.section1`.  The independent method-of-lines solver lives in
-:mod:`ringtheory.spreading_solver`.
+against the printed forms are :mod:`ringtheory.checks.section1`.  The
+independent method-of-lines solver lives in :mod:`ringtheory.spreading_solver`.
 """
 from __future__ import annotations
 

@@ -2,6 +2,8 @@
 import mpmath
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from ringtheory.dispersion import (
     UNPERTURBED,
@@ -179,9 +181,6 @@ def test_lambdified_roots_equal_sympy_closed_form_at_30_digits(g, Phi, Psi):
     ours = dispersion_roots(float(gs), float(Ps), float(Ss))
     d = np.abs(ours[:, None] - ref[None, :]).min(axis=1)
     assert np.all(d <= 1e-13 * (1 + np.abs(ours))), (ours, ref)
-
-
-from hypothesis import given, settings, strategies as st  # noqa: E402
 
 
 @settings(max_examples=60, deadline=None)

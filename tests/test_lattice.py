@@ -202,8 +202,9 @@ def test_aliasing_identity_mpmath(m, n, x):
 def test_bessel_closed_form_equals_sums(n, hr):
     # exact identity (aliasing sum): only round-off separates the two.  The Bessel
     # form is a difference of terms of size (n / (pi h^2)) It_0 (it carries the
-    # self term j = 0, which cancels), so its floor is ~1e-13 of that scale (five ive values, each good to a few 1e-15, times n); for
-    # h << dTheta that scale exceeds Phi by ~exp(dTheta^2/h^2) and digits are lost
+    # self term j = 0, which cancels), so its floor is ~1e-13 of that scale (five ive
+    # values, each good to a few 1e-15, times n); for h << dTheta that scale exceeds
+    # Phi by ~exp(dTheta^2/h^2) and digits are lost
     h = hr * 2 * np.pi / n
     k = np.arange(0, n + 1)
     phi, psi = L.lattice_sums(k, n, h)

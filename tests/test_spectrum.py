@@ -110,7 +110,7 @@ def test_root_order_continuation():
         s.omega[0, 0] = 1.0          # frozen arrays
 
 
-# ------------------------------------------------------------------ paper model (needs issue 2)
+# ------------------------------------------------------------------ paper model
 @pytest.mark.parametrize("hr", [0.5, 0.79, 2.0])
 def test_paper_roots_satisfy_printed_cubic(hr):
     s = S.growth_rates(N, RADIUS, hr * DTH * RADIUS, ALPHA, C, eta2=0.0, model="paper")

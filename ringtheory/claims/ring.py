@@ -11,7 +11,7 @@
 The paper's ring: n = 200 at radius 0.9, alpha = 0.07, c = 0.05.  It states
 epsilon ~ 4/9 but not h; the break-up runs use the h that gives epsilon = 4/9
 (``ringtheory.lattice.h_for_epsilon``, 0.784 particle spacings); the growth
-rates use h = 1 and 1.5 spacings as the issue asks.
+rates use h = 1 and 1.5 spacings.
 """
 from __future__ import annotations
 
