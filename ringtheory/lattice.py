@@ -51,6 +51,7 @@ from ringtheory._validation import (
     nonnegative_scalar,
     positive_scalar,
 )
+from ringtheory.model import kernel_expression
 from ringtheory.paper_setup import RING
 
 __all__ = [
@@ -261,7 +262,7 @@ def derived_local_sums():
 
     s = symbols()
     k, h, d, z = s["k"], s["h"], s["dTheta"], s["zeta"]
-    W = sp.exp(-z**2 / h**2) / (sp.pi * h**2)
+    W = kernel_expression(z**2, h)
     phi = sp.integrate(sp.Rational(1, 2) * (1 - sp.cos(k * z)) * 2 * W, (z, -sp.oo, sp.oo)) / d
     psi = sp.integrate(sp.Rational(1, 2) * sp.sin(k * z) * z * W, (z, -sp.oo, sp.oo)) / d
     return sp.simplify(phi), sp.simplify(psi)
@@ -280,7 +281,7 @@ def derived_phi_19():
 
     s = symbols()
     k, h, d, z = s["k"], s["h"], s["dTheta"], s["zeta"]
-    W = sp.exp(-z**2 / h**2) / (sp.pi * h**2)
+    W = kernel_expression(z**2, h)
     recipe = sp.integrate(sp.Rational(1, 2) * (k**2 * z**2 / 2) * 2 * W, (z, -sp.oo, sp.oo)) / d
     phi_local, _ = derived_local_sums()
     series = sp.series(phi_local, k, 0, 3).removeO()
@@ -631,7 +632,7 @@ def bessel_asymptotic_phi(order=1):
     import sympy as sp
 
     s = symbols()
-    k, n, h, x = s["k"], s["n"], s["h"], s["x"]
+    h, x = s["h"], s["x"]
     m = sp.Symbol("m")
     a = [sp.Integer(1), (4 * m**2 - 1) / 8, (4 * m**2 - 1) * (4 * m**2 - 9) / 128]
     approx = sum((-1) ** j * a[j] / x**j for j in range(order + 1)) / sp.sqrt(2 * sp.pi * x)

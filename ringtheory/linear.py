@@ -36,6 +36,7 @@ import sympy as sp
 
 from ringtheory import _validation as _v
 from ringtheory._lambdify import numeric
+from ringtheory.model import kernel_expression
 
 __all__ = [
     # symbols
@@ -262,14 +263,14 @@ def inviscid_roots():
 def kernel_gradient():
     """``grad_i W_ij`` of the 2D Gaussian, derived; returns (derived, printed) 2-vectors."""
     x, y = sp.symbols("x y", real=True)   # components of r_ij = r_i - r_j
-    W = sp.exp(-(x**2 + y**2) / h**2) / (sp.pi * h**2)
+    W = kernel_expression(x**2 + y**2, h)
     derived = sp.Matrix([sp.diff(W, x), sp.diff(W, y)])
     printed = -2 * sp.Matrix([x, y]) / h**2 * W
     return derived, printed
 
 
 def _W(r2):
-    return sp.exp(-r2 / h**2) / (sp.pi * h**2)
+    return kernel_expression(r2, h)
 
 
 @functools.cache
@@ -536,7 +537,9 @@ def continuum_viscosity(with_eta=True):
     quadratic about the point (a linear field gives no force: the integrand is
     odd).  The force per unit mass
 
-    .. math:: f = \\alpha c h \\int \\frac{v_{ij}\\cdot r_{ij}}{r_{ij}^2+\\eta^2}\\,\\nabla_i W_{ij}\\, d^2 r_j
+    .. math::
+
+        f = \\alpha c h \\int \\frac{v_{ij}\\cdot r_{ij}}{r_{ij}^2+\\eta^2}\\,\\nabla_i W_{ij}\\, d^2 r_j
 
     is computed symbolically for a general quadratic field and matched to the
     2D Navier-Stokes form ``nu lap v + (zeta_b + nu (1 - 2/d)) grad div v``
@@ -556,7 +559,7 @@ def continuum_viscosity(with_eta=True):
     vx = H[0] * ux**2 + H[1] * ux * uy + H[2] * uy**2
     vy = H[3] * ux**2 + H[4] * ux * uy + H[5] * uy**2
     s = vx * ux + vy * uy
-    W = sp.exp(-rr**2 / h**2) / (sp.pi * h**2)
+    W = kernel_expression(rr**2, h)
     grad_i = sp.Matrix([2 * ux / h**2 * W, 2 * uy / h**2 * W])  # grad_i W at r_ij = -u
     e2 = eta**2 if with_eta else 0
     radial = rr**5 / (rr**2 + e2) * sp.exp(-rr**2 / h**2)     # every term carries this factor
@@ -612,7 +615,7 @@ def shear_stress_viscosity(with_eta=True):
     rr, th, S = sp.symbols("r theta S", positive=True)
     ux, uy = rr * sp.cos(th), rr * sp.sin(th)
     s = S * uy * ux                                   # v_ij.r_ij = (-S u_y xhat).(-u)
-    W = sp.exp(-rr**2 / h**2) / (sp.pi * h**2)
+    W = kernel_expression(rr**2, h)
     dWx = 2 * ux / h**2 * W                           # d/dx_i W(r_i - r_j) at r_i - r_j = -u
     e2 = eta**2 if with_eta else 0
     ang = sp.integrate(sp.expand(uy * s * dWx * rr / S), (th, 0, sp.pi))   # rr: polar measure

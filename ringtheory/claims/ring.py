@@ -22,7 +22,7 @@ import numpy as np
 from ringtheory.checks.rules import criterion, measurement
 from ringtheory.claims import Claim
 from ringtheory.claims._runs import checkpointed_series, load_json, save_json
-from ringtheory.model import rotation_period
+from ringtheory.model import ETA2_OVER_H2, rotation_period
 from ringtheory.paper_setup import RING
 from ringtheory.thresholds import first_crossing
 
@@ -52,6 +52,10 @@ GROWTH_RTOL = 0.01
 ONSET_RTOL = 0.10
 #: noise amplitudes a set-up could plausibly carry (round-off .. visibly perturbed)
 PLAUSIBLE_NOISE = (1e-13, 1e-2)
+
+
+def _ring_text():
+    return f"n={RING.n}, a={RING.radius:g}, alpha={RING.alpha:g}, c={RING.c:g}"
 
 
 def period():
@@ -136,7 +140,7 @@ def _plot_growth(config, rows):
                   label=f"SPH measured, h = {f:g}")
     ax.set_xlabel("k")
     ax.set_ylabel("growth rate per code time")
-    ax.set_title("Single ring (n=200, a=0.9, alpha=0.07, c=0.05): linear growth")
+    ax.set_title(f"Single ring ({_ring_text()}): linear growth")
     ax.legend(fontsize=7)
     name = "ring_growth_rates.png"
     fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
@@ -181,7 +185,7 @@ def claim_ring_growth(config):
                       f"{worst_full:.2e} (model 'full'); first-order 3gPhi off by up to "
                       f"{max(abs(d) for d in dev_first):.0%}",
         verdict=verdict,
-        evidence=("SPH ring n=200, a=0.9, alpha=0.07, c=0.05, eta^2=0.01 h^2, seeded with the "
+        evidence=(f"SPH ring {_ring_text()}, eta^2={ETA2_OVER_H2:g} h^2, seeded with the "
                   "eigenmode k at amplitude 1e-7, run for 0.5 + 3 predicted e-foldings with the "
                   "ring filtered back to modes 0, +-k every 10 e-foldings of the fastest mode "
                   "(round-off would otherwise seed k ~ 100 and swamp slow modes); rate = "
@@ -315,7 +319,8 @@ def claim_ring_onset(config):
                        + " periods (predicted 4.00); measured/predicted within "
                        f"{worst:.1%} over all amplitudes"),
         verdict=verdict,
-        evidence=(f"Ring n=200, a=0.9, h = {res['h']:.5f} (epsilon = 4/9), eta^2 = 0.01 h^2, "
+        evidence=(f"Ring n={RING.n}, a={RING.radius:g}, h = {res['h']:.5f} (epsilon = 4/9), "
+                  f"eta^2 = {ETA2_OVER_H2:g} h^2, "
                   f"white noise of rms `noise` in q_i and sigma_i (ringtheory.sph.ring), no "
                   f"velocity noise. Onset = the rms radial width reaching {ONSET_WIDTH_OVER_H} h "
                   f"= {res['width']:.3g}; prediction = ringtheory.spectrum.predict_onset (every "
@@ -382,7 +387,7 @@ def claim_fig2(config):
         ax2.set_xlabel("azimuth")
         ax2.set_ylabel("r - a")
         ax2.set_title(f"rms width {records[col]['width']:.2e}, rms e {ecc:.2e}", fontsize=9)
-    fig.suptitle(f"Fig. 2: single ring, n=200, a=0.9, alpha=0.07, c=0.05, noise {amp:.2e}")
+    fig.suptitle(f"Fig. 2: single ring, {_ring_text()}, noise {amp:.2e}")
     name = "fig2_ring.png"
     fig.savefig(config.out / name, dpi=100, bbox_inches="tight")
     plt.close(fig)

@@ -50,9 +50,12 @@ def kernel(r2, h):
     Returns
     -------
     array, shape of ``r2``
-        ``exp(-r2/h^2) / (pi h^2)`` (no truncation applied here).
+        ``exp(-r2/h^2) / (pi h^2)`` (no truncation applied here), generated from
+        the one SymPy expression of the kernel (:func:`ringtheory.model.kernel`).
     """
-    return np.exp(-np.asarray(r2) / (h * h)) / (math.pi * h * h)
+    from ringtheory.model import kernel as generated
+
+    return generated(np.asarray(r2, dtype=float), h)
 
 
 def kernel_gradient_factor(h):
