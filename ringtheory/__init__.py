@@ -49,6 +49,7 @@ _PUBLIC = {
 _SUBMODULES = {
     "linear", "dispersion", "lattice", "spectrum", "spreading",
     "spreading_solver", "sph", "growth_measurement", "paper", "derive",
+    "checks", "claims", "model", "paper_setup", "thresholds",
 }
 
 __all__ = sorted(_PUBLIC) + sorted(_SUBMODULES)
