@@ -16,7 +16,8 @@ has the sums printed after (14)
     \Psi = \tfrac12\sum_j \sin(k\zeta)\sin\zeta\,W_{ij},\qquad
     \Phi = \tfrac12\sum_j (1-\cos k\zeta)(1+\cos\zeta)\,W_{ij}.
 
-What this module derives (and :func:`equation_checks` reports):
+What this module derives (:mod:`ringtheory.checks.section2_sums` sets it beside the
+printed forms):
 
 * the exact sums for the discrete ring (:func:`lattice_sums`), optionally with
   the factor :math:`r^2/(r^2+\eta^2)` that the force law carries before
@@ -50,6 +51,8 @@ from ringtheory._validation import (
     nonnegative_scalar,
     positive_scalar,
 )
+from ringtheory.model import kernel_expression
+from ringtheory.paper_setup import RING
 
 __all__ = [
     "lattice_sums",
@@ -70,7 +73,6 @@ __all__ = [
     "bessel_sums_symbolic",
     "bessel_asymptotic_phi",
     "stability_continuum_symbolic",
-    "equation_checks",
 ]
 
 #: (k, neighbour) pairs per block in :func:`lattice_sums` (~32 MB per float array)
@@ -183,7 +185,7 @@ def ring_epsilon(n, h):
     return float((1.0 + np.sum(np.exp(-r2 / h**2))) / np.pi)
 
 
-def h_for_epsilon(n, epsilon=4.0 / 9.0):
+def h_for_epsilon(n, epsilon=RING.epsilon):
     r"""Smoothing length (ring units) at which :func:`ring_epsilon` equals ``epsilon``.
 
     :math:`\epsilon(h)` rises monotonically from :math:`1/\pi` (h -> 0, self term
@@ -260,7 +262,7 @@ def derived_local_sums():
 
     s = symbols()
     k, h, d, z = s["k"], s["h"], s["dTheta"], s["zeta"]
-    W = sp.exp(-z**2 / h**2) / (sp.pi * h**2)
+    W = kernel_expression(z**2, h)
     phi = sp.integrate(sp.Rational(1, 2) * (1 - sp.cos(k * z)) * 2 * W, (z, -sp.oo, sp.oo)) / d
     psi = sp.integrate(sp.Rational(1, 2) * sp.sin(k * z) * z * W, (z, -sp.oo, sp.oo)) / d
     return sp.simplify(phi), sp.simplify(psi)
@@ -279,7 +281,7 @@ def derived_phi_19():
 
     s = symbols()
     k, h, d, z = s["k"], s["h"], s["dTheta"], s["zeta"]
-    W = sp.exp(-z**2 / h**2) / (sp.pi * h**2)
+    W = kernel_expression(z**2, h)
     recipe = sp.integrate(sp.Rational(1, 2) * (k**2 * z**2 / 2) * 2 * W, (z, -sp.oo, sp.oo)) / d
     phi_local, _ = derived_local_sums()
     series = sp.series(phi_local, k, 0, 3).removeO()
@@ -630,7 +632,7 @@ def bessel_asymptotic_phi(order=1):
     import sympy as sp
 
     s = symbols()
-    k, n, h, x = s["k"], s["n"], s["h"], s["x"]
+    h, x = s["h"], s["x"]
     m = sp.Symbol("m")
     a = [sp.Integer(1), (4 * m**2 - 1) / 8, (4 * m**2 - 1) * (4 * m**2 - 9) / 128]
     approx = sum((-1) ** j * a[j] / x**j for j in range(order + 1)) / sp.sqrt(2 * sp.pi * x)
@@ -746,348 +748,3 @@ def tau_nu_printed(alpha, c, epsilon, dtheta):
     epsilon = positive_scalar(epsilon, "epsilon")
     dtheta = positive_scalar(dtheta, "dtheta")
     return epsilon * math.sqrt(math.pi) * dtheta / (6 * alpha * c)
-
-
-# --------------------------------------------------------------------------
-# checks against the printed paper
-# --------------------------------------------------------------------------
-
-def _check(**kw):
-    from ringtheory._report import Check
-
-    return Check(**kw)
-
-
-def equation_checks():
-    """Every printed result of section 2 (13)-(20) this module touches, beside its derivation.
-
-    Returns
-    -------
-    list of ringtheory._report.Check
-        ids ``Phi_Psi``, ``Phi_Psi_bessel``, ``continuum_limits``, ``eq19``, ``eq20``,
-        ``stability_2Phi_minus_Psi``, ``stability_2Phi_plus_Psi``,
-        ``epsilon_4_9``, ``tau_nu``, ``A4_spectrum`` (if ``ringtheory.spectrum``
-        can run), ``short_wavelength_fastest``.
-    """
-    import sympy as sp
-
-    checks = []
-    s = symbols()
-    k, h, d = s["k"], s["h"], s["dTheta"]
-
-    # --- the sums after (14): exact sum vs an independent 2D SPH pair force
-    n, hh = 40, 1.3 * 2 * np.pi / 40
-    kk = np.arange(0, 40)
-    phi, psi = lattice_sums(kk, n, hh)
-    phi_f, psi_f = _sums_from_sph_force(kk, n, hh, 0.0)
-    err = max(np.max(np.abs(phi - phi_f)) / np.max(np.abs(phi)),
-              np.max(np.abs(psi - psi_f)) / np.max(np.abs(psi)))
-    checks.append(_check(
-        id="Phi_Psi", title="lattice sums after (14) from the SPH viscous force (11)-(12)",
-        printed="Psi = 1/2 sum_j sin(k z) sin z W_ij, Phi = 1/2 sum_j (1-cos k z)(1+cos z) W_ij",
-        derived=f"same sums; the 2D SPH force on a ring with tangential velocity perturbations "
-                f"reproduces them to {err:.1e} (n=40, h=1.3 dTheta, all k)",
-        verdict="confirmed",
-        note="v_ij.r_ij = (sigma'_j - sigma'_i) sin z holds exactly (not only to first order) for "
-             "tangential velocity perturbations on the unperturbed ring, so (11)-(12) are the SPH "
-             "force with the A4 first term dropped. The paper's Phi(k=0)=Psi(k=0)=0 also holds."))
-
-    # --- closed form in Bessel functions (not in the paper)
-    pb, qb = lattice_sums_bessel(kk, n, hh)
-    errb = max(np.max(np.abs(phi - pb)) / np.max(phi), np.max(np.abs(psi - qb)) / np.max(np.abs(psi)))
-    forms = bessel_sums_symbolic()
-    checks.append(_check(
-        id="Phi_Psi_bessel", title="exact closed form of the sums in modified Bessel functions",
-        printed="(not in the paper)",
-        derived=f"Phi = {forms['Phi']}, Psi = {forms['Psi']}, It(m) = sum_p exp(-x) I_(m+pn)(x), "
-                f"x = 2/h^2; agrees with the direct sums to {errb:.1e}",
-        verdict="confirmed",
-        note="From exp(x cos z) = sum_l I_l(x) exp(i l z) and the discrete orthogonality of "
-             "exp(i m z_j); the p=0 term is the continuum limit n -> infinity."))
-
-    # --- where the continuum limits hold (paper's ring, n = 200, h = 0.79 dTheta)
-    n5, h5 = 200, 0.79 * 2 * np.pi / 200
-    k5 = np.arange(1, 101)
-    ph5, _ = lattice_sums(k5, n5, h5)
-    err_cont = np.max(np.abs(lattice_sums_bessel(k5, n5, h5, aliases=False)[0] / ph5 - 1))
-    err_loc = np.max(np.abs(lattice_sums_local(k5, n5, h5)[0] / ph5 - 1))
-    err_line = np.max(np.abs(lattice_sums_line(k5, n5, h5)[0] / ph5 - 1))
-    err_19 = np.abs(phi_long_wavelength(k5, n5, h5) / ph5 - 1)
-    k_10 = int(k5[np.argmax(err_19 > 0.1)])
-    checks.append(_check(
-        id="continuum_limits", title="where the continuum approximations of the sums hold",
-        printed="only nearby particles contribute; sum replaced by an infinite sum, then by an integral",
-        derived=f"n=200, h=0.79 dTheta, k=1..100: largest relative error of Phi from the ring "
-                f"continuum (Bessel p=0) {err_cont:.2f}, the local continuum {err_loc:.2f}, the "
-                f"infinite straight lattice (aliases kept) {err_line:.1e}; derived (19) is off by "
-                f">10% from k = {k_10} (hk = {k_10 * h5:.2f}) on",
-        verdict="differs",
-        note="The infinite-sum step (straight discrete lattice) is excellent (curvature O(h^2)); the "
-             "integral step fails at short wavelengths unless h/dTheta >~ 2 (aliasing error "
-             "~exp(-(pi h/dTheta)^2/4)), and the paper's ring (epsilon = 4/9 means h = 0.78 dTheta) "
-             "is not in that regime. The fastest-growing modes are exactly those short waves.",
-        data={"continuum": err_cont, "local": err_loc, "line": err_line, "k_19_10pct": k_10}))
-
-    # --- (19)
-    printed = printed_phi_19()
-    derived = derived_phi_19()
-    ratio = sp.simplify(derived / printed)
-    phi_loc, psi_loc = derived_local_sums()
-    n2 = 2000
-    h2 = 4 * 2 * np.pi / n2          # h/dTheta = 4, h = 0.0126: deep in the continuum, hk small at k=5
-    ex, _ = lattice_sums(5, n2, h2)
-    lw = phi_long_wavelength(5, n2, h2)
-    checks.append(_check(
-        id="eq19", title="long-wavelength lattice sum Phi, (19)",
-        printed=str(printed), derived=str(derived),
-        verdict="corrected",
-        note=f"Derived (SymPy) from the paper's own recipe (1-cos kz ~ k^2 z^2/2, 1+cos z ~ 2, "
-             f"sum -> integral dz/dTheta, Gaussian W = exp(-z^2/h^2)/(pi h^2)) and as the k^2 term "
-             f"of the local continuum limit Phi = {phi_loc}; derived/printed = {ratio}. "
-             f"Numerically, n={n2}, h=4 dTheta, k=5: exact sum {ex:.6g}, derived form {lw:.6g}, "
-             f"printed form {4 * lw:.6g}. The printed coefficient is 4 times too large. "
-             f"Also Psi ~ {psi_loc} (= Phi/k at long wavelength)."))
-
-    # --- (20)
-    alpha, c, eps = sp.symbols("alpha c epsilon", positive=True)
-    g = 2 * alpha * c * h / eps
-    gamma_derived = sp.simplify(-3 * sp.I * g * derived)
-    gamma_printed_20 = -6 * alpha * sp.I * c / (eps * sp.sqrt(sp.pi) * d) * (h * k) ** 2
-    from_printed_19 = sp.simplify(-3 * sp.I * g * printed - gamma_printed_20)
-    checks.append(_check(
-        id="eq20", title="long-wavelength growing root omega = gamma = -3 i g Phi, (20)",
-        printed=str(gamma_printed_20), derived=str(gamma_derived),
-        verdict="corrected",
-        note=f"(20) follows from (18) and the printed (19) (difference {from_printed_19}), so it "
-             f"inherits the factor 4: with the derived (19) the coefficient is 3/2, not 6; growth "
-             f"rate 3 g Phi = {sp.simplify(3 * g * derived)} per unit tau (tau in 1/Omega). h and c "
-             f"are in ring units (h/a, c sqrt(a/GM))."))
-
-    # --- stability conditions
-    exact_roots = _exact_root_signs()
-    sym = stability_continuum_symbolic()
-    scan = stability_scan()
-    scan_eta = stability_scan(n_values=(12, 200), eta2_over_h2=0.01)
-    for cid, name, text in (("stability_2Phi_minus_Psi", "minus", "2 Phi - Psi >= 0 for all k (mode omega ~ 1 + gamma stable)"),
-                            ("stability_2Phi_plus_Psi", "plus", "2 Phi + Psi >= 0 for all k (mode omega ~ -1 + gamma stable)")):
-        bracket, decomp, diff = sym[name]
-        worst, where = scan[name]
-        n_counter = sum(1 for cc in scan["counterexamples"] + scan_eta["counterexamples"] if cc[0] == name)
-        verdict = "confirmed" if (diff == 0 and n_counter == 0) else "differs"
-        branch = 1 if name == "minus" else 2
-        if exact_roots is not None:
-            worst_rate = exact_roots[branch]
-            text_exact = (f" Exact roots of (15) (paper's ring, n=200, r=0.9, h/dTheta in 0.5, 0.79, 2; "
-                          f"all k >= 1): largest growth rate of this branch {worst_rate:.3e} per 1/Omega "
-                          f"({'all damped' if worst_rate < 0 else 'SOME GROW'}).")
-            if worst_rate >= 0:
-                verdict = "differs"
-        else:
-            text_exact = ""
-        checks.append(_check(
-            id=cid, title=f"stability condition {text.split(' for')[0]}",
-            printed=text,
-            derived=f"continuum: bracket {bracket} = {decomp} >= 0 (SymPy difference {diff}); "
-                    f"exact sums: {scan['cases'] + scan_eta['cases']} (n, h, k) cases, "
-                    f"{n_counter} counterexamples, smallest (2Phi{'-' if name == 'minus' else '+'}Psi)/(2Phi+|Psi|) "
-                    f"= {worst:.3g} at (n, h/dTheta, k) = {where}",
-            verdict=verdict,
-            note="Continuum proof: I_m(x) decreases in m >= 0. The discrete scan covers n in "
-                 "(6, 12, 50, 200, 1000), h/dTheta in 0.2..5, all k = 1..n-1, and eta^2 = 0.01 h^2 "
-                 "for n in (12, 200)." + text_exact,
-            data={"scan": scan, "scan_eta": scan_eta}))
-
-    # --- epsilon = 4/9
-    n3 = 200
-    h49 = h_for_epsilon(n3, 4 / 9)
-    dth = 2 * np.pi / n3
-    eps_cont = h49 / (math.sqrt(math.pi) * dth)
-    checks.append(_check(
-        id="epsilon_4_9", title="epsilon ~ 4/9 from the summation density",
-        printed="epsilon ~ 4/9 (h not stated)",
-        derived=f"epsilon(n=200, h) = 4/9 at h = {h49 / dth:.4f} dTheta = {h49:.5f} a "
-                f"(continuum epsilon = h/(sqrt(pi) dTheta) would give {eps_cont:.4f} there)",
-        verdict="confirmed",
-        note="epsilon = (1/pi) sum_j exp(-r_ij^2/h^2) with the self term (1/pi) included; it equals "
-             "4/9 only for h close to 0.79 dTheta, i.e. a smoothing length about 0.8 of the particle "
-             "spacing, consistent with the paper's 'particle spacing of order h'.",
-        data={"h_over_dtheta": h49 / dth, "h": h49}))
-
-    # --- tau_nu, and the A4 term in the spectrum
-    checks.append(_tau_nu_check())
-    for extra in (_a4_spectrum_check(), _gamma_small_check()):
-        if extra is not None:
-            checks.append(extra)
-
-    # --- short wavelengths grow fastest
-    n4 = 200
-    hs = np.array([0.5, 0.79, 1.0, 2.0]) * 2 * np.pi / n4
-    kmax = []
-    for hv in hs:
-        ph, _ = lattice_sums(np.arange(0, n4 // 2 + 1), n4, hv)
-        kmax.append(int(np.argmax(ph)))
-    checks.append(_check(
-        id="short_wavelength_fastest", title="the fastest growth is at short wavelength",
-        printed="most rapid growth for short wavelengths; wavelength ~ a particle spacing grows fastest",
-        derived=f"n=200: k of the largest Phi for h/dTheta = 0.5, 0.79, 1, 2: {kmax} "
-                f"(k = n/2 is a wavelength of two particle spacings)",
-        verdict="confirmed",
-        note="Phi(k) (which sets the first-order growth 3 g Phi of (18)) is largest at the shortest "
-             "wavelength the lattice carries, lambda = 2 dTheta, for h/dTheta up to at least 2; the "
-             "local limit (1-exp(-(hk)^2/4))/(sqrt(pi) h dTheta) would place it at hk >> 1."))
-    return checks
-
-
-def _tau_nu_check():
-    alpha, c, eps, dth = 0.07, 0.05, 4 / 9, 2 * np.pi / 200
-    tau = tau_nu_printed(alpha, c, eps, dth)
-    radius = 0.9
-    c_ring = c * math.sqrt(radius)
-    tau_corr = 4 * tau_nu_printed(alpha, c_ring, eps, dth)
-    note = (f"The printed formula gives {tau:.4f} in units of the section-2 time tau, i.e. 1/Omega: "
-            f"{tau / (2 * np.pi):.4f} rotation periods, not 1.178 rotation periods. It is the "
-            f"e-folding time of (20) at hk = 1 (the (hk)^2 is dropped). With the derived (19) "
-            f"(factor 4) and c in ring units (c sqrt(a/GM) = {c_ring:.4f} at a = 0.9) the same "
-            f"expression is {tau_corr:.3f}/Omega = {tau_corr / (2 * np.pi):.3f} rotation periods at hk = 1.")
-    data = {"tau_printed_formula": tau, "tau_periods": tau / (2 * np.pi),
-            "tau_corrected_hk1": tau_corr}
-    try:
-        from ringtheory.spectrum import growth_rates, h_range_prediction
-    except ImportError as exc:  # the spectrum needs ringtheory.dispersion (issue 2)
-        note += f" Exact-theory prediction unavailable: {exc}."
-    else:
-        rows = h_range_prediction()
-        data["exact"] = rows
-        txt = "; ".join(f"h/dTheta={r['h_over_dtheta']:.2f}: eps={r['epsilon']:.3f}, fastest k="
-                        f"{r['fastest_k']} (hk={r['fastest_k'] * r['h'] / 0.9:.2f}), e-folding "
-                        f"{r['efolding_periods']:.3f} periods "
-                        f"(full model: k={r['fastest_k_full']}, {r['efolding_periods_full']:.3f}; "
-                        f"first order (18) at that k: {r['first_order_periods']:.3f})"
-                        for r in rows)
-        best = min(r["efolding_periods"] for r in rows)
-        worst = max(r["efolding_periods"] for r in rows)
-        note += (" Exact roots of (15) for the paper's ring (n=200, r=0.9, alpha=0.07, c=0.05, "
-                 "eta^2=0.01 h^2, epsilon from the summation density): " + txt + ". "
-                 f"So the fastest mode (wavelength {min(200 / r['fastest_k'] for r in rows):.1f}-"
-                 f"{max(200 / r['fastest_k'] for r in rows):.1f} particle spacings) e-folds in "
-                 f"{best:.2f}-{worst:.2f} rotation periods over this range of h, at hk > 1, "
-                 "far outside the hk << 1 regime of tau_nu.")
-    return _check(
-        id="tau_nu", title="viscous time scale tau_nu ~ 1.178 rotation periods",
-        printed="tau_nu ~ eps sqrt(pi) dTheta/(6 alpha c) ~ 1.178 rotation periods",
-        derived=f"{tau:.4f} (units of 1/Omega) = {tau / (2 * np.pi):.4f} rotation periods",
-        verdict="corrected", note=note, data=data)
-
-
-def _exact_root_signs():
-    """Largest -Im(omega) over k >= 1 per root branch of (15) for the paper's ring, or None."""
-    try:
-        from ringtheory.spectrum import growth_rates
-        worst = np.full(3, -np.inf)
-        for hr in (0.5, 0.79, 2.0):
-            sp_ = growth_rates(200, 0.9, hr * 2 * np.pi / 200 * 0.9, 0.07, 0.05, model="paper")
-            worst = np.maximum(worst, np.max(-sp_.omega[1:].imag, axis=0))
-    except ImportError:
-        return None
-    return worst
-
-
-def _gamma_small_check():
-    """The consistency condition after (20), |gamma| << 1, on the exact spectrum (or None)."""
-    try:
-        from ringtheory.spectrum import first_order_growth, growth_rates
-        n, radius, alpha, c = 200, 0.9, 0.07, 0.05
-        h = h_for_epsilon(n, 4 / 9) * radius
-        sp_ = growth_rates(n, radius, h, alpha, c, model="paper")
-        fo = first_order_growth(sp_)
-    except ImportError:
-        return None
-    dth = 2 * np.pi / n
-    printed_value = alpha * c / (4 / 9 * math.sqrt(math.pi) * dth)
-    kf = sp_.fastest_k
-    gam = float(-sp_.omega[kf, 0].imag)
-    err = float(fo[kf] / sp_.growth_rate[kf] - 1)
-    return _check(
-        id="gamma_small", title="consistency condition |gamma| << 1 after (20)",
-        printed="alpha c / (epsilon sqrt(pi) dTheta) << 1",
-        derived=f"with the printed inputs alpha c/(eps sqrt(pi) dTheta) = {printed_value:.3f}; but at "
-                f"the fastest mode of the paper's ring (h = {h / radius / dth:.2f} dTheta, k = {kf}, "
-                f"hk = {kf * h / radius:.2f}) the exact |Im gamma| = {gam:.3f}, and (18) is off by "
-                f"{err:+.1%}",
-        verdict="differs",
-        note="|gamma| from (20) is 6 (3/2 once (19) is corrected) (hk)^2 alpha c/(eps sqrt(pi) "
-             "dTheta); the printed condition drops both the numerical factor and the (hk)^2. The "
-             "fastest modes have hk > 2, where gamma is not small and the first-order root (18) "
-             "overestimates the growth.",
-        data={"printed_condition": printed_value, "gamma_fastest": gam, "first_order_error": err})
-
-
-def _a4_spectrum_check():
-    """Effect on the spectrum of the A4 term the paper drops (needs ringtheory.spectrum)."""
-    try:
-        from ringtheory.spectrum import growth_rates
-        sp_ = growth_rates(200, 0.9, 0.79 * 2 * np.pi / 200 * 0.9, 0.07, 0.05, model="paper")
-    except ImportError:
-        return None
-    sf = growth_rates(200, 0.9, 0.79 * 2 * np.pi / 200 * 0.9, 0.07, 0.05, model="full")
-    grow = float(np.max(np.abs(sf.growth_rate[1:] / sp_.growth_rate[1:] - 1)))
-    d_p = -sp_.omega[1, 1:].imag
-    d_f = -sf.omega[1, 1:].imag
-    return _check(
-        id="A4_spectrum", title="dropping the first term of (A4): effect on the mode frequencies",
-        printed="0 < zeta << 1, so the first term of (A4) can be neglected",
-        derived=f"n=200, r=0.9, h=0.79 dTheta: unstable-mode growth rates change by at most "
-                f"{grow:.1e} (relative, all k); at k=1 the omega~+1 / omega~-1 growth rates go from "
-                f"{d_p[0]:.3e} / {d_p[1]:.3e} (paper) to {d_f[0]:.3e} / {d_f[1]:.3e} (full) per 1/Omega",
-        verdict="differs",
-        note="For the unstable omega ~ gamma mode the drop is harmless. For the epicyclic "
-             "omega ~ +-1 modes at long wavelength it is not: (sigma'_j - sigma'_i) sin z ~ k z^2 and "
-             "(q'_i + q'_j)(1 - cos z) ~ z^2 are of the same order when k ~ 1, so zeta << 1 alone does "
-             "not justify it; their damping changes by a factor ~2 at k = 1 (both stay damped).",
-        data={"growth_rel_change": grow})
-
-
-def _sums_from_sph_force(k, n, h, eta2, alpha=0.07, c=0.05):
-    r"""Independent route to (Phi, Psi): the 2D SPH viscous pair force on particle 0.
-
-    Builds the unperturbed ring (ring units, Omega = 1) with tangential velocity
-    perturbations :math:`\dot\sigma_j = \cos k\Theta_j` (for Phi) and
-    :math:`\sin k\Theta_j` (for Psi), evaluates
-
-    .. math::
-
-        \mathbf F_0 = \sum_j \frac{m_j}{\rho_j}\alpha c h
-        \frac{\mathbf v_{0j}\cdot\mathbf r_{0j}}{r_{0j}^2+\eta^2}\nabla_0 W_{0j},
-        \quad \nabla_0 W = -\frac{2\mathbf r_{0j}}{h^2}W,\quad m/\rho = h^2/\epsilon,
-
-    with plain 2-vectors, and reads off :math:`F_\phi = -g\Phi`,
-    :math:`F_r = -g\Psi` (from (11), (12) with :math:`g = 2\alpha c h/\epsilon`).
-    Used by :func:`equation_checks` and the tests; a pair loop, for small n.
-    """
-    k = np.atleast_1d(as_integer(k, "k"))
-    eps = 0.5  # any positive value: it cancels between m/rho and g
-    g = 2 * alpha * c * h / eps
-    theta = 2 * np.pi * np.arange(n) / n
-    pos = np.stack([np.cos(theta), np.sin(theta)], axis=1)
-    tang = np.stack([-np.sin(theta), np.cos(theta)], axis=1)
-    phi = np.empty(k.shape)
-    psi = np.empty(k.shape)
-    for idx, kv in enumerate(k):
-        out = []
-        for pert in (np.cos(kv * theta), np.sin(kv * theta)):
-            vel = tang * (1.0 + pert)[:, None]   # F is linear in the velocities
-            vel0 = tang * 1.0
-            force = np.zeros(2)
-            for j in range(1, n):
-                rij = pos[0] - pos[j]
-                r2 = rij @ rij
-                W = math.exp(-r2 / h**2) / (math.pi * h**2)
-                gradW = -2.0 * rij / h**2 * W
-                vij = (vel[0] - vel[j]) - (vel0[0] - vel0[j])
-                force += (h**2 / eps) * alpha * c * h * (vij @ rij) / (r2 + eta2) * gradW
-            out.append(force)
-        f_cos, f_sin = out
-        # particle 0 sits at theta = 0: radial = x, azimuthal = y
-        phi[idx] = -f_cos[1] / g
-        psi[idx] = -f_sin[0] / g
-    return phi, psi

@@ -50,11 +50,14 @@ def kernel(r2, h):
     Returns
     -------
     array, shape of ``r2``
-        ``exp(-r2/h^2) / (pi h^2)`` (no truncation applied here).
+        ``exp(-r2/h^2) / (pi h^2)`` (no truncation applied here), generated from
+        the one SymPy expression of the kernel (:func:`ringtheory.model.kernel`).
     """
     r2 = as_nonnegative(r2, "r2")
     h = _smoothing_length(h)
-    return np.exp(-r2 / (h * h)) / (math.pi * h * h)
+    from ringtheory.model import kernel as generated
+
+    return generated(r2, h)
 
 
 def kernel_gradient_factor(h):
