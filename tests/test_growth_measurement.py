@@ -120,7 +120,8 @@ def test_measured_rate_matches_dispersion_relation_fast_modes(h_factor, k):
     h = h_factor * SPACING
     m = measure_growth(N, A_RING, h, 0.07, 0.05, k)
     paper = growth_rates(N, A_RING, h, 0.07, 0.05, model="paper").growth_rate[k]
-    # 1 %: the ledger's tolerance (claims.ring.GROWTH_RTOL); the measurement reaches ~1e-5 here (short run, few steps)
+    # 1 %: the ledger's tolerance (claims.ring.GROWTH_RTOL); the measurement reaches ~1e-5
+    # here (short run, few steps)
     rel = m.rate / paper - 1
     assert abs(rel) < 0.01, f"h={h_factor} k={k}: measured {m.rate}, (15) {paper}, rel {rel:.2e}"
     assert m.filters == 0  # a run this short needs no filtering
