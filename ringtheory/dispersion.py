@@ -77,25 +77,112 @@ def _stack(values, shape):
     return np.stack([np.broadcast_to(np.asarray(v, dtype=complex), shape) for v in values], axis=-1)
 
 
+#: above this max(|g Phi|, |g Psi|) the Cardano form is not tried (measured against
+#: mpmath: its small roots are wrong from ~1e14 on)
+_CARDANO_MAX = 1e6
+
+
+def _backward_error(r, a):
+    """Relative backward error ``|p(r)| / sum_j |a_j| |r|^j`` of roots ``r`` (m, 3) of the
+    monic cubic with coefficients ``a`` (m, 3) = [a2, a1, a0], evaluated without overflow
+    (in ``u = 1/r`` where ``|r| > 1``), and the Newton step ``p/p'`` there."""
+    a2, a1, a0 = (a[:, j:j + 1] for j in range(3))
+    big = np.abs(r) > 1
+    with np.errstate(all="ignore"):
+        # |r| <= 1: Horner in r
+        p = ((r + a2) * r + a1) * r + a0
+        dp = (3 * r + 2 * a2) * r + a1
+        den = ((np.abs(r) + np.abs(a2)) * np.abs(r) + np.abs(a1)) * np.abs(r) + np.abs(a0)
+        # |r| > 1: p / r^3 as a polynomial in u = 1/r
+        u = np.where(big, 1 / np.where(big, r, 1), 0)
+        q = ((a0 * u + a1) * u + a2) * u + 1
+        dq = (a1 * u + 2 * a2) * u + 3
+        au = np.abs(u)
+        qden = ((np.abs(a0) * au + np.abs(a1)) * au + np.abs(a2)) * au + 1
+        err = np.where(big, np.abs(q) / qden, np.abs(p) / np.where(den > 0, den, 1))
+        step = np.where(big, r * q / dq, p / dp)
+    return err, step
+
+
+def _scaled_roots(a):
+    """Roots (m, 3) of the monic cubics ``w^3 + a2 w^2 + a1 w + a0`` (``a`` (m, 3)), for
+    coefficients of any magnitude up to the float range.
+
+    The companion matrix of the cubic rescaled by a power of two ``S`` (Fujiwara's
+    bound: every root has ``|w| <= 2 S``) gives the largest root to relative
+    precision; the other two come from backward deflation (``w^2 + b w + c`` with
+    ``c = -a0/w1``, ``b = (c - a1)/w1``, stable for the largest root) and the
+    cancellation-free quadratic formula.  Plain companion eigenvalues instead have
+    *absolute* errors ~ eps |w1|, which swamp the small roots once
+    ``|w1| >~ 1e16`` (and the coefficients overflow beyond ~1e100).
+    """
+    a2, a1, a0 = a[:, 0], a[:, 1], a[:, 2]
+    with np.errstate(all="ignore"):
+        bound = np.maximum.reduce([np.abs(a2), np.sqrt(np.abs(a1)), np.cbrt(np.abs(a0)),
+                                   np.full(a2.shape, np.finfo(float).tiny)])
+        S = np.ldexp(1.0, np.frexp(bound)[1])[:, None]                     # power of two
+        comp = np.zeros(a.shape[:1] + (3, 3), dtype=complex)
+        comp[:, 0, 0] = -a2 / S[:, 0]
+        comp[:, 0, 1] = -a1 / S[:, 0] / S[:, 0]
+        comp[:, 0, 2] = -a0 / S[:, 0] / S[:, 0] / S[:, 0]
+        comp[:, 1, 0] = comp[:, 2, 1] = 1.0
+        z = np.linalg.eigvals(comp)
+        w1 = np.take_along_axis(z, np.argmax(np.abs(z), axis=1)[:, None], axis=1)[:, 0] * S[:, 0]
+        nz = w1 != 0
+        w1s = np.where(nz, w1, 1)
+        c = np.where(nz, -a0 / w1s, 0)
+        b = np.where(nz, (c - a1) / w1s, a2)
+        m = np.maximum(np.abs(b), np.sqrt(np.abs(c)))
+        ms = np.where(m > 0, np.ldexp(1.0, np.frexp(m)[1]), 1.0)
+        bb, cc = b / ms, c / ms / ms
+        d = np.sqrt(bb * bb - 4 * cc)
+        qq = np.where(np.abs(bb + d) >= np.abs(bb - d), -(bb + d) / 2, -(bb - d) / 2)
+        w2 = qq * ms
+        w3 = np.where(qq != 0, cc / np.where(qq != 0, qq, 1), 0) * ms
+        r = np.stack([w1, w2, w3], axis=1)
+    err, step = _backward_error(r, a)                  # one Newton step, kept where it helps
+    trial = r - np.where(np.isfinite(step), step, 0)
+    err_t, _ = _backward_error(trial, a)
+    return np.where(err_t < err, trial, r)
+
+
 def _unordered_roots(x, y):
-    """All three roots of (15) for g = 1, Phi = x, Psi = y (1-D arrays): closed form, polished."""
+    """All three roots of (15) for g = 1, Phi = x, Psi = y (1-D arrays).
+
+    The Cardano closed form, Newton-polished, where its roots pass a backward-error
+    test (relative residual <= 1e-13 per root, and the three roots reproduce the
+    coefficients through Vieta's relations); elsewhere (degenerate branches, and
+    large ``|g Phi|, |g Psi|``, where Cardano's intermediate powers lose the small
+    roots or overflow) the scaled companion matrix with deflation,
+    :func:`_scaled_roots`.
+    """
     f = _functions()
     one = np.ones_like(x)
+    c = _stack(f["coeffs"](one, x, y), x.shape)
+    a = c[:, 1:] / c[:, :1]                                  # monic: [a2, a1, a0]
+    if x.size and np.maximum(np.abs(x), np.abs(y)).min() > _CARDANO_MAX:
+        return _scaled_roots(a)
     with np.errstate(all="ignore"):
         r = _stack(f["closed"](one + 0j, x + 0j, y + 0j), x.shape)
         for _ in range(2):                       # Newton polish of the Cardano roots
             p = f["poly"](r, one[:, None], x[:, None], y[:, None])
             dp = f["dpoly"](r, one[:, None], x[:, None], y[:, None])
             r = r - p / dp
-    scale = 1.0 + np.abs(r)
-    resid = np.abs(f["poly"](r, one[:, None], x[:, None], y[:, None])) / scale**3
-    bad = ~np.all(np.isfinite(r), axis=-1) | np.any(resid > 1e-10, axis=-1)
-    if np.any(bad):                              # degenerate Cardano branch: companion matrix
-        c = _stack(f["coeffs"](one[bad], x[bad], y[bad]), (int(bad.sum()),))
-        comp = np.zeros((c.shape[0], 3, 3), dtype=complex)
-        comp[:, 0, :] = -c[:, 1:] / c[:, :1]
-        comp[:, 1, 0] = comp[:, 2, 1] = 1.0
-        r[bad] = np.linalg.eigvals(comp)
+        err, _ = _backward_error(r, a)
+        # Vieta: the roots must be the three roots, not one root found twice
+        s1 = r.sum(-1)
+        s2 = r[:, 0] * r[:, 1] + r[:, 0] * r[:, 2] + r[:, 1] * r[:, 2]
+        s3 = r.prod(-1)
+        mag = np.abs(r)
+        e1 = np.abs(s1 + a[:, 0]) / (mag.sum(-1) + np.abs(a[:, 0]))
+        e2 = np.abs(s2 - a[:, 1]) / (mag[:, 0] * mag[:, 1] + mag[:, 0] * mag[:, 2]
+                                     + mag[:, 1] * mag[:, 2] + np.abs(a[:, 1]))
+        e3 = np.abs(s3 + a[:, 2]) / (mag.prod(-1) + np.abs(a[:, 2]))
+        vieta = np.maximum.reduce([e1, e2, e3])
+    bad = (~np.all(np.isfinite(r), axis=-1) | np.any(~(err <= 1e-13), axis=-1)
+           | ~(vieta <= 1e-12) | (np.maximum(np.abs(x), np.abs(y)) > _CARDANO_MAX))
+    if np.any(bad):
+        r[bad] = _scaled_roots(a[bad])
     return r
 
 
@@ -104,6 +191,45 @@ def _match(prev, new):
     cost = np.abs(new[:, _PERMS] - prev[:, None, :]) ** 2          # (m, 6, 3)
     best = _PERMS[np.argmin(cost.sum(-1), axis=1)]                 # (m, 3)
     return np.take_along_axis(new, best, axis=1)
+
+
+#: largest |g Phi|, |g Psi| accepted: the coefficient 3 g Phi of (15) must stay finite
+_MAX_COEFFICIENT = 1e300
+
+
+def _continuation_sizes(x, y):
+    """Path sizes ``max(|s x|, |s y|)`` at which the roots are matched.
+
+    From 1e-3 (roots within 1e-3 of (0, 1, -1)), 40 geometric steps per decade (about
+    6 %) while the roots still move relative to each other; beyond ``1e6 R`` (``R`` =
+    ``max(|y/x|, |x/y|)^2``, which bounds the crossovers of the cubic's dominant balances
+    at ``|s x| ~ 1``, ``|s y| ~ 1``, ``s x^2 ~ y`` and ``s y ~ x``) every root either tends
+    to a constant or grows as a power of s (``s`` or ``s^{1/2}``), where nearest matching
+    is unambiguous for any step ratio (the right pairing always costs less), and one
+    step per decade is taken.
+    """
+    size = np.maximum(np.abs(x), np.abs(y))
+    if not size.size or size.max() <= 1e-3:
+        return np.empty(0)
+    ax, ay = np.abs(x), np.abs(y)
+    both = (ax > 0) & (ay > 0)
+    with np.errstate(all="ignore"):
+        ratio = np.where(both, np.maximum(ax / np.where(both, ay, 1), ay / np.where(both, ax, 1)), 1)
+    R = float(np.clip(np.max(ratio), 1.0, 1e8)) ** 2
+    top = float(size.max())
+    fine_top = min(top, 1e6 * R)
+    fine = np.geomspace(1e-3, fine_top, max(2, int(np.ceil(40 * np.log10(fine_top / 1e-3))) + 1))
+    if top <= fine_top:
+        return fine
+    coarse = np.geomspace(fine_top, top, max(2, int(np.ceil(np.log10(top / fine_top))) + 1))
+    return np.concatenate([fine, coarse[1:]])
+
+
+def _scaled_match(prev, new):
+    """:func:`_match` at a common power-of-two scale per point: the squared distances would
+    overflow for roots beyond ~1e154, and the best permutation does not depend on scale."""
+    e = np.frexp(np.maximum(np.abs(new).max(-1), np.abs(prev).max(-1)))[1][:, None]
+    return np.ldexp(1.0, e) * _match(prev * np.ldexp(1.0, -e), new * np.ldexp(1.0, -e))
 
 
 def dispersion_roots(g, Phi, Psi):
@@ -122,14 +248,29 @@ def dispersion_roots(g, Phi, Psi):
         The roots ``[omega ~ gamma, omega ~ 1 + gamma, omega ~ -1 + gamma]``.
         Each root is followed continuously from its inviscid value (0, 1, -1)
         along ``(s g Phi, s g Psi)``, ``s: 0 -> 1``, by matching the roots at
-        successive ``s`` (geometric steps of about 6 %); where two branches
+        successive ``s`` (geometric steps of about 6 %, coarser far in the
+        asymptotic range: :func:`_continuation_sizes`); where two branches
         collide on that path the labelling past the collision is a convention.
+
+    Raises
+    ------
+    ValueError
+        If an input is not finite, the shapes do not broadcast, or
+        ``|g Phi|`` or ``|g Psi|`` exceeds 1e300 (the cubic's coefficients
+        would overflow).
 
     Notes
     -----
-    The roots are SymPy's Cardano solution of the derived cubic, lambdified
-    and polished by two Newton steps; where that closed form is degenerate
-    the companion-matrix eigenvalues are used.
+    For ``max(|g Phi|, |g Psi|) <= 1e6`` the roots are SymPy's Cardano solution
+    of the derived cubic, lambdified and polished by two Newton steps, kept where
+    they pass a backward-error and Vieta test.  Elsewhere (degenerate branches,
+    and large arguments, where the float64 closed form and plain companion
+    eigenvalues lose the small roots: at g Phi = 1e100 they returned
+    ``[1, 0, 1e100 i]`` for the true ``0.5 +- 1.658 i, -1 + 1e100 i``) the scaled
+    companion matrix with backward deflation (:func:`_scaled_roots`) is used.
+    Tested against ``mpmath.polyroots`` for ``g Phi`` from 1e-12 to 1e200: relative
+    error a few ulp per root where the roots are simple (near a double root the
+    error grows like ``sqrt(eps)``, as it must for any float64 method).
     """
     gv, Phiv, Psiv = _inputs(g, Phi, Psi)
     shape = gv.shape
@@ -137,11 +278,21 @@ def dispersion_roots(g, Phi, Psi):
     y = (gv * Psiv).ravel()
     prev = np.broadcast_to(UNPERTURBED, (x.size, 3)).copy()
     size = np.maximum(np.abs(x), np.abs(y))
+    with np.errstate(over="ignore"):
+        too_big = ~(size <= _MAX_COEFFICIENT)
+    if np.any(too_big):
+        i = int(np.argmax(too_big))
+        raise ValueError(f"g * Phi and g * Psi must be at most {_MAX_COEFFICIENT:g} in magnitude "
+                         f"(the cubic's coefficients would overflow), got g * Phi = {x[i]!r}, "
+                         f"g * Psi = {y[i]!r}")
+    for sg in _continuation_sizes(x, y):
+        act = np.nonzero(size > sg)[0]
+        if act.size == 0:
+            break
+        s = sg / size[act]
+        prev[act] = _scaled_match(prev[act], _unordered_roots(s * x[act], s * y[act]))
     if x.size:
-        s_min = min(1.0, 1e-3 / max(size.max(), 1e-300))
-        n_steps = max(2, int(np.ceil(40 * np.log10(1.0 / s_min))) + 1) if s_min < 1 else 1
-        for s in np.geomspace(s_min, 1.0, n_steps):
-            prev = _match(prev, _unordered_roots(s * x, s * y))
+        prev = _scaled_match(prev, _unordered_roots(x, y))
     return prev.reshape(shape + (3,))
 
 

@@ -282,6 +282,10 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper"):
     ru = ring_units(n, radius, h, alpha, c, eta2)
     k = np.arange(n // 2 + 1)
     Phi, Psi = lattice_sums(k, n, ru["h"], eta2=ru["eta2"])
+    big = ru["g"] * max(float(np.max(np.abs(Phi))), float(np.max(np.abs(Psi))))
+    if not big <= 1e300:
+        raise ValueError(f"alpha, c, h give g = {ru['g']:.3g} and g * Phi = {big:.3g} > 1e300: "
+                         f"the dispersion relation overflows; c = {c!r} (or alpha, h) is too large")
     if model == "paper":
         from ringtheory.dispersion import dispersion_roots
 
