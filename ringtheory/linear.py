@@ -663,6 +663,35 @@ def pair_coefficients(zeta_values, h_value, g_value, eta2=0.0, model="full"):
     return np.stack(vals).reshape((2, 4) + z.shape)
 
 
+#: r^2/h^2 beyond which the kernel factor exp(-r^2/h^2) < e^-700 makes a pair
+#: coefficient (kernel times powers of 1/h, r and eta of at most a few orders)
+#: negligible: NaN or inf there is the float product 0 * inf of an exact ~0
+_KERNEL_CUTOFF = 700.0
+
+
+def _finite_coefficients(zeta_values, h_value, g_value, eta2, model):
+    """:func:`pair_coefficients` with the underflowed kernel terms set to their value, 0.
+
+    For ``h`` far below the particle spacing (say 1e-300) the lambdified
+    coefficients evaluate ``exp(-r^2/h^2) * h^-p`` as ``0 * inf``; the exact value
+    is below 1e-300.  Any other non-finite coefficient (``g`` so large that the
+    force overflows) is refused.
+    """
+    with np.errstate(all="ignore"):
+        C = pair_coefficients(zeta_values, h_value, g_value, eta2, model)
+        z, hh = np.broadcast_arrays(np.asarray(zeta_values, dtype=float), np.asarray(h_value, dtype=float))
+        x = (2 * np.sin(z / 2) / hh) ** 2                   # r^2 / h^2 on the chord
+    bad = ~np.isfinite(C)
+    if np.any(bad):
+        far = np.broadcast_to(x > _KERNEL_CUTOFF, C.shape)
+        if np.any(bad & ~far):
+            raise ValueError(f"the linearised pair force overflows the float range for "
+                             f"h={np.asarray(h_value).ravel()[:3]}, g={np.asarray(g_value).ravel()[:3]}: "
+                             f"g (or 1/h) is too large")
+        C = np.where(bad, 0.0, C)
+    return C
+
+
 def _ring_args(n, h_value, g_value, eta2):
     n = _v.integer_scalar(n, "n", minimum=2)
     hv = _v.as_positive(h_value, "h")
@@ -706,10 +735,14 @@ def mode_matrix(k, n, h, g, eta2=0.0, model="full"):
     _check_model(model)
     kk = _v.as_integer(k, "k")
     n, hv, gv, ev = _ring_args(n, h, g, eta2)
-    kk, hv, gv, ev = np.broadcast_arrays(kk, hv, gv, ev)
+    try:
+        kk, hv, gv, ev = np.broadcast_arrays(kk, hv, gv, ev)
+    except ValueError as exc:
+        raise ValueError(f"k, h, g and eta2 must broadcast together, got shapes {kk.shape}, "
+                         f"{hv.shape}, {gv.shape}, {ev.shape}") from exc
     m = np.arange(1, n)
     z = 2 * np.pi * m / n                                     # zeta_j for j = i + m
-    C = pair_coefficients(z, hv[..., None], gv[..., None], ev[..., None], model)  # (2, 4, ..., n-1)
+    C = _finite_coefficients(z, hv[..., None], gv[..., None], ev[..., None], model)
     phase = np.exp(1j * kk[..., None] * z)
     # sum_j [c_i + c_j exp(i k zeta)] for q (variables 0, 1) and sigma (2, 3)
     Frq = (C[0, 0] + C[0, 1] * phase).sum(-1)
@@ -754,7 +787,7 @@ def ring_linear_operator(n, h, g, eta2=0.0, model="full"):
     I, J = np.meshgrid(idx, idx, indexing="ij")
     off = I != J
     z = 2 * np.pi * (J - I) / n
-    C = pair_coefficients(z[off], float(hv), float(gv), float(ev), model)   # (2, 4, npairs)
+    C = _finite_coefficients(z[off], float(hv), float(gv), float(ev), model)  # (2, 4, npairs)
     ii, jj = I[off], J[off]
     L = np.zeros((4 * n, 4 * n))
     L[idx, 2 * n + idx] = 1.0

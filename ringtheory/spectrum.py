@@ -433,15 +433,35 @@ class OnsetPrediction:
     _cs: np.ndarray = field(repr=False)
 
     def width_at(self, t):
-        """Expected RMS radial width (code lengths) at code times ``t`` (any shape)."""
+        """Expected RMS radial width (code lengths) at code times ``t`` (any shape).
+
+        ``inf`` only where the width itself exceeds the float range; computed as
+        ``exp(log_width_at(t))``.
+        """
+        with np.errstate(over="ignore"):
+            return np.exp(self.log_width_at(t))
+
+    def log_width_at(self, t):
+        """Natural log of :meth:`width_at`, without overflow or underflow.
+
+        The propagators are summed with the fastest exponential ``max Re(lambda tau)``
+        factored out and the amplitudes scaled by the larger of the two, so that a
+        width of 1e300, or an amplitude of 1e-300, keeps its full relative precision.
+        """
         t = np.asarray(t, dtype=float)
-        tau = t * self.radius ** -1.5
-        e = np.exp(self._lam[None, :, :] * tau.reshape(-1, 1, 1))        # (T, K, 4)
-        pq = np.abs((self._cq[None] * e).sum(-1)) ** 2                   # |P_AA|^2, (T, K)
-        ps = np.abs((self._cs[None] * e).sum(-1)) ** 2                   # |P_AB|^2
+        tau = t.reshape(-1, 1, 1) * self.radius ** -1.5
+        lt = self._lam[None, :, :] * tau                                   # (T, K, 4)
+        top = np.max(lt.real, axis=(1, 2), keepdims=True)                  # (T, 1, 1)
+        e = np.exp(lt - top)
+        pq = np.abs((self._cq[None] * e).sum(-1)) ** 2                     # |P_AA|^2 / e^2top
+        ps = np.abs((self._cs[None] * e).sum(-1)) ** 2                     # |P_AB|^2 / e^2top
         n = self._lam.shape[0] + 1
-        ms = (self.amplitude**2 * pq + self.azimuthal_amplitude**2 * ps).sum(-1) / n
-        return (self.radius * np.sqrt(ms)).reshape(t.shape)
+        a = max(self.amplitude, self.azimuthal_amplitude)
+        ms = ((self.amplitude / a) ** 2 * pq + (self.azimuthal_amplitude / a) ** 2 * ps).sum(-1) / n
+        with np.errstate(divide="ignore"):
+            out = math.log(self.radius * a) + top[:, 0, 0] + 0.5 * np.log(ms[:, 0] if ms.ndim > 1
+                                                                          else ms)
+        return out.reshape(t.shape)
 
 
 def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max=None):
@@ -492,7 +512,11 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
     from ringtheory.linear import mode_matrix
 
     if isinstance(spectrum, dict):
-        spectrum = growth_rates(**spectrum)
+        try:
+            spectrum = growth_rates(**spectrum)
+        except TypeError as exc:
+            raise ValueError(f"spectrum: a dict must hold growth_rates arguments (n, radius, h, "
+                             f"alpha, c, and optionally eta2, model): {exc}") from exc
     if not isinstance(spectrum, GrowthSpectrum):
         raise ValueError(f"spectrum must be a GrowthSpectrum or a dict of growth_rates arguments, "
                          f"got {type(spectrum).__name__}")
@@ -511,28 +535,30 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
     pred = OnsetPrediction(time=math.nan, periods=math.nan, width=width, initial_width=math.nan,
                            amplitude=amplitude, azimuthal_amplitude=az, model=s.model,
                            radius=s.radius, _lam=lam, _cq=cq, _cs=cs)
-    w0 = float(pred.width_at(0.0))
+    log_w0 = float(pred.log_width_at(0.0))
+    log_width = math.log(width)
     rate = float(np.max(lam.real)) * ru["Omega"]
     if t_max is None:
         if rate > 0:
-            t_max = (max(math.log(width / w0), 0.0) + 60.0) / rate
+            t_max = (max(log_width - log_w0, 0.0) + 60.0) / rate
         else:
             t_max = 1e4 * ru["period"]
         t_max = min(t_max, 1e4 * ru["period"])
     else:
         t_max = positive_scalar(t_max, "t_max")
-    if w0 >= width:
+    if log_w0 >= log_width:
         t_on = 0.0
     else:
         grid = np.linspace(0.0, t_max, 2001)
-        f = np.log(pred.width_at(grid) / width)
+        f = pred.log_width_at(grid) - log_width
         above = np.nonzero(f >= 0)[0]
         if above.size == 0:
             t_on = math.inf
         else:
             j = int(above[0])
-            t_on = brentq(lambda t: math.log(float(pred.width_at(t)) / width),
+            t_on = brentq(lambda t: float(pred.log_width_at(t)) - log_width,
                           grid[j - 1], grid[j], xtol=1e-12 * grid[j], rtol=1e-12)
+    w0 = math.exp(log_w0)
     return OnsetPrediction(time=float(t_on), periods=float(t_on / ru["period"]), width=width,
                            initial_width=w0, amplitude=amplitude, azimuthal_amplitude=az,
                            model=s.model, radius=s.radius, _lam=lam, _cq=cq, _cs=cs)

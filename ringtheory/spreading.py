@@ -204,12 +204,24 @@ def initial_radial_velocity(r, *, nu, r0, l):
     -------
     ndarray, shape of ``r``
         Radial velocity in code units.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, and where ``v_r`` exceeds the float range (e.g.
+        ``l = 1e-200``), naming ``nu``, ``l`` and ``r``.
     """
     nu = V.positive_scalar(nu, "nu")
     r0 = V.finite_scalar(r0, "r0")
     l = V.positive_scalar(l, "l")
     r = V.as_positive(r, "r")
-    return np.asarray(_vr_numeric()(r, nu, r0, l), dtype=float) * np.ones_like(r)
+    with np.errstate(over="ignore", invalid="ignore"):
+        vr = np.asarray(_vr_numeric()(r, nu, r0, l), dtype=float) * np.ones_like(r)
+    if not np.all(np.isfinite(vr)):
+        i = np.unravel_index(np.argmin(np.isfinite(vr)), vr.shape) if vr.ndim else ()
+        raise ValueError(f"v_r = -3 nu (1/(2r) - 2(r - r0)/l^2) overflows the float range at "
+                         f"nu={nu!r}, l={l!r}, r={float(r[i])!r} (l, r too small or nu too large)")
+    return vr
 
 
 # --------------------------------------------------------------------------

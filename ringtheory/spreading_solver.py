@@ -128,7 +128,7 @@ def solve_spreading(t_eval, *, nu, r0, l, r1, r2, n=400, r_in=0.0, r_out=None,
         The initial Gaussian of (1): centre, width > 0, window ``0 <= r1 < r2``.
     n : int >= 8
         Interior grid nodes, uniform in ``x = sqrt(r)``.
-    r_in : float, 0 <= r_in < r1
+    r_in : float, 0 <= r_in <= r1
         Zero-torque inner boundary (``Sigma r^(1/2) = 0`` there).
     r_out : float > r2, optional
         Outer boundary (``Sigma = 0``); default ``r2 + 12 (l + sqrt(12 nu t_max))``,
@@ -163,8 +163,9 @@ def solve_spreading(t_eval, *, nu, r0, l, r1, r2, n=400, r_in=0.0, r_out=None,
         raise ValueError("t_eval must be strictly increasing")
     n = V.integer_scalar(n, "n", minimum=8)
     r_in = V.nonnegative_scalar(r_in, "r_in")
-    if not r_in < r2:
-        raise ValueError(f"r_in must be < r2, got r_in={r_in!r}")
+    if not r_in <= r1:
+        raise ValueError(f"r_in must be <= r1 (the zero-torque boundary lies inside the initial "
+                         f"annulus' inner edge), got r_in={r_in!r}, r1={r1!r}")
     if r_out is None:
         r_out = r2 + 12.0 * (l + math.sqrt(12.0 * nu * float(t_eval[-1])))
     r_out = V.positive_scalar(r_out, "r_out")
@@ -236,7 +237,7 @@ def convergence_order(errors, n_values):
     Parameters
     ----------
     errors : (k,) array_like, > 0
-    n_values : (k,) array_like of int, increasing
+    n_values : (k,) array_like, > 0, strictly increasing
 
     Returns
     -------
@@ -245,5 +246,13 @@ def convergence_order(errors, n_values):
     e = V.as_positive(errors, "errors")
     nv = V.as_positive(n_values, "n_values")
     if e.shape != nv.shape or e.ndim != 1 or e.size < 2:
-        raise ValueError("errors and n_values must be 1-D of the same length >= 2")
-    return np.log(e[:-1] / e[1:]) / np.log(nv[1:] / nv[:-1])
+        raise ValueError(f"errors and n_values must be 1-D of the same length >= 2, got shapes "
+                         f"{e.shape} and {nv.shape}")
+    ratio = nv[1:] / nv[:-1]
+    if not np.all(ratio > 1):
+        raise ValueError(f"n_values must be strictly increasing, got {nv.tolist()!r}")
+    with np.errstate(over="ignore", under="ignore"):
+        q = e[:-1] / e[1:]
+    # ratios of errors beyond the float range: the difference of logs instead
+    return np.where((q > 0) & np.isfinite(q), np.log(np.where(q > 0, q, 1)),
+                    np.log(e[:-1]) - np.log(e[1:])) / np.log(ratio)
