@@ -780,11 +780,83 @@ def _sigma_mpmath_point(r, t, nu, r0, l, r1, r2, dps, *, splits=_MP_SPLITS,
         return +ts, info
 
 
+def _mp_exact(x, name, *, lower=None, strict=False):
+    """``x`` as an mpf at the current working precision, without passing through float64.
+
+    Accepts mpf, str (read at the working precision), int, ``fractions.Fraction``,
+    ``decimal.Decimal`` and float / NumPy floats (their exact binary value); refuses
+    bool, complex, None and anything else.  ``lower``: the value must be ``> lower``
+    (``strict``) or ``>= lower``.
+    """
+    import decimal
+    import fractions
+    import numbers
+
+    import mpmath as mp
+
+    kinds = "an mpf, str, int, Fraction, Decimal or float"
+    if isinstance(x, (bool, np.bool_)) or x is None:
+        raise ValueError(f"{name} must be {kinds}, got {x!r}")
+    try:
+        if isinstance(x, mp.mpf):
+            v = +x
+        elif isinstance(x, fractions.Fraction):
+            v = mp.mpf(x.numerator) / x.denominator
+        elif isinstance(x, (numbers.Integral, np.integer)):
+            v = mp.mpf(int(x))
+        elif isinstance(x, (float, np.floating)):
+            v = mp.mpf(float(x))                    # exact: 53 bits < the working precision
+        elif isinstance(x, (str, decimal.Decimal)):
+            v = mp.mpf(str(x).strip())
+        else:
+            raise TypeError(type(x).__name__)
+    except (TypeError, ValueError) as exc:
+        raise ValueError(f"{name} must be {kinds}, got {x!r}") from exc
+    if not mp.isfinite(v):
+        raise ValueError(f"{name} must be finite (no NaN or inf), got {x!r}")
+    if lower is not None and not (v > lower if strict else v >= lower):
+        raise ValueError(f"{name} must be {'>' if strict else '>='} {lower}, got {x!r}")
+    return v
+
+
+def _mp_array(x, name):
+    """Object ndarray of the entries of ``x`` (scalar, sequence or array), for :func:`_mp_exact`."""
+    import mpmath as mp
+
+    if isinstance(x, (str, mp.mpf)) or np.isscalar(x):
+        return np.array(x, dtype=object).reshape(())
+    try:
+        arr = np.array(x, dtype=object)
+    except ValueError as exc:
+        raise ValueError(f"{name} must be a scalar or a rectangular array, got {x!r}") from exc
+    return arr
+
+
 def _surface_density_mpmath(r, t, nu, r0, l, r1, r2, dps):
-    r, t = np.broadcast_arrays(np.asarray(r, dtype=float), np.asarray(t, dtype=float))
-    out = np.empty(r.shape, dtype=object)
-    for k in np.ndindex(r.shape):
-        out[k] = _sigma_mpmath_point(float(r[k]), float(t[k]), nu, r0, l, r1, r2, dps)[0]
+    """The mpmath path with every input taken exactly (see :func:`surface_density`)."""
+    import mpmath as mp
+
+    with mp.workdps(dps + _MP_GUARD):
+        nu = _mp_exact(nu, "nu", lower=0, strict=True)
+        r0 = _mp_exact(r0, "r0")
+        l = _mp_exact(l, "l", lower=0, strict=True)
+        r1 = _mp_exact(r1, "r1", lower=0)
+        r2 = _mp_exact(r2, "r2", lower=0, strict=True)
+        if not r1 < r2:
+            raise ValueError(f"r1 must be < r2, got r1={r1}, r2={r2}")
+        ra, ta = _mp_array(r, "r"), _mp_array(t, "t")
+        try:
+            ra, ta = np.broadcast_arrays(ra, ta)
+        except ValueError as exc:
+            raise ValueError(f"r and t must broadcast, got shapes {ra.shape} and {ta.shape}") from exc
+        rv = np.empty(ra.shape, dtype=object)
+        tv = np.empty(ra.shape, dtype=object)
+        for k in np.ndindex(ra.shape):
+            rv[k] = _mp_exact(ra[k], "r", lower=0)
+            tv[k] = _mp_exact(ta[k], "t", lower=0)
+    out = np.empty(rv.shape, dtype=object)
+    for k in np.ndindex(rv.shape):
+        out[k] = _sigma_mpmath_point(rv[k], tv[k], nu, r0, l, r1, r2, dps)[0]
     return out[()] if out.ndim == 0 else out
 
 
@@ -826,13 +898,22 @@ def surface_density(r, t, *, nu, r0, l, r1, r2, method="fast", dps=30):
         integrand's maximum; prefactors are summed in log space.  No overflow
         for any t > 0; relative error <= 1e-12 wherever the value exceeds
         1e-300 (tested against ``"mpmath"``, worst seen 1.6e-13); values
-        below the float range are 0.0.
+        below the float range are 0.0.  Float64 semantics: every input is
+        converted to float64 first (``'0.3'`` or ``mpf('0.3')`` become the
+        double nearest 0.3).
         ``"mpmath"``: arbitrary precision; accurate to at least ``dps - 5``
-        significant digits, cross-validated by two quadrature schemes
-        (tanh-sinh and Gauss-Legendre must agree to ``dps - 2`` digits, else
-        RuntimeError); no underflow (values like 1e-3000 are returned).
+        significant digits *for the inputs exactly as given*, cross-validated
+        by two quadrature schemes (tanh-sinh and Gauss-Legendre must agree to
+        ``dps - 2`` digits, else RuntimeError); no underflow (values like
+        1e-3000 are returned).  No input passes through float64: ``r``, ``t``
+        and the parameters may be mpf, str (read at the working precision
+        ``dps + 10``), int, ``fractions.Fraction``, ``decimal.Decimal``, or
+        float, taken as its exact binary value (so ``0.3`` means
+        0.299999999999999988897769753748..., and in the far tails that is a
+        1e-12 relative difference from ``'0.3'``); they are validated at the
+        working precision (finite, ``>= 0`` or ``> 0`` as below).
         ``"quad"``: the same scaled integrand by per-point
-        ``scipy.integrate.quad`` (the benchmark's baseline; slow).
+        ``scipy.integrate.quad`` (the benchmark's baseline; slow; float64).
     dps : int >= 10
         Decimal digits for ``method="mpmath"``.
 
@@ -841,6 +922,11 @@ def surface_density(r, t, *, nu, r0, l, r1, r2, method="fast", dps=30):
     ndarray of float, shape ``broadcast(r, t)`` (``"fast"``, ``"quad"``), or
     mpmath.mpf / object ndarray of mpf (``"mpmath"``).
     """
+    if not isinstance(method, str) or method not in _METHODS:
+        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
+    if method == "mpmath":
+        dps = V.integer_scalar(dps, "dps", minimum=10)
+        return _surface_density_mpmath(r, t, nu, r0, l, r1, r2, dps)
     nu = V.positive_scalar(nu, "nu")
     r0, l, r1, r2 = _check_profile(r0, l, r1, r2)
     r = V.as_nonnegative(r, "r")
@@ -849,14 +935,10 @@ def surface_density(r, t, *, nu, r0, l, r1, r2, method="fast", dps=30):
         np.broadcast_shapes(r.shape, t.shape)
     except ValueError as exc:
         raise ValueError(f"r and t must broadcast, got shapes {r.shape} and {t.shape}") from exc
-    if method not in _METHODS:
-        raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
     dps = V.integer_scalar(dps, "dps", minimum=10)
     if method == "fast":
         return _surface_density_fast(r, t, nu, r0, l, r1, r2)
-    if method == "quad":
-        return _surface_density_quad(r, t, nu, r0, l, r1, r2)
-    return _surface_density_mpmath(r, t, nu, r0, l, r1, r2, dps)
+    return _surface_density_quad(r, t, nu, r0, l, r1, r2)
 
 
 def surface_density_small_t(r, t, *, nu, r0, l, r1, r2):
