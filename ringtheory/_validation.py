@@ -27,12 +27,21 @@ __all__ = [
 def as_finite(x, name, *, dtype=float):
     """Return ``x`` as an ndarray of ``dtype``; raise if any entry is not finite.
 
-    ``dtype=complex`` accepts complex input.  Non-numeric input raises too.
+    ``dtype=complex`` accepts complex input.  Non-numeric input (str, None,
+    ragged lists) and booleans (``True`` is not a length) raise too.
     """
+    if x is None:
+        raise ValueError(f"{name} must be numeric, got None")
     try:
+        if np.asarray(x).dtype == bool:
+            raise ValueError(f"{name} must be numeric, got a boolean {x!r}")
         arr = np.asarray(x, dtype=dtype)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be numeric, got {x!r}") from exc
+        if "boolean" in str(exc):
+            raise
+        kind = "real" if isinstance(x, (complex, np.complexfloating)) else "numeric"
+        raise ValueError(f"{name} must be {kind} (and a rectangular array if a sequence), "
+                         f"got {x!r}") from exc
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite (no NaN or inf), got {x!r}")
     return arr

@@ -83,6 +83,25 @@ def _ring_args(n, h):
     return n, h
 
 
+def _over_h2(r2, h):
+    """``r2 / h^2`` without the OverflowError of the Python float ``h**2`` (h = 1e160)
+    and without the 0/0 of an underflowed ``h^2`` (h = 1e-200)."""
+    h2 = h * h
+    if 0.0 < h2 < math.inf and h2 >= np.finfo(float).tiny:
+        return r2 / h2
+    with np.errstate(over="ignore"):
+        return (r2 / h) / h
+
+
+def _kernel(r2, h):
+    """``W = exp(-r^2/h^2)/(pi h^2)`` for any float h > 0 (0 where it underflows)."""
+    h2 = h * h
+    if 0.0 < h2 < math.inf and h2 >= np.finfo(float).tiny:
+        return np.exp(-r2 / h2) / (np.pi * h2)
+    with np.errstate(over="ignore", under="ignore"):
+        return np.exp(-(r2 / h) / h) / (np.pi * h) / h
+
+
 # --------------------------------------------------------------------------
 # exact sums
 # --------------------------------------------------------------------------
@@ -131,7 +150,7 @@ def lattice_sums(k, n, h, eta2=0.0):
     j = np.arange(1, n, dtype=np.int64)
     half = np.pi * j / n                        # zeta / 2
     r2 = 4.0 * np.sin(half) ** 2                # 2 (1 - cos zeta)
-    w = np.exp(-r2 / h**2) / (np.pi * h**2)
+    w = _kernel(r2, h)
     if eta2 > 0:
         w = w * (r2 / (r2 + eta2))
     keep = w > 0                                # underflowed terms are exact zeros
@@ -180,7 +199,7 @@ def ring_epsilon(n, h):
     n, h = _ring_args(n, h)
     j = np.arange(1, n)
     r2 = 4.0 * np.sin(np.pi * j / n) ** 2
-    return float((1.0 + np.sum(np.exp(-r2 / h**2))) / np.pi)
+    return float((1.0 + np.sum(np.exp(-_over_h2(r2, h)))) / np.pi)
 
 
 def h_for_epsilon(n, epsilon=4.0 / 9.0):

@@ -66,7 +66,9 @@ def _params(n, radius, h, alpha, c, eta2):
     h = positive_scalar(h, "h")
     alpha = positive_scalar(alpha, "alpha")
     c = positive_scalar(c, "c")
-    eta2 = 0.01 * h**2 if eta2 is None else nonnegative_scalar(eta2, "eta2")
+    eta2 = 0.01 * h * h if eta2 is None else nonnegative_scalar(eta2, "eta2")   # h*h: no OverflowError
+    if not eta2 < math.inf:
+        raise ValueError(f"h = {h!r} is too large: the default eta2 = 0.01 h^2 overflows")
     return n, radius, h, alpha, c, eta2
 
 
@@ -81,12 +83,27 @@ def ring_units(n, radius, h, alpha, c, eta2=None):
         (:func:`ring_g`), ``Omega`` (a^{-3/2}, code units), ``period`` (2 pi a^{3/2}).
     """
     n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
-    hr = h / radius
+    with np.errstate(all="ignore"):                 # float64, no Python OverflowError
+        R = np.float64(radius)
+        hr = float(np.float64(h) / R)
+        out = {"n": n, "h": hr, "eta2": float(np.float64(eta2) / R / R),
+               "c": float(np.float64(c) * np.sqrt(R)), "Omega": float(R ** -1.5),
+               "period": float(2.0 * np.pi * R ** 1.5)}
+    for key, names in (("h", "h / radius"), ("c", "c sqrt(radius)"), ("Omega", "radius**-1.5"),
+                       ("period", "radius**1.5")):
+        if not 0.0 < out[key] < math.inf:
+            raise ValueError(f"{names} = {out[key]!r} is outside the float range (radius={radius!r}, "
+                             f"h={h!r}, c={c!r})")
+    if not out["eta2"] < math.inf:
+        raise ValueError(f"eta2 / radius**2 overflows (eta2={eta2!r}, radius={radius!r})")
     eps = ring_epsilon(n, hr)
-    cr = c * math.sqrt(radius)
-    return {"n": n, "h": hr, "eta2": eta2 / radius**2, "c": cr, "epsilon": eps,
-            "g": 2.0 * alpha * cr * hr / eps, "Omega": radius ** -1.5,
-            "period": 2.0 * math.pi * radius**1.5}
+    with np.errstate(all="ignore"):
+        out["g"] = float(2.0 * alpha * np.float64(out["c"]) * hr / eps)
+    if not 0.0 < out["g"] < math.inf:
+        raise ValueError(f"g = 2 alpha c h / epsilon = {out['g']!r} is outside the float range "
+                         f"(alpha={alpha!r}, c={c!r}, h={h!r}, radius={radius!r})")
+    out["epsilon"] = eps
+    return {k: out[k] for k in ("n", "h", "eta2", "c", "epsilon", "g", "Omega", "period")}
 
 
 def ring_g(n, radius, h, alpha, c):
