@@ -323,14 +323,24 @@ def second_order_roots(g, Phi, Psi):
     ndarray, complex, shape (..., 3)
     """
     gv, Phiv, Psiv = _inputs(g, Phi, Psi)
-    return _stack(_functions()["second"](gv, Phiv, Psiv), gv.shape)
+    with np.errstate(all="ignore"):
+        out = _stack(_functions()["second"](gv, Phiv, Psiv), gv.shape)
+    if not np.all(np.isfinite(out)):
+        raise ValueError("second-order roots overflow the float range: g * Phi, g * Psi too large "
+                         "(the expansion in g is meaningless there anyway)")
+    return out
 
 
 def cubic_residual(omega, g, Phi, Psi):
     """Left-hand side of (15) at ``omega`` (complex array broadcasting with g, Phi, Psi)."""
     w = _v.as_finite(omega, "omega", dtype=complex)
     gv, Phiv, Psiv = _inputs(g, Phi, Psi)
-    return np.asarray(_functions()["poly"](w, gv, Phiv, Psiv), dtype=complex)
+    with np.errstate(all="ignore"):
+        out = np.asarray(_functions()["poly"](w, gv, Phiv, Psiv), dtype=complex)
+    if not np.all(np.isfinite(out)):
+        raise ValueError("the cubic (15) overflows the float range at this omega, g, Phi, Psi "
+                         "(|omega|^3 or g Phi omega^2 beyond ~1e308)")
+    return out
 
 
 def first_order_error(gPhi, gPsi):
