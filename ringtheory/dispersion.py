@@ -274,8 +274,9 @@ def dispersion_roots(g, Phi, Psi):
     """
     gv, Phiv, Psiv = _inputs(g, Phi, Psi)
     shape = gv.shape
-    x = (gv * Phiv).ravel()
-    y = (gv * Psiv).ravel()
+    with np.errstate(over="ignore"):             # an overflow is refused below, by name
+        x = (gv * Phiv).ravel()
+        y = (gv * Psiv).ravel()
     prev = np.broadcast_to(UNPERTURBED, (x.size, 3)).copy()
     size = np.maximum(np.abs(x), np.abs(y))
     with np.errstate(over="ignore"):
