@@ -757,6 +757,8 @@ def mode_matrix(k, n, h, g, eta2=0.0, model="full"):
     M[..., 2, 3] = 2.0 + Frs
     M[..., 3, 2] = -2.0 + Ftq
     M[..., 3, 3] = Fts
+    if not np.all(np.isfinite(M)):
+        raise ValueError("the mode matrix overflows the float range: g (or 1/h) is too large")
     return M
 
 
@@ -800,6 +802,8 @@ def ring_linear_operator(n, h, g, eta2=0.0, model="full"):
         for var, (cols0, which) in enumerate(((2 * n, "i"), (2 * n, "j"), (3 * n, "i"), (3 * n, "j"))):
             cols = cols0 + (ii if which == "i" else jj)
             np.add.at(L, (rows0 + ii, cols), C[comp, var])
+    if not np.all(np.isfinite(L)):
+        raise ValueError("the linear operator overflows the float range: g (or 1/h) is too large")
     return L
 
 

@@ -215,7 +215,7 @@ def initial_radial_velocity(r, *, nu, r0, l):
     r0 = V.finite_scalar(r0, "r0")
     l = V.positive_scalar(l, "l")
     r = V.as_positive(r, "r")
-    with np.errstate(over="ignore", invalid="ignore"):
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         vr = np.asarray(_vr_numeric()(r, nu, r0, l), dtype=float) * np.ones_like(r)
     if not np.all(np.isfinite(vr)):
         i = np.unravel_index(np.argmin(np.isfinite(vr)), vr.shape) if vr.ndim else ()
