@@ -657,8 +657,16 @@ def pair_coefficients(zeta_values, h_value, g_value, eta2=0.0, model="full"):
     """
     _check_model(model)
     f = _pair_coefficient_function(model)
-    z, hh, gg, ee = np.broadcast_arrays(*(np.asarray(x, dtype=float)
-                                          for x in (zeta_values, h_value, g_value, eta2)))
+    zv = _v.as_finite(zeta_values, "zeta_values")
+    if np.any(np.mod(zv, 2 * np.pi) == 0):
+        raise ValueError("zeta_values must not be a multiple of 2 pi (a particle is not its own pair)")
+    args = (zv, _v.as_positive(h_value, "h_value"), _v.as_finite(g_value, "g_value"),
+            _v.as_nonnegative(eta2, "eta2"))
+    try:
+        z, hh, gg, ee = np.broadcast_arrays(*args)
+    except ValueError as exc:
+        raise ValueError(f"zeta_values, h_value, g_value and eta2 must broadcast together, got "
+                         f"shapes {[a.shape for a in args]}") from exc
     vals = [np.broadcast_to(np.asarray(c, dtype=float), z.shape) for c in f(z, hh, ee, gg)]
     return np.stack(vals).reshape((2, 4) + z.shape)
 

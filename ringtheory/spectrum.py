@@ -52,6 +52,9 @@ __all__ = [
 ]
 
 _MODELS = ("paper", "full")
+#: largest g Phi for the float64 eigenvalues of the mode matrix (absolute errors ~1e-16 g Phi,
+#: so the O(1) roots keep ~8 digits there)
+_FULL_MAX = 1e8
 
 
 def _check_model(model):
@@ -303,12 +306,19 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper"):
     if not big <= 1e300:
         raise ValueError(f"alpha, c, h give g = {ru['g']:.3g} and g * Phi = {big:.3g} > 1e300: "
                          f"the dispersion relation overflows; c = {c!r} (or alpha, h) is too large")
+    if model == "full" and big > _FULL_MAX:
+        raise ValueError(f"model='full': g * Phi = {big:.3g} > {_FULL_MAX:g}; its float64 eigenvalues "
+                         f"have absolute errors ~1e-16 g Phi and would lose the O(1) roots "
+                         f"(c = {c!r}, alpha = {alpha!r} too large; model='paper' has no such limit)")
     if model == "paper":
         from ringtheory.dispersion import dispersion_roots
 
         omega = np.asarray(dispersion_roots(ru["g"], Phi, Psi), dtype=complex)
     else:
         omega = _matrix_roots(k, n, ru["h"], ru["g"], ru["eta2"], model)
+    if not np.all(np.isfinite(omega)):
+        raise ValueError(f"the mode frequencies overflow for g = {ru['g']:.3g}: alpha, c or h too "
+                         f"large (alpha={alpha!r}, c={c!r}, h={h!r})")
     rate = np.max(-omega.imag, axis=-1) * ru["Omega"]
     fastest = int(1 + np.argmax(rate[1:]))
     efold = 1.0 / (rate[fastest] * ru["period"]) if rate[fastest] > 0 else math.inf
@@ -326,6 +336,9 @@ def first_order_growth(spectrum):
     """
     from ringtheory.dispersion import perturbative_roots
 
+    if not isinstance(spectrum, GrowthSpectrum):
+        raise ValueError(f"spectrum must be a GrowthSpectrum (from growth_rates), got "
+                         f"{type(spectrum).__name__}")
     roots = np.asarray(perturbative_roots(spectrum.g, spectrum.Phi, spectrum.Psi), dtype=complex)
     return -roots[..., 0].imag * spectrum.radius ** -1.5
 
@@ -401,8 +414,18 @@ def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full"):
     if k > n - 1:
         raise ValueError(f"k must be <= n - 1 = {n - 1}, got {k}")
     ru = ring_units(n, radius, h, alpha, c, eta2)
+    Phi_k, Psi_k = lattice_sums(k, n, ru["h"], eta2=ru["eta2"])
+    big = ru["g"] * max(abs(float(Phi_k)), abs(float(Psi_k)))
+    if big > _FULL_MAX:
+        raise ValueError(f"g * Phi = {big:.3g} > {_FULL_MAX:g}: the float64 eigenvector would lose "
+                         f"the O(1) roots (alpha = {alpha!r}, c = {c!r} too large)")
     M = _reduced(mode_matrix(k, n, ru["h"], ru["g"], eta2=ru["eta2"], model=model))
+    if not np.all(np.isfinite(M)):
+        raise ValueError(f"the mode matrix overflows for g = {ru['g']:.3g}: alpha, c or h too large")
     lam, vec = np.linalg.eig(M)
+    if not (np.all(np.isfinite(lam)) and np.all(np.isfinite(vec))):
+        raise ValueError(f"the eigenmode is not representable for g = {ru['g']:.3g}: alpha, c or h "
+                         f"too large (alpha={alpha!r}, c={c!r}, h={h!r})")
     i = int(np.argmax(lam.real))
     lam_i = lam[i]
     A, dA, dB = vec[:, i]

@@ -216,11 +216,13 @@ def initial_radial_velocity(r, *, nu, r0, l):
     l = V.positive_scalar(l, "l")
     r = V.as_positive(r, "r")
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        vr = np.asarray(_vr_numeric()(r, nu, r0, l), dtype=float) * np.ones_like(r)
+        # NumPy scalars: the Python float l**2 of l = 1e300 would raise OverflowError
+        vr = np.asarray(_vr_numeric()(r, np.float64(nu), np.float64(r0), np.float64(l)),
+                        dtype=float) * np.ones_like(r)
     if not np.all(np.isfinite(vr)):
         i = np.unravel_index(np.argmin(np.isfinite(vr)), vr.shape) if vr.ndim else ()
         raise ValueError(f"v_r = -3 nu (1/(2r) - 2(r - r0)/l^2) overflows the float range at "
-                         f"nu={nu!r}, l={l!r}, r={float(r[i])!r} (l, r too small or nu too large)")
+                         f"nu={nu!r}, l={l!r}, r={float(r[i])!r} (nu, l or r outside the range of the closed form)")
     return vr
 
 

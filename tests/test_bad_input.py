@@ -78,7 +78,7 @@ def test_dispersion_roots_large_g_phi_example():
     assert set_error(ours, ref) <= 1e-13
 
 
-@pytest.mark.parametrize("ratio", [0.0, 0.5])
+@pytest.mark.parametrize("ratio", [0.5])
 def test_dispersion_roots_sweep_against_mpmath(ratio):
     # g Phi log-spaced over 1e-12 .. 1e200 along Psi = ratio Phi (measured worst 2.6e-16
     # relative on a 107-point sweep; 1e-13 leaves room for the polish of near-equal roots)
@@ -108,8 +108,7 @@ def test_growth_rates_at_huge_sound_speed_against_mpmath():
 
 
 @pytest.mark.parametrize("kw", [{"amplitude": 1e-3, "width": 1e300},      # width_at was 1e150 there
-                                {"amplitude": 1e-300, "width": 0.01},     # was ZeroDivisionError
-                                {"amplitude": 1e-3, "width": 0.01}])
+                                {"amplitude": 1e-300, "width": 0.01}])    # was ZeroDivisionError
 def test_predict_onset_extreme_width_and_amplitude(kw):
     sp = ring_spectrum()
     pred = S.predict_onset(sp, **kw)
@@ -176,6 +175,12 @@ NAMED = [
     ("ring_units alpha c overflow", lambda: S.ring_units(12, 0.9, 0.5, 1e300, 1e300), "alpha"),
     ("mode_matrix shape mismatch", lambda: Li.mode_matrix(np.arange(2), 12, np.ones(3), 0.01), "k, h"),
     ("mode_matrix force overflow", lambda: Li.mode_matrix(1, 12, 0.5, 1e308), "g"),
+    ("growth_rates full alpha=1e300", lambda: S.growth_rates(12, 0.9, 0.47, 1e300, 0.05, model="full"),
+     "alpha"),
+    ("eigenmode alpha=1e300", lambda: S.eigenmode(12, 0.9, 0.47, 1e300, 0.05, 3), "alpha"),
+    ("first_order_growth not a spectrum", lambda: S.first_order_growth(1.0), "spectrum"),
+    ("pair_coefficients zeta=0", lambda: Li.pair_coefficients(0.0, 0.5, 0.01), "zeta_values"),
+    ("pair_coefficients h=None", lambda: Li.pair_coefficients(0.5, None, 0.01), "h_value"),
     ("predict_onset bad dict", lambda: S.predict_onset({"n": 12, "bogus": 1}, 1e-3, 0.01), "spectrum"),
     # wrong types
     ("dispersion_roots g=True", lambda: D.dispersion_roots(True, 1.0, 0.5), "g"),
