@@ -30,6 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ringtheory._validation import (
+    as_finite,
     check_shape,
     finite_scalar,
     integer_scalar,
@@ -48,6 +49,10 @@ __all__ = [
 ]
 
 
+#: longest SPH run measure_growth starts, in orbits (200 steps each by default)
+_MAX_ORBITS = 1e4
+
+
 def _finite_complex(x, name):
     try:
         value = complex(x)
@@ -56,6 +61,15 @@ def _finite_complex(x, name):
     if not (math.isfinite(value.real) and math.isfinite(value.imag)):
         raise ValueError(f"{name} must be finite, got {x!r}")
     return value
+
+
+def _ring_radius(radius):
+    radius = positive_scalar(radius, "radius")
+    with np.errstate(over="ignore"):
+        omega = np.float64(radius) ** -1.5
+    if not 0 < omega < math.inf:
+        raise ValueError(f"radius = {radius!r} is outside the float range (radius**-1.5 = {omega})")
+    return radius
 
 
 def ring_perturbations(positions, t, radius):
@@ -76,11 +90,9 @@ def ring_perturbations(positions, t, radius):
     q, sigma : (n,) arrays
         ``q_i = r_i/a - 1``; ``sigma_i = phi_i - Omega t - Theta_i`` wrapped to (-pi, pi].
     """
-    positions = check_shape(np.asarray(positions, dtype=float), "positions", (None, 2))
-    if not np.all(np.isfinite(positions)):
-        raise ValueError("positions must be finite")
+    positions = check_shape(as_finite(positions, "positions"), "positions", (None, 2))
     t = finite_scalar(t, "t")
-    radius = positive_scalar(radius, "radius")
+    radius = _ring_radius(radius)
     n = positions.shape[0]
     theta = 2.0 * np.pi * np.arange(n) / n
     r = np.hypot(positions[:, 0], positions[:, 1])
@@ -117,13 +129,15 @@ def mode_amplitude(positions, t, radius, k, A=1.0, B=0.0):
         raise ValueError(f"k must be <= n/2 = {n // 2}, got {k}")
     A = _finite_complex(A, "A")
     B = _finite_complex(B, "B")
-    norm = abs(A) ** 2 + abs(B) ** 2
-    if norm == 0:
+    scale = max(abs(A), abs(B))
+    if scale == 0:
         raise ValueError("A and B must not both be zero")
+    A, B = A / scale, B / scale                 # (A, B) and its multiples: same projection
+    norm = abs(A) ** 2 + abs(B) ** 2            # up to the factor 1/scale, restored below
     phase = np.exp(-1j * k * 2.0 * np.pi * np.arange(n) / n)
     Q = np.mean(q * phase)
     S = np.mean(sigma * phase)
-    return (np.conj(A) * Q + np.conj(B) * S) / norm
+    return (np.conj(A) * Q + np.conj(B) * S) / norm / scale
 
 
 def fit_exponential_rate(t, amplitude):
@@ -140,8 +154,8 @@ def fit_exponential_rate(t, amplitude):
     rate, stderr : float
         Fitted ``d log|amplitude| / dt`` and its standard error.
     """
-    t = np.asarray(t, dtype=float)
-    amp = np.abs(np.asarray(amplitude))
+    t = as_finite(t, "t")
+    amp = np.abs(as_finite(amplitude, "amplitude", dtype=complex))
     if t.ndim != 1 or t.size < 3:
         raise ValueError(f"t must be a 1-D array of at least 3 times, got shape {t.shape}")
     check_shape(amp, "amplitude", (t.size,))
@@ -253,10 +267,14 @@ def keep_modes(positions, velocities, t, radius, k, theta=None):
     -------
     positions, velocities : (n, 2) arrays
     """
-    positions = check_shape(np.asarray(positions, dtype=float), "positions", (None, 2))
+    positions = check_shape(as_finite(positions, "positions"), "positions", (None, 2))
     n = positions.shape[0]
-    velocities = check_shape(np.asarray(velocities, dtype=float), "velocities", (n, 2))
-    theta = 2.0 * np.pi * np.arange(n) / n if theta is None else np.asarray(theta, float)
+    velocities = check_shape(as_finite(velocities, "velocities"), "velocities", (n, 2))
+    t = finite_scalar(t, "t")
+    radius = _ring_radius(radius)
+    k = integer_scalar(k, "k", minimum=0)
+    theta = (2.0 * np.pi * np.arange(n) / n if theta is None
+             else check_shape(as_finite(theta, "theta"), "theta", (n,)))
     phase = np.exp(1j * k * theta)
     kept = []
     for x in _ring_state_variables(positions, velocities, t, radius, theta):
@@ -342,6 +360,10 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
     period = 2.0 * math.pi * radius**1.5
     t_skip = max(skip_efolds / predicted, period)
     t_end = t_skip + efolds / predicted
+    if not t_end <= _MAX_ORBITS * period:
+        raise ValueError(f"the run would last {t_end / period:.3g} orbits (> {_MAX_ORBITS:g}): the "
+                         f"predicted rate {predicted:.3g} is too small for efolds={efolds!r}, "
+                         f"skip_efolds={skip_efolds!r} (alpha, c or h too small)")
     scene = ring(n, radius, h=h, alpha=alpha, c=c, eta2=eta2, mode=k, amplitude=amplitude)
     A, B = complex(mode.A), complex(mode.B)
     steps = steps_at_restart = 0

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from ringtheory import dispersion as D
+from ringtheory import growth_measurement as G
 from ringtheory import lattice as La
 from ringtheory import linear as Li
 from ringtheory import spectrum as S
@@ -150,6 +151,17 @@ def test_lattice_sums_huge_h_against_mpmath():
 # --------------------------------------------------------------------------
 # errors: a ValueError that names the argument
 # --------------------------------------------------------------------------
+RING_POS = 0.9 * np.stack([np.cos(2 * np.pi * np.arange(12) / 12),
+                          np.sin(2 * np.pi * np.arange(12) / 12)], axis=1)
+
+
+def test_mode_amplitude_huge_eigenvector_is_scale_free():
+    # A = 1e300 overflowed |A|^2; the projection on (s A, s B) is the one on (A, B) divided by s
+    pos = RING_POS * (1 + 1e-3 * np.cos(2 * 2 * np.pi * np.arange(12) / 12))[:, None]
+    ref = G.mode_amplitude(pos, 0.0, 0.9, 2, 1.0, 0.5)
+    assert G.mode_amplitude(pos, 0.0, 0.9, 2, 1e300, 0.5e300) * 1e300 == pytest.approx(ref, rel=1e-14)
+
+
 def _onset(**kw):
     return S.predict_onset(ring_spectrum(), **{"amplitude": 1e-3, "width": 0.01, **kw})
 
@@ -181,6 +193,15 @@ NAMED = [
     ("first_order_growth not a spectrum", lambda: S.first_order_growth(1.0), "spectrum"),
     ("pair_coefficients zeta=0", lambda: Li.pair_coefficients(0.0, 0.5, 0.01), "zeta_values"),
     ("pair_coefficients h=None", lambda: Li.pair_coefficients(0.5, None, 0.01), "h_value"),
+    ("measure_growth_rate alpha=1e-300 (a run of 1e14 orbits)",
+     lambda: G.measure_growth_rate(12, 0.9, 0.47, 1e-300, 0.05, 3), "orbits"),
+    ("keep_modes radius='x'", lambda: G.keep_modes(RING_POS, RING_POS, 0.0, "x", 1), "radius"),
+    ("keep_modes k=nan", lambda: G.keep_modes(RING_POS, RING_POS, 0.0, 0.9, np.nan), "k"),
+    ("keep_modes theta shape", lambda: G.keep_modes(RING_POS, RING_POS, 0.0, 0.9, 1, theta=[1, 2]),
+     "theta"),
+    ("ring_perturbations radius=1e-300", lambda: G.ring_perturbations(RING_POS, 0.0, 1e-300), "radius"),
+    ("fit_exponential_rate amplitude=None", lambda: G.fit_exponential_rate([0, 1, 2], None),
+     "amplitude"),
     ("predict_onset bad dict", lambda: S.predict_onset({"n": 12, "bogus": 1}, 1e-3, 0.01), "spectrum"),
     # wrong types
     ("dispersion_roots g=True", lambda: D.dispersion_roots(True, 1.0, 0.5), "g"),
