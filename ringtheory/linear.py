@@ -660,10 +660,47 @@ def pair_coefficients(zeta_values, h_value, g_value, eta2=0.0, model="full"):
     """
     _check_model(model)
     f = _pair_coefficient_function(model)
-    z, hh, gg, ee = np.broadcast_arrays(*(np.asarray(x, dtype=float)
-                                          for x in (zeta_values, h_value, g_value, eta2)))
+    zv = _v.as_finite(zeta_values, "zeta_values")
+    if np.any(np.mod(zv, 2 * np.pi) == 0):
+        raise ValueError("zeta_values must not be a multiple of 2 pi (a particle is not its own pair)")
+    args = (zv, _v.as_positive(h_value, "h_value"), _v.as_finite(g_value, "g_value"),
+            _v.as_nonnegative(eta2, "eta2"))
+    try:
+        z, hh, gg, ee = np.broadcast_arrays(*args)
+    except ValueError as exc:
+        raise ValueError(f"zeta_values, h_value, g_value and eta2 must broadcast together, got "
+                         f"shapes {[a.shape for a in args]}") from exc
     vals = [np.broadcast_to(np.asarray(c, dtype=float), z.shape) for c in f(z, hh, ee, gg)]
     return np.stack(vals).reshape((2, 4) + z.shape)
+
+
+#: r^2/h^2 beyond which the kernel factor exp(-r^2/h^2) < e^-700 makes a pair
+#: coefficient (kernel times powers of 1/h, r and eta of at most a few orders)
+#: negligible: NaN or inf there is the float product 0 * inf of an exact ~0
+_KERNEL_CUTOFF = 700.0
+
+
+def _finite_coefficients(zeta_values, h_value, g_value, eta2, model):
+    """:func:`pair_coefficients` with the underflowed kernel terms set to their value, 0.
+
+    For ``h`` far below the particle spacing (say 1e-300) the lambdified
+    coefficients evaluate ``exp(-r^2/h^2) * h^-p`` as ``0 * inf``; the exact value
+    is below 1e-300.  Any other non-finite coefficient (``g`` so large that the
+    force overflows) is refused.
+    """
+    with np.errstate(all="ignore"):
+        C = pair_coefficients(zeta_values, h_value, g_value, eta2, model)
+        z, hh = np.broadcast_arrays(np.asarray(zeta_values, dtype=float), np.asarray(h_value, dtype=float))
+        x = (2 * np.sin(z / 2) / hh) ** 2                   # r^2 / h^2 on the chord
+    bad = ~np.isfinite(C)
+    if np.any(bad):
+        far = np.broadcast_to(x > _KERNEL_CUTOFF, C.shape)
+        if np.any(bad & ~far):
+            raise ValueError(f"the linearised pair force overflows the float range for "
+                             f"h={np.asarray(h_value).ravel()[:3]}, g={np.asarray(g_value).ravel()[:3]}: "
+                             f"g (or 1/h) is too large")
+        C = np.where(bad, 0.0, C)
+    return C
 
 
 def _ring_args(n, h_value, g_value, eta2):
@@ -709,10 +746,14 @@ def mode_matrix(k, n, h, g, eta2=0.0, model="full"):
     _check_model(model)
     kk = _v.as_integer(k, "k")
     n, hv, gv, ev = _ring_args(n, h, g, eta2)
-    kk, hv, gv, ev = np.broadcast_arrays(kk, hv, gv, ev)
+    try:
+        kk, hv, gv, ev = np.broadcast_arrays(kk, hv, gv, ev)
+    except ValueError as exc:
+        raise ValueError(f"k, h, g and eta2 must broadcast together, got shapes {kk.shape}, "
+                         f"{hv.shape}, {gv.shape}, {ev.shape}") from exc
     m = np.arange(1, n)
     z = 2 * np.pi * m / n                                     # zeta_j for j = i + m
-    C = pair_coefficients(z, hv[..., None], gv[..., None], ev[..., None], model)  # (2, 4, ..., n-1)
+    C = _finite_coefficients(z, hv[..., None], gv[..., None], ev[..., None], model)
     phase = np.exp(1j * kk[..., None] * z)
     # sum_j [c_i + c_j exp(i k zeta)] for q (variables 0, 1) and sigma (2, 3)
     Frq = (C[0, 0] + C[0, 1] * phase).sum(-1)
@@ -727,6 +768,8 @@ def mode_matrix(k, n, h, g, eta2=0.0, model="full"):
     M[..., 2, 3] = 2.0 + Frs
     M[..., 3, 2] = -2.0 + Ftq
     M[..., 3, 3] = Fts
+    if not np.all(np.isfinite(M)):
+        raise ValueError("the mode matrix overflows the float range: g (or 1/h) is too large")
     return M
 
 
@@ -757,7 +800,7 @@ def ring_linear_operator(n, h, g, eta2=0.0, model="full"):
     I, J = np.meshgrid(idx, idx, indexing="ij")
     off = I != J
     z = 2 * np.pi * (J - I) / n
-    C = pair_coefficients(z[off], float(hv), float(gv), float(ev), model)   # (2, 4, npairs)
+    C = _finite_coefficients(z[off], float(hv), float(gv), float(ev), model)  # (2, 4, npairs)
     ii, jj = I[off], J[off]
     L = np.zeros((4 * n, 4 * n))
     L[idx, 2 * n + idx] = 1.0
@@ -770,6 +813,8 @@ def ring_linear_operator(n, h, g, eta2=0.0, model="full"):
         for var, (cols0, which) in enumerate(((2 * n, "i"), (2 * n, "j"), (3 * n, "i"), (3 * n, "j"))):
             cols = cols0 + (ii if which == "i" else jj)
             np.add.at(L, (rows0 + ii, cols), C[comp, var])
+    if not np.all(np.isfinite(L)):
+        raise ValueError("the linear operator overflows the float range: g (or 1/h) is too large")
     return L
 
 
