@@ -27,6 +27,7 @@ to stderr, the summary to stdout.
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import pathlib
@@ -35,20 +36,25 @@ import time
 import traceback
 
 from ringtheory.claims import (
+    LEDGER_FIELDS,
     REGISTRY,
     Claim,
     LedgerConfig,
     get_claim_function,
 )
 
-__all__ = ["main", "run_ledger", "write_report"]
+__all__ = ["compute_claim", "main", "result_digest", "run_ledger", "write_report"]
 
 
 def _atomic_write(path, text):
     path = pathlib.Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
 
 
 def _result_path(config, claim_id):
@@ -57,39 +63,146 @@ def _result_path(config, claim_id):
     return path / f"{claim_id}.json"
 
 
+def _stored_form(claim):
+    """The claim as the result file holds it (JSON types only)."""
+    return json.loads(json.dumps(claim.as_dict(), default=str))
+
+
+def result_digest(claim_dict, claim_id, mode):
+    """sha256 of a stored claim together with its inputs: id, mode, toolkit version.
+
+    A result file whose claim no longer matches its digest was edited or damaged
+    after it was written; the ledger then recomputes the claim rather than trust it.
+    (An integrity check against accidents and hand edits, not a signature.)
+    """
+    from ringtheory import __version__
+
+    payload = {"id": claim_id, "mode": mode, "version": __version__, "claim": claim_dict}
+    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
 def _load_saved(config, claim_id):
+    """``(claim, None)`` for a sound saved result, else ``(None, why it is not used)``.
+
+    ``why`` is None when there is simply nothing usable to resume (no file, a
+    failed attempt, another mode); a string when the file is unusable and the
+    log should say so (damaged, edited, not a result).
+    """
     path = _result_path(config, claim_id)
     if not path.exists():
-        return None
+        return None, None
+    if not path.is_file():
+        return None, f"{path} is not a file"
     try:
         saved = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError):
-        return None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        return None, f"{path} is damaged ({type(exc).__name__})"
+    if not isinstance(saved, dict) or not isinstance(saved.get("claim"), dict):
+        return None, f"{path} holds no result entry (expected an object with a 'claim')"
     if saved.get("mode") != config.mode or saved.get("error"):
-        return None
-    return Claim.from_dict(saved["claim"])
+        return None, None
+    stored = saved["claim"]
+    if saved.get("digest") != result_digest(stored, claim_id, config.mode):
+        return None, (f"{path} does not match its digest (edited by hand, damaged, or from "
+                      "another toolkit version)")
+    if stored.get("id") != claim_id:
+        return None, f"{path} holds claim {stored.get('id')!r}, not {claim_id!r}"
+    missing = [f for f in LEDGER_FIELDS if not isinstance(stored.get(f), str)]
+    if missing:
+        return None, f"{path} lacks the field(s) {missing}"
+    try:
+        return Claim.from_dict(stored), None
+    except (TypeError, ValueError) as exc:
+        return None, f"{path} holds no valid claim ({exc})"
 
 
-def _save(config, claim, seconds, error=False):
-    payload = {"mode": config.mode, "seconds": seconds, "error": error,
-               "claim": claim.as_dict()}
-    _atomic_write(_result_path(config, claim.id), json.dumps(payload, indent=2, default=str))
+def _save(config, claim, seconds, error=False, engine="serial"):
+    stored = _stored_form(claim)
+    payload = {"mode": config.mode, "seconds": seconds, "error": error, "engine": engine,
+               "digest": result_digest(stored, claim.id, config.mode), "claim": stored}
+    _atomic_write(_result_path(config, claim.id), json.dumps(payload, indent=2))
 
 
-def run_ledger(config, ids=None, *, fresh=False):
+def _compute(config, cid):
+    """Run one claim; ``(claim, error)``, a failure turned into an honest entry."""
+    try:
+        return get_claim_function(cid)(config), False
+    except ImportError as exc:
+        # a piece of the toolkit is absent: say so, and retry on resume
+        return Claim(id=cid, claim=f"(claim {cid})", paper_value="", toolkit_value="",
+                     verdict="not reproduced",
+                     evidence=f"could not run: a toolkit module is missing ({exc})."), True
+    except Exception as exc:  # report the failure honestly, keep going
+        tb = traceback.format_exc(limit=3)
+        return Claim(id=cid, claim=f"(claim {cid})", paper_value="", toolkit_value="",
+                     verdict="not reproduced",
+                     evidence=f"the check raised {type(exc).__name__}: {exc}. {tb}"), True
+
+
+def _cluster_run(folder, fn):
+    """Run one SPH run as a cluster task named after its folder (computed once)."""
+    from distributed import worker_client
+
+    name = hashlib.sha256(str(pathlib.Path(folder).resolve()).encode()).hexdigest()[:24]
+    # worker_client secedes this claim from the worker's thread pool while it waits
+    with worker_client() as client:
+        return client.submit(fn, key=f"ringtheory-run-{name}", pure=False).result()
+
+
+def compute_claim(claim_id, full=False, tiny=False, out="paper_report"):
+    """One claim on a dask worker: the task function of the distributed ledger.
+
+    Builds its own :class:`LedgerConfig` (no stream: it does not pickle, and the
+    client shows the progress); its SPH runs go through :func:`_cluster_run`.
+
+    Returns
+    -------
+    dict
+        ``claim`` (as the result file stores it) and ``error`` (bool).
+    """
+    from ringtheory.claims import _runs
+
+    config = LedgerConfig(full=full, out=pathlib.Path(out), progress=False, tiny=tiny)
+    # a long-lived worker must not serve a previous ledger's in-process analysis
+    # (runs deleted or changed since): every claim task starts with the cache empty
+    annulus = sys.modules.get("ringtheory.claims.annulus")
+    if annulus is not None and isinstance(getattr(annulus, "_CACHE", None), dict):
+        annulus._CACHE.clear()
+    try:
+        from distributed import get_worker
+
+        get_worker()
+        _runs.RUN_EXECUTOR = _cluster_run
+    except (ImportError, ValueError):
+        _runs.RUN_EXECUTOR = None  # called outside a worker: integrate here
+    try:
+        claim, error = _compute(config, claim_id)
+    finally:
+        _runs.RUN_EXECUTOR = None
+    return {"claim": _stored_form(claim), "error": error}
+
+
+def run_ledger(config, ids=None, *, fresh=False, client=None, engine="serial"):
     """Compute (or load) every claim; return the list of :class:`Claim`.
 
     Parameters
     ----------
     config : ringtheory.claims.LedgerConfig
     ids : sequence of str, optional
-        Only these claim ids (default: all of :data:`REGISTRY`).
+        Only these claim ids (default: all of :data:`REGISTRY`); repeats are dropped.
     fresh : bool
         Ignore saved claim results in ``config.out/results`` (the SPH runs
         checkpointed in ``config.out/runs`` are still reused).
+    client : distributed.Client, optional
+        Compute the claims as tasks on this cluster (see :mod:`ringtheory.sweep`);
+        ``config.out`` must then be on a filesystem every worker sees.  Default:
+        in this process, one after the other.
+    engine : str
+        What ran it, stored in each result file ("serial", "dask LocalCluster, ...").
     """
-    known = [cid for cid, _, _ in REGISTRY]
-    ids = known if ids is None else list(ids)
+    known = [cid for cid, *_ in REGISTRY]
+    ids = known if ids is None else list(dict.fromkeys(ids))
     for cid in ids:
         if cid not in known:
             raise ValueError(f"ids must name registered claims ({known}), got {cid!r}")
@@ -98,36 +211,51 @@ def run_ledger(config, ids=None, *, fresh=False):
         from ringtheory.claims import annulus
 
         annulus._CACHE.clear()  # in-process analysis cache of the annulus runs
-    claims = []
+    found = {}
     t_all = time.perf_counter()
+    todo = []
     for number, cid in enumerate(ids, 1):
-        saved = None if fresh else _load_saved(config, cid)
+        saved, why = (None, None) if fresh else _load_saved(config, cid)
         if saved is not None:
             config.log(f"[{number}/{len(ids)}] {cid}: resumed from saved result ({saved.verdict})")
-            claims.append(saved)
+            found[cid] = saved
             continue
-        config.log(f"[{number}/{len(ids)}] {cid}: computing ({config.mode}) ...")
-        t0 = time.perf_counter()
-        error = False
-        try:
-            claim = get_claim_function(cid)(config)
-        except ImportError as exc:
-            # a piece of the toolkit is absent: say so, and retry on resume
-            error = True
-            claim = Claim(id=cid, claim=f"(claim {cid})", paper_value="", toolkit_value="",
-                          verdict="not reproduced",
-                          evidence=f"could not run: a toolkit module is missing ({exc}).")
-        except Exception as exc:  # report the failure honestly, keep going
-            error = True
-            tb = traceback.format_exc(limit=3)
-            claim = Claim(id=cid, claim=f"(claim {cid})", paper_value="", toolkit_value="",
-                          verdict="not reproduced",
-                          evidence=f"the check raised {type(exc).__name__}: {exc}. {tb}")
-        seconds = time.perf_counter() - t0
-        _save(config, claim, seconds, error=error)
-        config.log(f"[{number}/{len(ids)}] {cid}: {claim.verdict} ({seconds:.1f} s)")
-        claims.append(claim)
-    config.log(f"ledger: {len(claims)} claims in {time.perf_counter() - t_all:.1f} s")
+        if why:
+            config.log(f"[{number}/{len(ids)}] {cid}: saved result not used: {why}; recomputing")
+        todo.append((number, cid))
+    if client is None:
+        for number, cid in todo:
+            config.log(f"[{number}/{len(ids)}] {cid}: computing ({config.mode}) ...")
+            t0 = time.perf_counter()
+            claim, error = _compute(config, cid)
+            seconds = time.perf_counter() - t0
+            _save(config, claim, seconds, error=error, engine=engine)
+            config.log(f"[{number}/{len(ids)}] {cid}: {claim.verdict} ({seconds:.1f} s)")
+            found[cid] = claim
+    elif todo:
+        from ringtheory.sweep import Task, run_sweep
+
+        config.log(f"ledger: {len(todo)} claims on {engine} ({config.mode}) ...")
+        tasks = [Task(key=cid, func="ringtheory.paper:compute_claim",
+                      kwargs={"claim_id": cid, "full": config.full, "tiny": config.tiny,
+                              "out": str(config.out.resolve())}) for _, cid in todo]
+
+        def arrived(task, res):
+            cid = task.key
+            if res.ok:
+                claim, error = Claim.from_dict(res.value["claim"]), res.value["error"]
+            else:  # the engine lost the task: an honest entry, retried on resume
+                claim, error = Claim(
+                    id=cid, claim=f"(claim {cid})", paper_value="", toolkit_value="",
+                    verdict="not reproduced",
+                    evidence=f"the task failed on the cluster: {res.error}"), True
+            _save(config, claim, res.seconds, error=error, engine=engine)
+            found[cid] = claim
+
+        run_sweep(tasks, client=client, progress=config.progress, stream=config.stream,
+                  on_result=arrived, label="ledger")
+    claims = [found[cid] for cid in ids]
+    config.log(f"ledger: {len(claims)} claims in {time.perf_counter() - t_all:.1f} s ({engine})")
     return claims
 
 
@@ -135,8 +263,13 @@ def _md_escape(text):
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
-def write_report(claims, config):
-    """Write ``ledger.json`` and ``ledger.md`` into ``config.out``; return their paths."""
+def write_report(claims, config, engine="serial"):
+    """Write ``ledger.json`` and ``ledger.md`` into ``config.out``; return their paths.
+
+    ``engine`` (what computed the claims: "serial", "dask LocalCluster, N worker
+    processes", "dask scheduler ADDR") is recorded in ``ledger.md``; ``ledger.json``
+    holds only the ledger fields, the same whichever engine ran it.
+    """
     entries = [c.ledger_entry() for c in claims]
     json_path = config.out / "ledger.json"
     _atomic_write(json_path, json.dumps(entries, indent=2))
@@ -148,6 +281,8 @@ def write_report(claims, config):
         "",
         f"Mode: **{config.mode}** (`ringtheory paper{' --full' if config.full else ''}`). "
         "Code units G M = 1; a rotation period at radius r is 2π r^1.5.",
+        "",
+        f"Engine: {engine}.",
         "",
         "Summary: " + ", ".join(f"{v} {k}" for k, v in counts.items()),
         "",
@@ -179,6 +314,11 @@ def _summary(claims):
     return "\n".join(lines)
 
 
+def _fail(message, code=1):
+    print(f"ringtheory paper: {message}", file=sys.stderr)
+    return code
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="ringtheory paper", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -192,17 +332,40 @@ def main(argv=None):
                         help="ignore the saved claim results in DIR and recompute every claim "
                              "(SPH runs checkpointed in DIR/runs are reused: delete that folder "
                              "to rerun the simulations)")
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--workers", type=int, metavar="N",
+                       help="compute the claims on a local dask cluster of N worker processes "
+                            '(needs pip install "ringtheory[distributed]")')
+    group.add_argument("--scheduler", metavar="ADDR",
+                       help="compute the claims on a running dask scheduler, tcp://HOST:PORT; "
+                            "DIR must be on a filesystem the workers share")
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
     parser.add_argument("--tiny", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
-    config = LedgerConfig(full=args.full, out=pathlib.Path(args.out),
-                          progress=not args.quiet, tiny=args.tiny)
+    if args.workers is not None and args.workers < 1:
+        parser.error(f"--workers must be a positive integer, got {args.workers}")
+    out = pathlib.Path(args.out)
+    if out.exists() and not out.is_dir():
+        return _fail(f"--out {str(out)!r} is an existing file, not a directory")
+    for name in ("ledger.json", "ledger.md"):
+        if (out / name).is_dir():
+            return _fail(f"cannot write the report: {str(out / name)!r} is a directory")
+    config = LedgerConfig(full=args.full, out=out, progress=not args.quiet, tiny=args.tiny)
+    from ringtheory.sweep import MISSING_EXTRA, EngineUnavailable, engine
+
     try:
-        claims = run_ledger(config, args.only, fresh=args.fresh)
+        with engine(args.workers, args.scheduler) as (client, where):
+            claims = run_ledger(config, args.only, fresh=args.fresh, client=client,
+                                engine=where)
+        json_path, md_path = write_report(claims, config, engine=where)
     except ValueError as exc:
         parser.error(str(exc))
-    json_path, md_path = write_report(claims, config)
+    except EngineUnavailable as exc:
+        flag = "--workers" if args.workers is not None else "--scheduler"
+        return _fail(f"{flag} {exc}" if exc.args[0] == MISSING_EXTRA else str(exc))
+    except OSError as exc:
+        return _fail(f"cannot write the report into {str(out)!r}: {exc}")
     print(_summary(claims))
+    print(f"engine: {where}")
     print(f"report: {md_path} and {json_path}")
     return 0
-

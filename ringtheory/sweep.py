@@ -358,9 +358,14 @@ def engine(workers=None, scheduler=None):
     import logging
 
     if workers is not None:
-        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
-                                           processes=True, dashboard_address=None,
-                                           silence_logs=logging.ERROR)
+        import dask
+
+        # no dashboard is started, so the workers' sampling profiler (which interrupts
+        # the computing thread every 10 ms to record its stack) would serve nothing
+        with dask.config.set({"distributed.worker.profile.enabled": False}):
+            cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
+                                               processes=True, dashboard_address=None,
+                                               silence_logs=logging.ERROR)
         try:
             with distributed.Client(cluster) as client:
                 yield client, f"dask LocalCluster, {workers} worker processes"

@@ -5,20 +5,38 @@ records a diagnostic dict at each; after every checkpoint the SPH state
 (``ringtheory.sph.save_snapshot``) and the records so far are written to
 ``<report>/runs/<key>/``, so an interrupted ledger resumed with the same
 ``--out`` continues from the last checkpoint and never repeats finished work.
+
+On a dask cluster (``ringtheory paper --workers N`` / ``--scheduler``) the
+ledger sets :data:`RUN_EXECUTOR` on its workers: every run then becomes a
+cluster task of its own, named after its folder, so claims that share a run
+(Fig. 1 and nu share the annulus runs) compute it once, and a claim waiting
+for a run gives its worker to other work meanwhile.
 """
 from __future__ import annotations
 
+import functools
 import json
 import os
 import time
+import uuid
 
-__all__ = ["checkpointed_series", "save_json", "load_json"]
+__all__ = ["checkpointed_series", "save_json", "load_json", "RUN_EXECUTOR"]
+
+#: None: runs are integrated in this process.  Else a callable ``(folder, fn) -> fn()``
+#: that may run ``fn`` elsewhere, once per folder (set by the distributed ledger).
+RUN_EXECUTOR = None
 
 
 def save_json(path, obj):
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(obj, indent=1, default=float))
-    os.replace(tmp, path)
+    # a temporary name of its own per writer, then an atomic rename: two processes
+    # writing the same file never interleave, and a reader sees the old or the new file
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}.tmp")
+    try:
+        tmp.write_text(json.dumps(obj, indent=1, default=float))
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
 
 
 def load_json(path, default=None):
@@ -57,6 +75,13 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
     seconds : float
         Wall time spent integrating in this call (0 when all was resumed).
     """
+    series = functools.partial(_series, config, key, make_scene, times, diagnose, label, stop)
+    if RUN_EXECUTOR is not None:
+        return RUN_EXECUTOR(config.run_dir / key, series)
+    return series()
+
+
+def _series(config, key, make_scene, times, diagnose, label, stop):
     from ringtheory.sph import load_snapshot, run, save_snapshot
 
     folder = config.run_dir / key
@@ -95,7 +120,7 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
         config.log(f"    {label or key}: checkpoint {number}/{len(times)} t = {t:.4g} "
                    f"step {state.step} ({time.perf_counter() - t0:.1f} s)")
         if stop is not None and stop(records):
-            done_path.write_text(f"stopped at t = {t}\n")
+            save_json(done_path, {"stopped_at": t})
             config.log(f"    {label or key}: stopped early at t = {t:.4g} (question answered)")
             break
     return records, time.perf_counter() - t0

@@ -1,0 +1,374 @@
+"""ringtheory.sweep: tasks, checkpoints, resume, failures, and the same results on a
+real dask.distributed cluster (LocalCluster of worker processes, and a scheduler and
+worker started as subprocesses) as in-process."""
+import json
+import logging
+import os
+import pathlib
+import re
+import socket
+import subprocess
+import sys
+import time
+
+import pytest
+
+from ringtheory import sweep
+from ringtheory.claims import LedgerConfig
+from ringtheory.sweep import Task, run_sweep
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+# worker processes and subprocesses must import this checkout of ringtheory
+ENV = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""),
+           MPLBACKEND="Agg")
+#: wall times printed in the evidence ("12.3 s") are the one thing allowed to differ
+TIMING = re.compile(r"\d+(\.\d+)? s\b")
+
+
+def masked(entries):
+    return [{k: TIMING.sub("<t> s", v) for k, v in e.items()} for e in entries]
+
+
+def small_ring_tasks(out=None):
+    """Four cheap SPH runs (40 particles, a third of an orbit) and one that fails."""
+    obs = [{"name": "ring_width"}, {"name": "fourier_amplitude", "k": 3},
+           {"name": "angular_momentum_drift"}]
+    tasks = []
+    for seed in (1, 2):
+        for alpha in (0.05, 0.1):
+            snap = None if out is None else str(out / f"s{seed}_a{alpha}.npz")
+            tasks.append(Task(key=f"seed{seed}_alpha{alpha}", func="ringtheory.sweep:sph_run",
+                              kwargs={"scene": "ring",
+                                      "params": {"n": 40, "noise": 1e-4, "seed": seed,
+                                                 "alpha": alpha},
+                                      "t_end": 1.5, "observables": obs, "snapshot": snap}))
+    tasks.insert(2, Task(key="bad", func="ringtheory.sweep:sph_run",
+                         kwargs={"scene": "ring", "params": {"n": -3}, "t_end": 1.0,
+                                 "observables": obs}))
+    return tasks
+
+
+@pytest.fixture(scope="module")
+def client():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
+            distributed.Client(cluster) as c:
+        yield c
+
+
+# --------------------------------------------------------------------------------------
+# tasks and the serial engine
+# --------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("kwargs, name", [
+    (dict(key="a/b", func="m:f"), "key"),
+    (dict(key="", func="m:f"), "key"),
+    (dict(key="a", func="m.f"), "func"),
+    (dict(key="a", func="m:f", kwargs=[1]), "kwargs"),
+    (dict(key="a", func="m:f", kwargs={"x": object()}), "kwargs"),
+])
+def test_task_rejects_bad_fields(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        Task(**kwargs)
+
+
+def test_run_sweep_rejects_repeated_keys_and_non_tasks(tmp_path):
+    t = Task(key="a", func="builtins:dict")
+    with pytest.raises(ValueError, match="distinct keys"):
+        run_sweep([t, t], progress=False)
+    with pytest.raises(ValueError, match=r"tasks\[0\]"):
+        run_sweep(["a"], progress=False)
+    (tmp_path / "f").write_text("x")
+    with pytest.raises(ValueError, match="out must be a directory"):
+        run_sweep([t], out=tmp_path / "f", progress=False)
+
+
+def test_serial_sweep_order_failure_checkpoint_and_resume(tmp_path):
+    tasks = small_ring_tasks(tmp_path)
+    res = run_sweep(tasks, out=tmp_path / "ck", progress=False)
+    assert [r.key for r in res] == [t.key for t in tasks]
+    bad = res[2]
+    assert not bad.ok and "ValueError" in bad.error and "Traceback" in bad.traceback
+    assert all(r.ok for i, r in enumerate(res) if i != 2)
+    # seeds are parameters: the two seeds give different noise, the same seed the same numbers
+    w = {r.key: r.value["observables"]["ring_width"] for r in res if r.ok}
+    assert w["seed1_alpha0.05"] != w["seed2_alpha0.05"]
+    # big arrays stay on disk: the value is the observables and the snapshot's path
+    assert pathlib.Path(res[0].value["snapshot"]).is_file()
+    assert len(json.dumps(res[0].value)) < 1000
+    saved = sorted(p.name for p in (tmp_path / "ck").glob("*.json"))
+    assert saved == sorted(f"{t.key}.json" for t in tasks)
+    # resume: the four good tasks come from their checkpoints, the failed one is retried
+    again = run_sweep(tasks, out=tmp_path / "ck", progress=False)
+    assert [r.resumed for r in again] == [True, True, False, True, True]
+    assert [r.value for r in again if r.ok] == [r.value for r in res if r.ok]
+    # a checkpoint of other parameters under the same key is not reused
+    changed = Task(key=tasks[0].key, func=tasks[0].func,
+                   kwargs={**tasks[0].kwargs, "t_end": 1.0})
+    assert not run_sweep([changed], out=tmp_path / "ck", progress=False)[0].resumed
+
+
+def test_sweep_on_local_cluster_equals_serial(client, tmp_path):
+    serial = run_sweep(small_ring_tasks(), progress=False)
+    dist = run_sweep(small_ring_tasks(), client=client, out=tmp_path, progress=False)
+    assert [r.key for r in dist] == [r.key for r in serial]
+    assert [r.ok for r in dist] == [r.ok for r in serial] == [True, True, False, True, True]
+    # bit for bit: the same code on the same numbers in another process
+    assert [r.value for r in dist] == [r.value for r in serial]
+    assert dist[2].error == serial[2].error and "Traceback" in dist[2].traceback
+    workers = {r.worker for r in dist}
+    assert all(w.startswith("tcp://") for w in workers)
+
+
+def test_ledger_on_local_cluster_equals_serial(client, tmp_path):
+    from ringtheory import paper
+
+    ids = ["period_5.4", "fig1"]  # fig1 (tiny) runs two SPH annulus runs as cluster tasks
+    serial = paper.run_ledger(LedgerConfig(out=tmp_path / "s", progress=False, tiny=True), ids)
+    config = LedgerConfig(out=tmp_path / "d", progress=False, tiny=True)
+    dist = paper.run_ledger(config, ids, client=client, engine="dask test cluster")
+    assert masked([c.ledger_entry() for c in dist]) == masked([c.ledger_entry() for c in serial])
+    saved = json.loads((tmp_path / "d" / "results" / "fig1.json").read_text())
+    assert saved["engine"] == "dask test cluster"
+    assert (tmp_path / "d" / "fig1_annulus.png").is_file()  # figures written by the workers
+
+
+@pytest.mark.slow
+def test_claims_sharing_runs_compute_each_run_once(client, tmp_path):
+    """fig1 and nu read the same annulus runs: on the cluster each run is one task."""
+    from distributed import get_task_stream
+
+    from ringtheory import paper
+
+    ids = ["fig1", "nu_alpha_h_c_over_8"]
+    serial = paper.run_ledger(LedgerConfig(out=tmp_path / "s", progress=False, tiny=True), ids)
+    with get_task_stream(client) as ts:
+        dist = paper.run_ledger(LedgerConfig(out=tmp_path / "d", progress=False, tiny=True),
+                                ids, client=client)
+    runs = [d["key"] for d in ts.data if str(d["key"]).startswith("ringtheory-run-")]
+    n_runs = len(list((tmp_path / "d" / "runs").iterdir()))
+    assert n_runs == 2 and len(runs) == len(set(runs)) == n_runs
+    assert masked([c.ledger_entry() for c in dist]) == masked([c.ledger_entry() for c in serial])
+
+
+# --------------------------------------------------------------------------------------
+# a scheduler and a worker started as processes, as on a cluster
+# --------------------------------------------------------------------------------------
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _stop(proc):
+    if proc.poll() is None:
+        proc.terminate()
+        try:
+            proc.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait(timeout=10)
+
+
+@pytest.fixture
+def scheduler_address(tmp_path):
+    pytest.importorskip("distributed")
+    bindir = pathlib.Path(sys.executable).parent
+    dask_cli = [str(bindir / "dask")] if (bindir / "dask").exists() else [
+        sys.executable, "-m", "distributed.cli.dask_scheduler"]
+    port = _free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = []
+    try:
+        log = open(tmp_path / "scheduler.log", "w")
+        procs.append(subprocess.Popen(dask_cli + ["scheduler", "--host", "127.0.0.1", "--port",
+                                                  str(port), "--no-dashboard"],
+                                      env=ENV, stdout=log, stderr=subprocess.STDOUT))
+        wlog = open(tmp_path / "worker.log", "w")
+        procs.append(subprocess.Popen(dask_cli + ["worker", address, "--nthreads", "1",
+                                                  "--nworkers", "1", "--no-dashboard",
+                                                  "--local-directory", str(tmp_path / "w")],
+                                      env=ENV, stdout=wlog, stderr=subprocess.STDOUT))
+        from distributed import Client
+
+        deadline = time.time() + 90
+        while True:  # wait until the worker has joined
+            try:
+                with Client(address, timeout="5s") as c:
+                    if c.scheduler_info()["workers"]:
+                        break
+            except OSError:
+                pass
+            if time.time() > deadline or any(p.poll() is not None for p in procs):
+                raise RuntimeError("dask scheduler/worker did not start:\n"
+                                   + (tmp_path / "scheduler.log").read_text()
+                                   + (tmp_path / "worker.log").read_text())
+            time.sleep(0.5)
+        yield address
+    finally:  # stop both, also when the test fails
+        for p in reversed(procs):
+            _stop(p)
+
+
+def _paper(args, tmp_path):
+    return subprocess.run([sys.executable, "-m", "ringtheory", "paper", *args],
+                          capture_output=True, text=True, env=ENV, timeout=300, cwd=tmp_path)
+
+
+def test_paper_on_a_scheduler_equals_serial(scheduler_address, tmp_path):
+    # fig1 (framework-test size) runs its SPH runs as tasks from inside the worker
+    args = ["--tiny", "--only", "period_5.4", "--only", "fig1"]
+    serial = _paper(args + ["--out", str(tmp_path / "s")], tmp_path)
+    assert serial.returncode == 0, serial.stderr
+    dist = _paper(args + ["--out", str(tmp_path / "d"), "--scheduler", scheduler_address],
+                  tmp_path)
+    assert dist.returncode == 0, dist.stderr
+    ledger = [json.loads((tmp_path / d / "ledger.json").read_text()) for d in ("s", "d")]
+    assert masked(ledger[0]) == masked(ledger[1]) and len(ledger[0]) == 2
+    assert f"engine: dask scheduler {scheduler_address}" in dist.stdout
+    assert f"Engine: dask scheduler {scheduler_address}" in (tmp_path / "d" / "ledger.md").read_text()
+    assert "Engine: serial" in (tmp_path / "s" / "ledger.md").read_text()
+
+
+def test_unreachable_scheduler_is_one_line(tmp_path):
+    pytest.importorskip("distributed")
+    proc = _paper(["--only", "period_5.4", "--out", str(tmp_path / "o"), "--scheduler",
+                   f"tcp://127.0.0.1:{_free_port()}"], tmp_path)
+    assert proc.returncode != 0 and "Traceback" not in proc.stderr
+    assert "cannot reach the dask scheduler" in proc.stderr
+
+
+# --------------------------------------------------------------------------------------
+# the extra missing, the sweep command, resume after a kill
+# --------------------------------------------------------------------------------------
+
+def test_without_the_extra_the_flags_say_so_and_serial_works(tmp_path):
+    site = tmp_path / "site"
+    site.mkdir()
+    # simulate an install without dask: importing distributed (or dask) fails
+    (site / "sitecustomize.py").write_text(
+        "import sys\nsys.modules['distributed'] = None\nsys.modules['dask'] = None\n")
+    env = dict(ENV, PYTHONPATH=str(site) + os.pathsep + ENV["PYTHONPATH"])
+    spec = tmp_path / "spec.json"
+    spec.write_text(json.dumps({"scene": "ring", "fixed": {"n": 20}, "t_end": 0.1,
+                                "observables": ["ring_width"]}))
+    for cmd in (["paper", "--only", "period_5.4", "--out", str(tmp_path / "p"), "--workers", "2"],
+                ["paper", "--only", "period_5.4", "--out", str(tmp_path / "p"),
+                 "--scheduler", "tcp://127.0.0.1:1"],
+                ["sweep", str(spec), "--out", str(tmp_path / "s"), "--workers", "2"]):
+        proc = subprocess.run([sys.executable, "-m", "ringtheory", *cmd], capture_output=True,
+                              text=True, env=env, timeout=120)
+        assert proc.returncode != 0, cmd
+        lines = proc.stderr.strip().splitlines()
+        assert len(lines) == 1 and 'pip install "ringtheory[distributed]"' in lines[0], proc.stderr
+    proc = subprocess.run([sys.executable, "-m", "ringtheory", "paper", "--only", "period_5.4",
+                           "--out", str(tmp_path / "p"), "--quiet"],
+                          capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == 0 and "engine: serial" in proc.stdout, proc.stderr
+
+
+def _sweep(args, **kw):
+    return subprocess.run([sys.executable, "-m", "ringtheory", "sweep", *args],
+                          capture_output=True, text=True, env=ENV, timeout=300, **kw)
+
+
+def _spec(path, **over):
+    spec = {"scene": "ring", "fixed": {"n": 40, "noise": 1e-4},
+            "axes": {"seed": [1, 2, 3], "alpha": [0.05, 0.1]}, "t_end": 2.0,
+            "observables": ["ring_width", {"name": "fourier_amplitude", "k": 4},
+                            "energy_drift"]}
+    spec.update(over)
+    path.write_text(json.dumps(spec))
+    return path
+
+
+def _account(stderr):
+    m = re.search(r"(\d+) runs: (\d+) computed, (\d+) resumed", stderr)
+    assert m, stderr
+    return tuple(int(x) for x in m.groups())
+
+
+def test_sweep_command_writes_table_and_charts(tmp_path):
+    spec = _spec(tmp_path / "grid.json")
+    proc = _sweep([str(spec), "--out", str(tmp_path / "o")])
+    assert proc.returncode == 0, proc.stderr
+    rows = json.loads((tmp_path / "o" / "table.json").read_text())
+    assert len(rows) == 6 and {(r["seed"], r["alpha"]) for r in rows} == {
+        (s, a) for s in (1, 2, 3) for a in (0.05, 0.1)}
+    assert all(r["ok"] and r["ring_width"] > 0 and r["fourier_amplitude_k4"] > 0 for r in rows)
+    csv_lines = (tmp_path / "o" / "table.csv").read_text().splitlines()
+    assert len(csv_lines) == 7 and csv_lines[0].startswith("key,seed,alpha,ring_width")
+    for col in ("ring_width", "fourier_amplitude_k4", "energy_drift"):
+        assert (tmp_path / "o" / f"{col}.png").stat().st_size > 1000
+    assert _account(proc.stderr) == (6, 6, 0)
+
+
+@pytest.mark.skipif(sys.version_info < (3, 11), reason="TOML specs need tomllib")
+def test_sweep_reads_toml(tmp_path):
+    spec = tmp_path / "grid.toml"
+    spec.write_text('scene = "double_ring"\nt_end = 0.5\nobservables = ["eccentricity_rms"]\n'
+                    "[fixed]\nn = 30\n[axes]\nseparation = [1.0, 3.0]\n")
+    proc = _sweep([str(spec), "--out", str(tmp_path / "o")])
+    assert proc.returncode == 0, proc.stderr
+    rows = json.loads((tmp_path / "o" / "table.json").read_text())
+    assert [r["separation"] for r in rows] == [1.0, 3.0]
+
+
+@pytest.mark.parametrize("change, field", [
+    ({"scene": "rings"}, "'scene'"),
+    ({"fixed": {"nn": 3}}, "'fixed.nn'"),
+    ({"axes": {"seed": []}}, "'axes.seed'"),
+    ({"axes": {"n": [20]}, "fixed": {"n": 20}}, "'fixed' and 'axes'"),
+    ({"t_end": -1}, "'t_end'"),
+    ({"t_end": "long"}, "'t_end'"),
+    ({"observables": ["width"]}, r"'observables\[0\]'"),
+    ({"observables": [{"name": "fourier_amplitude"}]}, r"'observables\[0\].k'"),
+    ({"observables": [{"name": "ring_width", "k": 2}]}, r"'observables\[0\].k'"),
+    ({"runs": 3}, "unknown spec field"),
+])
+def test_spec_errors_name_the_field(tmp_path, change, field):
+    spec = _spec(tmp_path / "bad.json", **change)
+    with pytest.raises(sweep.SpecError, match=field):
+        sweep.load_spec(spec)
+
+
+def test_sweep_command_bad_input_is_one_line(tmp_path):
+    (tmp_path / "bad.json").write_text("{not json")
+    (tmp_path / "file").write_text("x")
+    spec = _spec(tmp_path / "ok.json")
+    for args in ([str(tmp_path / "bad.json"), "--out", str(tmp_path / "o")],
+                 [str(tmp_path / "missing.json"), "--out", str(tmp_path / "o")],
+                 [str(spec), "--out", str(tmp_path / "file")]):
+        proc = _sweep(args)
+        assert proc.returncode != 0 and "Traceback" not in proc.stderr
+        assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+
+
+def test_killed_sweep_resumes_and_computes_only_the_rest(tmp_path):
+    spec = _spec(tmp_path / "grid.json", t_end=6.0)
+    out = tmp_path / "o"
+    proc = subprocess.Popen([sys.executable, "-m", "ringtheory", "sweep", str(spec), "--out",
+                             str(out), "--quiet"], env=ENV, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.time() + 240
+        while len(list((out / "tasks").glob("run*.json"))) < 2:
+            assert proc.poll() is None, "the sweep ended before it could be killed"
+            assert time.time() < deadline
+            time.sleep(0.05)
+        proc.kill()
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    done = len(list((out / "tasks").glob("run*.json")))
+    assert 2 <= done < 6, "kill the sweep before it finished"
+    before = {p.name: p.read_text() for p in (out / "tasks").glob("run*.json")}
+    again = _sweep([str(spec), "--out", str(out)])
+    assert again.returncode == 0, again.stderr
+    assert _account(again.stderr) == (6, 6 - done, done)
+    # the checkpoints of the first session were read, not rewritten
+    assert all((out / "tasks" / k).read_text() == v for k, v in before.items())
+    assert len(json.loads((out / "table.json").read_text())) == 6
