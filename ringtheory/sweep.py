@@ -375,7 +375,7 @@ def engine(workers=None, scheduler=None):
     if not isinstance(scheduler, str) or "://" not in scheduler:
         raise ValueError(f"scheduler must be an address like tcp://HOST:PORT, got {scheduler!r}")
     try:
-        client = distributed.Client(scheduler, timeout="20s")
+        client = distributed.Client(scheduler, timeout="10s")
     except (OSError, TimeoutError) as exc:
         raise EngineUnavailable(f"cannot reach the dask scheduler at {scheduler} ({exc})") from None
     try:

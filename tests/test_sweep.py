@@ -121,17 +121,22 @@ def test_sweep_on_local_cluster_equals_serial(client, tmp_path):
     assert all(w.startswith("tcp://") for w in workers)
 
 
-def test_ledger_on_local_cluster_equals_serial(client, tmp_path):
+@pytest.mark.parametrize("ids", [
+    ["period_5.4"],
+    # fig1 (framework-test size) runs two SPH annulus runs as cluster tasks
+    pytest.param(["period_5.4", "fig1"], marks=pytest.mark.slow),
+])
+def test_ledger_on_local_cluster_equals_serial(client, tmp_path, ids):
     from ringtheory import paper
 
-    ids = ["period_5.4", "fig1"]  # fig1 (tiny) runs two SPH annulus runs as cluster tasks
     serial = paper.run_ledger(LedgerConfig(out=tmp_path / "s", progress=False, tiny=True), ids)
     config = LedgerConfig(out=tmp_path / "d", progress=False, tiny=True)
     dist = paper.run_ledger(config, ids, client=client, engine="dask test cluster")
     assert masked([c.ledger_entry() for c in dist]) == masked([c.ledger_entry() for c in serial])
-    saved = json.loads((tmp_path / "d" / "results" / "fig1.json").read_text())
+    saved = json.loads((tmp_path / "d" / "results" / f"{ids[-1]}.json").read_text())
     assert saved["engine"] == "dask test cluster"
-    assert (tmp_path / "d" / "fig1_annulus.png").is_file()  # figures written by the workers
+    if "fig1" in ids:
+        assert (tmp_path / "d" / "fig1_annulus.png").is_file()  # written by a worker
 
 
 @pytest.mark.slow
@@ -217,16 +222,19 @@ def _paper(args, tmp_path):
                           capture_output=True, text=True, env=ENV, timeout=300, cwd=tmp_path)
 
 
-def test_paper_on_a_scheduler_equals_serial(scheduler_address, tmp_path):
-    # fig1 (framework-test size) runs its SPH runs as tasks from inside the worker
-    args = ["--tiny", "--only", "period_5.4", "--only", "fig1"]
+@pytest.mark.parametrize("args", [
+    ["--only", "period_5.4"],
+    # fig1 (framework-test size) submits its SPH runs as tasks from inside the worker
+    pytest.param(["--tiny", "--only", "period_5.4", "--only", "fig1"], marks=pytest.mark.slow),
+])
+def test_paper_on_a_scheduler_equals_serial(scheduler_address, tmp_path, args):
     serial = _paper(args + ["--out", str(tmp_path / "s")], tmp_path)
     assert serial.returncode == 0, serial.stderr
     dist = _paper(args + ["--out", str(tmp_path / "d"), "--scheduler", scheduler_address],
                   tmp_path)
     assert dist.returncode == 0, dist.stderr
     ledger = [json.loads((tmp_path / d / "ledger.json").read_text()) for d in ("s", "d")]
-    assert masked(ledger[0]) == masked(ledger[1]) and len(ledger[0]) == 2
+    assert masked(ledger[0]) == masked(ledger[1]) and len(ledger[0]) == args.count("--only")
     assert f"engine: dask scheduler {scheduler_address}" in dist.stdout
     assert f"Engine: dask scheduler {scheduler_address}" in (tmp_path / "d" / "ledger.md").read_text()
     assert "Engine: serial" in (tmp_path / "s" / "ledger.md").read_text()
@@ -306,14 +314,24 @@ def test_sweep_command_writes_table_and_charts(tmp_path):
 
 
 @pytest.mark.skipif(sys.version_info < (3, 11), reason="TOML specs need tomllib")
-def test_sweep_reads_toml(tmp_path):
-    spec = tmp_path / "grid.toml"
-    spec.write_text('scene = "double_ring"\nt_end = 0.5\nobservables = ["eccentricity_rms"]\n'
-                    "[fixed]\nn = 30\n[axes]\nseparation = [1.0, 3.0]\n")
-    proc = _sweep([str(spec), "--out", str(tmp_path / "o")])
-    assert proc.returncode == 0, proc.stderr
-    rows = json.loads((tmp_path / "o" / "table.json").read_text())
-    assert [r["separation"] for r in rows] == [1.0, 3.0]
+def test_toml_spec_reads_as_its_json_twin(tmp_path):
+    toml = tmp_path / "grid.toml"
+    toml.write_text('scene = "double_ring"\nt_end = 0.5\nobservables = ["eccentricity_rms", '
+                    '{name = "ring_width", ring = 1}]\n[fixed]\nn = 30\n[axes]\n'
+                    "separation = [1.0, 3.0]\n")
+    twin = tmp_path / "grid.json"
+    twin.write_text(json.dumps({"scene": "double_ring", "t_end": 0.5, "fixed": {"n": 30},
+                                "axes": {"separation": [1.0, 3.0]},
+                                "observables": ["eccentricity_rms",
+                                                {"name": "ring_width", "ring": 1}]}))
+    spec = sweep.load_spec(toml)
+    assert spec == sweep.load_spec(twin)
+    tasks, points = sweep.sweep_tasks(spec, tmp_path / "o")
+    assert points == [{"separation": 1.0}, {"separation": 3.0}]
+    assert tasks[1].kwargs["params"] == {"n": 30, "separation": 3.0}
+    (tmp_path / "bad.toml").write_text("scene = ")
+    with pytest.raises(sweep.SpecError, match="not valid TOML"):
+        sweep.load_spec(tmp_path / "bad.toml")
 
 
 @pytest.mark.parametrize("change, field", [
@@ -347,7 +365,7 @@ def test_sweep_command_bad_input_is_one_line(tmp_path):
 
 
 def test_killed_sweep_resumes_and_computes_only_the_rest(tmp_path):
-    spec = _spec(tmp_path / "grid.json", t_end=6.0)
+    spec = _spec(tmp_path / "grid.json", t_end=4.0, observables=["ring_width"])
     out = tmp_path / "o"
     proc = subprocess.Popen([sys.executable, "-m", "ringtheory", "sweep", str(spec), "--out",
                              str(out), "--quiet"], env=ENV, stdout=subprocess.DEVNULL,
