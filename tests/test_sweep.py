@@ -185,13 +185,13 @@ def scheduler_address(tmp_path):
         sys.executable, "-m", "distributed.cli.dask_scheduler"]
     port = _free_port()
     address = f"tcp://127.0.0.1:{port}"
-    procs = []
+    procs, logs = [], []
     try:
-        log = open(tmp_path / "scheduler.log", "w")
+        logs.append(log := open(tmp_path / "scheduler.log", "w"))  # noqa: SIM115 (closed below)
         procs.append(subprocess.Popen(dask_cli + ["scheduler", "--host", "127.0.0.1", "--port",
                                                   str(port), "--no-dashboard"],
                                       env=ENV, stdout=log, stderr=subprocess.STDOUT))
-        wlog = open(tmp_path / "worker.log", "w")
+        logs.append(wlog := open(tmp_path / "worker.log", "w"))  # noqa: SIM115
         procs.append(subprocess.Popen(dask_cli + ["worker", address, "--nthreads", "1",
                                                   "--nworkers", "1", "--no-dashboard",
                                                   "--local-directory", str(tmp_path / "w")],
@@ -215,6 +215,8 @@ def scheduler_address(tmp_path):
     finally:  # stop both, also when the test fails
         for p in reversed(procs):
             _stop(p)
+        for f in logs:
+            f.close()
 
 
 def _paper(args, tmp_path):
