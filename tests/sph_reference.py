@@ -72,3 +72,68 @@ def brute_force_pairs(positions, cutoff):
             if d @ d < cutoff * cutoff:
                 out.append((a, b))
     return np.array(out, dtype=np.int64).reshape(-1, 2)
+
+
+def brute_force_number_density(positions, smoothing_lengths, support=KERNEL_SUPPORT):
+    """``n_a = sum_b exp(-r_ab^2/h_a^2)/(pi h_a^2)`` over ``r_ab < support h_a``, self included."""
+    x = np.asarray(positions, float)
+    hs = np.asarray(smoothing_lengths, float)
+    n = len(x)
+    out = np.zeros(n)
+    for a in range(n):
+        for b in range(n):
+            d = x[a] - x[b]
+            d2 = float(d @ d)
+            if d2 < (support * hs[a]) ** 2:
+                out[a] += math.exp(-d2 / hs[a] ** 2) / (math.pi * hs[a] ** 2)
+    return out
+
+
+def brute_force_adaptive_accelerations(positions, velocities, masses, smoothing_lengths, *, h,
+                                       alpha, c, eta2, beta=0.0, switch=False, pressure=False,
+                                       softening=0.0, support=KERNEL_SUPPORT, gravity=True):
+    """The adaptive-h accelerations by a double loop, in per-particle form.
+
+    From the formulas of ``ringtheory.sph.smoothing``: ``rho_a = sum_b m_b W(r_ab, h_a)``;
+    ``a_a = sum_b m_b Pi_ab (grad_a W(r_ab, h_a) + grad_a W(r_ab, h_b)) / 2`` with
+    ``Pi_ab = (alpha c_ab + beta |mu_ab|) mu_ab / rho_bar_ab``,
+    ``mu_ab = h_ab v_ab . r_ab / (r_ab^2 + eta^2)``, ``h_ab = (h_a + h_b)/2``
+    and the sound speed rescaled so that ``c_ab h_ab = c h``.
+    """
+    x = np.asarray(positions, float)
+    v = np.asarray(velocities, float)
+    m = np.asarray(masses, float)
+    hs = np.asarray(smoothing_lengths, float)
+    n = len(m)
+
+    def W(d2, hh):
+        if d2 >= (support * hh) ** 2:
+            return 0.0
+        return math.exp(-d2 / hh ** 2) / (math.pi * hh ** 2)
+
+    rho = np.zeros(n)
+    for a in range(n):
+        for b in range(n):
+            d = x[a] - x[b]
+            rho[a] += m[b] * W(float(d @ d), hs[a])
+    acc = np.zeros((n, 2))
+    for a in range(n):
+        for b in range(n):
+            if a == b:
+                continue
+            d = x[a] - x[b]
+            d2 = float(d @ d)
+            grad = 0.5 * (-2.0 * d / hs[a] ** 2 * W(d2, hs[a]) - 2.0 * d / hs[b] ** 2 * W(d2, hs[b]))
+            hab = 0.5 * (hs[a] + hs[b])
+            cab = c * h / hab
+            mu = hab * float((v[a] - v[b]) @ d) / (d2 + eta2)
+            if switch and mu > 0:
+                mu = 0.0
+            visc = (alpha * cab + beta * abs(mu)) * mu / (0.5 * (rho[a] + rho[b]))
+            acc[a] += m[b] * visc * grad
+            if pressure:
+                acc[a] -= m[b] * (c ** 2 / rho[a] + c ** 2 / rho[b]) * grad
+        if gravity:
+            r2 = float(x[a] @ x[a]) + softening ** 2
+            acc[a] -= x[a] / r2 ** 1.5
+    return acc, rho

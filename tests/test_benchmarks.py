@@ -27,3 +27,12 @@ def test_bench_spreading_runs(tmp_path):
                  "--out", str(tmp_path / "bench")], tmp_path)
     assert "faster per point" in text
     assert any(p.suffix == ".png" for p in (tmp_path / "bench").iterdir())
+
+
+def test_bench_adaptive_runs(tmp_path):
+    text = _run([str(ROOT / "benchmarks" / "bench_adaptive.py"), "--n-rings", "3",
+                 "--n-particles", "300", "--steps", "2", "--rounds", "1", "--cost",
+                 "--chart", str(tmp_path / "h.png"), "--times", "0", "0.1",
+                 "--out", str(tmp_path / "runs"), "--no-progress"], tmp_path)
+    assert "adaptive / fixed cost per step" in text and "evaluations of n_i per step" in text
+    assert "max gap" in text and (tmp_path / "h.png").exists()

@@ -40,3 +40,22 @@ def test_simulate_reports_bad_input(tmp_path, capsys):
     assert main(["ring", "--n", "50", "--alpha", "5", "--c", "1", "--dt", "0.5",
                  "--out", str(tmp_path), "--no-progress"]) == 2
     assert "unstable" in capsys.readouterr().err
+
+
+def test_simulate_annulus_adaptive_snapshots_and_resume(tmp_path, capsys):
+    from ringtheory.sph import load_snapshot
+
+    out = tmp_path / "ad"
+    args = ["annulus", "--n-rings", "3", "--n-particles", "300", "--smoothing", "adaptive",
+            "--orbits", "0.05", "--snapshot-every", "4", "--out", str(out), "--no-progress"]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "adaptive smoothing" in text and "h_i / h in" in text
+    snap = load_snapshot(out / "snapshots" / "snapshot_00000004.npz")
+    assert snap.scene.smoothing == "adaptive"
+    final = load_snapshot(max((out / "snapshots").glob("snapshot_*.npz")))
+    assert main(["annulus", "--resume", str(out / "snapshots" / "snapshot_00000004.npz"),
+                 "--orbits", "0.05", "--out", str(tmp_path / "re"), "--no-progress"]) == 0
+    again = load_snapshot(max((tmp_path / "re" / "snapshots").glob("snapshot_*.npz")))
+    assert np.array_equal(again.positions, final.positions)
+    assert np.array_equal(again.smoothing_lengths, final.smoothing_lengths)

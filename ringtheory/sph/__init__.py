@@ -8,7 +8,9 @@ predictor, cKDTree pair lists with a skin.
 
 One job per module: :mod:`.kernel` (the kernel and its cut), :mod:`.scenes`
 (initial conditions), :mod:`.neighbours` (pair lists), :mod:`.forces`
-(gravity, density, the viscous pair coefficient), :mod:`.state` (the state of
+(gravity, density, the viscous pair coefficient), :mod:`.smoothing`
+(adaptive h_i from the number density, ``smoothing="adaptive"``, and its
+per-particle-h force), :mod:`.state` (the state of
 a run), :mod:`.integrator` (stepping and ``run``), :mod:`.stability` (the step
 limits), :mod:`.snapshots` (save and resume), :mod:`.diagnostics`.
 
@@ -34,6 +36,12 @@ from .integrator import NonFiniteStateError, run
 from .kernel import KERNEL_SUPPORT, kernel, truncation_cost
 from .neighbours import PairList, build_pairs
 from .scenes import Scene, annulus, double_ring, ring
+from .smoothing import (
+    SMOOTHING_MODES,
+    adaptive_accelerations,
+    number_density,
+    solve_smoothing_lengths,
+)
 from .snapshots import load_snapshot, save_snapshot
 from .stability import stability_limits
 from .state import State, initial_state
@@ -46,6 +54,10 @@ __all__ = [
     "ring",
     "double_ring",
     "annulus",
+    "SMOOTHING_MODES",
+    "number_density",
+    "solve_smoothing_lengths",
+    "adaptive_accelerations",
     "State",
     "NonFiniteStateError",
     "initial_state",

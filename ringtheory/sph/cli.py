@@ -7,6 +7,7 @@ Examples::
     ringtheory simulate ring --mode 50 --amplitude 1e-7 --orbits 1
     ringtheory simulate double-ring --separation 3 --orbits 8
     ringtheory simulate annulus --n-rings 7 --n-particles 2500 --orbits 1
+    ringtheory simulate annulus --n-rings 7 --n-particles 2491 --smoothing adaptive --orbits 1
     ringtheory simulate ring --resume sph_ring/snapshots/snapshot_00000400.npz --orbits 8
 """
 from __future__ import annotations
@@ -36,6 +37,8 @@ def build_parser():
     p.add_argument("--beta", type=float, default=0.0)
     p.add_argument("--switch", action="store_true", help="Monaghan's approaching-pairs switch")
     p.add_argument("--pressure", action="store_true", help="isothermal pressure P = c^2 rho")
+    p.add_argument("--smoothing", choices=["fixed", "adaptive"], default="fixed",
+                   help="fixed h, or h_i from the number density (section 4's remedy)")
     p.add_argument("--noise", type=float, default=0.0, help="relative random displacement")
     p.add_argument("--seed", type=int, default=None)
     p.add_argument("--mode", type=int, default=None, help="seed linear eigenmode k (ring)")
@@ -58,7 +61,7 @@ def _scene(args):
     from ringtheory import sph
 
     common = dict(h=args.h, eta2=args.eta2, beta=args.beta, switch=args.switch,
-                  pressure=args.pressure)
+                  pressure=args.pressure, smoothing=args.smoothing)
     if args.scene == "ring":
         alpha = 0.07 if args.alpha is None else args.alpha
         return sph.ring(args.n, args.radius, alpha=alpha, c=args.c, noise=args.noise,
@@ -157,6 +160,11 @@ def main(argv=None):
           f"r = {a:.3g}) in {state.step} steps of dt = {state.dt:.4g}; wall {wall:.1f} s; "
           f"pair lists built {state.pairs.builds} times")
     print(f"L_z relative change {L1 / L0 - 1:.2e}; ring widths {sph.ring_width(state)}")
+    if scene.smoothing == "adaptive":
+        hs = state.smoothing_lengths
+        print(f"adaptive smoothing (eta_h = {scene.eta_h:.5g}): h_i / h in "
+              f"[{hs.min() / scene.h:.3f}, {hs.max() / scene.h:.3f}]; last h solve "
+              f"{state.h_iterations} evaluations of n_i")
     print(f"snapshots in {out / 'snapshots'}; picture {png}")
     return 0
 

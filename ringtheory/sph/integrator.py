@@ -26,6 +26,12 @@ accuracy: at ``Omega dt = 1`` the radius wanders by 40 %).  The default dt
 (``dt=None``) is fixed for the run:
 ``dt = min(2 pi r_min^{3/2} / 200, 0.5 / lambda_max)``.
 
+With adaptive smoothing (:mod:`.smoothing`) the limits are measured with the
+h_i of the start, and measured again during the run whenever the smallest h_i
+has fallen below ``RECHECK_FRACTION`` of its value at the last check; a dt
+that has become unstable stops the run with a snapshot.  (On the spreading
+annulus h_i only grows, so this does not happen there.)
+
 Resume.  A :class:`~.state.State` carries everything the next step needs and
 snapshots (:mod:`.snapshots`) store all of it, so a resumed run repeats the
 uninterrupted one bit for bit.
@@ -40,6 +46,7 @@ from .. import _validation as V
 from .._progress import Progress
 from .forces import sph_accelerations
 from .neighbours import build_pairs
+from .smoothing import adaptive_step_forces
 from .snapshots import _as_state, load_snapshot, save_snapshot
 from .stability import STEPS_PER_ORBIT, stability_limits
 from .state import DEFAULT_SKIN, State, _ensure_forces, initial_state
@@ -83,15 +90,41 @@ def step(state, dt, skin=DEFAULT_SKIN):
     v_pred = v_half + half * a
     pl = state.pairs
     t_new = state.time + dt
-    if not pl.valid_for(x, t_new):
-        pl = build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1)
-    a_new, rho = sph_accelerations(x, v_pred, state.masses, pl, **sc.physics())
+    if sc.smoothing == "adaptive":
+        pl, a_new, rho = adaptive_step_forces(state, x, v_pred, t_new, dt)
+    else:
+        if not pl.valid_for(x, t_new):
+            pl = build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1)
+        a_new, rho = sph_accelerations(x, v_pred, state.masses, pl, **sc.physics())
     state.positions = x
     state.velocities = v_half + half * a_new
     state.acceleration = a_new
     state.density = rho
     state.pairs = pl
     state.step += 1
+
+
+#: Adaptive smoothing: the viscous limit is measured again when the smallest
+#: h_i falls below this fraction of its value at the last check (the viscous
+#: rate grows as 1/h^2; the default dt is half the limit, so h_min can fall
+#: to ~0.7 of its checked value before the step is unstable).
+RECHECK_FRACTION = 0.85
+
+
+def _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path):
+    """Adaptive h has shrunk: measure the viscous limit again; stop (keeping a
+    snapshot) if dt now exceeds it.  Returns the h_min now checked."""
+    lim = stability_limits(state)
+    if dt > lim["dt_viscous"] and not allow_unstable:
+        path = None
+        if snapshot_path is not None:
+            path = save_snapshot(state, snapshot_path / f"snapshot_{state.step:08d}.npz")
+        raise ValueError(
+            f"dt={dt:.4g} became unstable at t = {state.time:.6g}: the smallest adaptive h_i fell "
+            f"to {float(np.min(state.h_values)):.4g} and lambda_max dt = "
+            f"{dt * lim['viscous_rate']:.3g} > 1 (dt must be <= {lim['dt_viscous']:.4g})"
+            + (f"; state saved to {path}, resume it with a smaller dt" if path else ""))
+    return float(np.min(state.h_values))
 
 
 def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
@@ -175,6 +208,8 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
                     f"the KDK-predictor limit for the viscous damping rate lambda_max = "
                     f"{lim['viscous_rate']:.4g} (dt must be <= {lim['dt_viscous']:.4g})")
     state.dt = dt
+    adaptive = state.scene.smoothing == "adaptive"
+    h_checked = float(np.min(state.h_values)) if adaptive else None
     bar = Progress(state.time, t_end, progress)
     last_path = None
     try:
@@ -198,6 +233,8 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
                     + (f", saved to {path}" if path else "")
                     + (f"; last periodic snapshot {last_path}" if last_path else ""),
                     state=good, path=path)
+            if adaptive and float(np.min(state.h_values)) < RECHECK_FRACTION * h_checked:
+                h_checked = _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path)
             if snapshot_every is not None and state.step % snapshot_every == 0:
                 last_path = save_snapshot(state, snapshot_path / f"snapshot_{state.step:08d}.npz")
             bar.update(state.time, state.step)

@@ -26,6 +26,7 @@ import numpy as np
 
 from .. import _validation as V
 from .kernel import KERNEL_SUPPORT
+from .smoothing import check_smoothing
 
 __all__ = ["Scene", "ring", "double_ring", "annulus"]
 
@@ -68,6 +69,15 @@ class Scene:
         Unperturbed radius of each ring.
     params : dict
         The builder's arguments (for the record and for snapshots).
+    smoothing : {"fixed", "adaptive"}
+        ``"fixed"`` (default): one h for all particles.  ``"adaptive"``: each
+        particle's h_i follows its number density, ``h_i = eta_h n_i^{-1/2}``
+        (:mod:`.smoothing`, the remedy of section 4).
+    eta_h : float or None
+        Adaptive mode: the constant of ``h_i = eta_h n_i^{-1/2}``.  Default
+        (None): calibrated at t = 0 so that the middle ring
+        (``ring_index == n_rings // 2``) gets h_i = h, i.e. ``eta_h^2`` is
+        the mean of ``n_i h^2`` over that ring.  None in fixed mode.
     """
 
     name: str
@@ -87,6 +97,8 @@ class Scene:
     theta0: np.ndarray = None
     ring_radii: np.ndarray = None
     params: dict = field(default_factory=dict)
+    smoothing: str = "fixed"
+    eta_h: float = None
 
     def __post_init__(self):
         pos = V.check_shape(V.as_finite(self.positions, "positions"), "positions", (None, 2))
@@ -121,6 +133,21 @@ class Scene:
             rr = V.as_positive(self.ring_radii, "ring_radii")
         set_(self, "ring_radii", _frozen(np.atleast_1d(rr)))
         set_(self, "params", dict(self.params))
+        from .smoothing import calibrate_eta_h
+
+        check_smoothing(self.smoothing)
+        if self.smoothing == "fixed":
+            set_(self, "eta_h", None)
+        elif self.eta_h is None:
+            mid = self.ring_index == len(self.ring_radii) // 2
+            set_(self, "eta_h", calibrate_eta_h(pos, self.h, self.support,
+                                                reference=mid if mid.any() else None))
+        else:
+            eta_h = V.positive_scalar(self.eta_h, "eta_h")
+            if not eta_h * eta_h > 1.0 / math.pi:
+                raise ValueError(f"eta_h must be > pi^(-1/2) = {math.pi ** -0.5:.6g} (n_i h_i^2 "
+                                 f">= 1/pi always), got {eta_h}")
+            set_(self, "eta_h", eta_h)
 
     @property
     def n(self):
@@ -128,7 +155,13 @@ class Scene:
         return len(self.masses)
 
     def with_(self, **changes):
-        """A copy with some fields replaced (``dataclasses.replace``)."""
+        """A copy with some fields replaced (``dataclasses.replace``).
+
+        In adaptive mode eta_h is calibrated again unless given, when the
+        positions, h, support, ring labels or the mode change."""
+        if "eta_h" not in changes and set(changes) & {"positions", "h", "support", "ring_index",
+                                                       "ring_radii", "smoothing"}:
+            changes["eta_h"] = None
         return replace(self, **changes)
 
     def physics(self):
@@ -202,7 +235,7 @@ def _common(alpha, c, beta, softening, support):
 
 def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0, seed=None,
          mode=None, amplitude=1e-6, mode_model="full", mass=None, beta=0.0, switch=False,
-         pressure=False, softening=0.0, support=KERNEL_SUPPORT):
+         pressure=False, softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed"):
     """A single ring of ``n`` equally spaced equal-mass particles (sections 2-3).
 
     Parameters
@@ -236,14 +269,16 @@ def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0,
     mass : float, optional
         Particle mass; default ``1/n`` (no self-gravity, so only the ratios
         ``m/rho`` matter).
-    beta, switch, pressure, softening, support
-        See :class:`Scene`.
+    beta, switch, pressure, softening, support, smoothing
+        See :class:`Scene` (``smoothing="adaptive"``: h_i from the number
+        density, calibrated so that this uniform ring keeps h_i = h).
 
     Returns
     -------
     Scene
         ``params`` holds radius, n, noise, seed, mode, amplitude, epsilon.
     """
+    check_smoothing(smoothing)
     n = V.integer_scalar(n, "n", minimum=2)
     radius = V.positive_scalar(radius, "radius")
     h = 2.0 * math.pi * radius / n if h is None else V.positive_scalar(h, "h")
@@ -269,13 +304,14 @@ def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0,
                   mode_model=mode_model if mode is not None else None, epsilon=float(epsilon),
                   **info)
     return Scene("ring", pos, vel, np.full(n, mass), h=h, eta2=eta2, switch=switch,
+                 smoothing=smoothing,
                  pressure=pressure, ring_index=np.zeros(n, int), theta0=theta,
                  ring_radii=[radius], params=params, **com)
 
 
 def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None,
                 noise=0.0, seed=None, beta=0.0, switch=False, pressure=False, softening=0.0,
-                support=KERNEL_SUPPORT):
+                support=KERNEL_SUPPORT, smoothing="fixed"):
     """Two concentric rings ``separation * h`` apart, centred on ``radius`` (section 3).
 
     Parameters
@@ -289,14 +325,16 @@ def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, et
         Mean radius; the rings sit at ``radius -+ separation h / 2``.
     h : float, optional
         Default the particle spacing ``2 pi radius / n``.
-    alpha, c, eta2, noise, seed, beta, switch, pressure, softening, support
-        As for :func:`ring` (noise draws independent displacements for all 2n).
+    alpha, c, eta2, noise, seed, beta, switch, pressure, softening, support, smoothing
+        As for :func:`ring` (noise draws independent displacements for all 2n;
+        adaptive eta_h is calibrated on the outer ring).
 
     Returns
     -------
     Scene
         ``ring_index`` 0 for the inner ring and 1 for the outer.
     """
+    check_smoothing(smoothing)
     separation = V.positive_scalar(separation, "separation")
     n = V.integer_scalar(n, "n", minimum=2)
     radius = V.positive_scalar(radius, "radius")
@@ -320,6 +358,7 @@ def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, et
         vel.append(v)
     params = dict(separation=separation, radius=radius, n=n, noise=noise, seed=seed)
     return Scene("double_ring", np.concatenate(pos), np.concatenate(vel), np.full(2 * n, 1.0 / n),
+                 smoothing=smoothing,
                  h=h, eta2=eta2, switch=switch, pressure=pressure,
                  ring_index=np.repeat([0, 1], n), theta0=np.tile(theta, 2), ring_radii=radii,
                  params=params, **com)
@@ -327,7 +366,8 @@ def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, et
 
 def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025, nu=2.5e-4,
             alpha=1.0, h=None, eta2=None, radial_velocity=True, stagger=True, beta=0.0,
-            switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT):
+            switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT,
+            smoothing="fixed"):
     """The spreading Gaussian annulus of section 1 (figure 1).
 
     ``n_rings`` concentric rings at the midpoints ``r_k = r1 + (k + 1/2) dr``
@@ -373,6 +413,11 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
         Rotate every other ring by half its azimuthal spacing.
     beta, switch, pressure, softening, support
         See :class:`Scene`.
+    smoothing : {"fixed", "adaptive"}
+        See :class:`Scene`.  Adaptive: eta_h is calibrated so that the middle
+        ring keeps h_i = h at t = 0 (interior rings within 0.5 % of h; the
+        edge rings get about 1.24 h at h = 1.5 dr, 1.16 h at h = dr, from
+        their missing outer neighbours).
 
     Returns
     -------
@@ -381,6 +426,7 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
     """
     from ringtheory.spreading import initial_radial_velocity, initial_surface_density
 
+    check_smoothing(smoothing)
     n_rings = V.integer_scalar(n_rings, "n_rings", minimum=1)
     n_particles = V.integer_scalar(n_particles, "n_particles", minimum=n_rings)
     r1 = V.positive_scalar(r1, "r1")
@@ -420,6 +466,7 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
                   dr=dr, n_per_ring=[int(x) for x in counts], radial_velocity=bool(radial_velocity),
                   stagger=bool(stagger))
     return Scene("annulus", np.concatenate(pos), np.concatenate(vel), np.concatenate(mass),
+                 smoothing=smoothing,
                  h=h, alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch, pressure=pressure,
                  softening=softening, support=support, ring_index=np.concatenate(index),
                  theta0=np.concatenate(theta0), ring_radii=radii, params=params)

@@ -1,7 +1,9 @@
 """Snapshots of an SPH run: write and read a :class:`~.state.State` as .npz.
 
 A snapshot stores everything the next step needs (the kept acceleration, the
-pair list with its reference positions, the step number and dt) and the
+pair list with its reference positions, the step number and dt; with adaptive
+smoothing also eta_h, the solved h_i, their rate and the list's per-particle
+cover) and the
 scene, so that a run resumed from it repeats the uninterrupted run bit for
 bit.  Writes go to a temporary file that is then renamed, so an interrupted
 write never replaces a good snapshot.
@@ -17,6 +19,7 @@ import numpy as np
 
 from .neighbours import PairList
 from .scenes import Scene
+from .smoothing import AdaptivePairList
 from .state import State, initial_state
 
 __all__ = ["save_snapshot", "load_snapshot", "SNAPSHOT_FORMAT"]
@@ -62,11 +65,21 @@ def save_snapshot(state, path):
     if state.acceleration is not None:
         data["acceleration"] = state.acceleration
         data["density"] = state.density
+    if sc.smoothing != "fixed":
+        # adaptive smoothing: eta_h, the solved h_i and their rate (which starts
+        # the next solve), and the list's per-particle cover
+        data["scene_smoothing"] = np.array(sc.smoothing)
+        data["scene_eta_h"] = np.array(sc.eta_h)
+        if state.h_values is not None:
+            data["h_values"] = state.h_values
+            data["h_rate"] = state.h_rate
     if state.pairs is not None:
         pl = state.pairs
         data.update(pairs_i=pl.i, pairs_j=pl.j, pairs_reference=pl.reference,
                     pairs_cutoff=np.array(pl.cutoff), pairs_skin=np.array(pl.skin),
                     pairs_time=np.array(pl.time), pairs_builds=np.array(pl.builds))
+        if isinstance(pl, AdaptivePairList):
+            data.update(pairs_cover=pl.cover, pairs_skin_factor=np.array(pl.skin_factor))
     tmp = path.with_name(path.name + ".tmp.npz")
     np.savez(tmp, **data)
     os.replace(tmp, path)
@@ -83,20 +96,29 @@ def load_snapshot(path):
             raise ValueError(f"path {str(path)!r} is not a ringtheory.sph snapshot")
         kw = {k: float(f["scene_" + k]) for k in _SCENE_FLOATS}
         kw.update({k: bool(f["scene_" + k]) for k in _SCENE_BOOLS})
+        if "scene_smoothing" in f:
+            kw.update(smoothing=str(f["scene_smoothing"]), eta_h=float(f["scene_eta_h"]))
         scene = Scene(str(f["scene_name"]), f["scene_positions"], f["scene_velocities"],
                       f["scene_masses"], ring_index=f["ring_index"], theta0=f["theta0"],
                       ring_radii=f["ring_radii"], params=json.loads(str(f["params_json"])), **kw)
         dt = float(f["dt"])
         pairs = None
         if "pairs_i" in f:
-            pairs = PairList(i=f["pairs_i"], j=f["pairs_j"], reference=f["pairs_reference"],
-                             cutoff=float(f["pairs_cutoff"]), skin=float(f["pairs_skin"]),
-                             time=float(f["pairs_time"]), builds=int(f["pairs_builds"]))
+            common = dict(i=f["pairs_i"], j=f["pairs_j"], reference=f["pairs_reference"],
+                          cutoff=float(f["pairs_cutoff"]), skin=float(f["pairs_skin"]),
+                          time=float(f["pairs_time"]), builds=int(f["pairs_builds"]))
+            if "pairs_cover" in f:
+                pairs = AdaptivePairList(**common, cover=f["pairs_cover"],
+                                         skin_factor=float(f["pairs_skin_factor"]))
+            else:
+                pairs = PairList(**common)
         return State(time=float(f["time"]), positions=f["positions"], velocities=f["velocities"],
                      masses=f["masses"], scene=scene, step=int(f["step"]),
                      dt=None if math.isnan(dt) else dt,
                      acceleration=f["acceleration"] if "acceleration" in f else None,
-                     density=f["density"] if "density" in f else None, pairs=pairs)
+                     density=f["density"] if "density" in f else None, pairs=pairs,
+                     h_values=f["h_values"] if "h_values" in f else None,
+                     h_rate=f["h_rate"] if "h_rate" in f else None)
 
 
 def _as_state(obj):

@@ -25,6 +25,7 @@ import numpy as np
 
 from .. import _validation as V
 from .forces import _pair_geometry, _scatter, viscous_pair_coefficient
+from .smoothing import adaptive_jacobian_pairs
 from .snapshots import _as_state
 from .state import DEFAULT_SKIN, _ensure_forces
 
@@ -45,15 +46,20 @@ def _viscous_jacobian(state):
     """
     sc = state.scene
     x, v, m, rho = state.positions, state.velocities, state.masses, state.density
-    i, j, dx, dy, r2, e = _pair_geometry(x, state.pairs, sc.support * sc.h, sc.h)
-    h = sc.h
-    vr = 0.0
-    if sc.beta:
-        vr = (v[i, 0] - v[j, 0]) * dx + (v[i, 1] - v[j, 1]) * dy
-    slope = viscous_pair_coefficient(vr, r2, rho[i], rho[j], h=h, alpha=sc.alpha, c=sc.c,
-                                     eta2=sc.eta2, beta=sc.beta, switch=sc.switch, slope=True)
-    # grad_i W_ij = (-2/h^2) W_ij r_ij, W_ij = e_ij / (pi h^2)
-    fprime = slope * e * (-2.0 / (math.pi * h ** 4))
+    if sc.smoothing == "adaptive":
+        # per-particle h: the kernel-averaged gradient (.smoothing)
+        i, j, dx, dy, fprime = adaptive_jacobian_pairs(state)
+    else:
+        i, j, dx, dy, r2, e = _pair_geometry(x, state.pairs, sc.support * sc.h, sc.h)
+        h = sc.h
+        vr = 0.0
+        if sc.beta:
+            vr = (v[i, 0] - v[j, 0]) * dx + (v[i, 1] - v[j, 1]) * dy
+        slope = viscous_pair_coefficient(vr, r2, rho[i], rho[j], h=h, alpha=sc.alpha, c=sc.c,
+                                         eta2=sc.eta2, beta=sc.beta, switch=sc.switch,
+                                         slope=True)
+        # grad_i W_ij = (-2/h^2) W_ij r_ij, W_ij = e_ij / (pi h^2)
+        fprime = slope * e * (-2.0 / (math.pi * h ** 4))
     n = len(m)
     fx_i, fy_i = m[j] * fprime * dx, m[j] * fprime * dy
     fx_j, fy_j = m[i] * fprime * dx, m[i] * fprime * dy

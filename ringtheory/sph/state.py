@@ -43,6 +43,14 @@ class State:
     density : (n,) array or None
         Summation density at this time.
     pairs : PairList or None
+    h_values : (n,) array or None
+        Adaptive smoothing only: the solved h_i at this time (None in fixed
+        mode; read :attr:`smoothing_lengths` instead).
+    h_rate : (n,) array or None
+        Adaptive smoothing only: ``d ln h_i / dt`` from the last force
+        evaluation (starts the next h solve; kept for bit-identical resumes).
+    h_iterations : int
+        Evaluations of n_i that the last h solve took (0 in fixed mode).
     """
 
     time: float
@@ -55,6 +63,9 @@ class State:
     acceleration: np.ndarray = None
     density: np.ndarray = None
     pairs: PairList = None
+    h_values: np.ndarray = None
+    h_rate: np.ndarray = None
+    h_iterations: int = 0
 
     # the scene's parameters, for convenience
     @property
@@ -64,6 +75,14 @@ class State:
     @property
     def h(self):
         return self.scene.h
+
+    @property
+    def smoothing_lengths(self):
+        """Per-particle smoothing lengths h_i, shape (n,) (the scene's h in fixed mode;
+        before the first force evaluation of an adaptive run, also the scene's h)."""
+        if self.h_values is None:
+            return np.full(self.n, self.scene.h)
+        return np.array(self.h_values, copy=True)
 
     @property
     def alpha(self):
@@ -81,7 +100,8 @@ class State:
         """A deep copy (arrays copied; the pair list shared read-only)."""
         cp = lambda a: None if a is None else np.array(a, copy=True)  # noqa: E731
         return replace(self, positions=cp(self.positions), velocities=cp(self.velocities),
-                       acceleration=cp(self.acceleration), density=cp(self.density))
+                       acceleration=cp(self.acceleration), density=cp(self.density),
+                       h_values=cp(self.h_values), h_rate=cp(self.h_rate))
 
 
 def initial_state(scene):
@@ -95,6 +115,11 @@ def initial_state(scene):
 def _ensure_forces(state, skin):
     """Build the pair list and a(x, v) if the state has none yet (in place)."""
     sc = state.scene
+    if sc.smoothing == "adaptive":
+        from .smoothing import ensure_adaptive
+
+        ensure_adaptive(state, skin)
+        return
     if state.pairs is None:
         state.pairs = build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time)
     if state.acceleration is None:

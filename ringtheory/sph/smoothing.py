@@ -1,0 +1,568 @@
+"""Adaptive smoothing lengths: h_i from the local number density (section 4's remedy).
+
+Section 4 of the paper suggests "a variable smoothing length, so that when the
+distance between rings is greater than 2h, the smoothing length increases so
+that neighbouring rings can still communicate".  This module is that option
+(``Scene(smoothing="adaptive")``); the fixed-h path (:mod:`.forces`) is
+untouched and stays the default.
+
+Smoothing length.  Each particle's h_i follows its number density,
+
+.. math::
+
+    n_i = \\sum_j W(r_{ij}, h_i) \\quad (\\text{self term included}), \\qquad
+    h_i = \\eta_h\\, n_i^{-1/2},
+
+solved self-consistently per particle.  Number density, not ``m_i / rho_i``:
+the annulus's masses are proportional to Sigma0, so a mass-weighted density
+would shrink h at the light edges beside heavy rings.  With the Gaussian,
+``g_i(h) = n_i(h) h^2 = (1 + sum_{j != i} exp(-r_ij^2/h^2)) / pi`` increases
+monotonically from 1/pi, so ``g_i(h_i) = eta_h^2`` has exactly one root when
+``eta_h^2 > 1/pi``.  It is found by a vectorised Newton-Raphson iteration in
+ln h (slope ``dg/dln h = (1/pi) sum 2 u e^{-u}``, ``u = r^2/h^2``) with a
+bisection safeguard on the bracket kept per particle, started from the
+previous h advanced by its rate ``d ln h/dt = -(dg/dt)/(dg/dln h)`` (from the
+velocities of the last force evaluation), and stopped when
+``|g_i - eta_h^2| <= H_TOLERANCE eta_h^2`` for every particle (or its bracket
+has shrunk to round-off, which happens only if a neighbour sits exactly on
+the kernel cut, where g jumps by ``e^{-R^2}/pi``).  The forces then use the
+kernel values of that last evaluation, so they use exactly the accepted h_i.
+
+Calibration.  ``eta_h^2`` is the mean of ``g_i(h)`` at the scene's h over the
+particles of the middle ring (``ring_index == n_rings // 2``) at t = 0: a
+uniform ring returns h_i = h exactly (all its particles are equivalent, and
+``eta_h^2`` is then the paper's epsilon), and so does the middle of an
+annulus.  Edge particles have fewer neighbours and get a larger h (at t = 0 on
+the paper's annulus with h = 1.5 dr: 1.24 h in the edge rings, 1.04 h in the
+next ones).
+
+Pair form.  The viscous force of section 2 with a kernel average,
+
+.. math::
+
+    \\mathbf a_i = \\sum_j m_j\\,\\Pi_{ij}\\,\\overline{\\nabla_i W}_{ij},\\quad
+    \\overline{\\nabla_i W}_{ij} = \\tfrac12\\big(\\nabla_i W(r_{ij}, h_i) + \\nabla_i W(r_{ij}, h_j)\\big),
+
+    \\Pi_{ij} = \\frac{(\\alpha c_{ij} + \\beta|\\mu_{ij}|)\\,\\mu_{ij}}{\\bar\\rho_{ij}},\\quad
+    \\mu_{ij} = \\frac{h_{ij}\\,\\mathbf v_{ij}\\cdot\\mathbf r_{ij}}{r_{ij}^2 + \\eta^2},\\quad
+    h_{ij} = \\tfrac12(h_i + h_j),\\quad \\alpha c_{ij} h_{ij} = \\alpha c h,
+
+with ``rho_i = sum_j m_j W(r_ij, h_i)`` (self term included),
+``rho_bar_ij = (rho_i + rho_j)/2`` and h, c, eta^2 the scene's.  The pair
+coefficient ``alpha c_ij h_ij`` is held at the scene's ``alpha c h`` (= 8 nu
+for the annulus), so the continuum viscosity ``nu = alpha h c / 8`` is the
+same constant nu everywhere, as the exact solution assumes.  Every pair term
+is symmetric in (i, j) times r_ij: the pair force is antisymmetric and along
+r_ij, so linear and angular momentum are conserved to round-off.  With all
+h_i equal to h it is the fixed-h force exactly.
+
+Why this form (measured, 7 rings, 2,491 particles, to t = 4): the kernel
+average and the kernel at the mean ``h_ij`` gave the same L1 errors to 0.3 %
+(0.0829 / 0.0824 at t = 2, 0.206 / 0.204 at t = 4 for h = 1.5 dr) and the same
+per-ring torques at t = 0 to 1 %; the average needs no third exponential per
+pair (it reuses the two of the h solve), so it is the cheaper.  Grad-h terms
+(the ``1/Omega_i`` factors of a Lagrangian derivation) are not used: there is
+no Lagrangian for a viscous force, and on this annulus ``Omega_i`` is
+0.87-0.89 in the edge rings at t = 0, so they would raise the viscosity there
+by 12-15 % and break ``nu = alpha h c / 8``.
+
+Pair lists.  A particle's neighbours lie within ``support h_i``; a list built
+at reference positions holds every pair closer than ``max(C_i, C_j) + S``
+with ``C_i = (1 + COVER_MARGIN) support h_i`` and skin ``S = skin max h``.
+It stays valid while the displacement test of :class:`.neighbours.PairList`
+holds for ``C = max C_i`` and every ``support h_i <= C_i``; the h solve never
+lets h_i pass ``C_i / support`` (nor ``H_CAP h``) and asks for a new list
+when a root lies beyond it.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from .. import _validation as V
+from .forces import central_gravity
+from .kernel import KERNEL_SUPPORT
+from .neighbours import PairList
+
+__all__ = [
+    "AdaptivePairList",
+    "COVER_MARGIN",
+    "H_CAP",
+    "H_TOLERANCE",
+    "SMOOTHING_MODES",
+    "SmoothingSolution",
+    "adaptive_accelerations",
+    "adaptive_step_forces",
+    "build_adaptive_pairs",
+    "calibrate_eta_h",
+    "check_smoothing",
+    "ensure_adaptive",
+    "number_density",
+    "solve_smoothing_lengths",
+]
+
+#: The smoothing modes of a Scene.
+SMOOTHING_MODES = ("fixed", "adaptive")
+#: Relative tolerance on ``n_i h_i^2 = eta_h^2``.  The force changes by about
+#: as much; 1e-8 keeps that far below round-off-free physics (viscous torques
+#: are compared at the percent level) and costs about 3 evaluations per step
+#: with the rate predictor (1e-6: 2.1, 1e-10: 3.0, measured on 7 rings).
+H_TOLERANCE = 1e-8
+#: Largest h_i in units of the scene's h (a particle that would need more is
+#: effectively isolated; it keeps H_CAP h and its n_i h_i^2 stays < eta_h^2).
+H_CAP = 8.0
+#: Headroom of a pair list over the smoothing lengths it was built for.
+COVER_MARGIN = 0.1
+#: Most iterations of the h solve.
+MAX_ITERATIONS = 100
+
+
+def _scatter(idx, weights, n):
+    """``out[k] = sum of weights where idx == k`` (float even when empty)."""
+    return np.bincount(idx, weights=weights, minlength=n).astype(float, copy=False)
+
+
+def check_smoothing(value):
+    """``value`` if it is one of :data:`SMOOTHING_MODES`, else a ValueError naming ``smoothing``."""
+    if not isinstance(value, str) or value not in SMOOTHING_MODES:
+        raise ValueError(f"smoothing must be one of {SMOOTHING_MODES}, got {value!r}")
+    return value
+
+
+def _geometry(positions, i, j):
+    xs = np.ascontiguousarray(positions[:, 0])
+    ys = np.ascontiguousarray(positions[:, 1])
+    dx = np.take(xs, i)
+    dx -= np.take(xs, j)
+    dy = np.take(ys, i)
+    dy -= np.take(ys, j)
+    r2 = dx * dx
+    r2 += dy * dy
+    return dx, dy, r2
+
+
+def _g_terms(r2, i, j, h, support, n):
+    """``g_k = n_k h_k^2`` and ``dg_k/dln h_k`` per particle, and the per-pair
+    ``e^(i) = exp(-r^2/h_i^2)``, ``e^(j) = exp(-r^2/h_j^2)`` (0 beyond each cut)."""
+    R2 = support * support
+    hi = np.take(h, i)
+    hj = np.take(h, j)
+    ui = r2 / (hi * hi)
+    uj = r2 / (hj * hj)
+    ei = np.exp(-ui)
+    ei *= ui < R2
+    ej = np.exp(-uj)
+    ej *= uj < R2
+    g = 1.0 + _scatter(i, ei, n) + _scatter(j, ej, n)
+    dg = 2.0 * (_scatter(i, ui * ei, n) + _scatter(j, uj * ej, n))
+    g /= math.pi
+    dg /= math.pi
+    return g, dg, ei, ej
+
+
+def number_density(positions, pairs, smoothing_lengths, support=KERNEL_SUPPORT):
+    """Number density ``n_i = sum_j W(r_ij, h_i)`` (self term included).
+
+    Parameters
+    ----------
+    positions : (n, 2) array
+    pairs : PairList
+        Must hold every pair closer than ``support * h_i`` of either particle.
+    smoothing_lengths : (n,) array or float
+    support : float
+        Kernel cut-off in units of h.
+
+    Returns
+    -------
+    (n,) array
+    """
+    x = np.asarray(positions, float)
+    n = len(x)
+    h = np.broadcast_to(np.asarray(smoothing_lengths, float), (n,))
+    _, _, r2 = _geometry(x, pairs.i, pairs.j)
+    g, _, _, _ = _g_terms(r2, pairs.i, pairs.j, h, support, n)
+    return g / (h * h)
+
+
+def calibrate_eta_h(positions, h, support=KERNEL_SUPPORT, reference=None):
+    """eta_h such that particles like the ``reference`` ones get ``h_i = h``.
+
+    ``eta_h^2`` is the mean of ``n_i h^2`` over the reference particles
+    (default all), with every h_i = h.
+
+    Returns
+    -------
+    float
+        eta_h; a ValueError if ``eta_h^2 <= 1/pi`` (no neighbours: no finite root).
+    """
+    from .neighbours import build_pairs
+
+    x = np.asarray(positions, float)
+    pl = build_pairs(x, support * h, 0.0)
+    g = number_density(x, pl, h, support) * h * h
+    sel = g if reference is None else g[np.asarray(reference, bool)]
+    eta2 = float(np.mean(sel))
+    if not eta2 > (1.0 + 1e-9) / math.pi:
+        raise ValueError(f"eta_h: particles have no neighbours within {support} h "
+                         f"(n h^2 = {eta2:.6g} <= 1/pi), so no smoothing length can be solved")
+    return math.sqrt(eta2)
+
+
+@dataclass
+class SmoothingSolution:
+    """Result of :func:`solve_smoothing_lengths`.
+
+    Attributes
+    ----------
+    h : (n,) array
+    iterations : int
+        Evaluations of n_i (the last one at the returned h).
+    capped : (n,) bool array
+        Particles whose root lies beyond their cap (they hold the cap).
+    residual : float
+        ``max |n_i h_i^2 - eta_h^2| / eta_h^2`` over the particles not capped.
+    g, dg : (n,) arrays
+        ``n_i h_i^2`` and ``d(n_i h_i^2)/d ln h_i`` at the returned h.
+    terms : tuple
+        Per-pair ``(dx, dy, r2, e_i, e_j)`` at the returned h (for the forces).
+    """
+
+    h: np.ndarray
+    iterations: int
+    capped: np.ndarray
+    residual: float
+    g: np.ndarray
+    dg: np.ndarray
+    terms: tuple
+
+
+def solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support=KERNEL_SUPPORT, cap,
+                            tol=H_TOLERANCE, max_iterations=MAX_ITERATIONS):
+    """Solve ``n_i(h_i) h_i^2 = eta_h^2`` for every particle (Newton + bisection).
+
+    Parameters
+    ----------
+    positions : (n, 2) array
+    pairs : PairList
+        Must hold every pair within ``support * cap_i`` of particle i.
+    guess : (n,) array
+        Starting h (e.g. the previous step's, advanced by its rate).
+    eta_h : float
+    support : float
+    cap : float or (n,) array
+        Largest allowed h_i.
+    tol : float
+        Relative tolerance on ``n_i h_i^2``.
+
+    Returns
+    -------
+    SmoothingSolution
+    """
+    x = np.asarray(positions, float)
+    n = len(x)
+    i, j = pairs.i, pairs.j
+    dx, dy, r2 = _geometry(x, i, j)
+    cap = np.broadcast_to(np.asarray(cap, float), (n,))
+    target = eta_h * eta_h
+    h = np.minimum(np.array(guess, dtype=float), cap)
+    lo = np.zeros(n)                    # g(lo) < target (or lo = 0)
+    hi = np.full(n, np.inf)             # g(hi) > target
+    for it in range(1, max_iterations + 1):
+        g, dg, ei, ej = _g_terms(r2, i, j, h, support, n)
+        f = g - target
+        done = np.abs(f) <= tol * target
+        done |= hi - lo <= 4e-16 * h                     # bracket at round-off (g jumps)
+        capped = (f < 0) & (h >= cap)
+        settled = done | capped
+        if settled.all():
+            ok = ~capped
+            res = float(np.max(np.abs(f[ok]))) / target if ok.any() else 0.0
+            return SmoothingSolution(h=h, iterations=it, capped=capped, residual=res, g=g,
+                                     dg=dg, terms=(dx, dy, r2, ei, ej))
+        lo = np.where(f < 0, h, lo)
+        hi = np.where(f > 0, h, hi)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(dg > 0, -f / dg, np.sign(-f))
+        trial = h * np.exp(np.clip(step, -1.0, 1.0))
+        outside = ~((trial > lo) & (trial < hi))
+        with np.errstate(invalid="ignore"):
+            mid = np.where(np.isinf(hi), 2.0 * h, np.where(lo > 0, np.sqrt(lo * hi), 0.5 * hi))
+        trial = np.minimum(np.where(outside, mid, trial), cap)
+        h = np.where(settled, h, trial)
+    raise RuntimeError(f"smoothing lengths did not converge in {max_iterations} iterations")
+
+
+def _pair_kernel_gradient(terms, h, i, j):
+    """``G_ij`` with ``mean grad_i W_ij = G_ij r_ij`` (kernel average of the two h)."""
+    _, _, _, ei, ej = terms
+    hi = np.take(h, i)
+    hj = np.take(h, j)
+    # (1/2)(-2/h_i^2 W(h_i) - 2/h_j^2 W(h_j)),  W(h) = e / (pi h^2)
+    G = ei / (hi * hi * hi * hi)
+    G += ej / (hj * hj * hj * hj)
+    G *= -1.0 / math.pi
+    return G
+
+
+def _adaptive_density(masses, h, i, j, terms):
+    n = len(masses)
+    _, _, _, ei, ej = terms
+    hi2 = np.take(h, i) ** 2
+    hj2 = np.take(h, j) ** 2
+    rho = masses / (h * h)                                  # self term
+    rho = rho + _scatter(i, masses[j] * ei / hi2, n) + _scatter(j, masses[i] * ej / hj2, n)
+    rho /= math.pi
+    return rho
+
+
+def _viscous_pair_factor(vr, r2, rho_i, rho_j, hij, *, h, alpha, c, eta2, beta, switch,
+                         slope=False):
+    """``Pi_ij`` (or its slope in ``v_ij . r_ij``) with ``alpha c_ij h_ij = alpha c h``."""
+    q = 1.0 / (r2 + eta2)
+    mu = hij * vr * q
+    if slope:
+        coeff = alpha * c * h + (2.0 * beta * np.abs(mu) * hij if beta != 0.0 else 0.0)
+        return coeff * q * (2.0 / (rho_i + rho_j))
+    if switch:
+        mu = np.minimum(mu, 0.0)
+    coeff = alpha * c * h / hij
+    if beta != 0.0:
+        coeff = coeff + beta * np.abs(mu)
+    return coeff * mu * (2.0 / (rho_i + rho_j))
+
+
+def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alpha, c, eta2,
+                     beta=0.0, switch=False, pressure=False, softening=0.0,
+                     support=KERNEL_SUPPORT, gravity=True, dg=None):
+    """Accelerations, densities and (if ``dg`` is given) ``d ln h_i / dt``."""
+    n = len(masses)
+    i, j = pairs.i, pairs.j
+    dx, dy, r2, ei, ej = terms
+    rho = _adaptive_density(masses, h, i, j, terms)
+    rho_i = np.take(rho, i)
+    rho_j = np.take(rho, j)
+    vx = np.ascontiguousarray(velocities[:, 0])
+    vy = np.ascontiguousarray(velocities[:, 1])
+    vr = (np.take(vx, i) - np.take(vx, j)) * dx + (np.take(vy, i) - np.take(vy, j)) * dy
+    f = np.zeros_like(r2)
+    if alpha != 0.0 or beta != 0.0:
+        hij = 0.5 * (np.take(h, i) + np.take(h, j))
+        f = _viscous_pair_factor(vr, r2, rho_i, rho_j, hij, h=h0, alpha=alpha, c=c, eta2=eta2,
+                                 beta=beta, switch=switch)
+    if pressure:
+        f = f - (c * c) * (1.0 / rho_i + 1.0 / rho_j)
+    f = f * _pair_kernel_gradient(terms, h, i, j)
+    fi = masses[j] * f
+    fj = masses[i] * f
+    ax = _scatter(i, fi * dx, n) - _scatter(j, fj * dx, n)
+    ay = _scatter(i, fi * dy, n) - _scatter(j, fj * dy, n)
+    acc = np.stack((ax, ay), axis=1)
+    if gravity:
+        acc += central_gravity(positions, softening)
+    rate = None
+    if dg is not None:
+        # dg_i/dt = (1/pi) sum_j e^(i) (-2 r_ij . v_ij / h_i^2), at fixed h
+        hi2 = np.take(h, i) ** 2
+        hj2 = np.take(h, j) ** 2
+        dgdt = _scatter(i, ei * vr / hi2, n) + _scatter(j, ej * vr / hj2, n)
+        dgdt *= -2.0 / math.pi
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rate = np.where(dg > 0, -dgdt / dg, 0.0)
+    return acc, rho, rate
+
+
+def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengths, *, h,
+                           alpha, c, eta2, beta=0.0, switch=False, pressure=False,
+                           softening=0.0, support=KERNEL_SUPPORT, gravity=True):
+    """Accelerations with per-particle smoothing lengths (given, not solved here).
+
+    Parameters
+    ----------
+    positions, velocities : (n, 2) arrays
+    masses : (n,) array
+    pairs : PairList
+        Must hold every pair within ``support * max(h_i, h_j)``.
+    smoothing_lengths : (n,) array
+        h_i of each particle.
+    h : float
+        The scene's h: the pair coefficient is held at ``alpha c_ij h_ij = alpha c h``.
+    alpha, c, eta2, beta, switch, pressure, softening, support, gravity
+        As for :func:`.forces.sph_accelerations`.
+
+    Returns
+    -------
+    acc : (n, 2) array
+    rho : (n,) array
+        ``rho_i = sum_j m_j W(r_ij, h_i)``.
+    """
+    x = np.asarray(positions, float)
+    n = len(x)
+    hs = V.check_shape(V.as_positive(smoothing_lengths, "smoothing_lengths"),
+                       "smoothing_lengths", (n,))
+    i, j = pairs.i, pairs.j
+    dx, dy, r2 = _geometry(x, i, j)
+    _, _, ei, ej = _g_terms(r2, i, j, hs, support, n)
+    acc, rho, _ = _adaptive_forces(x, np.asarray(velocities, float), np.asarray(masses, float),
+                                   pairs, hs, (dx, dy, r2, ei, ej), h0=h, alpha=alpha, c=c,
+                                   eta2=eta2, beta=beta, switch=switch, pressure=pressure,
+                                   softening=softening, support=support, gravity=gravity)
+    return acc, rho
+
+
+def adaptive_jacobian_pairs(state):
+    """Per-pair ``(i, j, dx, dy, fprime)`` of ``d a_visc / d v`` for an adaptive state:
+    ``a_i = sum_j m_j fprime_ij (w_ij . r_ij) r_ij`` (see :mod:`.stability`)."""
+    sc = state.scene
+    x, v, m, rho, h = (state.positions, state.velocities, state.masses, state.density,
+                       state.smoothing_lengths)
+    i, j = state.pairs.i, state.pairs.j
+    dx, dy, r2 = _geometry(x, i, j)
+    _, _, ei, ej = _g_terms(r2, i, j, h, sc.support, len(m))
+    terms = (dx, dy, r2, ei, ej)
+    hij = 0.5 * (np.take(h, i) + np.take(h, j))
+    vr = 0.0
+    if sc.beta:
+        vr = (v[i, 0] - v[j, 0]) * dx + (v[i, 1] - v[j, 1]) * dy
+    slope = _viscous_pair_factor(vr, r2, rho[i], rho[j], hij, h=sc.h, alpha=sc.alpha, c=sc.c,
+                                 eta2=sc.eta2, beta=sc.beta, switch=sc.switch, slope=True)
+    return i, j, dx, dy, slope * _pair_kernel_gradient(terms, h, i, j)
+
+
+# ----------------------------------------------------------------------------
+# pair lists for per-particle h
+# ----------------------------------------------------------------------------
+@dataclass
+class AdaptivePairList(PairList):
+    """A :class:`.neighbours.PairList` for per-particle h.
+
+    Holds every pair closer than ``max(cover_i, cover_j) + skin`` at the
+    reference positions; ``cutoff`` is ``max(cover)``.  Valid while the
+    displacement test holds and ``support h_i <= cover_i`` for every i.
+    """
+
+    cover: np.ndarray = None
+    skin_factor: float = 0.0
+
+    def covers(self, smoothing_lengths, support):
+        """True if every ``support * h_i <= cover_i``."""
+        return bool(np.all(support * np.asarray(smoothing_lengths) <= self.cover))
+
+
+def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, builds=1,
+                         margin=COVER_MARGIN):
+    """An :class:`AdaptivePairList` for these smoothing lengths.
+
+    ``cover_i = (1 + margin) support h_i`` and skin ``S = skin * max h``
+    (skin in units of h, as for the fixed-h list).  The candidates come from
+    one ``query_pairs`` at the 90th percentile of ``cover + S`` and, for the
+    particles with a larger cover, a ``sparse_distance_matrix`` against the
+    whole set, so that a few particles with a large h do not make every
+    particle carry their pair radius.
+    """
+    x = np.ascontiguousarray(positions, dtype=float)
+    h = np.asarray(smoothing_lengths, float)
+    n = len(x)
+    cover = (1.0 + margin) * support * h
+    S = float(skin) * float(h.max()) if n else 0.0
+    reach = cover + S
+    tree = cKDTree(x)
+    if n < 2:
+        keys = np.zeros(0, np.int64)
+    else:
+        base = float(np.quantile(reach, 0.9))
+        p = tree.query_pairs(base, output_type="ndarray").astype(np.int64, copy=False)
+        keys = [p[:, 0] * n + p[:, 1]]
+        big = np.flatnonzero(reach > base)
+        if len(big):
+            sub = cKDTree(x[big])
+            d = sub.sparse_distance_matrix(tree, float(reach[big].max()), output_type="ndarray")
+            a = big[d["i"]]
+            b = d["j"].astype(np.int64)
+            # pairs up to ``base`` are in p already (query_pairs takes r <= base)
+            sel = (d["v"] > base) & (d["v"] < reach[a]) & (a != b)
+            a, b = a[sel], b[sel]
+            extra = np.sort(np.minimum(a, b) * n + np.maximum(a, b))
+            if len(extra):              # a pair of two large particles is found twice
+                extra = extra[np.concatenate(([True], extra[1:] != extra[:-1]))]
+            keys.append(extra)
+        keys = np.concatenate(keys)
+    i = np.ascontiguousarray(keys // n if n else keys)
+    j = np.ascontiguousarray(keys % n if n else keys)
+    if len(i):
+        # keep only the pairs some particle needs: r < max(reach_i, reach_j)
+        _, _, r2 = _geometry(x, i, j)
+        lim = np.maximum(reach[i], reach[j])
+        keep = r2 < lim * lim
+        i, j = np.ascontiguousarray(i[keep]), np.ascontiguousarray(j[keep])
+    return AdaptivePairList(i=i, j=j, reference=x.copy(), cutoff=float(cover.max()) if n else 0.0,
+                            skin=S, time=float(time), builds=int(builds), cover=cover,
+                            skin_factor=float(skin))
+
+
+# ----------------------------------------------------------------------------
+# the integrator's adaptive evaluation
+# ----------------------------------------------------------------------------
+def _cap(scene, pairs):
+    return np.minimum(pairs.cover / scene.support, H_CAP * scene.h)
+
+
+def adaptive_evaluate(x, v, masses, scene, pairs, guess, time):
+    """Solve h at positions ``x`` (rebuilding the list while some root lies beyond
+    what it covers) and evaluate the forces with velocities ``v``.
+
+    Returns
+    -------
+    pairs, h, acc, rho, rate, iterations
+        ``iterations`` counts every evaluation of n_i, across rebuilds.
+    """
+    skin = pairs.skin_factor
+    total = 0
+    h_guess = np.minimum(guess, H_CAP * scene.h)
+    while True:
+        sol = solve_smoothing_lengths(x, pairs, h_guess, scene.eta_h, support=scene.support,
+                                      cap=_cap(scene, pairs))
+        total += sol.iterations
+        grow = sol.capped & (sol.h < H_CAP * scene.h)
+        if not grow.any():
+            break
+        h_guess = np.where(grow, np.minimum(1.5 * sol.h, H_CAP * scene.h), sol.h)
+        pairs = build_adaptive_pairs(x, h_guess, scene.support, skin, time,
+                                     builds=pairs.builds + 1)
+    phys = scene.physics()
+    h0 = phys.pop("h")
+    acc, rho, rate = _adaptive_forces(x, v, masses, pairs, sol.h, sol.terms, h0=h0, dg=sol.dg,
+                                      **phys)
+    return pairs, sol.h, acc, rho, rate, total
+
+
+def ensure_adaptive(state, skin):
+    """Solve h, build the list and a(x, v) if an adaptive state has none yet (in place)."""
+    sc = state.scene
+    guess = state.h_values if state.h_values is not None else np.full(state.n, sc.h)
+    if state.pairs is None or not isinstance(state.pairs, AdaptivePairList):
+        state.pairs = build_adaptive_pairs(state.positions, guess, sc.support, skin, state.time)
+    if state.acceleration is None or state.h_values is None or state.h_rate is None:
+        pl, h, acc, rho, rate, it = adaptive_evaluate(state.positions, state.velocities,
+                                                      state.masses, sc, state.pairs, guess,
+                                                      state.time)
+        state.pairs, state.h_values, state.acceleration, state.density = pl, h, acc, rho
+        state.h_rate, state.h_iterations = rate, it
+
+
+def adaptive_step_forces(state, x, v_pred, t_new, dt):
+    """The force evaluation of one adaptive step at the new positions ``x``.
+
+    The previous h, advanced by its rate over dt, starts the solve; the list
+    is rebuilt when the displacement test fails (at the current h)."""
+    sc = state.scene
+    pl = state.pairs
+    guess = state.h_values * np.exp(np.clip(dt * state.h_rate, -0.5, 0.5))
+    if not pl.valid_for(x, t_new):
+        pl = build_adaptive_pairs(x, np.maximum(state.h_values, guess), sc.support,
+                                  pl.skin_factor, t_new, builds=pl.builds + 1)
+    pl, h, acc, rho, rate, it = adaptive_evaluate(x, v_pred, state.masses, sc, pl, guess, t_new)
+    state.h_values, state.h_rate, state.h_iterations = h, rate, it
+    return pl, acc, rho

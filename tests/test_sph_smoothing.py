@@ -1,0 +1,256 @@
+"""Adaptive smoothing lengths: the h solve, the per-particle-h forces, runs and resumes."""
+import math
+
+import numpy as np
+import pytest
+from sph_reference import (
+    brute_force_accelerations,
+    brute_force_adaptive_accelerations,
+    brute_force_number_density,
+    brute_force_pairs,
+)
+
+from ringtheory import sph
+from ringtheory.sph.forces import sph_accelerations
+from ringtheory.sph.neighbours import build_pairs
+from ringtheory.sph.smoothing import (
+    H_TOLERANCE,
+    adaptive_accelerations,
+    build_adaptive_pairs,
+    number_density,
+    solve_smoothing_lengths,
+)
+
+
+def _noisy_scene(seed=3, n=24, smoothing="adaptive", **kw):
+    """Two noisy rings, random velocities and masses: every pair geometry occurs."""
+    rng = np.random.default_rng(seed)
+    sc = sph.double_ring(1.5, n=n, radius=0.9, noise=0.02, seed=seed, smoothing=smoothing, **kw)
+    v = sc.velocities + 0.05 * rng.standard_normal(sc.velocities.shape)
+    m = sc.masses * rng.uniform(0.5, 1.5, sc.n)
+    return sc.with_(velocities=v, masses=m)
+
+
+def _small_annulus(smoothing="adaptive", **kw):
+    return sph.annulus(5, 600, smoothing=smoothing, **kw)
+
+
+OPTIONS = [
+    dict(),
+    dict(switch=True),
+    dict(beta=2.0),
+    dict(beta=2.0, switch=True),
+    dict(pressure=True, softening=0.05),
+    dict(support=2.0),
+]
+
+
+@pytest.mark.parametrize("opts", OPTIONS, ids=[str(o) for o in OPTIONS])
+def test_adaptive_forces_match_double_loop(opts):
+    sc = _noisy_scene(**opts)
+    rng = np.random.default_rng(5)
+    hs = sc.h * rng.uniform(0.6, 1.8, sc.n)        # h_i far from equal
+    pl = build_adaptive_pairs(sc.positions, hs, sc.support, 0.5)
+    phys = sc.physics()
+    acc, rho = adaptive_accelerations(sc.positions, sc.velocities, sc.masses, pl, hs, **phys)
+    acc_bf, rho_bf = brute_force_adaptive_accelerations(sc.positions, sc.velocities, sc.masses,
+                                                        hs, **phys)
+    # the two differ only in the order of summation: round-off, ~1e-15 relative
+    np.testing.assert_allclose(rho, rho_bf, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(acc, acc_bf, rtol=0, atol=1e-12 * np.abs(acc_bf).max())
+    a_sph, _ = adaptive_accelerations(sc.positions, sc.velocities, sc.masses, pl, hs, **phys,
+                                      gravity=False)
+    a_bf, _ = brute_force_adaptive_accelerations(sc.positions, sc.velocities, sc.masses, hs,
+                                                 **phys, gravity=False)
+    assert np.abs(a_bf).max() > 0
+    np.testing.assert_allclose(a_sph, a_bf, rtol=0, atol=1e-12 * np.abs(a_bf).max())
+
+
+@pytest.mark.parametrize("opts", OPTIONS, ids=[str(o) for o in OPTIONS])
+def test_equal_smoothing_lengths_give_the_fixed_h_force(opts):
+    """With every h_i = h the adaptive force is the fixed-h force (round-off)."""
+    sc = _noisy_scene(smoothing="fixed", **opts)
+    pl = build_adaptive_pairs(sc.positions, np.full(sc.n, sc.h), sc.support, 0.5)
+    a_ad, rho_ad = adaptive_accelerations(sc.positions, sc.velocities, sc.masses, pl,
+                                          np.full(sc.n, sc.h), **sc.physics(), gravity=False)
+    a_fx, rho_fx = brute_force_accelerations(sc.positions, sc.velocities, sc.masses,
+                                             **sc.physics(), gravity=False)
+    np.testing.assert_allclose(rho_ad, rho_fx, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(a_ad, a_fx, rtol=0, atol=1e-12 * np.abs(a_fx).max())
+
+
+def test_adaptive_pair_list_is_complete():
+    sc = _noisy_scene()
+    rng = np.random.default_rng(1)
+    hs = sc.h * rng.uniform(0.5, 3.0, sc.n)
+    pl = build_adaptive_pairs(sc.positions, hs, sc.support, 0.5)
+    got = set(zip(pl.i.tolist(), pl.j.tolist()))
+    reach = pl.cover + pl.skin
+    allp = brute_force_pairs(sc.positions, float(reach.max()))
+    d = sc.positions[allp[:, 0]] - sc.positions[allp[:, 1]]
+    r = np.hypot(*d.T)
+    want = {tuple(p) for p, rr in zip(allp.tolist(), r)
+            if rr < max(reach[p[0]], reach[p[1]])}
+    assert got == want
+    assert pl.covers(hs, sc.support)
+    assert not pl.covers(1.2 * hs, sc.support)
+
+
+def test_uniform_ring_gets_back_the_scene_h():
+    sc = sph.ring(200, 0.9, smoothing="adaptive")
+    # eta_h^2 is the ring's n h^2 = the paper's epsilon, the same for every particle
+    assert sc.eta_h ** 2 == pytest.approx(sc.params["epsilon"], rel=1e-14)
+    st = sph.run(sc, 0.0, progress=False)
+    np.testing.assert_allclose(st.smoothing_lengths, sc.h, rtol=1e-14)
+    # the run equals the fixed-h run: on the rotating exact ring all h_i stay
+    # equal; they follow the spacing as leapfrog's circle breathes (measured
+    # 4e-8 relative over one orbit at 200 steps), and a rigidly rotating ring
+    # feels no viscous force whatever h is
+    t = 2 * math.pi * 0.9 ** 1.5
+    ad = sph.run(sc, t, dt=t / 200, progress=False)
+    fx = sph.run(sc.with_(smoothing="fixed"), t, dt=t / 200, progress=False)
+    hs = ad.smoothing_lengths
+    # equal to the solve's tolerance (each stops within it; measured 3e-12)
+    assert np.ptp(hs) <= H_TOLERANCE * sc.h
+    np.testing.assert_allclose(hs, sc.h, rtol=1e-6)
+    # identical up to the order of summation over pairs, over 200 steps
+    np.testing.assert_allclose(ad.positions, fx.positions, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(ad.velocities, fx.velocities, rtol=0, atol=1e-12)
+
+
+def test_uniform_annulus_gets_back_the_scene_h():
+    """The middle of a uniform annulus keeps h_i = h; forced to all h_i = h the
+    adaptive force is the fixed-h force of the annulus."""
+    sc = sph.annulus(11, 6152, smoothing="adaptive")
+    st = sph.initial_state(sc)
+    from ringtheory.sph.state import _ensure_forces
+
+    _ensure_forces(st, 0.5)
+    hs = st.smoothing_lengths / sc.h
+    mid = sc.ring_index == 5
+    # the middle ring's particles differ only by the staggered neighbour rings'
+    # phases: n_i h^2 varies by ~1e-7 across it
+    np.testing.assert_allclose(hs[mid], 1.0, atol=1e-6)
+    inner = np.isin(sc.ring_index, [3, 4, 6, 7])
+    np.testing.assert_allclose(hs[inner], 1.0, atol=2e-3)
+    # the edge rings miss their outer neighbours: larger h (measured 1.23-1.24)
+    assert 1.15 < hs[sc.ring_index == 0].min() and hs.max() < 1.3
+    fixed = sc.with_(smoothing="fixed")
+    pl = build_pairs(fixed.positions, fixed.support * fixed.h, 0.0)
+    a_fx, rho_fx = sph_accelerations(fixed.positions, fixed.velocities, fixed.masses, pl,
+                                     **fixed.physics())
+    apl = build_adaptive_pairs(sc.positions, np.full(sc.n, sc.h), sc.support, 0.0)
+    a_ad, rho_ad = adaptive_accelerations(sc.positions, sc.velocities, sc.masses, apl,
+                                          np.full(sc.n, sc.h), **sc.physics())
+    np.testing.assert_allclose(rho_ad, rho_fx, rtol=1e-12)
+    np.testing.assert_allclose(a_ad, a_fx, rtol=0, atol=1e-12 * np.abs(a_fx).max())
+
+
+@pytest.mark.parametrize("start", [0.3, 1.0, 3.0])
+def test_h_solve_converges(start):
+    sc = _noisy_scene()
+    cap = 8 * sc.h
+    pl = build_adaptive_pairs(sc.positions, np.full(sc.n, cap), sc.support, 0.0, margin=0.0)
+    sol = solve_smoothing_lengths(sc.positions, pl, np.full(sc.n, start * sc.h), sc.eta_h,
+                                  support=sc.support, cap=cap)
+    assert not sol.capped.any()
+    n_bf = brute_force_number_density(sc.positions, sol.h, sc.support)
+    # the solve's own tolerance; the double loop adds only round-off
+    np.testing.assert_allclose(n_bf * sol.h ** 2, sc.eta_h ** 2, rtol=H_TOLERANCE * 1.01)
+    assert sol.residual <= H_TOLERANCE
+    np.testing.assert_allclose(number_density(sc.positions, pl, sol.h, sc.support), n_bf,
+                               rtol=1e-12)
+    # Newton from a factor 3 off: a handful of evaluations, not bisection's ~50
+    assert sol.iterations <= 12
+
+
+def test_h_solve_caps_an_isolated_particle():
+    sc = _noisy_scene()
+    x = np.vstack([sc.positions, [[5.0, 0.0]]])          # far from everything
+    cap = np.full(len(x), 8 * sc.h)
+    pl = build_adaptive_pairs(x, cap, sc.support, 0.0, margin=0.0)
+    sol = solve_smoothing_lengths(x, pl, np.full(len(x), sc.h), sc.eta_h, support=sc.support,
+                                  cap=cap)
+    assert sol.capped[-1] and not sol.capped[:-1].any()
+    assert sol.h[-1] == cap[-1]
+
+
+def test_angular_momentum_conserved_to_round_off():
+    sc = _small_annulus()
+    st = sph.run(sc, 1.0, progress=False)
+    assert st.pairs.builds > 1                   # lists rebuilt for growing h on the way
+    assert st.smoothing_lengths.max() > 1.3 * sc.h
+    L0, L1 = sph.angular_momentum(sc), sph.angular_momentum(st)
+    # ~45 steps of sums over ~10^4 pairs: round-off ~1e-15 per step
+    assert abs(L1 / L0 - 1) < 1e-13
+    np.testing.assert_allclose(sph.linear_momentum(st), sph.linear_momentum(sc),
+                               atol=1e-13 * abs(L0))
+
+
+def test_resume_from_snapshot_is_bit_identical(tmp_path):
+    sc = _small_annulus()
+    full = sph.run(sc, 1.0, progress=False, snapshot_every=15, snapshot_path=tmp_path / "a")
+    mid = sph.load_snapshot(tmp_path / "a" / "snapshot_00000015.npz")
+    assert mid.scene.smoothing == "adaptive" and mid.scene.eta_h == sc.eta_h
+    assert mid.pairs.builds < full.pairs.builds  # lists rebuilt after the resume point
+    resumed = sph.run(mid, 1.0, progress=False)
+    assert resumed.step == full.step and resumed.time == full.time
+    assert np.array_equal(resumed.positions, full.positions)
+    assert np.array_equal(resumed.velocities, full.velocities)
+    assert np.array_equal(resumed.smoothing_lengths, full.smoothing_lengths)
+    # control: without the stored h and its rate the continuation differs
+    mid.h_values = None
+    mid.h_rate = None
+    mid.acceleration = None
+    other = sph.run(mid, 1.0, progress=False)
+    assert not np.array_equal(other.velocities, full.velocities)
+
+
+def test_adaptive_viscous_rate_matches_dense_jacobian():
+    sc = _noisy_scene(n=16)
+    st = sph.run(sc, 0.0, progress=False)
+    lim = sph.stability_limits(st)
+    hs = st.smoothing_lengths
+    n = st.n
+    # the viscous acceleration is linear in v (beta = 0, no switch): columns of J
+    J = np.empty((2 * n, 2 * n))
+    for k in range(2 * n):
+        w = np.zeros((n, 2))
+        w.flat[k] = 1.0
+        a, _ = adaptive_accelerations(st.positions, w, st.masses, st.pairs, hs, **sc.physics(),
+                                      gravity=False)
+        J[:, k] = a.ravel()
+    sq = np.repeat(np.sqrt(st.masses), 2)
+    lam = np.abs(np.linalg.eigvalsh((sq[:, None] * J / sq[None, :] + (sq[:, None] * J / sq[None, :]).T) / 2)).max()
+    # Lanczos stops at a 1e-5 change of the Ritz value
+    assert lim["viscous_rate"] == pytest.approx(lam, rel=1e-4)
+
+
+def test_fixed_mode_smoothing_lengths_and_default():
+    sc = sph.ring(50)
+    assert sc.smoothing == "fixed" and sc.eta_h is None
+    st = sph.run(sc, 0.1, progress=False)
+    assert st.smoothing_lengths.shape == (50,)
+    assert np.all(st.smoothing_lengths == sc.h)
+
+
+@pytest.mark.parametrize("bad", ["variable", "", None, 1, "FIXED"])
+def test_bad_smoothing_is_refused(bad):
+    for build in (lambda: sph.ring(20, smoothing=bad), lambda: sph.double_ring(2, 20, smoothing=bad),
+                  lambda: sph.annulus(3, 300, smoothing=bad),
+                  lambda: sph.Scene("x", [[1.0, 0.0]], [[0.0, 1.0]], [1.0], h=0.1, alpha=0,
+                                    c=0, eta2=0, smoothing=bad),
+                  lambda: sph.ring(20).with_(smoothing=bad)):
+        with pytest.raises(ValueError, match="smoothing"):
+            build()
+
+
+@pytest.mark.parametrize("bad", [0.5, -1.0, float("nan"), 0.0])
+def test_bad_eta_h_is_refused(bad):
+    with pytest.raises(ValueError, match="eta_h"):
+        sph.ring(20).with_(smoothing="adaptive", eta_h=bad)
+
+
+def test_adaptive_scene_without_neighbours_is_refused():
+    with pytest.raises(ValueError, match="eta_h"):
+        sph.ring(20, h=1e-4, smoothing="adaptive")
