@@ -254,3 +254,25 @@ def test_bad_eta_h_is_refused(bad):
 def test_adaptive_scene_without_neighbours_is_refused():
     with pytest.raises(ValueError, match="eta_h"):
         sph.ring(20, h=1e-4, smoothing="adaptive")
+
+
+def test_shrinking_h_rechecks_the_viscous_limit(tmp_path, monkeypatch):
+    from ringtheory.sph import integrator
+
+    sc = sph.annulus(3, 150, smoothing="adaptive")
+    st = sph.run(sc, 0.0, progress=False)
+    lim = sph.stability_limits(st)
+    # a dt beyond the limit is caught, and the state is kept as a snapshot
+    with pytest.raises(ValueError, match="became unstable"):
+        integrator._recheck_viscous_limit(st, 1.2 * lim["dt_viscous"], False, tmp_path)
+    assert list(tmp_path.glob("snapshot_*.npz"))
+    assert integrator._recheck_viscous_limit(st, 0.5 * lim["dt_viscous"], False, None) == \
+        st.smoothing_lengths.min()
+    # in a run: force a re-check after every step; the default dt stays stable
+    calls = []
+    real = integrator._recheck_viscous_limit
+    monkeypatch.setattr(integrator, "RECHECK_FRACTION", 1e9)
+    monkeypatch.setattr(integrator, "_recheck_viscous_limit",
+                        lambda *a: calls.append(1) or real(*a))
+    out = sph.run(sc, 0.05, progress=False)
+    assert len(calls) == out.step > 0

@@ -30,7 +30,9 @@ With adaptive smoothing (:mod:`.smoothing`) the limits are measured with the
 h_i of the start, and measured again during the run whenever the smallest h_i
 has fallen below ``RECHECK_FRACTION`` of its value at the last check; a dt
 that has become unstable stops the run with a snapshot.  (On the spreading
-annulus h_i only grows, so this does not happen there.)
+annulus the smallest h_i stays above its t = 0 value -- measured at 11 rings,
+h = 1.5 dr: min h_i / h = 1.00, 1.22, 1.35, 1.53, 1.51, 1.82, 1.92 at
+t = 0, 0.25, 0.5, 1, 2, 4, 8 -- so no re-check happens there.)
 
 Resume.  A :class:`~.state.State` carries everything the next step needs and
 snapshots (:mod:`.snapshots`) store all of it, so a resumed run repeats the
