@@ -206,3 +206,81 @@ def test_reused_pair_lists_never_miss_a_pair_during_a_run():
                                       **sc.physics(), gravity=False)
         np.testing.assert_allclose(a_list, a_fresh, rtol=0, atol=1e-12 * np.abs(a_fresh).max())
     assert reused > 10          # the lists were in fact reused
+
+
+def test_pairs_are_sorted_and_unsorted_lists_are_accepted():
+    """The force reads the pairs in (i, j) order; a list in any other order
+    (an older snapshot, a hand-made list) is sorted on construction."""
+    sc = _small_scene()
+    pl = build_pairs(sc.positions, sc.support * sc.h, 0.5 * sc.h)
+    key = pl.i * sc.n + pl.j
+    assert np.all(np.diff(key) > 0)
+    rng = np.random.default_rng(1)
+    perm = rng.permutation(len(pl.i))
+    shuffled = sph.PairList(i=pl.i[perm], j=pl.j[perm], reference=pl.reference,
+                            cutoff=pl.cutoff, skin=pl.skin)
+    assert np.array_equal(shuffled.i, pl.i) and np.array_equal(shuffled.j, pl.j)
+
+
+def test_chunked_threaded_force_is_identical_to_serial(monkeypatch):
+    """Many chunks, 1 or 3 threads: each chunk sums into its own output and the
+    outputs are added in chunk order, so the result is the same bit for bit
+    (this is what keeps a resumed run identical whatever the thread count),
+    and it still matches the double loop."""
+    from ringtheory.sph import neighbours
+
+    sc = _small_scene(n=40, beta=1.0, pressure=True)
+    monkeypatch.setattr(neighbours, "CHUNK_PAIRS", 37)
+    pairs = build_pairs(sc.positions, sc.support * sc.h, 0.5 * sc.h)
+    assert len(pairs.chunks()) > 5
+    a1, r1 = sph_accelerations(sc.positions, sc.velocities, sc.masses, pairs, **sc.physics(),
+                               threads=1)
+    a3, r3 = sph_accelerations(sc.positions, sc.velocities, sc.masses, pairs, **sc.physics(),
+                               threads=3)
+    assert np.array_equal(a1, a3) and np.array_equal(r1, r3)
+    a_bf, rho_bf = brute_force_accelerations(sc.positions, sc.velocities, sc.masses,
+                                             **sc.physics())
+    np.testing.assert_allclose(r1, rho_bf, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(a1, a_bf, rtol=0, atol=1e-12 * np.abs(a_bf).max())
+    # the pair masses are kept per list, and recomputed when the masses change
+    m2 = sc.masses * 1.5
+    a2, _ = sph_accelerations(sc.positions, sc.velocities, m2, pairs, **sc.physics())
+    a2_bf, _ = brute_force_accelerations(sc.positions, sc.velocities, m2, **sc.physics())
+    np.testing.assert_allclose(a2, a2_bf, rtol=0, atol=1e-12 * np.abs(a2_bf).max())
+
+
+def test_radial_drift_keeps_a_spreading_flow_listed():
+    """The model flow includes a radial drift fitted at build time.  A flow
+    expanding radially (v_r = g0 + g1 r, as Pringle's v_r of the annulus) keeps
+    its list valid far longer than with Kepler rotation alone, and while the
+    criterion says valid, every pair within the cut is listed."""
+    from ringtheory.sph.neighbours import radial_drift
+
+    sc = sph.annulus(n_rings=5, n_particles=600)
+    # h a third of the default: the drift, not the shear over the support, then
+    # limits the Kepler-only list (as at the paper's resolution)
+    sc = sph.annulus(n_rings=5, n_particles=600, h=sc.h / 3)
+    x0, v0 = sc.positions, sc.velocities
+    g0, g1 = radial_drift(x0, v0)
+    r0 = np.hypot(*x0.T)
+    vr0 = (x0[:, 0] * v0[:, 0] + x0[:, 1] * v0[:, 1]) / r0
+    # Pringle's v_r of the Gaussian annulus is linear in r to ~1e-5 of its range
+    np.testing.assert_allclose(g0 + g1 * r0, vr0, atol=1e-3 * np.abs(vr0).max())
+    cut, skin = sc.support * sc.h, 0.5 * sc.h
+    with_drift = build_pairs(x0, cut, skin, velocities=v0)
+    kepler_only = build_pairs(x0, cut, skin)
+    got = set(zip(with_drift.i.tolist(), with_drift.j.tolist()))
+    rng = np.random.default_rng(2)
+    last = {"drift": 0.0, "kepler": 0.0}
+    for tau in np.linspace(0.0, 0.2, 41):
+        # exact model flow plus a small random jiggle
+        x = with_drift.model_positions(tau) + rng.uniform(-1, 1, x0.shape) * 0.02 * sc.h
+        for name, pl in (("drift", with_drift), ("kepler", kepler_only)):
+            if pl.valid_for(x, tau):
+                last[name] = tau
+                if name == "drift":
+                    d2 = ((x[:, None, :] - x[None, :, :]) ** 2).sum(axis=2)
+                    a, b = np.nonzero(np.triu(d2 < cut * cut, 1))
+                    assert set(zip(a.tolist(), b.tolist())) <= got, tau
+    # measured: valid to tau = 0.040 with the drift, 0.015 without
+    assert last["drift"] > 2 * last["kepler"] > 0, last

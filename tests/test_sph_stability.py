@@ -1,6 +1,7 @@
 """Where the explicit scheme goes unstable, against the linearised viscous ring
 operator of ringtheory.linear."""
 import numpy as np
+import pytest
 
 from ringtheory import linear, spectrum, sph
 from ringtheory.sph.scenes import _place
@@ -56,3 +57,40 @@ def test_measured_instability_threshold_matches_linear_operator():
     np.testing.assert_allclose(dt_star, 1.0 / lam_L, rtol=2e-2)
     # the refusal threshold of run() sits just below it
     assert sph.stability_limits(sc)["dt_viscous"] < dt_star
+
+
+@pytest.mark.parametrize("name", ["ring", "double_ring", "annulus", "beta"])
+def test_viscous_rate_bound_is_an_upper_bound(name):
+    """The one-pass bound of run()'s start-up never lies below lambda_max (dense
+    eigenvalues of the velocity Jacobian), and is close to it where the
+    derivation says (a ring's stiffest mode alternates along the ring)."""
+    from ringtheory.sph.state import _ensure_forces
+    from ringtheory.sph.stability import viscous_rate_bound
+
+    scenes = {"ring": sph.ring(n=40, radius=0.9, alpha=5.0, c=1.0),
+              "double_ring": sph.double_ring(1.5, n=30, alpha=2.0, c=0.5),
+              "annulus": sph.annulus(n_rings=3, n_particles=120),
+              "beta": sph.ring(n=40, radius=0.9, alpha=1.0, c=0.5, beta=2.0, noise=1e-2, seed=4)}
+    sc = scenes[name]
+    st = sph.initial_state(sc)
+    _ensure_forces(st, 0.5)
+    bound = viscous_rate_bound(st)
+    # dense Jacobian by central differences in v (exact for beta = 0; for beta > 0
+    # the slope with 2 beta |mu| is the derivative where mu != 0)
+    n = sc.n
+    eps = 1e-7
+    J = np.zeros((2 * n, 2 * n))
+    for k in range(2 * n):
+        dv = np.zeros(2 * n)
+        dv[k] = eps
+        ap, _ = sph.sph_accelerations(st.positions, st.velocities + dv.reshape(n, 2), sc.masses,
+                                      st.pairs, **sc.physics(), gravity=False)
+        am, _ = sph.sph_accelerations(st.positions, st.velocities - dv.reshape(n, 2), sc.masses,
+                                      st.pairs, **sc.physics(), gravity=False)
+        J[:, k] = ((ap - am) / (2 * eps)).ravel()
+    lam = np.abs(np.linalg.eigvals(J)).max()
+    # the bound is rigorous; the finite differences are good to ~1e-6 relative
+    assert bound >= lam * (1 - 1e-5), (bound, lam)
+    if name == "ring":
+        assert bound < 1.1 * lam
+    assert bound < 2.5 * lam

@@ -1,8 +1,26 @@
 """Forces of the SPH ring model: central gravity, summation density, viscosity.
 
 Everything is computed on per-pair arrays from a :class:`~.neighbours.PairList`
-and scattered back onto particles with ``np.bincount`` (never ``a[idx] += x``,
-which applies a repeated index once).  No N x N array is formed.
+and summed back onto particles with ``np.add.reduceat`` (the i-side: the
+pairs are sorted by i) and ``np.bincount`` (the j-side), never ``a[idx] += x``,
+which applies a repeated index once.  No N x N array is formed.
+
+How :func:`sph_accelerations` is organised for speed (each measured,
+benchmarks/bench_sph.py):
+
+* positions and velocities are read as complex numbers (a zero-copy view of
+  the (n, 2) arrays): one gather per quantity instead of two;
+* the i-side of a pair is read by ``np.repeat`` and summed by ``reduceat``,
+  both sequential; only the j-side is gathered and scattered;
+* the pair masses ``m_i m_j`` are kept per list, and the pair terms carry them
+  (``m_i m_j W_ij`` and ``m_i m_j f_ij r_ij``, symmetric and antisymmetric):
+  one weight array serves both sides, and the per-particle sums are divided
+  by ``m_i`` once at the end;
+* the geometry (r_ij, W_ij) of the density pass is kept for the force pass;
+* the pairs are processed in fixed chunks (:data:`~.neighbours.CHUNK_PAIRS`)
+  that stay in cache; each chunk sums into its own output and the outputs
+  are added in chunk order, so the result does not depend on how many
+  threads ran the chunks (NumPy releases the GIL in these loops).
 
 Viscous acceleration (section 2, Monaghan 1992 eq. 4.1):
 
@@ -176,9 +194,39 @@ def viscous_pair_coefficient(vr, r2, rho_i, rho_j, *, h, alpha, c, eta2, beta=0.
     return mu
 
 
+#: Threads for the chunks of :func:`sph_accelerations` (None: this default).
+#: 1 measured fastest on the shared 2-core development machine (see the
+#: benchmark's thread line); the result is identical with any number.
+DEFAULT_THREADS = 1
+
+_POOLS = {}
+
+
+def _map(fn, items, threads):
+    threads = DEFAULT_THREADS if threads is None else int(threads)
+    if threads <= 1 or len(items) <= 1:
+        return [fn(it) for it in items]
+    if threads not in _POOLS:
+        from concurrent.futures import ThreadPoolExecutor
+
+        _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="ringtheory-sph")
+    return list(_POOLS[threads].map(fn, items))
+
+
+def _pair_masses(pairs, masses):
+    """``m_i m_j`` per pair, kept on the list while the masses are unchanged."""
+    cached = getattr(pairs, "_mm", None)
+    if cached is not None and np.array_equal(cached[0], masses):
+        return cached[1]
+    mm = np.take(masses, pairs.i)
+    mm *= np.take(masses, pairs.j)
+    pairs._mm = (np.array(masses, copy=True), mm)
+    return mm
+
+
 def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2,
                       beta=0.0, switch=False, pressure=False, softening=0.0,
-                      support=KERNEL_SUPPORT, gravity=True):
+                      support=KERNEL_SUPPORT, gravity=True, threads=None):
     """Total acceleration: central gravity + SPH viscosity (+ optional pressure).
 
     Parameters
@@ -186,7 +234,8 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     positions, velocities : (n, 2) arrays
     masses : (n,) array
     pairs : PairList
-        Candidate pairs; those farther than ``support * h`` are dropped here.
+        Candidate pairs, sorted by (i, j) as :func:`~.neighbours.build_pairs`
+        makes them; those farther than ``support * h`` are dropped here.
     h, alpha, c, eta2 : float
         Smoothing length, viscosity coefficient, sound speed, eta^2 (absolute).
     beta : float
@@ -201,6 +250,9 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
         Kernel cut-off in units of h.
     gravity : bool
         Include the central mass (False gives the SPH part alone).
+    threads : int, optional
+        Threads for the pair chunks (default :data:`DEFAULT_THREADS`); the
+        result is the same bit for bit with any number.
 
     Returns
     -------
@@ -208,33 +260,78 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     rho : (n,) array
         Summation density.
     """
-    n = len(masses)
-    i, j, dx, dy, r2, e = _pair_geometry(positions, pairs, support * h, h)
-    rho = _density(masses, i, j, e, h)
-    f = np.zeros_like(r2)
-    if alpha != 0.0 or beta != 0.0:
-        vx = np.ascontiguousarray(velocities[:, 0])
-        vy = np.ascontiguousarray(velocities[:, 1])
-        vr = np.take(vx, i)
-        vr -= np.take(vx, j)
-        vr *= dx
-        t = np.take(vy, i)
-        t -= np.take(vy, j)
-        t *= dy
-        vr += t                                   # v_ij . r_ij
-        f = viscous_pair_coefficient(vr, r2, np.take(rho, i), np.take(rho, j), h=h, alpha=alpha,
-                                     c=c, eta2=eta2, beta=beta, switch=switch)
-    if pressure:
-        f -= (c * c) * (1.0 / np.take(rho, i) + 1.0 / np.take(rho, j))
-    # grad_i W_ij = (-2/h^2) W_ij r_ij = gw r_ij
-    e *= -2.0 / (math.pi * h ** 4)
-    f *= e
-    # pair term: a_i += m_j f r_ij, a_j -= m_i f r_ij
-    fi = masses[j] * f
-    fj = masses[i] * f
-    ax = _scatter(i, fi * dx, n) - _scatter(j, fj * dx, n)
-    ay = _scatter(i, fi * dy, n) - _scatter(j, fj * dy, n)
-    acc = np.stack((ax, ay), axis=1)
+    x = np.ascontiguousarray(positions, dtype=float)
+    v = np.ascontiguousarray(velocities, dtype=float)
+    m = np.ascontiguousarray(masses, dtype=float)
+    n = len(m)
+    z = x.view(complex)[:, 0]
+    w = v.view(complex)[:, 0]
+    chunks = pairs.chunks()
+    mm = _pair_masses(pairs, m)
+    cut2 = (support * h) ** 2
+    c1 = -1.0 / (h * h)
+    jall = pairs.j
+    kept = [None] * len(chunks)
+
+    def density(k):
+        ia, ib, a, b, cnt, owners, starts = chunks[k]
+        j = jall[a:b]
+        dz = np.repeat(z[ia:ib], cnt)
+        dz -= np.take(z, j)
+        dx, dy = dz.real, dz.imag
+        r2 = dx * dx
+        r2 += dy * dy
+        we = r2 * c1
+        np.exp(we, out=we)
+        we *= r2 < cut2
+        we *= mm[a:b]                              # m_i m_j exp(-r^2/h^2)
+        kept[k] = (dz, r2, we)
+        out = np.bincount(j, weights=we, minlength=n)
+        out[owners] += np.add.reduceat(we, starts)
+        return out
+
+    parts = _map(density, range(len(chunks)), threads)
+    rho = m * m                                    # self terms, W(0) = 1/(pi h^2)
+    for p in parts:
+        rho += p
+    rho /= m
+    rho *= 1.0 / (math.pi * h * h)
+    viscous = alpha != 0.0 or beta != 0.0
+
+    def force(k):
+        ia, ib, a, b, cnt, owners, starts = chunks[k]
+        j = jall[a:b]
+        dz, r2, we = kept[k]
+        rho_i = np.repeat(rho[ia:ib], cnt)
+        rho_j = np.take(rho, j)
+        if viscous:
+            dv = np.repeat(w[ia:ib], cnt)
+            dv -= np.take(w, j)
+            vr = dv.real * dz.real
+            vr += dv.imag * dz.imag               # v_ij . r_ij
+            f = viscous_pair_coefficient(vr, r2, rho_i, rho_j, h=h, alpha=alpha, c=c,
+                                         eta2=eta2, beta=beta, switch=switch)
+        else:
+            f = np.zeros_like(r2)
+        if pressure:
+            f -= (c * c) * (1.0 / rho_i + 1.0 / rho_j)
+        f *= we
+        g = dz * f                                 # m_i m_j f_ij e_ij r_ij
+        out = np.zeros(n, dtype=complex)
+        out[owners] = np.add.reduceat(g, starts)
+        out.real -= np.bincount(j, weights=g.real, minlength=n)
+        out.imag -= np.bincount(j, weights=g.imag, minlength=n)
+        kept[k] = None
+        return out
+
+    acc = np.zeros(n, dtype=complex)
+    if viscous or pressure:
+        for p in _map(force, range(len(chunks)), threads):
+            acc += p
+        # grad_i W_ij = (-2/h^2) W_ij r_ij, W = e / (pi h^2); a_i = sum / m_i
+        acc *= -2.0 / (math.pi * h ** 4)
+        acc /= m
+    acc = acc.view(float).reshape(n, 2)
     if gravity:
-        acc += central_gravity(positions, softening)
+        acc += central_gravity(x, softening)
     return acc, rho

@@ -24,7 +24,11 @@ Stability (:mod:`.stability`): the viscous part is stable exactly for
 :func:`run` refuses a dt beyond either limit (such a dt is also useless for
 accuracy: at ``Omega dt = 1`` the radius wanders by 40 %).  The default dt
 (``dt=None``) is fixed for the run:
-``dt = min(2 pi r_min^{3/2} / 200, 0.5 / lambda_max)``.
+``dt = min(2 pi r_min^{3/2} / 200, (2/3) / bound)`` with ``bound >= lambda_max``
+the one-pass bound of :func:`~.stability.viscous_rate_bound` (about
+``0.5 / lambda_max`` on the paper's annulus).  A requested dt the bound
+proves stable is accepted without the Lanczos estimate; any other is checked
+by it and refused beyond the limits.
 
 Resume.  A :class:`~.state.State` carries everything the next step needs and
 snapshots (:mod:`.snapshots`) store all of it, so a resumed run repeats the
@@ -41,7 +45,7 @@ from .._progress import Progress
 from .forces import sph_accelerations
 from .neighbours import build_pairs
 from .snapshots import _as_state, load_snapshot, save_snapshot
-from .stability import STEPS_PER_ORBIT, stability_limits
+from .stability import STEPS_PER_ORBIT, quick_limits, stability_limits
 from .state import DEFAULT_SKIN, State, _ensure_forces, initial_state
 
 __all__ = [
@@ -68,14 +72,15 @@ class NonFiniteStateError(RuntimeError):
         self.path = path
 
 
-def step(state, dt, skin=DEFAULT_SKIN):
+def step(state, dt, skin=DEFAULT_SKIN, threads=None):
     """Advance ``state`` in place by one KDK-predictor step of length ``dt``.
 
     ``state.time`` is left to the caller (``run`` sets it so that the time
-    of a resumed run is bit-identical).
+    of a resumed run is bit-identical).  ``threads``: see
+    :func:`~.forces.sph_accelerations` (the result does not depend on it).
     """
     sc = state.scene
-    _ensure_forces(state, skin)
+    _ensure_forces(state, skin, threads)
     a = state.acceleration
     half = 0.5 * dt
     v_half = state.velocities + half * a
@@ -84,8 +89,9 @@ def step(state, dt, skin=DEFAULT_SKIN):
     pl = state.pairs
     t_new = state.time + dt
     if not pl.valid_for(x, t_new):
-        pl = build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1)
-    a_new, rho = sph_accelerations(x, v_pred, state.masses, pl, **sc.physics())
+        pl = build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1,
+                         velocities=v_pred)
+    a_new, rho = sph_accelerations(x, v_pred, state.masses, pl, **sc.physics(), threads=threads)
     state.positions = x
     state.velocities = v_half + half * a_new
     state.acceleration = a_new
@@ -95,7 +101,7 @@ def step(state, dt, skin=DEFAULT_SKIN):
 
 
 def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
-        snapshot_path=None, skin=DEFAULT_SKIN, allow_unstable=False):
+        snapshot_path=None, skin=DEFAULT_SKIN, allow_unstable=False, threads=None):
     """Integrate a scene (or continue a state / snapshot) to time ``t_end``.
 
     Parameters
@@ -105,7 +111,7 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         Absolute end time (code units; one orbit at r is ``2 pi r^1.5``).
     dt : float, optional
         Fixed step.  Default: the state's dt if it has one (a resumed run),
-        else ``min(2 pi r_min^1.5 / 200, 0.5 / lambda_max)`` (see the module
+        else ``min(2 pi r_min^1.5 / 200, (2/3) / bound)`` (see the module
         docstring).  The last step is shortened to land on ``t_end``.  A new
         dt is checked against :func:`stability_limits` (refused beyond them);
         a continuing run with its own dt is not re-checked.
@@ -120,6 +126,9 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         Pair-list skin in units of h (used when a list is first built).
     allow_unstable : bool
         Skip the refusal of a dt beyond the stability limits (for measuring them).
+    threads : int, optional
+        Threads for the force's pair chunks (default
+        :data:`~.forces.DEFAULT_THREADS`); the run is the same bit for bit with any number.
 
     Returns
     -------
@@ -149,7 +158,7 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         snapshot_path.mkdir(parents=True, exist_ok=True)
     if not np.all(np.isfinite(state.positions)) or not np.all(np.isfinite(state.velocities)):
         raise ValueError("scene_or_state is not finite")
-    _ensure_forces(state, skin)
+    _ensure_forces(state, skin, threads)
     if not np.all(np.isfinite(state.acceleration)):
         raise ValueError("scene_or_state has a non-finite acceleration (a particle at the "
                          "unsoftened centre?)")
@@ -160,10 +169,14 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
     # a continuing run keeps the dt that was checked when it was chosen
     continuing = state.dt is not None and dt == state.dt
     if dt is None or not (allow_unstable or continuing):
-        lim = stability_limits(state, skin=skin)
+        # the rigorous bound first (one pass over the pairs): it sets the
+        # default and accepts any dt it proves stable; only a dt beyond it
+        # needs the Lanczos estimate to be accepted or refused
+        dt_default, dt_safe, omega_max = quick_limits(state)
         if dt is None:
-            dt = lim["dt_default"]
-        elif not allow_unstable:
+            dt = dt_default
+        elif not allow_unstable and not (dt <= dt_safe and dt * omega_max < 1.0):
+            lim = stability_limits(state, skin=skin)
             if dt >= lim["dt_orbital"]:
                 raise ValueError(
                     f"dt={dt:.4g} is unstable: Omega_max dt = {dt * lim['omega_max']:.3g} >= 1; "
@@ -182,10 +195,10 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
             good = state.copy()
             remaining = t_end - state.time
             if remaining <= dt * (1 + 1e-12):
-                step(state, remaining)
+                step(state, remaining, threads=threads)
                 state.time = t_end
             else:
-                step(state, dt)
+                step(state, dt, threads=threads)
                 state.time = good.time + dt
             if not (np.all(np.isfinite(state.positions)) and np.all(np.isfinite(state.velocities))
                     and np.all(np.isfinite(state.acceleration))):

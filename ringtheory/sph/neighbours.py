@@ -5,23 +5,46 @@ at the moment it was built (the *reference* positions p_i at time t_0).  It
 stays valid while it is guaranteed to contain every pair now closer than C.
 
 Orbiting particles move far in the lab frame but little relative to the
-Keplerian flow, so displacements are measured from the reference advected by
-Kepler rotation, ``T(p) = R(theta(|p|)) p`` with ``theta(rho) = rho^{-3/2} tau``,
-``tau = t - t_0`` (G M = 1): ``d_i = x_i - T(p_i)``.  For a pair with
+mean flow, so displacements are measured from the reference advected by a
+model flow: Kepler rotation plus a radial drift that depends on radius only,
+
+    T(p) = (1 + tau g(rho)/rho) R(theta(rho)) p,   theta(rho) = rho^{-3/2} tau,
+    g(rho) = g0 + g1 rho,                             rho = |p|, tau = t - t_0,
+
+with (g0, g1) the least-squares fit of the radial velocities at build time
+(Pringle's v_r of the spreading annulus is linear in r: without the drift
+term its +-0.11 at the edges alone would use up a 0.5 h skin in two steps).
+``d_i = x_i - T(p_i)`` is what the model misses.  Rotation: for a pair with
 reference separation ``s``, ``|theta_a - theta_b| <= L |rho_a - rho_b|`` with
-``L = 1.5 tau rho_min^{-5/2}``, so
+``L = 1.5 tau rho_min^{-5/2}``, so the rotated points are at least
+``s - L rho_max min(s, Delta rho)`` apart (Delta rho the spread of reference
+radii).  Drift: the radial map ``rho -> rho + tau g(rho)`` shrinks no
+distance by more than the factor
+``kappa = min(1 + tau g1, 1 + tau g(rho)/rho over [rho_min, rho_max])`` (in polar
+form ``|q_a - q_b|^2 = (rho_a - rho_b)^2 + 2 rho_a rho_b (1 - cos dphi)``
+and both terms scale by at least kappa^2).  Hence
 
-    |x_a - x_b| >= s - L rho_max min(s, Delta rho) - 2 max|d|,
+    |x_a - x_b| >= kappa (s - L rho_max min(s, Delta rho)) - 2 max|d|,
 
-(Delta rho the spread of reference radii), increasing in s.  Every pair that
-was farther than C + S is therefore still farther than C while
+increasing in s, and every pair that was farther than C + S is still
+farther than C while
 
-    2 max|d| + L rho_max min(C + S, Delta rho) < S      and   L rho_max < 1.
+    kappa (C + S - L rho_max min(C + S, Delta rho)) - 2 max|d| > C,
+    L rho_max < 1  and  kappa > 0.
 
-A rigidly rotating Keplerian ring (Delta rho ~ 0) keeps its list for long; a
-shearing annulus keeps it for ~S / (1.5 Omega_max (C + S)) in time.
+With g = 0 (no velocities given) this is the Kepler-only criterion.  A rigidly
+rotating Keplerian ring (Delta rho ~ 0) keeps its list for long; a shearing
+annulus keeps it for ~S / (1.5 Omega_max (C + S)) in time.
 
-The pair arrays (and the reference positions and time) are part of the
+Pair order.  The pairs (i < j) are sorted by (i, j).  The force then reads
+the i-side of every pair with ``np.repeat`` and sums onto i with
+``np.add.reduceat`` over contiguous segments (both sequential), and only the
+j-side needs a gather (``np.take``) and a scatter (``np.bincount``); the
+j of consecutive pairs are close, so those stay in cache.  Indices are int64:
+``np.take`` and ``np.bincount`` convert int32 indices to intp (a copy), which
+measured slower.
+
+The pair arrays (and the reference positions, time and drift) are part of the
 integrator's state, saved in snapshots: a sum over pairs depends on their
 order in the last bits, so a resumed run must use the same list to be
 bit-identical.
@@ -33,16 +56,24 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-__all__ = ["PairList", "build_pairs"]
+__all__ = ["PairList", "build_pairs", "radial_drift", "CHUNK_PAIRS"]
 
 
-@dataclass
+#: Pairs per chunk of the force loop: each chunk's arrays (a few MB) stay in
+#: cache, and chunks are the unit of work of the thread pool.  The chunk
+#: boundaries depend only on the list, never on the number of threads, so the
+#: sums (and a resumed run) are the same bit for bit with any thread count.
+CHUNK_PAIRS = 65536
+
+
+@dataclass(eq=False)
 class PairList:
     """Candidate pairs (i < j) within ``cutoff + skin`` of the reference positions.
 
     Attributes
     ----------
     i, j : (npairs,) int64 arrays
+        Sorted by (i, j).
     reference : (n, 2) array
         Positions at build time.
     cutoff, skin : float
@@ -50,6 +81,9 @@ class PairList:
         Time t_0 of the reference positions.
     builds : int
         How many times a list has been built in this run (diagnostic).
+    drift : (float, float)
+        ``(g0, g1)`` of the model radial drift ``g(rho) = g0 + g1 rho`` (module
+        docstring); ``(0, 0)`` is Kepler rotation alone.
     """
 
     i: np.ndarray
@@ -59,20 +93,39 @@ class PairList:
     skin: float
     time: float = 0.0
     builds: int = 1
+    drift: tuple = (0.0, 0.0)
 
     def __post_init__(self):
+        i = np.ascontiguousarray(self.i, dtype=np.int64)
+        j = np.ascontiguousarray(self.j, dtype=np.int64)
+        if len(i) > 1 and not np.all(i[1:] >= i[:-1]):
+            # a list from elsewhere (or an older snapshot): the force needs (i, j) order
+            order = np.lexsort((j, i))
+            i, j = i[order], j[order]
+        self.i, self.j = i, j
+        self.drift = (float(self.drift[0]), float(self.drift[1]))
         self._rho = np.hypot(self.reference[:, 0], self.reference[:, 1])
+        self._chunks = None
+
+    def model_positions(self, time):
+        """``T(p_i)``: the reference advected by the model flow to ``time`` (n, 2)."""
+        ref = self.reference
+        tau = time - self.time
+        theta = self._rho ** -1.5 * tau
+        g0, g1 = self.drift
+        scale = 1.0
+        if g0 or g1:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                scale = 1.0 + tau * (g0 / self._rho + g1)
+        c, s = np.cos(theta) * scale, np.sin(theta) * scale
+        return np.stack((c * ref[:, 0] - s * ref[:, 1], s * ref[:, 0] + c * ref[:, 1]), axis=1)
 
     def max_displacement(self, positions, time):
-        """Largest ``|x_i - T(p_i)|`` from the Kepler-advected reference."""
+        """Largest ``|x_i - T(p_i)|`` from the model-advected reference."""
         if len(self._rho) == 0:
             return 0.0
-        ref = self.reference
-        theta = self._rho ** -1.5 * (time - self.time)
-        c, s = np.cos(theta), np.sin(theta)
-        dx = positions[:, 0] - (c * ref[:, 0] - s * ref[:, 1])
-        dy = positions[:, 1] - (s * ref[:, 0] + c * ref[:, 1])
-        return float(np.sqrt(np.max(dx * dx + dy * dy)))
+        d = positions - self.model_positions(time)
+        return float(np.sqrt(np.max(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])))
 
     def valid_for(self, positions, time):
         """True while every pair now closer than ``cutoff`` is in the list."""
@@ -81,32 +134,98 @@ class PairList:
         rho_min, rho_max = float(self._rho.min()), float(self._rho.max())
         if rho_min == 0.0:
             return False
-        shear = 1.5 * abs(time - self.time) * rho_min ** -2.5 * rho_max
+        tau = time - self.time
+        shear = 1.5 * abs(tau) * rho_min ** -2.5 * rho_max
         if shear >= 1.0:
             return False
-        slack = shear * min(self.cutoff + self.skin, rho_max - rho_min)
-        return 2.0 * self.max_displacement(positions, time) + slack < self.skin
+        g0, g1 = self.drift
+        kappa = min(1.0 + tau * g1, 1.0 + tau * (g0 / rho_min + g1),
+                    1.0 + tau * (g0 / rho_max + g1))
+        if kappa <= 0.0:
+            return False
+        reach = self.cutoff + self.skin
+        sep = kappa * (reach - shear * min(reach, rho_max - rho_min))
+        return sep - 2.0 * self.max_displacement(positions, time) > self.cutoff
+
+    def chunks(self):
+        """The force loop's chunks, ``(ia, ib, a, b, counts, owners, starts)`` each.
+
+        Particles ``ia:ib`` own the pairs ``a:b`` (their i); ``counts`` are
+        their pair numbers (for ``np.repeat``), ``owners`` the particles with
+        at least one pair and ``starts`` their segment starts within the chunk
+        (for ``np.add.reduceat``).  Computed once per list.
+        """
+        if self._chunks is None:
+            n = len(self.reference)
+            counts = np.bincount(self.i, minlength=n)
+            cum = np.zeros(n + 1, dtype=np.int64)
+            np.cumsum(counts, out=cum[1:])
+            npairs = len(self.i)
+            nchunks = max(1, -(-npairs // CHUNK_PAIRS))
+            cuts = np.searchsorted(cum, np.arange(1, nchunks) * (npairs / nchunks))
+            bounds = np.unique(np.concatenate(([0], cuts, [n])))
+            out = []
+            for ia, ib in zip(bounds[:-1], bounds[1:]):
+                a, b = int(cum[ia]), int(cum[ib])
+                if a == b:
+                    continue
+                cnt = counts[ia:ib]
+                nz = np.flatnonzero(cnt)
+                out.append((int(ia), int(ib), a, b, cnt, nz + ia, cum[ia:ib][nz] - a))
+            self._chunks = out
+        return self._chunks
 
 
-def build_pairs(positions, cutoff, skin, time=0.0, builds=1):
+def radial_drift(positions, velocities):
+    """Least-squares ``(g0, g1)`` of the radial velocities, ``v_r ~ g0 + g1 rho``.
+
+    A ring (no spread of radii) gets ``g1 = 0`` and its mean v_r.
+    """
+    x = np.asarray(positions, dtype=float)
+    v = np.asarray(velocities, dtype=float)
+    rho = np.hypot(x[:, 0], x[:, 1])
+    if len(rho) == 0 or not np.all(rho > 0):
+        return 0.0, 0.0
+    vr = (x[:, 0] * v[:, 0] + x[:, 1] * v[:, 1]) / rho
+    mr, mv = float(rho.mean()), float(vr.mean())
+    var = float(np.mean((rho - mr) ** 2))
+    if var <= 1e-24 * mr * mr:
+        return mv, 0.0
+    g1 = float(np.mean((rho - mr) * (vr - mv))) / var
+    return mv - g1 * mr, g1
+
+
+def build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
     """Build a :class:`PairList` of all pairs closer than ``cutoff + skin``.
 
     Parameters
     ----------
     positions : (n, 2) array
     cutoff : float
-        Interaction radius (``KERNEL_SUPPORT * h``).
+        Interaction radius (``support * h``).
     skin : float
         Extra radius that lets the list be reused while particles move.
     time : float
-        Time of ``positions`` (the validity test advects them by Kepler rotation).
+        Time of ``positions`` (the validity test advects them by the model flow).
+    builds : int
+        Build counter carried along a run (diagnostic).
+    velocities : (n, 2) array, optional
+        Velocities at ``time``: their radial part fits the model drift
+        (without them the model flow is Kepler rotation alone).
+
+    Returns
+    -------
+    PairList
+        Pairs i < j sorted by (i, j).
     """
     positions = np.ascontiguousarray(positions, dtype=float)
-    tree = cKDTree(positions)
-    pairs = tree.query_pairs(cutoff + skin, output_type="ndarray")
-    # (the tree's order is deterministic for given positions; snapshots store
-    # the list itself, so no sorting is needed for bit-identical resumes)
-    pairs = pairs.astype(np.int64, copy=False)
-    return PairList(i=np.ascontiguousarray(pairs[:, 0]), j=np.ascontiguousarray(pairs[:, 1]),
-                    reference=positions.copy(), cutoff=float(cutoff), skin=float(skin),
-                    time=float(time), builds=builds)
+    pairs = cKDTree(positions).query_pairs(cutoff + skin, output_type="ndarray")
+    # sort by (i, j) through one int64 key (i < 2^31 here): much faster than lexsort
+    key = pairs[:, 0].astype(np.int64) << 32
+    key |= pairs[:, 1]
+    key.sort()
+    i = key >> 32
+    j = key & 0xFFFFFFFF
+    drift = (0.0, 0.0) if velocities is None else radial_drift(positions, velocities)
+    return PairList(i=i, j=j, reference=positions.copy(), cutoff=float(cutoff), skin=float(skin),
+                    time=float(time), builds=builds, drift=drift)

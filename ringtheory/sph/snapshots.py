@@ -66,7 +66,8 @@ def save_snapshot(state, path):
         pl = state.pairs
         data.update(pairs_i=pl.i, pairs_j=pl.j, pairs_reference=pl.reference,
                     pairs_cutoff=np.array(pl.cutoff), pairs_skin=np.array(pl.skin),
-                    pairs_time=np.array(pl.time), pairs_builds=np.array(pl.builds))
+                    pairs_time=np.array(pl.time), pairs_builds=np.array(pl.builds),
+                    pairs_drift=np.array(pl.drift))
     tmp = path.with_name(path.name + ".tmp.npz")
     np.savez(tmp, **data)
     os.replace(tmp, path)
@@ -91,7 +92,8 @@ def load_snapshot(path):
         if "pairs_i" in f:
             pairs = PairList(i=f["pairs_i"], j=f["pairs_j"], reference=f["pairs_reference"],
                              cutoff=float(f["pairs_cutoff"]), skin=float(f["pairs_skin"]),
-                             time=float(f["pairs_time"]), builds=int(f["pairs_builds"]))
+                             time=float(f["pairs_time"]), builds=int(f["pairs_builds"]),
+                             drift=tuple(f["pairs_drift"]) if "pairs_drift" in f else (0.0, 0.0))
         return State(time=float(f["time"]), positions=f["positions"], velocities=f["velocities"],
                      masses=f["masses"], scene=scene, step=int(f["step"]),
                      dt=None if math.isnan(dt) else dt,

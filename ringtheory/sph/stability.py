@@ -7,15 +7,30 @@ conditions give stability exactly for ``0 <= z <= 1``.  So the step must obey
 ``dt <= 1 / lambda_max`` with lambda_max the largest eigenvalue of the
 (mass-weighted symmetric, negative semi-definite) Jacobian of the viscous
 acceleration with respect to the velocities; :func:`stability_limits` finds
-it by Lanczos iteration on per-pair arrays.  The orbital part: for a
+it by Lanczos iteration on per-pair arrays.  That costs tens of force
+evaluations, so :func:`run` first asks :func:`viscous_rate_bound`, a rigorous
+upper bound from one pass over the pairs: with ``K = -M J = sum_p k_p g_p g_p^T``
+(``g_p = (e_i - e_j) (x) r_ij``, ``k_p = m_i m_j |f'_ij|`` >= 0, f' the slope of
+the pair force in ``v_ij . r_ij``) and ``(a - b)^2 <= 2 a^2 + 2 b^2``,
+
+    w^T K w = sum_p k_p ((w_i - w_j) . r_ij)^2 <= 2 sum_i w_i^T T_i w_i,
+    T_i = sum_{p ni i} k_p r_ij r_ij^T,
+
+so ``lambda_max <= max_i 2 lambda_max(T_i) / m_i`` (a 2 x 2 eigenvalue per
+particle).  Measured: 1.05 lambda_max on the ring and the double ring, 1.33
+on the paper's annulus (Gershgorin's row sums give 2.26 there).  A step at
+or below ``1 / bound`` is stable for certain; only a step above it needs the
+Lanczos estimate to be accepted or refused.  The orbital part: for a
 harmonic oscillator leapfrog is stable up to ``omega dt = 2``, but the Kepler
 problem is not harmonic -- measured (tests/test_sph_integrator.py) a circular
 orbit stays bound for 1000 steps up to ``Omega dt = 1.0`` and escapes to
 positive energy from ``Omega dt = 1.1``.  The orbital limit is therefore
 ``dt < 1 / Omega_max``.
 
-The default step is ``dt = min(2 pi r_min^{3/2} / 200, 0.5 / lambda_max)``:
-200 steps per orbit at the innermost particle and half the viscous limit.
+The default step is ``dt = min(2 pi r_min^{3/2} / 200, DT_VISCOUS_FRACTION / bound)``:
+200 steps per orbit at the innermost particle, and a fraction of the largest
+step the bound proves stable (see :data:`DT_VISCOUS_FRACTION` for how it was
+chosen).
 """
 from __future__ import annotations
 
@@ -24,16 +39,80 @@ import math
 import numpy as np
 
 from .. import _validation as V
-from .forces import _pair_geometry, _scatter, viscous_pair_coefficient
+from .forces import _pair_geometry, _pair_masses, _scatter, viscous_pair_coefficient
 from .snapshots import _as_state
 from .state import DEFAULT_SKIN, _ensure_forces
 
-__all__ = ["stability_limits", "VISCOUS_MARGIN", "STEPS_PER_ORBIT"]
+__all__ = ["stability_limits", "viscous_rate_bound", "VISCOUS_MARGIN", "STEPS_PER_ORBIT",
+           "DT_VISCOUS_FRACTION"]
 
 #: Safety factor on the Lanczos estimate of lambda_max.
 VISCOUS_MARGIN = 1.01
 #: Default number of steps per orbit at the innermost particle.
 STEPS_PER_ORBIT = 200
+#: Default viscous step as a fraction of ``1 / viscous_rate_bound`` at the start.
+#: Why 2/3: lambda_max grows as the annulus spreads -- its bound measured 68.3
+#: at t = 0, 84.8 at t = 1, 99.3 at t = 2, 99.8 at t = 3 on the paper's annulus
+#: -- so a step fixed at the start must stay below 1 / bound(t) through the run:
+#: 1/1.46 = 0.68.  Accuracy says the same: on that annulus (bound = 1.33
+#: lambda_max at t = 0) 2/3 is 0.50 / lambda_max, the step of earlier versions,
+#: whose own time-step error in the particle radii (against dt/2, KDK second
+#: order) is 4e-3 dr at t = 1 and 1.0e-2 dr at t = 2; at 0.75 / lambda_max it is
+#: 7.5e-3 dr at t = 1 already and at 0.9 / lambda_max the run goes unstable
+#: before t = 2.  The ring scenes are limited by the orbital step instead.
+DT_VISCOUS_FRACTION = 2.0 / 3.0
+
+
+def viscous_rate_bound(state):
+    """A rigorous upper bound on lambda_max of the viscous Jacobian (module docstring).
+
+    One pass over the pair list of ``state`` (which must have its pairs and
+    density, as after :func:`~.state._ensure_forces`).
+
+    Returns
+    -------
+    float
+        ``max_i 2 lambda_max(T_i) / m_i``, >= the largest eigenvalue
+        magnitude of d a_visc / d v; 0 without viscosity or pairs.
+    """
+    sc = state.scene
+    if not (sc.alpha or sc.beta) or state.pairs is None or len(state.pairs.i) == 0:
+        return 0.0
+    x = np.ascontiguousarray(state.positions, dtype=float)
+    v = np.ascontiguousarray(state.velocities, dtype=float)
+    m = np.ascontiguousarray(state.masses, dtype=float)
+    rho = state.density
+    n, h = len(m), sc.h
+    z, w = x.view(complex)[:, 0], v.view(complex)[:, 0]
+    pl = state.pairs
+    mm = _pair_masses(pl, m)
+    cut2 = (sc.support * h) ** 2
+    txx, tyy, txy = np.zeros(n), np.zeros(n), np.zeros(n)
+    for ia, ib, a, b, cnt, owners, starts in pl.chunks():
+        j = pl.j[a:b]
+        dz = np.repeat(z[ia:ib], cnt)
+        dz -= np.take(z, j)
+        dx, dy = dz.real, dz.imag
+        r2 = dx * dx + dy * dy
+        vr = 0.0
+        if sc.beta:
+            dv = np.repeat(w[ia:ib], cnt) - np.take(w, j)
+            vr = dv.real * dx + dv.imag * dy
+        slope = viscous_pair_coefficient(vr, r2, np.repeat(rho[ia:ib], cnt), np.take(rho, j),
+                                         h=h, alpha=sc.alpha, c=sc.c, eta2=sc.eta2,
+                                         beta=sc.beta, switch=sc.switch, slope=True)
+        # k_p = m_i m_j |f'|, f' = slope (-2/h^2) W, W = e / (pi h^2)
+        k = np.abs(slope) * np.exp(r2 * (-1.0 / (h * h))) * (r2 < cut2) * mm[a:b]
+        k *= 2.0 / (math.pi * h ** 4)
+        for t, comp in ((txx, dx * dx), (tyy, dy * dy), (txy, dx * dy)):
+            comp *= k
+            t += np.bincount(j, weights=comp, minlength=n)
+            t[owners] += np.add.reduceat(comp, starts)
+    txx /= m
+    tyy /= m
+    txy /= m
+    lam2 = 0.5 * (txx + tyy) + np.sqrt(0.25 * (txx - tyy) ** 2 + txy * txy)
+    return float(2.0 * lam2.max())
 
 
 def _viscous_jacobian(state):
@@ -121,7 +200,9 @@ def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKI
         1/lambda_max; 1 % margin);
         ``omega_max``: max r^{-3/2}; ``dt_orbital`` = 1/omega_max (measured
         escape of Kepler orbits above ~1.05/omega_max);
-        ``dt_max`` the smaller of the two; ``dt_default`` the default step.
+        ``dt_max`` the smaller of the two; ``dt_default`` the default step;
+        ``viscous_rate_bound``: the rigorous upper bound of
+        :func:`viscous_rate_bound` (>= viscous_rate).
     """
     state = _as_state(scene_or_state)
     iterations = V.integer_scalar(iterations, "iterations", minimum=1)
@@ -141,6 +222,24 @@ def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKI
     # Lanczos to ~1e-5 (checked against dense eigenvalues in the tests);
     # the 1 % margin keeps the refusal on the safe side
     dt_visc = math.inf if lam == 0 else 1.0 / (VISCOUS_MARGIN * lam)
-    dt_default = min(2.0 * math.pi * r_min ** 1.5 / STEPS_PER_ORBIT, 0.5 * dt_visc)
+    bound = viscous_rate_bound(state)
     return {"viscous_rate": lam, "dt_viscous": dt_visc, "omega_max": omega_max,
-            "dt_orbital": dt_orb, "dt_max": min(dt_orb, dt_visc), "dt_default": dt_default}
+            "dt_orbital": dt_orb, "dt_max": min(dt_orb, dt_visc),
+            "dt_default": _default_dt(r_min, bound), "viscous_rate_bound": bound}
+
+
+def _default_dt(r_min, bound):
+    dt_orbit = 2.0 * math.pi * r_min ** 1.5 / STEPS_PER_ORBIT
+    return dt_orbit if bound == 0 else min(dt_orbit, DT_VISCOUS_FRACTION / bound)
+
+
+def quick_limits(state):
+    """``(dt_default, dt_safe, omega_max)`` from the bound alone (no Lanczos).
+
+    Any ``dt <= dt_safe`` (and ``< 1/omega_max``) is stable for certain.
+    ``state`` must have its pairs and density.
+    """
+    r = np.hypot(state.positions[:, 0], state.positions[:, 1])
+    r_min = float(r.min())
+    bound = viscous_rate_bound(state)
+    return _default_dt(r_min, bound), (math.inf if bound == 0 else 1.0 / bound), r_min ** -1.5

@@ -92,11 +92,13 @@ def initial_state(scene):
                  masses=np.array(scene.masses), scene=scene)
 
 
-def _ensure_forces(state, skin):
+def _ensure_forces(state, skin, threads=None):
     """Build the pair list and a(x, v) if the state has none yet (in place)."""
     sc = state.scene
     if state.pairs is None:
-        state.pairs = build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time)
+        state.pairs = build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time,
+                                  velocities=state.velocities)
     if state.acceleration is None:
         state.acceleration, state.density = sph_accelerations(
-            state.positions, state.velocities, state.masses, state.pairs, **sc.physics())
+            state.positions, state.velocities, state.masses, state.pairs, **sc.physics(),
+            threads=threads)
