@@ -274,10 +274,9 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     kept = [None] * len(chunks)
 
     def density(k):
-        ia, ib, a, b, cnt, owners, starts = chunks[k]
-        j = jall[a:b]
+        ia, ib, a, b, cnt, owners, starts, j0, span, jl = chunks[k]
         dz = np.repeat(z[ia:ib], cnt)
-        dz -= np.take(z, j)
+        dz -= np.take(z, jall[a:b])
         dx, dy = dz.real, dz.imag
         r2 = dx * dx
         r2 += dy * dy
@@ -286,20 +285,19 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
         we *= r2 < cut2
         we *= mm[a:b]                              # m_i m_j exp(-r^2/h^2)
         kept[k] = (dz, r2, we)
-        out = np.bincount(j, weights=we, minlength=n)
-        out[owners] += np.add.reduceat(we, starts)
-        return out
+        return (np.add.reduceat(we, starts), np.bincount(jl, weights=we, minlength=span))
 
     parts = _map(density, range(len(chunks)), threads)
     rho = m * m                                    # self terms, W(0) = 1/(pi h^2)
-    for p in parts:
-        rho += p
+    for ch, (own, oth) in zip(chunks, parts):     # in chunk order: same bits always
+        rho[ch[5]] += own
+        rho[ch[7]:ch[7] + ch[8]] += oth
     rho /= m
     rho *= 1.0 / (math.pi * h * h)
     viscous = alpha != 0.0 or beta != 0.0
 
     def force(k):
-        ia, ib, a, b, cnt, owners, starts = chunks[k]
+        ia, ib, a, b, cnt, owners, starts, j0, span, jl = chunks[k]
         j = jall[a:b]
         dz, r2, we = kept[k]
         rho_i = np.repeat(rho[ia:ib], cnt)
@@ -316,22 +314,25 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
         if pressure:
             f -= (c * c) * (1.0 / rho_i + 1.0 / rho_j)
         f *= we
-        g = dz * f                                 # m_i m_j f_ij e_ij r_ij
-        out = np.zeros(n, dtype=complex)
-        out[owners] = np.add.reduceat(g, starts)
-        out.real -= np.bincount(j, weights=g.real, minlength=n)
-        out.imag -= np.bincount(j, weights=g.imag, minlength=n)
+        gx = dz.real * f                           # m_i m_j f_ij e_ij r_ij
+        gy = dz.imag * f
         kept[k] = None
-        return out
+        return (np.add.reduceat(gx, starts), np.add.reduceat(gy, starts),
+                np.bincount(jl, weights=gx, minlength=span),
+                np.bincount(jl, weights=gy, minlength=span))
 
-    acc = np.zeros(n, dtype=complex)
+    acc = np.zeros((n, 2))
     if viscous or pressure:
-        for p in _map(force, range(len(chunks)), threads):
-            acc += p
+        ax, ay = acc[:, 0], acc[:, 1]
+        for ch, (ox, oy, jx, jy) in zip(chunks, _map(force, range(len(chunks)), threads)):
+            own, sl = ch[5], slice(ch[7], ch[7] + ch[8])
+            ax[own] += ox
+            ay[own] += oy
+            ax[sl] -= jx
+            ay[sl] -= jy
         # grad_i W_ij = (-2/h^2) W_ij r_ij, W = e / (pi h^2); a_i = sum / m_i
         acc *= -2.0 / (math.pi * h ** 4)
-        acc /= m
-    acc = acc.view(float).reshape(n, 2)
+        acc /= m[:, None]
     if gravity:
         acc += central_gravity(x, softening)
     return acc, rho

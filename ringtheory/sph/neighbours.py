@@ -148,12 +148,14 @@ class PairList:
         return sep - 2.0 * self.max_displacement(positions, time) > self.cutoff
 
     def chunks(self):
-        """The force loop's chunks, ``(ia, ib, a, b, counts, owners, starts)`` each.
+        """The force loop's chunks, ``(ia, ib, a, b, counts, owners, starts, j0, span, jl)``.
 
         Particles ``ia:ib`` own the pairs ``a:b`` (their i); ``counts`` are
         their pair numbers (for ``np.repeat``), ``owners`` the particles with
         at least one pair and ``starts`` their segment starts within the chunk
-        (for ``np.add.reduceat``).  Computed once per list.
+        (for ``np.add.reduceat``).  The chunk's j lie in ``j0:j0 + span`` and
+        ``jl = j - j0`` (its scatter needs an output of ``span``, not n).
+        Computed once per list.
         """
         if self._chunks is None:
             n = len(self.reference)
@@ -171,7 +173,11 @@ class PairList:
                     continue
                 cnt = counts[ia:ib]
                 nz = np.flatnonzero(cnt)
-                out.append((int(ia), int(ib), a, b, cnt, nz + ia, cum[ia:ib][nz] - a))
+                j = self.j[a:b]
+                j0 = int(j.min())
+                span = int(j.max()) - j0 + 1
+                out.append((int(ia), int(ib), a, b, cnt, nz + ia, cum[ia:ib][nz] - a,
+                            j0, span, j - j0))
             self._chunks = out
         return self._chunks
 

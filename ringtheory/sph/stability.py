@@ -88,7 +88,7 @@ def viscous_rate_bound(state):
     mm = _pair_masses(pl, m)
     cut2 = (sc.support * h) ** 2
     txx, tyy, txy = np.zeros(n), np.zeros(n), np.zeros(n)
-    for ia, ib, a, b, cnt, owners, starts in pl.chunks():
+    for ia, ib, a, b, cnt, owners, starts, j0, span, jl in pl.chunks():
         j = pl.j[a:b]
         dz = np.repeat(z[ia:ib], cnt)
         dz -= np.take(z, j)
@@ -106,7 +106,7 @@ def viscous_rate_bound(state):
         k *= 2.0 / (math.pi * h ** 4)
         for t, comp in ((txx, dx * dx), (tyy, dy * dy), (txy, dx * dy)):
             comp *= k
-            t += np.bincount(j, weights=comp, minlength=n)
+            t[j0:j0 + span] += np.bincount(jl, weights=comp, minlength=span)
             t[owners] += np.add.reduceat(comp, starts)
     txx /= m
     tyy /= m
