@@ -325,9 +325,21 @@ def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, et
                  params=params, **com)
 
 
+#: Kernel cut of the annulus, in units of h.  The annulus is judged by its
+#: profile (Fig. 1 L1 ~ 1e-2 against the exact solution), not by growth rates
+#: at 1e-3, so it models no more than that needs: a 3h cut loses 1.2e-3 of the
+#: continuum viscosity (``truncation_cost(3)``) and has (4/3)^2 = 1.8 times
+#: fewer pairs than 4h.  Measured on the paper's annulus (22,420 particles)
+#: against the 4h cut, same step: Fig. 1 L1 at t = 0.25, 0.5, 1 unchanged to
+#: 1e-4 (0.0060, 0.0084, 0.0217 vs 0.0218), 5e-4 at t = 2; particle radii
+#: within 2.6e-3 dr at t = 1 and 1.9e-2 dr at t = 2, the size of the 4h run's
+#: own time-step error there (1.0e-2 dr against dt/2 at t = 2).
+ANNULUS_SUPPORT = 3.0
+
+
 def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025, nu=2.5e-4,
             alpha=1.0, h=None, eta2=None, radial_velocity=True, stagger=True, beta=0.0,
-            switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT):
+            switch=False, pressure=False, softening=0.0, support=ANNULUS_SUPPORT):
     """The spreading Gaussian annulus of section 1 (figure 1).
 
     ``n_rings`` concentric rings at the midpoints ``r_k = r1 + (k + 1/2) dr``
@@ -371,8 +383,11 @@ def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025
         Add Pringle's v_r (True, as in the paper).
     stagger : bool
         Rotate every other ring by half its azimuthal spacing.
-    beta, switch, pressure, softening, support
+    beta, switch, pressure, softening
         See :class:`Scene`.
+    support : float
+        Kernel cut in units of h; default :data:`ANNULUS_SUPPORT` = 3 (the
+        rings keep ``KERNEL_SUPPORT`` = 4 for their growth rates at 1e-3).
 
     Returns
     -------
