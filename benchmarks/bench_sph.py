@@ -1,173 +1,338 @@
-"""Benchmark: particle-steps per second of ringtheory.sph on the paper's annulus.
+"""Benchmark: ringtheory.sph on the paper's annulus, as ratios measured in one run.
 
-The paper's annulus (21 rings, 22,420 particles, section 1, figure 1) is
-advanced with the KDK-predictor scheme by
+The paper's annulus (21 rings, 22,420 particles, section 1, figure 1) with the
+scene's defaults.  Every figure is a ratio of two things timed in this run,
+interleaved (the machine is shared; absolute timings mean little):
 
-* ``ringtheory.sph`` (vectorised per-pair arrays, ``np.bincount`` scatter,
-  cKDTree pair list with a skin reused while valid), and
-* a deliberately straightforward baseline in the same run: the same force and
-  the same scheme, but a fresh ``cKDTree`` every step and a Python loop over
-  particles with ``query_ball_point`` and NumPy over each particle's
-  neighbours (density first, then forces);
-* and, for information, a "naive vectorised" variant: ``query_pairs`` every
-  step (no skin) and ``np.add.at`` scatter.
+1. ``--against COMMIT``: simulated time per wall second against the
+   integrator of an earlier commit, both with default settings and start-up
+   included.  The old package is extracted with ``git archive COMMIT
+   ringtheory`` and both run the same driver in a subprocess (``run(scene,
+   0)`` for the start-up, then ``run`` through the checkpoint times).  Scene
+   accuracy: the largest difference of particle radii at the last time (in
+   units of the ring spacing dr) and the Fig. 1 L1 error (Lagrangian ring
+   profile against the exact solution) at each checkpoint, for both.
+2. Steady-state step against a deliberately straightforward baseline with
+   the same h, support, scene and KDK-predictor scheme: ``cKDTree.query_pairs
+   (support h, output_type="ndarray")`` every step, per-pair arrays for dx,
+   r^2, W, rho (bincount), v.r and the viscous factor, and a bincount scatter
+   of +-m f dx.  The two forces are checked against each other first.
+3. Start-up (everything before the first step of a fresh ``run``) against
+   the cost of 3 steady steps (pair-list rebuilds included).
+4. Particle-steps per second at PySPH's settings (Gaussian cut at 3h,
+   h = 0.0065, about 41 neighbours), for comparison with the figure measured
+   for PySPH 1.0b2 on this machine: 0.18 M particle-steps/s with OpenMP on 2
+   threads (0.115 M serial).  PySPH is not run here.
 
-It checks that the three give the same accelerations (to 1e-10 relative),
-reports particle-steps/s and their ratios (timings are noisy on a shared
-machine; only in-run ratios mean anything) and extrapolates the wall time of
-the paper's run, 10 orbits at r1 (t = 10 * 2 pi r1^1.5), from the measured
-steps (the number of pair-list rebuilds per step is measured too).  With
-``--run-10-orbits`` it also runs those 10 orbits and reports the measured wall
-time beside the extrapolation: the extrapolation uses the cost per step at
-t = 0, while the spreading annulus has fewer neighbours per particle later
-(measured once: 237 s against an extrapolated 8.5 min).
+Also: the force with 1 and with 2 threads (the result is the same bit for
+bit; the default is what measured faster), and with ``--out DIR`` a chart
+``bench_sph.png`` of cost against accuracy for the kernel cut, the time step
+and the skin, measured on a smaller annulus (``--chart-rings``) against a
+reference run (4h cut, a quarter of the default step).
 
-Run:  python benchmarks/bench_sph.py [--steps 30] [--baseline-steps 2] [--n-rings 21 --n-particles 22420] [--run-10-orbits]
-Takes about a minute at paper resolution (plus about 4 minutes with --run-10-orbits).
+Run:
+  python benchmarks/bench_sph.py --against 88145ce --out bench_out
+  python benchmarks/bench_sph.py --n-rings 3 --n-particles 300 --steps 3 --repeat 1   (a quick check)
 """
 from __future__ import annotations
 
 import argparse
+import json
 import math
+import os
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 from scipy.spatial import cKDTree
 
+ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:
+    sys.path.insert(0, str(ROOT))
+
+from ringtheory import sph  # noqa: E402
+from ringtheory.sph.integrator import step  # noqa: E402
+from ringtheory.sph.state import _ensure_forces  # noqa: E402
+
+#: Fig. 1 times (code units) checked for the L1 error
+FIG1_TIMES = (0.25, 0.5, 1.0)
+
+# The driver run by both the current and the old package, in a subprocess.
+_DRIVER = r"""
+import json, sys, time
+import numpy as np
+sys.path.insert(0, sys.argv[1])
 from ringtheory import sph
-from ringtheory.sph.integrator import DEFAULT_SKIN, step
+n_rings, n_particles, out = int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+times = [float(t) for t in sys.argv[5].split(",")]
+sc = sph.annulus(n_rings, n_particles)
+t0 = time.perf_counter()
+st = sph.run(sc, 0.0, progress=False)
+startup = time.perf_counter() - t0
+walls, pos = [], {}
+for t in times:
+    st = sph.run(st, t, progress=False)
+    walls.append(time.perf_counter() - t0)
+    pos["x%d" % len(walls)] = st.positions
+np.savez(out, **pos)
+print(json.dumps({"package": sph.__file__, "startup": startup, "walls": walls,
+                  "steps": int(st.step), "dt": float(st.dt), "builds": int(st.pairs.builds),
+                  "support": float(sc.support)}))
+"""
 
 
 def baseline_accelerations(x, v, m, sc):
-    """The same force, written the obvious way: loop over particles."""
-    h, rc = sc.h, sc.support * sc.h
-    n = len(m)
-    tree = cKDTree(x)
-    neigh = tree.query_ball_point(x, rc)
-    rho = np.empty(n)
-    for i in range(n):
-        nb = np.asarray(neigh[i])
-        d = x[i] - x[nb]
-        r2 = np.einsum("ij,ij->i", d, d)
-        rho[i] = np.sum(m[nb] * np.exp(-r2 / h ** 2)) / (math.pi * h ** 2)
-    acc = np.empty((n, 2))
-    for i in range(n):
-        nb = np.asarray(neigh[i])
-        nb = nb[nb != i]
-        d = x[i] - x[nb]
-        r2 = np.einsum("ij,ij->i", d, d)
-        w = np.exp(-r2 / h ** 2) / (math.pi * h ** 2)
-        mu = h * np.einsum("ij,ij->i", v[i] - v[nb], d) / (r2 + sc.eta2)
-        pi_ij = -sc.alpha * sc.c * mu / (0.5 * (rho[i] + rho[nb]))
-        gradw = (-2.0 / h ** 2) * w[:, None] * d
-        acc[i] = -np.sum((m[nb] * pi_ij)[:, None] * gradw, axis=0)
-    r2 = np.einsum("ij,ij->i", x, x)
-    acc -= x / (r2 * np.sqrt(r2))[:, None]
-    return acc
-
-
-def naive_vectorised_accelerations(x, v, m, sc):
-    """Vectorised, but a fresh query_pairs each call and np.add.at scatter."""
+    """The straightforward force: fresh query_pairs each call, per-pair arrays, bincount."""
     h, n = sc.h, len(m)
     p = cKDTree(x).query_pairs(sc.support * h, output_type="ndarray")
     i, j = p[:, 0], p[:, 1]
     d = x[i] - x[j]
-    r2 = np.einsum("ij,ij->i", d, d)
+    r2 = d[:, 0] ** 2 + d[:, 1] ** 2
     w = np.exp(-r2 / h ** 2) / (math.pi * h ** 2)
-    rho = m / (math.pi * h ** 2)
-    np.add.at(rho, i, m[j] * w)
-    np.add.at(rho, j, m[i] * w)
-    mu = h * np.einsum("ij,ij->i", v[i] - v[j], d) / (r2 + sc.eta2)
-    f = (sc.alpha * sc.c * mu / (0.5 * (rho[i] + rho[j])) * (-2.0 / h ** 2) * w)[:, None] * d
-    acc = np.zeros((n, 2))
-    np.add.at(acc, i, m[j][:, None] * f)
-    np.add.at(acc, j, -m[i][:, None] * f)
-    r2c = np.einsum("ij,ij->i", x, x)
+    rho = m / (math.pi * h ** 2) + np.bincount(i, m[j] * w, n) + np.bincount(j, m[i] * w, n)
+    vr = (v[i, 0] - v[j, 0]) * d[:, 0] + (v[i, 1] - v[j, 1]) * d[:, 1]
+    f = (sc.alpha * sc.c * h * vr / (r2 + sc.eta2) / (0.5 * (rho[i] + rho[j]))
+         * (-2.0 / h ** 2) * w)
+    acc = np.empty((n, 2))
+    for k in range(2):
+        acc[:, k] = np.bincount(i, m[j] * f * d[:, k], n) - np.bincount(j, m[i] * f * d[:, k], n)
+    r2c = x[:, 0] ** 2 + x[:, 1] ** 2
     acc -= x / (r2c * np.sqrt(r2c))[:, None]
     return acc
 
 
-def kdk_steps(force, x, v, m, sc, dt, steps):
-    """The KDK-predictor scheme around a plain force function."""
-    a = force(x, v, m, sc)
+class _Baseline:
+    """The KDK-predictor scheme around the straightforward force."""
+
+    def __init__(self, sc):
+        self.sc = sc
+        self.x, self.v, self.m = (np.array(sc.positions), np.array(sc.velocities),
+                                  np.array(sc.masses))
+        self.a = baseline_accelerations(self.x, self.v, self.m, sc)
+
+    def step(self, dt):
+        vh = self.v + 0.5 * dt * self.a
+        self.x = self.x + dt * vh
+        self.a = baseline_accelerations(self.x, vh + 0.5 * dt * self.a, self.m, self.sc)
+        self.v = vh + 0.5 * dt * self.a
+
+
+def _timed_steps(st, k, threads=None):
     t0 = time.perf_counter()
-    for _ in range(steps):
-        vh = v + 0.5 * dt * a
-        x = x + dt * vh
-        a = force(x, vh + 0.5 * dt * a, m, sc)
-        v = vh + 0.5 * dt * a
-    return x, v, time.perf_counter() - t0
+    for _ in range(k):
+        step(st, st.dt, threads=threads)
+        st.time += st.dt
+    return time.perf_counter() - t0
+
+
+def _ring_l1(scene, positions, t):
+    from ringtheory.claims.annulus import _l1, lagrangian_profile, smoothed_exact_profile
+
+    idx = np.asarray(scene.ring_index)
+    r = np.hypot(positions[:, 0], positions[:, 1])
+    R = np.bincount(idx, weights=r) / np.bincount(idx)
+    M = np.bincount(idx, weights=np.asarray(scene.masses))
+    return _l1(R, lagrangian_profile(R, M), smoothed_exact_profile(R, t, scene.params["nu"], 0.0))
+
+
+def _old_package(commit, tmp):
+    os.makedirs(tmp, exist_ok=True)
+    out = subprocess.run(f"git -C {ROOT} archive {commit} ringtheory | tar -x -C {tmp}",
+                         shell=True, capture_output=True, text=True)
+    if out.returncode != 0:
+        raise SystemExit(f"cannot extract {commit}: {out.stderr}")
+    return tmp
+
+
+def _drive(path, args, times, out):
+    res = subprocess.run([sys.executable, "-c", _DRIVER, str(path), str(args.n_rings),
+                          str(args.n_particles), out, ",".join(f"{t:.17g}" for t in times)],
+                         capture_output=True, text=True, cwd=tempfile.gettempdir())
+    if res.returncode != 0:
+        raise SystemExit(res.stderr[-3000:])
+    info = json.loads(res.stdout.strip().splitlines()[-1])
+    with np.load(out) as f:
+        info["positions"] = [f[f"x{k + 1}"] for k in range(len(times))]
+    return info
+
+
+def against(args, sc):
+    """Target 1: simulated time per wall second against an earlier commit."""
+    times = sorted(set(t for t in FIG1_TIMES if t < args.t_end) | {args.t_end})
+    with tempfile.TemporaryDirectory() as tmp:
+        old_path = _old_package(args.against, Path(tmp) / "old")
+        runs = {"old": [], "new": []}
+        for _ in range(args.repeat):
+            for name, path in (("old", old_path), ("new", ROOT)):
+                runs[name].append(_drive(path, args, times, str(Path(tmp) / f"{name}.npz")))
+    old, new = runs["old"][-1], runs["new"][-1]
+    w_old = min(r["walls"][-1] for r in runs["old"])
+    w_new = min(r["walls"][-1] for r in runs["new"])
+    dr = sc.params["dr"]
+    print(f"[1] annulus to t = {args.t_end:g} with default settings, start-up included "
+          f"(best of {args.repeat}, interleaved):")
+    for name, r in (("old", old), ("new", new)):
+        w = min(q["walls"][-1] for q in runs[name])
+        print(f"    {name:3s} ({args.against if name == 'old' else 'this tree'}): {w:7.2f} s "
+              f"(start-up {min(q['startup'] for q in runs[name]):.2f} s, {r['steps']} steps of "
+              f"dt = {r['dt']:.4g}, {r['builds']} pair-list builds, support {r['support']:g}h)")
+    print(f"    speed-up in simulated time: {w_old / w_new:.2f}x (target >= 3x)")
+    dR = np.abs(np.hypot(*new["positions"][-1].T) - np.hypot(*old["positions"][-1].T)).max() / dr
+    print(f"    scene accuracy: max |r_new - r_old| at t = {times[-1]:g}: {dR:.2e} dr "
+          f"(target <= 0.01 dr)")
+    for k, t in enumerate(times):
+        lo, ln = _ring_l1(sc, old["positions"][k], t), _ring_l1(sc, new["positions"][k], t)
+        print(f"    Fig. 1 L1 at t = {t:g}: old {lo:.4f}, new {ln:.4f}, difference {abs(ln - lo):.1e}"
+              f" (target <= 0.005)")
+    return w_old / w_new
+
+
+def steady(args, sc):
+    """Targets 2 and 3 and the thread choice.
+
+    Every timed stretch starts from the same fresh state at t = 0 (the
+    spreading annulus loses neighbours as it goes, so a later stretch would
+    be cheaper): ours and the baseline cover the same steps."""
+    st0 = sph.run(sc, 0.0, progress=False)          # start-up once (dt, pairs, a)
+    base = _Baseline(sc)
+    visc = np.abs(st0.acceleration - sph.central_gravity(st0.positions)).max()
+    err = np.abs(st0.acceleration - base.a).max() / visc
+    print(f"force check: max |a_ours - a_baseline| / max |a_visc| = {err:.1e}")
+    if not err < 1e-10:
+        raise SystemExit("the baseline and the package disagree")
+    _timed_steps(st0.copy(), 2)                     # warm (chunks, pair masses)
+    t_ours = t_base = 0.0
+    t_start = math.inf
+    t_thr = {1: 0.0, 2: 0.0}
+    k = args.steps
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        fresh = sph.run(sc, 0.0, progress=False)
+        t_start = min(t_start, time.perf_counter() - t0)
+        del fresh
+        st = st0.copy()
+        t_ours += _timed_steps(st, k)
+        base = _Baseline(sc)
+        t0 = time.perf_counter()
+        for _ in range(k):
+            base.step(st0.dt)
+        t_base += time.perf_counter() - t0
+        for threads in (1, 2):
+            t_thr[threads] += _timed_steps(st0.copy(), k, threads=threads)
+    s_ours, s_base = t_ours / (k * args.repeat), t_base / (k * args.repeat)
+    n = sc.n
+    print(f"[2] steady step, support {sc.support:g}h, h = {sc.h:.4g}, the first {k} steps from t = 0 "
+          f"(x {args.repeat}, interleaved): ours {s_ours * 1e3:.1f} ms ({n / s_ours / 1e6:.3f} M "
+          f"particle-steps/s; {len(st.pairs.i)} candidate pairs, {st.pairs.builds} pair-list "
+          f"builds in {st.step} steps), baseline {s_base * 1e3:.1f} ms; speed-up vs baseline: "
+          f"{s_base / s_ours:.2f}x (target >= 3x)")
+    print(f"[3] start-up of a fresh run (best of {args.repeat}): {t_start * 1e3:.1f} ms = "
+          f"{t_start / s_ours:.2f} steps (target <= 3)")
+    r1, r2 = (t_thr[q] / (k * args.repeat) for q in (1, 2))
+    print(f"    threads: 1 thread {r1 * 1e3:.1f} ms/step, 2 threads {r2 * 1e3:.1f} ms/step "
+          f"(ratio {r1 / r2:.2f}; default {sph.forces.DEFAULT_THREADS})")
+    t10 = 10 * 2 * math.pi * sc.params["r1"] ** 1.5
+    print(f"    paper run, 10 orbits at r1 (t = {t10:.4g}): {math.ceil(t10 / st0.dt)} steps of "
+          f"dt = {st0.dt:.4g}, extrapolated from the first steps {math.ceil(t10 / st0.dt) * s_ours / 60:.1f} min")
+    return s_base / s_ours
+
+
+def pysph_matched(args):
+    """Target 4: PySPH's settings (cut 3h, h = 0.0065)."""
+    sc = sph.annulus(args.n_rings, args.n_particles, h=0.0065, support=3.0)
+    st = sph.run(sc, 0.0, progress=False)
+    _timed_steps(st.copy(), 2)
+    best = {}
+    k = args.steps
+    for _ in range(args.repeat):
+        for threads in (1, 2):
+            t = _timed_steps(st.copy(), k, threads=threads) / k
+            best[threads] = min(best.get(threads, math.inf), t)
+    neigh = 2 * len(st.pairs.i) / sc.n
+    rates = {k: sc.n / v / 1e6 for k, v in best.items()}
+    print(f"[4] PySPH's settings (cut 3h, h = 0.0065, {neigh:.0f} candidate neighbours): "
+          f"{rates[1]:.3f} M particle-steps/s on 1 thread, {rates[2]:.3f} M on 2 threads; "
+          f"PySPH 1.0b2 measured 0.18 M on 2 threads: {max(rates.values()) / 0.18:.2f}x "
+          f"(target >= 2x)")
+
+
+def _chart_run(sc, t_end, dt, skin):
+    t0 = time.perf_counter()
+    st = sph.run(sc, t_end, dt=dt, skin=skin, progress=False, allow_unstable=True)
+    return np.hypot(st.positions[:, 0], st.positions[:, 1]), time.perf_counter() - t0
+
+
+def chart(args):
+    """Cost against accuracy for the cut, the step and the skin (PNG)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    nr = args.chart_rings
+    npart = int(round(22420 * (nr / 21) ** 2))
+    base = sph.annulus(nr, npart)
+    dr, t_end = base.params["dr"], args.chart_t
+    dt0 = sph.run(base.with_(support=4.0), 0.0, progress=False).dt
+    r_ref, _ = _chart_run(base.with_(support=4.0), t_end, 0.25 * dt0, 0.5)
+    rows = {"cut": [], "dt": [], "skin": []}
+    for cut in (2.5, 3.0, 3.5, 4.0):
+        r, w = _chart_run(base.with_(support=cut), t_end, dt0, 0.5)
+        rows["cut"].append((f"{cut:g}h", w / t_end, np.abs(r - r_ref).max() / dr))
+    for frac in (0.5, 1.0, 1.25):
+        r, w = _chart_run(base, t_end, frac * dt0, 0.5)
+        rows["dt"].append((f"{frac:g} dt", w / t_end, np.abs(r - r_ref).max() / dr))
+    for skin in (0.25, 0.5, 1.0, 1.5):
+        r, w = _chart_run(base, t_end, dt0, skin)
+        rows["skin"].append((f"skin {skin:g}h", w / t_end, np.abs(r - r_ref).max() / dr))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    for ax, (key, data) in zip(axes, rows.items()):
+        cost = [d[1] for d in data]
+        err = [max(d[2], 1e-16) for d in data]
+        ax.loglog(cost, err, "o-")
+        for lab, c_, e_ in zip([d[0] for d in data], cost, err):
+            ax.annotate(lab, (c_, e_), fontsize=8)
+        ax.set_xlabel("wall seconds per unit simulated time")
+        ax.set_ylabel(f"max |r - r_ref| / dr at t = {t_end:g}")
+        ax.set_title(f"{key} ({nr} rings, {npart} particles)")
+    fig.suptitle("SPH annulus: cost against accuracy (reference: 4h cut, dt/4)")
+    fig.tight_layout()
+    os.makedirs(args.out, exist_ok=True)
+    path = Path(args.out) / "bench_sph.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    for key, data in rows.items():
+        print(f"chart {key}: " + "; ".join(f"{d[0]}: {d[1]:.2f} s/unit time, {d[2]:.1e} dr"
+                                            for d in data))
+    print(f"chart written to {path}")
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--steps", type=int, default=30)
-    p.add_argument("--baseline-steps", type=int, default=2)
+    p.add_argument("--steps", type=int, default=20, help="steady steps per repetition")
+    p.add_argument("--repeat", type=int, default=3, help="interleaved repetitions")
     p.add_argument("--n-rings", type=int, default=21)
     p.add_argument("--n-particles", type=int, default=22420)
-    p.add_argument("--skin", type=float, default=DEFAULT_SKIN)
-    p.add_argument("--run-10-orbits", action="store_true",
-                   help="also run the 10 orbits at r1 and report the measured wall time")
+    p.add_argument("--against", default=None, metavar="COMMIT",
+                   help="also run the integrator of COMMIT (needs the git history)")
+    p.add_argument("--t-end", type=float, default=1.0, help="simulated time for --against")
+    p.add_argument("--out", default=None, help="directory for the cost/accuracy chart")
+    p.add_argument("--chart-rings", type=int, default=7)
+    p.add_argument("--chart-t", type=float, default=1.0)
     args = p.parse_args(argv)
 
     sc = sph.annulus(args.n_rings, args.n_particles)
-    n = sc.n
-    lim = sph.stability_limits(sc)
-    dt = lim["dt_default"]
-    print(f"annulus: {args.n_rings} rings, {n} particles, h = {sc.h:.4g}, alpha = {sc.alpha}, "
-          f"c = {sc.c:.4g}; dt = {dt:.4g} (viscous limit {lim['dt_viscous']:.4g}, "
-          f"lambda_max = {lim['viscous_rate']:.4g})")
-    x0, v0 = np.array(sc.positions), np.array(sc.velocities)
-
-    # consistency of the three force implementations at t = 0
-    st = sph.initial_state(sc)
-    from ringtheory.sph.integrator import _ensure_forces
-
-    _ensure_forces(st, args.skin)
-    a_ours = st.acceleration
-    a_base = baseline_accelerations(x0, v0, sc.masses, sc)
-    a_naive = naive_vectorised_accelerations(x0, v0, sc.masses, sc)
-    visc = a_ours - sph.central_gravity(x0)
-    scale = np.abs(visc).max()
-    print(f"max |a_ours - a_baseline| / max|a_visc| = {np.abs(a_ours - a_base).max() / scale:.2e}; "
-          f"naive: {np.abs(a_ours - a_naive).max() / scale:.2e}")
-
-    # ours: the integrator's own step (includes pair-list checks and rebuilds)
-    step(st, dt)
-    st.time += dt
-    builds0 = st.pairs.builds
-    t0 = time.perf_counter()
-    for _ in range(args.steps):
-        step(st, dt)
-        st.time += dt
-    t_ours = time.perf_counter() - t0
-    rebuilds = (st.pairs.builds - builds0) / args.steps
-    _, _, t_base = kdk_steps(baseline_accelerations, x0, v0, sc.masses, sc, dt, args.baseline_steps)
-    _, _, t_naive = kdk_steps(naive_vectorised_accelerations, x0, v0, sc.masses, sc, dt,
-                              max(3, args.steps // 5))
-    rate_ours = n * args.steps / t_ours
-    rate_base = n * args.baseline_steps / t_base
-    rate_naive = n * max(3, args.steps // 5) / t_naive
-    print(f"ringtheory.sph      : {rate_ours:10.4g} particle-steps/s ({t_ours / args.steps * 1e3:.1f} ms"
-          f"/step, {rebuilds:.2f} pair-list builds per step, {len(st.pairs.i)} candidate pairs)")
-    print(f"baseline (loop)     : {rate_base:10.4g} particle-steps/s ({t_base / args.baseline_steps:.2f}"
-          f" s/step)")
-    print(f"naive vectorised    : {rate_naive:10.4g} particle-steps/s")
-    print(f"speed-up vs baseline: {rate_ours / rate_base:.1f}x (target >= 3x); "
-          f"vs naive vectorised: {rate_ours / rate_naive:.2f}x")
-    t10 = 10 * 2 * math.pi * sc.params["r1"] ** 1.5
-    nsteps = math.ceil(t10 / dt)
-    print(f"paper run, 10 orbits at r1 = {sc.params['r1']}: t = {t10:.4g}, {nsteps} steps of dt = "
-          f"{dt:.4g}; extrapolated from {args.steps} measured steps: "
-          f"{nsteps * t_ours / args.steps / 60:.1f} min (baseline: "
-          f"{nsteps * t_base / args.baseline_steps / 3600:.1f} h)")
-    if args.run_10_orbits:
-        t0 = time.perf_counter()
-        end = sph.run(sc, t10, dt=dt, progress=True)
-        wall = time.perf_counter() - t0
-        print(f"paper run, 10 orbits at r1, measured: {wall:.1f} s ({end.step} steps, "
-              f"{wall / end.step * 1e3:.1f} ms/step, {end.pairs.builds} pair-list builds, "
-              f"{len(end.pairs.i)} candidate pairs at the end)")
+    print(f"annulus: {args.n_rings} rings, {sc.n} particles, h = {sc.h:.4g}, support "
+          f"{sc.support:g}h, alpha = {sc.alpha}, c = {sc.c:.4g}")
+    steady(args, sc)
+    pysph_matched(args)
+    if args.against:
+        against(args, sc)
+    if args.out:
+        chart(args)
     return 0
 
 

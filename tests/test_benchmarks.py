@@ -17,9 +17,16 @@ def _run(args, tmp_path):
 
 
 def test_bench_sph_runs(tmp_path):
+    # every part but --against (which needs the git history): the ratio lines
+    # and the cost/accuracy chart, at a tiny size
     text = _run([str(ROOT / "benchmarks" / "bench_sph.py"), "--n-rings", "3",
-                 "--n-particles", "300", "--steps", "3", "--baseline-steps", "1"], tmp_path)
-    assert "speed-up vs baseline" in text and "extrapolated" in text
+                 "--n-particles", "300", "--steps", "3", "--repeat", "1",
+                 "--out", str(tmp_path / "bench"), "--chart-rings", "3", "--chart-t", "0.1"],
+                tmp_path)
+    for line in ("speed-up vs baseline", "start-up of a fresh run", "threads:",
+                 "PySPH", "chart cut"):
+        assert line in text, line
+    assert (tmp_path / "bench" / "bench_sph.png").exists()
 
 
 def test_bench_spreading_runs(tmp_path):
