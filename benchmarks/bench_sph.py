@@ -53,9 +53,8 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from ringtheory import sph  # noqa: E402
-from ringtheory.sph.integrator import step  # noqa: E402
-from ringtheory.sph.state import _ensure_forces  # noqa: E402
+from ringtheory import sph
+from ringtheory.sph.integrator import step
 
 #: Fig. 1 times (code units) checked for the L1 error
 FIG1_TIMES = (0.25, 0.5, 1.0)
@@ -120,16 +119,25 @@ class _Baseline:
         self.v = vh + 0.5 * dt * self.a
 
 
-def _timed_steps(st, k, threads=None):
-    t0 = time.perf_counter()
+_CPU = {"ours": 0.0, "base": 0.0}
+
+
+def _timed_steps(st, k, threads=None, cpu=None):
+    t0, c0 = time.perf_counter(), time.process_time()
     for _ in range(k):
         step(st, st.dt, threads=threads)
         st.time += st.dt
+    if cpu:
+        _CPU[cpu] += time.process_time() - c0
     return time.perf_counter() - t0
 
 
 def _ring_l1(scene, positions, t):
-    from ringtheory.claims.annulus import _l1, lagrangian_profile, smoothed_exact_profile
+    from ringtheory.claims.annulus import (
+        _l1,
+        lagrangian_profile,
+        smoothed_exact_profile,
+    )
 
     idx = np.asarray(scene.ring_index)
     r = np.hypot(positions[:, 0], positions[:, 1])
@@ -216,12 +224,14 @@ def steady(args, sc):
         st = st0.copy()
         t_ours += _timed_steps(st, k)
         base = _Baseline(sc)
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for _ in range(k):
             base.step(st0.dt)
         t_base += time.perf_counter() - t0
+        _CPU["base"] += time.process_time() - c0
         for threads in (1, 2):
-            t_thr[threads] += _timed_steps(st0.copy(), k, threads=threads)
+            t_thr[threads] += _timed_steps(st0.copy(), k, threads=threads,
+                                           cpu="ours" if threads == 1 else None)
     s_ours, s_base = t_ours / (k * args.repeat), t_base / (k * args.repeat)
     n = sc.n
     print(f"[2] steady step, support {sc.support:g}h, h = {sc.h:.4g}, the first {k} steps from t = 0 "
@@ -229,6 +239,10 @@ def steady(args, sc):
           f"particle-steps/s; {len(st.pairs.i)} candidate pairs, {st.pairs.builds} pair-list "
           f"builds in {st.step} steps), baseline {s_base * 1e3:.1f} ms; speed-up vs baseline: "
           f"{s_base / s_ours:.2f}x (target >= 3x)")
+    c_ours, c_base = (_CPU[q] / (k * args.repeat) for q in ("ours", "base"))
+    print(f"    CPU time per step on 1 thread (less sensitive to a shared machine): ours "
+          f"{c_ours * 1e3:.1f} ms, baseline {c_base * 1e3:.1f} ms: {c_base / c_ours:.2f}x; "
+          f"{n / c_ours / 1e6:.3f} M particle-steps per CPU second")
     print(f"[3] start-up of a fresh run (best of {args.repeat}): {t_start * 1e3:.1f} ms = "
           f"{t_start / s_ours:.2f} steps (target <= 3)")
     r1, r2 = (t_thr[q] / (k * args.repeat) for q in (1, 2))
@@ -247,16 +261,20 @@ def pysph_matched(args):
     _timed_steps(st.copy(), 2)
     best = {}
     k = args.steps
+    cpu = math.inf
     for _ in range(args.repeat):
         for threads in (1, 2):
+            c0 = time.process_time()
             t = _timed_steps(st.copy(), k, threads=threads) / k
+            if threads == 1:
+                cpu = min(cpu, (time.process_time() - c0) / k)
             best[threads] = min(best.get(threads, math.inf), t)
     neigh = 2 * len(st.pairs.i) / sc.n
     rates = {k: sc.n / v / 1e6 for k, v in best.items()}
     print(f"[4] PySPH's settings (cut 3h, h = 0.0065, {neigh:.0f} candidate neighbours): "
           f"{rates[1]:.3f} M particle-steps/s on 1 thread, {rates[2]:.3f} M on 2 threads; "
           f"PySPH 1.0b2 measured 0.18 M on 2 threads: {max(rates.values()) / 0.18:.2f}x "
-          f"(target >= 2x)")
+          f"(target >= 2x); per CPU second on 1 thread: {sc.n / cpu / 1e6:.3f} M")
 
 
 def _chart_run(sc, t_end, dt, skin):

@@ -305,3 +305,44 @@ def test_scheme_is_second_order_with_the_velocity_dependent_force():
             for dt in (1 / 50, 1 / 100, 1 / 200)]
     for a, b in zip(errs, errs[1:]):
         assert 3.6 < a / b < 4.4, errs
+
+
+def test_resume_is_bit_identical_across_thread_counts(tmp_path, monkeypatch):
+    """A run on 2 threads resumed on 1 repeats the 1-thread run bit for bit:
+    the pair chunks have fixed boundaries and their sums are added in order."""
+    from ringtheory.sph import neighbours
+
+    monkeypatch.setattr(neighbours, "CHUNK_PAIRS", 500)   # several chunks at this size
+    sc = sph.annulus(n_rings=3, n_particles=200)
+    one = sph.run(sc, 0.3, progress=False, threads=1)
+    two = sph.run(sc, 0.3, progress=False, threads=2, snapshot_every=10, snapshot_path=tmp_path)
+    assert len(two.pairs.chunks()) > 1 and two.pairs.builds > 1
+    assert np.array_equal(two.positions, one.positions)
+    resumed = sph.run(tmp_path / "snapshot_00000010.npz", 0.3, progress=False, threads=1)
+    assert np.array_equal(resumed.positions, one.positions)
+    assert np.array_equal(resumed.velocities, one.velocities)
+
+
+def test_default_start_up_needs_no_lanczos(monkeypatch):
+    """run()'s default dt comes from the one-pass bound; the Lanczos estimate is
+    asked only for a requested dt the bound does not prove stable, which is then
+    accepted below the Lanczos limit and refused above it."""
+    from ringtheory.sph import stability
+
+    sc = sph.ring(n=100, radius=0.9, alpha=5.0, c=1.0)    # viscous-limited
+    lim = sph.stability_limits(sc)
+    assert lim["viscous_rate_bound"] >= lim["viscous_rate"]
+    calls = []
+    real = stability._lanczos_largest
+    monkeypatch.setattr(stability, "_lanczos_largest",
+                        lambda *a, **k: calls.append(1) or real(*a, **k))
+    st = sph.run(sc, 0.0, progress=False)
+    assert calls == [] and st.dt == lim["dt_default"]
+    assert st.dt <= stability.DT_VISCOUS_FRACTION / lim["viscous_rate"]
+    sph.run(sc, 0.0, dt=0.99 / lim["viscous_rate_bound"], progress=False)
+    assert calls == []
+    dt_between = 0.5 * (1.0 / lim["viscous_rate_bound"] + lim["dt_viscous"])
+    sph.run(sc, 0.0, dt=dt_between, progress=False)
+    assert calls == [1]
+    with pytest.raises(ValueError, match="unstable"):
+        sph.run(sc, 0.0, dt=1.05 * lim["dt_viscous"], progress=False)

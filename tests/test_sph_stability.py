@@ -64,8 +64,8 @@ def test_viscous_rate_bound_is_an_upper_bound(name):
     """The one-pass bound of run()'s start-up never lies below lambda_max (dense
     eigenvalues of the velocity Jacobian), and is close to it where the
     derivation says (a ring's stiffest mode alternates along the ring)."""
-    from ringtheory.sph.state import _ensure_forces
     from ringtheory.sph.stability import viscous_rate_bound
+    from ringtheory.sph.state import _ensure_forces
 
     scenes = {"ring": sph.ring(n=40, radius=0.9, alpha=5.0, c=1.0),
               "double_ring": sph.double_ring(1.5, n=30, alpha=2.0, c=0.5),

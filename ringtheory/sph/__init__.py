@@ -1,7 +1,8 @@
 """A compact vectorised 2D SPH integrator for the paper's rings and annulus.
 
 Code units G M = 1, central point mass at the origin.  The paper's Gaussian
-kernel ``W = exp(-r^2/h^2)/(pi h^2)`` cut at ``KERNEL_SUPPORT * h``, summation
+kernel ``W = exp(-r^2/h^2)/(pi h^2)`` cut at ``KERNEL_SUPPORT * h`` (the
+annulus at ``ANNULUS_SUPPORT * h``, its accuracy budget allows 3h), summation
 density, the viscous force of section 2 on all pairs (options: Monaghan's
 switch, the beta term, isothermal pressure), KDK leapfrog with a velocity
 predictor, cKDTree pair lists with a skin.
@@ -33,13 +34,14 @@ from .forces import central_gravity, sph_accelerations, summation_density
 from .integrator import NonFiniteStateError, run
 from .kernel import KERNEL_SUPPORT, kernel, truncation_cost
 from .neighbours import PairList, build_pairs
-from .scenes import Scene, annulus, double_ring, ring
+from .scenes import ANNULUS_SUPPORT, Scene, annulus, double_ring, ring
 from .snapshots import load_snapshot, save_snapshot
-from .stability import stability_limits
+from .stability import stability_limits, viscous_rate_bound
 from .state import State, initial_state
 
 __all__ = [
     "KERNEL_SUPPORT",
+    "ANNULUS_SUPPORT",
     "kernel",
     "truncation_cost",
     "Scene",
@@ -51,6 +53,7 @@ __all__ = [
     "initial_state",
     "run",
     "stability_limits",
+    "viscous_rate_bound",
     "save_snapshot",
     "load_snapshot",
     "PairList",

@@ -195,9 +195,11 @@ def viscous_pair_coefficient(vr, r2, rho_i, rho_j, *, h, alpha, c, eta2, beta=0.
 
 
 #: Threads for the chunks of :func:`sph_accelerations` (None: this default).
-#: 1 measured fastest on the shared 2-core development machine (see the
-#: benchmark's thread line); the result is identical with any number.
-DEFAULT_THREADS = 1
+#: 2 measured faster than 1 on the 2-core development machine in each
+#: interleaved comparison of benchmarks/bench_sph.py (1.25x, 1.38x per step on
+#: the paper's annulus, 1.7x at PySPH's settings; the machine was shared, so
+#: an idle one gains more).  The result is identical with any number.
+DEFAULT_THREADS = 2
 
 _POOLS = {}
 
@@ -274,7 +276,7 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     kept = [None] * len(chunks)
 
     def density(k):
-        ia, ib, a, b, cnt, owners, starts, j0, span, jl = chunks[k]
+        ia, ib, a, b, cnt, _, starts, _, span, jl = chunks[k]
         dz = np.repeat(z[ia:ib], cnt)
         dz -= np.take(z, jall[a:b])
         dx, dy = dz.real, dz.imag
@@ -297,7 +299,7 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     viscous = alpha != 0.0 or beta != 0.0
 
     def force(k):
-        ia, ib, a, b, cnt, owners, starts, j0, span, jl = chunks[k]
+        ia, ib, a, b, cnt, _, starts, _, span, jl = chunks[k]
         j = jall[a:b]
         dz, r2, we = kept[k]
         rho_i = np.repeat(rho[ia:ib], cnt)
