@@ -75,7 +75,8 @@ def brute_force_pairs(positions, cutoff):
 
 
 def brute_force_number_density(positions, smoothing_lengths, support=KERNEL_SUPPORT):
-    """``n_a = sum_b exp(-r_ab^2/h_a^2)/(pi h_a^2)`` over ``r_ab < support h_a``, self included."""
+    """``n_a = sum_b (exp(-r_ab^2/h_a^2) - exp(-support^2))/(pi h_a^2)`` over
+    ``r_ab < support h_a``, self included (the kernel shifted to be continuous at its cut)."""
     x = np.asarray(positions, float)
     hs = np.asarray(smoothing_lengths, float)
     n = len(x)
@@ -85,7 +86,8 @@ def brute_force_number_density(positions, smoothing_lengths, support=KERNEL_SUPP
             d = x[a] - x[b]
             d2 = float(d @ d)
             if d2 < (support * hs[a]) ** 2:
-                out[a] += math.exp(-d2 / hs[a] ** 2) / (math.pi * hs[a] ** 2)
+                out[a] += (math.exp(-d2 / hs[a] ** 2) - math.exp(-support ** 2)) / (
+                    math.pi * hs[a] ** 2)
     return out
 
 

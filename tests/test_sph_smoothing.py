@@ -98,8 +98,12 @@ def test_adaptive_pair_list_is_complete():
 
 def test_uniform_ring_gets_back_the_scene_h():
     sc = sph.ring(200, 0.9, smoothing="adaptive")
-    # eta_h^2 is the ring's n h^2 = the paper's epsilon, the same for every particle
-    assert sc.eta_h ** 2 == pytest.approx(sc.params["epsilon"], rel=1e-14)
+    # eta_h^2 is the ring's n h^2, the same for every particle: the paper's
+    # epsilon less the number kernel's shift e^{-R^2}/pi per particle inside the cut
+    d = 2 * 0.9 * np.sin(np.pi * np.arange(1, 200) / 200)
+    inside = 1 + np.count_nonzero(d < sc.support * sc.h)
+    want = sc.params["epsilon"] - inside * math.exp(-sc.support ** 2) / math.pi
+    assert sc.eta_h ** 2 == pytest.approx(want, rel=1e-14)
     st = sph.run(sc, 0.0, progress=False)
     np.testing.assert_allclose(st.smoothing_lengths, sc.h, rtol=1e-14)
     # the run equals the fixed-h run: on the rotating exact ring all h_i stay
@@ -129,8 +133,9 @@ def test_uniform_annulus_gets_back_the_scene_h():
     hs = st.smoothing_lengths / sc.h
     mid = sc.ring_index == 5
     # the middle ring's particles differ only by the staggered neighbour rings'
-    # phases: n_i h^2 varies by ~1e-7 across it
-    np.testing.assert_allclose(hs[mid], 1.0, atol=1e-6)
+    # phases, which with the annulus's 3h cut move h_i by up to 1.0e-5
+    # (measured; 1.4e-8 with a 4h cut, where the cut kernel is smaller)
+    np.testing.assert_allclose(hs[mid], 1.0, atol=2e-5)
     inner = np.isin(sc.ring_index, [3, 4, 6, 7])
     np.testing.assert_allclose(hs[inner], 1.0, atol=2e-3)
     # the edge rings miss their outer neighbours: larger h (measured 1.23-1.24)

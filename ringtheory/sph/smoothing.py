@@ -13,19 +13,26 @@ Smoothing length.  Each particle's h_i follows its number density,
     n_i = \\sum_j W(r_{ij}, h_i) \\quad (\\text{self term included}), \\qquad
     h_i = \\eta_h\\, n_i^{-1/2},
 
-solved self-consistently per particle.  Number density, not ``m_i / rho_i``:
+solved self-consistently per particle, with W here shifted by its value at
+the cut, ``W(r, h) - W(R h, h)`` for ``r < R h`` (R = ``support``): the
+truncated Gaussian jumps by ``e^{-R^2}/(pi h^2)`` when a neighbour crosses
+the cut, which at the annulus's 3h cut is 4e-5 of ``n_i h_i^2``, 4000 times
+the tolerance -- the Newton iteration then stalls and bisects to round-off
+(measured: 41 evaluations in one step of the 7-ring annulus).  The shift
+makes n_i continuous in h_i and changes it by ~1e-4 (calibrated away, as
+eta_h uses the same n_i); the forces keep the unshifted truncated Gaussian of
+the fixed-h path.  Number density, not ``m_i / rho_i``:
 the annulus's masses are proportional to Sigma0, so a mass-weighted density
 would shrink h at the light edges beside heavy rings.  With the Gaussian,
-``g_i(h) = n_i(h) h^2 = (1 + sum_{j != i} exp(-r_ij^2/h^2)) / pi`` increases
-monotonically from 1/pi, so ``g_i(h_i) = eta_h^2`` has exactly one root when
-``eta_h^2 > 1/pi``.  It is found by a vectorised Newton-Raphson iteration in
+``g_i(h) = n_i(h) h^2 = (1 - e^{-R^2} + sum_{j != i} (exp(-r_ij^2/h^2) - e^{-R^2})_+) / pi``
+increases continuously and monotonically from ``(1 - e^{-R^2})/pi``, so
+``g_i(h_i) = eta_h^2`` has exactly one root when ``eta_h^2`` is above that.  It is found by a vectorised Newton-Raphson iteration in
 ln h (slope ``dg/dln h = (1/pi) sum 2 u e^{-u}``, ``u = r^2/h^2``) with a
 bisection safeguard on the bracket kept per particle, started from the
 previous h advanced by its rate ``d ln h/dt = -(dg/dt)/(dg/dln h)`` (from the
 velocities of the last force evaluation), and stopped when
 ``|g_i - eta_h^2| <= H_TOLERANCE eta_h^2`` for every particle (or its bracket
-has shrunk to round-off, which happens only if a neighbour sits exactly on
-the kernel cut, where g jumps by ``e^{-R^2}/pi``).  The forces then use the
+has shrunk to round-off).  The forces then use the
 kernel values of that last evaluation, so they use exactly the accepted h_i.
 
 Calibration.  ``eta_h^2`` is the mean of ``g_i(h)`` at the scene's h over the
@@ -85,7 +92,7 @@ from scipy.spatial import cKDTree
 from .. import _validation as V
 from .forces import central_gravity
 from .kernel import KERNEL_SUPPORT
-from .neighbours import PairList
+from .neighbours import PairList, radial_drift
 
 __all__ = [
     "AdaptivePairList",
@@ -145,18 +152,24 @@ def _geometry(positions, i, j):
 
 
 def _g_terms(r2, i, j, h, support, n):
-    """``g_k = n_k h_k^2`` and ``dg_k/dln h_k`` per particle, and the per-pair
-    ``e^(i) = exp(-r^2/h_i^2)``, ``e^(j) = exp(-r^2/h_j^2)`` (0 beyond each cut)."""
+    """``g_k = n_k h_k^2`` and ``dg_k/dln h_k`` per particle (the number-density
+    kernel, shifted to be continuous at the cut), and the per-pair
+    ``e^(i) = exp(-r^2/h_i^2)``, ``e^(j) = exp(-r^2/h_j^2)`` (0 beyond each cut;
+    the force kernel, unshifted)."""
     R2 = support * support
+    shift = math.exp(-R2)
     hi = np.take(h, i)
     hj = np.take(h, j)
     ui = r2 / (hi * hi)
     uj = r2 / (hj * hj)
+    ini = ui < R2
+    inj = uj < R2
     ei = np.exp(-ui)
-    ei *= ui < R2
+    ei *= ini
     ej = np.exp(-uj)
-    ej *= uj < R2
-    g = 1.0 + _scatter(i, ei, n) + _scatter(j, ej, n)
+    ej *= inj
+    # sum over neighbours of (e^{-u} - e^{-R^2}), self term 1 - e^{-R^2}
+    g = (1.0 - shift) + _scatter(i, ei - shift * ini, n) + _scatter(j, ej - shift * inj, n)
     dg = 2.0 * (_scatter(i, ui * ei, n) + _scatter(j, uj * ej, n))
     g /= math.pi
     dg /= math.pi
@@ -164,7 +177,9 @@ def _g_terms(r2, i, j, h, support, n):
 
 
 def number_density(positions, pairs, smoothing_lengths, support=KERNEL_SUPPORT):
-    """Number density ``n_i = sum_j W(r_ij, h_i)`` (self term included).
+    """Number density ``n_i = sum_j [W(r_ij, h_i) - W(R h_i, h_i)]`` over
+    ``r_ij < R h_i`` (R = support, self term included): the kernel shifted by
+    its value at the cut, so that n_i is continuous in h_i (module docstring).
 
     Parameters
     ----------
@@ -196,7 +211,8 @@ def calibrate_eta_h(positions, h, support=KERNEL_SUPPORT, reference=None):
     Returns
     -------
     float
-        eta_h; a ValueError if ``eta_h^2 <= 1/pi`` (no neighbours: no finite root).
+        eta_h; a ValueError if ``eta_h^2`` is not above a lone particle's
+        ``(1 - e^{-R^2})/pi`` (no neighbours: no finite root).
     """
     from .neighbours import build_pairs
 
@@ -205,9 +221,10 @@ def calibrate_eta_h(positions, h, support=KERNEL_SUPPORT, reference=None):
     g = number_density(x, pl, h, support) * h * h
     sel = g if reference is None else g[np.asarray(reference, bool)]
     eta2 = float(np.mean(sel))
-    if not eta2 > (1.0 + 1e-9) / math.pi:
+    if not eta2 > (1.0 + 1e-9) * (1.0 - math.exp(-support * support)) / math.pi:
         raise ValueError(f"eta_h: particles have no neighbours within {support} h "
-                         f"(n h^2 = {eta2:.6g} <= 1/pi), so no smoothing length can be solved")
+                         f"(n h^2 = {eta2:.6g}, a lone particle's value), so no smoothing length can "
+                         "be solved")
     return math.sqrt(eta2)
 
 
@@ -434,7 +451,7 @@ def adaptive_jacobian_pairs(state):
 # ----------------------------------------------------------------------------
 # pair lists for per-particle h
 # ----------------------------------------------------------------------------
-@dataclass
+@dataclass(eq=False)
 class AdaptivePairList(PairList):
     """A :class:`.neighbours.PairList` for per-particle h.
 
@@ -452,7 +469,7 @@ class AdaptivePairList(PairList):
 
 
 def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, builds=1,
-                         margin=COVER_MARGIN):
+                         margin=COVER_MARGIN, velocities=None):
     """An :class:`AdaptivePairList` for these smoothing lengths.
 
     ``cover_i = (1 + margin) support h_i`` and skin ``S = skin * max h``
@@ -460,7 +477,9 @@ def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, 
     one ``query_pairs`` at the 90th percentile of ``cover + S`` and, for the
     particles with a larger cover, a ``sparse_distance_matrix`` against the
     whole set, so that a few particles with a large h do not make every
-    particle carry their pair radius.
+    particle carry their pair radius.  Pairs are sorted by (i, j), and
+    ``velocities`` (optional) fit the validity model's radial drift, as for
+    :func:`.neighbours.build_pairs`.
     """
     x = np.ascontiguousarray(positions, dtype=float)
     h = np.asarray(smoothing_lengths, float)
@@ -489,6 +508,7 @@ def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, 
                 extra = extra[np.concatenate(([True], extra[1:] != extra[:-1]))]
             keys.append(extra)
         keys = np.concatenate(keys)
+        keys.sort()                                   # (i, j) order
     i = np.ascontiguousarray(keys // n if n else keys)
     j = np.ascontiguousarray(keys % n if n else keys)
     if len(i):
@@ -497,9 +517,10 @@ def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, 
         lim = np.maximum(reach[i], reach[j])
         keep = r2 < lim * lim
         i, j = np.ascontiguousarray(i[keep]), np.ascontiguousarray(j[keep])
+    drift = (0.0, 0.0) if velocities is None else radial_drift(x, velocities)
     return AdaptivePairList(i=i, j=j, reference=x.copy(), cutoff=float(cover.max()) if n else 0.0,
-                            skin=S, time=float(time), builds=int(builds), cover=cover,
-                            skin_factor=float(skin))
+                            skin=S, time=float(time), builds=int(builds), drift=drift,
+                            cover=cover, skin_factor=float(skin))
 
 
 # ----------------------------------------------------------------------------
@@ -530,7 +551,7 @@ def adaptive_evaluate(x, v, masses, scene, pairs, guess, time):
             break
         h_guess = np.where(grow, np.minimum(1.5 * sol.h, H_CAP * scene.h), sol.h)
         pairs = build_adaptive_pairs(x, h_guess, scene.support, skin, time,
-                                     builds=pairs.builds + 1)
+                                     builds=pairs.builds + 1, velocities=v)
     phys = scene.physics()
     h0 = phys.pop("h")
     acc, rho, rate = _adaptive_forces(x, v, masses, pairs, sol.h, sol.terms, h0=h0, dg=sol.dg,
@@ -543,7 +564,8 @@ def ensure_adaptive(state, skin):
     sc = state.scene
     guess = state.h_values if state.h_values is not None else np.full(state.n, sc.h)
     if state.pairs is None or not isinstance(state.pairs, AdaptivePairList):
-        state.pairs = build_adaptive_pairs(state.positions, guess, sc.support, skin, state.time)
+        state.pairs = build_adaptive_pairs(state.positions, guess, sc.support, skin, state.time,
+                                           velocities=state.velocities)
     if state.acceleration is None or state.h_values is None or state.h_rate is None:
         pl, h, acc, rho, rate, it = adaptive_evaluate(state.positions, state.velocities,
                                                       state.masses, sc, state.pairs, guess,
@@ -562,7 +584,7 @@ def adaptive_step_forces(state, x, v_pred, t_new, dt):
     guess = state.h_values * np.exp(np.clip(dt * state.h_rate, -0.5, 0.5))
     if not pl.valid_for(x, t_new):
         pl = build_adaptive_pairs(x, np.maximum(state.h_values, guess), sc.support,
-                                  pl.skin_factor, t_new, builds=pl.builds + 1)
+                                  pl.skin_factor, t_new, builds=pl.builds + 1, velocities=v_pred)
     pl, h, acc, rho, rate, it = adaptive_evaluate(x, v_pred, state.masses, sc, pl, guess, t_new)
     state.h_values, state.h_rate, state.h_iterations = h, rate, it
     return pl, acc, rho
