@@ -24,7 +24,19 @@ Stability (:mod:`.stability`): the viscous part is stable exactly for
 :func:`run` refuses a dt beyond either limit (such a dt is also useless for
 accuracy: at ``Omega dt = 1`` the radius wanders by 40 %).  The default dt
 (``dt=None``) is fixed for the run:
-``dt = min(2 pi r_min^{3/2} / 200, 0.5 / lambda_max)``.
+``dt = min(2 pi r_min^{3/2} / 200, (2/3) / bound)`` with ``bound >= lambda_max``
+the one-pass bound of :func:`~.stability.viscous_rate_bound` (about
+``0.5 / lambda_max`` on the paper's annulus).  A requested dt the bound
+proves stable is accepted without the Lanczos estimate; any other is checked
+by it and refused beyond the limits.
+
+With adaptive smoothing (:mod:`.smoothing`) the limits are measured with the
+h_i of the start, and measured again during the run whenever the smallest h_i
+has fallen below ``RECHECK_FRACTION`` of its value at the last check; a dt
+that has become unstable stops the run with a snapshot.  (On the spreading
+annulus the smallest h_i stays above its t = 0 value -- measured at 11 rings,
+h = 1.5 dr: min h_i / h = 1.00, 1.22, 1.35, 1.53, 1.51, 1.82, 1.92 at
+t = 0, 0.25, 0.5, 1, 2, 4, 8 -- so no re-check happens there.)
 
 Resume.  A :class:`~.state.State` carries everything the next step needs and
 snapshots (:mod:`.snapshots`) store all of it, so a resumed run repeats the
@@ -41,8 +53,9 @@ from .._progress import Progress
 from . import _checks as C
 from .forces import _sph_accelerations
 from .neighbours import _build_pairs
+from .smoothing import _adaptive_step_forces
 from .snapshots import _as_state, load_snapshot, save_snapshot
-from .stability import STEPS_PER_ORBIT, stability_limits
+from .stability import STEPS_PER_ORBIT, quick_limits, stability_limits
 from .state import DEFAULT_SKIN, State, _check_state, _ensure_forces, initial_state
 
 __all__ = [
@@ -75,15 +88,17 @@ class NonFiniteStateError(RuntimeError):
         self.path = path
 
 
-def step(state, dt, skin=DEFAULT_SKIN):
+def step(state, dt, skin=DEFAULT_SKIN, threads=None):
     """Advance ``state`` in place by one KDK-predictor step of length ``dt``.
 
     ``state.time`` is left to the caller (``run`` sets it so that the time
-    of a resumed run is bit-identical).  No input checks (``run`` makes them
-    once); positions that overflow leave the force NaN for ``run`` to report.
+    of a resumed run is bit-identical).  ``threads``: see
+    :func:`~.forces.sph_accelerations` (the result does not depend on it).
+    No input checks (``run`` makes them once); positions that overflow leave
+    the force NaN for ``run`` to report.
     """
     sc = state.scene
-    _ensure_forces(state, skin)
+    _ensure_forces(state, skin, threads)
     a = state.acceleration
     half = 0.5 * dt
     v_half = state.velocities + half * a
@@ -97,9 +112,14 @@ def step(state, dt, skin=DEFAULT_SKIN):
         state.acceleration = np.full_like(a, np.nan)
         state.step += 1
         return
-    if not pl.valid_for(x, t_new):
-        pl = _build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1)
-    a_new, rho = _sph_accelerations(x, v_pred, state.masses, pl, **sc.physics())
+    if sc.smoothing == "adaptive":
+        pl, a_new, rho = _adaptive_step_forces(state, x, v_pred, t_new, dt)
+    else:
+        if not pl.valid_for(x, t_new):
+            pl = _build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1,
+                              velocities=v_pred)
+        a_new, rho = _sph_accelerations(x, v_pred, state.masses, pl, **sc.physics(),
+                                        threads=threads)
     state.positions = x
     state.velocities = v_half + half * a_new
     state.acceleration = a_new
@@ -108,8 +128,32 @@ def step(state, dt, skin=DEFAULT_SKIN):
     state.step += 1
 
 
+#: Adaptive smoothing: the viscous limit is measured again when the smallest
+#: h_i falls below this fraction of its value at the last check (the viscous
+#: rate grows as 1/h^2; the default dt is half the limit, so h_min can fall
+#: to ~0.7 of its checked value before the step is unstable).
+RECHECK_FRACTION = 0.85
+
+
+def _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path):
+    """Adaptive h has shrunk: measure the viscous limit again; stop (keeping a
+    snapshot) if dt now exceeds it.  Returns the h_min now checked."""
+    lim = stability_limits(state)
+    if dt > lim["dt_viscous"] and not allow_unstable:
+        path = None
+        if snapshot_path is not None:
+            path = save_snapshot(state, snapshot_path / f"snapshot_{state.step:08d}.npz")
+        raise ValueError(
+            f"dt={dt:.4g} became unstable at t = {state.time:.6g}: the smallest adaptive h_i fell "
+            f"to {float(np.min(state.h_values)):.4g} and lambda_max dt = "
+            f"{dt * lim['viscous_rate']:.3g} > 1 (dt must be <= {lim['dt_viscous']:.4g})"
+            + (f"; state saved to {path}, resume it with a smaller dt" if path else ""))
+    return float(np.min(state.h_values))
+
+
 def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
-        snapshot_path=None, skin=DEFAULT_SKIN, allow_unstable=False, max_steps=MAX_STEPS):
+        snapshot_path=None, skin=DEFAULT_SKIN, allow_unstable=False, max_steps=MAX_STEPS,
+        threads=None):
     """Integrate a scene (or continue a state / snapshot) to time ``t_end``.
 
     Parameters
@@ -119,13 +163,15 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         Absolute end time (code units; one orbit at r is ``2 pi r^1.5``).
     dt : float, optional
         Fixed step.  Default: the state's dt if it has one (a resumed run),
-        else ``min(2 pi r_min^1.5 / 200, 0.5 / lambda_max)`` (see the module
+        else ``min(2 pi r_min^1.5 / 200, (2/3) / bound)`` (see the module
         docstring).  The last step is shortened to land on ``t_end``.  The dt
-        is checked against :func:`stability_limits` (refused beyond them),
-        also a dt read from a snapshot or set on a State by hand; only a
-        state returned by ``run`` continues with its checked dt unchecked.
-        A dt so small that the clock would stop (below half the float
-        spacing of the times reached) is refused.
+        is checked against the stability limits (accepted at once if the
+        one-pass bound proves it stable, else checked by
+        :func:`stability_limits` and refused beyond them), also a dt read
+        from a snapshot or set on a State by hand; only a state returned by
+        ``run`` continues with its checked dt unchecked.  A dt so small that
+        the clock would stop (below half the float spacing of the times
+        reached) is refused.
     progress : bool
         Progress bar on stderr.
     snapshot_every : int, optional
@@ -140,6 +186,9 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
     max_steps : int
         Refuse a run that would take more steps than this (default
         :data:`MAX_STEPS`), rather than run for ever.
+    threads : int, optional
+        Threads for the force's pair chunks (default
+        :data:`~.forces.DEFAULT_THREADS`); the run is the same bit for bit with any number.
 
     Returns
     -------
@@ -163,6 +212,8 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
     progress = C.boolean(progress, "progress")
     allow_unstable = C.boolean(allow_unstable, "allow_unstable")
     max_steps = V.integer_scalar(max_steps, "max_steps", minimum=1)
+    if threads is not None:
+        threads = V.integer_scalar(threads, "threads", minimum=1)
     if snapshot_every is not None:
         snapshot_every = V.integer_scalar(snapshot_every, "snapshot_every", minimum=1)
         if snapshot_path is None:
@@ -176,7 +227,7 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         except OSError as exc:
             raise ValueError(f"snapshot_path {str(snapshot_path)!r} cannot be created: "
                              f"{exc.strerror or exc}") from None
-    _ensure_forces(state, skin)
+    _ensure_forces(state, skin, threads)
     if not np.all(np.isfinite(state.acceleration)):
         raise ValueError("scene_or_state has a non-finite acceleration (a particle at the "
                          "unsoftened centre, or two at one point with eta2 = 0?)")
@@ -189,11 +240,15 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
     # only a dt that a run has checked continues unchecked
     continuing = state._checked_dt is not None and dt == state._checked_dt
     if dt is None or not (allow_unstable or continuing):
-        lim = stability_limits(state, skin=skin)
+        # the rigorous bound first (one pass over the pairs): it sets the
+        # default and accepts any dt it proves stable; only a dt beyond it
+        # needs the Lanczos estimate to be accepted or refused
+        dt_default, dt_safe, omega_max = quick_limits(state)
         if dt is None:
-            dt = lim["dt_default"]
+            dt = dt_default
             _check_clock(dt, state.time, t_end, max_steps)
-        elif not allow_unstable:
+        elif not allow_unstable and not (dt <= dt_safe and dt * omega_max < 1.0):
+            lim = stability_limits(state, skin=skin)
             source = "" if dt != state.dt else " (the state's stored dt)"
             if dt >= lim["dt_orbital"]:
                 raise ValueError(
@@ -209,6 +264,8 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         if not allow_unstable:
             state._checked_dt = dt
     state.dt = dt
+    adaptive = state.scene.smoothing == "adaptive"
+    h_checked = float(np.min(state.h_values)) if adaptive else None
     bar = Progress(state.time, t_end, progress)
     last_path = None
     try:
@@ -218,10 +275,10 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
                 raise ValueError(f"dt={dt!r} no longer advances the time t = {state.time!r}")
             remaining = t_end - state.time
             if remaining <= dt * (1 + 1e-12):
-                step(state, remaining)
+                step(state, remaining, threads=threads)
                 state.time = t_end
             else:
-                step(state, dt)
+                step(state, dt, threads=threads)
                 state.time = good.time + dt
             if not (np.all(np.isfinite(state.positions)) and np.all(np.isfinite(state.velocities))
                     and np.all(np.isfinite(state.acceleration))):
@@ -234,6 +291,8 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
                     + (f", saved to {path}" if path else "")
                     + (f"; last periodic snapshot {last_path}" if last_path else ""),
                     state=good, path=path)
+            if adaptive and float(np.min(state.h_values)) < RECHECK_FRACTION * h_checked:
+                h_checked = _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path)
             if snapshot_every is not None and state.step % snapshot_every == 0:
                 last_path = save_snapshot(state, snapshot_path / f"snapshot_{state.step:08d}.npz")
             bar.update(state.time, state.step)

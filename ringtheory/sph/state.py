@@ -45,6 +45,14 @@ class State:
     density : (n,) array or None
         Summation density at this time.
     pairs : PairList or None
+    h_values : (n,) array or None
+        Adaptive smoothing only: the solved h_i at this time (None in fixed
+        mode; read :attr:`smoothing_lengths` instead).
+    h_rate : (n,) array or None
+        Adaptive smoothing only: ``d ln h_i / dt`` from the last force
+        evaluation (starts the next h solve; kept for bit-identical resumes).
+    h_iterations : int
+        Evaluations of n_i that the last h solve took (0 in fixed mode).
     """
 
     time: float
@@ -57,6 +65,9 @@ class State:
     acceleration: np.ndarray = None
     density: np.ndarray = None
     pairs: PairList = None
+    h_values: np.ndarray = None
+    h_rate: np.ndarray = None
+    h_iterations: int = 0
     # the dt that a run checked against the stability limits; not saved in
     # snapshots, so the dt of a loaded or hand-made state is checked again
     _checked_dt: float = field(default=None, init=False, repr=False)
@@ -69,6 +80,14 @@ class State:
     @property
     def h(self):
         return self.scene.h
+
+    @property
+    def smoothing_lengths(self):
+        """Per-particle smoothing lengths h_i, shape (n,) (the scene's h in fixed mode;
+        before the first force evaluation of an adaptive run, also the scene's h)."""
+        if self.h_values is None:
+            return np.full(self.n, self.scene.h)
+        return np.array(self.h_values, copy=True)
 
     @property
     def alpha(self):
@@ -86,7 +105,8 @@ class State:
         """A deep copy (arrays copied; the pair list shared read-only)."""
         cp = lambda a: None if a is None else np.array(a, copy=True)  # noqa: E731
         new = replace(self, positions=cp(self.positions), velocities=cp(self.velocities),
-                      acceleration=cp(self.acceleration), density=cp(self.density))
+                      acceleration=cp(self.acceleration), density=cp(self.density),
+                      h_values=cp(self.h_values), h_rate=cp(self.h_rate))
         new._checked_dt = self._checked_dt
         return new
 
@@ -99,14 +119,21 @@ def initial_state(scene):
                  masses=np.array(scene.masses), scene=scene)
 
 
-def _ensure_forces(state, skin):
+def _ensure_forces(state, skin, threads=None):
     """Build the pair list and a(x, v) if the state has none yet (in place)."""
     sc = state.scene
+    if sc.smoothing == "adaptive":
+        from .smoothing import _ensure_adaptive
+
+        _ensure_adaptive(state, skin)
+        return
     if state.pairs is None:
-        state.pairs = _build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time)
+        state.pairs = _build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time,
+                                   velocities=state.velocities)
     if state.acceleration is None:
         state.acceleration, state.density = _sph_accelerations(
-            state.positions, state.velocities, state.masses, state.pairs, **sc.physics())
+            state.positions, state.velocities, state.masses, state.pairs, **sc.physics(),
+            threads=threads)
 
 
 def _check_state(state, name="scene_or_state"):
@@ -142,14 +169,48 @@ def _check_state(state, name="scene_or_state"):
                 raise ValueError("density must be set when acceleration is")
             V.check_shape(np.asarray(state.acceleration), "acceleration", (n, 2))
             V.check_shape(V.as_positive(state.density, "density"), "density", (n,))
+        adaptive = state.scene.smoothing == "adaptive"
+        if state.h_values is not None or state.h_rate is not None:
+            if not adaptive:
+                raise ValueError("h_values and h_rate must be None with smoothing='fixed' (the "
+                                 "smoothing lengths are the scene's h)")
+            if state.h_values is not None:
+                V.check_shape(V.as_positive(state.h_values, "h_values"), "h_values", (n,))
+            if state.h_rate is not None:
+                V.check_shape(V.as_finite(state.h_rate, "h_rate"), "h_rate", (n,))
         if state.pairs is not None:
             pl = _check_pair_list(state.pairs, n)
-            cut = state.scene.support * state.scene.h
             V.nonnegative_scalar(pl.skin, "pairs.skin")
             V.finite_scalar(pl.time, "pairs.time")
-            if not abs(V.positive_scalar(pl.cutoff, "pairs.cutoff") - cut) <= 1e-12 * cut:
-                raise ValueError(f"pairs.cutoff must be the scene's support * h = {cut!r}, got "
-                                 f"{pl.cutoff!r}")
+            if not all(np.isfinite(pl.drift)):
+                raise ValueError(f"pairs.drift must be finite, got {pl.drift!r}")
+            from .smoothing import AdaptivePairList
+
+            if adaptive and isinstance(pl, AdaptivePairList):
+                _check_adaptive_pairs(pl, state, n)
+            elif not adaptive:
+                # (an adaptive state with a fixed-h list gets a new list on its first step)
+                cut = state.scene.support * state.scene.h
+                if not abs(V.positive_scalar(pl.cutoff, "pairs.cutoff") - cut) <= 1e-12 * cut:
+                    raise ValueError(f"pairs.cutoff must be the scene's support * h = {cut!r}, "
+                                     f"got {pl.cutoff!r}")
     except ValueError as exc:
         raise bad(str(exc)) from None
     return state
+
+
+def _check_adaptive_pairs(pl, state, n):
+    """The per-particle cover of an adaptive pair list: shape (n,), finite and > 0,
+    ``cutoff = max(cover)``, and wide enough for the state's h_i."""
+    cover = V.check_shape(V.as_positive(pl.cover, "pairs.cover"), "pairs.cover", (n,))
+    V.nonnegative_scalar(pl.skin_factor, "pairs.skin_factor")
+    top = float(cover.max())
+    if not abs(V.positive_scalar(pl.cutoff, "pairs.cutoff") - top) <= 1e-12 * top:
+        raise ValueError(f"pairs.cutoff must be max(pairs.cover) = {top!r}, got {pl.cutoff!r}")
+    if state.h_values is not None:
+        need = state.scene.support * np.asarray(state.h_values, dtype=float)
+        if not np.all(need <= cover * (1 + 1e-12)):
+            k = int(np.argmax(need - cover))
+            raise ValueError(f"pairs.cover does not cover support * h_values (particle {k}: "
+                             f"{cover[k]:.6g} < {need[k]:.6g}): the list would miss pairs")
+
