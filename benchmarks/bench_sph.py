@@ -294,18 +294,23 @@ def chart(args):
     npart = int(round(22420 * (nr / 21) ** 2))
     base = sph.annulus(nr, npart)
     dr, t_end = base.params["dr"], args.chart_t
-    dt0 = sph.run(base.with_(support=4.0), 0.0, progress=False).dt
-    r_ref, _ = _chart_run(base.with_(support=4.0), t_end, 0.25 * dt0, 0.5)
+    dt0 = sph.run(base, 0.0, progress=False).dt
     rows = {"cut": [], "dt": [], "skin": []}
-    for cut in (2.5, 3.0, 3.5, 4.0):
-        r, w = _chart_run(base.with_(support=cut), t_end, dt0, 0.5)
-        rows["cut"].append((f"{cut:g}h", w / t_end, np.abs(r - r_ref).max() / dr))
+    # each panel against its own reference, so it shows that lever alone:
+    # the cut against 4h (same step), the step against dt/4 (same cut), the
+    # skin against 0.5h (a skin changes only the round-off)
+    runs = {cut: _chart_run(base.with_(support=cut), t_end, dt0, 0.5) for cut in (2.5, 3.0, 3.5, 4.0)}
+    for cut, (r, w) in runs.items():
+        rows["cut"].append((f"{cut:g}h", w / t_end, np.abs(r - runs[4.0][0]).max() / dr))
+    r_ref, _ = _chart_run(base, t_end, 0.25 * dt0, 0.5)
     for frac in (0.5, 1.0, 1.25):
-        r, w = _chart_run(base, t_end, frac * dt0, 0.5)
+        r, w = (runs[base.support] if frac == 1.0 and base.support in runs
+                else _chart_run(base, t_end, frac * dt0, 0.5))
         rows["dt"].append((f"{frac:g} dt", w / t_end, np.abs(r - r_ref).max() / dr))
+    r_skin = runs[base.support][0] if base.support in runs else _chart_run(base, t_end, dt0, 0.5)[0]
     for skin in (0.25, 0.5, 1.0, 1.5):
         r, w = _chart_run(base, t_end, dt0, skin)
-        rows["skin"].append((f"skin {skin:g}h", w / t_end, np.abs(r - r_ref).max() / dr))
+        rows["skin"].append((f"skin {skin:g}h", w / t_end, np.abs(r - r_skin).max() / dr))
     fig, axes = plt.subplots(1, 3, figsize=(13, 4))
     for ax, (key, data) in zip(axes, rows.items()):
         cost = [d[1] for d in data]
@@ -315,8 +320,10 @@ def chart(args):
             ax.annotate(lab, (c_, e_), fontsize=8)
         ax.set_xlabel("wall seconds per unit simulated time")
         ax.set_ylabel(f"max |r - r_ref| / dr at t = {t_end:g}")
-        ax.set_title(f"{key} ({nr} rings, {npart} particles)")
-    fig.suptitle("SPH annulus: cost against accuracy (reference: 4h cut, dt/4)")
+        ref = {"cut": "4h, same dt", "dt": "dt/4, same cut", "skin": "skin 0.5h"}[key]
+        ax.set_title(f"{key} (reference {ref})", fontsize=10)
+    fig.suptitle(f"SPH annulus ({nr} rings, {npart} particles, default cut "
+                 f"{base.support:g}h, default dt = {dt0:.3g}): cost against accuracy")
     fig.tight_layout()
     os.makedirs(args.out, exist_ok=True)
     path = Path(args.out) / "bench_sph.png"
