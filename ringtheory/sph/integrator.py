@@ -172,7 +172,7 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         # the rigorous bound first (one pass over the pairs): it sets the
         # default and accepts any dt it proves stable; only a dt beyond it
         # needs the Lanczos estimate to be accepted or refused
-        dt_default, dt_safe, omega_max = quick_limits(state)
+        dt_default, dt_safe, omega_max = quick_limits(state, threads)
         if dt is None:
             dt = dt_default
         elif not allow_unstable and not (dt <= dt_safe and dt * omega_max < 1.0):

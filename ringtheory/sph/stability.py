@@ -39,7 +39,7 @@ import math
 import numpy as np
 
 from .. import _validation as V
-from .forces import _pair_geometry, _pair_masses, _scatter, viscous_pair_coefficient
+from .forces import _map, _pair_geometry, _pair_masses, _scatter, viscous_pair_coefficient
 from .snapshots import _as_state
 from .state import DEFAULT_SKIN, _ensure_forces
 
@@ -63,11 +63,12 @@ STEPS_PER_ORBIT = 200
 DT_VISCOUS_FRACTION = 2.0 / 3.0
 
 
-def viscous_rate_bound(state):
+def viscous_rate_bound(state, threads=None):
     """A rigorous upper bound on lambda_max of the viscous Jacobian (module docstring).
 
     One pass over the pair list of ``state`` (which must have its pairs and
-    density, as after :func:`~.state._ensure_forces`).
+    density, as after :func:`~.state._ensure_forces`), on ``threads`` as the
+    force (:func:`~.forces.sph_accelerations`).
 
     Returns
     -------
@@ -87,8 +88,10 @@ def viscous_rate_bound(state):
     pl = state.pairs
     mm = _pair_masses(pl, m)
     cut2 = (sc.support * h) ** 2
-    txx, tyy, txy = np.zeros(n), np.zeros(n), np.zeros(n)
-    for ia, ib, a, b, cnt, owners, starts, j0, span, jl in pl.chunks():
+    chunks = pl.chunks()
+
+    def tensor(k):
+        ia, ib, a, b, cnt, _, starts, _, span, jl = chunks[k]
         j = pl.j[a:b]
         dz = np.repeat(z[ia:ib], cnt)
         dz -= np.take(z, j)
@@ -102,12 +105,20 @@ def viscous_rate_bound(state):
                                          h=h, alpha=sc.alpha, c=sc.c, eta2=sc.eta2,
                                          beta=sc.beta, switch=sc.switch, slope=True)
         # k_p = m_i m_j |f'|, f' = slope (-2/h^2) W, W = e / (pi h^2)
-        k = np.abs(slope) * np.exp(r2 * (-1.0 / (h * h))) * (r2 < cut2) * mm[a:b]
-        k *= 2.0 / (math.pi * h ** 4)
-        for t, comp in ((txx, dx * dx), (tyy, dy * dy), (txy, dx * dy)):
-            comp *= k
-            t[j0:j0 + span] += np.bincount(jl, weights=comp, minlength=span)
-            t[owners] += np.add.reduceat(comp, starts)
+        kp = np.abs(slope) * np.exp(r2 * (-1.0 / (h * h))) * (r2 < cut2) * mm[a:b]
+        kp *= 2.0 / (math.pi * h ** 4)
+        out = []
+        for comp in (dx * dx, dy * dy, dx * dy):
+            comp *= kp
+            out.append((np.add.reduceat(comp, starts), np.bincount(jl, weights=comp, minlength=span)))
+        return out
+
+    txx, tyy, txy = np.zeros(n), np.zeros(n), np.zeros(n)
+    # the chunks on the force's threads; their sums added in chunk order
+    for ch, parts in zip(chunks, _map(tensor, range(len(chunks)), threads)):
+        for t, (own, oth) in zip((txx, tyy, txy), parts):
+            t[ch[5]] += own
+            t[ch[7]:ch[7] + ch[8]] += oth
     txx /= m
     tyy /= m
     txy /= m
@@ -233,7 +244,7 @@ def _default_dt(r_min, bound):
     return dt_orbit if bound == 0 else min(dt_orbit, DT_VISCOUS_FRACTION / bound)
 
 
-def quick_limits(state):
+def quick_limits(state, threads=None):
     """``(dt_default, dt_safe, omega_max)`` from the bound alone (no Lanczos).
 
     Any ``dt <= dt_safe`` (and ``< 1/omega_max``) is stable for certain.
@@ -241,5 +252,5 @@ def quick_limits(state):
     """
     r = np.hypot(state.positions[:, 0], state.positions[:, 1])
     r_min = float(r.min())
-    bound = viscous_rate_bound(state)
+    bound = viscous_rate_bound(state, threads)
     return _default_dt(r_min, bound), (math.inf if bound == 0 else 1.0 / bound), r_min ** -1.5
