@@ -278,9 +278,10 @@ def pysph_matched(args):
 
 
 def _chart_run(sc, t_end, dt, skin):
-    t0 = time.perf_counter()
+    # CPU seconds (all threads): on a shared machine far steadier than wall time
+    c0 = time.process_time()
     st = sph.run(sc, t_end, dt=dt, skin=skin, progress=False, allow_unstable=True)
-    return np.hypot(st.positions[:, 0], st.positions[:, 1]), time.perf_counter() - t0
+    return np.hypot(st.positions[:, 0], st.positions[:, 1]), time.process_time() - c0
 
 
 def chart(args):
@@ -318,7 +319,7 @@ def chart(args):
         ax.loglog(cost, err, "o-")
         for lab, c_, e_ in zip([d[0] for d in data], cost, err):
             ax.annotate(lab, (c_, e_), fontsize=8)
-        ax.set_xlabel("wall seconds per unit simulated time")
+        ax.set_xlabel("CPU seconds per unit simulated time")
         ax.set_ylabel(f"max |r - r_ref| / dr at t = {t_end:g}")
         ref = {"cut": "4h, same dt", "dt": "dt/4, same cut", "skin": "skin 0.5h"}[key]
         ax.set_title(f"{key} (reference {ref})", fontsize=10)
@@ -330,7 +331,7 @@ def chart(args):
     fig.savefig(path, dpi=110)
     plt.close(fig)
     for key, data in rows.items():
-        print(f"chart {key}: " + "; ".join(f"{d[0]}: {d[1]:.2f} s/unit time, {d[2]:.1e} dr"
+        print(f"chart {key}: " + "; ".join(f"{d[0]}: {d[1]:.2f} CPU s/unit time, {d[2]:.1e} dr"
                                             for d in data))
     print(f"chart written to {path}")
 
@@ -347,7 +348,13 @@ def main(argv=None):
     p.add_argument("--out", default=None, help="directory for the cost/accuracy chart")
     p.add_argument("--chart-rings", type=int, default=7)
     p.add_argument("--chart-t", type=float, default=1.0)
+    p.add_argument("--chart-only", action="store_true", help="only the chart (with --out)")
     args = p.parse_args(argv)
+    if args.chart_only:
+        if not args.out:
+            raise SystemExit("--chart-only needs --out")
+        chart(args)
+        return 0
 
     sc = sph.annulus(args.n_rings, args.n_particles)
     print(f"annulus: {args.n_rings} rings, {sc.n} particles, h = {sc.h:.4g}, support "
