@@ -256,6 +256,8 @@ SILENT = {
     "build_adaptive_pairs(skin<0)": (
         lambda: build_adaptive_pairs(X, np.full(20, RING.h), 4.0, -1.0), "skin must be >= 0"),
     "viscous_rate_bound(<a number>)": (lambda: sph.viscous_rate_bound(3.0), "must be a Scene"),
+    "viscous_rate_bound(threads=0)": (lambda: sph.viscous_rate_bound(RING, threads=0),
+                                      "threads must be >= 1"),
 }
 
 

@@ -243,7 +243,7 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         # the rigorous bound first (one pass over the pairs): it sets the
         # default and accepts any dt it proves stable; only a dt beyond it
         # needs the Lanczos estimate to be accepted or refused
-        dt_default, dt_safe, omega_max = quick_limits(state)
+        dt_default, dt_safe, omega_max = quick_limits(state, threads)
         if dt is None:
             dt = dt_default
             _check_clock(dt, state.time, t_end, max_steps)

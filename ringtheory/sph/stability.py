@@ -39,7 +39,7 @@ import math
 import numpy as np
 
 from .. import _validation as V
-from .forces import _pair_geometry, _pair_masses, _scatter, viscous_pair_coefficient
+from .forces import _map, _pair_geometry, _pair_masses, _scatter, viscous_pair_coefficient
 from .smoothing import _adaptive_jacobian_pairs
 from .snapshots import _as_state
 from .state import DEFAULT_SKIN, _check_state, _ensure_forces
@@ -64,12 +64,13 @@ STEPS_PER_ORBIT = 200
 DT_VISCOUS_FRACTION = 2.0 / 3.0
 
 
-def viscous_rate_bound(state):
+def viscous_rate_bound(state, threads=None):
     """A rigorous upper bound on lambda_max of the viscous Jacobian (module docstring).
 
     One pass over the pair list of ``state`` (a Scene, State or snapshot
     path, checked; a copy of it gets its pairs and density first if it has
-    none, as in :func:`stability_limits`).
+    none, as in :func:`stability_limits`), on ``threads`` as the force
+    (:func:`~.forces.sph_accelerations`; the value is the same with any number).
 
     Returns
     -------
@@ -78,14 +79,16 @@ def viscous_rate_bound(state):
         magnitude of d a_visc / d v; 0 without viscosity or pairs.
     """
     state = _check_state(_as_state(state), "state")
+    if threads is not None:
+        threads = V.integer_scalar(threads, "threads", minimum=1)
     if state.pairs is None or state.density is None or state.acceleration is None:
-        _ensure_forces(state, DEFAULT_SKIN)
+        _ensure_forces(state, DEFAULT_SKIN, threads)
     if not np.all(np.isfinite(state.density)):
         raise ValueError("state has a non-finite density")
-    return _viscous_rate_bound(state)
+    return _viscous_rate_bound(state, threads)
 
 
-def _viscous_rate_bound(state):
+def _viscous_rate_bound(state, threads=None):
     """:func:`viscous_rate_bound` without the checks (the state has its pairs and density)."""
     sc = state.scene
     if not (sc.alpha or sc.beta) or state.pairs is None or len(state.pairs.i) == 0:
@@ -101,8 +104,10 @@ def _viscous_rate_bound(state):
     pl = state.pairs
     mm = _pair_masses(pl, m)
     cut2 = (sc.support * h) ** 2
-    txx, tyy, txy = np.zeros(n), np.zeros(n), np.zeros(n)
-    for ia, ib, a, b, cnt, owners, starts, j0, span, jl in pl.chunks():
+    chunks = pl.chunks()
+
+    def tensor(k):
+        ia, ib, a, b, cnt, _, starts, _, span, jl = chunks[k]
         j = pl.j[a:b]
         dz = np.repeat(z[ia:ib], cnt)
         dz -= np.take(z, j)
@@ -116,12 +121,20 @@ def _viscous_rate_bound(state):
                                          h=h, alpha=sc.alpha, c=sc.c, eta2=sc.eta2,
                                          beta=sc.beta, switch=sc.switch, slope=True)
         # k_p = m_i m_j |f'|, f' = slope (-2/h^2) W, W = e / (pi h^2)
-        k = np.abs(slope) * np.exp(r2 * (-1.0 / (h * h))) * (r2 < cut2) * mm[a:b]
-        k *= 2.0 / (math.pi * h ** 4)
-        for t, comp in ((txx, dx * dx), (tyy, dy * dy), (txy, dx * dy)):
-            comp *= k
-            t[j0:j0 + span] += np.bincount(jl, weights=comp, minlength=span)
-            t[owners] += np.add.reduceat(comp, starts)
+        kp = np.abs(slope) * np.exp(r2 * (-1.0 / (h * h))) * (r2 < cut2) * mm[a:b]
+        kp *= 2.0 / (math.pi * h ** 4)
+        out = []
+        for comp in (dx * dx, dy * dy, dx * dy):
+            comp *= kp
+            out.append((np.add.reduceat(comp, starts), np.bincount(jl, weights=comp, minlength=span)))
+        return out
+
+    txx, tyy, txy = np.zeros(n), np.zeros(n), np.zeros(n)
+    # the chunks on the force's threads; their sums added in chunk order
+    for ch, parts in zip(chunks, _map(tensor, range(len(chunks)), threads)):
+        for t, (own, oth) in zip((txx, tyy, txy), parts):
+            t[ch[5]] += own
+            t[ch[7]:ch[7] + ch[8]] += oth
     txx /= m
     tyy /= m
     txy /= m
@@ -274,7 +287,7 @@ def _default_dt(r_min, bound):
     return dt_orbit if bound == 0 else min(dt_orbit, DT_VISCOUS_FRACTION / bound)
 
 
-def quick_limits(state):
+def quick_limits(state, threads=None):
     """``(dt_default, dt_safe, omega_max)`` from the bound alone (no Lanczos).
 
     Any ``dt <= dt_safe`` (and ``< 1/omega_max``) is stable for certain.
@@ -282,5 +295,5 @@ def quick_limits(state):
     """
     r = np.hypot(state.positions[:, 0], state.positions[:, 1])
     r_min = float(r.min())
-    bound = _viscous_rate_bound(state)
+    bound = _viscous_rate_bound(state, threads)
     return _default_dt(r_min, bound), (math.inf if bound == 0 else 1.0 / bound), r_min ** -1.5
