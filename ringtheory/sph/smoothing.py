@@ -63,7 +63,8 @@ is symmetric in (i, j) times r_ij: the pair force is antisymmetric and along
 r_ij, so linear and angular momentum are conserved to round-off.  With all
 h_i equal to h it is the fixed-h force exactly.
 
-Why this form (measured, 7 rings, 2,491 particles, to t = 4): the kernel
+Why this form (measured with a 4h cut, 7 rings, 2,491 particles, to t = 4; the
+annulus's 3h cut changes the 11-ring adaptive L1 by < 1e-3 up to t = 8): the kernel
 average and the kernel at the mean ``h_ij`` gave the same L1 errors to 0.3 %
 (0.0829 / 0.0824 at t = 2, 0.206 / 0.204 at t = 4 for h = 1.5 dr) and the same
 per-ring torques at t = 0 to 1 %; the average needs no third exponential per
