@@ -1,7 +1,9 @@
 """Snapshots of an SPH run: write and read a :class:`~.state.State` as .npz.
 
 A snapshot stores everything the next step needs (the kept acceleration, the
-pair list with its reference positions, the step number and dt) and the
+pair list with its reference positions, the step number and dt; with adaptive
+smoothing also eta_h, the solved h_i, their rate and the list's per-particle
+cover) and the
 scene, so that a run resumed from it repeats the uninterrupted run bit for
 bit.  Writes go to a temporary file that is then renamed, so an interrupted
 write never replaces a good snapshot.
@@ -18,6 +20,7 @@ import numpy as np
 
 from .neighbours import PairList
 from .scenes import Scene
+from .smoothing import AdaptivePairList
 from .state import State, _check_state, initial_state
 
 __all__ = ["save_snapshot", "load_snapshot", "SNAPSHOT_FORMAT"]
@@ -69,11 +72,24 @@ def save_snapshot(state, path):
     if state.acceleration is not None:
         data["acceleration"] = state.acceleration
         data["density"] = state.density
-    if state.pairs is not None:
-        pl = state.pairs
+    if sc.smoothing != "fixed":
+        # adaptive smoothing: eta_h, the solved h_i and their rate (which starts
+        # the next solve), and the list's per-particle cover
+        data["scene_smoothing"] = np.array(sc.smoothing)
+        data["scene_eta_h"] = np.array(sc.eta_h)
+        if state.h_values is not None and state.h_rate is not None:
+            data["h_values"] = state.h_values
+            data["h_rate"] = state.h_rate
+    pl = state.pairs
+    if sc.smoothing == "adaptive" and not isinstance(pl, AdaptivePairList):
+        pl = None          # a fixed-h list is replaced on the next step: nothing to keep
+    if pl is not None:
         data.update(pairs_i=pl.i, pairs_j=pl.j, pairs_reference=pl.reference,
                     pairs_cutoff=np.array(pl.cutoff), pairs_skin=np.array(pl.skin),
-                    pairs_time=np.array(pl.time), pairs_builds=np.array(pl.builds))
+                    pairs_time=np.array(pl.time), pairs_builds=np.array(pl.builds),
+                    pairs_drift=np.array(pl.drift))
+        if isinstance(pl, AdaptivePairList):
+            data.update(pairs_cover=pl.cover, pairs_skin_factor=np.array(pl.skin_factor))
     tmp = path.with_name(path.name + ".tmp.npz")
     np.savez(tmp, **data)
     os.replace(tmp, path)
@@ -89,7 +105,10 @@ def load_snapshot(path):
         Naming the path and what is wrong: missing, a directory, not an .npz
         archive (empty, truncated, damaged), not a ringtheory snapshot, a
         missing or damaged entry, inconsistent shapes, pair indices out of
-        range, or a stored dt that is not a finite positive number.
+        range or unsorted, a stored dt that is not a finite positive number,
+        or adaptive-smoothing entries (eta_h, h_i and their rate, the pair
+        list's cover) that are incomplete, out of range or do not fit the
+        scene's smoothing mode.
     """
     path = Path(path)
     where = f"snapshot {str(path)!r}"
@@ -133,6 +152,22 @@ _REQUIRED = ("time", "step", "dt", "positions", "velocities", "masses", "scene_n
              "ring_radii", "params_json") + tuple("scene_" + k for k in _SCENE_FLOATS + _SCENE_BOOLS)
 _PAIR_KEYS = ("pairs_i", "pairs_j", "pairs_reference", "pairs_cutoff", "pairs_skin", "pairs_time",
               "pairs_builds")
+#: optional entries, each group stored together or not at all: the model drift
+#: of the pair list (absent in snapshots from before it: Kepler rotation alone),
+#: and with adaptive smoothing the scene's mode and eta_h, the solved h_i with
+#: their rate, and the list's per-particle cover
+_ADAPTIVE_SCENE_KEYS = ("scene_smoothing", "scene_eta_h")
+_H_KEYS = ("h_values", "h_rate")
+_COVER_KEYS = ("pairs_cover", "pairs_skin_factor")
+
+
+def _together(data, keys):
+    """True if all of ``keys`` are stored, False if none; else a ValueError naming the missing."""
+    have = [k in data for k in keys]
+    if any(have) and not all(have):
+        missing = [k for k, h in zip(keys, have) if not h]
+        raise ValueError(f"entries {list(keys)} must be stored together: missing {missing}")
+    return all(have)
 
 
 def _reason(exc):
@@ -162,6 +197,9 @@ def _state_from(data):
     """The State from the entries of a snapshot (all checked)."""
     kw = {k: _scalar(data, "scene_" + k) for k in _SCENE_FLOATS}
     kw.update({k: _scalar(data, "scene_" + k, bool) for k in _SCENE_BOOLS})
+    if _together(data, _ADAPTIVE_SCENE_KEYS):
+        kw.update(smoothing=_scalar(data, "scene_smoothing", str),
+                  eta_h=_scalar(data, "scene_eta_h"))
     try:
         params = json.loads(_scalar(data, "params_json", str))
     except json.JSONDecodeError as exc:
@@ -190,15 +228,43 @@ def _state_from(data):
         ref = data["pairs_reference"]
         if ref.ndim != 2 or ref.shape[1:] != (2,):
             raise ValueError(f"entry 'pairs_reference' must have shape (n, 2), got {ref.shape}")
-        pairs = PairList(i=data["pairs_i"], j=data["pairs_j"], reference=ref,
-                         cutoff=_scalar(data, "pairs_cutoff"), skin=_scalar(data, "pairs_skin"),
-                         time=_scalar(data, "pairs_time"), builds=_scalar(data, "pairs_builds", int))
+        drift = (0.0, 0.0)
+        if "pairs_drift" in data:
+            d = data["pairs_drift"]
+            if d.shape != (2,) or d.dtype.kind not in "iuf" or not np.all(np.isfinite(d)):
+                raise ValueError(f"entry 'pairs_drift' must be two finite numbers (g0, g1), got "
+                                 f"{d.dtype}{d.shape}")
+            drift = (float(d[0]), float(d[1]))
+        common = dict(i=data["pairs_i"], j=data["pairs_j"], reference=ref,
+                      cutoff=_scalar(data, "pairs_cutoff"), skin=_scalar(data, "pairs_skin"),
+                      time=_scalar(data, "pairs_time"), builds=_scalar(data, "pairs_builds", int),
+                      drift=drift)
+        if _together(data, _COVER_KEYS):
+            if scene.smoothing != "adaptive":
+                raise ValueError(f"entry 'pairs_cover' belongs to an adaptive pair list, but the "
+                                 f"scene's smoothing is {scene.smoothing!r}")
+            cover = data["pairs_cover"]
+            if cover.dtype.kind not in "iuf":
+                raise ValueError(f"entry 'pairs_cover' must hold numbers, got dtype {cover.dtype}")
+            pairs = AdaptivePairList(**common, cover=cover,
+                                     skin_factor=_scalar(data, "pairs_skin_factor"))
+        elif scene.smoothing == "adaptive":
+            raise ValueError(f"the scene's smoothing is 'adaptive' but the pair list has no "
+                             f"per-particle cover: missing entries {list(_COVER_KEYS)}")
+        else:
+            pairs = PairList(**common)
     if ("acceleration" in data) != ("density" in data):
         raise ValueError("entries 'acceleration' and 'density' must be stored together")
+    h_values = h_rate = None
+    if _together(data, _H_KEYS):
+        if scene.smoothing != "adaptive":
+            raise ValueError(f"entries 'h_values' and 'h_rate' belong to adaptive smoothing, but "
+                             f"the scene's smoothing is {scene.smoothing!r}")
+        h_values, h_rate = data["h_values"], data["h_rate"]
     state = State(time=_scalar(data, "time"), positions=data["positions"],
                   velocities=data["velocities"], masses=data["masses"], scene=scene, step=step,
                   dt=dt, acceleration=data.get("acceleration"), density=data.get("density"),
-                  pairs=pairs)
+                  pairs=pairs, h_values=h_values, h_rate=h_rate)
     _check_state(state, "its state")
     if state.acceleration is not None and not np.all(np.isfinite(state.acceleration)):
         raise ValueError("its state: acceleration must be finite")
