@@ -250,7 +250,8 @@ def steady(args, sc):
           f"(ratio {r1 / r2:.2f}; default {sph.forces.DEFAULT_THREADS})")
     t10 = 10 * 2 * math.pi * sc.params["r1"] ** 1.5
     print(f"    paper run, 10 orbits at r1 (t = {t10:.4g}): {math.ceil(t10 / st0.dt)} steps of "
-          f"dt = {st0.dt:.4g}, extrapolated from the first steps {math.ceil(t10 / st0.dt) * s_ours / 60:.1f} min")
+          f"dt = {st0.dt:.4g}, extrapolated from the first steps "
+          f"{math.ceil(t10 / st0.dt) * s_ours / 60:.1f} min")
     return s_base / s_ours
 
 

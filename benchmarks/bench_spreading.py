@@ -147,8 +147,10 @@ def main(argv=None):
     for name, tp, err, note in rows:
         lines.append(f"| {name} | {tp:.3g} | {mp.nstr(err, 3)} | {note} |")
     lines.append("")
+    target = ("met" if ratio >= 100 else "not met" if ratio < 30
+              else "required met, goal not met")
     lines.append(f"fast vs per-point quad (epsrel=1e-13): {ratio:.0f}x faster per point "
-                 f"(required >= 30x, goal 100x: {'met' if ratio >= 100 else 'not met' if ratio < 30 else 'required met, goal not met'}); "
+                 f"(required >= 30x, goal 100x: {target}); "
                  f"accuracy {'equal or better' if eq_ok else 'WORSE'} "
                  f"({mp.nstr(ef, 3)} vs {mp.nstr(eq, 3)})")
     mp35 = [r for r in rows if r[0] == "mpmath dps=35"]

@@ -221,7 +221,8 @@ def initial_radial_velocity(r, *, nu, r0, l):
     if not np.all(np.isfinite(vr)):
         i = np.unravel_index(np.argmin(np.isfinite(vr)), vr.shape) if vr.ndim else ()
         raise ValueError(f"v_r = -3 nu (1/(2r) - 2(r - r0)/l^2) overflows the float range at "
-                         f"nu={nu!r}, l={l!r}, r={float(r[i])!r} (nu, l or r outside the range of the closed form)")
+                         f"nu={nu!r}, l={l!r}, r={float(r[i])!r} (nu, l or r outside the range of "
+                         f"the closed form)")
     return vr
 
 

@@ -25,7 +25,8 @@ def nonlinear_rhs(state, n, h, g, eta2):
     q, s, dq, ds = np.asarray(state).reshape(4, n)
     theta = 2 * np.pi * np.arange(n) / n
     r = 1 + q
-    phi = theta + s                       # the rotating reference line Omega t is irrelevant (rotation invariance)
+    # the rotating reference line Omega t is irrelevant (rotation invariance)
+    phi = theta + s
     phidot = 1 + ds
     er = np.stack([np.cos(phi), np.sin(phi)], axis=-1)
     ephi = np.stack([-np.sin(phi), np.cos(phi)], axis=-1)

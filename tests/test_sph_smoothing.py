@@ -226,7 +226,8 @@ def test_adaptive_viscous_rate_matches_dense_jacobian():
                                       gravity=False)
         J[:, k] = a.ravel()
     sq = np.repeat(np.sqrt(st.masses), 2)
-    lam = np.abs(np.linalg.eigvalsh((sq[:, None] * J / sq[None, :] + (sq[:, None] * J / sq[None, :]).T) / 2)).max()
+    S = sq[:, None] * J / sq[None, :]
+    lam = np.abs(np.linalg.eigvalsh((S + S.T) / 2)).max()
     # Lanczos stops at a 1e-5 change of the Ritz value
     assert lim["viscous_rate"] == pytest.approx(lam, rel=1e-4)
 

@@ -155,9 +155,9 @@ def plot_state(scene, state, path):
         ax.set_xlabel("x")
         ax.set_ylabel("y")
     if scene.name == "annulus":
-        from ringtheory.spreading import surface_density
-
         import numpy as np
+
+        from ringtheory.spreading import surface_density
 
         p = scene.params
         rr = np.hypot(*state.positions.T)

@@ -29,8 +29,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from .._validation import as_nonnegative, positive_scalar
 
 __all__ = ["KERNEL_SUPPORT", "kernel", "kernel_gradient_factor", "truncation_cost"]

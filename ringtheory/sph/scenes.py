@@ -12,7 +12,8 @@ on n), so it is not a resolution knob.  For the annulus, 7 rings (2,491
 particles) already follow Lynden-Bell & Pringle's width to 3 % over 0.2
 orbits; at t = 2.5 the Kolmogorov distance to LBP falls 0.175 -> 0.121 ->
 0.105 for 7 -> 14 -> 21 rings (tests/test_sph_resolution.py), so questions
-about early spreading need no more than ~2,500 particles.  The smoothing length h is not stated in the paper; the ring's
+about early spreading need no more than ~2,500 particles.  The smoothing length
+h is not stated in the paper; the ring's
 default is the particle spacing ``2 pi a / n`` (which gives epsilon = 0.564;
 the paper's epsilon ~ 4/9 corresponds to h ~ 0.79 spacing).
 """

@@ -26,7 +26,8 @@ the annulus's masses are proportional to Sigma0, so a mass-weighted density
 would shrink h at the light edges beside heavy rings.  With the Gaussian,
 ``g_i(h) = n_i(h) h^2 = (1 - e^{-R^2} + sum_{j != i} (exp(-r_ij^2/h^2) - e^{-R^2})_+) / pi``
 increases continuously and monotonically from ``(1 - e^{-R^2})/pi``, so
-``g_i(h_i) = eta_h^2`` has exactly one root when ``eta_h^2`` is above that.  It is found by a vectorised Newton-Raphson iteration in
+``g_i(h_i) = eta_h^2`` has exactly one root when ``eta_h^2`` is above that.
+It is found by a vectorised Newton-Raphson iteration in
 ln h (slope ``dg/dln h = (1/pi) sum 2 u e^{-u}``, ``u = r^2/h^2``) with a
 bisection safeguard on the bracket kept per particle, started from the
 previous h advanced by its rate ``d ln h/dt = -(dg/dt)/(dg/dln h)`` (from the
