@@ -36,6 +36,7 @@ from ringtheory._validation import (
     positive_scalar,
 )
 from ringtheory.lattice import lattice_sums, ring_epsilon
+from ringtheory.model import default_eta2
 
 __all__ = [
     "ring_g",
@@ -68,7 +69,8 @@ def _params(n, radius, h, alpha, c, eta2):
     h = positive_scalar(h, "h")
     alpha = positive_scalar(alpha, "alpha")
     c = positive_scalar(c, "c")
-    eta2 = 0.01 * h * h if eta2 is None else nonnegative_scalar(eta2, "eta2")   # h*h: no OverflowError
+    # (h * h, not h**2: an overflow is inf, refused below, not a Python OverflowError)
+    eta2 = default_eta2(h) if eta2 is None else nonnegative_scalar(eta2, "eta2")
     if not eta2 < math.inf:
         raise ValueError(f"h = {h!r} is too large: the default eta2 = 0.01 h^2 overflows")
     return n, radius, h, alpha, c, eta2

@@ -20,11 +20,12 @@ folder (the continuation then adds later steps only).
 from __future__ import annotations
 
 import argparse
-import math
 import re
 import sys
 import time
 from pathlib import Path
+
+from ringtheory.model import rotation_period
 
 __all__ = ["main", "build_parser"]
 
@@ -203,7 +204,7 @@ def main(argv=None):
         except OSError as exc:
             raise ValueError(f"--out {str(out)!r} cannot be created: {exc.strerror or exc}") from None
         a = _reference_radius(scene)
-        t_end = args.t_end if args.t_end is not None else args.orbits * 2 * math.pi * a ** 1.5
+        t_end = args.t_end if args.t_end is not None else args.orbits * rotation_period(a)
         t0 = time.perf_counter()
         state = sph.run(start, t_end, dt=args.dt, progress=not args.no_progress,
                         snapshot_every=args.snapshot_every, snapshot_path=out / "snapshots")
@@ -225,7 +226,7 @@ def main(argv=None):
     L0, L1 = sph.angular_momentum(scene), sph.angular_momentum(state)
     print(f"scene {scene.name}: {scene.n} particles, h = {scene.h:.4g}, alpha = {scene.alpha:.4g}, "
           f"c = {scene.c:.4g}, eta^2 = {scene.eta2:.3g}")
-    print(f"ran to t = {state.time:.6g} ({state.time / (2 * math.pi * a ** 1.5):.3f} orbits at "
+    print(f"ran to t = {state.time:.6g} ({state.time / rotation_period(a):.3f} orbits at "
           f"r = {a:.3g}) in {state.step} steps of dt = {state.dt:.4g}; wall {wall:.1f} s; "
           f"pair lists built {state.pairs.builds} times")
     print(f"L_z relative change {L1 / L0 - 1:.2e}; ring widths {sph.ring_width(state)}")

@@ -26,6 +26,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .. import _validation as V
+from ..model import default_eta2
 from . import _checks as C
 from .kernel import KERNEL_SUPPORT
 from .smoothing import check_smoothing
@@ -195,7 +196,7 @@ class Scene:
 
 
 def _eta2(eta2, h):
-    return 0.01 * h * h if eta2 is None else V.nonnegative_scalar(eta2, "eta2")
+    return default_eta2(h) if eta2 is None else V.nonnegative_scalar(eta2, "eta2")
 
 
 def _default_h(h, value, source):
