@@ -27,6 +27,7 @@ import numpy as np
 
 from .. import _validation as V
 from ..model import default_eta2
+from ..paper_setup import ANNULUS, RING
 from . import _checks as C
 from .kernel import KERNEL_SUPPORT
 from .smoothing import check_smoothing
@@ -270,9 +271,9 @@ def _common(alpha, c, beta, softening, support):
                 support=V.positive_scalar(support, "support"))
 
 
-def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0, seed=None,
-         mode=None, amplitude=1e-6, mode_model="full", mass=None, beta=0.0, switch=False,
-         pressure=False, softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed"):
+def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, eta2=None,
+         noise=0.0, seed=None, mode=None, amplitude=1e-6, mode_model="full", mass=None, beta=0.0,
+         switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed"):
     """A single ring of ``n`` equally spaced equal-mass particles (sections 2-3).
 
     Parameters
@@ -351,9 +352,9 @@ def ring(n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None, noise=0.0,
                  ring_radii=[radius], params=params, **com)
 
 
-def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, eta2=None,
-                noise=0.0, seed=None, beta=0.0, switch=False, pressure=False, softening=0.0,
-                support=KERNEL_SUPPORT, smoothing="fixed"):
+def double_ring(separation, n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha,
+                c=RING.c, eta2=None, noise=0.0, seed=None, beta=0.0, switch=False, pressure=False,
+                softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed"):
     """Two concentric rings ``separation * h`` apart, centred on ``radius`` (section 3).
 
     Parameters
@@ -423,7 +424,8 @@ def double_ring(separation, n=200, radius=0.9, *, h=None, alpha=0.07, c=0.05, et
 ANNULUS_SUPPORT = 3.0
 
 
-def annulus(n_rings=21, n_particles=22420, *, r1=0.80, r2=0.90, r0=0.85, l=0.025, nu=2.5e-4,
+def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNULUS.r1,
+            r2=ANNULUS.r2, r0=ANNULUS.r0, l=ANNULUS.l, nu=ANNULUS.nu,
             alpha=1.0, h=None, eta2=None, radial_velocity=True, stagger=True, beta=0.0,
             switch=False, pressure=False, softening=0.0, support=ANNULUS_SUPPORT,
             smoothing="fixed"):
