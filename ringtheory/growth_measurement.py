@@ -99,11 +99,10 @@ def ring_perturbations(positions, t, radius):
 
 
 def _q_sigma(positions, t, radius, theta):
-    """``q_i = r_i/a - 1`` and ``sigma_i = phi_i - Omega t - Theta_i`` wrapped to (-pi, pi]."""
-    r = np.hypot(positions[:, 0], positions[:, 1])
-    phi = np.arctan2(positions[:, 1], positions[:, 0])
-    sigma = np.angle(np.exp(1j * (phi - radius**-1.5 * t - theta)))
-    return r / radius - 1.0, sigma
+    """The ring variables q, sigma (:func:`ringtheory.sph.diagnostics.ring_variables`)."""
+    from ringtheory.sph.diagnostics import ring_variables
+
+    return ring_variables(positions, t, radius, theta)
 
 
 def mode_amplitude(positions, t, radius, k, A=1.0, B=0.0):

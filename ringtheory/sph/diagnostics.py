@@ -18,6 +18,7 @@ __all__ = [
     "angular_momentum",
     "energy",
     "eccentricities",
+    "ring_variables",
     "ring_displacements",
     "fourier_amplitudes",
     "FourierAmplitudes",
@@ -92,6 +93,19 @@ def _members(scene, ring):
     return ring, np.flatnonzero(scene.ring_index == ring)
 
 
+def ring_variables(positions, t, radius, theta):
+    """``q_i = r_i/a - 1`` and ``sigma_i = phi_i - Omega t - Theta_i`` wrapped to (-pi, pi].
+
+    The paper's ring variables (section 2) from raw arrays: ``positions`` (m, 2),
+    code time ``t``, ring radius ``a = radius`` (Omega = a^{-3/2}) and the
+    unperturbed azimuths ``theta`` (m,).  Returns ``(q, sigma)``, each (m,).
+    """
+    r = np.hypot(positions[:, 0], positions[:, 1])
+    phi = np.arctan2(positions[:, 1], positions[:, 0])
+    sigma = np.angle(np.exp(1j * (phi - radius**-1.5 * t - theta)))
+    return r / radius - 1.0, sigma
+
+
 def ring_displacements(state_or_scene, ring=0):
     """The paper's ring variables q_i and sigma_i (section 2) of one ring.
 
@@ -107,10 +121,7 @@ def ring_displacements(state_or_scene, ring=0):
     ring, idx = _members(scene, ring)
     a = float(scene.ring_radii[ring])
     theta = scene.theta0[idx]
-    xr = x[idx]
-    q = np.hypot(xr[:, 0], xr[:, 1]) / a - 1.0
-    phi = np.arctan2(xr[:, 1], xr[:, 0])
-    sigma = np.angle(np.exp(1j * (phi - theta - t * a ** -1.5)))
+    q, sigma = ring_variables(x[idx], t, a, theta)
     return theta, q, sigma
 
 
