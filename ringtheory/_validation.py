@@ -76,6 +76,8 @@ def as_integer(x, name):
     arr = as_finite(arr, name)
     if not np.all(arr == np.round(arr)):
         raise ValueError(f"{name} must be an integer (or integer array), got {x!r}")
+    if not np.all(np.abs(arr) < 2.0**63):      # astype(int64) would wrap around silently
+        raise ValueError(f"{name} must fit a 64-bit integer (|{name}| < 2**63), got {x!r}")
     return arr.astype(np.int64)
 
 

@@ -85,6 +85,27 @@ def _ring_args(n, h):
     return n, h
 
 
+def _reduce_k(k, n):
+    """``k`` (integer array) reduced into ``(-n/2, n/2]`` as floats: the sums have period n in k."""
+    return (np.mod(k + (n - 1) // 2, n) - (n - 1) // 2).astype(float)
+
+
+#: alias terms at most: the Poisson/alias sums below need ~13/(n h) of them
+_MAX_ALIASES = 10_000
+
+
+def _check_aliases(n, h, what):
+    """Refuse an h for which the alias sum of ``what`` would need more than _MAX_ALIASES terms.
+
+    The p-th alias carries ``exp(-(h n p)^2/4)`` (line) or ``ive(n p, 2/h^2)``
+    ``~ exp(-(h n p)^2/4)`` (Bessel): below 1e-18 of the first for ``h n p > 13``.
+    """
+    if not n * h * _MAX_ALIASES > 13.0:
+        raise ValueError(f"h={h!r} is too small for {what} with n={n}: its alias sum needs "
+                         f"~{13.0 / (n * h):.3g} terms (> {_MAX_ALIASES}); use lattice_sums "
+                         f"(the direct sum) there")
+
+
 def _over_h2(r2, h):
     """``r2 / h^2`` without the OverflowError of the Python float ``h**2`` (h = 1e160)
     and without the 0/0 of an underflowed ``h^2`` (h = 1e-200)."""
@@ -344,8 +365,18 @@ def phi_long_wavelength(k, n, h):
 def _local_numeric():
     from ringtheory._lambdify import numeric
 
+    import sympy as sp
+    from sympy.codegen.cfunctions import expm1
+
     s = symbols()
-    return numeric([s["k"], s["h"], s["dTheta"]], list(derived_local_sums()))
+    k, h, d = s["k"], s["h"], s["dTheta"]
+    phi, psi = derived_local_sums()
+    # the same Phi as -expm1(-(hk)^2/4)/(sqrt(pi) h dTheta): the derived form
+    # (e^u - 1) e^-u overflows to inf * 0 for hk > 53 and cancels for hk << 1
+    phi_num = -expm1(-(h * k) ** 2 / 4) / (sp.sqrt(sp.pi) * h * d)
+    if sp.simplify(phi_num.rewrite(sp.exp) - phi) != 0:   # pragma: no cover - a SymPy bug
+        raise RuntimeError(f"expm1 form of the local Phi differs from {phi}")
+    return numeric([k, h, d], [phi_num, psi])
 
 
 def lattice_sums_local(k, n, h):
@@ -365,8 +396,9 @@ def lattice_sums_local(k, n, h):
     """
     k = as_integer(k, "k")
     n, h = _ring_args(n, h)
-    kr = (np.mod(k + (n - 1) // 2, n) - (n - 1) // 2).astype(float)
-    phi, psi = _local_numeric()(np.abs(kr), h, 2 * np.pi / n)
+    kr = _reduce_k(k, n)
+    with np.errstate(over="ignore", under="ignore"):   # h^2 of h = 1e300 is inf (exp -> 0)
+        phi, psi = _local_numeric()(np.abs(kr), np.float64(h), 2 * np.pi / n)
     return np.asarray(phi * np.ones_like(kr))[()], np.asarray(np.sign(kr) * psi)[()]
 
 
@@ -445,20 +477,28 @@ def lattice_sums_line(k, n, h):
     """
     k = as_integer(k, "k")
     n, h = _ring_args(n, h)
+    if n * h > 110.0:
+        # |k + n p| >= n/2 for p != 0: every alias term is below e^-(hn)^2/16 < e^-756 of the
+        # p = 0 term (exactly 0 in float64), and the p = 0 term is the local form
+        return lattice_sums_local(k, n, h)
+    _check_aliases(n, h, "the line sums")
     f = _line_numeric()
-    kf = k.astype(float)
+    kf = _reduce_k(k, n)           # the alias sum has period n in k: start at its largest terms
     d = 2 * np.pi / n
-    phi, psi = (np.asarray(v, dtype=float) * np.ones_like(kf) for v in f(kf, 0.0, h, d))
-    p = 1
-    while True:
-        a1, b1 = f(kf, n * p, h, d)
-        a2, b2 = f(kf, -n * p, h, d)
-        add_phi, add_psi = a1 + a2, b1 + b2
-        phi, psi = phi + add_phi, psi + add_psi
-        scale = np.abs(phi) + np.abs(psi) + 1e-300
-        if np.all(np.abs(add_phi) + np.abs(add_psi) <= 1e-17 * scale) or p > 100_000:
-            return phi[()], psi[()]
-        p += 1
+    hf = np.float64(h)             # h^2 of h = 1e300 is inf (the terms -> 0), not OverflowError
+    with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+        phi, psi = (np.asarray(v, dtype=float) * np.ones_like(kf) for v in f(kf, 0.0, hf, d))
+        for p in range(1, _MAX_ALIASES + 1):
+            a1, b1 = f(kf, n * p, hf, d)
+            a2, b2 = f(kf, -n * p, hf, d)
+            add_phi, add_psi = a1 + a2, b1 + b2
+            phi, psi = phi + add_phi, psi + add_psi
+            scale = np.abs(phi) + np.abs(psi) + 1e-300
+            if np.all(np.abs(add_phi) + np.abs(add_psi) <= 1e-17 * scale):
+                break
+    if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(psi))):
+        raise ValueError(f"the line sums overflow the float range for h={h!r}, n={n}")
+    return phi[()], psi[()]
 
 
 # --------------------------------------------------------------------------
@@ -577,15 +617,14 @@ def _aliased_ive(m, n, x):
     """:math:`\\sum_p e^{-x} I_{m+pn}(x)` for integer array ``m`` (terms until negligible)."""
     import scipy.special as sc
 
-    m = np.asarray(m, dtype=float)
-    total = sc.ive(np.abs(m), x)
-    p = 1
-    while True:
+    m = np.mod(np.asarray(m, dtype=float), n)      # the sum over p has period n in m
+    total = sc.ive(m, x)
+    for p in range(1, _MAX_ALIASES + 1):
         add = sc.ive(np.abs(m + p * n), x) + sc.ive(np.abs(m - p * n), x)
         total = total + add
-        if np.all(add <= 1e-18 * total) or p > 10_000:
-            return total
-        p += 1
+        if np.all(add <= 1e-18 * total):
+            break
+    return total
 
 
 def lattice_sums_bessel(k, n, h, *, aliases=True):
@@ -610,23 +649,34 @@ def lattice_sums_bessel(k, n, h, *, aliases=True):
     k = as_integer(k, "k")
     n, h = _ring_args(n, h)
     f, ive = _bessel_numeric()
-    x = 2.0 / h**2
-    if aliases:
-        kf = k.astype(float)
-    else:  # the lattice carries k modulo n: the continuum form applies to k in (-n/2, n/2]
-        kf = (np.mod(k + (n - 1) // 2, n) - (n - 1) // 2).astype(float)
+    x = _bessel_x(n, h, aliases)
+    # the lattice carries k modulo n (exact for the aliased form, the continuum form applies
+    # to k in (-n/2, n/2]); reducing first keeps the alias sums at their largest terms
+    kf = _reduce_k(k, n)
     if aliases:
         tab = [_aliased_ive(m, n, x) for m in (0 * kf, 0 * kf + 1, kf, kf + 1, kf - 1)]
     else:
         tab = [ive(np.abs(m), x) for m in (0 * kf, 0 * kf + 1, kf, kf + 1, kf - 1)]
-    phi, psi = f(kf, n, h, *tab)
+    with np.errstate(over="ignore"):       # h^2 of h = 1e300 is inf: the sums are 0 there
+        phi, psi = f(kf, n, np.float64(h), *tab)
     return np.asarray(phi)[()], np.asarray(psi)[()]
+
+
+def _bessel_x(n, h, aliases):
+    """``x = 2/h^2`` for the Bessel forms, refusing the h where the form cannot be summed."""
+    if aliases:
+        _check_aliases(n, h, "the aliased Bessel sums")
+    with np.errstate(under="ignore"):
+        x = (2.0 / h) / h                  # no OverflowError of the Python float h**2
+    if not math.isfinite(x):
+        raise ValueError(f"h={h!r} is too small for the Bessel forms: x = 2/h^2 overflows")
+    return x
 
 
 def ring_epsilon_bessel(n, h, *, aliases=True):
     r"""Closed-form :math:`\epsilon = (n/\pi)\tilde I_0` (:func:`bessel_sums_symbolic`)."""
     n, h = _ring_args(n, h)
-    x = 2.0 / h**2
+    x = _bessel_x(n, h, aliases)
     if aliases:
         return float(n / np.pi * _aliased_ive(0, n, x))
     import scipy.special as sc

@@ -663,6 +663,12 @@ def pair_coefficients(zeta_values, h_value, g_value, eta2=0.0, model="full"):
     zv = _v.as_finite(zeta_values, "zeta_values")
     if np.any(np.mod(zv, 2 * np.pi) == 0):
         raise ValueError("zeta_values must not be a multiple of 2 pi (a particle is not its own pair)")
+    with np.errstate(under="ignore"):
+        chord2 = (2 * np.sin(zv / 2)) ** 2
+    if np.any(chord2 < np.finfo(float).tiny):
+        raise ValueError(f"zeta_values must be farther than ~1e-154 from a multiple of 2 pi (the "
+                         f"squared chord 4 sin^2(zeta/2) underflows, 0/0 in the force), got "
+                         f"{zv.ravel()[np.argmin(chord2.ravel())]!r}")
     args = (zv, _v.as_positive(h_value, "h_value"), _v.as_finite(g_value, "g_value"),
             _v.as_nonnegative(eta2, "eta2"))
     try:

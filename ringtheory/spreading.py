@@ -857,7 +857,18 @@ def _surface_density_mpmath(r, t, nu, r0, l, r1, r2, dps):
             tv[k] = _mp_exact(ta[k], "t", lower=0)
     out = np.empty(rv.shape, dtype=object)
     for k in np.ndindex(rv.shape):
-        out[k] = _sigma_mpmath_point(rv[k], tv[k], nu, r0, l, r1, r2, dps)[0]
+        try:
+            out[k] = _sigma_mpmath_point(rv[k], tv[k], nu, r0, l, r1, r2, dps)[0]
+        except RuntimeError as exc:
+            # the two quadratures disagree: at extreme nu, t or l the integrand is a spike
+            # (sqrt(12 nu t) << the window) or its scales leave what they resolve
+            with mp.workdps(dps + _MP_GUARD):
+                spread = mp.nstr(mp.sqrt(12 * nu * tv[k]), 3)
+            raise ValueError(
+                f"surface_density(method='mpmath') cannot reach {dps} digits at r={mp.nstr(rv[k], 8)}, "
+                f"t={mp.nstr(tv[k], 8)} with nu={mp.nstr(nu, 8)}, l={mp.nstr(l, 8)}: the diffusion "
+                f"length sqrt(12 nu t) = {spread} against l and the window [r1, r2] is outside "
+                f"the range its quadrature resolves (check t, nu and l)") from exc
     return out[()] if out.ndim == 0 else out
 
 

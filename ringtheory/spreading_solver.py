@@ -166,8 +166,12 @@ def solve_spreading(t_eval, *, nu, r0, l, r1, r2, n=400, r_in=0.0, r_out=None,
     if not r_in <= r1:
         raise ValueError(f"r_in must be <= r1 (the zero-torque boundary lies inside the initial "
                          f"annulus' inner edge), got r_in={r_in!r}, r1={r1!r}")
+    defaulted = r_out is None
     if r_out is None:
         r_out = r2 + 12.0 * (l + math.sqrt(12.0 * nu * float(t_eval[-1])))
+        if not math.isfinite(r_out):
+            raise ValueError(f"the default r_out = r2 + 12 (l + sqrt(12 nu t_max)) overflows for "
+                             f"l={l!r}, nu={nu!r}, t_eval[-1]={float(t_eval[-1])!r}")
     r_out = V.positive_scalar(r_out, "r_out")
     if not r_out > r2:
         raise ValueError(f"r_out must be > r2, got r_out={r_out!r}")
@@ -203,7 +207,10 @@ def solve_spreading(t_eval, *, nu, r0, l, r1, r2, n=400, r_in=0.0, r_out=None,
         sol = si.solve_ivp(lambda _t, y: A @ y, (t_done, t_next), F, method=method,
                            jac=A, rtol=rtol, atol=atol, t_eval=[t_next])
         if not sol.success:
-            raise RuntimeError(f"solve_ivp failed at t={t_done}: {sol.message}")
+            # on this linear, stiff, well-posed system a BDF/Radau failure is a tolerance
+            # that cannot be met in float64 (atol = 1e-300: step below the float spacing)
+            raise ValueError(f"solve_ivp could not meet rtol={rtol!r}, atol={atol!r} at "
+                             f"t={t_done}: {sol.message} (loosen atol or rtol)")
         F = sol.y[:, -1]
         nfev += sol.nfev
         njev += sol.njev
@@ -226,6 +233,11 @@ def solve_spreading(t_eval, *, nu, r0, l, r1, r2, n=400, r_in=0.0, r_out=None,
         # F = Sigma(0) x + O(x^5): one-sided second-order estimate of dF/dx(0)
         sigma[:, 0] = (4 * Fs[:, 0] - Fs[:, 1]) / (2 * h) if n > 1 else Fs[:, 0] / h
     mass, J = _integrals(x_all, F_all)
+    if not (np.all(np.isfinite(sigma)) and np.all(np.isfinite(mass)) and np.all(np.isfinite(J))):
+        names = "r_out (set from l, nu and t_eval)" if defaulted else "r_out"
+        raise ValueError(f"the grid up to r_out={r_out!r} overflows the float range (Sigma, mass "
+                         f"or angular momentum not finite): {names} too large; got l={l!r}, "
+                         f"nu={nu!r}")
     return SpreadingSolution(r=x_all ** 2, t=t_eval.copy(), sigma=sigma, mass=mass,
                              angular_momentum=J, n=n, r_in=r_in, r_out=r_out, nu=nu,
                              resumed_from=resumed, stats={"nfev": nfev, "njev": njev})
