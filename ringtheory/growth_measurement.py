@@ -366,7 +366,12 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
     if not t_end <= _MAX_ORBITS * period:
         raise ValueError(f"the run would last {t_end / period:.3g} orbits (> {_MAX_ORBITS:g}): the "
                          f"predicted rate {predicted:.3g} is too small for efolds={efolds!r}, "
-                         f"skip_efolds={skip_efolds!r} (alpha, c or h too small)")
+                         f"skip_efolds={skip_efolds!r} (alpha, c or h too small, or eta2 too large)")
+    in_window = int(np.count_nonzero(np.linspace(0.0, t_end, samples + 1) >= t_skip))
+    if in_window < 3:
+        raise ValueError(f"efolds={efolds!r} is too short for the fit: the window [{t_skip:.6g}, "
+                         f"{t_end:.6g}] holds {in_window} of the samples={samples} sample times "
+                         f"(at least 3 needed); raise efolds or samples, or lower skip_efolds")
     scene = ring(n, radius, h=h, alpha=alpha, c=c, eta2=eta2, mode=k, amplitude=amplitude)
     A, B = complex(mode.A), complex(mode.B)
     steps = steps_at_restart = 0

@@ -656,8 +656,15 @@ def pair_coefficients(zeta_values, h_value, g_value, eta2=0.0, model="full"):
     Returns
     -------
     ndarray (2, 4, ...)
-        ``[component (radial, tangential), variable (qdot_i, qdot_j, sdot_i, sdot_j), ...]``.
+        ``[component (radial, tangential), variable (qdot_i, qdot_j, sdot_i, sdot_j), ...]``;
+        0 for pairs whose kernel factor underflows (``r^2/h^2 > 700``), a ValueError
+        where the force overflows.
     """
+    return _finite_coefficients(zeta_values, h_value, g_value, eta2, model)
+
+
+def _pair_coefficients_raw(zeta_values, h_value, g_value, eta2, model):
+    """:func:`pair_coefficients` as lambdified, with the float products ``0 * inf`` left in."""
     _check_model(model)
     f = _pair_coefficient_function(model)
     zv = _v.as_finite(zeta_values, "zeta_values")
@@ -695,7 +702,7 @@ def _finite_coefficients(zeta_values, h_value, g_value, eta2, model):
     force overflows) is refused.
     """
     with np.errstate(all="ignore"):
-        C = pair_coefficients(zeta_values, h_value, g_value, eta2, model)
+        C = _pair_coefficients_raw(zeta_values, h_value, g_value, eta2, model)
         z, hh = np.broadcast_arrays(np.asarray(zeta_values, dtype=float), np.asarray(h_value, dtype=float))
         x = (2 * np.sin(z / 2) / hh) ** 2                   # r^2 / h^2 on the chord
     bad = ~np.isfinite(C)
