@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import pathlib
 import sys
 import time
 
@@ -39,10 +40,26 @@ def main(argv=None):
     parser.add_argument("--only", metavar="SECTION", action="append", choices=SECTIONS,
                         help="run only this section of ringtheory.checks; repeatable")
     args = parser.parse_args(argv)
+    if args.json:      # refuse a path that cannot be written before the derivations run
+        target = pathlib.Path(args.json)
+        parent = target.parent if str(target.parent) else pathlib.Path(".")
+        if target.is_dir():
+            return _fail(f"--json {args.json!r} is a directory, not a file")
+        if not parent.is_dir():
+            return _fail(f"--json {args.json!r}: the folder {str(parent)!r} does not exist "
+                         f"(or is not a folder)")
     checks = collect(tuple(args.only) if args.only else None, stream=sys.stderr)
     print(format_checks(checks))
     print("summary: " + ", ".join(f"{v} {k}" for k, v in count_verdicts(checks).items()))
     if args.json:
-        with open(args.json, "w") as fh:
-            json.dump([c.as_dict() for c in checks], fh, indent=2, default=str)
+        try:
+            with open(args.json, "w") as fh:
+                json.dump([c.as_dict() for c in checks], fh, indent=2, default=str)
+        except OSError as exc:
+            return _fail(f"cannot write --json {args.json!r}: {exc.strerror or exc}")
     return 0
+
+
+def _fail(message, code=1):
+    print(f"ringtheory derive: {message}", file=sys.stderr)
+    return code
