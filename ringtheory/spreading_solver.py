@@ -175,6 +175,11 @@ def solve_spreading(t_eval, *, nu, r0, l, r1, r2, n=400, r_in=0.0, r_out=None,
     r_out = V.positive_scalar(r_out, "r_out")
     if not r_out > r2:
         raise ValueError(f"r_out must be > r2, got r_out={r_out!r}")
+    if not math.isfinite(r_out * r_out):
+        # the operator's 3 nu / (4 x^2 dx^2) has x^2 dx^2 ~ r_out^2 / n^2
+        names = "r_out (set from l, nu and t_eval)" if defaulted else "r_out"
+        raise ValueError(f"{names} = {r_out!r} is too large: the grid's r_out^2 overflows "
+                         f"(l={l!r}, nu={nu!r})")
     rtol = V.positive_scalar(rtol, "rtol")
     atol = V.positive_scalar(atol, "atol")
     if method not in ("BDF", "Radau"):

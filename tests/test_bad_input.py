@@ -148,6 +148,47 @@ def test_lattice_sums_huge_h_against_mpmath():
     assert La.lattice_sums(1, 200, 1e-200) == (0.0, 0.0)
 
 
+def mp_local_sums(k, n, h, dps=30):
+    """The local continuum sums (derived_local_sums) at ``dps`` digits."""
+    with mpmath.workdps(dps):
+        k, h, d = mpmath.mpf(k), mpmath.mpf(h), 2 * mpmath.pi / n
+        u = (h * k) ** 2 / 4
+        return ((1 - mpmath.exp(-u)) / (mpmath.sqrt(mpmath.pi) * h * d),
+                h * k * mpmath.exp(-u) / (4 * mpmath.sqrt(mpmath.pi) * d))
+
+
+# h = 1e300 raised OverflowError (Python float h**2); hk = 60 gave (e^u - 1) e^-u = inf * 0 = NaN;
+# h = 1e-9 gave Phi = 0 from the cancellation 1 - e^-u (u = 2e-17)
+@pytest.mark.parametrize("k,h", [(1, 1e300), (6, 10.0), (3, 1e-9), (2, 0.3)])
+def test_lattice_sums_local_extreme_h_against_mpmath(k, h):
+    phi, psi = La.lattice_sums_local(k, 12, h)
+    ref_phi, ref_psi = mp_local_sums(k, 12, h)
+    # a few float operations on exactly representable inputs: a few ulp
+    assert phi == pytest.approx(float(ref_phi), rel=1e-14, abs=0)
+    assert psi == pytest.approx(float(ref_psi), rel=1e-14, abs=1e-320)   # e^-900 underflows to 0
+
+
+def test_line_and_bessel_sums_huge_h_and_huge_k():
+    # line sums at h = 1e300 are the local ones (aliases below e^-756 of them): 1/(sqrt(pi) h dTheta)
+    ref_phi, _ = mp_local_sums(1, 12, 1e300)
+    assert La.lattice_sums_line(1, 12, 1e300)[0] == pytest.approx(float(ref_phi), rel=1e-14)
+    # Bessel forms at h = 1e300: x = 2/h^2 = 0, epsilon = n/pi exactly, the sums ~1e-600 -> 0
+    assert La.ring_epsilon_bessel(12, 1e300) == pytest.approx(12 / np.pi, rel=1e-15)
+    assert La.lattice_sums_bessel(1, 12, 1e300) == (0.0, 0.0)
+    # the sums have period n in k: k = 1 + 12 * 10**6 started the alias sums far from their
+    # largest terms and returned the wrong numbers; the direct sum is the reference
+    direct = La.lattice_sums(1, 12, 0.3)
+    for f in (La.lattice_sums_bessel, La.lattice_sums_line):
+        big = f(1 + 12 * 10**6, 12, 0.3)
+        assert big == pytest.approx(f(1, 12, 0.3), rel=1e-15)
+    assert La.lattice_sums_bessel(1 + 12 * 10**6, 12, 0.3) == pytest.approx(direct, rel=1e-13)
+
+
+def test_pair_coefficients_tiny_h_are_the_exact_zeros():
+    # h = 1e-300: exp(-r^2/h^2) * h^-p is below 1e-300 (0 * inf = NaN before); as in mode_matrix
+    np.testing.assert_array_equal(Li.pair_coefficients(0.5, 1e-300, 0.01), np.zeros((2, 4)))
+
+
 # --------------------------------------------------------------------------
 # errors: a ValueError that names the argument
 # --------------------------------------------------------------------------
@@ -203,6 +244,35 @@ NAMED = [
     ("fit_exponential_rate amplitude=None", lambda: G.fit_exponential_rate([0, 1, 2], None),
      "amplitude"),
     ("predict_onset bad dict", lambda: S.predict_onset({"n": 12, "bogus": 1}, 1e-3, 0.01), "spectrum"),
+    # the alias sums would need ~1e300 terms (ZeroDivisionError or a truncated sum before)
+    ("lattice_sums_line h=1e-300", lambda: La.lattice_sums_line(1, 12, 1e-300), "h=1e-300"),
+    ("lattice_sums_bessel h=1e-300", lambda: La.lattice_sums_bessel(1, 12, 1e-300), "h=1e-300"),
+    ("lattice_sums_bessel continuum h=1e-300",
+     lambda: La.lattice_sums_bessel(1, 12, 1e-300, aliases=False), "h=1e-300"),
+    ("ring_epsilon_bessel h=1e-300", lambda: La.ring_epsilon_bessel(12, 1e-300), "h=1e-300"),
+    ("lattice_sums_bessel k=1e300 (int64 wrap-around: NaN)",
+     lambda: La.lattice_sums_bessel(1e300, 12, 0.5), "k must fit"),
+    ("pair_coefficients zeta=1e-300 (0/0)", lambda: Li.pair_coefficients(1e-300, 0.5, 0.01),
+     "zeta_values"),
+    ("solve_spreading l=1e300 (non-finite)",
+     lambda: SS.solve_spreading([0.5], **{**ANNULUS, "l": 1e300}, n=8), "r_out.*l="),
+    ("solve_spreading r_out=1e300 (non-finite)",
+     lambda: SS.solve_spreading([0.5], **ANNULUS, n=8, r_out=1e300), "r_out"),
+    ("solve_spreading atol=1e-300 (scipy failure)",
+     lambda: SS.solve_spreading([0.5], **ANNULUS, n=8, atol=1e-300), "atol=1e-300"),
+    ("surface_density mpmath t=1e-300",
+     lambda: Sp.surface_density(0.85, 1e-300, **ANNULUS, method="mpmath", dps=15), "t=1.0e-300"),
+    ("surface_density mpmath nu=1e300",
+     lambda: Sp.surface_density(0.85, 0.01, **{**ANNULUS, "nu": 1e300}, method="mpmath", dps=15),
+     "nu=1.0e"),
+    ("surface_density mpmath l=1e-300",
+     lambda: Sp.surface_density(0.85, 0.01, **{**ANNULUS, "l": 1e-300}, method="mpmath", dps=15),
+     "l=1.0e-300"),
+    ("measure_growth efolds=1e-300 (the fit's message)",
+     lambda: G.measure_growth(12, 0.9, 0.47, 0.07, 0.05, 3, efolds=1e-300), "efolds=1e-300"),
+    ("measure_growth eta2=1e300", lambda: G.measure_growth(12, 0.9, 0.47, 0.07, 0.05, 3, eta2=1e300),
+     "eta2"),
+    ("measure_growth alpha=1e300", lambda: G.measure_growth(12, 0.9, 0.47, 1e300, 0.05, 3), "alpha"),
     # wrong types
     ("dispersion_roots g=True", lambda: D.dispersion_roots(True, 1.0, 0.5), "g"),
     ("dispersion_roots ragged g", lambda: D.dispersion_roots([1.0, [2.0]], 1.0, 0.5), "g"),
