@@ -363,10 +363,10 @@ def phi_long_wavelength(k, n, h):
 
 @functools.cache
 def _local_numeric():
-    from ringtheory._lambdify import numeric
-
     import sympy as sp
     from sympy.codegen.cfunctions import expm1
+
+    from ringtheory._lambdify import numeric
 
     s = symbols()
     k, h, d = s["k"], s["h"], s["dTheta"]
@@ -470,6 +470,9 @@ def lattice_sums_line(k, n, h):
     Valid for :math:`h \ll 1` at any :math:`h/\Delta\Theta`: it keeps the
     discreteness (aliases) that the continuum forms lose and drops only the
     curvature of the ring (relative corrections :math:`O(h^2)`).
+
+    ``h`` with ``n h < 1.3e-3`` (more than 1e4 aliases) is refused: use
+    :func:`lattice_sums` there.
 
     Returns
     -------
@@ -641,6 +644,9 @@ def lattice_sums_bessel(k, n, h, *, aliases=True):
         (:math:`p = 0` only), with the sum over the lattice kept as
         ``n`` times the azimuthal average, for ``k`` reduced into
         :math:`(-n/2, n/2]`.
+
+    ``aliases=True`` refuses ``n h < 1.3e-3`` (more than 1e4 aliases), both
+    forms ``h < 1.05e-154`` (``x = 2/h^2`` overflows): use :func:`lattice_sums`.
 
     Returns
     -------
