@@ -656,13 +656,26 @@ def pair_coefficients(zeta_values, h_value, g_value, eta2=0.0, model="full"):
     Returns
     -------
     ndarray (2, 4, ...)
-        ``[component (radial, tangential), variable (qdot_i, qdot_j, sdot_i, sdot_j), ...]``.
+        ``[component (radial, tangential), variable (qdot_i, qdot_j, sdot_i, sdot_j), ...]``;
+        0 for pairs whose kernel factor underflows (``r^2/h^2 > 700``), a ValueError
+        where the force overflows.
     """
+    return _finite_coefficients(zeta_values, h_value, g_value, eta2, model)
+
+
+def _pair_coefficients_raw(zeta_values, h_value, g_value, eta2, model):
+    """:func:`pair_coefficients` as lambdified, with the float products ``0 * inf`` left in."""
     _check_model(model)
     f = _pair_coefficient_function(model)
     zv = _v.as_finite(zeta_values, "zeta_values")
     if np.any(np.mod(zv, 2 * np.pi) == 0):
         raise ValueError("zeta_values must not be a multiple of 2 pi (a particle is not its own pair)")
+    with np.errstate(under="ignore"):
+        chord2 = (2 * np.sin(zv / 2)) ** 2
+    if np.any(chord2 < np.finfo(float).tiny):
+        raise ValueError(f"zeta_values must be farther than ~1e-154 from a multiple of 2 pi (the "
+                         f"squared chord 4 sin^2(zeta/2) underflows, 0/0 in the force), got "
+                         f"{zv.ravel()[np.argmin(chord2.ravel())]!r}")
     args = (zv, _v.as_positive(h_value, "h_value"), _v.as_finite(g_value, "g_value"),
             _v.as_nonnegative(eta2, "eta2"))
     try:
@@ -689,7 +702,7 @@ def _finite_coefficients(zeta_values, h_value, g_value, eta2, model):
     force overflows) is refused.
     """
     with np.errstate(all="ignore"):
-        C = pair_coefficients(zeta_values, h_value, g_value, eta2, model)
+        C = _pair_coefficients_raw(zeta_values, h_value, g_value, eta2, model)
         z, hh = np.broadcast_arrays(np.asarray(zeta_values, dtype=float), np.asarray(h_value, dtype=float))
         x = (2 * np.sin(z / 2) / hh) ** 2                   # r^2 / h^2 on the chord
     bad = ~np.isfinite(C)
