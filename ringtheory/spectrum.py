@@ -36,7 +36,7 @@ from ringtheory._validation import (
     positive_scalar,
 )
 from ringtheory.lattice import lattice_sums, ring_epsilon
-from ringtheory.model import default_eta2
+from ringtheory.model import default_eta2, rotation_period
 
 __all__ = [
     "ring_g",
@@ -182,7 +182,7 @@ class GrowthSpectrum:
     @property
     def period(self):
         """Rotation period at the ring, 2 pi radius^1.5 (code time)."""
-        return 2.0 * math.pi * self.radius**1.5
+        return rotation_period(self.radius)
 
     @property
     def efolding_time(self):

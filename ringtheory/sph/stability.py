@@ -39,6 +39,7 @@ import math
 import numpy as np
 
 from .. import _validation as V
+from ..model import rotation_period
 from .forces import _map, _pair_geometry, _pair_masses, _scatter, viscous_pair_coefficient
 from .smoothing import _adaptive_jacobian_pairs
 from .snapshots import _as_state
@@ -283,7 +284,7 @@ def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKI
 
 
 def _default_dt(r_min, bound):
-    dt_orbit = 2.0 * math.pi * r_min ** 1.5 / STEPS_PER_ORBIT
+    dt_orbit = rotation_period(r_min) / STEPS_PER_ORBIT
     return dt_orbit if bound == 0 else min(dt_orbit, DT_VISCOUS_FRACTION / bound)
 
 
