@@ -47,15 +47,22 @@ __all__ = [
     "annulus_particles",
     "annulus_settings",
     "breakup_pattern",
-    "breakup_variant",
+    "L1_LEVELS",
+    "MAIN_H",
+    "ONSET_THRESHOLDS",
+    "adaptive_supported",
+    "annulus_series",
     "fig_results",
     "fit_effective_nu",
-    "h_study",
+    "horizon_time",
     "inner_edge_onset",
     "lagrangian_profile",
+    "long_series",
     "make_scene",
     "revolution_r1",
     "ring_profile",
+    "series_data",
+    "series_times",
     "smoothed_exact_profile",
     "split_times",
 ]
@@ -64,6 +71,11 @@ __all__ = [
 #: initial ring spacing dr (the rings are then visibly no longer circles: a tenth of
 #: the distance to the neighbouring ring)
 BREAKUP_SCATTER = 0.1
+#: thresholds (in dr) at which every ring's onset is reported: below ~0.05 dr the steady
+#: m = 6 lattice response of the ring set-up can already cross, at 1 dr the ring is gone
+ONSET_THRESHOLDS = (0.03, 0.1, 0.3, 1.0)
+#: L1 levels whose first crossing is reported (the fig1 tolerance, and twice it)
+L1_LEVELS = (0.05, 0.1)
 
 
 def annulus_particles(n_rings):
@@ -76,32 +88,85 @@ def revolution_r1():
     return rotation_period(ANNULUS.r1)
 
 
-def annulus_settings(config):
-    """Resolutions, times and run lengths for the configuration's mode."""
+def series_times(revolutions, dense_until=1.0, dense_step=0.05, step=0.25):
+    """Checkpoint times (code units): every ``dense_step`` revolutions at r1 up to
+    ``dense_until``, then every ``step`` to ``revolutions``.
+
+    Dense early because the fixed-h profile departs within the first revolution (the
+    L1 error goes from ~0.02 to ~0.15 between 0.2 and 0.45 revolutions).
+    """
     rev = revolution_r1()
+    dense = np.arange(1, int(round(dense_until / dense_step)) + 1) * dense_step
+    late = dense_until + np.arange(1, int(round((revolutions - dense_until) / step)) + 1) * step
+    x = np.concatenate([dense[dense <= revolutions + 1e-12], late])
+    return tuple(float(v) for v in rev * x)
+
+
+def annulus_settings(config):
+    """Resolutions, times and run lengths for the configuration's mode.
+
+    ``series`` lists the long runs that feed ``fig1`` and ``inner_edge_onset``: each
+    is ``(n_rings, smoothing, h_factor, stop_when_broken)``; h is ``h_factor`` ring
+    spacings (nominal h of the adaptive runs).  The main run, h = 1.5 dr without the
+    stop rule, reaches ``series_revolutions`` (12 revolutions at r1: the paper's ten,
+    and room to see a break-up shortly after them); the others stop once every ring's
+    scatter exceeds one dr (the annulus is no longer rings, the rule's horizon
+    min(break-up, ten revolutions) is behind them).
+    """
     if config.tiny:
         return {"fig_rings": 3, "fig_times": (0.25, 0.5), "late_times": (1.0,),
                 "resolution": (3, 5),
-                "breakup_rings": 3, "breakup_h": (1.0,),
-                "breakup_times": tuple(rev * np.arange(0.5, 2.01, 0.5))}
+                "series": ((3, "fixed", 1.5, False), (3, "adaptive", 1.5, True)),
+                "series_times": series_times(0.5, dense_until=0.2, dense_step=0.05, step=0.1)}
     if config.full:
         return {"fig_rings": 21, "fig_times": (0.25, 0.5, 1.0), "late_times": (2.0, 4.0),
-                "resolution": (11, 21, 41), "h_study_rings": 21, "h_study": (1.0, 2.0, 3.0),
-                "breakup_rings": 21, "breakup_h": (1.0, 2.0),
-                "breakup_times": tuple(rev * np.arange(0.25, 15.01, 0.25))}
+                "resolution": (11, 21, 41),
+                "series": ((21, "fixed", 1.5, False), (21, "adaptive", 1.5, True),
+                           (21, "fixed", 1.0, True), (21, "fixed", 2.0, True),
+                           (41, "fixed", 1.5, True), (41, "adaptive", 1.5, True)),
+                "series_times": series_times(12.0)}
     return {"fig_rings": 11, "fig_times": (0.25, 0.5, 1.0), "late_times": (2.0, 4.0),
-            "resolution": (5, 7, 11), "h_study_rings": 7, "h_study": (1.0, 2.0, 3.0),
-            "breakup_rings": 7, "breakup_h": (1.0, 2.0),
-            "breakup_times": tuple(rev * np.arange(0.25, 15.01, 0.25))}
+            "resolution": (5, 7, 11),
+            "series": ((7, "fixed", 1.5, False), (7, "adaptive", 1.5, True),
+                       (7, "fixed", 1.0, True), (7, "fixed", 2.0, True)),
+            "series_times": series_times(12.0)}
 
 
-def make_scene(n_rings, h_factor=1.0):
-    """The paper's annulus at ``n_rings`` rings, ``h = h_factor`` ring spacings."""
+#: the main smoothing length, in ring spacings: the scene's default.  At t = 0 the SPH
+#: viscous torque on the interior rings is 0.98-1.06 of the continuum torque at 1.5 dr,
+#: against 0.87-0.90 at h = dr (spacing-limited) and 1.00-1.14 at 2 dr (smoothing over
+#: h/l); measured in tests/test_sph_scenes.py and the ``ringtheory.sph.annulus`` docstring
+MAIN_H = 1.5
+
+#: number of innermost rings whose azimuthal m-mode amplitudes are recorded
+MODE_RINGS = 3
+#: highest azimuthal mode number recorded
+MODE_MAX = 32
+
+
+def adaptive_supported():
+    """True when :func:`ringtheory.sph.annulus` accepts ``smoothing="adaptive"``."""
+    import inspect
+
     from ringtheory.sph import annulus
 
+    return "smoothing" in inspect.signature(annulus).parameters
+
+
+def make_scene(n_rings, h_factor=MAIN_H, smoothing="fixed"):
+    """The paper's annulus at ``n_rings`` rings, ``h = h_factor`` ring spacings.
+
+    ``smoothing="adaptive"`` asks the scene builder for per-particle h (nominal
+    ``h_factor dr``); :func:`adaptive_supported` says whether it can.
+    """
+    from ringtheory.sph import annulus
+
+    if smoothing not in ("fixed", "adaptive"):
+        raise ValueError(f"smoothing must be 'fixed' or 'adaptive', got {smoothing!r}")
     dr = (ANNULUS.r2 - ANNULUS.r1) / n_rings
+    kw = {} if smoothing == "fixed" else {"smoothing": "adaptive"}
     return annulus(n_rings, annulus_particles(n_rings), r1=ANNULUS.r1, r2=ANNULUS.r2,
-                   r0=ANNULUS.r0, l=ANNULUS.l, nu=ANNULUS.nu, h=h_factor * dr)
+                   r0=ANNULUS.r0, l=ANNULUS.l, nu=ANNULUS.nu, h=h_factor * dr, **kw)
 
 
 def ring_profile(state):
@@ -131,10 +196,17 @@ def ring_profile(state):
     e = eccentricities(state)
     idx = np.asarray(sc.ring_index)
     nr = len(sc.ring_radii)
-    out = {key: [] for key in ("R", "rho", "rho_std", "scatter", "ecc")}
+    phi = np.arctan2(x[:, 1], x[:, 0])
+    dr = sc.params.get("dr", 1.0)
+    m = np.arange(1, MODE_MAX + 1)
+    out = {key: [] for key in ("R", "rho", "rho_std", "scatter", "ecc", "modes")}
     for k in range(nr):
         sel = idx == k
         rk = r[sel]
+        if k < MODE_RINGS:
+            d = (rk - rk.mean()) / dr
+            amp = 2.0 / d.size * np.abs(np.exp(-1j * np.outer(m, phi[sel])) @ d)
+            out["modes"].append([float(a) for a in amp])
         out["R"].append(float(rk.mean()))
         out["rho"].append(float(np.mean(rho[sel])))
         out["rho_std"].append(float(np.std(rho[sel])))
@@ -197,8 +269,8 @@ def _l1(R, rho, model):
     return float(np.sum(np.abs(rho - model)) / np.sum(np.abs(model)))
 
 
-def _fig_series(config, n_rings, times, h_factor=1.0):
-    key = (f"annulus_fig_n{n_rings}" + ("" if h_factor == 1.0 else f"_h{h_factor:g}dr")
+def _fig_series(config, n_rings, times, h_factor=MAIN_H):
+    key = (f"annulus_fig_n{n_rings}_h{h_factor:g}dr"
            + "_t" + "_".join(f"{t:g}" for t in times))
     return checkpointed_series(config, key, lambda: make_scene(n_rings, h_factor), times,
                                ring_profile, label=f"annulus {n_rings} rings h={h_factor:g}dr")
@@ -223,7 +295,7 @@ def lagrangian_profile(R, ring_masses):
     return np.asarray(ring_masses, float) / (2.0 * math.pi * R * np.gradient(R))
 
 
-def analyse_fig(config, n_rings, times, h_factor=1.0):
+def analyse_fig(config, n_rings, times, h_factor=MAIN_H):
     """L1 errors and nu fits of one resolution at the Fig. 1 (and late) times."""
     records, _ = _fig_series(config, n_rings, times, h_factor)
     scene = make_scene(n_rings, h_factor)
@@ -258,16 +330,6 @@ def fig_results(config):
     return config.cache[key]
 
 
-def h_study(config):
-    """Fig. 1 errors at one resolution for several h / dr (the paper states no h)."""
-    s = annulus_settings(config)
-    nr = s.get("h_study_rings")
-    if not nr:
-        return {}
-    times = tuple(s["fig_times"]) + tuple(s["late_times"])
-    return {f: analyse_fig(config, nr, times, f) for f in s["h_study"]}
-
-
 def split_times(rows, fig_times):
     """``(early, late)``: the rows at the Fig. 1 times and the rows after them."""
     early = [r for r in rows if any(abs(r["t"] - t) < 1e-12 for t in fig_times)]
@@ -299,37 +361,146 @@ def inner_edge_onset(records, dr, threshold=BREAKUP_SCATTER, ring=0):
                           [r["scatter"][ring] / dr for r in records], threshold)
 
 
-def breakup_variant(config, nr, h_factor, times):
-    """One break-up run: crossing times of every ring (revolutions at r1) and the gap."""
-    scene = make_scene(nr, h_factor)
-    dr = scene.params["dr"]
+def _series_key(n_rings, smoothing, h_factor, stop_when_broken, times, support):
+    # v2: records carry the m-mode amplitudes and the CPU time of each segment
+    return (f"annulus_series_v2_n{n_rings}_{smoothing}_h{h_factor:g}dr_cut{support:g}h_"
+            f"{'stop' if stop_when_broken else 'nostop'}_n{len(times)}_tmax{times[-1]:.5g}")
+
+
+def _first_rings(crossing):
+    """Every ring that crosses together with the first one (ties at a sample time)."""
+    got = [(t_, k) for k, t_ in enumerate(crossing) if t_ is not None]
+    if not got:
+        return []
+    first = min(got)[0]
+    return [k for t_, k in got if t_ <= first * (1 + 1e-12)]
+
+
+def long_series(config, n_rings, smoothing, h_factor, stop_when_broken, times):
+    """One long annulus run and everything ``fig1`` and ``inner_edge_onset`` read from it.
+
+    Parameters
+    ----------
+    config : ringtheory.claims.LedgerConfig
+    n_rings : int
+    smoothing : {"fixed", "adaptive"}
+    h_factor : float
+        h (the nominal h when adaptive) in ring spacings.
+    stop_when_broken : bool
+        End the run once every ring's rms scatter exceeds one dr.
+    times : sequence of float
+        Checkpoint times (code units).
+
+    Returns
+    -------
+    dict
+        JSON-serialisable summary: ``n_rings``, ``smoothing``, ``h_over_dr`` (None
+        when adaptive), ``t``, ``l1``, ``breakup_revolutions`` (first crossing of
+        :data:`BREAKUP_SCATTER` dr by any ring; None if none), ``breakup_rings``,
+        ``first_above`` (first time, code units and revolutions, that L1 reaches each of
+        :data:`L1_LEVELS`), ``max_gap_over_h``, ``onsets`` (each ring's crossing, in
+        revolutions, at every threshold of :data:`ONSET_THRESHOLDS`), ``modes`` (the
+        innermost rings' m-mode amplitudes at every sample), ``cost`` (wall and CPU
+        seconds, steps).  ``skipped`` (a reason) instead when the scene builder cannot
+        build the configuration.  ``records`` (the raw ring records) is for the plots
+        and not part of the ledger data.
+    """
+    import time as _time
+
+    base = {"n_rings": int(n_rings), "smoothing": smoothing,
+            "h_over_dr": None if smoothing == "adaptive" else float(h_factor),
+            "nominal_h_over_dr": float(h_factor), "stop_when_broken": bool(stop_when_broken)}
+    if smoothing == "adaptive" and not adaptive_supported():
+        reason = ("ringtheory.sph.annulus has no 'smoothing' argument in this build, so no "
+                  "adaptive-h annulus can be made")
+        config.log(f"    annulus {n_rings} rings adaptive h: skipped ({reason})")
+        return dict(base, skipped=reason)
+    scene = make_scene(n_rings, h_factor, smoothing)
+    dr, h = scene.params["dr"], scene.h
+    clock = {"last": _time.process_time()}
+
+    def diagnose(state):
+        out = ring_profile(state)
+        now = _time.process_time()  # CPU of this process (every thread) since the last record
+        out["cpu"] = now - clock["last"]
+        clock["last"] = now
+        return out
 
     def all_broken(records):  # every ring's scatter beyond a whole ring spacing
         return min(records[-1]["scatter"]) > dr
 
     records, _ = checkpointed_series(
-        config, f"annulus_breakup_n{nr}_h{h_factor:g}dr_tmax{times[-1]:.4g}",
-        lambda: scene, times, ring_profile, label=f"annulus break-up {nr} rings h={h_factor:g}dr",
-        stop=all_broken)
+        config, _series_key(n_rings, smoothing, h_factor, stop_when_broken, times, scene.support),
+        lambda: scene, times, diagnose,
+        label=f"annulus {n_rings} rings {smoothing} h={h_factor:g}dr",
+        stop=all_broken if stop_when_broken else None)
     rev = revolution_r1()
-    onset = inner_edge_onset(records, dr)
-    first = [inner_edge_onset(records, dr, ring=k) for k in range(nr)]
-    crossing = [(t_, k) for k, t_ in enumerate(first) if t_ is not None]
-    first_ring = min(crossing)[1] if crossing else None
-    # every ring that crosses together with the first one (ties at a sample time)
-    first_rings = ([k for t_, k in crossing if t_ <= min(crossing)[0] * (1 + 1e-12)]
-                   if crossing else [])
-    gap_at = None
-    if onset is not None and nr > 1:
-        i = min(int(np.searchsorted([r["t"] for r in records], onset)), len(records) - 1)
-        gap_at = (records[i]["R"][1] - records[i]["R"][0]) / scene.h
-    return {"h_factor": h_factor, "n_particles": scene.n, "dr": dr, "h": scene.h,
-            "records": records, "onset": onset,
-            "onset_revolutions": None if onset is None else onset / rev,
-            "crossing_revolutions": [None if t_ is None else t_ / rev for t_ in first],
-            "first_ring": first_ring, "first_rings": first_rings, "gap_over_h": gap_at,
-            "first_sample_revolutions": records[0]["t"] / rev,
-            "t_run": records[-1]["t"]}
+    masses = np.bincount(np.asarray(scene.ring_index), weights=np.asarray(scene.masses))
+    t = [float(r["t"]) for r in records]
+    l1, gaps = [], []
+    for rec in records:
+        R = np.asarray(rec["R"])
+        sigma = lagrangian_profile(R, masses)
+        l1.append(_l1(R, sigma, smoothed_exact_profile(R, rec["t"], ANNULUS.nu, 0.0)))
+        gaps.append(float(np.max(np.diff(R)) / h) if R.size > 1 else 0.0)
+    onsets = {}
+    for thr in ONSET_THRESHOLDS:
+        onsets[f"{thr:g}"] = [
+            None if x is None else x / rev
+            for x in (inner_edge_onset(records, dr, threshold=thr, ring=k)
+                      for k in range(n_rings))]
+    main = onsets[f"{BREAKUP_SCATTER:g}"]
+    crossed = [x for x in main if x is not None]
+    breakup = min(crossed) if crossed else None
+    horizon = horizon_time(breakup)
+    first_above = {}
+    for level in L1_LEVELS:
+        x = first_crossing(t, l1, level)
+        first_above[f"{level:g}"] = {"t": x, "revolutions": None if x is None else x / rev}
+    upto = [g for tt, g in zip(t, gaps) if tt <= horizon * (1 + 1e-12)]
+    gap01 = None
+    if main[0] is not None and n_rings > 1:
+        i = min(int(np.searchsorted(t, main[0] * rev - 1e-12)), len(records) - 1)
+        gap01 = (records[i]["R"][1] - records[i]["R"][0]) / h
+    return dict(
+        base, t=t, l1=l1, revolutions=[x / rev for x in t],
+        breakup_revolutions=breakup, breakup_rings=_first_rings(main),
+        horizon_t=horizon, reached_horizon=bool(t and t[-1] >= horizon * (1 - 1e-9)),
+        first_above=first_above, gap_over_h=gaps,
+        max_gap_over_h=max(upto) if upto else None, max_gap_over_h_run=max(gaps),
+        gap01_over_h_at_onset=gap01, onsets=onsets,
+        modes=[[[float(f"{a:.4g}") for a in ring] for ring in rec["modes"]] for rec in records],
+        n_particles=int(scene.n), dr=float(dr), h=float(h),
+        ring_masses=[float(m) for m in masses],
+        cost={"wall_s": float(records[-1]["wall"]),
+              "cpu_s": float(sum(r.get("cpu", 0.0) for r in records)),
+              "steps": int(records[-1]["step"]), "end_t": t[-1], "end_revolutions": t[-1] / rev,
+              "stopped_early": bool(stop_when_broken and len(records) < len(times))},
+        records=records)
+
+
+def horizon_time(breakup_revolutions):
+    """The horizon of the ``fig1`` rule: the break-up or ten revolutions at r1, if earlier."""
+    rev = revolution_r1()
+    ten = ANNULUS.breakup_revolutions * rev
+    return ten if breakup_revolutions is None else min(ten, breakup_revolutions * rev)
+
+
+def annulus_series(config):
+    """Every long run of the mode (:func:`annulus_settings` ``series``), computed once.
+
+    Kept in ``config.cache``.
+    """
+    key = ("annulus_series", str(config.out), config.mode)
+    if key not in config.cache:
+        s = annulus_settings(config)
+        config.cache[key] = [long_series(config, *cfg, s["series_times"]) for cfg in s["series"]]
+    return config.cache[key]
+
+
+def series_data(series):
+    """The ledger data of the runs: every field but the raw records."""
+    return [{k: v for k, v in x.items() if k != "records"} for x in series]
 
 
 def breakup_pattern(crossing, first_rings):

@@ -15,35 +15,88 @@ from ringtheory.claims.annulus_analysis import (
 )
 from ringtheory.paper_setup import ANNULUS
 
-__all__ = ["plot_fig1", "plot_inner_edge", "plot_resolution"]
+__all__ = ["plot_fig1", "plot_inner_edge", "plot_l1_all", "plot_resolution"]
 
 
-def plot_fig1(config, result, times):
-    """Fig. 1: exact profiles (lines) and SPH ring profiles (points) at every saved time."""
+def _label(x):
+    h = "adaptive h" if x["smoothing"] == "adaptive" else f"h = {x['h_over_dr']:g} dr"
+    return f"{x['n_rings']} rings, {h}"
+
+
+def plot_fig1(config, series, panels=6):
+    """Fig. 1: exact profiles (lines) and SPH ring profiles (points) up to the break-up.
+
+    One panel per run of the main fixed h and of the adaptive h (the first of each in
+    ``series``), at ``panels`` times spread over 0 .. min(break-up, ten revolutions).
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4.5))
-    r = np.linspace(0.70, 1.00, 600)
-    colors = plt.cm.viridis(np.linspace(0, 0.9, len(times) + 1))
-    ax.plot(r, smoothed_exact_profile(r, 1e-9, ANNULUS.nu, 0.0), color=colors[0], lw=1,
-            label="t = 0 (eq. 1)")
-    colors = plt.cm.viridis(np.linspace(0, 0.9, len(result["rows"]) + 1))
-    for row, col in zip(result["rows"], colors[1:]):
-        late = not any(abs(row["t"] - t) < 1e-12 for t in times)
-        ax.plot(r, smoothed_exact_profile(r, row["t"], ANNULUS.nu, 0.0), color=col, lw=1.2,
-                ls="--" if late else "-")
-        ax.plot(row["R"], row["rho"], "o", color=col, ms=4, mfc="none" if late else col,
-                label=f"t = {row['t']:g}: L1 = {row['L1']:.3f}" + (" (rings > 2h apart)"
-                                                                    if late else ""))
-    ax.set_xlabel("r")
-    ax.set_ylabel("Sigma")
-    ax.set_title(f"Fig. 1: {result['n_rings']} rings, {result['n_particles']} particles; "
-                 "lines exact, points SPH")
-    ax.legend(fontsize=8)
+    from ringtheory.claims.annulus_analysis import horizon_time, lagrangian_profile
+
+    picks = []
+    for kind in ("fixed", "adaptive"):
+        got = [x for x in series if x["smoothing"] == kind]
+        if got:
+            picks.append(got[0])
+    fig, axes = plt.subplots(1, max(len(picks), 1), figsize=(7 * max(len(picks), 1), 4.5),
+                             squeeze=False)
+    r = np.linspace(0.60, 1.10, 600)
+    rev = revolution_r1()
+    for ax, x in zip(axes[0], picks):
+        horizon = horizon_time(x["breakup_revolutions"])
+        t = np.asarray(x["t"])
+        ok = np.flatnonzero(t <= horizon * (1 + 1e-12))
+        if ok.size == 0:
+            ok = np.arange(len(t))
+        idx = sorted(set(np.linspace(0, ok[-1], min(panels, ok.size)).round().astype(int)))
+        colors = plt.cm.viridis(np.linspace(0, 0.9, len(idx) + 1))
+        ax.plot(r, smoothed_exact_profile(r, 1e-9, ANNULUS.nu, 0.0), color=colors[0], lw=1,
+                label="t = 0 (eq. 1)")
+        rec = x["records"]
+        masses = x["ring_masses"]
+        for i, col in zip(idx, colors[1:]):
+            R = np.asarray(rec[i]["R"])
+            ax.plot(r, smoothed_exact_profile(r, t[i], ANNULUS.nu, 0.0), color=col, lw=1.2)
+            ax.plot(R, lagrangian_profile(R, masses), "o", color=col, ms=4,
+                    label=f"{t[i] / rev:.2f} rev: L1 = {x['l1'][i]:.3f}")
+        ax.set_xlabel("r")
+        ax.set_ylabel("Sigma")
+        b = x["breakup_revolutions"]
+        ax.set_title(f"{_label(x)}: lines exact, points SPH\n(to "
+                     + (f"break-up at {b:.2f} rev)" if b is not None and b * rev < horizon * 1.0001
+                        else f"{horizon / rev:.0f} revolutions at r1)"), fontsize=9)
+        ax.legend(fontsize=7)
     name = "fig1_annulus.png"
+    fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return name
+
+
+def plot_l1_all(config, series):
+    """L1(t) against the exact solution for every run, on one chart."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.5, 4.5))
+    for x in series:
+        line, = ax.semilogy(x["revolutions"], np.maximum(x["l1"], 1e-6), "-o", ms=2.5,
+                            label=_label(x))
+        b = x["breakup_revolutions"]
+        if b is not None:
+            ax.axvline(b, color=line.get_color(), ls=":", lw=1)
+    ax.axhline(0.05, color="k", ls="--", lw=1, label="L1 = 0.05 (fig1 rule)")
+    ax.axhline(0.1, color="grey", ls="--", lw=1)
+    ax.axvline(ANNULUS.breakup_revolutions, color="r", lw=1, label="ten revolutions (paper)")
+    ax.set_xlabel("revolutions at r1")
+    ax.set_ylabel("L1 error of the ring profile")
+    ax.set_title("Annulus: departure from the exact solution (dotted: break-up of each run)")
+    ax.legend(fontsize=7)
+    name = "annulus_l1.png"
     fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return name
@@ -72,32 +125,43 @@ def plot_resolution(config, results, s):
     return name
 
 
-def plot_inner_edge(config, records, dr, h, n_rings, onset):
-    """Scatter of the inner, middle and outer rings, and the gap of the first two, in time."""
+def plot_inner_edge(config, x):
+    """Every ring's scatter in time with the onset thresholds, the gap of rings 0-1, and
+    ring 0's azimuthal m-mode amplitudes."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rev = revolution_r1()
-    t = np.array([r["t"] for r in records]) / rev
+    from ringtheory.claims.annulus_analysis import ONSET_THRESHOLDS
+
+    records, dr, h, n_rings = x["records"], x["dr"], x["h"], x["n_rings"]
+    t = np.asarray(x["revolutions"])
     sc = np.array([r["scatter"] for r in records]) / dr
-    gap = np.array([r["R"][1] - r["R"][0] for r in records]) / h if n_rings > 1 else None
-    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
-    for k, lab in ((0, "innermost ring"), (n_rings // 2, "middle ring"), (n_rings - 1, "outermost")):
-        ax[0].semilogy(t, np.maximum(sc[:, k], 1e-12), label=lab)
-    ax[0].axhline(BREAKUP_SCATTER, color="k", ls=":", lw=1)
-    if onset is not None:
-        ax[0].axvline(onset / rev, color="r", ls="--", lw=1, label=f"onset {onset / rev:.2f} rev")
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4))
+    colors = plt.cm.plasma(np.linspace(0, 0.85, n_rings))
+    for k in range(n_rings):
+        ax[0].semilogy(t, np.maximum(sc[:, k], 1e-12), color=colors[k], lw=1,
+                       label=f"ring {k}" if k in (0, n_rings - 1) or n_rings <= 7 else None)
+    for thr in ONSET_THRESHOLDS:
+        ax[0].axhline(thr, color="k", ls=":", lw=0.8)
+    ax[0].axhline(BREAKUP_SCATTER, color="k", ls="--", lw=1)
     ax[0].set_xlabel("revolutions at r1")
     ax[0].set_ylabel("rms radial scatter / dr")
-    ax[0].legend(fontsize=8)
-    if gap is not None:
-        ax[1].plot(t, gap)
+    ax[0].legend(fontsize=7)
+    if n_rings > 1:
+        ax[1].plot(t, [(r["R"][1] - r["R"][0]) / h for r in records])
         ax[1].axhline(2.0, color="k", ls=":", lw=1)
         ax[1].set_ylabel("gap between rings 0 and 1 / h")
         ax[1].set_xlabel("revolutions at r1")
-    fig.suptitle(f"Inner-edge break-up diagnostic ({n_rings} rings)")
+    amp = np.array([m[0] for m in x["modes"]])  # (samples, MODE_MAX), ring 0
+    for m in (1, 2, 4, 6, 8, 12, 16, 24):
+        if m <= amp.shape[1]:
+            ax[2].semilogy(t, np.maximum(amp[:, m - 1], 1e-12), lw=1, label=f"m = {m}")
+    ax[2].set_xlabel("revolutions at r1")
+    ax[2].set_ylabel("ring 0: |A_m| / dr")
+    ax[2].legend(fontsize=7, ncol=2)
+    fig.suptitle(f"Inner-edge break-up diagnostic ({_label(x)})")
     name = "annulus_inner_edge.png"
     fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
     plt.close(fig)
