@@ -27,7 +27,7 @@ def annulus_run():
     scene = sph.annulus(N_RINGS, 1271, nu=NU, **P)
     states = {0.0: scene}
     state = scene
-    for t in (0.5, 1.0):
+    for t in (0.5, 1.0, 2.0):
         state = sph.run(state, t, progress=False)
         states[t] = state
     return states
@@ -47,21 +47,30 @@ def _sph_radii_masses(state):
     return np.hypot(x[:, 0], x[:, 1]), np.asarray(state.masses)
 
 
-@pytest.mark.parametrize("t", [0.5, 1.0])
-def test_fig1_confirmed_by_cumulative_mass(annulus_run, t):
-    # Fig. 1 'confirmed' at the ledger's Fig. 1 times: the SPH mass inside r between the
-    # rings follows the exact solution's.  Between rings k and k+1 the SPH M(<r) is flat,
-    # so compare at the midpoints of the ring radii.
-    r, m = _sph_radii_masses(annulus_run[t])
-    idx = np.asarray(annulus_run[t].scene.ring_index)
+def _mass_fraction_error(state):
+    # largest difference of the mass fraction inside r, SPH against the exact solution,
+    # at the midpoints between the rings (between rings k and k+1 the SPH M(<r) is flat)
+    r, m = _sph_radii_masses(state)
+    idx = np.asarray(state.scene.ring_index)
     R = np.array([r[idx == k].mean() for k in range(N_RINGS)])
     mids = 0.5 * (R[1:] + R[:-1])
-    total = m.sum()
-    sph_frac = np.array([m[r < x].sum() for x in mids]) / total
-    exact_total = _exact_mass_within(1.2, t)
-    exact_frac = np.array([_exact_mass_within(x, t) for x in mids]) / exact_total
-    # 0.03: the ring discretisation of a 5-ring Gaussian (midpoint vs. true cell edge)
-    assert np.max(np.abs(sph_frac - exact_frac)) < 0.03, (sph_frac, exact_frac)
+    sph_frac = np.array([m[r < x].sum() for x in mids]) / m.sum()
+    exact_total = _exact_mass_within(1.2, state.time)
+    exact_frac = np.array([_exact_mass_within(x, state.time) for x in mids]) / exact_total
+    return float(np.max(np.abs(sph_frac - exact_frac)))
+
+
+def test_fig1_not_reproduced_by_cumulative_mass(annulus_run):
+    # Fig. 1 'not reproduced': the SPH mass inside r (no surface-density estimate) follows
+    # the exact solution's at t = 0.5 and 1, but by t = 2 (0.44 revolutions at r1) it has
+    # left it, while no ring has broken up yet (rms scatter far below 0.1 dr), i.e. well
+    # before the paper's break-up after ten revolutions.  0.03: the ring discretisation of
+    # a 5-ring Gaussian (midpoint against the true cell edge); measured 0.006, 0.009, 0.078.
+    assert _mass_fraction_error(annulus_run[0.5]) < 0.03
+    assert _mass_fraction_error(annulus_run[1.0]) < 0.03
+    assert _mass_fraction_error(annulus_run[2.0]) > 0.03
+    dr = 0.1 / N_RINGS
+    assert max(sph.ring_width(annulus_run[2.0], k) for k in range(N_RINGS)) < 0.1 * dr
 
 
 def test_nu_confirmed_by_variance_growth():
@@ -88,8 +97,8 @@ def test_nu_confirmed_by_variance_growth():
 
 
 def test_inner_edge_breaks_up_long_before_ten_revolutions():
-    # inner_edge_onset is 'not reproduced': with h = ring spacing, the rings separate by
-    # more than 2h within ~0.3 revolutions and then break up as single rings, at ~2
+    # inner_edge_onset is 'not reproduced': with the scene's h = 1.5 dr the rings separate
+    # by more than 2h within ~0.4 revolutions and then break up as single rings, at ~2
     # revolutions at r1, not 10
     scene = sph.annulus(N_RINGS, 1271, nu=NU, **P)
     dr = 0.1 / N_RINGS
@@ -113,6 +122,38 @@ def test_lagrangian_profile_of_uniform_rings():
         lagrangian_profile([1.0], [1.0])
 
 
+def _check_series_data(data):
+    # the fields a reader needs to recheck the rules, for every run
+    for x in data["series"]:
+        assert {"n_rings", "smoothing", "h_over_dr"} <= set(x)
+        assert (x["h_over_dr"] is None) == (x["smoothing"] == "adaptive")
+        if x.get("skipped"):
+            continue
+        assert {"t", "l1", "breakup_revolutions", "first_above", "max_gap_over_h", "onsets",
+                "cost"} <= set(x)
+        assert len(x["t"]) == len(x["l1"]) >= 5
+        assert set(x["first_above"]) == {"0.05", "0.1"}
+        assert {"wall_s", "cpu_s", "steps"} <= set(x["cost"])
+
+
+def _recheck(tmp_path, config):
+    # the verdicts recomputed by the rules from the saved JSON data alone
+    import json
+
+    from ringtheory import paper
+    from ringtheory.claims.annulus import fig1_verdict, inner_edge_verdict
+
+    paper.run_ledger(config, ["fig1", "inner_edge_onset"])
+    got = {}
+    for cid, rule in (("fig1", lambda d: fig1_verdict(d["series"])[0]),
+                      ("inner_edge_onset", lambda d: inner_edge_verdict(d["series"]))):
+        saved = json.loads((tmp_path / "results" / f"{cid}.json").read_text())["claim"]
+        _check_series_data(saved["data"])
+        assert rule(saved["data"]) == saved["verdict"]
+        got[cid] = saved["verdict"]
+    return got
+
+
 @pytest.mark.slow  # the quick ledger (tests/test_paper.py) covers this path
 def test_tiny_annulus_claims_run(tmp_path):
     from ringtheory.claims.annulus import claim_fig1, claim_inner_edge_onset, claim_nu
@@ -123,17 +164,21 @@ def test_tiny_annulus_claims_run(tmp_path):
         assert got.verdict in ("confirmed", "corrected", "not reproduced") and got.evidence
         for fig in got.figures:
             assert (tmp_path / fig).stat().st_size > 0
+    _recheck(tmp_path, config)
 
 
 @pytest.mark.slow
 def test_ledger_annulus_verdicts_quick(tmp_path):
-    # `python -m pytest -m slow tests/test_claims_annulus.py` (about a minute)
-    from ringtheory.claims.annulus import claim_fig1, claim_inner_edge_onset, claim_nu
+    # `python -m pytest -m slow tests/test_claims_annulus.py` (a few minutes: the 7-ring
+    # runs to 12 revolutions)
+    from ringtheory.claims.annulus import claim_nu
 
     config = LedgerConfig(out=tmp_path, progress=False)
-    assert claim_fig1(config).verdict == "confirmed"
+    got = _recheck(tmp_path, config)
+    # re-obtained independently above: the profile leaves the solution by 0.44 rev and the
+    # inner edge breaks up at ~2 rev
+    assert got == {"fig1": "not reproduced", "inner_edge_onset": "not reproduced"}
     assert claim_nu(config).verdict == "confirmed"
-    assert claim_inner_edge_onset(config).verdict == "not reproduced"
 
 
 @pytest.mark.parametrize("crossing, first, want", [

@@ -61,14 +61,59 @@ def test_double_ring_verdict():
     assert double_ring.double_ring_verdict(outer_first)[0] == "not reproduced"
 
 
-def test_annulus_verdicts():
-    assert annulus.fig1_verdict(0.036, [0.05, 0.03, 0.02])[0] == "confirmed"
-    assert annulus.fig1_verdict(0.08, [0.05, 0.03, 0.02])[0] == "not reproduced"     # L1 > 5 %
-    assert annulus.fig1_verdict(0.03, [0.02, 0.03, 0.04])[0] == "not reproduced"     # grows
+REV = 2 * 3.141592653589793 * 0.8**1.5  # one revolution at r1
+
+
+def _series(l1=0.03, end_rev=12.0, breakup=None, **kw):
+    revs = [0.05 * k for k in range(1, 21)] + [1 + 0.25 * k for k in range(1, int((end_rev - 1) / 0.25) + 1)]
+    return dict({"n_rings": 7, "smoothing": "fixed", "h_over_dr": 1.5,
+                 "t": [r * REV for r in revs], "l1": [l1] * len(revs),
+                 "breakup_revolutions": breakup}, **kw)
+
+
+def test_fig1_verdict():
+    good = _series()
+    assert annulus.fig1_verdict([good])[0] == "confirmed"
+    # mutation: one late sample (9 revolutions) at L1 = 0.06
+    late = _series()
+    i = min(range(len(late["t"])), key=lambda k: abs(late["t"][k] - 9 * REV))
+    late["l1"][i] = 0.06
+    verdict, checks = annulus.fig1_verdict([late])
+    assert verdict == "not reproduced"
+    assert checks[0]["first_above_t"] == late["t"][i] and checks[0]["held_until_t"] < 9 * REV
+    # ... unless the break-up came before it: the rule's horizon is min(break-up, 10 rev)
+    assert annulus.fig1_verdict([dict(late, breakup_revolutions=8.0)])[0] == "confirmed"
+    # a run that ended before its horizon (no break-up seen, 5 revolutions) cannot confirm
+    assert annulus.fig1_verdict([_series(end_rev=5.0)])[0] == "not reproduced"
+    # the agreement at t <= 1 alone is not enough (the sub-interval of the old rule)
+    early_only = _series()
+    early_only["l1"] = [0.03 if t <= 1.0 else 0.3 for t in early_only["t"]]
+    assert annulus.fig1_verdict([early_only])[0] == "not reproduced"
+    # some run holding is enough; skipped runs do not count
+    skipped = {"n_rings": 7, "smoothing": "adaptive", "h_over_dr": None, "skipped": "no builder"}
+    assert annulus.fig1_verdict([late, skipped, good])[0] == "confirmed"
+    assert annulus.fig1_verdict([skipped])[0] == "not reproduced"
+
+
+def _onsets(r0_01=9.0, r0_03=9.6, others=(10.0, 10.5, 11.0)):
+    return {"0.03": [1.0, 1.0, 1.0, 1.0], "0.1": [r0_01, *others],
+            "0.3": [r0_03, *(o + 0.5 for o in others)], "1": [None, None, None, None]}
+
+
+def test_inner_edge_verdict():
+    v = {"n_rings": 4, "smoothing": "fixed", "h_over_dr": 1.5, "onsets": _onsets()}
+    assert annulus.inner_edge_verdict([v]) == "confirmed"
+    assert annulus.inner_edge_verdict([dict(v, onsets=_onsets(r0_01=1.84, r0_03=2.1))]) \
+        == "not reproduced"                                                    # too early
+    assert annulus.inner_edge_verdict([dict(v, onsets=_onsets(others=(8.0, 10, 11)))]) \
+        == "not reproduced"                                                    # ring 1 first
+    assert annulus.inner_edge_verdict([dict(v, onsets=_onsets(r0_03=16.0))]) \
+        == "not reproduced"                                   # not robust to the threshold
+    assert annulus.inner_edge_verdict([dict(v, onsets=_onsets(r0_01=None, r0_03=None))]) \
+        == "not reproduced"                                                    # never
+    assert annulus.inner_edge_verdict([{"skipped": "no builder"}, v]) == "confirmed"
+
+
+def test_nu_verdict():
     assert annulus.nu_verdict(0.955) == "confirmed"
     assert annulus.nu_verdict(0.90) == "corrected"
-    v = {"onset_revolutions": 9.0, "first_ring": 0}
-    assert annulus.inner_edge_verdict([v]) == "confirmed"
-    assert annulus.inner_edge_verdict([dict(v, onset_revolutions=1.84)]) == "not reproduced"
-    assert annulus.inner_edge_verdict([dict(v, first_ring=3)]) == "not reproduced"
-    assert annulus.inner_edge_verdict([dict(v, onset_revolutions=None)]) == "not reproduced"

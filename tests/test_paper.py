@@ -278,23 +278,30 @@ def test_A4_reduction_and_k0_force_corrected(config):
     assert k0["full"] == pytest.approx(-k0["g"] * phi_q0, rel=1e-9)
 
 
+ANNULUS_IDS = ("fig1", "nu_alpha_h_c_over_8", "inner_edge_onset")
+
+
 def test_quick_ledger_runs(tmp_path):
-    """The whole quick ledger, as `ringtheory paper` runs it (40 s on an idle core, ~70 s
-    on a busy one; in the default suite because it stays under the 2-minute line).
+    """The whole quick ledger, as `ringtheory paper` runs it, except that the three annulus
+    claims run in the tiny configuration: their quick runs go to 12 revolutions at r1
+    (about a minute of CPU on their own), which the slow-marked test below covers.
 
     Run alone with ``python -m pytest tests/test_paper.py::test_quick_ledger_runs``.
     """
     import json
 
     from ringtheory import paper
+    from ringtheory.claims import REGISTRY
+    from ringtheory.claims.annulus import fig1_verdict, inner_edge_verdict
 
     out = tmp_path / "report"
-    assert paper.main(["--out", str(out), "--quiet"]) == 0
+    others = [cid for cid, _, _ in REGISTRY if cid not in ANNULUS_IDS]
+    args = ["--out", str(out), "--quiet"] + [a for cid in others for a in ("--only", cid)]
+    assert paper.main(args) == 0
     entries = json.loads((out / "ledger.json").read_text())
     ids = {e["id"]: e for e in entries}
     required = {"eq2", "eq5", "eq6", *(f"eq{n}" for n in range(11, 21)), "tau_nu",
-                "nu_alpha_h_c_over_8", "period_5.4", "ring_onset", "double_ring_2h", "fig1",
-                "fig2", "inner_edge_onset"}
+                "period_5.4", "ring_onset", "double_ring_2h", "fig2"}
     assert required <= set(ids)
     for e in entries:
         assert set(e) == {"id", "claim", "paper_value", "toolkit_value", "verdict", "evidence"}
@@ -303,12 +310,40 @@ def test_quick_ledger_runs(tmp_path):
     expected = {"period_5.4": "confirmed", "tau_nu": "corrected", "eq2": "corrected",
                 "eq19": "corrected", "eq20": "corrected", "eq15": "confirmed",
                 "ring_growth_sph": "confirmed", "ring_onset": "confirmed", "fig2": "confirmed",
-                "double_ring_2h": "not reproduced", "fig1": "confirmed",
-                "nu_alpha_h_c_over_8": "confirmed", "inner_edge_onset": "not reproduced"}
+                "double_ring_2h": "not reproduced"}
     assert {k: ids[k]["verdict"] for k in expected} == expected
-    for png in ("fig1_annulus.png", "fig2_ring.png", "ring_growth_rates.png",
-                "annulus_resolution.png", "annulus_inner_edge.png"):
+    for png in ("fig2_ring.png", "ring_growth_rates.png"):
         assert (out / png).stat().st_size > 0
     # resume: a second run recomputes nothing and gives the same ledger
-    assert paper.main(["--out", str(out), "--quiet"]) == 0
+    assert paper.main(args) == 0
     assert json.loads((out / "ledger.json").read_text()) == entries
+
+    # the annulus claims, tiny: every code path, and the verdicts recomputed from the data
+    tiny = tmp_path / "tiny"
+    targs = ["--out", str(tiny), "--quiet", "--tiny"] + [a for cid in ANNULUS_IDS
+                                                          for a in ("--only", cid)]
+    assert paper.main(targs) == 0
+    for cid, rule in (("fig1", lambda d: fig1_verdict(d["series"])[0]),
+                      ("inner_edge_onset", lambda d: inner_edge_verdict(d["series"]))):
+        saved = json.loads((tiny / "results" / f"{cid}.json").read_text())["claim"]
+        assert rule(saved["data"]) == saved["verdict"]
+    for png in ("fig1_annulus.png", "annulus_l1.png", "annulus_resolution.png",
+                "annulus_inner_edge.png"):
+        assert (tiny / png).stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_quick_ledger_annulus_claims(tmp_path):
+    """The annulus claims of the quick ledger (7-ring runs to 12 revolutions at r1; a few
+    minutes): verdicts re-obtained independently in tests/test_claims_annulus.py."""
+    import json
+
+    from ringtheory import paper
+
+    out = tmp_path / "report"
+    assert paper.main(["--out", str(out), "--quiet"]
+                      + [a for cid in ANNULUS_IDS for a in ("--only", cid)]) == 0
+    ids = {e["id"]: e for e in json.loads((out / "ledger.json").read_text())}
+    assert {k: ids[k]["verdict"] for k in ANNULUS_IDS} == {
+        "fig1": "not reproduced", "nu_alpha_h_c_over_8": "confirmed",
+        "inner_edge_onset": "not reproduced"}

@@ -2,7 +2,8 @@
 
 Scene: ``ringtheory.sph.annulus`` (concentric rings of uniform number
 density, masses proportional to eq. (1), Keplerian plus Pringle's v_r,
-``h`` = ring spacing, ``c = 8 nu / (alpha h)``), with the Fig. 1 parameters
+``h = 1.5 dr`` (:data:`MAIN_H`, the scene's default; 1 and 2 dr and an adaptive
+h as variants), ``c = 8 nu / (alpha h)``), with the Fig. 1 parameters
 of :data:`ringtheory.paper_setup.ANNULUS`.  Exact solution:
 ``ringtheory.spreading.surface_density`` (the paper's Green's-function
 integral).
@@ -22,10 +23,16 @@ the Lagrangian ring profile, bounded scalar search in log nu) with the exact
 solution as the model, and compared with the nu = alpha h c / 8 that the scene
 was built with.
 
+Long runs (:func:`long_series`).  ``fig1`` and ``inner_edge_onset`` read the
+same runs: 12 revolutions at r1 for the main h (sampled every 0.05
+revolutions to one revolution, then every 0.25), the variants until every ring
+has broken up.  Quick mode: 7 rings; ``--full``: 21 rings (the paper's 22,420
+particles) and 41.
+
 Resolution.  Particle number scales as ``22420 (n_rings/21)^2`` (uniform
-number density, as in the paper).  Quick mode: Fig. 1 at 11 rings, the
-resolution study at 5, 7, 11 rings and the break-up run at 7 rings; ``--full``:
-21 rings (the paper's 22,420 particles), resolution 11, 21, 41.
+number density, as in the paper).  The short runs behind the nu fit and the
+resolution study (t <= 4): 5, 7, 11 rings in quick mode (the fit at 11),
+11, 21, 41 in ``--full``.
 
 The analysis of the Fig. 1 runs is kept for the process in the ledger
 configuration's cache (``config.cache``), which the claims ``fig1`` and
