@@ -205,6 +205,13 @@ def ring_profile(state):
     nr = len(sc.ring_radii)
     phi = np.arctan2(x[:, 1], x[:, 0])
     dr = sc.params.get("dr", 1.0)
+    try:
+        hs = getattr(state, "smoothing_lengths", None)
+    except (AttributeError, ValueError):
+        hs = None
+    if hs is not None:
+        hs = np.broadcast_to(np.asarray(hs, dtype=float), r.shape)
+        out_h = [float(hs[idx == k].mean()) for k in range(len(sc.ring_radii))]
     m = np.arange(1, MODE_MAX + 1)
     out = {key: [] for key in ("R", "rho", "rho_std", "scatter", "ecc", "modes")}
     for k in range(nr):
@@ -219,6 +226,8 @@ def ring_profile(state):
         out["rho_std"].append(float(np.std(rho[sel])))
         out["scatter"].append(float(np.sqrt(np.mean((rk - rk.mean()) ** 2))))
         out["ecc"].append(float(np.sqrt(np.mean(e[sel] ** 2))))
+    if hs is not None:
+        out["h"] = out_h
     return out
 
 
@@ -369,8 +378,8 @@ def inner_edge_onset(records, dr, threshold=BREAKUP_SCATTER, ring=0):
 
 
 def _series_key(n_rings, smoothing, h_factor, stop_when_broken, times, support):
-    # v2: records carry the m-mode amplitudes and the CPU time of each segment
-    return (f"annulus_series_v2_n{n_rings}_{smoothing}_h{h_factor:g}dr_cut{support:g}h_"
+    # v3: records carry the m-mode amplitudes, the CPU time of each segment, ring h
+    return (f"annulus_series_v3_n{n_rings}_{smoothing}_h{h_factor:g}dr_cut{support:g}h_"
             f"{'stop' if stop_when_broken else 'nostop'}_n{len(times)}_tmax{times[-1]:.5g}")
 
 
@@ -449,7 +458,10 @@ def long_series(config, n_rings, smoothing, h_factor, stop_when_broken, times):
         R = np.asarray(rec["R"])
         sigma = lagrangian_profile(R, masses)
         l1.append(_l1(R, sigma, smoothed_exact_profile(R, rec["t"], ANNULUS.nu, 0.0)))
-        gaps.append(float(np.max(np.diff(R)) / h) if R.size > 1 else 0.0)
+        # gap over the pair's mean h (the ring means of h_i when adaptive, else the scene's h)
+        hk = np.asarray(rec["h"]) if "h" in rec else np.full(R.size, h)
+        gaps.append(float(np.max(np.diff(R) / (0.5 * (hk[1:] + hk[:-1])))) if R.size > 1
+                    else 0.0)
     onsets = {}
     for thr in ONSET_THRESHOLDS:
         onsets[f"{thr:g}"] = [
@@ -469,6 +481,8 @@ def long_series(config, n_rings, smoothing, h_factor, stop_when_broken, times):
     if main[0] is not None and n_rings > 1:
         i = min(int(np.searchsorted(t, main[0] * rev - 1e-12)), len(records) - 1)
         gap01 = (records[i]["R"][1] - records[i]["R"][0]) / h
+        if "h" in records[i]:
+            gap01 = gap01 * h / (0.5 * (records[i]["h"][0] + records[i]["h"][1]))
     return dict(
         base, t=t, l1=l1, revolutions=[x / rev for x in t],
         breakup_revolutions=breakup, breakup_rings=_first_rings(main),
