@@ -36,6 +36,7 @@ from ringtheory._validation import (
     positive_scalar,
 )
 from ringtheory.lattice import lattice_sums, ring_epsilon
+from ringtheory.model import default_eta2
 
 __all__ = [
     "ring_g",
@@ -51,6 +52,9 @@ __all__ = [
 ]
 
 _MODELS = ("paper", "full")
+#: largest g Phi for the float64 eigenvalues of the mode matrix (absolute errors ~1e-16 g Phi,
+#: so the O(1) roots keep ~8 digits there)
+_FULL_MAX = 1e8
 
 
 def _check_model(model):
@@ -65,7 +69,10 @@ def _params(n, radius, h, alpha, c, eta2):
     h = positive_scalar(h, "h")
     alpha = positive_scalar(alpha, "alpha")
     c = positive_scalar(c, "c")
-    eta2 = 0.01 * h**2 if eta2 is None else nonnegative_scalar(eta2, "eta2")
+    # (h * h, not h**2: an overflow is inf, refused below, not a Python OverflowError)
+    eta2 = default_eta2(h) if eta2 is None else nonnegative_scalar(eta2, "eta2")
+    if not eta2 < math.inf:
+        raise ValueError(f"h = {h!r} is too large: the default eta2 = 0.01 h^2 overflows")
     return n, radius, h, alpha, c, eta2
 
 
@@ -80,12 +87,27 @@ def ring_units(n, radius, h, alpha, c, eta2=None):
         (:func:`ring_g`), ``Omega`` (a^{-3/2}, code units), ``period`` (2 pi a^{3/2}).
     """
     n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
-    hr = h / radius
+    with np.errstate(all="ignore"):                 # float64, no Python OverflowError
+        R = np.float64(radius)
+        hr = float(np.float64(h) / R)
+        out = {"n": n, "h": hr, "eta2": float(np.float64(eta2) / R / R),
+               "c": float(np.float64(c) * np.sqrt(R)), "Omega": float(R ** -1.5),
+               "period": float(2.0 * np.pi * R ** 1.5)}
+    for key, names in (("h", "h / radius"), ("c", "c sqrt(radius)"), ("Omega", "radius**-1.5"),
+                       ("period", "radius**1.5")):
+        if not 0.0 < out[key] < math.inf:
+            raise ValueError(f"{names} = {out[key]!r} is outside the float range (radius={radius!r}, "
+                             f"h={h!r}, c={c!r})")
+    if not out["eta2"] < math.inf:
+        raise ValueError(f"eta2 / radius**2 overflows (eta2={eta2!r}, radius={radius!r})")
     eps = ring_epsilon(n, hr)
-    cr = c * math.sqrt(radius)
-    return {"n": n, "h": hr, "eta2": eta2 / radius**2, "c": cr, "epsilon": eps,
-            "g": 2.0 * alpha * cr * hr / eps, "Omega": radius ** -1.5,
-            "period": 2.0 * math.pi * radius**1.5}
+    with np.errstate(all="ignore"):
+        out["g"] = float(2.0 * alpha * np.float64(out["c"]) * hr / eps)
+    if not 0.0 < out["g"] < math.inf:
+        raise ValueError(f"g = 2 alpha c h / epsilon = {out['g']!r} is outside the float range "
+                         f"(alpha={alpha!r}, c={c!r}, h={h!r}, radius={radius!r})")
+    out["epsilon"] = eps
+    return {k: out[k] for k in ("n", "h", "eta2", "c", "epsilon", "g", "Omega", "period")}
 
 
 def ring_g(n, radius, h, alpha, c):
@@ -272,12 +294,23 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper"):
     ru = ring_units(n, radius, h, alpha, c, eta2)
     k = np.arange(n // 2 + 1)
     Phi, Psi = lattice_sums(k, n, ru["h"], eta2=ru["eta2"])
+    big = ru["g"] * max(float(np.max(np.abs(Phi))), float(np.max(np.abs(Psi))))
+    if not big <= 1e300:
+        raise ValueError(f"alpha, c, h give g = {ru['g']:.3g} and g * Phi = {big:.3g} > 1e300: "
+                         f"the dispersion relation overflows; c = {c!r} (or alpha, h) is too large")
+    if model == "full" and big > _FULL_MAX:
+        raise ValueError(f"model='full': g * Phi = {big:.3g} > {_FULL_MAX:g}; its float64 eigenvalues "
+                         f"have absolute errors ~1e-16 g Phi and would lose the O(1) roots "
+                         f"(c = {c!r}, alpha = {alpha!r} too large; model='paper' has no such limit)")
     if model == "paper":
         from ringtheory.dispersion import dispersion_roots
 
         omega = np.asarray(dispersion_roots(ru["g"], Phi, Psi), dtype=complex)
     else:
         omega = _matrix_roots(k, n, ru["h"], ru["g"], ru["eta2"], model)
+    if not np.all(np.isfinite(omega)):
+        raise ValueError(f"the mode frequencies overflow for g = {ru['g']:.3g}: alpha, c or h too "
+                         f"large (alpha={alpha!r}, c={c!r}, h={h!r})")
     rate = np.max(-omega.imag, axis=-1) * ru["Omega"]
     fastest = int(1 + np.argmax(rate[1:]))
     efold = 1.0 / (rate[fastest] * ru["period"]) if rate[fastest] > 0 else math.inf
@@ -295,6 +328,9 @@ def first_order_growth(spectrum):
     """
     from ringtheory.dispersion import perturbative_roots
 
+    if not isinstance(spectrum, GrowthSpectrum):
+        raise ValueError(f"spectrum must be a GrowthSpectrum (from growth_rates), got "
+                         f"{type(spectrum).__name__}")
     roots = np.asarray(perturbative_roots(spectrum.g, spectrum.Phi, spectrum.Psi), dtype=complex)
     return -roots[..., 0].imag * spectrum.radius ** -1.5
 
@@ -370,8 +406,18 @@ def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full"):
     if k > n - 1:
         raise ValueError(f"k must be <= n - 1 = {n - 1}, got {k}")
     ru = ring_units(n, radius, h, alpha, c, eta2)
+    Phi_k, Psi_k = lattice_sums(k, n, ru["h"], eta2=ru["eta2"])
+    big = ru["g"] * max(abs(float(Phi_k)), abs(float(Psi_k)))
+    if big > _FULL_MAX:
+        raise ValueError(f"g * Phi = {big:.3g} > {_FULL_MAX:g}: the float64 eigenvector would lose "
+                         f"the O(1) roots (alpha = {alpha!r}, c = {c!r} too large)")
     M = _reduced(mode_matrix(k, n, ru["h"], ru["g"], eta2=ru["eta2"], model=model))
+    if not np.all(np.isfinite(M)):
+        raise ValueError(f"the mode matrix overflows for g = {ru['g']:.3g}: alpha, c or h too large")
     lam, vec = np.linalg.eig(M)
+    if not (np.all(np.isfinite(lam)) and np.all(np.isfinite(vec))):
+        raise ValueError(f"the eigenmode is not representable for g = {ru['g']:.3g}: alpha, c or h "
+                         f"too large (alpha={alpha!r}, c={c!r}, h={h!r})")
     i = int(np.argmax(lam.real))
     lam_i = lam[i]
     A, dA, dB = vec[:, i]
@@ -419,15 +465,35 @@ class OnsetPrediction:
     _cs: np.ndarray = field(repr=False)
 
     def width_at(self, t):
-        """Expected RMS radial width (code lengths) at code times ``t`` (any shape)."""
+        """Expected RMS radial width (code lengths) at code times ``t`` (any shape).
+
+        ``inf`` only where the width itself exceeds the float range; computed as
+        ``exp(log_width_at(t))``.
+        """
+        with np.errstate(over="ignore"):
+            return np.exp(self.log_width_at(t))
+
+    def log_width_at(self, t):
+        """Natural log of :meth:`width_at`, without overflow or underflow.
+
+        The propagators are summed with the fastest exponential ``max Re(lambda tau)``
+        factored out and the amplitudes scaled by the larger of the two, so that a
+        width of 1e300, or an amplitude of 1e-300, keeps its full relative precision.
+        """
         t = np.asarray(t, dtype=float)
-        tau = t * self.radius ** -1.5
-        e = np.exp(self._lam[None, :, :] * tau.reshape(-1, 1, 1))        # (T, K, 4)
-        pq = np.abs((self._cq[None] * e).sum(-1)) ** 2                   # |P_AA|^2, (T, K)
-        ps = np.abs((self._cs[None] * e).sum(-1)) ** 2                   # |P_AB|^2
+        tau = t.reshape(-1, 1, 1) * self.radius ** -1.5
+        lt = self._lam[None, :, :] * tau                                   # (T, K, 4)
+        top = np.max(lt.real, axis=(1, 2), keepdims=True)                  # (T, 1, 1)
+        e = np.exp(lt - top)
+        pq = np.abs((self._cq[None] * e).sum(-1)) ** 2                     # |P_AA|^2 / e^2top
+        ps = np.abs((self._cs[None] * e).sum(-1)) ** 2                     # |P_AB|^2 / e^2top
         n = self._lam.shape[0] + 1
-        ms = (self.amplitude**2 * pq + self.azimuthal_amplitude**2 * ps).sum(-1) / n
-        return (self.radius * np.sqrt(ms)).reshape(t.shape)
+        a = max(self.amplitude, self.azimuthal_amplitude)
+        ms = ((self.amplitude / a) ** 2 * pq + (self.azimuthal_amplitude / a) ** 2 * ps).sum(-1) / n
+        with np.errstate(divide="ignore"):
+            out = math.log(self.radius * a) + top[:, 0, 0] + 0.5 * np.log(ms[:, 0] if ms.ndim > 1
+                                                                          else ms)
+        return out.reshape(t.shape)
 
 
 def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max=None):
@@ -478,7 +544,11 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
     from ringtheory.linear import mode_matrix
 
     if isinstance(spectrum, dict):
-        spectrum = growth_rates(**spectrum)
+        try:
+            spectrum = growth_rates(**spectrum)
+        except TypeError as exc:
+            raise ValueError(f"spectrum: a dict must hold growth_rates arguments (n, radius, h, "
+                             f"alpha, c, and optionally eta2, model): {exc}") from exc
     if not isinstance(spectrum, GrowthSpectrum):
         raise ValueError(f"spectrum must be a GrowthSpectrum or a dict of growth_rates arguments, "
                          f"got {type(spectrum).__name__}")
@@ -497,28 +567,30 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
     pred = OnsetPrediction(time=math.nan, periods=math.nan, width=width, initial_width=math.nan,
                            amplitude=amplitude, azimuthal_amplitude=az, model=s.model,
                            radius=s.radius, _lam=lam, _cq=cq, _cs=cs)
-    w0 = float(pred.width_at(0.0))
+    log_w0 = float(pred.log_width_at(0.0))
+    log_width = math.log(width)
     rate = float(np.max(lam.real)) * ru["Omega"]
     if t_max is None:
         if rate > 0:
-            t_max = (max(math.log(width / w0), 0.0) + 60.0) / rate
+            t_max = (max(log_width - log_w0, 0.0) + 60.0) / rate
         else:
             t_max = 1e4 * ru["period"]
         t_max = min(t_max, 1e4 * ru["period"])
     else:
         t_max = positive_scalar(t_max, "t_max")
-    if w0 >= width:
+    if log_w0 >= log_width:
         t_on = 0.0
     else:
         grid = np.linspace(0.0, t_max, 2001)
-        f = np.log(pred.width_at(grid) / width)
+        f = pred.log_width_at(grid) - log_width
         above = np.nonzero(f >= 0)[0]
         if above.size == 0:
             t_on = math.inf
         else:
             j = int(above[0])
-            t_on = brentq(lambda t: math.log(float(pred.width_at(t)) / width),
+            t_on = brentq(lambda t: float(pred.log_width_at(t)) - log_width,
                           grid[j - 1], grid[j], xtol=1e-12 * grid[j], rtol=1e-12)
+    w0 = math.exp(log_w0)
     return OnsetPrediction(time=float(t_on), periods=float(t_on / ru["period"]), width=width,
                            initial_width=w0, amplitude=amplitude, azimuthal_amplitude=az,
                            model=s.model, radius=s.radius, _lam=lam, _cq=cq, _cs=cs)

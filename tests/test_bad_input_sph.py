@@ -19,6 +19,8 @@ import pytest
 
 from ringtheory import sph
 from ringtheory.sph.cli import main
+from ringtheory.sph.neighbours import radial_drift
+from ringtheory.sph.smoothing import build_adaptive_pairs
 
 # a deadline far above what a refusal costs (it takes milliseconds plus at most
 # one stability estimate of a 20-particle ring) and far below "never returns"
@@ -41,6 +43,13 @@ def deadline(seconds=DEADLINE):
 
 
 RING = sph.ring(20)
+
+
+def _reordered(pl):
+    """A copy of ``pl`` whose pairs were put out of (i, j) order after it was built."""
+    new = sph.PairList(i=pl.i, j=pl.j, reference=pl.reference, cutoff=pl.cutoff, skin=pl.skin)
+    new.i, new.j = pl.i[::-1].copy(), pl.j[::-1].copy()
+    return new
 
 
 @pytest.fixture(scope="module")
@@ -201,6 +210,54 @@ SILENT = {
     "binned_surface_density(edges and bins)": (
         lambda: sph.binned_surface_density(RING, edges=[0.5, 1.0], bins=3), "edges or bins"),
     "Scene(ring_radii too long)": (lambda: _scene(ring_radii=[1.0, 2.0]), "ring_radii must be"),
+    # the speed options: threads, the pair list's velocities, its (i, j) order
+    "sph_accelerations(threads=0)": (
+        lambda: sph.sph_accelerations(X, VEL, M, PL, **PHYS, threads=0), "threads must be >= 1"),
+    "sph_accelerations(threads=1.5)": (
+        lambda: sph.sph_accelerations(X, VEL, M, PL, **PHYS, threads=1.5),
+        "threads must be an integer"),
+    "run(threads=0)": (lambda: sph.run(RING, 0.1, threads=0, progress=False),
+                       "threads must be >= 1"),
+    "build_pairs(velocities of 3 particles)": (
+        lambda: sph.build_pairs(X, 1.0, 0.5, velocities=VEL[:3]), "velocities must have shape"),
+    "build_pairs(NaN velocities)": (
+        lambda: sph.build_pairs(X, 1.0, 0.5, velocities=np.full_like(VEL, np.nan)),
+        "velocities must be finite"),
+    "radial_drift((3, 3) positions)": (
+        lambda: radial_drift(np.ones((3, 3)), np.ones((3, 2))), "positions must have shape"),
+    "PairList(float indices)": (
+        lambda: sph.PairList(i=PL.i + 0.5, j=PL.j, reference=X, cutoff=PL.cutoff, skin=PL.skin),
+        "pairs.i and pairs.j must be 1-D integer arrays"),
+    "sph_accelerations(pairs out of (i, j) order)": (
+        lambda: sph.sph_accelerations(X, VEL, M, _reordered(PL), **PHYS), "must be sorted by i"),
+    # adaptive smoothing's public functions
+    "number_density(smoothing_lengths=0)": (
+        lambda: sph.number_density(X, PL, 0.0), "smoothing_lengths must be > 0"),
+    "number_density(smoothing_lengths of 3)": (
+        lambda: sph.number_density(X, PL, np.full(3, RING.h)), "smoothing_lengths must have shape"),
+    "number_density(h beyond the list)": (
+        lambda: sph.number_density(X, PL, 2 * RING.h), "would miss interacting pairs"),
+    "solve_smoothing_lengths(eta_h=NaN)": (
+        lambda: sph.solve_smoothing_lengths(X, PL, np.full(20, RING.h), np.nan, cap=RING.h),
+        "eta_h must be finite"),
+    "solve_smoothing_lengths(eta_h of a lone particle)": (
+        lambda: sph.solve_smoothing_lengths(X, PL, np.full(20, RING.h), 0.1, cap=RING.h),
+        "eta_h must be >"),
+    "solve_smoothing_lengths(cap beyond the list)": (
+        lambda: sph.solve_smoothing_lengths(X, PL, np.full(20, RING.h), 1.0, cap=8 * RING.h),
+        "would miss interacting pairs"),
+    "adaptive_accelerations(switch='no')": (
+        lambda: sph.adaptive_accelerations(X, VEL, M, PL, np.full(20, RING.h),
+                                           **{**PHYS, "switch": "no"}),
+        "switch must be True or False"),
+    "adaptive_accelerations(NaN smoothing_lengths)": (
+        lambda: sph.adaptive_accelerations(X, VEL, M, PL, np.full(20, np.nan), **PHYS),
+        "smoothing_lengths must be finite"),
+    "build_adaptive_pairs(skin<0)": (
+        lambda: build_adaptive_pairs(X, np.full(20, RING.h), 4.0, -1.0), "skin must be >= 0"),
+    "viscous_rate_bound(<a number>)": (lambda: sph.viscous_rate_bound(3.0), "must be a Scene"),
+    "viscous_rate_bound(threads=0)": (lambda: sph.viscous_rate_bound(RING, threads=0),
+                                      "threads must be >= 1"),
 }
 
 
@@ -348,6 +405,81 @@ def test_damaged_snapshot_names_path_and_fault(case, tmp_path, good_snapshot):
     with pytest.raises(ValueError, match=message) as info:
         sph.load_snapshot(path)
     assert str(path) in str(info.value)
+
+
+@pytest.fixture(scope="module")
+def adaptive_snapshot(tmp_path_factory):
+    """A snapshot after 4 steps of a small adaptive-smoothing annulus."""
+    folder = tmp_path_factory.mktemp("adaptive")
+    sc = sph.annulus(3, 150, smoothing="adaptive")
+    st = sph.run(sc, 0.0, progress=False)
+    sph.run(st, 4.5 * st.dt, progress=False, snapshot_every=4, snapshot_path=folder)
+    return folder / "snapshot_00000004.npz"
+
+
+def _scaled(src, dst, **factors):
+    with np.load(src) as f:
+        return _edited(src, dst, **{k: f[k] * v for k, v in factors.items()})
+
+
+DAMAGED_ADAPTIVE = {
+    "h_values without h_rate": (lambda src, dst: _edited(src, dst, h_rate=None),
+                                r"\['h_values', 'h_rate'\] must be stored together"),
+    "negative h_values": (lambda src, dst: _scaled(src, dst, h_values=-1.0),
+                          "h_values must be > 0"),
+    "h_values of 3 particles": (lambda src, dst: _edited(src, dst, h_values=np.ones(3)),
+                                r"h_values must have shape \(150\)"),
+    "NaN h_rate": (lambda src, dst: _scaled(src, dst, h_rate=np.nan), "h_rate must be finite"),
+    "eta_h without the mode": (lambda src, dst: _edited(src, dst, scene_smoothing=None),
+                               "must be stored together"),
+    "unknown smoothing mode": (lambda src, dst: _edited(src, dst, scene_smoothing="variable"),
+                               "its scene is invalid: smoothing must be one of"),
+    "eta_h of a lone particle": (lambda src, dst: _edited(src, dst, scene_eta_h=0.1),
+                                 "its scene is invalid: eta_h must be >"),
+    "cover without its skin factor": (lambda src, dst: _edited(src, dst, pairs_skin_factor=None),
+                                      "must be stored together"),
+    "pair list without a cover": (
+        lambda src, dst: _edited(src, dst, pairs_cover=None, pairs_skin_factor=None),
+        "has no per-particle cover"),
+    "cover too small for h_values": (
+        lambda src, dst: _scaled(src, dst, pairs_cover=0.5, pairs_cutoff=0.5),
+        "pairs.cover does not cover support"),
+    "cut-off other than the largest cover": (lambda src, dst: _scaled(src, dst, pairs_cutoff=2.0),
+                                             r"pairs.cutoff must be max\(pairs.cover\)"),
+    "NaN pair drift": (lambda src, dst: _edited(src, dst, pairs_drift=[np.nan, 0.0]),
+                       "'pairs_drift' must be two finite numbers"),
+}
+
+
+@pytest.mark.parametrize("case", list(DAMAGED_ADAPTIVE))
+def test_damaged_adaptive_snapshot_names_path_and_fault(case, tmp_path, adaptive_snapshot):
+    make, message = DAMAGED_ADAPTIVE[case]
+    path = make(adaptive_snapshot, tmp_path / "damaged.npz")
+    with pytest.raises(ValueError, match=message) as info:
+        sph.load_snapshot(path)
+    assert str(path) in str(info.value)
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("h_values", np.ones(20), "'h_rate' belong to adaptive smoothing"),
+    ("pairs_cover", np.ones(20), "belongs to an adaptive pair list"),
+    ("pairs_drift", np.zeros(3), "'pairs_drift' must be two finite numbers"),
+])
+def test_fixed_snapshot_with_adaptive_entries_is_refused(key, value, message, tmp_path,
+                                                         good_snapshot):
+    # each with its partner entry, so that only the mismatch with the fixed scene is wrong
+    extra = {"h_values": {"h_rate": np.zeros(20)}, "pairs_cover": {"pairs_skin_factor": 0.5},
+             "pairs_drift": {}}[key]
+    path = _edited(good_snapshot, tmp_path / "d.npz", **{key: value}, **extra)
+    with pytest.raises(ValueError, match=message) as info:
+        sph.load_snapshot(path)
+    assert str(path) in str(info.value)
+
+
+def test_an_intact_adaptive_snapshot_loads(adaptive_snapshot):
+    st = sph.load_snapshot(adaptive_snapshot)
+    assert st.scene.smoothing == "adaptive" and st.step == 4
+    assert st.smoothing_lengths.shape == (150,) and st.pairs.cover.shape == (150,)
 
 
 def test_an_intact_snapshot_still_loads(good_snapshot):
