@@ -98,7 +98,7 @@ def test_nu_confirmed_by_variance_growth():
 
 def test_inner_edge_breaks_up_long_before_ten_revolutions():
     # inner_edge_onset is 'not reproduced': with the scene's h = 1.5 dr the rings separate
-    # by more than 2h within ~0.4 revolutions and then break up as single rings, at ~2
+    # by more than 2h within ~0.4 revolutions and then break up as single rings, at 1-2
     # revolutions at r1, not 10
     scene = sph.annulus(N_RINGS, 1271, nu=NU, **P)
     dr = 0.1 / N_RINGS
@@ -176,7 +176,7 @@ def test_ledger_annulus_verdicts_quick(tmp_path):
     config = LedgerConfig(out=tmp_path, progress=False)
     got = _recheck(tmp_path, config)
     # re-obtained independently above: the profile leaves the solution by 0.44 rev and the
-    # inner edge breaks up at ~2 rev
+    # inner edge breaks up within a few revolutions
     assert got == {"fig1": "not reproduced", "inner_edge_onset": "not reproduced"}
     assert claim_nu(config).verdict == "confirmed"
 
