@@ -85,13 +85,13 @@ def cost(args):
 
 
 def _ring_stats(state, hs):
-    from ringtheory.claims.annulus import (
-        PAPER_ANNULUS,
+    from ringtheory.claims.annulus_analysis import (
         _l1,
         fit_effective_nu,
         lagrangian_profile,
         smoothed_exact_profile,
     )
+    from ringtheory.paper_setup import ANNULUS
 
     sc = state.scene
     idx = np.asarray(sc.ring_index)
@@ -103,7 +103,7 @@ def _ring_stats(state, hs):
     out = {"R": R, "h_ring": hk, "gap_over_hij": float(np.max(gaps / (0.5 * (hk[1:] + hk[:-1])))),
            "gap_over_h": float(np.max(gaps) / sc.h)}
     if state.time > 0:
-        nu = PAPER_ANNULUS["nu"]
+        nu = ANNULUS.nu
         masses = np.bincount(idx, weights=np.asarray(sc.masses))
         sig = lagrangian_profile(R, masses)
         out["L1"] = _l1(R, sig, smoothed_exact_profile(R, state.time, nu, 0.0))
