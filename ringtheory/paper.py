@@ -14,15 +14,15 @@ writes into the report directory (``--out DIR``, default ``paper_report``):
 
 Each claim's result is saved the moment it completes, and every SPH run is
 checkpointed as it goes, so an interrupted run resumed with the same ``--out``
-recomputes only what is missing.  The quick default (about 1 minute on an
-idle core, 2-3 minutes on a busy one) uses reduced resolution, stated in each
-claim's evidence: the annulus with 5, 7 and 11 rings (Fig. 1 at 11) and the
-break-up at 7.  ``--full`` uses the paper's resolution: Fig. 1 with 21 rings
-(22,420 particles), the resolution study at 11, 21 and 41 rings (85,000
-particles) and the break-up at 21 -- about 17 minutes on one core (measured:
-940 s for the three annulus claims, of which 569 s is the 41-ring run, and
-under a minute for the rest; not part of the test suite).  Progress goes
-to stderr, the summary to stdout.
+recomputes only what is missing.  The quick default (measured: 4 min 42 s
+on the 2-core machine, of which the annulus claims take about 2.5 min) uses
+reduced resolution, stated in each claim's evidence: the annulus at 7 rings,
+fixed h = 1.5 dr to twelve revolutions at r1, fixed h = dr and 2 dr and the
+adaptive h to their break-up.  ``--full`` runs the annulus at the paper's 21
+rings (22,420 particles; fixed h = 1.5, 1 and 2 dr and adaptive) and at 41
+rings (fixed 1.5 dr and adaptive) over the whole run; its cost at this
+configuration has not been measured (hours: the adaptive step costs about 8
+fixed steps).  Progress goes to stderr, the summary to stdout.
 """
 from __future__ import annotations
 
@@ -310,7 +310,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="ringtheory paper", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--full", action="store_true",
-                        help="paper resolution (about 17 minutes); default: quick reduced runs")
+                        help="paper resolution (hours; not part of the tests); default: quick reduced runs")
     parser.add_argument("--out", default="paper_report", metavar="DIR",
                         help="report directory (default: paper_report); reuse it to resume")
     parser.add_argument("--only", action="append", metavar="ID",
