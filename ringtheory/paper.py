@@ -29,12 +29,12 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
-import os
 import pathlib
 import sys
 import time
 import traceback
 
+from ringtheory._io import atomic_write_text
 from ringtheory.checks.rules import count_verdicts
 from ringtheory.claims import (
     LEDGER_FIELDS,
@@ -47,16 +47,6 @@ from ringtheory.claims import (
 
 __all__ = ["compute_claim", "main", "result_digest", "run_ledger", "write_report"]
 
-
-def _atomic_write(path, text):
-    path = pathlib.Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_text(text)
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
 
 
 def _result_path(config, claim_id):
@@ -123,7 +113,7 @@ def _save(config, claim, seconds, error=False, engine="serial"):
     stored = _stored_form(claim)
     payload = {"mode": config.mode, "seconds": seconds, "error": error, "engine": engine,
                "digest": result_digest(stored, claim.id, config.mode), "claim": stored}
-    _atomic_write(_result_path(config, claim.id), json.dumps(payload, indent=2))
+    atomic_write_text(_result_path(config, claim.id), json.dumps(payload, indent=2))
 
 
 def _compute(config, cid):
@@ -263,7 +253,7 @@ def write_report(claims, config, engine="serial"):
     """
     entries = [c.ledger_entry() for c in claims]
     json_path = config.out / "ledger.json"
-    _atomic_write(json_path, json.dumps(entries, indent=2))
+    atomic_write_text(json_path, json.dumps(entries, indent=2))
     counts = count_verdicts(claims)
     lines = [
         "# Claims ledger: Maddison, Murray & Monaghan (1995)",
@@ -289,7 +279,7 @@ def write_report(claims, config, engine="serial"):
         for fig in c.figures:
             lines += [f"![{c.id}]({fig})", ""]
     md_path = config.out / "ledger.md"
-    _atomic_write(md_path, "\n".join(lines))
+    atomic_write_text(md_path, "\n".join(lines))
     return json_path, md_path
 
 

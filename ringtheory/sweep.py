@@ -42,6 +42,8 @@ import traceback
 import uuid
 from dataclasses import dataclass, field
 
+from ringtheory._io import atomic_write_text
+
 __all__ = [
     "Task",
     "TaskResult",
@@ -168,15 +170,7 @@ def execute(task):
 
 
 def _atomic_write_json(path, obj):
-    path = pathlib.Path(path)
-    # a name of its own per writer: two processes never share a temporary file
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}.tmp")
-    try:
-        tmp.write_text(json.dumps(obj, indent=1, allow_nan=True))
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    atomic_write_text(path, json.dumps(obj, indent=1, allow_nan=True))
 
 
 def _checkpoint_path(out, task):

@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import functools
 import json
-import os
 import time
-import uuid
+
+from ringtheory._io import atomic_write_text
 
 __all__ = ["checkpointed_series", "save_json", "load_json", "RUN_EXECUTOR"]
 
@@ -28,15 +28,9 @@ RUN_EXECUTOR = None
 
 
 def save_json(path, obj):
-    # a temporary name of its own per writer, then an atomic rename: two processes
-    # writing the same file never interleave, and a reader sees the old or the new file
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.{uuid.uuid4().hex[:8]}.tmp")
-    try:
-        tmp.write_text(json.dumps(obj, indent=1, default=float))
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    # atomic: two processes writing the same file never interleave, and a reader
+    # sees the old or the new file
+    atomic_write_text(path, json.dumps(obj, indent=1, default=float))
 
 
 def load_json(path, default=None):
