@@ -95,6 +95,19 @@ def _central_gravity(positions, softening):
     return np.stack((f * x, f * y), axis=1)
 
 
+def _separations(positions, i, j):
+    """Per-pair ``(dx, dy, r2)`` of ``r_ij = x_i - x_j`` for index arrays ``i``, ``j``."""
+    xs = np.ascontiguousarray(positions[:, 0])
+    ys = np.ascontiguousarray(positions[:, 1])
+    dx = np.take(xs, i)
+    dx -= np.take(xs, j)
+    dy = np.take(ys, i)
+    dy -= np.take(ys, j)
+    r2 = dx * dx
+    r2 += dy * dy
+    return dx, dy, r2
+
+
 def _pair_geometry(positions, pairs, cutoff, h):
     """Per-pair (i, j, dx, dy, r2, e) over the candidate list, with
     ``e = exp(-r2/h^2)`` inside the cut-off and exactly 0 outside.
@@ -104,14 +117,7 @@ def _pair_geometry(positions, pairs, cutoff, h):
     arithmetic on the ~30 % extra pairs that the skin brings.
     """
     i, j = pairs.i, pairs.j
-    xs = np.ascontiguousarray(positions[:, 0])
-    ys = np.ascontiguousarray(positions[:, 1])
-    dx = np.take(xs, i)
-    dx -= np.take(xs, j)
-    dy = np.take(ys, i)
-    dy -= np.take(ys, j)
-    r2 = dx * dx
-    r2 += dy * dy
+    dx, dy, r2 = _separations(positions, i, j)
     e = np.exp(r2 * (-1.0 / (h * h)))
     e *= r2 < cutoff * cutoff
     return i, j, dx, dy, r2, e

@@ -93,7 +93,7 @@ from scipy.spatial import cKDTree
 
 from .. import _validation as V
 from . import _checks as C
-from .forces import _central_gravity
+from .forces import _central_gravity, _separations
 from .kernel import KERNEL_SUPPORT
 from .neighbours import PairList, _build_pairs, _check_pair_list, _radial_drift
 
@@ -178,16 +178,7 @@ def _check_cover(pairs, radii, name="pairs"):
                          f"interacting pairs")
 
 
-def _geometry(positions, i, j):
-    xs = np.ascontiguousarray(positions[:, 0])
-    ys = np.ascontiguousarray(positions[:, 1])
-    dx = np.take(xs, i)
-    dx -= np.take(xs, j)
-    dy = np.take(ys, i)
-    dy -= np.take(ys, j)
-    r2 = dx * dx
-    r2 += dy * dy
-    return dx, dy, r2
+_geometry = _separations     # per-pair (dx, dy, r2), written once in forces
 
 
 def _g_terms(r2, i, j, h, support, n):
