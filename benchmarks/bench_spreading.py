@@ -1,4 +1,4 @@
-"""Speed against accuracy for the spreading-annulus solution Sigma(r, t) (issue 4).
+"""Speed against accuracy for the spreading-annulus solution Sigma(r, t).
 
 Measures, in one run, for every method its worst relative error against an
 mpmath reference (``dps = 45``, cross-validated by tanh-sinh vs

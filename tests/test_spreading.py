@@ -1,4 +1,4 @@
-"""Tests of ringtheory.spreading (issue 4): eq. (1), Pringle's v_r, the
+"""Tests of ringtheory.spreading: eq. (1), Pringle's v_r, the
 Green's-function solution, the small-t form (2) and their failure maps."""
 import math
 import warnings
