@@ -248,6 +248,20 @@ def _pair_masses(pairs, masses):
     return mm
 
 
+def _checked_physics(h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity):
+    """The SPH force's physical parameters, each checked (ValueError naming it), in order."""
+    h = C.smoothing_length(h, "h")
+    alpha, c = V.nonnegative_scalar(alpha, "alpha"), V.nonnegative_scalar(c, "c")
+    eta2, beta = V.nonnegative_scalar(eta2, "eta2"), V.nonnegative_scalar(beta, "beta")
+    switch, pressure = C.boolean(switch, "switch"), C.boolean(pressure, "pressure")
+    gravity = C.boolean(gravity, "gravity")
+    softening = V.nonnegative_scalar(softening, "softening")
+    support = V.positive_scalar(support, "support")
+    if pressure and c == 0:
+        raise ValueError("c must be > 0 when pressure=True")
+    return h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity
+
+
 def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2,
                       beta=0.0, switch=False, pressure=False, softening=0.0,
                       support=KERNEL_SUPPORT, gravity=True, threads=None):
@@ -288,15 +302,8 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     n = len(positions)
     velocities = C.particle_positions(velocities, "velocities", n)
     masses = V.check_shape(V.as_positive(masses, "masses"), "masses", (n,))
-    h = C.smoothing_length(h, "h")
-    alpha, c = V.nonnegative_scalar(alpha, "alpha"), V.nonnegative_scalar(c, "c")
-    eta2, beta = V.nonnegative_scalar(eta2, "eta2"), V.nonnegative_scalar(beta, "beta")
-    switch, pressure = C.boolean(switch, "switch"), C.boolean(pressure, "pressure")
-    gravity = C.boolean(gravity, "gravity")
-    softening = V.nonnegative_scalar(softening, "softening")
-    support = V.positive_scalar(support, "support")
-    if pressure and c == 0:
-        raise ValueError("c must be > 0 when pressure=True")
+    h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity = _checked_physics(
+        h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity)
     if threads is not None:
         threads = V.integer_scalar(threads, "threads", minimum=1)
     _check_pair_list(pairs, n, min_cutoff=support * h)

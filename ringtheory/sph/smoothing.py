@@ -93,7 +93,7 @@ from scipy.spatial import cKDTree
 
 from .. import _validation as V
 from . import _checks as C
-from .forces import _central_gravity, _separations
+from .forces import _central_gravity, _checked_physics, _separations
 from .kernel import KERNEL_SUPPORT
 from .neighbours import PairList, _build_pairs, _check_pair_list, _radial_drift
 
@@ -487,15 +487,8 @@ def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengt
     masses = V.check_shape(V.as_positive(masses, "masses"), "masses", (n,))
     hs = V.check_shape(_smoothing_lengths(smoothing_lengths, n, "smoothing_lengths"),
                        "smoothing_lengths", (n,))
-    h = C.smoothing_length(h, "h")
-    alpha, c = V.nonnegative_scalar(alpha, "alpha"), V.nonnegative_scalar(c, "c")
-    eta2, beta = V.nonnegative_scalar(eta2, "eta2"), V.nonnegative_scalar(beta, "beta")
-    switch, pressure = C.boolean(switch, "switch"), C.boolean(pressure, "pressure")
-    gravity = C.boolean(gravity, "gravity")
-    softening = V.nonnegative_scalar(softening, "softening")
-    support = V.positive_scalar(support, "support")
-    if pressure and c == 0:
-        raise ValueError("c must be > 0 when pressure=True")
+    h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity = _checked_physics(
+        h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity)
     _check_pair_list(pairs, n)
     _check_cover(pairs, support * hs)
     i, j = pairs.i, pairs.j
