@@ -139,3 +139,14 @@ def brute_force_adaptive_accelerations(positions, velocities, masses, smoothing_
             r2 = float(x[a] @ x[a]) + softening ** 2
             acc[a] -= x[a] / r2 ** 1.5
     return acc, rho
+
+
+#: option sets of the force under which the vectorised forces are checked against the loops
+FORCE_OPTIONS = [
+    dict(),
+    dict(switch=True),
+    dict(beta=2.0),
+    dict(beta=2.0, switch=True),
+    dict(pressure=True, softening=0.05),
+    dict(support=2.0),
+]

@@ -4,7 +4,7 @@ import math
 import mpmath
 import numpy as np
 import pytest
-from sph_reference import brute_force_accelerations, brute_force_pairs
+from sph_reference import FORCE_OPTIONS, brute_force_accelerations, brute_force_pairs
 
 from ringtheory import sph
 from ringtheory.sph.forces import sph_accelerations
@@ -20,14 +20,7 @@ def _small_scene(seed=3, n=24, **kw):
     return sc.with_(velocities=v, masses=m)
 
 
-OPTIONS = [
-    dict(),
-    dict(switch=True),
-    dict(beta=2.0),
-    dict(beta=2.0, switch=True),
-    dict(pressure=True, softening=0.05),
-    dict(support=2.0),
-]
+OPTIONS = FORCE_OPTIONS
 
 
 @pytest.mark.parametrize("opts", OPTIONS, ids=[str(o) for o in OPTIONS])

@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 from sph_reference import (
+    FORCE_OPTIONS,
     brute_force_accelerations,
     brute_force_adaptive_accelerations,
     brute_force_number_density,
@@ -35,14 +36,7 @@ def _small_annulus(smoothing="adaptive", **kw):
     return sph.annulus(5, 600, smoothing=smoothing, **kw)
 
 
-OPTIONS = [
-    dict(),
-    dict(switch=True),
-    dict(beta=2.0),
-    dict(beta=2.0, switch=True),
-    dict(pressure=True, softening=0.05),
-    dict(support=2.0),
-]
+OPTIONS = FORCE_OPTIONS
 
 
 @pytest.mark.parametrize("opts", OPTIONS, ids=[str(o) for o in OPTIONS])
