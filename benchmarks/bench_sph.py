@@ -54,6 +54,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from ringtheory import sph
+from ringtheory.sph import _threads
 from ringtheory.sph.integrator import step
 
 #: Fig. 1 times (code units) checked for the L1 error
@@ -247,7 +248,7 @@ def steady(args, sc):
           f"{t_start / s_ours:.2f} steps (target <= 3)")
     r1, r2 = (t_thr[q] / (k * args.repeat) for q in (1, 2))
     print(f"    threads: 1 thread {r1 * 1e3:.1f} ms/step, 2 threads {r2 * 1e3:.1f} ms/step "
-          f"(ratio {r1 / r2:.2f}; default {sph.forces.DEFAULT_THREADS})")
+          f"(ratio {r1 / r2:.2f}; default {_threads.DEFAULT_THREADS})")
     t10 = 10 * 2 * math.pi * sc.params["r1"] ** 1.5
     print(f"    paper run, 10 orbits at r1 (t = {t10:.4g}): {math.ceil(t10 / st0.dt)} steps of "
           f"dt = {st0.dt:.4g}, extrapolated from the first steps "

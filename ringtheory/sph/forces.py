@@ -10,8 +10,14 @@ benchmarks/bench_sph.py):
 
 * positions and velocities are read as complex numbers (a zero-copy view of
   the (n, 2) arrays): one gather per quantity instead of two;
-* the i-side of a pair is read by ``np.repeat`` and summed by ``reduceat``,
-  both sequential; only the j-side is gathered and scattered;
+* the pairs are sorted by i: the i-side is read by ``np.take`` over
+  nearly sequential indices and summed by ``reduceat`` over contiguous
+  segments; only the j-side is a scattered gather and a ``bincount``
+  (``np.repeat`` would read the i-side faster on one thread, but it holds the
+  GIL, and with it two threads ran slower than one);
+* with ``beta = 0`` and no pressure the pair coefficient is
+  ``2 h alpha c v.r / ((r^2 + eta^2)(rho_i + rho_j))``: its constant factor is
+  applied once to the per-particle sums, not to every pair;
 * the pair masses ``m_i m_j`` are kept per list, and the pair terms carry them
   (``m_i m_j W_ij`` and ``m_i m_j f_ij r_ij``, symmetric and antisymmetric):
   one weight array serves both sides, and the per-particle sums are divided
@@ -57,6 +63,7 @@ import numpy as np
 
 from .. import _validation as V
 from . import _checks as C
+from ._threads import run_pieces as _map
 from .kernel import KERNEL_SUPPORT
 from .neighbours import _check_pair_list
 
@@ -200,41 +207,37 @@ def viscous_pair_coefficient(vr, r2, rho_i, rho_j, *, h, alpha, c, eta2, beta=0.
     array
         Pi_ij (or its slope) per pair.  No argument is modified.
     """
-    mu = vr * h
-    mu /= r2 + eta2
     if slope:
+        mu = vr * h
+        mu /= r2 + eta2
         coeff = alpha * c + 2.0 * beta * np.abs(mu) if beta != 0.0 else alpha * c
         return coeff * h / (r2 + eta2) * (2.0 / (rho_i + rho_j))
-    if switch:
-        np.minimum(mu, 0.0, out=mu)
-    if beta != 0.0:
-        mu *= alpha * c + beta * np.abs(mu)
+    rho_sum = np.add(rho_i, rho_j, dtype=float)
+    shape = _viscous_shape(np.array(vr, dtype=float), r2, rho_sum, eta2, switch)
+    if beta != 0.0:                               # |mu| = h |v.r| / (r^2 + eta^2)
+        coeff = np.abs(shape) * (rho_i + rho_j)
+        coeff *= beta * h
+        coeff += alpha * c
+        shape *= coeff
     else:
-        mu *= alpha * c
-    mu /= rho_i + rho_j                           # 2 rho_bar
-    mu *= 2.0
-    return mu
+        shape *= alpha * c
+    shape *= 2.0 * h
+    return shape
 
 
-#: Threads for the chunks of :func:`sph_accelerations` (None: this default).
-#: 2 measured faster than 1 on the 2-core development machine in each
-#: interleaved comparison of benchmarks/bench_sph.py (1.25x, 1.38x per step on
-#: the paper's annulus, 1.7x at PySPH's settings; the machine was shared, so
-#: an idle one gains more).  The result is identical with any number.
-DEFAULT_THREADS = 2
+def _viscous_shape(vr, r2, rho_sum, eta2, switch):
+    """``v_ij.r_ij / ((r_ij^2 + eta^2)(rho_i + rho_j))`` per pair, the part of Pi_ij that
+    varies from pair to pair when ``beta = 0``: ``Pi_ij = 2 h alpha c`` times it.
 
-_POOLS = {}
-
-
-def _map(fn, items, threads):
-    threads = DEFAULT_THREADS if threads is None else int(threads)
-    if threads <= 1 or len(items) <= 1:
-        return [fn(it) for it in items]
-    if threads not in _POOLS:
-        from concurrent.futures import ThreadPoolExecutor
-
-        _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="ringtheory-sph")
-    return list(_POOLS[threads].map(fn, items))
+    With ``switch`` the receding pairs (``v.r > 0``) get 0.  Works in place: the
+    result is written into ``vr`` and ``rho_sum`` is overwritten (the force's hot
+    path passes its own temporaries; :func:`viscous_pair_coefficient` copies).
+    """
+    if switch:
+        np.minimum(vr, 0.0, out=vr)
+    rho_sum *= r2 + eta2
+    vr /= rho_sum
+    return vr
 
 
 def _pair_masses(pairs, masses):
@@ -289,7 +292,7 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     gravity : bool
         Include the central mass (False gives the SPH part alone).
     threads : int, optional
-        Threads for the pair chunks (default :data:`DEFAULT_THREADS`); the
+        Threads for the pair chunks (default :data:`~._threads.DEFAULT_THREADS`); the
         result is the same bit for bit with any number.
 
     Returns
@@ -329,11 +332,13 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
     cut2 = (support * h) ** 2
     c1 = -1.0 / (h * h)
     jall = pairs.j
+    iall = pairs.i
     kept = [None] * len(chunks)
 
     def density(k):
         ia, ib, a, b, cnt, _, starts, _, span, jl = chunks[k]
-        dz = np.repeat(z[ia:ib], cnt)
+        il = iall[a:b]
+        dz = np.take(z, il)
         dz -= np.take(z, jall[a:b])
         dx, dy = dz.real, dz.imag
         r2 = dx * dx
@@ -353,24 +358,31 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
     rho /= m
     rho *= 1.0 / (math.pi * h * h)
     viscous = alpha != 0.0 or beta != 0.0
+    fused = viscous and beta == 0.0 and not pressure   # Pi_ij = 2 h alpha c x shape
 
     def force(k):
         ia, ib, a, b, cnt, _, starts, _, span, jl = chunks[k]
         j = jall[a:b]
+        il = iall[a:b]
         dz, r2, we = kept[k]
-        rho_i = np.repeat(rho[ia:ib], cnt)
-        rho_j = np.take(rho, j)
         if viscous:
-            dv = np.repeat(w[ia:ib], cnt)
+            dv = np.take(w, il)
             dv -= np.take(w, j)
             vr = dv.real * dz.real
             vr += dv.imag * dz.imag               # v_ij . r_ij
-            f = viscous_pair_coefficient(vr, r2, rho_i, rho_j, h=h, alpha=alpha, c=c,
-                                         eta2=eta2, beta=beta, switch=switch)
+        if fused:                                 # the common case: one scale for all pairs
+            rho_sum = np.take(rho, il)
+            rho_sum += np.take(rho, j)
+            f = _viscous_shape(vr, r2, rho_sum, eta2, switch)
         else:
-            f = np.zeros_like(r2)
-        if pressure:
-            f -= (c * c) * (1.0 / rho_i + 1.0 / rho_j)
+            rho_i, rho_j = np.take(rho, il), np.take(rho, j)
+            if viscous:
+                f = viscous_pair_coefficient(vr, r2, rho_i, rho_j, h=h, alpha=alpha, c=c,
+                                             eta2=eta2, beta=beta, switch=switch)
+            else:
+                f = np.zeros_like(r2)
+            if pressure:
+                f -= (c * c) * (1.0 / rho_i + 1.0 / rho_j)
         f *= we
         gx = dz.real * f                           # m_i m_j f_ij e_ij r_ij
         gy = dz.imag * f
@@ -389,7 +401,7 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
             ax[sl] -= jx
             ay[sl] -= jy
         # grad_i W_ij = (-2/h^2) W_ij r_ij, W = e / (pi h^2); a_i = sum / m_i
-        acc *= -2.0 / (math.pi * h ** 4)
+        acc *= (-2.0 / (math.pi * h ** 4)) * (2.0 * h * alpha * c if fused else 1.0)
         acc /= m[:, None]
     if gravity:
         acc += _central_gravity(x, softening)

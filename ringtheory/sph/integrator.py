@@ -188,7 +188,7 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         :data:`MAX_STEPS`), rather than run for ever.
     threads : int, optional
         Threads for the force's pair chunks (default
-        :data:`~.forces.DEFAULT_THREADS`); the run is the same bit for bit with any number.
+        :data:`~._threads.DEFAULT_THREADS`); the run is the same bit for bit with any number.
 
     Returns
     -------

@@ -37,7 +37,7 @@ rotating Keplerian ring (Delta rho ~ 0) keeps its list for long; a shearing
 annulus keeps it for ~S / (1.5 Omega_max (C + S)) in time.
 
 Pair order.  The pairs (i < j) are sorted by (i, j).  The force then reads
-the i-side of every pair with ``np.repeat`` and sums onto i with
+the i-side of every pair with ``np.take`` (nearly sequential) and sums onto i with
 ``np.add.reduceat`` over contiguous segments (both sequential), and only the
 j-side needs a gather (``np.take``) and a scatter (``np.bincount``); the
 j of consecutive pairs are close, so those stay in cache.  Indices are int64:
@@ -163,7 +163,7 @@ class PairList:
         """The force loop's chunks, ``(ia, ib, a, b, counts, owners, starts, j0, span, jl)``.
 
         Particles ``ia:ib`` own the pairs ``a:b`` (their i); ``counts`` are
-        their pair numbers (for ``np.repeat``), ``owners`` the particles with
+        their pair numbers, ``owners`` the particles with
         at least one pair and ``starts`` their segment starts within the chunk
         (for ``np.add.reduceat``).  The chunk's j lie in ``j0:j0 + span`` and
         ``jl = j - j0`` (its scatter needs an output of ``span``, not n).
@@ -255,14 +255,27 @@ def build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
     return _build_pairs(positions, cutoff, skin, time, builds, velocities)
 
 
+def _pair_keys(positions, reach):
+    """Every pair (i < j) closer than ``reach``, as sorted int64 keys ``i << 32 | j``.
+
+    The tree is built unbalanced (sliding-midpoint splits): on the paper's
+    annulus, build and search together measured 50 ms against 63 ms for the
+    balanced tree.  ``query_pairs`` holds the GIL, so two threads searching two
+    halves of the plane took as long as one search of the whole (measured);
+    the search stays serial.  Sorting one int64 key is much faster than a
+    lexsort of (i, j).
+    """
+    pairs = cKDTree(positions, balanced_tree=False).query_pairs(reach, output_type="ndarray")
+    key = pairs[:, 0].astype(np.int64) << 32         # (i < 2^31 here)
+    key |= pairs[:, 1]
+    key.sort()
+    return key
+
+
 def _build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
     """:func:`build_pairs` without the checks (the integrator's hot path)."""
     positions = np.ascontiguousarray(positions, dtype=float)
-    pairs = cKDTree(positions).query_pairs(cutoff + skin, output_type="ndarray")
-    # sort by (i, j) through one int64 key (i < 2^31 here): much faster than lexsort
-    key = pairs[:, 0].astype(np.int64) << 32
-    key |= pairs[:, 1]
-    key.sort()
+    key = _pair_keys(positions, cutoff + skin)
     i = key >> 32
     j = key & 0xFFFFFFFF
     drift = (0.0, 0.0) if velocities is None else _radial_drift(positions, velocities)

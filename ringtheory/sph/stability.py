@@ -40,7 +40,8 @@ import numpy as np
 
 from .. import _validation as V
 from ..model import rotation_period
-from .forces import _map, _pair_geometry, _pair_masses, _scatter, viscous_pair_coefficient
+from ._threads import run_pieces as _map
+from .forces import _pair_geometry, _pair_masses, _scatter, viscous_pair_coefficient
 from .smoothing import _adaptive_jacobian_pairs
 from .snapshots import _as_state
 from .state import DEFAULT_SKIN, _check_state, _ensure_forces
@@ -109,16 +110,16 @@ def _viscous_rate_bound(state, threads=None):
 
     def tensor(k):
         ia, ib, a, b, cnt, _, starts, _, span, jl = chunks[k]
-        j = pl.j[a:b]
-        dz = np.repeat(z[ia:ib], cnt)
+        j, il = pl.j[a:b], pl.i[a:b]
+        dz = np.take(z, il)
         dz -= np.take(z, j)
         dx, dy = dz.real, dz.imag
         r2 = dx * dx + dy * dy
         vr = 0.0
         if sc.beta:
-            dv = np.repeat(w[ia:ib], cnt) - np.take(w, j)
+            dv = np.take(w, il) - np.take(w, j)
             vr = dv.real * dx + dv.imag * dy
-        slope = viscous_pair_coefficient(vr, r2, np.repeat(rho[ia:ib], cnt), np.take(rho, j),
+        slope = viscous_pair_coefficient(vr, r2, np.take(rho, il), np.take(rho, j),
                                          h=h, alpha=sc.alpha, c=sc.c, eta2=sc.eta2,
                                          beta=sc.beta, switch=sc.switch, slope=True)
         # k_p = m_i m_j |f'|, f' = slope (-2/h^2) W, W = e / (pi h^2)
