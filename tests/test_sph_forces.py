@@ -277,3 +277,39 @@ def test_radial_drift_keeps_a_spreading_flow_listed():
                     assert set(zip(a.tolist(), b.tolist())) <= got, tau
     # measured: valid to tau = 0.040 with the drift, 0.015 without
     assert last["drift"] > 2 * last["kepler"] > 0, last
+
+
+def test_sheared_distance_bound_holds_for_kepler_rotated_pairs():
+    """The rotation part of the pair-list validity bound, checked on 200,000 random pairs
+    of an annulus (0.8 <= rho <= 0.9) at their worst: separations s from the list reach
+    upward, every orientation, and shears up to a third of the list's limit."""
+    from ringtheory.sph.neighbours import _sheared_distance_bound
+
+    rng = np.random.default_rng(7)
+    n = 200_000
+    rho_min, rho_max, reach = 0.8, 0.9, 0.025
+    ra = rng.uniform(rho_min, rho_max, n)
+    phi = rng.uniform(0, 2 * np.pi, n)
+    s = reach * rng.uniform(1.0, 3.0, n)
+    psi = rng.uniform(0, 2 * np.pi, n)
+    a = np.stack((ra * np.cos(phi), ra * np.sin(phi)), axis=1)
+    b = a + s[:, None] * np.stack((np.cos(psi), np.sin(psi)), axis=1)
+    rb = np.hypot(*b.T)
+    inside = (rb >= rho_min) & (rb <= rho_max)
+    a, b, s, ra, rb = a[inside], b[inside], s[inside], ra[inside], rb[inside]
+    for tau in (0.01, 0.05, 0.15):
+        shear = 1.5 * tau * rho_min ** -2.5 * rho_max
+
+        def rotate(p, r):
+            th = r ** -1.5 * tau
+            c, sn = np.cos(th), np.sin(th)
+            return np.stack((c * p[:, 0] - sn * p[:, 1], sn * p[:, 0] + c * p[:, 1]), axis=1)
+
+        d = np.hypot(*(rotate(a, ra) - rotate(b, rb)).T)
+        bound = np.array([_sheared_distance_bound(si, shear, rho_max - rho_min) for si in s])
+        assert np.all(d >= bound * (1 - 1e-12)), tau
+        # the bound is not loose: some pair loses over 60 % of the distance it allows
+        # (measured 0.73 at tau = 0.05: the bound takes the shear rate at rho_min times
+        # rho_max, 1.12x that of the pairs at rho_min, and pairs at 45 degrees to the
+        # radius lose s * shear / 2 to first order, which is what it allows)
+        assert np.max((s - d) / (s - bound)) > 0.6, tau

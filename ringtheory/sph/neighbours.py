@@ -18,18 +18,20 @@ term its +-0.11 at the edges alone would use up a 0.5 h skin in two steps).
 reference separation ``s``, ``|theta_a - theta_b| <= L |rho_a - rho_b|`` with
 ``L = 1.5 tau rho_min^{-5/2}``, so the rotated points are at least
 ``s - L rho_max min(s, Delta rho)`` apart (Delta rho the spread of reference
-radii).  Drift: the radial map ``rho -> rho + tau g(rho)`` shrinks no
-distance by more than the factor
+radii), and also at least ``s sqrt(1 - L rho_max - (L rho_max)^2)`` apart
+(:func:`_sheared_distance_bound`: the shear moves a pair's points across their
+separation, which shortens it by about half as much).  Drift: the radial
+map ``rho -> rho + tau g(rho)`` shrinks no distance by more than the factor
 ``kappa = min(1 + tau g1, 1 + tau g(rho)/rho over [rho_min, rho_max])`` (in polar
 form ``|q_a - q_b|^2 = (rho_a - rho_b)^2 + 2 rho_a rho_b (1 - cos dphi)``
 and both terms scale by at least kappa^2).  Hence
 
-    |x_a - x_b| >= kappa (s - L rho_max min(s, Delta rho)) - 2 max|d|,
+    |x_a - x_b| >= kappa B(s) - 2 max|d|,   B(s) the larger of the two bounds,
 
 increasing in s, and every pair that was farther than C + S is still
 farther than C while
 
-    kappa (C + S - L rho_max min(C + S, Delta rho)) - 2 max|d| > C,
+    kappa B(C + S) - 2 max|d| > C,
     L rho_max < 1  and  kappa > 0.
 
 With g = 0 (no velocities given) this is the Kepler-only criterion.  A rigidly
@@ -51,6 +53,7 @@ bit-identical.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -156,7 +159,7 @@ class PairList:
         if kappa <= 0.0:
             return False
         reach = self.cutoff + self.skin
-        sep = kappa * (reach - shear * min(reach, rho_max - rho_min))
+        sep = kappa * _sheared_distance_bound(reach, shear, rho_max - rho_min)
         return sep - 2.0 * self.max_displacement(positions, time) > self.cutoff
 
     def chunks(self):
@@ -192,6 +195,28 @@ class PairList:
                             j0, span, j - j0))
             self._chunks = out
         return self._chunks
+
+
+def _sheared_distance_bound(s, shear, spread):
+    """Least distance, after the Kepler rotation, of two points that were ``s`` apart.
+
+    ``shear = L rho_max`` (module docstring) and ``spread`` is the range of
+    reference radii.  Two bounds, the larger is used:
+
+    * triangle inequality: the relative rotation moves one point by at most
+      ``rho_max L |rho_a - rho_b| <= shear min(s, spread)``, so the distance is
+      at least ``s - shear min(s, spread)`` (sharp for a thin ring);
+    * the shear acts across the separation: with ``|q_a - q_b|^2 =
+      (rho_a - rho_b)^2 + 2 rho_a rho_b (1 - cos(dphi + delta))``,
+      ``|delta| <= L |rho_a - rho_b|``, ``1 - cos(u + delta) >= 1 - cos u -
+      |sin u||delta| - delta^2/2`` and ``2 |a b| <= a^2 + b^2``, the squared
+      distance is at least ``s^2 (1 - shear - shear^2)``: about half the loss of
+      the first bound over a wide annulus (a shear flow moves the points of a
+      pair along the pair at most by half of its relative displacement).
+
+    Both are increasing in ``s``.
+    """
+    return max(s - shear * min(s, spread), s * math.sqrt(max(0.0, 1.0 - shear - shear * shear)))
 
 
 def radial_drift(positions, velocities):
