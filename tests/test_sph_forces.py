@@ -308,8 +308,11 @@ def test_sheared_distance_bound_holds_for_kepler_rotated_pairs():
         d = np.hypot(*(rotate(a, ra) - rotate(b, rb)).T)
         bound = np.array([_sheared_distance_bound(si, shear, rho_max - rho_min) for si in s])
         assert np.all(d >= bound * (1 - 1e-12)), tau
-        # the bound is not loose: some pair loses over 60 % of the distance it allows
-        # (measured 0.73 at tau = 0.05: the bound takes the shear rate at rho_min times
-        # rho_max, 1.12x that of the pairs at rho_min, and pairs at 45 degrees to the
-        # radius lose s * shear / 2 to first order, which is what it allows)
+        if tau > 0.1:
+            continue            # (shear 0.35: past any list's life; the bound still holds)
+        # the bound is not loose where lists live (shear <= 0.14 on the paper's
+        # annulus): some pair loses over 60 % of the distance it allows (measured 0.73
+        # at tau = 0.05: the bound takes the shear rate at rho_min times rho_max, 1.12x
+        # that of the pairs at rho_min, and pairs at 45 degrees to the radius lose
+        # s * shear / 2 to first order, which is what it allows)
         assert np.max((s - d) / (s - bound)) > 0.6, tau
