@@ -346,3 +346,34 @@ def test_default_start_up_needs_no_lanczos(monkeypatch):
     assert calls == [1]
     with pytest.raises(ValueError, match="unstable"):
         sph.run(sc, 0.0, dt=1.05 * lim["dt_viscous"], progress=False)
+
+
+def test_fixed_h_run_rechecks_the_viscous_bound(tmp_path, monkeypatch):
+    """Every RECHECK_STEPS steps a fixed-h run recomputes the one-pass bound; a dt the
+    bound no longer proves stable goes to the Lanczos estimate, which stops a dt beyond
+    the limit (with a snapshot) and lets a stable one go on."""
+    from ringtheory.sph import integrator
+
+    sc = sph.annulus(3, 150)
+    st0 = sph.run(sc, 0.0, progress=False)
+    lim = sph.stability_limits(st0)
+    bounds, checks = [], []
+    real_bound, real_check = integrator._viscous_rate_bound, integrator._recheck_viscous_limit
+    monkeypatch.setattr(integrator, "RECHECK_STEPS", 2)
+    monkeypatch.setattr(integrator, "_viscous_rate_bound",
+                        lambda *a: bounds.append(1) or real_bound(*a))
+    out = sph.run(st0, 10 * st0.dt, progress=False)
+    assert len(bounds) == 5 and not checks            # the default dt: the bound suffices
+    # a bound that has grown past 1/dt (simulated): the Lanczos check runs and passes dt
+    monkeypatch.setattr(integrator, "_viscous_rate_bound", lambda *a: 2.0 / st0.dt)
+    monkeypatch.setattr(integrator, "_recheck_viscous_limit",
+                        lambda *a: checks.append(1) or real_check(*a))
+    out = sph.run(out, out.time + 4 * out.dt, progress=False)
+    assert len(checks) == 2
+    # and a limit that has shrunk below dt (simulated): the run stops, keeping a snapshot
+    monkeypatch.setattr(integrator, "stability_limits",
+                        lambda s, **k: {**lim, "dt_viscous": 0.5 * st0.dt,
+                                        "viscous_rate": 2.0 / st0.dt})
+    with pytest.raises(ValueError, match="became unstable.*bound on the viscous rate grew"):
+        sph.run(out, out.time + 4 * out.dt, progress=False, snapshot_path=tmp_path)
+    assert list(tmp_path.glob("snapshot_*.npz"))

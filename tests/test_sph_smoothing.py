@@ -264,10 +264,10 @@ def test_shrinking_h_rechecks_the_viscous_limit(tmp_path, monkeypatch):
     lim = sph.stability_limits(st)
     # a dt beyond the limit is caught, and the state is kept as a snapshot
     with pytest.raises(ValueError, match="became unstable"):
-        integrator._recheck_viscous_limit(st, 1.2 * lim["dt_viscous"], False, tmp_path)
+        integrator._recheck_viscous_limit(st, 1.2 * lim["dt_viscous"], False, tmp_path, "test")
     assert list(tmp_path.glob("snapshot_*.npz"))
-    assert integrator._recheck_viscous_limit(st, 0.5 * lim["dt_viscous"], False, None) == \
-        st.smoothing_lengths.min()
+    assert integrator._recheck_viscous_limit(st, 0.5 * lim["dt_viscous"], False, None,
+                                             "test") is None
     # in a run: force a re-check after every step; the default dt stays stable
     calls = []
     real = integrator._recheck_viscous_limit

@@ -30,6 +30,12 @@ the one-pass bound of :func:`~.stability.viscous_rate_bound` (about
 proves stable is accepted without the Lanczos estimate; any other is checked
 by it and refused beyond the limits.
 
+During a fixed-h run the one-pass bound is computed again every
+``RECHECK_STEPS`` steps; if it no longer proves dt stable, the Lanczos
+estimate decides, and a dt beyond the limit stops the run with a snapshot
+(the bound grows as the annulus spreads: 68.3 at t = 0, 99.8 at t = 3 on the
+paper's annulus, against 1/dt = 102 for the default step).
+
 With adaptive smoothing (:mod:`.smoothing`) the limits are measured with the
 h_i of the start, and measured again during the run whenever the smallest h_i
 has fallen below ``RECHECK_FRACTION`` of its value at the last check; a dt
@@ -55,7 +61,7 @@ from .forces import _sph_accelerations
 from .neighbours import _build_pairs
 from .smoothing import _adaptive_step_forces
 from .snapshots import _as_state, load_snapshot, save_snapshot
-from .stability import STEPS_PER_ORBIT, quick_limits, stability_limits
+from .stability import STEPS_PER_ORBIT, _viscous_rate_bound, quick_limits, stability_limits
 from .state import DEFAULT_SKIN, State, _check_state, _ensure_forces, initial_state
 
 __all__ = [
@@ -135,20 +141,29 @@ def step(state, dt, skin=DEFAULT_SKIN, threads=None):
 RECHECK_FRACTION = 0.85
 
 
-def _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path):
-    """Adaptive h has shrunk: measure the viscous limit again; stop (keeping a
-    snapshot) if dt now exceeds it.  Returns the h_min now checked."""
+#: Fixed h: every this many steps the one-pass bound on lambda_max is computed
+#: again (about one force evaluation, so ~1.5 % of the run); only if it no
+#: longer proves dt stable is the Lanczos estimate made, and a dt beyond the
+#: limit stops the run.  The bound grows as the annulus spreads (68.3 at t = 0,
+#: 99.8 at t = 3 on the paper's annulus), and the default dt is 2/3 of
+#: 1 / bound(0).
+RECHECK_STEPS = 64
+
+
+def _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path, cause):
+    """Measure the viscous limit again (``cause`` says why); stop, keeping a
+    snapshot, if dt now exceeds it."""
+    if allow_unstable:
+        return
     lim = stability_limits(state)
-    if dt > lim["dt_viscous"] and not allow_unstable:
+    if dt > lim["dt_viscous"]:
         path = None
         if snapshot_path is not None:
             path = save_snapshot(state, snapshot_path / f"snapshot_{state.step:08d}.npz")
         raise ValueError(
-            f"dt={dt:.4g} became unstable at t = {state.time:.6g}: the smallest adaptive h_i fell "
-            f"to {float(np.min(state.h_values)):.4g} and lambda_max dt = "
+            f"dt={dt:.4g} became unstable at t = {state.time:.6g}: {cause}, and lambda_max dt = "
             f"{dt * lim['viscous_rate']:.3g} > 1 (dt must be <= {lim['dt_viscous']:.4g})"
             + (f"; state saved to {path}, resume it with a smaller dt" if path else ""))
-    return float(np.min(state.h_values))
 
 
 def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
@@ -292,7 +307,15 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
                     + (f"; last periodic snapshot {last_path}" if last_path else ""),
                     state=good, path=path)
             if adaptive and float(np.min(state.h_values)) < RECHECK_FRACTION * h_checked:
-                h_checked = _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path)
+                _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path,
+                                       f"the smallest adaptive h_i fell to "
+                                       f"{float(np.min(state.h_values)):.4g}")
+                h_checked = float(np.min(state.h_values))
+            elif not adaptive and not allow_unstable and state.step % RECHECK_STEPS == 0:
+                bound = _viscous_rate_bound(state, threads)
+                if dt * bound > 1.0:
+                    _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path,
+                                           f"the bound on the viscous rate grew to {bound:.4g}")
             if snapshot_every is not None and state.step % snapshot_every == 0:
                 last_path = save_snapshot(state, snapshot_path / f"snapshot_{state.step:08d}.npz")
             bar.update(state.time, state.step)
