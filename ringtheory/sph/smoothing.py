@@ -93,6 +93,7 @@ from scipy.spatial import cKDTree
 
 from .. import _validation as V
 from . import _checks as C
+from ._threads import run_pieces
 from .forces import _central_gravity, _checked_physics, _separations
 from .kernel import KERNEL_SUPPORT
 from .neighbours import PairList, _build_pairs, _check_pair_list, _radial_drift
@@ -181,28 +182,68 @@ def _check_cover(pairs, radii, name="pairs"):
 _geometry = _separations     # per-pair (dx, dy, r2), written once in forces
 
 
-def _g_terms(r2, i, j, h, support, n):
+def _pair_sums(pairs, n, count, fn, threads=None):
+    """Per-particle sums of per-pair weights, over the list's chunks on ``threads``.
+
+    ``fn(a, b)`` returns ``count`` pairs ``(w_i, w_j)`` of weight arrays over the
+    pairs ``a:b`` (or None for a side that adds nothing): ``out_q[k]`` is the
+    sum of ``w_i`` over the pairs whose i is k plus the sum of ``w_j`` over those
+    whose j is k.  The i-side is a ``reduceat`` over the chunk's contiguous
+    segments, the j-side a ``bincount`` over the chunk's j span; the chunks'
+    sums are added in chunk order, so the result is the same with any thread
+    count (as in :func:`.forces.sph_accelerations`).
+    """
+    chunks = pairs.chunks()
+
+    def work(k):
+        _, _, a, b, _, _, starts, _, span, jl = chunks[k]
+        return [(None if wi is None else np.add.reduceat(wi, starts),
+                 None if wj is None else np.bincount(jl, weights=wj, minlength=span))
+                for wi, wj in fn(a, b)]
+
+    outs = [np.zeros(n) for _ in range(count)]
+    for ch, parts in zip(chunks, run_pieces(work, range(len(chunks)), threads)):
+        own, sl = ch[5], slice(ch[7], ch[7] + ch[8])
+        for out, (si, sj) in zip(outs, parts):
+            if si is not None:
+                out[own] += si
+            if sj is not None:
+                out[sl] += sj
+    return outs
+
+
+def _g_terms(r2, pairs, h, support, n, threads=None):
     """``g_k = n_k h_k^2`` and ``dg_k/dln h_k`` per particle (the number-density
     kernel, shifted to be continuous at the cut), and the per-pair
     ``e^(i) = exp(-r^2/h_i^2)``, ``e^(j) = exp(-r^2/h_j^2)`` (0 beyond each cut;
     the force kernel, unshifted)."""
     R2 = support * support
     shift = math.exp(-R2)
-    hi = np.take(h, i)
-    hj = np.take(h, j)
-    ui = r2 / (hi * hi)
-    uj = r2 / (hj * hj)
-    ini = ui < R2
-    inj = uj < R2
-    ei = np.exp(-ui)
-    ei *= ini
-    ej = np.exp(-uj)
-    ej *= inj
-    # sum over neighbours of (e^{-u} - e^{-R^2}), self term 1 - e^{-R^2}
-    g = (1.0 - shift) + _scatter(i, ei - shift * ini, n) + _scatter(j, ej - shift * inj, n)
-    dg = 2.0 * (_scatter(i, ui * ei, n) + _scatter(j, uj * ej, n))
+    i, j = pairs.i, pairs.j
+    ei = np.empty_like(r2)
+    ej = np.empty_like(r2)
+
+    def chunk(a, b):
+        hi = np.take(h, i[a:b])
+        hj = np.take(h, j[a:b])
+        ui = r2[a:b] / (hi * hi)
+        uj = r2[a:b] / (hj * hj)
+        ini = ui < R2
+        inj = uj < R2
+        e_i, e_j = ei[a:b], ej[a:b]
+        np.negative(ui, out=e_i)
+        np.exp(e_i, out=e_i)
+        e_i *= ini
+        np.negative(uj, out=e_j)
+        np.exp(e_j, out=e_j)
+        e_j *= inj
+        # sum over neighbours of (e^{-u} - e^{-R^2}); its slope in ln h is 2 u e^{-u}
+        return [(e_i - shift * ini, e_j - shift * inj), (ui * e_i, uj * e_j)]
+
+    g, dg = _pair_sums(pairs, n, 2, chunk, threads)
+    g += 1.0 - shift                                 # self term 1 - e^{-R^2}
     g /= math.pi
-    dg /= math.pi
+    dg *= 2.0 / math.pi
     return g, dg, ei, ej
 
 
@@ -238,7 +279,7 @@ def _number_density(x, pairs, h, support):
     n = len(x)
     h = np.broadcast_to(np.asarray(h, float), (n,))
     _, _, r2 = _geometry(x, pairs.i, pairs.j)
-    g, _, _, _ = _g_terms(r2, pairs.i, pairs.j, h, support, n)
+    g, _, _, _ = _g_terms(r2, pairs, h, support, n)
     return g / (h * h)
 
 
@@ -354,7 +395,7 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
     lo = np.zeros(n)                    # g(lo) < target (or lo = 0)
     hi = np.full(n, np.inf)             # g(hi) > target
     for it in range(1, max_iterations + 1):
-        g, dg, ei, ej = _g_terms(r2, i, j, h, support, n)
+        g, dg, ei, ej = _g_terms(r2, pairs, h, support, n)
         f = g - target
         done = np.abs(f) <= tol * target
         done |= hi - lo <= 4e-16 * h                     # bracket at round-off (g jumps)
@@ -378,25 +419,33 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
     raise RuntimeError(f"smoothing lengths did not converge in {max_iterations} iterations")
 
 
-def _pair_kernel_gradient(terms, h, i, j):
-    """``G_ij`` with ``mean grad_i W_ij = G_ij r_ij`` (kernel average of the two h)."""
-    _, _, _, ei, ej = terms
-    hi = np.take(h, i)
-    hj = np.take(h, j)
-    # (1/2)(-2/h_i^2 W(h_i) - 2/h_j^2 W(h_j)),  W(h) = e / (pi h^2)
+def _kernel_gradient_factor(ei, ej, hi, hj):
+    """``G_ij`` with ``mean grad_i W_ij = G_ij r_ij`` (kernel average of the two h):
+    ``(1/2)(-2/h_i^2 W(h_i) - 2/h_j^2 W(h_j))`` with ``W(h) = e / (pi h^2)``."""
     G = ei / (hi * hi * hi * hi)
     G += ej / (hj * hj * hj * hj)
     G *= -1.0 / math.pi
     return G
 
 
-def _adaptive_density(masses, h, i, j, terms):
-    n = len(masses)
+def _pair_kernel_gradient(terms, h, i, j):
+    """:func:`_kernel_gradient_factor` over the whole list."""
     _, _, _, ei, ej = terms
-    hi2 = np.take(h, i) ** 2
-    hj2 = np.take(h, j) ** 2
-    rho = masses / (h * h)                                  # self term
-    rho = rho + _scatter(i, masses[j] * ei / hi2, n) + _scatter(j, masses[i] * ej / hj2, n)
+    return _kernel_gradient_factor(ei, ej, np.take(h, i), np.take(h, j))
+
+
+def _adaptive_density(masses, h, pairs, terms, threads=None):
+    n = len(masses)
+    i, j = pairs.i, pairs.j
+    _, _, _, ei, ej = terms
+
+    def chunk(a, b):
+        hi, hj = np.take(h, i[a:b]), np.take(h, j[a:b])
+        return [(np.take(masses, j[a:b]) * ei[a:b] / (hi * hi),
+                 np.take(masses, i[a:b]) * ej[a:b] / (hj * hj))]
+
+    (rho,) = _pair_sums(pairs, n, 1, chunk, threads)
+    rho += masses / (h * h)                                 # self term
     rho /= math.pi
     return rho
 
@@ -419,38 +468,47 @@ def _viscous_pair_factor(vr, r2, rho_i, rho_j, hij, *, h, alpha, c, eta2, beta, 
 
 def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alpha, c, eta2,
                      beta=0.0, switch=False, pressure=False, softening=0.0,
-                     support=KERNEL_SUPPORT, gravity=True, dg=None):
+                     support=KERNEL_SUPPORT, gravity=True, dg=None, threads=None):
     """Accelerations, densities and (if ``dg`` is given) ``d ln h_i / dt``."""
     n = len(masses)
     i, j = pairs.i, pairs.j
     dx, dy, r2, ei, ej = terms
-    rho = _adaptive_density(masses, h, i, j, terms)
-    rho_i = np.take(rho, i)
-    rho_j = np.take(rho, j)
+    rho = _adaptive_density(masses, h, pairs, terms, threads)
     vx = np.ascontiguousarray(velocities[:, 0])
     vy = np.ascontiguousarray(velocities[:, 1])
-    vr = (np.take(vx, i) - np.take(vx, j)) * dx + (np.take(vy, i) - np.take(vy, j)) * dy
-    f = np.zeros_like(r2)
-    if alpha != 0.0 or beta != 0.0:
-        hij = 0.5 * (np.take(h, i) + np.take(h, j))
-        f = _viscous_pair_factor(vr, r2, rho_i, rho_j, hij, h=h0, alpha=alpha, c=c, eta2=eta2,
-                                 beta=beta, switch=switch)
-    if pressure:
-        f = f - (c * c) * (1.0 / rho_i + 1.0 / rho_j)
-    f = f * _pair_kernel_gradient(terms, h, i, j)
-    fi = masses[j] * f
-    fj = masses[i] * f
-    ax = _scatter(i, fi * dx, n) - _scatter(j, fj * dx, n)
-    ay = _scatter(i, fi * dy, n) - _scatter(j, fj * dy, n)
-    acc = np.stack((ax, ay), axis=1)
+    viscous = alpha != 0.0 or beta != 0.0
+    rate_wanted = dg is not None
+
+    def chunk(a, b):
+        ic, jc = i[a:b], j[a:b]
+        vr = (np.take(vx, ic) - np.take(vx, jc)) * dx[a:b]
+        vr += (np.take(vy, ic) - np.take(vy, jc)) * dy[a:b]
+        rho_i, rho_j = np.take(rho, ic), np.take(rho, jc)
+        hi, hj = np.take(h, ic), np.take(h, jc)
+        if viscous:
+            f = _viscous_pair_factor(vr, r2[a:b], rho_i, rho_j, 0.5 * (hi + hj), h=h0,
+                                     alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch)
+        else:
+            f = np.zeros(b - a)
+        if pressure:
+            f = f - (c * c) * (1.0 / rho_i + 1.0 / rho_j)
+        f *= _kernel_gradient_factor(ei[a:b], ej[a:b], hi, hj)
+        fi = np.take(masses, jc) * f
+        fj = np.take(masses, ic) * f
+        fj *= -1.0
+        out = [(fi * dx[a:b], fj * dx[a:b]), (fi * dy[a:b], fj * dy[a:b])]
+        if rate_wanted:
+            # dg_i/dt = (1/pi) sum_j e^(i) (-2 r_ij . v_ij / h_i^2), at fixed h
+            out.append((ei[a:b] * vr / (hi * hi), ej[a:b] * vr / (hj * hj)))
+        return out
+
+    sums = _pair_sums(pairs, n, 3 if rate_wanted else 2, chunk, threads)
+    acc = np.stack((sums[0], sums[1]), axis=1)
     if gravity:
         acc += _central_gravity(positions, softening)
     rate = None
-    if dg is not None:
-        # dg_i/dt = (1/pi) sum_j e^(i) (-2 r_ij . v_ij / h_i^2), at fixed h
-        hi2 = np.take(h, i) ** 2
-        hj2 = np.take(h, j) ** 2
-        dgdt = _scatter(i, ei * vr / hi2, n) + _scatter(j, ej * vr / hj2, n)
+    if rate_wanted:
+        dgdt = sums[2]
         dgdt *= -2.0 / math.pi
         with np.errstate(divide="ignore", invalid="ignore"):
             rate = np.where(dg > 0, -dgdt / dg, 0.0)
@@ -493,7 +551,7 @@ def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengt
     _check_cover(pairs, support * hs)
     i, j = pairs.i, pairs.j
     dx, dy, r2 = _geometry(x, i, j)
-    _, _, ei, ej = _g_terms(r2, i, j, hs, support, n)
+    _, _, ei, ej = _g_terms(r2, pairs, hs, support, n)
     acc, rho, _ = _adaptive_forces(x, velocities, masses, pairs, hs, (dx, dy, r2, ei, ej), h0=h,
                                    alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch,
                                    pressure=pressure, softening=softening, support=support,
@@ -509,7 +567,7 @@ def _adaptive_jacobian_pairs(state):
                        state.smoothing_lengths)
     i, j = state.pairs.i, state.pairs.j
     dx, dy, r2 = _geometry(x, i, j)
-    _, _, ei, ej = _g_terms(r2, i, j, h, sc.support, len(m))
+    _, _, ei, ej = _g_terms(r2, state.pairs, h, sc.support, len(m))
     terms = (dx, dy, r2, ei, ej)
     hij = 0.5 * (np.take(h, i) + np.take(h, j))
     vr = 0.0
