@@ -127,8 +127,9 @@ def test_uniform_annulus_gets_back_the_scene_h():
     hs = st.smoothing_lengths / sc.h
     mid = sc.ring_index == 5
     # the middle ring's particles differ only by the staggered neighbour rings'
-    # phases, which with the annulus's 3h cut move h_i by up to 1.0e-5
-    # (measured; 1.4e-8 with a 4h cut, where the cut kernel is smaller)
+    # phases, which with a 3h cut move h_i by up to 1.0e-5
+    # (measured; 1.4e-8 with a 4h cut, where the cut kernel is smaller; the annulus's
+    # default 3.5h lies between)
     np.testing.assert_allclose(hs[mid], 1.0, atol=2e-5)
     inner = np.isin(sc.ring_index, [3, 4, 6, 7])
     np.testing.assert_allclose(hs[inner], 1.0, atol=2e-3)

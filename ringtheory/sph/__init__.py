@@ -2,7 +2,7 @@
 
 Code units G M = 1, central point mass at the origin.  The paper's Gaussian
 kernel ``W = exp(-r^2/h^2)/(pi h^2)`` cut at ``KERNEL_SUPPORT * h`` (the
-annulus at ``ANNULUS_SUPPORT * h``, its accuracy budget allows 3h), summation
+annulus at ``ANNULUS_SUPPORT * h`` = 3.5h, its accuracy budget), summation
 density, the viscous force of section 2 on all pairs (options: Monaghan's
 switch, the beta term, isothermal pressure), KDK leapfrog with a velocity
 predictor, cKDTree pair lists with a skin.

@@ -22,8 +22,8 @@ viscosity 1.9e-6 of its value, far below the 1 % at which growth rates are
 compared with linear theory; a 3h cut would lose 1.2e-3 of the viscosity and
 the paper's "radius of influence 2h" would lose 9.2 % of it (and 1.8 % of the
 kernel's mass).  The price of 4h over 3h is (4/3)^2 = 1.8 times more pairs.
-The rings keep 4h; the annulus, judged by its profile at L1 ~ 1e-2, is cut
-at 3h (``scenes.ANNULUS_SUPPORT``, where the measured effect is stated).
+The rings keep 4h; the annulus is cut at 3.5h (``scenes.ANNULUS_SUPPORT``,
+where the measured effect of 3h and 3.5h is stated).
 """
 from __future__ import annotations
 

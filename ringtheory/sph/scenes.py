@@ -412,16 +412,27 @@ def double_ring(separation, n=RING.n, radius=RING.radius, *, h=None, alpha=RING.
                  params=params, **com)
 
 
-#: Kernel cut of the annulus, in units of h.  The annulus is judged by its
-#: profile (Fig. 1 L1 ~ 1e-2 against the exact solution), not by growth rates
-#: at 1e-3, so it models no more than that needs: a 3h cut loses 1.2e-3 of the
-#: continuum viscosity (``truncation_cost(3)``) and has (4/3)^2 = 1.8 times
-#: fewer pairs than 4h.  Measured on the paper's annulus (22,420 particles)
-#: against the 4h cut, same step: Fig. 1 L1 at t = 0.25, 0.5, 1 unchanged to
-#: 1e-4 (0.0060, 0.0084, 0.0217 vs 0.0218), 5e-4 at t = 2; particle radii
-#: within 2.6e-3 dr at t = 1 and 1.9e-2 dr at t = 2, the size of the 4h run's
-#: own time-step error there (1.0e-2 dr against dt/2 at t = 2).
-ANNULUS_SUPPORT = 3.0
+#: Kernel cut of the annulus, in units of h: the cheapest cut that keeps the
+#: scene's accuracy against the 4h cut (measured on the paper's annulus,
+#: 22,420 particles, same step, particle radii against 4h, with the 4h run's
+#: own time-step error against dt/2 beside them):
+#:
+#: ====  =================  =================  =================  ============
+#: cut   t = 1              t = 2              t = 3              CPU to t = 3
+#: ====  =================  =================  =================  ============
+#: 3.5h  1.3e-4 dr          9.6e-4 dr          2.6e-3 dr          0.85x of 4h
+#: 3h    2.6e-3 dr          1.9e-2 dr          4.7e-2 dr          0.67x of 4h
+#: dt    4.4e-3 dr          1.0e-2 dr          1.4e-2 dr          (4h, dt/2)
+#: ====  =================  =================  =================  ============
+#:
+#: 3h drifts from 4h by more than the time-step error from t = 2; 3.5h stays far
+#: below it.  Fig. 1 L1 changes by < 1e-4 to t = 1 at either.  The inner-edge
+#: break-up is not converged in the cut at all: at 7 rings, h = 1.5 dr, ring 0's
+#: scatter reaches 0.1 dr at 1.3, 1.7, 2.0, 2.5, 2.85 and 3.4 revolutions at r1
+#: for cuts of 3, 3.5, 4, 4.5, 5 and 6h (the same to 0.05 revolution with dt/2):
+#: the truncated Gaussian's jump at the cut, ``e^{-R^2}`` of the kernel, seeds the
+#: instability, and a smaller seed needs more e-folds to grow.
+ANNULUS_SUPPORT = 3.5
 
 
 def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNULUS.r1,
@@ -475,7 +486,7 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
     beta, switch, pressure, softening
         See :class:`Scene`.
     support : float
-        Kernel cut in units of h; default :data:`ANNULUS_SUPPORT` = 3 (the
+        Kernel cut in units of h; default :data:`ANNULUS_SUPPORT` = 3.5 (the
         rings keep ``KERNEL_SUPPORT`` = 4 for their growth rates at 1e-3).
     smoothing : {"fixed", "adaptive"}
         See :class:`Scene`.  Adaptive: eta_h is calibrated so that the middle

@@ -16,7 +16,7 @@ Smoothing length.  Each particle's h_i follows its number density,
 solved self-consistently per particle, with W here shifted by its value at
 the cut, ``W(r, h) - W(R h, h)`` for ``r < R h`` (R = ``support``): the
 truncated Gaussian jumps by ``e^{-R^2}/(pi h^2)`` when a neighbour crosses
-the cut, which at the annulus's 3h cut is 4e-5 of ``n_i h_i^2``, 4000 times
+the cut, which at a 3h cut is 4e-5 of ``n_i h_i^2``, 4000 times
 the tolerance -- the Newton iteration then stalls and bisects to round-off
 (measured: 41 evaluations in one step of the 7-ring annulus).  The shift
 makes n_i continuous in h_i and changes it by ~1e-4 (calibrated away, as
@@ -65,7 +65,7 @@ r_ij, so linear and angular momentum are conserved to round-off.  With all
 h_i equal to h it is the fixed-h force exactly.
 
 Why this form (measured with a 4h cut, 7 rings, 2,491 particles, to t = 4; the
-annulus's 3h cut changes the 11-ring adaptive L1 by < 1e-3 up to t = 8): the kernel
+3h cut changes the 11-ring adaptive L1 by < 1e-3 up to t = 8): the kernel
 average and the kernel at the mean ``h_ij`` gave the same L1 errors to 0.3 %
 (0.0829 / 0.0824 at t = 2, 0.206 / 0.204 at t = 4 for h = 1.5 dr) and the same
 per-ring torques at t = 0 to 1 %; the average needs no third exponential per
