@@ -10,7 +10,8 @@ One module per group of claims:
                  break-up (onset) and Fig. 2;
 ``double_ring``  two rings closer and farther than 2h;
 ``annulus``      the spreading annulus: Fig. 1, nu = alpha h c / 8, the inner-edge
-                 break-up.
+                 break-up;
+``annulus_cut``  the inner-edge break-up time against the kernel cut.
 
 Each claim is a function ``claim_fn(config) -> Claim``; :data:`REGISTRY` lists
 them in the paper's order.  A :class:`Claim` carries exactly the ledger fields
@@ -243,6 +244,7 @@ REGISTRY = (
     ("fig1", "annulus", "claim_fig1"),
     ("nu_alpha_h_c_over_8", "annulus", "claim_nu"),
     ("inner_edge_onset", "annulus", "claim_inner_edge_onset"),
+    ("breakup_kernel_cut", "annulus_cut", "claim_breakup_kernel_cut"),
 )
 
 

@@ -1,0 +1,171 @@
+"""Is the annulus's inner-edge break-up time a property of the model, or of its kernel cut?
+
+The paper's Gaussian kernel has no stated cut; every SPH code cuts it
+somewhere.  A truncated Gaussian jumps by ``e^{-R^2}`` of its peak at the cut
+``R h``, so a pair crossing the cut gives the particles a kick of that
+relative size.  If the inner-edge break-up grows from such kicks, its time
+depends on R (a smaller seed needs more e-folds), until the seed falls below
+round-off.  :func:`claim_breakup_kernel_cut` measures the innermost ring's
+break-up time against the cut, on the fixed-h annulus of the ``inner_edge_onset``
+claim (h = :data:`~ringtheory.claims.annulus_analysis.MAIN_H` dr), and applies
+that claim's rule (inner edge within a factor
+:data:`~ringtheory.claims.annulus.ONSET_FACTOR` of ten revolutions, at both
+:data:`~ringtheory.claims.annulus.INNER_EDGE_THRESHOLDS`) to the break-up time
+the cut no longer changes.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ringtheory.checks.rules import criterion
+from ringtheory.claims import Claim
+from ringtheory.claims._runs import checkpointed_series
+from ringtheory.claims.annulus import INNER_EDGE_THRESHOLDS, ONSET_FACTOR
+from ringtheory.claims.annulus_analysis import MAIN_H, make_scene, revolution_r1
+from ringtheory.paper_setup import ANNULUS
+from ringtheory.thresholds import first_crossing
+
+__all__ = ["CUTS", "SAMPLE_REVOLUTIONS", "claim_breakup_kernel_cut", "cut_onsets",
+           "converged_onset", "kernel_cut_verdict"]
+
+#: Kernel cuts (units of h) run: from the annulus's cheapest to past the round-off floor
+#: (e^{-36} = 2.3e-16 at 6h).
+CUTS = (3.0, 4.0, 5.0, 6.0, 7.0)
+#: Checkpoint spacing, in revolutions at r1.
+SAMPLE_REVOLUTIONS = 0.05
+#: The longest run, in revolutions at r1 (the paper's ten and a margin).
+MAX_REVOLUTIONS = 12.0
+
+
+def _settings(config):
+    if config.tiny:
+        return {"n_rings": 3, "cuts": (3.0, 4.0), "max_rev": 0.3}
+    return {"n_rings": 21 if config.full else 7, "cuts": CUTS, "max_rev": MAX_REVOLUTIONS}
+
+
+def _ring_scatter(state):
+    """Each ring's rms radial scatter about its mean radius (code units)."""
+    idx = np.asarray(state.scene.ring_index)
+    r = np.hypot(state.positions[:, 0], state.positions[:, 1])
+    count = np.bincount(idx)
+    mean = np.bincount(idx, weights=r) / count
+    var = np.bincount(idx, weights=(r - mean[idx]) ** 2) / count
+    return {"scatter": [float(s) for s in np.sqrt(var)]}
+
+
+def cut_onsets(records, dr, thresholds=INNER_EDGE_THRESHOLDS):
+    """Ring 0's crossing of each threshold (units of dr), in revolutions at r1 (None: never)."""
+    rev = revolution_r1()
+    t = [r["t"] for r in records]
+    out = {}
+    for thr in thresholds:
+        c = first_crossing(t, [r["scatter"][0] / dr for r in records], thr) if records else None
+        out[f"{thr:g}"] = None if c is None else c / rev
+    return out
+
+
+def converged_onset(runs, threshold, tolerance):
+    """The break-up time the cut no longer changes, or None.
+
+    ``runs`` (increasing cut) each carry ``onsets``; converged if the two largest
+    cuts' ring-0 onsets at ``threshold`` both exist and differ by at most
+    ``tolerance`` revolutions; the value is the largest cut's.
+    """
+    a, b = (r["onsets"][f"{threshold:g}"] for r in runs[-2:])
+    if a is None or b is None or abs(a - b) > tolerance:
+        return None
+    return b
+
+
+def kernel_cut_verdict(runs, tolerance):
+    """``confirmed`` if at every threshold the break-up time is converged in the cut and
+    lies within a factor :data:`ONSET_FACTOR` of the paper's ten revolutions."""
+    target = ANNULUS.breakup_revolutions
+
+    def ok(thr):
+        c = converged_onset(runs, thr, tolerance)
+        return c is not None and target / ONSET_FACTOR <= c <= target * ONSET_FACTOR
+
+    return criterion(len(runs) >= 2 and all(ok(thr) for thr in INNER_EDGE_THRESHOLDS))
+
+
+def _seed_slope(runs, threshold):
+    """Least-squares d(onset)/d(R^2) over the cuts whose seed e^{-R^2} is above 1e-14."""
+    pts = [(r["cut"] ** 2, r["onsets"][f"{threshold:g}"]) for r in runs
+           if r["onsets"][f"{threshold:g}"] is not None and math.exp(-r["cut"] ** 2) > 1e-14]
+    if len(pts) < 2:
+        return None
+    x, y = np.array(pts).T
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def claim_breakup_kernel_cut(config):
+    """``breakup_kernel_cut``: the inner-edge break-up time against the kernel cut."""
+    s = _settings(config)
+    nr = s["n_rings"]
+    rev = revolution_r1()
+    base = make_scene(nr, MAIN_H)
+    dr = base.params["dr"]
+    times = [k * SAMPLE_REVOLUTIONS * rev
+             for k in range(1, int(round(s["max_rev"] / SAMPLE_REVOLUTIONS)) + 1)]
+    top = max(INNER_EDGE_THRESHOLDS)
+    runs = []
+    for cut in s["cuts"]:
+        def scene(cut=cut):
+            return make_scene(nr, MAIN_H).with_(support=cut)
+
+        key = f"breakup_cut_v1_n{nr}_h{MAIN_H:g}dr_cut{cut:g}h_n{len(times)}"
+        records, _ = checkpointed_series(
+            config, key, scene, times, _ring_scatter, label=f"annulus {nr} rings, cut {cut:g}h",
+            stop=lambda recs: recs[-1]["scatter"][0] >= top * dr)
+        cpu = records[-1]["wall"] if records else 0.0
+        runs.append({"cut": float(cut), "seed": math.exp(-cut * cut),
+                     "onsets": cut_onsets(records, dr), "end_revolutions":
+                     records[-1]["t"] / rev if records else 0.0,
+                     "steps": records[-1]["step"] if records else 0, "wall_s": cpu})
+    tol = 2 * SAMPLE_REVOLUTIONS
+    verdict = kernel_cut_verdict(runs, tol)
+    conv = {f"{thr:g}": converged_onset(runs, thr, tol) for thr in INNER_EDGE_THRESHOLDS}
+    slope = _seed_slope(runs, min(INNER_EDGE_THRESHOLDS))
+
+    def fmt(v):
+        return "never" if v is None else f"{v:.2f}"
+
+    rows = "; ".join(
+        f"{r['cut']:g}h (seed e^-R^2 = {r['seed']:.1e}): ring 0 at "
+        + ", ".join(f"{thr} dr {fmt(v)} rev" for thr, v in r["onsets"].items())
+        + f" ({r['steps']} steps to {r['end_revolutions']:.2f} rev, {r['wall_s']:.0f} s)"
+        for r in runs)
+    conv_txt = ", ".join(f"{thr} dr: " + ("not converged" if v is None else f"{v:.2f} rev")
+                         for thr, v in conv.items())
+    return Claim(
+        id="breakup_kernel_cut",
+        claim="The inner-edge break-up after about ten revolutions at r1 is a property of the "
+              "SPH model of the annulus, not of where its Gaussian kernel is cut",
+        paper_value="~10 revolutions at r1 (the paper states no kernel cut)",
+        toolkit_value=f"converged break-up time: {conv_txt}",
+        verdict=verdict,
+        evidence=(f"Mode {config.mode}: {nr} rings, fixed h = {MAIN_H:g} dr, the scene's other "
+                  f"defaults, the kernel cut R h for R = "
+                  + ", ".join(f"{c:g}" for c in s["cuts"])
+                  + f"; ring 0's rms radial scatter sampled every {SAMPLE_REVOLUTIONS:g} "
+                  f"revolution, each run ended once it reaches {top:g} dr or at "
+                  f"{s['max_rev']:g} revolutions. {rows}. "
+                  + ("" if slope is None else
+                     f"Over the cuts whose jump e^-R^2 is above round-off the onset grows by "
+                     f"{slope:.3f} rev per unit R^2, i.e. with ln(1/seed): the break-up grows "
+                     "from the kicks of pairs crossing the cut, and its time is set by their "
+                     "size until round-off takes over. ")
+                  + "Verdict rule: confirmed if, at "
+                  + " and ".join(f"{t:g}" for t in INNER_EDGE_THRESHOLDS)
+                  + f" dr, the two largest cuts' onsets agree within {tol:g} revolution "
+                  f"(converged) and the converged onset lies within a factor {ONSET_FACTOR:g} "
+                  "of ten revolutions (the inner_edge_onset rule)."),
+        data={"n_rings": nr, "h_over_dr": MAIN_H, "runs": runs, "converged": conv,
+              "tolerance_revolutions": tol, "onset_slope_per_R2": slope,
+              "thresholds_dr": list(INNER_EDGE_THRESHOLDS),
+              "onset_window_revolutions": [ANNULUS.breakup_revolutions / ONSET_FACTOR,
+                                           ANNULUS.breakup_revolutions * ONSET_FACTOR]},
+    )
