@@ -165,7 +165,7 @@ SILENT = {
     "ring(pressure='no')": (lambda: sph.ring(20, pressure="no"), "pressure must be True or False"),
     "double_ring(switch=1)": (lambda: sph.double_ring(2.0, 20, switch=1), "switch must be True"),
     "annulus(radial_velocity='no')": (lambda: sph.annulus(3, 30, radial_velocity="no"),
-                                      "radial_velocity must be True"),
+                                      "radial_velocity must be one of"),
     "annulus(stagger='yes')": (lambda: sph.annulus(3, 30, stagger="yes"), "stagger must be True"),
     "ring(mode_model='bad') without a mode": (lambda: sph.ring(20, mode_model="bad"), "mode_model"),
     "Scene(ring_index=[-1, -1])": (lambda: _scene(ring_index=[-1, -1]), "ring_index must be >= 0"),

@@ -24,6 +24,13 @@ __all__ = [
     "FourierAmplitudes",
     "ring_width",
     "binned_surface_density",
+    "sph_force",
+    "sph_ring_torques",
+    "continuum_torque",
+    "ring_torques",
+    "RingTorques",
+    "ring_eccentricity",
+    "RingEccentricity",
 ]
 
 
@@ -225,3 +232,250 @@ def binned_surface_density(state_or_scene, edges=None, bins=None):
     mass, _ = np.histogram(r, bins=edges, weights=m)
     area = math.pi * (edges[1:] ** 2 - edges[:-1] ** 2)
     return 0.5 * (edges[1:] + edges[:-1]), mass / area
+
+
+# ---------------------------------------------------------------------------
+# torque and eccentricity of the annulus's rings
+# ---------------------------------------------------------------------------
+def sph_force(state_or_scene):
+    """The SPH acceleration alone (no central gravity) at the state's own (x, v), shape (n, 2).
+
+    Fixed smoothing: :func:`~.forces.sph_accelerations` with ``gravity=False`` on a
+    fresh pair list.  Adaptive smoothing: the integrator's own evaluation (h_i solved
+    at these positions) minus the central gravity.  A run's kept acceleration is not
+    used: it belongs to the predicted velocity of the last step, not to ``v``.
+    """
+    from .forces import central_gravity, sph_accelerations
+    from .neighbours import build_pairs
+    from .state import State, _ensure_forces
+
+    x, v, m, scene, t = _arrays(state_or_scene)
+    if scene.smoothing == "fixed":
+        pl = build_pairs(x, scene.support * scene.h, 0.0)
+        return sph_accelerations(x, v, m, pl, **scene.physics(), gravity=False)[0]
+    guess = getattr(state_or_scene, "h_values", None)
+    st = State(time=t, positions=np.array(x), velocities=np.array(v), masses=np.array(m),
+               scene=scene, h_values=None if guess is None else np.array(guess))
+    _ensure_forces(st, 0.5)
+    return st.acceleration - central_gravity(x, scene.softening)
+
+
+def sph_ring_torques(state_or_scene):
+    """SPH torque per unit mass of each ring: the ring mean of ``r a_phi = x a_y - y a_x``.
+
+    ``a`` is :func:`sph_force` (the SPH force alone; the central gravity exerts no
+    torque).  Within a ring the masses are equal, so this is the ring's torque over its
+    mass, ``dL_k/dt / M_k``.
+
+    Returns
+    -------
+    (n_rings,) array
+    """
+    x, _, _, scene, _ = _arrays(state_or_scene)
+    a = sph_force(state_or_scene)
+    idx = np.asarray(scene.ring_index)
+    tq = x[:, 0] * a[:, 1] - x[:, 1] * a[:, 0]
+    return np.bincount(idx, weights=tq) / np.bincount(idx)
+
+
+def continuum_torque(r, t, *, nu, r0, l, r1, r2, step=None):
+    """Torque per unit mass of the viscous Keplerian disc at radius r and time t.
+
+    .. math:: T(r, t) = \\frac{1}{\\Sigma r}\\partial_r\\left(\\nu\\Sigma r^3
+              \\partial_r\\Omega\\right) = -\\frac{3\\nu}{2\\Sigma r}
+              \\partial_r(\\Sigma r^{1/2}),
+
+    (``r a_phi``, G M = 1, constant nu) with Sigma the exact solution
+    :func:`ringtheory.spreading.surface_density` of the truncated Gaussian (1) at time
+    ``t`` (at t = 0 the Gaussian itself; the window edges are not differentiated:
+    give radii inside it).  The derivative is a central difference of step ``step``
+    (default ``1e-4 l``: truncation ~(step/l)^2 ~ 1e-8, and the solution's 1e-12
+    relative accuracy costs ~1e-12 l/step ~ 1e-8).  At t = 0 it equals
+    ``r Omega v_r / 2`` with Pringle's v_r (:func:`ringtheory.spreading.initial_radial_velocity`).
+
+    Returns
+    -------
+    ndarray, shape of ``r``
+    """
+    from ringtheory.spreading import surface_density
+
+    r = V.as_positive(r, "r")
+    t = V.nonnegative_scalar(t, "t")
+    nu = V.positive_scalar(nu, "nu")
+    l = V.positive_scalar(l, "l")
+    d = 1e-4 * l if step is None else V.positive_scalar(step, "step")
+    kw = dict(nu=nu, r0=r0, l=l, r1=r1, r2=r2)
+    S = surface_density(r, t, **kw)
+    if not np.all(S > 0):
+        k = int(np.argmin(S))
+        raise ValueError(f"r={float(np.ravel(r)[k])!r}: the surface density there is "
+                         f"{float(np.ravel(S)[k]):.3g} at t={t!r}, so the torque per unit mass "
+                         f"is undefined")
+    hi, lo = r + d, r - d
+    g = (surface_density(hi, t, **kw) * np.sqrt(hi) - surface_density(lo, t, **kw) * np.sqrt(lo))
+    return -1.5 * nu * (g / (2.0 * d)) / (S * r)
+
+
+class RingTorques(NamedTuple):
+    """Per-ring SPH torque against the continuum torque (:func:`ring_torques`).
+
+    ``radius`` (n_rings,) mean ring radii R_k; ``sph`` and ``continuum`` (n_rings,)
+    torques per unit mass; ``ratio`` = sph / continuum; ``gap_over_h`` (n_rings - 1,)
+    ``(R_{k+1} - R_k) / h``; ``interior_slope`` the least-squares slope of the ring
+    torques ``M_k sph_k`` on ``M_k continuum_k`` over the interior rings 1..n-2 (the
+    fraction of the continuum angular-momentum flux that the SPH carries; robust where a
+    ring's continuum torque passes through zero, and the edge rings, whose neighbours lie
+    on one side only, are left out); ``time``.
+    """
+
+    radius: np.ndarray
+    sph: np.ndarray
+    continuum: np.ndarray
+    ratio: np.ndarray
+    gap_over_h: np.ndarray
+    interior_slope: float
+    time: float
+
+
+def ring_torques(state_or_scene):
+    """SPH torque per unit mass of each annulus ring against the continuum torque.
+
+    SPH: :func:`sph_ring_torques` (SPH force alone, gravity excluded).  Continuum:
+    :func:`continuum_torque` at the ring's current mean radius R_k, with Sigma from the
+    *exact* solution (``ringtheory.spreading``) at the state's time, for the scene's
+    nu, r0, l, r1, r2 (not from the SPH ring profile: the question is whether the SPH
+    force reproduces the viscous torque of the flow it should follow).
+
+    Parameters
+    ----------
+    state_or_scene : Scene or State of an annulus (``params`` with nu, r0, l, r1, r2)
+
+    Returns
+    -------
+    RingTorques
+    """
+    x, _, _, scene, t = _arrays(state_or_scene)
+    p = scene.params
+    missing = [k for k in ("nu", "r0", "l", "r1", "r2") if k not in p]
+    if missing:
+        raise ValueError(f"state_or_scene must be an annulus (its params lack {missing}): the "
+                         f"continuum torque needs the annulus's nu and profile")
+    idx = np.asarray(scene.ring_index)
+    R = np.bincount(idx, weights=np.hypot(x[:, 0], x[:, 1])) / np.bincount(idx)
+    M = np.bincount(idx, weights=np.asarray(scene.masses))
+    sph = sph_ring_torques(state_or_scene)
+    cont = continuum_torque(R, t, nu=p["nu"], r0=p["r0"], l=p["l"], r1=p["r1"], r2=p["r2"])
+    inner = slice(1, len(R) - 1)
+    ts, tc = (M * sph)[inner], (M * cont)[inner]
+    den = float(np.dot(tc, tc))
+    slope = float(np.dot(ts, tc) / den) if len(R) > 2 and den > 0 else math.nan
+    return RingTorques(R, sph, cont, sph / cont, np.diff(R) / scene.h, slope, t)
+
+
+class RingEccentricity(NamedTuple):
+    """Eccentricity of one ring's particles (:func:`ring_eccentricity`).
+
+    The particles' eccentricity vectors are fitted (least squares) as
+    ``e_i = E + B e^{i phi_i}`` (complex notation, phi_i the particle's azimuth).
+    ``vector`` (2,) is E, the coherent m = 1 part (an elliptical ring of fixed
+    orientation; for evenly spread azimuths the ring mean of the vectors);
+    ``magnitude`` its length; ``periastron_phase``, ``apastron_phase`` (radians,
+    (-pi, pi]) its directions; ``breathing`` = |B|, the m = 0 part (every particle on an
+    ellipse at the same epicyclic phase, as a uniform v_r makes it);
+    ``rms`` the rms of the particles' own eccentricities; ``incoherent`` the rms of what
+    neither part explains; ``gap_apastron``, ``gap_periastron``: ring ``ring + 1``'s mean
+    radius minus the particles' own apastron / periastron radii ``a(1 -+ e)``, mean over
+    the ring, in units of h (None for the outermost ring); ``gap_at_apastron_phase``,
+    ``gap_at_periastron_phase``: the m <= 1 Fourier fits of the two rings' radii
+    ``r(phi)`` differenced at the coherent apastron and periastron phases, in h;
+    ``drag`` (n_ring,) |a_sph| of each particle, ``cos_anomaly`` (n_ring,) cosine of
+    its true anomaly (-1 at apastron), ``dedt`` (n_ring,) de/dt of each particle from the
+    SPH force alone.
+    """
+
+    vector: np.ndarray
+    magnitude: float
+    periastron_phase: float
+    apastron_phase: float
+    breathing: float
+    rms: float
+    incoherent: float
+    gap_apastron: float
+    gap_periastron: float
+    gap_at_apastron_phase: float
+    gap_at_periastron_phase: float
+    drag: np.ndarray
+    cos_anomaly: np.ndarray
+    dedt: np.ndarray
+
+
+def ring_eccentricity(state_or_scene, ring=0):
+    """Osculating Kepler eccentricities of one ring's particles and the gap to the next ring.
+
+    Per particle (G M = 1, softening ignored): ``e = (v^2 - 1/r) x - (x . v) v``,
+    ``a = 1/(2/r - v^2)``, true anomaly from ``cos f = e . x / (|e| r)``, and from the
+    SPH acceleration ``a_s`` alone (:func:`sph_force`)
+    ``de/dt = 2 (v . a_s) x - (x . a_s) v - (x . v) a_s`` projected on ``e / |e|``.
+    See :class:`RingEccentricity` for the fields.
+
+    Parameters
+    ----------
+    state_or_scene : Scene or State
+    ring : int
+        Ring number (0: the innermost).
+    """
+    x, v, _, scene, _ = _arrays(state_or_scene)
+    ring, idx = _members(scene, ring)
+    xr, vr_ = x[idx], v[idx]
+    r = np.hypot(xr[:, 0], xr[:, 1])
+    if np.any(r == 0):
+        raise ValueError("state_or_scene has a particle of the ring at the origin: its Kepler "
+                         "orbit is undefined")
+    v2 = np.sum(vr_ * vr_, axis=1)
+    xv = np.sum(xr * vr_, axis=1)
+    evec = (v2 - 1.0 / r)[:, None] * xr - xv[:, None] * vr_
+    e = np.hypot(evec[:, 0], evec[:, 1])
+    phi = np.arctan2(xr[:, 1], xr[:, 0])
+    ez = (evec[:, 0] + 1j * evec[:, 1])
+    # e_i = E + B e^{i phi_i} by least squares: E the fixed ellipse (m = 1), B the
+    # breathing (m = 0: the same vector in every particle's own frame); jointly, because
+    # the particles' azimuths need not be evenly spread
+    basis = np.stack((np.ones_like(phi), np.exp(1j * phi)), axis=1)
+    (Ez, b), *_ = np.linalg.lstsq(basis, ez, rcond=None)
+    mean = np.array([Ez.real, Ez.imag])
+    mag = float(abs(Ez))
+    peri = float(np.angle(Ez))
+    apo = float(np.angle(-Ez))
+    rest = ez - basis @ np.array([Ez, b])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cosf = np.where(e > 0, np.sum(evec * xr, axis=1) / (e * r), 1.0)
+    acc = sph_force(state_or_scene)[idx]
+    va = np.sum(vr_ * acc, axis=1)
+    xa = np.sum(xr * acc, axis=1)
+    dvec = 2.0 * va[:, None] * xr - xa[:, None] * vr_ - xv[:, None] * acc
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dedt = np.where(e > 0, np.sum(dvec * evec, axis=1) / e, 0.0)
+    gap_a = gap_p = gap_pa = gap_pp = None
+    if ring + 1 < len(scene.ring_radii):
+        nxt = np.flatnonzero(scene.ring_index == ring + 1)
+        x1 = x[nxt]
+        r1 = np.hypot(x1[:, 0], x1[:, 1])
+        h = scene.h
+        a_orb = 1.0 / (2.0 / r - v2)
+        gap_a = float(np.mean(r1.mean() - a_orb * (1 + e)) / h)
+        gap_p = float(np.mean(r1.mean() - a_orb * (1 - e)) / h)
+
+        def fit(rr, ph):                              # r(phi) to m <= 1
+            return rr.mean(), 2.0 * np.mean(rr * np.exp(-1j * ph))
+
+        c0, z0 = fit(r, phi)
+        c1, z1 = fit(r1, np.arctan2(x1[:, 1], x1[:, 0]))
+
+        def gap_at(p):
+            w = np.exp(1j * p)
+            return float(((c1 + (z1 * w).real) - (c0 + (z0 * w).real)) / h)
+
+        gap_pa, gap_pp = gap_at(apo), gap_at(peri)
+    return RingEccentricity(mean, mag, peri, apo, float(abs(b)), float(np.sqrt(np.mean(e * e))),
+                            float(np.sqrt(np.mean(np.abs(rest) ** 2))), gap_a, gap_p, gap_pa,
+                            gap_pp, np.hypot(acc[:, 0], acc[:, 1]), cosf, dedt)

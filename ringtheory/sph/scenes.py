@@ -32,7 +32,7 @@ from . import _checks as C
 from .kernel import KERNEL_SUPPORT
 from .smoothing import check_smoothing
 
-__all__ = ["Scene", "ring", "double_ring", "annulus"]
+__all__ = ["Scene", "ring", "double_ring", "annulus", "RADIAL_VELOCITIES"]
 
 
 def _frozen(a, dtype=float):
@@ -426,7 +426,7 @@ ANNULUS_SUPPORT = 3.0
 
 def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNULUS.r1,
             r2=ANNULUS.r2, r0=ANNULUS.r0, l=ANNULUS.l, nu=ANNULUS.nu,
-            alpha=1.0, h=None, eta2=None, radial_velocity=True, stagger=True, beta=0.0,
+            alpha=1.0, h=None, eta2=None, radial_velocity="pringle", stagger=True, beta=0.0,
             switch=False, pressure=False, softening=0.0, support=ANNULUS_SUPPORT,
             smoothing="fixed"):
     """The spreading Gaussian annulus of section 1 (figure 1).
@@ -438,8 +438,9 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
     ``2 pi sum(r)/n_particles``, about dr).  Each particle of ring k has mass
     ``m_k = Sigma0(r_k) 2 pi r_k dr / N_k`` so that Sigma binned on the cells
     equals eq. (1) (peak 1) at t = 0, the normalisation of
-    :mod:`ringtheory.spreading`.  Velocities are Keplerian plus Pringle's v_r
-    (:func:`ringtheory.spreading.initial_radial_velocity`).
+    :mod:`ringtheory.spreading`.  Velocities are Keplerian plus a radial
+    velocity per ring, by default Pringle's v_r
+    (:func:`ringtheory.spreading.initial_radial_velocity`; see ``radial_velocity``).
 
     The choice of SPH parameters (not stated in the paper): ``h = 1.5 dr``,
     ``alpha = 1`` and then ``c = 8 nu / (alpha h)`` so that the continuum
@@ -468,8 +469,21 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
         Default ``1.5 dr``.
     eta2 : float, optional
         Default ``0.01 h^2``.
-    radial_velocity : bool
-        Add Pringle's v_r (True, as in the paper).
+    radial_velocity : {"pringle", "zero", "torque"}
+        The initial radial velocity of each ring.  ``"pringle"`` (default, as in
+        the paper): Pringle's continuum v_r of the Gaussian at the ring radius.
+        ``"zero"``: circular Keplerian orbits.  ``"torque"``: the v_r that the
+        SPH's own torque at t = 0 sustains.  A ring of Keplerian particles
+        (specific angular momentum ``j = r^(1/2)``) under the torque per unit
+        mass ``T_k = <r a_phi>_k`` drifts at ``v_r = T_k / (dj/dr) =
+        2 R_k^(1/2) T_k`` (``= 2 a_phi / Omega``); T_k is the ring mean of the
+        SPH force alone (:func:`~.diagnostics.sph_ring_torques`) on the Keplerian
+        scene (v_r = 0).  With the continuum torque in place of T_k this is
+        Pringle's v_r (tests/test_sph_scenes.py).  The v_r it adds changes the
+        torque itself by < 1e-6 of it (measured at 7 and 21 rings, h = dr and
+        1.5 dr: 1e-14 to 2e-7), so no iteration is made.  True and False are read as ``"pringle"`` and
+        ``"zero"`` (the former boolean form).  ``params["v_r"]`` records the
+        value of each ring.
     stagger : bool
         Rotate every other ring by half its azimuthal spacing.
     beta, switch, pressure, softening
@@ -501,7 +515,7 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
     l = V.positive_scalar(l, "l")
     nu = V.positive_scalar(nu, "nu")
     alpha = V.positive_scalar(alpha, "alpha")
-    radial_velocity = C.boolean(radial_velocity, "radial_velocity")
+    radial_velocity = _radial_velocity_option(radial_velocity)
     stagger = C.boolean(stagger, "stagger")
     switch, pressure = C.boolean(switch, "switch"), C.boolean(pressure, "pressure")
     dr = (r2 - r1) / n_rings
@@ -529,8 +543,8 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
                          f"density of eq. (1) underflows to {sigma0[k]:.3g}: its particles would "
                          f"have no mass (keep r0 within about 25 l of [r1, r2])")
     with np.errstate(over="ignore", invalid="ignore"):      # checked just below
-        vr = (initial_radial_velocity(radii, nu=nu, r0=r0, l=l) if radial_velocity
-              else np.zeros(n_rings))
+        vr = (initial_radial_velocity(radii, nu=nu, r0=r0, l=l)
+              if radial_velocity == "pringle" else np.zeros(n_rings))
     if not np.all(np.isfinite(vr)):
         raise ValueError(f"nu={nu!r}, r0={r0!r} and l={l!r} give a non-finite initial radial "
                          f"velocity (Pringle's v_r overflows)")
@@ -548,10 +562,40 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
         index.append(np.full(nk, k))
         theta0.append(theta)
     params = dict(n_rings=n_rings, n_particles=n_particles, r1=r1, r2=r2, r0=r0, l=l, nu=nu,
-                  dr=dr, n_per_ring=[int(x) for x in counts], radial_velocity=bool(radial_velocity),
-                  stagger=bool(stagger))
-    return Scene("annulus", np.concatenate(pos), np.concatenate(vel), np.concatenate(mass),
-                 smoothing=smoothing,
-                 h=h, alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch, pressure=pressure,
-                 softening=softening, support=support, ring_index=np.concatenate(index),
-                 theta0=np.concatenate(theta0), ring_radii=radii, params=params)
+                  dr=dr, n_per_ring=[int(x) for x in counts], radial_velocity=radial_velocity,
+                  stagger=bool(stagger), v_r=[float(x) for x in vr])
+    scene = Scene("annulus", np.concatenate(pos), np.concatenate(vel), np.concatenate(mass),
+                  smoothing=smoothing,
+                  h=h, alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch, pressure=pressure,
+                  softening=softening, support=support, ring_index=np.concatenate(index),
+                  theta0=np.concatenate(theta0), ring_radii=radii, params=params)
+    if radial_velocity == "torque":
+        scene = _with_torque_radial_velocity(scene)
+    return scene
+
+
+#: the initial radial-velocity options of :func:`annulus`
+RADIAL_VELOCITIES = ("pringle", "zero", "torque")
+
+
+def _radial_velocity_option(value):
+    if isinstance(value, (bool, np.bool_)):
+        return "pringle" if value else "zero"
+    if not (isinstance(value, str) and value in RADIAL_VELOCITIES):
+        raise ValueError(f"radial_velocity must be one of {RADIAL_VELOCITIES} (or True/False for "
+                         f"'pringle'/'zero'), got {value!r}")
+    return value
+
+
+def _with_torque_radial_velocity(scene):
+    """The Keplerian annulus ``scene`` with each ring's v_r = 2 R_k^(1/2) <r a_phi>_k."""
+    from .diagnostics import sph_ring_torques
+
+    torque = sph_ring_torques(scene)
+    vr = 2.0 * np.sqrt(scene.ring_radii) * torque
+    x = scene.positions
+    rhat = x / np.hypot(x[:, 0], x[:, 1])[:, None]
+    vel = scene.velocities + vr[scene.ring_index][:, None] * rhat
+    _check_placed(x, vel, "radial_velocity='torque'")
+    params = dict(scene.params, v_r=[float(v) for v in vr])
+    return scene.with_(velocities=vel, params=params)
