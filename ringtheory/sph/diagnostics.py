@@ -245,19 +245,10 @@ def sph_force(state_or_scene):
     at these positions) minus the central gravity.  A run's kept acceleration is not
     used: it belongs to the predicted velocity of the last step, not to ``v``.
     """
-    from .forces import central_gravity, sph_accelerations
-    from .neighbours import build_pairs
-    from .state import State, _ensure_forces
+    from ._sph_force import sph_only_acceleration
 
     x, v, m, scene, t = _arrays(state_or_scene)
-    if scene.smoothing == "fixed":
-        pl = build_pairs(x, scene.support * scene.h, 0.0)
-        return sph_accelerations(x, v, m, pl, **scene.physics(), gravity=False)[0]
-    guess = getattr(state_or_scene, "h_values", None)
-    st = State(time=t, positions=np.array(x), velocities=np.array(v), masses=np.array(m),
-               scene=scene, h_values=None if guess is None else np.array(guess))
-    _ensure_forces(st, 0.5)
-    return st.acceleration - central_gravity(x, scene.softening)
+    return sph_only_acceleration(x, v, m, scene, t, getattr(state_or_scene, "h_values", None))
 
 
 def sph_ring_torques(state_or_scene):
@@ -271,11 +262,10 @@ def sph_ring_torques(state_or_scene):
     -------
     (n_rings,) array
     """
+    from ._sph_force import ring_mean_torque
+
     x, _, _, scene, _ = _arrays(state_or_scene)
-    a = sph_force(state_or_scene)
-    idx = np.asarray(scene.ring_index)
-    tq = x[:, 0] * a[:, 1] - x[:, 1] * a[:, 0]
-    return np.bincount(idx, weights=tq) / np.bincount(idx)
+    return ring_mean_torque(x, sph_force(state_or_scene), scene.ring_index)
 
 
 def continuum_torque(r, t, *, nu, r0, l, r1, r2, step=None):

@@ -589,11 +589,12 @@ def _radial_velocity_option(value):
 
 def _with_torque_radial_velocity(scene):
     """The Keplerian annulus ``scene`` with each ring's v_r = 2 R_k^(1/2) <r a_phi>_k."""
-    from .diagnostics import sph_ring_torques
+    from ._sph_force import ring_mean_torque, sph_only_acceleration
 
-    torque = sph_ring_torques(scene)
-    vr = 2.0 * np.sqrt(scene.ring_radii) * torque
     x = scene.positions
+    a = sph_only_acceleration(x, scene.velocities, scene.masses, scene)
+    torque = ring_mean_torque(x, a, scene.ring_index)     # = diagnostics.sph_ring_torques
+    vr = 2.0 * np.sqrt(scene.ring_radii) * torque
     rhat = x / np.hypot(x[:, 0], x[:, 1])[:, None]
     vel = scene.velocities + vr[scene.ring_index][:, None] * rhat
     _check_placed(x, vel, "radial_velocity='torque'")
