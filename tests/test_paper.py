@@ -279,6 +279,8 @@ def test_A4_reduction_and_k0_force_corrected(config):
 
 
 ANNULUS_IDS = ("fig1", "nu_alpha_h_c_over_8", "inner_edge_onset")
+#: the annulus set-up claims (tests/test_claims_annulus_setup.py runs them)
+SETUP_IDS = ("annulus_torque", "annulus_setup_variants", "inner_edge_mechanism")
 
 
 def test_quick_ledger_runs(tmp_path):
@@ -295,7 +297,7 @@ def test_quick_ledger_runs(tmp_path):
     from ringtheory.claims.annulus import fig1_verdict, inner_edge_verdict
 
     out = tmp_path / "report"
-    others = [cid for cid, _, _ in REGISTRY if cid not in ANNULUS_IDS]
+    others = [cid for cid, _, _ in REGISTRY if cid not in ANNULUS_IDS + SETUP_IDS]
     args = ["--out", str(out), "--quiet"] + [a for cid in others for a in ("--only", cid)]
     assert paper.main(args) == 0
     entries = json.loads((out / "ledger.json").read_text())

@@ -243,6 +243,9 @@ REGISTRY = (
     ("fig1", "annulus", "claim_fig1"),
     ("nu_alpha_h_c_over_8", "annulus", "claim_nu"),
     ("inner_edge_onset", "annulus", "claim_inner_edge_onset"),
+    ("annulus_torque", "annulus_setup", "claim_annulus_torque"),
+    ("annulus_setup_variants", "annulus_setup", "claim_annulus_setup_variants"),
+    ("inner_edge_mechanism", "annulus_setup", "claim_inner_edge_mechanism"),
 )
 
 

@@ -1,0 +1,594 @@
+"""The spreading annulus's set-up and the paper's inner-edge mechanism, as ledger claims.
+
+Three claims about section 1 and section 4 of the paper, each measured on
+checkpointed SPH runs (:func:`ringtheory.claims._runs.checkpointed_series`) of
+``ringtheory.sph.annulus`` with the Fig. 1 parameters:
+
+``annulus_torque``
+    The paper's statement that the SPH annulus follows standard viscous theory
+    rests on the SPH force carrying the continuum viscous torque.  Per ring and
+    per sample: the SPH torque per unit mass (ring mean of ``r a_phi`` from the
+    SPH force alone) against ``(1/(Sigma r)) d/dr(nu Sigma r^3 dOmega/dr)`` with
+    the exact Sigma at the ring's radius (:func:`ringtheory.sph.diagnostics.ring_torques`),
+    and the gap between neighbouring rings over h.
+``annulus_setup_variants``
+    Whether any SPH set-up follows the exact solution (L1 <= 0.05) until the
+    break-up or ten revolutions at r1: the initial v_r (Pringle's as printed,
+    zero, or the one the SPH's own torque sustains), Monaghan's switch, and a
+    fixed h of 1, 1.5, 2 and 3 ring spacings.
+``inner_edge_mechanism``
+    Section 4 (after Lyubarskij et al. 1994): the innermost ring's particles move
+    on ellipses with apastron near the neighbouring ring, the viscous drag is
+    largest there, and they are "forced into more eccentric orbits".
+
+The run of ``annulus_torque`` and ``inner_edge_mechanism`` is the same (7 rings in
+quick mode, h = 1.5 dr, Pringle's v_r), recorded once with both diagnostics.
+"""
+from __future__ import annotations
+
+import math
+import time as _time
+
+import numpy as np
+
+from ringtheory.checks.rules import criterion
+from ringtheory.claims import Claim
+from ringtheory.claims._runs import checkpointed_series
+from ringtheory.claims.annulus_analysis import (
+    BREAKUP_SCATTER,
+    MAIN_H,
+    annulus_particles,
+    horizon_time,
+    inner_edge_onset,
+    lagrangian_profile,
+    revolution_r1,
+    series_times,
+    smoothed_exact_profile,
+)
+from ringtheory.paper_setup import ANNULUS
+from ringtheory.thresholds import first_crossing
+
+__all__ = [
+    "L1_TOLERANCE",
+    "L1_STOP",
+    "TORQUE_RTOL",
+    "VARIANTS",
+    "agreement",
+    "claim_annulus_setup_variants",
+    "claim_annulus_torque",
+    "claim_inner_edge_mechanism",
+    "make_scene",
+    "mechanism_run",
+    "mechanism_verdict",
+    "setup_settings",
+    "torque_verdict",
+    "variant_series",
+    "variants_verdict",
+]
+
+#: the fig1 tolerance: "good agreement" is L1 <= 5 % at every sampled time
+L1_TOLERANCE = 0.05
+#: a set-up variant's run ends once L1 passes this (four times the tolerance: the
+#: question "does it agree until the break-up" is answered, and past it the rings are
+#: no longer where the exact solution has them)
+L1_STOP = 0.2
+#: the first L1 levels whose crossing is reported
+L1_LEVELS = (0.05, 0.1)
+#: the SPH "reproduces the viscous torque" at a sample when the interior rings' torque
+#: fraction (mass-weighted slope of SPH on continuum ring torques) is within 10 % of 1:
+#: at t = 0 it is 0.990 / 1.022 / 0.996 at 7 / 11 / 21 rings (h = 1.5 dr) and single
+#: interior rings scatter by up to 9 % at 7 rings (the few-ring Gaussian), so 10 % is
+#: what the method reaches where it works; h = dr (0.87-0.89) falls outside
+TORQUE_RTOL = 0.10
+#: the mechanism run ends when ring 0's scatter passes this many dr (well after its
+#: break-up at 0.1 dr: the growth of the eccentricity up to the break-up is what is read)
+MECHANISM_STOP_SCATTER = 1.0
+#: particles "near apastron" / "near periastron": cos(true anomaly) below -0.5 / above
+#: 0.5 (within 60 degrees of either apsis)
+APSIS_COS = 0.5
+#: cap of every run here, in revolutions at r1 (the paper's ten and room beyond)
+MAX_REVOLUTIONS = 12.0
+
+#: the set-up variants: (label, radial_velocity, switch, h in ring spacings)
+VARIANTS = (
+    ("v_r Pringle, h = 1.5 dr", "pringle", False, 1.5),
+    ("v_r = 0, h = 1.5 dr", "zero", False, 1.5),
+    ("v_r from the SPH torque, h = 1.5 dr", "torque", False, 1.5),
+    ("Monaghan switch, h = 1.5 dr", "pringle", True, 1.5),
+    ("h = 1 dr", "pringle", False, 1.0),
+    ("h = 2 dr", "pringle", False, 2.0),
+    ("h = 3 dr", "pringle", False, 3.0),
+)
+
+
+def setup_settings(config):
+    """Ring numbers and sample times for the configuration's mode.
+
+    ``variant_rings``: the resolutions of ``annulus_setup_variants`` (7 quick; 11 and 21
+    in ``--full``); ``variant_times``: every 0.05 revolutions at r1 to one revolution,
+    then every 0.25 to :data:`MAX_REVOLUTIONS`; ``mechanism_rings`` and
+    ``mechanism_times`` (every 0.05 revolutions to 4) for the torque and mechanism run.
+    """
+    if config.tiny:
+        return {"variant_rings": (3,), "variants": VARIANTS[:2] + VARIANTS[4:5],
+                "variant_times": series_times(0.3, dense_until=0.2, dense_step=0.1, step=0.1),
+                "mechanism_rings": 3,
+                "mechanism_times": series_times(0.3, dense_until=0.3, dense_step=0.1)}
+    rings = (11, 21) if config.full else (7,)
+    return {"variant_rings": rings, "variants": VARIANTS,
+            "variant_times": series_times(MAX_REVOLUTIONS),
+            "mechanism_rings": 21 if config.full else 7,
+            "mechanism_times": series_times(4.0, dense_until=4.0, dense_step=0.05)}
+
+
+def make_scene(n_rings, h_factor=MAIN_H, radial_velocity="pringle", switch=False):
+    """The paper's annulus at ``n_rings`` rings (paper number density), h = ``h_factor`` dr."""
+    from ringtheory.sph import annulus
+
+    dr = (ANNULUS.r2 - ANNULUS.r1) / n_rings
+    return annulus(n_rings, annulus_particles(n_rings), r1=ANNULUS.r1, r2=ANNULUS.r2,
+                   r0=ANNULUS.r0, l=ANNULUS.l, nu=ANNULUS.nu, h=h_factor * dr,
+                   radial_velocity=radial_velocity, switch=switch)
+
+
+def _profile_l1(R, ring_masses, t):
+    """L1 of the Lagrangian ring profile against the exact solution at the ring radii
+    (the fig1 definition: sum |S_sph - S| / sum S)."""
+    R = np.asarray(R, float)
+    S = lagrangian_profile(R, ring_masses)
+    exact = smoothed_exact_profile(R, t, ANNULUS.nu, 0.0)
+    return float(np.sum(np.abs(S - exact)) / np.sum(np.abs(exact)))
+
+
+def _ring_radii_and_scatter(state):
+    x = np.asarray(state.positions)
+    r = np.hypot(x[:, 0], x[:, 1])
+    idx = np.asarray(state.scene.ring_index)
+    cnt = np.bincount(idx)
+    R = np.bincount(idx, weights=r) / cnt
+    scatter = np.sqrt(np.bincount(idx, weights=(r - R[idx]) ** 2) / cnt)
+    return R, scatter
+
+
+def _cpu_clock():
+    clock = {"last": _time.process_time()}
+
+    def lap():
+        now = _time.process_time()
+        out, clock["last"] = now - clock["last"], now
+        return out
+
+    return lap
+
+
+def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE):
+    """Whether a run follows the exact solution to its horizon (the fig1 reading).
+
+    The horizon is the break-up or ten revolutions at r1, whichever is first
+    (:func:`ringtheory.claims.annulus_analysis.horizon_time`).  Returns a dict:
+    ``horizon_t``; ``reached`` (the run got there); ``holds`` (it did, with L1 <=
+    ``tolerance`` at every sample up to it); ``held_until_t`` (the last sample before
+    the first one above, None if the first is above); ``first_above_t``.
+    """
+    rev = revolution_r1()
+    horizon = horizon_time(None if breakup_t is None else breakup_t / rev)
+    within = [(a, b) for a, b in zip(t, l1) if a <= horizon * (1 + 1e-12)]
+    reached = bool(t) and t[-1] >= horizon * (1 - 1e-9)
+    above = [a for a, b in within if not b <= tolerance]
+    first = above[0] if above else None
+    held = [a for a, _ in within if first is None or a < first]
+    return {"horizon_t": horizon, "reached": reached,
+            "holds": bool(reached and within and first is None),
+            "held_until_t": held[-1] if held else None, "first_above_t": first}
+
+
+# ---------------------------------------------------------------------------
+# annulus_setup_variants
+# ---------------------------------------------------------------------------
+def _variant_key(n_rings, vr, switch, h_factor, times):
+    return (f"annulus_setup_v1_n{n_rings}_vr{vr}_{'switch' if switch else 'allpairs'}_"
+            f"h{h_factor:g}dr_stopL1{L1_STOP:g}_breakup{BREAKUP_SCATTER:g}_n{len(times)}_"
+            f"tmax{times[-1]:.5g}")
+
+
+def variant_series(config, n_rings, label, radial_velocity, switch, h_factor, times):
+    """One set-up variant's run, to L1 > :data:`L1_STOP`, the break-up or the last time.
+
+    Returns
+    -------
+    dict
+        ``label``, ``n_rings``, ``radial_velocity``, ``switch``, ``h_over_dr``, ``t``,
+        ``revolutions``, ``l1``, ``first_above`` (L1 levels -> first time in revolutions,
+        None if not reached), ``breakup_revolutions`` (first ring to pass
+        :data:`BREAKUP_SCATTER` dr; None if none before the run ended), ``breakup_ring``,
+        ``stopped`` (why the run ended), ``max_gap_over_h``, ``agreement``
+        (:func:`agreement`), ``cost``.
+    """
+    scene = make_scene(n_rings, h_factor, radial_velocity, switch)
+    dr, h = scene.params["dr"], scene.h
+    masses = np.bincount(scene.ring_index, weights=scene.masses)
+    lap = _cpu_clock()
+
+    def diagnose(state):
+        R, scatter = _ring_radii_and_scatter(state)
+        return {"R": R.tolist(), "scatter": scatter.tolist(),
+                "l1": _profile_l1(R, masses, state.time), "cpu": lap()}
+
+    def answered(records):
+        last = records[-1]
+        return last["l1"] > L1_STOP or max(last["scatter"]) > BREAKUP_SCATTER * dr
+
+    records, _ = checkpointed_series(
+        config, _variant_key(n_rings, radial_velocity, switch, h_factor, times), lambda: scene,
+        times, diagnose, label=f"annulus set-up {n_rings} rings, {label}", stop=answered)
+    rev = revolution_r1()
+    t = [r["t"] for r in records]
+    l1 = [r["l1"] for r in records]
+    crossings = [inner_edge_onset(records, dr, BREAKUP_SCATTER, ring=k) for k in range(n_rings)]
+    got = [(c, k) for k, c in enumerate(crossings) if c is not None]
+    breakup_t, breakup_ring = min(got) if got else (None, None)
+    last = records[-1]
+    if last["l1"] > L1_STOP:
+        stopped = f"L1 > {L1_STOP:g}"
+    elif max(last["scatter"]) > BREAKUP_SCATTER * dr:
+        stopped = "break-up"
+    else:
+        stopped = f"{t[-1] / rev:.2f} revolutions (the last sample)"
+    gaps = [float(np.max(np.diff(r["R"])) / h) for r in records]
+    first = {}
+    for level in L1_LEVELS:
+        x = first_crossing(t, l1, level)
+        first[f"{level:g}"] = None if x is None else x / rev
+    return {"label": label, "n_rings": int(n_rings), "n_particles": int(scene.n),
+            "radial_velocity": radial_velocity, "switch": bool(switch),
+            "h_over_dr": float(h_factor), "t": t, "revolutions": [x / rev for x in t],
+            "l1": l1, "first_above": first,
+            "breakup_revolutions": None if breakup_t is None else breakup_t / rev,
+            "breakup_ring": breakup_ring, "stopped": stopped, "max_gap_over_h": max(gaps),
+            "gap_over_h": gaps, "agreement": agreement(t, l1, breakup_t),
+            "cost": {"cpu_s": float(sum(r.get("cpu", 0.0) for r in records)),
+                     "wall_s": float(last["wall"]), "steps": int(last["step"]),
+                     "end_revolutions": t[-1] / rev}}
+
+
+def variants_verdict(series):
+    """``confirmed`` if some variant follows the exact solution (L1 <= :data:`L1_TOLERANCE`
+    at every sample) to its break-up or ten revolutions at r1 and reached that time;
+    else ``not reproduced``."""
+    return criterion(any(x["agreement"]["holds"] for x in series))
+
+
+def _variants(config):
+    s = setup_settings(config)
+    key = ("annulus_setup_variants", str(config.out), config.mode)
+    if key not in config.cache:
+        config.cache[key] = [variant_series(config, n, *v, s["variant_times"])
+                             for n in s["variant_rings"] for v in s["variants"]]
+    return config.cache[key]
+
+
+def _f(x, digits=2):
+    return "-" if x is None else f"{x:.{digits}f}"
+
+
+def claim_annulus_setup_variants(config):
+    """``annulus_setup_variants``: does any SPH set-up follow the exact solution to the break-up?"""
+    series = _variants(config)
+    rev = revolution_r1()
+    verdict = variants_verdict(series)
+    lines = []
+    for x in series:
+        a = x["agreement"]
+        lines.append(
+            f"{x['n_rings']} rings, {x['label']}: L1 > 0.05 from {_f(x['first_above']['0.05'])} "
+            f"rev, > 0.1 from {_f(x['first_above']['0.1'])} rev; break-up "
+            + (f"at {x['breakup_revolutions']:.2f} rev (ring {x['breakup_ring']})"
+               if x["breakup_revolutions"] is not None
+               else f"not reached by {x['cost']['end_revolutions']:.2f} rev")
+            + f"; L1 <= 0.05 held to {_f(None if a['held_until_t'] is None else a['held_until_t'] / rev)}"
+            f" rev; largest gap {x['max_gap_over_h']:.2f} h; run stopped at "
+            f"{x['cost']['end_revolutions']:.2f} rev ({x['stopped']}), {x['cost']['steps']} "
+            f"steps, {x['cost']['cpu_s']:.1f} s CPU")
+    held = [(x["agreement"]["held_until_t"] or 0.0, x) for x in series]
+    t_best, best = max(held, key=lambda p: p[0])
+    longest = (f"Longest agreement: {best['n_rings']} rings, {best['label']}: L1 <= 0.05 at "
+               f"every sample to {t_best / rev:.2f} revolutions at r1 (t = {t_best:.3g})"
+               if t_best > 0 else "No variant has L1 <= 0.05 even at its first sample")
+    value = "; ".join(f"{x['n_rings']} rings, {x['label']}: L1 > 0.05 from "
+                      f"{_f(x['first_above']['0.05'])} rev" for x in series)
+    cpu = sum(x["cost"]["cpu_s"] for x in series)
+    return Claim(
+        id="annulus_setup_variants",
+        claim="Some SPH set-up of the annulus follows the Lynden-Bell & Pringle solution "
+              "(good agreement) until the inner edge breaks up after ten revolutions at r1: "
+              "the initial radial velocity, Monaghan's switch and h as set-up choices",
+        paper_value="agreement until the break-up after ten revolutions at r1 (v_r as printed, "
+                    "h not stated)",
+        toolkit_value=value + ". " + longest,
+        verdict=verdict,
+        evidence=(f"Mode {config.mode}. Variants of ringtheory.sph.annulus at the paper's "
+                  f"number density: radial_velocity = 'pringle' (Pringle's v_r as printed), "
+                  f"'zero', 'torque' (each ring's v_r = 2 R^(1/2) <r a_phi> from the SPH's own "
+                  f"torque at t = 0), switch=True (Monaghan 1992: viscosity on approaching "
+                  f"pairs only), and a fixed h = 1, 1.5, 2, 3 dr. L1 as for fig1 (Lagrangian "
+                  f"ring profile against spreading.surface_density at the ring radii), sampled "
+                  f"every 0.05 revolutions at r1 to one revolution, then every 0.25; break-up: "
+                  f"a ring's rms radial scatter passes {BREAKUP_SCATTER:g} dr. Each run stops "
+                  f"when L1 > {L1_STOP:g}, at the break-up or at {MAX_REVOLUTIONS:g} "
+                  f"revolutions, so a break-up after L1 > {L1_STOP:g} is not measured here "
+                  f"(fig1 and inner_edge_onset run longer). Runs: " + "; ".join(lines)
+                  + f". {longest}. CPU of all variants: {cpu:.0f} s. Verdict rule: confirmed if "
+                  f"some variant keeps L1 <= {L1_TOLERANCE:g} at every sample until its "
+                  f"break-up or ten revolutions at r1, whichever is first, and reached that "
+                  f"time."),
+        data={"series": series, "tolerance_l1": L1_TOLERANCE, "stop_l1": L1_STOP,
+              "breakup_scatter_dr": BREAKUP_SCATTER, "cpu_s": cpu},
+    )
+
+
+# ---------------------------------------------------------------------------
+# the torque and mechanism run
+# ---------------------------------------------------------------------------
+def _mechanism_record(state):
+    from ringtheory.sph.diagnostics import ring_eccentricity, ring_torques
+
+    tq = ring_torques(state)
+    _, scatter = _ring_radii_and_scatter(state)
+    ec = ring_eccentricity(state, 0)
+    apo, peri = ec.cos_anomaly < -APSIS_COS, ec.cos_anomaly > APSIS_COS
+    rec = {"R": tq.radius.tolist(), "scatter": scatter.tolist(),
+           "torque_sph": tq.sph.tolist(), "torque_continuum": tq.continuum.tolist(),
+           "torque_ratio": tq.ratio.tolist(), "torque_fraction": tq.interior_slope,
+           "gap_over_h": tq.gap_over_h.tolist(),
+           "e_rms": ec.rms, "e_coherent": ec.magnitude, "e_breathing": ec.breathing,
+           "e_incoherent": ec.incoherent, "apastron_phase": ec.apastron_phase,
+           "gap_apastron_h": ec.gap_apastron, "gap_periastron_h": ec.gap_periastron,
+           "gap_at_apastron_phase_h": ec.gap_at_apastron_phase,
+           "gap_at_periastron_phase_h": ec.gap_at_periastron_phase}
+    for name, sel in (("apo", apo), ("peri", peri)):
+        rec[f"n_{name}"] = int(sel.sum())
+        rec[f"drag_sum_{name}"] = float(ec.drag[sel].sum())
+        rec[f"dedt_sum_{name}"] = float(ec.dedt[sel].sum())
+    return rec
+
+
+def mechanism_run(config):
+    """The run shared by ``annulus_torque`` and ``inner_edge_mechanism``, computed once.
+
+    The mode's ring number at h = :data:`MAIN_H` dr with Pringle's v_r, sampled every
+    0.05 revolutions at r1 to 4, ending once ring 0's scatter passes
+    :data:`MECHANISM_STOP_SCATTER` dr.  Returns ``(records, scene)``.
+    """
+    s = setup_settings(config)
+    n = s["mechanism_rings"]
+    times = s["mechanism_times"]
+    key = ("annulus_setup_mechanism", str(config.out), config.mode)
+    if key in config.cache:
+        return config.cache[key]
+    scene = make_scene(n)
+    dr = scene.params["dr"]
+    lap = _cpu_clock()
+
+    def diagnose(state):
+        rec = _mechanism_record(state)
+        rec["cpu"] = lap()
+        return rec
+
+    records, _ = checkpointed_series(
+        config, f"annulus_mechanism_v1_n{n}_h{MAIN_H:g}dr_pringle_stop{MECHANISM_STOP_SCATTER:g}dr"
+                f"_n{len(times)}_tmax{times[-1]:.5g}",
+        lambda: scene, times, diagnose, label=f"annulus torque/mechanism {n} rings",
+        stop=lambda recs: recs[-1]["scatter"][0] > MECHANISM_STOP_SCATTER * dr)
+    t0 = {"t": 0.0, "step": 0, "wall": 0.0, "cpu": 0.0, **_mechanism_record_scene(scene)}
+    config.cache[key] = ([t0] + list(records), scene)
+    return config.cache[key]
+
+
+def _mechanism_record_scene(scene):
+    from ringtheory.sph import initial_state
+
+    return _mechanism_record(initial_state(scene))
+
+
+def _breakup_t(records, dr, ring=None):
+    """First time a ring (any, or ``ring``) passes :data:`BREAKUP_SCATTER` dr."""
+    rings = range(len(records[0]["scatter"])) if ring is None else [ring]
+    got = [c for c in (inner_edge_onset(records, dr, BREAKUP_SCATTER, ring=k) for k in rings)
+           if c is not None]
+    return min(got) if got else None
+
+
+def torque_verdict(t, fraction, horizon_t):
+    """``confirmed`` if the interior torque fraction is within :data:`TORQUE_RTOL` of 1 at
+    every sample up to ``horizon_t`` (the break-up, or the end of the run); else
+    ``not reproduced``.  Returns ``(verdict, held_until_t, first_off_t)``."""
+    within = [(a, f) for a, f in zip(t, fraction) if a <= horizon_t * (1 + 1e-12)]
+    off = [a for a, f in within if not abs(f - 1.0) <= TORQUE_RTOL]
+    first = off[0] if off else None
+    held = [a for a, _ in within if first is None or a < first]
+    return criterion(bool(within) and first is None), (held[-1] if held else None), first
+
+
+def claim_annulus_torque(config):
+    """``annulus_torque``: the SPH force carries the continuum viscous torque through the run."""
+    records, scene = mechanism_run(config)
+    rev = revolution_r1()
+    dr, n = scene.params["dr"], len(scene.ring_radii)
+    t = [r["t"] for r in records]
+    frac = [r["torque_fraction"] for r in records]
+    breakup = _breakup_t(records, dr)
+    horizon = t[-1] if breakup is None else min(breakup, t[-1])
+    verdict, held, first = torque_verdict(t, frac, horizon)
+    med_gap = [float(np.median(r["gap_over_h"])) for r in records]
+    max_gap = [float(np.max(r["gap_over_h"])) for r in records]
+
+    def at(tt):
+        i = int(np.argmin([abs(a - tt) for a in t]))
+        return i
+
+    picks = sorted({at(x * rev) for x in (0.0, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0,
+                                          horizon / rev)})
+    samples = "; ".join(f"{t[i] / rev:.2f} rev: {frac[i]:.3f} (median gap {med_gap[i]:.2f} h, "
+                        f"largest {max_gap[i]:.2f} h)" for i in picks)
+    # the coupling against the local gap, every interior ring-sample pooled
+    pooled = [(0.5 * (r["gap_over_h"][k - 1] + r["gap_over_h"][k]), r["torque_ratio"][k])
+              for r in records if r["t"] <= horizon * (1 + 1e-12) for k in range(1, n - 1)
+              if abs(r["torque_continuum"][k]) > 0.2 * max(abs(c) for c in
+                                                              r["torque_continuum"][1:-1])]
+    bins = ((0.0, 0.8), (0.8, 1.2), (1.2, 1.7), (1.7, 2.3), (2.3, 3.0), (3.0, math.inf))
+    curve = []
+    for lo, hi in bins:
+        vals = [q for g, q in pooled if lo <= g < hi]
+        if vals:
+            curve.append({"gap_over_h": [lo, None if hi == math.inf else hi],
+                          "median_ratio": float(np.median(vals)), "samples": len(vals)})
+    curve_txt = ", ".join(
+        f"{c['median_ratio']:.2f} at gap {c['gap_over_h'][0]:g}-"
+        + ("" if c["gap_over_h"][1] is None else f"{c['gap_over_h'][1]:g}")
+        + f" h ({c['samples']} ring-samples)" for c in curve)
+    held_txt = ("at no sample" if held is None else
+                f"to {held / rev:.2f} rev (t = {held:.3g}; median ring gap then "
+                f"{med_gap[t.index(held)]:.2f} h)")
+    value = (f"interior torque fraction {frac[0]:.3f} at t = 0; within {TORQUE_RTOL:.0%} of "
+             f"the continuum {held_txt}"
+             + ("" if first is None else f"; {frac[t.index(first)]:.3f} at {first / rev:.2f} "
+                                         f"rev (median gap {med_gap[t.index(first)]:.2f} h)"))
+    cpu = float(sum(r.get("cpu", 0.0) for r in records))
+    return Claim(
+        id="annulus_torque",
+        claim="The SPH viscous force reproduces the viscous torque of standard theory in the "
+              "spreading annulus (implicit in 'good agreement with the standard viscous "
+              "theory' until the inner-edge break-up)",
+        paper_value="SPH follows standard viscous theory until the break-up",
+        toolkit_value=value,
+        verdict=verdict,
+        evidence=(f"Mode {config.mode}: {n} rings ({scene.n} particles), h = {MAIN_H:g} dr, "
+                  f"Pringle's v_r, sampled every 0.05 revolutions at r1 until ring 0's scatter "
+                  f"passes {MECHANISM_STOP_SCATTER:g} dr (ended at {t[-1] / rev:.2f} rev; "
+                  f"break-up, a ring's scatter > {BREAKUP_SCATTER:g} dr, at "
+                  f"{_f(None if breakup is None else breakup / rev)} rev). Per ring: SPH "
+                  f"torque per unit mass = ring mean of r a_phi from the SPH force alone "
+                  f"(ringtheory.sph.diagnostics.ring_torques); continuum = (1/(Sigma r)) "
+                  f"d/dr(nu Sigma r^3 dOmega/dr) at the ring's mean radius with the exact "
+                  f"Sigma (ringtheory.spreading) at that time. Torque fraction = least-squares "
+                  f"slope of the SPH ring torques on the continuum ones over the interior rings "
+                  f"(the edge rings have neighbours on one side only). Samples: {samples}. "
+                  f"Coupling against the local gap (median ratio of interior rings whose "
+                  f"continuum torque is > 20 % of the largest, pooled over the samples to the "
+                  f"break-up): {curve_txt}. Verdict rule: confirmed if the fraction is within "
+                  f"{TORQUE_RTOL:.0%} of 1 at every sample up to the break-up (or the end of "
+                  f"the run). CPU {cpu:.0f} s."),
+        data={"n_rings": n, "h_over_dr": MAIN_H, "t": t, "revolutions": [x / rev for x in t],
+              "torque_fraction": frac, "median_gap_over_h": med_gap, "max_gap_over_h": max_gap,
+              "torque_ratio_by_ring": [r["torque_ratio"] for r in records],
+              "gap_over_h_by_ring": [r["gap_over_h"] for r in records],
+              "breakup_revolutions": None if breakup is None else breakup / rev,
+              "horizon_t": horizon, "held_until_t": held, "first_off_t": first,
+              "tolerance": TORQUE_RTOL, "coupling_curve": curve, "cpu_s": cpu},
+    )
+
+
+def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron):
+    """Section 4's mechanism, from ring 0's samples up to its break-up ``onset_t`` (all
+    samples if None).
+
+    ``grows``: the rms eccentricity of ring 0's particles rises over the window (positive
+    least-squares slope of e against t, and e at the last sample above e at the first:
+    "forced into more eccentric orbits").  ``drag_at_apastron``: the mean SPH drag on
+    particles near apastron exceeds that near periastron (Lyubarskij et al.'s condition).
+    Returns ``(verdict, tests)``: ``confirmed`` if both hold, else ``not reproduced``.
+    """
+    w = [(a, b) for a, b in zip(t, e) if onset_t is None or a <= onset_t * (1 + 1e-12)]
+    tests = {"window_samples": len(w)}
+    if len(w) >= 3:
+        tt, ee = np.array(w).T
+        slope = float(np.polyfit(tt, ee, 1)[0])
+        tests.update(slope=slope, e_first=float(ee[0]), e_last=float(ee[-1]),
+                     grows=bool(slope > 0 and ee[-1] > ee[0]))
+    else:
+        tests.update(slope=None, e_first=None, e_last=None, grows=False)
+    ratio = (drag_apastron / drag_periastron
+             if drag_apastron is not None and drag_periastron else None)
+    tests.update(drag_ratio=ratio, drag_at_apastron=bool(ratio is not None and ratio > 1.0))
+    return criterion(tests["grows"] and tests["drag_at_apastron"]), tests
+
+
+def claim_inner_edge_mechanism(config):
+    """``inner_edge_mechanism``: the innermost ring's eccentricity grows by drag at apastron."""
+    records, scene = mechanism_run(config)
+    rev = revolution_r1()
+    dr = scene.params["dr"]
+    t = [r["t"] for r in records]
+    onset = _breakup_t(records, dr, ring=0)
+    win = [r for r in records if onset is None or r["t"] <= onset * (1 + 1e-12)]
+
+    def pooled(name):
+        n = sum(r[f"n_{name}"] for r in win)
+        return (sum(r[f"drag_sum_{name}"] for r in win) / n if n else None,
+                sum(r[f"dedt_sum_{name}"] for r in win) / n if n else None, n)
+
+    drag_a, dedt_a, n_a = pooled("apo")
+    drag_p, dedt_p, n_p = pooled("peri")
+    e = [r["e_rms"] for r in records]
+    verdict, tests = mechanism_verdict(t, e, onset, drag_a, drag_p)
+
+    def mean_of(key):
+        vals = [r[key] for r in win if r[key] is not None]
+        return float(np.mean(vals)) if vals else None
+
+    picks = sorted({int(np.argmin([abs(a - x * rev) for a in t]))
+                    for x in (0.0, 0.25, 0.5, 1.0, 1.5, (onset or t[-1]) / rev, t[-1] / rev)})
+    trend = "; ".join(f"{t[i] / rev:.2f} rev: e_rms {records[i]['e_rms']:.4f}, m=1 "
+                      f"{records[i]['e_coherent']:.2g}, breathing {records[i]['e_breathing']:.4f}, "
+                      f"rest {records[i]['e_incoherent']:.2g}, gap(0,1) "
+                      f"{records[i]['gap_over_h'][0]:.2f} h" for i in picks)
+    gap01 = [r["gap_over_h"][0] for r in records]
+    isolated = first_crossing(t, gap01, 2.0)
+    value = (f"ring 0 rms eccentricity {_f(tests['e_first'], 4)} -> {_f(tests['e_last'], 4)} "
+             f"to its break-up at {_f(None if onset is None else onset / rev)} rev (slope "
+             f"{_f(tests['slope'], 4)} per unit time); drag near apastron / near periastron "
+             f"{_f(tests['drag_ratio'], 2)}")
+    cpu = float(sum(r.get("cpu", 0.0) for r in records))
+    return Claim(
+        id="inner_edge_mechanism",
+        claim="Section 4 (after Lyubarskij et al. 1994): the innermost ring's particles move on "
+              "elliptical orbits with apastron near the neighbouring ring, where the viscous "
+              "drag is largest, and are forced into more eccentric orbits",
+        paper_value="drag maximum at apastron; eccentricity forced to grow",
+        toolkit_value=value,
+        verdict=verdict,
+        evidence=(f"Mode {config.mode}: the run of annulus_torque ({len(scene.ring_radii)} rings, "
+                  f"h = {MAIN_H:g} dr, Pringle's v_r). Ring 0's osculating Kepler orbits "
+                  f"(ringtheory.sph.diagnostics.ring_eccentricity): e_rms of the particles; "
+                  f"their eccentricity vectors fitted as E + B e^(i phi): E the fixed ellipse "
+                  f"(m = 1), B the breathing (m = 0: Pringle's uniform v_r starts every "
+                  f"particle at e = |v_r|/v_K); the rest is non-axisymmetric. Samples: {trend}. "
+                  f"Gap to ring 1 at the particles' own apastron a(1+e) / periastron a(1-e), "
+                  f"mean to the break-up: {_f(mean_of('gap_apastron_h'))} h / "
+                  f"{_f(mean_of('gap_periastron_h'))} h (at the m = 1 ellipse's apastron / "
+                  f"periastron phase: {_f(mean_of('gap_at_apastron_phase_h'))} / "
+                  f"{_f(mean_of('gap_at_periastron_phase_h'))} h). Ring 0 is more than 2h from "
+                  f"ring 1 from {_f(None if isolated is None else isolated / rev)} rev. SPH drag "
+                  f"|a_sph| near apastron (cos f < -{APSIS_COS:g}, {n_a} particle-samples) "
+                  f"{_f(drag_a, 5)}, near periastron (cos f > {APSIS_COS:g}, {n_p}) "
+                  f"{_f(drag_p, 5)}; de/dt from the SPH force there {_f(dedt_a, 5)} / "
+                  f"{_f(dedt_p, 5)}. Verdict rule: confirmed if, from t = 0 to ring 0's "
+                  f"break-up (scatter > {BREAKUP_SCATTER:g} dr), e_rms rises (positive fitted "
+                  f"slope and a higher last value) and the drag near apastron exceeds that near "
+                  f"periastron. CPU: shared with annulus_torque."),
+        data={"t": t, "revolutions": [x / rev for x in t], "e_rms": e,
+              "e_coherent": [r["e_coherent"] for r in records],
+              "e_breathing": [r["e_breathing"] for r in records],
+              "e_incoherent": [r["e_incoherent"] for r in records],
+              "apastron_phase": [r["apastron_phase"] for r in records],
+              "gap01_over_h": gap01,
+              "gap_apastron_h": [r["gap_apastron_h"] for r in records],
+              "gap_periastron_h": [r["gap_periastron_h"] for r in records],
+              "gap_at_apastron_phase_h": [r["gap_at_apastron_phase_h"] for r in records],
+              "gap_at_periastron_phase_h": [r["gap_at_periastron_phase_h"] for r in records],
+              "onset_revolutions": None if onset is None else onset / rev,
+              "isolated_revolutions": None if isolated is None else isolated / rev,
+              "drag_apastron": drag_a, "drag_periastron": drag_p,
+              "dedt_apastron": dedt_a, "dedt_periastron": dedt_p, "tests": tests,
+              "cpu_s": cpu},
+    )
