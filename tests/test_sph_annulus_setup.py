@@ -205,12 +205,9 @@ def test_ring_eccentricity_of_a_breathing_ring():
     np.testing.assert_allclose(ec.breathing, abs(vr0) * math.sqrt(R), rtol=1e-12)
     assert ec.magnitude < 1e-15 and ec.incoherent < 1e-15
     np.testing.assert_allclose(ec.cos_anomaly, 0.0, atol=1e-12)
-    # a(1 +- e) straddle the ring radius symmetrically; ring 1 is dr/h = 1/1.5 h outside
-    np.testing.assert_allclose(0.5 * (ec.gap_apastron + ec.gap_periastron),
-                               1 / 1.5 + (R - 1 / (2 / R - R ** -1 - vr0 ** 2)) / sc.h,
-                               rtol=1e-9)
-    assert ec.gap_apastron < ec.gap_periastron
-    assert ring_eccentricity(sc, 4).gap_apastron is None
+    # ring 1 is dr = h/1.5 outside every particle of ring 0
+    np.testing.assert_allclose(ec.gap, 1 / 1.5, rtol=1e-10)
+    assert ring_eccentricity(sc, 4).gap is None
 
 
 def test_ring_eccentricity_of_an_elliptical_ring():
@@ -236,6 +233,9 @@ def test_ring_eccentricity_of_an_elliptical_ring():
     np.testing.assert_allclose(ec.apastron_phase, math.radians(210) - 2 * math.pi, atol=1e-12)
     np.testing.assert_allclose(ec.rms, e, rtol=1e-12)
     assert ec.incoherent < 1e-12
-    np.testing.assert_allclose(ec.gap_apastron, (0.9 - a * (1 + e)) / 0.01, rtol=1e-10)
+    r = np.hypot(*x0.T)
+    np.testing.assert_allclose(ec.gap, (0.9 - r) / 0.01, rtol=1e-10)
+    far = ec.cos_anomaly < -0.5                                   # near apastron
+    assert ec.gap[far].mean() < ec.gap[ec.cos_anomaly > 0.5].mean()
     assert ec.gap_at_apastron_phase < ec.gap_at_periastron_phase
     np.testing.assert_allclose(ec.dedt, 0.0, atol=0)              # no SPH force at all

@@ -271,6 +271,15 @@ def _f(x, digits=2):
     return "-" if x is None else f"{x:.{digits}f}"
 
 
+def _first(x, level):
+    """A variant's first L1 crossing in revolutions, as text ('<=' when the first sample is
+    already above: the crossing is then only bounded)."""
+    r = x["first_above"][f"{level:g}"]
+    if r is not None and r <= x["revolutions"][0] * (1 + 1e-12):
+        return f"<= {r:.2f}"
+    return _f(r)
+
+
 def claim_annulus_setup_variants(config):
     """``annulus_setup_variants``: does any SPH set-up follow the exact solution to the break-up?"""
     series = _variants(config)
@@ -280,8 +289,8 @@ def claim_annulus_setup_variants(config):
     for x in series:
         a = x["agreement"]
         lines.append(
-            f"{x['n_rings']} rings, {x['label']}: L1 > 0.05 from {_f(x['first_above']['0.05'])} "
-            f"rev, > 0.1 from {_f(x['first_above']['0.1'])} rev; break-up "
+            f"{x['n_rings']} rings, {x['label']}: L1 > 0.05 from {_first(x, 0.05)} "
+            f"rev, > 0.1 from {_first(x, 0.1)} rev; break-up "
             + (f"at {x['breakup_revolutions']:.2f} rev (ring {x['breakup_ring']})"
                if x["breakup_revolutions"] is not None
                else f"not reached by {x['cost']['end_revolutions']:.2f} rev")
@@ -295,7 +304,7 @@ def claim_annulus_setup_variants(config):
                f"every sample to {t_best / rev:.2f} revolutions at r1 (t = {t_best:.3g})"
                if t_best > 0 else "No variant has L1 <= 0.05 even at its first sample")
     value = "; ".join(f"{x['n_rings']} rings, {x['label']}: L1 > 0.05 from "
-                      f"{_f(x['first_above']['0.05'])} rev" for x in series)
+                      f"{_first(x, 0.05)} rev" for x in series)
     cpu = sum(x["cost"]["cpu_s"] for x in series)
     return Claim(
         id="annulus_setup_variants",
@@ -342,13 +351,13 @@ def _mechanism_record(state):
            "gap_over_h": tq.gap_over_h.tolist(),
            "e_rms": ec.rms, "e_coherent": ec.magnitude, "e_breathing": ec.breathing,
            "e_incoherent": ec.incoherent, "apastron_phase": ec.apastron_phase,
-           "gap_apastron_h": ec.gap_apastron, "gap_periastron_h": ec.gap_periastron,
            "gap_at_apastron_phase_h": ec.gap_at_apastron_phase,
            "gap_at_periastron_phase_h": ec.gap_at_periastron_phase}
     for name, sel in (("apo", apo), ("peri", peri)):
         rec[f"n_{name}"] = int(sel.sum())
         rec[f"drag_sum_{name}"] = float(ec.drag[sel].sum())
         rec[f"dedt_sum_{name}"] = float(ec.dedt[sel].sum())
+        rec[f"gap_sum_{name}"] = float(ec.gap[sel].sum())
     return rec
 
 
@@ -375,7 +384,7 @@ def mechanism_run(config):
         return rec
 
     records, _ = checkpointed_series(
-        config, f"annulus_mechanism_v1_n{n}_h{MAIN_H:g}dr_pringle_stop{MECHANISM_STOP_SCATTER:g}dr"
+        config, f"annulus_mechanism_v2_n{n}_h{MAIN_H:g}dr_pringle_stop{MECHANISM_STOP_SCATTER:g}dr"
                 f"_n{len(times)}_tmax{times[-1]:.5g}",
         lambda: scene, times, diagnose, label=f"annulus torque/mechanism {n} rings",
         stop=lambda recs: recs[-1]["scatter"][0] > MECHANISM_STOP_SCATTER * dr)
@@ -488,15 +497,18 @@ def claim_annulus_torque(config):
     )
 
 
-def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron):
+def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastron,
+                      gap_periastron):
     """Section 4's mechanism, from ring 0's samples up to its break-up ``onset_t`` (all
     samples if None).
 
+    ``apastron_near_neighbour``: ring 0's particles near apastron are nearer ring 1 than
+    those near periastron (mean gaps).  ``drag_at_apastron``: the mean SPH drag on
+    particles near apastron exceeds that near periastron (Lyubarskij et al.'s condition).
     ``grows``: the rms eccentricity of ring 0's particles rises over the window (positive
     least-squares slope of e against t, and e at the last sample above e at the first:
-    "forced into more eccentric orbits").  ``drag_at_apastron``: the mean SPH drag on
-    particles near apastron exceeds that near periastron (Lyubarskij et al.'s condition).
-    Returns ``(verdict, tests)``: ``confirmed`` if both hold, else ``not reproduced``.
+    "forced into more eccentric orbits").  Returns ``(verdict, tests)``: ``confirmed`` if
+    all three hold, else ``not reproduced``.
     """
     w = [(a, b) for a, b in zip(t, e) if onset_t is None or a <= onset_t * (1 + 1e-12)]
     tests = {"window_samples": len(w)}
@@ -510,7 +522,10 @@ def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron):
     ratio = (drag_apastron / drag_periastron
              if drag_apastron is not None and drag_periastron else None)
     tests.update(drag_ratio=ratio, drag_at_apastron=bool(ratio is not None and ratio > 1.0))
-    return criterion(tests["grows"] and tests["drag_at_apastron"]), tests
+    tests["apastron_near_neighbour"] = bool(gap_apastron is not None and gap_periastron
+                                            is not None and gap_apastron < gap_periastron)
+    return criterion(tests["grows"] and tests["drag_at_apastron"]
+                     and tests["apastron_near_neighbour"]), tests
 
 
 def claim_inner_edge_mechanism(config):
@@ -524,13 +539,13 @@ def claim_inner_edge_mechanism(config):
 
     def pooled(name):
         n = sum(r[f"n_{name}"] for r in win)
-        return (sum(r[f"drag_sum_{name}"] for r in win) / n if n else None,
-                sum(r[f"dedt_sum_{name}"] for r in win) / n if n else None, n)
+        return [sum(r[f"{q}_sum_{name}"] for r in win) / n if n else None
+                for q in ("drag", "dedt", "gap")] + [n]
 
-    drag_a, dedt_a, n_a = pooled("apo")
-    drag_p, dedt_p, n_p = pooled("peri")
+    drag_a, dedt_a, gap_a, n_a = pooled("apo")
+    drag_p, dedt_p, gap_p, n_p = pooled("peri")
     e = [r["e_rms"] for r in records]
-    verdict, tests = mechanism_verdict(t, e, onset, drag_a, drag_p)
+    verdict, tests = mechanism_verdict(t, e, onset, drag_a, drag_p, gap_a, gap_p)
 
     def mean_of(key):
         vals = [r[key] for r in win if r[key] is not None]
@@ -547,7 +562,8 @@ def claim_inner_edge_mechanism(config):
     value = (f"ring 0 rms eccentricity {_f(tests['e_first'], 4)} -> {_f(tests['e_last'], 4)} "
              f"to its break-up at {_f(None if onset is None else onset / rev)} rev (slope "
              f"{_f(tests['slope'], 4)} per unit time); drag near apastron / near periastron "
-             f"{_f(tests['drag_ratio'], 2)}")
+             f"{_f(tests['drag_ratio'], 2)}; gap to ring 1 near apastron / periastron "
+             f"{_f(gap_a)} / {_f(gap_p)} h")
     cpu = float(sum(r.get("cpu", 0.0) for r in records))
     return Claim(
         id="inner_edge_mechanism",
@@ -563,9 +579,10 @@ def claim_inner_edge_mechanism(config):
                   f"their eccentricity vectors fitted as E + B e^(i phi): E the fixed ellipse "
                   f"(m = 1), B the breathing (m = 0: Pringle's uniform v_r starts every "
                   f"particle at e = |v_r|/v_K); the rest is non-axisymmetric. Samples: {trend}. "
-                  f"Gap to ring 1 at the particles' own apastron a(1+e) / periastron a(1-e), "
-                  f"mean to the break-up: {_f(mean_of('gap_apastron_h'))} h / "
-                  f"{_f(mean_of('gap_periastron_h'))} h (at the m = 1 ellipse's apastron / "
+                  f"Gap from ring 0's particles to ring 1's mean radius, particle-samples "
+                  f"near apastron / periastron (cos f < -{APSIS_COS:g} / > {APSIS_COS:g}) to "
+                  f"the break-up: {_f(gap_a)} h / {_f(gap_p)} h (at the m = 1 ellipse's "
+                  f"apastron / "
                   f"periastron phase: {_f(mean_of('gap_at_apastron_phase_h'))} / "
                   f"{_f(mean_of('gap_at_periastron_phase_h'))} h). Ring 0 is more than 2h from "
                   f"ring 1 from {_f(None if isolated is None else isolated / rev)} rev. SPH drag "
@@ -573,17 +590,17 @@ def claim_inner_edge_mechanism(config):
                   f"{_f(drag_a, 5)}, near periastron (cos f > {APSIS_COS:g}, {n_p}) "
                   f"{_f(drag_p, 5)}; de/dt from the SPH force there {_f(dedt_a, 5)} / "
                   f"{_f(dedt_p, 5)}. Verdict rule: confirmed if, from t = 0 to ring 0's "
-                  f"break-up (scatter > {BREAKUP_SCATTER:g} dr), e_rms rises (positive fitted "
-                  f"slope and a higher last value) and the drag near apastron exceeds that near "
-                  f"periastron. CPU: shared with annulus_torque."),
+                  f"break-up (scatter > {BREAKUP_SCATTER:g} dr), the particles are nearer "
+                  f"ring 1 near apastron than near periastron, the drag near apastron exceeds "
+                  f"that near periastron, and e_rms rises (positive fitted slope and a higher "
+                  f"last value). CPU: shared with annulus_torque."),
         data={"t": t, "revolutions": [x / rev for x in t], "e_rms": e,
               "e_coherent": [r["e_coherent"] for r in records],
               "e_breathing": [r["e_breathing"] for r in records],
               "e_incoherent": [r["e_incoherent"] for r in records],
               "apastron_phase": [r["apastron_phase"] for r in records],
               "gap01_over_h": gap01,
-              "gap_apastron_h": [r["gap_apastron_h"] for r in records],
-              "gap_periastron_h": [r["gap_periastron_h"] for r in records],
+              "gap_near_apastron_h": gap_a, "gap_near_periastron_h": gap_p,
               "gap_at_apastron_phase_h": [r["gap_at_apastron_phase_h"] for r in records],
               "gap_at_periastron_phase_h": [r["gap_at_periastron_phase_h"] for r in records],
               "onset_revolutions": None if onset is None else onset / rev,

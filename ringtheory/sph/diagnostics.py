@@ -373,9 +373,12 @@ class RingEccentricity(NamedTuple):
     (-pi, pi]) its directions; ``breathing`` = |B|, the m = 0 part (every particle on an
     ellipse at the same epicyclic phase, as a uniform v_r makes it);
     ``rms`` the rms of the particles' own eccentricities; ``incoherent`` the rms of what
-    neither part explains; ``gap_apastron``, ``gap_periastron``: ring ``ring + 1``'s mean
-    radius minus the particles' own apastron / periastron radii ``a(1 -+ e)``, mean over
-    the ring, in units of h (None for the outermost ring); ``gap_at_apastron_phase``,
+    neither part explains; ``gap`` (n_ring,) ring ``ring + 1``'s mean radius minus each
+    particle's current radius, in units of h (None for the outermost ring; read beside
+    ``cos_anomaly`` it says how near the neighbour a particle is at its apastron: the
+    osculating apastron ``a(1 + e)`` itself is not a place the particle reaches when the
+    viscous torque sustains a drift, which the osculating orbit counts as eccentricity);
+    ``gap_at_apastron_phase``,
     ``gap_at_periastron_phase``: the m <= 1 Fourier fits of the two rings' radii
     ``r(phi)`` differenced at the coherent apastron and periastron phases, in h;
     ``drag`` (n_ring,) |a_sph| of each particle, ``cos_anomaly`` (n_ring,) cosine of
@@ -390,8 +393,7 @@ class RingEccentricity(NamedTuple):
     breathing: float
     rms: float
     incoherent: float
-    gap_apastron: float
-    gap_periastron: float
+    gap: np.ndarray
     gap_at_apastron_phase: float
     gap_at_periastron_phase: float
     drag: np.ndarray
@@ -445,15 +447,13 @@ def ring_eccentricity(state_or_scene, ring=0):
     dvec = 2.0 * va[:, None] * xr - xa[:, None] * vr_ - xv[:, None] * acc
     with np.errstate(divide="ignore", invalid="ignore"):
         dedt = np.where(e > 0, np.sum(dvec * evec, axis=1) / e, 0.0)
-    gap_a = gap_p = gap_pa = gap_pp = None
+    gap = gap_pa = gap_pp = None
     if ring + 1 < len(scene.ring_radii):
         nxt = np.flatnonzero(scene.ring_index == ring + 1)
         x1 = x[nxt]
         r1 = np.hypot(x1[:, 0], x1[:, 1])
         h = scene.h
-        a_orb = 1.0 / (2.0 / r - v2)
-        gap_a = float(np.mean(r1.mean() - a_orb * (1 + e)) / h)
-        gap_p = float(np.mean(r1.mean() - a_orb * (1 - e)) / h)
+        gap = (r1.mean() - r) / h
 
         def fit(rr, ph):                              # r(phi) to m <= 1
             return rr.mean(), 2.0 * np.mean(rr * np.exp(-1j * ph))
@@ -467,5 +467,5 @@ def ring_eccentricity(state_or_scene, ring=0):
 
         gap_pa, gap_pp = gap_at(apo), gap_at(peri)
     return RingEccentricity(mean, mag, peri, apo, float(abs(b)), float(np.sqrt(np.mean(e * e))),
-                            float(np.sqrt(np.mean(np.abs(rest) ** 2))), gap_a, gap_p, gap_pa,
+                            float(np.sqrt(np.mean(np.abs(rest) ** 2))), gap, gap_pa,
                             gap_pp, np.hypot(acc[:, 0], acc[:, 1]), cosf, dedt)
