@@ -1,0 +1,127 @@
+"""The annulus set-up claims (ringtheory.claims.annulus_setup): their verdict rules give
+either answer when the evidence is pushed past them, and the claims run."""
+import json
+
+import numpy as np
+import pytest
+
+from ringtheory.claims import LedgerConfig
+from ringtheory.claims import annulus_setup as A
+from ringtheory.claims.annulus_analysis import revolution_r1
+
+REV = revolution_r1()
+
+
+def _variant(l1_of_rev, end_rev, breakup_rev=None, step=0.25):
+    revs = np.arange(step, end_rev + 1e-9, step)
+    t = list(revs * REV)
+    l1 = [l1_of_rev(r) for r in revs]
+    return {"agreement": A.agreement(t, l1, None if breakup_rev is None else breakup_rev * REV)}
+
+
+def test_variants_verdict():
+    good = _variant(lambda r: 0.02, 12.0)                      # within 5 % past ten revolutions
+    assert A.variants_verdict([good]) == "confirmed"
+    late = _variant(lambda r: 0.02 if r < 6 else 0.06, 12.0)   # departs at 6 rev
+    assert A.variants_verdict([late]) == "not reproduced"
+    assert A.variants_verdict([late, good]) == "confirmed"      # "some variant"
+    short = _variant(lambda r: 0.02, 5.0)                      # stopped before its horizon
+    assert A.variants_verdict([short]) == "not reproduced"
+    # an early break-up is the horizon: agreement until it is enough
+    broke = _variant(lambda r: 0.02 if r <= 3 else 0.5, 4.0, breakup_rev=3.0)
+    assert A.variants_verdict([broke]) == "confirmed"
+    assert broke["agreement"]["held_until_t"] == pytest.approx(3.0 * REV)
+    after = _variant(lambda r: 0.02 if r < 2 else 0.5, 4.0, breakup_rev=3.0)
+    assert A.variants_verdict([after]) == "not reproduced"
+    assert after["agreement"]["first_above_t"] == pytest.approx(2.0 * REV)
+
+
+def test_torque_verdict():
+    t = [0.0, 1.0, 2.0, 3.0]
+    assert A.torque_verdict(t, [0.99, 0.95, 1.08, 0.2], 2.0)[0] == "confirmed"   # 3.0 is after
+    verdict, held, first = A.torque_verdict(t, [0.99, 0.95, 0.85, 0.2], 2.0)
+    assert (verdict, held, first) == ("not reproduced", 1.0, 2.0)
+    assert A.torque_verdict(t, [0.99, 1.11, 1.0, 1.0], 3.0)[0] == "not reproduced"
+    assert A.torque_verdict(t, [0.85, 1.0, 1.0, 1.0], 3.0)[1] is None
+
+
+def test_mechanism_verdict():
+    t = [0.0, 1.0, 2.0, 3.0, 4.0]
+    up = [0.01, 0.012, 0.015, 0.02, 0.5]                   # 4.0 is after the break-up at 3.0
+    assert A.mechanism_verdict(t, up, 3.0, 2.0, 1.0, 1.0, 2.0)[0] == "confirmed"
+    down = [0.09, 0.05, 0.04, 0.03, 0.5]                   # the quick run's shape
+    verdict, tests = A.mechanism_verdict(t, down, 3.0, 2.0, 1.0, 1.0, 2.0)
+    assert verdict == "not reproduced" and not tests["grows"] and tests["drag_at_apastron"]
+    # growth, but the drag is larger at periastron; or apastron away from the neighbour
+    assert A.mechanism_verdict(t, up, 3.0, 1.0, 2.0, 1.0, 2.0)[0] == "not reproduced"
+    assert A.mechanism_verdict(t, up, 3.0, 2.0, 1.0, 2.5, 2.0)[0] == "not reproduced"
+    # rising slope but ending below the start is not growth
+    dip = [0.05, 0.01, 0.02, 0.04, 0.5]
+    assert A.mechanism_verdict(t, dip, 3.0, 2.0, 1.0, 1.0, 2.0)[1]["grows"] is False
+    # too few samples before the break-up to tell
+    assert A.mechanism_verdict(t, up, 0.5, 2.0, 1.0, 1.0, 2.0)[0] == "not reproduced"
+
+
+def _recheck(cid, data, verdict):
+    """Each claim's verdict recomputed from its own data."""
+    if cid == "annulus_setup_variants":
+        assert A.variants_verdict(data["series"]) == verdict
+    elif cid == "annulus_torque":
+        assert A.torque_verdict(data["t"], data["torque_fraction"],
+                                data["horizon_t"])[0] == verdict
+    else:
+        ts = data["tests"]
+        want = "confirmed" if (ts["grows"] and ts["drag_at_apastron"]
+                               and ts["apastron_near_neighbour"]) else "not reproduced"
+        assert want == verdict
+        assert A.mechanism_verdict(data["t"], data["e_rms"], None if data["onset_revolutions"]
+                                   is None else data["onset_revolutions"] * REV,
+                                   data["drag_apastron"], data["drag_periastron"],
+                                   data["gap_near_apastron_h"],
+                                   data["gap_near_periastron_h"])[1] == ts
+
+
+CLAIMS = {"annulus_torque": A.claim_annulus_torque,
+          "annulus_setup_variants": A.claim_annulus_setup_variants,
+          "inner_edge_mechanism": A.claim_inner_edge_mechanism}
+
+
+def test_tiny_setup_claims_run_and_resume(tmp_path):
+    config = LedgerConfig(out=tmp_path, progress=False, tiny=True)
+    got = {cid: fn(config) for cid, fn in CLAIMS.items()}
+    for cid, c in got.items():
+        assert c.id == cid
+        json.dumps(c.data)                                  # the ledger can store it
+        _recheck(cid, c.data, c.verdict)
+    # a second configuration on the same directory reads the runs back
+    again = LedgerConfig(out=tmp_path, progress=False, tiny=True)
+    for cid, fn in CLAIMS.items():
+        assert fn(again).ledger_entry() == got[cid].ledger_entry()
+    labels = [x["label"] for x in got["annulus_setup_variants"].data["series"]]
+    assert len(labels) == len(A.setup_settings(config)["variants"])
+
+
+@pytest.mark.slow
+def test_quick_setup_claims(tmp_path):
+    """Quick mode (7 rings; ~25 s of CPU in all): the verdicts follow from the data, and the
+    numbers that the method fixes come out as measured independently."""
+    config = LedgerConfig(out=tmp_path, progress=False)
+    got = {cid: fn(config) for cid, fn in CLAIMS.items()}
+    for cid, c in got.items():
+        _recheck(cid, c.data, c.verdict)
+    tq = got["annulus_torque"].data
+    # t = 0: the mass-weighted interior torque fraction at 7 rings, h = 1.5 dr (0.990,
+    # tests/test_sph_annulus_setup.py)
+    assert abs(tq["torque_fraction"][0] - 0.990) < 0.005
+    # the coupling falls with the ring gap as on the stretched annulus (~1, 0.87, 0.45,
+    # 0.10 at gap/h <= 0.8, 1, 1.5, 2): pooled run samples, bands wide for the run's mix
+    curve = {c["gap_over_h"][0]: c["median_ratio"] for c in tq["coupling_curve"]}
+    assert curve[1.7] < 0.4 < curve[0.8]
+    var = {x["label"]: x for x in got["annulus_setup_variants"].data["series"]}
+    pringle = var["v_r Pringle, h = 1.5 dr"]
+    # the fixed-h departure of the research runs: L1 > 0.05 at 0.30-0.32 rev, > 0.1 at 0.38
+    assert 0.25 < pringle["first_above"]["0.05"] < 0.4
+    assert var["v_r = 0, h = 1.5 dr"]["l1"][0] > 0.2       # 0.33-0.35 at 0.05 rev
+    mech = got["inner_edge_mechanism"].data
+    # Pringle's v_r starts ring 0 at e = |v_r| / v_K = 0.103 * 0.807^0.5
+    assert mech["e_rms"][0] == pytest.approx(0.10332 * 0.807143 ** 0.5, rel=1e-3)
