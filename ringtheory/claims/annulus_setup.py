@@ -202,7 +202,8 @@ def variant_series(config, n_rings, label, radial_velocity, switch, h_factor, ti
         None if not reached), ``breakup_revolutions`` (first ring to pass
         :data:`BREAKUP_SCATTER` dr; None if none before the run ended), ``breakup_ring``,
         ``stopped`` (why the run ended), ``max_gap_over_h``, ``agreement``
-        (:func:`agreement`), ``cost``.
+        (:func:`agreement`), ``ring0_radius`` (mean radius of the innermost ring at each
+        sample), ``cost``.
     """
     scene = make_scene(n_rings, h_factor, radial_velocity, switch)
     dr, h = scene.params["dr"], scene.h
@@ -246,6 +247,7 @@ def variant_series(config, n_rings, label, radial_velocity, switch, h_factor, ti
             "breakup_revolutions": None if breakup_t is None else breakup_t / rev,
             "breakup_ring": breakup_ring, "stopped": stopped, "max_gap_over_h": max(gaps),
             "gap_over_h": gaps, "agreement": agreement(t, l1, breakup_t),
+            "ring0_radius": [r["R"][0] for r in records],
             "cost": {"cpu_s": float(sum(r.get("cpu", 0.0) for r in records)),
                      "wall_s": float(last["wall"]), "steps": int(last["step"]),
                      "end_revolutions": t[-1] / rev}}
