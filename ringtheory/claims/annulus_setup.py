@@ -561,6 +561,18 @@ def claim_inner_edge_mechanism(config):
                       f"{records[i]['gap_over_h'][0]:.2f} h" for i in picks)
     gap01 = [r["gap_over_h"][0] for r in records]
     isolated = first_crossing(t, gap01, 2.0)
+    # the same trend read only while ring 0 is isolated (> 2h from ring 1) before its
+    # break-up, where the paper places the loss of shape; and the non-axisymmetric rest
+    late = [r for r in win if isolated is not None and r["t"] >= isolated]
+    late_trend = None
+    if len(late) >= 2:
+        late_trend = {key: [late[0][key], late[-1][key]] for key in ("e_rms", "e_incoherent")}
+        late_trend["revolutions"] = [late[0]["t"] / rev, late[-1]["t"] / rev]
+    late_txt = ("" if late_trend is None else
+                f"From ring 0's isolation to its break-up ({late_trend['revolutions'][0]:.2f}-"
+                f"{late_trend['revolutions'][1]:.2f} rev) e_rms goes {late_trend['e_rms'][0]:.4f}"
+                f" -> {late_trend['e_rms'][1]:.4f} while the non-axisymmetric rest goes "
+                f"{late_trend['e_incoherent'][0]:.2g} -> {late_trend['e_incoherent'][1]:.2g}. ")
     value = (f"ring 0 rms eccentricity {_f(tests['e_first'], 4)} -> {_f(tests['e_last'], 4)} "
              f"to its break-up at {_f(None if onset is None else onset / rev)} rev (slope "
              f"{_f(tests['slope'], 4)} per unit time); drag near apastron / near periastron "
@@ -587,7 +599,8 @@ def claim_inner_edge_mechanism(config):
                   f"apastron / "
                   f"periastron phase: {_f(mean_of('gap_at_apastron_phase_h'))} / "
                   f"{_f(mean_of('gap_at_periastron_phase_h'))} h). Ring 0 is more than 2h from "
-                  f"ring 1 from {_f(None if isolated is None else isolated / rev)} rev. SPH drag "
+                  f"ring 1 from {_f(None if isolated is None else isolated / rev)} rev. " + late_txt
+                  + f"SPH drag "
                   f"|a_sph| near apastron (cos f < -{APSIS_COS:g}, {n_a} particle-samples) "
                   f"{_f(drag_a, 5)}, near periastron (cos f > {APSIS_COS:g}, {n_p}) "
                   f"{_f(drag_p, 5)}; de/dt from the SPH force there {_f(dedt_a, 5)} / "
@@ -607,6 +620,7 @@ def claim_inner_edge_mechanism(config):
               "gap_at_periastron_phase_h": [r["gap_at_periastron_phase_h"] for r in records],
               "onset_revolutions": None if onset is None else onset / rev,
               "isolated_revolutions": None if isolated is None else isolated / rev,
+              "isolated_to_onset": late_trend,
               "drag_apastron": drag_a, "drag_periastron": drag_p,
               "dedt_apastron": dedt_a, "dedt_periastron": dedt_p, "tests": tests,
               "cpu_s": cpu},
