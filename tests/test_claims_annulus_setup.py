@@ -27,13 +27,17 @@ def test_variants_verdict():
     assert A.variants_verdict([late, good]) == "confirmed"      # "some variant"
     short = _variant(lambda r: 0.02, 5.0)                      # stopped before its horizon
     assert A.variants_verdict([short]) == "not reproduced"
-    # an early break-up is the horizon: agreement until it is enough
-    broke = _variant(lambda r: 0.02 if r <= 3 else 0.5, 4.0, breakup_rev=3.0)
+    # an inner-edge break-up near ten revolutions is the horizon: agreement until it is enough
+    broke = _variant(lambda r: 0.02 if r <= 8 else 0.5, 9.0, breakup_rev=8.0)
     assert A.variants_verdict([broke]) == "confirmed"
-    assert broke["agreement"]["held_until_t"] == pytest.approx(3.0 * REV)
-    after = _variant(lambda r: 0.02 if r < 2 else 0.5, 4.0, breakup_rev=3.0)
+    assert broke["agreement"]["held_until_t"] == pytest.approx(8.0 * REV)
+    after = _variant(lambda r: 0.02 if r < 7 else 0.5, 9.0, breakup_rev=8.0)
     assert A.variants_verdict([after]) == "not reproduced"
-    assert after["agreement"]["first_above_t"] == pytest.approx(2.0 * REV)
+    assert after["agreement"]["first_above_t"] == pytest.approx(7.0 * REV)
+    # ... but agreement up to a break-up at 3 revolutions is not "for ten revolutions"
+    early = _variant(lambda r: 0.02 if r <= 3 else 0.5, 4.0, breakup_rev=3.0)
+    assert A.variants_verdict([early]) == "not reproduced"
+    assert not early["agreement"]["late_enough"] and early["agreement"]["reached"]
 
 
 def test_torque_verdict():

@@ -88,6 +88,11 @@ MECHANISM_STOP_SCATTER = 1.0
 APSIS_COS = 0.5
 #: cap of every run here, in revolutions at r1 (the paper's ten and room beyond)
 MAX_REVOLUTIONS = 12.0
+#: "until the break-up after ten revolutions": an inner-edge break-up ends the agreement
+#: window only if it comes no earlier than ten revolutions over this factor (the window
+#: of inner_edge_onset, 6.7 revolutions): agreement up to a break-up at 0.3 revolutions
+#: is not agreement "for ten revolutions"
+BREAKUP_FACTOR = 1.5
 
 #: the set-up variants: (label, radial_velocity, switch, h in ring spacings)
 VARIANTS = (
@@ -162,23 +167,27 @@ def _cpu_clock():
 
 
 def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE):
-    """Whether a run follows the exact solution to its horizon (the fig1 reading).
+    """Whether a run follows the exact solution until the break-up after ten revolutions.
 
-    The horizon is the break-up or ten revolutions at r1, whichever is first
+    ``breakup_t``: the inner-edge break-up (ring 0; None if none).  The horizon is that
+    break-up or ten revolutions at r1, whichever is first
     (:func:`ringtheory.claims.annulus_analysis.horizon_time`).  Returns a dict:
-    ``horizon_t``; ``reached`` (the run got there); ``holds`` (it did, with L1 <=
-    ``tolerance`` at every sample up to it); ``held_until_t`` (the last sample before
-    the first one above, None if the first is above); ``first_above_t``.
+    ``horizon_t``; ``reached`` (the run got there); ``late_enough`` (the horizon is at
+    least ten revolutions / :data:`BREAKUP_FACTOR`: an earlier break-up is not the
+    paper's); ``holds`` (reached and late enough, with L1 <= ``tolerance`` at every
+    sample up to the horizon); ``held_until_t`` (the last sample before the first one
+    above, None if the first is above); ``first_above_t``.
     """
     rev = revolution_r1()
     horizon = horizon_time(None if breakup_t is None else breakup_t / rev)
     within = [(a, b) for a, b in zip(t, l1) if a <= horizon * (1 + 1e-12)]
     reached = bool(t) and t[-1] >= horizon * (1 - 1e-9)
+    late = horizon >= ANNULUS.breakup_revolutions / BREAKUP_FACTOR * rev * (1 - 1e-12)
     above = [a for a, b in within if not b <= tolerance]
     first = above[0] if above else None
     held = [a for a, _ in within if first is None or a < first]
-    return {"horizon_t": horizon, "reached": reached,
-            "holds": bool(reached and within and first is None),
+    return {"horizon_t": horizon, "reached": reached, "late_enough": bool(late),
+            "holds": bool(reached and late and within and first is None),
             "held_until_t": held[-1] if held else None, "first_above_t": first}
 
 
@@ -186,7 +195,7 @@ def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE):
 # annulus_setup_variants
 # ---------------------------------------------------------------------------
 def _variant_key(n_rings, vr, switch, h_factor, times):
-    return (f"annulus_setup_v1_n{n_rings}_vr{vr}_{'switch' if switch else 'allpairs'}_"
+    return (f"annulus_setup_v2_n{n_rings}_vr{vr}_{'switch' if switch else 'allpairs'}_"
             f"h{h_factor:g}dr_stopL1{L1_STOP:g}_breakup{BREAKUP_SCATTER:g}_n{len(times)}_"
             f"tmax{times[-1]:.5g}")
 
@@ -199,8 +208,11 @@ def variant_series(config, n_rings, label, radial_velocity, switch, h_factor, ti
     dict
         ``label``, ``n_rings``, ``radial_velocity``, ``switch``, ``h_over_dr``, ``t``,
         ``revolutions``, ``l1``, ``first_above`` (L1 levels -> first time in revolutions,
-        None if not reached), ``breakup_revolutions`` (first ring to pass
-        :data:`BREAKUP_SCATTER` dr; None if none before the run ended), ``breakup_ring``,
+        None if not reached), ``breakup_revolutions`` (the inner-edge break-up: ring 0
+        passes :data:`BREAKUP_SCATTER` dr; None if not before the run ended),
+        ``first_breakup_revolutions`` and ``first_breakup_ring`` (the first ring of any to
+        pass it: at 21 rings and h = dr the outermost ring's steady m = 6 lattice response
+        crosses at 0.22 revolutions),
         ``stopped`` (why the run ended), ``max_gap_over_h``, ``agreement``
         (:func:`agreement`), ``ring0_radius`` (mean radius of the innermost ring at each
         sample), ``cost``.
@@ -217,7 +229,7 @@ def variant_series(config, n_rings, label, radial_velocity, switch, h_factor, ti
 
     def answered(records):
         last = records[-1]
-        return last["l1"] > L1_STOP or max(last["scatter"]) > BREAKUP_SCATTER * dr
+        return last["l1"] > L1_STOP or last["scatter"][0] > BREAKUP_SCATTER * dr
 
     records, _ = checkpointed_series(
         config, _variant_key(n_rings, radial_velocity, switch, h_factor, times), lambda: scene,
@@ -227,12 +239,13 @@ def variant_series(config, n_rings, label, radial_velocity, switch, h_factor, ti
     l1 = [r["l1"] for r in records]
     crossings = [inner_edge_onset(records, dr, BREAKUP_SCATTER, ring=k) for k in range(n_rings)]
     got = [(c, k) for k, c in enumerate(crossings) if c is not None]
-    breakup_t, breakup_ring = min(got) if got else (None, None)
+    first_t, first_ring = min(got) if got else (None, None)
+    breakup_t = crossings[0]
     last = records[-1]
     if last["l1"] > L1_STOP:
         stopped = f"L1 > {L1_STOP:g}"
-    elif max(last["scatter"]) > BREAKUP_SCATTER * dr:
-        stopped = "break-up"
+    elif last["scatter"][0] > BREAKUP_SCATTER * dr:
+        stopped = "inner-edge break-up"
     else:
         stopped = f"{t[-1] / rev:.2f} revolutions (the last sample)"
     gaps = [float(np.max(np.diff(r["R"])) / h) for r in records]
@@ -245,7 +258,8 @@ def variant_series(config, n_rings, label, radial_velocity, switch, h_factor, ti
             "h_over_dr": float(h_factor), "t": t, "revolutions": [x / rev for x in t],
             "l1": l1, "first_above": first,
             "breakup_revolutions": None if breakup_t is None else breakup_t / rev,
-            "breakup_ring": breakup_ring, "stopped": stopped, "max_gap_over_h": max(gaps),
+            "first_breakup_revolutions": None if first_t is None else first_t / rev,
+            "first_breakup_ring": first_ring, "stopped": stopped, "max_gap_over_h": max(gaps),
             "gap_over_h": gaps, "agreement": agreement(t, l1, breakup_t),
             "ring0_radius": [r["R"][0] for r in records],
             "cost": {"cpu_s": float(sum(r.get("cpu", 0.0) for r in records)),
@@ -255,8 +269,9 @@ def variant_series(config, n_rings, label, radial_velocity, switch, h_factor, ti
 
 def variants_verdict(series):
     """``confirmed`` if some variant follows the exact solution (L1 <= :data:`L1_TOLERANCE`
-    at every sample) to its break-up or ten revolutions at r1 and reached that time;
-    else ``not reproduced``."""
+    at every sample) to its inner-edge break-up or ten revolutions at r1, reached that
+    time, and that time is no earlier than ten revolutions / :data:`BREAKUP_FACTOR`
+    (:func:`agreement`); else ``not reproduced``."""
     return criterion(any(x["agreement"]["holds"] for x in series))
 
 
@@ -292,10 +307,12 @@ def claim_annulus_setup_variants(config):
         a = x["agreement"]
         lines.append(
             f"{x['n_rings']} rings, {x['label']}: L1 > 0.05 from {_first(x, 0.05)} "
-            f"rev, > 0.1 from {_first(x, 0.1)} rev; break-up "
-            + (f"at {x['breakup_revolutions']:.2f} rev (ring {x['breakup_ring']})"
-               if x["breakup_revolutions"] is not None
+            f"rev, > 0.1 from {_first(x, 0.1)} rev; inner-edge break-up "
+            + (f"at {x['breakup_revolutions']:.2f} rev" if x["breakup_revolutions"] is not None
                else f"not reached by {x['cost']['end_revolutions']:.2f} rev")
+            + ("" if x["first_breakup_ring"] in (None, 0) else
+               f" (ring {x['first_breakup_ring']} first passed {BREAKUP_SCATTER:g} dr, at "
+               f"{x['first_breakup_revolutions']:.2f} rev)")
             + f"; L1 <= 0.05 held to {_f(None if a['held_until_t'] is None else a['held_until_t'] / rev)}"
             f" rev; largest gap {x['max_gap_over_h']:.2f} h; run stopped at "
             f"{x['cost']['end_revolutions']:.2f} rev ({x['stopped']}), {x['cost']['steps']} "
@@ -323,17 +340,21 @@ def claim_annulus_setup_variants(config):
                   f"torque at t = 0), switch=True (Monaghan 1992: viscosity on approaching "
                   f"pairs only), and a fixed h = 1, 1.5, 2, 3 dr. L1 as for fig1 (Lagrangian "
                   f"ring profile against spreading.surface_density at the ring radii), sampled "
-                  f"every 0.05 revolutions at r1 to one revolution, then every 0.25; break-up: "
-                  f"a ring's rms radial scatter passes {BREAKUP_SCATTER:g} dr. Each run stops "
-                  f"when L1 > {L1_STOP:g}, at the break-up or at {MAX_REVOLUTIONS:g} "
+                  f"every 0.05 revolutions at r1 to one revolution, then every 0.25; inner-edge "
+                  f"break-up: ring 0's rms radial scatter passes {BREAKUP_SCATTER:g} dr. Each "
+                  f"run stops when L1 > {L1_STOP:g}, at the inner-edge break-up or at "
+                  f"{MAX_REVOLUTIONS:g} "
                   f"revolutions, so a break-up after L1 > {L1_STOP:g} is not measured here "
                   f"(fig1 and inner_edge_onset run longer). Runs: " + "; ".join(lines)
                   + f". {longest}. CPU of all variants: {cpu:.0f} s. Verdict rule: confirmed if "
                   f"some variant keeps L1 <= {L1_TOLERANCE:g} at every sample until its "
-                  f"break-up or ten revolutions at r1, whichever is first, and reached that "
-                  f"time."),
+                  f"inner-edge break-up or ten revolutions at r1, whichever is first, reached "
+                  f"that time, and that time is no earlier than "
+                  f"{ANNULUS.breakup_revolutions / BREAKUP_FACTOR:.1f} revolutions (a break-up "
+                  f"far before ten revolutions is not the paper's)."),
         data={"series": series, "tolerance_l1": L1_TOLERANCE, "stop_l1": L1_STOP,
-              "breakup_scatter_dr": BREAKUP_SCATTER, "cpu_s": cpu},
+              "breakup_scatter_dr": BREAKUP_SCATTER, "breakup_factor": BREAKUP_FACTOR,
+              "cpu_s": cpu},
     )
 
 
@@ -427,7 +448,7 @@ def claim_annulus_torque(config):
     dr, n = scene.params["dr"], len(scene.ring_radii)
     t = [r["t"] for r in records]
     frac = [r["torque_fraction"] for r in records]
-    breakup = _breakup_t(records, dr)
+    breakup = _breakup_t(records, dr, ring=0)             # the inner-edge break-up
     horizon = t[-1] if breakup is None else min(breakup, t[-1])
     verdict, held, first = torque_verdict(t, frac, horizon)
     med_gap = [float(np.median(r["gap_over_h"])) for r in records]
@@ -476,7 +497,7 @@ def claim_annulus_torque(config):
         evidence=(f"Mode {config.mode}: {n} rings ({scene.n} particles), h = {MAIN_H:g} dr, "
                   f"Pringle's v_r, sampled every 0.05 revolutions at r1 until ring 0's scatter "
                   f"passes {MECHANISM_STOP_SCATTER:g} dr (ended at {t[-1] / rev:.2f} rev; "
-                  f"break-up, a ring's scatter > {BREAKUP_SCATTER:g} dr, at "
+                  f"inner-edge break-up, ring 0's scatter > {BREAKUP_SCATTER:g} dr, at "
                   f"{_f(None if breakup is None else breakup / rev)} rev). Per ring: SPH "
                   f"torque per unit mass = ring mean of r a_phi from the SPH force alone "
                   f"(ringtheory.sph.diagnostics.ring_torques); continuum = (1/(Sigma r)) "
