@@ -64,6 +64,10 @@ def test_mechanism_verdict():
     assert A.mechanism_verdict(t, dip, 3.0, 2.0, 1.0, 1.0, 2.0)[1]["grows"] is False
     # too few samples before the break-up to tell
     assert A.mechanism_verdict(t, up, 0.5, 2.0, 1.0, 1.0, 2.0)[0] == "not reproduced"
+    # the window starts at ring 0's isolation: a fall before it does not count
+    late_up = [0.09, 0.02, 0.03, 0.04, 0.5]
+    assert A.mechanism_verdict(t, late_up, 3.0, 2.0, 1.0, 1.0, 2.0)[0] == "not reproduced"
+    assert A.mechanism_verdict(t, late_up, 3.0, 2.0, 1.0, 1.0, 2.0, 1.0)[0] == "confirmed"
 
 
 def _recheck(cid, data, verdict):
@@ -81,8 +85,8 @@ def _recheck(cid, data, verdict):
         assert A.mechanism_verdict(data["t"], data["e_rms"], None if data["onset_revolutions"]
                                    is None else data["onset_revolutions"] * REV,
                                    data["drag_apastron"], data["drag_periastron"],
-                                   data["gap_near_apastron_h"],
-                                   data["gap_near_periastron_h"])[1] == ts
+                                   data["gap_near_apastron_h"], data["gap_near_periastron_h"],
+                                   data["window_start_t"])[1] == ts
 
 
 CLAIMS = {"annulus_torque": A.claim_annulus_torque,

@@ -86,6 +86,10 @@ MECHANISM_STOP_SCATTER = 1.0
 #: particles "near apastron" / "near periastron": cos(true anomaly) below -0.5 / above
 #: 0.5 (within 60 degrees of either apsis)
 APSIS_COS = 0.5
+#: ring 0 is "separated from the remaining rings" once its gap to ring 1 exceeds this many
+#: h: the kernel's radius of influence (the paper's 2h), where the SPH viscous coupling of
+#: two rings has fallen to ~0.1 (tests/test_sph_annulus_setup.py)
+ISOLATION_GAP = 2.0
 #: cap of every run here, in revolutions at r1 (the paper's ten and room beyond)
 MAX_REVOLUTIONS = 12.0
 #: "until the break-up after ten revolutions": an inner-edge break-up ends the agreement
@@ -521,9 +525,14 @@ def claim_annulus_torque(config):
 
 
 def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastron,
-                      gap_periastron):
-    """Section 4's mechanism, from ring 0's samples up to its break-up ``onset_t`` (all
-    samples if None).
+                      gap_periastron, start_t=0.0):
+    """Section 4's mechanism, on ring 0's samples from ``start_t`` to its break-up
+    ``onset_t`` (to the end if None).  The claim starts the window when ring 0 is first
+    isolated (:data:`ISOLATION_GAP`): the paper places the mechanism on "the innermost
+    ring ... somewhat separated from the remaining rings", and before that the
+    osculating eccentricity is the initial v_r's (Pringle's v_r starts every particle at
+    e = |v_r|/v_K, which is drift, not an epicycle).  The drag and gap arguments are the
+    pooled values over the same window.
 
     ``apastron_near_neighbour``: ring 0's particles near apastron are nearer ring 1 than
     those near periastron (mean gaps).  ``drag_at_apastron``: the mean SPH drag on
@@ -533,7 +542,8 @@ def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastro
     "forced into more eccentric orbits").  Returns ``(verdict, tests)``: ``confirmed`` if
     all three hold, else ``not reproduced``.
     """
-    w = [(a, b) for a, b in zip(t, e) if onset_t is None or a <= onset_t * (1 + 1e-12)]
+    w = [(a, b) for a, b in zip(t, e) if a >= start_t * (1 - 1e-12)
+         and (onset_t is None or a <= onset_t * (1 + 1e-12))]
     tests = {"window_samples": len(w)}
     if len(w) >= 3:
         tt, ee = np.array(w).T
@@ -558,7 +568,11 @@ def claim_inner_edge_mechanism(config):
     dr = scene.params["dr"]
     t = [r["t"] for r in records]
     onset = _breakup_t(records, dr, ring=0)
-    win = [r for r in records if onset is None or r["t"] <= onset * (1 + 1e-12)]
+    gap01 = [r["gap_over_h"][0] for r in records]
+    isolated = first_crossing(t, gap01, ISOLATION_GAP)
+    start = isolated if isolated is not None and (onset is None or isolated < onset) else 0.0
+    win = [r for r in records if r["t"] >= start * (1 - 1e-12)
+           and (onset is None or r["t"] <= onset * (1 + 1e-12))]
 
     def pooled(name):
         n = sum(r[f"n_{name}"] for r in win)
@@ -568,7 +582,10 @@ def claim_inner_edge_mechanism(config):
     drag_a, dedt_a, gap_a, n_a = pooled("apo")
     drag_p, dedt_p, gap_p, n_p = pooled("peri")
     e = [r["e_rms"] for r in records]
-    verdict, tests = mechanism_verdict(t, e, onset, drag_a, drag_p, gap_a, gap_p)
+    verdict, tests = mechanism_verdict(t, e, onset, drag_a, drag_p, gap_a, gap_p, start)
+    upto = [x for a, x in zip(t, e) if onset is None or a <= onset * (1 + 1e-12)]
+    whole = {"e_rms": [upto[0], upto[-1]],
+             "slope": float(np.polyfit(t[:len(upto)], upto, 1)[0]) if len(upto) > 1 else None}
 
     def mean_of(key):
         vals = [r[key] for r in win if r[key] is not None]
@@ -580,22 +597,19 @@ def claim_inner_edge_mechanism(config):
                       f"{records[i]['e_coherent']:.2g}, breathing {records[i]['e_breathing']:.4f}, "
                       f"rest {records[i]['e_incoherent']:.2g}, gap(0,1) "
                       f"{records[i]['gap_over_h'][0]:.2f} h" for i in picks)
-    gap01 = [r["gap_over_h"][0] for r in records]
-    isolated = first_crossing(t, gap01, 2.0)
-    # the same trend read only while ring 0 is isolated (> 2h from ring 1) before its
-    # break-up, where the paper places the loss of shape; and the non-axisymmetric rest
-    late = [r for r in win if isolated is not None and r["t"] >= isolated]
     late_trend = None
-    if len(late) >= 2:
-        late_trend = {key: [late[0][key], late[-1][key]] for key in ("e_rms", "e_incoherent")}
-        late_trend["revolutions"] = [late[0]["t"] / rev, late[-1]["t"] / rev]
+    if len(win) >= 2:
+        late_trend = {key: [win[0][key], win[-1][key]] for key in ("e_rms", "e_incoherent")}
+        late_trend["revolutions"] = [win[0]["t"] / rev, win[-1]["t"] / rev]
     late_txt = ("" if late_trend is None else
-                f"From ring 0's isolation to its break-up ({late_trend['revolutions'][0]:.2f}-"
+                f"In the rule's window ({late_trend['revolutions'][0]:.2f}-"
                 f"{late_trend['revolutions'][1]:.2f} rev) e_rms goes {late_trend['e_rms'][0]:.4f}"
                 f" -> {late_trend['e_rms'][1]:.4f} while the non-axisymmetric rest goes "
-                f"{late_trend['e_incoherent'][0]:.2g} -> {late_trend['e_incoherent'][1]:.2g}. ")
+                f"{late_trend['e_incoherent'][0]:.2g} -> {late_trend['e_incoherent'][1]:.2g}; "
+                f"from t = 0 e_rms goes {whole['e_rms'][0]:.4f} -> {whole['e_rms'][1]:.4f}. ")
     value = (f"ring 0 rms eccentricity {_f(tests['e_first'], 4)} -> {_f(tests['e_last'], 4)} "
-             f"to its break-up at {_f(None if onset is None else onset / rev)} rev (slope "
+             f"from its isolation at {_f(start / rev)} rev to its break-up at "
+             f"{_f(None if onset is None else onset / rev)} rev (slope "
              f"{_f(tests['slope'], 4)} per unit time); drag near apastron / near periastron "
              f"{_f(tests['drag_ratio'], 2)}; gap to ring 1 near apastron / periastron "
              f"{_f(gap_a)} / {_f(gap_p)} h")
@@ -625,8 +639,11 @@ def claim_inner_edge_mechanism(config):
                   f"|a_sph| near apastron (cos f < -{APSIS_COS:g}, {n_a} particle-samples) "
                   f"{_f(drag_a, 5)}, near periastron (cos f > {APSIS_COS:g}, {n_p}) "
                   f"{_f(drag_p, 5)}; de/dt from the SPH force there {_f(dedt_a, 5)} / "
-                  f"{_f(dedt_p, 5)}. Verdict rule: confirmed if, from t = 0 to ring 0's "
-                  f"break-up (scatter > {BREAKUP_SCATTER:g} dr), the particles are nearer "
+                  f"{_f(dedt_p, 5)} (drag, gaps and de/dt pooled over the rule's window). "
+                  f"Verdict rule: confirmed if, from ring 0's isolation (gap to ring 1 > "
+                  f"{ISOLATION_GAP:g} h, the paper's 'somewhat separated'; t = 0 if it never is "
+                  f"before the break-up) to its break-up (scatter > {BREAKUP_SCATTER:g} dr), "
+                  f"the particles are nearer "
                   f"ring 1 near apastron than near periastron, the drag near apastron exceeds "
                   f"that near periastron, and e_rms rises (positive fitted slope and a higher "
                   f"last value). CPU: shared with annulus_torque."),
@@ -641,7 +658,7 @@ def claim_inner_edge_mechanism(config):
               "gap_at_periastron_phase_h": [r["gap_at_periastron_phase_h"] for r in records],
               "onset_revolutions": None if onset is None else onset / rev,
               "isolated_revolutions": None if isolated is None else isolated / rev,
-              "isolated_to_onset": late_trend,
+              "window": late_trend, "window_start_t": start, "from_t0": whole,
               "drag_apastron": drag_a, "drag_periastron": drag_p,
               "dedt_apastron": dedt_a, "dedt_periastron": dedt_p, "tests": tests,
               "cpu_s": cpu},
