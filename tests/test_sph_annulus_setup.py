@@ -239,3 +239,22 @@ def test_ring_eccentricity_of_an_elliptical_ring():
     assert ec.gap[far].mean() < ec.gap[ec.cos_anomaly > 0.5].mean()
     assert ec.gap_at_apastron_phase < ec.gap_at_periastron_phase
     np.testing.assert_allclose(ec.dedt, 0.0, atol=0)              # no SPH force at all
+
+
+def test_sph_force_with_adaptive_smoothing_is_the_integrators_minus_gravity():
+    """Adaptive h: the diagnostic's SPH force is the integrator's own evaluation at (x, v)
+    without the central mass (same h solve, same pairs rule)."""
+    from ringtheory.sph.forces import central_gravity
+    from ringtheory.sph.state import _ensure_forces
+
+    sc = sph.annulus(5, 600, smoothing="adaptive")
+    st = sph.initial_state(sc)
+    _ensure_forces(st, 0.5)
+    want = st.acceleration - central_gravity(sc.positions, sc.softening)
+    # the same evaluation up to the order of the h solve's iterations (round-off)
+    np.testing.assert_allclose(sph_force(sc), want, rtol=1e-9, atol=1e-12 * np.abs(want).max())
+    # and the torque option works with it: v_r = 2 R^(1/2) T
+    tq = sph.annulus(5, 600, smoothing="adaptive", radial_velocity="torque")
+    zero = sph.annulus(5, 600, smoothing="adaptive", radial_velocity="zero")
+    np.testing.assert_allclose(tq.params["v_r"], 2 * np.sqrt(zero.ring_radii)
+                               * sph_ring_torques(zero), rtol=1e-12)
