@@ -245,6 +245,9 @@ REGISTRY = (
     ("nu_alpha_h_c_over_8", "annulus", "claim_nu"),
     ("inner_edge_onset", "annulus", "claim_inner_edge_onset"),
     ("breakup_kernel_cut", "annulus_cut", "claim_breakup_kernel_cut"),
+    ("annulus_torque", "annulus_setup", "claim_annulus_torque"),
+    ("annulus_setup_variants", "annulus_setup", "claim_annulus_setup_variants"),
+    ("inner_edge_mechanism", "annulus_setup", "claim_inner_edge_mechanism"),
 )
 
 
