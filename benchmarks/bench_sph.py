@@ -134,7 +134,7 @@ def _timed_steps(st, k, threads=None, cpu=None):
 
 
 def _ring_l1(scene, positions, t):
-    from ringtheory.claims.annulus import (
+    from ringtheory.claims.annulus_analysis import (
         _l1,
         lagrangian_profile,
         smoothed_exact_profile,

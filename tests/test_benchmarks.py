@@ -29,6 +29,21 @@ def test_bench_sph_runs(tmp_path):
     assert (tmp_path / "bench" / "bench_sph.png").exists()
 
 
+def test_bench_sph_accuracy_reader_runs():
+    """--against needs the git history, so it is not run here; its Fig. 1 L1 reader is
+    (it once imported a helper from a module it had moved out of)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("bench_sph", ROOT / "benchmarks" / "bench_sph.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    from ringtheory import sph
+
+    sc = sph.annulus(3, 300)
+    l1 = bench._ring_l1(sc, sc.positions, 0.25)
+    assert 0 <= l1 < 1
+
+
 def test_bench_spreading_runs(tmp_path):
     text = _run([str(ROOT / "benchmarks" / "bench_spreading.py"), "--quick",
                  "--out", str(tmp_path / "bench")], tmp_path)
