@@ -5,8 +5,10 @@ theory modules, the printed numbers by arithmetic, the single-ring growth
 rates, break-up, double ring and spreading annulus by SPH simulation -- and
 writes into the report directory (``--out DIR``, default ``paper_report``):
 
-``ledger.json``   one entry per claim with exactly the fields ``id, claim,
-                  paper_value, toolkit_value, verdict, evidence``;
+``ledger.json``   one entry per claim with the fields ``id, claim, paper_value,
+                  toolkit_value, verdict, evidence`` and, for a claim with numbers
+                  behind its verdict (every SPH claim), ``data``: enough to recheck
+                  the verdict's rule (strict JSON: null where a number is missing);
 ``ledger.md``     the same as a Markdown report, with the figures;
 ``*.png``         Fig. 1, Fig. 2 and the diagnostic charts;
 ``results/``      one JSON file per finished claim (the resume state);
@@ -43,6 +45,7 @@ from ringtheory.claims import (
     LedgerConfig,
     failed_claim,
     get_claim_function,
+    jsonable,
 )
 
 __all__ = ["compute_claim", "main", "result_digest", "run_ledger", "write_report"]
@@ -56,8 +59,10 @@ def _result_path(config, claim_id):
 
 
 def _stored_form(claim):
-    """The claim as the result file holds it (JSON types only)."""
-    return json.loads(json.dumps(claim.as_dict(), default=str))
+    """The claim as the result file holds it (JSON types only, NaN as null)."""
+    d = claim.as_dict()
+    d["data"] = jsonable(d.get("data") or {})
+    return json.loads(json.dumps(d, default=str, allow_nan=False))
 
 
 def result_digest(claim_dict, claim_id, mode):
@@ -249,11 +254,12 @@ def write_report(claims, config, engine="serial"):
 
     ``engine`` (what computed the claims: "serial", "dask LocalCluster, N worker
     processes", "dask scheduler ADDR") is recorded in ``ledger.md``; ``ledger.json``
-    holds only the ledger fields, the same whichever engine ran it.
+    holds only the ledger entries (:meth:`Claim.ledger_entry`: the six text fields and
+    ``data``), the same whichever engine ran it but for timings.
     """
     entries = [c.ledger_entry() for c in claims]
     json_path = config.out / "ledger.json"
-    atomic_write_text(json_path, json.dumps(entries, indent=2))
+    atomic_write_text(json_path, json.dumps(entries, indent=1, allow_nan=False))
     counts = count_verdicts(claims)
     lines = [
         "# Claims ledger: Maddison, Murray & Monaghan (1995)",

@@ -133,7 +133,10 @@ def _check_series_data(data):
                 "cost"} <= set(x)
         assert len(x["t"]) == len(x["l1"]) >= 5
         assert set(x["first_above"]) == {"0.05", "0.1"}
-        assert {"wall_s", "cpu_s", "steps"} <= set(x["cost"])
+        assert {"wall_s", "cpu_s", "steps", "particle_steps",
+                "cpu_us_per_particle_step"} <= set(x["cost"])
+        # the positions were kept for the x-y snapshot: at the break-up, or at the end
+        assert x["snapshot_revolutions"]
 
 
 def _recheck(tmp_path, config):
@@ -143,11 +146,13 @@ def _recheck(tmp_path, config):
     from ringtheory import paper
     from ringtheory.claims.annulus import fig1_verdict, inner_edge_verdict
 
-    paper.run_ledger(config, ["fig1", "inner_edge_onset"])
+    paper.write_report(paper.run_ledger(config, ["fig1", "inner_edge_onset"]), config)
+    ledger = {e["id"]: e for e in json.loads((tmp_path / "ledger.json").read_text())}
     got = {}
     for cid, rule in (("fig1", lambda d: fig1_verdict(d["series"])[0]),
                       ("inner_edge_onset", lambda d: inner_edge_verdict(d["series"]))):
         saved = json.loads((tmp_path / "results" / f"{cid}.json").read_text())["claim"]
+        assert ledger[cid]["data"] == saved["data"]
         _check_series_data(saved["data"])
         assert rule(saved["data"]) == saved["verdict"]
         got[cid] = saved["verdict"]

@@ -8,6 +8,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from ringtheory import claims as claims_pkg
@@ -56,16 +57,32 @@ def test_check_verdicts_carry_over():
         assert claim_from_check(chk).verdict == v
 
 
-def test_report_json_has_exactly_the_ledger_fields(tmp_path):
+def _strict_json(text):
+    def refuse(name):
+        raise AssertionError(f"ledger.json holds {name}: not strict JSON")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_report_json_has_the_ledger_fields_and_data(tmp_path):
     config = LedgerConfig(out=tmp_path, progress=False)
     got = paper.run_ledger(config, ["period_5.4", "tau_nu"])
-    json_path, md_path = paper.write_report(got, config)
-    entries = json.loads(json_path.read_text())
-    assert [e["id"] for e in entries] == ["period_5.4", "tau_nu"]
-    for e in entries:
-        assert tuple(e) == LEDGER_FIELDS
+    with_data = Claim(id="x_data", claim="c", paper_value="p", toolkit_value="t",
+                      verdict="confirmed", evidence="e",
+                      data={"series": [{"l1": [0.01, float("nan")], "n": np.int64(3),
+                                        "t": np.array([1.0, 2.0])}], 7: float("inf")})
+    json_path, md_path = paper.write_report(got + [with_data], config)
+    entries = _strict_json(json_path.read_text())
+    assert [e["id"] for e in entries] == ["period_5.4", "tau_nu", "x_data"]
+    for e, c in zip(entries, got + [with_data]):
+        # the six text fields, in order, then data when the claim has numbers behind it
+        assert tuple(e)[:6] == LEDGER_FIELDS
+        assert tuple(e)[6:] == (("data",) if c.data else ())
         assert e["verdict"] in LEDGER_VERDICTS
         assert all(isinstance(e[f], str) and e[f] for f in LEDGER_FIELDS)
+    # NaN and infinity become null, NumPy values plain numbers, int keys strings
+    assert entries[-1]["data"] == {"series": [{"l1": [0.01, None], "n": 3, "t": [1.0, 2.0]}],
+                                   "7": None}
     md = md_path.read_text()
     assert "| period_5.4 |" in md and "## tau_nu" in md
 

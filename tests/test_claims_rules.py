@@ -4,6 +4,8 @@ The SPH runs are expensive; their rules are plain functions of the evidence, so
 here each is fed evidence that passes and evidence pushed past the rule (a
 measurement perturbed beyond its tolerance), and must answer accordingly.
 """
+import math
+
 import pytest
 
 from ringtheory.claims import annulus, double_ring, ring
@@ -117,3 +119,60 @@ def test_inner_edge_verdict():
 def test_nu_verdict():
     assert annulus.nu_verdict(0.955) == "confirmed"
     assert annulus.nu_verdict(0.90) == "corrected"
+
+
+def _departed(n, t_dep, interval=0.05 * REV, steps_per_time=50.0, cpu_us=10.0):
+    # a fixed h = 1.5 dr run that first reaches L1 = 0.1 at t_dep
+    from ringtheory.claims.annulus_analysis import annulus_particles
+
+    fa = {"t": t_dep, "revolutions": t_dep / REV, "sample_interval_t": interval}
+    return {"n_rings": n, "smoothing": "fixed", "h_over_dr": 1.5, "t": [t_dep],
+            "first_above": {"0.05": fa, "0.1": fa}, "n_particles": annulus_particles(n),
+            "cost": {"steps_per_time": steps_per_time * (n / 7) ** 2,
+                     "cpu_us_per_particle_step": cpu_us}}
+
+
+def test_departure_scaling_and_remedy1_cost():
+    # the departure time doubles from 7 to 14 rings: p = 1; 10 revolutions from a departure
+    # of 2.5 revolutions at 14 rings need 4x the rings, 56
+    series = [_departed(7, 1.25 * REV), _departed(14, 2.5 * REV),
+              dict(_departed(14, 9.0), h_over_dr=2.0),            # another h: not read
+              {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5, "skipped": "x"}]
+    sc = annulus.departure_scaling(series)
+    assert [q["n_rings"] for q in sc["points"]] == [7, 14]
+    assert sc["exponent"] == pytest.approx(1.0)
+    # the sampling resolution (half an interval of 0.05 rev at 1.25 rev: 2 %) widens p
+    assert sc["exponent_upper"] == pytest.approx(1.0 + 2 * 0.02 / math.log(2.0))
+    rc = annulus.remedy1_cost(series, sc)
+    assert rc["steps_exponent"] == pytest.approx(2.0)
+    central = rc["needed"][0]
+    assert central["n_rings"] == pytest.approx(56.0)
+    # CPU = cost per particle-step x particles x steps per unit time x ten revolutions
+    from ringtheory.claims.annulus_analysis import annulus_particles
+
+    want = 10e-6 * annulus_particles(56) * 50.0 * (56 / 7) ** 2 * 10 * REV
+    assert central["cpu_s"] == pytest.approx(want, rel=1e-3)  # particles rounded to int
+    assert rc["unbounded"] is False
+    # no growth with the number of rings (as measured at fixed h/dr): unbounded
+    flat = [_departed(7, 1.7), _departed(11, 1.7), _departed(21, 1.7)]
+    sc = annulus.departure_scaling(flat)
+    assert sc["exponent"] == pytest.approx(0.0, abs=1e-12) and sc["exponent_upper"] > 0
+    rc = annulus.remedy1_cost(flat, sc)
+    assert rc["needed"][0]["n_rings"] is None and rc["unbounded"] is False
+    # beyond the float range it says so (None), never inf
+    assert rc["needed"][1]["n_rings"] is None or math.isfinite(rc["needed"][1]["n_rings"])
+    falling = [_departed(7, 2.0, interval=1e-3), _departed(11, 1.0, interval=1e-3)]
+    rc = annulus.remedy1_cost(falling, annulus.departure_scaling(falling))
+    assert rc["unbounded"] is True
+    # one ring number: no scaling, no extrapolation
+    one = annulus.departure_scaling([_departed(7, 1.7)])
+    assert one["exponent"] is None and annulus.remedy1_cost([_departed(7, 1.7)], one)["needed"] == []
+
+
+def test_follows_to_inner_edge_breakup_needs_both_rules():
+    good = _series(breakup=9.0, onsets=_onsets())
+    assert annulus.follows_to_inner_edge_breakup([good]) == ["7 rings, h = 1.5 dr"]
+    early = _series(breakup=9.0, onsets=_onsets(r0_01=1.84, r0_03=2.1))
+    assert annulus.follows_to_inner_edge_breakup([early]) == []
+    bad_l1 = dict(good, l1=[0.2] * len(good["l1"]))
+    assert annulus.follows_to_inner_edge_breakup([bad_l1]) == []

@@ -304,8 +304,16 @@ def test_quick_ledger_runs(tmp_path):
                 "period_5.4", "ring_onset", "double_ring_2h", "fig2"}
     assert required <= set(ids)
     for e in entries:
-        assert set(e) == {"id", "claim", "paper_value", "toolkit_value", "verdict", "evidence"}
+        assert set(e) - {"data"} == {"id", "claim", "paper_value", "toolkit_value", "verdict",
+                                     "evidence"}
         assert e["verdict"] in ("confirmed", "corrected", "not reproduced")
+    # every SPH claim carries the numbers behind its verdict in the ledger itself
+    for cid in ("ring_growth_sph", "ring_onset", "fig2", "double_ring_2h"):
+        assert ids[cid].get("data"), cid
+    dr = ids["double_ring_2h"]["data"]
+    assert {r["smoothing"] for r in dr["rows"]} == {"fixed"}
+    assert {r["smoothing"] for r in dr["rows_adaptive"]} == {"adaptive"}
+    assert len(dr["rows_adaptive"]) == len(dr["rows"])
     # each of these is re-obtained independently in tests/test_claims_*.py and above
     expected = {"period_5.4": "confirmed", "tau_nu": "corrected", "eq2": "corrected",
                 "eq19": "corrected", "eq20": "corrected", "eq15": "confirmed",
@@ -323,12 +331,19 @@ def test_quick_ledger_runs(tmp_path):
     targs = ["--out", str(tiny), "--quiet", "--tiny"] + [a for cid in ANNULUS_IDS
                                                           for a in ("--only", cid)]
     assert paper.main(targs) == 0
+    # the verdicts recomputed by the rules from ledger.json's data alone
+    ledger = {e["id"]: e for e in json.loads((tiny / "ledger.json").read_text())}
     for cid, rule in (("fig1", lambda d: fig1_verdict(d["series"])[0]),
                       ("inner_edge_onset", lambda d: inner_edge_verdict(d["series"]))):
-        saved = json.loads((tiny / "results" / f"{cid}.json").read_text())["claim"]
-        assert rule(saved["data"]) == saved["verdict"]
+        entry = ledger[cid]
+        for x in entry["data"]["series"]:
+            assert {"n_rings", "smoothing", "h_over_dr", "t", "l1",
+                    "breakup_revolutions"} <= set(x)
+            assert (x["h_over_dr"] is None) == (x["smoothing"] == "adaptive")
+        assert rule(entry["data"]) == entry["verdict"]
+    assert len({x["n_rings"] for x in ledger["fig1"]["data"]["series"]}) >= 2  # the scaling
     for png in ("fig1_annulus.png", "annulus_l1.png", "annulus_resolution.png",
-                "annulus_inner_edge.png"):
+                "annulus_inner_edge.png", "annulus_breakup_xy.png"):
         assert (tiny / png).stat().st_size > 0
 
 

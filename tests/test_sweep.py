@@ -25,8 +25,25 @@ ENV = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHO
 TIMING = re.compile(r"\d+(\.\d+)? s\b")
 
 
+#: data fields that hold timings, or numbers derived from them (costs)
+TIMING_KEYS = {"cost", "wall", "cpu", "wall_s", "cpu_s", "seconds", "cpu_us_per_particle_step",
+               "remedy1"}
+
+
+def _mask(v):
+    if isinstance(v, str):
+        return TIMING.sub("<t> s", v)
+    if isinstance(v, dict):
+        return {k: ("<t>" if k in TIMING_KEYS else _mask(x)) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_mask(x) for x in v]
+    if isinstance(v, float):
+        return float(f"{v:.6g}")  # the same computation; summation order may differ in the ulp
+    return v
+
+
 def masked(entries):
-    return [{k: TIMING.sub("<t> s", v) for k, v in e.items()} for e in entries]
+    return [_mask(dict(e)) for e in entries]
 
 
 def small_ring_tasks(out=None):

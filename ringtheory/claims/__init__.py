@@ -13,10 +13,11 @@ One module per group of claims:
                  break-up.
 
 Each claim is a function ``claim_fn(config) -> Claim``; :data:`REGISTRY` lists
-them in the paper's order.  A :class:`Claim` carries exactly the ledger fields
-``id, claim, paper_value, toolkit_value, verdict, evidence`` (what the JSON
-report holds) plus ``data`` (numbers behind the evidence) and ``figures``
-(PNG file names written into the report directory).
+them in the paper's order.  A :class:`Claim` carries the six text fields
+``id, claim, paper_value, toolkit_value, verdict, evidence``, ``data`` (the
+numbers behind the evidence, so that a reader can recheck the verdict's rule)
+and ``figures`` (PNG file names written into the report directory).  The JSON
+report's entry is the six text fields, plus ``data`` when a claim has any.
 """
 from __future__ import annotations
 
@@ -39,9 +40,11 @@ __all__ = [
     "claim_from_check",
     "failed_claim",
     "get_claim_function",
+    "jsonable",
 ]
 
-#: the fields of one ledger entry, in order (the JSON report holds exactly these)
+#: the text fields of one ledger entry, in order (every JSON entry holds these; an entry
+#: whose claim has numbers behind it holds ``data`` as well)
 LEDGER_FIELDS = ("id", "claim", "paper_value", "toolkit_value", "verdict", "evidence")
 
 #: ``confirmed``: the toolkit's computation agrees with the printed statement;
@@ -74,7 +77,8 @@ class Claim:
     evidence : str
         How the toolkit value was obtained and why the verdict follows.
     data : dict
-        Numbers behind the evidence (JSON-serialisable), not part of the ledger entry.
+        Numbers behind the evidence (JSON-serialisable); part of the ledger entry when
+        not empty (:meth:`ledger_entry`).
     figures : tuple of str
         PNG file names (relative to the report directory).
     """
@@ -110,8 +114,15 @@ class Claim:
         return self.evidence
 
     def ledger_entry(self):
-        """The six ledger fields as a dict (the JSON report's entry)."""
-        return {name: getattr(self, name) for name in LEDGER_FIELDS}
+        """The JSON report's entry: the six text fields, and ``data`` when it is not empty.
+
+        ``data`` goes through :func:`jsonable` (NaN and infinities become null), so the
+        entry is strict JSON.
+        """
+        entry = {name: getattr(self, name) for name in LEDGER_FIELDS}
+        if self.data:
+            entry["data"] = jsonable(self.data)
+        return entry
 
     def as_dict(self):
         """Every field, for the resumable per-claim result file."""
@@ -125,6 +136,48 @@ class Claim:
         d["figures"] = tuple(d.get("figures", ()))
         names = {f.name for f in dataclasses.fields(cls)}
         return cls(**{k: v for k, v in d.items() if k in names})
+
+
+def jsonable(obj):
+    """``obj`` with JSON types only: dicts with string keys, lists, str, int, float, bool, None.
+
+    NumPy scalars and arrays become Python numbers and lists, tuples become lists,
+    integer dict keys become strings (as ``json.dumps`` writes them), NaN and infinities
+    become None (strict JSON has no NaN); any other value (a SymPy expression, say)
+    becomes its ``str``, as the result files always stored it.
+
+    Raises
+    ------
+    ValueError
+        For a dict key that is neither a str nor an int.
+    """
+    import math
+
+    import numpy as np
+
+    if obj is None or isinstance(obj, (bool, str)):
+        return obj
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    if isinstance(obj, np.ndarray):
+        return jsonable(obj.tolist())
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(x) for x in obj]
+    if isinstance(obj, dict):
+        out = {}
+        for k, v in obj.items():
+            if isinstance(k, (int, np.integer)) and not isinstance(k, bool):
+                k = str(int(k))
+            elif not isinstance(k, str):
+                raise ValueError(f"data keys must be str or int, got {k!r} "
+                                 f"({type(k).__name__})")
+            out[k] = jsonable(v)
+        return out
+    return str(obj)
 
 
 def failed_claim(claim_id, evidence):

@@ -40,7 +40,8 @@ def load_json(path, default=None):
         return default
 
 
-def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None, stop=None):
+def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None, stop=None,
+                        history=False):
     """Run ``make_scene()`` through ``times``, recording ``diagnose(state)`` at each.
 
     Parameters
@@ -61,6 +62,10 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
         Checked after each checkpoint; True ends the run early (the question is
         answered).  An early end is remembered, so a resumed run returns the
         same, shorter list.
+    history : bool
+        Call ``diagnose(state, records)`` with the records so far (those of earlier
+        sessions too), so that a record can depend on what came before (e.g. keep
+        the particle positions only at the first checkpoint past an event).
 
     Returns
     -------
@@ -69,13 +74,14 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
     seconds : float
         Wall time spent integrating in this call (0 when all was resumed).
     """
-    series = functools.partial(_series, config, key, make_scene, times, diagnose, label, stop)
+    series = functools.partial(_series, config, key, make_scene, times, diagnose, label, stop,
+                               history)
     if RUN_EXECUTOR is not None:
         return RUN_EXECUTOR(config.run_dir / key, series)
     return series()
 
 
-def _series(config, key, make_scene, times, diagnose, label, stop):
+def _series(config, key, make_scene, times, diagnose, label, stop, history=False):
     from ringtheory.sph import load_snapshot, run, save_snapshot
 
     folder = config.run_dir / key
@@ -105,7 +111,7 @@ def _series(config, key, make_scene, times, diagnose, label, stop):
     wall0 = records[-1].get("wall", 0.0) if records else 0.0
     for number, t in enumerate(times[done:], done + 1):
         state = run(state, t, progress=False)
-        rec = dict(diagnose(state))
+        rec = dict(diagnose(state, records) if history else diagnose(state))
         rec["t"], rec["step"] = float(state.time), int(state.step)
         rec["wall"] = wall0 + time.perf_counter() - t0  # cumulative integration wall time
         records.append(rec)

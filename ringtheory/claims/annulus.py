@@ -19,11 +19,13 @@ from ringtheory.claims.annulus_analysis import (
     annulus_series,
     annulus_settings,
     breakup_pattern,
+    departure_scaling,
     fig_results,
     fit_effective_nu,
     horizon_time,
     inner_edge_onset,
     lagrangian_profile,
+    remedy1_cost,
     revolution_r1,
     ring_profile,
     series_data,
@@ -31,6 +33,7 @@ from ringtheory.claims.annulus_analysis import (
     split_times,
 )
 from ringtheory.claims.annulus_plots import (
+    plot_breakup_snapshot,
     plot_fig1,
     plot_inner_edge,
     plot_l1_all,
@@ -46,6 +49,8 @@ __all__ = [
     "claim_fig1",
     "claim_inner_edge_onset",
     "claim_nu",
+    "departure_scaling",
+    "follows_to_inner_edge_breakup",
     "fig1_assessment",
     "fig1_verdict",
     "fit_effective_nu",
@@ -54,6 +59,7 @@ __all__ = [
     "inner_edge_verdict",
     "lagrangian_profile",
     "nu_verdict",
+    "remedy1_cost",
     "ring_profile",
     "smoothed_exact_profile",
 ]
@@ -164,11 +170,87 @@ def _l1_samples(x, count=12):
     return ", ".join(f"{x['revolutions'][i]:.2f} rev {x['l1'][i]:.3f}" for i in idx)
 
 
+_STOP_TEXT = {"broken": "stopped: every ring's scatter > dr",
+              "departed": "stopped: L1 > 0.1, its departure"}
+
+
 def _cost(x):
     c = x["cost"]
-    return (f"{c['steps']} steps to {c['end_revolutions']:.2f} rev, {c['wall_s']:.0f} s wall, "
-            f"{c['cpu_s']:.0f} s CPU" + (" (stopped: every ring's scatter > dr)"
-                                         if c["stopped_early"] else ""))
+    text = (f"{c['steps']} steps to {c['end_revolutions']:.2f} rev, {c['wall_s']:.0f} s wall, "
+            f"{c['cpu_s']:.0f} s CPU, {c['particle_steps']:.3g} particle-steps, "
+            f"{c['cpu_us_per_particle_step']:.2f} us CPU per particle-step")
+    if c["stopped_early"]:
+        text += f" ({_STOP_TEXT[x['stop_rule']]})"
+    return text
+
+
+def follows_to_inner_edge_breakup(series):
+    """The runs of ``series`` that follow the exact solution to their horizon (the ``fig1``
+    rule) and break up at the inner edge near ten revolutions (the ``inner_edge_onset``
+    rule): the paper's run as printed.  Returns their names."""
+    out = []
+    for x in series:
+        if x.get("skipped"):
+            continue
+        a = fig1_assessment(x)
+        edge = all(all(inner_edge_assessment(x, thr)[:2]) for thr in INNER_EDGE_THRESHOLDS)
+        if a["holds"] and edge:
+            out.append(_name(x))
+    return out
+
+
+def _follows_text(series):
+    got = follows_to_inner_edge_breakup(series)
+    if got:
+        return ("Runs that follow the exact solution to the break-up and break up at the "
+                "inner edge near ten revolutions (both rules): " + ", ".join(got) + ". ")
+    return ("No run follows the exact solution to its break-up and breaks up at the inner "
+            "edge near ten revolutions (both rules). ")
+
+
+def _seconds(x):
+    # plain seconds (no exponent), or a statement that it is beyond the float range
+    return "beyond 1e300 s" if x is None else f"{x:.0f} s"
+
+
+def _scaling_text(scaling, remedy):
+    """Departure time against the number of rings, and what remedy 1 would cost."""
+    pts = scaling["points"]
+    if not pts:
+        return "No fixed h = 1.5 dr run departed, so no departure-time scaling. "
+    text = ("Departure time (L1 first >= 0.1) of the fixed h = 1.5 dr runs against the number "
+            "of rings: " + ", ".join(f"{q['n_rings']} rings {q['revolutions']:.3f} rev "
+                                     f"(sampled every {q['sample_interval_t']:.3g})" for q in pts))
+    for q in scaling["not_departed"]:
+        text += f"; {q['n_rings']} rings not departed by t = {q['end_t']:.3g}"
+    if scaling["exponent"] is None:
+        return text + ": one ring number only, so no scaling. "
+    text += (f": t_dep ~ N^p with p = {scaling['exponent']:.3f} (at most "
+             f"{scaling['exponent_upper']:.3f} within the sampling). ")
+    runs = remedy["runs"]
+    text += ("Measured cost of these runs: " + ", ".join(
+        f"{r['n_rings']} rings {r['cpu_us_per_particle_step']:.2f} us CPU per particle-step, "
+        f"{r['steps_per_time']:.0f} steps per unit time" for r in runs))
+    if remedy["steps_exponent"] is not None:
+        text += f"; steps per unit time ~ N^{remedy['steps_exponent']:.2f}"
+    text += (". Extrapolated CPU to ten revolutions at h = 1.5 dr: " + ", ".join(
+        f"{k.split('_')[2]} rings {_seconds(v)}" for k, v in remedy["cost"].items()) + ". ")
+    if remedy["unbounded"]:
+        text += ("Remedy 1 (more rings at h = 1.5 dr): the departure time does not grow with "
+                 "the number of rings, even at the upper exponent, so no number of rings "
+                 "reaches ten revolutions: its cost is unbounded. ")
+    elif remedy["needed"]:
+        parts = []
+        for need in remedy["needed"]:
+            if need["n_rings"] is None:
+                parts.append(f"at p = {need['exponent']:.3f} no number of rings")
+            else:
+                parts.append(f"at p = {need['exponent']:.3f} about {need['n_rings']:.3g} rings, "
+                             f"{_seconds(need['cpu_s'])} CPU")
+        text += ("Remedy 1 (more rings at h = 1.5 dr) to depart only at ten revolutions: "
+                 + "; ".join(parts) + " (extrapolated from the measured departure times and "
+                 "costs, not run). ")
+    return text
 
 
 def _h_choice_text():
@@ -191,7 +273,9 @@ def claim_fig1(config):
     rev = revolution_r1()
     verdict, checks = fig1_verdict(series)
     figs = [plot_fig1(config, ran), plot_l1_all(config, ran),
-            plot_resolution(config, results, s)]
+            plot_resolution(config, results, s), plot_breakup_snapshot(config, ran)]
+    scaling = departure_scaling(series)
+    remedy = remedy1_cost(series, scaling)
     lines = []
     for x, c in zip(series, checks):
         if c is None:
@@ -240,6 +324,7 @@ def claim_fig1(config):
                   f"R_k dR_k); exact = spreading.surface_density at R_k; L1 = sum|S_sph - S| / "
                   f"sum S over the rings; one revolution at r1 = {rev:.3f}. "
                   + _h_choice_text() + "Runs: " + "; ".join(lines) + ". " + longest
+                  + _follows_text(series) + _scaling_text(scaling, remedy)
                   + "Resolution study at h = " + f"{MAIN_H:g} dr, t <= "
                   + f"{max(s['late_times']):g}: " + "; ".join(res_lines) + ". "
                   "Verdict rule: confirmed if some run stays within L1 <= 0.05 at every "
@@ -248,6 +333,8 @@ def claim_fig1(config):
                   "of every run."),
         data={"series": series_data(series), "assessment": checks,
               "tolerance_l1": FIG1_L1,
+              "follows_to_inner_edge_breakup": follows_to_inner_edge_breakup(series),
+              "departure_scaling": scaling, "remedy1": remedy,
               "resolution": {str(n): {"n_particles": r["n_particles"], "h": r["h"],
                                       "rows": [{k: v for k, v in row.items()
                                                 if k not in ("R", "rho")}
@@ -327,7 +414,8 @@ def claim_inner_edge_onset(config):
     series = annulus_series(config)
     ran = [x for x in series if not x.get("skipped")]
     rev = revolution_r1()
-    figs = ((plot_inner_edge(config, ran[0]),) if ran else ())
+    figs = ((plot_inner_edge(config, ran[0]), plot_breakup_snapshot(config, ran)) if ran
+            else ())
 
     def onset_txt(x, thr):
         r = x["onsets"][f"{thr:g}"][0]
@@ -379,6 +467,7 @@ def claim_inner_edge_onset(config):
         data={"series": series_data(series), "thresholds_dr": list(ONSET_THRESHOLDS),
               "verdict_thresholds_dr": list(INNER_EDGE_THRESHOLDS),
               "onset_window_revolutions": [ANNULUS.breakup_revolutions / ONSET_FACTOR,
-                                           ANNULUS.breakup_revolutions * ONSET_FACTOR]},
+                                           ANNULUS.breakup_revolutions * ONSET_FACTOR],
+              "follows_to_inner_edge_breakup": follows_to_inner_edge_breakup(series)},
         figures=figs,
     )

@@ -24,10 +24,15 @@ solution as the model, and compared with the nu = alpha h c / 8 that the scene
 was built with.
 
 Long runs (:func:`long_series`).  ``fig1`` and ``inner_edge_onset`` read the
-same runs: 12 revolutions at r1 for the main h (sampled every 0.05
-revolutions to one revolution, then every 0.25), the variants until every ring
-has broken up.  Quick mode: 7 rings; ``--full``: 21 rings (the paper's 22,420
-particles) and 41.
+same runs (sampled every 0.05 revolutions at r1 to one revolution, then every
+0.25): the main fixed h and the adaptive h to 12 revolutions at r1, the h
+variants until every ring has broken up, and a run at more rings until its
+profile departs (L1 > 0.1), for the departure-time scaling
+(:func:`departure_scaling`) and the cost of the paper's remedy 1
+(:func:`remedy1_cost`, from the measured cost of each run).  Each run's record
+keeps the particle positions at the break-up (the x-y snapshot).  Quick mode:
+7 rings, and 11 to the departure; ``--full``: 21 rings (the paper's 22,420
+particles), 7, 11 and 41.
 
 Resolution.  Particle number scales as ``22420 (n_rings/21)^2`` (uniform
 number density, as in the paper).  The short runs behind the nu fit and the
@@ -57,7 +62,11 @@ __all__ = [
     "L1_LEVELS",
     "MAIN_H",
     "ONSET_THRESHOLDS",
+    "SNAPSHOT_SCATTER",
+    "STOP_RULES",
     "adaptive_supported",
+    "departure_scaling",
+    "remedy1_cost",
     "annulus_series",
     "fig_results",
     "fit_effective_nu",
@@ -109,33 +118,49 @@ def series_times(revolutions, dense_until=1.0, dense_step=0.05, step=0.25):
     return tuple(float(v) for v in rev * x)
 
 
+#: how a long run may end before its last checkpoint: ``None`` runs to the end (12
+#: revolutions at r1); ``"broken"`` stops once every ring's rms scatter exceeds one dr (the
+#: annulus is no longer rings, the fig1 horizon min(break-up, ten revolutions) is behind
+#: it); ``"departed"`` stops once L1 > :data:`DEPARTED_L1` (a cheap run that measures only
+#: when the profile leaves the exact solution, for the departure-time scaling)
+STOP_RULES = (None, "broken", "departed")
+#: the L1 level at which a ``"departed"`` run stops (the larger of :data:`L1_LEVELS`)
+DEPARTED_L1 = 0.1
+
+
 def annulus_settings(config):
     """Resolutions, times and run lengths for the configuration's mode.
 
     ``series`` lists the long runs that feed ``fig1`` and ``inner_edge_onset``: each
-    is ``(n_rings, smoothing, h_factor, stop_when_broken)``; h is ``h_factor`` ring
-    spacings (nominal h of the adaptive runs).  The main run, h = 1.5 dr without the
-    stop rule, reaches ``series_revolutions`` (12 revolutions at r1: the paper's ten,
-    and room to see a break-up shortly after them); the others stop once every ring's
-    scatter exceeds one dr (the annulus is no longer rings, the rule's horizon
-    min(break-up, ten revolutions) is behind them).
+    is ``(n_rings, smoothing, h_factor, stop)``; h is ``h_factor`` ring spacings
+    (nominal h of the adaptive runs), ``stop`` one of :data:`STOP_RULES`.  The main
+    fixed run (h = 1.5 dr) and the adaptive run go to ``series_revolutions`` (12
+    revolutions at r1: the paper's ten, and room to see a break-up shortly after
+    them); the h variants stop once every ring is broken, and one run at more rings
+    stops at its departure (L1 > 0.1), so that the departure time is measured at two
+    ring numbers even in quick mode.
     """
     if config.tiny:
         return {"fig_rings": 3, "fig_times": (0.25, 0.5), "late_times": (1.0,),
                 "resolution": (3, 5),
-                "series": ((3, "fixed", 1.5, False), (3, "adaptive", 1.5, True)),
+                "series": ((3, "fixed", 1.5, None), (3, "adaptive", 1.5, "broken"),
+                           (4, "fixed", 1.5, "departed")),
                 "series_times": series_times(0.5, dense_until=0.2, dense_step=0.05, step=0.1)}
     if config.full:
         return {"fig_rings": 21, "fig_times": (0.25, 0.5, 1.0), "late_times": (2.0, 4.0),
                 "resolution": (11, 21, 41),
-                "series": ((21, "fixed", 1.5, False), (21, "adaptive", 1.5, True),
-                           (21, "fixed", 1.0, True), (21, "fixed", 2.0, True),
-                           (41, "fixed", 1.5, True), (41, "adaptive", 1.5, True)),
+                "series": ((21, "fixed", 1.5, None), (21, "adaptive", 1.5, "broken"),
+                           (21, "fixed", 1.0, "broken"), (21, "fixed", 2.0, "broken"),
+                           (7, "fixed", 1.5, None), (7, "adaptive", 1.5, None),
+                           (11, "fixed", 1.5, "broken"), (11, "adaptive", 1.5, "broken"),
+                           (11, "fixed", 1.0, "broken"), (11, "fixed", 2.0, "broken"),
+                           (41, "fixed", 1.5, "broken"), (41, "adaptive", 1.5, "broken")),
                 "series_times": series_times(12.0)}
     return {"fig_rings": 11, "fig_times": (0.25, 0.5, 1.0), "late_times": (2.0, 4.0),
             "resolution": (5, 7, 11),
-            "series": ((7, "fixed", 1.5, False), (7, "adaptive", 1.5, True),
-                       (7, "fixed", 1.0, True), (7, "fixed", 2.0, True)),
+            "series": ((7, "fixed", 1.5, None), (7, "adaptive", 1.5, None),
+                       (7, "fixed", 1.0, "broken"), (7, "fixed", 2.0, "broken"),
+                       (11, "fixed", 1.5, "departed")),
             "series_times": series_times(12.0)}
 
 
@@ -377,10 +402,21 @@ def inner_edge_onset(records, dr, threshold=BREAKUP_SCATTER, ring=0):
                           [r["scatter"][ring] / dr for r in records], threshold)
 
 
-def _series_key(n_rings, smoothing, h_factor, stop_when_broken, times, support):
-    # v3: records carry the m-mode amplitudes, the CPU time of each segment, ring h
-    return (f"annulus_series_v3_n{n_rings}_{smoothing}_h{h_factor:g}dr_cut{support:g}h_"
-            f"{'stop' if stop_when_broken else 'nostop'}_n{len(times)}_tmax{times[-1]:.5g}")
+def _series_key(n_rings, smoothing, h_factor, stop, times, support):
+    # v4: records carry the particle positions at and after the break-up
+    return (f"annulus_series_v4_n{n_rings}_{smoothing}_h{h_factor:g}dr_cut{support:g}h_"
+            f"{stop or 'nostop'}_n{len(times)}_tmax{times[-1]:.5g}")
+
+
+#: the particle positions are kept in a run's record at the first checkpoint at which
+#: some ring's rms scatter reaches each of these (in dr): the break-up onset and a ring
+#: scattered over a whole ring spacing (for the x-y snapshot, like the paper's Fig. 2)
+SNAPSHOT_SCATTER = (BREAKUP_SCATTER, 1.0)
+
+
+def _xy(state):
+    # 6 decimals: positions ~ 1, the break-up scatter 0.1 dr >= 2.4e-4 at 41 rings
+    return [[round(float(a), 6), round(float(b), 6)] for a, b in np.asarray(state.positions)]
 
 
 def _first_rings(crossing):
@@ -392,7 +428,7 @@ def _first_rings(crossing):
     return [k for t_, k in got if t_ <= first * (1 + 1e-12)]
 
 
-def long_series(config, n_rings, smoothing, h_factor, stop_when_broken, times):
+def long_series(config, n_rings, smoothing, h_factor, stop, times):
     """One long annulus run and everything ``fig1`` and ``inner_edge_onset`` read from it.
 
     Parameters
@@ -402,8 +438,9 @@ def long_series(config, n_rings, smoothing, h_factor, stop_when_broken, times):
     smoothing : {"fixed", "adaptive"}
     h_factor : float
         h (the nominal h when adaptive) in ring spacings.
-    stop_when_broken : bool
-        End the run once every ring's rms scatter exceeds one dr.
+    stop : {None, "broken", "departed"}
+        How the run may end early (:data:`STOP_RULES`); ``True``/``False`` mean
+        ``"broken"``/None.
     times : sequence of float
         Checkpoint times (code units).
 
@@ -417,15 +454,20 @@ def long_series(config, n_rings, smoothing, h_factor, stop_when_broken, times):
         :data:`L1_LEVELS`), ``max_gap_over_h``, ``onsets`` (each ring's crossing, in
         revolutions, at every threshold of :data:`ONSET_THRESHOLDS`), ``modes`` (the
         innermost rings' m-mode amplitudes at every sample), ``cost`` (wall and CPU
-        seconds, steps).  ``skipped`` (a reason) instead when the scene builder cannot
-        build the configuration.  ``records`` (the raw ring records) is for the plots
-        and not part of the ledger data.
+        seconds, steps, particle-steps, CPU per particle-step), ``snapshot_revolutions``
+        (when the positions were kept).  ``skipped`` (a reason) instead when the scene
+        builder cannot build the configuration.  ``records`` (the raw ring records) and
+        ``snapshots`` (particle positions at t = 0 and at the kept checkpoints) are for
+        the plots and not part of the ledger data.
     """
     import time as _time
 
+    stop = {True: "broken", False: None}.get(stop, stop)
+    if stop not in STOP_RULES:
+        raise ValueError(f"stop must be one of {STOP_RULES}, got {stop!r}")
     base = {"n_rings": int(n_rings), "smoothing": smoothing,
             "h_over_dr": None if smoothing == "adaptive" else float(h_factor),
-            "nominal_h_over_dr": float(h_factor), "stop_when_broken": bool(stop_when_broken)}
+            "nominal_h_over_dr": float(h_factor), "stop_rule": stop}
     if smoothing == "adaptive" and not adaptive_supported():
         reason = ("ringtheory.sph.annulus has no 'smoothing' argument in this build, so no "
                   "adaptive-h annulus can be made")
@@ -433,31 +475,45 @@ def long_series(config, n_rings, smoothing, h_factor, stop_when_broken, times):
         return dict(base, skipped=reason)
     scene = make_scene(n_rings, h_factor, smoothing)
     dr, h = scene.params["dr"], scene.h
+    masses = np.bincount(np.asarray(scene.ring_index), weights=np.asarray(scene.masses))
     clock = {"last": _time.process_time()}
+    t_end = float(times[-1])
 
-    def diagnose(state):
+    def diagnose(state, earlier):
         out = ring_profile(state)
         now = _time.process_time()  # CPU of this process (every thread) since the last record
         out["cpu"] = now - clock["last"]
         clock["last"] = now
+        worst = max(out["scatter"]) / dr
+        kept = [thr for r in earlier for thr in r.get("xy_at", [])]
+        due = [thr for thr in SNAPSHOT_SCATTER if worst >= thr and thr not in kept]
+        if state.time >= t_end * (1 - 1e-12) and not any("xy" in r for r in earlier):
+            due.append("end")  # no break-up by the end: keep the last state
+        if due:
+            out["xy"], out["xy_at"] = _xy(state), due
         return out
 
-    def all_broken(records):  # every ring's scatter beyond a whole ring spacing
-        return min(records[-1]["scatter"]) > dr
+    def l1_of(rec):
+        R = np.asarray(rec["R"])
+        return _l1(R, lagrangian_profile(R, masses),
+                   smoothed_exact_profile(R, rec["t"], ANNULUS.nu, 0.0))
+
+    def should_stop(records):
+        if stop == "broken":  # every ring's scatter beyond a whole ring spacing
+            return min(records[-1]["scatter"]) > dr
+        return l1_of(records[-1]) > DEPARTED_L1
 
     records, _ = checkpointed_series(
-        config, _series_key(n_rings, smoothing, h_factor, stop_when_broken, times, scene.support),
+        config, _series_key(n_rings, smoothing, h_factor, stop, times, scene.support),
         lambda: scene, times, diagnose,
         label=f"annulus {n_rings} rings {smoothing} h={h_factor:g}dr",
-        stop=all_broken if stop_when_broken else None)
+        stop=None if stop is None else should_stop, history=True)
     rev = revolution_r1()
-    masses = np.bincount(np.asarray(scene.ring_index), weights=np.asarray(scene.masses))
     t = [float(r["t"]) for r in records]
     l1, gaps = [], []
     for rec in records:
         R = np.asarray(rec["R"])
-        sigma = lagrangian_profile(R, masses)
-        l1.append(_l1(R, sigma, smoothed_exact_profile(R, rec["t"], ANNULUS.nu, 0.0)))
+        l1.append(l1_of(rec))
         # gap over the pair's mean h (the ring means of h_i when adaptive, else the scene's h)
         hk = np.asarray(rec["h"]) if "h" in rec else np.full(R.size, h)
         gaps.append(float(np.max(np.diff(R) / (0.5 * (hk[1:] + hk[:-1])))) if R.size > 1
@@ -475,7 +531,11 @@ def long_series(config, n_rings, smoothing, h_factor, stop_when_broken, times):
     first_above = {}
     for level in L1_LEVELS:
         x = first_crossing(t, l1, level)
-        first_above[f"{level:g}"] = {"t": x, "revolutions": None if x is None else x / rev}
+        i = None if x is None else int(np.searchsorted(t, x - 1e-12))
+        # the sampling interval around the crossing: its resolution
+        step = None if i is None else (t[i] - (t[i - 1] if i > 0 else 0.0))
+        first_above[f"{level:g}"] = {"t": x, "revolutions": None if x is None else x / rev,
+                                     "sample_interval_t": step}
     upto = [g for tt, g in zip(t, gaps) if tt <= horizon * (1 + 1e-12)]
     gap01 = None
     if main[0] is not None and n_rings > 1:
@@ -483,6 +543,10 @@ def long_series(config, n_rings, smoothing, h_factor, stop_when_broken, times):
         gap01 = (records[i]["R"][1] - records[i]["R"][0]) / h
         if "h" in records[i]:
             gap01 = gap01 * h / (0.5 * (records[i]["h"][0] + records[i]["h"][1]))
+    steps, cpu = int(records[-1]["step"]), float(sum(r.get("cpu", 0.0) for r in records))
+    snaps = [{"t": 0.0, "why": "start", "xy": _xy(scene)}]
+    snaps += [{"t": float(r["t"]), "why": r["xy_at"], "xy": r["xy"]} for r in records
+              if "xy" in r]
     return dict(
         base, t=t, l1=l1, revolutions=[x / rev for x in t],
         breakup_revolutions=breakup, breakup_rings=_first_rings(main),
@@ -493,11 +557,135 @@ def long_series(config, n_rings, smoothing, h_factor, stop_when_broken, times):
         modes=[[[float(f"{a:.4g}") for a in ring] for ring in rec["modes"]] for rec in records],
         n_particles=int(scene.n), dr=float(dr), h=float(h),
         ring_masses=[float(m) for m in masses],
-        cost={"wall_s": float(records[-1]["wall"]),
-              "cpu_s": float(sum(r.get("cpu", 0.0) for r in records)),
-              "steps": int(records[-1]["step"]), "end_t": t[-1], "end_revolutions": t[-1] / rev,
-              "stopped_early": bool(stop_when_broken and len(records) < len(times))},
-        records=records)
+        snapshot_revolutions=[s_["t"] / rev for s_ in snaps[1:]],
+        cost={"wall_s": float(records[-1]["wall"]), "cpu_s": cpu, "steps": steps,
+              "end_t": t[-1], "end_revolutions": t[-1] / rev,
+              "particle_steps": float(steps) * int(scene.n),
+              "cpu_us_per_particle_step": 1e6 * cpu / max(float(steps) * int(scene.n), 1.0),
+              "steps_per_time": steps / t[-1] if t[-1] > 0 else None,
+              "stopped_early": bool(stop is not None and len(records) < len(times))},
+        records=records, snapshots=snaps, ring_index=[int(k) for k in scene.ring_index])
+
+
+def _main_fixed_runs(series):
+    """The fixed runs at the main h, one per ring number (the first listed), by ring number."""
+    out = {}
+    for x in series:
+        if (not x.get("skipped") and x["smoothing"] == "fixed"
+                and x["h_over_dr"] is not None and abs(x["h_over_dr"] - MAIN_H) < 1e-12):
+            out.setdefault(int(x["n_rings"]), x)
+    return dict(sorted(out.items()))
+
+
+def departure_scaling(series, level=0.1):
+    """How the departure time (L1 first >= ``level``) scales with the number of rings.
+
+    Reads the fixed runs at the main h (:data:`MAIN_H`) of ``series`` (``data["series"]``):
+    ``first_above[level]`` and its sampling interval.  A power law t_dep ~ N^p is fitted by
+    least squares in log-log over the ring numbers that departed.  ``exponent_upper`` is
+    ``p`` plus the sampling's resolution: each crossing is known to within half the
+    sampling interval around it, so p is uncertain by up to
+    2 max(interval / (2 t_dep)) / ln(N_max / N_min) -- the most favourable reading for more
+    rings.
+
+    Returns
+    -------
+    dict
+        ``level``, ``points`` (``n_rings``, ``t``, ``revolutions``, ``sample_interval_t``
+        of each departed run), ``not_departed`` (``n_rings``, ``end_t`` of runs that never
+        reached the level), ``exponent`` and ``exponent_upper`` (None with fewer than two
+        ring numbers).
+    """
+    rev = revolution_r1()
+    points, not_departed = [], []
+    for n, x in _main_fixed_runs(series).items():
+        fa = x["first_above"][f"{level:g}"]
+        if fa["t"] is None:
+            not_departed.append({"n_rings": n, "end_t": x["t"][-1] if x["t"] else None})
+            continue
+        points.append({"n_rings": n, "t": fa["t"], "revolutions": fa["t"] / rev,
+                       "sample_interval_t": fa.get("sample_interval_t")})
+    out = {"level": level, "points": points, "not_departed": not_departed,
+           "exponent": None, "exponent_upper": None}
+    if len(points) >= 2:
+        ln_n = np.log([q["n_rings"] for q in points])
+        ln_t = np.log([q["t"] for q in points])
+        p = float(np.polyfit(ln_n, ln_t, 1)[0])
+        rel = max((q["sample_interval_t"] or 0.0) / (2.0 * q["t"]) for q in points)
+        out["exponent"] = p
+        out["exponent_upper"] = p + 2.0 * rel / float(ln_n.max() - ln_n.min())
+    return out
+
+
+def _power(log_value):
+    """exp(log_value), None beyond the float range (JSON has no infinity)."""
+    return math.exp(log_value) if log_value < 700.0 else None
+
+
+def remedy1_cost(series, scaling, revolutions=None):
+    """What the paper's remedy 1 (more rings at h = 1.5 dr) would cost to follow the exact
+    solution for ``revolutions`` (default ten) revolutions at r1, from the measured costs.
+
+    Measured, per fixed main-h run of ``series``: CPU seconds per particle-step and steps
+    per unit time.  The steps per unit time are fitted as N^q over the ring numbers run
+    (the step is viscosity- and Courant-limited, dt ~ h^2 ~ N^-2, so q ~ 2 is expected);
+    particles scale as N^2 (:func:`annulus_particles`); the CPU per particle-step is the
+    largest run's.  The ring number that would depart only at ``revolutions`` follows from
+    ``scaling`` (:func:`departure_scaling`): N_10 = N_ref (T_10 / t_ref)^(1/p), with p the
+    fitted exponent and, the most favourable reading, its upper bound; none if p <= 0.
+
+    Returns
+    -------
+    dict
+        ``revolutions``, ``runs`` (``n_rings``, ``n_particles``, ``steps_per_time``,
+        ``cpu_us_per_particle_step``), ``steps_exponent`` (q; None with one ring number),
+        ``cost`` (``cpu_s_per_revolutions`` at each run's own ring number and at 21 and 41
+        rings), ``needed`` (for the fitted exponent and its upper bound: ``exponent``,
+        ``n_rings`` and ``cpu_s``; None where unbounded or beyond the float range) and
+        ``unbounded`` (True when even the upper exponent is <= 0).
+    """
+    revolutions = ANNULUS.breakup_revolutions if revolutions is None else revolutions
+    T = revolutions * revolution_r1()
+    runs = []
+    for n, x in _main_fixed_runs(series).items():
+        c = x["cost"]
+        if c.get("steps_per_time") and c.get("cpu_us_per_particle_step"):
+            runs.append({"n_rings": n, "n_particles": x["n_particles"],
+                         "steps_per_time": c["steps_per_time"],
+                         "cpu_us_per_particle_step": c["cpu_us_per_particle_step"]})
+    out = {"revolutions": revolutions, "runs": runs, "steps_exponent": None,
+           "cost": {}, "needed": [], "unbounded": None}
+    if not runs:
+        return out
+    ref = runs[-1]
+    q = 2.0
+    if len(runs) >= 2:
+        q = float(np.polyfit(np.log([r["n_rings"] for r in runs]),
+                             np.log([r["steps_per_time"] for r in runs]), 1)[0])
+        out["steps_exponent"] = q
+    cpp = ref["cpu_us_per_particle_step"] * 1e-6
+
+    def log_cpu(n_log):
+        # ln of CPU s to T at exp(n_log) rings
+        return (math.log(cpp) + math.log(ANNULUS.n_particles) + 2.0 * (n_log - math.log(
+            ANNULUS.n_rings)) + math.log(ref["steps_per_time"]) + q * (n_log - math.log(
+                ref["n_rings"])) + math.log(T))
+
+    for n in sorted({r["n_rings"] for r in runs} | {21, 41}):
+        out["cost"][f"cpu_s_{n}_rings"] = _power(log_cpu(math.log(n)))
+    pts = {q_["n_rings"]: q_ for q_ in scaling.get("points", [])}
+    if scaling.get("exponent") is not None and pts:
+        n_ref = max(pts)
+        t_ref = pts[n_ref]["t"]
+        for p in (scaling["exponent"], scaling["exponent_upper"]):
+            if p is None or p <= 0:
+                out["needed"].append({"exponent": p, "n_rings": None, "cpu_s": None})
+                continue
+            n_log = math.log(n_ref) + math.log(T / t_ref) / p
+            out["needed"].append({"exponent": p, "n_rings": _power(n_log),
+                                  "cpu_s": _power(log_cpu(n_log))})
+        out["unbounded"] = not (scaling["exponent_upper"] > 0)
+    return out
 
 
 def horizon_time(breakup_revolutions):
@@ -520,8 +708,9 @@ def annulus_series(config):
 
 
 def series_data(series):
-    """The ledger data of the runs: every field but the raw records."""
-    return [{k: v for k, v in x.items() if k != "records"} for x in series]
+    """The ledger data of the runs: every field but the raw records and the positions."""
+    return [{k: v for k, v in x.items() if k not in ("records", "snapshots", "ring_index")}
+            for x in series]
 
 
 def breakup_pattern(crossing, first_rings):

@@ -1,4 +1,5 @@
-"""The three figures of the annulus claims: Fig. 1, the resolution study, the inner edge.
+"""The figures of the annulus claims: Fig. 1, L1(t), the resolution study, the inner edge and
+the x-y snapshot at the break-up.
 
 Each takes the analysis of :mod:`ringtheory.claims.annulus_analysis` and writes
 one PNG into the report directory, returning its file name.
@@ -15,7 +16,8 @@ from ringtheory.claims.annulus_analysis import (
 )
 from ringtheory.paper_setup import ANNULUS
 
-__all__ = ["plot_fig1", "plot_inner_edge", "plot_l1_all", "plot_resolution"]
+__all__ = ["plot_breakup_snapshot", "plot_fig1", "plot_inner_edge", "plot_l1_all",
+           "plot_resolution"]
 
 
 def _label(x):
@@ -163,6 +165,56 @@ def plot_inner_edge(config, x):
     ax[2].legend(fontsize=7, ncol=2)
     fig.suptitle(f"Inner-edge break-up diagnostic ({_label(x)})")
     name = "annulus_inner_edge.png"
+    fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return name
+
+
+def _snapshot_runs(series):
+    """The main fixed-h run and the first adaptive run of ``series`` (those that ran)."""
+    picks = []
+    for kind in ("fixed", "adaptive"):
+        got = [x for x in series if x["smoothing"] == kind and x.get("snapshots")]
+        if got:
+            picks.append(got[0])
+    return picks
+
+
+def plot_breakup_snapshot(config, series):
+    """x-y positions of the annulus at the break-up, like the paper's Fig. 2.
+
+    One row per run (the main fixed h and the adaptive h): t = 0, the first checkpoint at
+    which a ring's scatter reached the break-up threshold, and the first at which one
+    reached a whole dr (or the end of the run when it never did), from the positions kept
+    in the run's record (no re-run).
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    picks = _snapshot_runs(series)
+    cols = max((len(x["snapshots"]) for x in picks), default=1)
+    fig, axes = plt.subplots(max(len(picks), 1), cols, figsize=(4.2 * cols, 4.2 * max(len(picks), 1)),
+                             squeeze=False)
+    rev = revolution_r1()
+    for row, x in zip(axes, picks):
+        ring = np.asarray(x["ring_index"])
+        colors = plt.cm.plasma(np.linspace(0, 0.85, x["n_rings"]))[ring]
+        for ax, snap in zip(row, x["snapshots"]):
+            xy = np.asarray(snap["xy"])
+            ax.scatter(xy[:, 0], xy[:, 1], s=0.2, c=colors, linewidths=0)
+            ax.set_aspect("equal")
+            why = snap["why"]
+            what = ("start" if why == "start" else "; ".join(
+                "end of run" if w == "end" else f"a ring's scatter >= {w:g} dr" for w in why))
+            ax.set_title(f"{_label(x)}\n{snap['t'] / rev:.2f} rev at r1 ({what})", fontsize=8)
+            ax.tick_params(labelsize=7)
+        for ax in row[len(x["snapshots"]):]:
+            ax.axis("off")
+    fig.suptitle("Annulus at the inner-edge break-up (x-y; colour: ring, inner dark)",
+                 fontsize=10)
+    name = "annulus_breakup_xy.png"
     fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return name
