@@ -16,15 +16,24 @@ writes into the report directory (``--out DIR``, default ``paper_report``):
 
 Each claim's result is saved the moment it completes, and every SPH run is
 checkpointed as it goes, so an interrupted run resumed with the same ``--out``
-recomputes only what is missing.  The quick default (measured: 4 min 42 s
-on the 2-core machine, of which the annulus claims take about 2.5 min) uses
-reduced resolution, stated in each claim's evidence: the annulus at 7 rings,
-fixed h = 1.5 dr to twelve revolutions at r1, fixed h = dr and 2 dr and the
-adaptive h to their break-up.  ``--full`` runs the annulus at the paper's 21
-rings (22,420 particles; fixed h = 1.5, 1 and 2 dr and adaptive) and at 41
-rings (fixed 1.5 dr and adaptive) over the whole run; its cost at this
-configuration has not been measured (hours: the adaptive step costs about 8
-fixed steps).  Progress goes to stderr, the summary to stdout.
+recomputes only what is missing.  The quick default uses reduced resolution,
+stated in each claim's evidence: the annulus at 7 rings, fixed h = 1.5 dr and the
+adaptive h to twelve revolutions at r1, h = dr and 2 dr until every ring has broken
+up, and 11 rings at 1.5 dr to the profile's departure (L1 > 0.1); the double ring
+with fixed h at four separations and adaptive h at two.  Measured (2-core machine,
+shared): about 10 minutes, of which the adaptive 7-ring annulus run takes 5 (an
+adaptive particle-step costs about ten fixed ones).
+
+``--full`` runs the annulus at the paper's 21 rings (22,420 particles; fixed h = 1.5,
+1 and 2 dr and adaptive), at 7 and 11 rings (the same set) and at 41 rings (fixed
+1.5 dr and adaptive), the main runs to twelve revolutions, the others until every ring
+has broken up.  Estimated from the measured CPU per particle-step (fixed h: 3.1 us at
+21 rings, 5.1-5.5 us at 7-11; adaptive: 50 us at 7 rings) and the integrator's step
+(0.0094 at 21 rings, ~ N^-2 beyond): about 13 CPU-hours, 11 of them the 41-ring
+adaptive run (85,460 particles, ~9,000 steps to ~5 revolutions); the 21-ring fixed
+1.5 dr run about 7 CPU-minutes (5,760 steps), the 41-ring fixed 1.5 dr run about half an
+hour to its break-up.  A run that does not break up goes on to twelve revolutions and
+costs up to 2.4 times its estimate.  Progress goes to stderr, the summary to stdout.
 """
 from __future__ import annotations
 
@@ -306,7 +315,10 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog="ringtheory paper", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--full", action="store_true",
-                        help="paper resolution (hours; not part of the tests); default: quick reduced runs")
+                        help="paper resolution: the annulus at 7, 11, 21 and 41 rings over the "
+                             "whole run (estimated about 13 CPU-hours from the measured cost "
+                             "per particle-step, 11 of them the 41-ring adaptive run; not part "
+                             "of the tests); default: quick reduced runs (about 10 minutes)")
     parser.add_argument("--out", default="paper_report", metavar="DIR",
                         help="report directory (default: paper_report); reuse it to resume")
     parser.add_argument("--only", action="append", metavar="ID",

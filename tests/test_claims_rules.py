@@ -164,6 +164,13 @@ def test_departure_scaling_and_remedy1_cost():
     falling = [_departed(7, 2.0, interval=1e-3), _departed(11, 1.0, interval=1e-3)]
     rc = annulus.remedy1_cost(falling, annulus.departure_scaling(falling))
     assert rc["unbounded"] is True
+    # with the integrator's step limits in the data: dt = min(orbital, viscous ~ N^-2)
+    limited = [dict(x, cost=dict(x["cost"], dt_orbital_t0=0.02, dt_viscous_t0=0.04))
+               for x in series[:2]]
+    rc = annulus.remedy1_cost(limited, annulus.departure_scaling(limited))
+    # 14 rings: viscous 0.04 -> orbital-limited, 0.02; 56 rings: 0.04 (14/56)^2 = 0.0025
+    assert rc["cost"]["steps_14_rings"] == pytest.approx(10 * REV / 0.02)
+    assert rc["cost"]["steps_41_rings"] == pytest.approx(10 * REV / (0.04 * (14 / 41) ** 2))
     # one ring number: no scaling, no extrapolation
     one = annulus.departure_scaling([_departed(7, 1.7)])
     assert one["exponent"] is None and annulus.remedy1_cost([_departed(7, 1.7)], one)["needed"] == []

@@ -313,7 +313,9 @@ def test_quick_ledger_runs(tmp_path):
     dr = ids["double_ring_2h"]["data"]
     assert {r["smoothing"] for r in dr["rows"]} == {"fixed"}
     assert {r["smoothing"] for r in dr["rows_adaptive"]} == {"adaptive"}
-    assert len(dr["rows_adaptive"]) == len(dr["rows"])
+    # the adaptive runs straddle 2h, as the fixed ones do
+    seps = [r["separation_h"] for r in dr["rows_adaptive"]]
+    assert min(seps) < 2 < max(seps)
     # each of these is re-obtained independently in tests/test_claims_*.py and above
     expected = {"period_5.4": "confirmed", "tau_nu": "corrected", "eq2": "corrected",
                 "eq19": "corrected", "eq20": "corrected", "eq15": "confirmed",

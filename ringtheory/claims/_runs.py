@@ -30,7 +30,8 @@ RUN_EXECUTOR = None
 def save_json(path, obj):
     # atomic: two processes writing the same file never interleave, and a reader
     # sees the old or the new file
-    atomic_write_text(path, json.dumps(obj, indent=1, default=float))
+    # compact: a run's records are rewritten at every checkpoint, and may hold positions
+    atomic_write_text(path, json.dumps(obj, separators=(",", ":"), default=float))
 
 
 def load_json(path, default=None):

@@ -231,10 +231,11 @@ def _scaling_text(scaling, remedy):
     text += ("Measured cost of these runs: " + ", ".join(
         f"{r['n_rings']} rings {r['cpu_us_per_particle_step']:.2f} us CPU per particle-step, "
         f"{r['steps_per_time']:.0f} steps per unit time" for r in runs))
-    if remedy["steps_exponent"] is not None:
-        text += f"; steps per unit time ~ N^{remedy['steps_exponent']:.2f}"
-    text += (". Extrapolated CPU to ten revolutions at h = 1.5 dr: " + ", ".join(
-        f"{k.split('_')[2]} rings {_seconds(v)}" for k, v in remedy["cost"].items()) + ". ")
+    text += (f"; steps from the integrator's rule at t = 0, {remedy['steps_model']}"
+             ". Extrapolated CPU to ten revolutions at h = 1.5 dr (particles ~ N^2, the largest "
+             "run's CPU per particle-step): " + ", ".join(
+                 f"{k.split('_')[2]} rings {_seconds(v)}" for k, v in remedy["cost"].items()
+                 if k.startswith("cpu_s_")) + ". ")
     if remedy["unbounded"]:
         text += ("Remedy 1 (more rings at h = 1.5 dr): the departure time does not grow with "
                  "the number of rings, even at the upper exponent, so no number of rings "

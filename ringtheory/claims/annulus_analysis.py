@@ -544,6 +544,7 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
         if "h" in records[i]:
             gap01 = gap01 * h / (0.5 * (records[i]["h"][0] + records[i]["h"][1]))
     steps, cpu = int(records[-1]["step"]), float(sum(r.get("cpu", 0.0) for r in records))
+    dt_limits = _dt_limits(scene)
     snaps = [{"t": 0.0, "why": "start", "xy": _xy(scene)}]
     snaps += [{"t": float(r["t"]), "why": r["xy_at"], "xy": r["xy"]} for r in records
               if "xy" in r]
@@ -562,9 +563,22 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
               "end_t": t[-1], "end_revolutions": t[-1] / rev,
               "particle_steps": float(steps) * int(scene.n),
               "cpu_us_per_particle_step": 1e6 * cpu / max(float(steps) * int(scene.n), 1.0),
-              "steps_per_time": steps / t[-1] if t[-1] > 0 else None,
+              "steps_per_time": steps / t[-1] if t[-1] > 0 else None, **dt_limits,
               "stopped_early": bool(stop is not None and len(records) < len(times))},
         records=records, snapshots=snaps, ring_index=[int(k) for k in scene.ring_index])
+
+
+def _dt_limits(scene):
+    """The integrator's two step limits at t = 0 (its default dt is the smaller):
+    ``dt_orbital_t0`` (200 steps per orbit at the innermost particle) and
+    ``dt_viscous_t0`` (DT_VISCOUS_FRACTION over the one-pass viscous rate bound)."""
+    from ringtheory.sph import viscous_rate_bound
+    from ringtheory.sph.stability import DT_VISCOUS_FRACTION, STEPS_PER_ORBIT
+
+    r_min = float(np.min(np.hypot(*np.asarray(scene.positions).T)))
+    bound = viscous_rate_bound(scene)
+    return {"dt_orbital_t0": rotation_period(r_min) / STEPS_PER_ORBIT,
+            "dt_viscous_t0": None if bound == 0 else DT_VISCOUS_FRACTION / bound}
 
 
 def _main_fixed_runs(series):
@@ -626,23 +640,27 @@ def remedy1_cost(series, scaling, revolutions=None):
     """What the paper's remedy 1 (more rings at h = 1.5 dr) would cost to follow the exact
     solution for ``revolutions`` (default ten) revolutions at r1, from the measured costs.
 
-    Measured, per fixed main-h run of ``series``: CPU seconds per particle-step and steps
-    per unit time.  The steps per unit time are fitted as N^q over the ring numbers run
-    (the step is viscosity- and Courant-limited, dt ~ h^2 ~ N^-2, so q ~ 2 is expected);
-    particles scale as N^2 (:func:`annulus_particles`); the CPU per particle-step is the
-    largest run's.  The ring number that would depart only at ``revolutions`` follows from
-    ``scaling`` (:func:`departure_scaling`): N_10 = N_ref (T_10 / t_ref)^(1/p), with p the
-    fitted exponent and, the most favourable reading, its upper bound; none if p <= 0.
+    Measured, per fixed main-h run of ``series``: CPU seconds per particle-step, steps per
+    unit time and the integrator's two step limits at t = 0 (``dt_orbital_t0``,
+    ``dt_viscous_t0``; its dt is the smaller, kept for the run).  At N rings: particles
+    ``annulus_particles(N)`` (~ N^2); dt = min(dt_orbital, dt_viscous(N_ref) (N_ref/N)^2)
+    (the viscous limit ~ h^2/nu at fixed h/dr, N_ref the largest run; without the limits
+    in the data, a power law fitted to the measured steps per unit time); CPU per
+    particle-step the largest run's.  The ring number that would depart only at
+    ``revolutions`` follows from ``scaling`` (:func:`departure_scaling`):
+    N_10 = N_ref (T_10 / t_ref)^(1/p), with p the fitted exponent and, the most
+    favourable reading, its upper bound; none if p <= 0.
 
     Returns
     -------
     dict
         ``revolutions``, ``runs`` (``n_rings``, ``n_particles``, ``steps_per_time``,
-        ``cpu_us_per_particle_step``), ``steps_exponent`` (q; None with one ring number),
-        ``cost`` (``cpu_s_per_revolutions`` at each run's own ring number and at 21 and 41
-        rings), ``needed`` (for the fitted exponent and its upper bound: ``exponent``,
-        ``n_rings`` and ``cpu_s``; None where unbounded or beyond the float range) and
-        ``unbounded`` (True when even the upper exponent is <= 0).
+        ``cpu_us_per_particle_step``, the step limits), ``steps_model``, ``cost``
+        (``cpu_s_<N>_rings``: CPU seconds to ``revolutions`` at each run's ring number and
+        at 21 and 41 rings, with ``steps_<N>_rings``), ``needed`` (for the fitted exponent
+        and its upper bound: ``exponent``, ``n_rings`` and ``cpu_s``; None where unbounded
+        or beyond the float range) and ``unbounded`` (True when even the upper exponent
+        is <= 0; None without a scaling).
     """
     revolutions = ANNULUS.breakup_revolutions if revolutions is None else revolutions
     T = revolutions * revolution_r1()
@@ -652,27 +670,40 @@ def remedy1_cost(series, scaling, revolutions=None):
         if c.get("steps_per_time") and c.get("cpu_us_per_particle_step"):
             runs.append({"n_rings": n, "n_particles": x["n_particles"],
                          "steps_per_time": c["steps_per_time"],
-                         "cpu_us_per_particle_step": c["cpu_us_per_particle_step"]})
-    out = {"revolutions": revolutions, "runs": runs, "steps_exponent": None,
+                         "cpu_us_per_particle_step": c["cpu_us_per_particle_step"],
+                         "dt_orbital_t0": c.get("dt_orbital_t0"),
+                         "dt_viscous_t0": c.get("dt_viscous_t0")})
+    out = {"revolutions": revolutions, "runs": runs, "steps_model": None, "steps_exponent": None,
            "cost": {}, "needed": [], "unbounded": None}
     if not runs:
         return out
     ref = runs[-1]
-    q = 2.0
-    if len(runs) >= 2:
-        q = float(np.polyfit(np.log([r["n_rings"] for r in runs]),
-                             np.log([r["steps_per_time"] for r in runs]), 1)[0])
-        out["steps_exponent"] = q
     cpp = ref["cpu_us_per_particle_step"] * 1e-6
+    if ref["dt_orbital_t0"] and ref["dt_viscous_t0"]:
+        out["steps_model"] = (f"dt = min({ref['dt_orbital_t0']:.4g}, {ref['dt_viscous_t0']:.4g} "
+                              f"({ref['n_rings']}/N)^2)")
 
-    def log_cpu(n_log):
-        # ln of CPU s to T at exp(n_log) rings
-        return (math.log(cpp) + math.log(ANNULUS.n_particles) + 2.0 * (n_log - math.log(
-            ANNULUS.n_rings)) + math.log(ref["steps_per_time"]) + q * (n_log - math.log(
-                ref["n_rings"])) + math.log(T))
+        def log_steps(n_log):  # ln of steps per unit time at exp(n_log) rings
+            visc = math.log(ref["dt_viscous_t0"]) + 2.0 * (math.log(ref["n_rings"]) - n_log)
+            return -min(math.log(ref["dt_orbital_t0"]), visc)
+    else:
+        q = 0.0
+        if len(runs) >= 2:
+            q = float(np.polyfit(np.log([r["n_rings"] for r in runs]),
+                                 np.log([r["steps_per_time"] for r in runs]), 1)[0])
+        out["steps_exponent"] = q
+        out["steps_model"] = f"steps per unit time ~ N^{q:.3g} (fitted)"
+
+        def log_steps(n_log):
+            return math.log(ref["steps_per_time"]) + q * (n_log - math.log(ref["n_rings"]))
+
+    def log_cpu(n_log):  # ln of CPU s to T at exp(n_log) rings
+        log_particles = math.log(ANNULUS.n_particles) + 2.0 * (n_log - math.log(ANNULUS.n_rings))
+        return math.log(cpp) + log_particles + log_steps(n_log) + math.log(T)
 
     for n in sorted({r["n_rings"] for r in runs} | {21, 41}):
         out["cost"][f"cpu_s_{n}_rings"] = _power(log_cpu(math.log(n)))
+        out["cost"][f"steps_{n}_rings"] = _power(log_steps(math.log(n)) + math.log(T))
     pts = {q_["n_rings"]: q_ for q_ in scaling.get("points", [])}
     if scaling.get("exponent") is not None and pts:
         n_ref = max(pts)

@@ -9,8 +9,8 @@ indistinguishable after eight orbits."
 Runs: ``ringtheory.sph.double_ring(separation, n=200, radius=0.9)`` with the
 single ring's h (epsilon = 4/9), alpha = 0.07, c = 0.05 and the noise that
 gives the single ring its 4-period onset (``ringtheory.claims.ring``), for
-separations 1, 1.5 (< 2h) and 2.5, 3 (> 2h), to 10 rotation periods; each with
-the fixed h and again with the adaptive h of section 4 (``smoothing="adaptive"``:
+separations 1, 1.5 (< 2h) and 2.5, 3 (> 2h), to 10 rotation periods, with the
+fixed h; and again with the adaptive h of section 4 (quick mode: at 1.5 and 2.5 h) (``smoothing="adaptive"``:
 h_i from the number density, calibrated so that h_i = h at t = 0; the separation is
 in units of that nominal h).  The verdict is the paper's statement, tested on the
 fixed-h runs (the paper's method); the evidence says whether the adaptive runs
@@ -42,9 +42,16 @@ SMOOTHINGS = ("fixed", "adaptive")
 
 
 def _settings(config):
+    """Separations (in h) and run length; ``adaptive_separations`` are the adaptive runs'
+    (quick mode: the two nearest 2h on either side, to keep the quick ledger short -- an
+    adaptive step costs several fixed ones; ``--full``: all four)."""
     if config.tiny:
-        return {"separations": (1.0, 3.0), "periods": 2.0}
-    return {"separations": (1.0, 1.5, 2.5, 3.0), "periods": 10.0}
+        return {"separations": (1.0, 3.0), "adaptive_separations": (1.0, 3.0), "periods": 2.0}
+    if config.full:
+        return {"separations": (1.0, 1.5, 2.5, 3.0), "adaptive_separations": (1.0, 1.5, 2.5, 3.0),
+                "periods": 10.0}
+    return {"separations": (1.0, 1.5, 2.5, 3.0), "adaptive_separations": (1.5, 2.5),
+            "periods": 10.0}
 
 
 def _record(state):
@@ -123,7 +130,7 @@ def _rows(config, s, h, noise, width, smoothing):
     """One row of measurements per separation, for one smoothing mode."""
     per = rotation_period(RING.radius)
     rows = []
-    for sep in s["separations"]:
+    for sep in s["separations" if smoothing == "fixed" else "adaptive_separations"]:
         recs = double_ring_run(config, sep, s["periods"], h, noise, smoothing=smoothing)
         t = np.array([r["t"] for r in recs])
         w = np.array([r["width"] for r in recs])
@@ -193,7 +200,9 @@ def claim_double_ring_2h(config):
     same = verdict_ad == verdict
     adaptive_text = (
         " Adaptive h (smoothing='adaptive', h_i = eta_h n_i^(-1/2) calibrated to h at t = 0; "
-        "separations in that nominal h): " + "; ".join(row_lines(runs["adaptive"]))
+        "separations in that nominal h; "
+        + ", ".join(f"{x:g}" for x in s["adaptive_separations"]) + " h): "
+        + "; ".join(row_lines(runs["adaptive"]))
         + ". Under the same rule: " + summarise(tests_ad) + f"; it would give '{verdict_ad}', "
         + ("the same verdict: adaptive h does not change it." if same else
            f"not '{verdict}': adaptive h changes the verdict.")
