@@ -209,8 +209,10 @@ def _follows_text(series):
 
 
 def _seconds(x):
-    # plain seconds (no exponent), or a statement that it is beyond the float range
-    return "beyond 1e300 s" if x is None else f"{x:.0f} s"
+    # plain seconds (no exponent) up to ~30 years; beyond, in years; None: beyond floats
+    if x is None:
+        return "beyond 1e300 s"
+    return f"{x:.0f} s" if x < 1e9 else f"{x / 3.156e7:.2g} years"
 
 
 def _scaling_text(scaling, remedy):

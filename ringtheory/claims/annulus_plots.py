@@ -200,10 +200,10 @@ def plot_breakup_snapshot(config, series):
     rev = revolution_r1()
     for row, x in zip(axes, picks):
         ring = np.asarray(x["ring_index"])
-        colors = plt.cm.plasma(np.linspace(0, 0.85, x["n_rings"]))[ring]
+        colors = plt.cm.plasma(np.linspace(0, 0.75, x["n_rings"]))[ring]
         for ax, snap in zip(row, x["snapshots"]):
             xy = np.asarray(snap["xy"])
-            ax.scatter(xy[:, 0], xy[:, 1], s=0.2, c=colors, linewidths=0)
+            ax.scatter(xy[:, 0], xy[:, 1], s=0.6, c=colors, linewidths=0)
             ax.set_aspect("equal")
             why = snap["why"]
             what = ("start" if why == "start" else "; ".join(
