@@ -136,7 +136,8 @@ def _check_series_data(data):
         assert {"wall_s", "cpu_s", "steps", "particle_steps",
                 "cpu_us_per_particle_step"} <= set(x["cost"])
         # the positions were kept for the x-y snapshot: at the break-up, or at the end
-        assert x["snapshot_revolutions"]
+        if x["breakup_revolutions"] is not None or not x["cost"]["stopped_early"]:
+            assert x["snapshot_revolutions"]
 
 
 def _recheck(tmp_path, config):

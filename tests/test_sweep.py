@@ -21,8 +21,9 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 # worker processes and subprocesses must import this checkout of ringtheory
 ENV = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""),
            MPLBACKEND="Agg")
-#: wall times printed in the evidence ("12.3 s") are the one thing allowed to differ
-TIMING = re.compile(r"\d+(\.\d+)? s\b")
+#: wall and CPU times printed in the evidence ("12.3 s", "4.80 us CPU per particle-step",
+#: an extrapolated "6.1e+11 years") are the one thing allowed to differ
+TIMING = re.compile(r"\d+(\.\d+)?(e[+-]?\d+)? (s|us|years)\b")
 
 
 #: data fields that hold timings, or numbers derived from them (costs)
@@ -170,7 +171,14 @@ def test_claims_sharing_runs_compute_each_run_once(client, tmp_path):
                                 ids, client=client)
     runs = [d["key"] for d in ts.data if str(d["key"]).startswith("ringtheory-run-")]
     n_runs = len(list((tmp_path / "d" / "runs").iterdir()))
-    assert n_runs == 2 and len(runs) == len(set(runs)) == n_runs
+    from ringtheory.claims.annulus_analysis import annulus_settings
+
+    st = annulus_settings(LedgerConfig(tiny=True))
+    # the long series and the Fig. 1 resolutions: each run once, as one task
+    want = len(st["series"]) + len(set(st["resolution"]) | {st["fig_rings"]})
+    # one task key per run folder; a claim that asks for a run whose task was already
+    # released submits the key again, and that task resumes the finished run from disk
+    assert n_runs == want and len(set(runs)) == n_runs
     assert masked([c.ledger_entry() for c in dist]) == masked([c.ledger_entry() for c in serial])
 
 

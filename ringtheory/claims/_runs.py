@@ -55,8 +55,9 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
     times : sequence of float
         Increasing checkpoint times (code units).
     diagnose : callable (State) -> dict
-        JSON-serialisable record; ``"t"``, ``"step"`` and ``"wall"`` (cumulative
-        wall time of the run, over resumed sessions too) are added.
+        JSON-serialisable record; ``"t"``, ``"step"``, ``"wall"`` (cumulative
+        wall time of the run, over resumed sessions too) and ``"cpu"`` (CPU seconds
+        of the integrating process since the previous record, every thread) are added.
     label : str, optional
         Name in the progress lines.
     stop : callable (list of records) -> bool, optional
@@ -109,12 +110,15 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
     if state is None:
         state = make_scene()
     t0 = time.perf_counter()
+    cpu_last = time.process_time()  # in the process that integrates (a cluster worker, maybe)
     wall0 = records[-1].get("wall", 0.0) if records else 0.0
     for number, t in enumerate(times[done:], done + 1):
         state = run(state, t, progress=False)
         rec = dict(diagnose(state, records) if history else diagnose(state))
         rec["t"], rec["step"] = float(state.time), int(state.step)
         rec["wall"] = wall0 + time.perf_counter() - t0  # cumulative integration wall time
+        now = time.process_time()
+        rec["cpu"], cpu_last = now - cpu_last, now
         records.append(rec)
         save_snapshot(state, snap_path)
         save_json(rec_path, records)

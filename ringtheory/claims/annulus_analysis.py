@@ -460,8 +460,6 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
         ``snapshots`` (particle positions at t = 0 and at the kept checkpoints) are for
         the plots and not part of the ledger data.
     """
-    import time as _time
-
     stop = {True: "broken", False: None}.get(stop, stop)
     if stop not in STOP_RULES:
         raise ValueError(f"stop must be one of {STOP_RULES}, got {stop!r}")
@@ -476,14 +474,10 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
     scene = make_scene(n_rings, h_factor, smoothing)
     dr, h = scene.params["dr"], scene.h
     masses = np.bincount(np.asarray(scene.ring_index), weights=np.asarray(scene.masses))
-    clock = {"last": _time.process_time()}
     t_end = float(times[-1])
 
     def diagnose(state, earlier):
         out = ring_profile(state)
-        now = _time.process_time()  # CPU of this process (every thread) since the last record
-        out["cpu"] = now - clock["last"]
-        clock["last"] = now
         worst = max(out["scatter"]) / dr
         kept = [thr for r in earlier for thr in r.get("xy_at", [])]
         due = [thr for thr in SNAPSHOT_SCATTER if worst >= thr and thr not in kept]
@@ -667,7 +661,7 @@ def remedy1_cost(series, scaling, revolutions=None):
     runs = []
     for n, x in _main_fixed_runs(series).items():
         c = x["cost"]
-        if c.get("steps_per_time") and c.get("cpu_us_per_particle_step"):
+        if (c.get("steps_per_time") or 0) > 0 and (c.get("cpu_us_per_particle_step") or 0) > 0:
             runs.append({"n_rings": n, "n_particles": x["n_particles"],
                          "steps_per_time": c["steps_per_time"],
                          "cpu_us_per_particle_step": c["cpu_us_per_particle_step"],
