@@ -30,7 +30,8 @@ RUN_EXECUTOR = None
 def save_json(path, obj):
     # atomic: two processes writing the same file never interleave, and a reader
     # sees the old or the new file
-    atomic_write_text(path, json.dumps(obj, indent=1, default=float))
+    # compact: a run's records are rewritten at every checkpoint, and may hold positions
+    atomic_write_text(path, json.dumps(obj, separators=(",", ":"), default=float))
 
 
 def load_json(path, default=None):
@@ -40,7 +41,8 @@ def load_json(path, default=None):
         return default
 
 
-def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None, stop=None):
+def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None, stop=None,
+                        history=False):
     """Run ``make_scene()`` through ``times``, recording ``diagnose(state)`` at each.
 
     Parameters
@@ -53,14 +55,19 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
     times : sequence of float
         Increasing checkpoint times (code units).
     diagnose : callable (State) -> dict
-        JSON-serialisable record; ``"t"``, ``"step"`` and ``"wall"`` (cumulative
-        wall time of the run, over resumed sessions too) are added.
+        JSON-serialisable record; ``"t"``, ``"step"``, ``"wall"`` (cumulative
+        wall time of the run, over resumed sessions too) and ``"cpu"`` (CPU seconds
+        of the integrating process since the previous record, every thread) are added.
     label : str, optional
         Name in the progress lines.
     stop : callable (list of records) -> bool, optional
         Checked after each checkpoint; True ends the run early (the question is
         answered).  An early end is remembered, so a resumed run returns the
         same, shorter list.
+    history : bool
+        Call ``diagnose(state, records)`` with the records so far (those of earlier
+        sessions too), so that a record can depend on what came before (e.g. keep
+        the particle positions only at the first checkpoint past an event).
 
     Returns
     -------
@@ -69,13 +76,14 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
     seconds : float
         Wall time spent integrating in this call (0 when all was resumed).
     """
-    series = functools.partial(_series, config, key, make_scene, times, diagnose, label, stop)
+    series = functools.partial(_series, config, key, make_scene, times, diagnose, label, stop,
+                               history)
     if RUN_EXECUTOR is not None:
         return RUN_EXECUTOR(config.run_dir / key, series)
     return series()
 
 
-def _series(config, key, make_scene, times, diagnose, label, stop):
+def _series(config, key, make_scene, times, diagnose, label, stop, history=False):
     from ringtheory.sph import load_snapshot, run, save_snapshot
 
     folder = config.run_dir / key
@@ -102,12 +110,15 @@ def _series(config, key, make_scene, times, diagnose, label, stop):
     if state is None:
         state = make_scene()
     t0 = time.perf_counter()
+    cpu_last = time.process_time()  # in the process that integrates (a cluster worker, maybe)
     wall0 = records[-1].get("wall", 0.0) if records else 0.0
     for number, t in enumerate(times[done:], done + 1):
         state = run(state, t, progress=False)
-        rec = dict(diagnose(state))
+        rec = dict(diagnose(state, records) if history else diagnose(state))
         rec["t"], rec["step"] = float(state.time), int(state.step)
         rec["wall"] = wall0 + time.perf_counter() - t0  # cumulative integration wall time
+        now = time.process_time()
+        rec["cpu"], cpu_last = now - cpu_last, now
         records.append(rec)
         save_snapshot(state, snap_path)
         save_json(rec_path, records)
