@@ -133,6 +133,12 @@ def _check_series_data(data):
                 "cost"} <= set(x)
         assert len(x["t"]) == len(x["l1"]) >= 5
         assert set(x["first_above"]) == {"0.05", "0.1"}
+        # the fig1 horizon is the INNER-edge break-up (ring 0), not the first ring of any
+        from ringtheory.claims.annulus_analysis import BREAKUP_SCATTER
+
+        assert x["breakup_revolutions"] == x["onsets"][f"{BREAKUP_SCATTER:g}"][0]
+        crossed = [v for v in x["onsets"][f"{BREAKUP_SCATTER:g}"] if v is not None]
+        assert x["first_breakup_revolutions"] == (min(crossed) if crossed else None)
         assert {"wall_s", "cpu_s", "steps", "particle_steps",
                 "cpu_us_per_particle_step"} <= set(x["cost"])
         # the positions were kept for the x-y snapshot: at the break-up, or at the end

@@ -82,9 +82,9 @@ INNER_EDGE_THRESHOLDS = (0.1, 0.3)
 def fig1_assessment(series):
     """What the ``fig1`` rule reads from one run of ``data["series"]``.
 
-    The run holds if it reached its horizon (:func:`horizon_time`: the break-up, or ten
-    revolutions at r1 if earlier) and L1 <= :data:`FIG1_L1` at every sampled time up to
-    it.  Returns a dict with ``horizon_t``, ``reached``, ``holds``, ``worst_l1`` (up to the
+    The run holds if it reached its horizon (:func:`horizon_time`: the inner-edge
+    break-up, ring 0's, or ten revolutions at r1 if earlier) and L1 <= :data:`FIG1_L1` at
+    every sampled time up to it.  Returns a dict with ``horizon_t``, ``reached``, ``holds``, ``worst_l1`` (up to the
     horizon), ``held_until_t`` (the last sample before the first one above the tolerance,
     None if the first is already above) and ``first_above_t`` (None if none).
     """
@@ -289,8 +289,9 @@ def claim_fig1(config):
             f"{_name(x)} ({x['n_particles']} particles; {_cost(x)}): L1 at "
             + _l1_samples(x) + f"; first L1 > 0.05 at t = {_fmt(fa['0.05']['t'])} "
             f"({_fmt(fa['0.05']['revolutions'])} rev), > 0.1 at t = {_fmt(fa['0.1']['t'])} "
-            f"({_fmt(fa['0.1']['revolutions'])} rev); break-up (a ring's scatter > "
-            f"{BREAKUP_SCATTER} dr) at {_fmt(x['breakup_revolutions'])} rev; horizon "
+            f"({_fmt(fa['0.1']['revolutions'])} rev); inner-edge break-up (ring 0's scatter > "
+            f"{BREAKUP_SCATTER} dr) at {_fmt(x['breakup_revolutions'])} rev (first ring of any "
+            f"at {_fmt(x.get('first_breakup_revolutions'))} rev); horizon "
             f"{c['horizon_t'] / rev:.2f} rev ({'reached' if c['reached'] else 'NOT reached'}); "
             f"largest ring gap / h up to it {_fmt(x['max_gap_over_h'])}; L1 <= 0.05 "
             + ("at no sample (the first is above)" if c["held_until_t"] is None else

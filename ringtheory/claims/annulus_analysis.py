@@ -448,8 +448,9 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
     -------
     dict
         JSON-serialisable summary: ``n_rings``, ``smoothing``, ``h_over_dr`` (None
-        when adaptive), ``t``, ``l1``, ``breakup_revolutions`` (first crossing of
-        :data:`BREAKUP_SCATTER` dr by any ring; None if none), ``breakup_rings``,
+        when adaptive), ``t``, ``l1``, ``breakup_revolutions`` (the inner-edge
+        break-up: ring 0's first crossing of :data:`BREAKUP_SCATTER` dr; None if none),
+        ``first_breakup_revolutions`` (the first crossing by any ring), ``breakup_rings``,
         ``first_above`` (first time, code units and revolutions, that L1 reaches each of
         :data:`L1_LEVELS`), ``max_gap_over_h``, ``onsets`` (each ring's crossing, in
         revolutions, at every threshold of :data:`ONSET_THRESHOLDS`), ``modes`` (the
@@ -520,7 +521,12 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
                       for k in range(n_rings))]
     main = onsets[f"{BREAKUP_SCATTER:g}"]
     crossed = [x for x in main if x is not None]
-    breakup = min(crossed) if crossed else None
+    # the paper's horizon is the INNER-edge break-up: ring 0's crossing.  The first ring of
+    # any can be an outer one answering the steady m = 6 lattice beat of the set-up (at 21
+    # rings, h = dr, the outermost ring passes 0.1 dr at 0.22 rev), which would end the
+    # fig1 rule long before the inner edge breaks
+    breakup = main[0]
+    first_breakup = min(crossed) if crossed else None
     horizon = horizon_time(breakup)
     first_above = {}
     for level in L1_LEVELS:
@@ -544,7 +550,8 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
               if "xy" in r]
     return dict(
         base, t=t, l1=l1, revolutions=[x / rev for x in t],
-        breakup_revolutions=breakup, breakup_rings=_first_rings(main),
+        breakup_revolutions=breakup, first_breakup_revolutions=first_breakup,
+        breakup_rings=_first_rings(main),
         horizon_t=horizon, reached_horizon=bool(t and t[-1] >= horizon * (1 - 1e-9)),
         first_above=first_above, gap_over_h=gaps,
         max_gap_over_h=max(upto) if upto else None, max_gap_over_h_run=max(gaps),
