@@ -134,3 +134,32 @@ def test_cli_writes_report_and_summary(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "ringtheory", "paper", "--only", "nope",
                           "--out", str(out)], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "ids must" in bad.stderr
+
+
+def test_a_run_whose_dt_becomes_unstable_ends_its_series_and_says_so(tmp_path, monkeypatch):
+    """checkpointed_series: an UnstableStepError on the way ends the list at the last
+    checkpoint, whose record says why under "ended"; a resumed ledger returns the same."""
+    import ringtheory.sph as sph
+    from ringtheory.claims import LedgerConfig
+    from ringtheory.claims._runs import checkpointed_series
+
+    real = sph.run
+    calls = []
+
+    def failing(state, t, **kw):
+        calls.append(t)
+        if len(calls) == 3:
+            raise sph.UnstableStepError("dt=0.1 became unstable at t = 0.25: test",
+                                        state=real(state, t - 0.05, **kw))
+        return real(state, t, **kw)
+
+    monkeypatch.setattr(sph, "run", failing)
+    cfg = LedgerConfig(out=tmp_path, progress=False)
+    times = [0.1, 0.2, 0.3, 0.4]
+    recs, _ = checkpointed_series(cfg, "unstable", lambda: sph.ring(20), times,
+                                  lambda st: {"r": float(np.hypot(*st.positions.T).mean())})
+    assert [round(r["t"], 6) for r in recs] == [0.1, 0.2]
+    assert "became unstable" in recs[-1]["ended"] and "ended" not in recs[0]
+    again, seconds = checkpointed_series(cfg, "unstable", lambda: sph.ring(20), times,
+                                         lambda st: {"r": 0.0})
+    assert again == recs and seconds == 0.0 and len(calls) == 3

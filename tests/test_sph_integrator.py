@@ -377,3 +377,27 @@ def test_fixed_h_run_rechecks_the_viscous_bound(tmp_path, monkeypatch):
     with pytest.raises(ValueError, match="became unstable.*bound on the viscous rate grew"):
         sph.run(out, out.time + 4 * out.dt, progress=False, snapshot_path=tmp_path)
     assert list(tmp_path.glob("snapshot_*.npz"))
+
+
+def test_a_particle_falling_inwards_stops_the_run_with_its_state(tmp_path, monkeypatch):
+    """The orbital limit is checked during the run too: a particle given almost no
+    angular momentum falls towards the centre, and once Omega dt >= 1 at its radius the
+    run stops with an UnstableStepError (a ValueError) carrying a finite state and its
+    snapshot, instead of integrating a Kepler orbit with a few steps per period."""
+    from ringtheory.sph import integrator
+
+    sc = sph.ring(20)
+    v = np.array(sc.velocities)
+    v[0] *= 0.05                                  # nearly radial plunge from r = 1
+    sc = sc.with_(velocities=v)
+    monkeypatch.setattr(integrator, "RECHECK_STEPS", 1)
+    with pytest.raises(sph.UnstableStepError, match="moved in to r =") as err:
+        sph.run(sc, 3.0, progress=False, snapshot_path=tmp_path)
+    st = err.value.state
+    r = np.hypot(*st.positions.T)
+    assert np.all(np.isfinite(st.positions)) and st.dt * r.min() ** -1.5 >= 1.0
+    assert err.value.path is not None and err.value.path.exists()
+    assert isinstance(err.value, ValueError) and err.value.time == st.time
+    # allow_unstable skips the check (for measuring limits)
+    out = sph.run(sc, 0.5, progress=False, allow_unstable=True)
+    assert out.time == 0.5

@@ -63,7 +63,9 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
     stop : callable (list of records) -> bool, optional
         Checked after each checkpoint; True ends the run early (the question is
         answered).  An early end is remembered, so a resumed run returns the
-        same, shorter list.
+        same, shorter list.  A run whose dt becomes unstable on the way
+        (:class:`ringtheory.sph.UnstableStepError`) also ends the list early; its
+        last record then says so under ``"ended"``.
     history : bool
         Call ``diagnose(state, records)`` with the records so far (those of earlier
         sessions too), so that a record can depend on what came before (e.g. keep
@@ -84,7 +86,7 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
 
 
 def _series(config, key, make_scene, times, diagnose, label, stop, history=False):
-    from ringtheory.sph import load_snapshot, run, save_snapshot
+    from ringtheory.sph import UnstableStepError, load_snapshot, run, save_snapshot
 
     folder = config.run_dir / key
     folder.mkdir(parents=True, exist_ok=True)
@@ -113,7 +115,23 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
     cpu_last = time.process_time()  # in the process that integrates (a cluster worker, maybe)
     wall0 = records[-1].get("wall", 0.0) if records else 0.0
     for number, t in enumerate(times[done:], done + 1):
-        state = run(state, t, progress=False)
+        try:
+            state = run(state, t, progress=False)
+        except UnstableStepError as exc:
+            # the dt no longer fits the run (a particle fell far in): end the series here,
+            # say so in its last record, and remember it so that a resumed ledger agrees
+            if not records:
+                st = exc.state
+                rec = dict(diagnose(st, records) if history else diagnose(st))
+                rec["t"], rec["step"] = float(st.time), int(st.step)
+                rec["wall"] = wall0 + time.perf_counter() - t0
+                rec["cpu"] = time.process_time() - cpu_last
+                records.append(rec)
+            records[-1]["ended"] = f"run ended at t = {exc.time:.4g}: {exc}"
+            save_json(rec_path, records)
+            save_json(done_path, {"stopped_at": exc.time, "reason": str(exc)})
+            config.log(f"    {label or key}: ended at t = {exc.time:.4g} ({exc})")
+            break
         rec = dict(diagnose(state, records) if history else diagnose(state))
         rec["t"], rec["step"] = float(state.time), int(state.step)
         rec["wall"] = wall0 + time.perf_counter() - t0  # cumulative integration wall time

@@ -84,9 +84,10 @@ def fig1_assessment(series):
 
     The run holds if it reached its horizon (:func:`horizon_time`: the inner-edge
     break-up, ring 0's, or ten revolutions at r1 if earlier) and L1 <= :data:`FIG1_L1` at
-    every sampled time up to it.  Returns a dict with ``horizon_t``, ``reached``, ``holds``, ``worst_l1`` (up to the
-    horizon), ``held_until_t`` (the last sample before the first one above the tolerance,
-    None if the first is already above) and ``first_above_t`` (None if none).
+    every sampled time up to it.  Returns a dict with ``horizon_t``, ``reached``,
+    ``holds``, ``worst_l1`` (up to the horizon), ``held_until_t`` (the last sample
+    before the first one above the tolerance, None if the first is already above) and
+    ``first_above_t`` (None if none).
     """
     t = list(series["t"])
     l1 = list(series["l1"])
@@ -181,6 +182,8 @@ def _cost(x):
             f"{c['cpu_us_per_particle_step']:.2f} us CPU per particle-step")
     if c["stopped_early"]:
         text += f" ({_STOP_TEXT[x['stop_rule']]})"
+    if c.get("ended"):
+        text += f" ({c['ended']})"
     return text
 
 

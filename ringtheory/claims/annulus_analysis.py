@@ -565,7 +565,8 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
               "particle_steps": float(steps) * int(scene.n),
               "cpu_us_per_particle_step": 1e6 * cpu / max(float(steps) * int(scene.n), 1.0),
               "steps_per_time": steps / t[-1] if t[-1] > 0 else None, **dt_limits,
-              "stopped_early": bool(stop is not None and len(records) < len(times))},
+              "stopped_early": bool(stop is not None and len(records) < len(times)),
+              "ended": records[-1].get("ended")},
         records=records, snapshots=snaps, ring_index=[int(k) for k in scene.ring_index])
 
 

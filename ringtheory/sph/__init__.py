@@ -33,7 +33,7 @@ from .diagnostics import (
     total_mass,
 )
 from .forces import central_gravity, sph_accelerations, summation_density
-from .integrator import NonFiniteStateError, run
+from .integrator import NonFiniteStateError, UnstableStepError, run
 from .kernel import KERNEL_SUPPORT, kernel, truncation_cost
 from .neighbours import PairList, build_pairs
 from .scenes import ANNULUS_SUPPORT, Scene, annulus, double_ring, ring
@@ -62,6 +62,7 @@ __all__ = [
     "adaptive_accelerations",
     "State",
     "NonFiniteStateError",
+    "UnstableStepError",
     "initial_state",
     "run",
     "stability_limits",

@@ -30,7 +30,12 @@ the one-pass bound of :func:`~.stability.viscous_rate_bound` (about
 proves stable is accepted without the Lanczos estimate; any other is checked
 by it and refused beyond the limits.
 
-During a fixed-h run the one-pass bound is computed again every
+Every ``RECHECK_STEPS`` steps the orbital limit ``Omega_max dt < 1`` of the
+innermost particle is checked again, and a run whose dt it no longer meets
+stops with :class:`UnstableStepError` (and a snapshot): particles stripped from
+a broken ring can spiral far inwards (measured: to r = 0.07, Omega dt = 1.16, by
+12 revolutions of the 7-ring adaptive annulus).  During a fixed-h run the
+one-pass bound is computed again every
 ``RECHECK_STEPS`` steps; if it no longer proves dt stable, the Lanczos
 estimate decides, and a dt beyond the limit stops the run with a snapshot
 (the bound grows as the annulus spreads: 68.3 at t = 0, 99.8 at t = 3 on the
@@ -66,6 +71,7 @@ from .state import DEFAULT_SKIN, State, _check_state, _ensure_forces, initial_st
 
 __all__ = [
     "NonFiniteStateError",
+    "UnstableStepError",
     "run",
     "step",
     "DEFAULT_SKIN",
@@ -83,6 +89,18 @@ __all__ = [
 #: Default most steps one call of :func:`run` may take (a guard against a dt that
 #: would never finish: 1e8 steps of even a 20-particle ring take about 2 hours).
 MAX_STEPS = 10 ** 8
+
+
+class UnstableStepError(ValueError):
+    """A run's dt has become unstable on the way (the orbit of the innermost particle or
+    the viscous rate outgrew it).  ``.state`` is the state where that was found (still
+    finite), ``.path`` its snapshot (with ``snapshot_path``), ``.time`` its time."""
+
+    def __init__(self, message, state=None, path=None):
+        super().__init__(message)
+        self.state = state
+        self.path = path
+        self.time = None if state is None else state.time
 
 
 class NonFiniteStateError(RuntimeError):
@@ -141,13 +159,25 @@ def step(state, dt, skin=DEFAULT_SKIN, threads=None):
 RECHECK_FRACTION = 0.85
 
 
-#: Fixed h: every this many steps the one-pass bound on lambda_max is computed
+#: Every this many steps the innermost particle's orbital limit is checked again
+#: (particles stripped from a broken ring can spiral inwards), and, with fixed h,
+#: the one-pass bound on lambda_max is computed
 #: again (about one force evaluation, so ~1.5 % of the run); only if it no
 #: longer proves dt stable is the Lanczos estimate made, and a dt beyond the
 #: limit stops the run.  The bound grows as the annulus spreads (68.3 at t = 0,
 #: 99.8 at t = 3 on the paper's annulus), and the default dt is 2/3 of
 #: 1 / bound(0).
 RECHECK_STEPS = 64
+
+
+def _unstable(state, snapshot_path, message):
+    """Stop the run: an :class:`UnstableStepError`, the state kept as a snapshot."""
+    path = None
+    if snapshot_path is not None:
+        path = save_snapshot(state, snapshot_path / f"snapshot_{state.step:08d}.npz")
+    raise UnstableStepError(
+        message + (f"; state saved to {path}, resume it with a smaller dt" if path else ""),
+        state=state, path=path)
 
 
 def _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path, cause):
@@ -157,13 +187,24 @@ def _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path, cause):
         return
     lim = stability_limits(state)
     if dt > lim["dt_viscous"]:
-        path = None
-        if snapshot_path is not None:
-            path = save_snapshot(state, snapshot_path / f"snapshot_{state.step:08d}.npz")
-        raise ValueError(
-            f"dt={dt:.4g} became unstable at t = {state.time:.6g}: {cause}, and lambda_max dt = "
-            f"{dt * lim['viscous_rate']:.3g} > 1 (dt must be <= {lim['dt_viscous']:.4g})"
-            + (f"; state saved to {path}, resume it with a smaller dt" if path else ""))
+        _unstable(state, snapshot_path,
+                  f"dt={dt:.4g} became unstable at t = {state.time:.6g}: {cause}, and lambda_max "
+                  f"dt = {dt * lim['viscous_rate']:.3g} > 1 (dt must be <= "
+                  f"{lim['dt_viscous']:.4g})")
+
+
+def _recheck_orbital_limit(state, dt, snapshot_path):
+    """Stop the run if the innermost particle's orbit has become too short for dt
+    (``Omega_max dt >= 1``, the limit :func:`run` refuses at the start)."""
+    x = state.positions
+    r2 = x[:, 0] * x[:, 0] + x[:, 1] * x[:, 1] + state.scene.softening ** 2
+    r_min = float(np.sqrt(r2.min()))
+    if r_min > 0 and dt * r_min ** -1.5 < 1.0:
+        return
+    _unstable(state, snapshot_path,
+              f"dt={dt:.4g} became unstable at t = {state.time:.6g}: a particle has moved in to "
+              f"r = {r_min:.4g}, where Omega dt = {dt * r_min ** -1.5 if r_min > 0 else np.inf:.3g}"
+              f" >= 1 (Kepler orbits escape under KDK leapfrog from Omega dt ~ 1.05)")
 
 
 def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
@@ -215,6 +256,9 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
     ------
     ValueError
         Bad arguments, or a dt the scheme cannot integrate stably.
+    UnstableStepError
+        (a ValueError) The dt became unstable during the run; the state then is
+        attached and, with ``snapshot_path``, saved.
     NonFiniteStateError
         The state became non-finite; the last finite state is attached and,
         with ``snapshot_path``, saved as ``last_good.npz`` (earlier snapshots kept).
@@ -316,6 +360,8 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
                 if dt * bound > 1.0:
                     _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path,
                                            f"the bound on the viscous rate grew to {bound:.4g}")
+            if not allow_unstable and state.step % RECHECK_STEPS == 0:
+                _recheck_orbital_limit(state, dt, snapshot_path)
             if snapshot_every is not None and state.step % snapshot_every == 0:
                 last_path = save_snapshot(state, snapshot_path / f"snapshot_{state.step:08d}.npz")
             bar.update(state.time, state.step)
