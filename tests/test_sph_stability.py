@@ -94,3 +94,20 @@ def test_viscous_rate_bound_is_an_upper_bound(name):
     if name == "ring":
         assert bound < 1.1 * lam
     assert bound < 2.5 * lam
+
+
+@pytest.mark.parametrize("make", [lambda: sph.annulus(3, 150), lambda: sph.ring(50),
+                                  lambda: sph.annulus(3, 150, switch=True)])
+def test_start_up_takes_the_rate_bound_from_the_first_force_pass(make, monkeypatch):
+    """run() sets its default dt from the bound computed in the same pass as the first
+    force; it equals the separate one-pass bound to round-off, and no second pass is made."""
+    from ringtheory.sph import stability
+
+    st = sph.run(make(), 0.0, progress=False)
+    fused = st._rate_bound[1]
+    assert fused == pytest.approx(stability._viscous_rate_bound(st), rel=1e-12)
+    calls = []
+    real = stability._viscous_rate_bound
+    monkeypatch.setattr(stability, "_viscous_rate_bound", lambda *a: calls.append(1) or real(*a))
+    again = sph.run(make(), 0.0, progress=False)
+    assert not calls and again.dt == st.dt

@@ -318,9 +318,13 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
 
 def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2, beta=0.0,
                        switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT,
-                       gravity=True, threads=None):
+                       gravity=True, threads=None, rate_bound=False):
     """:func:`sph_accelerations` without the checks (the integrator's hot path: its
-    inputs come from a validated Scene and its own pair lists)."""
+    inputs come from a validated Scene and its own pair lists).
+
+    ``rate_bound=True`` also returns :func:`.stability.viscous_rate_bound` of these
+    positions, from the same pass (``(acc, rho, bound)``; ``bound`` None unless
+    ``beta = 0`` and no pressure, where the pass has the pair slopes at hand)."""
     x = np.ascontiguousarray(positions, dtype=float)
     v = np.ascontiguousarray(velocities, dtype=float)
     m = np.ascontiguousarray(masses, dtype=float)
@@ -383,26 +387,53 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
                 f = np.zeros_like(r2)
             if pressure:
                 f -= (c * c) * (1.0 / rho_i + 1.0 / rho_j)
+        out = []
+        if tensors:
+            # the pair slope m_i m_j |dPi/d(v.r)| (2/h^2) W of the rate bound
+            # (:mod:`.stability`), up to the constant applied below: we / rho_sum
+            kp = we / rho_sum
+            for comp in (dz.real * dz.real, dz.imag * dz.imag, dz.real * dz.imag):
+                comp *= kp
+                out.append((np.add.reduceat(comp, starts),
+                            np.bincount(jl, weights=comp, minlength=span)))
         f *= we
         gx = dz.real * f                           # m_i m_j f_ij e_ij r_ij
         gy = dz.imag * f
         kept[k] = None
         return (np.add.reduceat(gx, starts), np.add.reduceat(gy, starts),
                 np.bincount(jl, weights=gx, minlength=span),
-                np.bincount(jl, weights=gy, minlength=span))
+                np.bincount(jl, weights=gy, minlength=span), out)
 
     acc = np.zeros((n, 2))
+    tensors = rate_bound and fused
+    tt = [np.zeros(n) for _ in range(3)] if tensors else []
     if viscous or pressure:
         ax, ay = acc[:, 0], acc[:, 1]
-        for ch, (ox, oy, jx, jy) in zip(chunks, _map(force, range(len(chunks)), threads)):
+        for ch, (ox, oy, jx, jy, tp) in zip(chunks, _map(force, range(len(chunks)), threads)):
             own, sl = ch[5], slice(ch[7], ch[7] + ch[8])
             ax[own] += ox
             ay[own] += oy
             ax[sl] -= jx
             ay[sl] -= jy
+            for t, (t_own, t_oth) in zip(tt, tp):
+                t[own] += t_own
+                t[sl] += t_oth
         # grad_i W_ij = (-2/h^2) W_ij r_ij, W = e / (pi h^2); a_i = sum / m_i
         acc *= (-2.0 / (math.pi * h ** 4)) * (2.0 * h * alpha * c if fused else 1.0)
         acc /= m[:, None]
     if gravity:
         acc += _central_gravity(x, softening)
-    return acc, rho
+    if not rate_bound:
+        return acc, rho
+    if not tensors:
+        return acc, rho, None
+    scale = 2.0 * h * alpha * c * 2.0 / (math.pi * h ** 4)
+    return acc, rho, _tensor_bound(*(t * scale for t in tt), m)
+
+
+def _tensor_bound(txx, tyy, txy, m):
+    """``max_i 2 lambda_max(T_i) / m_i`` of the per-particle 2 x 2 tensors
+    ``T_i = sum_p k_p r_ij r_ij^T`` (the rate bound of :mod:`.stability`)."""
+    txx, tyy, txy = txx / m, tyy / m, txy / m
+    lam2 = 0.5 * (txx + tyy) + np.sqrt(0.25 * (txx - tyy) ** 2 + txy * txy)
+    return float(2.0 * lam2.max())

@@ -41,7 +41,7 @@ import numpy as np
 from .. import _validation as V
 from ..model import rotation_period
 from ._threads import run_pieces as _map
-from .forces import _pair_geometry, _pair_masses, _scatter, viscous_pair_coefficient
+from .forces import _pair_geometry, _pair_masses, _scatter, _tensor_bound, viscous_pair_coefficient
 from .smoothing import _adaptive_jacobian_pairs
 from .snapshots import _as_state
 from .state import DEFAULT_SKIN, _check_state, _ensure_forces
@@ -137,11 +137,7 @@ def _viscous_rate_bound(state, threads=None):
         for t, (own, oth) in zip((txx, tyy, txy), parts):
             t[ch[5]] += own
             t[ch[7]:ch[7] + ch[8]] += oth
-    txx /= m
-    tyy /= m
-    txy /= m
-    lam2 = 0.5 * (txx + tyy) + np.sqrt(0.25 * (txx - tyy) ** 2 + txy * txy)
-    return float(2.0 * lam2.max())
+    return _tensor_bound(txx, tyy, txy, m)
 
 
 def _adaptive_rate_bound(state):
@@ -297,5 +293,10 @@ def quick_limits(state, threads=None):
     """
     r = np.hypot(state.positions[:, 0], state.positions[:, 1])
     r_min = float(r.min())
-    bound = _viscous_rate_bound(state, threads)
+    # the bound of this very state, if its force pass computed it (the start-up's)
+    kept = getattr(state, "_rate_bound", None)
+    if kept is not None and kept[0] == (state.step, state.time):
+        bound = kept[1]
+    else:
+        bound = _viscous_rate_bound(state, threads)
     return _default_dt(r_min, bound), (math.inf if bound == 0 else 1.0 / bound), r_min ** -1.5

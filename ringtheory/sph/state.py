@@ -131,9 +131,12 @@ def _ensure_forces(state, skin, threads=None):
         state.pairs = _build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time,
                                    velocities=state.velocities)
     if state.acceleration is None:
-        state.acceleration, state.density = _sph_accelerations(
+        # the viscous rate bound from the same pass: run() sets the default dt from it
+        state.acceleration, state.density, bound = _sph_accelerations(
             state.positions, state.velocities, state.masses, state.pairs, **sc.physics(),
-            threads=threads)
+            threads=threads, rate_bound=True)
+        if bound is not None:
+            state._rate_bound = ((state.step, state.time), bound)
 
 
 def _check_state(state, name="scene_or_state"):
