@@ -316,3 +316,22 @@ def test_sheared_distance_bound_holds_for_kepler_rotated_pairs():
         # that of the pairs at rho_min, and pairs at 45 degrees to the radius lose
         # s * shear / 2 to first order, which is what it allows)
         assert np.max((s - d) / (s - bound)) > 0.6, tau
+
+
+def test_pair_search_with_int64_keys_beyond_46340_particles():
+    """Above n = 46340 (n^2 >= 2^31) the pair search sorts int64 keys instead of int32:
+    both orders give every pair once, sorted by (i, j)."""
+    from scipy.spatial import cKDTree
+
+    from ringtheory.sph.neighbours import _sorted_pairs
+
+    rng = np.random.default_rng(3)
+    for n in (3000, 50_000):
+        x = rng.uniform(0, 1, (n, 2))
+        reach = 1.5 / n ** 0.5
+        i, j = _sorted_pairs(x, reach)
+        want = cKDTree(x).query_pairs(reach, output_type="ndarray")
+        assert set(zip(i.tolist(), j.tolist())) == set(map(tuple, want.tolist()))
+        assert len(i) == len(want) and np.all(i < j)
+        key = i * n + j
+        assert np.all(np.diff(key) > 0) and i.dtype == j.dtype == np.int64

@@ -240,11 +240,19 @@ def _viscous_shape(vr, r2, rho_sum, eta2, switch):
     return vr
 
 
-def _pair_masses(pairs, masses):
-    """``m_i m_j`` per pair, kept on the list while the masses are unchanged."""
+def _pair_masses(pairs, masses, fill=True):
+    """``m_i m_j`` per pair, kept on the list while the masses are unchanged.
+
+    With ``fill=False`` a list without them gets ``(empty array, True)`` for the caller
+    to fill (the force fills it chunk by chunk on its threads) and to keep with
+    ``pairs._mm = (masses copy, mm)`` once it is complete; a list with them gives
+    ``(mm, False)``.
+    """
     cached = getattr(pairs, "_mm", None)
     if cached is not None and np.array_equal(cached[0], masses):
-        return cached[1]
+        return cached[1] if fill else (cached[1], False)
+    if not fill:
+        return np.empty(len(pairs.i)), True
     mm = np.take(masses, pairs.i)
     mm *= np.take(masses, pairs.j)
     pairs._mm = (np.array(masses, copy=True), mm)
@@ -332,7 +340,7 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
     z = x.view(complex)[:, 0]
     w = v.view(complex)[:, 0]
     chunks = pairs.chunks()
-    mm = _pair_masses(pairs, m)
+    mm, fill_mm = _pair_masses(pairs, m, fill=False)
     cut2 = (support * h) ** 2
     c1 = -1.0 / (h * h)
     jall = pairs.j
@@ -350,11 +358,15 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
         we = r2 * c1
         np.exp(we, out=we)
         we *= r2 < cut2
+        if fill_mm:                                # a new list: its m_i m_j, once
+            np.multiply(np.take(m, il), np.take(m, jall[a:b]), out=mm[a:b])
         we *= mm[a:b]                              # m_i m_j exp(-r^2/h^2)
         kept[k] = (dz, r2, we)
         return (np.add.reduceat(we, starts), np.bincount(jl, weights=we, minlength=span))
 
     parts = _map(density, range(len(chunks)), threads)
+    if fill_mm:                                    # complete now: keep it on the list
+        pairs._mm = (np.array(m, copy=True), mm)
     rho = m * m                                    # self terms, W(0) = 1/(pi h^2)
     for ch, (own, oth) in zip(chunks, parts):     # in chunk order: same bits always
         rho[ch[5]] += own

@@ -280,29 +280,38 @@ def build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
     return _build_pairs(positions, cutoff, skin, time, builds, velocities)
 
 
-def _pair_keys(positions, reach):
-    """Every pair (i < j) closer than ``reach``, as sorted int64 keys ``i << 32 | j``.
+def _sorted_pairs(positions, reach):
+    """Every pair (i < j) closer than ``reach``, as int64 arrays ``(i, j)`` sorted by (i, j).
 
     The tree is built unbalanced (sliding-midpoint splits): on the paper's
     annulus, build and search together measured 50 ms against 63 ms for the
     balanced tree.  ``query_pairs`` holds the GIL, so two threads searching two
     halves of the plane took as long as one search of the whole (measured);
-    the search stays serial.  Sorting one int64 key is much faster than a
-    lexsort of (i, j).
+    the search stays serial.  The pairs are ordered by sorting one integer key,
+    much faster than a lexsort of (i, j): ``i n + j`` in int32 while ``n^2 <
+    2^31`` (12 ms against 25 ms for an int64 key on the annulus's 10^6 pairs),
+    else ``i << 32 | j`` in int64.
     """
+    n = len(positions)
     pairs = cKDTree(positions, balanced_tree=False).query_pairs(reach, output_type="ndarray")
+    if n * n < 2 ** 31:
+        key = pairs[:, 0].astype(np.int32)
+        key *= np.int32(n)
+        key += pairs[:, 1].astype(np.int32)
+        key.sort()
+        i = key // np.int32(n)
+        j = key - i * np.int32(n)
+        return i.astype(np.int64), j.astype(np.int64)
     key = pairs[:, 0].astype(np.int64) << 32         # (i < 2^31 here)
     key |= pairs[:, 1]
     key.sort()
-    return key
+    return key >> 32, key & 0xFFFFFFFF
 
 
 def _build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
     """:func:`build_pairs` without the checks (the integrator's hot path)."""
     positions = np.ascontiguousarray(positions, dtype=float)
-    key = _pair_keys(positions, cutoff + skin)
-    i = key >> 32
-    j = key & 0xFFFFFFFF
+    i, j = _sorted_pairs(positions, cutoff + skin)
     drift = (0.0, 0.0) if velocities is None else _radial_drift(positions, velocities)
     return PairList(i=i, j=j, reference=positions.copy(), cutoff=float(cutoff), skin=float(skin),
                     time=float(time), builds=builds, drift=drift)
