@@ -280,7 +280,8 @@ def test_A4_reduction_and_k0_force_corrected(config):
 
 ANNULUS_IDS = ("fig1", "nu_alpha_h_c_over_8", "inner_edge_onset")
 #: the annulus set-up claims (tests/test_claims_annulus_setup.py runs them)
-SETUP_IDS = ("annulus_torque", "annulus_setup_variants", "inner_edge_mechanism")
+SETUP_IDS = ("annulus_torque", "annulus_setup_variants", "inner_edge_mechanism",
+             "breakup_kernel_cut")   # (tests/test_claims_annulus_cut.py runs the last)
 
 
 def test_quick_ledger_runs(tmp_path):

@@ -2,7 +2,7 @@
 
 Code units G M = 1, central point mass at the origin.  The paper's Gaussian
 kernel ``W = exp(-r^2/h^2)/(pi h^2)`` cut at ``KERNEL_SUPPORT * h`` (the
-annulus at ``ANNULUS_SUPPORT * h``, its accuracy budget allows 3h), summation
+annulus at ``ANNULUS_SUPPORT * h`` = 3.5h, its accuracy budget), summation
 density, the viscous force of section 2 on all pairs (options: Monaghan's
 switch, the beta term, isothermal pressure), KDK leapfrog with a velocity
 predictor, cKDTree pair lists with a skin.
@@ -33,7 +33,7 @@ from .diagnostics import (
     total_mass,
 )
 from .forces import central_gravity, sph_accelerations, summation_density
-from .integrator import NonFiniteStateError, run
+from .integrator import NonFiniteStateError, UnstableStepError, run
 from .kernel import KERNEL_SUPPORT, kernel, truncation_cost
 from .neighbours import PairList, build_pairs
 from .scenes import ANNULUS_SUPPORT, Scene, annulus, double_ring, ring
@@ -62,6 +62,7 @@ __all__ = [
     "adaptive_accelerations",
     "State",
     "NonFiniteStateError",
+    "UnstableStepError",
     "initial_state",
     "run",
     "stability_limits",

@@ -10,8 +10,14 @@ benchmarks/bench_sph.py):
 
 * positions and velocities are read as complex numbers (a zero-copy view of
   the (n, 2) arrays): one gather per quantity instead of two;
-* the i-side of a pair is read by ``np.repeat`` and summed by ``reduceat``,
-  both sequential; only the j-side is gathered and scattered;
+* the pairs are sorted by i: the i-side is read by ``np.take`` over
+  nearly sequential indices and summed by ``reduceat`` over contiguous
+  segments; only the j-side is a scattered gather and a ``bincount``
+  (``np.repeat`` would read the i-side faster on one thread, but it holds the
+  GIL, and with it two threads ran slower than one);
+* with ``beta = 0`` and no pressure the pair coefficient is
+  ``2 h alpha c v.r / ((r^2 + eta^2)(rho_i + rho_j))``: its constant factor is
+  applied once to the per-particle sums, not to every pair;
 * the pair masses ``m_i m_j`` are kept per list, and the pair terms carry them
   (``m_i m_j W_ij`` and ``m_i m_j f_ij r_ij``, symmetric and antisymmetric):
   one weight array serves both sides, and the per-particle sums are divided
@@ -57,6 +63,7 @@ import numpy as np
 
 from .. import _validation as V
 from . import _checks as C
+from ._threads import run_pieces as _map
 from .kernel import KERNEL_SUPPORT
 from .neighbours import _check_pair_list
 
@@ -200,48 +207,52 @@ def viscous_pair_coefficient(vr, r2, rho_i, rho_j, *, h, alpha, c, eta2, beta=0.
     array
         Pi_ij (or its slope) per pair.  No argument is modified.
     """
-    mu = vr * h
-    mu /= r2 + eta2
     if slope:
+        mu = vr * h
+        mu /= r2 + eta2
         coeff = alpha * c + 2.0 * beta * np.abs(mu) if beta != 0.0 else alpha * c
         return coeff * h / (r2 + eta2) * (2.0 / (rho_i + rho_j))
-    if switch:
-        np.minimum(mu, 0.0, out=mu)
-    if beta != 0.0:
-        mu *= alpha * c + beta * np.abs(mu)
+    rho_sum = np.add(rho_i, rho_j, dtype=float)
+    shape = _viscous_shape(np.array(vr, dtype=float), r2, rho_sum, eta2, switch)
+    if beta != 0.0:                               # |mu| = h |v.r| / (r^2 + eta^2)
+        coeff = np.abs(shape) * (rho_i + rho_j)
+        coeff *= beta * h
+        coeff += alpha * c
+        shape *= coeff
     else:
-        mu *= alpha * c
-    mu /= rho_i + rho_j                           # 2 rho_bar
-    mu *= 2.0
-    return mu
+        shape *= alpha * c
+    shape *= 2.0 * h
+    return shape
 
 
-#: Threads for the chunks of :func:`sph_accelerations` (None: this default).
-#: 2 measured faster than 1 on the 2-core development machine in each
-#: interleaved comparison of benchmarks/bench_sph.py (1.25x, 1.38x per step on
-#: the paper's annulus, 1.7x at PySPH's settings; the machine was shared, so
-#: an idle one gains more).  The result is identical with any number.
-DEFAULT_THREADS = 2
+def _viscous_shape(vr, r2, rho_sum, eta2, switch):
+    """``v_ij.r_ij / ((r_ij^2 + eta^2)(rho_i + rho_j))`` per pair, the part of Pi_ij that
+    varies from pair to pair when ``beta = 0``: ``Pi_ij = 2 h alpha c`` times it.
 
-_POOLS = {}
-
-
-def _map(fn, items, threads):
-    threads = DEFAULT_THREADS if threads is None else int(threads)
-    if threads <= 1 or len(items) <= 1:
-        return [fn(it) for it in items]
-    if threads not in _POOLS:
-        from concurrent.futures import ThreadPoolExecutor
-
-        _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="ringtheory-sph")
-    return list(_POOLS[threads].map(fn, items))
+    With ``switch`` the receding pairs (``v.r > 0``) get 0.  Works in place: the
+    result is written into ``vr`` and ``rho_sum`` is overwritten (the force's hot
+    path passes its own temporaries; :func:`viscous_pair_coefficient` copies).
+    """
+    if switch:
+        np.minimum(vr, 0.0, out=vr)
+    rho_sum *= r2 + eta2
+    vr /= rho_sum
+    return vr
 
 
-def _pair_masses(pairs, masses):
-    """``m_i m_j`` per pair, kept on the list while the masses are unchanged."""
+def _pair_masses(pairs, masses, fill=True):
+    """``m_i m_j`` per pair, kept on the list while the masses are unchanged.
+
+    With ``fill=False`` a list without them gets ``(empty array, True)`` for the caller
+    to fill (the force fills it chunk by chunk on its threads) and to keep with
+    ``pairs._mm = (masses copy, mm)`` once it is complete; a list with them gives
+    ``(mm, False)``.
+    """
     cached = getattr(pairs, "_mm", None)
     if cached is not None and np.array_equal(cached[0], masses):
-        return cached[1]
+        return cached[1] if fill else (cached[1], False)
+    if not fill:
+        return np.empty(len(pairs.i)), True
     mm = np.take(masses, pairs.i)
     mm *= np.take(masses, pairs.j)
     pairs._mm = (np.array(masses, copy=True), mm)
@@ -289,7 +300,7 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     gravity : bool
         Include the central mass (False gives the SPH part alone).
     threads : int, optional
-        Threads for the pair chunks (default :data:`DEFAULT_THREADS`); the
+        Threads for the pair chunks (default :data:`~._threads.DEFAULT_THREADS`); the
         result is the same bit for bit with any number.
 
     Returns
@@ -315,9 +326,13 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
 
 def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2, beta=0.0,
                        switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT,
-                       gravity=True, threads=None):
+                       gravity=True, threads=None, rate_bound=False):
     """:func:`sph_accelerations` without the checks (the integrator's hot path: its
-    inputs come from a validated Scene and its own pair lists)."""
+    inputs come from a validated Scene and its own pair lists).
+
+    ``rate_bound=True`` also returns :func:`.stability.viscous_rate_bound` of these
+    positions, from the same pass (``(acc, rho, bound)``; ``bound`` None unless
+    ``beta = 0`` and no pressure, where the pass has the pair slopes at hand)."""
     x = np.ascontiguousarray(positions, dtype=float)
     v = np.ascontiguousarray(velocities, dtype=float)
     m = np.ascontiguousarray(masses, dtype=float)
@@ -325,15 +340,17 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
     z = x.view(complex)[:, 0]
     w = v.view(complex)[:, 0]
     chunks = pairs.chunks()
-    mm = _pair_masses(pairs, m)
+    mm, fill_mm = _pair_masses(pairs, m, fill=False)
     cut2 = (support * h) ** 2
     c1 = -1.0 / (h * h)
     jall = pairs.j
+    iall = pairs.i
     kept = [None] * len(chunks)
 
     def density(k):
         ia, ib, a, b, cnt, _, starts, _, span, jl = chunks[k]
-        dz = np.repeat(z[ia:ib], cnt)
+        il = iall[a:b]
+        dz = np.take(z, il)
         dz -= np.take(z, jall[a:b])
         dx, dy = dz.real, dz.imag
         r2 = dx * dx
@@ -341,11 +358,15 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
         we = r2 * c1
         np.exp(we, out=we)
         we *= r2 < cut2
+        if fill_mm:                                # a new list: its m_i m_j, once
+            np.multiply(np.take(m, il), np.take(m, jall[a:b]), out=mm[a:b])
         we *= mm[a:b]                              # m_i m_j exp(-r^2/h^2)
         kept[k] = (dz, r2, we)
         return (np.add.reduceat(we, starts), np.bincount(jl, weights=we, minlength=span))
 
     parts = _map(density, range(len(chunks)), threads)
+    if fill_mm:                                    # complete now: keep it on the list
+        pairs._mm = (np.array(m, copy=True), mm)
     rho = m * m                                    # self terms, W(0) = 1/(pi h^2)
     for ch, (own, oth) in zip(chunks, parts):     # in chunk order: same bits always
         rho[ch[5]] += own
@@ -353,44 +374,78 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
     rho /= m
     rho *= 1.0 / (math.pi * h * h)
     viscous = alpha != 0.0 or beta != 0.0
+    fused = viscous and beta == 0.0 and not pressure   # Pi_ij = 2 h alpha c x shape
 
     def force(k):
         ia, ib, a, b, cnt, _, starts, _, span, jl = chunks[k]
         j = jall[a:b]
+        il = iall[a:b]
         dz, r2, we = kept[k]
-        rho_i = np.repeat(rho[ia:ib], cnt)
-        rho_j = np.take(rho, j)
         if viscous:
-            dv = np.repeat(w[ia:ib], cnt)
+            dv = np.take(w, il)
             dv -= np.take(w, j)
             vr = dv.real * dz.real
             vr += dv.imag * dz.imag               # v_ij . r_ij
-            f = viscous_pair_coefficient(vr, r2, rho_i, rho_j, h=h, alpha=alpha, c=c,
-                                         eta2=eta2, beta=beta, switch=switch)
+        if fused:                                 # the common case: one scale for all pairs
+            rho_sum = np.take(rho, il)
+            rho_sum += np.take(rho, j)
+            f = _viscous_shape(vr, r2, rho_sum, eta2, switch)
         else:
-            f = np.zeros_like(r2)
-        if pressure:
-            f -= (c * c) * (1.0 / rho_i + 1.0 / rho_j)
+            rho_i, rho_j = np.take(rho, il), np.take(rho, j)
+            if viscous:
+                f = viscous_pair_coefficient(vr, r2, rho_i, rho_j, h=h, alpha=alpha, c=c,
+                                             eta2=eta2, beta=beta, switch=switch)
+            else:
+                f = np.zeros_like(r2)
+            if pressure:
+                f -= (c * c) * (1.0 / rho_i + 1.0 / rho_j)
+        out = []
+        if tensors:
+            # the pair slope m_i m_j |dPi/d(v.r)| (2/h^2) W of the rate bound
+            # (:mod:`.stability`), up to the constant applied below: we / rho_sum
+            kp = we / rho_sum
+            for comp in (dz.real * dz.real, dz.imag * dz.imag, dz.real * dz.imag):
+                comp *= kp
+                out.append((np.add.reduceat(comp, starts),
+                            np.bincount(jl, weights=comp, minlength=span)))
         f *= we
         gx = dz.real * f                           # m_i m_j f_ij e_ij r_ij
         gy = dz.imag * f
         kept[k] = None
         return (np.add.reduceat(gx, starts), np.add.reduceat(gy, starts),
                 np.bincount(jl, weights=gx, minlength=span),
-                np.bincount(jl, weights=gy, minlength=span))
+                np.bincount(jl, weights=gy, minlength=span), out)
 
     acc = np.zeros((n, 2))
+    tensors = rate_bound and fused
+    tt = [np.zeros(n) for _ in range(3)] if tensors else []
     if viscous or pressure:
         ax, ay = acc[:, 0], acc[:, 1]
-        for ch, (ox, oy, jx, jy) in zip(chunks, _map(force, range(len(chunks)), threads)):
+        for ch, (ox, oy, jx, jy, tp) in zip(chunks, _map(force, range(len(chunks)), threads)):
             own, sl = ch[5], slice(ch[7], ch[7] + ch[8])
             ax[own] += ox
             ay[own] += oy
             ax[sl] -= jx
             ay[sl] -= jy
+            for t, (t_own, t_oth) in zip(tt, tp):
+                t[own] += t_own
+                t[sl] += t_oth
         # grad_i W_ij = (-2/h^2) W_ij r_ij, W = e / (pi h^2); a_i = sum / m_i
-        acc *= -2.0 / (math.pi * h ** 4)
+        acc *= (-2.0 / (math.pi * h ** 4)) * (2.0 * h * alpha * c if fused else 1.0)
         acc /= m[:, None]
     if gravity:
         acc += _central_gravity(x, softening)
-    return acc, rho
+    if not rate_bound:
+        return acc, rho
+    if not tensors:
+        return acc, rho, None
+    scale = 2.0 * h * alpha * c * 2.0 / (math.pi * h ** 4)
+    return acc, rho, _tensor_bound(*(t * scale for t in tt), m)
+
+
+def _tensor_bound(txx, tyy, txy, m):
+    """``max_i 2 lambda_max(T_i) / m_i`` of the per-particle 2 x 2 tensors
+    ``T_i = sum_p k_p r_ij r_ij^T`` (the rate bound of :mod:`.stability`)."""
+    txx, tyy, txy = txx / m, tyy / m, txy / m
+    lam2 = 0.5 * (txx + tyy) + np.sqrt(0.25 * (txx - tyy) ** 2 + txy * txy)
+    return float(2.0 * lam2.max())

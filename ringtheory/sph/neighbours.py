@@ -18,18 +18,20 @@ term its +-0.11 at the edges alone would use up a 0.5 h skin in two steps).
 reference separation ``s``, ``|theta_a - theta_b| <= L |rho_a - rho_b|`` with
 ``L = 1.5 tau rho_min^{-5/2}``, so the rotated points are at least
 ``s - L rho_max min(s, Delta rho)`` apart (Delta rho the spread of reference
-radii).  Drift: the radial map ``rho -> rho + tau g(rho)`` shrinks no
-distance by more than the factor
+radii), and also at least ``s sqrt(1 - L rho_max - (L rho_max)^2)`` apart
+(:func:`_sheared_distance_bound`: the shear moves a pair's points across their
+separation, which shortens it by about half as much).  Drift: the radial
+map ``rho -> rho + tau g(rho)`` shrinks no distance by more than the factor
 ``kappa = min(1 + tau g1, 1 + tau g(rho)/rho over [rho_min, rho_max])`` (in polar
 form ``|q_a - q_b|^2 = (rho_a - rho_b)^2 + 2 rho_a rho_b (1 - cos dphi)``
 and both terms scale by at least kappa^2).  Hence
 
-    |x_a - x_b| >= kappa (s - L rho_max min(s, Delta rho)) - 2 max|d|,
+    |x_a - x_b| >= kappa B(s) - 2 max|d|,   B(s) the larger of the two bounds,
 
 increasing in s, and every pair that was farther than C + S is still
 farther than C while
 
-    kappa (C + S - L rho_max min(C + S, Delta rho)) - 2 max|d| > C,
+    kappa B(C + S) - 2 max|d| > C,
     L rho_max < 1  and  kappa > 0.
 
 With g = 0 (no velocities given) this is the Kepler-only criterion.  A rigidly
@@ -37,7 +39,7 @@ rotating Keplerian ring (Delta rho ~ 0) keeps its list for long; a shearing
 annulus keeps it for ~S / (1.5 Omega_max (C + S)) in time.
 
 Pair order.  The pairs (i < j) are sorted by (i, j).  The force then reads
-the i-side of every pair with ``np.repeat`` and sums onto i with
+the i-side of every pair with ``np.take`` (nearly sequential) and sums onto i with
 ``np.add.reduceat`` over contiguous segments (both sequential), and only the
 j-side needs a gather (``np.take``) and a scatter (``np.bincount``); the
 j of consecutive pairs are close, so those stay in cache.  Indices are int64:
@@ -51,6 +53,7 @@ bit-identical.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -156,14 +159,14 @@ class PairList:
         if kappa <= 0.0:
             return False
         reach = self.cutoff + self.skin
-        sep = kappa * (reach - shear * min(reach, rho_max - rho_min))
+        sep = kappa * _sheared_distance_bound(reach, shear, rho_max - rho_min)
         return sep - 2.0 * self.max_displacement(positions, time) > self.cutoff
 
     def chunks(self):
         """The force loop's chunks, ``(ia, ib, a, b, counts, owners, starts, j0, span, jl)``.
 
         Particles ``ia:ib`` own the pairs ``a:b`` (their i); ``counts`` are
-        their pair numbers (for ``np.repeat``), ``owners`` the particles with
+        their pair numbers, ``owners`` the particles with
         at least one pair and ``starts`` their segment starts within the chunk
         (for ``np.add.reduceat``).  The chunk's j lie in ``j0:j0 + span`` and
         ``jl = j - j0`` (its scatter needs an output of ``span``, not n).
@@ -192,6 +195,28 @@ class PairList:
                             j0, span, j - j0))
             self._chunks = out
         return self._chunks
+
+
+def _sheared_distance_bound(s, shear, spread):
+    """Least distance, after the Kepler rotation, of two points that were ``s`` apart.
+
+    ``shear = L rho_max`` (module docstring) and ``spread`` is the range of
+    reference radii.  Two bounds, the larger is used:
+
+    * triangle inequality: the relative rotation moves one point by at most
+      ``rho_max L |rho_a - rho_b| <= shear min(s, spread)``, so the distance is
+      at least ``s - shear min(s, spread)`` (sharp for a thin ring);
+    * the shear acts across the separation: with ``|q_a - q_b|^2 =
+      (rho_a - rho_b)^2 + 2 rho_a rho_b (1 - cos(dphi + delta))``,
+      ``|delta| <= L |rho_a - rho_b|``, ``1 - cos(u + delta) >= 1 - cos u -
+      |sin u||delta| - delta^2/2`` and ``2 |a b| <= a^2 + b^2``, the squared
+      distance is at least ``s^2 (1 - shear - shear^2)``: about half the loss of
+      the first bound over a wide annulus (a shear flow moves the points of a
+      pair along the pair at most by half of its relative displacement).
+
+    Both are increasing in ``s``.
+    """
+    return max(s - shear * min(s, spread), s * math.sqrt(max(0.0, 1.0 - shear - shear * shear)))
 
 
 def radial_drift(positions, velocities):
@@ -255,16 +280,38 @@ def build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
     return _build_pairs(positions, cutoff, skin, time, builds, velocities)
 
 
+def _sorted_pairs(positions, reach):
+    """Every pair (i < j) closer than ``reach``, as int64 arrays ``(i, j)`` sorted by (i, j).
+
+    The tree is built unbalanced (sliding-midpoint splits): on the paper's
+    annulus, build and search together measured 50 ms against 63 ms for the
+    balanced tree.  ``query_pairs`` holds the GIL, so two threads searching two
+    halves of the plane took as long as one search of the whole (measured);
+    the search stays serial.  The pairs are ordered by sorting one integer key,
+    much faster than a lexsort of (i, j): ``i n + j`` in int32 while ``n^2 <
+    2^31`` (12 ms against 25 ms for an int64 key on the annulus's 10^6 pairs),
+    else ``i << 32 | j`` in int64.
+    """
+    n = len(positions)
+    pairs = cKDTree(positions, balanced_tree=False).query_pairs(reach, output_type="ndarray")
+    if n * n < 2 ** 31:
+        key = pairs[:, 0].astype(np.int32)
+        key *= np.int32(n)
+        key += pairs[:, 1].astype(np.int32)
+        key.sort()
+        i = key // np.int32(n)
+        j = key - i * np.int32(n)
+        return i.astype(np.int64), j.astype(np.int64)
+    key = pairs[:, 0].astype(np.int64) << 32         # (i < 2^31 here)
+    key |= pairs[:, 1]
+    key.sort()
+    return key >> 32, key & 0xFFFFFFFF
+
+
 def _build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
     """:func:`build_pairs` without the checks (the integrator's hot path)."""
     positions = np.ascontiguousarray(positions, dtype=float)
-    pairs = cKDTree(positions).query_pairs(cutoff + skin, output_type="ndarray")
-    # sort by (i, j) through one int64 key (i < 2^31 here): much faster than lexsort
-    key = pairs[:, 0].astype(np.int64) << 32
-    key |= pairs[:, 1]
-    key.sort()
-    i = key >> 32
-    j = key & 0xFFFFFFFF
+    i, j = _sorted_pairs(positions, cutoff + skin)
     drift = (0.0, 0.0) if velocities is None else _radial_drift(positions, velocities)
     return PairList(i=i, j=j, reference=positions.copy(), cutoff=float(cutoff), skin=float(skin),
                     time=float(time), builds=builds, drift=drift)
