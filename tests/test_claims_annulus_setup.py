@@ -62,6 +62,11 @@ def test_mechanism_verdict():
     # rising slope but ending below the start is not growth
     dip = [0.05, 0.01, 0.02, 0.04, 0.5]
     assert A.mechanism_verdict(t, dip, 3.0, 2.0, 1.0, 1.0, 2.0)[1]["grows"] is False
+    # a rise of a few per cent inside the wobble of the samples is not growth
+    wobble = [0.0446, 0.0475, 0.0431, 0.0468, 0.0472]
+    w = A.mechanism_verdict(t, wobble, 4.0, 2.0, 1.0, 1.0, 2.0)[1]
+    assert w["slope"] > 0 and w["e_last"] > w["e_first"] and not w["grows"]
+    assert w["rise"] < A.GROWTH_SIGNIFICANCE * w["scatter"]
     # too few samples before the break-up to tell
     assert A.mechanism_verdict(t, up, 0.5, 2.0, 1.0, 1.0, 2.0)[0] == "not reproduced"
     # the window starts at ring 0's isolation: a fall before it does not count

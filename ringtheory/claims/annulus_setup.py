@@ -524,6 +524,11 @@ def claim_annulus_torque(config):
     )
 
 
+#: The eccentricity "grows" only if its fitted rise over the window exceeds this many
+#: times the rms scatter of the samples about the fitted line (a two-sigma rise).
+GROWTH_SIGNIFICANCE = 2.0
+
+
 def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastron,
                       gap_periastron, start_t=0.0):
     """Section 4's mechanism, on ring 0's samples from ``start_t`` to its break-up
@@ -538,18 +543,24 @@ def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastro
     those near periastron (mean gaps).  ``drag_at_apastron``: the mean SPH drag on
     particles near apastron exceeds that near periastron (Lyubarskij et al.'s condition).
     ``grows``: the rms eccentricity of ring 0's particles rises over the window (positive
-    least-squares slope of e against t, and e at the last sample above e at the first:
-    "forced into more eccentric orbits").  Returns ``(verdict, tests)``: ``confirmed`` if
-    all three hold, else ``not reproduced``.
+    least-squares slope of e against t, e at the last sample above e at the first, and the
+    fitted rise over the window more than :data:`GROWTH_SIGNIFICANCE` times the rms
+    scatter of the samples about the fit: "forced into more eccentric orbits").  Returns
+    ``(verdict, tests)``: ``confirmed`` if all three hold, else ``not reproduced``.
     """
     w = [(a, b) for a, b in zip(t, e) if a >= start_t * (1 - 1e-12)
          and (onset_t is None or a <= onset_t * (1 + 1e-12))]
     tests = {"window_samples": len(w)}
     if len(w) >= 3:
         tt, ee = np.array(w).T
-        slope = float(np.polyfit(tt, ee, 1)[0])
-        tests.update(slope=slope, e_first=float(ee[0]), e_last=float(ee[-1]),
-                     grows=bool(slope > 0 and ee[-1] > ee[0]))
+        slope, icpt = (float(v) for v in np.polyfit(tt, ee, 1))
+        # the rise must stand out of the samples' scatter about the fit (a drift of a few
+        # per cent under the breathing's wobble is not "forced into more eccentric orbits")
+        scatter = float(np.sqrt(np.mean((ee - (slope * tt + icpt)) ** 2)))
+        rise = slope * float(tt[-1] - tt[0])
+        tests.update(slope=slope, e_first=float(ee[0]), e_last=float(ee[-1]), rise=rise,
+                     scatter=scatter, grows=bool(slope > 0 and ee[-1] > ee[0]
+                                                 and rise > GROWTH_SIGNIFICANCE * scatter))
     else:
         tests.update(slope=None, e_first=None, e_last=None, grows=False)
     ratio = (drag_apastron / drag_periastron
@@ -645,8 +656,11 @@ def claim_inner_edge_mechanism(config):
                   f"before the break-up) to its break-up (scatter > {BREAKUP_SCATTER:g} dr), "
                   f"the particles are nearer "
                   f"ring 1 near apastron than near periastron, the drag near apastron exceeds "
-                  f"that near periastron, and e_rms rises (positive fitted slope and a higher "
-                  f"last value). CPU: shared with annulus_torque."),
+                  f"that near periastron, and e_rms rises (positive fitted slope, a higher "
+                  f"last value, and a fitted rise of more than {GROWTH_SIGNIFICANCE:g} times "
+                  f"the samples' rms scatter about the fit; here rise "
+                  f"{_f(tests.get('rise'), 4)} against scatter {_f(tests.get('scatter'), 4)})."
+                  f" CPU: shared with annulus_torque."),
         data={"t": t, "revolutions": [x / rev for x in t], "e_rms": e,
               "e_coherent": [r["e_coherent"] for r in records],
               "e_breathing": [r["e_breathing"] for r in records],
