@@ -133,11 +133,6 @@ COVER_MARGIN = 0.1
 MAX_ITERATIONS = 100
 
 
-def _scatter(idx, weights, n):
-    """``out[k] = sum of weights where idx == k`` (float even when empty)."""
-    return np.bincount(idx, weights=weights, minlength=n).astype(float, copy=False)
-
-
 def check_smoothing(value):
     """``value`` if it is one of :data:`SMOOTHING_MODES`, else a ValueError naming ``smoothing``."""
     if not isinstance(value, str) or value not in SMOOTHING_MODES:
