@@ -112,8 +112,17 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
     if state is None:
         state = make_scene()
     t0 = time.perf_counter()
-    cpu_last = time.process_time()  # in the process that integrates (a cluster worker, maybe)
+    clock = {"cpu": time.process_time()}  # in the process that integrates (a cluster worker)
     wall0 = records[-1].get("wall", 0.0) if records else 0.0
+
+    def record(st):
+        rec = dict(diagnose(st, records) if history else diagnose(st))
+        rec["t"], rec["step"] = float(st.time), int(st.step)
+        rec["wall"] = wall0 + time.perf_counter() - t0  # cumulative integration wall time
+        now = time.process_time()
+        rec["cpu"], clock["cpu"] = now - clock["cpu"], now
+        records.append(rec)
+
     for number, t in enumerate(times[done:], done + 1):
         try:
             state = run(state, t, progress=False)
@@ -121,23 +130,13 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
             # the dt no longer fits the run (a particle fell far in): end the series here,
             # say so in its last record, and remember it so that a resumed ledger agrees
             if not records:
-                st = exc.state
-                rec = dict(diagnose(st, records) if history else diagnose(st))
-                rec["t"], rec["step"] = float(st.time), int(st.step)
-                rec["wall"] = wall0 + time.perf_counter() - t0
-                rec["cpu"] = time.process_time() - cpu_last
-                records.append(rec)
+                record(exc.state)
             records[-1]["ended"] = f"run ended at t = {exc.time:.4g}: {exc}"
             save_json(rec_path, records)
             save_json(done_path, {"stopped_at": exc.time, "reason": str(exc)})
             config.log(f"    {label or key}: ended at t = {exc.time:.4g} ({exc})")
             break
-        rec = dict(diagnose(state, records) if history else diagnose(state))
-        rec["t"], rec["step"] = float(state.time), int(state.step)
-        rec["wall"] = wall0 + time.perf_counter() - t0  # cumulative integration wall time
-        now = time.process_time()
-        rec["cpu"], cpu_last = now - cpu_last, now
-        records.append(rec)
+        record(state)
         save_snapshot(state, snap_path)
         save_json(rec_path, records)
         config.log(f"    {label or key}: checkpoint {number}/{len(times)} t = {t:.4g} "
