@@ -58,7 +58,9 @@ __all__ = [
     "inner_edge_onset",
     "inner_edge_verdict",
     "lagrangian_profile",
+    "near_ten_revolutions",
     "nu_verdict",
+    "onset_window",
     "remedy1_cost",
     "ring_profile",
     "smoothed_exact_profile",
@@ -125,6 +127,19 @@ def nu_verdict(mean_ratio):
     return comparison(abs(mean_ratio - 1.0) <= NU_RTOL)
 
 
+def onset_window():
+    """``(low, high)``, in revolutions at r1: the onsets the rules count as "after ten
+    revolutions" (within a factor :data:`ONSET_FACTOR` of the paper's figure)."""
+    return (ANNULUS.breakup_revolutions / ONSET_FACTOR,
+            ANNULUS.breakup_revolutions * ONSET_FACTOR)
+
+
+def near_ten_revolutions(onset):
+    """True if ``onset`` (revolutions at r1; None: no break-up) lies in :func:`onset_window`."""
+    low, high = onset_window()
+    return onset is not None and low <= onset <= high
+
+
 def inner_edge_assessment(series, threshold):
     """Whether one run breaks up at the inner edge near ten revolutions, at ``threshold`` dr.
 
@@ -137,9 +152,7 @@ def inner_edge_assessment(series, threshold):
     r0 = crossing[0]
     others = [x for x in crossing[1:] if x is not None]
     inner_first = r0 is not None and all(r0 <= x * (1 + 1e-12) for x in others)
-    target = ANNULUS.breakup_revolutions
-    near = r0 is not None and target / ONSET_FACTOR <= r0 <= target * ONSET_FACTOR
-    return inner_first, near, r0
+    return inner_first, near_ten_revolutions(r0), r0
 
 
 def inner_edge_verdict(series):
@@ -473,8 +486,7 @@ def claim_inner_edge_onset(config):
                   "decide). A run that ends without a break-up cannot confirm."),
         data={"series": series_data(series), "thresholds_dr": list(ONSET_THRESHOLDS),
               "verdict_thresholds_dr": list(INNER_EDGE_THRESHOLDS),
-              "onset_window_revolutions": [ANNULUS.breakup_revolutions / ONSET_FACTOR,
-                                           ANNULUS.breakup_revolutions * ONSET_FACTOR],
+              "onset_window_revolutions": list(onset_window()),
               "follows_to_inner_edge_breakup": follows_to_inner_edge_breakup(series)},
         figures=figs,
     )

@@ -22,10 +22,13 @@ import numpy as np
 from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
 from ringtheory.claims._runs import checkpointed_series
-from ringtheory.claims.annulus import INNER_EDGE_THRESHOLDS, ONSET_FACTOR
-from ringtheory.claims.annulus_analysis import MAIN_H, make_scene, revolution_r1
-from ringtheory.paper_setup import ANNULUS
-from ringtheory.thresholds import first_crossing
+from ringtheory.claims.annulus import (
+    INNER_EDGE_THRESHOLDS,
+    ONSET_FACTOR,
+    near_ten_revolutions,
+    onset_window,
+)
+from ringtheory.claims.annulus_analysis import MAIN_H, inner_edge_onset, make_scene, revolution_r1
 
 __all__ = ["CUTS", "SAMPLE_REVOLUTIONS", "claim_breakup_kernel_cut", "cut_onsets",
            "converged_onset", "kernel_cut_verdict"]
@@ -56,12 +59,12 @@ def _ring_scatter(state):
 
 
 def cut_onsets(records, dr, thresholds=INNER_EDGE_THRESHOLDS):
-    """Ring 0's crossing of each threshold (units of dr), in revolutions at r1 (None: never)."""
+    """Ring 0's crossing of each threshold (units of dr), in revolutions at r1 (None: never),
+    by :func:`~ringtheory.claims.annulus_analysis.inner_edge_onset`."""
     rev = revolution_r1()
-    t = [r["t"] for r in records]
     out = {}
     for thr in thresholds:
-        c = first_crossing(t, [r["scatter"][0] / dr for r in records], thr) if records else None
+        c = inner_edge_onset(records, dr, thr) if records else None
         out[f"{thr:g}"] = None if c is None else c / rev
     return out
 
@@ -82,13 +85,9 @@ def converged_onset(runs, threshold, tolerance):
 def kernel_cut_verdict(runs, tolerance):
     """``confirmed`` if at every threshold the break-up time is converged in the cut and
     lies within a factor :data:`ONSET_FACTOR` of the paper's ten revolutions."""
-    target = ANNULUS.breakup_revolutions
-
-    def ok(thr):
-        c = converged_onset(runs, thr, tolerance)
-        return c is not None and target / ONSET_FACTOR <= c <= target * ONSET_FACTOR
-
-    return criterion(len(runs) >= 2 and all(ok(thr) for thr in INNER_EDGE_THRESHOLDS))
+    return criterion(len(runs) >= 2 and all(
+        near_ten_revolutions(converged_onset(runs, thr, tolerance))
+        for thr in INNER_EDGE_THRESHOLDS))
 
 
 def _seed_slope(runs, threshold):
@@ -166,6 +165,5 @@ def claim_breakup_kernel_cut(config):
         data={"n_rings": nr, "h_over_dr": MAIN_H, "runs": runs, "converged": conv,
               "tolerance_revolutions": tol, "onset_slope_per_R2": slope,
               "thresholds_dr": list(INNER_EDGE_THRESHOLDS),
-              "onset_window_revolutions": [ANNULUS.breakup_revolutions / ONSET_FACTOR,
-                                           ANNULUS.breakup_revolutions * ONSET_FACTOR]},
+              "onset_window_revolutions": list(onset_window())},
     )
