@@ -335,3 +335,75 @@ def test_pair_search_with_int64_keys_beyond_46340_particles():
         assert len(i) == len(want) and np.all(i < j)
         key = i * n + j
         assert np.all(np.diff(key) > 0) and i.dtype == j.dtype == np.int64
+
+
+def _whole_list_valid(pl, x, tau):
+    """The pair-list criterion over the whole list (before the radial bands)."""
+    from ringtheory.sph.neighbours import _sheared_distance_bound
+
+    rho = np.hypot(*pl.reference.T)
+    r0, r1 = rho.min(), rho.max()
+    shear = 1.5 * abs(tau) * r0 ** -2.5 * r1
+    if shear >= 1:
+        return False
+    g0, g1 = pl.drift
+    kappa = min(1.0, 1 + tau * g1, 1 + tau * (g0 / r0 + g1), 1 + tau * (g0 / r1 + g1))
+    miss = np.hypot(*(x - pl.model_positions(tau)).T).max()
+    return kappa * _sheared_distance_bound(pl.cutoff + pl.skin, shear, r1 - r0) - 2 * miss > pl.cutoff
+
+
+def test_radial_bands_keep_a_spread_list_and_never_miss_a_pair():
+    """A spread Kepler disc with strays far inside and outside it (as the paper's
+    annulus late in its run): the whole-list shear bound, L from the innermost
+    radius times the outermost, rebuilds the list at once; the band-local bound
+    keeps it several times longer, and while it says valid every pair within the
+    cut is listed (brute force), for moving, jiggled particles."""
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(11)
+    n_disc = 3000
+    r = np.concatenate((rng.uniform(0.6, 1.0, n_disc), rng.uniform(0.25, 0.4, 20),
+                        rng.uniform(1.6, 2.6, 20), [0.15]))
+    phi = rng.uniform(0, 2 * np.pi, len(r))
+    x0 = np.stack((r * np.cos(phi), r * np.sin(phi)), axis=1)
+    v_r = 0.02 * (r - 0.8)              # a spreading drift, linear in r (the model's)
+    v0 = np.stack((v_r * np.cos(phi) - r ** -0.5 * np.sin(phi),
+                   v_r * np.sin(phi) + r ** -0.5 * np.cos(phi)), axis=1)
+    cut, skin = 0.03, 0.006
+    pl = build_pairs(x0, cut, skin, velocities=v0)
+    listed = set(zip(pl.i.tolist(), pl.j.tolist()))
+    last = {"bands": 0.0, "whole": 0.0}
+    checked = 0
+    for tau in np.linspace(0.0, 0.2, 81):
+        # the model flow, plus a jiggle that grows with tau (epicycles), larger for strays
+        amp = np.where(r < 0.5, 4.0, 1.0) * 0.02 * skin * (1 + 50 * tau)
+        x = pl.model_positions(tau) + rng.uniform(-1, 1, x0.shape) * amp[:, None]
+        if pl.valid_for(x, tau):
+            last["bands"] = tau
+            near = cKDTree(x).query_pairs(cut, output_type="ndarray")
+            assert set(map(tuple, near.tolist())) <= listed, tau
+            checked += 1
+        if _whole_list_valid(pl, x, tau):
+            last["whole"] = tau
+            assert pl.valid_for(x, tau), tau      # the bands never rebuild sooner
+    # measured: valid to tau = 0.0125 with the bands (about 5 steps of the paper's
+    # annulus), only at tau = 0 over the whole list (L rho_max from 0.15^-2.5 times 2.6
+    # is 83 times that of the disc alone)
+    assert checked >= 5 and last["bands"] >= 0.01 > 4 * last["whole"], last
+    # a displacement of 0.6 skin: a disc particle's band holds its neighbours, which may
+    # have moved as far, so the list is refused at once (as over the whole list); the
+    # innermost stray's band holds only it (its partners lie in other bands, which have
+    # not moved), so its list stays valid, and still holds every pair within the cut
+    tau = 0.01
+    base = pl.model_positions(tau)
+    assert pl.valid_for(base, tau)
+    disc, stray = 0, int(np.argmin(r))
+    order, starts, lo, hi, counts = pl._bands()
+    assert counts[0] == 1 and order[0] == stray
+    for k, want in ((disc, False), (stray, True)):
+        x = base.copy()
+        x[k] += 0.6 * skin
+        assert pl.valid_for(x, tau) is want, k
+        assert not _whole_list_valid(pl, x, tau)
+        near = cKDTree(x).query_pairs(cut, output_type="ndarray")
+        assert set(map(tuple, near.tolist())) <= listed

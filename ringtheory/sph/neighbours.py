@@ -38,6 +38,30 @@ With g = 0 (no velocities given) this is the Kepler-only criterion.  A rigidly
 rotating Keplerian ring (Delta rho ~ 0) keeps its list for long; a shearing
 annulus keeps it for ~S / (1.5 Omega_max (C + S)) in time.
 
+Radial bands.  Taken over the whole list, L rho_max is set by the innermost
+reference radius and the outermost one together.  A spread annulus (or one
+whose broken inner ring has thrown particles inwards and outwards) then loses
+its skin to shear in one step although no pair near rho_min is anywhere near
+rho_max: on the paper's annulus at t = 30 the list was rebuilt every step.  So
+the criterion is applied per pair of radial bands (:meth:`PairList.valid_for`).
+The reference radii are cut into bands of width ``w = C + S`` (empty bands
+dropped); for bands k <= l with radii in [lo_k, hi_k] and [lo_l, hi_l] and
+largest misses D_k, D_l:
+
+* the pairs are *radially apart* when ``(lo_l - hi_k)(1 + tau g1) > C + D_k + D_l``:
+  ``|x_b| - |x_a| >= (rho_b - rho_a)(1 + tau g1) - |d_a| - |d_b|`` (the radial
+  model map adds ``tau g0`` to both radii), and two points whose radii differ by
+  more than C are farther apart than C;
+* otherwise the pairs not radially apart have ``|rho_a - rho_b| <= Delta_kl =
+  (C + D_k + D_l) / (1 + tau g1)``, and the bound above holds pair by pair with
+  L from lo_k, rho_max = hi_l, spread ``min(hi_l - lo_k, Delta_kl)``, kappa at lo_k
+  and hi_l (and at most 1) and ``2 max|d|`` replaced by ``D_k + D_l``.
+
+Every band pair's bound is at least the whole-list one (each of its inputs is
+at least as favourable), so the bands never rebuild a list sooner.  Bands
+further apart than ``1 + (C + 2 max|d|) / (w (1 + tau g1))`` are radially apart
+and are not visited.
+
 Pair order.  The pairs (i < j) are sorted by (i, j).  The force then reads
 the i-side of every pair with ``np.take`` (nearly sequential) and sums onto i with
 ``np.add.reduceat`` over contiguous segments (both sequential), and only the
@@ -121,6 +145,7 @@ class PairList:
         self.drift = (float(self.drift[0]), float(self.drift[1]))
         self._rho = np.hypot(self.reference[:, 0], self.reference[:, 1])
         self._chunks = None
+        self._band_cache = None
 
     def model_positions(self, time):
         """``T(p_i)``: the reference advected by the model flow to ``time`` (n, 2)."""
@@ -143,24 +168,71 @@ class PairList:
         return float(np.sqrt(np.max(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])))
 
     def valid_for(self, positions, time):
-        """True while every pair now closer than ``cutoff`` is in the list."""
+        """True while every pair now closer than ``cutoff`` is in the list.
+
+        The radial-band criterion of the module docstring: the model-flow
+        bound per pair of radial bands, or the whole-list bound where the
+        bands would be too many to visit cheaply.
+        """
         if len(self._rho) < 2:
             return True
-        rho_min, rho_max = float(self._rho.min()), float(self._rho.max())
-        if rho_min == 0.0:
+        if float(self._rho.min()) == 0.0:
             return False
         tau = time - self.time
-        shear = 1.5 * abs(tau) * rho_min ** -2.5 * rho_max
-        if shear >= 1.0:
-            return False
         g0, g1 = self.drift
-        kappa = min(1.0 + tau * g1, 1.0 + tau * (g0 / rho_min + g1),
-                    1.0 + tau * (g0 / rho_max + g1))
-        if kappa <= 0.0:
+        stretch = 1.0 + tau * g1
+        if stretch <= 0.0:
             return False
-        reach = self.cutoff + self.skin
-        sep = kappa * _sheared_distance_bound(reach, shear, rho_max - rho_min)
-        return sep - 2.0 * self.max_displacement(positions, time) > self.cutoff
+        d = positions - self.model_positions(time)
+        miss = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+        C = self.cutoff
+        reach = C + self.skin
+        order, starts, lo, hi, counts = self._bands()
+        D = np.maximum.reduceat(miss[order], starts)
+        K = len(starts)
+        # compressed band offsets beyond ``last`` are radially apart (module docstring)
+        last = min(K - 1, int(math.ceil(1.0 + (C + 2.0 * float(D.max())) / (reach * stretch))))
+        if K * (last + 1) > 4 * len(miss) + 64:
+            # (a scene spread over very many bands: the whole-list bound, one band)
+            return self._margin(tau, stretch, C, reach, lo[:1], hi[-1:], D.max(keepdims=True),
+                                D.max(keepdims=True), np.zeros(1), np.array([True])).min() > 0.0
+        for o in range(last + 1):
+            k = slice(0, K - o)
+            l_ = slice(o, K)
+            gap = lo[l_] - hi[k] if o else np.zeros(K)
+            m = self._margin(tau, stretch, C, reach, lo[k], hi[l_], D[k], D[l_], gap,
+                             counts[k] >= 2 if o == 0 else np.ones(K - o, bool))
+            if not m.min() > 0.0:
+                return False
+        return True
+
+    def _margin(self, tau, stretch, C, reach, lo_k, hi_l, D_k, D_l, gap, has_pairs):
+        """Per band pair (k <= l), the least ``|x_a - x_b| - C`` the bound allows
+        for a pair not in the list (+inf for none or radially apart)."""
+        g0, g1 = self.drift
+        miss = D_k + D_l
+        shear = 1.5 * abs(tau) * lo_k ** -2.5 * hi_l
+        spread = np.minimum(hi_l - lo_k, (C + miss) / stretch)
+        # (kappa at most 1: then the margin only grows for a smaller cut-off, so it
+        # also holds for the per-particle covers of an adaptive list)
+        kappa = np.minimum(np.minimum(np.minimum(stretch, 1.0), 1.0 + tau * (g0 / lo_k + g1)),
+                           1.0 + tau * (g0 / hi_l + g1))
+        margin = kappa * _sheared_distance_bound(reach, shear, spread) - miss - C
+        margin[(shear >= 1.0) | (kappa <= 0.0)] = -np.inf
+        margin[(gap * stretch > C + miss) | ~has_pairs] = np.inf
+        return margin
+
+    def _bands(self):
+        """``(order, starts, lo, hi, counts)`` of the radial bands of width
+        ``cutoff + skin`` (module docstring); computed once per list."""
+        if self._band_cache is None:
+            order = np.argsort(self._rho, kind="stable")
+            r = self._rho[order]
+            idx = np.floor((r - r[0]) / (self.cutoff + self.skin))
+            starts = np.flatnonzero(np.concatenate(([True], idx[1:] != idx[:-1])))
+            ends = np.append(starts[1:], len(r))
+            self._band_cache = (order, starts, r[starts], r[ends - 1], ends - starts)
+        return self._band_cache
 
     def chunks(self):
         """The force loop's chunks, ``(ia, ib, a, b, counts, owners, starts, j0, span, jl)``.
@@ -214,9 +286,10 @@ def _sheared_distance_bound(s, shear, spread):
       the first bound over a wide annulus (a shear flow moves the points of a
       pair along the pair at most by half of its relative displacement).
 
-    Both are increasing in ``s``.
+    Both are increasing in ``s``.  Elementwise over arrays (the radial bands).
     """
-    return max(s - shear * min(s, spread), s * math.sqrt(max(0.0, 1.0 - shear - shear * shear)))
+    return np.maximum(s - shear * np.minimum(s, spread),
+                      s * np.sqrt(np.maximum(0.0, 1.0 - shear - shear * shear)))
 
 
 def radial_drift(positions, velocities):
