@@ -401,3 +401,28 @@ def test_a_particle_falling_inwards_stops_the_run_with_its_state(tmp_path, monke
     # allow_unstable skips the check (for measuring limits)
     out = sph.run(sc, 0.5, progress=False, allow_unstable=True)
     assert out.time == 0.5
+
+
+def test_adaptive_run_uses_the_threads_it_is_given(monkeypatch):
+    """run(threads=) reaches the adaptive path (h solve, density and force sums), and
+    the adaptive run is the same bit for bit on 1 and 2 threads."""
+    from ringtheory.sph import neighbours, smoothing
+
+    monkeypatch.setattr(neighbours, "CHUNK_PAIRS", 500)   # several chunks at this size
+    seen = []
+    real = smoothing.run_pieces
+
+    def spy(fn, items, threads=None):
+        seen.append(threads)
+        return real(fn, items, threads)
+
+    sc = sph.annulus(n_rings=3, n_particles=200, smoothing="adaptive")
+    monkeypatch.setattr(smoothing, "run_pieces", spy)     # (after the scene's own h solve)
+    one = sph.run(sc, 0.1, progress=False, threads=1)
+    assert seen and set(seen) == {1}, set(seen)
+    seen.clear()
+    two = sph.run(sc, 0.1, progress=False, threads=2)
+    assert set(seen) == {2}, set(seen)
+    assert len(two.pairs.chunks()) > 1
+    assert np.array_equal(two.positions, one.positions)
+    assert np.array_equal(two.h_values, one.h_values)

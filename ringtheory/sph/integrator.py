@@ -137,7 +137,7 @@ def step(state, dt, skin=DEFAULT_SKIN, threads=None):
         state.step += 1
         return
     if sc.smoothing == "adaptive":
-        pl, a_new, rho = _adaptive_step_forces(state, x, v_pred, t_new, dt)
+        pl, a_new, rho = _adaptive_step_forces(state, x, v_pred, t_new, dt, threads)
     else:
         if not pl.valid_for(x, t_new):
             pl = _build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1,

@@ -378,8 +378,9 @@ def solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support=KERNEL_SU
 
 
 def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
-                             tol=H_TOLERANCE, max_iterations=MAX_ITERATIONS):
-    """:func:`solve_smoothing_lengths` without the checks (the integrator's hot path)."""
+                             tol=H_TOLERANCE, max_iterations=MAX_ITERATIONS, threads=None):
+    """:func:`solve_smoothing_lengths` without the checks (the integrator's hot path;
+    ``threads`` as for the force, the result the same bit for bit with any number)."""
     x = np.asarray(positions, float)
     n = len(x)
     i, j = pairs.i, pairs.j
@@ -390,7 +391,7 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
     lo = np.zeros(n)                    # g(lo) < target (or lo = 0)
     hi = np.full(n, np.inf)             # g(hi) > target
     for it in range(1, max_iterations + 1):
-        g, dg, ei, ej = _g_terms(r2, pairs, h, support, n)
+        g, dg, ei, ej = _g_terms(r2, pairs, h, support, n, threads)
         f = g - target
         done = np.abs(f) <= tol * target
         done |= hi - lo <= 4e-16 * h                     # bracket at round-off (g jumps)
@@ -554,7 +555,7 @@ def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengt
     return acc, rho
 
 
-def _adaptive_jacobian_pairs(state):
+def _adaptive_jacobian_pairs(state, threads=None):
     """Per-pair ``(i, j, dx, dy, fprime)`` of ``d a_visc / d v`` for an adaptive state:
     ``a_i = sum_j m_j fprime_ij (w_ij . r_ij) r_ij`` (see :mod:`.stability`)."""
     sc = state.scene
@@ -562,7 +563,7 @@ def _adaptive_jacobian_pairs(state):
                        state.smoothing_lengths)
     i, j = state.pairs.i, state.pairs.j
     dx, dy, r2 = _geometry(x, i, j)
-    _, _, ei, ej = _g_terms(r2, state.pairs, h, sc.support, len(m))
+    _, _, ei, ej = _g_terms(r2, state.pairs, h, sc.support, len(m), threads)
     terms = (dx, dy, r2, ei, ej)
     hij = 0.5 * (np.take(h, i) + np.take(h, j))
     vr = 0.0
@@ -674,7 +675,7 @@ def _cap(scene, pairs):
     return np.minimum(pairs.cover / scene.support, H_CAP * scene.h)
 
 
-def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time):
+def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time, threads=None):
     """Solve h at positions ``x`` (rebuilding the list while some root lies beyond
     what it covers) and evaluate the forces with velocities ``v``.
 
@@ -688,7 +689,7 @@ def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time):
     h_guess = np.minimum(guess, H_CAP * scene.h)
     while True:
         sol = _solve_smoothing_lengths(x, pairs, h_guess, scene.eta_h, support=scene.support,
-                                       cap=_cap(scene, pairs))
+                                       cap=_cap(scene, pairs), threads=threads)
         total += sol.iterations
         grow = sol.capped & (sol.h < H_CAP * scene.h)
         if not grow.any():
@@ -699,11 +700,11 @@ def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time):
     phys = scene.physics()
     h0 = phys.pop("h")
     acc, rho, rate = _adaptive_forces(x, v, masses, pairs, sol.h, sol.terms, h0=h0, dg=sol.dg,
-                                      **phys)
+                                      threads=threads, **phys)
     return pairs, sol.h, acc, rho, rate, total
 
 
-def _ensure_adaptive(state, skin):
+def _ensure_adaptive(state, skin, threads=None):
     """Solve h, build the list and a(x, v) if an adaptive state has none yet (in place)."""
     sc = state.scene
     guess = state.h_values if state.h_values is not None else np.full(state.n, sc.h)
@@ -713,12 +714,12 @@ def _ensure_adaptive(state, skin):
     if state.acceleration is None or state.h_values is None or state.h_rate is None:
         pl, h, acc, rho, rate, it = _adaptive_evaluate(state.positions, state.velocities,
                                                        state.masses, sc, state.pairs, guess,
-                                                       state.time)
+                                                       state.time, threads)
         state.pairs, state.h_values, state.acceleration, state.density = pl, h, acc, rho
         state.h_rate, state.h_iterations = rate, it
 
 
-def _adaptive_step_forces(state, x, v_pred, t_new, dt):
+def _adaptive_step_forces(state, x, v_pred, t_new, dt, threads=None):
     """The force evaluation of one adaptive step at the new positions ``x``.
 
     The previous h, advanced by its rate over dt, starts the solve; the list
@@ -729,6 +730,7 @@ def _adaptive_step_forces(state, x, v_pred, t_new, dt):
     if not pl.valid_for(x, t_new):
         pl = _build_adaptive_pairs(x, np.maximum(state.h_values, guess), sc.support,
                                    pl.skin_factor, t_new, builds=pl.builds + 1, velocities=v_pred)
-    pl, h, acc, rho, rate, it = _adaptive_evaluate(x, v_pred, state.masses, sc, pl, guess, t_new)
+    pl, h, acc, rho, rate, it = _adaptive_evaluate(x, v_pred, state.masses, sc, pl, guess, t_new,
+                                                   threads)
     state.h_values, state.h_rate, state.h_iterations = h, rate, it
     return pl, acc, rho

@@ -96,7 +96,7 @@ def _viscous_rate_bound(state, threads=None):
     if not (sc.alpha or sc.beta) or state.pairs is None or len(state.pairs.i) == 0:
         return 0.0
     if sc.smoothing == "adaptive":
-        return _adaptive_rate_bound(state)
+        return _adaptive_rate_bound(state, threads)
     x = np.ascontiguousarray(state.positions, dtype=float)
     v = np.ascontiguousarray(state.velocities, dtype=float)
     m = np.ascontiguousarray(state.masses, dtype=float)
@@ -140,12 +140,12 @@ def _viscous_rate_bound(state, threads=None):
     return _tensor_bound(txx, tyy, txy, m)
 
 
-def _adaptive_rate_bound(state):
+def _adaptive_rate_bound(state, threads=None):
     """:func:`viscous_rate_bound` for per-particle h (the same bound, the
     adaptive pair slopes of :func:`.smoothing._adaptive_jacobian_pairs`)."""
     m = np.asarray(state.masses, dtype=float)
     n = len(m)
-    i, j, dx, dy, fprime = _adaptive_jacobian_pairs(state)
+    i, j, dx, dy, fprime = _adaptive_jacobian_pairs(state, threads)
     k = np.abs(fprime) * np.take(m, i) * np.take(m, j)
     lam2 = np.zeros(n)
     t = []

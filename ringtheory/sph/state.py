@@ -125,7 +125,7 @@ def _ensure_forces(state, skin, threads=None):
     if sc.smoothing == "adaptive":
         from .smoothing import _ensure_adaptive
 
-        _ensure_adaptive(state, skin)
+        _ensure_adaptive(state, skin, threads)
         return
     if state.pairs is None:
         state.pairs = _build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time,
