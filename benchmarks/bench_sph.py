@@ -24,6 +24,12 @@ interleaved (the machine is shared; absolute timings mean little):
    for PySPH 1.0b2 on this machine: 0.18 M particle-steps/s with OpenMP on 2
    threads (0.115 M serial).  PySPH is not run here.
 
+5. ``--breakdown T``: where the time of a run of this tree to t = T goes, per
+   stretch of simulated time: pair-list builds, the periodic Lanczos
+   re-checks of the viscous limit, and the rest (the force and the kicks);
+   and the speed-up a run with free builds and re-checks would have, the
+   ceiling of any pair-list or re-check policy.  Fractions of one run.
+
 Also: the force with 1 and with 2 threads (the result is the same bit for
 bit; the default is what measured faster), and with ``--out DIR`` a chart
 ``bench_sph.png`` of cost against accuracy for the kernel cut, the time step
@@ -33,6 +39,7 @@ reference run (4h cut, a quarter of the default step).
 Run:
   python benchmarks/bench_sph.py --against 88145ce --out bench_out
   python benchmarks/bench_sph.py --n-rings 3 --n-particles 300 --steps 3 --repeat 1   (a quick check)
+  python benchmarks/bench_sph.py --steps 2 --repeat 1 --breakdown 44.96   (the ten-revolution run)
 """
 from __future__ import annotations
 
@@ -338,6 +345,54 @@ def chart(args):
     print(f"chart written to {path}")
 
 
+def breakdown(args, sc):
+    """Item 5: builds, Lanczos re-checks and the rest, per stretch of a run to ``--breakdown``."""
+    from ringtheory.sph import integrator
+
+    spent = {"build": 0.0, "recheck": 0.0}
+
+    def timed(name, fn):
+        def wrapper(*a, **k):
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                spent[name] += time.perf_counter() - t0
+        return wrapper
+
+    real = integrator._build_pairs, integrator.stability_limits
+    integrator._build_pairs = timed("build", real[0])
+    integrator.stability_limits = timed("recheck", real[1])
+    try:
+        t_end = args.breakdown
+        marks = [t for t in (1.0, 3.0, 5.0, 10.0, 20.0, 30.0, 40.0) if t < t_end] + [t_end]
+        t0 = time.perf_counter()
+        st = sph.run(sc, 0.0, progress=False)
+        rows, last = [], (0.0, time.perf_counter() - t0, 0, st.pairs.builds, 0.0, 0.0)
+        for t in marks:
+            st = sph.run(st, t, progress=False)
+            now = (t, time.perf_counter() - t0, st.step, st.pairs.builds, spent["build"],
+                   spent["recheck"])
+            rows.append([b - a for a, b in zip(last, now)])
+            last = now
+    finally:
+        integrator._build_pairs, integrator.stability_limits = real
+    wall = last[1]
+    print(f"[5] where the time goes, this tree, annulus to t = {t_end:g} ({wall:.1f} s, "
+          f"{st.step} steps, {st.pairs.builds} pair-list builds):")
+    t_from = 0.0
+    for dt_, w, steps, builds, b, r in rows:
+        print(f"    t {t_from:5.1f}-{t_from + dt_:5.1f}: {steps:5d} steps, builds every "
+              f"{steps / max(builds, 1):4.1f} steps; ms per step: builds {1e3 * b / steps:5.1f}, "
+              f"Lanczos re-checks {1e3 * r / steps:5.1f}, rest {1e3 * (w - b - r) / steps:5.1f}")
+        t_from += dt_
+    free = wall - spent["build"] - spent["recheck"]
+    print(f"    builds {spent['build']:.1f} s ({spent['build'] / wall:.0%}), re-checks "
+          f"{spent['recheck']:.1f} s ({spent['recheck'] / wall:.0%}), rest {free:.1f} s: with "
+          f"builds and re-checks free the run would be {wall / free:.2f}x faster than this tree")
+    return wall, free
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=20, help="steady steps per repetition")
@@ -351,6 +406,8 @@ def main(argv=None):
     p.add_argument("--chart-rings", type=int, default=7)
     p.add_argument("--chart-t", type=float, default=1.0)
     p.add_argument("--chart-only", action="store_true", help="only the chart (with --out)")
+    p.add_argument("--breakdown", type=float, default=None, metavar="T",
+                   help="also time the builds, re-checks and the rest of a run to t = T")
     args = p.parse_args(argv)
     if args.chart_only:
         if not args.out:
@@ -365,6 +422,8 @@ def main(argv=None):
     pysph_matched(args)
     if args.against:
         against(args, sc)
+    if args.breakdown:
+        breakdown(args, sc)
     if args.out:
         chart(args)
     return 0

@@ -21,10 +21,11 @@ def test_bench_sph_runs(tmp_path):
     # and the cost/accuracy chart, at a tiny size
     text = _run([str(ROOT / "benchmarks" / "bench_sph.py"), "--n-rings", "3",
                  "--n-particles", "300", "--steps", "3", "--repeat", "1",
-                 "--out", str(tmp_path / "bench"), "--chart-rings", "3", "--chart-t", "0.1"],
+                 "--out", str(tmp_path / "bench"), "--chart-rings", "3", "--chart-t", "0.1",
+                 "--breakdown", "1.5"],
                 tmp_path)
     for line in ("speed-up vs baseline", "start-up of a fresh run", "threads:",
-                 "PySPH", "chart cut"):
+                 "PySPH", "chart cut", "where the time goes", "with builds and re-checks free"):
         assert line in text, line
     assert (tmp_path / "bench" / "bench_sph.png").exists()
 
