@@ -430,6 +430,13 @@ DAMAGED_ADAPTIVE = {
     "h_values of 3 particles": (lambda src, dst: _edited(src, dst, h_values=np.ones(3)),
                                 r"h_values must have shape \(150\)"),
     "NaN h_rate": (lambda src, dst: _scaled(src, dst, h_rate=np.nan), "h_rate must be finite"),
+    "infinite h_rate_slope": (lambda src, dst: _scaled(src, dst, h_rate_slope=np.inf),
+                              "h_rate_slope must be finite"),
+    "h_rate_slope of 3 particles": (lambda src, dst: _edited(src, dst, h_rate_slope=np.ones(3)),
+                                    r"h_rate_slope must have shape \(150\)"),
+    "h_rate_slope without h_values": (
+        lambda src, dst: _edited(src, dst, h_values=None, h_rate=None),
+        "'h_rate_slope' needs 'h_values' and 'h_rate'"),
     "eta_h without the mode": (lambda src, dst: _edited(src, dst, scene_smoothing=None),
                                "must be stored together"),
     "unknown smoothing mode": (lambda src, dst: _edited(src, dst, scene_smoothing="variable"),
@@ -480,6 +487,7 @@ def test_an_intact_adaptive_snapshot_loads(adaptive_snapshot):
     st = sph.load_snapshot(adaptive_snapshot)
     assert st.scene.smoothing == "adaptive" and st.step == 4
     assert st.smoothing_lengths.shape == (150,) and st.pairs.cover.shape == (150,)
+    assert st.h_rate_slope.shape == (150,)          # the second-order start is kept
 
 
 def test_an_intact_snapshot_still_loads(good_snapshot):

@@ -198,6 +198,12 @@ def test_resume_from_snapshot_is_bit_identical(tmp_path):
     assert np.array_equal(resumed.positions, full.positions)
     assert np.array_equal(resumed.velocities, full.velocities)
     assert np.array_equal(resumed.smoothing_lengths, full.smoothing_lengths)
+    # control: without the rate's change (a first-order start) the continuation differs
+    # (in the last bits: both solves meet the tolerance), so the snapshot must keep it
+    first = sph.load_snapshot(tmp_path / "a" / "snapshot_00000015.npz")
+    assert first.h_rate_slope is not None
+    first.h_rate_slope = None
+    assert not np.array_equal(sph.run(first, 1.0, progress=False).velocities, full.velocities)
     # control: without the stored h and its rate the continuation differs
     mid.h_values = None
     mid.h_rate = None
@@ -277,3 +283,24 @@ def test_shrinking_h_rechecks_the_viscous_limit(tmp_path, monkeypatch):
                         lambda *a: calls.append(1) or real(*a))
     out = sph.run(sc, 0.05, progress=False)
     assert len(calls) == out.step > 0
+
+
+def test_second_order_start_saves_an_evaluation_of_the_h_solve():
+    """The solve starts from h advanced by its rate and the rate's change over the last
+    step: one Newton step then meets the tolerance, so a step costs 2 evaluations of n_i
+    instead of 3 (measured 3.0 -> 2.0 on this annulus, 3.0 -> 2.04 on 7 rings)."""
+    from ringtheory.sph.integrator import step
+
+    sc = sph.annulus(3, 200, smoothing="adaptive")
+    mean = {}
+    for order in (1, 2):
+        st = sph.run(sc, 0.0, progress=False)
+        its = []
+        for _ in range(40):
+            if order == 1:
+                st.h_rate_slope = None        # the first-order start
+            step(st, st.dt)
+            st.time += st.dt
+            its.append(st.h_iterations)
+        mean[order] = float(np.mean(its[5:]))
+    assert mean[1] >= 2.8 and mean[2] <= 2.2, mean

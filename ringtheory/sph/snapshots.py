@@ -80,6 +80,8 @@ def save_snapshot(state, path):
         if state.h_values is not None and state.h_rate is not None:
             data["h_values"] = state.h_values
             data["h_rate"] = state.h_rate
+            if state.h_rate_slope is not None:
+                data["h_rate_slope"] = state.h_rate_slope
     pl = state.pairs
     if sc.smoothing == "adaptive" and not isinstance(pl, AdaptivePairList):
         pl = None          # a fixed-h list is replaced on the next step: nothing to keep
@@ -255,16 +257,20 @@ def _state_from(data):
             pairs = PairList(**common)
     if ("acceleration" in data) != ("density" in data):
         raise ValueError("entries 'acceleration' and 'density' must be stored together")
-    h_values = h_rate = None
+    h_values = h_rate = h_rate_slope = None
     if _together(data, _H_KEYS):
         if scene.smoothing != "adaptive":
             raise ValueError(f"entries 'h_values' and 'h_rate' belong to adaptive smoothing, but "
                              f"the scene's smoothing is {scene.smoothing!r}")
         h_values, h_rate = data["h_values"], data["h_rate"]
+        # (optional: absent in snapshots from before it, whose next solve starts first order)
+        h_rate_slope = data.get("h_rate_slope")
+    elif "h_rate_slope" in data:
+        raise ValueError("entry 'h_rate_slope' needs 'h_values' and 'h_rate'")
     state = State(time=_scalar(data, "time"), positions=data["positions"],
                   velocities=data["velocities"], masses=data["masses"], scene=scene, step=step,
                   dt=dt, acceleration=data.get("acceleration"), density=data.get("density"),
-                  pairs=pairs, h_values=h_values, h_rate=h_rate)
+                  pairs=pairs, h_values=h_values, h_rate=h_rate, h_rate_slope=h_rate_slope)
     _check_state(state, "its state")
     if state.acceleration is not None and not np.all(np.isfinite(state.acceleration)):
         raise ValueError("its state: acceleration must be finite")

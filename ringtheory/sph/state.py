@@ -51,6 +51,10 @@ class State:
     h_rate : (n,) array or None
         Adaptive smoothing only: ``d ln h_i / dt`` from the last force
         evaluation (starts the next h solve; kept for bit-identical resumes).
+    h_rate_slope : (n,) array or None
+        Adaptive smoothing only: the change of ``h_rate`` over the last step per
+        unit time (the second-order term of the next solve's start; None before
+        a first step, when the start is first order).
     h_iterations : int
         Evaluations of n_i that the last h solve took (0 in fixed mode).
     """
@@ -67,6 +71,7 @@ class State:
     pairs: PairList = None
     h_values: np.ndarray = None
     h_rate: np.ndarray = None
+    h_rate_slope: np.ndarray = None
     h_iterations: int = 0
     # the dt that a run checked against the stability limits; not saved in
     # snapshots, so the dt of a loaded or hand-made state is checked again
@@ -106,7 +111,8 @@ class State:
         cp = lambda a: None if a is None else np.array(a, copy=True)  # noqa: E731
         new = replace(self, positions=cp(self.positions), velocities=cp(self.velocities),
                       acceleration=cp(self.acceleration), density=cp(self.density),
-                      h_values=cp(self.h_values), h_rate=cp(self.h_rate))
+                      h_values=cp(self.h_values), h_rate=cp(self.h_rate),
+                      h_rate_slope=cp(self.h_rate_slope))
         new._checked_dt = self._checked_dt
         return new
 
@@ -173,14 +179,18 @@ def _check_state(state, name="scene_or_state"):
             V.check_shape(np.asarray(state.acceleration), "acceleration", (n, 2))
             V.check_shape(V.as_positive(state.density, "density"), "density", (n,))
         adaptive = state.scene.smoothing == "adaptive"
-        if state.h_values is not None or state.h_rate is not None:
+        if (state.h_values is not None or state.h_rate is not None
+                or state.h_rate_slope is not None):
             if not adaptive:
-                raise ValueError("h_values and h_rate must be None with smoothing='fixed' (the "
-                                 "smoothing lengths are the scene's h)")
+                raise ValueError("h_values, h_rate and h_rate_slope must be None with "
+                                 "smoothing='fixed' (the smoothing lengths are the scene's h)")
             if state.h_values is not None:
                 V.check_shape(V.as_positive(state.h_values, "h_values"), "h_values", (n,))
             if state.h_rate is not None:
                 V.check_shape(V.as_finite(state.h_rate, "h_rate"), "h_rate", (n,))
+            if state.h_rate_slope is not None:
+                V.check_shape(V.as_finite(state.h_rate_slope, "h_rate_slope"), "h_rate_slope",
+                              (n,))
         if state.pairs is not None:
             pl = _check_pair_list(state.pairs, n)
             V.nonnegative_scalar(pl.skin, "pairs.skin")
