@@ -11,7 +11,10 @@ interleaved (the machine is shared; absolute timings mean little):
    0)`` for the start-up, then ``run`` through the checkpoint times).  Scene
    accuracy: the largest difference of particle radii at the last time (in
    units of the ring spacing dr) and the Fig. 1 L1 error (Lagrangian ring
-   profile against the exact solution) at each checkpoint, for both.
+   profile against the exact solution) at each checkpoint, for both, and how
+   long both held; ``--floor-skin S`` adds this tree with another skin, whose
+   differences are the round-off floor (after the annulus's break-up round-off
+   grows: no change can be held to less).
 2. Steady-state step against a deliberately straightforward baseline with
    the same h, support, scene and KDK-predictor scheme: ``cKDTree.query_pairs
    (support h, output_type="ndarray")`` every step, per-pair arrays for dx,
@@ -38,6 +41,7 @@ reference run (4h cut, a quarter of the default step).
 
 Run:
   python benchmarks/bench_sph.py --against 88145ce --out bench_out
+  python benchmarks/bench_sph.py --against 88145ce --t-end 44.96 --floor-skin 0.55 --steps 2 --repeat 1
   python benchmarks/bench_sph.py --n-rings 3 --n-particles 300 --steps 3 --repeat 1   (a quick check)
   python benchmarks/bench_sph.py --steps 2 --repeat 1 --breakdown 44.96   (the ten-revolution run)
 """
@@ -66,6 +70,8 @@ from ringtheory.sph.integrator import step
 
 #: Fig. 1 times (code units) checked for the L1 error
 FIG1_TIMES = (0.25, 0.5, 1.0)
+#: later times checked too when ``--t-end`` reaches them (the break-up is near t = 8)
+LATER_TIMES = (2.0, 3.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0)
 
 # The driver run by both the current and the old package, in a subprocess.
 _DRIVER = r"""
@@ -75,13 +81,14 @@ sys.path.insert(0, sys.argv[1])
 from ringtheory import sph
 n_rings, n_particles, out = int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
 times = [float(t) for t in sys.argv[5].split(",")]
+kw = {"skin": float(sys.argv[6])} if len(sys.argv) > 6 else {}
 sc = sph.annulus(n_rings, n_particles)
 t0 = time.perf_counter()
-st = sph.run(sc, 0.0, progress=False)
+st = sph.run(sc, 0.0, progress=False, **kw)
 startup = time.perf_counter() - t0
 walls, pos = [], {}
 for t in times:
-    st = sph.run(st, t, progress=False)
+    st = sph.run(st, t, progress=False, **kw)
     walls.append(time.perf_counter() - t0)
     pos["x%d" % len(walls)] = st.positions
 np.savez(out, **pos)
@@ -163,9 +170,10 @@ def _old_package(commit, tmp):
     return tmp
 
 
-def _drive(path, args, times, out):
+def _drive(path, args, times, out, skin=None):
     res = subprocess.run([sys.executable, "-c", _DRIVER, str(path), str(args.n_rings),
-                          str(args.n_particles), out, ",".join(f"{t:.17g}" for t in times)],
+                          str(args.n_particles), out, ",".join(f"{t:.17g}" for t in times)]
+                         + ([] if skin is None else [f"{skin:.17g}"]),
                          capture_output=True, text=True, cwd=tempfile.gettempdir())
     if res.returncode != 0:
         raise SystemExit(res.stderr[-3000:])
@@ -176,14 +184,22 @@ def _drive(path, args, times, out):
 
 
 def against(args, sc):
-    """Target 1: simulated time per wall second against an earlier commit."""
-    times = sorted(set(t for t in FIG1_TIMES if t < args.t_end) | {args.t_end})
+    """Target 1: simulated time per wall second against an earlier commit.
+
+    The scene accuracy is read at every checkpoint (the Fig. 1 times and, for a long
+    ``--t-end``, :data:`LATER_TIMES`); with ``--floor-skin S`` this tree is also run with
+    a skin of S h, which changes only when the lists are rebuilt, so its differences
+    from the default run are the round-off floor that any faithful change must reach
+    (the annulus is chaotic after its break-up: round-off grows there)."""
+    times = sorted(set(t for t in FIG1_TIMES + LATER_TIMES if t < args.t_end) | {args.t_end})
     with tempfile.TemporaryDirectory() as tmp:
         old_path = _old_package(args.against, Path(tmp) / "old")
         runs = {"old": [], "new": []}
         for _ in range(args.repeat):
             for name, path in (("old", old_path), ("new", ROOT)):
                 runs[name].append(_drive(path, args, times, str(Path(tmp) / f"{name}.npz")))
+        floor = (None if args.floor_skin is None else
+                 _drive(ROOT, args, times, str(Path(tmp) / "floor.npz"), skin=args.floor_skin))
     old, new = runs["old"][-1], runs["new"][-1]
     w_old = min(r["walls"][-1] for r in runs["old"])
     w_new = min(r["walls"][-1] for r in runs["new"])
@@ -196,13 +212,25 @@ def against(args, sc):
               f"(start-up {min(q['startup'] for q in runs[name]):.2f} s, {r['steps']} steps of "
               f"dt = {r['dt']:.4g}, {r['builds']} pair-list builds, support {r['support']:g}h)")
     print(f"    speed-up in simulated time: {w_old / w_new:.2f}x (target >= 3x)")
-    dR = np.abs(np.hypot(*new["positions"][-1].T) - np.hypot(*old["positions"][-1].T)).max() / dr
-    print(f"    scene accuracy: max |r_new - r_old| at t = {times[-1]:g}: {dR:.2e} dr "
-          f"(target <= 0.01 dr)")
+    print("    scene accuracy (targets: radii within 0.01 dr, Fig. 1 L1 within 0.005)"
+          + ("" if floor is None else f"; floor: this tree with skin {args.floor_skin:g}h"))
+    held = {"radii": None, "l1": None}
     for k, t in enumerate(times):
-        lo, ln = _ring_l1(sc, old["positions"][k], t), _ring_l1(sc, new["positions"][k], t)
-        print(f"    Fig. 1 L1 at t = {t:g}: old {lo:.4f}, new {ln:.4f}, difference {abs(ln - lo):.1e}"
-              f" (target <= 0.005)")
+        xo, xn = old["positions"][k], new["positions"][k]
+        lo, ln = _ring_l1(sc, xo, t), _ring_l1(sc, xn, t)
+        dR = np.abs(np.hypot(*xn.T) - np.hypot(*xo.T)).max() / dr
+        line = (f"    t = {t:6.3g}: max |r_new - r_old| {dR:.2e} dr; L1 old {lo:.4f}, new {ln:.4f}, "
+                f"difference {abs(ln - lo):.1e}")
+        if floor is not None:
+            xf = floor["positions"][k]
+            line += (f"; floor {np.abs(np.hypot(*xf.T) - np.hypot(*xn.T)).max() / dr:.1e} dr, "
+                     f"L1 {abs(_ring_l1(sc, xf, t) - ln):.1e}")
+        print(line)
+        for key, ok in (("radii", dR <= 0.01), ("l1", abs(ln - lo) <= 0.005)):
+            if ok and held[key] == (times[k - 1] if k else None):
+                held[key] = t
+    print(f"    accuracy held from the start to t = {held['radii']} (radii) and t = {held['l1']} "
+          f"(L1) of {args.t_end:g}")
     return w_old / w_new
 
 
@@ -402,6 +430,9 @@ def main(argv=None):
     p.add_argument("--against", default=None, metavar="COMMIT",
                    help="also run the integrator of COMMIT (needs the git history)")
     p.add_argument("--t-end", type=float, default=1.0, help="simulated time for --against")
+    p.add_argument("--floor-skin", type=float, default=None, metavar="S",
+                   help="with --against, also run this tree with a skin of S h: the round-off "
+                        "floor of the accuracy comparison")
     p.add_argument("--out", default=None, help="directory for the cost/accuracy chart")
     p.add_argument("--chart-rings", type=int, default=7)
     p.add_argument("--chart-t", type=float, default=1.0)
