@@ -431,7 +431,14 @@ def double_ring(separation, n=RING.n, radius=RING.radius, *, h=None, alpha=RING.
 #: scatter reaches 0.1 dr at 1.3, 1.7, 2.0, 2.5, 2.85 and 3.4 revolutions at r1
 #: for cuts of 3, 3.5, 4, 4.5, 5 and 6h (the same to 0.05 revolution with dt/2):
 #: the truncated Gaussian's jump at the cut, ``e^{-R^2}`` of the kernel, seeds the
-#: instability, and a smaller seed needs more e-folds to grow.
+#: instability, and a smaller seed needs more e-folds to grow.  So past the
+#: break-up the cut changes the run: over the paper's ten revolutions the radii
+#: differ from 4h (commit 88145ce) by 1.7e-2 dr at t = 5 and the Fig. 1 L1 by
+#: 0.01-0.14 from t = 10 to 45, against a round-off floor (the same code with
+#: another skin) below 2e-3 (``benchmarks/bench_sph.py --against 88145ce --t-end
+#: 44.96 --floor-skin 0.55``).  The ledger's fig1 rule is decided before that
+#: (L1 passes 0.05 at 0.3 revolutions), and ``breakup_kernel_cut`` measures the
+#: break-up's dependence on the cut.
 ANNULUS_SUPPORT = 3.5
 
 
