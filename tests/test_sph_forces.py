@@ -407,3 +407,12 @@ def test_radial_bands_keep_a_spread_list_and_never_miss_a_pair():
         assert not _whole_list_valid(pl, x, tau)
         near = cKDTree(x).query_pairs(cut, output_type="ndarray")
         assert set(map(tuple, near.tolist())) <= listed
+
+
+def test_pair_list_is_invalid_for_non_finite_positions():
+    sc = _small_scene()
+    pl = build_pairs(sc.positions, sc.support * sc.h, 0.5 * sc.h)
+    for bad in (np.nan, np.inf):
+        x = np.array(sc.positions)
+        x[3, 0] = bad
+        assert pl.valid_for(x, 0.0) is False

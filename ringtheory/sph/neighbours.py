@@ -190,8 +190,11 @@ class PairList:
         order, starts, lo, hi, counts = self._bands()
         D = np.maximum.reduceat(miss[order], starts)
         K = len(starts)
+        worst = float(D.max())
+        if not math.isfinite(worst):                 # (positions that overflowed)
+            return False
         # compressed band offsets beyond ``last`` are radially apart (module docstring)
-        last = min(K - 1, int(math.ceil(1.0 + (C + 2.0 * float(D.max())) / (reach * stretch))))
+        last = min(K - 1, int(math.ceil(1.0 + (C + 2.0 * worst) / (reach * stretch))))
         if K * (last + 1) > 4 * len(miss) + 64:
             # (a scene spread over very many bands: the whole-list bound, one band)
             return self._margin(tau, stretch, C, reach, lo[:1], hi[-1:], D.max(keepdims=True),
