@@ -162,10 +162,12 @@ class PairList:
 
     def max_displacement(self, positions, time):
         """Largest ``|x_i - T(p_i)|`` from the model-advected reference."""
-        if len(self._rho) == 0:
-            return 0.0
+        return float(self._misses(positions, time).max()) if len(self._rho) else 0.0
+
+    def _misses(self, positions, time):
+        """``|x_i - T(p_i)|`` per particle: what the model flow misses."""
         d = positions - self.model_positions(time)
-        return float(np.sqrt(np.max(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])))
+        return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
 
     def valid_for(self, positions, time):
         """True while every pair now closer than ``cutoff`` is in the list.
@@ -181,10 +183,11 @@ class PairList:
         tau = time - self.time
         g0, g1 = self.drift
         stretch = 1.0 + tau * g1
-        if stretch <= 0.0:
+        r0, r1 = float(self._rho.min()), float(self._rho.max())
+        # the radial model map must keep every radius positive (g(rho)/rho is monotone)
+        if min(stretch, 1.0 + tau * (g0 / r0 + g1), 1.0 + tau * (g0 / r1 + g1)) <= 0.0:
             return False
-        d = positions - self.model_positions(time)
-        miss = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+        miss = self._misses(positions, time)
         C = self.cutoff
         reach = C + self.skin
         order, starts, lo, hi, counts = self._bands()
