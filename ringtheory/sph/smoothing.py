@@ -123,8 +123,8 @@ SMOOTHING_MODES = ("fixed", "adaptive")
 #: Relative tolerance on ``n_i h_i^2 = eta_h^2``.  The force changes by about
 #: as much; 1e-8 keeps that far below round-off-free physics (viscous torques
 #: are compared at the percent level) and costs about 2 evaluations per step
-#: with the second-order start (3 with a first-order one; 1e-6: 2.1 with it;
-#: measured on 7 rings).
+#: with the second-order start (measured on 3, 7 and 11 rings; with the
+#: first-order start it cost 3, and 2.1 at 1e-6, on 7 rings).
 H_TOLERANCE = 1e-8
 #: Largest h_i in units of the scene's h (a particle that would need more is
 #: effectively isolated; it keeps H_CAP h and its n_i h_i^2 stays < eta_h^2).
