@@ -178,19 +178,19 @@ class PairList:
         """
         if len(self._rho) < 2:
             return True
-        if float(self._rho.min()) == 0.0:
+        order, starts, lo, hi, counts = self._bands()
+        r0, r1 = float(lo[0]), float(hi[-1])             # the least and largest radius
+        if r0 == 0.0:
             return False
         tau = time - self.time
         g0, g1 = self.drift
         stretch = 1.0 + tau * g1
-        r0, r1 = float(self._rho.min()), float(self._rho.max())
         # the radial model map must keep every radius positive (g(rho)/rho is monotone)
         if min(stretch, 1.0 + tau * (g0 / r0 + g1), 1.0 + tau * (g0 / r1 + g1)) <= 0.0:
             return False
         miss = self._misses(positions, time)
         C = self.cutoff
         reach = C + self.skin
-        order, starts, lo, hi, counts = self._bands()
         D = np.maximum.reduceat(miss[order], starts)
         K = len(starts)
         worst = float(D.max())
@@ -200,8 +200,9 @@ class PairList:
         last = min(K - 1, int(math.ceil(1.0 + (C + 2.0 * worst) / (reach * stretch))))
         if K * (last + 1) > 4 * len(miss) + 64:
             # (a scene spread over very many bands: the whole-list bound, one band)
-            return self._margin(tau, stretch, C, reach, lo[:1], hi[-1:], D.max(keepdims=True),
-                                D.max(keepdims=True), np.zeros(1), np.array([True])).min() > 0.0
+            whole = np.array([worst])
+            return self._margin(tau, stretch, C, reach, lo[:1], hi[-1:], whole, whole,
+                                np.zeros(1), np.array([True])).min() > 0.0
         for o in range(last + 1):
             k = slice(0, K - o)
             l_ = slice(o, K)
