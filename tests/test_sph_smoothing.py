@@ -15,6 +15,7 @@ from ringtheory import sph
 from ringtheory.sph.forces import sph_accelerations
 from ringtheory.sph.neighbours import build_pairs
 from ringtheory.sph.smoothing import (
+    H_CAP,
     H_TOLERANCE,
     adaptive_accelerations,
     build_adaptive_pairs,
@@ -88,6 +89,26 @@ def test_adaptive_pair_list_is_complete():
     assert got == want
     assert pl.covers(hs, sc.support)
     assert not pl.covers(1.2 * hs, sc.support)
+
+
+def test_a_few_large_h_do_not_widen_every_particles_skin():
+    """The skin is room for displacement, in units of the typical (median) h: three
+    particles at H_CAP h change only their own pairs (with ``skin * max h`` the
+    skin would be 4 h for every particle, as on the paper's annulus at t = 20)."""
+    sc = _noisy_scene()
+    hs = np.full(sc.n, sc.h)
+    big = np.array([0, sc.n // 2, sc.n - 1])
+    hs[big] = H_CAP * sc.h
+    pl = build_adaptive_pairs(sc.positions, hs, sc.support, 0.5)
+    ref = build_adaptive_pairs(sc.positions, np.full(sc.n, sc.h), sc.support, 0.5)
+    assert pl.skin == ref.skin == pytest.approx(0.5 * sc.h, rel=1e-15)
+
+    def others(p):
+        keep = ~(np.isin(p.i, big) | np.isin(p.j, big))
+        return set(zip(p.i[keep].tolist(), p.j[keep].tolist()))
+
+    assert others(pl) == others(ref)
+    assert len(pl.i) > len(ref.i)            # the large-h particles' own pairs are there
 
 
 def test_uniform_ring_gets_back_the_scene_h():

@@ -78,7 +78,7 @@ by 12-15 % and break ``nu = alpha h c / 8``.
 
 Pair lists.  A particle's neighbours lie within ``support h_i``; a list built
 at reference positions holds every pair closer than ``max(C_i, C_j) + S``
-with ``C_i = (1 + COVER_MARGIN) support h_i`` and skin ``S = skin max h``.
+with ``C_i = (1 + COVER_MARGIN) support h_i`` and skin ``S = skin median(h)``.
 It stays valid while the displacement test of :class:`.neighbours.PairList`
 holds for ``C = max C_i`` and every ``support h_i <= C_i``; the h solve never
 lets h_i pass ``C_i / support`` (nor ``H_CAP h``) and asks for a new list
@@ -600,8 +600,11 @@ def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, 
                          margin=COVER_MARGIN, velocities=None):
     """An :class:`AdaptivePairList` for these smoothing lengths.
 
-    ``cover_i = (1 + margin) support h_i`` and skin ``S = skin * max h``
-    (skin in units of h, as for the fixed-h list).  The candidates come from
+    ``cover_i = (1 + margin) support h_i`` and skin ``S = skin * median(h)``
+    (skin in units of the typical h, as for the fixed-h list: the skin is room
+    for displacements, which do not grow with a particle's h, and a few
+    isolated particles at ``H_CAP h`` made ``skin * max h`` four h wide on the
+    paper's annulus at t = 20, with 2.2 M pairs where 1.0 M are needed).  The candidates come from
     one ``query_pairs`` at the 90th percentile of ``cover + S`` and, for the
     particles with a larger cover, a ``sparse_distance_matrix`` against the
     whole set, so that a few particles with a large h do not make every
@@ -632,7 +635,7 @@ def _build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0,
     h = np.asarray(smoothing_lengths, float)
     n = len(x)
     cover = (1.0 + margin) * support * h
-    S = float(skin) * float(h.max()) if n else 0.0
+    S = float(skin) * float(np.median(h)) if n else 0.0
     reach = cover + S
     tree = cKDTree(x)
     if n < 2:
