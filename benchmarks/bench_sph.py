@@ -161,6 +161,11 @@ def _ring_l1(scene, positions, t):
     return _l1(R, lagrangian_profile(R, M), smoothed_exact_profile(R, t, scene.params["nu"], 0.0))
 
 
+def _radius_gap(a, b, dr):
+    """Largest difference of the particles' radii between two runs, in ring spacings."""
+    return float(np.abs(np.hypot(*a.T) - np.hypot(*b.T)).max()) / dr
+
+
 def _old_package(commit, tmp):
     os.makedirs(tmp, exist_ok=True)
     out = subprocess.run(f"git -C {ROOT} archive {commit} ringtheory | tar -x -C {tmp}",
@@ -218,12 +223,12 @@ def against(args, sc):
     for k, t in enumerate(times):
         xo, xn = old["positions"][k], new["positions"][k]
         lo, ln = _ring_l1(sc, xo, t), _ring_l1(sc, xn, t)
-        dR = np.abs(np.hypot(*xn.T) - np.hypot(*xo.T)).max() / dr
+        dR = _radius_gap(xn, xo, dr)
         line = (f"    t = {t:6.3g}: max |r_new - r_old| {dR:.2e} dr; L1 old {lo:.4f}, new {ln:.4f}, "
                 f"difference {abs(ln - lo):.1e}")
         if floor is not None:
             xf = floor["positions"][k]
-            line += (f"; floor {np.abs(np.hypot(*xf.T) - np.hypot(*xn.T)).max() / dr:.1e} dr, "
+            line += (f"; floor {_radius_gap(xf, xn, dr):.1e} dr, "
                      f"L1 {abs(_ring_l1(sc, xf, t) - ln):.1e}")
         print(line)
         for key, ok in (("radii", dR <= 0.01), ("l1", abs(ln - lo) <= 0.005)):
