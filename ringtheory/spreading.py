@@ -942,16 +942,22 @@ def surface_density(r, t, *, nu, r0, l, r1, r2, method="fast", dps=30):
         return _surface_density_mpmath(r, t, nu, r0, l, r1, r2, dps)
     nu = V.positive_scalar(nu, "nu")
     r0, l, r1, r2 = _check_profile(r0, l, r1, r2)
-    r = V.as_nonnegative(r, "r")
+    r, t = _radii_and_times(r, t, V.as_nonnegative)
+    dps = V.integer_scalar(dps, "dps", minimum=10)
+    if method == "fast":
+        return _surface_density_fast(r, t, nu, r0, l, r1, r2)
+    return _surface_density_quad(r, t, nu, r0, l, r1, r2)
+
+
+def _radii_and_times(r, t, check_r):
+    """``r`` checked by ``check_r``, ``t >= 0``, and the two broadcastable (ValueError)."""
+    r = check_r(r, "r")
     t = V.as_nonnegative(t, "t")
     try:
         np.broadcast_shapes(r.shape, t.shape)
     except ValueError as exc:
         raise ValueError(f"r and t must broadcast, got shapes {r.shape} and {t.shape}") from exc
-    dps = V.integer_scalar(dps, "dps", minimum=10)
-    if method == "fast":
-        return _surface_density_fast(r, t, nu, r0, l, r1, r2)
-    return _surface_density_quad(r, t, nu, r0, l, r1, r2)
+    return r, t
 
 
 def surface_density_small_t(r, t, *, nu, r0, l, r1, r2):
@@ -981,12 +987,7 @@ def surface_density_small_t(r, t, *, nu, r0, l, r1, r2):
     """
     nu = V.positive_scalar(nu, "nu")
     r0, l, r1, r2 = _check_profile(r0, l, r1, r2)
-    r = V.as_positive(r, "r")
-    t = V.as_nonnegative(t, "t")
-    try:
-        np.broadcast_shapes(r.shape, t.shape)
-    except ValueError as exc:
-        raise ValueError(f"r and t must broadcast, got shapes {r.shape} and {t.shape}") from exc
+    r, t = _radii_and_times(r, t, V.as_positive)
     return _evaluate_fast(r, t, nu, r0, l, r1, r2, "small_t")
 
 
