@@ -91,6 +91,30 @@ def test_adaptive_pair_list_is_complete():
     assert not pl.covers(1.2 * hs, sc.support)
 
 
+@pytest.mark.parametrize("n", [3000, 50_000])
+def test_adaptive_pair_list_is_exact_with_int32_and_int64_keys(n):
+    """Every pair some particle needs (r < max(reach_i, reach_j)) once, sorted by
+    (i, j), on both sides of n = 46340 (the search's int32 and int64 keys), with
+    a tenth of the particles at up to four times the typical h (the search's
+    second pass for large reach)."""
+    from scipy.spatial import cKDTree
+
+    rng = np.random.default_rng(5)
+    x = rng.uniform(0, 1, (n, 2))
+    h = np.full(n, 0.5 / n ** 0.5)
+    h[rng.choice(n, n // 10, replace=False)] *= rng.uniform(1, 4, n // 10)
+    pl = build_adaptive_pairs(x, h, 3.5, 0.5)
+    reach = pl.cover + pl.skin
+    d = cKDTree(x).sparse_distance_matrix(cKDTree(x), float(reach.max()), output_type="ndarray")
+    a, b = d["i"], d["j"]
+    sel = (a < b) & (d["v"] < np.maximum(reach[a], reach[b]))
+    want = a[sel].astype(np.int64) * n + b[sel]
+    got = pl.i * n + pl.j
+    assert pl.i.dtype == pl.j.dtype == np.int64
+    assert np.all(np.diff(got) > 0)                       # sorted, each pair once
+    np.testing.assert_array_equal(got, np.sort(want))
+
+
 def test_a_few_large_h_do_not_widen_every_particles_skin():
     """The skin is room for displacement, in units of the typical (median) h: three
     particles at H_CAP h change only their own pairs (with ``skin * max h`` the

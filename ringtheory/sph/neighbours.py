@@ -374,17 +374,29 @@ def _sorted_pairs(positions, reach):
     """
     n = len(positions)
     pairs = cKDTree(positions, balanced_tree=False).query_pairs(reach, output_type="ndarray")
+    key = _pair_keys(pairs[:, 0], pairs[:, 1], n)
+    key.sort()
+    return _key_pairs(key, n)
+
+
+def _pair_keys(i, j, n):
+    """One integer per pair, ordered as (i, j) (:func:`_sorted_pairs`)."""
     if n * n < 2 ** 31:
-        key = pairs[:, 0].astype(np.int32)
+        key = i.astype(np.int32)
         key *= np.int32(n)
-        key += pairs[:, 1].astype(np.int32)
-        key.sort()
+        key += j.astype(np.int32)
+        return key
+    key = i.astype(np.int64) << 32                   # (i < 2^31 here)
+    key |= j
+    return key
+
+
+def _key_pairs(key, n):
+    """The int64 ``(i, j)`` of :func:`_pair_keys`' keys."""
+    if key.dtype == np.int32:
         i = key // np.int32(n)
         j = key - i * np.int32(n)
         return i.astype(np.int64), j.astype(np.int64)
-    key = pairs[:, 0].astype(np.int64) << 32         # (i < 2^31 here)
-    key |= pairs[:, 1]
-    key.sort()
     return key >> 32, key & 0xFFFFFFFF
 
 

@@ -97,7 +97,14 @@ from . import _checks as C
 from ._threads import run_pieces
 from .forces import _central_gravity, _checked_physics, _separations
 from .kernel import KERNEL_SUPPORT
-from .neighbours import PairList, _build_pairs, _check_pair_list, _radial_drift
+from .neighbours import (
+    PairList,
+    _build_pairs,
+    _check_pair_list,
+    _key_pairs,
+    _pair_keys,
+    _radial_drift,
+)
 
 __all__ = [
     "AdaptivePairList",
@@ -637,13 +644,18 @@ def _build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0,
     cover = (1.0 + margin) * support * h
     S = float(skin) * float(np.median(h)) if n else 0.0
     reach = cover + S
-    tree = cKDTree(x)
     if n < 2:
-        keys = np.zeros(0, np.int64)
+        i = j = np.zeros(0, np.int64)
     else:
+        tree = cKDTree(x, balanced_tree=False)     # (unbalanced: faster, as in _sorted_pairs)
         base = float(np.quantile(reach, 0.9))
-        p = tree.query_pairs(base, output_type="ndarray").astype(np.int64, copy=False)
-        keys = [p[:, 0] * n + p[:, 1]]
+        p = tree.query_pairs(base, output_type="ndarray")
+        a, b = p[:, 0], p[:, 1]
+        # keep only the pairs some particle needs: r < max(reach_a, reach_b)
+        _, _, r2 = _geometry(x, a, b)
+        lim = np.maximum(np.take(reach, a), np.take(reach, b))
+        keep = r2 < lim * lim
+        keys = [_pair_keys(a[keep], b[keep], n)]
         big = np.flatnonzero(reach > base)
         if len(big):
             sub = cKDTree(x[big])
@@ -653,20 +665,13 @@ def _build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0,
             # pairs up to ``base`` are in p already (query_pairs takes r <= base)
             sel = (d["v"] > base) & (d["v"] < reach[a]) & (a != b)
             a, b = a[sel], b[sel]
-            extra = np.sort(np.minimum(a, b) * n + np.maximum(a, b))
-            if len(extra):              # a pair of two large particles is found twice
-                extra = extra[np.concatenate(([True], extra[1:] != extra[:-1]))]
-            keys.append(extra)
-        keys = np.concatenate(keys)
-        keys.sort()                                   # (i, j) order
-    i = np.ascontiguousarray(keys // n if n else keys)
-    j = np.ascontiguousarray(keys % n if n else keys)
-    if len(i):
-        # keep only the pairs some particle needs: r < max(reach_i, reach_j)
-        _, _, r2 = _geometry(x, i, j)
-        lim = np.maximum(reach[i], reach[j])
-        keep = r2 < lim * lim
-        i, j = np.ascontiguousarray(i[keep]), np.ascontiguousarray(j[keep])
+            keys.append(_pair_keys(np.minimum(a, b), np.maximum(a, b), n))
+        key = np.concatenate(keys)
+        key.sort()                                    # (i, j) order
+        if len(keys) > 1 and len(key):                # a pair of two large particles is found twice
+            key = key[np.concatenate(([True], key[1:] != key[:-1]))]
+        i, j = _key_pairs(key, n)
+        i, j = np.ascontiguousarray(i), np.ascontiguousarray(j)
     drift = (0.0, 0.0) if velocities is None else _radial_drift(x, velocities)
     return AdaptivePairList(i=i, j=j, reference=x.copy(), cutoff=float(cover.max()) if n else 0.0,
                             skin=S, time=float(time), builds=int(builds), drift=drift,
