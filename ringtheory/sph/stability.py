@@ -181,11 +181,19 @@ def _viscous_jacobian(state):
         # grad_i W_ij = (-2/h^2) W_ij r_ij, W_ij = e_ij / (pi h^2)
         fprime = slope * e * (-2.0 / (math.pi * h ** 4))
     n = len(m)
-    fx_i, fy_i = m[j] * fprime * dx, m[j] * fprime * dy
-    fx_j, fy_j = m[i] * fprime * dx, m[i] * fprime * dy
+    # Only the pairs inside the cut act; the skin's pairs (a third of the list on the
+    # paper's annulus) add exact zeros, so dropping them once leaves every sum of
+    # every application the same bit for bit and saves their share of ~20-100 applications.
+    keep = np.flatnonzero(fprime)
+    i, j, dx, dy, fprime = (np.take(a, keep) for a in (i, j, dx, dy, fprime))
+    fx_i, fy_i = np.take(m, j) * fprime * dx, np.take(m, j) * fprime * dy
+    fx_j, fy_j = np.take(m, i) * fprime * dx, np.take(m, i) * fprime * dy
 
     def apply(w):
-        wr = (w[i, 0] - w[j, 0]) * dx + (w[i, 1] - w[j, 1]) * dy
+        wx = np.ascontiguousarray(w[:, 0])
+        wy = np.ascontiguousarray(w[:, 1])
+        wr = (np.take(wx, i) - np.take(wx, j)) * dx
+        wr += (np.take(wy, i) - np.take(wy, j)) * dy
         out = np.empty((n, 2))
         out[:, 0] = _scatter(i, fx_i * wr, n) - _scatter(j, fx_j * wr, n)
         out[:, 1] = _scatter(i, fy_i * wr, n) - _scatter(j, fy_j * wr, n)
@@ -196,7 +204,8 @@ def _viscous_jacobian(state):
 
 def _lanczos_largest(apply, shape, iterations, seed, rtol=1e-5):
     """Largest |eigenvalue| of a symmetric operator by Lanczos with full
-    reorthogonalisation, stopped when the extreme Ritz value changes by < rtol.
+    reorthogonalisation (selective second pass), stopped when the extreme Ritz
+    value changes by < rtol.
 
     The extreme Ritz value approaches the eigenvalue from below; with the
     stop at 1e-5 it is within ~1e-5 of it (tests compare with dense eigenvalues)."""
@@ -211,7 +220,16 @@ def _lanczos_largest(apply, shape, iterations, seed, rtol=1e-5):
     for k in range(iterations):
         w = np.asarray(apply(Q[k].reshape(shape)), dtype=float).ravel()
         alphas.append(float(Q[k] @ w))
-        for _ in range(2):                 # classical Gram-Schmidt, twice
+        # the three-term recurrence, then classical Gram-Schmidt against every
+        # vector, repeated only if it removed much (the DGKS test, 1/sqrt 2): each
+        # pass reads all of Q, which cost as much as the operator's applications
+        # on the paper's annulus when it was always done twice
+        w -= alphas[-1] * Q[k]
+        if k:
+            w -= betas[-1] * Q[k - 1]
+        before = float(np.linalg.norm(w))
+        w -= (Q[:k + 1] @ w) @ Q[:k + 1]
+        if np.linalg.norm(w) < 0.7071 * before:
             w -= (Q[:k + 1] @ w) @ Q[:k + 1]
         beta = float(np.linalg.norm(w))
         T = np.diag(alphas) + np.diag(betas, 1) + np.diag(betas, -1)
