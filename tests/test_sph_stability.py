@@ -111,3 +111,32 @@ def test_start_up_takes_the_rate_bound_from_the_first_force_pass(make, monkeypat
     monkeypatch.setattr(stability, "_viscous_rate_bound", lambda *a: calls.append(1) or real(*a))
     again = sph.run(make(), 0.0, progress=False)
     assert not calls and again.dt == st.dt
+
+
+@pytest.mark.parametrize("smoothing", ["fixed", "adaptive"])
+def test_viscous_jacobian_is_the_velocity_derivative_of_the_force(smoothing):
+    """The Lanczos operator is d a / d v: with beta = 0 and no switch the viscous force
+    is linear in v, so ``a(x, v + w) - a(x, v)`` is ``J w`` to round-off, on an annulus
+    whose list also holds the skin's pairs beyond the cut (which the operator drops)."""
+    from ringtheory.sph.smoothing import adaptive_accelerations
+    from ringtheory.sph.stability import _viscous_jacobian
+
+    sc = sph.annulus(n_rings=5, n_particles=400, smoothing=smoothing)
+    st = sph.run(sc, 0.0, progress=False)
+    apply = _viscous_jacobian(st)
+    w = np.random.default_rng(2).standard_normal((st.n, 2)) * 1e-2
+    phys = sc.physics()
+    if smoothing == "fixed":
+        def acc(v):
+            return sph.sph_accelerations(st.positions, v, st.masses, st.pairs, **phys,
+                                         gravity=False)[0]
+    else:
+        def acc(v):
+            return adaptive_accelerations(st.positions, v, st.masses, st.pairs,
+                                          st.smoothing_lengths, **phys, gravity=False)[0]
+    r = st.positions[st.pairs.i] - st.positions[st.pairs.j]
+    assert np.any(np.hypot(*r.T) > sc.support * sc.h)       # the skin's pairs are there
+    want = acc(st.velocities + w) - acc(st.velocities)
+    # (the difference loses the digits of a(v) itself: ~1e-16 of |a(v)| / |J w|)
+    scale = np.abs(acc(st.velocities)).max() + np.abs(want).max()
+    np.testing.assert_allclose(apply(w), want, rtol=0, atol=1e-12 * scale)
