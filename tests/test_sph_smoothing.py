@@ -91,7 +91,7 @@ def test_adaptive_pair_list_is_complete():
     assert not pl.covers(1.2 * hs, sc.support)
 
 
-@pytest.mark.parametrize("n", [3000, 50_000])
+@pytest.mark.parametrize("n", [3000, 47_000])
 def test_adaptive_pair_list_is_exact_with_int32_and_int64_keys(n):
     """Every pair some particle needs (r < max(reach_i, reach_j)) once, sorted by
     (i, j), on both sides of n = 46340 (the search's int32 and int64 keys), with
@@ -101,7 +101,7 @@ def test_adaptive_pair_list_is_exact_with_int32_and_int64_keys(n):
 
     rng = np.random.default_rng(5)
     x = rng.uniform(0, 1, (n, 2))
-    h = np.full(n, 0.5 / n ** 0.5)
+    h = np.full(n, 0.3 / n ** 0.5)            # (~8 neighbours: a quick test at 47,000)
     h[rng.choice(n, n // 10, replace=False)] *= rng.uniform(1, 4, n // 10)
     pl = build_adaptive_pairs(x, h, 3.5, 0.5)
     reach = pl.cover + pl.skin
