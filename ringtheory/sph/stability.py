@@ -181,9 +181,10 @@ def _viscous_jacobian(state):
         # grad_i W_ij = (-2/h^2) W_ij r_ij, W_ij = e_ij / (pi h^2)
         fprime = slope * e * (-2.0 / (math.pi * h ** 4))
     n = len(m)
-    # Only the pairs inside the cut act; the skin's pairs (a third of the list on the
-    # paper's annulus) add exact zeros, so dropping them once leaves every sum of
-    # every application the same bit for bit and saves their share of ~20-100 applications.
+    # Only the pairs inside the cut act; the skin's pairs (20-24 % of the list on the
+    # paper's annulus at t = 0, 10 and 30) add exact zeros, so dropping them once leaves
+    # every sum of every application the same bit for bit and saves their share of
+    # the ~20-100 applications.
     keep = np.flatnonzero(fprime)
     i, j, dx, dy, fprime = (np.take(a, keep) for a in (i, j, dx, dy, fprime))
     fx_i, fy_i = np.take(m, j) * fprime * dx, np.take(m, j) * fprime * dy
