@@ -670,8 +670,7 @@ def _build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0,
         key.sort()                                    # (i, j) order
         if len(keys) > 1 and len(key):                # a pair of two large particles is found twice
             key = key[np.concatenate(([True], key[1:] != key[:-1]))]
-        i, j = _key_pairs(key, n)
-        i, j = np.ascontiguousarray(i), np.ascontiguousarray(j)
+        i, j = _key_pairs(key, n)                     # (fresh contiguous arrays)
     drift = (0.0, 0.0) if velocities is None else _radial_drift(x, velocities)
     return AdaptivePairList(i=i, j=j, reference=x.copy(), cutoff=float(cover.max()) if n else 0.0,
                             skin=S, time=float(time), builds=int(builds), drift=drift,
