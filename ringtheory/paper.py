@@ -30,13 +30,13 @@ adaptive particle-step costs about ten fixed ones).
 has broken up.  Estimated from the measured CPU per particle-step (fixed h: 3.1 us at
 21 rings, 5.1-5.5 us at 7-11; adaptive: 50 us over the whole 21-ring run, 43 us over
 the first 8 steps of the 41-ring run with the median-h skin of a85f7d6) and the
-integrator's step (0.0094 at 21 rings, ~ N^-2 beyond): about 14 CPU-hours, 9-11 of
+integrator's step (0.0094 at 21 rings, ~ N^-2 beyond): about 13 CPU-hours, 9-11 of
 them the 41-ring adaptive run (85,460 particles, ~8,400 steps to ~5 revolutions); the
 21-ring fixed 1.5 dr run about 7 CPU-minutes (5,760 steps).  The 41-ring fixed 1.5 dr
-run, estimated at half an hour to its break-up, had not broken up by t = 9 (measured:
-1,284 CPU-s for 3,464 steps, 4.3 us per particle-step), so it costs about 2 CPU-hours
-to twelve revolutions.  A run that does not break up goes on to twelve revolutions and
-costs up to 2.4 times its estimate.  Progress goes to stderr, the summary to stdout.
+run, estimated at half an hour, took 2,774 CPU-s (measured: 6,912 steps to t = 17.98,
+where every ring had broken; 4.7 us per particle-step).  A run that does not break up
+goes on to twelve revolutions and costs up to 2.4 times its estimate.  Progress goes to
+stderr, the summary to stdout.
 """
 from __future__ import annotations
 
@@ -319,7 +319,7 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--full", action="store_true",
                         help="paper resolution: the annulus at 7, 11, 21 and 41 rings over the "
-                             "whole run (estimated about 14 CPU-hours from the measured cost "
+                             "whole run (estimated about 13 CPU-hours from the measured cost "
                              "per particle-step, 9-11 of them the 41-ring adaptive run; not part "
                              "of the tests); default: quick reduced runs (about 10 minutes)")
     parser.add_argument("--out", default="paper_report", metavar="DIR",
