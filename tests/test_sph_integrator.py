@@ -356,7 +356,6 @@ def test_fixed_h_run_rechecks_the_viscous_bound(tmp_path, monkeypatch):
 
     sc = sph.annulus(3, 150)
     st0 = sph.run(sc, 0.0, progress=False)
-    lim = sph.stability_limits(st0)
     bounds, checks = [], []
     real_bound, real_check = integrator._viscous_rate_bound, integrator._recheck_viscous_limit
     monkeypatch.setattr(integrator, "RECHECK_STEPS", 2)
@@ -371,9 +370,8 @@ def test_fixed_h_run_rechecks_the_viscous_bound(tmp_path, monkeypatch):
     out = sph.run(out, out.time + 4 * out.dt, progress=False)
     assert len(checks) == 2
     # and a limit that has shrunk below dt (simulated): the run stops, keeping a snapshot
-    monkeypatch.setattr(integrator, "stability_limits",
-                        lambda s, **k: {**lim, "dt_viscous": 0.5 * st0.dt,
-                                        "viscous_rate": 2.0 / st0.dt})
+    monkeypatch.setattr(integrator, "_viscous_limit",
+                        lambda s, *a: (2.0 / st0.dt, 0.5 * st0.dt))
     with pytest.raises(ValueError, match="became unstable.*bound on the viscous rate grew"):
         sph.run(out, out.time + 4 * out.dt, progress=False, snapshot_path=tmp_path)
     assert list(tmp_path.glob("snapshot_*.npz"))

@@ -66,7 +66,13 @@ from .forces import _sph_accelerations
 from .neighbours import _build_pairs
 from .smoothing import _adaptive_step_forces
 from .snapshots import _as_state, load_snapshot, save_snapshot
-from .stability import STEPS_PER_ORBIT, _viscous_rate_bound, quick_limits, stability_limits
+from .stability import (
+    STEPS_PER_ORBIT,
+    _viscous_limit,
+    _viscous_rate_bound,
+    quick_limits,
+    stability_limits,
+)
 from .state import DEFAULT_SKIN, State, _check_state, _ensure_forces, initial_state
 
 __all__ = [
@@ -185,12 +191,13 @@ def _recheck_viscous_limit(state, dt, allow_unstable, snapshot_path, cause):
     snapshot, if dt now exceeds it."""
     if allow_unstable:
         return
-    lim = stability_limits(state)
-    if dt > lim["dt_viscous"]:
+    # (the Lanczos estimate alone: the bound that asked for it is known, and the
+    # state is the run's own, checked at its start)
+    lam, dt_visc = _viscous_limit(state)
+    if dt > dt_visc:
         _unstable(state, snapshot_path,
                   f"dt={dt:.4g} became unstable at t = {state.time:.6g}: {cause}, and lambda_max "
-                  f"dt = {dt * lim['viscous_rate']:.3g} > 1 (dt must be <= "
-                  f"{lim['dt_viscous']:.4g})")
+                  f"dt = {dt * lam:.3g} > 1 (dt must be <= {dt_visc:.4g})")
 
 
 def _recheck_orbital_limit(state, dt, snapshot_path):

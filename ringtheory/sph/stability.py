@@ -278,25 +278,30 @@ def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKI
     if not np.all(np.isfinite(state.acceleration)):
         raise ValueError("scene_or_state has a non-finite acceleration (a particle at the "
                          "unsoftened centre, or two at one point with eta2 = 0?)")
-    n = state.n
+    lam, dt_visc = _viscous_limit(state, iterations, seed)
+    r = np.hypot(state.positions[:, 0], state.positions[:, 1])
+    r_min = float(r.min())
+    omega_max = r_min ** -1.5
+    dt_orb = 1.0 / omega_max
+    bound = _viscous_rate_bound(state)
+    return {"viscous_rate": lam, "dt_viscous": dt_visc, "omega_max": omega_max,
+            "dt_orbital": dt_orb, "dt_max": min(dt_orb, dt_visc),
+            "dt_default": _default_dt(r_min, bound), "viscous_rate_bound": bound}
+
+
+def _viscous_limit(state, iterations=100, seed=0):
+    """``(lambda_max, dt_viscous)`` of a state with its pairs and density (unchecked:
+    :func:`stability_limits`, and the integrator's re-check, which needs no more)."""
     lam = 0.0
     if (state.scene.alpha or state.scene.beta) and len(state.pairs.i):
         # J = M^{-1} S with S symmetric: M^{1/2} J M^{-1/2} is symmetric
         # (negative semi-definite); Lanczos finds its largest |eigenvalue|
         sqm = np.sqrt(state.masses)[:, None]
         jac = _viscous_jacobian(state)
-        lam = _lanczos_largest(lambda u: sqm * jac(u / sqm), (n, 2), iterations, seed)
-    r = np.hypot(state.positions[:, 0], state.positions[:, 1])
-    r_min = float(r.min())
-    omega_max = r_min ** -1.5
-    dt_orb = 1.0 / omega_max
+        lam = _lanczos_largest(lambda u: sqm * jac(u / sqm), (state.n, 2), iterations, seed)
     # Lanczos to ~1e-5 (checked against dense eigenvalues in the tests);
     # the 1 % margin keeps the refusal on the safe side
-    dt_visc = math.inf if lam == 0 else 1.0 / (VISCOUS_MARGIN * lam)
-    bound = _viscous_rate_bound(state)
-    return {"viscous_rate": lam, "dt_viscous": dt_visc, "omega_max": omega_max,
-            "dt_orbital": dt_orb, "dt_max": min(dt_orb, dt_visc),
-            "dt_default": _default_dt(r_min, bound), "viscous_rate_bound": bound}
+    return lam, (math.inf if lam == 0 else 1.0 / (VISCOUS_MARGIN * lam))
 
 
 def _default_dt(r_min, bound):
