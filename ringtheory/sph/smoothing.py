@@ -611,8 +611,8 @@ def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, 
     (skin in units of the typical h, as for the fixed-h list: the skin is room
     for displacements, which do not grow with a particle's h, and a few
     isolated particles at ``H_CAP h`` made ``skin * max h`` four h wide on the
-    paper's annulus at t = 20, with 2.2 M pairs where 1.0 M are needed).  The candidates come from
-    one ``query_pairs`` at the 90th percentile of ``cover + S`` and, for the
+    paper's annulus at t = 20, with 2.2 M pairs where 1.0 M are needed).  The
+    candidates come from one ``query_pairs`` at the 90th percentile of ``cover + S`` and, for the
     particles with a larger cover, a ``sparse_distance_matrix`` against the
     whole set, so that a few particles with a large h do not make every
     particle carry their pair radius.  Pairs are sorted by (i, j), and
