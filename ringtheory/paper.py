@@ -43,6 +43,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import math
 import pathlib
 import sys
 import time
@@ -111,6 +112,8 @@ def _load_saved(config, claim_id):
         return None, f"{path} holds no result entry (expected an object with a 'claim')"
     if saved.get("mode") != config.mode or saved.get("error"):
         return None, None
+    if saved.get("incomplete"):
+        return None, f"{path} was computed from runs the run budget paused"
     stored = saved["claim"]
     if saved.get("digest") != result_digest(stored, claim_id, config.mode):
         return None, (f"{path} does not match its digest (edited by hand, damaged, or from "
@@ -128,7 +131,10 @@ def _load_saved(config, claim_id):
 
 def _save(config, claim, seconds, error=False, engine="serial"):
     stored = _stored_form(claim)
-    payload = {"mode": config.mode, "seconds": seconds, "error": error, "engine": engine,
+    # a claim read from runs the budget paused is kept for the report, not for resuming
+    incomplete = bool((claim.data or {}).get("incomplete_runs"))
+    payload = {"mode": config.mode, "seconds": seconds, "error": error,
+               "incomplete": incomplete, "engine": engine,
                "digest": result_digest(stored, claim.id, config.mode), "claim": stored}
     atomic_write_text(_result_path(config, claim.id), json.dumps(payload, indent=2))
 
@@ -155,7 +161,7 @@ def _cluster_run(folder, fn):
         return client.submit(fn, key=f"ringtheory-run-{name}", pure=False).result()
 
 
-def compute_claim(claim_id, full=False, tiny=False, out="paper_report"):
+def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budget_s=None):
     """One claim on a dask worker: the task function of the distributed ledger.
 
     Builds its own :class:`LedgerConfig` (no stream: it does not pickle, and the
@@ -168,7 +174,8 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report"):
     """
     from ringtheory.claims import _runs
 
-    config = LedgerConfig(full=full, out=pathlib.Path(out), progress=False, tiny=tiny)
+    config = LedgerConfig(full=full, out=pathlib.Path(out), progress=False, tiny=tiny,
+                          run_budget_s=run_budget_s)
     # (a fresh config has an empty in-process analysis cache: a long-lived worker
     # never serves a previous ledger's analysis of runs deleted or changed since)
     try:
@@ -238,7 +245,8 @@ def run_ledger(config, ids=None, *, fresh=False, client=None, engine="serial"):
         config.log(f"ledger: {len(todo)} claims on {engine} ({config.mode}) ...")
         tasks = [Task(key=cid, func="ringtheory.paper:compute_claim",
                       kwargs={"claim_id": cid, "full": config.full, "tiny": config.tiny,
-                              "out": str(config.out.resolve())}) for _, cid in todo]
+                              "out": str(config.out.resolve()),
+                              "run_budget_s": config.run_budget_s}) for _, cid in todo]
 
         def arrived(task, res):
             cid = task.key
@@ -337,6 +345,12 @@ def main(argv=None):
     group.add_argument("--scheduler", metavar="ADDR",
                        help="compute the claims on a running dask scheduler, tcp://HOST:PORT; "
                             "DIR must be on a filesystem the workers share")
+    parser.add_argument("--run-budget", type=float, metavar="HOURS",
+                        help="cap each long annulus run of fig1 and inner_edge_onset at HOURS "
+                             "of integration wall time (over resumed calls too): a run past "
+                             "it pauses at a checkpoint, the two claims read it as far as it "
+                             "went and say whether the rest could change their verdict, and "
+                             "the next call with a larger budget resumes it; default: no cap")
     parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
     parser.add_argument("--tiny", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
@@ -348,7 +362,12 @@ def main(argv=None):
     for name in ("ledger.json", "ledger.md"):
         if (out / name).is_dir():
             return _fail(f"cannot write the report: {str(out / name)!r} is a directory")
-    config = LedgerConfig(full=args.full, out=out, progress=not args.quiet, tiny=args.tiny)
+    if args.run_budget is not None and not (math.isfinite(args.run_budget)
+                                            and args.run_budget > 0):
+        parser.error(f"--run-budget must be a positive number of hours, got {args.run_budget}")
+    config = LedgerConfig(full=args.full, out=out, progress=not args.quiet, tiny=args.tiny,
+                          run_budget_s=None if args.run_budget is None
+                          else 3600.0 * args.run_budget)
     from ringtheory.sweep import MISSING_EXTRA, EngineUnavailable, engine
 
     try:

@@ -163,3 +163,72 @@ def test_a_run_whose_dt_becomes_unstable_ends_its_series_and_says_so(tmp_path, m
     again, seconds = checkpointed_series(cfg, "unstable", lambda: sph.ring(20), times,
                                          lambda st: {"r": 0.0})
     assert again == recs and seconds == 0.0 and len(calls) == 3
+
+
+def test_a_run_budget_pauses_a_series_and_a_larger_one_resumes_it(tmp_path):
+    """checkpointed_series(budget_s=...): the run pauses at the first checkpoint past its
+    budget, without writing an end; the same budget then integrates nothing, and no budget
+    resumes it to the end with the records of an uninterrupted run."""
+    import ringtheory.sph as sph
+    from ringtheory.claims import LedgerConfig
+    from ringtheory.claims._runs import checkpointed_series
+
+    def diag(st):
+        return {"r": float(np.hypot(*st.positions.T).mean())}
+
+    times = [0.1, 0.2, 0.3]
+    cfg = LedgerConfig(out=tmp_path / "a", progress=False)
+    recs, _ = checkpointed_series(cfg, "b", lambda: sph.ring(20), times, diag, budget_s=1e-9)
+    assert len(recs) == 1 and not (cfg.run_dir / "b" / "stopped_early").exists()
+    again, seconds = checkpointed_series(cfg, "b", lambda: sph.ring(20), times, diag,
+                                         budget_s=1e-9)
+    assert again == recs and seconds == 0.0
+    rest, _ = checkpointed_series(cfg, "b", lambda: sph.ring(20), times, diag)
+    whole, _ = checkpointed_series(LedgerConfig(out=tmp_path / "w", progress=False), "b",
+                                   lambda: sph.ring(20), times, diag)
+    assert [r["t"] for r in rest] == [r["t"] for r in whole]
+    # resumed from the saved state: the same run up to the pair sums' round-off
+    assert [r["r"] for r in rest] == pytest.approx([r["r"] for r in whole], rel=1e-12)
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, float("nan"), float("inf"), [1.0, 2.0]])
+def test_a_run_budget_must_be_a_positive_finite_number(tmp_path, bad):
+    import ringtheory.sph as sph
+    from ringtheory.claims import LedgerConfig
+    from ringtheory.claims._runs import checkpointed_series
+
+    with pytest.raises(ValueError, match="run_budget_s"):
+        LedgerConfig(out=tmp_path, run_budget_s=bad)
+    with pytest.raises(ValueError, match="budget_s"):
+        checkpointed_series(LedgerConfig(out=tmp_path, progress=False), "k",
+                            lambda: sph.ring(20), [0.1], lambda st: {}, budget_s=bad)
+
+
+@pytest.mark.parametrize("bad", ["0", "-2", "nan", "inf"])
+def test_cli_refuses_a_run_budget_that_is_not_positive(tmp_path, capsys, bad):
+    with pytest.raises(SystemExit) as exc:
+        paper.main(["--out", str(tmp_path), "--only", "period_5.4", "--run-budget", bad])
+    assert exc.value.code == 2 and "--run-budget" in capsys.readouterr().err
+
+
+def test_claims_read_from_paused_runs_say_so_and_are_recomputed(tmp_path):
+    """The tiny ledger under a budget too small for any run: fig1 reads every run as far
+    as its first checkpoint, lists them as incomplete and those the rest could change,
+    is not resumed from its result file, and without the budget the runs finish."""
+    import json
+
+    from ringtheory.claims import LedgerConfig
+
+    budget = LedgerConfig(out=tmp_path, progress=False, tiny=True, run_budget_s=1e-9)
+    (first,) = paper.run_ledger(budget, ["fig1"])
+    names = first.data["incomplete_runs"]
+    assert names and set(first.data["undecided_runs"]) <= set(names)
+    assert all(x["paused"] and len(x["t"]) == 1 for x in first.data["series"])
+    assert "Paused by the run budget" in first.evidence
+    saved = json.loads((tmp_path / "results" / "fig1.json").read_text())
+    assert saved["incomplete"] is True
+    assert paper._load_saved(budget, "fig1")[0] is None
+    (done,) = paper.run_ledger(LedgerConfig(out=tmp_path, progress=False, tiny=True), ["fig1"])
+    assert done.data["incomplete_runs"] == [] and done.data["undecided_runs"] == []
+    assert not any(x["paused"] for x in done.data["series"])
+    assert paper._load_saved(budget, "fig1")[0] is not None

@@ -99,7 +99,8 @@ def test_fig1_verdict():
 
 def _onsets(r0_01=9.0, r0_03=9.6, others=(10.0, 10.5, 11.0)):
     return {"0.03": [1.0, 1.0, 1.0, 1.0], "0.1": [r0_01, *others],
-            "0.3": [r0_03, *(o + 0.5 for o in others)], "1": [None, None, None, None]}
+            "0.3": [r0_03, *(None if o is None else o + 0.5 for o in others)],
+            "1": [None, None, None, None]}
 
 
 def test_inner_edge_verdict():
@@ -114,6 +115,37 @@ def test_inner_edge_verdict():
     assert annulus.inner_edge_verdict([dict(v, onsets=_onsets(r0_01=None, r0_03=None))]) \
         == "not reproduced"                                                    # never
     assert annulus.inner_edge_verdict([{"skipped": "no builder"}, v]) == "confirmed"
+
+
+def test_a_paused_run_is_undecided_for_fig1_only_while_it_is_within_tolerance():
+    """A run the budget paused before its horizon (5 of 10 revolutions) cannot confirm,
+    and is undecided while every sample so far is within L1 <= 0.05; a sample above it
+    settles the rule against the run, whatever the rest would show."""
+    paused = _series(end_rev=5.0, paused=True)
+    verdict, checks = annulus.fig1_verdict([paused])
+    assert verdict == "not reproduced" and checks[0]["undecided"]
+    paused["l1"][3] = 0.06
+    assert not annulus.fig1_verdict([paused])[1][0]["undecided"]
+    # a run that ended by itself (not paused) is settled; a paused run past its horizon too
+    assert not annulus.fig1_verdict([_series(end_rev=5.0)])[1][0]["undecided"]
+    done = annulus.fig1_verdict([_series(paused=True)])
+    assert done[0] == "confirmed" and not done[1][0]["undecided"]
+
+
+@pytest.mark.parametrize("onsets, cut, want", [
+    (_onsets(r0_01=None, r0_03=None, others=(None, None, None)), 2.0, True),   # nothing yet
+    (_onsets(r0_01=9.0, r0_03=None, others=(None, None, None)), 9.2, True),    # half settled
+    (_onsets(r0_01=9.0, r0_03=9.6), 12.0, False),          # settled for (the rule holds)
+    (_onsets(r0_01=1.4, r0_03=None, others=(None, None, None)), 2.0, False),   # too early
+    (_onsets(r0_01=None, r0_03=None, others=(1.0, None, None)), 2.0, False),   # ring 1 first
+    (_onsets(r0_01=None, r0_03=None, others=(None, None, None)), 16.0, False),  # window past
+])
+def test_inner_edge_undecided_reads_what_the_rest_of_a_paused_run_could_change(onsets, cut,
+                                                                                want):
+    v = {"n_rings": 4, "smoothing": "fixed", "h_over_dr": 1.5, "onsets": onsets,
+         "revolutions": [0.05, cut], "paused": True}
+    assert annulus.inner_edge_undecided(v) is want
+    assert annulus.inner_edge_undecided(dict(v, paused=False)) is False
 
 
 def test_nu_verdict():

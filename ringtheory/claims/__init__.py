@@ -227,6 +227,14 @@ class LedgerConfig:
     tiny : bool
         A framework-test configuration: the smallest runs that exercise every
         code path (verdicts from it are not meant to be read).
+    run_budget_s : float, optional
+        Cap, in seconds of integration wall time (cumulative over resumed sessions), on
+        each long annulus run of ``fig1`` and ``inner_edge_onset``.  A run past it
+        pauses at a checkpoint and the claims read it as far as it went: the
+        run's entry says ``"paused": true``, the claim lists it in
+        ``data["incomplete_runs"]`` and says whether the rest of the run could change
+        its verdict (``data["undecided_runs"]``), and the claim is recomputed on the
+        next call, which resumes the run if the budget allows.  Default: no cap.
     cache : dict
         In-process results that several claims share (the annulus analysis);
         :meth:`clear_cache` empties it.
@@ -237,10 +245,15 @@ class LedgerConfig:
     progress: bool = True
     tiny: bool = False
     stream: object = None
+    run_budget_s: float | None = None
     cache: dict = field(default_factory=dict, repr=False, compare=False)
 
     def __post_init__(self):
         self.out = pathlib.Path(self.out)
+        if self.run_budget_s is not None:
+            from ringtheory._validation import positive_scalar
+
+            self.run_budget_s = positive_scalar(self.run_budget_s, "run_budget_s")
 
     def clear_cache(self):
         """Forget the in-process analysis shared between claims (the runs on disk stay)."""

@@ -19,8 +19,9 @@ import json
 import time
 
 from ringtheory._io import atomic_write_text
+from ringtheory._validation import positive_scalar
 
-__all__ = ["checkpointed_series", "save_json", "load_json", "RUN_EXECUTOR"]
+__all__ = ["checkpointed_series", "save_json", "load_json", "spent", "RUN_EXECUTOR"]
 
 #: None: runs are integrated in this process.  Else a callable ``(folder, fn) -> fn()``
 #: that may run ``fn`` elsewhere, once per folder (set by the distributed ledger).
@@ -42,7 +43,7 @@ def load_json(path, default=None):
 
 
 def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None, stop=None,
-                        history=False):
+                        history=False, budget_s=None):
     """Run ``make_scene()`` through ``times``, recording ``diagnose(state)`` at each.
 
     Parameters
@@ -70,6 +71,12 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
         Call ``diagnose(state, records)`` with the records so far (those of earlier
         sessions too), so that a record can depend on what came before (e.g. keep
         the particle positions only at the first checkpoint past an event).
+    budget_s : float, optional
+        Cap on the run's integration wall time, cumulative over resumed sessions
+        (the records' ``"wall"``): once a checkpoint finds it spent, the run pauses
+        there and the list comes back shorter than ``times``.  Unlike ``stop``, the
+        pause is not remembered: a later call with a larger (or no) budget resumes
+        the run from that checkpoint.  Default: no cap.
 
     Returns
     -------
@@ -78,14 +85,23 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
     seconds : float
         Wall time spent integrating in this call (0 when all was resumed).
     """
+    if budget_s is not None:
+        budget_s = positive_scalar(budget_s, "budget_s")
     series = functools.partial(_series, config, key, make_scene, times, diagnose, label, stop,
-                               history)
+                               history, budget_s)
     if RUN_EXECUTOR is not None:
         return RUN_EXECUTOR(config.run_dir / key, series)
     return series()
 
 
-def _series(config, key, make_scene, times, diagnose, label, stop, history=False):
+def spent(records, budget_s):
+    """True when the run behind ``records`` has used up ``budget_s`` of integration wall
+    time (cumulative over its sessions; None: no cap)."""
+    return budget_s is not None and bool(records) and records[-1].get("wall", 0.0) >= budget_s
+
+
+def _series(config, key, make_scene, times, diagnose, label, stop, history=False,
+            budget_s=None):
     from ringtheory.sph import UnstableStepError, load_snapshot, run, save_snapshot
 
     folder = config.run_dir / key
@@ -103,6 +119,11 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
     if done:
         if done == len(times):
             return records[: len(times)], 0.0
+        if spent(records, budget_s):
+            config.log(f"    {label or key}: paused at t = {records[-1]['t']:.4g} "
+                       f"({done}/{len(times)} checkpoints): its {budget_s:.4g} s budget is "
+                       "spent")
+            return records, 0.0
         if snap_path.exists():
             state = load_snapshot(snap_path)
             config.log(f"    {label or key}: resuming at t = {state.time:.4g} "
@@ -144,5 +165,9 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
         if stop is not None and stop(records):
             save_json(done_path, {"stopped_at": t})
             config.log(f"    {label or key}: stopped early at t = {t:.4g} (question answered)")
+            break
+        if number < len(times) and spent(records, budget_s):
+            config.log(f"    {label or key}: paused at t = {t:.4g}: its {budget_s:.4g} s "
+                       "budget is spent (a larger budget resumes it here)")
             break
     return records, time.perf_counter() - t0

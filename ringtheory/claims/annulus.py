@@ -88,8 +88,10 @@ def fig1_assessment(series):
     break-up, ring 0's, or ten revolutions at r1 if earlier) and L1 <= :data:`FIG1_L1` at
     every sampled time up to it.  Returns a dict with ``horizon_t``, ``reached``,
     ``holds``, ``worst_l1`` (up to the horizon), ``held_until_t`` (the last sample
-    before the first one above the tolerance, None if the first is already above) and
-    ``first_above_t`` (None if none).
+    before the first one above the tolerance, None if the first is already above),
+    ``first_above_t`` (None if none) and ``undecided`` (the run was paused by the run
+    budget before its horizon with no sample above the tolerance: its rest could still
+    make it hold).
     """
     t = list(series["t"])
     l1 = list(series["l1"])
@@ -101,6 +103,9 @@ def fig1_assessment(series):
     held = [tt for tt, _ in within if first_above is None or tt < first_above]
     return {"horizon_t": horizon, "reached": reached,
             "holds": bool(reached and within and first_above is None),
+            # a run paused by the budget before its horizon, within tolerance so far: the
+            # rest of it could still make it hold
+            "undecided": bool(series.get("paused") and not reached and first_above is None),
             "worst_l1": max((e for _, e in within), default=None),
             "held_until_t": held[-1] if held else None, "first_above_t": first_above}
 
@@ -155,6 +160,33 @@ def inner_edge_assessment(series, threshold):
     return inner_first, near_ten_revolutions(r0), r0
 
 
+def inner_edge_undecided(series):
+    """True when a run paused by the run budget (``series["paused"]``) could still meet the
+    ``inner_edge_onset`` rule with the rest of its run.
+
+    At a threshold, the rule is settled once ring 0 has crossed (a ring crossing after
+    the pause crosses after it), or once another ring has crossed first, or once the
+    pause lies beyond :func:`onset_window`; the run is undecided when no threshold is
+    settled against it and some threshold is not settled at all.
+    """
+    if series.get("skipped") or not series.get("paused"):
+        return False
+    cut = series["revolutions"][-1] if series["revolutions"] else 0.0
+    high = onset_window()[1]
+    open_ = False
+    for thr in INNER_EDGE_THRESHOLDS:
+        inner_first, near, r0 = inner_edge_assessment(series, thr)
+        if r0 is not None:
+            if not (inner_first and near):
+                return False
+            continue
+        others = series["onsets"][f"{thr:g}"][1:]
+        if any(x is not None for x in others) or cut > high:
+            return False
+        open_ = True
+    return open_
+
+
 def inner_edge_verdict(series):
     """``confirmed`` if, for some run of ``series`` (``data["series"]``), at every threshold
     of :data:`INNER_EDGE_THRESHOLDS` the innermost ring crosses first and within a factor
@@ -197,7 +229,31 @@ def _cost(x):
         text += f" ({_STOP_TEXT[x['stop_rule']]})"
     if c.get("ended"):
         text += f" ({c['ended']})"
+    if x.get("paused"):
+        text += " (PAUSED: its run budget was spent; a larger --run-budget resumes it)"
     return text
+
+
+def paused_runs(config, series, undecided):
+    """The runs the run budget paused, for a claim: ``(text, data)``.
+
+    ``undecided`` names the paused runs whose rest could still change the claim's rule
+    (:func:`fig1_assessment` ``undecided``, :func:`inner_edge_undecided`).  ``data`` holds
+    ``run_budget_s``, ``incomplete_runs`` (every paused run) and ``undecided_runs``; a
+    claim with incomplete runs is recomputed on the next ledger call.
+    """
+    paused = [x for x in series if not x.get("skipped") and x.get("paused")]
+    data = {"run_budget_s": config.run_budget_s, "incomplete_runs": [_name(x) for x in paused],
+            "undecided_runs": list(undecided)}
+    if not paused:
+        return "", data
+    text = (f"Paused by the run budget ({config.run_budget_s:.4g} s of integration wall "
+            "time per run) before their end: "
+            + ", ".join(f"{_name(x)} at {x['revolutions'][-1]:.2f} rev" for x in paused)
+            + ("; the rest of these could change the verdict: " + ", ".join(undecided)
+               if undecided else "; each has settled this claim's rule already, so the rest "
+               "of it cannot change the verdict") + ". ")
+    return text, data
 
 
 def follows_to_inner_edge_breakup(series):
@@ -320,6 +376,9 @@ def claim_fig1(config):
                    f"t = {t_best:.3g} ({t_best / rev:.2f} revolutions at r1). ")
     else:
         longest = ""
+    paused_text, paused_data = paused_runs(
+        config, series, [_name(x) for x, c in zip(series, checks) if c is not None
+                         and c["undecided"]])
     ns = sorted(results)
     res_lines = []
     for n in ns:
@@ -344,7 +403,7 @@ def claim_fig1(config):
                   f"R_k dR_k); exact = spreading.surface_density at R_k; L1 = sum|S_sph - S| / "
                   f"sum S over the rings; one revolution at r1 = {rev:.3f}. "
                   + _h_choice_text() + "Runs: " + "; ".join(lines) + ". " + longest
-                  + _follows_text(series) + _scaling_text(scaling, remedy)
+                  + paused_text + _follows_text(series) + _scaling_text(scaling, remedy)
                   + "Resolution study at h = " + f"{MAIN_H:g} dr, t <= "
                   + f"{max(s['late_times']):g}: " + "; ".join(res_lines) + ". "
                   "Verdict rule: confirmed if some run stays within L1 <= 0.05 at every "
@@ -359,7 +418,7 @@ def claim_fig1(config):
                                       "rows": [{k: v for k, v in row.items()
                                                 if k not in ("R", "rho")}
                                                for row in r["rows"]]}
-                             for n, r in results.items()}},
+                             for n, r in results.items()}, **paused_data},
         figures=tuple(figs),
     )
 
@@ -460,6 +519,8 @@ def claim_inner_edge_onset(config):
             + f"; order: {pattern}; gap rings 0-1 at ring 0's onset "
             f"{_fmt(x['gap01_over_h_at_onset'])} h; " + _modes_text(x))
     verdict = inner_edge_verdict(series)
+    paused_text, paused_data = paused_runs(
+        config, series, [_name(x) for x in series if inner_edge_undecided(x)])
     value = "; ".join(
         f"{_name(x)}: ring 0 at {onset_txt(x, BREAKUP_SCATTER)} rev, first ring(s) "
         + (", ".join(str(k) for k in x["breakup_rings"]) or "none") for x in ran)
@@ -477,7 +538,7 @@ def claim_inner_edge_onset(config):
                   + ", ".join(f"{t:g}" for t in ONSET_THRESHOLDS)
                   + " dr; azimuthal m-mode amplitudes of the innermost rings' radial "
                   "displacements. " + _h_choice_text() + "Runs: " + "; ".join(lines)
-                  + ". Verdict rule: confirmed if, for some run, at "
+                  + ". " + paused_text + "Verdict rule: confirmed if, for some run, at "
                   + " and ".join(f"{t:g}" for t in INNER_EDGE_THRESHOLDS)
                   + f" dr the innermost ring crosses first and within a factor {ONSET_FACTOR:g} "
                   f"of ten revolutions ({ANNULUS.breakup_revolutions / ONSET_FACTOR:.1f}-"
@@ -487,6 +548,7 @@ def claim_inner_edge_onset(config):
         data={"series": series_data(series), "thresholds_dr": list(ONSET_THRESHOLDS),
               "verdict_thresholds_dr": list(INNER_EDGE_THRESHOLDS),
               "onset_window_revolutions": list(onset_window()),
-              "follows_to_inner_edge_breakup": follows_to_inner_edge_breakup(series)},
+              "follows_to_inner_edge_breakup": follows_to_inner_edge_breakup(series),
+              **paused_data},
         figures=figs,
     )

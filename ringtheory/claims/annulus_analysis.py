@@ -459,7 +459,9 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
         (when the positions were kept).  ``skipped`` (a reason) instead when the scene
         builder cannot build the configuration.  ``records`` (the raw ring records) and
         ``snapshots`` (particle positions at t = 0 and at the kept checkpoints) are for
-        the plots and not part of the ledger data.
+        the plots and not part of the ledger data.  ``paused`` is True when the run
+        stopped short of its end only because ``config.run_budget_s`` was spent (the
+        data then end at the pause; a later call with a larger budget resumes it).
     """
     stop = {True: "broken", False: None}.get(stop, stop)
     if stop not in STOP_RULES:
@@ -498,11 +500,15 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
             return min(records[-1]["scatter"]) > dr
         return l1_of(records[-1]) > DEPARTED_L1
 
+    key = _series_key(n_rings, smoothing, h_factor, stop, times, scene.support)
     records, _ = checkpointed_series(
-        config, _series_key(n_rings, smoothing, h_factor, stop, times, scene.support),
-        lambda: scene, times, diagnose,
+        config, key, lambda: scene, times, diagnose,
         label=f"annulus {n_rings} rings {smoothing} h={h_factor:g}dr",
-        stop=None if stop is None else should_stop, history=True)
+        stop=None if stop is None else should_stop, history=True,
+        budget_s=config.run_budget_s)
+    # short of its last checkpoint with no end written down (its stop rule or an unstable
+    # dt write one): the run budget paused it, and a later call may resume it
+    paused = len(records) < len(times) and not (config.run_dir / key / "stopped_early").exists()
     rev = revolution_r1()
     t = [float(r["t"]) for r in records]
     l1, gaps = [], []
@@ -549,7 +555,7 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
     snaps += [{"t": float(r["t"]), "why": r["xy_at"], "xy": r["xy"]} for r in records
               if "xy" in r]
     return dict(
-        base, t=t, l1=l1, revolutions=[x / rev for x in t],
+        base, paused=paused, t=t, l1=l1, revolutions=[x / rev for x in t],
         breakup_revolutions=breakup, first_breakup_revolutions=first_breakup,
         breakup_rings=_first_rings(main),
         horizon_t=horizon, reached_horizon=bool(t and t[-1] >= horizon * (1 - 1e-9)),
@@ -565,7 +571,8 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
               "particle_steps": float(steps) * int(scene.n),
               "cpu_us_per_particle_step": 1e6 * cpu / max(float(steps) * int(scene.n), 1.0),
               "steps_per_time": steps / t[-1] if t[-1] > 0 else None, **dt_limits,
-              "stopped_early": bool(stop is not None and len(records) < len(times)),
+              "stopped_early": bool(stop is not None and not paused and len(records) < len(times)),
+              "paused": paused,
               "ended": records[-1].get("ended")},
         records=records, snapshots=snaps, ring_index=[int(k) for k in scene.ring_index])
 
