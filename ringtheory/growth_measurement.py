@@ -234,16 +234,11 @@ def _ring_state_variables(positions, velocities, t, radius, theta):
 
 
 def _place_ring(q, sigma, dq, dsigma, t, radius, theta):
-    """Positions and velocities from the ring variables (inverse of the above)."""
-    omega = radius**-1.5
-    r = radius * (1.0 + q)
-    phi = theta + omega * t + sigma
-    vr = radius * omega * dq
-    vphi = r * omega * (1.0 + dsigma)
-    cphi, sphi = np.cos(phi), np.sin(phi)
-    pos = np.stack((r * cphi, r * sphi), axis=1)
-    vel = np.stack((vr * cphi - vphi * sphi, vr * sphi + vphi * cphi), axis=1)
-    return pos, vel
+    """Positions and velocities from the ring variables (inverse of the above): the scene
+    builder's placement, with the particles' unperturbed angles advanced to time ``t``."""
+    from ringtheory.sph.scenes import _place
+
+    return _place(radius, theta + radius**-1.5 * t, q, sigma, dq, dsigma)
 
 
 def keep_modes(positions, velocities, t, radius, k, theta=None):

@@ -149,13 +149,10 @@ def solve_spreading(t_eval, *, nu, r0, l, r1, r2, n=400, r_in=0.0, r_out=None,
     """
     import scipy.integrate as si
 
+    from ringtheory.spreading import _check_profile
+
     nu = V.positive_scalar(nu, "nu")
-    r0 = V.finite_scalar(r0, "r0")
-    l = V.positive_scalar(l, "l")
-    r1 = V.nonnegative_scalar(r1, "r1")
-    r2 = V.positive_scalar(r2, "r2")
-    if not r1 < r2:
-        raise ValueError(f"r1 must be < r2, got r1={r1!r}, r2={r2!r}")
+    r0, l, r1, r2 = _check_profile(r0, l, r1, r2)
     t_eval = V.as_positive(t_eval, "t_eval")
     if t_eval.ndim != 1 or t_eval.size == 0:
         raise ValueError(f"t_eval must be a non-empty 1-D array, got shape {t_eval.shape}")
