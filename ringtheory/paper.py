@@ -35,8 +35,11 @@ them the 41-ring adaptive run (85,460 particles, ~8,400 steps to ~5 revolutions)
 21-ring fixed 1.5 dr run about 7 CPU-minutes (5,760 steps).  The 41-ring fixed 1.5 dr
 run, estimated at half an hour, took 2,774 CPU-s (measured: 6,912 steps to t = 17.98,
 where every ring had broken; 4.7 us per particle-step).  A run that does not break up
-goes on to twelve revolutions and costs up to 2.4 times its estimate.  Progress goes to
-stderr, the summary to stdout.
+goes on to twelve revolutions and costs up to 2.4 times its estimate.  ``--run-budget
+HOURS`` caps each of these long runs at that much integration wall time (over resumed
+calls too): a run past it pauses at a checkpoint, ``fig1`` and ``inner_edge_onset`` read
+it as far as it went and say whether the rest could change their verdicts, and a later
+call with a larger budget resumes it.  Progress goes to stderr, the summary to stdout.
 """
 from __future__ import annotations
 
