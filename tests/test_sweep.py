@@ -417,3 +417,30 @@ def test_killed_sweep_resumes_and_computes_only_the_rest(tmp_path):
     # the checkpoints of the first session were read, not rewritten
     assert all((out / "tasks" / k).read_text() == v for k, v in before.items())
     assert len(json.loads((out / "table.json").read_text())) == 6
+
+
+def test_the_run_budget_reaches_the_claims_on_a_cluster(tmp_path, monkeypatch):
+    """run_ledger passes config.run_budget_s to every claim task, and compute_claim (the
+    task function) applies it: fig1's runs pause there as in the serial ledger."""
+    import ringtheory.sweep as sweep
+    from ringtheory import paper
+
+    seen = []
+
+    class Sent(Exception):
+        pass
+
+    def capture(tasks, **kw):
+        seen.extend(tasks)
+        raise Sent
+
+    monkeypatch.setattr(sweep, "run_sweep", capture)
+    config = LedgerConfig(out=tmp_path / "d", progress=False, tiny=True, run_budget_s=1e-9)
+    with pytest.raises(Sent):
+        paper.run_ledger(config, ["fig1"], client=object())
+    assert [t.kwargs["run_budget_s"] for t in seen] == [1e-9]
+    got = paper.compute_claim(**seen[0].kwargs)
+    assert not got["error"] and got["claim"]["data"]["incomplete_runs"]
+    serial = paper.run_ledger(LedgerConfig(out=tmp_path / "s", progress=False, tiny=True,
+                                           run_budget_s=1e-9), ["fig1"])[0]
+    assert got["claim"]["data"]["incomplete_runs"] == serial.data["incomplete_runs"]
