@@ -85,6 +85,15 @@ def test_fig1_verdict():
     assert checks[0]["first_above_t"] == late["t"][i] and checks[0]["held_until_t"] < 9 * REV
     # ... unless the break-up came before it: the rule's horizon is min(break-up, 10 rev)
     assert annulus.fig1_verdict([dict(late, breakup_revolutions=8.0)])[0] == "confirmed"
+    # ... but not a break-up before the paper's window (6.7-15 rev): the 21-ring h = dr run
+    # of --full broke at 0.235 rev with L1 <= 0.05 until then, which is no agreement "until
+    # the break-up after ten revolutions"
+    early = _series()
+    early["l1"] = [0.03 if t <= 0.3 * REV else 0.3 for t in early["t"]]
+    verdict, checks = annulus.fig1_verdict([dict(early, breakup_revolutions=0.235)])
+    assert verdict == "not reproduced" and not checks[0]["late_enough"] and checks[0]["reached"]
+    assert annulus.fig1_verdict([dict(late, breakup_revolutions=6.5)])[0] == "not reproduced"
+    assert annulus.fig1_verdict([dict(late, breakup_revolutions=6.7)])[0] == "confirmed"
     # a run that ended before its horizon (no break-up seen, 5 revolutions) cannot confirm
     assert annulus.fig1_verdict([_series(end_rev=5.0)])[0] == "not reproduced"
     # the agreement at t <= 1 alone is not enough (the sub-interval of the old rule)

@@ -13,8 +13,11 @@ from ringtheory.checks.rules import comparison, criterion
 from ringtheory.claims import Claim
 from ringtheory.claims.annulus_analysis import (
     BREAKUP_SCATTER,
+    L1_TOLERANCE,
     MAIN_H,
+    ONSET_FACTOR,
     ONSET_THRESHOLDS,
+    agreement,
     annulus_particles,
     annulus_series,
     annulus_settings,
@@ -22,9 +25,9 @@ from ringtheory.claims.annulus_analysis import (
     departure_scaling,
     fig_results,
     fit_effective_nu,
-    horizon_time,
     inner_edge_onset,
     lagrangian_profile,
+    onset_window,
     remedy1_cost,
     revolution_r1,
     ring_profile,
@@ -66,15 +69,11 @@ __all__ = [
     "smoothed_exact_profile",
 ]
 
-#: "good agreement": L1 <= 5 % at every sampled time (the ring profile's own
-#: discretisation error, (dr/l)^2/12 ~ 1-3 % at 7-11 rings, leaves room for the dynamics)
-FIG1_L1 = 0.05
+#: "good agreement" (:data:`~ringtheory.claims.annulus_analysis.L1_TOLERANCE`)
+FIG1_L1 = L1_TOLERANCE
 #: the fitted nu agrees with alpha h c / 8 within 5 % (a fit through 11 ring points of a
 #: profile whose L1 error is ~1-4 %)
 NU_RTOL = 0.05
-#: "after ten revolutions": the onset lies within this factor of the paper's figure,
-#: 6.7 to 15 revolutions (the paper gives one significant figure and no threshold)
-ONSET_FACTOR = 1.5
 #: the scatter thresholds (dr) at which the inner-edge rule must hold: 0.1 dr is the
 #: break-up criterion, 0.3 dr a visibly broken ring; 0.03 dr is not used because the
 #: steady m = 6 lattice response of the ring set-up crosses it without any break-up
@@ -82,38 +81,24 @@ INNER_EDGE_THRESHOLDS = (0.1, 0.3)
 
 
 def fig1_assessment(series):
-    """What the ``fig1`` rule reads from one run of ``data["series"]``.
-
-    The run holds if it reached its horizon (:func:`horizon_time`: the inner-edge
-    break-up, ring 0's, or ten revolutions at r1 if earlier) and L1 <= :data:`FIG1_L1` at
-    every sampled time up to it.  Returns a dict with ``horizon_t``, ``reached``,
-    ``holds``, ``worst_l1`` (up to the horizon), ``held_until_t`` (the last sample
-    before the first one above the tolerance, None if the first is already above),
-    ``first_above_t`` (None if none) and ``undecided`` (the run was paused by the run
-    budget before its horizon with no sample above the tolerance: its rest could still
-    make it hold).
+    """The ``fig1`` rule on one run of ``data["series"]``: :func:`agreement` of its
+    ``t`` and ``l1`` with the inner-edge break-up (ring 0's, ``breakup_revolutions``) and
+    its ``paused`` flag.  The run holds if it reached its horizon (that break-up, or ten
+    revolutions at r1 if earlier), the horizon is no earlier than the onset window's
+    lower end (a run that breaks up after 0.2 revolutions has not followed the solution
+    "until the break-up after ten revolutions", however well it agreed until then), and
+    L1 <= :data:`FIG1_L1` at every sampled time up to it.
     """
-    t = list(series["t"])
-    l1 = list(series["l1"])
-    horizon = horizon_time(series["breakup_revolutions"])
-    within = [(tt, e) for tt, e in zip(t, l1) if tt <= horizon * (1 + 1e-12)]
-    reached = bool(t) and t[-1] >= horizon * (1 - 1e-9)
-    above = [tt for tt, e in within if not e <= FIG1_L1]
-    first_above = above[0] if above else None
-    held = [tt for tt, _ in within if first_above is None or tt < first_above]
-    return {"horizon_t": horizon, "reached": reached,
-            "holds": bool(reached and within and first_above is None),
-            # a run paused by the budget before its horizon, within tolerance so far: the
-            # rest of it could still make it hold
-            "undecided": bool(series.get("paused") and not reached and first_above is None),
-            "worst_l1": max((e for _, e in within), default=None),
-            "held_until_t": held[-1] if held else None, "first_above_t": first_above}
+    b = series["breakup_revolutions"]
+    return agreement(series["t"], series["l1"], None if b is None else b * revolution_r1(),
+                     FIG1_L1, paused=bool(series.get("paused")))
 
 
 def fig1_verdict(series):
     """``confirmed`` if some run of ``series`` (``data["series"]``) stays within L1 <=
     :data:`FIG1_L1` of the exact solution at every sampled time until its break-up (or ten
-    revolutions at r1, if that comes first) and reached that time; else ``not reproduced``.
+    revolutions at r1, if that comes first), reached that time, and that time is no earlier
+    than :func:`onset_window`'s lower end; else ``not reproduced`` (:func:`fig1_assessment`).
 
     Runs the scene builder could not make (``skipped``) count as not holding.
 
@@ -130,13 +115,6 @@ def nu_verdict(mean_ratio):
     """``confirmed`` if the fitted nu_eff/(alpha h c/8) is within :data:`NU_RTOL` of 1; else
     ``corrected`` (the fitted value is the toolkit's corrected viscosity)."""
     return comparison(abs(mean_ratio - 1.0) <= NU_RTOL)
-
-
-def onset_window():
-    """``(low, high)``, in revolutions at r1: the onsets the rules count as "after ten
-    revolutions" (within a factor :data:`ONSET_FACTOR` of the paper's figure)."""
-    return (ANNULUS.breakup_revolutions / ONSET_FACTOR,
-            ANNULUS.breakup_revolutions * ONSET_FACTOR)
 
 
 def near_ten_revolutions(onset):
@@ -364,7 +342,10 @@ def claim_fig1(config):
             f"({_fmt(fa['0.1']['revolutions'])} rev); inner-edge break-up (ring 0's scatter > "
             f"{BREAKUP_SCATTER} dr) at {_fmt(x['breakup_revolutions'])} rev (first ring of any "
             f"at {_fmt(x.get('first_breakup_revolutions'))} rev); horizon "
-            f"{c['horizon_t'] / rev:.2f} rev ({'reached' if c['reached'] else 'NOT reached'}); "
+            f"{c['horizon_t'] / rev:.2f} rev ({'reached' if c['reached'] else 'NOT reached'}"
+            + ("" if c["late_enough"] else
+               f"; before {onset_window()[0]:.1f} rev, too early to stand for the paper's "
+               "ten") + "); "
             f"largest ring gap / h up to it {_fmt(x['max_gap_over_h'])}; L1 <= 0.05 "
             + ("at no sample (the first is above)" if c["held_until_t"] is None else
                f"held to the sample at {c['held_until_t'] / rev:.2f} rev"))
@@ -408,8 +389,11 @@ def claim_fig1(config):
                   + f"{max(s['late_times']):g}: " + "; ".join(res_lines) + ". "
                   "Verdict rule: confirmed if some run stays within L1 <= 0.05 at every "
                   "sampled time until its break-up or ten revolutions at r1, whichever is "
-                  "first, and reached that time; data['series'] holds t, L1 and the break-up "
-                  "of every run."),
+                  "first, reached that time, and that time is no earlier than "
+                  f"{onset_window()[0]:.1f} revolutions (ten over {ONSET_FACTOR:g}, the "
+                  "inner_edge_onset window: agreement up to a break-up at 0.2 revolutions is "
+                  "not agreement until the break-up after ten); data['series'] holds t, L1 "
+                  "and the break-up of every run."),
         data={"series": series_data(series), "assessment": checks,
               "tolerance_l1": FIG1_L1,
               "follows_to_inner_edge_breakup": follows_to_inner_edge_breakup(series),

@@ -56,6 +56,10 @@ from ringtheory.thresholds import first_crossing
 
 __all__ = [
     "BREAKUP_SCATTER",
+    "L1_TOLERANCE",
+    "ONSET_FACTOR",
+    "agreement",
+    "onset_window",
     "annulus_particles",
     "annulus_settings",
     "breakup_pattern",
@@ -92,6 +96,14 @@ BREAKUP_SCATTER = 0.1
 ONSET_THRESHOLDS = (0.03, 0.1, 0.3, 1.0)
 #: L1 levels whose first crossing is reported (the fig1 tolerance, and twice it)
 L1_LEVELS = (0.05, 0.1)
+#: "good agreement": L1 <= 5 % at every sampled time (the ring profile's own
+#: discretisation error, (dr/l)^2/12 ~ 1-3 % at 7-11 rings, leaves room for the dynamics)
+L1_TOLERANCE = 0.05
+#: "after ten revolutions": a break-up counts as the paper's when it lies within this
+#: factor of the paper's figure, 6.7 to 15 revolutions (the paper gives one significant
+#: figure and no threshold).  The same factor bounds the agreement window from below:
+#: agreement up to a break-up at 0.3 revolutions is not agreement "for ten revolutions"
+ONSET_FACTOR = 1.5
 
 
 def annulus_particles(n_rings):
@@ -733,6 +745,56 @@ def horizon_time(breakup_revolutions):
     rev = revolution_r1()
     ten = ANNULUS.breakup_revolutions * rev
     return ten if breakup_revolutions is None else min(ten, breakup_revolutions * rev)
+
+
+def onset_window():
+    """``(low, high)``, in revolutions at r1: the onsets the rules count as "after ten
+    revolutions" (within a factor :data:`ONSET_FACTOR` of the paper's figure)."""
+    return (ANNULUS.breakup_revolutions / ONSET_FACTOR,
+            ANNULUS.breakup_revolutions * ONSET_FACTOR)
+
+
+def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE, paused=False):
+    """Whether a run follows the exact solution until the break-up after ten revolutions:
+    the rule of ``fig1`` and of ``annulus_setup_variants``.
+
+    Parameters
+    ----------
+    t, l1 : sequence of float
+        Sample times (code units) and the L1 error at each.
+    breakup_t : float or None
+        The inner-edge break-up (ring 0's; code units); None if none.
+    tolerance : float
+        Largest L1 that counts as agreement.
+    paused : bool
+        The run was paused by the run budget (``config.run_budget_s``) at its last sample.
+
+    Returns
+    -------
+    dict
+        ``horizon_t``: that break-up or ten revolutions at r1, whichever is first
+        (:func:`horizon_time`); ``reached`` (the run got there); ``late_enough`` (the
+        horizon is no earlier than :func:`onset_window`'s lower end: an earlier break-up is
+        not the paper's); ``holds`` (reached and late enough, with L1 <= ``tolerance`` at
+        every sample up to the horizon); ``worst_l1`` (up to the horizon);
+        ``held_until_t`` (the last sample before the first one above, None if the first is
+        above); ``first_above_t`` (None if none); ``undecided`` (paused before the horizon
+        with no sample above: the rest of the run could still make it hold).
+    """
+    rev = revolution_r1()
+    t, l1 = list(t), list(l1)
+    horizon = horizon_time(None if breakup_t is None else breakup_t / rev)
+    within = [(a, b) for a, b in zip(t, l1) if a <= horizon * (1 + 1e-12)]
+    reached = bool(t) and t[-1] >= horizon * (1 - 1e-9)
+    late = horizon >= onset_window()[0] * rev * (1 - 1e-12)
+    above = [a for a, b in within if not b <= tolerance]
+    first = above[0] if above else None
+    held = [a for a, _ in within if first is None or a < first]
+    return {"horizon_t": horizon, "reached": reached, "late_enough": bool(late),
+            "holds": bool(reached and late and within and first is None),
+            "worst_l1": max((b for _, b in within), default=None),
+            "held_until_t": held[-1] if held else None, "first_above_t": first,
+            "undecided": bool(paused and not reached and first is None)}
 
 
 def annulus_series(config):

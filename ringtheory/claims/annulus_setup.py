@@ -36,9 +36,11 @@ from ringtheory.claims import Claim
 from ringtheory.claims._runs import checkpointed_series
 from ringtheory.claims.annulus_analysis import (
     BREAKUP_SCATTER,
+    L1_TOLERANCE,
     MAIN_H,
+    ONSET_FACTOR,
+    agreement,
     annulus_particles,
-    horizon_time,
     inner_edge_onset,
     lagrangian_profile,
     revolution_r1,
@@ -66,8 +68,6 @@ __all__ = [
     "variants_verdict",
 ]
 
-#: the fig1 tolerance: "good agreement" is L1 <= 5 % at every sampled time
-L1_TOLERANCE = 0.05
 #: a set-up variant's run ends once L1 passes this (four times the tolerance: the
 #: question "does it agree until the break-up" is answered, and past it the rings are
 #: no longer where the exact solution has them)
@@ -93,10 +93,9 @@ ISOLATION_GAP = 2.0
 #: cap of every run here, in revolutions at r1 (the paper's ten and room beyond)
 MAX_REVOLUTIONS = 12.0
 #: "until the break-up after ten revolutions": an inner-edge break-up ends the agreement
-#: window only if it comes no earlier than ten revolutions over this factor (the window
-#: of inner_edge_onset, 6.7 revolutions): agreement up to a break-up at 0.3 revolutions
-#: is not agreement "for ten revolutions"
-BREAKUP_FACTOR = 1.5
+#: window only if it comes no earlier than ten revolutions over this factor (the rule is
+#: :func:`~ringtheory.claims.annulus_analysis.agreement`, shared with fig1)
+BREAKUP_FACTOR = ONSET_FACTOR
 
 #: the set-up variants: (label, radial_velocity, switch, h in ring spacings)
 VARIANTS = (
@@ -168,31 +167,6 @@ def _cpu_clock():
         return out
 
     return lap
-
-
-def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE):
-    """Whether a run follows the exact solution until the break-up after ten revolutions.
-
-    ``breakup_t``: the inner-edge break-up (ring 0; None if none).  The horizon is that
-    break-up or ten revolutions at r1, whichever is first
-    (:func:`ringtheory.claims.annulus_analysis.horizon_time`).  Returns a dict:
-    ``horizon_t``; ``reached`` (the run got there); ``late_enough`` (the horizon is at
-    least ten revolutions / :data:`BREAKUP_FACTOR`: an earlier break-up is not the
-    paper's); ``holds`` (reached and late enough, with L1 <= ``tolerance`` at every
-    sample up to the horizon); ``held_until_t`` (the last sample before the first one
-    above, None if the first is above); ``first_above_t``.
-    """
-    rev = revolution_r1()
-    horizon = horizon_time(None if breakup_t is None else breakup_t / rev)
-    within = [(a, b) for a, b in zip(t, l1) if a <= horizon * (1 + 1e-12)]
-    reached = bool(t) and t[-1] >= horizon * (1 - 1e-9)
-    late = horizon >= ANNULUS.breakup_revolutions / BREAKUP_FACTOR * rev * (1 - 1e-12)
-    above = [a for a, b in within if not b <= tolerance]
-    first = above[0] if above else None
-    held = [a for a, _ in within if first is None or a < first]
-    return {"horizon_t": horizon, "reached": reached, "late_enough": bool(late),
-            "holds": bool(reached and late and within and first is None),
-            "held_until_t": held[-1] if held else None, "first_above_t": first}
 
 
 # ---------------------------------------------------------------------------
