@@ -85,9 +85,16 @@ def plot_l1_all(config, series):
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
-    for x in series:
-        line, = ax.semilogy(x["revolutions"], np.maximum(x["l1"], 1e-6), "-o", ms=2.5,
-                            label=_label(x))
+    # one colour per run (the default cycle repeats after ten), adaptive runs dashed; a run
+    # paused by the run budget ends in a cross
+    colours = plt.get_cmap("tab20")(np.arange(len(series)) % 20)
+    for x, colour in zip(series, colours):
+        adaptive = x["smoothing"] == "adaptive"
+        line, = ax.semilogy(x["revolutions"], np.maximum(x["l1"], 1e-6),
+                            "--o" if adaptive else "-o", ms=2.5, color=colour,
+                            label=_label(x) + (" (paused)" if x.get("paused") else ""))
+        if x.get("paused") and x["revolutions"]:
+            ax.plot(x["revolutions"][-1], max(x["l1"][-1], 1e-6), "x", ms=8, color=colour)
         b = x["breakup_revolutions"]
         if b is not None:
             ax.axvline(b, color=line.get_color(), ls=":", lw=1)
