@@ -34,7 +34,10 @@ integrator's step (0.0094 at 21 rings, ~ N^-2 beyond): about 13 CPU-hours, 9-11 
 them the 41-ring adaptive run (85,460 particles, ~8,400 steps to ~5 revolutions); the
 21-ring fixed 1.5 dr run about 7 CPU-minutes (5,760 steps).  The 41-ring fixed 1.5 dr
 run, estimated at half an hour, took 2,774 CPU-s (measured: 6,912 steps to t = 17.98,
-where every ring had broken; 4.7 us per particle-step).  A run that does not break up
+where every ring had broken; 4.7 us per particle-step).  The 41-ring adaptive run took
+10,629 CPU-s (9,268 s wall on 2 threads, 26 us per particle-step) to t = 12.36 (2.75
+revolutions), where ``--run-budget 2.5`` paused it with 7 of its 41 rings broken (the
+rest of it is the bulk of the estimate above).  A run that does not break up
 goes on to twelve revolutions and costs up to 2.4 times its estimate.  ``--run-budget
 HOURS`` caps each of these long runs at that much integration wall time (over resumed
 calls too): a run past it pauses at a checkpoint, ``fig1`` and ``inner_edge_onset`` read
