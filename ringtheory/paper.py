@@ -49,7 +49,6 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
-import math
 import pathlib
 import sys
 import time
@@ -368,12 +367,16 @@ def main(argv=None):
     for name in ("ledger.json", "ledger.md"):
         if (out / name).is_dir():
             return _fail(f"cannot write the report: {str(out / name)!r} is a directory")
-    if args.run_budget is not None and not (math.isfinite(args.run_budget)
-                                            and args.run_budget > 0):
-        parser.error(f"--run-budget must be a positive number of hours, got {args.run_budget}")
+    budget_s = None
+    if args.run_budget is not None:
+        from ringtheory._validation import positive_scalar
+
+        try:  # the one positivity check, named after the option
+            budget_s = 3600.0 * positive_scalar(args.run_budget, "--run-budget (hours)")
+        except ValueError as exc:
+            parser.error(str(exc))
     config = LedgerConfig(full=args.full, out=out, progress=not args.quiet, tiny=args.tiny,
-                          run_budget_s=None if args.run_budget is None
-                          else 3600.0 * args.run_budget)
+                          run_budget_s=budget_s)
     from ringtheory.sweep import MISSING_EXTRA, EngineUnavailable, engine
 
     try:
