@@ -165,17 +165,19 @@ def inner_edge_undecided(series):
     return open_
 
 
+def inner_edge_holds(series):
+    """The ``inner_edge_onset`` rule on one run: at every threshold of
+    :data:`INNER_EDGE_THRESHOLDS` its innermost ring crosses first and within a factor
+    :data:`ONSET_FACTOR` of the paper's ten revolutions (False for a skipped run)."""
+    if series.get("skipped"):
+        return False
+    return all(all(inner_edge_assessment(series, thr)[:2]) for thr in INNER_EDGE_THRESHOLDS)
+
+
 def inner_edge_verdict(series):
-    """``confirmed`` if, for some run of ``series`` (``data["series"]``), at every threshold
-    of :data:`INNER_EDGE_THRESHOLDS` the innermost ring crosses first and within a factor
-    :data:`ONSET_FACTOR` of the paper's ten revolutions; else ``not reproduced``."""
-
-    def ok(x):
-        if x.get("skipped"):
-            return False
-        return all(all(inner_edge_assessment(x, thr)[:2]) for thr in INNER_EDGE_THRESHOLDS)
-
-    return criterion(any(ok(x) for x in series))
+    """``confirmed`` if :func:`inner_edge_holds` for some run of ``series``
+    (``data["series"]``); else ``not reproduced``."""
+    return criterion(any(inner_edge_holds(x) for x in series))
 
 
 def _name(x):
@@ -242,9 +244,7 @@ def follows_to_inner_edge_breakup(series):
     for x in series:
         if x.get("skipped"):
             continue
-        a = fig1_assessment(x)
-        edge = all(all(inner_edge_assessment(x, thr)[:2]) for thr in INNER_EDGE_THRESHOLDS)
-        if a["holds"] and edge:
+        if fig1_assessment(x)["holds"] and inner_edge_holds(x):
             out.append(_name(x))
     return out
 
