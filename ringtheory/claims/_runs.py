@@ -94,6 +94,17 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
     return series()
 
 
+#: the file in a run's folder that says the run has ended for good (its stop rule fired,
+#: or its dt became unstable); a run short of its last checkpoint without it was paused
+END_FILE = "stopped_early"
+
+
+def ended(folder):
+    """True when the run in ``folder`` has ended before its last checkpoint for good (a
+    resumed ledger returns its shorter list); False for a run paused by its budget."""
+    return (folder / END_FILE).exists()
+
+
 def spent(records, budget_s):
     """True when the run behind ``records`` has used up ``budget_s`` of integration wall
     time (cumulative over its sessions; None: no cap)."""
@@ -107,9 +118,9 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
     folder = config.run_dir / key
     folder.mkdir(parents=True, exist_ok=True)
     rec_path, snap_path = folder / "records.json", folder / "state.npz"
-    done_path = folder / "stopped_early"
+    done_path = folder / END_FILE
     records = load_json(rec_path, default=[]) or []
-    if records and done_path.exists():
+    if records and ended(folder):
         return records, 0.0
     times = [float(t) for t in times]
     done = len(records)

@@ -49,7 +49,7 @@ import math
 
 import numpy as np
 
-from ringtheory.claims._runs import checkpointed_series
+from ringtheory.claims._runs import checkpointed_series, ended
 from ringtheory.model import rotation_period
 from ringtheory.paper_setup import ANNULUS
 from ringtheory.thresholds import first_crossing
@@ -520,7 +520,7 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
         budget_s=config.run_budget_s)
     # short of its last checkpoint with no end written down (its stop rule or an unstable
     # dt write one): the run budget paused it, and a later call may resume it
-    paused = len(records) < len(times) and not (config.run_dir / key / "stopped_early").exists()
+    paused = len(records) < len(times) and not ended(config.run_dir / key)
     rev = revolution_r1()
     t = [float(r["t"]) for r in records]
     l1, gaps = [], []
