@@ -2,9 +2,12 @@
 
 Units
 -----
-Code units throughout: G M = 1 with the central point mass at the origin;
-lengths in the units of the scene's radii; times in code units, so a rotation
-period at radius r is ``2 pi r**1.5``.  The SPH kernel is the paper's 2D
+Code units throughout: the central point mass at the origin with G M = ``gm``
+(default 1; the scene builders, ``Scene``, the SPH forces and diagnostics, the
+spectrum and ``ringtheory simulate --gm`` take it); lengths in the units of the
+scene's radii; times in code units, so a rotation period at radius r is
+``2 pi r**1.5 / sqrt(gm)`` (``ringtheory.model.rotation_period``, and
+``kepler_frequency`` for Omega).  The SPH kernel is the paper's 2D
 Gaussian ``W(r, h) = exp(-r**2/h**2) / (pi h**2)`` and the viscous softening
 is ``eta**2 = 0.01 h**2`` unless a caller says otherwise.  The linear theory
 (``ringtheory.linear``, ``ringtheory.lattice``) works in *ring units*: lengths

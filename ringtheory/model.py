@@ -1,4 +1,4 @@
-"""The paper's SPH model, written once: kernel, rotation period, viscous softening.
+"""The paper's SPH model, written once: kernel, Kepler frequency and period, viscous softening.
 
 * The 2D Gaussian kernel (section 2),
 
@@ -7,8 +7,10 @@
   as a SymPy expression (:func:`kernel_expression`, for derivations) and as
   the NumPy function generated from it by :func:`ringtheory._lambdify.numeric`
   (:func:`kernel`, of the squared separation).
-* The Keplerian rotation period ``2 pi r**1.5`` in code units G M = 1
-  (:func:`rotation_period`).
+* The Kepler frequency ``Omega = sqrt(G M) r**-1.5`` (:func:`kepler_frequency`) and
+  the rotation period ``2 pi r**1.5 / sqrt(G M)`` (:func:`rotation_period`) in code
+  units; ``gm`` = G M, the central mass's gravitational parameter, defaults to 1
+  (the toolkit's code units; the paper never gives it).
 * The default viscous softening ``eta**2 = 0.01 h**2`` (:data:`ETA2_OVER_H2`,
   :func:`default_eta2`); the paper keeps eta only "to prevent singularities".
 
@@ -25,6 +27,7 @@ __all__ = [
     "kernel",
     "kernel_expression",
     "kernel_symbols",
+    "kepler_frequency",
     "rotation_period",
 ]
 
@@ -37,19 +40,62 @@ def default_eta2(h):
     return ETA2_OVER_H2 * h * h
 
 
-def rotation_period(radius):
-    """Keplerian rotation period ``2 pi r**1.5`` in code units (G M = 1).
+def _gm(gm):
+    """``gm`` checked: a finite float > 0 (ValueError naming ``gm``)."""
+    from ringtheory._validation import positive_scalar
+
+    return positive_scalar(gm, "gm")
+
+
+def kepler_frequency(radius, gm=1.0):
+    """Keplerian orbital frequency ``Omega = sqrt(gm) r**-1.5`` in code units.
 
     Parameters
     ----------
     radius : float or array (> 0)
+    gm : float (> 0)
+        G M of the central mass (default 1, the toolkit's code units).
+
+    Returns
+    -------
+    float, or array of the shape of ``radius``
     """
     import numpy as np
 
     from ringtheory._validation import as_positive
 
     r = as_positive(radius, "radius")
-    out = 2.0 * math.pi * r**1.5
+    out = math.sqrt(_gm(gm)) * r**-1.5
+    return float(out) if np.ndim(out) == 0 else out
+
+
+def _kepler_frequency(radius, gm=1.0):
+    """:func:`kepler_frequency` without the checks, for hot paths whose radius and gm are
+    checked already (float or array; ``sqrt(1.0) = 1.0``, so gm = 1 gives ``r**-1.5`` bit
+    for bit)."""
+    return math.sqrt(gm) * radius ** -1.5
+
+
+def rotation_period(radius, gm=1.0):
+    """Keplerian rotation period ``2 pi r**1.5 / sqrt(gm)`` in code units.
+
+    Parameters
+    ----------
+    radius : float or array (> 0)
+    gm : float (> 0)
+        G M of the central mass (default 1, the toolkit's code units, where the
+        period is ``2 pi r**1.5``).
+
+    Returns
+    -------
+    float, or array of the shape of ``radius``
+    """
+    import numpy as np
+
+    from ringtheory._validation import as_positive
+
+    r = as_positive(radius, "radius")
+    out = 2.0 * math.pi * r**1.5 / math.sqrt(_gm(gm))
     return float(out) if np.ndim(out) == 0 else out
 
 
