@@ -36,6 +36,16 @@ printed forms):
   limit and scanned on the exact sums (:func:`stability_scan`);
 * :math:`\epsilon = \rho h^2/m` from the summation density (:func:`ring_epsilon`)
   and the smoothing length that gives the paper's :math:`\epsilon \approx 4/9`.
+
+G M.  Everything here is in ring units and does not depend on G M: the sums and
+epsilon are functions of n and h/a alone.  G M enters only through the viscous
+coefficient :math:`g = 2\alpha c_{ring} (h/a)/\epsilon` with the ring-unit sound speed
+:math:`c_{ring} = c\sqrt{a/GM}` (c in code units), and through the time unit
+:math:`\sqrt{a^3/GM}`: a growth rate of (20), :math:`\propto g`, is per unit
+:math:`\tau` and becomes :math:`\sqrt{GM}\,a^{-3/2}` times that per code time;
+:func:`tau_nu_printed` is in units of :math:`1/\Omega` (:math:`2\pi` of them make one
+rotation period, :math:`2\pi a^{3/2}/\sqrt{GM}` in code time).  :mod:`ringtheory.spectrum`
+converts code units for a given G M.
 """
 from __future__ import annotations
 
@@ -816,7 +826,9 @@ def tau_nu_printed(alpha, c, epsilon, dtheta):
     Comes out in the dimensionless time :math:`\tau` of section 2, i.e. in
     units of :math:`1/\Omega` (one rotation period is :math:`2\pi`), and is the
     e-folding time of (20) *at* :math:`hk = 1` (the printed formula drops the
-    :math:`(hk)^2`).  ``c`` should be in ring units, :math:`c\sqrt{a/GM}`.
+    :math:`(hk)^2`).  ``c`` should be in ring units, :math:`c\sqrt{a/GM}` (so at a
+    fixed code-unit c, :math:`\tau_\nu` grows as :math:`\sqrt{GM}` in units of
+    :math:`1/\Omega`; in code time it is :math:`\tau_\nu\,a^{3/2}/\sqrt{GM}`).
     """
     alpha = positive_scalar(alpha, "alpha")
     c = positive_scalar(c, "c")

@@ -10,7 +10,13 @@ through :func:`ringtheory._lambdify.numeric` (see :func:`mode_matrix`,
 
 Ring units throughout: lengths in units of the ring radius ``a``, times in
 units of ``sqrt(a**3/GM)`` (so the orbital frequency is 1), and
-``g = 2 alpha c h / epsilon`` in those units.
+``g = 2 alpha c h / epsilon`` in those units.  From code units with G M = ``gm``:
+``h -> h/a``, ``c -> c_ring = c sqrt(a/GM)``, so ``g = 2 alpha c sqrt(a/GM) (h/a) /
+epsilon`` falls as ``GM^-1/2`` at fixed code-unit c; a root omega (a growth rate
+``-Im omega`` per unit tau) is a function of g alone and becomes
+``-Im omega sqrt(GM) a^-1.5`` per unit code time, a time tau becomes
+``tau sqrt(a^3/GM)`` and a rotation period ``2 pi`` becomes ``2 pi a^1.5 / sqrt(GM)``
+(:mod:`ringtheory.spectrum` does these conversions).
 
 Two models of the linearised viscous force are provided:
 
@@ -848,13 +854,16 @@ def __getattr__(name):
 
 
 # ----------------------------------------------------------------------------- illustration
-def representative_ring(n=None, alpha_value=None, c_code=None, radius=None, h_over_spacing=0.79):
+def representative_ring(n=None, alpha_value=None, c_code=None, radius=None, h_over_spacing=0.79,
+                        gm=1.0):
     """Parameters of a ring like the paper's (section 3), in ring units, for illustrations.
 
     Defaults are the paper's ring (:data:`ringtheory.paper_setup.RING`); ``epsilon``
     is :func:`ringtheory.lattice.ring_epsilon` (the SPH density of the ring divided
     by ``m/h^2``, self term included), and ``h`` is chosen relative to the spacing
-    so that epsilon is close to the paper's 4/9.
+    so that epsilon is close to the paper's 4/9.  ``c_code`` is in code units with
+    G M = ``gm`` (default 1): its ring-unit value is ``c_code sqrt(radius / gm)``, so
+    g scales as ``gm^-1/2``.
 
     Returns
     -------
@@ -867,8 +876,9 @@ def representative_ring(n=None, alpha_value=None, c_code=None, radius=None, h_ov
     alpha_value = RING.alpha if alpha_value is None else alpha_value
     c_code = RING.c if c_code is None else c_code
     radius = RING.radius if radius is None else radius
+    gm = _v.positive_scalar(gm, "gm")
     h_ring = h_over_spacing * 2 * np.pi / n
     epsilon = ring_epsilon(n, h_ring)
-    c_ring = c_code * np.sqrt(radius)                 # c / sqrt(GM/a)
+    c_ring = c_code * np.sqrt(radius / gm)            # c / sqrt(GM/a)
     g_ring = 2 * alpha_value * c_ring * h_ring / epsilon
     return {"n": n, "h": h_ring, "epsilon": epsilon, "g": g_ring}

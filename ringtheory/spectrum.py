@@ -2,16 +2,16 @@ r"""Growth-rate spectrum of a viscous SPH ring: the exact roots of (15) for ever
 
 Paper, section 2, (13)-(20).  The linear theory is written in *ring units*
 (lengths / a, times / :math:`T_0 = \sqrt{a^3/GM}`, frequencies in units of the
-orbital frequency :math:`\Omega = a^{-3/2}` for G M = 1); the functions here take
-*code units* (G M = 1, ``radius`` = a and ``h`` in code lengths, ``c`` in code
-velocity) and convert:
+orbital frequency :math:`\Omega = \sqrt{GM}\,a^{-3/2}`); the functions here take
+*code units* (``radius`` = a and ``h`` in code lengths, ``c`` in code velocity,
+``gm`` = G M, default 1) and convert:
 
 .. math::
 
     \tilde h = h/a,\qquad \tilde c = c\,\sqrt{a/GM},\qquad
     \tilde\eta^2 = \eta^2/a^2,\qquad
     g = \frac{2\alpha\,\tilde c\,\tilde h}{\epsilon}
-      = \frac{2\alpha\,(c\sqrt{a})\,(h/a)}{\epsilon},
+      = \frac{2\alpha\,(c\sqrt{a/GM})\,(h/a)}{\epsilon},
 
 because the viscous acceleration scales as :math:`a/T_0^2` while
 :math:`\alpha c h \nabla W` carries :math:`c h/a^2`, so
@@ -19,8 +19,19 @@ because the viscous acceleration scales as :math:`a/T_0^2` while
 ring units).  A perturbation goes as :math:`e^{i\omega\tau}` with
 :math:`\tau = t/T_0`, so a root :math:`\omega` grows at the rate
 :math:`-\mathrm{Im}\,\omega` per unit :math:`\tau`, i.e.
-:math:`-\mathrm{Im}\,\omega \cdot a^{-3/2}` per unit code time; one rotation
-period is :math:`2\pi a^{3/2}` code time units.
+:math:`-\mathrm{Im}\,\omega \cdot \sqrt{GM}\,a^{-3/2}` per unit code time; one
+rotation period is :math:`2\pi a^{3/2}/\sqrt{GM}` code time units.
+
+How the results scale with G M.  The roots :math:`\omega` and every ring-unit
+number depend on G M only through g, i.e. through :math:`c/\sqrt{GM}`: at fixed
+``c`` a larger G M lowers g as :math:`GM^{-1/2}`.  Of the outputs, ``omega``, the
+lattice sums, epsilon, the e-folding time in rotation periods
+(``efolding_periods``) and the eigenvectors (A, B) are functions of g alone; the
+growth rates per code time carry one more factor :math:`\Omega = \sqrt{GM}\,a^{-3/2}`
+and the code times (``efolding_time``, ``period``, an onset time) a factor
+:math:`1/\sqrt{GM}`.  So a ring with ``c`` scaled as :math:`\sqrt{GM}` has the same
+omega and the same e-folding in periods, its rates :math:`\propto\sqrt{GM}` and its
+times :math:`\propto 1/\sqrt{GM}`.
 """
 from __future__ import annotations
 
@@ -36,7 +47,7 @@ from ringtheory._validation import (
     positive_scalar,
 )
 from ringtheory.lattice import lattice_sums, ring_epsilon
-from ringtheory.model import default_eta2, rotation_period
+from ringtheory.model import _kepler_frequency, default_eta2, rotation_period
 
 __all__ = [
     "ring_g",
@@ -64,6 +75,7 @@ def _check_model(model):
 
 
 def _params(n, radius, h, alpha, c, eta2):
+    """The code-unit parameters checked (gm is checked by :func:`ring_units`)."""
     n = integer_scalar(n, "n", minimum=3)
     radius = positive_scalar(radius, "radius")
     h = positive_scalar(h, "h")
@@ -76,28 +88,39 @@ def _params(n, radius, h, alpha, c, eta2):
     return n, radius, h, alpha, c, eta2
 
 
-def ring_units(n, radius, h, alpha, c, eta2=None):
+def ring_units(n, radius, h, alpha, c, eta2=None, gm=1.0):
     """Ring-unit parameters of a ring given in code units.
+
+    Parameters
+    ----------
+    n : int >= 3
+    radius, h, alpha, c : float > 0 (code units)
+    eta2 : float >= 0, optional (default 0.01 h^2, code units)
+    gm : float > 0
+        G M of the central mass (default 1).
 
     Returns
     -------
     dict
-        ``h`` (h/a), ``eta2`` (eta^2/a^2, default 0.01 h^2), ``c`` (c sqrt(a)),
+        ``h`` (h/a), ``eta2`` (eta^2/a^2, default 0.01 h^2), ``c`` (c sqrt(a/gm)),
         ``epsilon`` (:func:`ringtheory.lattice.ring_epsilon`), ``g``
-        (:func:`ring_g`), ``Omega`` (a^{-3/2}, code units), ``period`` (2 pi a^{3/2}).
+        (:func:`ring_g`, which scales as ``gm^-1/2`` at fixed c), ``Omega``
+        (sqrt(gm) a^{-3/2}, code units), ``period`` (2 pi a^{3/2} / sqrt(gm)).
     """
     n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
+    gm = positive_scalar(gm, "gm")
     with np.errstate(all="ignore"):                 # float64, no Python OverflowError
         R = np.float64(radius)
+        G = np.float64(gm)
         hr = float(np.float64(h) / R)
         out = {"n": n, "h": hr, "eta2": float(np.float64(eta2) / R / R),
-               "c": float(np.float64(c) * np.sqrt(R)), "Omega": float(R ** -1.5),
-               "period": float(2.0 * np.pi * R ** 1.5)}
-    for key, names in (("h", "h / radius"), ("c", "c sqrt(radius)"), ("Omega", "radius**-1.5"),
-                       ("period", "radius**1.5")):
+               "c": float(np.float64(c) * np.sqrt(R / G)), "Omega": float(np.sqrt(G) * R ** -1.5),
+               "period": float(2.0 * np.pi * R ** 1.5 / np.sqrt(G))}
+    for key, names in (("h", "h / radius"), ("c", "c sqrt(radius / gm)"),
+                       ("Omega", "sqrt(gm) radius**-1.5"), ("period", "radius**1.5 / sqrt(gm)")):
         if not 0.0 < out[key] < math.inf:
             raise ValueError(f"{names} = {out[key]!r} is outside the float range (radius={radius!r}, "
-                             f"h={h!r}, c={c!r})")
+                             f"h={h!r}, c={c!r}, gm={gm!r})")
     if not out["eta2"] < math.inf:
         raise ValueError(f"eta2 / radius**2 overflows (eta2={eta2!r}, radius={radius!r})")
     eps = ring_epsilon(n, hr)
@@ -110,23 +133,23 @@ def ring_units(n, radius, h, alpha, c, eta2=None):
     return {k: out[k] for k in ("n", "h", "eta2", "c", "epsilon", "g", "Omega", "period")}
 
 
-def ring_g(n, radius, h, alpha, c):
+def ring_g(n, radius, h, alpha, c, gm=1.0):
     r"""The viscous coefficient :math:`g = 2\alpha c h/\epsilon` of (11)-(12), in ring units.
 
     .. math::
 
-        g = \frac{2\alpha\,(c\sqrt{a})\,(h/a)}{\epsilon(n, h/a)}
+        g = \frac{2\alpha\,(c\sqrt{a/GM})\,(h/a)}{\epsilon(n, h/a)}
 
-    with code-unit inputs (G M = 1): ``radius`` = a, ``h`` and ``c`` in code
-    units, and :math:`\epsilon` from the summation density
-    (:func:`ringtheory.lattice.ring_epsilon`).  See the module docstring for
-    the scaling.
+    with code-unit inputs: ``radius`` = a, ``h`` and ``c`` in code units, ``gm`` =
+    G M (default 1), and :math:`\epsilon` from the summation density
+    (:func:`ringtheory.lattice.ring_epsilon`).  At fixed ``c``, g scales as
+    :math:`GM^{-1/2}`; see the module docstring.
 
     Returns
     -------
     float
     """
-    return ring_units(n, radius, h, alpha, c, 0.0)["g"]
+    return ring_units(n, radius, h, alpha, c, 0.0, gm)["g"]
 
 
 def _freeze(*arrays):
@@ -146,17 +169,20 @@ class GrowthSpectrum:
         Roots of (15) (or of the full mode matrix), in units of the orbital
         frequency, ordered [omega ~ gamma, omega ~ 1 + gamma, omega ~ -1 + gamma].
     growth_rate : float array (n//2+1,)
-        Largest growth rate of the three modes, :math:`\\max(-\\mathrm{Im}\\,\\omega)\\,a^{-3/2}`,
-        per unit code time (negative if all three decay).
+        Largest growth rate of the three modes,
+        :math:`\\max(-\\mathrm{Im}\\,\\omega)\\,\\sqrt{GM}\\,a^{-3/2}`, per unit code time
+        (negative if all three decay).
     fastest_k : int
         The k (>= 1) of the largest growth rate.
     efolding_periods : float
         E-folding time of the fastest mode in rotation periods
-        :math:`2\\pi a^{3/2}`.
+        :math:`2\\pi a^{3/2}/\\sqrt{GM}` (a function of g alone).
     Phi, Psi : float arrays (n//2+1,)
         Exact lattice sums used (with the eta factor).
     n, radius, h, alpha, c, eta2, model, g, epsilon
         Inputs (code units) and derived ring-unit g and epsilon.
+    gm : float
+        G M of the central mass (default 1).
     """
 
     k: np.ndarray
@@ -175,14 +201,15 @@ class GrowthSpectrum:
     model: str
     g: float
     epsilon: float
+    gm: float = 1.0
 
     def __post_init__(self):
         _freeze(self.k, self.omega, self.growth_rate, self.Phi, self.Psi)
 
     @property
     def period(self):
-        """Rotation period at the ring, 2 pi radius^1.5 (code time)."""
-        return rotation_period(self.radius)
+        """Rotation period at the ring, 2 pi radius^1.5 / sqrt(gm) (code time)."""
+        return rotation_period(self.radius, self.gm)
 
     @property
     def efolding_time(self):
@@ -191,8 +218,9 @@ class GrowthSpectrum:
 
     @property
     def mode_growth_rates(self):
-        """Growth rate of each of the three modes, (n//2+1, 3), per unit code time."""
-        return -self.omega.imag * self.radius ** -1.5
+        """Growth rate of each of the three modes, (n//2+1, 3), per unit code time
+        (``-Im omega`` times Omega = sqrt(gm) radius^-1.5)."""
+        return -self.omega.imag * _kepler_frequency(self.radius, self.gm)
 
 
 def _reduced(M):
@@ -243,7 +271,7 @@ def _matrix_roots(k, n, h, g, eta2, model):
     return prev
 
 
-def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper"):
+def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper", gm=1.0):
     r"""Exact mode frequencies of a ring of ``n`` SPH particles for every k = 0 … n//2.
 
     ``model="paper"``: the three roots of the cubic (15),
@@ -263,8 +291,8 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper"):
     :math:`\omega = 0` is factored out exactly and the other three are ordered by
     continuation in g from (0, 1, -1).
 
-    Units (G M = 1): ``radius`` = a, ``h`` in code lengths, ``c`` in code
-    velocity, ``eta2`` in code lengths squared.  Ring units are
+    Units: ``radius`` = a, ``h`` in code lengths, ``c`` in code velocity, ``eta2``
+    in code lengths squared, ``gm`` = G M.  Ring units are
     :math:`\tilde h = h/a`, :math:`\tilde\eta^2 = \eta^2/a^2`, and
 
     .. math:: g = 2\alpha\,(c\sqrt{a/GM})\,(h/a)/\epsilon,
@@ -272,7 +300,9 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper"):
     since forces per unit mass scale with :math:`a/T_0^2`, :math:`T_0 = \sqrt{a^3/GM}`.
     A perturbation :math:`\propto e^{i\omega\tau}` (:math:`\tau = t/T_0`) grows at
     :math:`-\mathrm{Im}\,\omega` per unit :math:`\tau`, i.e.
-    :math:`-\mathrm{Im}\,\omega\; a^{-3/2}` per unit code time.
+    :math:`-\mathrm{Im}\,\omega\;\sqrt{GM}\,a^{-3/2}` per unit code time.  With G M:
+    ``omega`` and ``efolding_periods`` depend on it through g alone (g ~ c / sqrt(GM)),
+    ``growth_rate`` carries one more sqrt(GM) and the code times 1/sqrt(GM).
 
     Parameters
     ----------
@@ -281,6 +311,8 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper"):
     eta2 : float >= 0, optional
         :math:`\eta^2` in code units; default ``0.01 * h**2``.
     model : {"paper", "full"}
+    gm : float > 0
+        G M of the central mass (default 1).
 
     Returns
     -------
@@ -291,7 +323,7 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper"):
     """
     _check_model(model)
     n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
-    ru = ring_units(n, radius, h, alpha, c, eta2)
+    ru = ring_units(n, radius, h, alpha, c, eta2, gm)
     k = np.arange(n // 2 + 1)
     Phi, Psi = lattice_sums(k, n, ru["h"], eta2=ru["eta2"])
     big = ru["g"] * max(float(np.max(np.abs(Phi))), float(np.max(np.abs(Psi))))
@@ -317,11 +349,11 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper"):
     return GrowthSpectrum(k=k, omega=omega, growth_rate=rate, fastest_k=fastest,
                           efolding_periods=float(efold), Phi=np.asarray(Phi), Psi=np.asarray(Psi),
                           n=n, radius=radius, h=h, alpha=alpha, c=c, eta2=eta2, model=model,
-                          g=ru["g"], epsilon=ru["epsilon"])
+                          g=ru["g"], epsilon=ru["epsilon"], gm=float(gm))
 
 
 def first_order_growth(spectrum):
-    r"""First-order growth rate (18), :math:`3g\Phi(k)\,a^{-3/2}`, per code time, (n//2+1,).
+    r"""First-order growth rate (18), :math:`3g\Phi(k)\,\sqrt{GM}\,a^{-3/2}`, per code time, (n//2+1,).
 
     From ``ringtheory.dispersion.perturbative_roots`` (the :math:`\omega \approx \gamma`
     root, :math:`\gamma = -3ig\Phi`), with the spectrum's exact :math:`\Phi`, g.
@@ -332,7 +364,7 @@ def first_order_growth(spectrum):
         raise ValueError(f"spectrum must be a GrowthSpectrum (from growth_rates), got "
                          f"{type(spectrum).__name__}")
     roots = np.asarray(perturbative_roots(spectrum.g, spectrum.Phi, spectrum.Psi), dtype=complex)
-    return -roots[..., 0].imag * spectrum.radius ** -1.5
+    return -roots[..., 0].imag * _kepler_frequency(spectrum.radius, spectrum.gm)
 
 
 @dataclass(frozen=True, eq=False)
@@ -349,8 +381,10 @@ class Eigenmode:
         Amplitudes of q (radial, relative) and sigma (azimuthal, radians),
         normalised to ``max(|A|, |B|) = 1`` with the larger one real positive.
     growth_rate : float
-        :math:`-\\mathrm{Im}\\,\\omega\\;a^{-3/2}`, per unit code time.
+        :math:`-\\mathrm{Im}\\,\\omega\\;\\sqrt{GM}\\,a^{-3/2}`, per unit code time.
     n, radius, model
+    gm : float
+        G M of the central mass (default 1).
     """
 
     k: int
@@ -361,13 +395,14 @@ class Eigenmode:
     n: int
     radius: float
     model: str
+    gm: float = 1.0
 
     def perturbation(self, theta, amplitude=1.0):
         """q, sigma and their tau-derivatives on angles ``theta`` (m,), at tau = 0.
 
         ``q = Re(amp A e^{ik theta})``, ``sigma = Re(amp B e^{ik theta})``,
-        ``dq/dtau = Re(i omega amp A e^{ik theta})`` (multiply by a^{-3/2} for
-        code time).  Returns four (m,) arrays.
+        ``dq/dtau = Re(i omega amp A e^{ik theta})`` (multiply by Omega =
+        sqrt(gm) a^{-3/2} for code time).  Returns four (m,) arrays.
         """
         theta = np.asarray(theta, dtype=float)
         ph = amplitude * np.exp(1j * self.k * theta)
@@ -376,7 +411,7 @@ class Eigenmode:
                 np.real(iw * self.A * ph), np.real(iw * self.B * ph))
 
 
-def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full"):
+def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full", gm=1.0):
     r"""The fastest-growing linear eigenmode of wave number k (for seeding an SPH ring).
 
     Solves the mode matrix ``ringtheory.linear.mode_matrix(k, n, h/a, g, eta2/a^2,
@@ -386,6 +421,12 @@ def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full"):
     For ``model="paper"`` the frequency is a root of (15) and
     :math:`A = B(\omega - ig\Phi)/(2i)` (from (14)).  Units as in :func:`growth_rates`.
 
+    How it scales with G M: omega and (A, B) are ring-unit numbers, functions of
+    g = 2 alpha (c sqrt(a/GM)) (h/a) / epsilon alone; ``growth_rate`` (per code time)
+    is ``-Im omega sqrt(GM) a^{-3/2}``.  A ring with c scaled as sqrt(GM) has the
+    same mode, its growth rate times sqrt(GM) and the velocities of the seeded
+    perturbation (``d/dt = Omega d/dtau``) times sqrt(GM).
+
     Parameters
     ----------
     n : int >= 3
@@ -393,6 +434,8 @@ def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full"):
     k : int, 1 <= k <= n - 1
     eta2 : float >= 0, optional (default 0.01 h^2, code units)
     model : {"full", "paper"}
+    gm : float > 0
+        G M of the central mass (default 1).
 
     Returns
     -------
@@ -405,7 +448,7 @@ def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full"):
     k = integer_scalar(k, "k", minimum=1)
     if k > n - 1:
         raise ValueError(f"k must be <= n - 1 = {n - 1}, got {k}")
-    ru = ring_units(n, radius, h, alpha, c, eta2)
+    ru = ring_units(n, radius, h, alpha, c, eta2, gm)
     Phi_k, Psi_k = lattice_sums(k, n, ru["h"], eta2=ru["eta2"])
     big = ru["g"] * max(abs(float(Phi_k)), abs(float(Psi_k)))
     if big > _FULL_MAX:
@@ -426,7 +469,8 @@ def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full"):
     A, B = A / scale, B / scale
     omega = complex(-1j * lam_i)
     return Eigenmode(k=k, omega=omega, A=complex(A), B=complex(B),
-                     growth_rate=float(lam_i.real * ru["Omega"]), n=n, radius=radius, model=model)
+                     growth_rate=float(lam_i.real * ru["Omega"]), n=n, radius=radius, model=model,
+                     gm=float(gm))
 
 
 # --------------------------------------------------------------------------
@@ -440,9 +484,10 @@ class OnsetPrediction:
     Attributes
     ----------
     time : float
-        Predicted time (code units); ``inf`` if not reached before ``t_max``.
+        Predicted time (code units, scaling as 1/sqrt(GM) at fixed g); ``inf`` if not
+        reached before ``t_max``.
     periods : float
-        The same in rotation periods 2 pi a^{3/2}.
+        The same in rotation periods 2 pi a^{3/2} / sqrt(GM) (a function of g alone).
     width : float
         Target RMS radial width (code lengths).
     initial_width : float
@@ -450,6 +495,8 @@ class OnsetPrediction:
     amplitude, azimuthal_amplitude : float
     model : str
     radius : float
+    gm : float
+        G M of the central mass (the spectrum's).
     """
 
     time: float
@@ -463,6 +510,7 @@ class OnsetPrediction:
     _lam: np.ndarray = field(repr=False)
     _cq: np.ndarray = field(repr=False)
     _cs: np.ndarray = field(repr=False)
+    gm: float = 1.0
 
     def width_at(self, t):
         """Expected RMS radial width (code lengths) at code times ``t`` (any shape).
@@ -481,7 +529,7 @@ class OnsetPrediction:
         width of 1e300, or an amplitude of 1e-300, keeps its full relative precision.
         """
         t = np.asarray(t, dtype=float)
-        tau = t.reshape(-1, 1, 1) * self.radius ** -1.5
+        tau = t.reshape(-1, 1, 1) * _kepler_frequency(self.radius, self.gm)
         lt = self._lam[None, :, :] * tau                                   # (T, K, 4)
         top = np.max(lt.real, axis=(1, 2), keepdims=True)                  # (T, 1, 1)
         e = np.exp(lt - top)
@@ -523,7 +571,8 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
     ----------
     spectrum : GrowthSpectrum or dict
         A :func:`growth_rates` result, or a dict of its arguments
-        (``n, radius, h, alpha, c`` and optionally ``eta2, model``).
+        (``n, radius, h, alpha, c`` and optionally ``eta2, model, gm``); G M is the
+        spectrum's.
     amplitude : float > 0
         RMS relative radial displacement :math:`\delta r/a` at t = 0.
     width : float > 0
@@ -548,7 +597,7 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
             spectrum = growth_rates(**spectrum)
         except TypeError as exc:
             raise ValueError(f"spectrum: a dict must hold growth_rates arguments (n, radius, h, "
-                             f"alpha, c, and optionally eta2, model): {exc}") from exc
+                             f"alpha, c, and optionally eta2, model, gm): {exc}") from exc
     if not isinstance(spectrum, GrowthSpectrum):
         raise ValueError(f"spectrum must be a GrowthSpectrum or a dict of growth_rates arguments, "
                          f"got {type(spectrum).__name__}")
@@ -557,7 +606,7 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
     az = amplitude if azimuthal_amplitude is None else nonnegative_scalar(
         azimuthal_amplitude, "azimuthal_amplitude")
     s = spectrum
-    ru = ring_units(s.n, s.radius, s.h, s.alpha, s.c, s.eta2)
+    ru = ring_units(s.n, s.radius, s.h, s.alpha, s.c, s.eta2, s.gm)
     k = np.arange(1, s.n)
     M = mode_matrix(k, s.n, ru["h"], ru["g"], eta2=ru["eta2"], model=s.model)     # (K, 4, 4)
     lam, V = np.linalg.eig(M)
@@ -566,7 +615,7 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
     cs = V[:, 0, :] * Vinv[:, :, 1]          # P_AB
     pred = OnsetPrediction(time=math.nan, periods=math.nan, width=width, initial_width=math.nan,
                            amplitude=amplitude, azimuthal_amplitude=az, model=s.model,
-                           radius=s.radius, _lam=lam, _cq=cq, _cs=cs)
+                           radius=s.radius, _lam=lam, _cq=cq, _cs=cs, gm=s.gm)
     log_w0 = float(pred.log_width_at(0.0))
     log_width = math.log(width)
     rate = float(np.max(lam.real)) * ru["Omega"]
@@ -593,7 +642,7 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
     w0 = math.exp(log_w0)
     return OnsetPrediction(time=float(t_on), periods=float(t_on / ru["period"]), width=width,
                            initial_width=w0, amplitude=amplitude, azimuthal_amplitude=az,
-                           model=s.model, radius=s.radius, _lam=lam, _cq=cq, _cs=cs)
+                           model=s.model, radius=s.radius, _lam=lam, _cq=cq, _cs=cs, gm=s.gm)
 
 
 # --------------------------------------------------------------------------
@@ -601,7 +650,7 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
 # --------------------------------------------------------------------------
 
 @functools.cache
-def _h_range_prediction(h_over_dtheta, n, radius, alpha, c, models):
+def _h_range_prediction(h_over_dtheta, n, radius, alpha, c, models, gm=1.0):
     from ringtheory.lattice import h_for_epsilon
 
     rows = []
@@ -614,7 +663,7 @@ def _h_range_prediction(h_over_dtheta, n, radius, alpha, c, models):
         h = hr * dth * radius
         row = {"h_over_dtheta": hr, "h": h}
         for model in models:
-            sp_ = growth_rates(n, radius, h, alpha, c, model=model)
+            sp_ = growth_rates(n, radius, h, alpha, c, model=model, gm=gm)
             key = "" if model == "paper" else "_" + model
             row["epsilon"] = sp_.epsilon
             row["g"] = sp_.g
@@ -623,17 +672,20 @@ def _h_range_prediction(h_over_dtheta, n, radius, alpha, c, models):
             row["efolding_periods" + key] = sp_.efolding_periods
             if model == "paper":
                 row["first_order_periods"] = float(
-                    1 / (3 * sp_.g * sp_.Phi[sp_.fastest_k] * radius ** -1.5 * sp_.period))
+                    1 / (3 * sp_.g * sp_.Phi[sp_.fastest_k] * _kepler_frequency(radius, gm)
+                         * sp_.period))
         rows.append(row)
     return rows
 
 
 def h_range_prediction(h_over_dtheta=(0.5, 0.75, 1.0, 1.5, 2.0, 3.0), n=200, radius=0.9,
-                       alpha=0.07, c=0.05, models=("paper", "full")):
+                       alpha=0.07, c=0.05, models=("paper", "full"), gm=1.0):
     """Exact spectrum of the paper's ring (section 3) over a range of smoothing lengths.
 
     The paper does not state h; this covers ``h_over_dtheta`` (h in units of the
     particle spacing a ΔΘ) plus the h at which epsilon = 4/9.  eta^2 = 0.01 h^2.
+    ``gm`` = G M (default 1): g, ``efolding_periods`` and ``first_order_periods`` depend
+    on it through g ~ c / sqrt(GM), ``growth_rate`` carries one more sqrt(GM).
 
     Returns
     -------
@@ -646,4 +698,5 @@ def h_range_prediction(h_over_dtheta=(0.5, 0.75, 1.0, 1.5, 2.0, 3.0), n=200, rad
     return [dict(r) for r in _h_range_prediction(hs, integer_scalar(n, "n", minimum=3),
                                                  positive_scalar(radius, "radius"),
                                                  positive_scalar(alpha, "alpha"),
-                                                 positive_scalar(c, "c"), tuple(models))]
+                                                 positive_scalar(c, "c"), tuple(models),
+                                                 positive_scalar(gm, "gm"))]
