@@ -114,8 +114,8 @@ def ring_units(n, radius, h, alpha, c, eta2=None, gm=1.0):
         G = np.float64(gm)
         hr = float(np.float64(h) / R)
         out = {"n": n, "h": hr, "eta2": float(np.float64(eta2) / R / R),
-               "c": float(np.float64(c) * np.sqrt(R / G)), "Omega": float(np.sqrt(G) * R ** -1.5),
-               "period": float(2.0 * np.pi * R ** 1.5 / np.sqrt(G))}
+               "c": float(np.float64(c) * np.sqrt(R / G)),
+               "Omega": float(_kepler_frequency(R, G)), "period": float(rotation_period(R, G))}
     for key, names in (("h", "h / radius"), ("c", "c sqrt(radius / gm)"),
                        ("Omega", "sqrt(gm) radius**-1.5"), ("period", "radius**1.5 / sqrt(gm)")):
         if not 0.0 < out[key] < math.inf:
