@@ -15,7 +15,7 @@ from ringtheory.sph import (
 
 def brute_force_accelerations(positions, velocities, masses, *, h, alpha, c, eta2,
                               beta=0.0, switch=False, pressure=False, softening=0.0,
-                              support=KERNEL_SUPPORT, gravity=True):
+                              support=KERNEL_SUPPORT, gravity=True, gm=1.0):
     """The SPH accelerations by an explicit double loop over particles.
 
     Written independently of :func:`ringtheory.sph.sph_accelerations` from the formulas in
@@ -57,7 +57,7 @@ def brute_force_accelerations(positions, velocities, masses, *, h, alpha, c, eta
                 acc[a] -= m[b] * (c ** 2 / rho[a] + c ** 2 / rho[b]) * gradW
         if gravity:
             r2 = float(x[a] @ x[a]) + softening ** 2
-            acc[a] -= x[a] / r2 ** 1.5
+            acc[a] -= gm * x[a] / r2 ** 1.5
     return acc, rho
 
 
@@ -93,7 +93,8 @@ def brute_force_number_density(positions, smoothing_lengths, support=KERNEL_SUPP
 
 def brute_force_adaptive_accelerations(positions, velocities, masses, smoothing_lengths, *, h,
                                        alpha, c, eta2, beta=0.0, switch=False, pressure=False,
-                                       softening=0.0, support=KERNEL_SUPPORT, gravity=True):
+                                       softening=0.0, support=KERNEL_SUPPORT, gravity=True,
+                                       gm=1.0):
     """The adaptive-h accelerations by a double loop, in per-particle form.
 
     From the formulas of ``ringtheory.sph.smoothing``: ``rho_a = sum_b m_b W(r_ab, h_a)``;
@@ -137,7 +138,7 @@ def brute_force_adaptive_accelerations(positions, velocities, masses, smoothing_
                 acc[a] -= m[b] * (c ** 2 / rho[a] + c ** 2 / rho[b]) * grad
         if gravity:
             r2 = float(x[a] @ x[a]) + softening ** 2
-            acc[a] -= x[a] / r2 ** 1.5
+            acc[a] -= gm * x[a] / r2 ** 1.5
     return acc, rho
 
 
@@ -149,4 +150,5 @@ FORCE_OPTIONS = [
     dict(beta=2.0, switch=True),
     dict(pressure=True, softening=0.05),
     dict(support=2.0),
+    dict(gm=4.0, softening=0.05),       # G M != 1: the gravity of the scene's gm
 ]

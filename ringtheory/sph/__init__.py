@@ -1,6 +1,7 @@
 """A compact vectorised 2D SPH integrator for the paper's rings and annulus.
 
-Code units G M = 1, central point mass at the origin.  The paper's Gaussian
+Code units, central point mass at the origin with G M = the scene's ``gm``
+(default 1; ``ring(..., gm=...)``, ``Scene.gm``).  The paper's Gaussian
 kernel ``W = exp(-r^2/h^2)/(pi h^2)`` cut at ``KERNEL_SUPPORT * h`` (the
 annulus at ``ANNULUS_SUPPORT * h`` = 3.5h, its accuracy budget), summation
 density, the viscous force of section 2 on all pairs (options: Monaghan's

@@ -11,6 +11,7 @@ import math
 import numpy as np
 
 from .. import _validation as V
+from ..model import _kepler_frequency, rotation_period
 
 __all__ = ["boolean", "particle_positions", "smoothing_length", "orbit_radius"]
 
@@ -48,14 +49,19 @@ def smoothing_length(h, name="h", source=None):
     return h
 
 
-def orbit_radius(r, name):
-    """r > 0 whose Kepler frequency ``r^-1.5`` and period ``2 pi r^1.5`` are finite and non-zero."""
+def orbit_radius(r, name, gm=1.0):
+    """r > 0 whose Kepler frequency ``sqrt(gm) r^-1.5`` and period ``2 pi r^1.5 / sqrt(gm)``
+    are finite and non-zero (``gm`` checked by the caller)."""
     r = V.positive_scalar(r, name)
     try:
-        omega, period = r ** -1.5, 2.0 * math.pi * r ** 1.5
+        omega = _kepler_frequency(r, gm)
+        with np.errstate(over="ignore"):
+            period = rotation_period(r, gm)
     except (OverflowError, ZeroDivisionError):
         omega = period = math.inf
     if not (math.isfinite(omega) and math.isfinite(period) and omega > 0 and period > 0):
-        raise ValueError(f"{name}={r!r} is out of range: the orbital frequency {name}^-1.5 and "
-                         f"period 2 pi {name}^1.5 must be finite non-zero floats")
+        with_gm = "" if gm == 1.0 else f" with gm={gm!r}"
+        raise ValueError(f"{name}={r!r} is out of range{with_gm}: the orbital frequency sqrt(gm) "
+                         f"{name}^-1.5 and period 2 pi {name}^1.5 / sqrt(gm) must be finite "
+                         f"non-zero floats")
     return r

@@ -22,9 +22,10 @@ def sph_only_acceleration(positions, velocities, masses, scene, time=0.0, guess=
     from .smoothing import _adaptive_evaluate, _build_adaptive_pairs
 
     h0 = np.full(len(masses), scene.h) if guess is None else np.asarray(guess, dtype=float)
-    pl = _build_adaptive_pairs(positions, h0, scene.support, 0.5, time, velocities=velocities)
+    pl = _build_adaptive_pairs(positions, h0, scene.support, 0.5, time, velocities=velocities,
+                               gm=scene.gm)
     acc = _adaptive_evaluate(positions, velocities, masses, scene, pl, h0, time)[2]
-    return acc - central_gravity(positions, scene.softening)
+    return acc - central_gravity(positions, scene.softening, scene.gm)
 
 
 def ring_mean_torque(positions, acceleration, ring_index):

@@ -1,4 +1,4 @@
-"""Forces of the SPH ring model: central gravity, summation density, viscosity.
+"""Forces of the SPH ring model: central gravity (G M = ``gm``), summation density, viscosity.
 
 Everything is computed on per-pair arrays from a :class:`~.neighbours.PairList`
 and summed back onto particles with ``np.add.reduceat`` (the i-side: the
@@ -75,14 +75,16 @@ __all__ = [
 ]
 
 
-def central_gravity(positions, softening=0.0):
-    """Acceleration of the central point mass G M = 1 at the origin.
+def central_gravity(positions, softening=0.0, gm=1.0):
+    """Acceleration of the central point mass at the origin, G M = ``gm``.
 
     Parameters
     ----------
     positions : (n, 2) array
     softening : float
-        Plummer softening length s: ``a = -x / (|x|^2 + s^2)^{3/2}``.
+        Plummer softening length s: ``a = -gm x / (|x|^2 + s^2)^{3/2}``.
+    gm : float > 0
+        G M of the central mass (default 1, the toolkit's code units).
 
     Returns
     -------
@@ -90,15 +92,16 @@ def central_gravity(positions, softening=0.0):
     """
     positions = C.particle_positions(positions, "positions")
     softening = V.nonnegative_scalar(softening, "softening")
-    return _central_gravity(positions, softening)
+    gm = V.positive_scalar(gm, "gm")
+    return _central_gravity(positions, softening, gm)
 
 
-def _central_gravity(positions, softening):
+def _central_gravity(positions, softening, gm=1.0):
     """:func:`central_gravity` without the checks (the integrator's hot path)."""
     x = positions[:, 0]
     y = positions[:, 1]
     r2 = x * x + y * y + softening * softening
-    f = -1.0 / (r2 * np.sqrt(r2))
+    f = -gm / (r2 * np.sqrt(r2))
     return np.stack((f * x, f * y), axis=1)
 
 
@@ -259,7 +262,8 @@ def _pair_masses(pairs, masses, fill=True):
     return mm
 
 
-def _checked_physics(h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity):
+def _checked_physics(h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity,
+                     gm=1.0):
     """The SPH force's physical parameters, each checked (ValueError naming it), in order."""
     h = C.smoothing_length(h, "h")
     alpha, c = V.nonnegative_scalar(alpha, "alpha"), V.nonnegative_scalar(c, "c")
@@ -268,14 +272,15 @@ def _checked_physics(h, alpha, c, eta2, beta, switch, pressure, softening, suppo
     gravity = C.boolean(gravity, "gravity")
     softening = V.nonnegative_scalar(softening, "softening")
     support = V.positive_scalar(support, "support")
+    gm = V.positive_scalar(gm, "gm")
     if pressure and c == 0:
         raise ValueError("c must be > 0 when pressure=True")
-    return h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity
+    return h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity, gm
 
 
 def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2,
                       beta=0.0, switch=False, pressure=False, softening=0.0,
-                      support=KERNEL_SUPPORT, gravity=True, threads=None):
+                      support=KERNEL_SUPPORT, gravity=True, gm=1.0, threads=None):
     """Total acceleration: central gravity + SPH viscosity (+ optional pressure).
 
     Parameters
@@ -299,6 +304,9 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
         Kernel cut-off in units of h.
     gravity : bool
         Include the central mass (False gives the SPH part alone).
+    gm : float > 0
+        G M of the central mass (default 1; :meth:`~.scenes.Scene.physics` passes the
+        scene's).
     threads : int, optional
         Threads for the pair chunks (default :data:`~._threads.DEFAULT_THREADS`); the
         result is the same bit for bit with any number.
@@ -313,20 +321,21 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     n = len(positions)
     velocities = C.particle_positions(velocities, "velocities", n)
     masses = V.check_shape(V.as_positive(masses, "masses"), "masses", (n,))
-    h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity = _checked_physics(
-        h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity)
+    h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity, gm = (
+        _checked_physics(h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity,
+                         gm))
     if threads is not None:
         threads = V.integer_scalar(threads, "threads", minimum=1)
     _check_pair_list(pairs, n, min_cutoff=support * h)
     return _sph_accelerations(positions, velocities, masses, pairs, h=h, alpha=alpha, c=c,
                               eta2=eta2, beta=beta, switch=switch, pressure=pressure,
-                              softening=softening, support=support, gravity=gravity,
+                              softening=softening, support=support, gravity=gravity, gm=gm,
                               threads=threads)
 
 
 def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2, beta=0.0,
                        switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT,
-                       gravity=True, threads=None, rate_bound=False):
+                       gravity=True, gm=1.0, threads=None, rate_bound=False):
     """:func:`sph_accelerations` without the checks (the integrator's hot path: its
     inputs come from a validated Scene and its own pair lists).
 
@@ -434,7 +443,7 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
         acc *= (-2.0 / (math.pi * h ** 4)) * (2.0 * h * alpha * c if fused else 1.0)
         acc /= m[:, None]
     if gravity:
-        acc += _central_gravity(x, softening)
+        acc += _central_gravity(x, softening, gm)
     if not rate_bound:
         return acc, rho
     if not tensors:

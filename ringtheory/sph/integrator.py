@@ -1,7 +1,8 @@
 """Time integration: KDK leapfrog with a velocity predictor, and ``run``.
 
 The equations of motion are the paper's (3)-(4) in Cartesian form,
-``dv/dt = -x/|x|^3 + F`` (G M = 1, optional softening) with F the SPH viscous
+``dv/dt = -gm x/|x|^3 + F`` (G M = the scene's ``gm``, default 1, optional softening)
+with F the SPH viscous
 force of section 2 (:mod:`.forces`).
 
 The scheme (second order for velocity-dependent forces, as in Phantom or
@@ -24,7 +25,7 @@ Stability (:mod:`.stability`): the viscous part is stable exactly for
 :func:`run` refuses a dt beyond either limit (such a dt is also useless for
 accuracy: at ``Omega dt = 1`` the radius wanders by 40 %).  The default dt
 (``dt=None``) is fixed for the run:
-``dt = min(2 pi r_min^{3/2} / 200, (2/3) / bound)`` with ``bound >= lambda_max``
+``dt = min(2 pi r_min^{3/2} / (200 sqrt(gm)), (2/3) / bound)`` with ``bound >= lambda_max``
 the one-pass bound of :func:`~.stability.viscous_rate_bound` (about
 ``0.5 / lambda_max`` on the paper's annulus).  A requested dt the bound
 proves stable is accepted without the Lanczos estimate; any other is checked
@@ -61,6 +62,7 @@ import numpy as np
 
 from .. import _validation as V
 from .._progress import Progress
+from ..model import _kepler_frequency
 from . import _checks as C
 from .forces import _sph_accelerations
 from .neighbours import _build_pairs
@@ -147,7 +149,7 @@ def step(state, dt, skin=DEFAULT_SKIN, threads=None):
     else:
         if not pl.valid_for(x, t_new):
             pl = _build_pairs(x, sc.support * sc.h, pl.skin, t_new, builds=pl.builds + 1,
-                              velocities=v_pred)
+                              velocities=v_pred, gm=sc.gm)
         a_new, rho = _sph_accelerations(x, v_pred, state.masses, pl, **sc.physics(),
                                         threads=threads)
     state.positions = x
@@ -206,11 +208,13 @@ def _recheck_orbital_limit(state, dt, snapshot_path):
     x = state.positions
     r2 = x[:, 0] * x[:, 0] + x[:, 1] * x[:, 1] + state.scene.softening ** 2
     r_min = float(np.sqrt(r2.min()))
-    if r_min > 0 and dt * r_min ** -1.5 < 1.0:
+    gm = state.scene.gm
+    if r_min > 0 and dt * _kepler_frequency(r_min, gm) < 1.0:
         return
+    omega_dt = dt * _kepler_frequency(r_min, gm) if r_min > 0 else np.inf
     _unstable(state, snapshot_path,
               f"dt={dt:.4g} became unstable at t = {state.time:.6g}: a particle has moved in to "
-              f"r = {r_min:.4g}, where Omega dt = {dt * r_min ** -1.5 if r_min > 0 else np.inf:.3g}"
+              f"r = {r_min:.4g}, where Omega dt = {omega_dt:.3g}"
               f" >= 1 (Kepler orbits escape under KDK leapfrog from Omega dt ~ 1.05)")
 
 
@@ -223,10 +227,10 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
     ----------
     scene_or_state : Scene, State, or path of a snapshot .npz
     t_end : float
-        Absolute end time (code units; one orbit at r is ``2 pi r^1.5``).
+        Absolute end time (code units; one orbit at r is ``2 pi r^1.5 / sqrt(gm)``).
     dt : float, optional
         Fixed step.  Default: the state's dt if it has one (a resumed run),
-        else ``min(2 pi r_min^1.5 / 200, (2/3) / bound)`` (see the module
+        else ``min(2 pi r_min^1.5 / (200 sqrt(gm)), (2/3) / bound)`` (see the module
         docstring).  The last step is shortened to land on ``t_end``.  The dt
         is checked against the stability limits (accepted at once if the
         one-pass bound proves it stable, else checked by

@@ -8,15 +8,17 @@ Orbiting particles move far in the lab frame but little relative to the
 mean flow, so displacements are measured from the reference advected by a
 model flow: Kepler rotation plus a radial drift that depends on radius only,
 
-    T(p) = (1 + tau g(rho)/rho) R(theta(rho)) p,   theta(rho) = rho^{-3/2} tau,
+    T(p) = (1 + tau g(rho)/rho) R(theta(rho)) p,   theta(rho) = sqrt(GM) rho^{-3/2} tau,
     g(rho) = g0 + g1 rho,                             rho = |p|, tau = t - t_0,
 
-with (g0, g1) the least-squares fit of the radial velocities at build time
-(Pringle's v_r of the spreading annulus is linear in r: without the drift
+with G M the list's ``gm`` (the scene's: the Kepler rotation must be the orbits' own,
+or the model misses pairs), (g0, g1) the least-squares fit of the radial velocities at
+build time (Pringle's v_r of the spreading annulus is linear in r: without the drift
 term its +-0.11 at the edges alone would use up a 0.5 h skin in two steps).
 ``d_i = x_i - T(p_i)`` is what the model misses.  Rotation: for a pair with
 reference separation ``s``, ``|theta_a - theta_b| <= L |rho_a - rho_b|`` with
-``L = 1.5 tau rho_min^{-5/2}``, so the rotated points are at least
+``L = 1.5 sqrt(GM) tau rho_min^{-5/2}`` (the largest ``|d theta / d rho|``), so the
+rotated points are at least
 ``s - L rho_max min(s, Delta rho)`` apart (Delta rho the spread of reference
 radii), and also at least ``s sqrt(1 - L rho_max - (L rho_max)^2)`` apart
 (:func:`_sheared_distance_bound`: the shear moves a pair's points across their
@@ -84,6 +86,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .. import _validation as V
+from ..model import _kepler_frequency
 from . import _checks as C
 
 __all__ = ["PairList", "build_pairs", "radial_drift", "CHUNK_PAIRS"]
@@ -114,6 +117,9 @@ class PairList:
     drift : (float, float)
         ``(g0, g1)`` of the model radial drift ``g(rho) = g0 + g1 rho`` (module
         docstring); ``(0, 0)`` is Kepler rotation alone.
+    gm : float
+        G M of the model's Kepler rotation (default 1): the scene's, or the list
+        misses pairs of the faster (or slower) orbits.
     """
 
     i: np.ndarray
@@ -124,6 +130,7 @@ class PairList:
     time: float = 0.0
     builds: int = 1
     drift: tuple = (0.0, 0.0)
+    gm: float = 1.0
 
     def __post_init__(self):
         i, j = np.asarray(self.i), np.asarray(self.j)
@@ -143,6 +150,7 @@ class PairList:
             i, j = i[order], j[order]
         self.i, self.j = i, j
         self.drift = (float(self.drift[0]), float(self.drift[1]))
+        self.gm = V.positive_scalar(self.gm, "pairs.gm")
         self._rho = np.hypot(self.reference[:, 0], self.reference[:, 1])
         self._chunks = None
         self._band_cache = None
@@ -151,7 +159,7 @@ class PairList:
         """``T(p_i)``: the reference advected by the model flow to ``time`` (n, 2)."""
         ref = self.reference
         tau = time - self.time
-        theta = self._rho ** -1.5 * tau
+        theta = _kepler_frequency(self._rho, self.gm) * tau
         g0, g1 = self.drift
         scale = 1.0
         if g0 or g1:
@@ -218,7 +226,8 @@ class PairList:
         for a pair not in the list (+inf for none or radially apart)."""
         g0, g1 = self.drift
         miss = D_k + D_l
-        shear = 1.5 * abs(tau) * lo_k ** -2.5 * hi_l
+        # L rho_max, L = |d theta/d rho| at lo_k = 1.5 sqrt(GM) |tau| lo_k^-2.5
+        shear = 1.5 * math.sqrt(self.gm) * abs(tau) * lo_k ** -2.5 * hi_l
         spread = np.minimum(hi_l - lo_k, (C + miss) / stretch)
         # (kappa at most 1: then the margin only grows for a smaller cut-off, so it
         # also holds for the per-particle covers of an adaptive list)
@@ -325,7 +334,7 @@ def _radial_drift(positions, velocities):
     return mv - g1 * mr, g1
 
 
-def build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
+def build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None, gm=1.0):
     """Build a :class:`PairList` of all pairs closer than ``cutoff + skin``.
 
     Parameters
@@ -342,6 +351,8 @@ def build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
     velocities : (n, 2) array, optional
         Velocities at ``time``: their radial part fits the model drift
         (without them the model flow is Kepler rotation alone).
+    gm : float > 0
+        G M of the model's Kepler rotation (default 1; give the scene's).
 
     Returns
     -------
@@ -357,7 +368,8 @@ def build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
     builds = V.integer_scalar(builds, "builds", minimum=1)
     if velocities is not None:
         velocities = C.particle_positions(velocities, "velocities", len(positions))
-    return _build_pairs(positions, cutoff, skin, time, builds, velocities)
+    gm = V.positive_scalar(gm, "gm")
+    return _build_pairs(positions, cutoff, skin, time, builds, velocities, gm)
 
 
 def _sorted_pairs(positions, reach):
@@ -400,13 +412,13 @@ def _key_pairs(key, n):
     return key >> 32, key & 0xFFFFFFFF
 
 
-def _build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None):
+def _build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None, gm=1.0):
     """:func:`build_pairs` without the checks (the integrator's hot path)."""
     positions = np.ascontiguousarray(positions, dtype=float)
     i, j = _sorted_pairs(positions, cutoff + skin)
     drift = (0.0, 0.0) if velocities is None else _radial_drift(positions, velocities)
     return PairList(i=i, j=j, reference=positions.copy(), cutoff=float(cutoff), skin=float(skin),
-                    time=float(time), builds=builds, drift=drift)
+                    time=float(time), builds=builds, drift=drift, gm=gm)
 
 
 def _check_pair_list(pairs, n, name="pairs", min_cutoff=None):

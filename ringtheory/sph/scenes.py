@@ -16,6 +16,14 @@ about early spreading need no more than ~2,500 particles.  The smoothing length
 h is not stated in the paper; the ring's
 default is the particle spacing ``2 pi a / n`` (which gives epsilon = 0.564;
 the paper's epsilon ~ 4/9 corresponds to h ~ 0.79 spacing).
+
+G M.  Every builder takes ``gm`` (G M of the central mass, default 1, the code
+units of the paper's numbers; the paper never gives G M).  The orbits are
+Keplerian for it (``Omega = sqrt(gm) a^-1.5``), a seeded eigenmode is the one of
+the ring-unit sound speed ``c sqrt(a/gm)``, and the SPH annulus's one dimensionless
+number, its Reynolds number ``Re = r1^2 Omega(r1) / nu = sqrt(gm r1) / nu``, depends
+on it.  A run at (K^2 gm, K nu) -- for a ring (K^2 gm, K c) -- is the run at (gm, nu)
+with times divided by K and velocities multiplied by K (tests/test_gm_scaling.py).
 """
 from __future__ import annotations
 
@@ -26,7 +34,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .. import _validation as V
-from ..model import default_eta2
+from ..model import _kepler_frequency, default_eta2
 from ..paper_setup import ANNULUS, RING
 from . import _checks as C
 from .kernel import KERNEL_SUPPORT
@@ -43,7 +51,7 @@ def _frozen(a, dtype=float):
 
 @dataclass(frozen=True, eq=False)
 class Scene:
-    """Initial conditions and parameters of an SPH run (code units, G M = 1).
+    """Initial conditions and parameters of an SPH run (code units, G M = ``gm``).
 
     Attributes
     ----------
@@ -82,6 +90,12 @@ class Scene:
         (None): calibrated at t = 0 so that the middle ring
         (``ring_index == n_rings // 2``) gets h_i = h, i.e. ``eta_h^2`` is
         the mean of ``n_i h^2`` over that ring.  None in fixed mode.
+    gm : float > 0
+        G M of the central mass at the origin (default 1, the toolkit's code
+        units): the gravity ``-gm x / |x|^3``, the Kepler rotation of the pair
+        lists, the orbital step limit and every orbital diagnostic read it.  The
+        velocities are the caller's: the builders make them Keplerian for their
+        ``gm``, and :meth:`with_` with a new gm keeps the old velocities.
     """
 
     name: str
@@ -103,6 +117,7 @@ class Scene:
     params: dict = field(default_factory=dict)
     smoothing: str = "fixed"
     eta_h: float = None
+    gm: float = 1.0
 
     def __post_init__(self):
         if not isinstance(self.name, str):
@@ -122,6 +137,7 @@ class Scene:
         set_(self, "beta", V.nonnegative_scalar(self.beta, "beta"))
         set_(self, "softening", V.nonnegative_scalar(self.softening, "softening"))
         set_(self, "support", V.positive_scalar(self.support, "support"))
+        set_(self, "gm", V.positive_scalar(self.gm, "gm"))
         set_(self, "switch", C.boolean(self.switch, "switch"))
         set_(self, "pressure", C.boolean(self.pressure, "pressure"))
         if self.pressure and self.c == 0:
@@ -187,10 +203,10 @@ class Scene:
         return replace(self, **changes)
 
     def physics(self):
-        """The keyword arguments of :func:`~.forces.sph_accelerations`."""
+        """The keyword arguments of :func:`~.forces.sph_accelerations` (gm included)."""
         return dict(h=self.h, alpha=self.alpha, c=self.c, eta2=self.eta2, beta=self.beta,
                     switch=self.switch, pressure=self.pressure, softening=self.softening,
-                    support=self.support)
+                    support=self.support, gm=self.gm)
 
     def params_json(self):
         return json.dumps(self.params, sort_keys=True, default=float)
@@ -220,13 +236,14 @@ def _ring_particles(n, radius, theta_offset=0.0):
     return theta
 
 
-def _place(radius, theta, q, sigma, dq, dsigma):
+def _place(radius, theta, q, sigma, dq, dsigma, gm=1.0):
     """Positions and velocities from the paper's ring variables (section 2).
 
     ``r = a(1+q)``, ``phi = Theta + sigma``; dq, dsigma are d/dtau with
-    tau = t sqrt(GM/a^3), so ``v_r = a Omega dq``, ``v_phi = r Omega (1 + dsigma)``.
+    tau = t sqrt(GM/a^3), so ``v_r = a Omega dq``, ``v_phi = r Omega (1 + dsigma)``,
+    ``Omega = sqrt(gm) a^-1.5``.
     """
-    omega = radius ** -1.5
+    omega = _kepler_frequency(radius, gm)
     r = radius * (1.0 + q)
     phi = theta + sigma
     vr = radius * omega * dq
@@ -238,7 +255,7 @@ def _place(radius, theta, q, sigma, dq, dsigma):
 
 
 def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, amplitude,
-                       mode_model="full"):
+                       mode_model="full", gm=1.0):
     q = np.zeros(n)
     sigma = np.zeros(n)
     dq = np.zeros(n)
@@ -252,7 +269,8 @@ def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, a
     if mode is not None:
         from ringtheory.spectrum import eigenmode
 
-        em = eigenmode(n, radius, h, alpha, c, mode, eta2=eta2, model=mode_model)
+        # (ring units: c sqrt(a/gm); omega and (A, B) are d/dtau, tau = Omega t)
+        em = eigenmode(n, radius, h, alpha, c, mode, eta2=eta2, model=mode_model, gm=gm)
         phase = np.exp(1j * mode * theta)
         iw = 1j * complex(em.omega)
         q += amplitude * np.real(em.A * phase)
@@ -273,7 +291,8 @@ def _common(alpha, c, beta, softening, support):
 
 def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, eta2=None,
          noise=0.0, seed=None, mode=None, amplitude=1e-6, mode_model="full", mass=None, beta=0.0,
-         switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed"):
+         switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed",
+         gm=1.0):
     """A single ring of ``n`` equally spaced equal-mass particles (sections 2-3).
 
     Parameters
@@ -281,7 +300,7 @@ def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, et
     n : int >= 2
         Number of particles (paper: about 200).
     radius : float
-        Ring radius a (paper: 0.9, period ``2 pi a^1.5 = 5.36``).
+        Ring radius a (paper: 0.9, period ``2 pi a^1.5 / sqrt(gm) = 5.36`` at gm = 1).
     h : float, optional
         Smoothing length; default the particle spacing ``2 pi a / n``.
     alpha, c : float
@@ -299,7 +318,9 @@ def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, et
         :func:`ringtheory.spectrum.eigenmode` (model "full"):
         ``q_i = amplitude Re(A e^{i k Theta_i})``, ``sigma_i = amplitude Re(B e^{i k Theta_i})``
         and the matching velocities ``d/dtau = i omega``; 1 <= mode <= n - 1.
-        The mode's omega and growth rate are recorded in ``params``.
+        The mode is the one of ``gm``: omega and (A, B) of the ring-unit sound speed
+        ``c sqrt(radius / gm)``, and ``d/dt = sqrt(gm) radius^-1.5 d/dtau``.
+        The mode's omega and growth rate (per code time) are recorded in ``params``.
     amplitude : float
         Amplitude of the seeded eigenmode (``max(|A|, |B|) = 1`` in the mode).
     mode_model : {"full", "paper"}
@@ -310,15 +331,20 @@ def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, et
     beta, switch, pressure, softening, support, smoothing
         See :class:`Scene` (``smoothing="adaptive"``: h_i from the number
         density, calibrated so that this uniform ring keeps h_i = h).
+    gm : float > 0
+        G M of the central mass (default 1): circular speed ``sqrt(gm / a)``.  The
+        viscosity ``nu = alpha h c / 8`` does not depend on it; the ring-unit sound
+        speed ``c sqrt(a/gm)`` does.
 
     Returns
     -------
     Scene
-        ``params`` holds radius, n, noise, seed, mode, amplitude, epsilon.
+        ``params`` holds radius, n, noise, seed, mode, amplitude, epsilon, gm.
     """
     check_smoothing(smoothing)
+    gm = V.positive_scalar(gm, "gm")
     n = V.integer_scalar(n, "n", minimum=2)
-    radius = C.orbit_radius(radius, "radius")
+    radius = C.orbit_radius(radius, "radius", gm)
     h = _default_h(h, 2.0 * math.pi * radius / n, "the default 2 pi radius / n")
     eta2 = _eta2(eta2, h)
     noise = V.nonnegative_scalar(noise, "noise")
@@ -337,24 +363,24 @@ def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, et
     theta = _ring_particles(n, radius)
     q, sigma, dq, dsigma, info = _ring_perturbation(n, radius, h, com["alpha"], com["c"], eta2,
                                                     theta, noise, seed, mode, amplitude,
-                                                    mode_model)
+                                                    mode_model, gm)
     with np.errstate(over="ignore", invalid="ignore"):      # checked just below
-        pos, vel = _place(radius, theta, q, sigma, dq, dsigma)
+        pos, vel = _place(radius, theta, q, sigma, dq, dsigma, gm)
     _check_placed(pos, vel, f"noise={noise!r} and amplitude={amplitude!r}")
     d = 2.0 * radius * np.sin(math.pi * np.arange(1, n) / n)
     epsilon = (1.0 + np.sum(np.exp(-(d / h) ** 2)[d < com["support"] * h])) / math.pi
     params = dict(radius=radius, n=n, noise=noise, seed=seed, mode=mode, amplitude=amplitude,
                   mode_model=mode_model if mode is not None else None, epsilon=float(epsilon),
-                  **info)
+                  gm=gm, **info)
     return Scene("ring", pos, vel, np.full(n, mass), h=h, eta2=eta2, switch=switch,
-                 smoothing=smoothing,
+                 smoothing=smoothing, gm=gm,
                  pressure=pressure, ring_index=np.zeros(n, int), theta0=theta,
                  ring_radii=[radius], params=params, **com)
 
 
 def double_ring(separation, n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha,
                 c=RING.c, eta2=None, noise=0.0, seed=None, beta=0.0, switch=False, pressure=False,
-                softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed"):
+                softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed", gm=1.0):
     """Two concentric rings ``separation * h`` apart, centred on ``radius`` (section 3).
 
     Parameters
@@ -368,19 +394,21 @@ def double_ring(separation, n=RING.n, radius=RING.radius, *, h=None, alpha=RING.
         Mean radius; the rings sit at ``radius -+ separation h / 2``.
     h : float, optional
         Default the particle spacing ``2 pi radius / n``.
-    alpha, c, eta2, noise, seed, beta, switch, pressure, softening, support, smoothing
+    alpha, c, eta2, noise, seed, beta, switch, pressure, softening, support, smoothing, gm
         As for :func:`ring` (noise draws independent displacements for all 2n;
         adaptive eta_h is calibrated on the outer ring).
 
     Returns
     -------
     Scene
-        ``ring_index`` 0 for the inner ring and 1 for the outer.
+        ``ring_index`` 0 for the inner ring and 1 for the outer; ``params`` holds
+        separation, radius, n, noise, seed, gm.
     """
     check_smoothing(smoothing)
+    gm = V.positive_scalar(gm, "gm")
     separation = V.positive_scalar(separation, "separation")
     n = V.integer_scalar(n, "n", minimum=2)
-    radius = C.orbit_radius(radius, "radius")
+    radius = C.orbit_radius(radius, "radius", gm)
     h = _default_h(h, 2.0 * math.pi * radius / n, "the default 2 pi radius / n")
     eta2 = _eta2(eta2, h)
     noise = V.nonnegative_scalar(noise, "noise")
@@ -392,7 +420,7 @@ def double_ring(separation, n=RING.n, radius=RING.radius, *, h=None, alpha=RING.
     if radii[0] <= 0:
         raise ValueError(f"separation too large: inner ring radius {radii[0]} <= 0")
     for a in radii:
-        C.orbit_radius(a, "radius -+ separation h / 2")
+        C.orbit_radius(a, "radius -+ separation h / 2", gm)
     rng = np.random.default_rng(seed)
     theta = _ring_particles(n, radius)
     pos, vel = [], []
@@ -400,13 +428,13 @@ def double_ring(separation, n=RING.n, radius=RING.radius, *, h=None, alpha=RING.
         q = noise * rng.standard_normal(n) if noise else np.zeros(n)
         s = noise * rng.standard_normal(n) if noise else np.zeros(n)
         with np.errstate(over="ignore", invalid="ignore"):  # checked just below
-            p, v = _place(a, theta, q, s, np.zeros(n), np.zeros(n))
+            p, v = _place(a, theta, q, s, np.zeros(n), np.zeros(n), gm)
         _check_placed(p, v, f"noise={noise!r}")
         pos.append(p)
         vel.append(v)
-    params = dict(separation=separation, radius=radius, n=n, noise=noise, seed=seed)
+    params = dict(separation=separation, radius=radius, n=n, noise=noise, seed=seed, gm=gm)
     return Scene("double_ring", np.concatenate(pos), np.concatenate(vel), np.full(2 * n, 1.0 / n),
-                 smoothing=smoothing,
+                 smoothing=smoothing, gm=gm,
                  h=h, eta2=eta2, switch=switch, pressure=pressure,
                  ring_index=np.repeat([0, 1], n), theta0=np.tile(theta, 2), ring_radii=radii,
                  params=params, **com)
@@ -446,7 +474,7 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
             r2=ANNULUS.r2, r0=ANNULUS.r0, l=ANNULUS.l, nu=ANNULUS.nu,
             alpha=1.0, h=None, eta2=None, radial_velocity="pringle", stagger=True, beta=0.0,
             switch=False, pressure=False, softening=0.0, support=ANNULUS_SUPPORT,
-            smoothing="fixed"):
+            smoothing="fixed", gm=1.0):
     """The spreading Gaussian annulus of section 1 (figure 1).
 
     ``n_rings`` concentric rings at the midpoints ``r_k = r1 + (k + 1/2) dr``
@@ -459,6 +487,10 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
     :mod:`ringtheory.spreading`.  Velocities are Keplerian plus a radial
     velocity per ring, by default Pringle's v_r
     (:func:`ringtheory.spreading.initial_radial_velocity`; see ``radial_velocity``).
+    The surface density of eq. (1) and Pringle's v_r do not depend on G M (the
+    diffusion equation of Sigma holds nu alone); the orbits do, and with them the
+    Reynolds number ``Re = r1^2 Omega(r1) / nu = sqrt(gm r1) / nu`` (paper's case,
+    gm = 1: Re = 3578).
 
     The choice of SPH parameters (not stated in the paper): ``h = 1.5 dr``,
     ``alpha = 1`` and then ``c = 8 nu / (alpha h)`` so that the continuum
@@ -492,9 +524,9 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
         the paper): Pringle's continuum v_r of the Gaussian at the ring radius.
         ``"zero"``: circular Keplerian orbits.  ``"torque"``: the v_r that the
         SPH's own torque at t = 0 sustains.  A ring of Keplerian particles
-        (specific angular momentum ``j = r^(1/2)``) under the torque per unit
+        (specific angular momentum ``j = (gm r)^(1/2)``) under the torque per unit
         mass ``T_k = <r a_phi>_k`` drifts at ``v_r = T_k / (dj/dr) =
-        2 R_k^(1/2) T_k`` (``= 2 a_phi / Omega``); T_k is the ring mean of the
+        2 (R_k / gm)^(1/2) T_k`` (``= 2 a_phi / Omega``); T_k is the ring mean of the
         SPH force alone (:func:`~.diagnostics.sph_ring_torques`) on the Keplerian
         scene (v_r = 0).  With the continuum torque in place of T_k this is
         Pringle's v_r (tests/test_sph_scenes.py).  The v_r it adds changes the
@@ -514,19 +546,22 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
         ring keeps h_i = h at t = 0 (interior rings within 0.5 % of h; the
         edge rings get about 1.24 h at h = 1.5 dr, 1.16 h at h = dr, from
         their missing outer neighbours).
+    gm : float > 0
+        G M of the central mass (default 1): Keplerian speeds ``sqrt(gm / r)``.
 
     Returns
     -------
     Scene
-        ``params`` holds r1, r2, r0, l, nu, dr, n_per_ring and the ring radii.
+        ``params`` holds r1, r2, r0, l, nu, dr, n_per_ring, the ring radii and gm.
     """
     from ringtheory.spreading import initial_radial_velocity, initial_surface_density
 
     check_smoothing(smoothing)
+    gm = V.positive_scalar(gm, "gm")
     n_rings = V.integer_scalar(n_rings, "n_rings", minimum=1)
     n_particles = V.integer_scalar(n_particles, "n_particles", minimum=n_rings)
-    r1 = C.orbit_radius(r1, "r1")
-    r2 = C.orbit_radius(r2, "r2")
+    r1 = C.orbit_radius(r1, "r1", gm)
+    r2 = C.orbit_radius(r2, "r2", gm)
     if not r1 < r2:
         raise ValueError(f"r1 must be < r2, got r1={r1}, r2={r2}")
     r0 = V.finite_scalar(r0, "r0")
@@ -570,7 +605,7 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
     for k, (a, nk) in enumerate(zip(radii, counts)):
         offset = math.pi / nk if (stagger and k % 2) else 0.0
         theta = _ring_particles(nk, a, offset)
-        p, v = _place(a, theta, np.zeros(nk), np.zeros(nk), np.zeros(nk), np.zeros(nk))
+        p, v = _place(a, theta, np.zeros(nk), np.zeros(nk), np.zeros(nk), np.zeros(nk), gm)
         cth, sth = np.cos(theta), np.sin(theta)
         v = v + vr[k] * np.stack((cth, sth), axis=1)
         pos.append(p)
@@ -581,9 +616,9 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
         theta0.append(theta)
     params = dict(n_rings=n_rings, n_particles=n_particles, r1=r1, r2=r2, r0=r0, l=l, nu=nu,
                   dr=dr, n_per_ring=[int(x) for x in counts], radial_velocity=radial_velocity,
-                  stagger=bool(stagger), v_r=[float(x) for x in vr])
+                  stagger=bool(stagger), v_r=[float(x) for x in vr], gm=gm)
     scene = Scene("annulus", np.concatenate(pos), np.concatenate(vel), np.concatenate(mass),
-                  smoothing=smoothing,
+                  smoothing=smoothing, gm=gm,
                   h=h, alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch, pressure=pressure,
                   softening=softening, support=support, ring_index=np.concatenate(index),
                   theta0=np.concatenate(theta0), ring_radii=radii, params=params)
@@ -606,13 +641,13 @@ def _radial_velocity_option(value):
 
 
 def _with_torque_radial_velocity(scene):
-    """The Keplerian annulus ``scene`` with each ring's v_r = 2 R_k^(1/2) <r a_phi>_k."""
+    """The Keplerian annulus ``scene`` with each ring's v_r = 2 (R_k / gm)^(1/2) <r a_phi>_k."""
     from ._sph_force import ring_mean_torque, sph_only_acceleration
 
     x = scene.positions
     a = sph_only_acceleration(x, scene.velocities, scene.masses, scene)
     torque = ring_mean_torque(x, a, scene.ring_index)     # = diagnostics.sph_ring_torques
-    vr = 2.0 * np.sqrt(scene.ring_radii) * torque
+    vr = 2.0 * np.sqrt(scene.ring_radii / scene.gm) * torque
     rhat = x / np.hypot(x[:, 0], x[:, 1])[:, None]
     vel = scene.velocities + vr[scene.ring_index][:, None] * rhat
     _check_placed(x, vel, "radial_velocity='torque'")

@@ -473,7 +473,7 @@ def _viscous_pair_factor(vr, r2, rho_i, rho_j, hij, *, h, alpha, c, eta2, beta, 
 
 def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alpha, c, eta2,
                      beta=0.0, switch=False, pressure=False, softening=0.0,
-                     support=KERNEL_SUPPORT, gravity=True, dg=None, threads=None):
+                     support=KERNEL_SUPPORT, gravity=True, gm=1.0, dg=None, threads=None):
     """Accelerations, densities and (if ``dg`` is given) ``d ln h_i / dt``."""
     n = len(masses)
     i, j = pairs.i, pairs.j
@@ -510,7 +510,7 @@ def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alph
     sums = _pair_sums(pairs, n, 3 if rate_wanted else 2, chunk, threads)
     acc = np.stack((sums[0], sums[1]), axis=1)
     if gravity:
-        acc += _central_gravity(positions, softening)
+        acc += _central_gravity(positions, softening, gm)
     rate = None
     if rate_wanted:
         dgdt = sums[2]
@@ -522,7 +522,7 @@ def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alph
 
 def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengths, *, h,
                            alpha, c, eta2, beta=0.0, switch=False, pressure=False,
-                           softening=0.0, support=KERNEL_SUPPORT, gravity=True):
+                           softening=0.0, support=KERNEL_SUPPORT, gravity=True, gm=1.0):
     """Accelerations with per-particle smoothing lengths (given, not solved here).
 
     Parameters
@@ -535,8 +535,8 @@ def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengt
         h_i of each particle.
     h : float
         The scene's h: the pair coefficient is held at ``alpha c_ij h_ij = alpha c h``.
-    alpha, c, eta2, beta, switch, pressure, softening, support, gravity
-        As for :func:`.forces.sph_accelerations`.
+    alpha, c, eta2, beta, switch, pressure, softening, support, gravity, gm
+        As for :func:`.forces.sph_accelerations` (gm: G M of the central mass, default 1).
 
     Returns
     -------
@@ -550,8 +550,9 @@ def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengt
     masses = V.check_shape(V.as_positive(masses, "masses"), "masses", (n,))
     hs = V.check_shape(_smoothing_lengths(smoothing_lengths, n, "smoothing_lengths"),
                        "smoothing_lengths", (n,))
-    h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity = _checked_physics(
-        h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity)
+    h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity, gm = (
+        _checked_physics(h, alpha, c, eta2, beta, switch, pressure, softening, support, gravity,
+                         gm))
     _check_pair_list(pairs, n)
     _check_cover(pairs, support * hs)
     i, j = pairs.i, pairs.j
@@ -560,7 +561,7 @@ def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengt
     acc, rho, _ = _adaptive_forces(x, velocities, masses, pairs, hs, (dx, dy, r2, ei, ej), h0=h,
                                    alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch,
                                    pressure=pressure, softening=softening, support=support,
-                                   gravity=gravity)
+                                   gravity=gravity, gm=gm)
     return acc, rho
 
 
@@ -604,7 +605,7 @@ class AdaptivePairList(PairList):
 
 
 def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, builds=1,
-                         margin=COVER_MARGIN, velocities=None):
+                         margin=COVER_MARGIN, velocities=None, gm=1.0):
     """An :class:`AdaptivePairList` for these smoothing lengths.
 
     ``cover_i = (1 + margin) support h_i`` and skin ``S = skin * median(h)``
@@ -616,8 +617,8 @@ def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, 
     particles with a larger cover, a ``sparse_distance_matrix`` against the
     whole set, so that a few particles with a large h do not make every
     particle carry their pair radius.  Pairs are sorted by (i, j), and
-    ``velocities`` (optional) fit the validity model's radial drift, as for
-    :func:`.neighbours.build_pairs`.
+    ``velocities`` (optional) fit the validity model's radial drift and ``gm`` (G M,
+    default 1) sets its Kepler rotation, as for :func:`.neighbours.build_pairs`.
     """
     x = C.particle_positions(positions, "positions")
     n = len(x)
@@ -629,14 +630,15 @@ def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, 
     margin = V.nonnegative_scalar(margin, "margin")
     if velocities is not None:
         velocities = C.particle_positions(velocities, "velocities", n)
+    gm = V.positive_scalar(gm, "gm")
     reach = (1.0 + margin) * support * float(h.max()) * (1.0 + skin)
     if not math.isfinite(reach):
         raise ValueError(f"(1 + margin) support max(h) (1 + skin) must be finite, got {reach}")
-    return _build_adaptive_pairs(x, h, support, skin, time, builds, margin, velocities)
+    return _build_adaptive_pairs(x, h, support, skin, time, builds, margin, velocities, gm)
 
 
 def _build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, builds=1,
-                          margin=COVER_MARGIN, velocities=None):
+                          margin=COVER_MARGIN, velocities=None, gm=1.0):
     """:func:`build_adaptive_pairs` without the checks (the integrator's hot path)."""
     x = np.ascontiguousarray(positions, dtype=float)
     h = np.asarray(smoothing_lengths, float)
@@ -673,7 +675,7 @@ def _build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0,
         i, j = _key_pairs(key, n)                     # (fresh contiguous arrays)
     drift = (0.0, 0.0) if velocities is None else _radial_drift(x, velocities)
     return AdaptivePairList(i=i, j=j, reference=x.copy(), cutoff=float(cover.max()) if n else 0.0,
-                            skin=S, time=float(time), builds=int(builds), drift=drift,
+                            skin=S, time=float(time), builds=int(builds), drift=drift, gm=gm,
                             cover=cover, skin_factor=float(skin))
 
 
@@ -705,7 +707,7 @@ def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time, threads=None):
             break
         h_guess = np.where(grow, np.minimum(1.5 * sol.h, H_CAP * scene.h), sol.h)
         pairs = _build_adaptive_pairs(x, h_guess, scene.support, skin, time,
-                                      builds=pairs.builds + 1, velocities=v)
+                                      builds=pairs.builds + 1, velocities=v, gm=scene.gm)
     phys = scene.physics()
     h0 = phys.pop("h")
     acc, rho, rate = _adaptive_forces(x, v, masses, pairs, sol.h, sol.terms, h0=h0, dg=sol.dg,
@@ -719,7 +721,7 @@ def _ensure_adaptive(state, skin, threads=None):
     guess = state.h_values if state.h_values is not None else np.full(state.n, sc.h)
     if state.pairs is None or not isinstance(state.pairs, AdaptivePairList):
         state.pairs = _build_adaptive_pairs(state.positions, guess, sc.support, skin, state.time,
-                                            velocities=state.velocities)
+                                            velocities=state.velocities, gm=sc.gm)
     if state.acceleration is None or state.h_values is None or state.h_rate is None:
         pl, h, acc, rho, rate, it = _adaptive_evaluate(state.positions, state.velocities,
                                                        state.masses, sc, state.pairs, guess,
@@ -746,7 +748,8 @@ def _adaptive_step_forces(state, x, v_pred, t_new, dt, threads=None):
     guess = state.h_values * np.exp(np.clip(advance, -0.5, 0.5))
     if not pl.valid_for(x, t_new):
         pl = _build_adaptive_pairs(x, np.maximum(state.h_values, guess), sc.support,
-                                   pl.skin_factor, t_new, builds=pl.builds + 1, velocities=v_pred)
+                                   pl.skin_factor, t_new, builds=pl.builds + 1, velocities=v_pred,
+                                   gm=sc.gm)
     pl, h, acc, rho, rate, it = _adaptive_evaluate(x, v_pred, state.masses, sc, pl, guess, t_new,
                                                    threads)
     state.h_rate_slope = (rate - state.h_rate) / dt

@@ -25,9 +25,9 @@ harmonic oscillator leapfrog is stable up to ``omega dt = 2``, but the Kepler
 problem is not harmonic -- measured (tests/test_sph_integrator.py) a circular
 orbit stays bound for 1000 steps up to ``Omega dt = 1.0`` and escapes to
 positive energy from ``Omega dt = 1.1``.  The orbital limit is therefore
-``dt < 1 / Omega_max``.
+``dt < 1 / Omega_max``, ``Omega_max = sqrt(gm) r_min^{-3/2}`` with gm the scene's G M.
 
-The default step is ``dt = min(2 pi r_min^{3/2} / 200, DT_VISCOUS_FRACTION / bound)``:
+The default step is ``dt = min(2 pi r_min^{3/2} / (200 sqrt(gm)), DT_VISCOUS_FRACTION / bound)``:
 200 steps per orbit at the innermost particle, and a fraction of the largest
 step the bound proves stable (see :data:`DT_VISCOUS_FRACTION` for how it was
 chosen).
@@ -39,7 +39,7 @@ import math
 import numpy as np
 
 from .. import _validation as V
-from ..model import rotation_period
+from ..model import _kepler_frequency, rotation_period
 from ._threads import run_pieces as _map
 from .forces import _pair_geometry, _pair_masses, _scatter, _tensor_bound, viscous_pair_coefficient
 from .smoothing import _adaptive_jacobian_pairs
@@ -264,7 +264,8 @@ def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKI
         d a_visc / d v (per code time, Lanczos on per-pair arrays, relative accuracy ~1e-5);
         ``dt_viscous`` = 1/(1.01 lambda_max) (the scheme is unstable above
         1/lambda_max; 1 % margin);
-        ``omega_max``: max r^{-3/2}; ``dt_orbital`` = 1/omega_max (measured
+        ``omega_max``: max sqrt(gm) r^{-3/2} (gm the scene's G M);
+        ``dt_orbital`` = 1/omega_max (measured
         escape of Kepler orbits above ~1.05/omega_max);
         ``dt_max`` the smaller of the two; ``dt_default`` the default step;
         ``viscous_rate_bound``: the rigorous upper bound of
@@ -281,12 +282,13 @@ def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKI
     lam, dt_visc = _viscous_limit(state, iterations, seed)
     r = np.hypot(state.positions[:, 0], state.positions[:, 1])
     r_min = float(r.min())
-    omega_max = r_min ** -1.5
+    gm = state.scene.gm
+    omega_max = _kepler_frequency(r_min, gm)
     dt_orb = 1.0 / omega_max
     bound = _viscous_rate_bound(state)
     return {"viscous_rate": lam, "dt_viscous": dt_visc, "omega_max": omega_max,
             "dt_orbital": dt_orb, "dt_max": min(dt_orb, dt_visc),
-            "dt_default": _default_dt(r_min, bound), "viscous_rate_bound": bound}
+            "dt_default": _default_dt(r_min, bound, gm), "viscous_rate_bound": bound}
 
 
 def _viscous_limit(state, iterations=100, seed=0):
@@ -304,8 +306,8 @@ def _viscous_limit(state, iterations=100, seed=0):
     return lam, (math.inf if lam == 0 else 1.0 / (VISCOUS_MARGIN * lam))
 
 
-def _default_dt(r_min, bound):
-    dt_orbit = rotation_period(r_min) / STEPS_PER_ORBIT
+def _default_dt(r_min, bound, gm=1.0):
+    dt_orbit = rotation_period(r_min, gm) / STEPS_PER_ORBIT
     return dt_orbit if bound == 0 else min(dt_orbit, DT_VISCOUS_FRACTION / bound)
 
 
@@ -323,4 +325,6 @@ def quick_limits(state, threads=None):
         bound = kept[1]
     else:
         bound = _viscous_rate_bound(state, threads)
-    return _default_dt(r_min, bound), (math.inf if bound == 0 else 1.0 / bound), r_min ** -1.5
+    gm = state.scene.gm
+    return (_default_dt(r_min, bound, gm), (math.inf if bound == 0 else 1.0 / bound),
+            _kepler_frequency(r_min, gm))

@@ -135,7 +135,7 @@ def _ensure_forces(state, skin, threads=None):
         return
     if state.pairs is None:
         state.pairs = _build_pairs(state.positions, sc.support * sc.h, skin * sc.h, state.time,
-                                   velocities=state.velocities)
+                                   velocities=state.velocities, gm=sc.gm)
     if state.acceleration is None:
         # the viscous rate bound from the same pass: run() sets the default dt from it
         state.acceleration, state.density, bound = _sph_accelerations(
@@ -151,7 +151,7 @@ def _check_state(state, name="scene_or_state"):
     Checks what a step relies on: shapes agree with the scene's particle
     number, arrays are finite, masses and densities positive, ``dt`` (if set)
     finite and > 0, a kept acceleration comes with its density, and the
-    pair list addresses these particles with the scene's cut-off.  Costs
+    pair list addresses these particles with the scene's cut-off and gm.  Costs
     O(n + pairs), once per call of a public function (never per step).
     """
     def bad(what):
@@ -199,6 +199,11 @@ def _check_state(state, name="scene_or_state"):
                 raise ValueError(f"pairs.drift must be finite, got {pl.drift!r}")
             from .smoothing import AdaptivePairList
 
+            kept = isinstance(pl, AdaptivePairList) if adaptive else True
+            if kept and V.positive_scalar(pl.gm, "pairs.gm") != state.scene.gm:
+                # (the list's model rotates at the wrong Omega: it would miss pairs)
+                raise ValueError(f"pairs.gm must be the scene's gm = {state.scene.gm!r} (its "
+                                 f"validity model follows the Kepler rotation), got {pl.gm!r}")
             if adaptive and isinstance(pl, AdaptivePairList):
                 _check_adaptive_pairs(pl, state, n)
             elif not adaptive:
