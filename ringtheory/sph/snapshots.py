@@ -4,9 +4,11 @@ A snapshot stores everything the next step needs (the kept acceleration, the
 pair list with its reference positions, the step number and dt; with adaptive
 smoothing also eta_h, the solved h_i, their rate and the list's per-particle
 cover) and the
-scene, so that a run resumed from it repeats the uninterrupted run bit for
-bit.  Writes go to a temporary file that is then renamed, so an interrupted
-write never replaces a good snapshot.
+scene (its G M, ``scene_gm``, and the pair list's, ``pairs_gm``, included; a snapshot
+from before gm was a parameter has neither and loads as gm = 1), so that a run
+resumed from it repeats the uninterrupted run bit for bit.  Writes go to a
+temporary file that is then renamed, so an interrupted write never replaces a good
+snapshot.
 """
 from __future__ import annotations
 
@@ -64,6 +66,7 @@ def save_snapshot(state, path):
         "theta0": sc.theta0,
         "ring_radii": sc.ring_radii,
         "params_json": np.array(sc.params_json()),
+        "scene_gm": np.array(sc.gm),
     }
     for k in _SCENE_FLOATS:
         data["scene_" + k] = np.array(getattr(sc, k))
@@ -89,7 +92,7 @@ def save_snapshot(state, path):
         data.update(pairs_i=pl.i, pairs_j=pl.j, pairs_reference=pl.reference,
                     pairs_cutoff=np.array(pl.cutoff), pairs_skin=np.array(pl.skin),
                     pairs_time=np.array(pl.time), pairs_builds=np.array(pl.builds),
-                    pairs_drift=np.array(pl.drift))
+                    pairs_drift=np.array(pl.drift), pairs_gm=np.array(pl.gm))
         if isinstance(pl, AdaptivePairList):
             data.update(pairs_cover=pl.cover, pairs_skin_factor=np.array(pl.skin_factor))
     tmp = path.with_name(path.name + ".tmp.npz")
@@ -110,7 +113,8 @@ def load_snapshot(path):
         range or unsorted, a stored dt that is not a finite positive number,
         or adaptive-smoothing entries (eta_h, h_i and their rate, the pair
         list's cover) that are incomplete, out of range or do not fit the
-        scene's smoothing mode.
+        scene's smoothing mode, or a G M (``scene_gm``, ``pairs_gm``) that is not a
+        finite number > 0 or differs between the scene and its pair list.
     """
     path = Path(path)
     where = f"snapshot {str(path)!r}"
@@ -154,7 +158,9 @@ _REQUIRED = ("time", "step", "dt", "positions", "velocities", "masses", "scene_n
              "ring_radii", "params_json") + tuple("scene_" + k for k in _SCENE_FLOATS + _SCENE_BOOLS)
 _PAIR_KEYS = ("pairs_i", "pairs_j", "pairs_reference", "pairs_cutoff", "pairs_skin", "pairs_time",
               "pairs_builds")
-#: optional entries, each group stored together or not at all: the model drift
+#: optional entries, each group stored together or not at all: G M of the scene and
+#: of its pair list (``scene_gm``, ``pairs_gm``; absent in snapshots from before gm
+#: was a parameter: gm = 1), the model drift
 #: of the pair list (absent in snapshots from before it: Kepler rotation alone),
 #: and with adaptive smoothing the scene's mode and eta_h, the solved h_i with
 #: their rate, and the list's per-particle cover
@@ -199,6 +205,8 @@ def _state_from(data):
     """The State from the entries of a snapshot (all checked)."""
     kw = {k: _scalar(data, "scene_" + k) for k in _SCENE_FLOATS}
     kw.update({k: _scalar(data, "scene_" + k, bool) for k in _SCENE_BOOLS})
+    # (a snapshot from before gm was a parameter: G M = 1, the code units it was run in)
+    kw["gm"] = _scalar(data, "scene_gm") if "scene_gm" in data else 1.0
     if _together(data, _ADAPTIVE_SCENE_KEYS):
         kw.update(smoothing=_scalar(data, "scene_smoothing", str),
                   eta_h=_scalar(data, "scene_eta_h"))
@@ -237,10 +245,13 @@ def _state_from(data):
                 raise ValueError(f"entry 'pairs_drift' must be two finite numbers (g0, g1), got "
                                  f"{d.dtype}{d.shape}")
             drift = (float(d[0]), float(d[1]))
+        pairs_gm = _scalar(data, "pairs_gm") if "pairs_gm" in data else 1.0
+        if not (math.isfinite(pairs_gm) and pairs_gm > 0):
+            raise ValueError(f"entry 'pairs_gm' must be a finite number > 0, got {pairs_gm!r}")
         common = dict(i=data["pairs_i"], j=data["pairs_j"], reference=ref,
                       cutoff=_scalar(data, "pairs_cutoff"), skin=_scalar(data, "pairs_skin"),
                       time=_scalar(data, "pairs_time"), builds=_scalar(data, "pairs_builds", int),
-                      drift=drift)
+                      drift=drift, gm=pairs_gm)
         if _together(data, _COVER_KEYS):
             if scene.smoothing != "adaptive":
                 raise ValueError(f"entry 'pairs_cover' belongs to an adaptive pair list, but the "
@@ -255,6 +266,9 @@ def _state_from(data):
                              f"per-particle cover: missing entries {list(_COVER_KEYS)}")
         else:
             pairs = PairList(**common)
+    elif "pairs_gm" in data:
+        raise ValueError("entry 'pairs_gm' belongs to a pair list, but the snapshot has none "
+                         f"(missing entries {list(_PAIR_KEYS)})")
     if ("acceleration" in data) != ("density" in data):
         raise ValueError("entries 'acceleration' and 'density' must be stored together")
     h_values = h_rate = h_rate_slope = None
