@@ -1,6 +1,8 @@
-"""Diagnostics of an SPH scene or state (code units, G M = 1).
+"""Diagnostics of an SPH scene or state (code units, G M = the scene's ``gm``).
 
-Every function takes a :class:`~.scenes.Scene` or a :class:`~.integrator.State`.
+Every function takes a :class:`~.scenes.Scene` or a :class:`~.integrator.State`; the
+orbital ones (energy, eccentricities, the ring variables' ``Omega t``, the continuum
+torque) read G M from its scene.
 """
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import _validation as V
+from ..model import _kepler_frequency
 from . import _checks as C
 
 __all__ = [
@@ -65,32 +68,34 @@ def angular_momentum(state_or_scene):
 
 
 def energy(state_or_scene, *, components=False):
-    """Kinetic plus central-potential energy ``sum m (v^2/2 - 1/sqrt(r^2 + s^2))``.
+    """Kinetic plus central-potential energy ``sum m (v^2/2 - gm/sqrt(r^2 + s^2))``.
 
-    No self-gravity and no internal energy (isothermal, no pressure by
-    default).  With ``components=True`` returns ``(kinetic, potential)``.
+    gm is the scene's G M.  No self-gravity and no internal energy (isothermal, no
+    pressure by default).  With ``components=True`` returns ``(kinetic, potential)``.
     """
     x, v, m, scene, _ = _arrays(state_or_scene)
     components = C.boolean(components, "components")
     kin = 0.5 * float(np.sum(m * np.sum(v * v, axis=1)))
-    pot = -float(np.sum(m / np.sqrt(np.sum(x * x, axis=1) + scene.softening ** 2)))
+    pot = -scene.gm * float(np.sum(m / np.sqrt(np.sum(x * x, axis=1) + scene.softening ** 2)))
     return (kin, pot) if components else kin + pot
 
 
 def eccentricities(state_or_scene):
     """Osculating Kepler eccentricities from (r, v), shape (n,).
 
-    ``e = |(v^2 - 1/r) x - (x . v) v|`` for G M = 1 (the softening is ignored).
+    ``e = |(v^2 - gm/r) x - (x . v) v| / gm`` with gm the scene's G M (the softening
+    is ignored).
     """
-    x, v, _, _, _ = _arrays(state_or_scene)
+    x, v, _, scene, _ = _arrays(state_or_scene)
+    gm = scene.gm
     r = np.hypot(x[:, 0], x[:, 1])
     if np.any(r == 0):
         raise ValueError(f"state_or_scene has a particle at the origin (index "
                          f"{int(np.flatnonzero(r == 0)[0])}): its Kepler eccentricity is undefined")
     v2 = np.sum(v * v, axis=1)
     xv = np.sum(x * v, axis=1)
-    e = (v2 - 1.0 / r)[:, None] * x - xv[:, None] * v
-    return np.hypot(e[:, 0], e[:, 1])
+    e = (v2 - gm / r)[:, None] * x - xv[:, None] * v
+    return np.hypot(e[:, 0], e[:, 1]) / gm
 
 
 def _members(scene, ring):
@@ -100,16 +105,17 @@ def _members(scene, ring):
     return ring, np.flatnonzero(scene.ring_index == ring)
 
 
-def ring_variables(positions, t, radius, theta):
+def ring_variables(positions, t, radius, theta, gm=1.0):
     """``q_i = r_i/a - 1`` and ``sigma_i = phi_i - Omega t - Theta_i`` wrapped to (-pi, pi].
 
     The paper's ring variables (section 2) from raw arrays: ``positions`` (m, 2),
-    code time ``t``, ring radius ``a = radius`` (Omega = a^{-3/2}) and the
-    unperturbed azimuths ``theta`` (m,).  Returns ``(q, sigma)``, each (m,).
+    code time ``t``, ring radius ``a = radius`` (Omega = sqrt(gm) a^{-3/2}, gm = G M,
+    default 1) and the unperturbed azimuths ``theta`` (m,).  Returns ``(q, sigma)``,
+    each (m,).  Unchecked (the callers check their inputs).
     """
     r = np.hypot(positions[:, 0], positions[:, 1])
     phi = np.arctan2(positions[:, 1], positions[:, 0])
-    sigma = np.angle(np.exp(1j * (phi - radius**-1.5 * t - theta)))
+    sigma = np.angle(np.exp(1j * (phi - _kepler_frequency(radius, gm) * t - theta)))
     return r / radius - 1.0, sigma
 
 
@@ -117,7 +123,7 @@ def ring_displacements(state_or_scene, ring=0):
     """The paper's ring variables q_i and sigma_i (section 2) of one ring.
 
     ``r_i = a (1 + q_i)`` and ``phi_i = Theta_i + Omega t + sigma_i`` with a the
-    ring's unperturbed radius, Omega = a^{-3/2} and Theta_i the particle's
+    ring's unperturbed radius, Omega = sqrt(gm) a^{-3/2} (the scene's G M) and Theta_i the particle's
     unperturbed azimuth; sigma is wrapped to (-pi, pi].
 
     Returns
@@ -128,7 +134,7 @@ def ring_displacements(state_or_scene, ring=0):
     ring, idx = _members(scene, ring)
     a = float(scene.ring_radii[ring])
     theta = scene.theta0[idx]
-    q, sigma = ring_variables(x[idx], t, a, theta)
+    q, sigma = ring_variables(x[idx], t, a, theta, scene.gm)
     return theta, q, sigma
 
 
@@ -268,14 +274,15 @@ def sph_ring_torques(state_or_scene):
     return ring_mean_torque(x, sph_force(state_or_scene), scene.ring_index)
 
 
-def continuum_torque(r, t, *, nu, r0, l, r1, r2, step=None):
+def continuum_torque(r, t, *, nu, r0, l, r1, r2, step=None, gm=1.0):
     """Torque per unit mass of the viscous Keplerian disc at radius r and time t.
 
     .. math:: T(r, t) = \\frac{1}{\\Sigma r}\\partial_r\\left(\\nu\\Sigma r^3
-              \\partial_r\\Omega\\right) = -\\frac{3\\nu}{2\\Sigma r}
+              \\partial_r\\Omega\\right) = -\\frac{3\\sqrt{GM}\\,\\nu}{2\\Sigma r}
               \\partial_r(\\Sigma r^{1/2}),
 
-    (``r a_phi``, G M = 1, constant nu) with Sigma the exact solution
+    (``r a_phi``, G M = ``gm``, default 1, constant nu; Sigma does not depend on G M,
+    so T scales as ``sqrt(gm)``) with Sigma the exact solution
     :func:`ringtheory.spreading.surface_density` of the truncated Gaussian (1) at time
     ``t`` (at t = 0 the Gaussian itself; the window edges are not differentiated:
     give radii inside it).  The derivative is a central difference of step ``step``
@@ -293,6 +300,7 @@ def continuum_torque(r, t, *, nu, r0, l, r1, r2, step=None):
     t = V.nonnegative_scalar(t, "t")
     nu = V.positive_scalar(nu, "nu")
     l = V.positive_scalar(l, "l")
+    gm = V.positive_scalar(gm, "gm")
     d = 1e-4 * l if step is None else V.positive_scalar(step, "step")
     kw = dict(nu=nu, r0=r0, l=l, r1=r1, r2=r2)
     S = surface_density(r, t, **kw)
@@ -303,7 +311,7 @@ def continuum_torque(r, t, *, nu, r0, l, r1, r2, step=None):
                          f"is undefined")
     hi, lo = r + d, r - d
     g = (surface_density(hi, t, **kw) * np.sqrt(hi) - surface_density(lo, t, **kw) * np.sqrt(lo))
-    return -1.5 * nu * (g / (2.0 * d)) / (S * r)
+    return -1.5 * math.sqrt(gm) * nu * (g / (2.0 * d)) / (S * r)
 
 
 class RingTorques(NamedTuple):
@@ -333,7 +341,7 @@ def ring_torques(state_or_scene):
     SPH: :func:`sph_ring_torques` (SPH force alone, gravity excluded).  Continuum:
     :func:`continuum_torque` at the ring's current mean radius R_k, with Sigma from the
     *exact* solution (``ringtheory.spreading``) at the state's time, for the scene's
-    nu, r0, l, r1, r2 (not from the SPH ring profile: the question is whether the SPH
+    nu, r0, l, r1, r2 and gm (not from the SPH ring profile: the question is whether the SPH
     force reproduces the viscous torque of the flow it should follow).
 
     Parameters
@@ -354,7 +362,8 @@ def ring_torques(state_or_scene):
     R = np.bincount(idx, weights=np.hypot(x[:, 0], x[:, 1])) / np.bincount(idx)
     M = np.bincount(idx, weights=np.asarray(scene.masses))
     sph = sph_ring_torques(state_or_scene)
-    cont = continuum_torque(R, t, nu=p["nu"], r0=p["r0"], l=p["l"], r1=p["r1"], r2=p["r2"])
+    cont = continuum_torque(R, t, nu=p["nu"], r0=p["r0"], l=p["l"], r1=p["r1"], r2=p["r2"],
+                            gm=scene.gm)
     inner = slice(1, len(R) - 1)
     ts, tc = (M * sph)[inner], (M * cont)[inner]
     den = float(np.dot(tc, tc))
@@ -404,10 +413,11 @@ class RingEccentricity(NamedTuple):
 def ring_eccentricity(state_or_scene, ring=0):
     """Osculating Kepler eccentricities of one ring's particles and the gap to the next ring.
 
-    Per particle (G M = 1, softening ignored): ``e = (v^2 - 1/r) x - (x . v) v``,
-    ``a = 1/(2/r - v^2)``, true anomaly from ``cos f = e . x / (|e| r)``, and from the
-    SPH acceleration ``a_s`` alone (:func:`sph_force`)
-    ``de/dt = 2 (v . a_s) x - (x . a_s) v - (x . v) a_s`` projected on ``e / |e|``.
+    Per particle (G M = the scene's gm, softening ignored):
+    ``e = ((v^2 - gm/r) x - (x . v) v) / gm``, ``a = 1/(2/r - v^2/gm)``, true anomaly from
+    ``cos f = e . x / (|e| r)``, and from the SPH acceleration ``a_s`` alone
+    (:func:`sph_force`) ``de/dt = (2 (v . a_s) x - (x . a_s) v - (x . v) a_s) / gm``
+    projected on ``e / |e|``.
     See :class:`RingEccentricity` for the fields.
 
     Parameters
@@ -423,9 +433,10 @@ def ring_eccentricity(state_or_scene, ring=0):
     if np.any(r == 0):
         raise ValueError("state_or_scene has a particle of the ring at the origin: its Kepler "
                          "orbit is undefined")
+    gm = scene.gm
     v2 = np.sum(vr_ * vr_, axis=1)
     xv = np.sum(xr * vr_, axis=1)
-    evec = (v2 - 1.0 / r)[:, None] * xr - xv[:, None] * vr_
+    evec = ((v2 - gm / r)[:, None] * xr - xv[:, None] * vr_) / gm
     e = np.hypot(evec[:, 0], evec[:, 1])
     phi = np.arctan2(xr[:, 1], xr[:, 0])
     ez = (evec[:, 0] + 1j * evec[:, 1])
@@ -444,7 +455,7 @@ def ring_eccentricity(state_or_scene, ring=0):
     acc = sph_force(state_or_scene)[idx]
     va = np.sum(vr_ * acc, axis=1)
     xa = np.sum(xr * acc, axis=1)
-    dvec = 2.0 * va[:, None] * xr - xa[:, None] * vr_ - xv[:, None] * acc
+    dvec = (2.0 * va[:, None] * xr - xa[:, None] * vr_ - xv[:, None] * acc) / gm
     with np.errstate(divide="ignore", invalid="ignore"):
         dedt = np.where(e > 0, np.sum(dvec * evec, axis=1) / e, 0.0)
     gap = gap_pa = gap_pp = None
