@@ -11,7 +11,8 @@ by ``ringtheory.claims.ring``.
 Mode projection
 ---------------
 Particle i sits unperturbed at ``(a, Omega t + Theta_i)``, ``Theta_i = 2 pi i/n``
-(the ring scene's order).  Its perturbations are ``q_i = r_i/a - 1`` and
+(the ring scene's order), ``Omega = sqrt(gm) a^-1.5`` with ``gm`` = G M (default 1;
+every function here takes it).  Its perturbations are ``q_i = r_i/a - 1`` and
 ``sigma_i = phi_i - Omega t - Theta_i`` (wrapped to (-pi, pi]).  Their k-th
 azimuthal Fourier amplitudes
 
@@ -37,7 +38,7 @@ from ringtheory._validation import (
     nonnegative_scalar,
     positive_scalar,
 )
-from ringtheory.model import rotation_period
+from ringtheory.model import _kepler_frequency, rotation_period
 
 __all__ = [
     "GrowthMeasurement",
@@ -64,16 +65,20 @@ def _finite_complex(x, name):
     return value
 
 
-def _ring_radius(radius):
+def _ring_radius(radius, gm=1.0):
+    """``(radius, gm)`` checked: both finite > 0, and Omega = sqrt(gm) radius**-1.5 a finite
+    non-zero float."""
     radius = positive_scalar(radius, "radius")
+    gm = positive_scalar(gm, "gm")
     with np.errstate(over="ignore"):
-        omega = np.float64(radius) ** -1.5
+        omega = _kepler_frequency(np.float64(radius), gm)
     if not 0 < omega < math.inf:
-        raise ValueError(f"radius = {radius!r} is outside the float range (radius**-1.5 = {omega})")
-    return radius
+        raise ValueError(f"radius = {radius!r} is outside the float range (Omega = sqrt(gm) "
+                         f"radius**-1.5 = {omega}, gm = {gm!r})")
+    return radius, gm
 
 
-def ring_perturbations(positions, t, radius):
+def ring_perturbations(positions, t, radius, *, gm=1.0):
     """Radial and azimuthal perturbations ``q_i``, ``sigma_i`` of a ring (eqs. 9-10).
 
     Parameters
@@ -85,6 +90,8 @@ def ring_perturbations(positions, t, radius):
         Code time.
     radius : float
         Unperturbed ring radius a.
+    gm : float > 0
+        G M of the central mass (default 1): ``Omega = sqrt(gm) a^-1.5``.
 
     Returns
     -------
@@ -93,19 +100,19 @@ def ring_perturbations(positions, t, radius):
     """
     positions = check_shape(as_finite(positions, "positions"), "positions", (None, 2))
     t = finite_scalar(t, "t")
-    radius = _ring_radius(radius)
+    radius, gm = _ring_radius(radius, gm)
     n = positions.shape[0]
-    return _q_sigma(positions, t, radius, 2.0 * np.pi * np.arange(n) / n)
+    return _q_sigma(positions, t, radius, 2.0 * np.pi * np.arange(n) / n, gm)
 
 
-def _q_sigma(positions, t, radius, theta):
+def _q_sigma(positions, t, radius, theta, gm=1.0):
     """The ring variables q, sigma (:func:`ringtheory.sph.diagnostics.ring_variables`)."""
     from ringtheory.sph.diagnostics import ring_variables
 
-    return ring_variables(positions, t, radius, theta)
+    return ring_variables(positions, t, radius, theta, gm)
 
 
-def mode_amplitude(positions, t, radius, k, A=1.0, B=0.0):
+def mode_amplitude(positions, t, radius, k, A=1.0, B=0.0, *, gm=1.0):
     """Complex amplitude of mode k in the ring's displacements (module docstring).
 
     Parameters
@@ -120,13 +127,15 @@ def mode_amplitude(positions, t, radius, k, A=1.0, B=0.0):
     A, B : complex
         Eigenvector components of q and sigma (eqs. 9-10); the default (1, 0)
         returns the radial Fourier amplitude ``Q_k`` alone.
+    gm : float > 0
+        G M of the central mass (default 1).
 
     Returns
     -------
     complex
         ``(A^* Q_k + B^* S_k) / (|A|^2 + |B|^2)``.
     """
-    q, sigma = ring_perturbations(positions, t, radius)
+    q, sigma = ring_perturbations(positions, t, radius, gm=gm)
     n = q.size
     k = integer_scalar(k, "k", minimum=0)
     if k > n // 2:
@@ -205,6 +214,8 @@ class GrowthMeasurement:
         How many times the ring was filtered back to modes 0, +-k (:func:`keep_modes`).
     filter_interval : float
         Code time between filters.
+    gm : float
+        G M of the central mass of the run.
     """
 
     k: int
@@ -221,27 +232,28 @@ class GrowthMeasurement:
     seconds: float
     filters: int = 0
     filter_interval: float = math.inf
+    gm: float = 1.0
 
-def _ring_state_variables(positions, velocities, t, radius, theta):
+def _ring_state_variables(positions, velocities, t, radius, theta, gm=1.0):
     """q, sigma, dq/dtau, dsigma/dtau of every particle (eqs. 9-10, appendix A2)."""
-    omega = radius**-1.5
+    omega = _kepler_frequency(radius, gm)
     x, y = positions[:, 0], positions[:, 1]
     r = np.hypot(x, y)
     vr = (x * velocities[:, 0] + y * velocities[:, 1]) / r
     vphi = (x * velocities[:, 1] - y * velocities[:, 0]) / r
-    q, sigma = _q_sigma(positions, t, radius, theta)
+    q, sigma = _q_sigma(positions, t, radius, theta, gm)
     return q, sigma, vr / (radius * omega), vphi / (r * omega) - 1.0
 
 
-def _place_ring(q, sigma, dq, dsigma, t, radius, theta):
+def _place_ring(q, sigma, dq, dsigma, t, radius, theta, gm=1.0):
     """Positions and velocities from the ring variables (inverse of the above): the scene
     builder's placement, with the particles' unperturbed angles advanced to time ``t``."""
     from ringtheory.sph.scenes import _place
 
-    return _place(radius, theta + radius**-1.5 * t, q, sigma, dq, dsigma)
+    return _place(radius, theta + _kepler_frequency(radius, gm) * t, q, sigma, dq, dsigma, gm)
 
 
-def keep_modes(positions, velocities, t, radius, k, theta=None):
+def keep_modes(positions, velocities, t, radius, k, theta=None, *, gm=1.0):
     """Remove every azimuthal Fourier component except 0 and +-k from a ring.
 
     Applied to the four ring variables ``q, sigma, dq/dtau, dsigma/dtau``
@@ -259,6 +271,9 @@ def keep_modes(positions, velocities, t, radius, k, theta=None):
     k : int
     theta : (n,) array, optional
         Unperturbed azimuths; default ``2 pi i / n``.
+    gm : float > 0
+        G M of the central mass (default 1): the ring variables' Omega and the
+        Keplerian velocities of the placement.
 
     Returns
     -------
@@ -268,21 +283,22 @@ def keep_modes(positions, velocities, t, radius, k, theta=None):
     n = positions.shape[0]
     velocities = check_shape(as_finite(velocities, "velocities"), "velocities", (n, 2))
     t = finite_scalar(t, "t")
-    radius = _ring_radius(radius)
+    radius, gm = _ring_radius(radius, gm)
     k = integer_scalar(k, "k", minimum=0)
     theta = (2.0 * np.pi * np.arange(n) / n if theta is None
              else check_shape(as_finite(theta, "theta"), "theta", (n,)))
     phase = np.exp(1j * k * theta)
     kept = []
-    for x in _ring_state_variables(positions, velocities, t, radius, theta):
+    for x in _ring_state_variables(positions, velocities, t, radius, theta, gm):
         xk = np.mean(x * np.conj(phase))
         factor = 1.0 if 2 * k == n else 2.0
         kept.append(np.mean(x) + factor * np.real(xk * phase))
-    return _place_ring(*kept, t, radius, theta)
+    return _place_ring(*kept, t, radius, theta, gm)
 
 
 def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efolds=3.0,
-                   skip_efolds=0.5, samples=100, dt=None, filter_efolds=10.0, progress=False):
+                   skip_efolds=0.5, samples=100, dt=None, filter_efolds=10.0, progress=False,
+                   gm=1.0):
     """Run the SPH ring seeded with eigenmode k and fit its growth (sections 2-3).
 
     Parameters
@@ -321,6 +337,9 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
         radius, far under the 1e-7 seed.  Runs shorter than that are not filtered.
     progress : bool
         A progress line on stderr per sample block.
+    gm : float > 0
+        G M of the central mass (default 1): the ring's orbits, its eigenmode (ring-unit
+        sound speed ``c sqrt(radius / gm)``) and the rates per code time follow it.
 
     Returns
     -------
@@ -334,6 +353,7 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
 
     n = integer_scalar(n, "n", minimum=4)
     radius = positive_scalar(radius, "radius")
+    gm = positive_scalar(gm, "gm")
     h = positive_scalar(h, "h")
     alpha = positive_scalar(alpha, "alpha")
     c = positive_scalar(c, "c")
@@ -350,11 +370,11 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
     if dt is not None:
         dt = positive_scalar(dt, "dt")
 
-    mode = eigenmode(n, radius, h, alpha, c, k, eta2=eta2, model="full")
+    mode = eigenmode(n, radius, h, alpha, c, k, eta2=eta2, model="full", gm=gm)
     predicted = float(mode.growth_rate)
     if not predicted > 0:
         raise ValueError(f"mode k={k} does not grow (predicted rate {predicted}); nothing to fit")
-    period = rotation_period(radius)
+    period = rotation_period(radius, gm)
     t_skip = max(skip_efolds / predicted, period)
     t_end = t_skip + efolds / predicted
     if not t_end <= _MAX_ORBITS * period:
@@ -366,18 +386,18 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
         raise ValueError(f"efolds={efolds!r} is too short for the fit: the window [{t_skip:.6g}, "
                          f"{t_end:.6g}] holds {in_window} of the samples={samples} sample times "
                          f"(at least 3 needed); raise efolds or samples, or lower skip_efolds")
-    scene = ring(n, radius, h=h, alpha=alpha, c=c, eta2=eta2, mode=k, amplitude=amplitude)
+    scene = ring(n, radius, h=h, alpha=alpha, c=c, eta2=eta2, mode=k, amplitude=amplitude, gm=gm)
     A, B = complex(mode.A), complex(mode.B)
     steps = steps_at_restart = 0
 
     # round-off seeds every other mode; the fastest grows at max_rate.  Filter the
     # ring back to modes 0, +-k whenever it has had time to grow by e^filter_efolds.
     max_rate = float(np.max(growth_rates(n, radius, h, alpha, c, eta2=eta2,
-                                         model="full").growth_rate))
+                                         model="full", gm=gm).growth_rate))
     filter_interval = filter_efolds / max_rate if max_rate > 0 else math.inf
     times = np.linspace(0.0, t_end, samples + 1)
     amps = np.empty(times.size, dtype=complex)
-    amps[0] = mode_amplitude(scene.positions, 0.0, radius, k, A, B)
+    amps[0] = mode_amplitude(scene.positions, 0.0, radius, k, A, B, gm=gm)
     theta = np.asarray(scene.theta0)
     state, offset, last_filter, filters = scene, 0.0, 0.0, 0
     t0 = time.perf_counter()
@@ -387,9 +407,9 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
         steps += state.step - steps_at_restart
         steps_at_restart = state.step
         now = offset + state.time
-        amps[s] = mode_amplitude(state.positions, now, radius, k, A, B)
+        amps[s] = mode_amplitude(state.positions, now, radius, k, A, B, gm=gm)
         if s < samples and now - last_filter >= filter_interval:
-            pos, vel = keep_modes(state.positions, state.velocities, now, radius, k, theta)
+            pos, vel = keep_modes(state.positions, state.velocities, now, radius, k, theta, gm=gm)
             state = scene.with_(positions=pos, velocities=vel)
             offset, last_filter, steps_at_restart = now, now, 0
             filters += 1
@@ -405,11 +425,11 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
                              model="full", times=times, amplitude=amps,
                              window=(float(t_skip), float(t_end)), t_end=float(t_end),
                              dt=float(dt), steps=int(steps), seconds=seconds, filters=filters,
-                             filter_interval=float(filter_interval))
+                             filter_interval=float(filter_interval), gm=gm)
 
 
 def measure_growth_rate(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efolds=3.0,
-                        skip_efolds=0.5, samples=100, dt=None, progress=False):
+                        skip_efolds=0.5, samples=100, dt=None, progress=False, gm=1.0):
     """Measured growth rate (per code time) of linear mode k of the SPH ring.
 
     Seeds ``ringtheory.sph.ring(..., mode=k, amplitude=amplitude)`` with the
@@ -423,7 +443,7 @@ def measure_growth_rate(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7,
 
     Parameters
     ----------
-    n, radius, h, alpha, c, k, eta2, amplitude, efolds, skip_efolds, samples, dt, progress
+    n, radius, h, alpha, c, k, eta2, amplitude, efolds, skip_efolds, samples, dt, progress, gm
         See :func:`measure_growth`.
 
     Returns
@@ -433,4 +453,4 @@ def measure_growth_rate(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7,
     """
     return measure_growth(n, radius, h, alpha, c, k, eta2=eta2, amplitude=amplitude,
                           efolds=efolds, skip_efolds=skip_efolds, samples=samples, dt=dt,
-                          progress=progress).rate
+                          progress=progress, gm=gm).rate
