@@ -505,7 +505,10 @@ def load_spec(path):
         scene        "ring" | "double_ring" | "annulus"   (a builder of ringtheory.sph)
         fixed        {keyword: value}    keywords given to every run
         axes         {keyword: [values]} the grid is their Cartesian product
-        t_end        run length (code units; a rotation period at r is 2 pi r^1.5)
+                     (any keyword of the builder, e.g. gm = G M of the central mass;
+                     the orbital observables read the scene's gm)
+        t_end        run length (code units; a rotation period at r is
+                     2 pi r^1.5 / sqrt(gm))
         observables  ["ring_width", {"name": "fourier_amplitude", "k": 5}, ...]
         save_snapshots  true (default) | false: keep each run's final state
 

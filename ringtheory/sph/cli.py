@@ -8,6 +8,7 @@ Examples::
     ringtheory simulate double-ring --separation 3 --orbits 8
     ringtheory simulate annulus --n-rings 7 --n-particles 2500 --orbits 1
     ringtheory simulate annulus --n-rings 7 --n-particles 2491 --smoothing adaptive --orbits 1
+    ringtheory simulate annulus --n-rings 7 --n-particles 2491 --gm 4 --nu 5e-4 --orbits 1
     ringtheory simulate ring --resume sph_ring/snapshots/snapshot_00000400.npz --orbits 8 --out sph_ring
 
 Resuming continues the snapshot's own scene: the scene named on the command
@@ -16,6 +17,10 @@ line must be the snapshot's, and the options that build a scene (--n,
 snapshots with another run's: an ``--out`` whose ``snapshots/`` already holds
 files is refused, except when resuming from the latest snapshot in that same
 folder (the continuation then adds later steps only).
+
+``--gm`` is G M of the central mass (default 1, the paper's code units); ``--orbits``
+counts rotation periods ``2 pi r^1.5 / sqrt(gm)``.  The annulus at (``--gm`` K^2,
+``--nu`` K nu) -- a ring at (K^2, ``--c`` K c) -- is the run at (1, nu) K times faster.
 """
 from __future__ import annotations
 
@@ -55,6 +60,9 @@ def build_parser():
     p.add_argument("--n-rings", type=int, default=21, help="annulus rings")
     p.add_argument("--n-particles", type=int, default=22420, help="annulus particles")
     p.add_argument("--nu", type=float, default=2.5e-4, help="annulus viscosity")
+    p.add_argument("--gm", type=float, default=1.0,
+                   help="G M of the central mass (default 1, the code units of the paper's "
+                        "numbers); orbits last 2 pi r^1.5 / sqrt(gm)")
     p.add_argument("--orbits", type=float, default=1.0,
                    help="run length in orbits at the ring radius (annulus: at r1)")
     p.add_argument("--t-end", type=float, default=None, help="run length in code time")
@@ -70,7 +78,7 @@ def _scene(args):
     from ringtheory import sph
 
     common = dict(h=args.h, eta2=args.eta2, beta=args.beta, switch=args.switch,
-                  pressure=args.pressure, smoothing=args.smoothing)
+                  pressure=args.pressure, smoothing=args.smoothing, gm=args.gm)
     if args.scene == "ring":
         alpha = 0.07 if args.alpha is None else args.alpha
         return sph.ring(args.n, args.radius, alpha=alpha, c=args.c, noise=args.noise,
@@ -86,7 +94,7 @@ def _scene(args):
 #: options that build a new scene (refused with --resume, which continues the snapshot's)
 _SCENE_OPTIONS = ("n", "radius", "separation", "h", "alpha", "c", "eta2", "beta", "switch",
                   "pressure", "noise", "seed", "mode", "amplitude", "n_rings", "n_particles", "nu",
-                  "smoothing")
+                  "smoothing", "gm")
 _SNAPSHOT_NAME = re.compile(r"snapshot_(\d+)\.npz")
 
 
@@ -191,6 +199,9 @@ def main(argv=None):
 
     out = Path(args.out)
     try:
+        from ringtheory._validation import positive_scalar
+
+        positive_scalar(args.gm, "--gm")
         if args.resume:
             start = sph.load_snapshot(args.resume)
             _check_resume(parser, args, start)
@@ -204,7 +215,8 @@ def main(argv=None):
         except OSError as exc:
             raise ValueError(f"--out {str(out)!r} cannot be created: {exc.strerror or exc}") from None
         a = _reference_radius(scene)
-        t_end = args.t_end if args.t_end is not None else args.orbits * rotation_period(a)
+        period = rotation_period(a, scene.gm)
+        t_end = args.t_end if args.t_end is not None else args.orbits * period
         t0 = time.perf_counter()
         state = sph.run(start, t_end, dt=args.dt, progress=not args.no_progress,
                         snapshot_every=args.snapshot_every, snapshot_path=out / "snapshots")
@@ -225,8 +237,8 @@ def main(argv=None):
         return 2
     L0, L1 = sph.angular_momentum(scene), sph.angular_momentum(state)
     print(f"scene {scene.name}: {scene.n} particles, h = {scene.h:.4g}, alpha = {scene.alpha:.4g}, "
-          f"c = {scene.c:.4g}, eta^2 = {scene.eta2:.3g}")
-    print(f"ran to t = {state.time:.6g} ({state.time / rotation_period(a):.3f} orbits at "
+          f"c = {scene.c:.4g}, eta^2 = {scene.eta2:.3g}, gm = {scene.gm:.4g}")
+    print(f"ran to t = {state.time:.6g} ({state.time / period:.3f} orbits at "
           f"r = {a:.3g}) in {state.step} steps of dt = {state.dt:.4g}; wall {wall:.1f} s; "
           f"pair lists built {state.pairs.builds} times")
     print(f"L_z relative change {L1 / L0 - 1:.2e}; ring widths {sph.ring_width(state)}")
