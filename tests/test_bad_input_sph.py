@@ -261,6 +261,32 @@ SILENT = {
 }
 
 
+# G M of the central mass: every place that takes it refuses 0, < 0, NaN and inf, naming it
+_BAD_GM = {"0": 0.0, "-1": -1.0, "nan": np.nan, "inf": np.inf}
+_GM_TAKERS = {
+    "ring": lambda gm: sph.ring(20, gm=gm),
+    "double_ring": lambda gm: sph.double_ring(2.0, 20, gm=gm),
+    "annulus": lambda gm: sph.annulus(3, 30, gm=gm),
+    "Scene": lambda gm: _scene(gm=gm),
+    "central_gravity": lambda gm: sph.central_gravity(X, gm=gm),
+    "sph_accelerations": lambda gm: sph.sph_accelerations(X, VEL, M, PL, **{**PHYS, "gm": gm}),
+    "adaptive_accelerations": lambda gm: sph.adaptive_accelerations(
+        X, VEL, M, PL, np.full(20, RING.h), **{**PHYS, "gm": gm}),
+    "build_pairs": lambda gm: sph.build_pairs(X, 1.0, 0.5, gm=gm),
+    "build_adaptive_pairs": lambda gm: build_adaptive_pairs(X, np.full(20, RING.h), 4.0, 0.5,
+                                                            gm=gm),
+}
+SILENT.update({f"{name}(gm={label})": ((lambda f=f, g=g: f(g)), "gm must be")
+               for name, f in _GM_TAKERS.items() for label, g in _BAD_GM.items()})
+SILENT["PairList(gm=0)"] = (
+    lambda: sph.PairList(i=PL.i, j=PL.j, reference=X, cutoff=PL.cutoff, skin=PL.skin, gm=0.0),
+    "pairs.gm must be > 0")
+SILENT["run(a state whose pair list has another gm)"] = (
+    lambda: sph.run(sph.State(0.0, X, VEL, M, RING, pairs=sph.build_pairs(
+        X, RING.support * RING.h, 0.5 * RING.h, gm=4.0)), 0.1, progress=False),
+    "pairs.gm must be the scene's gm")
+
+
 @pytest.mark.parametrize("case", list(SILENT))
 def test_silently_wrong_input_is_refused(case):
     call, message = SILENT[case]
@@ -395,6 +421,19 @@ DAMAGED = {
     "scene with a negative mass": (
         lambda src, dst: _edited(src, dst, scene_masses=-np.load(src)["scene_masses"]),
         "its scene is invalid: masses must be > 0"),
+    "scene_gm = 0": (lambda src, dst: _edited(src, dst, scene_gm=0.0),
+                     "its scene is invalid: gm must be > 0"),
+    "scene_gm stored as a string": (lambda src, dst: _edited(src, dst, scene_gm="one"),
+                                    "'scene_gm' must be a number"),
+    "pairs_gm = NaN": (lambda src, dst: _edited(src, dst, pairs_gm=np.nan),
+                       "'pairs_gm' must be a finite number > 0"),
+    "pairs_gm other than the scene's": (lambda src, dst: _edited(src, dst, pairs_gm=4.0),
+                                        "pairs.gm must be the scene's gm"),
+    "pairs_gm without a pair list": (
+        lambda src, dst: _edited(src, dst, **{k: None for k in (
+            "pairs_i", "pairs_j", "pairs_reference", "pairs_cutoff", "pairs_skin", "pairs_time",
+            "pairs_builds", "pairs_drift")}),
+        "'pairs_gm' belongs to a pair list"),
 }
 
 
@@ -558,6 +597,14 @@ CLI = {
         "dt=100 .* is unstable"),
     "--dt 1e-300": (lambda tmp: ["ring", "--n", "20", "--dt", "1e-300", "--out", str(tmp / "b")],
                     "below half the float spacing"),
+    "--resume with --gm": (
+        lambda tmp: ["ring", "--resume", str(_cli_run(tmp, "a") / "snapshots" /
+                                             "snapshot_00000038.npz"), "--gm", "4",
+                     "--out", str(tmp / "b")],
+        "--gm would build a new scene"),
+    **{f"--gm {v}": ((lambda tmp, v=v: ["annulus", "--n-rings", "3", "--n-particles", "30",
+                                        "--gm", v, "--out", str(tmp / "b")]), "--gm must be")
+       for v in ("0", "-1", "nan", "inf")},
 }
 
 
