@@ -4,8 +4,9 @@ Maddison, Murray & Monaghan (1995).  Everything else in the toolkit imports
 these; a number the paper does not state (the ring's h, the noise level) is
 not here but chosen, and justified, where it is used.
 
-Code units G M = 1 (a rotation period at radius r is ``2 pi r**1.5``,
-:func:`ringtheory.model.rotation_period`).
+Code units G M = 1, the units of these numbers (a rotation period at radius r is
+``2 pi r**1.5``, :func:`ringtheory.model.rotation_period`; the paper never gives G M,
+and the toolkit takes it as ``gm`` where the orbit enters).
 """
 from __future__ import annotations
 

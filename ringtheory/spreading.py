@@ -896,7 +896,8 @@ def surface_density(r, t, *, nu, r0, l, r1, r2, method="fast", dps=30):
     r : array_like, >= 0
         Radii; broadcast against ``t``.
     t : array_like, >= 0
-        Times (code units; a period at radius r is ``2 pi r**1.5``).
+        Times (code units; a period at radius r is ``2 pi r**1.5 / sqrt(GM)``: Sigma
+        itself does not depend on G M, the viscous diffusion holds nu alone).
     nu : float > 0
         Constant kinematic viscosity.
     r0, l, r1, r2 : float
