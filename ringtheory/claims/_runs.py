@@ -43,7 +43,7 @@ def load_json(path, default=None):
 
 
 def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None, stop=None,
-                        history=False, budget_s=None):
+                        history=False, budget_s=None, dt=None):
     """Run ``make_scene()`` through ``times``, recording ``diagnose(state)`` at each.
 
     Parameters
@@ -77,6 +77,9 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
         there and the list comes back shorter than ``times``.  Unlike ``stop``, the
         pause is not remembered: a later call with a larger (or no) budget resumes
         the run from that checkpoint.  Default: no cap.
+    dt : float, optional
+        Fixed time step of a run started from ``make_scene()`` (default: the
+        integrator's); a resumed run keeps the dt of its snapshot.  ``key`` must name it.
 
     Returns
     -------
@@ -87,8 +90,10 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
     """
     if budget_s is not None:
         budget_s = positive_scalar(budget_s, "budget_s")
+    if dt is not None:
+        dt = positive_scalar(dt, "dt")
     series = functools.partial(_series, config, key, make_scene, times, diagnose, label, stop,
-                               history, budget_s)
+                               history, budget_s, dt)
     if RUN_EXECUTOR is not None:
         return RUN_EXECUTOR(config.run_dir / key, series)
     return series()
@@ -112,8 +117,8 @@ def spent(records, budget_s):
 
 
 def _series(config, key, make_scene, times, diagnose, label, stop, history=False,
-            budget_s=None):
-    from ringtheory.sph import UnstableStepError, load_snapshot, run, save_snapshot
+            budget_s=None, dt=None):
+    from ringtheory.sph import Scene, UnstableStepError, load_snapshot, run, save_snapshot
 
     folder = config.run_dir / key
     folder.mkdir(parents=True, exist_ok=True)
@@ -157,7 +162,9 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
 
     for number, t in enumerate(times[done:], done + 1):
         try:
-            state = run(state, t, progress=False)
+            # a given dt starts the run; from then on the state carries it
+            state = run(state, t, progress=False,
+                        dt=dt if isinstance(state, Scene) else None)
         except UnstableStepError as exc:
             # the dt no longer fits the run (a particle fell far in): end the series here,
             # say so in its last record, and remember it so that a resumed ledger agrees

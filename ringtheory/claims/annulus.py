@@ -13,6 +13,7 @@ from ringtheory.checks.rules import comparison, criterion
 from ringtheory.claims import Claim
 from ringtheory.claims.annulus_analysis import (
     BREAKUP_SCATTER,
+    DECIDED_SCATTER,
     L1_TOLERANCE,
     MAIN_H,
     ONSET_FACTOR,
@@ -77,7 +78,7 @@ NU_RTOL = 0.05
 #: the scatter thresholds (dr) at which the inner-edge rule must hold: 0.1 dr is the
 #: break-up criterion, 0.3 dr a visibly broken ring; 0.03 dr is not used because the
 #: steady m = 6 lattice response of the ring set-up crosses it without any break-up
-INNER_EDGE_THRESHOLDS = (0.1, 0.3)
+INNER_EDGE_THRESHOLDS = (BREAKUP_SCATTER, DECIDED_SCATTER)
 
 
 def fig1_assessment(series):
@@ -90,8 +91,9 @@ def fig1_assessment(series):
     L1 <= :data:`FIG1_L1` at every sampled time up to it.
     """
     b = series["breakup_revolutions"]
-    return agreement(series["t"], series["l1"], None if b is None else b * revolution_r1(),
-                     FIG1_L1, paused=bool(series.get("paused")))
+    gm = series.get("gm", 1.0)
+    return agreement(series["t"], series["l1"], None if b is None else b * revolution_r1(gm),
+                     FIG1_L1, paused=bool(series.get("paused")), gm=gm)
 
 
 def fig1_verdict(series):
@@ -197,7 +199,8 @@ def _l1_samples(x, count=12):
 
 
 _STOP_TEXT = {"broken": "stopped: every ring's scatter > dr",
-              "departed": "stopped: L1 > 0.1, its departure"}
+              "departed": "stopped: L1 > 0.1, its departure",
+              "decided": "stopped: every ring's scatter >= 0.3 dr, its rules settled"}
 
 
 def _cost(x):

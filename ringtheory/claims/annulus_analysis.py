@@ -56,6 +56,7 @@ from ringtheory.thresholds import first_crossing
 
 __all__ = [
     "BREAKUP_SCATTER",
+    "DECIDED_SCATTER",
     "L1_TOLERANCE",
     "ONSET_FACTOR",
     "agreement",
@@ -74,12 +75,14 @@ __all__ = [
     "annulus_series",
     "fig_results",
     "fit_effective_nu",
+    "gm_for_reynolds",
     "horizon_time",
     "inner_edge_onset",
     "lagrangian_profile",
     "long_series",
     "make_scene",
     "revolution_r1",
+    "reynolds_number",
     "ring_profile",
     "series_data",
     "series_times",
@@ -111,19 +114,40 @@ def annulus_particles(n_rings):
     return int(round(ANNULUS.n_particles * (n_rings / ANNULUS.n_rings) ** 2))
 
 
-def revolution_r1():
-    """Rotation period at r1 = 0.8 (code units)."""
-    return rotation_period(ANNULUS.r1)
+def revolution_r1(gm=1.0):
+    """Rotation period at r1 = 0.8 (code units) about a central mass of G M = ``gm``."""
+    return rotation_period(ANNULUS.r1, gm)
 
 
-def series_times(revolutions, dense_until=1.0, dense_step=0.05, step=0.25):
+def reynolds_number(gm=1.0, nu=ANNULUS.nu, radius=ANNULUS.r1):
+    """The annulus's Reynolds number ``r^2 Omega(r) / nu = sqrt(G M r) / nu`` at ``radius``.
+
+    The one dimensionless number of the SPH annulus that the paper leaves open (it gives
+    nu and the lengths, never G M): 3,578 at r1 = 0.8 for the printed nu = 2.5e-4 and
+    G M = 1.  The exact solution depends on nu t only; the SPH run on the orbit too.
+    """
+    from ringtheory.model import kepler_frequency
+
+    return float(radius * radius * kepler_frequency(radius, gm) / nu)
+
+
+def gm_for_reynolds(reynolds, nu=ANNULUS.nu, radius=ANNULUS.r1):
+    """The G M that gives the annulus the Reynolds number ``reynolds`` at viscosity ``nu``:
+    ``(Re nu)^2 / r`` (the inverse of :func:`reynolds_number`)."""
+    from ringtheory._validation import positive_scalar
+
+    reynolds = positive_scalar(reynolds, "reynolds")
+    return float((reynolds * nu) ** 2 / radius)
+
+
+def series_times(revolutions, dense_until=1.0, dense_step=0.05, step=0.25, gm=1.0):
     """Checkpoint times (code units): every ``dense_step`` revolutions at r1 up to
-    ``dense_until``, then every ``step`` to ``revolutions``.
+    ``dense_until``, then every ``step`` to ``revolutions`` (revolutions about G M = ``gm``).
 
     Dense early because the fixed-h profile departs within the first revolution (the
     L1 error goes from ~0.02 to ~0.15 between 0.2 and 0.45 revolutions).
     """
-    rev = revolution_r1()
+    rev = revolution_r1(gm)
     dense = np.arange(1, int(round(dense_until / dense_step)) + 1) * dense_step
     late = dense_until + np.arange(1, int(round((revolutions - dense_until) / step)) + 1) * step
     x = np.concatenate([dense[dense <= revolutions + 1e-12], late])
@@ -134,8 +158,14 @@ def series_times(revolutions, dense_until=1.0, dense_step=0.05, step=0.25):
 #: revolutions at r1); ``"broken"`` stops once every ring's rms scatter exceeds one dr (the
 #: annulus is no longer rings, the fig1 horizon min(break-up, ten revolutions) is behind
 #: it); ``"departed"`` stops once L1 > :data:`DEPARTED_L1` (a cheap run that measures only
-#: when the profile leaves the exact solution, for the departure-time scaling)
-STOP_RULES = (None, "broken", "departed")
+#: when the profile leaves the exact solution, for the departure-time scaling);
+#: ``"decided"`` stops once every ring's scatter has reached :data:`DECIDED_SCATTER` dr, or
+#: as ``"broken"``: every rule that reads the break-up (ring 0 first at 0.1 and 0.3 dr, the
+#: order across the rings at 0.1 dr, the agreement up to ring 0's break-up) is settled then
+STOP_RULES = (None, "broken", "departed", "decided")
+#: the largest scatter (dr) at which a rule reads a ring's crossing (``inner_edge_onset``'s
+#: upper threshold): once every ring has crossed it no later sample changes those rules
+DECIDED_SCATTER = 0.3
 #: the L1 level at which a ``"departed"`` run stops (the larger of :data:`L1_LEVELS`)
 DEPARTED_L1 = 0.1
 
@@ -197,11 +227,17 @@ def adaptive_supported():
     return "smoothing" in inspect.signature(annulus).parameters
 
 
-def make_scene(n_rings, h_factor=MAIN_H, smoothing="fixed"):
+def make_scene(n_rings, h_factor=MAIN_H, smoothing="fixed", *, gm=1.0, support=None,
+               stagger=True, phase_seed=None):
     """The paper's annulus at ``n_rings`` rings, ``h = h_factor`` ring spacings.
 
     ``smoothing="adaptive"`` asks the scene builder for per-particle h (nominal
-    ``h_factor dr``); :func:`adaptive_supported` says whether it can.
+    ``h_factor dr``); :func:`adaptive_supported` says whether it can.  ``gm`` is G M of
+    the central mass (nu stays the printed one, so ``gm`` sets the Reynolds number,
+    :func:`reynolds_number`); ``support`` the kernel cut in h (default the scene's);
+    ``stagger`` as for :func:`ringtheory.sph.annulus`; ``phase_seed`` (an int) turns
+    every ring by its own random angle (``numpy.random.default_rng(phase_seed)``, uniform
+    over one particle spacing), another lattice of the same rings.
     """
     from ringtheory.sph import annulus
 
@@ -209,8 +245,37 @@ def make_scene(n_rings, h_factor=MAIN_H, smoothing="fixed"):
         raise ValueError(f"smoothing must be 'fixed' or 'adaptive', got {smoothing!r}")
     dr = (ANNULUS.r2 - ANNULUS.r1) / n_rings
     kw = {} if smoothing == "fixed" else {"smoothing": "adaptive"}
-    return annulus(n_rings, annulus_particles(n_rings), r1=ANNULUS.r1, r2=ANNULUS.r2,
-                   r0=ANNULUS.r0, l=ANNULUS.l, nu=ANNULUS.nu, h=h_factor * dr, **kw)
+    if gm != 1.0:
+        kw["gm"] = gm
+    if support is not None:
+        kw["support"] = support
+    if not stagger:
+        kw["stagger"] = False
+    scene = annulus(n_rings, annulus_particles(n_rings), r1=ANNULUS.r1, r2=ANNULUS.r2,
+                    r0=ANNULUS.r0, l=ANNULUS.l, nu=ANNULUS.nu, h=h_factor * dr, **kw)
+    if phase_seed is None:
+        return scene
+    return _turn_rings(scene, phase_seed)
+
+
+def _turn_rings(scene, seed):
+    """``scene`` with each ring turned by a random angle in [0, 2 pi / N_k) (its own lattice
+    phase); positions, velocities and theta0 turn together, so every orbit is unchanged."""
+    from ringtheory._validation import integer_scalar
+
+    seed = integer_scalar(seed, "phase_seed", minimum=0)
+    rng = np.random.default_rng(seed)
+    counts = np.bincount(np.asarray(scene.ring_index))
+    turn = (rng.random(len(counts)) * 2.0 * math.pi / counts)[np.asarray(scene.ring_index)]
+    c, s = np.cos(turn), np.sin(turn)
+
+    def rotate(a):
+        a = np.asarray(a)
+        return np.stack((c * a[:, 0] - s * a[:, 1], s * a[:, 0] + c * a[:, 1]), axis=1)
+
+    params = dict(scene.params, phase_seed=int(seed))
+    return scene.with_(positions=rotate(scene.positions), velocities=rotate(scene.velocities),
+                       theta0=np.asarray(scene.theta0) + turn, params=params)
 
 
 def ring_profile(state):
@@ -414,10 +479,17 @@ def inner_edge_onset(records, dr, threshold=BREAKUP_SCATTER, ring=0):
                           [r["scatter"][ring] / dr for r in records], threshold)
 
 
-def _series_key(n_rings, smoothing, h_factor, stop, times, support):
-    # v4: records carry the particle positions at and after the break-up
+def _series_key(n_rings, smoothing, h_factor, stop, times, support, gm=1.0, dt_factor=1.0,
+                stagger=True, phase_seed=None):
+    # v4: records carry the particle positions at and after the break-up.  The G M, dt and
+    # lattice variants are named only when they differ from the default, so that the runs
+    # at G M = 1 keep their folders (and a resumed ledger its runs)
+    extra = "".join((f"_gm{gm:.6g}" if gm != 1.0 else "",
+                     f"_dt{dt_factor:g}" if dt_factor != 1.0 else "",
+                     "_nostagger" if not stagger else "",
+                     f"_phase{phase_seed}" if phase_seed is not None else ""))
     return (f"annulus_series_v4_n{n_rings}_{smoothing}_h{h_factor:g}dr_cut{support:g}h_"
-            f"{stop or 'nostop'}_n{len(times)}_tmax{times[-1]:.5g}")
+            f"{stop or 'nostop'}_n{len(times)}_tmax{times[-1]:.5g}{extra}")
 
 
 #: the particle positions are kept in a run's record at the first checkpoint at which
@@ -440,7 +512,8 @@ def _first_rings(crossing):
     return [k for t_, k in got if t_ <= first * (1 + 1e-12)]
 
 
-def long_series(config, n_rings, smoothing, h_factor, stop, times):
+def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, support=None,
+                dt_factor=1.0, stagger=True, phase_seed=None):
     """One long annulus run and everything ``fig1`` and ``inner_edge_onset`` read from it.
 
     Parameters
@@ -450,16 +523,27 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
     smoothing : {"fixed", "adaptive"}
     h_factor : float
         h (the nominal h when adaptive) in ring spacings.
-    stop : {None, "broken", "departed"}
+    stop : {None, "broken", "departed", "decided"}
         How the run may end early (:data:`STOP_RULES`); ``True``/``False`` mean
         ``"broken"``/None.
     times : sequence of float
         Checkpoint times (code units).
+    gm : float
+        G M of the central mass (nu is the printed one, so this sets the Reynolds number
+        :func:`reynolds_number`); times and revolutions are about it.
+    support : float, optional
+        Kernel cut in units of h (default: the scene builder's, 3.5).
+    dt_factor : float
+        The run's fixed dt is this times the integrator's default at t = 0 (0.5: the
+        time-step convergence check).
+    stagger, phase_seed
+        The ring lattice (:func:`make_scene`).
 
     Returns
     -------
     dict
-        JSON-serialisable summary: ``n_rings``, ``smoothing``, ``h_over_dr`` (None
+        JSON-serialisable summary: ``gm``, ``nu``, ``reynolds``, ``support``,
+        ``dt_factor``, ``stagger``, ``phase_seed``, ``n_rings``, ``smoothing``, ``h_over_dr`` (None
         when adaptive), ``t``, ``l1``, ``breakup_revolutions`` (the inner-edge
         break-up: ring 0's first crossing of :data:`BREAKUP_SCATTER` dr; None if none),
         ``first_breakup_revolutions`` (the first crossing by any ring), ``breakup_rings``,
@@ -478,18 +562,33 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
     stop = {True: "broken", False: None}.get(stop, stop)
     if stop not in STOP_RULES:
         raise ValueError(f"stop must be one of {STOP_RULES}, got {stop!r}")
+    from ringtheory._validation import positive_scalar
+
+    gm = positive_scalar(gm, "gm")
+    dt_factor = positive_scalar(dt_factor, "dt_factor")
     base = {"n_rings": int(n_rings), "smoothing": smoothing,
             "h_over_dr": None if smoothing == "adaptive" else float(h_factor),
             "nominal_h_over_dr": float(h_factor), "stop_rule": stop}
+    variant = {"gm": float(gm), "nu": ANNULUS.nu, "reynolds": reynolds_number(gm),
+               "dt_factor": float(dt_factor), "stagger": bool(stagger),
+               "phase_seed": phase_seed}
     if smoothing == "adaptive" and not adaptive_supported():
         reason = ("ringtheory.sph.annulus has no 'smoothing' argument in this build, so no "
                   "adaptive-h annulus can be made")
         config.log(f"    annulus {n_rings} rings adaptive h: skipped ({reason})")
         return dict(base, skipped=reason)
-    scene = make_scene(n_rings, h_factor, smoothing)
+    scene = make_scene(n_rings, h_factor, smoothing, gm=gm, support=support, stagger=stagger,
+                       phase_seed=phase_seed)
+    variant["support"] = float(scene.support)
     dr, h = scene.params["dr"], scene.h
     masses = np.bincount(np.asarray(scene.ring_index), weights=np.asarray(scene.masses))
     t_end = float(times[-1])
+    dt_limits = _dt_limits(scene)
+    dt = None
+    if dt_factor != 1.0:
+        default = min(x for x in (dt_limits["dt_orbital_t0"], dt_limits["dt_viscous_t0"])
+                      if x is not None)
+        dt = dt_factor * default
 
     def diagnose(state, earlier):
         out = ring_profile(state)
@@ -508,20 +607,25 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
                    smoothed_exact_profile(R, rec["t"], ANNULUS.nu, 0.0))
 
     def should_stop(records):
-        if stop == "broken":  # every ring's scatter beyond a whole ring spacing
-            return min(records[-1]["scatter"]) > dr
-        return l1_of(records[-1]) > DEPARTED_L1
+        if stop in ("broken", "decided") and min(records[-1]["scatter"]) > dr:
+            return True  # every ring's scatter beyond a whole ring spacing
+        if stop == "decided":  # every ring has crossed the largest threshold a rule reads
+            worst = np.max([r["scatter"] for r in records], axis=0)
+            return bool(np.all(worst >= DECIDED_SCATTER * dr))
+        return stop == "departed" and l1_of(records[-1]) > DEPARTED_L1
 
-    key = _series_key(n_rings, smoothing, h_factor, stop, times, scene.support)
+    key = _series_key(n_rings, smoothing, h_factor, stop, times, scene.support, gm, dt_factor,
+                      stagger, phase_seed)
+    label = f"annulus {n_rings} rings {smoothing} h={h_factor:g}dr" + (
+        f" Re={variant['reynolds']:.3g}" if gm != 1.0 else "")
     records, _ = checkpointed_series(
-        config, key, lambda: scene, times, diagnose,
-        label=f"annulus {n_rings} rings {smoothing} h={h_factor:g}dr",
+        config, key, lambda: scene, times, diagnose, label=label,
         stop=None if stop is None else should_stop, history=True,
-        budget_s=config.run_budget_s)
+        budget_s=config.run_budget_s, dt=dt)
     # short of its last checkpoint with no end written down (its stop rule or an unstable
     # dt write one): the run budget paused it, and a later call may resume it
     paused = len(records) < len(times) and not ended(config.run_dir / key)
-    rev = revolution_r1()
+    rev = revolution_r1(gm)
     t = [float(r["t"]) for r in records]
     l1, gaps = [], []
     for rec in records:
@@ -545,7 +649,7 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
     # fig1 rule long before the inner edge breaks
     breakup = main[0]
     first_breakup = min(crossed) if crossed else None
-    horizon = horizon_time(breakup)
+    horizon = horizon_time(breakup, gm)
     first_above = {}
     for level in L1_LEVELS:
         x = first_crossing(t, l1, level)
@@ -553,6 +657,7 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
         # the sampling interval around the crossing: its resolution
         step = None if i is None else (t[i] - (t[i - 1] if i > 0 else 0.0))
         first_above[f"{level:g}"] = {"t": x, "revolutions": None if x is None else x / rev,
+                                     "nu_t": None if x is None else ANNULUS.nu * x,
                                      "sample_interval_t": step}
     upto = [g for tt, g in zip(t, gaps) if tt <= horizon * (1 + 1e-12)]
     gap01 = None
@@ -561,13 +666,26 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
         gap01 = (records[i]["R"][1] - records[i]["R"][0]) / h
         if "h" in records[i]:
             gap01 = gap01 * h / (0.5 * (records[i]["h"][0] + records[i]["h"][1]))
+    # when ring 0 loses its neighbour: the first sample at which the gap from ring 0 to
+    # ring 1 exceeds the double ring's 2h (section 3), over the pair's mean h
+    gap01_series = []
+    for rec in records:
+        if n_rings < 2:
+            break
+        g01 = (rec["R"][1] - rec["R"][0]) / h
+        if "h" in rec:
+            g01 = g01 * h / (0.5 * (rec["h"][0] + rec["h"][1]))
+        gap01_series.append(float(g01))
+    over = [tt for tt, g in zip(t, gap01_series) if g > 2.0]
     steps, cpu = int(records[-1]["step"]), float(sum(r.get("cpu", 0.0) for r in records))
-    dt_limits = _dt_limits(scene)
     snaps = [{"t": 0.0, "why": "start", "xy": _xy(scene)}]
     snaps += [{"t": float(r["t"]), "why": r["xy_at"], "xy": r["xy"]} for r in records
               if "xy" in r]
     return dict(
-        base, paused=paused, t=t, l1=l1, revolutions=[x / rev for x in t],
+        base, **variant, paused=paused, t=t, l1=l1, revolutions=[x / rev for x in t],
+        gap01_over_h=gap01_series,
+        gap01_over_2h_revolutions=over[0] / rev if over else None,
+        ring0_scatter_dr=[float(r["scatter"][0] / dr) for r in records],
         breakup_revolutions=breakup, first_breakup_revolutions=first_breakup,
         breakup_rings=_first_rings(main),
         horizon_t=horizon, reached_horizon=bool(t and t[-1] >= horizon * (1 - 1e-9)),
@@ -575,7 +693,9 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times):
         max_gap_over_h=max(upto) if upto else None, max_gap_over_h_run=max(gaps),
         gap01_over_h_at_onset=gap01, onsets=onsets,
         modes=[[[float(f"{a:.4g}") for a in ring] for ring in rec["modes"]] for rec in records],
-        n_particles=int(scene.n), dr=float(dr), h=float(h),
+        n_particles=int(scene.n), dr=float(dr), h=float(h), alpha=float(scene.alpha),
+        c=float(scene.c), ring0_particles=int(np.sum(np.asarray(scene.ring_index) == 0)),
+        ring0_radius=float(scene.ring_radii[0]),
         ring_masses=[float(m) for m in masses],
         snapshot_revolutions=[s_["t"] / rev for s_ in snaps[1:]],
         cost={"wall_s": float(records[-1]["wall"]), "cpu_s": cpu, "steps": steps,
@@ -598,7 +718,7 @@ def _dt_limits(scene):
 
     r_min = float(np.min(np.hypot(*np.asarray(scene.positions).T)))
     bound = viscous_rate_bound(scene)
-    return {"dt_orbital_t0": rotation_period(r_min) / STEPS_PER_ORBIT,
+    return {"dt_orbital_t0": rotation_period(r_min, getattr(scene, "gm", 1.0)) / STEPS_PER_ORBIT,
             "dt_viscous_t0": None if bound == 0 else DT_VISCOUS_FRACTION / bound}
 
 
@@ -740,9 +860,10 @@ def remedy1_cost(series, scaling, revolutions=None):
     return out
 
 
-def horizon_time(breakup_revolutions):
-    """The horizon of the ``fig1`` rule: the break-up or ten revolutions at r1, if earlier."""
-    rev = revolution_r1()
+def horizon_time(breakup_revolutions, gm=1.0):
+    """The horizon of the ``fig1`` rule: the break-up or ten revolutions at r1, if earlier
+    (code units, about G M = ``gm``)."""
+    rev = revolution_r1(gm)
     ten = ANNULUS.breakup_revolutions * rev
     return ten if breakup_revolutions is None else min(ten, breakup_revolutions * rev)
 
@@ -754,7 +875,7 @@ def onset_window():
             ANNULUS.breakup_revolutions * ONSET_FACTOR)
 
 
-def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE, paused=False):
+def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE, paused=False, gm=1.0):
     """Whether a run follows the exact solution until the break-up after ten revolutions:
     the rule of ``fig1`` and of ``annulus_setup_variants``.
 
@@ -768,6 +889,8 @@ def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE, paused=False):
         Largest L1 that counts as agreement.
     paused : bool
         The run was paused by the run budget (``config.run_budget_s``) at its last sample.
+    gm : float
+        G M of the run's central mass: its revolutions at r1 (default 1).
 
     Returns
     -------
@@ -781,9 +904,9 @@ def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE, paused=False):
         above); ``first_above_t`` (None if none); ``undecided`` (paused before the horizon
         with no sample above: the rest of the run could still make it hold).
     """
-    rev = revolution_r1()
+    rev = revolution_r1(gm)
     t, l1 = list(t), list(l1)
-    horizon = horizon_time(None if breakup_t is None else breakup_t / rev)
+    horizon = horizon_time(None if breakup_t is None else breakup_t / rev, gm)
     within = [(a, b) for a, b in zip(t, l1) if a <= horizon * (1 + 1e-12)]
     reached = bool(t) and t[-1] >= horizon * (1 - 1e-9)
     late = horizon >= onset_window()[0] * rev * (1 - 1e-12)

@@ -17,7 +17,7 @@ from ringtheory.claims.annulus_analysis import (
 from ringtheory.paper_setup import ANNULUS
 
 __all__ = ["plot_breakup_snapshot", "plot_fig1", "plot_inner_edge", "plot_l1_all",
-           "plot_resolution"]
+           "plot_resolution", "plot_reynolds_scan"]
 
 
 def _label(x):
@@ -25,11 +25,12 @@ def _label(x):
     return f"{x['n_rings']} rings, {h}"
 
 
-def plot_fig1(config, series, panels=6):
+def plot_fig1(config, series, panels=6, name="fig1_annulus.png"):
     """Fig. 1: exact profiles (lines) and SPH ring profiles (points) up to the break-up.
 
     One panel per run of the main fixed h and of the adaptive h (the first of each in
-    ``series``), at ``panels`` times spread over 0 .. min(break-up, ten revolutions).
+    ``series``), at ``panels`` times spread over 0 .. min(break-up, ten revolutions)
+    (revolutions about each run's own G M).  Written to ``name``.
     """
     import matplotlib
 
@@ -46,9 +47,9 @@ def plot_fig1(config, series, panels=6):
     fig, axes = plt.subplots(1, max(len(picks), 1), figsize=(7 * max(len(picks), 1), 4.5),
                              squeeze=False)
     r = np.linspace(0.60, 1.10, 600)
-    rev = revolution_r1()
     for ax, x in zip(axes[0], picks):
-        horizon = horizon_time(x["breakup_revolutions"])
+        rev = revolution_r1(x.get("gm", 1.0))
+        horizon = horizon_time(x["breakup_revolutions"], x.get("gm", 1.0))
         t = np.asarray(x["t"])
         ok = np.flatnonzero(t <= horizon * (1 + 1e-12))
         if ok.size == 0:
@@ -67,11 +68,11 @@ def plot_fig1(config, series, panels=6):
         ax.set_xlabel("r")
         ax.set_ylabel("Sigma")
         b = x["breakup_revolutions"]
-        ax.set_title(f"{_label(x)}: lines exact, points SPH\n(to "
+        re_ = f", Re = {x['reynolds']:.3g}" if x.get("gm", 1.0) != 1.0 else ""
+        ax.set_title(f"{_label(x)}{re_}: lines exact, points SPH\n(to "
                      + (f"break-up at {b:.2f} rev)" if b is not None and b * rev < horizon * 1.0001
                         else f"{horizon / rev:.0f} revolutions at r1)"), fontsize=9)
         ax.legend(fontsize=7)
-    name = "fig1_annulus.png"
     fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return name
@@ -187,7 +188,7 @@ def _snapshot_runs(series):
     return picks
 
 
-def plot_breakup_snapshot(config, series):
+def plot_breakup_snapshot(config, series, name="annulus_breakup_xy.png"):
     """x-y positions of the annulus at the break-up, like the paper's Fig. 2.
 
     One row per run (the main fixed h and the adaptive h): t = 0, the first checkpoint at
@@ -204,8 +205,8 @@ def plot_breakup_snapshot(config, series):
     cols = max((len(x["snapshots"]) for x in picks), default=1)
     fig, axes = plt.subplots(max(len(picks), 1), cols, figsize=(4.2 * cols, 4.2 * max(len(picks), 1)),
                              squeeze=False)
-    rev = revolution_r1()
     for row, x in zip(axes, picks):
+        rev = revolution_r1(x.get("gm", 1.0))
         ring = np.asarray(x["ring_index"])
         colors = plt.cm.plasma(np.linspace(0, 0.75, x["n_rings"]))[ring]
         for ax, snap in zip(row, x["snapshots"]):
@@ -221,7 +222,51 @@ def plot_breakup_snapshot(config, series):
             ax.axis("off")
     fig.suptitle("Annulus at the inner-edge break-up (x-y; colour: ring, inner dark)",
                  fontsize=10)
-    name = "annulus_breakup_xy.png"
+    fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return name
+
+
+def plot_reynolds_scan(config, runs, name="reynolds_scan.png"):
+    """Departure (L1 first >= 0.05) and inner-edge break-up (ring 0 at 0.1 dr) against the
+    Reynolds number, log-log, one line per configuration, the paper's ten revolutions and
+    the onset window marked.  ``runs``: the scan (``annulus_reynolds.scan_series``)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ringtheory.claims.annulus_analysis import onset_window
+    from ringtheory.claims.annulus_reynolds import by_configuration, run_summary
+
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    lo, hi = onset_window()
+    ax.axhspan(lo, hi, color="0.9", label=f"onset window {lo:.1f}-{hi:.0f} rev")
+    ax.axhline(ANNULUS.breakup_revolutions, color="k", lw=0.8, ls=":",
+               label="paper: ten revolutions")
+    for i, (conf, xs) in enumerate(by_configuration(runs).items()):
+        rows = [run_summary(x) for x in xs]
+        col = plt.cm.tab10(i % 10)
+        re_ = [r["reynolds"] for r in rows]
+        dep = [r["l1_005_revolutions"] for r in rows]
+        brk = [r["breakup_01_revolutions"] for r in rows]
+        ax.plot([a for a, b in zip(re_, dep) if b], [b for b in dep if b], "o--", color=col,
+                ms=4, label=f"{conf}: L1 > 0.05")
+        ax.plot([a for a, b in zip(re_, brk) if b], [b for b in brk if b], "s-", color=col,
+                ms=5, label=f"{conf}: ring 0 breaks up")
+        # runs with no break-up by their end: an arrow at the end (a lower bound)
+        for r, b in zip(rows, brk):
+            if b is None:
+                ax.annotate("", (r["reynolds"], r["end_revolutions"] * 1.5),
+                            (r["reynolds"], r["end_revolutions"]),
+                            arrowprops={"arrowstyle": "->", "color": col})
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("Re = r1^2 Omega(r1) / nu  (nu = 2.5e-4; G M = (Re nu)^2 / r1)")
+    ax.set_ylabel("revolutions at r1")
+    ax.set_title("The annulus against its Reynolds number (arrows: no break-up by the end)",
+                 fontsize=9)
+    ax.legend(fontsize=7)
     fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return name
