@@ -11,7 +11,9 @@ One module per group of claims:
 ``double_ring``  two rings closer and farther than 2h;
 ``annulus``      the spreading annulus: Fig. 1, nu = alpha h c / 8, the inner-edge
                  break-up;
-``annulus_cut``  the inner-edge break-up time against the kernel cut.
+``annulus_cut``  the inner-edge break-up time against the kernel cut;
+``reynolds``     the annulus across its Reynolds number (G M): Fig. 1 for some G M, and
+                 the paper's question, genuine instability or artifact of the method.
 
 Each claim is a function ``claim_fn(config) -> Claim``; :data:`REGISTRY` lists
 them in the paper's order.  A :class:`Claim` carries the six text fields
@@ -310,6 +312,8 @@ REGISTRY = (
     ("fig1", "annulus", "claim_fig1"),
     ("nu_alpha_h_c_over_8", "annulus", "claim_nu"),
     ("inner_edge_onset", "annulus", "claim_inner_edge_onset"),
+    ("fig1_reynolds", "reynolds", "claim_fig1_reynolds"),
+    ("breakup_origin", "reynolds", "claim_breakup_origin"),
     ("breakup_kernel_cut", "annulus_cut", "claim_breakup_kernel_cut"),
     ("annulus_torque", "annulus_setup", "claim_annulus_torque"),
     ("annulus_setup_variants", "annulus_setup", "claim_annulus_setup_variants"),

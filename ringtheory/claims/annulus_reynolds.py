@@ -1,0 +1,428 @@
+"""The annulus in its Reynolds number: the scan, its laws, the Re interval, and the two
+explanations of the break-up (runs and numbers; no verdicts, no plots).
+
+The paper gives nu = 2.5e-4 and the lengths of Fig. 1 but never G M, so the one
+dimensionless number of the SPH annulus, its Reynolds number
+
+    Re = r1^2 Omega(r1) / nu = sqrt(G M r1) / nu        (3,578 at G M = 1),
+
+is not fixed by the paper.  The exact solution depends on nu t alone; the SPH run on the
+orbit too. Here nu stays the printed one and G M is scanned: ``Re = K Re_1`` with ``G M
+= K^2`` (exact in floating point for the integer K of the scan), each run to
+:data:`SCAN_REVOLUTIONS` revolutions at r1 or until every ring's scatter has reached 0.3
+dr (the long runs' ``"decided"`` rule: every rule that reads the break-up is settled
+then; a departure of the profile that would come only after it is not measured). By the
+scaling symmetry of the equations ((G M, nu) at t equals (K^2 G M, K nu) at t / K,
+tests/test_gm_scaling.py) a scan in G M at the printed nu is a scan in nu at G M = 1:
+the ledger states both readings.
+
+Each run is :func:`ringtheory.claims.annulus_analysis.long_series` (the runs of ``fig1``),
+so every field of ``data["series"]`` is there, with ``gm``, ``nu`` and ``reynolds``.
+
+Run it alone::
+
+    ringtheory paper --only fig1_reynolds --only breakup_origin
+
+or as a study, ``ringtheory sweep studies/reynolds.json`` (the same task code,
+:func:`scan_task`).
+
+The break-up's two explanations (:func:`explanations`), for every run that breaks up:
+
+1. the section-2 linear instability of the innermost ring: the fastest mode of the
+   cubic (15) for an isolated ring of ring 0's particle number, radius, h, alpha and c
+   (``ringtheory.spectrum.growth_rates(..., gm=)``: its g scales as nu / (a^2 Omega)),
+   grown from ring 0's measured scatter at the first sample to the break-up scatter;
+2. loss of coupling: the gap from ring 0 to ring 1 passing 2h (the double ring's
+   criterion of section 3), and the lattice's forcing (ring 0's dominant m-mode at the
+   set-up and at the break-up).
+
+The convergence checks (:func:`convergence_runs`) rerun the configuration chosen by
+:func:`convergence_reynolds` with dt / 2, kernel cuts of 3 and 4h (3.5h is the base),
+the rings unstaggered, another seed of the rings' phases, and more rings.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ringtheory.claims.annulus_analysis import (
+    BREAKUP_SCATTER,
+    MAIN_H,
+    breakup_pattern,
+    long_series,
+    series_times,
+)
+from ringtheory.paper_setup import ANNULUS
+
+__all__ = [
+    "SCAN_REVOLUTIONS",
+    "SUMMARY_FIELDS",
+    "convergence_reynolds",
+    "convergence_runs",
+    "explanations",
+    "power_law",
+    "reynolds_settings",
+    "scan_laws",
+    "scan_series",
+    "scan_task",
+    "shift_tolerance",
+]
+
+#: each scan run goes to this many revolutions at r1 (the paper's ten and half again: the
+#: onset window's upper end), unless every ring has broken up before
+SCAN_REVOLUTIONS = 15.0
+
+#: the kernel cuts (in h) of the convergence check; 3.5h is the scenes' default
+CUTS = (3.0, 4.0)
+#: the seed of the other lattice phase in the convergence check
+PHASE_SEED = 1
+
+
+def reynolds_settings(config):
+    """The scan and its checks for the configuration's mode.
+
+    ``configs``: ``(n_rings, smoothing, h_factor, factors)`` -- each configuration and the
+    Reynolds factors K (Re = K Re_1, G M = K^2) it is run at; ``main_rings`` the ring
+    number whose runs decide (the paper's 21 in ``--full``); ``convergence_rings`` the
+    configuration of the convergence checks (fixed h = 1.5 dr) and ``more_rings`` the
+    ring number it is compared with; ``revolutions``.
+    """
+    if config.tiny:
+        return {"configs": ((3, "fixed", MAIN_H, (1, 30)),), "main_rings": 3,
+                "convergence_rings": 3, "more_rings": 4, "revolutions": 0.3}
+    if config.full:
+        # denser where the 21-ring break-up crosses the onset window (K ~ 100-1000)
+        factors = (1, 3, 10, 30, 60, 100, 200, 300, 500, 1000, 3000)
+        return {"configs": ((11, "fixed", MAIN_H, factors), (21, "fixed", MAIN_H, factors),
+                            (21, "fixed", 2.0, factors),
+                            (21, "adaptive", MAIN_H, (1, 10, 100, 300, 1000))),
+                "main_rings": 21, "convergence_rings": 21, "more_rings": 41,
+                "revolutions": SCAN_REVOLUTIONS}
+    return {"configs": ((11, "fixed", MAIN_H, (1, 10, 30, 100, 300)),), "main_rings": 11,
+            "convergence_rings": 7, "more_rings": 11, "revolutions": SCAN_REVOLUTIONS}
+
+
+def _times(settings, gm):
+    # every 0.05 revolutions to one revolution, then every 0.25 (as the long runs of fig1)
+    return series_times(settings["revolutions"], gm=gm)
+
+
+def _run(config, settings, n_rings, smoothing, h_factor, factor, **variant):
+    gm = float(factor) ** 2
+    return long_series(config, n_rings, smoothing, h_factor, "decided", _times(settings, gm),
+                       gm=gm, **variant)
+
+
+def scan_task(out, n_rings, smoothing="fixed", h_factor=MAIN_H, reynolds_factor=1,
+              revolutions=SCAN_REVOLUTIONS, support=None, dt_factor=1.0, stagger=True,
+              phase_seed=None):
+    """One run of the scan, as a sweep task: the ledger's own run and numbers.
+
+    Parameters
+    ----------
+    out : str
+        Report directory; the run is checkpointed under ``out/runs`` exactly as the
+        ledger's (``ringtheory paper --out`` the same directory reuses it).
+    n_rings, smoothing, h_factor
+        The configuration (:func:`ringtheory.claims.annulus_analysis.long_series`).
+    reynolds_factor : float > 0
+        K: Re = K Re_1 (Re_1 = 3,578, G M = 1), G M = K^2 at the printed nu.
+    revolutions : float > 0
+        Run length, revolutions at r1 (it stops earlier once every ring is broken).
+    support, dt_factor, stagger, phase_seed
+        The variants of the convergence checks.
+
+    Returns
+    -------
+    dict
+        ``observables``: the run's row of the ledger's scan table (:func:`run_summary`,
+        the fields :data:`SUMMARY_FIELDS`); ``series``: its ``data["series"]`` entry.
+    """
+    from ringtheory._validation import positive_scalar
+    from ringtheory.claims import LedgerConfig
+    from ringtheory.claims.annulus_analysis import series_data
+
+    factor = positive_scalar(reynolds_factor, "reynolds_factor")
+    settings = {"revolutions": positive_scalar(revolutions, "revolutions")}
+    config = LedgerConfig(out=out, progress=False)
+    x = _run(config, settings, int(n_rings), smoothing, float(h_factor), factor,
+             support=support, dt_factor=dt_factor, stagger=stagger, phase_seed=phase_seed)
+    return {"observables": run_summary(x), "series": series_data([x])[0]}
+
+
+def scan_series(config):
+    """Every scan run of the mode (:func:`reynolds_settings`), computed once.
+
+    Returns
+    -------
+    list of dict
+        One ``long_series`` result per (configuration, Reynolds factor), each with
+        ``reynolds_factor`` added.  Kept in ``config.cache``.
+    """
+    key = ("reynolds_scan", str(config.out), config.mode)
+    if key not in config.cache:
+        s = reynolds_settings(config)
+        runs = []
+        for n_rings, smoothing, h_factor, factors in s["configs"]:
+            for k in factors:
+                x = _run(config, s, n_rings, smoothing, h_factor, k)
+                runs.append(dict(x, reynolds_factor=float(k)))
+        config.cache[key] = runs
+    return config.cache[key]
+
+
+def configuration_name(x):
+    """``"21 rings, h = 1.5 dr"`` / ``"21 rings, adaptive h"``."""
+    h = "adaptive h" if x["smoothing"] == "adaptive" else f"h = {x['h_over_dr']:g} dr"
+    return f"{x['n_rings']} rings, {h}"
+
+
+def by_configuration(runs):
+    """``{name: [runs ordered by Re]}``."""
+    out = {}
+    for x in runs:
+        if not x.get("skipped"):
+            out.setdefault(configuration_name(x), []).append(x)
+    return {k: sorted(v, key=lambda x: x["reynolds"]) for k, v in out.items()}
+
+
+def power_law(x, y):
+    """Least-squares ``y = A x^p`` in log-log over the points with both values.
+
+    Returns
+    -------
+    dict or None
+        ``exponent`` p, ``prefactor`` A, ``range`` (the least and largest x fitted),
+        ``points`` (how many), ``max_residual_log`` (the largest |ln y - ln fit|); None
+        with fewer than two points.
+    """
+    pts = [(a, b) for a, b in zip(x, y) if a is not None and b is not None and a > 0 and b > 0]
+    if len(pts) < 2:
+        return None
+    lx, ly = np.log([p[0] for p in pts]), np.log([p[1] for p in pts])
+    p, ln_a = np.polyfit(lx, ly, 1)
+    resid = ly - (p * lx + ln_a)
+    return {"exponent": float(p), "prefactor": float(math.exp(ln_a)),
+            "range": [float(min(a for a, _ in pts)), float(max(a for a, _ in pts))],
+            "points": len(pts), "max_residual_log": float(np.max(np.abs(resid)))}
+
+
+def _local_exponents(x, y):
+    """d ln y / d ln x between neighbouring points (where both have values)."""
+    out = []
+    pts = [(a, b) for a, b in zip(x, y) if a is not None and b is not None and a > 0 and b > 0]
+    for (a0, b0), (a1, b1) in zip(pts, pts[1:]):
+        out.append({"between": [a0, a1], "exponent": math.log(b1 / b0) / math.log(a1 / a0)})
+    return out
+
+
+def _law(x, y):
+    return {"fit": power_law(x, y), "local": _local_exponents(x, y)}
+
+
+def exact_width_ratio(nu_t):
+    """RMS radial width of the exact solution at ``nu t`` over its width at t = 0.
+
+    The mass-weighted rms of r under ``2 pi r Sigma(r, t)`` (``spreading.surface_density``,
+    the paper's Green's-function integral) on a grid over 0.05-2 (the profile's mass
+    outside it is below 1e-6 of the total for nu t <= 0.02): how far Fig. 1 has spread.
+    """
+    from ringtheory.spreading import initial_surface_density, surface_density
+
+    r = np.linspace(0.05, 2.0, 4001)
+
+    def width(sig):
+        w = r * sig
+        mean = np.sum(w * r) / np.sum(w)
+        return math.sqrt(np.sum(w * (r - mean) ** 2) / np.sum(w))
+
+    w0 = width(initial_surface_density(r, **ANNULUS.profile))
+    if nu_t is None:
+        return None
+    return width(surface_density(r, nu_t / ANNULUS.nu, nu=ANNULUS.nu, **ANNULUS.profile)) / w0
+
+
+#: the fields of :func:`run_summary`, in order (the columns a study may ask for)
+SUMMARY_FIELDS = ("configuration", "reynolds", "gm", "nu_at_gm1", "l1_005_revolutions",
+                  "l1_005_nu_t", "l1_01_revolutions", "l1_01_nu_t", "breakup_01_revolutions",
+                  "breakup_03_revolutions", "breakup_01_nu_t", "first_rings",
+                  "gap01_over_h_at_breakup", "pattern", "max_gap_over_h", "end_revolutions",
+                  "cpu_s", "steps", "cpu_us_per_particle_step", "exact_width_ratio_at_breakup")
+
+
+def run_summary(x):
+    """The scan's table row of one run (:data:`SUMMARY_FIELDS`)."""
+    fa = x["first_above"]
+    onsets = x["onsets"]
+    out = {"configuration": configuration_name(x), "reynolds": x["reynolds"], "gm": x["gm"],
+            "nu_at_gm1": math.sqrt(ANNULUS.r1) / x["reynolds"],
+            "l1_005_revolutions": fa["0.05"]["revolutions"], "l1_005_nu_t": fa["0.05"]["nu_t"],
+            "l1_01_revolutions": fa["0.1"]["revolutions"], "l1_01_nu_t": fa["0.1"]["nu_t"],
+            "breakup_01_revolutions": onsets["0.1"][0], "breakup_03_revolutions": onsets["0.3"][0],
+            "breakup_01_nu_t": (None if onsets["0.1"][0] is None else
+                                onsets["0.1"][0] * x["t"][-1] / x["revolutions"][-1]
+                                * ANNULUS.nu),
+            "first_rings": x["breakup_rings"], "gap01_over_h_at_breakup": x["gap01_over_h_at_onset"],
+            "pattern": breakup_pattern(onsets["0.1"], x["breakup_rings"]),
+            "max_gap_over_h": x["max_gap_over_h"], "end_revolutions": x["revolutions"][-1],
+            "cpu_s": x["cost"]["cpu_s"], "steps": x["cost"]["steps"],
+            "cpu_us_per_particle_step": x["cost"]["cpu_us_per_particle_step"]}
+    out["exact_width_ratio_at_breakup"] = exact_width_ratio(out["breakup_01_nu_t"])
+    return out
+
+
+def scan_laws(runs):
+    """How departure and break-up scale with Re, per configuration, and with the rings.
+
+    Returns
+    -------
+    dict
+        Per configuration name: ``departure_revolutions`` and ``departure_nu_t`` (L1 first
+        >= 0.05) and ``breakup_revolutions`` and ``breakup_nu_t`` (ring 0 at 0.1 dr), each
+        ``{"fit": power_law, "local": [...]}`` against Re; ``ring_number``: for each pair of
+        fixed-h configurations at the same h, the ratio of their break-up revolutions at
+        the Re values both ran.
+    """
+    out = {}
+    rows = {name: [run_summary(x) for x in xs] for name, xs in by_configuration(runs).items()}
+    for name, rs in rows.items():
+        re_ = [r["reynolds"] for r in rs]
+        out[name] = {
+            "departure_revolutions": _law(re_, [r["l1_005_revolutions"] for r in rs]),
+            "departure_nu_t": _law(re_, [r["l1_005_nu_t"] for r in rs]),
+            "breakup_revolutions": _law(re_, [r["breakup_01_revolutions"] for r in rs]),
+            "breakup_nu_t": _law(re_, [r["breakup_01_nu_t"] for r in rs]),
+        }
+    pairs = []
+    fixed = {n: rs for n, rs in rows.items() if "adaptive" not in n}
+    names = sorted(fixed)
+    for a in names:
+        for b in names:
+            ha, hb = a.split(", ")[1], b.split(", ")[1]
+            na, nb = int(a.split()[0]), int(b.split()[0])
+            if ha != hb or not na < nb:
+                continue
+            ba = {round(r["reynolds"], 6): r["breakup_01_revolutions"] for r in fixed[a]}
+            ratios = [{"reynolds": r["reynolds"], "ratio": r["breakup_01_revolutions"] /
+                       ba[round(r["reynolds"], 6)]}
+                      for r in fixed[b] if round(r["reynolds"], 6) in ba and
+                      ba[round(r["reynolds"], 6)] and r["breakup_01_revolutions"]]
+            pairs.append({"fewer": a, "more": b, "breakup_ratio": ratios})
+    return {"configurations": out, "ring_number": pairs}
+
+
+def _mode_at(x, revolutions):
+    """Ring 0's dominant m-mode (and its amplitude in dr) at the sample nearest ``revolutions``."""
+    if not x["modes"]:
+        return None
+    i = int(np.argmin([abs(r - revolutions) for r in x["revolutions"]]))
+    amp = x["modes"][i][0]
+    m = int(np.argmax(amp)) + 1
+    return {"revolutions": x["revolutions"][i], "m": m, "amplitude_dr": float(amp[m - 1])}
+
+
+def explanations(x):
+    """The two explanations of one run's inner-edge break-up, with their numbers.
+
+    Linear (section 2): the fastest-growing mode of an isolated ring with ring 0's
+    particle number, initial radius, h, alpha, c and G M (``spectrum.growth_rates``,
+    the cubic (15) with the exact lattice sums), grown at its rate from ring 0's rms
+    scatter at the first sample to the break-up scatter :data:`BREAKUP_SCATTER` dr:
+    ``t_lin = t_1 + ln(0.1 dr / s_1) / rate``.  Coupling (section 3): the first sample
+    at which the gap from ring 0 to ring 1 exceeds 2h.
+
+    Returns
+    -------
+    dict or None
+        ``breakup_revolutions`` (measured), ``linear``: ``growth_rate`` (per code time),
+        ``fastest_k``, ``g``, ``seed_scatter_dr``, ``predicted_revolutions``, ``ratio``
+        (measured / predicted); ``coupling``: ``gap_over_2h_revolutions``, ``before_breakup``
+        (the gap passed 2h no later than the break-up), ``lead_revolutions``; ``lattice``:
+        ring 0's dominant m-mode at the first sample and at the break-up.  None when ring 0
+        does not break up.
+    """
+    from ringtheory.spectrum import growth_rates
+
+    b = x["onsets"][f"{BREAKUP_SCATTER:g}"][0]
+    if b is None or x.get("skipped"):
+        return None
+    rev = x["t"][-1] / x["revolutions"][-1]
+    n0 = x["ring0_particles"]
+    sc = x["ring0_scatter_dr"]
+    first = next((i for i, s in enumerate(sc) if s > 0), None)
+    linear = None
+    if first is not None and n0:
+        spec = growth_rates(n=n0, radius=x["ring0_radius"], h=x["h"], alpha=x["alpha"],
+                            c=x["c"], gm=x["gm"], model="paper")
+        rate = float(spec.growth_rate[spec.fastest_k])
+        t1 = x["t"][first]
+        pred = t1 + math.log(BREAKUP_SCATTER / sc[first]) / rate if rate > 0 else None
+        linear = {"growth_rate": rate, "fastest_k": int(spec.fastest_k), "g": float(spec.g),
+                  "efolding_revolutions": (1.0 / rate) / rev if rate > 0 else None,
+                  "seed_scatter_dr": float(sc[first]), "seed_revolutions": t1 / rev,
+                  "predicted_revolutions": None if pred is None else pred / rev,
+                  "ratio": None if pred is None else b / (pred / rev)}
+    g2 = x.get("gap01_over_2h_revolutions")
+    coupling = {"gap_over_2h_revolutions": g2,
+                "before_breakup": bool(g2 is not None and g2 <= b * (1 + 1e-12)),
+                "lead_revolutions": None if g2 is None else b - g2}
+    lattice = {"start": _mode_at(x, 0.0), "breakup": _mode_at(x, b)}
+    return {"breakup_revolutions": b, "linear": linear, "coupling": coupling,
+            "lattice": lattice}
+
+
+def convergence_reynolds(runs, n_rings):
+    """The Reynolds factor of the convergence checks: where the ``n_rings`` fixed-h
+    configuration at h = 1.5 dr reproduces the paper (``holds``, from the claim's rule,
+    passed in as each run's ``"reproduces"``), the middle one of those; otherwise the one
+    whose ring-0 break-up lies nearest ten revolutions in log (None if none breaks up)."""
+    mine = [x for x in runs if not x.get("skipped") and x["n_rings"] == n_rings
+            and x["smoothing"] == "fixed" and x["h_over_dr"] == MAIN_H]
+    good = [x for x in mine if x.get("reproduces")]
+    if good:
+        return good[len(good) // 2]["reynolds_factor"]
+    broke = [x for x in mine if x["onsets"]["0.1"][0]]
+    if not broke:
+        return None
+    ten = ANNULUS.breakup_revolutions
+    best = min(broke, key=lambda x: abs(math.log(x["onsets"]["0.1"][0] / ten)))
+    return best["reynolds_factor"]
+
+
+def convergence_runs(config, factor, n_rings, more_rings):
+    """The convergence checks at Reynolds factor ``factor``: the base run and its variants.
+
+    Returns
+    -------
+    dict
+        ``{"base", "dt/2", "cut 3h", "cut 4h", "unstaggered", "phase seed 1",
+        "<more_rings> rings"}`` -> run (``long_series``), at fixed h = 1.5 dr.
+    """
+    s = reynolds_settings(config)
+    variants = {"base": {}, "dt/2": {"dt_factor": 0.5}}
+    for cut in CUTS:
+        variants[f"cut {cut:g}h"] = {"support": cut}
+    variants["unstaggered"] = {"stagger": False}
+    variants[f"phase seed {PHASE_SEED}"] = {"phase_seed": PHASE_SEED}
+    out = {name: _run(config, s, n_rings, "fixed", MAIN_H, factor, **kw)
+           for name, kw in variants.items()}
+    out[f"{more_rings} rings"] = _run(config, s, more_rings, "fixed", MAIN_H, factor)
+    return out
+
+
+def shift_tolerance(base, dt_half):
+    """How far a variant's break-up may move and still count as the same break-up.
+
+    The larger of twice the time-step shift (``|t(dt/2) - t(dt)|``, the integration's own
+    error) and twice the sampling interval around the base run's break-up (a crossing is
+    located to within one interval), relative to the base break-up.  None if either run
+    did not break up.
+    """
+    b, d = base["onsets"]["0.1"][0], dt_half["onsets"]["0.1"][0]
+    if b is None or d is None:
+        return None
+    revs = base["revolutions"]
+    i = int(np.searchsorted(revs, b - 1e-12))
+    interval = revs[i] - revs[i - 1] if 0 < i < len(revs) else revs[0]
+    return max(2.0 * abs(d - b), 2.0 * interval) / b
