@@ -48,6 +48,7 @@ __all__ = [
     "Task",
     "TaskResult",
     "EngineUnavailable",
+    "EXPERIMENTS",
     "OBSERVABLES",
     "SpecError",
     "engine",
@@ -486,7 +487,63 @@ class SpecError(ValueError):
     """A sweep spec that cannot be run; the message names the field."""
 
 
-_SPEC_FIELDS = {"scene", "fixed", "axes", "t_end", "observables", "save_snapshots"}
+_SPEC_FIELDS = {"scene", "experiment", "fixed", "axes", "t_end", "observables",
+                "save_snapshots"}
+
+#: the experiments a spec may name instead of a scene: the task function (the ledger's own
+#: run code, so a study gives the ledger's numbers), and the fields of its summary that a
+#: spec may take as observables
+EXPERIMENTS = {
+    "annulus_reynolds": ("ringtheory.claims.annulus_reynolds:scan_task",
+                         "ringtheory.claims.annulus_reynolds:SUMMARY_FIELDS"),
+}
+
+
+def _experiment(name):
+    """``(task function name, its keywords, its summary fields)`` of experiment ``name``."""
+    import inspect
+
+    func, fields = EXPERIMENTS[name]
+    keywords = set(inspect.signature(_resolve(func)).parameters) - {"out"}
+    return func, keywords, tuple(_resolve(fields))
+
+
+def _load_experiment_spec(spec):
+    """Validate a spec that names an ``experiment`` (no scene, no t_end: the experiment's
+    own keywords set its run); observables are fields of its summary (default all)."""
+    if spec["experiment"] not in EXPERIMENTS:
+        raise SpecError(f"spec field 'experiment' must be one of {sorted(EXPERIMENTS)}, got "
+                        f"{spec['experiment']!r}")
+    for name in ("scene", "t_end", "save_snapshots"):
+        if name in spec:
+            raise SpecError(f"spec field {name!r} does not go with 'experiment' (the "
+                            f"experiment's keywords set its run)")
+    func, keywords, fields = _experiment(spec["experiment"])
+    fixed, axes = spec.get("fixed", {}), spec.get("axes", {})
+    for name, table in (("fixed", fixed), ("axes", axes)):
+        if not isinstance(table, dict):
+            raise SpecError(f"spec field {name!r} must be a table of keyword: value")
+        for kw in table:
+            if kw not in keywords:
+                raise SpecError(f"spec field '{name}.{kw}': {kw!r} is not a keyword of the "
+                                f"{spec['experiment']} experiment (keywords: {sorted(keywords)})")
+    both = sorted(set(fixed) & set(axes))
+    if both:
+        raise SpecError(f"spec fields 'fixed' and 'axes' both set {both}; give each keyword once")
+    for kw, values in axes.items():
+        if not isinstance(values, list) or not values:
+            raise SpecError(f"spec field 'axes.{kw}' must be a non-empty list of values")
+    obs = spec.get("observables", list(fields))
+    if not isinstance(obs, list) or not obs:
+        raise SpecError("spec field 'observables' must be a non-empty list")
+    for i, ob in enumerate(obs):
+        if ob not in fields:
+            raise SpecError(f"spec field 'observables[{i}]': {ob!r} is not a field of the "
+                            f"{spec['experiment']} summary (fields: {list(fields)})")
+    if len(set(obs)) != len(obs):
+        raise SpecError(f"spec field 'observables' names the same field twice: {obs}")
+    return {"experiment": spec["experiment"], "func": func, "fixed": dict(fixed),
+            "axes": dict(axes), "observables": [{"name": o} for o in obs]}
 
 
 def _number(value, where, *, positive=False):
@@ -503,6 +560,9 @@ def load_spec(path):
     Fields::
 
         scene        "ring" | "double_ring" | "annulus"   (a builder of ringtheory.sph)
+        experiment   instead of scene (and without t_end): one of :data:`EXPERIMENTS`,
+                     e.g. "annulus_reynolds"; fixed and axes are then keywords of its
+                     task function, observables fields of its summary (default all)
         fixed        {keyword: value}    keywords given to every run
         axes         {keyword: [values]} the grid is their Cartesian product
                      (any keyword of the builder, e.g. gm = G M of the central mass;
@@ -549,6 +609,8 @@ def load_spec(path):
     unknown = sorted(set(spec) - _SPEC_FIELDS)
     if unknown:
         raise SpecError(f"unknown spec field(s) {unknown}; the fields are {sorted(_SPEC_FIELDS)}")
+    if "experiment" in spec:
+        return _load_experiment_spec(spec)
     for name in ("scene", "t_end", "observables"):
         if name not in spec:
             raise SpecError(f"spec field {name!r} is missing")
@@ -622,6 +684,12 @@ def sweep_tasks(spec, out):
     for i, values in enumerate(itertools.product(*(spec["axes"][n] for n in names))):
         point = dict(zip(names, values))
         key = f"run{i:04d}"
+        if "experiment" in spec:
+            # the experiment checkpoints its runs under out/runs, as the ledger does
+            tasks.append(Task(key=key, func=spec["func"],
+                              kwargs={"out": str(out.resolve()), **spec["fixed"], **point}))
+            points.append(point)
+            continue
         snap = (str((out / "snapshots" / f"{key}.npz").resolve())
                 if spec["save_snapshots"] else None)
         tasks.append(Task(key=key, func="ringtheory.sweep:sph_run",
@@ -642,9 +710,10 @@ def _write_table(out, spec, points, results):
         value = res.value or {}
         for c in cols:
             row[c] = value.get("observables", {}).get(c) if res.ok else None
-        row.update(steps=value.get("steps"), n_particles=value.get("n_particles"),
-                   seconds=round(res.seconds, 3), ok=res.ok, error=res.error,
-                   snapshot=value.get("snapshot"))
+        if "experiment" not in spec:  # an experiment's own fields are its observables
+            row.update(steps=value.get("steps"), n_particles=value.get("n_particles"),
+                       snapshot=value.get("snapshot"))
+        row.update(seconds=round(res.seconds, 3), ok=res.ok, error=res.error)
         rows.append(row)
     _atomic_write_json(out / "table.json", rows)
     header = list(rows[0]) if rows else ["key"]
@@ -668,6 +737,9 @@ def _plot(out, spec, rows, cols):
     names = list(spec["axes"])
     paths = []
     for col in cols:
+        if not any(isinstance(r[col], (int, float)) and not isinstance(r[col], bool)
+                   for r in rows):
+            continue  # no number to chart (a list or a word per run, or no value)
         fig, ax = plt.subplots(figsize=(6, 4))
         if names:
             x_name, others = names[0], names[1:]
@@ -677,7 +749,8 @@ def _plot(out, spec, rows, cols):
             numeric_x = all(isinstance(r[x_name], (int, float)) and not isinstance(r[x_name], bool)
                             for r in rows)
             for gkey, grp in groups.items():
-                pts = [(r[x_name], r[col]) for r in grp if r[col] is not None]
+                pts = [(r[x_name], r[col]) for r in grp
+                       if isinstance(r[col], (int, float)) and not isinstance(r[col], bool)]
                 if not pts:
                     continue
                 xs = [p[0] if numeric_x else str(p[0]) for p in pts]
@@ -693,7 +766,8 @@ def _plot(out, spec, rows, cols):
         else:
             ax.plot([0], [rows[0][col]], "o")
         ax.set_ylabel(col)
-        ax.set_title(f"{spec['scene']}: {col} at t = {spec['t_end']:g}")
+        ax.set_title(f"{spec['experiment']}: {col}" if "experiment" in spec
+                     else f"{spec['scene']}: {col} at t = {spec['t_end']:g}")
         path = out / f"{col}.png"
         fig.savefig(path, dpi=100, bbox_inches="tight")
         plt.close(fig)
