@@ -54,12 +54,14 @@ def _ledger(out, extra, ids):
     seconds = {}
     for f in sorted((out / "results").glob("*.json")):
         seconds[f.stem] = json.loads(f.read_text())["seconds"]
-    entries = json.loads((out / "ledger.json").read_text())
+    entries = json.loads((out / "ledger.json").read_text())["claims"]  # meta: engine, date
     return wall, seconds, entries
 
 
 def _masked(entries):
-    return [{k: _TIMING.sub("<t> s", v) for k, v in e.items()} for e in entries]
+    # the text fields with their timings masked; ``data`` is left out: it is not text (the
+    # regex cannot read it) and its run costs (wall_s, cpu_s) differ between engines
+    return [{k: _TIMING.sub("<t> s", v) for k, v in e.items() if k != "data"} for e in entries]
 
 
 def _greedy(costs, workers):

@@ -5,11 +5,16 @@ theory modules, the printed numbers by arithmetic, the single-ring growth
 rates, break-up, double ring and spreading annulus by SPH simulation -- and
 writes into the report directory (``--out DIR``, default ``paper_report``):
 
-``ledger.json``   one entry per claim with the fields ``id, claim, paper_value,
-                  toolkit_value, verdict, evidence`` and, for a claim with numbers
-                  behind its verdict (every SPH claim), ``data``: enough to recheck
-                  the verdict's rule (strict JSON: null where a number is missing);
-``ledger.md``     the same as a Markdown report, with the figures;
+``ledger.json``   ``{"meta": {...}, "claims": [...]}`` (:func:`ledger_document`; JSON
+                  Schema ``ringtheory/ledger.schema.json``): ``meta`` the toolkit
+                  version, git commit, mode, engine, date (UTC), library versions,
+                  code units and verdict counts; ``claims`` one entry per claim with
+                  the fields ``id, claim, paper_value, toolkit_value, verdict,
+                  evidence`` and, for a claim with numbers behind its verdict (every
+                  SPH claim), ``data``: enough to recheck the verdict's rule (strict
+                  JSON: null where a number is missing);
+``ledger.md``     the same document as a Markdown report (``meta`` at its top), with
+                  the figures;
 ``*.png``         Fig. 1, Fig. 2 and the diagnostic charts;
 ``results/``      one JSON file per finished claim (the resume state);
 ``runs/``         cached SPH runs.
@@ -66,7 +71,22 @@ from ringtheory.claims import (
     jsonable,
 )
 
-__all__ = ["compute_claim", "main", "result_digest", "run_ledger", "write_report"]
+__all__ = ["LEDGER_SCHEMA", "compute_claim", "ledger_document", "ledger_meta", "main",
+           "result_digest", "run_ledger", "write_report"]
+
+#: the JSON Schema of ``ledger.json`` (package data; the tests validate every ledger they
+#: write against it)
+LEDGER_SCHEMA = pathlib.Path(__file__).with_name("ledger.schema.json")
+#: the code units, in words, as ``meta["units"]`` records them (``ringtheory.model``)
+CODE_UNITS = {
+    "G M": 1,
+    "length": "code length: the paper's dimensionless radius (the ring at 0.9, the annulus "
+              "from r1 = 0.80 to r2 = 0.90)",
+    "time": "code time: a rotation period at radius r is 2 pi r^1.5 / sqrt(G M) "
+            "(5.4 at r = 0.9)",
+}
+#: the libraries whose versions ``meta["versions"]`` records, beside Python
+LIBRARIES = ("numpy", "scipy", "sympy", "mpmath")
 
 
 
@@ -274,41 +294,121 @@ def _md_escape(text):
     return str(text).replace("|", "\\|").replace("\n", " ")
 
 
+def _git_commit():
+    """``(commit, dirty)`` of the git checkout holding this package's source, else
+    ``(None, None)``: an installed copy (its folder is not the top of a work tree), no
+    git on the machine, or any failure of git never stops a report."""
+    import subprocess
+
+    root = pathlib.Path(__file__).resolve().parent.parent
+
+    def git(*args):
+        return subprocess.run(["git", "-C", str(root), *args], capture_output=True, text=True,
+                              timeout=10, check=True).stdout.strip()
+
+    try:
+        # the package's own tree, not a repository that merely contains an install of it
+        if pathlib.Path(git("rev-parse", "--show-toplevel")).resolve() != root:
+            return None, None
+        commit = git("rev-parse", "HEAD")
+        dirty = bool(git("status", "--porcelain", "--untracked-files=no"))
+    except (OSError, subprocess.SubprocessError, ValueError):
+        return None, None
+    return commit or None, dirty
+
+
+def ledger_meta(claims, config, engine="serial"):
+    """The ``meta`` block of ``ledger.json``: what produced the ledger, and its verdicts.
+
+    ``version`` (``ringtheory.__version__``), ``git_commit`` and ``git_dirty`` (tracked
+    files changed since that commit; both null outside a git checkout of the package),
+    ``mode`` (quick / full / tiny), ``engine`` (as ``ledger.md`` records it: "serial",
+    "dask LocalCluster, N worker processes", "dask scheduler ADDR"), ``date`` (UTC, ISO
+    8601, to the second), ``versions`` (Python and :data:`LIBRARIES`), ``units``
+    (:data:`CODE_UNITS`) and ``summary`` (the count of each verdict, zeros included).
+    """
+    import datetime
+    import importlib.metadata
+    import platform
+
+    from ringtheory import __version__
+    from ringtheory.claims import LEDGER_VERDICTS
+
+    versions = {"python": platform.python_version()}
+    for lib in LIBRARIES:
+        try:
+            versions[lib] = importlib.metadata.version(lib)
+        except importlib.metadata.PackageNotFoundError:
+            versions[lib] = None
+    commit, dirty = _git_commit()
+    counts = count_verdicts(claims)
+    return {
+        "version": __version__,
+        "git_commit": commit,
+        "git_dirty": dirty,
+        "mode": config.mode,
+        "engine": engine,
+        "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "versions": versions,
+        "units": dict(CODE_UNITS),
+        "summary": {v: counts.get(v, 0) for v in LEDGER_VERDICTS},
+    }
+
+
+def ledger_document(claims, config, engine="serial"):
+    """``ledger.json`` as a document: ``{"meta": ledger_meta(...), "claims": [entries]}``.
+
+    Each entry is :meth:`Claim.ledger_entry` (the six text fields, and ``data``); the
+    claims are the same whichever engine ran them but for timings, ``meta`` says which
+    did.  The form is :data:`LEDGER_SCHEMA`.
+    """
+    return {"meta": ledger_meta(claims, config, engine),
+            "claims": [c.ledger_entry() for c in claims]}
+
+
+def _md_meta(meta, config):
+    versions = ", ".join(f"{k} {v}" for k, v in meta["versions"].items())
+    commit = ("not a git checkout" if meta["git_commit"] is None else
+              f"git {meta['git_commit']}" + (" (with uncommitted changes)"
+                                             if meta["git_dirty"] else ""))
+    units = meta["units"]
+    return [
+        f"Mode: **{meta['mode']}** (`ringtheory paper{' --full' if config.full else ''}`). "
+        f"Code units G M = {units['G M']}; {units['length']}; {units['time']}.",
+        "",
+        f"Engine: {meta['engine']}.",
+        "",
+        f"ringtheory {meta['version']} ({commit}); {versions}. Written {meta['date']}.",
+        "",
+        "Summary: " + ", ".join(f"{v} {k}" for k, v in meta["summary"].items()),
+    ]
+
+
 def write_report(claims, config, engine="serial"):
     """Write ``ledger.json`` and ``ledger.md`` into ``config.out``; return their paths.
 
-    ``engine`` (what computed the claims: "serial", "dask LocalCluster, N worker
-    processes", "dask scheduler ADDR") is recorded in ``ledger.md``; ``ledger.json``
-    holds only the ledger entries (:meth:`Claim.ledger_entry`: the six text fields and
-    ``data``), the same whichever engine ran it but for timings.
+    Both come from one document, :func:`ledger_document`: ``ledger.json`` is it (strict
+    JSON), ``ledger.md`` renders its ``meta`` (mode, units, ``engine`` -- what computed
+    the claims: "serial", "dask LocalCluster, N worker processes", "dask scheduler ADDR"
+    --, versions, date, summary) at its top and then its claims.
     """
-    entries = [c.ledger_entry() for c in claims]
+    doc = ledger_document(claims, config, engine)
     json_path = config.out / "ledger.json"
-    atomic_write_text(json_path, json.dumps(entries, indent=1, allow_nan=False))
-    counts = count_verdicts(claims)
-    lines = [
-        "# Claims ledger: Maddison, Murray & Monaghan (1995)",
-        "",
-        f"Mode: **{config.mode}** (`ringtheory paper{' --full' if config.full else ''}`). "
-        "Code units G M = 1; a rotation period at radius r is 2π r^1.5.",
-        "",
-        f"Engine: {engine}.",
-        "",
-        "Summary: " + ", ".join(f"{v} {k}" for k, v in counts.items()),
-        "",
-        "| id | claim | paper | toolkit | verdict |",
-        "|---|---|---|---|---|",
-    ]
-    for c in claims:
-        lines.append(f"| {c.id} | {_md_escape(c.claim)} | {_md_escape(c.paper_value)} | "
-                     f"{_md_escape(c.toolkit_value)} | **{c.verdict}** |")
+    atomic_write_text(json_path, json.dumps(doc, indent=1, allow_nan=False))
+    lines = ["# Claims ledger: Maddison, Murray & Monaghan (1995)", "",
+             *_md_meta(doc["meta"], config), "",
+             "| id | claim | paper | toolkit | verdict |",
+             "|---|---|---|---|---|"]
+    for e in doc["claims"]:
+        lines.append(f"| {e['id']} | {_md_escape(e['claim'])} | {_md_escape(e['paper_value'])} | "
+                     f"{_md_escape(e['toolkit_value'])} | **{e['verdict']}** |")
     lines.append("")
-    for c in claims:
-        lines += [f"## {c.id}: {c.claim}", "",
-                  f"- paper: {c.paper_value}", f"- toolkit: {c.toolkit_value}",
-                  f"- verdict: **{c.verdict}**", "", c.evidence, ""]
+    for e, c in zip(doc["claims"], claims):
+        lines += [f"## {e['id']}: {e['claim']}", "",
+                  f"- paper: {e['paper_value']}", f"- toolkit: {e['toolkit_value']}",
+                  f"- verdict: **{e['verdict']}**", "", e["evidence"], ""]
         for fig in c.figures:
-            lines += [f"![{c.id}]({fig})", ""]
+            lines += [f"![{e['id']}]({fig})", ""]
     md_path = config.out / "ledger.md"
     atomic_write_text(md_path, "\n".join(lines))
     return json_path, md_path

@@ -154,7 +154,7 @@ def _recheck(tmp_path, config):
     from ringtheory.claims.annulus import fig1_verdict, inner_edge_verdict
 
     paper.write_report(paper.run_ledger(config, ["fig1", "inner_edge_onset"]), config)
-    ledger = {e["id"]: e for e in json.loads((tmp_path / "ledger.json").read_text())}
+    ledger = {e["id"]: e for e in json.loads((tmp_path / "ledger.json").read_text())["claims"]}
     got = {}
     for cid, rule in (("fig1", lambda d: fig1_verdict(d["series"])[0]),
                       ("inner_edge_onset", lambda d: inner_edge_verdict(d["series"]))):

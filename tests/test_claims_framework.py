@@ -72,7 +72,9 @@ def test_report_json_has_the_ledger_fields_and_data(tmp_path):
                       data={"series": [{"l1": [0.01, float("nan")], "n": np.int64(3),
                                         "t": np.array([1.0, 2.0])}], 7: float("inf")})
     json_path, md_path = paper.write_report(got + [with_data], config)
-    entries = _strict_json(json_path.read_text())
+    doc = _strict_json(json_path.read_text())
+    assert list(doc) == ["meta", "claims"]
+    entries = doc["claims"]
     assert [e["id"] for e in entries] == ["period_5.4", "tau_nu", "x_data"]
     for e, c in zip(entries, got + [with_data]):
         # the six text fields, in order, then data when the claim has numbers behind it

@@ -301,7 +301,9 @@ def test_quick_ledger_runs(tmp_path):
     others = [cid for cid, _, _ in REGISTRY if cid not in ANNULUS_IDS + SETUP_IDS]
     args = ["--out", str(out), "--quiet"] + [a for cid in others for a in ("--only", cid)]
     assert paper.main(args) == 0
-    entries = json.loads((out / "ledger.json").read_text())
+    doc = json.loads((out / "ledger.json").read_text())
+    assert doc["meta"]["mode"] == "quick" and doc["meta"]["engine"] == "serial"
+    entries = doc["claims"]
     ids = {e["id"]: e for e in entries}
     required = {"eq2", "eq5", "eq6", *(f"eq{n}" for n in range(11, 21)), "tau_nu",
                 "period_5.4", "ring_onset", "double_ring_2h", "fig2"}
@@ -329,7 +331,7 @@ def test_quick_ledger_runs(tmp_path):
         assert (out / png).stat().st_size > 0
     # resume: a second run recomputes nothing and gives the same ledger
     assert paper.main(args) == 0
-    assert json.loads((out / "ledger.json").read_text()) == entries
+    assert json.loads((out / "ledger.json").read_text())["claims"] == entries
 
     # the annulus claims, tiny: every code path, and the verdicts recomputed from the data
     tiny = tmp_path / "tiny"
@@ -337,7 +339,7 @@ def test_quick_ledger_runs(tmp_path):
                                                           for a in ("--only", cid)]
     assert paper.main(targs) == 0
     # the verdicts recomputed by the rules from ledger.json's data alone
-    ledger = {e["id"]: e for e in json.loads((tiny / "ledger.json").read_text())}
+    ledger = {e["id"]: e for e in json.loads((tiny / "ledger.json").read_text())["claims"]}
     for cid, rule in (("fig1", lambda d: fig1_verdict(d["series"])[0]),
                       ("inner_edge_onset", lambda d: inner_edge_verdict(d["series"]))):
         entry = ledger[cid]
@@ -363,7 +365,7 @@ def test_quick_ledger_annulus_claims(tmp_path):
     out = tmp_path / "report"
     assert paper.main(["--out", str(out), "--quiet"]
                       + [a for cid in ANNULUS_IDS for a in ("--only", cid)]) == 0
-    ids = {e["id"]: e for e in json.loads((out / "ledger.json").read_text())}
+    ids = {e["id"]: e for e in json.loads((out / "ledger.json").read_text())["claims"]}
     assert {k: ids[k]["verdict"] for k in ANNULUS_IDS} == {
         "fig1": "not reproduced", "nu_alpha_h_c_over_8": "confirmed",
         "inner_edge_onset": "not reproduced"}

@@ -131,5 +131,5 @@ def test_cli_bad_report_paths_are_one_line(tmp_path):
 def test_cli_only_twice_lists_once(tmp_path):
     proc = _paper("--only", CID, "--out", str(tmp_path), "--quiet")
     assert proc.returncode == 0, proc.stderr
-    assert [e["id"] for e in json.loads((tmp_path / "ledger.json").read_text())] == [CID]
+    assert [e["id"] for e in json.loads((tmp_path / "ledger.json").read_text())["claims"]] == [CID]
     assert proc.stdout.count(CID) == 1

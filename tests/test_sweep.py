@@ -260,9 +260,12 @@ def test_paper_on_a_scheduler_equals_serial(scheduler_address, tmp_path, args):
     dist = _paper(args + ["--out", str(tmp_path / "d"), "--scheduler", scheduler_address],
                   tmp_path)
     assert dist.returncode == 0, dist.stderr
-    ledger = [json.loads((tmp_path / d / "ledger.json").read_text()) for d in ("s", "d")]
+    docs = [json.loads((tmp_path / d / "ledger.json").read_text()) for d in ("s", "d")]
+    ledger = [doc["claims"] for doc in docs]
     assert masked(ledger[0]) == masked(ledger[1]) and len(ledger[0]) == args.count("--only")
     assert f"engine: dask scheduler {scheduler_address}" in dist.stdout
+    assert docs[0]["meta"]["engine"] == "serial"
+    assert docs[1]["meta"]["engine"].startswith(f"dask scheduler {scheduler_address}")
     assert f"Engine: dask scheduler {scheduler_address}" in (tmp_path / "d" / "ledger.md").read_text()
     assert "Engine: serial" in (tmp_path / "s" / "ledger.md").read_text()
 
