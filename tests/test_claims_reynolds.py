@@ -224,3 +224,31 @@ def test_the_study_files_in_the_repository_load():
     for f in files:
         spec = sweep.load_spec(f)
         assert spec["experiment"] == "annulus_reynolds"
+
+
+def _ring_run(breakup_rev, gap_rev):
+    """A synthetic run whose ring 0 is the paper's single ring (200 particles at 0.9)."""
+    rev = 2 * math.pi * 0.8 ** 1.5
+    revs = [0.05 * k for k in range(1, 201)]
+    return {"t": [r * rev for r in revs], "revolutions": revs,
+            "onsets": {"0.1": [breakup_rev, breakup_rev + 1.0]},
+            "ring0_scatter_dr": [1e-3] * len(revs), "ring0_particles": 200, "ring0_radius": 0.9,
+            "h": 2 * math.pi * 0.9 / 200, "alpha": 0.07, "c": 0.05, "gm": 1.0,
+            "gap01_over_2h_revolutions": gap_rev, "modes": []}
+
+
+def test_each_explanation_is_supported_only_when_its_timing_fits():
+    from ringtheory.claims.annulus_reynolds import explanations
+    from ringtheory.spectrum import growth_rates
+
+    spec = growth_rates(n=200, radius=0.9, h=2 * math.pi * 0.9 / 200, alpha=0.07, c=0.05)
+    rate = spec.growth_rate[spec.fastest_k]
+    rev = 2 * math.pi * 0.8 ** 1.5
+    earliest = (0.05 * rev + math.log(0.1 / 1e-3) / rate) / rev
+    fits = explanations(_ring_run(earliest * 1.1, gap_rev=None))
+    assert fits["linear"]["predicted_revolutions"] == pytest.approx(earliest, rel=1e-12)
+    assert fits["supported"] == ["section-2 linear instability of the isolated ring"]
+    late = explanations(_ring_run(earliest * 5.0, gap_rev=earliest))
+    assert late["supported"] == ["loss of coupling (gap > 2h)"]
+    assert late["coupling"]["lead_revolutions"] == pytest.approx(4 * earliest)
+    assert explanations(dict(_ring_run(1.0, None), onsets={"0.1": [None, None]})) is None

@@ -77,6 +77,11 @@ SCAN_REVOLUTIONS = 15.0
 CUTS = (3.0, 4.0)
 #: the seed of the other lattice phase in the convergence check
 PHASE_SEED = 1
+#: the section-2 prediction stands for a measured break-up that lies between 0.8 times its
+#: earliest time (the fastest mode seeded with ring 0's whole scatter) and 1.25 times its
+#: latest (seeded with its share over the ring's modes): the margins are the 0.25-revolution
+#: sampling of the break-up over the 1-5 revolutions where it falls
+LINEAR_MARGIN = (0.8, 1.25)
 
 
 def reynolds_settings(config):
@@ -99,7 +104,10 @@ def reynolds_settings(config):
                             (21, "adaptive", MAIN_H, (1, 10, 100, 300, 1000))),
                 "main_rings": 21, "convergence_rings": 21, "more_rings": 41,
                 "revolutions": SCAN_REVOLUTIONS}
-    return {"configs": ((11, "fixed", MAIN_H, (1, 10, 30, 100, 300)),), "main_rings": 11,
+    # quick: 7 rings (the quick ledger's fig1 resolution), across the change of regime
+    # (break-up from 1.7 to beyond 15 revolutions); the convergence runs at 7 rings too,
+    # its base run is the scan's own, and 11 rings for the ring number
+    return {"configs": ((7, "fixed", MAIN_H, (1, 3, 10, 30, 100)),), "main_rings": 7,
             "convergence_rings": 7, "more_rings": 11, "revolutions": SCAN_REVOLUTIONS}
 
 
@@ -329,8 +337,11 @@ def explanations(x):
     particle number, initial radius, h, alpha, c and G M (``spectrum.growth_rates``,
     the cubic (15) with the exact lattice sums), grown at its rate from ring 0's rms
     scatter at the first sample to the break-up scatter :data:`BREAKUP_SCATTER` dr:
-    ``t_lin = t_1 + ln(0.1 dr / s_1) / rate``.  Coupling (section 3): the first sample
-    at which the gap from ring 0 to ring 1 exceeds 2h.
+    ``t_lin = t_1 + ln(0.1 dr / s_1) / rate``, and at the latest ``t_lin + ln(n0) /
+    (2 rate)`` (the mode seeded with its share of the scatter); it is ``consistent`` with
+    the measured break-up within :data:`LINEAR_MARGIN`.  Coupling (section 3): the first
+    sample at which the gap from ring 0 to ring 1 exceeds 2h; it explains the break-up
+    when it comes no later.
 
     Returns
     -------
@@ -339,8 +350,8 @@ def explanations(x):
         ``fastest_k``, ``g``, ``seed_scatter_dr``, ``predicted_revolutions``, ``ratio``
         (measured / predicted); ``coupling``: ``gap_over_2h_revolutions``, ``before_breakup``
         (the gap passed 2h no later than the break-up), ``lead_revolutions``; ``lattice``:
-        ring 0's dominant m-mode at the first sample and at the break-up.  None when ring 0
-        does not break up.
+        ring 0's dominant m-mode at the first sample and at the break-up; ``supported``: the
+        explanations the numbers support.  None when ring 0 does not break up.
     """
     from ringtheory.spectrum import growth_rates
 
@@ -357,19 +368,32 @@ def explanations(x):
                             c=x["c"], gm=x["gm"], model="paper")
         rate = float(spec.growth_rate[spec.fastest_k])
         t1 = x["t"][first]
-        pred = t1 + math.log(BREAKUP_SCATTER / sc[first]) / rate if rate > 0 else None
+        pred = late = None
+        if rate > 0:
+            pred = t1 + math.log(BREAKUP_SCATTER / sc[first]) / rate
+            # the latest the fastest mode could take: seeded with only its share of the
+            # scatter, spread evenly over the ring's n0 modes (1/sqrt(n0) of the rms)
+            late = pred + 0.5 * math.log(n0) / rate
+        consistent = (pred is not None and LINEAR_MARGIN[0] * pred / rev <= b
+                      <= LINEAR_MARGIN[1] * late / rev)
         linear = {"growth_rate": rate, "fastest_k": int(spec.fastest_k), "g": float(spec.g),
                   "efolding_revolutions": (1.0 / rate) / rev if rate > 0 else None,
                   "seed_scatter_dr": float(sc[first]), "seed_revolutions": t1 / rev,
                   "predicted_revolutions": None if pred is None else pred / rev,
-                  "ratio": None if pred is None else b / (pred / rev)}
+                  "predicted_latest_revolutions": None if late is None else late / rev,
+                  "ratio": None if pred is None else b / (pred / rev),
+                  "consistent": bool(consistent)}
     g2 = x.get("gap01_over_2h_revolutions")
     coupling = {"gap_over_2h_revolutions": g2,
                 "before_breakup": bool(g2 is not None and g2 <= b * (1 + 1e-12)),
                 "lead_revolutions": None if g2 is None else b - g2}
     lattice = {"start": _mode_at(x, 0.0), "breakup": _mode_at(x, b)}
+    supported = [name for name, ok in (("section-2 linear instability of the isolated ring",
+                                        linear is not None and linear["consistent"]),
+                                       ("loss of coupling (gap > 2h)", coupling["before_breakup"]))
+                 if ok]
     return {"breakup_revolutions": b, "linear": linear, "coupling": coupling,
-            "lattice": lattice}
+            "lattice": lattice, "supported": supported}
 
 
 def convergence_reynolds(runs, n_rings):

@@ -28,6 +28,7 @@ from ringtheory.claims.annulus_analysis import (
     series_data,
 )
 from ringtheory.claims.annulus_reynolds import (
+    LINEAR_MARGIN,
     by_configuration,
     configuration_name,
     convergence_reynolds,
@@ -292,6 +293,10 @@ def claim_breakup_origin(config):
         answer, moved = rule.answer(conv["base"], conv, tol, conv[f"{s['more_rings']} rings"])
     verdict = rule(answer)
     conv_expl = {k: explanations(v) for k, v in conv.items()}
+    broke = [e for e in expl if e["breakup_revolutions"] is not None]
+    support = {name: sum(name in e["supported"] for e in broke)
+               for name in ("section-2 linear instability of the isolated ring",
+                            "loss of coupling (gap > 2h)")}
     lines = []
     for e in expl:
         if e["breakup_revolutions"] is None:
@@ -303,12 +308,14 @@ def claim_breakup_origin(config):
             f"{e['breakup_revolutions']:.2f} rev; section 2: fastest k = "
             + ("-" if lin is None else
                f"{lin['fastest_k']}, g = {lin['g']:.3g}, e-folding {_fmt(lin['efolding_revolutions'], 3)} "
-               f"rev, from {lin['seed_scatter_dr']:.2g} dr predicts {_fmt(lin['predicted_revolutions'])} "
-               f"rev (measured/predicted {_fmt(lin['ratio'])})")
+               f"rev, from {lin['seed_scatter_dr']:.2g} dr predicts {_fmt(lin['predicted_revolutions'])}"
+               f"-{_fmt(lin['predicted_latest_revolutions'])} rev (measured/earliest "
+               f"{_fmt(lin['ratio'])})")
             + f"; gap 0-1 > 2h at {_fmt(cp['gap_over_2h_revolutions'])} rev "
             + ("(before the break-up)" if cp["before_breakup"] else "(not before the break-up)")
             + (f"; ring 0 m = {e['lattice']['start']['m']} at the start, m = "
-               f"{e['lattice']['breakup']['m']} at the break-up" if e["lattice"]["start"] else ""))
+               f"{e['lattice']['breakup']['m']} at the break-up" if e["lattice"]["start"] else "")
+            + "; supported: " + (", ".join(e["supported"]) or "neither"))
     conv_text = ("no convergence runs (no break-up in the main configuration)" if not conv else
                  f"at Re {conv['base']['reynolds']:.3g}, {s['convergence_rings']} rings: "
                  + ", ".join(f"{k} {_fmt(v['onsets']['0.1'][0])} rev" for k, v in conv.items())
@@ -325,9 +332,13 @@ def claim_breakup_origin(config):
         toolkit_value=answer + (f" (moves with {', '.join(moved)})" if moved else ""),
         verdict=verdict,
         evidence=(f"Mode {config.mode}. Explanations for every run that breaks up: "
-                  + "; ".join(lines) + ". Convergence " + conv_text + ". Rule: "
+                  + "; ".join(lines) + ". Of the " + str(len(broke)) + " runs that break up, "
+                  + ", ".join(f"{v} support the {k}" for k, v in support.items())
+                  + f" (the section-2 timing counts within {LINEAR_MARGIN[0]:g}x its earliest "
+                  f"and {LINEAR_MARGIN[1]:g}x its latest time; coupling when the gap passed 2h "
+                  "no later than the break-up). Convergence " + conv_text + ". Rule: "
                   + rule.describe() + "."),
-        data={"answer": answer, "moved_with": moved, "tolerance": tol,
+        data={"answer": answer, "moved_with": moved, "tolerance": tol, "support": support,
               "convergence_reynolds_factor": factor, "rule": rule.describe(),
               "explanations": expl, "convergence_explanations": conv_expl,
               "convergence": {k: run_summary(v) for k, v in conv.items()}},
