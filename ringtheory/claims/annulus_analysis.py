@@ -161,7 +161,8 @@ def series_times(revolutions, dense_until=1.0, dense_step=0.05, step=0.25, gm=1.
 #: when the profile leaves the exact solution, for the departure-time scaling);
 #: ``"decided"`` stops once every ring's scatter has reached :data:`DECIDED_SCATTER` dr, or
 #: as ``"broken"``: every rule that reads the break-up (ring 0 first at 0.1 and 0.3 dr, the
-#: order across the rings at 0.1 dr, the agreement up to ring 0's break-up) is settled then
+#: order across the rings at 0.1 dr, the agreement up to ring 0's break-up) is settled then;
+#: and at the end of the onset window (15 revolutions) if ring 0 has not reached 0.1 dr
 STOP_RULES = (None, "broken", "departed", "decided")
 #: the largest scatter (dr) at which a rule reads a ring's crossing (``inner_edge_onset``'s
 #: upper threshold): once every ring has crossed it no later sample changes those rules
@@ -611,7 +612,12 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
             return True  # every ring's scatter beyond a whole ring spacing
         if stop == "decided":  # every ring has crossed the largest threshold a rule reads
             worst = np.max([r["scatter"] for r in records], axis=0)
-            return bool(np.all(worst >= DECIDED_SCATTER * dr))
+            if np.all(worst >= DECIDED_SCATTER * dr):
+                return True
+            # or ring 0 has not broken up by the onset window's end: no later sample can
+            # put its break-up "after ten revolutions"
+            late = records[-1]["t"] >= onset_window()[1] * revolution_r1(gm) * (1 - 1e-12)
+            return bool(late and worst[0] < BREAKUP_SCATTER * dr)
         return stop == "departed" and l1_of(records[-1]) > DEPARTED_L1
 
     key = _series_key(n_rings, smoothing, h_factor, stop, times, scene.support, gm, dt_factor,

@@ -8,10 +8,11 @@ dimensionless number of the SPH annulus, its Reynolds number
 
 is not fixed by the paper.  The exact solution depends on nu t alone; the SPH run on the
 orbit too. Here nu stays the printed one and G M is scanned: ``Re = K Re_1`` with ``G M
-= K^2`` (exact in floating point for the integer K of the scan), each run to
-:data:`SCAN_REVOLUTIONS` revolutions at r1 or until every ring's scatter has reached 0.3
-dr (the long runs' ``"decided"`` rule: every rule that reads the break-up is settled
-then; a departure of the profile that would come only after it is not measured). By the
+= K^2`` (exact in floating point for the integer K of the scan), each run until every
+ring's scatter has reached 0.3 dr (the long runs' ``"decided"`` rule: every rule that
+reads the break-up is settled then; a departure of the profile that would come only
+after it is not measured), to 15 revolutions at r1 if ring 0 has not broken up by then,
+and to :data:`SCAN_REVOLUTIONS` at most. By the
 scaling symmetry of the equations ((G M, nu) at t equals (K^2 G M, K nu) at t / K,
 tests/test_gm_scaling.py) a scan in G M at the printed nu is a scan in nu at G M = 1:
 the ledger states both readings.
@@ -69,9 +70,11 @@ __all__ = [
     "shift_tolerance",
 ]
 
-#: each scan run goes to this many revolutions at r1 (the paper's ten and half again: the
-#: onset window's upper end), unless every ring has broken up before
-SCAN_REVOLUTIONS = 15.0
+#: each scan run may go to this many revolutions at r1: at least to the onset window's
+#: upper end (15, the paper's ten and half again), where it stops if ring 0 has not broken
+#: up; past it only to follow a break-up's march through the rings (the paper: "This effect
+#: marched its way through the remaining disk"), until every ring has reached 0.3 dr
+SCAN_REVOLUTIONS = 30.0
 
 #: the kernel cuts (in h) of the convergence check; 3.5h is the scenes' default
 CUTS = (3.0, 4.0)
