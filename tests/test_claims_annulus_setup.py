@@ -47,6 +47,14 @@ def test_torque_verdict():
     assert (verdict, held, first) == ("not reproduced", 1.0, 2.0)
     assert A.torque_verdict(t, [0.99, 1.11, 1.0, 1.0], 3.0)[0] == "not reproduced"
     assert A.torque_verdict(t, [0.85, 1.0, 1.0, 1.0], 3.0)[1] is None
+    # the horizon must be reached: the same good fractions, but the run ends at 3.0 before
+    # a horizon at 5.0 (no break-up by the end of a run that stops early), cannot confirm
+    assert A.torque_verdict(t, [0.99, 0.95, 1.08, 1.0], 3.0)[0] == "confirmed"
+    assert A.torque_verdict(t, [0.99, 0.95, 1.08, 1.0], 5.0)[0] == "not reproduced"
+    assert A.horizon_reached(t, 3.0) and not A.horizon_reached(t, 5.0)
+    assert not A.horizon_reached([], 1.0)
+    # a NaN fraction is off, not within
+    assert A.torque_verdict(t, [0.99, float("nan"), 1.0, 1.0], 3.0)[0] == "not reproduced"
 
 
 def test_mechanism_verdict():
@@ -82,6 +90,8 @@ def _recheck(cid, data, verdict):
     elif cid == "annulus_torque":
         assert A.torque_verdict(data["t"], data["torque_fraction"],
                                 data["horizon_t"])[0] == verdict
+        assert data["reached_horizon"] == A.horizon_reached(data["t"], data["horizon_t"])
+        assert data["horizon_t"] <= 10.0 * REV * (1 + 1e-12)   # the break-up or ten revolutions
     else:
         ts = data["tests"]
         want = "confirmed" if (ts["grows"] and ts["drag_at_apastron"]
@@ -106,6 +116,8 @@ def test_tiny_setup_claims_run_and_resume(tmp_path):
         assert c.id == cid
         json.dumps(c.data)                                  # the ledger can store it
         _recheck(cid, c.data, c.verdict)
+    # the torque rule's sentence states the horizon test
+    assert "confirmed if the run reached its horizon" in got["annulus_torque"].evidence
     # a second configuration on the same directory reads the runs back
     again = LedgerConfig(out=tmp_path, progress=False, tiny=True)
     for cid, fn in CLAIMS.items():

@@ -41,6 +41,7 @@ from ringtheory.claims.annulus_analysis import (
     ONSET_FACTOR,
     agreement,
     annulus_particles,
+    horizon_time,
     inner_edge_onset,
     lagrangian_profile,
     revolution_r1,
@@ -59,6 +60,7 @@ __all__ = [
     "claim_annulus_setup_variants",
     "claim_annulus_torque",
     "claim_inner_edge_mechanism",
+    "horizon_reached",
     "make_scene",
     "mechanism_run",
     "mechanism_verdict",
@@ -408,15 +410,26 @@ def _breakup_t(records, dr, ring=None):
     return min(got) if got else None
 
 
+def horizon_reached(t, horizon_t):
+    """True if the samples ``t`` reach ``horizon_t`` (the test of
+    :func:`~ringtheory.claims.annulus_analysis.agreement`'s ``reached``)."""
+    t = list(t)
+    return bool(t) and t[-1] >= horizon_t * (1 - 1e-9)
+
+
 def torque_verdict(t, fraction, horizon_t):
-    """``confirmed`` if the interior torque fraction is within :data:`TORQUE_RTOL` of 1 at
-    every sample up to ``horizon_t`` (the break-up, or the end of the run); else
-    ``not reproduced``.  Returns ``(verdict, held_until_t, first_off_t)``."""
+    """``confirmed`` if the run reached ``horizon_t`` (:func:`horizon_reached`; the claim's
+    horizon is the inner-edge break-up, or ten revolutions at r1 if earlier or if there is
+    none: :func:`~ringtheory.claims.annulus_analysis.horizon_time`) and the interior torque
+    fraction is within :data:`TORQUE_RTOL` of 1 at every sample up to it; else ``not
+    reproduced`` (a run that ends before its horizon cannot confirm: the rest of it is
+    unread).  Returns ``(verdict, held_until_t, first_off_t)``."""
     within = [(a, f) for a, f in zip(t, fraction) if a <= horizon_t * (1 + 1e-12)]
     off = [a for a, f in within if not abs(f - 1.0) <= TORQUE_RTOL]
     first = off[0] if off else None
     held = [a for a, _ in within if first is None or a < first]
-    return criterion(bool(within) and first is None), (held[-1] if held else None), first
+    return (criterion(horizon_reached(t, horizon_t) and bool(within) and first is None),
+            (held[-1] if held else None), first)
 
 
 def claim_annulus_torque(config):
@@ -427,7 +440,10 @@ def claim_annulus_torque(config):
     t = [r["t"] for r in records]
     frac = [r["torque_fraction"] for r in records]
     breakup = _breakup_t(records, dr, ring=0)             # the inner-edge break-up
-    horizon = t[-1] if breakup is None else min(breakup, t[-1])
+    # the break-up, or ten revolutions at r1 if earlier (fig1's horizon); the run must get
+    # there, or the rule cannot confirm
+    horizon = horizon_time(None if breakup is None else breakup / rev)
+    reached = horizon_reached(t, horizon)
     verdict, held, first = torque_verdict(t, frac, horizon)
     med_gap = [float(np.median(r["gap_over_h"])) for r in records]
     max_gap = [float(np.max(r["gap_over_h"])) for r in records]
@@ -437,7 +453,7 @@ def claim_annulus_torque(config):
         return i
 
     picks = sorted({at(x * rev) for x in (0.0, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0,
-                                          horizon / rev)})
+                                          min(horizon, t[-1]) / rev)})
     samples = "; ".join(f"{t[i] / rev:.2f} rev: {frac[i]:.3f} (median gap {med_gap[i]:.2f} h, "
                         f"largest {max_gap[i]:.2f} h)" for i in picks)
     # the coupling against the local gap, every interior ring-sample pooled
@@ -485,15 +501,21 @@ def claim_annulus_torque(config):
                   f"(the edge rings have neighbours on one side only). Samples: {samples}. "
                   f"Coupling against the local gap (median ratio of interior rings whose "
                   f"continuum torque is > 20 % of the largest, pooled over the samples to the "
-                  f"break-up): {curve_txt}. Verdict rule: confirmed if the fraction is within "
-                  f"{TORQUE_RTOL:.0%} of 1 at every sample up to the break-up (or the end of "
-                  f"the run). CPU {cpu:.0f} s."),
+                  f"break-up): {curve_txt}. Horizon: {horizon / rev:.2f} rev (the inner-edge "
+                  f"break-up, or {ANNULUS.breakup_revolutions:g} revolutions at r1 if earlier "
+                  f"or if there is none), "
+                  + ("reached" if reached else f"NOT reached (the run ended at "
+                                                f"{t[-1] / rev:.2f} rev)")
+                  + f". Verdict rule: confirmed if the run reached its horizon and the "
+                  f"fraction is within {TORQUE_RTOL:.0%} of 1 at every sample up to it; a run "
+                  f"that ends before its horizon cannot confirm. CPU {cpu:.0f} s."),
         data={"n_rings": n, "h_over_dr": MAIN_H, "t": t, "revolutions": [x / rev for x in t],
               "torque_fraction": frac, "median_gap_over_h": med_gap, "max_gap_over_h": max_gap,
               "torque_ratio_by_ring": [r["torque_ratio"] for r in records],
               "gap_over_h_by_ring": [r["gap_over_h"] for r in records],
               "breakup_revolutions": None if breakup is None else breakup / rev,
-              "horizon_t": horizon, "held_until_t": held, "first_off_t": first,
+              "horizon_t": horizon, "reached_horizon": reached, "held_until_t": held,
+              "first_off_t": first,
               "tolerance": TORQUE_RTOL, "coupling_curve": curve, "cpu_s": cpu},
     )
 
