@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ringtheory.checks.rules import comparison, criterion
+from ringtheory.checks.rules import criterion, measurement
 from ringtheory.claims import Claim
 from ringtheory.claims.annulus_analysis import (
     BREAKUP_SCATTER,
@@ -63,6 +63,7 @@ __all__ = [
     "inner_edge_verdict",
     "lagrangian_profile",
     "near_ten_revolutions",
+    "nu_fitted",
     "nu_verdict",
     "onset_window",
     "remedy1_cost",
@@ -113,10 +114,33 @@ def fig1_verdict(series):
     return criterion(any(c is not None and c["holds"] for c in checks)), checks
 
 
+def nu_fitted(mean_ratio):
+    """True if ``mean_ratio`` is a measured viscosity ratio: a finite number above zero
+    (None -- nothing fitted --, NaN, an infinity or a non-positive value is not)."""
+    try:
+        x = float(mean_ratio)
+    except (TypeError, ValueError):
+        return False
+    return bool(np.isfinite(x) and x > 0.0)
+
+
 def nu_verdict(mean_ratio):
-    """``confirmed`` if the fitted nu_eff/(alpha h c/8) is within :data:`NU_RTOL` of 1; else
-    ``corrected`` (the fitted value is the toolkit's corrected viscosity)."""
-    return comparison(abs(mean_ratio - 1.0) <= NU_RTOL)
+    """The verdict of the fitted nu_eff / (alpha h c / 8), ``mean_ratio``.
+
+    ``confirmed`` if it is a measured ratio (:func:`nu_fitted`) within :data:`NU_RTOL` of
+    1; ``corrected`` if it is a measured ratio further off (the measured nu_eff is then the
+    toolkit's correction of alpha h c / 8); ``not reproduced`` if no ratio was measured
+    (None, NaN, infinite or non-positive: there is nothing to correct the printed law with).
+    """
+    fitted = nu_fitted(mean_ratio)
+    return measurement(fitted and abs(float(mean_ratio) - 1.0) <= NU_RTOL, fitted)
+
+
+def _mean_ratio(rows):
+    """Mean ``nu_ratio`` of ``rows``; None if there is none (no fit at the Fig. 1 times);
+    NaN if a fit gave NaN (:func:`nu_verdict` reads both as not measured)."""
+    ratios = [np.nan if r["nu_ratio"] is None else float(r["nu_ratio"]) for r in rows]
+    return float(np.mean(ratios)) if ratios else None
 
 
 def near_ten_revolutions(onset):
@@ -417,38 +441,47 @@ def claim_nu(config):
     main = results[s["fig_rings"]]
     early, late = split_times(main["rows"], s["fig_times"])
     ratios = [r["nu_ratio"] for r in early]
-    mean_ratio = float(np.mean(ratios))
-    by_res = {n: float(np.mean([r["nu_ratio"] for r in split_times(results[n]["rows"],
-                                                               s["fig_times"])[0]]))
+    mean_ratio = _mean_ratio(early)
+    by_res = {n: _mean_ratio(split_times(results[n]["rows"], s["fig_times"])[0])
               for n in sorted(results)}
     from ringtheory import checks
 
     theory = [f"[{c.id}] {c.verdict}: {c.derived}"
               for c in checks.results(("nu_alpha_h_c_over_8",))]
-    spread = float(np.std(ratios))
+    fitted = nu_fitted(mean_ratio)
+    spread = float(np.std(ratios)) if fitted else None
     verdict = nu_verdict(mean_ratio)
+
+    def fmt(x):
+        return f"{x:.3f}" if nu_fitted(x) else ("no fit" if x is None else str(x))
+
+    value = (f"nu_eff / (alpha h c / 8) = {mean_ratio:.3f} (spread {spread:.3f}; "
+             if fitted else f"nu_eff / (alpha h c / 8) not measured ({fmt(mean_ratio)}; ")
     return Claim(
         id="nu_alpha_h_c_over_8",
         claim="The kinematic viscosity of the SPH viscous force is nu = alpha h c / 8",
         paper_value="nu = alpha h c / 8",
-        toolkit_value=f"nu_eff / (alpha h c / 8) = {mean_ratio:.3f} (spread {spread:.3f}; "
-                      f"{s['fig_rings']} rings, t <= {max(s['fig_times']):g})",
+        toolkit_value=value + f"{s['fig_rings']} rings, t <= {max(s['fig_times']):g})",
         verdict=verdict,
         evidence=(f"Mode {config.mode}. nu_eff fitted at t = "
                   + ", ".join(f"{r['t']:g}" for r in early) + " to the SPH Lagrangian ring "
                   "profile with the exact solution as model: ratios "
-                  + ", ".join(f"{x:.3f}" for x in ratios)
+                  + (", ".join(fmt(x) for x in ratios) or "none")
                   + f". h = {MAIN_H:g} dr (the scene's default: at t = 0 its SPH viscous torque "
                   "on the interior rings is 0.98-1.06 of the continuum torque, against 0.87-0.90 "
                   "at h = dr, so the fit tests the force law rather than its discretisation). "
                   "Mean ratio by resolution: "
-                  + ", ".join(f"{n} rings {v:.3f}" for n, v in by_res.items())
+                  + ", ".join(f"{n} rings {fmt(v)}" for n, v in by_res.items())
                   + ". At later times (rings > 2h apart) the fit gives "
-                  + ", ".join(f"{r['nu_ratio']:.3f} at t = {r['t']:g}" for r in late)
-                  + ": no longer a viscosity. Verdict rule: confirmed if |mean ratio - 1| <= 0.05."
+                  + ", ".join(f"{fmt(r['nu_ratio'])} at t = {r['t']:g}" for r in late)
+                  + f": no longer a viscosity. Verdict rule: confirmed if the mean ratio is "
+                  f"measured (finite, > 0) and |mean ratio - 1| <= {NU_RTOL:g}; corrected if "
+                  f"it is measured but further off (the measured nu_eff is the correction); "
+                  f"not reproduced if no ratio was measured (no fit, NaN or infinite)."
                   " Continuum theory (ringtheory.linear): "
                   + ("; ".join(theory) if theory else "no viscosity check found")),
-        data={"ratios": ratios, "by_resolution": by_res},
+        data={"ratios": ratios, "mean_ratio": mean_ratio, "by_resolution": by_res,
+              "rtol": NU_RTOL},
     )
 
 
