@@ -252,3 +252,19 @@ def test_each_explanation_is_supported_only_when_its_timing_fits():
     assert late["supported"] == ["loss of coupling (gap > 2h)"]
     assert late["coupling"]["lead_revolutions"] == pytest.approx(4 * earliest)
     assert explanations(dict(_ring_run(1.0, None), onsets={"0.1": [None, None]})) is None
+
+
+def test_a_decided_run_stops_at_the_window_end_when_ring_0_has_not_broken(tmp_path, monkeypatch):
+    # with the onset window's end moved to 0.1 revolutions, a 3-ring run (no break-up in
+    # 0.3 revolutions) stops at the first sample at or past 0.1 rev, and says so
+    from ringtheory.claims import annulus_analysis as A
+
+    monkeypatch.setattr(A, "onset_window", lambda: (0.05, 0.1))
+    config = LedgerConfig(tiny=True, out=tmp_path, progress=False)
+    x = A.long_series(config, 3, "fixed", 1.5, "decided", A.series_times(0.3))
+    assert x["breakup_revolutions"] is None
+    assert x["revolutions"][-1] == pytest.approx(0.1, rel=1e-9)
+    assert x["cost"]["stopped_early"]
+    # the same run under the "broken" rule goes on to its end
+    y = A.long_series(config, 3, "fixed", 1.5, "broken", A.series_times(0.3))
+    assert y["revolutions"][-1] == pytest.approx(0.3, rel=1e-9)
