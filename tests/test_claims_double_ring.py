@@ -60,6 +60,8 @@ def test_tiny_double_ring_claim_runs(tmp_path):
 
     got = claim_double_ring_2h(LedgerConfig(out=tmp_path, progress=False, tiny=True))
     assert got.id == "double_ring_2h" and "separation 1 h" in got.evidence
+    # tiny shrinks the runs (2 periods), not the rule: no onset within 2 periods
+    assert got.verdict == "not reproduced"
 
 
 @pytest.mark.slow
@@ -74,3 +76,7 @@ def test_ledger_double_ring_verdict_quick(tmp_path):
     for sep in (2.5, 3.0):
         a, b = rows[sep]["onset_periods"]
         assert a < b
+    # ... after about four of its own periods (3.98 and 3.99 measured)
+    assert got.data["tests"]["onset_above"] and got.data["tests"]["phase_above"]
+    # what is not: one peak by the printed eight orbits
+    assert not got.data["tests"]["merged_above"]

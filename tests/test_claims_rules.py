@@ -61,6 +61,27 @@ def test_double_ring_verdict():
     assert verdict == "not reproduced" and not tests["one_band_below"]
     outer_first = [good[0], dict(good[1], onset_periods=[4.3, 3.8])]
     assert double_ring.double_ring_verdict(outer_first)[0] == "not reproduced"
+    # "indistinguishable after eight orbits": one peak by 8 orbits, not by 10
+    assert double_ring.double_ring_verdict([good[0], dict(good[1], indistinguishable_periods=8.0)]
+                                           )[0] == "confirmed"
+    verdict, tests = double_ring.double_ring_verdict(
+        [good[0], dict(good[1], indistinguishable_periods=9.0)])
+    assert verdict == "not reproduced" and not tests["merged_above"]
+    # "broke up first after four rotation periods": the inner onset (own periods) within a
+    # factor 1.5 of 4, i.e. 2.67-6, and the outer at the same phase
+    low, high = double_ring.onset_window()
+    assert (low, high) == pytest.approx((4.0 / 1.5, 6.0))
+    for own, want in ((5.9, "confirmed"), (6.2, "not reproduced"), (2.7, "confirmed"),
+                      (2.6, "not reproduced")):
+        row = dict(good[1], onset_periods=[own, own * 1.05], onset_own_periods=[own, own * 1.02])
+        verdict, tests = double_ring.double_ring_verdict([good[0], row])
+        assert verdict == want and tests["onset_above"] is (want == "confirmed"), own
+    # an empty side of 2h tests nothing there: it fails
+    for rows in ([good[0]], [good[1]], []):
+        verdict, tests = double_ring.double_ring_verdict(rows)
+        assert verdict == "not reproduced", rows
+    assert not double_ring.double_ring_verdict([good[0]])[1]["merged_above"]
+    assert not double_ring.double_ring_verdict([good[1]])[1]["together_below"]
 
 
 REV = 2 * 3.141592653589793 * 0.8**1.5  # one revolution at r1

@@ -22,6 +22,13 @@ reaching 0.1 h), in rotation periods at 0.9 and in the ring's own periods;
 merge into one peak.  Two equal Gaussians of rms w are unimodal exactly when
 their centres are at most 2w apart; with two widths the criterion used is
 ``|R_1 - R_0| <= 2 sqrt((w_0^2 + w_1^2)/2)``.
+
+The rule (:func:`double_ring_verdict`) tests the printed numbers of
+:data:`ringtheory.paper_setup.DOUBLE_RING`: above 2h the inner ring's onset lies within
+a factor 1.5 of four of its own rotation periods (the window the annulus uses for its
+"after ten revolutions"), the outer's at the same phase of its own periods, and the
+rings are one radial peak by eight orbits; every test needs at least one run on its side
+of 2h.  Tiny mode (a framework test) shrinks the runs, not the rule.
 """
 from __future__ import annotations
 
@@ -30,11 +37,19 @@ import numpy as np
 from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
 from ringtheory.claims._runs import checkpointed_series
+from ringtheory.claims.annulus_analysis import ONSET_FACTOR
 from ringtheory.model import rotation_period
 from ringtheory.paper_setup import DOUBLE_RING, RING
 from ringtheory.thresholds import first_crossing
 
-__all__ = ["double_ring_run", "double_ring_verdict", "claim_double_ring_2h"]
+__all__ = ["ABOUT_FACTOR", "double_ring_run", "double_ring_verdict", "claim_double_ring_2h",
+           "onset_window"]
+
+#: "after four rotation periods": an inner-ring onset counts as the paper's when it lies
+#: within this factor of the printed figure, either side -- the window the annulus uses
+#: for its "after ten revolutions" (:data:`ringtheory.claims.annulus_analysis.ONSET_FACTOR`:
+#: the paper gives one significant figure and no threshold)
+ABOUT_FACTOR = ONSET_FACTOR
 
 
 #: the smoothing modes run (the verdict reads the first)
@@ -44,7 +59,10 @@ SMOOTHINGS = ("fixed", "adaptive")
 def _settings(config):
     """Separations (in h) and run length; ``adaptive_separations`` are the adaptive runs'
     (quick mode: the two nearest 2h on either side, to keep the quick ledger short -- an
-    adaptive step costs several fixed ones; ``--full``: all four)."""
+    adaptive step costs several fixed ones; ``--full``: all four).  The quick and full
+    runs go to 10 periods, past the printed 8 orbits the rule reads; the tiny framework
+    test's 2 periods do not reach them (its verdict is not meant to be read; the rule is
+    the same)."""
     if config.tiny:
         return {"separations": (1.0, 3.0), "adaptive_separations": (1.0, 3.0), "periods": 2.0}
     if config.full:
@@ -85,6 +103,28 @@ def double_ring_run(config, separation, periods, h, noise, seed=1, smoothing="fi
         times, _record, label=f"double ring {separation:g} h {smoothing}")[0]
 
 
+def onset_window():
+    """``(low, high)``, in the inner ring's own rotation periods: the onsets the rule counts
+    as "after four rotation periods" (:data:`DOUBLE_RING`'s ``onset_periods`` over and
+    times :data:`ABOUT_FACTOR`)."""
+    return (DOUBLE_RING.onset_periods / ABOUT_FACTOR, DOUBLE_RING.onset_periods * ABOUT_FACTOR)
+
+
+def _inner_about_four(r):
+    """The inner ring breaks up first, within :func:`onset_window` of its own periods."""
+    low, high = onset_window()
+    a, b = r["onset_periods"]
+    own = r["onset_own_periods"][0]
+    return (a is not None and own is not None and (b is None or a < b)
+            and low <= own <= high)
+
+
+def _merged_by_printed(r):
+    """The rings are one radial peak no later than the printed eight orbits."""
+    t = r["indistinguishable_periods"]
+    return t is not None and t <= DOUBLE_RING.indistinguishable_orbits * (1 + 1e-12)
+
+
 def _together(r):
     a, b = r["onset_periods"]
     return a is not None and b is not None and abs(a - b) <= 0.1 * max(a, b)
@@ -96,33 +136,35 @@ def _inner_first_same_phase(r):
     return a is not None and b is not None and ta < tb and abs(a - b) <= 0.15 * a
 
 
-def double_ring_verdict(rows, *, tiny=False):
-    """Verdict of the double-ring runs, and the four tests it combines.
+def double_ring_verdict(rows):
+    """Verdict of the double-ring runs, and the five tests it combines.
 
-    Below 2h (:data:`ringtheory.paper_setup.DOUBLE_RING`) the two onsets must agree
-    within 10 % and the rings never drift more than 2h apart (one band); above 2h
-    the inner ring goes first, both onsets agree within 15 % in their own rotation
-    periods and the rings become indistinguishable within 10 periods.  ``tiny`` (a
-    framework test): only that there are rows.
+    The printed numbers are :data:`ringtheory.paper_setup.DOUBLE_RING`'s.  Below 2h
+    (``threshold_h``) the two onsets must agree within 10 % and the rings never drift
+    more than 2h apart (one band).  Above 2h the inner ring breaks up first "after four
+    rotation periods" (``onset_periods``: its onset, in its own periods, within
+    :func:`onset_window`, a factor :data:`ABOUT_FACTOR` either side), the outer follows
+    "at its equivalent rotational phase" (both onsets within 15 % in their own periods)
+    and the rings are "indistinguishable after eight orbits" (one radial peak no later
+    than ``indistinguishable_orbits`` periods at 0.9).  Each side needs at least one run:
+    a test over no runs fails.
 
     Returns
     -------
     (str, dict)
-        The verdict and ``{"together_below", "one_band_below", "phase_above",
-        "merged_above"}``.
+        The verdict and ``{"together_below", "one_band_below", "onset_above",
+        "phase_above", "merged_above"}``.
     """
     two_h = DOUBLE_RING.threshold_h
     below = [r for r in rows if r["separation_h"] < two_h]
     above = [r for r in rows if r["separation_h"] > two_h]
     tests = {
-        "together_below": all(_together(r) for r in below),
-        "one_band_below": all(r["max_separation_h"] < two_h for r in below),
-        "phase_above": all(_inner_first_same_phase(r) for r in above),
-        "merged_above": all(r["indistinguishable_periods"] is not None
-                            and r["indistinguishable_periods"] <= 10.0 for r in above),
+        "together_below": bool(below) and all(_together(r) for r in below),
+        "one_band_below": bool(below) and all(r["max_separation_h"] < two_h for r in below),
+        "onset_above": bool(above) and all(_inner_about_four(r) for r in above),
+        "phase_above": bool(above) and all(_inner_first_same_phase(r) for r in above),
+        "merged_above": bool(above) and all(_merged_by_printed(r) for r in above),
     }
-    if tiny:
-        return criterion(bool(rows)), tests
     return criterion(all(tests.values())), tests
 
 
@@ -166,8 +208,10 @@ def claim_double_ring_2h(config):
     noise = noise_for_onset(RING.onset_periods, h, width)
     runs = {mode: _rows(config, s, h, noise, width, mode) for mode in SMOOTHINGS}
     rows = runs["fixed"]
-    verdict, tests = double_ring_verdict(rows, tiny=config.tiny)
-    verdict_ad, tests_ad = double_ring_verdict(runs["adaptive"], tiny=config.tiny)
+    verdict, tests = double_ring_verdict(rows)
+    verdict_ad, tests_ad = double_ring_verdict(runs["adaptive"])
+    low, high = onset_window()
+    four, eight = DOUBLE_RING.onset_periods, DOUBLE_RING.indistinguishable_orbits
 
     def fmt(x):
         return "never" if x is None else f"{x:.2f}"
@@ -192,9 +236,10 @@ def claim_double_ring_2h(config):
 
     def summarise(tests):
         return (f"< 2h: onsets within 10 %: {yn(tests['together_below'])}, rings stay within "
-                f"2h: {yn(tests['one_band_below'])}; > 2h: inner first and outer at its "
-                f"equivalent phase: {yn(tests['phase_above'])}, indistinguishable within 10 "
-                f"periods: {yn(tests['merged_above'])}")
+                f"2h: {yn(tests['one_band_below'])}; > 2h: inner first after ~{four:g} "
+                f"periods: {yn(tests['onset_above'])}, outer at its equivalent phase: "
+                f"{yn(tests['phase_above'])}, indistinguishable by {eight:g} orbits: "
+                f"{yn(tests['merged_above'])}")
 
     summary = summarise(tests)
     same = verdict_ad == verdict
@@ -210,9 +255,11 @@ def claim_double_ring_2h(config):
     return Claim(
         id="double_ring_2h",
         claim="Double ring: closer than 2h the rings act as one and break up like one ring; "
-              "farther than 2h the inner ring breaks up first (after ~4 periods), the outer at "
-              "its equivalent rotational phase, indistinguishable after ~8 orbits",
-        paper_value="2h threshold; inner first after 4 periods; indistinguishable after 8 orbits",
+              f"farther than 2h the inner ring breaks up first (after ~{four:g} periods), the "
+              f"outer at its equivalent rotational phase, indistinguishable after {eight:g} "
+              "orbits",
+        paper_value=f"2h threshold; inner first after {four:g} periods; indistinguishable after "
+                    f"{eight:g} orbits",
         toolkit_value=f"{summary}; adaptive h, same rule: {verdict_ad}",
         verdict=verdict,
         evidence=(f"Mode {config.mode}. n = 200 per ring about radius 0.9, h = {h:.5f} (epsilon "
@@ -222,10 +269,17 @@ def claim_double_ring_2h(config):
                   + "; ".join(lines)
                   + ". Verdict rule: confirmed if below 2h the two onsets agree within 10 % and "
                   "the rings never drift more than 2h apart (one band), and above 2h the inner "
-                  "ring goes first, both onsets agree within 15 % in their own rotation periods "
-                  "and the rings become indistinguishable (one radial peak: |R1 - R0| <= 2 sqrt((w0^2 "
-                  "+ w1^2)/2)) within 10 periods." + adaptive_text),
+                  f"ring breaks up first, after about {four:g} rotation periods (its onset in "
+                  f"its own periods within {low:.2f}-{high:g}: a factor {ABOUT_FACTOR:g} either "
+                  "side, the window the annulus uses for its 'after ten revolutions'), both "
+                  "onsets agree within 15 % in their own rotation periods (the outer 'at its "
+                  "equivalent rotational phase') and the rings are indistinguishable (one "
+                  "radial peak: |R1 - R0| <= 2 sqrt((w0^2 + w1^2)/2)) by the printed "
+                  f"{eight:g} orbits (periods at 0.9); each side of 2h needs at least one run."
+                  + adaptive_text),
         data={"rows": rows, "h": h, "noise": noise, "tests": tests,
+              "onset_window_own_periods": [low, high],
+              "indistinguishable_orbits": eight,
               "rows_adaptive": runs["adaptive"], "tests_adaptive": tests_ad,
               "verdict_adaptive": verdict_ad, "adaptive_changes_verdict": not same},
     )
