@@ -43,8 +43,12 @@ def test_fig2_verdict():
     assert ring.fig2_verdict(w, e, onset) == "confirmed"
     assert ring.fig2_verdict([w[0], w[1], 2 * w[1]], e, onset) == "not reproduced"   # no growth
     assert ring.fig2_verdict(w, [e[0], e[1], e[0]], onset) == "not reproduced"       # not eccentric
-    assert ring.fig2_verdict(w, e, onset, tiny=True) == "confirmed"
-    assert ring.fig2_verdict([w[1], w[0]], e, onset, tiny=True) == "not reproduced"
+    assert ring.fig2_verdict(w, e, onset, (0.2, 4.1, 5.8)) == "confirmed"
+    # the same rule in every mode: snapshots at other times (the tiny test's 0.2 and 1
+    # periods) or missing ones cannot confirm the printed sequence
+    assert ring.fig2_verdict(w[:2], e[:2], onset, (0.2, 1.0)) == "not reproduced"
+    assert ring.fig2_verdict(w, e, onset, (0.2, 4.0, 5.8)) == "not reproduced"
+    assert ring.fig2_verdict(w[:2], e, onset) == "not reproduced"
 
 
 def _dr_row(sep, onsets, own, merged, max_sep):
@@ -278,3 +282,19 @@ def test_follows_to_inner_edge_breakup_needs_both_rules():
     assert annulus.follows_to_inner_edge_breakup([early]) == []
     bad_l1 = dict(good, l1=[0.2] * len(good["l1"]))
     assert annulus.follows_to_inner_edge_breakup([bad_l1]) == []
+
+
+def test_no_verdict_rule_reads_the_mode():
+    """Tiny mode shrinks settings (resolution, duration), never a rule: no verdict function
+    of a claims module takes ``tiny`` (or the config), so every mode answers by one rule."""
+    import importlib
+    import inspect
+
+    from ringtheory.claims import REGISTRY
+
+    for module in sorted({m for _, m, _ in REGISTRY}):
+        mod = importlib.import_module(f"ringtheory.claims.{module}")
+        for name, fn in inspect.getmembers(mod, inspect.isfunction):
+            if name.endswith("_verdict") and fn.__module__ == mod.__name__:
+                params = set(inspect.signature(fn).parameters)
+                assert not params & {"tiny", "config", "mode"}, (module, name, params)

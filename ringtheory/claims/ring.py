@@ -32,6 +32,7 @@ __all__ = [
     "growth_verdict",
     "onset_time",
     "onset_verdict",
+    "fig2_at_printed_times",
     "fig2_verdict",
     "claim_ring_growth",
     "claim_ring_onset",
@@ -333,18 +334,27 @@ def claim_ring_onset(config):
     )
 
 
-def fig2_verdict(width, ecc, onset_width, *, tiny=False):
-    """Verdict of Fig. 2 from the rms widths and eccentricities at the three snapshot times.
+def fig2_at_printed_times(periods, width, ecc):
+    """True if the snapshots are Fig. 2's: one width and one eccentricity at each of
+    :data:`RING`'s ``fig2_periods`` (0.2, 4.1, 5.8 rotation periods), in that order."""
+    printed = tuple(RING.fig2_periods)
+    return (len(periods) == len(printed) and len(list(width)) == len(list(ecc)) == len(printed)
+            and all(abs(a - b) <= 1e-9 * b for a, b in zip(periods, printed)))
+
+
+def fig2_verdict(width, ecc, onset_width, periods=RING.fig2_periods):
+    """Verdict of Fig. 2 from the rms widths and eccentricities at the snapshot ``periods``.
 
     The paper's sequence: intact at 0.2, broadened at ~4 (the onset width reached near
     4.1), broadened significantly at 5.8 with eccentric orbits.  The rms osculating
     eccentricity has a floor ~3e-4 from the leapfrog's shadow orbit ((Omega dt)^2), so
-    "eccentric" is measured against the 0.2-period value.  ``tiny`` (two snapshots of
-    a framework test): only that the ring widens.
+    "eccentric" is measured against the 0.2-period value.  The snapshots must be at the
+    printed times (:func:`fig2_at_printed_times`): others (the tiny framework test's two)
+    cannot confirm the sequence.
     """
     w, e = list(width), list(ecc)
-    if tiny:
-        return criterion(w[-1] > w[0])
+    if not fig2_at_printed_times(periods, w, e):
+        return criterion(False)
     return criterion(w[0] < onset_width <= 2 * w[1] and w[2] >= 3 * w[1] and e[2] >= 3 * e[0])
 
 
@@ -393,7 +403,7 @@ def claim_fig2(config):
     plt.close(fig)
     w = [r["width"] for r in records]
     e = [r["ecc_rms"] for r in records]
-    verdict = fig2_verdict(w, e, width, tiny=config.tiny)
+    verdict = fig2_verdict(w, e, width, fig_periods)
     return Claim(
         id="fig2",
         claim="Fig. 2: the ring at 0.2, 4.1 and 5.8 rotation periods: slight oscillation, "
@@ -405,11 +415,12 @@ def claim_fig2(config):
         verdict=verdict,
         evidence=(f"Noise {amp:.3g} (the amplitude whose predicted onset is 4 periods, see "
                   f"ring_onset), seed 1, h = {h:.5f}. Onset width {width:.3g}. Verdict rule: "
-                  "confirmed if the ring is narrower than the onset width at 0.2 periods, at "
+                  "confirmed if the snapshots are at the printed 0.2, 4.1 and 5.8 periods, "
+                  "the ring is narrower than the onset width at 0.2 periods, at "
                   "least half of it at 4.1, its width grows 3x or more from 4.1 to 5.8 periods "
                   "and its rms eccentricity is 3x or more the 0.2-period value (the leapfrog's "
                   "shadow-orbit floor, ~3e-4) at 5.8. The growth after 4.1 periods is "
                   "non-linear and not fixed by the choice of noise."),
-        data={"width": w, "ecc_rms": e, "noise": amp},
+        data={"width": w, "ecc_rms": e, "noise": amp, "periods": list(fig_periods)},
         figures=(name,),
     )
