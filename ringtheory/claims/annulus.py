@@ -224,7 +224,8 @@ def _l1_samples(x, count=12):
 
 _STOP_TEXT = {"broken": "stopped: every ring's scatter > dr",
               "departed": "stopped: L1 > 0.1, its departure",
-              "decided": "stopped: every ring's scatter >= 0.3 dr, its rules settled"}
+              "decided": "stopped: every ring's scatter >= 0.3 dr, its rules settled",
+              "inner": "stopped: ring 0's scatter >= 0.3 dr"}
 
 
 def _cost(x):

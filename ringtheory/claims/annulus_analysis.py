@@ -162,8 +162,10 @@ def series_times(revolutions, dense_until=1.0, dense_step=0.05, step=0.25, gm=1.
 #: ``"decided"`` stops once every ring's scatter has reached :data:`DECIDED_SCATTER` dr, or
 #: as ``"broken"``: every rule that reads the break-up (ring 0 first at 0.1 and 0.3 dr, the
 #: order across the rings at 0.1 dr, the agreement up to ring 0's break-up) is settled then;
-#: and at the end of the onset window (15 revolutions) if ring 0 has not reached 0.1 dr
-STOP_RULES = (None, "broken", "departed", "decided")
+#: and at the end of the onset window (15 revolutions) if ring 0 has not reached 0.1 dr;
+#: ``"inner"`` as ``"decided"`` for ring 0 alone (a run that only times the inner-edge
+#: break-up, as the convergence runs of ``breakup_origin`` do)
+STOP_RULES = (None, "broken", "departed", "decided", "inner")
 #: the largest scatter (dr) at which a rule reads a ring's crossing (``inner_edge_onset``'s
 #: upper threshold): once every ring has crossed it no later sample changes those rules
 DECIDED_SCATTER = 0.3
@@ -524,7 +526,7 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
     smoothing : {"fixed", "adaptive"}
     h_factor : float
         h (the nominal h when adaptive) in ring spacings.
-    stop : {None, "broken", "departed", "decided"}
+    stop : {None, "broken", "departed", "decided", "inner"}
         How the run may end early (:data:`STOP_RULES`); ``True``/``False`` mean
         ``"broken"``/None.
     times : sequence of float
@@ -610,9 +612,10 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
     def should_stop(records):
         if stop in ("broken", "decided") and min(records[-1]["scatter"]) > dr:
             return True  # every ring's scatter beyond a whole ring spacing
-        if stop == "decided":  # every ring has crossed the largest threshold a rule reads
+        if stop in ("decided", "inner"):
             worst = np.max([r["scatter"] for r in records], axis=0)
-            if np.all(worst >= DECIDED_SCATTER * dr):
+            # every ring (or, for "inner", ring 0) has crossed the largest threshold a rule reads
+            if np.all((worst if stop == "decided" else worst[:1]) >= DECIDED_SCATTER * dr):
                 return True
             # or ring 0 has not broken up by the onset window's end: no later sample can
             # put its break-up "after ten revolutions"

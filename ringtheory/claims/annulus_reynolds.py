@@ -119,9 +119,9 @@ def _times(settings, gm):
     return series_times(settings["revolutions"], gm=gm)
 
 
-def _run(config, settings, n_rings, smoothing, h_factor, factor, **variant):
+def _run(config, settings, n_rings, smoothing, h_factor, factor, stop="decided", **variant):
     gm = float(factor) ** 2
-    return long_series(config, n_rings, smoothing, h_factor, "decided", _times(settings, gm),
+    return long_series(config, n_rings, smoothing, h_factor, stop, _times(settings, gm),
                        gm=gm, **variant)
 
 
@@ -417,8 +417,13 @@ def convergence_reynolds(runs, n_rings):
     return best["reynolds_factor"]
 
 
-def convergence_runs(config, factor, n_rings, more_rings):
+def convergence_runs(config, factor, n_rings, more_rings, full_statement=False):
     """The convergence checks at Reynolds factor ``factor``: the base run and its variants.
+
+    The base run is the scan's own (the ``"decided"`` rule).  The variants time ring 0's
+    break-up only (the ``"inner"`` rule), unless ``full_statement``: when the base run
+    meets the printed statement each variant must be followed as far as the base run
+    (every ring's break-up, for the march), so that ``fig1_reynolds`` can test it on them.
 
     Returns
     -------
@@ -427,14 +432,16 @@ def convergence_runs(config, factor, n_rings, more_rings):
         "<more_rings> rings"}`` -> run (``long_series``), at fixed h = 1.5 dr.
     """
     s = reynolds_settings(config)
-    variants = {"base": {}, "dt/2": {"dt_factor": 0.5}}
+    stop = "decided" if full_statement else "inner"
+    variants = {"dt/2": {"dt_factor": 0.5}}
     for cut in CUTS:
         variants[f"cut {cut:g}h"] = {"support": cut}
     variants["unstaggered"] = {"stagger": False}
     variants[f"phase seed {PHASE_SEED}"] = {"phase_seed": PHASE_SEED}
-    out = {name: _run(config, s, n_rings, "fixed", MAIN_H, factor, **kw)
-           for name, kw in variants.items()}
-    out[f"{more_rings} rings"] = _run(config, s, more_rings, "fixed", MAIN_H, factor)
+    out = {"base": _run(config, s, n_rings, "fixed", MAIN_H, factor)}
+    out.update({name: _run(config, s, n_rings, "fixed", MAIN_H, factor, stop=stop, **kw)
+                for name, kw in variants.items()})
+    out[f"{more_rings} rings"] = _run(config, s, more_rings, "fixed", MAIN_H, factor, stop=stop)
     return out
 
 

@@ -209,12 +209,13 @@ def claim_fig1_reynolds(config):
     groups = by_configuration(runs)
     main = f"{s['main_rings']} rings, h = {MAIN_H:g} dr"
     factor = convergence_reynolds(runs, s["main_rings"])
-    conv = ({} if factor is None else
-            convergence_runs(config, factor, s["convergence_rings"], s["more_rings"]))
-    variants = tuple(k for k in conv if k != "base")
-    rule = HoldsForSomeGM(statement, main, variants)
     holding_main = [x for x in groups.get(main, []) if x["reproduces"]]
     chosen = next((x for x in groups.get(main, []) if x["reynolds_factor"] == factor), None)
+    conv = ({} if factor is None else
+            convergence_runs(config, factor, s["convergence_rings"], s["more_rings"],
+                             full_statement=bool(chosen is not None and chosen["reproduces"])))
+    variants = tuple(k for k in conv if k != "base")
+    rule = HoldsForSomeGM(statement, main, variants)
     variants_hold = ({k: statement(v) for k, v in conv.items() if k != "base"}
                      if chosen is not None and chosen["reproduces"] else {})
     verdict = rule(holding_main, variants_hold)
@@ -288,7 +289,11 @@ def claim_breakup_origin(config):
     if factor is None:
         answer, moved, tol, conv = "undetermined", [], None, {}
     else:
-        conv = convergence_runs(config, factor, s["convergence_rings"], s["more_rings"])
+        chosen = next(x for x in runs if x["n_rings"] == s["main_rings"]
+                      and x["smoothing"] == "fixed" and x["h_over_dr"] == MAIN_H
+                      and x["reynolds_factor"] == factor)
+        conv = convergence_runs(config, factor, s["convergence_rings"], s["more_rings"],
+                                full_statement=bool(chosen["reproduces"]))
         tol = shift_tolerance(conv["base"], conv["dt/2"])
         answer, moved = rule.answer(conv["base"], conv, tol, conv[f"{s['more_rings']} rings"])
     verdict = rule(answer)
