@@ -361,6 +361,23 @@ def test_position_overflow_ends_in_non_finite_state_error_with_last_good(tmp_pat
     assert saved.step == 0 and np.array_equal(saved.velocities, fast.velocities)
 
 
+@pytest.mark.parametrize("smoothing", ["fixed", "adaptive"])
+def test_one_velocity_that_overflows_the_pair_search_ends_in_non_finite_state_error(
+        tmp_path, smoothing):
+    # one particle at 1e307: its first drift is finite (~3e305) but its squared distances
+    # are not, so cKDTree would fail with its own overflow message; the run reports the
+    # state as non-finite instead, and keeps the last good one
+    scene = sph.ring(50, noise=1e-6, seed=1, smoothing=smoothing)
+    v = np.array(scene.velocities)
+    v[3] = [1e307, 0.0]
+    fast = scene.with_(velocities=v)
+    with deadline(), pytest.raises(sph.NonFiniteStateError, match="non-finite") as info:
+        sph.run(fast, 1.0, progress=False, snapshot_path=tmp_path)
+    assert info.value.path == tmp_path / "last_good.npz"
+    saved = sph.load_snapshot(tmp_path / "last_good.npz")
+    assert saved.step == 0 and np.array_equal(saved.velocities, v)
+
+
 # ---------------------------------------------------------------------------
 # damaged snapshot files: a ValueError naming the path and the fault
 # ---------------------------------------------------------------------------

@@ -120,6 +120,11 @@ class NonFiniteStateError(RuntimeError):
         self.path = path
 
 
+#: largest coordinate a step accepts: beyond it the squared separations of the pair search
+#: overflow (e.g. a velocity of 1e307), and the step reports the state as non-finite
+POSITION_LIMIT = 1e150
+
+
 def step(state, dt, skin=DEFAULT_SKIN, threads=None):
     """Advance ``state`` in place by one KDK-predictor step of length ``dt``.
 
@@ -138,8 +143,10 @@ def step(state, dt, skin=DEFAULT_SKIN, threads=None):
     v_pred = v_half + half * a
     pl = state.pairs
     t_new = state.time + dt
-    if not np.isfinite(x).all():
-        # an overflow: no pair list can be built; the caller sees the non-finite state
+    if not np.abs(x).max(initial=0.0) < POSITION_LIMIT:     # NaN fails the test too
+        # an overflow: no pair list can be built (past POSITION_LIMIT the pair search's
+        # squared distances overflow, and cKDTree fails with its own message); the
+        # caller sees the non-finite state
         state.positions, state.velocities = x, v_half
         state.acceleration = np.full_like(a, np.nan)
         state.step += 1

@@ -330,8 +330,14 @@ def _radial_drift(positions, velocities):
     var = float(np.mean((rho - mr) ** 2))
     if var <= 1e-24 * mr * mr:
         return mv, 0.0
-    g1 = float(np.mean((rho - mr) * (vr - mv))) / var
-    return mv - g1 * mr, g1
+    with np.errstate(over="ignore", invalid="ignore"):
+        g1 = float(np.mean((rho - mr) * (vr - mv))) / var
+        g0 = mv - g1 * mr
+    if not (math.isfinite(g0) and math.isfinite(g1)):
+        # velocities near the float range (a particle at 1e307) overflow the fit: no drift
+        # model then, the Kepler-only criterion (the misses are measured against it)
+        return 0.0, 0.0
+    return g0, g1
 
 
 def build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None, gm=1.0):
