@@ -278,6 +278,15 @@ def dispersion_roots(g, Phi, Psi):
     Tested against ``mpmath.polyroots`` for ``g Phi`` from 1e-12 to 1e200: relative
     error a few ulp per root where the roots are simple (near a double root the
     error grows like ``sqrt(eps)``, as it must for any float64 method).
+
+    Examples
+    --------
+    The three roots of (15) for a weak viscosity, near 0, +1 and -1:
+
+    >>> from ringtheory import dispersion_roots
+    >>> omega = dispersion_roots(0.01, 1.0, 0.5)
+    >>> print(", ".join(f"{w:.4f}" for w in omega))
+    0.0003-0.0300j, 1.0003+0.0150j, -1.0006+0.0250j
     """
     gv, Phiv, Psiv = _inputs(g, Phi, Psi)
     shape = gv.shape
@@ -318,6 +327,15 @@ def perturbative_roots(g, Phi, Psi):
     ndarray, complex, shape (..., 3)
         ``[omega ~ gamma, omega ~ 1 + gamma, omega ~ -1 + gamma]`` as derived
         by :func:`ringtheory.linear.perturbative_gammas` (first order).
+
+    Examples
+    --------
+    The first-order roots (16)-(18), beside the exact ones of :func:`dispersion_roots`:
+
+    >>> from ringtheory import perturbative_roots
+    >>> omega = perturbative_roots(0.01, 1.0, 0.5)
+    >>> print(", ".join(f"{w + 0.0:.4f}" for w in omega))
+    0.0000-0.0300j, 1.0000+0.0150j, -1.0000+0.0250j
     """
     gv, Phiv, Psiv = _inputs(g, Phi, Psi)
     return _stack(_functions()["first"](gv, Phiv, Psiv), gv.shape)
@@ -370,6 +388,13 @@ def first_order_error(gPhi, gPsi):
     -------
     ndarray, float, shape (..., 3)
         ``[e_gamma, e_(1+gamma), e_(-1+gamma)]``; ``inf`` where the exact shift is 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import first_order_error
+    >>> print(np.round(first_order_error(0.01, 0.005), 4))    # branches 0, +1, -1
+    [0.0101 0.0175 0.0225]
     """
     x = _v.as_finite(gPhi, "gPhi")
     y = _v.as_finite(gPsi, "gPsi")

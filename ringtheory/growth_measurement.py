@@ -450,6 +450,16 @@ def measure_growth_rate(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7,
     -------
     float
         The fitted growth rate, per unit code time.
+
+    Examples
+    --------
+    Mode k = 100 of the paper's ring (under a second), against (15):
+
+    >>> from ringtheory import growth_rates, measure_growth_rate
+    >>> rate = measure_growth_rate(200, 0.9, 0.02217, 0.07, 0.05, 100)
+    >>> predicted = growth_rates(200, 0.9, 0.02217, 0.07, 0.05).growth_rate[100]
+    >>> bool(abs(rate / predicted - 1) < 1e-3)
+    True
     """
     return measure_growth(n, radius, h, alpha, c, k, eta2=eta2, amplitude=amplitude,
                           efolds=efolds, skip_efolds=skip_efolds, samples=samples, dt=dt,

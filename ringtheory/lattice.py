@@ -176,6 +176,13 @@ def lattice_sums(k, n, h, eta2=0.0):
     Gaussian); :math:`1-\cos k\zeta` is evaluated as
     :math:`2\sin^2(\pi (kj \bmod n)/n)` with the integer product reduced
     modulo ``n`` so small sums keep their relative precision.
+
+    Examples
+    --------
+    >>> from ringtheory import lattice_sums
+    >>> Phi, Psi = lattice_sums(10, 200, 0.0245)     # k = 10 on a ring of 200, h in ring units
+    >>> round(float(Phi), 4), round(float(Psi), 4)
+    (10.308, 1.0217)
     """
     k = as_integer(k, "k")
     n, h = _ring_args(n, h)
@@ -228,6 +235,15 @@ def ring_epsilon(n, h):
     Returns
     -------
     float
+
+    Examples
+    --------
+    >>> from ringtheory import ring_epsilon
+    >>> from ringtheory.lattice import h_for_epsilon
+    >>> round(float(ring_epsilon(200, 2 * 3.141592653589793 / 200)), 4)   # h = the spacing
+    0.5643
+    >>> round(float(h_for_epsilon(200, 4 / 9)), 5)                        # the paper's 4/9
+    0.02463
     """
     n, h = _ring_args(n, h)
     j = np.arange(1, n)
@@ -365,6 +381,12 @@ def phi_long_wavelength(k, n, h):
     Returns
     -------
     float array with the shape of ``k``
+
+    Examples
+    --------
+    >>> from ringtheory import phi_long_wavelength
+    >>> round(float(phi_long_wavelength(10, 200, 0.0245)), 2)
+    11.0
     """
     k = as_integer(k, "k")
     n, h = _ring_args(n, h)

@@ -59,6 +59,14 @@ def kepler_frequency(radius, gm=1.0):
     Returns
     -------
     float, or array of the shape of ``radius``
+
+    Examples
+    --------
+    >>> from ringtheory.model import kepler_frequency
+    >>> float(kepler_frequency(1.0))
+    1.0
+    >>> round(float(kepler_frequency(0.9, gm=4.0)), 6)     # sqrt(gm) r**-1.5
+    2.342428
     """
     import numpy as np
 
@@ -89,6 +97,14 @@ def rotation_period(radius, gm=1.0):
     Returns
     -------
     float, or array of the shape of ``radius``
+
+    Examples
+    --------
+    >>> from ringtheory.model import rotation_period
+    >>> round(float(rotation_period(0.9)), 4)      # the ring of section 3 (printed: 5.4)
+    5.3647
+    >>> round(float(rotation_period(1.0, gm=4.0)), 6)      # pi: twice as fast at G M = 4
+    3.141593
     """
     import numpy as np
 

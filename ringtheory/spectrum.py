@@ -148,6 +148,12 @@ def ring_g(n, radius, h, alpha, c, gm=1.0):
     Returns
     -------
     float
+
+    Examples
+    --------
+    >>> from ringtheory import ring_g
+    >>> round(float(ring_g(200, 0.9, 0.02217, 0.07, 0.05)), 7)    # the ring of section 3
+    0.0003681
     """
     return ring_units(n, radius, h, alpha, c, 0.0, gm)["g"]
 
@@ -320,6 +326,18 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper", gm=1.0):
         ``k`` (n//2+1,), ``omega`` (n//2+1, 3) in orbital-frequency units,
         ``growth_rate`` (n//2+1,) per code time, ``fastest_k``,
         ``efolding_periods``.
+
+    Examples
+    --------
+    The ring of section 3 at epsilon = 4/9: the fastest mode is the shortest wavelength.
+
+    >>> import numpy as np
+    >>> from ringtheory import growth_rates
+    >>> s = growth_rates(200, 0.9, 0.02217, 0.07, 0.05)
+    >>> print(np.round(s.growth_rate[[10, 50, 100]], 4))      # per code time
+    [0.0134 0.2531 0.4421]
+    >>> int(s.fastest_k)
+    100
     """
     _check_model(model)
     n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
@@ -440,6 +458,15 @@ def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full", gm=1.0):
     Returns
     -------
     Eigenmode
+
+    Examples
+    --------
+    The fastest mode of the paper's ring, k = 100, at the rate of :func:`growth_rates`:
+
+    >>> from ringtheory import eigenmode
+    >>> mode = eigenmode(200, 0.9, 0.02217, 0.07, 0.05, 100, model="paper")
+    >>> round(float(mode.growth_rate), 4)
+    0.4421
     """
     from ringtheory.linear import mode_matrix
 
@@ -587,6 +614,17 @@ def predict_onset(spectrum, amplitude, width, *, azimuthal_amplitude=None, t_max
     -------
     OnsetPrediction
         ``time``, ``periods``, and ``width_at(t)`` for the whole predicted curve.
+
+    Examples
+    --------
+    The noise that makes the paper's ring broaden to 0.1 h after about four periods
+    (section 3):
+
+    >>> from ringtheory import growth_rates, predict_onset
+    >>> h = 0.02217
+    >>> onset = predict_onset(growth_rates(200, 0.9, h, 0.07, 0.05), 1.73e-7, 0.1 * h)
+    >>> round(float(onset.periods), 2)
+    4.0
     """
     from scipy.optimize import brentq
 

@@ -172,6 +172,13 @@ def initial_surface_density(r, *, r0, l, r1, r2):
     Returns
     -------
     ndarray, shape of ``r``
+
+    Examples
+    --------
+    >>> from ringtheory import initial_surface_density
+    >>> from ringtheory.paper_setup import ANNULUS as A
+    >>> print(initial_surface_density([0.79, 0.85, 0.875], r0=A.r0, l=A.l, r1=A.r1, r2=A.r2))
+    [0.         1.         0.36787944]
     """
     r0, l, r1, r2 = _check_profile(r0, l, r1, r2)
     r = V.as_nonnegative(r, "r")
@@ -209,6 +216,14 @@ def initial_radial_velocity(r, *, nu, r0, l):
     ValueError
         For bad arguments, and where ``v_r`` exceeds the float range (e.g.
         ``l = 1e-200``), naming ``nu``, ``l`` and ``r``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import initial_radial_velocity
+    >>> from ringtheory.paper_setup import ANNULUS as A
+    >>> print(np.round(initial_radial_velocity([0.85, 0.875], nu=A.nu, r0=A.r0, l=A.l), 6))
+    [-0.000441  0.059571]
     """
     nu = V.positive_scalar(nu, "nu")
     r0 = V.finite_scalar(r0, "r0")
@@ -935,6 +950,19 @@ def surface_density(r, t, *, nu, r0, l, r1, r2, method="fast", dps=30):
     -------
     ndarray of float, shape ``broadcast(r, t)`` (``"fast"``, ``"quad"``), or
     mpmath.mpf / object ndarray of mpf (``"mpmath"``).
+
+    Examples
+    --------
+    The Fig. 1 annulus after one time unit (about a fifth of a revolution at r1):
+
+    >>> import numpy as np
+    >>> from ringtheory import surface_density
+    >>> from ringtheory.paper_setup import ANNULUS as A
+    >>> shape = dict(nu=A.nu, r0=A.r0, l=A.l, r1=A.r1, r2=A.r2)
+    >>> print(np.round(surface_density([0.8, 0.85, 0.9], 1.0, **shape), 4))
+    [0.2153 0.4145 0.2001]
+    >>> float(surface_density(0.85, 0.0, **shape))     # t = 0: Sigma0 of (1)
+    1.0
     """
     if not isinstance(method, str) or method not in _METHODS:
         raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
@@ -985,6 +1013,15 @@ def surface_density_small_t(r, t, *, nu, r0, l, r1, r2):
     Returns
     -------
     ndarray, shape ``broadcast(r, t)``
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import surface_density_small_t
+    >>> from ringtheory.paper_setup import ANNULUS as A
+    >>> shape = dict(nu=A.nu, r0=A.r0, l=A.l, r1=A.r1, r2=A.r2)
+    >>> print(np.round(surface_density_small_t([0.8, 0.85, 0.9], 1.0, **shape), 4))
+    [0.2153 0.4144 0.2   ]
     """
     nu = V.positive_scalar(nu, "nu")
     r0, l, r1, r2 = _check_profile(r0, l, r1, r2)

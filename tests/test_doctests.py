@@ -1,0 +1,49 @@
+"""The ``Examples`` sections of the public API run as written (stdlib doctest).
+
+Only the modules listed here are run, so the rest of the collection is unchanged; each
+example prints rounded values or a comparison, so no float-repr option is needed
+(ELLIPSIS and NORMALIZE_WHITESPACE only).  The whole file takes a few seconds, most of
+it the one SPH measurement in ``growth_measurement``.
+"""
+import doctest
+import importlib
+
+import pytest
+
+#: modules whose public functions carry runnable Examples
+MODULES = (
+    "ringtheory.model",
+    "ringtheory.spreading",
+    "ringtheory.dispersion",
+    "ringtheory.lattice",
+    "ringtheory.spectrum",
+    "ringtheory.growth_measurement",
+)
+
+FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
+
+
+@pytest.mark.parametrize("name", MODULES)
+def test_examples_run(name, capsys):
+    module = importlib.import_module(name)
+    tests = [t for t in doctest.DocTestFinder().find(module) if t.examples]
+    assert tests, f"{name} has no Examples to run"
+    runner = doctest.DocTestRunner(optionflags=FLAGS)
+    for test in tests:
+        runner.run(test)
+    report = capsys.readouterr().out
+    result = runner.summarize(verbose=False)
+    assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed:\n{report}"
+
+
+def test_top_level_functions_have_examples():
+    """Every function of the top-level API in these modules shows an example."""
+    import ringtheory
+
+    missing = []
+    for name, module in ringtheory._PUBLIC.items():
+        obj = getattr(ringtheory, name)
+        if module in MODULES and callable(obj) and not isinstance(obj, type):
+            if ">>>" not in (obj.__doc__ or ""):
+                missing.append(f"{module}.{name}")
+    assert not missing, f"no Examples: {missing}"
