@@ -25,9 +25,11 @@ recomputes only what is missing.  The quick default uses reduced resolution,
 stated in each claim's evidence: the annulus at 7 rings, fixed h = 1.5 dr and the
 adaptive h to twelve revolutions at r1, h = dr and 2 dr until every ring has broken
 up, and 11 rings at 1.5 dr to the profile's departure (L1 > 0.1); the double ring
-with fixed h at four separations and adaptive h at two.  Measured (2-core machine,
-shared): about 10 minutes, of which the adaptive 7-ring annulus run takes 5 (an
-adaptive particle-step costs about ten fixed ones).
+with fixed h at four separations and adaptive h at two; the annulus across its Reynolds
+number (``fig1_reynolds``, ``breakup_origin``: G M = K^2 at the printed nu, 7 rings at
+K = 1, 3, 10, 30, 100, the convergence runs at 7 rings and 11; 185 CPU-s measured).
+Measured (2-core machine, shared): about 10 minutes, of which the adaptive 7-ring annulus
+run takes 5 (an adaptive particle-step costs about ten fixed ones).
 
 ``--full`` runs the annulus at the paper's 21 rings (22,420 particles; fixed h = 1.5,
 1 and 2 dr and adaptive), at 7 and 11 rings (the same set) and at 41 rings (fixed
@@ -47,7 +49,12 @@ goes on to twelve revolutions and costs up to 2.4 times its estimate.  ``--run-b
 HOURS`` caps each of these long runs at that much integration wall time (over resumed
 calls too): a run past it pauses at a checkpoint, ``fig1`` and ``inner_edge_onset`` read
 it as far as it went and say whether the rest could change their verdicts, and a later
-call with a larger budget resumes it.  Progress goes to stderr, the summary to stdout.
+call with a larger budget resumes it.  The Reynolds scan of ``--full`` (11 and 21 rings,
+h = 1.5 and 2 dr at K = 1 ... 3000, adaptive h at five K, the convergence runs at 21 rings
+and 41) adds about 7 CPU-hours more (estimated, not run whole: the measured 21-ring fixed
+runs cost 2.3-2.7 us per particle-step over up to 6,000 steps to 30 revolutions, ~250 s
+each; an adaptive particle-step about ten times that, so the five adaptive runs are about
+4.7 of the 7 hours).  Progress goes to stderr, the summary to stdout.
 """
 from __future__ import annotations
 
