@@ -254,18 +254,17 @@ def plot_reynolds_scan(config, runs, name="reynolds_scan.png"):
                 ms=4, label=f"{conf}: L1 > 0.05")
         ax.plot([a for a, b in zip(re_, brk) if b], [b for b in brk if b], "s-", color=col,
                 ms=5, label=f"{conf}: ring 0 breaks up")
-        # runs with no break-up by their end: an arrow at the end (a lower bound)
-        for r, b in zip(rows, brk):
-            if b is None:
-                ax.annotate("", (r["reynolds"], r["end_revolutions"] * 1.5),
-                            (r["reynolds"], r["end_revolutions"]),
-                            arrowprops={"arrowstyle": "->", "color": col})
+        # runs with no break-up by their end: a triangle at the end (a lower bound)
+        none = [r for r, b in zip(rows, brk) if b is None]
+        if none:
+            ax.plot([r["reynolds"] for r in none], [r["end_revolutions"] for r in none], "^",
+                    color=col, ms=8, mfc="none",
+                    label=f"{conf}: no break-up by the run's end (a lower bound)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("Re = r1^2 Omega(r1) / nu  (nu = 2.5e-4; G M = (Re nu)^2 / r1)")
     ax.set_ylabel("revolutions at r1")
-    ax.set_title("The annulus against its Reynolds number (arrows: no break-up by the end)",
-                 fontsize=9)
+    ax.set_title("The annulus against its Reynolds number", fontsize=9)
     ax.legend(fontsize=7)
     fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
     plt.close(fig)
