@@ -84,6 +84,8 @@ sphinx_gallery_conf = {
     "abort_on_example_error": True,
     "min_reported_time": 1,
     "show_signature": False,
+    # its execution-times page loads DataTables from a CDN; the build log has the times
+    "write_computation_times": False,
 }
 
 # -- HTML ---------------------------------------------------------------------------------

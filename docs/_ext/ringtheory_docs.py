@@ -174,14 +174,43 @@ def _top_level_page():
 
 
 def _module_page(name):
+    """The module's docstring, a summary table of its ``__all__``, then each name documented.
+
+    One autodoc directive per name (not ``automodule :members:``, which would print the
+    module docstring a second time), chosen by what the object is.
+    """
+    import inspect
+
     module = importlib.import_module(name)
-    public = list(getattr(module, "__all__", []))
+    public = [x for x in getattr(module, "__all__", [])
+              if not inspect.ismodule(getattr(module, x, None))]
     lines = [_underline(f"``{name}``", "="), f".. automodule:: {name}", "   :no-members:", "",
              f".. currentmodule:: {name}", ""]
+    # a function or class re-exported from a module that has its own page is documented
+    # there only (one target per object); the table links to it
+    here, elsewhere = [], {}
+    for x in public:
+        home = getattr(getattr(module, x), "__module__", None)
+        if (home != name and home in API_MODULES
+                and (inspect.isclass(getattr(module, x)) or inspect.isroutine(getattr(module, x)))):
+            elsewhere[x] = (f"~{home.removeprefix(name + '.')}.{x}" if home.startswith(name + ".")
+                            else f"~{home}.{x}")
+        else:
+            here.append(x)
     if public:
         lines += [".. rubric:: Contents", "", ".. autosummary::", ""]
-        lines += [f"   {x}" for x in public]
-        lines += ["", f".. automodule:: {name}", "   :members:", "   :no-index:", ""]
+        lines += [f"   {elsewhere.get(x, x)}" for x in public]
+        lines.append("")
+    for x in here:
+        obj = getattr(module, x)
+        if inspect.isclass(obj) and issubclass(obj, BaseException):
+            lines += [f".. autoexception:: {x}", ""]
+        elif inspect.isclass(obj):
+            lines += [f".. autoclass:: {x}", "   :members:", ""]
+        elif inspect.isroutine(obj):
+            lines += [f".. autofunction:: {x}", ""]
+        else:
+            lines += [f".. autodata:: {x}", ""]
     return "\n".join(lines) + "\n"
 
 
@@ -254,10 +283,9 @@ def load_ledger(app):
     """The build's ledger: ``{"source", "meta", "claims": {id: entry}, "computed": set}``.
 
     From ``$RINGTHEORY_LEDGER`` or ``conf.ringtheory_ledger`` when it names a file; else
-    the fast claims computed in process.  Cached on the environment for the whole build.
+    the fast claims computed in process.  Computed once per build.
     """
-    env = app.env
-    cached = getattr(env, "ringtheory_ledger", None)
+    cached = getattr(app, "ringtheory_ledger", None)     # once per build process
     if cached is not None:
         return cached
     path = os.environ.get("RINGTHEORY_LEDGER") or app.config.ringtheory_ledger
@@ -275,7 +303,7 @@ def load_ledger(app):
                   "figures_dir": path.parent}
     else:
         ledger = _compute_fast_claims()
-    env.ringtheory_ledger = ledger
+    app.ringtheory_ledger = ledger
     return ledger
 
 
@@ -317,6 +345,8 @@ class LedgerVerdicts(SphinxDirective):
         if section not in SECTIONS:
             raise self.error(f"section must be one of {list(SECTIONS)}, got {section!r}")
         ledger = load_ledger(self.env.app)
+        if ledger["source"]:
+            self.env.note_dependency(ledger["source"])     # a new ledger rereads the page
         ids = []
         for claim_id, module, _ in REGISTRY:
             where = section_of(claim_id, module)
@@ -361,7 +391,7 @@ class LedgerVerdicts(SphinxDirective):
             rule = _rule_of(e.get("evidence", ""))
             rst += [f".. _claim-{_slug(claim_id)}:", "", f".. rubric:: {claim_id}", "",
                     f"*{_inline(e.get('claim', ''))}*  "
-                    f"(:func:`~ringtheory.claims.{module}.{_function_of(claim_id)}`)", "",
+                    f"(``{_function_of(claim_id)}`` in :mod:`ringtheory.claims.{module}`)", "",
                     f":Verdict: **{e.get('verdict', '')}**",
                     f":Paper: {_inline(e.get('paper_value', ''))}",
                     f":Toolkit: {_inline(e.get('toolkit_value', ''))}"]
@@ -396,6 +426,49 @@ def _verdict_role(cls):
     return role
 
 
+# ------------------------------------------------------------------------------ references
+
+def _import_dotted(path):
+    """The object a dotted path names (module attributes followed), or None."""
+    parts = path.split(".")
+    for i in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:i]))
+        except ImportError:
+            continue
+        try:
+            for attr in parts[i:]:
+                obj = getattr(obj, attr)
+        except AttributeError:
+            return None
+        return obj
+    return None
+
+
+def resolve_reexport(app, env, node, contnode):
+    """``missing-reference``: a name re-exported elsewhere (``ringtheory.growth_rates``,
+    ``ringtheory.sph.annulus``) links to where it is documented, the module that
+    defines it (``ringtheory.spectrum.growth_rates``); functions and classes only, whose
+    ``__module__`` and ``__qualname__`` say where that is."""
+    if node.get("refdomain") != "py":
+        return None
+    target = node["reftarget"]
+    candidates = [target] if target.startswith("ringtheory") else []
+    if node.get("py:module"):
+        candidates.insert(0, f"{node['py:module']}.{target}")
+    for candidate in candidates:
+        obj = _import_dotted(candidate)
+        home, qualname = getattr(obj, "__module__", None), getattr(obj, "__qualname__", None)
+        if not (isinstance(home, str) and isinstance(qualname, str)):
+            continue
+        canonical = f"{home}.{qualname}"
+        if canonical in (target, candidate):
+            continue
+        return env.get_domain("py").resolve_xref(env, node["refdoc"], app.builder,
+                                                 node["reftype"], canonical, node, contnode)
+    return None
+
+
 # ------------------------------------------------------------------------------ gallery
 
 #: where the gallery examples write their PNG files (read by png_scraper)
@@ -424,6 +497,7 @@ def setup(app):
     app.add_config_value("ringtheory_ledger", "", "env")
     app.connect("builder-inited", write_api_pages)
     app.connect("autodoc-process-docstring", fix_docstring)
+    app.connect("missing-reference", resolve_reexport)
     app.add_directive("ledger-verdicts", LedgerVerdicts)
     for cls in VERDICT_CLASS.values():
         app.add_role(f"verdict-{cls}", _verdict_role(cls))
