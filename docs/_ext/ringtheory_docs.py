@@ -381,10 +381,12 @@ class LedgerVerdicts(SphinxDirective):
             rst.append("")
         if missing:
             names = ", ".join(f"``{c}``" for c, _ in missing)
+            why = (f"not in the ledger ``{ledger['source']}``" if ledger["source"] else
+                   "SPH claims, too slow for the site's build")
             rst += [".. admonition:: Not computed in this build", "   :class: warning", "",
-                    f"   {names}: SPH claims, too slow for the site's build.  To include them, "
-                    "run the ledger (``ringtheory paper``, quick mode, ~10 minutes; or "
-                    "``ringtheory paper --only ID``) and build the site with "
+                    f"   {names}: {why}.  To include them, run the ledger "
+                    "(``ringtheory paper``, quick mode, ~10 minutes; or "
+                    "``ringtheory paper --only ID`` for one claim) and build the site with "
                     "``RINGTHEORY_LEDGER=paper_report/ledger.json``.", ""]
         for claim_id, module in present:
             e = ledger["claims"][claim_id]
