@@ -56,8 +56,10 @@ ax.set(xlabel="r", ylabel=r"$\Sigma$", title="SPH annulus (points) and the exact
 ax.legend(fontsize=8)
 
 # %%
-# The particles after one revolution: the rings are still circular at this resolution;
-# the inner-edge break-up of the paper comes later (the ``inner_edge_onset`` claim).
+# The particles after one revolution.  At 5 rings the profile leaves the exact one after
+# about a third of a revolution (L1 above) and the inner ring breaks up after about two
+# (the Reynolds-scan example); the ledger's ``fig1`` and ``inner_edge_onset`` claims
+# follow the annulus at 7 to 41 rings.
 x = np.asarray(states[-1].positions)
 fig, ax = plt.subplots(figsize=(5, 5), layout="constrained")
 ax.plot(x[:, 0], x[:, 1], ".", ms=1.5)
