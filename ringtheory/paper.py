@@ -59,6 +59,7 @@ each; an adaptive particle-step about ten times that, so the five adaptive runs 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import hashlib
 import json
 import pathlib
@@ -434,6 +435,52 @@ def _fail(message, code=1):
     return code
 
 
+#: the file in the report directory that one ``ringtheory paper`` process holds locked
+LOCK_FILE = ".ringtheory-paper.lock"
+
+
+class ReportBusy(RuntimeError):
+    """Another ``ringtheory paper`` process is writing into the same report directory."""
+
+
+@contextlib.contextmanager
+def report_lock(out):
+    """Hold ``out/.ringtheory-paper.lock`` for the length of a ledger run.
+
+    An advisory ``fcntl.flock`` on the open file: the kernel releases it when the
+    process ends in any way (a kill included), so a dead process never leaves it
+    stuck; the file itself stays and is reused.  It records the holder's pid, host
+    and start time for the message of the process that is refused.
+
+    Raises
+    ------
+    ReportBusy
+        When another process holds it.
+    """
+    import fcntl
+    import os
+    import socket
+    import time as _time
+
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / LOCK_FILE
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 200, 0).decode(errors="replace").strip() or "another process"
+            raise ReportBusy(f"{str(out)!r} is in use by {holder}: wait for it to finish, or "
+                             f"give another --out") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, (f"process {os.getpid()} on {socket.gethostname()} since "
+                       f"{_time.strftime('%Y-%m-%d %H:%M:%S')}\n").encode(), 0)
+        yield path
+    finally:
+        os.close(fd)  # releases the lock
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="ringtheory paper", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -487,10 +534,12 @@ def main(argv=None):
     from ringtheory.sweep import MISSING_EXTRA, EngineUnavailable, engine
 
     try:
-        with engine(args.workers, args.scheduler) as (client, where):
+        with report_lock(out), engine(args.workers, args.scheduler) as (client, where):
             claims = run_ledger(config, args.only, fresh=args.fresh, client=client,
                                 engine=where)
-        json_path, md_path = write_report(claims, config, engine=where)
+            json_path, md_path = write_report(claims, config, engine=where)
+    except ReportBusy as exc:
+        return _fail(str(exc))
     except ValueError as exc:
         parser.error(str(exc))
     except EngineUnavailable as exc:
