@@ -148,6 +148,15 @@ def test_tiny_ledger_claims_carry_their_rule_sentence_and_numbers(tiny_claims):
         assert x["reynolds"] == pytest.approx(x["reynolds_factor"] * reynolds_number(), rel=1e-12)
         assert x["gm"] == x["reynolds_factor"] ** 2
         assert x["nu"] == 2.5e-4
+    # each part's Re intervals cover exactly the runs where that part held
+    for name, parts in units.data["part_intervals"].items():
+        for part, ivs in parts.items():
+            held = sorted(x["reynolds"] for x in series
+                          if units.data["parts"][f"{name} Re {x['reynolds']:.4g}"][part])
+            covered = sorted(x["reynolds"] for x in series
+                             if any(i["reynolds"][0] <= x["reynolds"] <= i["reynolds"][1]
+                                    for i in ivs))
+            assert held == covered, (name, part)
     # the verdict is what the rule says of the recorded evidence
     main = [x for x in series if x["reproduces"]]
     variants = units.data["variants_hold"]

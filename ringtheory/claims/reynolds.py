@@ -220,6 +220,10 @@ def claim_fig1_reynolds(config):
                      if chosen is not None and chosen["reproduces"] else {})
     verdict = rule(holding_main, variants_hold)
     intervals = {name: _intervals(xs, statement) for name, xs in groups.items()}
+    # how much of the statement held where all of it did not: the Re interval of each part
+    parts_held = {name: {part: _intervals(xs, lambda x, p=part: statement.parts(x)[p])
+                         for part in ("agreement", "inner_edge", "outward")}
+                  for name, xs in groups.items()}
     laws = scan_laws(runs)
     figs = [plot_reynolds_scan(config, runs)]
     if holding_main:
@@ -233,7 +237,11 @@ def claim_fig1_reynolds(config):
                         f"Re {i['reynolds'][0]:.3g}-{i['reynolds'][1]:.3g} (G M "
                         f"{i['gm'][0]:.3g}-{i['gm'][1]:.3g} at nu = 2.5e-4; nu "
                         f"{i['nu_at_gm1'][0]:.3g}-{i['nu_at_gm1'][1]:.3g} at G M = 1)" for i in iv)
-                        or "none"))
+                        or "none") + ". Each part alone holds for: " + "; ".join(
+                            f"{part} " + (", ".join(f"Re {i['reynolds'][0]:.3g}-"
+                                                    f"{i['reynolds'][1]:.3g}" for i in ivs)
+                                          or "none")
+                            for part, ivs in parts_held[name].items()))
     conv_text = "none (no run of the main configuration breaks up)" if not conv else (
         f"at Re {conv['base']['reynolds']:.3g} ({s['convergence_rings']} rings): " + "; ".join(
             f"{k}: L1 > 0.05 at {_fmt(v['first_above']['0.05']['revolutions'])} rev, ring 0 "
@@ -266,6 +274,7 @@ def claim_fig1_reynolds(config):
               "parts": {configuration_name(x) + f" Re {x['reynolds']:.4g}": statement.parts(x)
                         for x in runs},
               "table": [run_summary(x) for x in runs], "laws": laws, "intervals": intervals,
+              "part_intervals": parts_held,
               "convergence_reynolds_factor": factor,
               "convergence": {k: run_summary(v) | {"holds": statement(v)}
                               for k, v in conv.items()},
