@@ -508,6 +508,26 @@ def _experiment(name):
     return func, keywords, tuple(_resolve(fields))
 
 
+def _grid(spec, keywords, owner):
+    """The spec's ``fixed`` and ``axes`` tables, checked: tables of the ``keywords`` of
+    ``owner`` (named in the message), no keyword in both, every axis a non-empty list."""
+    fixed, axes = spec.get("fixed", {}), spec.get("axes", {})
+    for name, table in (("fixed", fixed), ("axes", axes)):
+        if not isinstance(table, dict):
+            raise SpecError(f"spec field {name!r} must be a table of keyword: value")
+        for kw in table:
+            if kw not in keywords:
+                raise SpecError(f"spec field '{name}.{kw}': {kw!r} is not a keyword of "
+                                f"{owner} (keywords: {sorted(keywords)})")
+    both = sorted(set(fixed) & set(axes))
+    if both:
+        raise SpecError(f"spec fields 'fixed' and 'axes' both set {both}; give each keyword once")
+    for kw, values in axes.items():
+        if not isinstance(values, list) or not values:
+            raise SpecError(f"spec field 'axes.{kw}' must be a non-empty list of values")
+    return fixed, axes
+
+
 def _load_experiment_spec(spec):
     """Validate a spec that names an ``experiment`` (no scene, no t_end: the experiment's
     own keywords set its run); observables are fields of its summary (default all)."""
@@ -519,20 +539,7 @@ def _load_experiment_spec(spec):
             raise SpecError(f"spec field {name!r} does not go with 'experiment' (the "
                             f"experiment's keywords set its run)")
     func, keywords, fields = _experiment(spec["experiment"])
-    fixed, axes = spec.get("fixed", {}), spec.get("axes", {})
-    for name, table in (("fixed", fixed), ("axes", axes)):
-        if not isinstance(table, dict):
-            raise SpecError(f"spec field {name!r} must be a table of keyword: value")
-        for kw in table:
-            if kw not in keywords:
-                raise SpecError(f"spec field '{name}.{kw}': {kw!r} is not a keyword of the "
-                                f"{spec['experiment']} experiment (keywords: {sorted(keywords)})")
-    both = sorted(set(fixed) & set(axes))
-    if both:
-        raise SpecError(f"spec fields 'fixed' and 'axes' both set {both}; give each keyword once")
-    for kw, values in axes.items():
-        if not isinstance(values, list) or not values:
-            raise SpecError(f"spec field 'axes.{kw}' must be a non-empty list of values")
+    fixed, axes = _grid(spec, keywords, f"the {spec['experiment']} experiment")
     obs = spec.get("observables", list(fields))
     if not isinstance(obs, list) or not obs:
         raise SpecError("spec field 'observables' must be a non-empty list")
@@ -619,21 +626,7 @@ def load_spec(path):
     from ringtheory import sph
 
     allowed = set(inspect.signature(getattr(sph, spec["scene"])).parameters)
-    fixed = spec.get("fixed", {})
-    axes = spec.get("axes", {})
-    for name, table in (("fixed", fixed), ("axes", axes)):
-        if not isinstance(table, dict):
-            raise SpecError(f"spec field {name!r} must be a table of keyword: value")
-        for kw in table:
-            if kw not in allowed:
-                raise SpecError(f"spec field '{name}.{kw}': {kw!r} is not a keyword of "
-                                f"ringtheory.sph.{spec['scene']} (keywords: {sorted(allowed)})")
-    both = sorted(set(fixed) & set(axes))
-    if both:
-        raise SpecError(f"spec fields 'fixed' and 'axes' both set {both}; give each keyword once")
-    for kw, values in axes.items():
-        if not isinstance(values, list) or not values:
-            raise SpecError(f"spec field 'axes.{kw}' must be a non-empty list of values")
+    fixed, axes = _grid(spec, allowed, f"ringtheory.sph.{spec['scene']}")
     for kw, value in list(fixed.items()) + [(f"{k}[]", v) for k, vs in axes.items() for v in vs]:
         try:
             _canonical(value)
