@@ -477,6 +477,27 @@ def resolve_reexport(app, env, node, contnode):
 GALLERY_OUT_ENV = "RINGTHEORY_GALLERY_OUT"
 
 
+def run_derivation(name):
+    """Run ``derivations/<name>.py`` as it is (the script the test suite runs, so a
+    derivation is written once), its charts written under the gallery's scratch directory
+    (:data:`GALLERY_OUT_ENV`, or a new temporary one) for :func:`png_scraper`.  The
+    gallery pages of the derivation scripts call this; the build puts this module on
+    ``sys.path`` (docs/conf.py)."""
+    import runpy
+    import sys
+    import tempfile
+
+    root = pathlib.Path(__file__).resolve().parents[2]  # docs/_ext -> the repository
+    out = pathlib.Path(os.environ.get(GALLERY_OUT_ENV) or tempfile.mkdtemp()) / name
+    script = root / "derivations" / f"{name}.py"
+    argv = sys.argv
+    sys.argv = [str(script), "--out", str(out)]
+    try:
+        runpy.run_path(str(script), run_name="__main__")
+    finally:
+        sys.argv = argv
+
+
 def png_scraper(block, block_vars, gallery_conf):
     """sphinx-gallery scraper: the PNG files written under ``$RINGTHEORY_GALLERY_OUT``
     since the last block, copied to the gallery's image paths and shown in the page."""

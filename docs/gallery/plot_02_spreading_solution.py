@@ -13,18 +13,6 @@ derivation is written once) and shows what it prints and the charts it writes.
 
 # %%
 # Run the derivation script, with its charts written to a scratch directory.
-import os
-import pathlib
-import runpy
-import sys
-import tempfile
+from ringtheory_docs import run_derivation  # docs/_ext, on the path while the site builds
 
-try:
-    here = pathlib.Path(__file__).resolve().parent
-except NameError:  # sphinx-gallery runs an example in its own directory, without __file__
-    here = pathlib.Path.cwd()
-root = here.parents[1]  # the repository checkout
-out = pathlib.Path(os.environ.get("RINGTHEORY_GALLERY_OUT") or tempfile.mkdtemp()) / "spreading_solution"
-script = root / "derivations" / "spreading_solution.py"
-sys.argv = [str(script), "--out", str(out)]
-runpy.run_path(str(script), run_name="__main__")
+run_derivation("spreading_solution")
