@@ -36,7 +36,14 @@ ETA2_OVER_H2 = 0.01
 
 
 def default_eta2(h):
-    """``eta**2 = 0.01 h**2``: the toolkit's default viscous softening for smoothing length h."""
+    """``eta**2 = 0.01 h**2``: the toolkit's default viscous softening for smoothing length h.
+
+    Examples
+    --------
+    >>> from ringtheory.model import default_eta2
+    >>> round(default_eta2(0.1), 12)      # eta = h / 10
+    0.0001
+    """
     return ETA2_OVER_H2 * h * h
 
 
@@ -117,7 +124,15 @@ def rotation_period(radius, gm=1.0):
 
 @functools.cache
 def kernel_symbols():
-    """The symbols of :func:`kernel_expression`: ``(r2, h)``, the squared separation and h."""
+    """The symbols of :func:`kernel_expression`: ``(r2, h)``, the squared separation and h.
+
+    Examples
+    --------
+    >>> from ringtheory.model import kernel_symbols
+    >>> r2, h = kernel_symbols()
+    >>> print(r2, h, r2.is_nonnegative, h.is_positive)
+    r2 h True True
+    """
     import sympy as sp
 
     return sp.Symbol("r2", nonnegative=True), sp.Symbol("h", positive=True)
@@ -131,6 +146,16 @@ def kernel_expression(r2=None, h=None):
     r2, h : sympy expressions, optional
         The squared separation and the smoothing length (default: the symbols
         of :func:`kernel_symbols`).  Pass e.g. ``x**2 + y**2`` to differentiate.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.model import kernel_expression
+    >>> print(kernel_expression())
+    exp(-r2/h**2)/(pi*h**2)
+    >>> r = sp.Symbol("r", positive=True)
+    >>> sp.integrate(2 * sp.pi * r * kernel_expression(r**2), (r, 0, sp.oo))   # normalised
+    1
     """
     import sympy as sp
 
@@ -161,5 +186,14 @@ def kernel(r2, h):
     Returns
     -------
     array, shape of ``r2``
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.model import kernel
+    >>> np.round(kernel(np.array([0.0, 0.01, 0.04]), 0.1), 4)   # r = 0, h, 2h at h = 0.1
+    array([31.831, 11.71 ,  0.583])
+    >>> bool(np.isclose(kernel(0.0, 1.0), 1 / np.pi))
+    True
     """
     return _kernel_numeric()(r2, h)
