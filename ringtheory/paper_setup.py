@@ -38,6 +38,17 @@ class RingSetup:
         "the viscous instability sets in after approximately four rotation periods" (section 3).
     fig2_periods : tuple of float
         Snapshot times of Fig. 2, "0.2, 4.1 and 5.8 rotational periods" (caption).
+
+    Examples
+    --------
+    >>> from ringtheory.model import rotation_period
+    >>> from ringtheory.paper_setup import RING, RingSetup
+    >>> RING.n, RING.radius, RING.alpha, RING.c
+    (200, 0.9, 0.07, 0.05)
+    >>> round(rotation_period(RING.radius), 2), RING.period_printed     # 2 pi 0.9**1.5
+    (5.36, 5.4)
+    >>> round(RingSetup(n=100).dtheta, 6)                  # 2 pi / n of a coarser ring
+    0.062832
     """
 
     n: int = 200
@@ -73,6 +84,12 @@ class DoubleRingSetup:
         "The inner rings broke up first after four rotation periods" (section 3).
     indistinguishable_orbits : float
         "The two rings were indistinguishable after eight orbits" (section 3).
+
+    Examples
+    --------
+    >>> from ringtheory.paper_setup import DOUBLE_RING, RING
+    >>> DOUBLE_RING.threshold_h, DOUBLE_RING.onset_periods, RING.onset_periods
+    (2.0, 4.0, 4.0)
     """
 
     threshold_h: float = 2.0
@@ -94,6 +111,14 @@ class AnnulusSetup:
     breakup_revolutions : float
         "After ten revolutions of the particles at r = r1 the inner edge of the
         disk started to break up" (section 1).
+
+    Examples
+    --------
+    >>> from ringtheory.paper_setup import ANNULUS
+    >>> ANNULUS.profile
+    {'r0': 0.85, 'l': 0.025, 'r1': 0.8, 'r2': 0.9}
+    >>> ANNULUS.nu, ANNULUS.n_particles // ANNULUS.n_rings      # about 1067 particles a ring
+    (0.00025, 1067)
     """
 
     r1: float = 0.80

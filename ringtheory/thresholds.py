@@ -36,6 +36,16 @@ def first_crossing(x, values, level, *, log_x=False):
     float or None
         ``None`` if no sample reaches ``level``; ``x[0]`` if the first does
         (the crossing is then only bounded above by it).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.thresholds import first_crossing
+    >>> t = np.linspace(0.0, 5.0, 6)
+    >>> round(first_crossing(t, np.exp(t), 10.0), 6)     # exact for an exponential: ln 10
+    2.302585
+    >>> first_crossing(t, np.exp(t), 1e9) is None          # never reached
+    True
     """
     x = np.asarray(x, dtype=float)
     v = np.asarray(values, dtype=float)

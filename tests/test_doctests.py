@@ -18,6 +18,8 @@ MODULES = (
     "ringtheory.lattice",
     "ringtheory.spectrum",
     "ringtheory.growth_measurement",
+    "ringtheory.paper_setup",
+    "ringtheory.thresholds",
 )
 
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
