@@ -20,6 +20,8 @@ MODULES = (
     "ringtheory.growth_measurement",
     "ringtheory.paper_setup",
     "ringtheory.thresholds",
+    "ringtheory.checks",
+    "ringtheory.checks.rules",
 )
 
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE

@@ -34,7 +34,17 @@ def section_rows(section):
 
 @functools.cache
 def rows():
-    """``{check id: Row}`` over every section, in the paper's order (the registry)."""
+    """``{check id: Row}`` over every section, in the paper's order (the registry).
+
+    Examples
+    --------
+    >>> from ringtheory import checks
+    >>> table = checks.rows()
+    >>> list(table)[:3]
+    ['greens_function_solution', 'eq2', 'pringle_vr']
+    >>> "period_5.4" in table
+    True
+    """
     out = {}
     for section in SECTIONS:
         for row in section_rows(section):
@@ -45,7 +55,17 @@ def rows():
 
 
 def get(check_id):
-    """The :class:`~ringtheory.checks.rules.Row` with id ``check_id``."""
+    """The :class:`~ringtheory.checks.rules.Row` with id ``check_id``.
+
+    Examples
+    --------
+    >>> from ringtheory import checks
+    >>> row = checks.get("period_5.4")
+    >>> row.title
+    'rotation period of the ring at radius 0.9'
+    >>> row.evaluate(derived=6.0).verdict        # a different derived side is a correction
+    'corrected'
+    """
     table = rows()
     if check_id not in table:
         raise ValueError(f"check_id must be one of {list(table)}, got {check_id!r}")
@@ -54,10 +74,25 @@ def get(check_id):
 
 @functools.cache
 def result(check_id):
-    """The evaluated :class:`ringtheory._report.Check` of ``check_id`` (once per process)."""
+    """The evaluated :class:`ringtheory._report.Check` of ``check_id`` (once per process).
+
+    Examples
+    --------
+    >>> from ringtheory import checks
+    >>> check = checks.result("period_5.4")
+    >>> check.printed, check.derived, check.verdict
+    ('5.4', '5.3647', 'confirmed')
+    """
     return get(check_id).evaluate()
 
 
 def results(ids=None):
-    """Evaluated checks for ``ids`` (default: all, in the paper's order)."""
+    """Evaluated checks for ``ids`` (default: all, in the paper's order).
+
+    Examples
+    --------
+    >>> from ringtheory import checks
+    >>> [c.verdict for c in checks.results(["period_5.4"])]
+    ['confirmed']
+    """
     return [result(i) for i in (rows() if ids is None else ids)]

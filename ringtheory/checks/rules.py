@@ -33,12 +33,26 @@ CONFIRMED, CORRECTED, NOT_REPRODUCED = VERDICTS
 
 
 def comparison(equal):
-    """The verdict of a comparison: ``confirmed`` if ``equal``, else ``corrected``."""
+    """The verdict of a comparison: ``confirmed`` if ``equal``, else ``corrected``.
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import comparison
+    >>> comparison(2 + 2 == 4), comparison(2 + 2 == 5)
+    ('confirmed', 'corrected')
+    """
     return CONFIRMED if bool(equal) else CORRECTED
 
 
 def criterion(passes):
-    """The verdict of a criterion: ``confirmed`` if it ``passes``, else ``not reproduced``."""
+    """The verdict of a criterion: ``confirmed`` if it ``passes``, else ``not reproduced``.
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import criterion
+    >>> criterion(True), criterion(False)
+    ('confirmed', 'not reproduced')
+    """
     return CONFIRMED if bool(passes) else NOT_REPRODUCED
 
 
@@ -48,6 +62,12 @@ def measurement(agrees_with_printed, agrees_with_correction=False):
     ``confirmed`` if the measurement agrees with the printed prediction;
     ``corrected`` if it agrees only with the toolkit's corrected prediction;
     ``not reproduced`` if it agrees with neither.
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import measurement
+    >>> measurement(True), measurement(False, True), measurement(False, False)
+    ('confirmed', 'corrected', 'not reproduced')
     """
     if bool(agrees_with_printed):
         return CONFIRMED
@@ -55,7 +75,14 @@ def measurement(agrees_with_printed, agrees_with_correction=False):
 
 
 def least_favourable(verdicts):
-    """The worst of several verdicts (confirmed < corrected < not reproduced)."""
+    """The worst of several verdicts (confirmed < corrected < not reproduced).
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import least_favourable
+    >>> least_favourable(["confirmed", "corrected", "confirmed"])
+    'corrected'
+    """
     verdicts = list(verdicts)
     if not verdicts:
         raise ValueError("verdicts must not be empty")
@@ -63,7 +90,16 @@ def least_favourable(verdicts):
 
 
 def count_verdicts(items):
-    """``{verdict: count}`` over objects with a ``verdict`` attribute, in first-seen order."""
+    """``{verdict: count}`` over objects with a ``verdict`` attribute, in first-seen order.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> from ringtheory.checks.rules import count_verdicts
+    >>> items = [SimpleNamespace(verdict=v) for v in ("confirmed", "corrected", "confirmed")]
+    >>> count_verdicts(items)
+    {'confirmed': 2, 'corrected': 1}
+    """
     counts = {}
     for item in items:
         counts[item.verdict] = counts.get(item.verdict, 0) + 1
@@ -86,6 +122,16 @@ def symbolic_equal(derived, printed):
     """Exact equality of SymPy expressions (elementwise for tuples, lists, dicts).
 
     ``simplify(expand_trig(expand(derived - printed))) == 0``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.checks.rules import symbolic_equal
+    >>> x = sp.Symbol("x")
+    >>> symbolic_equal(sp.sin(2 * x), 2 * sp.sin(x) * sp.cos(x))
+    True
+    >>> symbolic_equal([(x + 1)**2, x], [x**2 + 1, x])     # elementwise; the first differs
+    False
     """
     import sympy as sp
 
@@ -105,7 +151,16 @@ def symbolic_equal(derived, printed):
 
 @dataclass(frozen=True)
 class SymbolicEqual:
-    """Comparison: derived and printed are the same SymPy expression(s)."""
+    """Comparison: derived and printed are the same SymPy expression(s).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.checks.rules import SymbolicEqual
+    >>> x = sp.Symbol("x")
+    >>> SymbolicEqual()(sp.cos(x)**2 + sp.sin(x)**2, 1), SymbolicEqual()(x**2, x)
+    ('confirmed', 'corrected')
+    """
 
     def __call__(self, derived, printed):
         return comparison(symbolic_equal(derived, printed))
@@ -116,7 +171,14 @@ class SymbolicEqual:
 
 @dataclass(frozen=True)
 class Equal:
-    """Comparison: ``derived == printed`` (exact: integers, root multiplicities)."""
+    """Comparison: ``derived == printed`` (exact: integers, root multiplicities).
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import Equal
+    >>> Equal()(3, 3), Equal()((1, 2), (1, 3))
+    ('confirmed', 'corrected')
+    """
 
     def __call__(self, derived, printed):
         return comparison(derived == printed)
@@ -131,6 +193,13 @@ class Close:
 
     ``max|derived - printed| <= atol + rtol * max|printed|``; ``why`` says
     where the tolerance comes from.
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import Close
+    >>> rule = Close(atol=0.05, why="two significant figures")
+    >>> rule(5.3647, 5.4), rule(5.3, 5.4)
+    ('confirmed', 'corrected')
     """
 
     rtol: float = 0.0
@@ -158,6 +227,15 @@ class Holds:
     """Criterion: ``test(derived, printed)`` is true.
 
     ``statement`` says the test in words (it goes into the evidence).
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import Holds
+    >>> rule = Holds(lambda d, p: d < p, "derived < printed")
+    >>> rule(1, 2), rule(3, 2)
+    ('confirmed', 'not reproduced')
+    >>> rule.describe()
+    'confirmed if derived < printed, else not reproduced'
     """
 
     test: Callable[[Any, Any], bool]
@@ -191,6 +269,17 @@ class Row:
         The words of the report, built from the same objects the rule saw.
     data : callable (derived, printed) -> dict
         Numbers behind the evidence (JSON-serialisable).
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import Equal, Row
+    >>> row = Row("demo", "two plus two", derived=lambda: 2 + 2, printed=lambda: 4,
+    ...           rule=Equal(), describe=lambda d, p: (str(p), str(d), ""))
+    >>> check = row.evaluate()
+    >>> check.verdict, check.note
+    ('confirmed', 'Rule: confirmed if derived == printed exactly, else corrected.')
+    >>> row.evaluate(derived=5).verdict            # replacing a side changes the verdict
+    'corrected'
     """
 
     id: str
