@@ -89,6 +89,15 @@ def central_gravity(positions, softening=0.0, gm=1.0):
     Returns
     -------
     (n, 2) array
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.sph import central_gravity
+    >>> np.round(central_gravity(np.array([[3.0, 4.0]])), 6).tolist()    # -x / |x|^3
+    [[-0.024, -0.032]]
+    >>> np.round(central_gravity(np.array([[3.0, 4.0]]), gm=4.0), 6).tolist()
+    [[-0.096, -0.128]]
     """
     positions = C.particle_positions(positions, "positions")
     softening = V.nonnegative_scalar(softening, "softening")
@@ -150,6 +159,16 @@ def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT):
     -------
     (n,) array
         For an equal-mass ring, ``rho h^2 / m`` is the paper's epsilon.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> scene = sph.ring(20)
+    >>> pairs = sph.build_pairs(scene.positions, scene.support * scene.h, 0.5 * scene.h)
+    >>> rho = sph.summation_density(scene.positions, scene.masses, pairs, scene.h)
+    >>> rho.shape, bool(np.ptp(rho) < 1e-12)        # every particle of a ring alike
+    ((20,), True)
     """
     positions = C.particle_positions(positions, "positions")
     n = len(positions)
@@ -209,6 +228,16 @@ def viscous_pair_coefficient(vr, r2, rho_i, rho_j, *, h, alpha, c, eta2, beta=0.
     -------
     array
         Pi_ij (or its slope) per pair.  No argument is modified.
+
+    Examples
+    --------
+    >>> from ringtheory.sph.forces import viscous_pair_coefficient
+    >>> kw = dict(h=0.1, alpha=1.0, c=0.1, eta2=1e-4)
+    >>> pi = viscous_pair_coefficient(-0.1, 0.01, 1.0, 1.0, **kw)   # an approaching pair
+    >>> round(float(pi), 6)
+    -0.09901
+    >>> float(viscous_pair_coefficient(0.1, 0.01, 1.0, 1.0, switch=True, **kw))  # receding
+    0.0
     """
     if slope:
         mu = vr * h
@@ -316,6 +345,21 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     acc : (n, 2) array
     rho : (n,) array
         Summation density.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> scene = sph.ring(20)
+    >>> pairs = sph.build_pairs(scene.positions, scene.support * scene.h, 0.5 * scene.h)
+    >>> acc, rho = sph.sph_accelerations(
+    ...     scene.positions, scene.velocities, scene.masses, pairs,
+    ...     h=scene.h, alpha=scene.alpha, c=scene.c, eta2=scene.eta2)
+    >>> acc.shape, rho.shape
+    ((20, 2), (20,))
+    >>> gravity = sph.central_gravity(scene.positions)
+    >>> bool(np.abs(acc - gravity).max() < 0.1 * np.abs(gravity).max())   # gravity dominates
+    True
     """
     positions = C.particle_positions(positions, "positions")
     n = len(positions)

@@ -102,7 +102,15 @@ MAX_STEPS = 10 ** 8
 class UnstableStepError(ValueError):
     """A run's dt has become unstable on the way (the orbit of the innermost particle or
     the viscous rate outgrew it).  ``.state`` is the state where that was found (still
-    finite), ``.path`` its snapshot (with ``snapshot_path``), ``.time`` its time."""
+    finite), ``.path`` its snapshot (with ``snapshot_path``), ``.time`` its time.
+
+    Examples
+    --------
+    >>> from ringtheory.sph import UnstableStepError
+    >>> err = UnstableStepError("dt beyond the orbital limit")
+    >>> isinstance(err, ValueError), err.state
+    (True, None)
+    """
 
     def __init__(self, message, state=None, path=None):
         super().__init__(message)
@@ -112,7 +120,15 @@ class UnstableStepError(ValueError):
 
 
 class NonFiniteStateError(RuntimeError):
-    """The state became NaN/inf; ``.state`` is the last finite state, ``.path`` its snapshot."""
+    """The state became NaN/inf; ``.state`` is the last finite state, ``.path`` its snapshot.
+
+    Examples
+    --------
+    >>> from ringtheory.sph import NonFiniteStateError
+    >>> err = NonFiniteStateError("positions became NaN", path="last_good.npz")
+    >>> isinstance(err, RuntimeError), err.path
+    (True, 'last_good.npz')
+    """
 
     def __init__(self, message, state=None, path=None):
         super().__init__(message)
@@ -133,6 +149,15 @@ def step(state, dt, skin=DEFAULT_SKIN, threads=None):
     :func:`~.forces.sph_accelerations` (the result does not depend on it).
     No input checks (``run`` makes them once); positions that overflow leave
     the force NaN for ``run`` to report.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.integrator import step
+    >>> state = sph.initial_state(sph.ring(20))
+    >>> step(state, 0.01)
+    >>> state.step, state.time                   # the clock is left to the caller
+    (1, 0.0)
     """
     sc = state.scene
     _ensure_forces(state, skin, threads)
@@ -280,6 +305,16 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
     NonFiniteStateError
         The state became non-finite; the last finite state is attached and,
         with ``snapshot_path``, saved as ``last_good.npz`` (earlier snapshots kept).
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> scene = sph.ring(20)
+    >>> state = sph.run(scene, 0.5, progress=False)
+    >>> state.time, state.step
+    (0.5, 19)
+    >>> bool(abs(sph.angular_momentum(state) - sph.angular_momentum(scene)) < 1e-12)
+    True
     """
     state = _check_state(_as_state(scene_or_state))
     t_end = V.finite_scalar(t_end, "t_end")

@@ -52,6 +52,14 @@ def kernel(r2, h):
     array, shape of ``r2``
         ``exp(-r2/h^2) / (pi h^2)`` (no truncation applied here), generated from
         the one SymPy expression of the kernel (:func:`ringtheory.model.kernel`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.sph import kernel
+    >>> w = kernel(np.array([0.0, 1.0]), 1.0)       # W(0) = 1/(pi h^2), W(h) = W(0)/e
+    >>> np.round(w, 4).tolist()
+    [0.3183, 0.1171]
     """
     r2 = as_nonnegative(r2, "r2")
     h = _smoothing_length(h)
@@ -61,7 +69,14 @@ def kernel(r2, h):
 
 
 def kernel_gradient_factor(h):
-    """The scalar ``-2/h^2`` with ``grad_i W_ij = (-2/h^2) W_ij r_ij`` (section 2)."""
+    """The scalar ``-2/h^2`` with ``grad_i W_ij = (-2/h^2) W_ij r_ij`` (section 2).
+
+    Examples
+    --------
+    >>> from ringtheory.sph.kernel import kernel_gradient_factor
+    >>> kernel_gradient_factor(0.5)
+    -8.0
+    """
     h = _smoothing_length(h)
     return -2.0 / (h * h)
 
@@ -89,6 +104,15 @@ def truncation_cost(support=KERNEL_SUPPORT):
         ``missing_viscosity``: ``exp(-R^2)(1 + R^2)``, the lost share of
         the continuum shear viscosity;
         ``relative_pairs``: ``(R/3)^2``, pair count against a 3h cut.
+
+    Examples
+    --------
+    >>> from ringtheory.sph import truncation_cost
+    >>> cost = truncation_cost(4.0)
+    >>> sorted(cost)
+    ['missing_mass', 'missing_viscosity', 'relative_pairs', 'support']
+    >>> print(f"{cost['missing_mass']:.2e}", round(cost["relative_pairs"], 4))
+    1.13e-07 1.7778
     """
     R = positive_scalar(support, "support")
     R2 = R * R

@@ -120,6 +120,17 @@ class PairList:
     gm : float
         G M of the model's Kepler rotation (default 1): the scene's, or the list
         misses pairs of the faster (or slower) orbits.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> scene = sph.ring(20)
+    >>> pairs = sph.build_pairs(scene.positions, scene.support * scene.h, 0.5 * scene.h)
+    >>> len(pairs.i), bool(np.all(pairs.i < pairs.j)), pairs.gm
+    (80, True, 1.0)
+    >>> pairs.valid_for(scene.positions, 0.0)
+    True
     """
 
     i: np.ndarray
@@ -312,6 +323,15 @@ def radial_drift(positions, velocities):
     """Least-squares ``(g0, g1)`` of the radial velocities, ``v_r ~ g0 + g1 rho``.
 
     A ring (no spread of radii) gets ``g1 = 0`` and its mean v_r.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.neighbours import radial_drift
+    >>> scene = sph.ring(20)                # circular orbits: no radial velocity
+    >>> g0, g1 = radial_drift(scene.positions, scene.velocities)
+    >>> abs(g0) < 1e-12, g1
+    (True, 0.0)
     """
     positions = C.particle_positions(positions, "positions")
     velocities = C.particle_positions(velocities, "velocities", len(positions))
@@ -364,6 +384,14 @@ def build_pairs(positions, cutoff, skin, time=0.0, builds=1, velocities=None, gm
     -------
     PairList
         Pairs i < j sorted by (i, j).
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> scene = sph.ring(20)
+    >>> pairs = sph.build_pairs(scene.positions, scene.support * scene.h, 0.5 * scene.h)
+    >>> len(pairs.i), round(pairs.cutoff / scene.h, 6), pairs.builds
+    (80, 4.0, 1)
     """
     positions = C.particle_positions(positions, "positions")
     cutoff = V.positive_scalar(cutoff, "cutoff")

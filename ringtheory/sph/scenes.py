@@ -96,6 +96,15 @@ class Scene:
         lists, the orbital step limit and every orbital diagnostic read it.  The
         velocities are the caller's: the builders make them Keplerian for their
         ``gm``, and :meth:`with_` with a new gm keeps the old velocities.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> scene = sph.ring(20)
+    >>> scene.name, scene.positions.shape, scene.smoothing, scene.gm
+    ('ring', (20, 2), 'fixed', 1.0)
+    >>> round(scene.h, 4), scene.params["n"]
+    (0.2827, 20)
     """
 
     name: str
@@ -340,6 +349,16 @@ def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, et
     -------
     Scene
         ``params`` holds radius, n, noise, seed, mode, amplitude, epsilon, gm.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> scene = sph.ring(20, radius=0.9)
+    >>> bool(np.allclose(np.hypot(*scene.positions.T), 0.9))
+    True
+    >>> round(float(scene.masses.sum()), 12)
+    1.0
     """
     check_smoothing(smoothing)
     gm = V.positive_scalar(gm, "gm")
@@ -403,6 +422,16 @@ def double_ring(separation, n=RING.n, radius=RING.radius, *, h=None, alpha=RING.
     Scene
         ``ring_index`` 0 for the inner ring and 1 for the outer; ``params`` holds
         separation, radius, n, noise, seed, gm.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> scene = sph.double_ring(3.0, n=20)
+    >>> scene.positions.shape
+    (40, 2)
+    >>> gap = scene.ring_radii[1] - scene.ring_radii[0]
+    >>> round(float(gap / scene.h), 6)
+    3.0
     """
     check_smoothing(smoothing)
     gm = V.positive_scalar(gm, "gm")
@@ -553,6 +582,15 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
     -------
     Scene
         ``params`` holds r1, r2, r0, l, nu, dr, n_per_ring, the ring radii and gm.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> scene = sph.annulus(3, 200)
+    >>> scene.positions.shape, scene.support
+    ((200, 2), 3.5)
+    >>> [round(float(r), 4) for r in scene.ring_radii]
+    [0.8167, 0.85, 0.8833]
     """
     from ringtheory.spreading import initial_radial_velocity, initial_surface_density
 

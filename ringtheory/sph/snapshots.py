@@ -39,6 +39,15 @@ def save_snapshot(state, path):
 
     Written to a temporary file and renamed, so an interrupted write never
     replaces a good snapshot.  Returns the path.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from ringtheory import sph
+    >>> state = sph.run(sph.ring(20), 0.1, progress=False)
+    >>> path = sph.save_snapshot(state, os.path.join(tempfile.mkdtemp(), "ring"))
+    >>> path.name
+    'ring.npz'
     """
     if not isinstance(state, State):
         raise ValueError(f"state must be a ringtheory.sph.State, got {type(state).__name__}")
@@ -115,6 +124,20 @@ def load_snapshot(path):
         list's cover) that are incomplete, out of range or do not fit the
         scene's smoothing mode, or a G M (``scene_gm``, ``pairs_gm``) that is not a
         finite number > 0 or differs between the scene and its pair list.
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> state = sph.run(sph.ring(20), 0.1, progress=False)
+    >>> path = sph.save_snapshot(state, os.path.join(tempfile.mkdtemp(), "ring.npz"))
+    >>> back = sph.load_snapshot(path)
+    >>> back.time == state.time, bool(np.array_equal(back.positions, state.positions))
+    (True, True)
+    >>> later = sph.run(back, 0.2, progress=False)      # resume from the snapshot
+    >>> later.time
+    0.2
     """
     path = Path(path)
     where = f"snapshot {str(path)!r}"

@@ -79,6 +79,13 @@ def viscous_rate_bound(state, threads=None):
     float
         ``max_i 2 lambda_max(T_i) / m_i``, >= the largest eigenvalue
         magnitude of d a_visc / d v; 0 without viscosity or pairs.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> bound = sph.viscous_rate_bound(sph.initial_state(sph.ring(20)))
+    >>> round(bound, 4)
+    0.0209
     """
     state = _check_state(_as_state(state), "state")
     if threads is not None:
@@ -270,6 +277,18 @@ def stability_limits(scene_or_state, *, iterations=100, seed=0, skin=DEFAULT_SKI
         ``dt_max`` the smaller of the two; ``dt_default`` the default step;
         ``viscous_rate_bound``: the rigorous upper bound of
         :func:`viscous_rate_bound` (>= viscous_rate).
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> limits = sph.stability_limits(sph.ring(20))
+    >>> sorted(limits)             # doctest: +NORMALIZE_WHITESPACE
+    ['dt_default', 'dt_max', 'dt_orbital', 'dt_viscous', 'omega_max', 'viscous_rate',
+     'viscous_rate_bound']
+    >>> bool(limits["dt_default"] < limits["dt_max"])
+    True
+    >>> bool(limits["viscous_rate"] <= limits["viscous_rate_bound"])
+    True
     """
     state = _check_state(_as_state(scene_or_state))
     iterations = V.integer_scalar(iterations, "iterations", minimum=1)

@@ -57,6 +57,15 @@ class State:
         a first step, when the start is first order).
     h_iterations : int
         Evaluations of n_i that the last h solve took (0 in fixed mode).
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> state = sph.run(sph.ring(20), 0.1, progress=False)
+    >>> state.time, state.positions.shape, state.smoothing_lengths.shape
+    (0.1, (20, 2), (20,))
+    >>> state.scene.name
+    'ring'
     """
 
     time: float
@@ -118,7 +127,15 @@ class State:
 
 
 def initial_state(scene):
-    """The :class:`State` at t = 0 of a :class:`Scene` (no step taken yet)."""
+    """The :class:`State` at t = 0 of a :class:`Scene` (no step taken yet).
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> state = sph.initial_state(sph.ring(20))
+    >>> state.time, state.step, state.pairs is None
+    (0.0, 0, True)
+    """
     if not isinstance(scene, Scene):
         raise ValueError(f"scene must be a ringtheory.sph.Scene, got {type(scene).__name__}")
     return State(time=0.0, positions=np.array(scene.positions), velocities=np.array(scene.velocities),
