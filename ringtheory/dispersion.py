@@ -194,6 +194,15 @@ def match_roots(prev, new):
     Of the six orderings of each row the one with the smallest sum of squared
     distances to ``prev`` is taken.  Used by :func:`dispersion_roots` and by
     ``ringtheory.spectrum`` to follow the three branches from (0, 1, -1).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.dispersion import match_roots
+    >>> prev = np.array([[0, 1, -1]], dtype=complex)
+    >>> new = np.array([[-1.01, 0.01, 0.99]], dtype=complex)
+    >>> print(np.round(match_roots(prev, new).real, 2))     # reordered to follow (0, 1, -1)
+    [[ 0.01  0.99 -1.01]]
     """
     cost = np.abs(new[:, _PERMS] - prev[:, None, :]) ** 2          # (m, 6, 3)
     best = _PERMS[np.argmin(cost.sum(-1), axis=1)]                 # (m, 3)
@@ -347,6 +356,16 @@ def second_order_roots(g, Phi, Psi):
     Returns
     -------
     ndarray, complex, shape (..., 3)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.dispersion import dispersion_roots, second_order_roots
+    >>> omega = second_order_roots(0.01, 1.0, 0.5)
+    >>> print(", ".join(f"{w + 0.0:.4f}" for w in omega))
+    0.0003-0.0300j, 1.0003+0.0150j, -1.0006+0.0250j
+    >>> bool(np.max(np.abs(omega - dispersion_roots(0.01, 1.0, 0.5))) < 1e-4)  # O(g**3)
+    True
     """
     gv, Phiv, Psiv = _inputs(g, Phi, Psi)
     with np.errstate(all="ignore"):
@@ -358,7 +377,18 @@ def second_order_roots(g, Phi, Psi):
 
 
 def cubic_residual(omega, g, Phi, Psi):
-    """Left-hand side of (15) at ``omega`` (complex array broadcasting with g, Phi, Psi)."""
+    """Left-hand side of (15) at ``omega`` (complex array broadcasting with g, Phi, Psi).
+
+    Examples
+    --------
+    The exact roots make the cubic vanish to rounding:
+
+    >>> import numpy as np
+    >>> from ringtheory.dispersion import cubic_residual, dispersion_roots
+    >>> omega = dispersion_roots(0.01, 1.0, 0.5)
+    >>> bool(np.max(np.abs(cubic_residual(omega, 0.01, 1.0, 0.5))) < 1e-12)
+    True
+    """
     w = _v.as_finite(omega, "omega", dtype=complex)
     gv, Phiv, Psiv = _inputs(g, Phi, Psi)
     with np.errstate(all="ignore"):
@@ -431,6 +461,17 @@ def error_crossing(ratio, level, branch, *, gPhi_max=1e3, n_grid=200):
     -------
     float
         The crossing ``g Phi`` (``nan`` if the error stays below ``level`` up to ``gPhi_max``).
+
+    Examples
+    --------
+    Where the first-order gamma of the branch near 0 is 1 % off, on the ray Psi = Phi / 2:
+
+    >>> from ringtheory.dispersion import error_crossing, first_order_error
+    >>> x = error_crossing(0.5, 0.01, 0)
+    >>> round(x, 5)
+    0.00995
+    >>> round(float(first_order_error(x, 0.5 * x)[0]), 4)
+    0.01
     """
     ratio = _v.finite_scalar(ratio, "ratio")
     level = _v.positive_scalar(level, "level")
