@@ -106,6 +106,15 @@ def ring_units(n, radius, h, alpha, c, eta2=None, gm=1.0):
         ``epsilon`` (:func:`ringtheory.lattice.ring_epsilon`), ``g``
         (:func:`ring_g`, which scales as ``gm^-1/2`` at fixed c), ``Omega``
         (sqrt(gm) a^{-3/2}, code units), ``period`` (2 pi a^{3/2} / sqrt(gm)).
+
+    Examples
+    --------
+    The paper's ring (section 3) at the h that gives epsilon = 4/9:
+
+    >>> from ringtheory.spectrum import ring_units
+    >>> u = ring_units(200, 0.9, 0.02217, 0.07, 0.05)
+    >>> round(u["h"], 5), round(u["epsilon"], 4), round(u["g"], 6), round(u["period"], 4)
+    (0.02463, 0.4445, 0.000368, 5.3647)
     """
     n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
     gm = positive_scalar(gm, "gm")
@@ -189,6 +198,15 @@ class GrowthSpectrum:
         Inputs (code units) and derived ring-unit g and epsilon.
     gm : float
         G M of the central mass (default 1).
+
+    Examples
+    --------
+    >>> from ringtheory import growth_rates
+    >>> s = growth_rates(200, 0.9, 0.02217, 0.07, 0.05)
+    >>> s.omega.shape, int(s.fastest_k), round(s.period, 4)
+    ((101, 3), 100, 5.3647)
+    >>> round(s.efolding_periods, 4), round(s.efolding_time, 4)     # periods, code time
+    (0.4217, 2.2621)
     """
 
     k: np.ndarray
@@ -375,6 +393,19 @@ def first_order_growth(spectrum):
 
     From ``ringtheory.dispersion.perturbative_roots`` (the :math:`\omega \approx \gamma`
     root, :math:`\gamma = -3ig\Phi`), with the spectrum's exact :math:`\Phi`, g.
+
+    Examples
+    --------
+    (18) beside the exact rates: close at long wavelengths, 20 % high at k = n/2:
+
+    >>> import numpy as np
+    >>> from ringtheory import growth_rates
+    >>> from ringtheory.spectrum import first_order_growth
+    >>> s = growth_rates(200, 0.9, 0.02217, 0.07, 0.05)
+    >>> print(np.round(first_order_growth(s)[[10, 50, 100]], 4))
+    [0.0134 0.2692 0.5302]
+    >>> print(np.round(s.growth_rate[[10, 50, 100]], 4))
+    [0.0134 0.2531 0.4421]
     """
     from ringtheory.dispersion import perturbative_roots
 
@@ -403,6 +434,19 @@ class Eigenmode:
     n, radius, model
     gm : float
         G M of the central mass (default 1).
+
+    Examples
+    --------
+    The fastest mode of the paper's ring is a zigzag, k = n/2, azimuthal-dominated:
+
+    >>> import numpy as np
+    >>> from ringtheory import eigenmode
+    >>> mode = eigenmode(200, 0.9, 0.02217, 0.07, 0.05, 100, model="paper")
+    >>> round(abs(mode.A), 4), round(abs(mode.B), 4), round(-mode.omega.imag, 4)
+    (0.2642, 1.0, 0.3774)
+    >>> q, sigma, dq, dsigma = mode.perturbation(np.linspace(0, 2 * np.pi, 200, endpoint=False))
+    >>> round(float(np.max(np.abs(q))), 4), round(float(np.max(np.abs(sigma))), 4)
+    (0.2642, 1.0)
     """
 
     k: int
@@ -524,6 +568,16 @@ class OnsetPrediction:
     radius : float
     gm : float
         G M of the central mass (the spectrum's).
+
+    Examples
+    --------
+    >>> from ringtheory import growth_rates, predict_onset
+    >>> h = 0.02217
+    >>> onset = predict_onset(growth_rates(200, 0.9, h, 0.07, 0.05), 1.73e-7, 0.1 * h)
+    >>> round(onset.periods, 2), round(onset.initial_width * 1e7, 3)    # width from 1.55e-7
+    (4.0, 1.553)
+    >>> round(float(onset.width_at(onset.time) / onset.width), 6)
+    1.0
     """
 
     time: float
@@ -731,6 +785,15 @@ def h_range_prediction(h_over_dtheta=(0.5, 0.75, 1.0, 1.5, 2.0, 3.0), n=200, rad
         Per h: ``h_over_dtheta``, ``h`` (code), ``epsilon``, ``g``, and per model
         (suffix ``_full`` for the full model) ``fastest_k``, ``growth_rate``
         (per code time), ``efolding_periods``; ``first_order_periods`` from (18).
+
+    Examples
+    --------
+    >>> from ringtheory.spectrum import h_range_prediction
+    >>> rows = h_range_prediction((1.0, 2.0), models=("paper",))
+    >>> [(round(r["h_over_dtheta"], 3), round(r["epsilon"], 4), r["fastest_k"]) for r in rows]
+    [(0.784, 0.4444, 100), (1.0, 0.5643, 100), (2.0, 1.1287, 83)]
+    >>> round(rows[0]["efolding_periods"], 4), round(rows[0]["first_order_periods"], 4)
+    (0.4217, 0.3516)
     """
     hs = tuple(float(positive_scalar(x, "h_over_dtheta")) for x in np.atleast_1d(h_over_dtheta))
     return [dict(r) for r in _h_range_prediction(hs, integer_scalar(n, "n", minimum=3),
