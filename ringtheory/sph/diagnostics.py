@@ -51,18 +51,45 @@ def _arrays(obj):
 
 
 def total_mass(state_or_scene):
-    """Total mass ``sum m_i``."""
+    """Total mass ``sum m_i``.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> round(sph.total_mass(sph.ring(20)), 12)
+    1.0
+    """
     return float(np.sum(_arrays(state_or_scene)[2]))
 
 
 def linear_momentum(state_or_scene):
-    """Total linear momentum ``sum m_i v_i``, shape (2,)."""
+    """Total linear momentum ``sum m_i v_i``, shape (2,).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> p = sph.linear_momentum(sph.ring(20))     # a symmetric ring: none
+    >>> bool(np.abs(p).max() < 1e-12)
+    True
+    """
     _, v, m, _, _ = _arrays(state_or_scene)
     return m @ v
 
 
 def angular_momentum(state_or_scene):
-    """Total angular momentum ``L_z = sum m_i (x_i v_{y,i} - y_i v_{x,i})``."""
+    """Total angular momentum ``L_z = sum m_i (x_i v_{y,i} - y_i v_{x,i})``.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> scene = sph.ring(20, radius=0.9)
+    >>> round(sph.angular_momentum(scene), 6)      # M sqrt(G M a) for a circular ring
+    0.948683
+    >>> state = sph.run(scene, 0.5, progress=False)
+    >>> bool(abs(sph.angular_momentum(state) - sph.angular_momentum(scene)) < 1e-12)
+    True
+    """
     x, v, m, _, _ = _arrays(state_or_scene)
     return float(np.sum(m * (x[:, 0] * v[:, 1] - x[:, 1] * v[:, 0])))
 
@@ -72,6 +99,16 @@ def energy(state_or_scene, *, components=False):
 
     gm is the scene's G M.  No self-gravity and no internal energy (isothermal, no
     pressure by default).  With ``components=True`` returns ``(kinetic, potential)``.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> scene = sph.ring(20, radius=0.9)
+    >>> round(sph.energy(scene), 6)                # -G M M / (2 a)
+    -0.555556
+    >>> kinetic, potential = sph.energy(scene, components=True)
+    >>> round(kinetic, 6), round(potential, 6)
+    (0.555556, -1.111111)
     """
     x, v, m, scene, _ = _arrays(state_or_scene)
     components = C.boolean(components, "components")
@@ -85,6 +122,13 @@ def eccentricities(state_or_scene):
 
     ``e = |(v^2 - gm/r) x - (x . v) v| / gm`` with gm the scene's G M (the softening
     is ignored).
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> e = sph.eccentricities(sph.ring(20))       # circular orbits
+    >>> e.shape, bool(e.max() < 1e-12)
+    ((20,), True)
     """
     x, v, _, scene, _ = _arrays(state_or_scene)
     gm = scene.gm
@@ -112,6 +156,16 @@ def ring_variables(positions, t, radius, theta, gm=1.0):
     code time ``t``, ring radius ``a = radius`` (Omega = sqrt(gm) a^{-3/2}, gm = G M,
     default 1) and the unperturbed azimuths ``theta`` (m,).  Returns ``(q, sigma)``,
     each (m,).  Unchecked (the callers check their inputs).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.diagnostics import ring_variables
+    >>> scene = sph.ring(20, radius=0.9)
+    >>> q, sigma = ring_variables(scene.positions, 0.0, 0.9, scene.theta0)
+    >>> bool(np.abs(q).max() < 1e-12 and np.abs(sigma).max() < 1e-12)
+    True
     """
     r = np.hypot(positions[:, 0], positions[:, 1])
     phi = np.arctan2(positions[:, 1], positions[:, 0])
@@ -129,6 +183,16 @@ def ring_displacements(state_or_scene, ring=0):
     Returns
     -------
     theta : (n_ring,) array, q : (n_ring,) array, sigma : (n_ring,) array
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> theta, q, sigma = sph.ring_displacements(sph.ring(20))
+    >>> theta.shape, q.shape, sigma.shape
+    ((20,), (20,), (20,))
+    >>> bool(np.abs(q).max() < 1e-12 and np.abs(sigma).max() < 1e-12)   # unperturbed
+    True
     """
     x, _, _, scene, t = _arrays(state_or_scene)
     ring, idx = _members(scene, ring)
@@ -144,6 +208,13 @@ class FourierAmplitudes(NamedTuple):
     ``k`` (m,) wave numbers 0..n//2; ``A``, ``B`` (m,) complex with
     ``q_i = sum_k Re(A_k e^{i k Theta_i})``, ``sigma_i = sum_k Re(B_k e^{i k Theta_i})``
     (eqs. 9-10).
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> amp = sph.fourier_amplitudes(sph.ring(20, noise=1e-3, seed=1))
+    >>> type(amp).__name__, len(amp.k)
+    ('FourierAmplitudes', 11)
     """
 
     k: np.ndarray
@@ -163,6 +234,15 @@ def fourier_amplitudes(state_or_scene, ring=0):
     -------
     FourierAmplitudes
         ``k`` (n//2 + 1,), ``A`` and ``B`` complex (n//2 + 1,).
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> amp = sph.fourier_amplitudes(sph.ring(20, noise=1e-3, seed=1))
+    >>> amp.k.tolist()                             # k = 0 ... n/2
+    [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+    >>> amp.A.shape, amp.B.shape
+    ((11,), (11,))
     """
     theta, q, sigma = ring_displacements(state_or_scene, ring)
     n = len(theta)
@@ -191,6 +271,14 @@ def ring_width(state_or_scene, ring=None):
     Returns
     -------
     float (one ring) or (nrings,) array
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> bool(sph.ring_width(sph.ring(20))[0] < 1e-12)   # a ring of equal radii
+    True
+    >>> len(sph.ring_width(sph.annulus(3, 200)))        # one width per ring
+    3
     """
     x, _, _, scene, _ = _arrays(state_or_scene)
     r = np.hypot(x[:, 0], x[:, 1])
@@ -219,6 +307,15 @@ def binned_surface_density(state_or_scene, edges=None, bins=None):
     Returns
     -------
     centres : (nb,) array, Sigma : (nb,) array
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> centres, sigma = sph.binned_surface_density(sph.annulus(3, 200))
+    >>> [round(float(r), 4) for r in centres]            # the annulus's ring cells
+    [0.8167, 0.85, 0.8833]
+    >>> sigma.shape
+    (3,)
     """
     x, _, m, scene, _ = _arrays(state_or_scene)
     r = np.hypot(x[:, 0], x[:, 1])
@@ -250,6 +347,13 @@ def sph_force(state_or_scene):
     fresh pair list.  Adaptive smoothing: the integrator's own evaluation (h_i solved
     at these positions) minus the central gravity.  A run's kept acceleration is not
     used: it belongs to the predicted velocity of the last step, not to ``v``.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.diagnostics import sph_force
+    >>> sph_force(sph.ring(20)).shape
+    (20, 2)
     """
     from ._sph_force import sph_only_acceleration
 
@@ -267,6 +371,15 @@ def sph_ring_torques(state_or_scene):
     Returns
     -------
     (n_rings,) array
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.diagnostics import sph_ring_torques
+    >>> torque = sph_ring_torques(sph.annulus(3, 200))
+    >>> np.sign(torque).tolist()                 # inner ring loses, outer ring gains
+    [-1.0, -1.0, 1.0]
     """
     from ._sph_force import ring_mean_torque
 
@@ -293,6 +406,18 @@ def continuum_torque(r, t, *, nu, r0, l, r1, r2, step=None, gm=1.0):
     Returns
     -------
     ndarray, shape of ``r``
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.sph.diagnostics import continuum_torque
+    >>> r = np.array([0.82, 0.88])
+    >>> t = continuum_torque(r, 0.0, nu=0.00025, r0=0.85, l=0.025, r1=0.8, r2=0.9)
+    >>> np.sign(t).tolist()
+    [-1.0, 1.0]
+    >>> t4 = continuum_torque(r, 0.0, nu=0.00025, r0=0.85, l=0.025, r1=0.8, r2=0.9, gm=4.0)
+    >>> bool(np.allclose(t4, 2 * t))                 # T scales as sqrt(G M)
+    True
     """
     from ringtheory.spreading import surface_density
 
@@ -324,6 +449,14 @@ class RingTorques(NamedTuple):
     fraction of the continuum angular-momentum flux that the SPH carries; robust where a
     ring's continuum torque passes through zero, and the edge rings, whose neighbours lie
     on one side only, are left out); ``time``.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.diagnostics import ring_torques
+    >>> torques = ring_torques(sph.annulus(3, 200))
+    >>> type(torques).__name__, torques.radius.shape, torques.gap_over_h.shape
+    ('RingTorques', (3,), (2,))
     """
 
     radius: np.ndarray
@@ -351,6 +484,16 @@ def ring_torques(state_or_scene):
     Returns
     -------
     RingTorques
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.diagnostics import ring_torques
+    >>> torques = ring_torques(sph.annulus(3, 200))
+    >>> [round(float(x), 2) for x in torques.ratio]   # SPH / continuum, per ring
+    [0.46, 0.45, 0.46]
+    >>> torques.time
+    0.0
     """
     x, _, _, scene, t = _arrays(state_or_scene)
     p = scene.params
@@ -393,6 +536,14 @@ class RingEccentricity(NamedTuple):
     ``drag`` (n_ring,) |a_sph| of each particle, ``cos_anomaly`` (n_ring,) cosine of
     its true anomaly (-1 at apastron), ``dedt`` (n_ring,) de/dt of each particle from the
     SPH force alone.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.diagnostics import ring_eccentricity
+    >>> ecc = ring_eccentricity(sph.annulus(3, 200), ring=0)
+    >>> type(ecc).__name__, ecc.vector.shape, ecc.gap.shape[0] > 0
+    ('RingEccentricity', (2,), True)
     """
 
     vector: np.ndarray
@@ -425,6 +576,14 @@ def ring_eccentricity(state_or_scene, ring=0):
     state_or_scene : Scene or State
     ring : int
         Ring number (0: the innermost).
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.diagnostics import ring_eccentricity
+    >>> ecc = ring_eccentricity(sph.ring(20))      # a circular ring
+    >>> bool(ecc.magnitude < 1e-12), ecc.gap is None
+    (True, True)
     """
     x, v, _, scene, _ = _arrays(state_or_scene)
     ring, idx = _members(scene, ring)

@@ -143,7 +143,18 @@ MAX_ITERATIONS = 100
 
 
 def check_smoothing(value):
-    """``value`` if it is one of :data:`SMOOTHING_MODES`, else a ValueError naming ``smoothing``."""
+    """``value`` if it is one of :data:`SMOOTHING_MODES`, else a ValueError naming ``smoothing``.
+
+    Examples
+    --------
+    >>> from ringtheory.sph.smoothing import check_smoothing
+    >>> check_smoothing("adaptive")
+    'adaptive'
+    >>> check_smoothing("variable")
+    Traceback (most recent call last):
+        ...
+    ValueError: ...smoothing...
+    """
     if not isinstance(value, str) or value not in SMOOTHING_MODES:
         raise ValueError(f"smoothing must be one of {SMOOTHING_MODES}, got {value!r}")
     return value
@@ -268,6 +279,18 @@ def number_density(positions, pairs, smoothing_lengths, support=KERNEL_SUPPORT):
     Returns
     -------
     (n,) array
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.smoothing import build_adaptive_pairs
+    >>> scene = sph.ring(20, smoothing="adaptive")
+    >>> h = np.full(20, scene.h)
+    >>> pairs = build_adaptive_pairs(scene.positions, h, scene.support, 0.5)
+    >>> n = sph.number_density(scene.positions, pairs, h, scene.support)
+    >>> bool(np.allclose(n * scene.h**2, scene.eta_h**2))   # eta_h calibrated on this ring
+    True
     """
     x = C.particle_positions(positions, "positions")
     n = len(x)
@@ -298,6 +321,15 @@ def calibrate_eta_h(positions, h, support=KERNEL_SUPPORT, reference=None):
     float
         eta_h; a ValueError if ``eta_h^2`` is not above a lone particle's
         ``(1 - e^{-R^2})/pi`` (no neighbours: no finite root).
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.smoothing import calibrate_eta_h
+    >>> scene = sph.ring(20, smoothing="adaptive")
+    >>> eta_h = calibrate_eta_h(scene.positions, scene.h)
+    >>> round(eta_h, 6) == round(scene.eta_h, 6)
+    True
     """
     x = C.particle_positions(positions, "positions")
     h = C.smoothing_length(h, "h")
@@ -335,6 +367,19 @@ class SmoothingSolution:
         ``n_i h_i^2`` and ``d(n_i h_i^2)/d ln h_i`` at the returned h.
     terms : tuple
         Per-pair ``(dx, dy, r2, e_i, e_j)`` at the returned h (for the forces).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.smoothing import build_adaptive_pairs
+    >>> scene = sph.ring(20, smoothing="adaptive")
+    >>> cap = 1.5 * scene.h
+    >>> pairs = build_adaptive_pairs(scene.positions, np.full(20, cap), scene.support, 0.5)
+    >>> sol = sph.solve_smoothing_lengths(scene.positions, pairs, np.full(20, scene.h),
+    ...                                   scene.eta_h, support=scene.support, cap=cap)
+    >>> type(sol).__name__, sol.h.shape, bool(sol.capped.any())
+    ('SmoothingSolution', (20,), False)
     """
 
     h: np.ndarray
@@ -367,6 +412,20 @@ def solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support=KERNEL_SU
     Returns
     -------
     SmoothingSolution
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.smoothing import build_adaptive_pairs
+    >>> scene = sph.ring(20, smoothing="adaptive")
+    >>> cap = 1.5 * scene.h                        # the pairs must cover support * cap
+    >>> pairs = build_adaptive_pairs(scene.positions, np.full(20, cap), scene.support, 0.5)
+    >>> guess = np.full(20, 1.2 * scene.h)
+    >>> sol = sph.solve_smoothing_lengths(scene.positions, pairs, guess, scene.eta_h,
+    ...                                   support=scene.support, cap=cap)
+    >>> bool(np.allclose(sol.h, scene.h)), sol.iterations > 0
+    (True, True)
     """
     x = C.particle_positions(positions, "positions")
     n = len(x)
@@ -543,6 +602,24 @@ def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengt
     acc : (n, 2) array
     rho : (n,) array
         ``rho_i = sum_j m_j W(r_ij, h_i)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.smoothing import build_adaptive_pairs
+    >>> scene = sph.ring(20, smoothing="adaptive")
+    >>> h = np.full(20, scene.h)
+    >>> pairs = build_adaptive_pairs(scene.positions, h, scene.support, 0.5)
+    >>> acc, rho = sph.adaptive_accelerations(
+    ...     scene.positions, scene.velocities, scene.masses, pairs, h,
+    ...     h=scene.h, alpha=scene.alpha, c=scene.c, eta2=scene.eta2, support=scene.support)
+    >>> fixed = sph.build_pairs(scene.positions, scene.support * scene.h, 0.5 * scene.h)
+    >>> acc_fixed, _ = sph.sph_accelerations(
+    ...     scene.positions, scene.velocities, scene.masses, fixed,
+    ...     h=scene.h, alpha=scene.alpha, c=scene.c, eta2=scene.eta2)
+    >>> bool(np.allclose(acc, acc_fixed))          # all h_i = h: the fixed-h force
+    True
     """
     x = C.particle_positions(positions, "positions")
     n = len(x)
@@ -594,6 +671,17 @@ class AdaptivePairList(PairList):
     Holds every pair closer than ``max(cover_i, cover_j) + skin`` at the
     reference positions; ``cutoff`` is ``max(cover)``.  Valid while the
     displacement test holds and ``support h_i <= cover_i`` for every i.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.neighbours import PairList
+    >>> from ringtheory.sph.smoothing import build_adaptive_pairs
+    >>> scene = sph.ring(20)
+    >>> pairs = build_adaptive_pairs(scene.positions, np.full(20, scene.h), scene.support, 0.5)
+    >>> isinstance(pairs, PairList), pairs.cover.shape
+    (True, (20,))
     """
 
     cover: np.ndarray = None
@@ -619,6 +707,19 @@ def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, 
     particle carry their pair radius.  Pairs are sorted by (i, j), and
     ``velocities`` (optional) fit the validity model's radial drift and ``gm`` (G M,
     default 1) sets its Kepler rotation, as for :func:`.neighbours.build_pairs`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.smoothing import build_adaptive_pairs
+    >>> scene = sph.ring(20)
+    >>> h = np.full(20, scene.h)
+    >>> pairs = build_adaptive_pairs(scene.positions, h, scene.support, 0.5)
+    >>> type(pairs).__name__, bool(np.all(pairs.i < pairs.j))
+    ('AdaptivePairList', True)
+    >>> bool(np.allclose(pairs.cover, 1.1 * scene.support * scene.h))   # margin 0.1
+    True
     """
     x = C.particle_positions(positions, "positions")
     n = len(x)
