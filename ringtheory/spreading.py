@@ -64,7 +64,17 @@ def _check_profile(r0, l, r1, r2):
 @functools.cache
 def symbols():
     """SymPy symbols used by this module: ``r, rp, t, nu, r0, l`` (all positive
-    except ``r0``, which is real) and ``x`` (the Bessel argument)."""
+    except ``r0``, which is real) and ``x`` (the Bessel argument).
+
+    Examples
+    --------
+    >>> from ringtheory.spreading import symbols
+    >>> s = symbols()
+    >>> sorted(s)
+    ['l', 'nu', 'r', 'r0', 'rp', 't', 'x']
+    >>> s["nu"].is_positive, s["r0"].is_real, s["r0"].is_positive
+    (True, True, None)
+    """
     import sympy as sp
 
     r, rp, t, nu, l, x = sp.symbols("r r' t nu l x", positive=True)
@@ -73,7 +83,18 @@ def symbols():
 
 
 def initial_profile_expression(var=None):
-    """The Gaussian of eq. (1) inside the window, ``exp(-((var - r0)/l)**2)``."""
+    """The Gaussian of eq. (1) inside the window, ``exp(-((var - r0)/l)**2)``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.spreading import initial_profile_expression, symbols
+    >>> print(initial_profile_expression())
+    exp(-(r - r_0)**2/l**2)
+    >>> s = symbols()
+    >>> initial_profile_expression(s["rp"]).subs(s["rp"], s["r0"])     # 1 at the centre
+    1
+    """
     import sympy as sp
 
     s = symbols()
@@ -88,6 +109,16 @@ def radial_velocity_expression():
 
     with constant ``nu``; simplified, this is
     ``-3 nu (1/(2 r) - 2 (r - r0)/l**2)``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.spreading import radial_velocity_expression, symbols
+    >>> s = symbols()
+    >>> r, nu, r0, l = s["r"], s["nu"], s["r0"], s["l"]
+    >>> vr = radial_velocity_expression()
+    >>> sp.simplify(vr - (-3 * nu * (1 / (2 * r) - 2 * (r - r0) / l**2))) == 0
+    True
     """
     import sympy as sp
 
@@ -104,6 +135,17 @@ def greens_kernel_expression():
     Returns the SymPy expression of
     ``r'**(5/4) exp(-((r'-r0)/l)**2) exp(-(r**2+r'**2)/(12 nu t))
     I_{1/4}(r r'/(6 nu t)) / (r**(1/4) 6 nu t)``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.spreading import greens_kernel_expression, symbols
+    >>> s = symbols()
+    >>> kernel = greens_kernel_expression()
+    >>> kernel.has(sp.besseli(sp.Rational(1, 4), s["r"] * s["rp"] / (6 * s["nu"] * s["t"])))
+    True
+    >>> sorted(str(x) for x in kernel.free_symbols)
+    ['l', 'nu', 'r', "r'", 'r_0', 't']
     """
     import sympy as sp
 
@@ -125,6 +167,17 @@ def small_t_kernel_expression():
     ``expr = prefactor * exp(-((r'-r0)/l)**2) * exp(-(r'-r)**2/(12 nu t))``
     and ``prefactor`` simplifies to ``r'**(3/4) / (r**(3/4) sqrt(12 pi nu t))``:
     the square root in (2) covers ``12 nu t`` as well as ``pi``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.spreading import small_t_kernel_expression, symbols
+    >>> s = symbols()
+    >>> r, rp, t, nu = s["r"], s["rp"], s["t"], s["nu"]
+    >>> prefactor, expr = small_t_kernel_expression()
+    >>> target = rp**sp.Rational(3, 4) / (r**sp.Rational(3, 4) * sp.sqrt(12 * sp.pi * nu * t))
+    >>> sp.simplify(prefactor - target) == 0
+    True
     """
     import sympy as sp
 
