@@ -68,7 +68,14 @@ MISSING_EXTRA = ('needs the optional dask extra, which is not installed: '
 
 
 class EngineUnavailable(RuntimeError):
-    """The distributed engine cannot be used (extra missing, scheduler unreachable)."""
+    """The distributed engine cannot be used (extra missing, scheduler unreachable).
+
+    Examples
+    --------
+    >>> from ringtheory.sweep import EngineUnavailable
+    >>> issubclass(EngineUnavailable, RuntimeError)
+    True
+    """
 
 
 def _canonical(obj):
@@ -90,6 +97,15 @@ class Task:
         Keyword arguments of ``func``: JSON values only (numbers, strings,
         booleans, None, lists, dicts), so the checkpoint can record them and a
         worker rebuilds everything (seeds included) from them.
+
+    Examples
+    --------
+    >>> from ringtheory.sweep import Task
+    >>> task = Task("ring20", "ringtheory.sweep:sph_run",
+    ...             {"scene": "ring", "params": {"n": 20}, "t_end": 0.1,
+    ...              "observables": [{"name": "angular_momentum_drift"}]})
+    >>> task.key, task.func
+    ('ring20', 'ringtheory.sweep:sph_run')
     """
 
     key: str
@@ -124,6 +140,21 @@ class TaskResult:
     ``traceback`` the formatted traceback.  ``resumed`` True means it was read
     from its checkpoint, not computed in this call.  ``seconds`` is the task's
     own compute time (from the checkpoint when resumed), ``worker`` where it ran.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.sweep import Task, run_sweep
+    >>> task = Task("ring20", "ringtheory.sweep:sph_run",
+    ...             {"scene": "ring", "params": {"n": 20}, "t_end": 0.1,
+    ...              "observables": [{"name": "ring_width"}]})
+    >>> out = tempfile.mkdtemp()
+    >>> [first] = run_sweep([task], out=out, progress=False)
+    >>> first.ok, first.resumed, first.error
+    (True, False, '')
+    >>> [again] = run_sweep([task], out=out, progress=False)   # read from its checkpoint
+    >>> again.ok, again.resumed, again.value == first.value
+    (True, True, True)
     """
 
     key: str
@@ -247,6 +278,25 @@ def run_sweep(tasks, *, client=None, out=None, progress=True, stream=None, on_re
     Returns
     -------
     list of TaskResult
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from ringtheory.sweep import Task, run_sweep
+    >>> tasks = [Task("ring20", "ringtheory.sweep:sph_run",
+    ...               {"scene": "ring", "params": {"n": 20}, "t_end": 0.1,
+    ...                "observables": [{"name": "angular_momentum_drift"}]}),
+    ...          Task("broken", "ringtheory.sweep:sph_run",
+    ...               {"scene": "ring", "params": {"n": -1}, "t_end": 0.1, "observables": []})]
+    >>> out = tempfile.mkdtemp()
+    >>> results = run_sweep(tasks, out=out, progress=False)
+    >>> [(r.key, r.ok) for r in results]              # a failed task does not stop the rest
+    [('ring20', True), ('broken', False)]
+    >>> drift = results[0].value["observables"]["angular_momentum_drift"]
+    >>> abs(drift) < 1e-12, results[0].value["steps"]
+    (True, 4)
+    >>> sorted(os.listdir(out))          # one record each; the failed one is run again next time
+    ['broken.json', 'ring20.json']
     """
     tasks = list(tasks)
     for i, t in enumerate(tasks):
@@ -339,6 +389,13 @@ def engine(workers=None, scheduler=None):
     ------
     EngineUnavailable
         ``dask.distributed`` is not installed, or the scheduler cannot be reached.
+
+    Examples
+    --------
+    >>> from ringtheory.sweep import engine
+    >>> with engine() as (client, description):       # neither workers nor scheduler
+    ...     print(client, description)
+    None serial
     """
     if workers is not None and scheduler is not None:
         raise ValueError("workers and scheduler exclude each other; give one")
@@ -464,6 +521,15 @@ def sph_run(scene, params, t_end, observables, snapshot=None):
     -------
     dict
         ``observables`` {column: float}, ``steps``, ``t``, ``n_particles``, ``snapshot``.
+
+    Examples
+    --------
+    >>> from ringtheory.sweep import sph_run
+    >>> result = sph_run("ring", {"n": 20}, 0.1, [{"name": "ring_width"}])
+    >>> sorted(result)
+    ['n_particles', 'observables', 'snapshot', 'steps', 't']
+    >>> result["n_particles"], result["t"], result["observables"]["ring_width"] < 1e-12
+    (20, 0.1, True)
     """
     from ringtheory import sph
 
@@ -484,7 +550,21 @@ def sph_run(scene, params, t_end, observables, snapshot=None):
 
 
 class SpecError(ValueError):
-    """A sweep spec that cannot be run; the message names the field."""
+    """A sweep spec that cannot be run; the message names the field.
+
+    Examples
+    --------
+    >>> import json, os, tempfile
+    >>> from ringtheory.sweep import SpecError, load_spec
+    >>> path = os.path.join(tempfile.mkdtemp(), "spec.json")
+    >>> with open(path, "w") as f:
+    ...     json.dump({"scene": "ring"}, f)
+    >>> try:
+    ...     load_spec(path)
+    ... except SpecError as err:
+    ...     print(err)
+    spec field 't_end' is missing
+    """
 
 
 _SPEC_FIELDS = {"scene", "experiment", "fixed", "axes", "t_end", "observables",
@@ -588,6 +668,18 @@ def load_spec(path):
     ------
     SpecError
         Naming the field at fault.
+
+    Examples
+    --------
+    >>> import json, os, tempfile
+    >>> from ringtheory.sweep import load_spec
+    >>> path = os.path.join(tempfile.mkdtemp(), "spec.json")
+    >>> with open(path, "w") as f:
+    ...     json.dump({"scene": "ring", "fixed": {"n": 20}, "axes": {"alpha": [0.05, 0.1]},
+    ...                "t_end": 0.1, "observables": ["ring_width"]}, f)
+    >>> spec = load_spec(path)
+    >>> spec["observables"], spec["save_snapshots"]
+    ([{'name': 'ring_width'}], True)
     """
     import inspect
 
@@ -670,7 +762,23 @@ def load_spec(path):
 
 
 def sweep_tasks(spec, out):
-    """The grid of a validated spec as tasks, with the axis values of each."""
+    """The grid of a validated spec as tasks, with the axis values of each.
+
+    Examples
+    --------
+    >>> import json, os, tempfile
+    >>> from ringtheory.sweep import load_spec, sweep_tasks
+    >>> out = tempfile.mkdtemp()
+    >>> path = os.path.join(out, "spec.json")
+    >>> with open(path, "w") as f:
+    ...     json.dump({"scene": "ring", "fixed": {"n": 20}, "axes": {"alpha": [0.05, 0.1]},
+    ...                "t_end": 0.1, "observables": ["ring_width"]}, f)
+    >>> tasks, axes = sweep_tasks(load_spec(path), out)
+    >>> [t.key for t in tasks], axes
+    (['run0000', 'run0001'], [{'alpha': 0.05}, {'alpha': 0.1}])
+    >>> tasks[1].kwargs["params"]
+    {'n': 20, 'alpha': 0.1}
+    """
     out = pathlib.Path(out)
     names = list(spec["axes"])
     tasks, points = [], []
@@ -774,7 +882,23 @@ def _fail(prog, message, code=1):
 
 
 def main(argv=None):
-    """``ringtheory sweep SPEC --out DIR [--workers N | --scheduler ADDR]``."""
+    """``ringtheory sweep SPEC --out DIR [--workers N | --scheduler ADDR]``.
+
+    Examples
+    --------
+    >>> import json, os, tempfile
+    >>> from ringtheory.sweep import main
+    >>> out = tempfile.mkdtemp()
+    >>> path = os.path.join(out, "spec.json")
+    >>> with open(path, "w") as f:
+    ...     json.dump({"scene": "ring", "fixed": {"n": 20}, "axes": {"alpha": [0.05, 0.1]},
+    ...                "t_end": 0.1, "observables": ["ring_width"]}, f)
+    >>> main([path, "--out", os.path.join(out, "sweep"), "--quiet"])   # doctest: +ELLIPSIS
+    table: ...table.csv and ...table.json; charts: ring_width.png
+    0
+    >>> sorted(os.listdir(os.path.join(out, "sweep")))
+    ['ring_width.png', 'snapshots', 'table.csv', 'table.json', 'tasks']
+    """
     prog = "ringtheory sweep"
     parser = argparse.ArgumentParser(
         prog=prog, description="Run a grid of SPH scenes (a JSON or TOML spec, see "
