@@ -22,6 +22,7 @@ MODULES = (
     "ringtheory.thresholds",
     "ringtheory.checks",
     "ringtheory.checks.rules",
+    "ringtheory.spreading_solver",
 )
 
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
