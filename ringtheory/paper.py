@@ -117,6 +117,15 @@ def result_digest(claim_dict, claim_id, mode):
     A result file whose claim no longer matches its digest was edited or damaged
     after it was written; the ledger then recomputes the claim rather than trust it.
     (An integrity check against accidents and hand edits, not a signature.)
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.paper import compute_claim, result_digest
+    >>> stored = compute_claim("eq7", tiny=True, out=tempfile.mkdtemp())["claim"]
+    >>> digest = result_digest(stored, "eq7", "tiny")
+    >>> len(digest), digest == result_digest(stored, "eq7", "quick")   # the mode is an input
+    (64, False)
     """
     from ringtheory import __version__
 
@@ -204,6 +213,14 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budg
     -------
     dict
         ``claim`` (as the result file stores it) and ``error`` (bool).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.paper import compute_claim
+    >>> result = compute_claim("eq7", tiny=True, out=tempfile.mkdtemp())
+    >>> result["error"], result["claim"]["verdict"]
+    (False, 'confirmed')
     """
     from ringtheory.claims import _runs
 
@@ -242,6 +259,17 @@ def run_ledger(config, ids=None, *, fresh=False, client=None, engine="serial"):
         in this process, one after the other.
     engine : str
         What ran it, stored in each result file ("serial", "dask LocalCluster, ...").
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.paper import run_ledger
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> [(c.id, c.verdict) for c in run_ledger(config, ["eq7"])]
+    [('eq7', 'confirmed')]
+    >>> sorted(p.name for p in config.out.iterdir())       # the resume state
+    ['results']
     """
     known = [cid for cid, *_ in REGISTRY]
     ids = known if ids is None else list(dict.fromkeys(ids))
@@ -334,6 +362,19 @@ def ledger_meta(claims, config, engine="serial"):
     "dask LocalCluster, N worker processes", "dask scheduler ADDR"), ``date`` (UTC, ISO
     8601, to the second), ``versions`` (Python and :data:`LIBRARIES`), ``units``
     (:data:`CODE_UNITS`) and ``summary`` (the count of each verdict, zeros included).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.paper import ledger_meta, run_ledger
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> meta = ledger_meta(run_ledger(config, ["eq7"]), config)
+    >>> meta["mode"], meta["engine"]
+    ('tiny', 'serial')
+    >>> sorted(meta)            # doctest: +NORMALIZE_WHITESPACE
+    ['date', 'engine', 'git_commit', 'git_dirty', 'mode', 'summary', 'units', 'version',
+     'versions']
     """
     import datetime
     import importlib.metadata
@@ -369,6 +410,16 @@ def ledger_document(claims, config, engine="serial"):
     Each entry is :meth:`Claim.ledger_entry` (the six text fields, and ``data``); the
     claims are the same whichever engine ran them but for timings, ``meta`` says which
     did.  The form is :data:`LEDGER_SCHEMA`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.paper import ledger_document, run_ledger
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> doc = ledger_document(run_ledger(config, ["eq7"]), config)
+    >>> sorted(doc), [c["verdict"] for c in doc["claims"]]
+    (['claims', 'meta'], ['confirmed'])
     """
     return {"meta": ledger_meta(claims, config, engine),
             "claims": [c.ledger_entry() for c in claims]}
@@ -399,6 +450,16 @@ def write_report(claims, config, engine="serial"):
     JSON), ``ledger.md`` renders its ``meta`` (mode, units, ``engine`` -- what computed
     the claims: "serial", "dask LocalCluster, N worker processes", "dask scheduler ADDR"
     --, versions, date, summary) at its top and then its claims.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.paper import run_ledger, write_report
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> json_path, md_path = write_report(run_ledger(config, ["eq7"]), config)
+    >>> json_path.name, md_path.name
+    ('ledger.json', 'ledger.md')
     """
     doc = ledger_document(claims, config, engine)
     json_path = config.out / "ledger.json"
@@ -482,6 +543,24 @@ def report_lock(out):
 
 
 def main(argv=None):
+    """``ringtheory paper [--full] [--out DIR] [--only ID] ...``: the ledger and its report.
+
+    Returns the exit code (0 when the report was written).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from ringtheory.paper import main
+    >>> out = tempfile.mkdtemp()
+    >>> main(["--only", "eq7", "--out", out, "--quiet"])     # doctest: +ELLIPSIS
+    eq7  confirmed ...
+    summary: 1 confirmed
+    engine: serial
+    report: ...ledger.md and ...ledger.json
+    0
+    >>> sorted(os.listdir(out))          # the lock file stays; its flock went with the process
+    ['.ringtheory-paper.lock', 'ledger.json', 'ledger.md', 'results']
+    """
     parser = argparse.ArgumentParser(prog="ringtheory paper", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--full", action="store_true",

@@ -84,6 +84,17 @@ class Claim:
         not empty (:meth:`ledger_entry`).
     figures : tuple of str
         PNG file names (relative to the report directory).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig, get_claim_function
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> claim = get_claim_function("eq7")(config)
+    >>> claim.id, claim.verdict
+    ('eq7', 'confirmed')
+    >>> list(claim.ledger_entry())[:6]
+    ['id', 'claim', 'paper_value', 'toolkit_value', 'verdict', 'evidence']
     """
 
     id: str
@@ -153,6 +164,13 @@ def jsonable(obj):
     ------
     ValueError
         For a dict key that is neither a str nor an int.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.claims import jsonable
+    >>> jsonable({"rate": np.float64(1.5), "k": np.arange(3), 1: (float("nan"), 2)})
+    {'rate': 1.5, 'k': [0, 1, 2], '1': [None, 2]}
     """
     import math
 
@@ -187,6 +205,13 @@ def failed_claim(claim_id, evidence):
     """The ledger entry of a claim whose computation could not finish (``evidence`` says why).
 
     A claim the toolkit could not compute is, by definition, not reproduced.
+
+    Examples
+    --------
+    >>> from ringtheory.claims import failed_claim
+    >>> claim = failed_claim("fig1", "the run was killed")
+    >>> claim.verdict, claim.evidence
+    ('not reproduced', 'the run was killed')
     """
     return Claim(id=claim_id, claim=f"(claim {claim_id})", paper_value="", toolkit_value="",
                  verdict=NOT_REPRODUCED, evidence=evidence)
@@ -198,6 +223,14 @@ def claim_from_check(check, *, id=None, claim=None, extra_evidence=""):
     The verdict carries over unchanged: a check's rule already speaks the
     ledger's vocabulary (:data:`LEDGER_VERDICTS`), so a failed criterion stays
     ``not reproduced`` and only a comparison can be ``corrected``.
+
+    Examples
+    --------
+    >>> from ringtheory import checks
+    >>> from ringtheory.claims import claim_from_check
+    >>> claim = claim_from_check(checks.result("period_5.4"), claim="the rotation period at 0.9")
+    >>> claim.id, claim.claim, claim.verdict in ("confirmed", "corrected")
+    ('period_5.4', 'the rotation period at 0.9', True)
     """
     evidence = check.note or ""
     if extra_evidence:
@@ -240,6 +273,14 @@ class LedgerConfig:
     cache : dict
         In-process results that several claims share (the annulus analysis);
         :meth:`clear_cache` empties it.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> config.tiny, config.full, config.out.is_dir()
+    (True, False, True)
     """
 
     full: bool = False
@@ -322,7 +363,16 @@ REGISTRY = (
 
 
 def get_claim_function(claim_id):
-    """The function ``config -> Claim`` computing claim ``claim_id`` (imports its module)."""
+    """The function ``config -> Claim`` computing claim ``claim_id`` (imports its module).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig, get_claim_function
+    >>> claim_fn = get_claim_function("eq7")
+    >>> claim_fn(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)).verdict
+    'confirmed'
+    """
     for cid, module, name in REGISTRY:
         if cid == claim_id:
             return getattr(importlib.import_module(f"ringtheory.claims.{module}"), name)
