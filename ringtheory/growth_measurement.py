@@ -97,6 +97,20 @@ def ring_perturbations(positions, t, radius, *, gm=1.0):
     -------
     q, sigma : (n,) arrays
         ``q_i = r_i/a - 1``; ``sigma_i = phi_i - Omega t - Theta_i`` wrapped to (-pi, pi].
+
+    Examples
+    --------
+    An 8-particle ring seeded with its k = 2 eigenmode (azimuthal-dominated, |B| = 1):
+
+    >>> import numpy as np
+    >>> from ringtheory.growth_measurement import ring_perturbations
+    >>> from ringtheory.sph.scenes import ring
+    >>> scene = ring(8, 1.0, h=0.5, alpha=0.07, c=0.05, mode=2, amplitude=1e-3)
+    >>> q, sigma = ring_perturbations(scene.positions, 0.0, 1.0)
+    >>> print(np.round(sigma * 1e3, 4) + 0.0)                 # 1e-3 cos(2 Theta)
+    [ 1.  0. -1.  0.  1.  0. -1.  0.]
+    >>> bool(np.max(np.abs(q)) < 1e-5)
+    True
     """
     positions = check_shape(as_finite(positions, "positions"), "positions", (None, 2))
     t = finite_scalar(t, "t")
@@ -134,6 +148,21 @@ def mode_amplitude(positions, t, radius, k, A=1.0, B=0.0, *, gm=1.0):
     -------
     complex
         ``(A^* Q_k + B^* S_k) / (|A|^2 + |B|^2)``.
+
+    Examples
+    --------
+    A real mode ``amplitude cos(k Theta)`` projects to half its amplitude on ``e^{ik Theta}``:
+
+    >>> from ringtheory import eigenmode
+    >>> from ringtheory.growth_measurement import mode_amplitude
+    >>> from ringtheory.sph.scenes import ring
+    >>> scene = ring(8, 1.0, h=0.5, alpha=0.07, c=0.05, mode=2, amplitude=1e-3)
+    >>> mode = eigenmode(8, 1.0, 0.5, 0.07, 0.05, 2)
+    >>> c2 = mode_amplitude(scene.positions, 0.0, 1.0, 2, mode.A, mode.B)
+    >>> round(float(abs(c2)) * 1e3, 6)
+    0.5
+    >>> bool(abs(mode_amplitude(scene.positions, 0.0, 1.0, 3, mode.A, mode.B)) < 1e-15)
+    True
     """
     q, sigma = ring_perturbations(positions, t, radius, gm=gm)
     n = q.size
@@ -166,6 +195,15 @@ def fit_exponential_rate(t, amplitude):
     -------
     rate, stderr : float
         Fitted ``d log|amplitude| / dt`` and its standard error.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.growth_measurement import fit_exponential_rate
+    >>> t = np.linspace(0.0, 2.0, 5)
+    >>> rate, stderr = fit_exponential_rate(t, 1e-7 * np.exp(0.44 * t))
+    >>> round(rate, 6), bool(stderr < 1e-12)
+    (0.44, True)
     """
     t = as_finite(t, "t")
     amp = np.abs(as_finite(amplitude, "amplitude", dtype=complex))
@@ -216,6 +254,15 @@ class GrowthMeasurement:
         Code time between filters.
     gm : float
         G M of the central mass of the run.
+
+    Examples
+    --------
+    >>> from ringtheory.growth_measurement import measure_growth
+    >>> m = measure_growth(200, 0.9, 0.02217, 0.07, 0.05, 100, samples=20)
+    >>> m.k, m.model, m.times.shape, m.filters
+    (100, 'full', (21,), 0)
+    >>> round(m.predicted_rate, 4), bool(abs(m.rate / m.predicted_rate - 1) < 1e-3)
+    (0.4421, True)
     """
 
     k: int
@@ -278,6 +325,24 @@ def keep_modes(positions, velocities, t, radius, k, theta=None, *, gm=1.0):
     Returns
     -------
     positions, velocities : (n, 2) arrays
+
+    Examples
+    --------
+    A k = 3 radial ripple on a ring seeded with k = 2 is filtered out; k = 2 stays:
+
+    >>> import numpy as np
+    >>> from ringtheory.growth_measurement import keep_modes, mode_amplitude
+    >>> from ringtheory.sph.scenes import ring
+    >>> scene = ring(8, 1.0, h=0.5, alpha=0.07, c=0.05, mode=2, amplitude=1e-3)
+    >>> theta = np.asarray(scene.theta0)
+    >>> noisy = scene.positions * (1 + 1e-4 * np.cos(3 * theta))[:, None]
+    >>> round(float(abs(mode_amplitude(noisy, 0.0, 1.0, 3))) * 1e4, 4)
+    0.5
+    >>> pos, vel = keep_modes(noisy, scene.velocities, 0.0, 1.0, 2)
+    >>> bool(abs(mode_amplitude(pos, 0.0, 1.0, 3)) < 1e-15)
+    True
+    >>> round(float(abs(mode_amplitude(pos, 0.0, 1.0, 2, A=0, B=1))) * 1e3, 6)  # k = 2
+    0.5
     """
     positions = check_shape(as_finite(positions, "positions"), "positions", (None, 2))
     n = positions.shape[0]
@@ -344,6 +409,17 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
     Returns
     -------
     GrowthMeasurement
+
+    Examples
+    --------
+    Mode k = 100 of the paper's ring, 20 samples (under a second):
+
+    >>> from ringtheory.growth_measurement import measure_growth
+    >>> m = measure_growth(200, 0.9, 0.02217, 0.07, 0.05, 100, samples=20)
+    >>> round(m.rate, 3), round(m.predicted_rate, 3)
+    (0.442, 0.442)
+    >>> [round(x, 3) for x in m.window]        # one orbit skipped, then 3 e-foldings
+    [5.365, 12.151]
     """
     import time
 
