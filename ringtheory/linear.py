@@ -138,6 +138,16 @@ def appendix_kinematics():
         (the paper's intermediate line, as printed, for comparison),
         ``"s"`` (A4), ``"rij2"``, ``"rij2_zeroth"``,
         ``"rotation_invariant"`` (bool: s is the same at symbolic t, Theta_i).
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import symbolic_equal
+    >>> from ringtheory.linear import appendix_kinematics, printed_appendix
+    >>> derived, printed = appendix_kinematics(), printed_appendix()
+    >>> symbolic_equal(derived["s"], printed["s"]), derived["rotation_invariant"]
+    (True, True)
+    >>> symbolic_equal(derived["rij2_zeroth"], printed["rij2"])   # the printed r_ij^2 is zeroth order
+    True
     """
     t, th_i = sp.symbols("t Theta_i", real=True)
 
@@ -185,7 +195,14 @@ def appendix_kinematics():
 
 
 def printed_appendix():
-    """The paper's printed forms of (A2), (A3), (A4), ``r_ij**2`` and the reduced ``s``."""
+    """The paper's printed forms of (A2), (A3), (A4), ``r_ij**2`` and the reduced ``s``.
+
+    Examples
+    --------
+    >>> from ringtheory.linear import printed_appendix
+    >>> print(printed_appendix()["rij2"])
+    2 - 2*cos(zeta)
+    """
     return {
         "v_i": (qdi - si, 1 + sdi + qi),
         "vi_dot_ri": qdi,
@@ -210,6 +227,16 @@ def dropped_term_ratio():
     (sympy.Expr, sympy.Expr, sympy.Expr)
         leading term of the dropped part, of the kept part (both ``O(zeta**2)``),
         and the limit of their ratio.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.linear import dropped_term_ratio
+    >>> dropped, kept, ratio = dropped_term_ratio()
+    >>> A, B, k = sp.symbols("A B k")
+    >>> sp.simplify(ratio.subs({s: sp.Symbol(str(s)) for s in ratio.free_symbols})
+    ...             - A / (sp.I * k * B)) == 0
+    True
     """
     e = sp.exp(sp.I * k * zeta)
     dropped = (A + A * e) * (1 - sp.cos(zeta))
@@ -229,6 +256,13 @@ def equations_of_motion():
     (sympy.Expr, sympy.Expr)
         Left-hand sides of (5) and (6) (which equal ``a^2/GM F_r`` and
         ``a^2/GM F_phi``), in the functions ``q(tau)``, ``sigma(tau)``.
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import symbolic_equal
+    >>> from ringtheory.linear import equations_of_motion, printed_equations_of_motion
+    >>> symbolic_equal(equations_of_motion(), printed_equations_of_motion())     # (5), (6)
+    True
     """
     a, GM, T, Theta = sp.symbols("a GM T Theta", positive=True)
     q, s = sp.Function("q")(tau), sp.Function("sigma")(tau)
@@ -251,7 +285,15 @@ def equations_of_motion():
 
 
 def printed_equations_of_motion():
-    """The paper's printed left-hand sides of (5) and (6)."""
+    """The paper's printed left-hand sides of (5) and (6).
+
+    Examples
+    --------
+    >>> from ringtheory.linear import printed_equations_of_motion
+    >>> radial, tangential = printed_equations_of_motion()
+    >>> print(tangential)
+    2*Derivative(q(tau), tau) + Derivative(sigma(tau), (tau, 2))
+    """
     q, s = sp.Function("q")(tau), sp.Function("sigma")(tau)
     return (sp.diff(q, tau, 2) - 3 * q - 2 * sp.diff(s, tau),
             sp.diff(s, tau, 2) + 2 * sp.diff(q, tau))
@@ -259,7 +301,14 @@ def printed_equations_of_motion():
 
 @functools.cache
 def inviscid_roots():
-    """Roots in omega of (7), (8) with (9), (10): ``{0: 2, 1: 1, -1: 1}`` (value: multiplicity)."""
+    """Roots in omega of (7), (8) with (9), (10): ``{0: 2, 1: 1, -1: 1}`` (value: multiplicity).
+
+    Examples
+    --------
+    >>> from ringtheory.linear import inviscid_roots
+    >>> sorted(inviscid_roots().items())
+    [(-1, 1), (0, 2), (1, 1)]
+    """
     M = sp.Matrix([[-omega**2 - 3, -2 * sp.I * omega], [2 * sp.I * omega, -omega**2]])
     return sp.roots(sp.Poly(M.det(), omega))
 
@@ -267,7 +316,15 @@ def inviscid_roots():
 # ----------------------------------------------------------------------------- (11)-(12)
 @functools.cache
 def kernel_gradient():
-    """``grad_i W_ij`` of the 2D Gaussian, derived; returns (derived, printed) 2-vectors."""
+    """``grad_i W_ij`` of the 2D Gaussian, derived; returns (derived, printed) 2-vectors.
+
+    Examples
+    --------
+    >>> from ringtheory.linear import kernel_gradient
+    >>> derived, printed = kernel_gradient()
+    >>> (derived - printed).is_zero_matrix
+    True
+    """
     x, y = sp.symbols("x y", real=True)   # components of r_ij = r_i - r_j
     W = kernel_expression(x**2 + y**2, h)
     derived = sp.Matrix([sp.diff(W, x), sp.diff(W, y)])
@@ -299,6 +356,13 @@ def pair_force(model="full"):
     (sympy.Expr, sympy.Expr)
         Radial and tangential components (along ``rhat_io`` and ``zhat x rhat_io``),
         linear in ``qdot_i, qdot_j, sigmadot_i, sigmadot_j``; symbols ``g, h, eta, zeta``.
+
+    Examples
+    --------
+    >>> from ringtheory.linear import pair_force
+    >>> radial, tangential = pair_force()
+    >>> sorted(str(x) for x in radial.free_symbols)
+    ['eta', 'g', 'h', 'qdot_i', 'qdot_j', 'sigmadot_i', 'sigmadot_j', 'zeta']
     """
     _check_model(model)
     alpha, c, eps_, m = sp.symbols("alpha c epsilon m", positive=True)
@@ -328,6 +392,14 @@ def viscous_force_terms():
         summands of (11), (12): ``-g/2 (sdot_j - sdot_i) sin(zeta) W`` and
         ``g/2 (sdot_j - sdot_i)(1 + cos zeta) W``; ``"full_extra"``: the extra
         (qdot) terms of the full model at eta = 0.
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import symbolic_equal
+    >>> from ringtheory.linear import viscous_force_terms
+    >>> terms = viscous_force_terms()
+    >>> symbolic_equal(terms["derived"], terms["printed"])       # the summands of (11), (12)
+    True
     """
     W = _W(2 * (1 - sp.cos(zeta)))
     Fr, Ft = (e.subs(eta, 0) for e in pair_force("paper"))
@@ -384,6 +456,17 @@ def mode_sum_densities(model="full"):
         ``"tangential_odd"`` (rational in X, Y; multiply by w for the summand),
         and the sum densities ``"Phi"``, ``"Psi"``, ``"Phi_q"`` divided by w,
         also in X, Y; ``"weight"``: w as a function of zeta, h, eta.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.linear import mode_sum_densities
+    >>> d = mode_sum_densities()
+    >>> sym = {str(x): x for x in d["radial_odd"].free_symbols}
+    >>> {str(x) for x in d["Psi"].free_symbols} == {"X", "Y"}
+    True
+    >>> d["radial_odd"].subs({sym["X"]: 1, sym["Y"]: 1})          # odd parts vanish at zeta = 0
+    0
     """
     _check_model(model)
     Fr, Ft = pair_force(model)
@@ -430,6 +513,13 @@ def mode_equations(model="paper"):
     (sympy.Expr, sympy.Expr)
         ``lhs - rhs`` of the radial (13) and tangential (14) mode equations in
         ``omega, A, B, g, Phi, Psi`` (and ``Phi_q`` for ``model="full"``).
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import symbolic_equal
+    >>> from ringtheory.linear import mode_equations, printed_mode_equations
+    >>> symbolic_equal(mode_equations("paper"), printed_mode_equations())     # (13), (14)
+    True
     """
     d = mode_sum_densities(model)
     basis = ((d["Psi"], Psi), (d["Phi"], Phi), (d["Phi_q"], Phi_q))
@@ -448,7 +538,15 @@ def mode_equations(model="paper"):
 
 
 def printed_mode_equations():
-    """(13), (14) as printed, as ``lhs - rhs``."""
+    """(13), (14) as printed, as ``lhs - rhs``.
+
+    Examples
+    --------
+    >>> from ringtheory.linear import printed_mode_equations
+    >>> radial, tangential = printed_mode_equations()
+    >>> sorted(str(x) for x in radial.free_symbols)
+    ['A', 'B', 'Psi', 'g', 'omega']
+    """
     return ((-omega**2 - 3) * A - 2 * sp.I * omega * B - g * B * omega * Psi,
             -omega**2 * B + 2 * sp.I * omega * A + g * B * sp.I * omega * Phi)
 
@@ -456,7 +554,15 @@ def printed_mode_equations():
 # ----------------------------------------------------------------------------- (15)
 @functools.cache
 def dispersion_quartic(model="paper"):
-    """Determinant of the (A, B) system of (13), (14): a quartic in omega (a polynomial)."""
+    """Determinant of the (A, B) system of (13), (14): a quartic in omega (a polynomial).
+
+    Examples
+    --------
+    >>> from ringtheory.linear import dispersion_quartic
+    >>> quartic = dispersion_quartic()
+    >>> quartic.degree(), quartic.eval(0)             # omega = 0 is a root
+    (4, 0)
+    """
     e13, e14 = mode_equations(model)
     M = sp.Matrix([[e13.coeff(A), e13.coeff(B)], [e14.coeff(A), e14.coeff(B)]])
     return sp.Poly(sp.expand(M.det()), omega)
@@ -471,6 +577,13 @@ def dispersion_cubic(model="paper"):
     sympy.Expr
         Monic cubic in ``omega`` with coefficients in ``g, Phi, Psi`` (and
         ``Phi_q`` for ``model="full"``).
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import symbolic_equal
+    >>> from ringtheory.linear import dispersion_cubic, printed_cubic
+    >>> symbolic_equal(dispersion_cubic(), printed_cubic())              # (15)
+    True
     """
     quartic = dispersion_quartic(model)
     if quartic.eval(0) != 0:
@@ -482,7 +595,17 @@ def dispersion_cubic(model="paper"):
 
 
 def printed_cubic():
-    """(15) as printed."""
+    """(15) as printed.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.linear import printed_cubic
+    >>> cubic = printed_cubic()
+    >>> sym = {str(x): x for x in cubic.free_symbols}
+    >>> sorted(sp.solve(cubic.subs(sym["g"], 0), sym["omega"]))     # inviscid: 0, +-1
+    [-1, 0, 1]
+    """
     return omega**3 - sp.I * g * Phi * omega**2 + (2 * sp.I * g * Psi - 1) * omega - 3 * sp.I * g * Phi
 
 
@@ -499,6 +622,14 @@ def perturbative_gammas(order=2, model="paper"):
     dict of int -> list of sympy.Expr
         ``{omega0: [c_1 g, c_2 g^2, ...]}`` for omega0 in (0, 1, -1): the
         first entry is (18), (16), (17) respectively.
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import symbolic_equal
+    >>> from ringtheory.linear import perturbative_gammas, printed_gammas
+    >>> gammas, printed = perturbative_gammas(order=1), printed_gammas()
+    >>> all(symbolic_equal(gammas[w0][0], printed[w0]) for w0 in (0, 1, -1))  # (16)-(18)
+    True
     """
     cubic = dispersion_cubic(model)
     out = {}
@@ -515,7 +646,14 @@ def perturbative_gammas(order=2, model="paper"):
 
 
 def printed_gammas():
-    """(18), (16), (17) as printed, keyed by omega0."""
+    """(18), (16), (17) as printed, keyed by omega0.
+
+    Examples
+    --------
+    >>> from ringtheory.linear import printed_gammas
+    >>> print(printed_gammas()[0])                               # (18)
+    -3*I*Phi*g
+    """
     return {0: -3 * sp.I * g * Phi, 1: sp.I * g * (2 * Phi - Psi), -1: sp.I * g * (2 * Phi + Psi)}
 
 
@@ -526,6 +664,15 @@ def stability_conditions(model="paper"):
     A mode ``exp(i omega tau)`` grows when ``Im(omega) < 0``.  Returns
     ``{omega0: growth_rate_expr}`` with real ``g, Phi, Psi``; stability of a
     branch is ``growth_rate <= 0``.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.linear import stability_conditions
+    >>> rates = stability_conditions()
+    >>> g, Phi = sorted(rates[0].free_symbols, key=str, reverse=True)
+    >>> sp.simplify(rates[0] - 3 * g * Phi) == 0         # the branch near 0 grows as 3 g Phi
+    True
     """
     out = {}
     for w0, series in perturbative_gammas(1, model).items():
@@ -556,6 +703,15 @@ def continuum_viscosity(with_eta=True):
     dict
         ``"nu"``, ``"zeta_bulk"`` (in ``alpha, c, h`` and, if ``with_eta``,
         ``eta``), ``"nu_eta0"``, ``"zeta_bulk_eta0"``.
+
+    Examples
+    --------
+    Without eta (the cheaper call; ``with_eta=True`` takes a few seconds):
+
+    >>> from ringtheory.linear import continuum_viscosity
+    >>> visc = continuum_viscosity(with_eta=False)
+    >>> print(visc["nu"], visc["zeta_bulk"])                 # nu = alpha h c / 8 of section 2
+    alpha*c*h/8 alpha*c*h/4
     """
     alpha, c = sp.symbols("alpha c", positive=True)
     rr, th = sp.symbols("r theta", positive=True)
@@ -616,6 +772,12 @@ def shear_stress_viscosity(with_eta=True):
     sympy.Expr
         ``nu`` in ``alpha, c, h`` (and ``eta`` if ``with_eta``); symbols as in
         :func:`continuum_viscosity`.
+
+    Examples
+    --------
+    >>> from ringtheory.linear import shear_stress_viscosity
+    >>> print(shear_stress_viscosity(with_eta=False))        # the same nu by another route
+    alpha*c*h/8
     """
     alpha, c = sp.symbols("alpha c", positive=True)
     rr, th, S = sp.symbols("r theta S", positive=True)
@@ -665,6 +827,14 @@ def pair_coefficients(zeta_values, h_value, g_value, eta2=0.0, model="full"):
         ``[component (radial, tangential), variable (qdot_i, qdot_j, sdot_i, sdot_j), ...]``;
         0 for pairs whose kernel factor underflows (``r^2/h^2 > 700``), a ValueError
         where the force overflows.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.linear import pair_coefficients
+    >>> coef = pair_coefficients(np.array([0.1, 0.2]), 0.1, 1e-3)
+    >>> coef.shape                     # (component, variable, pair)
+    (2, 4, 2)
     """
     return _finite_coefficients(zeta_values, h_value, g_value, eta2, model)
 
@@ -761,6 +931,17 @@ def mode_matrix(k, n, h, g, eta2=0.0, model="full"):
     Returns
     -------
     ndarray, complex, shape (..., 4, 4)
+
+    Examples
+    --------
+    The fastest mode of the paper's ring: ``Re lambda`` is its growth rate per tau:
+
+    >>> import numpy as np
+    >>> from ringtheory.linear import mode_matrix, representative_ring
+    >>> ring = representative_ring()
+    >>> M = mode_matrix(100, ring["n"], ring["h"], ring["g"])
+    >>> M.shape, round(float(np.max(np.linalg.eigvals(M).real)), 4)
+    ((4, 4), 0.3819)
     """
     _check_model(model)
     kk = _v.as_integer(k, "k")
@@ -809,6 +990,19 @@ def ring_linear_operator(n, h, g, eta2=0.0, model="full"):
     Returns
     -------
     ndarray, float, shape (4n, 4n)
+
+    Examples
+    --------
+    Its spectrum is the union of the mode matrices' (a 20-particle ring):
+
+    >>> import numpy as np
+    >>> from ringtheory.linear import mode_matrix, ring_linear_operator
+    >>> L = ring_linear_operator(20, 0.3, 1e-3)
+    >>> L.shape
+    (80, 80)
+    >>> top = np.max(np.linalg.eigvals(L).real)
+    >>> bool(np.isclose(top, np.max(np.linalg.eigvals(mode_matrix(np.arange(11), 20, 0.3, 1e-3)).real)))
+    True
     """
     _check_model(model)
     n, hv, gv, ev = _ring_args(n, h, g, eta2)
@@ -868,6 +1062,13 @@ def representative_ring(n=None, alpha_value=None, c_code=None, radius=None, h_ov
     Returns
     -------
     dict with ``n, h, epsilon, g`` (ring units).
+
+    Examples
+    --------
+    >>> from ringtheory.linear import representative_ring
+    >>> ring = representative_ring()
+    >>> ring["n"], round(ring["h"], 5), round(ring["epsilon"], 4), round(float(ring["g"]), 6)
+    (200, 0.02482, 0.4476, 0.000368)
     """
     from ringtheory.lattice import ring_epsilon
     from ringtheory.paper_setup import RING

@@ -23,6 +23,7 @@ MODULES = (
     "ringtheory.checks",
     "ringtheory.checks.rules",
     "ringtheory.spreading_solver",
+    "ringtheory.linear",
 )
 
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
