@@ -262,6 +262,13 @@ def h_for_epsilon(n, epsilon=RING.epsilon):
     -------
     float
         ``h`` in units of the ring radius (divide by :math:`2\pi/n` for h/ΔΘ).
+
+    Examples
+    --------
+    >>> from ringtheory.lattice import h_for_epsilon, ring_epsilon
+    >>> h = h_for_epsilon(200)                    # epsilon = 4/9, the paper's ring
+    >>> round(h, 6), round(ring_epsilon(200, h), 6)
+    (0.024633, 0.444444)
     """
     from scipy.optimize import brentq
 
@@ -283,7 +290,14 @@ def h_for_epsilon(n, epsilon=RING.epsilon):
 
 @functools.cache
 def symbols():
-    """The SymPy symbols of this module: ``dict`` with ``k, h, n, dTheta, zeta, x, p``."""
+    """The SymPy symbols of this module: ``dict`` with ``k, h, n, dTheta, zeta, x, p``.
+
+    Examples
+    --------
+    >>> from ringtheory.lattice import symbols
+    >>> sorted(symbols())
+    ['dTheta', 'h', 'k', 'n', 'p', 'x', 'zeta']
+    """
     import sympy as sp
 
     return {
@@ -298,7 +312,14 @@ def symbols():
 
 
 def printed_phi_19():
-    r"""The paper's (19) as printed: :math:`\Phi \approx k^2 h/(\sqrt\pi\,\Delta\Theta)`."""
+    r"""The paper's (19) as printed: :math:`\Phi \approx k^2 h/(\sqrt\pi\,\Delta\Theta)`.
+
+    Examples
+    --------
+    >>> from ringtheory.lattice import printed_phi_19
+    >>> print(printed_phi_19())
+    h*k**2/(sqrt(pi)*DeltaTheta)
+    """
     import sympy as sp
 
     s = symbols()
@@ -323,6 +344,15 @@ def derived_local_sums():
     Returns
     -------
     (Phi, Psi) : SymPy expressions in ``k, h, DeltaTheta``
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.lattice import derived_local_sums, symbols
+    >>> Phi, Psi = derived_local_sums()
+    >>> s = symbols()
+    >>> sp.simplify(sp.diff(Psi, s["k"]).subs(s["k"], 0) - s["h"] / (4 * sp.sqrt(sp.pi) * s["dTheta"]))
+    0
     """
     import sympy as sp
 
@@ -342,6 +372,15 @@ def derived_phi_19():
     :math:`1+\cos\zeta \to 2`, sum -> integral; (b) the :math:`k^2` term of the
     local continuum limit (:func:`derived_local_sums`).  Both give
     :math:`k^2 h/(4\sqrt\pi\,\Delta\Theta)`; the function asserts they agree.
+
+    Examples
+    --------
+    The derived (19) is a quarter of the printed one:
+
+    >>> import sympy as sp
+    >>> from ringtheory.lattice import derived_phi_19, printed_phi_19
+    >>> sp.simplify(printed_phi_19() / derived_phi_19())
+    4
     """
     import sympy as sp
 
@@ -425,6 +464,17 @@ def lattice_sums_local(k, n, h):
     Returns
     -------
     Phi, Psi : float arrays with the shape of ``k``
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.lattice import lattice_sums, lattice_sums_local
+    >>> k = np.array([1, 10, 50])
+    >>> Phi, Psi = lattice_sums_local(k, 200, 0.0246)                  # the paper's ring, epsilon ~ 4/9
+    >>> np.round(Phi, 3).tolist(), np.round(Psi, 3).tolist()
+    ([0.11, 10.961, 229.903], [0.11, 1.088, 3.783])
+    >>> np.round(lattice_sums(k, 200, 0.0246)[0], 3).tolist()    # the exact Phi: lower
+    [0.105, 10.373, 208.998]
     """
     k = as_integer(k, "k")
     n, h = _ring_args(n, h)
@@ -461,6 +511,16 @@ def derived_line_sums():
     (Phi_p, Psi_p) : SymPy expressions in ``k, h, DeltaTheta`` and ``q`` (= n p),
         the p-th terms; sum them over p with ``q = n p`` (both sums are over
         all integers p, and each term pair p, -p is combined by the caller).
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.lattice import derived_line_sums, derived_local_sums
+    >>> Phi_p, Psi_p = derived_line_sums()
+    >>> q = [x for x in Phi_p.free_symbols if x.name == "q"][0]
+    >>> Phi_loc, Psi_loc = derived_local_sums()
+    >>> sp.simplify(Phi_p.subs(q, 0) - Phi_loc) == 0        # p = 0: the local limit
+    True
     """
     import sympy as sp
 
@@ -509,6 +569,17 @@ def lattice_sums_line(k, n, h):
     Returns
     -------
     Phi, Psi : float arrays with the shape of ``k`` (no :math:`\eta`)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.lattice import lattice_sums, lattice_sums_line
+    >>> k = np.array([1, 10, 50])
+    >>> Phi, Psi = lattice_sums_line(k, 200, 0.0246)                  # the paper's ring, epsilon ~ 4/9
+    >>> np.round(Phi, 3).tolist(), np.round(Psi, 3).tolist()
+    ([0.105, 10.374, 209.018], [0.105, 1.028, 3.235])
+    >>> bool(np.allclose((Phi, Psi), lattice_sums(k, 200, 0.0246), rtol=1e-3))     # O(h**2)
+    True
     """
     k = as_integer(k, "k")
     n, h = _ring_args(n, h)
@@ -601,6 +672,15 @@ def bessel_sums_symbolic():
         in ``ScaledBesselI(m, x)`` with ``x = 2/h**2``;
         ``"phi_weight"``, ``"psi_weight"``: the product-to-sum expansions
         (expressions in ``zeta``), checked against the products.
+
+    Examples
+    --------
+    >>> from ringtheory.lattice import bessel_sums_symbolic
+    >>> forms = bessel_sums_symbolic()
+    >>> {"Phi", "Psi", "epsilon", "Phi_cont", "Psi_cont", "epsilon_cont"} <= set(forms)
+    True
+    >>> "ScaledBesselI" in str(forms["Psi_cont"])         # the continuum limit, p = 0
+    True
     """
     import sympy as sp
 
@@ -683,6 +763,17 @@ def lattice_sums_bessel(k, n, h, *, aliases=True):
     Returns
     -------
     Phi, Psi : float arrays with the shape of ``k`` (no :math:`\eta`)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.lattice import lattice_sums, lattice_sums_bessel
+    >>> k = np.array([1, 10, 50])
+    >>> Phi, Psi = lattice_sums_bessel(k, 200, 0.0246)                  # the paper's ring, epsilon ~ 4/9
+    >>> np.round(Phi, 3).tolist(), np.round(Psi, 3).tolist()
+    ([0.105, 10.373, 208.998], [0.105, 1.028, 3.235])
+    >>> bool(np.allclose((Phi, Psi), lattice_sums(k, 200, 0.0246), rtol=1e-10))    # exact
+    True
     """
     k = as_integer(k, "k")
     n, h = _ring_args(n, h)
@@ -712,7 +803,14 @@ def _bessel_x(n, h, aliases):
 
 
 def ring_epsilon_bessel(n, h, *, aliases=True):
-    r"""Closed-form :math:`\epsilon = (n/\pi)\tilde I_0` (:func:`bessel_sums_symbolic`)."""
+    r"""Closed-form :math:`\epsilon = (n/\pi)\tilde I_0` (:func:`bessel_sums_symbolic`).
+
+    Examples
+    --------
+    >>> from ringtheory.lattice import ring_epsilon, ring_epsilon_bessel
+    >>> round(ring_epsilon_bessel(200, 0.0246), 6), round(ring_epsilon(200, 0.0246), 6)
+    (0.443883, 0.443883)
+    """
     n, h = _ring_args(n, h)
     x = _bessel_x(n, h, aliases)
     if aliases:
@@ -735,6 +833,15 @@ def bessel_asymptotic_phi(order=1):
     Returns
     -------
     SymPy expression in ``k, n, h``
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> from ringtheory.lattice import bessel_asymptotic_phi, symbols
+    >>> s = symbols()
+    >>> target = s["n"] * s["k"]**2 * s["h"] / (8 * sp.pi**sp.Rational(3, 2))
+    >>> sp.simplify(bessel_asymptotic_phi(order=1) - target) == 0      # the derived (19)
+    True
     """
     import sympy as sp
 
@@ -773,6 +880,13 @@ def stability_continuum_symbolic():
     Returns
     -------
     dict with ``"minus"``, ``"plus"`` -> (bracket, decomposition, difference)
+
+    Examples
+    --------
+    >>> from ringtheory.lattice import stability_continuum_symbolic
+    >>> conditions = stability_continuum_symbolic()
+    >>> [conditions[key][2] for key in ("minus", "plus")]     # bracket - decomposition
+    [0, 0]
     """
     import sympy as sp
 
@@ -814,6 +928,15 @@ def stability_scan(n_values=(6, 12, 50, 200, 1000), h_over_dtheta=None, eta2_ove
         ``"counterexamples"``: list of ``(condition, n, h/ΔΘ, k, value)``
         where a condition is violated beyond round-off (relative < -1e-12);
         ``"cases"``: number of (n, h, k) points checked.
+
+    Examples
+    --------
+    >>> from ringtheory.lattice import stability_scan
+    >>> scan = stability_scan((6, 12), (0.5, 1.0))
+    >>> scan["cases"], scan["counterexamples"]
+    (32, [])
+    >>> round(scan["minus"][0], 6), scan["minus"][1]        # worst case of 2 Phi - Psi >= 0
+    (0.333333, (6, 1.0, 1))
     """
     if h_over_dtheta is None:
         h_over_dtheta = (0.2, 0.3, 0.5, 0.79, 1.0, 1.5, 2.0, 3.0, 5.0)
@@ -851,6 +974,17 @@ def tau_nu_printed(alpha, c, epsilon, dtheta):
     :math:`(hk)^2`).  ``c`` should be in ring units, :math:`c\sqrt{a/GM}` (so at a
     fixed code-unit c, :math:`\tau_\nu` grows as :math:`\sqrt{GM}` in units of
     :math:`1/\Omega`; in code time it is :math:`\tau_\nu\,a^{3/2}/\sqrt{GM}`).
+
+    Examples
+    --------
+    The paper's ring: about 1.24 in tau, 0.198 rotation periods (printed: "1.178 periods"):
+
+    >>> import math
+    >>> from ringtheory.lattice import tau_nu_printed
+    >>> from ringtheory.paper_setup import RING
+    >>> tau = tau_nu_printed(RING.alpha, RING.c_ring, RING.epsilon, RING.dtheta)
+    >>> round(tau, 4), round(tau / (2 * math.pi), 4)
+    (1.2422, 0.1977)
     """
     alpha = positive_scalar(alpha, "alpha")
     c = positive_scalar(c, "c")
