@@ -2,8 +2,9 @@
 
 Only the modules listed here are run, so the rest of the collection is unchanged; each
 example prints rounded values or a comparison, so no float-repr option is needed
-(ELLIPSIS and NORMALIZE_WHITESPACE only).  The whole file takes a few seconds, most of
-it the one SPH measurement in ``growth_measurement``.
+(ELLIPSIS and NORMALIZE_WHITESPACE only).  The whole file takes about 15 s, most of it
+the first SymPy derivations and lambdified closed forms, and three short SPH runs in
+``growth_measurement``.
 """
 import doctest
 import importlib
@@ -40,6 +41,21 @@ def test_examples_run(name, capsys):
     report = capsys.readouterr().out
     result = runner.summarize(verbose=False)
     assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed:\n{report}"
+
+
+def test_public_objects_have_examples():
+    """Every public function and class in ``__all__`` of these modules shows an example.
+
+    Constants in ``__all__`` are skipped; a class counts by its own docstring.
+    """
+    missing = []
+    for name in MODULES:
+        module = importlib.import_module(name)
+        for attr in getattr(module, "__all__", ()):
+            obj = getattr(module, attr)
+            if callable(obj) and ">>>" not in (obj.__doc__ or ""):
+                missing.append(f"{name}.{attr}")
+    assert not missing, f"no Examples: {missing}"
 
 
 def test_top_level_functions_have_examples():
