@@ -25,6 +25,8 @@ MODULES = (
     "ringtheory.sph.smoothing",
     "ringtheory.sweep",
     "ringtheory.claims",
+    "ringtheory.claims.annulus_reynolds",
+    "ringtheory.claims.reynolds",
     "ringtheory.paper",
 )
 

@@ -95,6 +95,13 @@ def reynolds_settings(config):
     number whose runs decide (the paper's 21 in ``--full``); ``convergence_rings`` the
     configuration of the convergence checks (fixed h = 1.5 dr) and ``more_rings`` the
     ring number it is compared with; ``revolutions``.
+    Examples
+    --------
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_reynolds import reynolds_settings
+    >>> s = reynolds_settings(LedgerConfig(progress=False))       # quick mode
+    >>> s["configs"], s["main_rings"], s["more_rings"]
+    (((7, 'fixed', 1.5, (1, 3, 10, 30, 100)),), 7, 11)
     """
     if config.tiny:
         return {"configs": ((3, "fixed", MAIN_H, (1, 30)),), "main_rings": 3,
@@ -149,6 +156,17 @@ def scan_task(out, n_rings, smoothing="fixed", h_factor=MAIN_H, reynolds_factor=
     dict
         ``observables``: the run's row of the ledger's scan table (:func:`run_summary`,
         the fields :data:`SUMMARY_FIELDS`); ``series``: its ``data["series"]`` entry.
+    Examples
+    --------
+    A 3-ring annulus at ten times the G M = 1 Reynolds number (G M = 100), for a tenth
+    of a revolution:
+
+    >>> import tempfile
+    >>> from ringtheory.claims.annulus_reynolds import scan_task
+    >>> r = scan_task(tempfile.mkdtemp(), n_rings=3, reynolds_factor=10, revolutions=0.1)
+    >>> o = r["observables"]
+    >>> round(o["reynolds"]), o["gm"], o["end_revolutions"], o["breakup_01_revolutions"]
+    (35777, 100.0, 0.1, None)
     """
     from ringtheory._validation import positive_scalar
     from ringtheory.claims import LedgerConfig
@@ -170,6 +188,14 @@ def scan_series(config):
     list of dict
         One ``long_series`` result per (configuration, Reynolds factor), each with
         ``reynolds_factor`` added.  Kept in ``config.cache``.
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_reynolds import scan_series
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> [(x["n_rings"], x["reynolds_factor"], x["gm"]) for x in scan_series(config)]
+    [(3, 1.0, 1.0), (3, 30.0, 900.0)]
     """
     key = ("reynolds_scan", str(config.out), config.mode)
     if key not in config.cache:
@@ -207,6 +233,14 @@ def power_law(x, y):
         ``exponent`` p, ``prefactor`` A, ``range`` (the least and largest x fitted),
         ``points`` (how many), ``max_residual_log`` (the largest |ln y - ln fit|); None
         with fewer than two points.
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_reynolds import power_law
+    >>> fit = power_law([1e3, 1e4, 1e5], [2.0, 4.0, 8.0])     # doubles per decade
+    >>> round(fit["exponent"], 4), round(fit["prefactor"], 4), fit["points"]
+    (0.301, 0.25, 3)
+    >>> power_law([1e3, 1e4], [None, 3.0]) is None             # one point: no law
+    True
     """
     pts = [(a, b) for a, b in zip(x, y) if a is not None and b is not None and a > 0 and b > 0]
     if len(pts) < 2:
@@ -294,6 +328,17 @@ def scan_laws(runs):
         ``{"fit": power_law, "local": [...]}`` against Re; ``ring_number``: for each pair of
         fixed-h configurations at the same h, the ratio of their break-up revolutions at
         the Re values both ran.
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_reynolds import scan_laws, scan_series
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> laws = scan_laws(scan_series(config))
+    >>> sorted(laws["configurations"]["3 rings, h = 1.5 dr"])
+    ['breakup_nu_t', 'breakup_revolutions', 'departure_nu_t', 'departure_revolutions']
+    >>> laws["configurations"]["3 rings, h = 1.5 dr"]["breakup_revolutions"]["fit"] is None
+    True
     """
     out = {}
     rows = {name: [run_summary(x) for x in xs] for name, xs in by_configuration(runs).items()}
@@ -355,6 +400,28 @@ def explanations(x):
         (the gap passed 2h no later than the break-up), ``lead_revolutions``; ``lattice``:
         ring 0's dominant m-mode at the first sample and at the break-up; ``supported``: the
         explanations the numbers support.  None when ring 0 does not break up.
+    Examples
+    --------
+    A made-up run whose ring 0 is the paper's single ring (200 particles at 0.9), with a
+    scatter of 1e-3 dr, breaking up at 6 revolutions, after its gap to ring 1 passed 2h
+    at 2.5: the isolated ring would have broken up by 2.1-3.4 revolutions, so only the
+    loss of coupling fits:
+
+    >>> import math
+    >>> from ringtheory.claims.annulus_reynolds import explanations
+    >>> revs = [0.05 * k for k in range(1, 201)]
+    >>> period = 2 * math.pi * 0.8 ** 1.5
+    >>> x = {"t": [r * period for r in revs], "revolutions": revs,
+    ...      "onsets": {"0.1": [6.0, 7.0]}, "ring0_scatter_dr": [1e-3] * 200,
+    ...      "ring0_particles": 200, "ring0_radius": 0.9, "h": 2 * math.pi * 0.9 / 200,
+    ...      "alpha": 0.07, "c": 0.05, "gm": 1.0, "gap01_over_2h_revolutions": 2.5,
+    ...      "modes": []}
+    >>> e = explanations(x)
+    >>> lin = e["linear"]
+    >>> round(lin["predicted_revolutions"], 2), round(lin["predicted_latest_revolutions"], 2)
+    (2.14, 3.35)
+    >>> e["supported"]
+    ['loss of coupling (gap > 2h)']
     """
     from ringtheory.spectrum import growth_rates
 
@@ -403,7 +470,16 @@ def convergence_reynolds(runs, n_rings):
     """The Reynolds factor of the convergence checks: where the ``n_rings`` fixed-h
     configuration at h = 1.5 dr reproduces the paper (``holds``, from the claim's rule,
     passed in as each run's ``"reproduces"``), the middle one of those; otherwise the one
-    whose ring-0 break-up lies nearest ten revolutions in log (None if none breaks up)."""
+    whose ring-0 break-up lies nearest ten revolutions in log (None if none breaks up).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_reynolds import convergence_reynolds
+    >>> runs = [{"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5, "reynolds_factor": k,
+    ...          "onsets": {"0.1": [b]}} for k, b in ((100, 5.0), (200, 8.7), (300, 12.4))]
+    >>> convergence_reynolds(runs, 21)           # none reproduces: break-up nearest ten
+    200
+    """
     mine = [x for x in runs if not x.get("skipped") and x["n_rings"] == n_rings
             and x["smoothing"] == "fixed" and x["h_over_dr"] == MAIN_H]
     good = [x for x in mine if x.get("reproduces")]
@@ -430,6 +506,17 @@ def convergence_runs(config, factor, n_rings, more_rings, full_statement=False):
     dict
         ``{"base", "dt/2", "cut 3h", "cut 4h", "unstaggered", "phase seed 1",
         "<more_rings> rings"}`` -> run (``long_series``), at fixed h = 1.5 dr.
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_reynolds import convergence_runs
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> runs = convergence_runs(config, 30, 3, 4)
+    >>> list(runs)
+    ['base', 'dt/2', 'cut 3h', 'cut 4h', 'unstaggered', 'phase seed 1', '4 rings']
+    >>> runs["cut 3h"]["support"], runs["dt/2"]["dt_factor"], runs["4 rings"]["n_rings"]
+    (3.0, 0.5, 4)
     """
     s = reynolds_settings(config)
     stop = "decided" if full_statement else "inner"
@@ -452,6 +539,17 @@ def shift_tolerance(base, dt_half):
     error) and twice the sampling interval around the base run's break-up (a crossing is
     located to within one interval), relative to the base break-up.  None if either run
     did not break up.
+    Examples
+    --------
+    Sampled every 0.25 revolutions around a break-up at 5 revolutions, with dt/2 moving it
+    by 0.05: the sampling sets the tolerance, 2 x 0.25 / 5:
+
+    >>> from ringtheory.claims.annulus_reynolds import shift_tolerance
+    >>> revs = [0.25 * k for k in range(1, 41)]
+    >>> base = {"onsets": {"0.1": [5.0]}, "revolutions": revs}
+    >>> half = {"onsets": {"0.1": [5.05]}, "revolutions": revs}
+    >>> round(shift_tolerance(base, half), 6)
+    0.1
     """
     b, d = base["onsets"]["0.1"][0], dt_half["onsets"]["0.1"][0]
     if b is None or d is None:

@@ -42,7 +42,8 @@ from ringtheory.claims.annulus_reynolds import (
 )
 from ringtheory.paper_setup import ANNULUS
 
-__all__ = ["BreakupOrigin", "PrintedStatement", "claim_breakup_origin", "claim_fig1_reynolds"]
+__all__ = ["BreakupOrigin", "HoldsForSomeGM", "PrintedStatement", "claim_breakup_origin",
+           "claim_fig1_reynolds"]
 
 #: the break-up order the paper prints: "This effect marched its way through the remaining disk"
 OUTWARD = "marches outward from the inner edge"
@@ -53,7 +54,16 @@ class PrintedStatement:
     """The Fig. 1 statement as printed, on one run: L1 <= ``tolerance`` at every sample until
     the inner-edge break-up (``fig1``'s rule, with its horizon guards), that break-up in the
     onset window with ring 0 first at 0.1 and 0.3 dr (``inner_edge_onset``'s rule), and the
-    break-up marching outward."""
+    break-up marching outward.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.reynolds import PrintedStatement
+    >>> print(PrintedStatement().describe())
+    L1 <= 0.05 at every sample until the inner-edge break-up, which lies in 6.7-15
+    revolutions at r1 with ring 0 first (at 0.1 and 0.3 dr), and the break-up marches
+    outward from the inner edge
+    """
 
     tolerance: float = L1_TOLERANCE
     window: tuple = onset_window()
@@ -78,7 +88,17 @@ class PrintedStatement:
 @dataclass(frozen=True)
 class HoldsForSomeGM:
     """``fig1_reynolds``: confirmed if the printed statement holds for some run of the main
-    configuration of the scan and, at that Reynolds number, for every convergence variant."""
+    configuration of the scan and, at that Reynolds number, for every convergence variant.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.reynolds import HoldsForSomeGM, PrintedStatement
+    >>> rule = HoldsForSomeGM(PrintedStatement(), "21 rings, h = 1.5 dr", ("dt/2", "cut 3h"))
+    >>> rule(["a run that holds"], {"dt/2": True, "cut 3h": True})
+    'confirmed'
+    >>> rule(["a run that holds"], {"dt/2": True, "cut 3h": False})   # moved with the cut
+    'not reproduced'
+    """
 
     statement: PrintedStatement
     main: str
@@ -97,7 +117,20 @@ class HoldsForSomeGM:
 @dataclass(frozen=True)
 class BreakupOrigin:
     """``breakup_origin``: the break-up is the method's if it moves with a parameter of the
-    method alone (the kernel cut, the ring lattice) by more than ``shift_tolerance``."""
+    method alone (the kernel cut, the ring lattice) by more than ``shift_tolerance``.
+
+    Examples
+    --------
+    Ring 0 breaks up at 5 revolutions in the base run and at 7 with the 4h cut:
+
+    >>> from ringtheory.claims.reynolds import BreakupOrigin
+    >>> rule = BreakupOrigin(("cut 3h", "cut 4h"))
+    >>> run = lambda b: {"onsets": {"0.1": [b]}}
+    >>> answer, moved = rule.answer(run(5.0), {"cut 3h": run(5.1), "cut 4h": run(7.0)},
+    ...                             0.1, run(5.0))
+    >>> answer, moved, rule(answer)
+    ('artifact of the method', ['cut 4h'], 'confirmed')
+    """
 
     method_variants: tuple
 
@@ -200,7 +233,18 @@ def _law_text(name, laws):
 
 
 def claim_fig1_reynolds(config):
-    """``fig1_reynolds``: the paper's Fig. 1 statement holds for some G M (Reynolds number)."""
+    """``fig1_reynolds``: the paper's Fig. 1 statement holds for some G M (Reynolds number).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.reynolds import claim_fig1_reynolds
+    >>> claim = claim_fig1_reynolds(LedgerConfig(tiny=True, out=tempfile.mkdtemp(),
+    ...                                          progress=False))
+    >>> claim.verdict, claim.data["rule"] in claim.evidence
+    ('not reproduced', True)
+    """
     from ringtheory.claims.annulus_plots import plot_fig1, plot_reynolds_scan
 
     s = reynolds_settings(config)
@@ -284,7 +328,21 @@ def claim_fig1_reynolds(config):
 
 
 def claim_breakup_origin(config):
-    """``breakup_origin``: the inner-edge break-up is an artifact of the method."""
+    """``breakup_origin``: the inner-edge break-up is an artifact of the method.
+
+    Examples
+    --------
+    The tiny framework runs (3 rings, 0.3 revolutions) do not break up, so there is no
+    answer:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.reynolds import claim_breakup_origin
+    >>> claim = claim_breakup_origin(LedgerConfig(tiny=True, out=tempfile.mkdtemp(),
+    ...                                           progress=False))
+    >>> claim.data["answer"], claim.verdict
+    ('undetermined', 'not reproduced')
+    """
     from ringtheory.claims.annulus_plots import plot_breakup_snapshot
 
     s = reynolds_settings(config)
