@@ -36,6 +36,15 @@ __all__ = ["main", "build_parser"]
 
 
 def build_parser():
+    """The ``ringtheory simulate`` argument parser (scene, its options, run length, output).
+
+    Examples
+    --------
+    >>> from ringtheory.sph.cli import build_parser
+    >>> args = build_parser().parse_args(["ring", "--n", "20", "--orbits", "0.1"])
+    >>> args.scene, args.n, args.orbits, args.smoothing, args.out
+    ('ring', 20, 0.1, 'fixed', 'sph_output')
+    """
     p = argparse.ArgumentParser(prog="ringtheory simulate",
                                 description="Run one of the paper's SPH scenes.")
     p.add_argument("scene", choices=["ring", "double-ring", "annulus"])
@@ -193,6 +202,27 @@ def plot_state(scene, state, path):
 
 
 def main(argv=None):
+    """Run ``ringtheory simulate`` with ``argv``; return the exit code.
+
+    0 on success, 2 for a refused argument or an unwritable output, 3 when the state
+    turns non-finite (the message goes to stderr).
+
+    Examples
+    --------
+    >>> import os, tempfile
+    >>> from ringtheory.sph.cli import main
+    >>> out = tempfile.mkdtemp()
+    >>> main(["ring", "--n", "20", "--orbits", "0.1", "--out", out, "--no-progress"])
+    scene ring: 20 particles, h = 0.2827, alpha = 0.07, c = 0.05, eta^2 = 0.000799, gm = 1
+    ran to t = 0.536468 (0.100 orbits at r = 0.9) in 20 steps of dt = 0.02682; wall ...
+    L_z relative change ...
+    snapshots in ...; picture ...ring.png
+    0
+    >>> sorted(os.listdir(out))
+    ['ring.png', 'snapshots']
+    >>> main(["ring", "--gm", "-1", "--out", out])           # refused: exit code 2
+    2
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     from ringtheory import sph
