@@ -65,7 +65,16 @@ def period():
 
 
 def paper_ring_h():
-    """h (code units) giving the paper's epsilon = 4/9 on the n = 200 ring at radius 0.9."""
+    """h (code units) giving the paper's epsilon = 4/9 on the n = 200 ring at radius 0.9.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.ring import paper_ring_h
+    >>> from ringtheory.paper_setup import RING
+    >>> h = paper_ring_h()
+    >>> round(h, 5), round(h / (RING.dtheta * RING.radius), 3)      # in particle spacings
+    (0.02217, 0.784)
+    """
     from ringtheory.lattice import h_for_epsilon
 
     return h_for_epsilon(RING.n, RING.epsilon) * RING.radius
@@ -90,6 +99,27 @@ def growth_table(config):
     -------
     list of dict
         ``h_factor, k, measured, stderr, paper, full, first_order, seconds, steps, filters``.
+
+    Examples
+    --------
+    A measurement already in ``out/runs`` is not run again; here the tiny mode's two
+    (h = 1 spacing, k = 50 and 100) are made-up rates 0.2 % above (15), so only the
+    predictions are computed:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims._runs import save_json
+    >>> from ringtheory.claims.ring import growth_table
+    >>> from ringtheory.paper_setup import RING
+    >>> from ringtheory.spectrum import growth_rates
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> spec = growth_rates(RING.n, RING.radius, RING.dtheta * RING.radius, RING.alpha, RING.c,
+    ...                     model="paper")
+    >>> for k in (50, 100):
+    ...     save_json(config.run_dir / f"growth_n200_h1_k{k}.json",
+    ...               {"measured": 1.002 * float(spec.growth_rate[k]), "stderr": 1e-5})
+    >>> [(r["h_factor"], r["k"], round(r["measured"] / r["paper"], 4)) for r in growth_table(config)]
+    [(1.0, 50, 1.002), (1.0, 100, 1.002)]
     """
     from ringtheory.growth_measurement import measure_growth
     from ringtheory.spectrum import first_order_growth, growth_rates
@@ -155,6 +185,16 @@ def growth_verdict(rows):
     ``confirmed`` if every measured rate is within :data:`GROWTH_RTOL` of (15)
     (the paper's model), ``corrected`` if only the full linearisation is,
     ``not reproduced`` otherwise.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.ring import growth_verdict
+    >>> growth_verdict([{"measured": 1.0, "paper": 1.005, "full": 0.999}])
+    'confirmed'
+    >>> growth_verdict([{"measured": 1.0, "paper": 1.05, "full": 0.999}])   # only "full" agrees
+    'corrected'
+    >>> growth_verdict([{"measured": 1.0, "paper": 1.05, "full": 1.05}])
+    'not reproduced'
     """
     worst_paper = max(abs(r["measured"] / r["paper"] - 1) for r in rows)
     worst_full = max(abs(r["measured"] / r["full"] - 1) for r in rows)
@@ -162,7 +202,29 @@ def growth_verdict(rows):
 
 
 def claim_ring_growth(config):
-    """``ring_growth_sph``: SPH-measured growth rates against (15) and (18)."""
+    """``ring_growth_sph``: SPH-measured growth rates against (15) and (18).
+
+    Examples
+    --------
+    The tiny mode's two measurements take ~9 s; with them cached (made-up rates 0.2 %
+    above (15), as in :func:`growth_table`) the claim only predicts and plots:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims._runs import save_json
+    >>> from ringtheory.claims.ring import claim_ring_growth
+    >>> from ringtheory.paper_setup import RING
+    >>> from ringtheory.spectrum import growth_rates
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> spec = growth_rates(RING.n, RING.radius, RING.dtheta * RING.radius, RING.alpha, RING.c,
+    ...                     model="paper")
+    >>> for k in (50, 100):
+    ...     save_json(config.run_dir / f"growth_n200_h1_k{k}.json",
+    ...               {"measured": 1.002 * float(spec.growth_rate[k]), "stderr": 1e-5})
+    >>> claim = claim_ring_growth(config)
+    >>> claim.id, claim.verdict, claim.figures
+    ('ring_growth_sph', 'confirmed', ('ring_growth_rates.png',))
+    """
     rows = growth_table(config)
     fig = _plot_growth(config, rows)
     dev_paper = [r["measured"] / r["paper"] - 1 for r in rows]
@@ -219,6 +281,15 @@ def onset_time(records, width):
     Returns
     -------
     float or None
+
+    Examples
+    --------
+    >>> from ringtheory.claims.ring import onset_time
+    >>> records = [{"t": 0.0, "width": 1e-4}, {"t": 1.0, "width": 1e-3}, {"t": 2.0, "width": 1e-2}]
+    >>> round(onset_time(records, 3e-3), 4)           # log-linear between t = 1 and 2
+    1.4771
+    >>> onset_time(records[:2], 3e-3) is None         # never reached
+    True
     """
     return first_crossing([r["t"] for r in records], [r["width"] for r in records], width)
 
@@ -288,7 +359,19 @@ def _onset_results(config):
 def onset_verdict(rows, amp4):
     """``confirmed`` if every measured onset is within :data:`ONSET_RTOL` of its prediction
     and the noise ``amp4`` that gives the paper's onset is plausible (:data:`PLAUSIBLE_NOISE`);
-    else ``not reproduced``."""
+    else ``not reproduced``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.ring import onset_verdict
+    >>> rows = [{"measured_periods": 4.1, "predicted_periods": 4.0}]
+    >>> onset_verdict(rows, amp4=1e-7)
+    'confirmed'
+    >>> onset_verdict(rows, amp4=0.5)                  # implausibly large set-up noise
+    'not reproduced'
+    >>> onset_verdict([{"measured_periods": None, "predicted_periods": 4.0}], amp4=1e-7)
+    'not reproduced'
+    """
     devs = [(r["measured_periods"] / r["predicted_periods"] - 1) if r["measured_periods"]
             else math.inf for r in rows]
     lo, hi = PLAUSIBLE_NOISE
@@ -296,7 +379,22 @@ def onset_verdict(rows, amp4):
 
 
 def claim_ring_onset(config):
-    """``ring_onset``: the noisy ring's instability sets in after ~4 rotation periods."""
+    """``ring_onset``: the noisy ring's instability sets in after ~4 rotation periods.
+
+    Examples
+    --------
+    The tiny mode runs one ring at noise 1e-4 for 3 periods (about 2 s):
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.ring import claim_ring_onset
+    >>> claim = claim_ring_onset(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> claim.id, claim.verdict
+    ('ring_onset', 'confirmed')
+    >>> [(r["amplitude"], round(r["predicted_periods"], 2), round(r["measured_periods"], 2))
+    ...  for r in claim.data["rows"]]
+    [(0.0001, 1.17, 1.14)]
+    """
     res = _onset_results(config)
     rows = res["rows"]
     devs = [(r["measured_periods"] / r["predicted_periods"] - 1) if r["measured_periods"]
@@ -336,7 +434,16 @@ def claim_ring_onset(config):
 
 def fig2_at_printed_times(periods, width, ecc):
     """True if the snapshots are Fig. 2's: one width and one eccentricity at each of
-    :data:`RING`'s ``fig2_periods`` (0.2, 4.1, 5.8 rotation periods), in that order."""
+    :data:`RING`'s ``fig2_periods`` (0.2, 4.1, 5.8 rotation periods), in that order.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.ring import fig2_at_printed_times
+    >>> fig2_at_printed_times((0.2, 4.1, 5.8), [1, 2, 3], [1, 2, 3])
+    True
+    >>> fig2_at_printed_times((0.2, 1.0), [1, 2], [1, 2])      # the tiny mode's snapshots
+    False
+    """
     printed = tuple(RING.fig2_periods)
     return (len(periods) == len(printed) and len(list(width)) == len(list(ecc)) == len(printed)
             and all(abs(a - b) <= 1e-9 * b for a, b in zip(periods, printed)))
@@ -351,6 +458,14 @@ def fig2_verdict(width, ecc, onset_width, periods=RING.fig2_periods):
     "eccentric" is measured against the 0.2-period value.  The snapshots must be at the
     printed times (:func:`fig2_at_printed_times`): others (the tiny framework test's two)
     cannot confirm the sequence.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.ring import fig2_verdict
+    >>> fig2_verdict([1e-4, 2e-3, 1e-2], [3e-4, 5e-4, 2e-3], onset_width=2.2e-3)
+    'confirmed'
+    >>> fig2_verdict([1e-4, 2e-3, 3e-3], [3e-4, 5e-4, 2e-3], onset_width=2.2e-3)  # no growth
+    'not reproduced'
     """
     w, e = list(width), list(ecc)
     if not fig2_at_printed_times(periods, w, e):
@@ -359,7 +474,19 @@ def fig2_verdict(width, ecc, onset_width, periods=RING.fig2_periods):
 
 
 def claim_fig2(config):
-    """``fig2``: the noisy ring at 0.2, 4.1 and 5.8 rotation periods."""
+    """``fig2``: the noisy ring at 0.2, 4.1 and 5.8 rotation periods.
+
+    Examples
+    --------
+    The tiny mode's snapshots are at 0.2 and 1 period, which cannot confirm Fig. 2:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.ring import claim_fig2
+    >>> claim = claim_fig2(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> claim.verdict, claim.data["periods"], claim.figures
+    ('not reproduced', [0.2, 1.0], ('fig2_ring.png',))
+    """
     import matplotlib
 
     matplotlib.use("Agg")
