@@ -12,7 +12,17 @@ __all__ = ["claim_period", "claim_tau_nu"]
 
 
 def claim_period(config):
-    """``period_5.4``: the ring at radius 0.9 has a rotation period of 5.4 (section 3)."""
+    """``period_5.4``: the ring at radius 0.9 has a rotation period of 5.4 (section 3).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.numbers import claim_period
+    >>> claim = claim_period(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> claim.id, claim.paper_value, claim.toolkit_value, claim.verdict
+    ('period_5.4', '5.4', '5.3647', 'confirmed')
+    """
     from ringtheory import checks
 
     return claim_from_check(
@@ -26,6 +36,15 @@ def claim_tau_nu(config):
     ``toolkit_value`` is the fully corrected time scale (the factor 4 of (19), c in
     ring units, in rotation periods at hk = 1); the evidence gives the printed
     formula's own value and the exact spectrum.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.numbers import claim_tau_nu
+    >>> claim = claim_tau_nu(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> claim.id, claim.verdict, claim.toolkit_value
+    ('tau_nu', 'corrected', '0.791 rotation periods at hk = 1 (4.969/Omega)')
     """
     from ringtheory import checks
 

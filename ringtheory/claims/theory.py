@@ -60,7 +60,15 @@ STATEMENTS = {cid: statement for cid, (statement, _) in THEORY_CLAIMS.items()}
 
 
 def equation_claim(claim_id):
-    """The ledger claim ``claim_id``, from the checks it rests on."""
+    """The ledger claim ``claim_id``, from the checks it rests on.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.theory import equation_claim
+    >>> claim = equation_claim("eq7")
+    >>> claim.id, claim.verdict, claim.data
+    ('eq7', 'confirmed', {'checks': ['eq7_8_roots']})
+    """
     from ringtheory import checks
     from ringtheory.checks.rules import least_favourable
 
@@ -85,7 +93,19 @@ def equation_claim(claim_id):
 
 
 def claim_function(claim_id):
-    """``config -> Claim`` for one of :data:`THEORY_CLAIMS` (the config is not needed)."""
+    """``config -> Claim`` for one of :data:`THEORY_CLAIMS` (the config is not needed).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.theory import claim_function
+    >>> claim_fn = claim_function("eq7")
+    >>> claim_fn.__name__, claim_fn(None).verdict
+    ('claim_eq7', 'confirmed')
+    >>> claim_function("eq99")
+    Traceback (most recent call last):
+    ...
+    ValueError: claim_id must be one of [...], got 'eq99'
+    """
     if claim_id not in THEORY_CLAIMS:
         raise ValueError(f"claim_id must be one of {list(THEORY_CLAIMS)}, got {claim_id!r}")
 
