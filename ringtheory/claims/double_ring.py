@@ -86,6 +86,19 @@ def double_ring_run(config, separation, periods, h, noise, seed=1, smoothing="fi
     """Checkpointed double-ring run; records every 0.05 periods (at radius 0.9).
 
     ``smoothing="adaptive"``: per-particle h (nominal ``h``), see :mod:`ringtheory.sph`.
+
+    Examples
+    --------
+    Rings 3 h apart (about radius 0.9) for 0.1 period, two records:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.double_ring import double_ring_run
+    >>> from ringtheory.claims.ring import paper_ring_h
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> recs = double_ring_run(config, 3.0, 0.1, paper_ring_h(), noise=1e-4)
+    >>> len(recs), round(recs[-1]["t"], 4), [round(r, 4) for r in recs[-1]["R"]]
+    (2, 0.5365, [0.8668, 0.9333])
     """
     from ringtheory.sph import double_ring
 
@@ -106,7 +119,14 @@ def double_ring_run(config, separation, periods, h, noise, seed=1, smoothing="fi
 def onset_window():
     """``(low, high)``, in the inner ring's own rotation periods: the onsets the rule counts
     as "after four rotation periods" (:data:`DOUBLE_RING`'s ``onset_periods`` over and
-    times :data:`ABOUT_FACTOR`)."""
+    times :data:`ABOUT_FACTOR`).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.double_ring import onset_window
+    >>> [round(x, 3) for x in onset_window()]         # 4 periods, a factor 1.5 either side
+    [2.667, 6.0]
+    """
     return (DOUBLE_RING.onset_periods / ABOUT_FACTOR, DOUBLE_RING.onset_periods * ABOUT_FACTOR)
 
 
@@ -154,6 +174,20 @@ def double_ring_verdict(rows):
     (str, dict)
         The verdict and ``{"together_below", "one_band_below", "onset_above",
         "phase_above", "merged_above"}``.
+
+    Examples
+    --------
+    One made-up run each side of 2h, as the paper describes them:
+
+    >>> from ringtheory.claims.double_ring import double_ring_verdict
+    >>> below = {"separation_h": 1.0, "onset_periods": [4.0, 4.1], "max_separation_h": 1.1}
+    >>> above = {"separation_h": 3.0, "onset_periods": [3.9, 4.6],
+    ...          "onset_own_periods": [4.1, 4.3], "indistinguishable_periods": 7.5}
+    >>> double_ring_verdict([below, above])[0]
+    'confirmed'
+    >>> verdict, tests = double_ring_verdict([below])       # no run above 2h
+    >>> verdict, tests["onset_above"]
+    ('not reproduced', False)
     """
     two_h = DOUBLE_RING.threshold_h
     below = [r for r in rows if r["separation_h"] < two_h]
@@ -199,7 +233,18 @@ def _rows(config, s, h, noise, width, smoothing):
 
 
 def claim_double_ring_2h(config):
-    """``double_ring_2h``: rings < 2h apart act as one; > 2h apart break up inner first."""
+    """``double_ring_2h``: rings < 2h apart act as one; > 2h apart break up inner first.
+
+    Examples
+    --------
+    Even the tiny mode runs four double rings (~6 s); :func:`double_ring_run` shows one
+    run, :func:`double_ring_verdict` the rule.  The ledger finds the claim by its id:
+
+    >>> from ringtheory.claims import get_claim_function
+    >>> from ringtheory.claims.double_ring import claim_double_ring_2h
+    >>> get_claim_function("double_ring_2h") is claim_double_ring_2h
+    True
+    """
     from ringtheory.claims.ring import ONSET_WIDTH_OVER_H, noise_for_onset, paper_ring_h
 
     s = _settings(config)
