@@ -110,12 +110,26 @@ ONSET_FACTOR = 1.5
 
 
 def annulus_particles(n_rings):
-    """Particle number at the paper's number density: ``22420 (n_rings/21)^2``."""
+    """Particle number at the paper's number density: ``22420 (n_rings/21)^2``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import annulus_particles
+    >>> annulus_particles(21), annulus_particles(7), annulus_particles(3)
+    (22420, 2491, 458)
+    """
     return int(round(ANNULUS.n_particles * (n_rings / ANNULUS.n_rings) ** 2))
 
 
 def revolution_r1(gm=1.0):
-    """Rotation period at r1 = 0.8 (code units) about a central mass of G M = ``gm``."""
+    """Rotation period at r1 = 0.8 (code units) about a central mass of G M = ``gm``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> round(revolution_r1(), 4), round(revolution_r1(gm=4.0), 4)     # twice as fast at G M = 4
+    (4.4959, 2.2479)
+    """
     return rotation_period(ANNULUS.r1, gm)
 
 
@@ -125,6 +139,12 @@ def reynolds_number(gm=1.0, nu=ANNULUS.nu, radius=ANNULUS.r1):
     The one dimensionless number of the SPH annulus that the paper leaves open (it gives
     nu and the lengths, never G M): 3,578 at r1 = 0.8 for the printed nu = 2.5e-4 and
     G M = 1.  The exact solution depends on nu t only; the SPH run on the orbit too.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import reynolds_number
+    >>> round(reynolds_number()), round(reynolds_number(gm=100.0))     # ~ sqrt(G M)
+    (3578, 35777)
     """
     from ringtheory.model import kepler_frequency
 
@@ -133,7 +153,14 @@ def reynolds_number(gm=1.0, nu=ANNULUS.nu, radius=ANNULUS.r1):
 
 def gm_for_reynolds(reynolds, nu=ANNULUS.nu, radius=ANNULUS.r1):
     """The G M that gives the annulus the Reynolds number ``reynolds`` at viscosity ``nu``:
-    ``(Re nu)^2 / r`` (the inverse of :func:`reynolds_number`)."""
+    ``(Re nu)^2 / r`` (the inverse of :func:`reynolds_number`).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import gm_for_reynolds, reynolds_number
+    >>> round(gm_for_reynolds(reynolds_number(gm=9.0)), 6)
+    9.0
+    """
     from ringtheory._validation import positive_scalar
 
     reynolds = positive_scalar(reynolds, "reynolds")
@@ -146,6 +173,13 @@ def series_times(revolutions, dense_until=1.0, dense_step=0.05, step=0.25, gm=1.
 
     Dense early because the fixed-h profile departs within the first revolution (the
     L1 error goes from ~0.02 to ~0.15 between 0.2 and 0.45 revolutions).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import revolution_r1, series_times
+    >>> ts = series_times(2.0)
+    >>> len(ts), [round(t / revolution_r1(), 2) for t in ts[-6:]]   # dense to 1, then 0.25
+    (24, [0.95, 1.0, 1.25, 1.5, 1.75, 2.0])
     """
     rev = revolution_r1(gm)
     dense = np.arange(1, int(round(dense_until / dense_step)) + 1) * dense_step
@@ -184,6 +218,17 @@ def annulus_settings(config):
     them); the h variants stop once every ring is broken, and one run at more rings
     stops at its departure (L1 > 0.1), so that the departure time is measured at two
     ring numbers even in quick mode.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_analysis import annulus_settings
+    >>> s = annulus_settings(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> s["fig_rings"], s["fig_times"], s["resolution"]
+    (3, (0.25, 0.5), (3, 5))
+    >>> s["series"]
+    ((3, 'fixed', 1.5, None), (3, 'adaptive', 1.5, 'broken'), (4, 'fixed', 1.5, 'departed'))
     """
     if config.tiny:
         return {"fig_rings": 3, "fig_times": (0.25, 0.5), "late_times": (1.0,),
@@ -222,7 +267,14 @@ MODE_MAX = 32
 
 
 def adaptive_supported():
-    """True when :func:`ringtheory.sph.annulus` accepts ``smoothing="adaptive"``."""
+    """True when :func:`ringtheory.sph.annulus` accepts ``smoothing="adaptive"``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import adaptive_supported
+    >>> adaptive_supported()
+    True
+    """
     import inspect
 
     from ringtheory.sph import annulus
@@ -241,6 +293,15 @@ def make_scene(n_rings, h_factor=MAIN_H, smoothing="fixed", *, gm=1.0, support=N
     ``stagger`` as for :func:`ringtheory.sph.annulus`; ``phase_seed`` (an int) turns
     every ring by its own random angle (``numpy.random.default_rng(phase_seed)``, uniform
     over one particle spacing), another lattice of the same rings.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import make_scene
+    >>> scene = make_scene(3)                      # h = 1.5 ring spacings
+    >>> scene.n, round(scene.h, 4), scene.smoothing, scene.gm
+    (458, 0.05, 'fixed', 1.0)
+    >>> make_scene(3, smoothing="adaptive", gm=4.0).smoothing
+    'adaptive'
     """
     from ringtheory.sph import annulus
 
@@ -295,6 +356,16 @@ def ring_profile(state):
         ``R`` (n_rings,) mean radii, ``rho`` (n_rings,) mean summation density,
         ``rho_std`` (n_rings,), ``scatter`` (n_rings,) rms radial scatter of each
         ring about its mean radius, ``ecc`` (n_rings,) rms eccentricity.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import make_scene, ring_profile
+    >>> from ringtheory.sph import run
+    >>> p = ring_profile(run(make_scene(3), 0.05, progress=False))
+    >>> sorted(p)
+    ['R', 'ecc', 'h', 'modes', 'rho', 'rho_std', 'scatter']
+    >>> [round(float(r), 3) for r in p["R"]]
+    [0.813, 0.85, 0.887]
     """
     from ringtheory.sph import build_pairs, eccentricities, summation_density
 
@@ -351,6 +422,17 @@ def smoothed_exact_profile(r, t, nu, h, nodes=16):
     Returns
     -------
     (m,) array
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.claims.annulus_analysis import smoothed_exact_profile
+    >>> from ringtheory.paper_setup import ANNULUS
+    >>> r = np.linspace(0.7, 1.1, 5)
+    >>> np.round(smoothed_exact_profile(r, 10.0, ANNULUS.nu, h=0.0), 3)       # Sigma itself
+    array([0.079, 0.137, 0.126, 0.061, 0.015])
+    >>> np.round(smoothed_exact_profile(r, 10.0, ANNULUS.nu, h=0.02), 3)
+    array([0.079, 0.137, 0.125, 0.061, 0.016])
     """
     from ringtheory.spreading import surface_density
 
@@ -370,6 +452,18 @@ def fit_effective_nu(R, rho, t, h, nu_guess):
     Returns
     -------
     nu_fit : float
+
+    Examples
+    --------
+    Ring means sampled from the smoothed exact profile at twice the printed nu:
+
+    >>> import numpy as np
+    >>> from ringtheory.claims.annulus_analysis import fit_effective_nu, smoothed_exact_profile
+    >>> from ringtheory.paper_setup import ANNULUS
+    >>> R = np.linspace(0.8, 1.0, 21)
+    >>> rho = smoothed_exact_profile(R, 40.0, 2 * ANNULUS.nu, 0.015)
+    >>> round(fit_effective_nu(R, rho, 40.0, 0.015, nu_guess=ANNULUS.nu) / ANNULUS.nu, 4)
+    2.0
     """
     from scipy.optimize import minimize_scalar
 
@@ -409,6 +503,13 @@ def lagrangian_profile(R, ring_masses):
     Returns
     -------
     (n_rings,) array
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ringtheory.claims.annulus_analysis import lagrangian_profile
+    >>> np.round(lagrangian_profile(np.array([0.8, 0.9, 1.0]), np.full(3, 0.1)), 4)
+    array([0.1989, 0.1768, 0.1592])
     """
     R = np.asarray(R, float)
     if R.size < 2:
@@ -441,6 +542,17 @@ def fig_results(config):
     """Fig. 1 analysis at every resolution of the mode, computed once per configuration.
 
     Kept in ``config.cache`` (cleared by ``config.clear_cache()``).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_analysis import fig_results
+    >>> res = fig_results(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> sorted(res), sorted(res[3])                  # the tiny mode's 3 and 5 rings
+    ([3, 5], ['h', 'n_particles', 'n_rings', 'nu_set', 'rows'])
+    >>> [r["t"] for r in res[3]["rows"]], res[3]["rows"][0]["L1"] < 0.2
+    ([0.25, 0.5, 1.0], True)
     """
     key = ("annulus_fig", str(config.out), config.mode)
     if key not in config.cache:
@@ -452,7 +564,14 @@ def fig_results(config):
 
 
 def split_times(rows, fig_times):
-    """``(early, late)``: the rows at the Fig. 1 times and the rows after them."""
+    """``(early, late)``: the rows at the Fig. 1 times and the rows after them.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import split_times
+    >>> split_times([{"t": 1.0}, {"t": 2.0}, {"t": 5.0}], fig_times=(1.0, 2.0))
+    ([{'t': 1.0}, {'t': 2.0}], [{'t': 5.0}])
+    """
     early = [r for r in rows if any(abs(r["t"] - t) < 1e-12 for t in fig_times)]
     late = [r for r in rows if r not in early]
     return early, late
@@ -477,6 +596,16 @@ def inner_edge_onset(records, dr, threshold=BREAKUP_SCATTER, ring=0):
     -------
     float or None
         The crossing time; None if never reached.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import inner_edge_onset
+    >>> records = [{"t": 0.0, "scatter": [0.001, 0.0]}, {"t": 1.0, "scatter": [0.01, 0.0]},
+    ...            {"t": 2.0, "scatter": [0.1, 0.001]}]
+    >>> round(inner_edge_onset(records, dr=0.1), 6)        # ring 0 reaches 0.1 dr at t = 1
+    1.0
+    >>> inner_edge_onset(records, dr=0.1, ring=1) is None
+    True
     """
     return first_crossing([r["t"] for r in records],
                           [r["scatter"][ring] / dr for r in records], threshold)
@@ -561,6 +690,20 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
         the plots and not part of the ledger data.  ``paused`` is True when the run
         stopped short of its end only because ``config.run_budget_s`` was spent (the
         data then end at the pause; a later call with a larger budget resumes it).
+
+    Examples
+    --------
+    Three fixed-h rings (h = 1.5 dr) for 0.2 revolution at r1:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_analysis import long_series, series_times
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> x = long_series(config, 3, "fixed", 1.5, None, series_times(0.2))
+    >>> x["n_rings"], x["n_particles"], round(x["revolutions"][-1], 3), len(x["l1"])
+    (3, 458, 0.2, 4)
+    >>> x["breakup_revolutions"] is None                    # too short to break up
+    True
     """
     stop = {True: "broken", False: None}.get(stop, stop)
     if stop not in STOP_RULES:
@@ -759,6 +902,22 @@ def departure_scaling(series, level=0.1):
         of each departed run), ``not_departed`` (``n_rings``, ``end_t`` of runs that never
         reached the level), ``exponent`` and ``exponent_upper`` (None with fewer than two
         ring numbers).
+
+    Examples
+    --------
+    Two made-up fixed runs departing after 1 and 2 revolutions at 7 and 14 rings:
+
+    >>> from ringtheory.claims.annulus_analysis import (annulus_particles, departure_scaling,
+    ...                                                 revolution_r1)
+    >>> rev = revolution_r1()
+    >>> def run(n, t_dep):
+    ...     return {"n_rings": n, "smoothing": "fixed", "h_over_dr": 1.5,
+    ...             "n_particles": annulus_particles(n), "t": [12 * rev],
+    ...             "first_above": {"0.1": {"t": t_dep, "sample_interval_t": 0.25 * rev}},
+    ...             "cost": {"steps_per_time": 50.0, "cpu_us_per_particle_step": 10.0}}
+    >>> s = departure_scaling([run(7, 1.0 * rev), run(14, 2.0 * rev)])
+    >>> round(s["exponent"], 3), round(s["exponent_upper"], 3)      # t_dep ~ N
+    (1.0, 1.361)
     """
     rev = revolution_r1()
     points, not_departed = [], []
@@ -811,6 +970,23 @@ def remedy1_cost(series, scaling, revolutions=None):
         and its upper bound: ``exponent``, ``n_rings`` and ``cpu_s``; None where unbounded
         or beyond the float range) and ``unbounded`` (True when even the upper exponent
         is <= 0; None without a scaling).
+
+    Examples
+    --------
+    The made-up runs of :func:`departure_scaling` (t_dep ~ N, 10 us per particle-step):
+
+    >>> from ringtheory.claims.annulus_analysis import (annulus_particles, departure_scaling,
+    ...                                                 remedy1_cost, revolution_r1)
+    >>> rev = revolution_r1()
+    >>> def run(n, t_dep):
+    ...     return {"n_rings": n, "smoothing": "fixed", "h_over_dr": 1.5,
+    ...             "n_particles": annulus_particles(n), "t": [12 * rev],
+    ...             "first_above": {"0.1": {"t": t_dep, "sample_interval_t": 0.25 * rev}},
+    ...             "cost": {"steps_per_time": 50.0, "cpu_us_per_particle_step": 10.0}}
+    >>> series = [run(7, 1.0 * rev), run(14, 2.0 * rev)]
+    >>> c = remedy1_cost(series, departure_scaling(series))
+    >>> [(round(x["n_rings"]), round(x["cpu_s"])) for x in c["needed"]], c["unbounded"]
+    ([(70, 5600), (46, 2386)], False)
     """
     revolutions = ANNULUS.breakup_revolutions if revolutions is None else revolutions
     T = revolutions * revolution_r1()
@@ -871,7 +1047,14 @@ def remedy1_cost(series, scaling, revolutions=None):
 
 def horizon_time(breakup_revolutions, gm=1.0):
     """The horizon of the ``fig1`` rule: the break-up or ten revolutions at r1, if earlier
-    (code units, about G M = ``gm``)."""
+    (code units, about G M = ``gm``).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import horizon_time, revolution_r1
+    >>> round(horizon_time(None) / revolution_r1(), 6), round(horizon_time(5.0) / revolution_r1(), 6)
+    (10.0, 5.0)
+    """
     rev = revolution_r1(gm)
     ten = ANNULUS.breakup_revolutions * rev
     return ten if breakup_revolutions is None else min(ten, breakup_revolutions * rev)
@@ -879,7 +1062,14 @@ def horizon_time(breakup_revolutions, gm=1.0):
 
 def onset_window():
     """``(low, high)``, in revolutions at r1: the onsets the rules count as "after ten
-    revolutions" (within a factor :data:`ONSET_FACTOR` of the paper's figure)."""
+    revolutions" (within a factor :data:`ONSET_FACTOR` of the paper's figure).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import onset_window
+    >>> [round(x, 3) for x in onset_window()]           # ten revolutions, a factor 1.5 either side
+    [6.667, 15.0]
+    """
     return (ANNULUS.breakup_revolutions / ONSET_FACTOR,
             ANNULUS.breakup_revolutions * ONSET_FACTOR)
 
@@ -912,6 +1102,19 @@ def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE, paused=False, gm=1.0):
         ``held_until_t`` (the last sample before the first one above, None if the first is
         above); ``first_above_t`` (None if none); ``undecided`` (paused before the horizon
         with no sample above: the rest of the run could still make it hold).
+
+    Examples
+    --------
+    Made-up L1 errors, sampled every revolution, with a break-up at 11:
+
+    >>> from ringtheory.claims.annulus_analysis import agreement, revolution_r1
+    >>> rev = revolution_r1()
+    >>> t = [k * rev for k in range(13)]
+    >>> agreement(t, [0.01] * 13, breakup_t=11 * rev)["holds"]
+    True
+    >>> a = agreement(t, [0.01] * 5 + [0.2] * 8, breakup_t=11 * rev)     # departs at 5
+    >>> a["holds"], round(a["first_above_t"] / rev, 6)
+    (False, 5.0)
     """
     rev = revolution_r1(gm)
     t, l1 = list(t), list(l1)
@@ -933,6 +1136,17 @@ def annulus_series(config):
     """Every long run of the mode (:func:`annulus_settings` ``series``), computed once.
 
     Kept in ``config.cache``.
+
+    Examples
+    --------
+    The tiny mode's three runs (about 3 s):
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_analysis import annulus_series
+    >>> series = annulus_series(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> [(x["n_rings"], x["smoothing"], x["stop_rule"]) for x in series]
+    [(3, 'fixed', None), (3, 'adaptive', 'broken'), (4, 'fixed', 'departed')]
     """
     key = ("annulus_series", str(config.out), config.mode)
     if key not in config.cache:
@@ -942,7 +1156,14 @@ def annulus_series(config):
 
 
 def series_data(series):
-    """The ledger data of the runs: every field but the raw records and the positions."""
+    """The ledger data of the runs: every field but the raw records and the positions.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import series_data
+    >>> series_data([{"n_rings": 3, "records": [{"t": 0.0}], "snapshots": [], "ring_index": [0]}])
+    [{'n_rings': 3}]
+    """
     return [{k: v for k, v in x.items() if k not in ("records", "snapshots", "ring_index")}
             for x in series]
 
@@ -963,6 +1184,16 @@ def breakup_pattern(crossing, first_rings):
         One of "marches outward from the inner edge", "marches inward from the outer
         edge", "both edges before the middle", "no order across the rings", or
         "not every ring broke up".
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import breakup_pattern
+    >>> breakup_pattern([1.0, 2.0, 3.0, 4.0], first_rings=[0])
+    'marches outward from the inner edge'
+    >>> breakup_pattern([1.0, 3.0, 3.0, 1.5], first_rings=[0])
+    'both edges before the middle'
+    >>> breakup_pattern([1.0, None, 3.0], first_rings=[0])
+    'not every ring broke up'
     """
     from scipy.stats import spearmanr
 
