@@ -34,6 +34,7 @@ from ringtheory.claims.annulus_reynolds import (
     convergence_reynolds,
     convergence_runs,
     explanations,
+    power_law,
     reynolds_settings,
     run_summary,
     scan_laws,
@@ -369,6 +370,17 @@ def claim_breakup_origin(config):
     support = {name: sum(name in e["supported"] for e in broke)
                for name in ("section-2 linear instability of the isolated ring",
                             "loss of coupling (gap > 2h)")}
+    # does the break-up scale as the section-2 prediction does across Re (whatever its
+    # factor)?  measured against predicted, log-log, per configuration
+    tracking = {}
+    for name in {e["configuration"] for e in broke}:
+        pts = [(e["linear"]["predicted_revolutions"], e["breakup_revolutions"]) for e in broke
+               if e["configuration"] == name and e["linear"]
+               and e["linear"]["predicted_revolutions"]]
+        fit = power_law([a for a, _ in pts], [b for _, b in pts])
+        ratios = [b / a for a, b in pts]
+        tracking[name] = {"fit": fit, "ratio_range": [min(ratios), max(ratios)] if ratios
+                          else None}
     lines = []
     for e in expl:
         if e["breakup_revolutions"] is None:
@@ -408,9 +420,15 @@ def claim_breakup_origin(config):
                   + ", ".join(f"{v} support the {k}" for k, v in support.items())
                   + f" (the section-2 timing counts within {LINEAR_MARGIN[0]:g}x its earliest "
                   f"and {LINEAR_MARGIN[1]:g}x its latest time; coupling when the gap passed 2h "
-                  "no later than the break-up). Convergence " + conv_text + ". Rule: "
+                  "no later than the break-up). Measured against the section-2 earliest "
+                  "time across Re: " + "; ".join(
+                      f"{n}: ratio {v['ratio_range'][0]:.2f}-{v['ratio_range'][1]:.2f}"
+                      + (f", measured ~ predicted^{v['fit']['exponent']:.2f}" if v["fit"]
+                         else "") for n, v in sorted(tracking.items()) if v["ratio_range"])
+                  + ". Convergence " + conv_text + ". Rule: "
                   + rule.describe() + "."),
         data={"answer": answer, "moved_with": moved, "tolerance": tol, "support": support,
+              "linear_tracking": tracking,
               "convergence_reynolds_factor": factor, "rule": rule.describe(),
               "explanations": expl, "convergence_explanations": conv_expl,
               "convergence": {k: run_summary(v) for k, v in conv.items()}},
