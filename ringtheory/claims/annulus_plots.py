@@ -31,6 +31,20 @@ def plot_fig1(config, series, panels=6, name="fig1_annulus.png"):
     One panel per run of the main fixed h and of the adaptive h (the first of each in
     ``series``), at ``panels`` times spread over 0 .. min(break-up, ten revolutions)
     (revolutions about each run's own G M).  Written to ``name``.
+
+    Examples
+    --------
+    A 3-ring run over 0.2 revolution, the picture written into ``config.out``:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_analysis import long_series, series_times
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> x = long_series(config, 3, "fixed", 1.5, None, series_times(0.2))   # 0.2 revolution
+    >>> from ringtheory.claims.annulus_plots import plot_fig1
+    >>> name = plot_fig1(config, [x])
+    >>> name, (config.out / name).is_file()
+    ('fig1_annulus.png', True)
     """
     import matplotlib
 
@@ -79,7 +93,22 @@ def plot_fig1(config, series, panels=6, name="fig1_annulus.png"):
 
 
 def plot_l1_all(config, series):
-    """L1(t) against the exact solution for every run, on one chart."""
+    """L1(t) against the exact solution for every run, on one chart.
+
+    Examples
+    --------
+    A 3-ring run over 0.2 revolution, the picture written into ``config.out``:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_analysis import long_series, series_times
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> x = long_series(config, 3, "fixed", 1.5, None, series_times(0.2))   # 0.2 revolution
+    >>> from ringtheory.claims.annulus_plots import plot_l1_all
+    >>> name = plot_l1_all(config, [x])
+    >>> name, (config.out / name).is_file()
+    ('annulus_l1.png', True)
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -113,7 +142,21 @@ def plot_l1_all(config, series):
 
 
 def plot_resolution(config, results, s):
-    """Cost against error over the resolutions of the Fig. 1 study."""
+    """Cost against error over the resolutions of the Fig. 1 study.
+
+    Examples
+    --------
+    The tiny mode's resolution study (3 and 5 rings):
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_analysis import annulus_settings, fig_results
+    >>> from ringtheory.claims.annulus_plots import plot_resolution
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> name = plot_resolution(config, fig_results(config), annulus_settings(config))
+    >>> name, (config.out / name).is_file()
+    ('annulus_resolution.png', True)
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -137,7 +180,22 @@ def plot_resolution(config, results, s):
 
 def plot_inner_edge(config, x):
     """Every ring's scatter in time with the onset thresholds, the gap of rings 0-1, and
-    ring 0's azimuthal m-mode amplitudes."""
+    ring 0's azimuthal m-mode amplitudes.
+
+    Examples
+    --------
+    A 3-ring run over 0.2 revolution, the picture written into ``config.out``:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_analysis import long_series, series_times
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> x = long_series(config, 3, "fixed", 1.5, None, series_times(0.2))   # 0.2 revolution
+    >>> from ringtheory.claims.annulus_plots import plot_inner_edge
+    >>> name = plot_inner_edge(config, x)
+    >>> name, (config.out / name).is_file()
+    ('annulus_inner_edge.png', True)
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -195,6 +253,20 @@ def plot_breakup_snapshot(config, series, name="annulus_breakup_xy.png"):
     which a ring's scatter reached the break-up threshold, and the first at which one
     reached a whole dr (or the end of the run when it never did), from the positions kept
     in the run's record (no re-run).
+
+    Examples
+    --------
+    A 3-ring run over 0.2 revolution, the picture written into ``config.out``:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_analysis import long_series, series_times
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> x = long_series(config, 3, "fixed", 1.5, None, series_times(0.2))   # 0.2 revolution
+    >>> from ringtheory.claims.annulus_plots import plot_breakup_snapshot
+    >>> name = plot_breakup_snapshot(config, [x])
+    >>> name, (config.out / name).is_file()
+    ('annulus_breakup_xy.png', True)
     """
     import matplotlib
 
@@ -230,7 +302,21 @@ def plot_breakup_snapshot(config, series, name="annulus_breakup_xy.png"):
 def plot_reynolds_scan(config, runs, name="reynolds_scan.png"):
     """Departure (L1 first >= 0.05) and inner-edge break-up (ring 0 at 0.1 dr) against the
     Reynolds number, log-log, one line per configuration, the paper's ten revolutions and
-    the onset window marked.  ``runs``: the scan (``annulus_reynolds.scan_series``)."""
+    the onset window marked.  ``runs``: the scan (``annulus_reynolds.scan_series``).
+
+    Examples
+    --------
+    The tiny mode's scan (3 rings at two Reynolds numbers):
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_plots import plot_reynolds_scan
+    >>> from ringtheory.claims.annulus_reynolds import scan_series
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> name = plot_reynolds_scan(config, scan_series(config))
+    >>> name, (config.out / name).is_file()
+    ('reynolds_scan.png', True)
+    """
     import matplotlib
 
     matplotlib.use("Agg")
