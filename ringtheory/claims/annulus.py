@@ -90,6 +90,22 @@ def fig1_assessment(series):
     lower end (a run that breaks up after 0.2 revolutions has not followed the solution
     "until the break-up after ten revolutions", however well it agreed until then), and
     L1 <= :data:`FIG1_L1` at every sampled time up to it.
+
+    Examples
+    --------
+    Two made-up runs sampled every revolution: one as the paper prints it, one departing
+    after 3 revolutions and breaking up early, not at the inner edge:
+
+    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> rev = revolution_r1()
+    >>> good = {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
+    ...         "t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_revolutions": 10.5,
+    ...         "onsets": {"0.1": [10.5, 11.0, 12.0], "0.3": [11.0, 11.5, None]}}
+    >>> bad = dict(good, h_over_dr=1.0, l1=[0.01] * 3 + [0.3] * 10, breakup_revolutions=3.0,
+    ...            onsets={"0.1": [3.0, 2.0, 4.0], "0.3": [4.0, 3.0, None]})
+    >>> from ringtheory.claims.annulus import fig1_assessment
+    >>> fig1_assessment(good)["holds"], fig1_assessment(bad)["holds"]
+    (True, False)
     """
     b = series["breakup_revolutions"]
     gm = series.get("gm", 1.0)
@@ -109,6 +125,25 @@ def fig1_verdict(series):
     -------
     (str, list of dict)
         The verdict and :func:`fig1_assessment` of every run (None for a skipped one).
+
+    Examples
+    --------
+    Two made-up runs sampled every revolution: one as the paper prints it, one departing
+    after 3 revolutions and breaking up early, not at the inner edge:
+
+    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> rev = revolution_r1()
+    >>> good = {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
+    ...         "t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_revolutions": 10.5,
+    ...         "onsets": {"0.1": [10.5, 11.0, 12.0], "0.3": [11.0, 11.5, None]}}
+    >>> bad = dict(good, h_over_dr=1.0, l1=[0.01] * 3 + [0.3] * 10, breakup_revolutions=3.0,
+    ...            onsets={"0.1": [3.0, 2.0, 4.0], "0.3": [4.0, 3.0, None]})
+    >>> from ringtheory.claims.annulus import fig1_verdict
+    >>> verdict, assessments = fig1_verdict([good, bad])
+    >>> verdict, [a["holds"] for a in assessments]
+    ('confirmed', [True, False])
+    >>> fig1_verdict([bad])[0]
+    'not reproduced'
     """
     checks = [None if x.get("skipped") else fig1_assessment(x) for x in series]
     return criterion(any(c is not None and c["holds"] for c in checks)), checks
@@ -116,7 +151,14 @@ def fig1_verdict(series):
 
 def nu_fitted(mean_ratio):
     """True if ``mean_ratio`` is a measured viscosity ratio: a finite number above zero
-    (None -- nothing fitted --, NaN, an infinity or a non-positive value is not)."""
+    (None -- nothing fitted --, NaN, an infinity or a non-positive value is not).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus import nu_fitted
+    >>> nu_fitted(1.02), nu_fitted(None), nu_fitted(float("nan")), nu_fitted(-1.0)
+    (True, False, False, False)
+    """
     try:
         x = float(mean_ratio)
     except (TypeError, ValueError):
@@ -131,6 +173,12 @@ def nu_verdict(mean_ratio):
     1; ``corrected`` if it is a measured ratio further off (the measured nu_eff is then the
     toolkit's correction of alpha h c / 8); ``not reproduced`` if no ratio was measured
     (None, NaN, infinite or non-positive: there is nothing to correct the printed law with).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus import nu_verdict
+    >>> nu_verdict(1.02), nu_verdict(1.3), nu_verdict(None)
+    ('confirmed', 'corrected', 'not reproduced')
     """
     fitted = nu_fitted(mean_ratio)
     return measurement(fitted and abs(float(mean_ratio) - 1.0) <= NU_RTOL, fitted)
@@ -144,7 +192,14 @@ def _mean_ratio(rows):
 
 
 def near_ten_revolutions(onset):
-    """True if ``onset`` (revolutions at r1; None: no break-up) lies in :func:`onset_window`."""
+    """True if ``onset`` (revolutions at r1; None: no break-up) lies in :func:`onset_window`.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus import near_ten_revolutions
+    >>> near_ten_revolutions(9.0), near_ten_revolutions(3.0), near_ten_revolutions(None)
+    (True, False, False)
+    """
     low, high = onset_window()
     return onset is not None and low <= onset <= high
 
@@ -156,6 +211,22 @@ def inner_edge_assessment(series, threshold):
     r1, None if never).  Returns ``(inner_first, near_ten, onset)``: ring 0 crosses no
     later than any other ring; its crossing lies within a factor :data:`ONSET_FACTOR` of the
     paper's ten revolutions; ring 0's crossing.
+
+    Examples
+    --------
+    Two made-up runs sampled every revolution: one as the paper prints it, one departing
+    after 3 revolutions and breaking up early, not at the inner edge:
+
+    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> rev = revolution_r1()
+    >>> good = {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
+    ...         "t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_revolutions": 10.5,
+    ...         "onsets": {"0.1": [10.5, 11.0, 12.0], "0.3": [11.0, 11.5, None]}}
+    >>> bad = dict(good, h_over_dr=1.0, l1=[0.01] * 3 + [0.3] * 10, breakup_revolutions=3.0,
+    ...            onsets={"0.1": [3.0, 2.0, 4.0], "0.3": [4.0, 3.0, None]})
+    >>> from ringtheory.claims.annulus import inner_edge_assessment
+    >>> inner_edge_assessment(good, 0.1), inner_edge_assessment(bad, 0.1)
+    ((True, True, 10.5), (False, False, 3.0))
     """
     crossing = series["onsets"][f"{threshold:g}"]
     r0 = crossing[0]
@@ -202,7 +273,24 @@ def inner_edge_holds(series):
 
 def inner_edge_verdict(series):
     """``confirmed`` if :func:`inner_edge_holds` for some run of ``series``
-    (``data["series"]``); else ``not reproduced``."""
+    (``data["series"]``); else ``not reproduced``.
+
+    Examples
+    --------
+    Two made-up runs sampled every revolution: one as the paper prints it, one departing
+    after 3 revolutions and breaking up early, not at the inner edge:
+
+    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> rev = revolution_r1()
+    >>> good = {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
+    ...         "t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_revolutions": 10.5,
+    ...         "onsets": {"0.1": [10.5, 11.0, 12.0], "0.3": [11.0, 11.5, None]}}
+    >>> bad = dict(good, h_over_dr=1.0, l1=[0.01] * 3 + [0.3] * 10, breakup_revolutions=3.0,
+    ...            onsets={"0.1": [3.0, 2.0, 4.0], "0.3": [4.0, 3.0, None]})
+    >>> from ringtheory.claims.annulus import inner_edge_verdict
+    >>> inner_edge_verdict([good, bad]), inner_edge_verdict([bad])
+    ('confirmed', 'not reproduced')
+    """
     return criterion(any(inner_edge_holds(x) for x in series))
 
 
@@ -267,7 +355,24 @@ def paused_runs(config, series, undecided):
 def follows_to_inner_edge_breakup(series):
     """The runs of ``series`` that follow the exact solution to their horizon (the ``fig1``
     rule) and break up at the inner edge near ten revolutions (the ``inner_edge_onset``
-    rule): the paper's run as printed.  Returns their names."""
+    rule): the paper's run as printed.  Returns their names.
+
+    Examples
+    --------
+    Two made-up runs sampled every revolution: one as the paper prints it, one departing
+    after 3 revolutions and breaking up early, not at the inner edge:
+
+    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> rev = revolution_r1()
+    >>> good = {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
+    ...         "t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_revolutions": 10.5,
+    ...         "onsets": {"0.1": [10.5, 11.0, 12.0], "0.3": [11.0, 11.5, None]}}
+    >>> bad = dict(good, h_over_dr=1.0, l1=[0.01] * 3 + [0.3] * 10, breakup_revolutions=3.0,
+    ...            onsets={"0.1": [3.0, 2.0, 4.0], "0.3": [4.0, 3.0, None]})
+    >>> from ringtheory.claims.annulus import follows_to_inner_edge_breakup
+    >>> follows_to_inner_edge_breakup([good, bad])
+    ['21 rings, h = 1.5 dr']
+    """
     out = []
     for x in series:
         if x.get("skipped"):
@@ -346,7 +451,19 @@ def _h_choice_text():
 
 
 def claim_fig1(config):
-    """``fig1``: SPH spreading of the Gaussian annulus agrees with the exact solution."""
+    """``fig1``: SPH spreading of the Gaussian annulus agrees with the exact solution.
+
+    Examples
+    --------
+    The tiny claim runs the tiny mode's series and its resolution study (~7 s);
+    :func:`fig1_verdict` shows the rule on made-up runs; the ledger finds the claim by
+    its id:
+
+    >>> from ringtheory.claims import get_claim_function
+    >>> from ringtheory.claims.annulus import claim_fig1
+    >>> get_claim_function("fig1") is claim_fig1
+    True
+    """
     s = annulus_settings(config)
     series = annulus_series(config)
     ran = [x for x in series if not x.get("skipped")]
@@ -436,7 +553,18 @@ def claim_fig1(config):
 
 
 def claim_nu(config):
-    """``nu_alpha_h_c_over_8``: the SPH viscous force acts as nu = alpha h c / 8."""
+    """``nu_alpha_h_c_over_8``: the SPH viscous force acts as nu = alpha h c / 8.
+
+    Examples
+    --------
+    Even the tiny claim runs for ~4 s; :func:`nu_verdict` shows the rule; the ledger
+    finds the claim by its id:
+
+    >>> from ringtheory.claims import get_claim_function
+    >>> from ringtheory.claims.annulus import claim_nu
+    >>> get_claim_function("nu_alpha_h_c_over_8") is claim_nu
+    True
+    """
     s = annulus_settings(config)
     results = fig_results(config)
     main = results[s["fig_rings"]]
@@ -510,7 +638,18 @@ def _modes_text(x):
 
 
 def claim_inner_edge_onset(config):
-    """``inner_edge_onset``: the inner edge starts to break up after ~10 revolutions at r1."""
+    """``inner_edge_onset``: the inner edge starts to break up after ~10 revolutions at r1.
+
+    Examples
+    --------
+    The tiny claim runs the tiny mode's series (~6 s); :func:`inner_edge_verdict` shows
+    the rule on made-up runs; the ledger finds the claim by its id:
+
+    >>> from ringtheory.claims import get_claim_function
+    >>> from ringtheory.claims.annulus import claim_inner_edge_onset
+    >>> get_claim_function("inner_edge_onset") is claim_inner_edge_onset
+    True
+    """
     series = annulus_series(config)
     ran = [x for x in series if not x.get("skipped")]
     rev = revolution_r1()
