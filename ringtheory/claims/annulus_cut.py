@@ -60,7 +60,16 @@ def _ring_scatter(state):
 
 def cut_onsets(records, dr, thresholds=INNER_EDGE_THRESHOLDS):
     """Ring 0's crossing of each threshold (units of dr), in revolutions at r1 (None: never),
-    by :func:`~ringtheory.claims.annulus_analysis.inner_edge_onset`."""
+    by :func:`~ringtheory.claims.annulus_analysis.inner_edge_onset`.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_cut import cut_onsets
+    >>> records = [{"t": 0.0, "scatter": [0.001, 0.0]}, {"t": 45.0, "scatter": [0.01, 0.0]},
+    ...            {"t": 90.0, "scatter": [0.1, 0.001]}]
+    >>> {k: round(v, 2) for k, v in cut_onsets(records, dr=0.1).items()}   # t = 45: 10 revolutions
+    {'0.1': 10.01, '0.3': 14.78}
+    """
     rev = revolution_r1()
     out = {}
     for thr in thresholds:
@@ -75,6 +84,17 @@ def converged_onset(runs, threshold, tolerance):
     ``runs`` (increasing cut) each carry ``onsets``; converged if the two largest
     cuts' ring-0 onsets at ``threshold`` both exist and differ by at most
     ``tolerance`` revolutions; the value is the largest cut's.
+
+    Examples
+    --------
+    Made-up ring-0 onsets (revolutions) at three increasing cuts:
+
+    >>> from ringtheory.claims.annulus_cut import converged_onset
+    >>> runs = [{"onsets": {"0.1": 9.0}}, {"onsets": {"0.1": 10.0}}, {"onsets": {"0.1": 10.1}}]
+    >>> converged_onset(runs, 0.1, tolerance=0.2)
+    10.1
+    >>> converged_onset(runs[:2], 0.1, tolerance=0.2) is None        # still moving by 1
+    True
     """
     a, b = (r["onsets"][f"{threshold:g}"] for r in runs[-2:])
     if a is None or b is None or abs(a - b) > tolerance:
@@ -84,7 +104,16 @@ def converged_onset(runs, threshold, tolerance):
 
 def kernel_cut_verdict(runs, tolerance):
     """``confirmed`` if at every threshold the break-up time is converged in the cut and
-    lies within a factor :data:`ONSET_FACTOR` of the paper's ten revolutions."""
+    lies within a factor :data:`ONSET_FACTOR` of the paper's ten revolutions.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_cut import kernel_cut_verdict
+    >>> runs = [{"onsets": {"0.1": 9.0, "0.3": 10.0}}, {"onsets": {"0.1": 10.0, "0.3": 11.0}},
+    ...         {"onsets": {"0.1": 10.1, "0.3": 11.05}}]
+    >>> kernel_cut_verdict(runs, tolerance=0.2), kernel_cut_verdict(runs[:2], tolerance=0.2)
+    ('confirmed', 'not reproduced')
+    """
     return criterion(len(runs) >= 2 and all(
         near_ten_revolutions(converged_onset(runs, thr, tolerance))
         for thr in INNER_EDGE_THRESHOLDS))
@@ -101,7 +130,20 @@ def _seed_slope(runs, threshold):
 
 
 def claim_breakup_kernel_cut(config):
-    """``breakup_kernel_cut``: the inner-edge break-up time against the kernel cut."""
+    """``breakup_kernel_cut``: the inner-edge break-up time against the kernel cut.
+
+    Examples
+    --------
+    The tiny mode's runs are too short to break up:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_cut import claim_breakup_kernel_cut
+    >>> claim = claim_breakup_kernel_cut(LedgerConfig(tiny=True, out=tempfile.mkdtemp(),
+    ...                                               progress=False))
+    >>> claim.id, claim.verdict
+    ('breakup_kernel_cut', 'not reproduced')
+    """
     s = _settings(config)
     nr = s["n_rings"]
     rev = revolution_r1()
