@@ -118,6 +118,15 @@ def setup_settings(config):
     in ``--full``); ``variant_times``: every 0.05 revolutions at r1 to one revolution,
     then every 0.25 to :data:`MAX_REVOLUTIONS`; ``mechanism_rings`` and
     ``mechanism_times`` (every 0.05 revolutions to 4) for the torque and mechanism run.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_setup import setup_settings
+    >>> s = setup_settings(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> s["variant_rings"], [v[0] for v in s["variants"]], s["mechanism_rings"]
+    ((3,), ['v_r Pringle, h = 1.5 dr', 'v_r = 0, h = 1.5 dr', 'h = 1 dr'], 3)
     """
     if config.tiny:
         return {"variant_rings": (3,), "variants": VARIANTS[:2] + VARIANTS[4:5],
@@ -132,7 +141,17 @@ def setup_settings(config):
 
 
 def make_scene(n_rings, h_factor=MAIN_H, radial_velocity="pringle", switch=False):
-    """The paper's annulus at ``n_rings`` rings (paper number density), h = ``h_factor`` dr."""
+    """The paper's annulus at ``n_rings`` rings (paper number density), h = ``h_factor`` dr.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_setup import make_scene
+    >>> scene = make_scene(3)                         # Pringle's v_r, h = 1.5 dr
+    >>> scene.n, round(scene.h, 4)
+    (458, 0.05)
+    >>> make_scene(3, radial_velocity="zero").n
+    458
+    """
     from ringtheory.sph import annulus
 
     dr = (ANNULUS.r2 - ANNULUS.r1) / n_rings
@@ -196,6 +215,19 @@ def variant_series(config, n_rings, label, radial_velocity, switch, h_factor, ti
         ``stopped`` (why the run ended), ``max_gap_over_h``, ``agreement``
         (:func:`agreement`), ``ring0_radius`` (mean radius of the innermost ring at each
         sample), ``cost``.
+
+    Examples
+    --------
+    The tiny mode's times for the variant v_r = 0 at 3 rings:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_setup import setup_settings, variant_series
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> times = setup_settings(config)["variant_times"]
+    >>> x = variant_series(config, 3, "v_r = 0", "zero", False, 1.5, times)
+    >>> x["label"], x["n_rings"], x["radial_velocity"], "agreement" in x
+    ('v_r = 0', 3, 'zero', True)
     """
     scene = make_scene(n_rings, h_factor, radial_velocity, switch)
     dr, h = scene.params["dr"], scene.h
@@ -251,7 +283,16 @@ def variants_verdict(series):
     """``confirmed`` if some variant follows the exact solution (L1 <= :data:`L1_TOLERANCE`
     at every sample) to its inner-edge break-up or ten revolutions at r1, reached that
     time, and that time is no earlier than ten revolutions / :data:`BREAKUP_FACTOR`
-    (:func:`agreement`); else ``not reproduced``."""
+    (:func:`agreement`); else ``not reproduced``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_setup import variants_verdict
+    >>> variants_verdict([{"agreement": {"holds": False}}, {"agreement": {"holds": True}}])
+    'confirmed'
+    >>> variants_verdict([{"agreement": {"holds": False}}])
+    'not reproduced'
+    """
     return criterion(any(x["agreement"]["holds"] for x in series))
 
 
@@ -278,7 +319,19 @@ def _first(x, level):
 
 
 def claim_annulus_setup_variants(config):
-    """``annulus_setup_variants``: does any SPH set-up follow the exact solution to the break-up?"""
+    """``annulus_setup_variants``: does any SPH set-up follow the exact solution to the break-up?
+
+    Examples
+    --------
+    The tiny mode's short run cannot confirm it:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_setup import claim_annulus_setup_variants
+    >>> claim = claim_annulus_setup_variants(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> claim.id, claim.verdict
+    ('annulus_setup_variants', 'not reproduced')
+    """
     series = _variants(config)
     rev = revolution_r1()
     verdict = variants_verdict(series)
@@ -370,6 +423,16 @@ def mechanism_run(config):
     The mode's ring number at h = :data:`MAIN_H` dr with Pringle's v_r, sampled every
     0.05 revolutions at r1 to 4, ending once ring 0's scatter passes
     :data:`MECHANISM_STOP_SCATTER` dr.  Returns ``(records, scene)``.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_setup import mechanism_run
+    >>> records, scene = mechanism_run(LedgerConfig(tiny=True, out=tempfile.mkdtemp(),
+    ...                                             progress=False))
+    >>> scene.n, "torque_fraction" in records[-1], "e_rms" in records[-1]
+    (458, True, True)
     """
     s = setup_settings(config)
     n = s["mechanism_rings"]
@@ -412,7 +475,14 @@ def _breakup_t(records, dr, ring=None):
 
 def horizon_reached(t, horizon_t):
     """True if the samples ``t`` reach ``horizon_t`` (the test of
-    :func:`~ringtheory.claims.annulus_analysis.agreement`'s ``reached``)."""
+    :func:`~ringtheory.claims.annulus_analysis.agreement`'s ``reached``).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_setup import horizon_reached
+    >>> horizon_reached([0.0, 1.0, 2.0], 2.0), horizon_reached([0.0, 1.0], 2.0)
+    (True, False)
+    """
     t = list(t)
     return bool(t) and t[-1] >= horizon_t * (1 - 1e-9)
 
@@ -423,7 +493,18 @@ def torque_verdict(t, fraction, horizon_t):
     none: :func:`~ringtheory.claims.annulus_analysis.horizon_time`) and the interior torque
     fraction is within :data:`TORQUE_RTOL` of 1 at every sample up to it; else ``not
     reproduced`` (a run that ends before its horizon cannot confirm: the rest of it is
-    unread).  Returns ``(verdict, held_until_t, first_off_t)``."""
+    unread).  Returns ``(verdict, held_until_t, first_off_t)``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_setup import torque_verdict
+    >>> torque_verdict([0.0, 1.0, 2.0], [1.0, 1.01, 0.99], horizon_t=2.0)
+    ('confirmed', 2.0, None)
+    >>> torque_verdict([0.0, 1.0, 2.0], [1.0, 1.5, 0.99], horizon_t=2.0)    # off at t = 1
+    ('not reproduced', 0.0, 1.0)
+    >>> torque_verdict([0.0, 1.0], [1.0, 1.0], horizon_t=2.0)              # ended too early
+    ('not reproduced', 1.0, None)
+    """
     within = [(a, f) for a, f in zip(t, fraction) if a <= horizon_t * (1 + 1e-12)]
     off = [a for a, f in within if not abs(f - 1.0) <= TORQUE_RTOL]
     first = off[0] if off else None
@@ -433,7 +514,19 @@ def torque_verdict(t, fraction, horizon_t):
 
 
 def claim_annulus_torque(config):
-    """``annulus_torque``: the SPH force carries the continuum viscous torque through the run."""
+    """``annulus_torque``: the SPH force carries the continuum viscous torque through the run.
+
+    Examples
+    --------
+    The tiny mode's short run cannot confirm it:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_setup import claim_annulus_torque
+    >>> claim = claim_annulus_torque(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> claim.id, claim.verdict
+    ('annulus_torque', 'not reproduced')
+    """
     records, scene = mechanism_run(config)
     rev = revolution_r1()
     dr, n = scene.params["dr"], len(scene.ring_radii)
@@ -543,6 +636,18 @@ def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastro
     fitted rise over the window more than :data:`GROWTH_SIGNIFICANCE` times the rms
     scatter of the samples about the fit: "forced into more eccentric orbits").  Returns
     ``(verdict, tests)``: ``confirmed`` if all three hold, else ``not reproduced``.
+
+    Examples
+    --------
+    Made-up samples: e rising steadily, more drag and a nearer neighbour at apastron:
+
+    >>> from ringtheory.claims.annulus_setup import mechanism_verdict
+    >>> t = [0.0, 1.0, 2.0, 3.0]
+    >>> mechanism_verdict(t, [0.01, 0.02, 0.03, 0.04], None, 2.0, 1.0, 0.5, 0.8)[0]
+    'confirmed'
+    >>> verdict, tests = mechanism_verdict(t, [0.04, 0.03, 0.02, 0.01], None, 2.0, 1.0, 0.5, 0.8)
+    >>> verdict, tests["grows"], tests["drag_at_apastron"]
+    ('not reproduced', False, True)
     """
     w = [(a, b) for a, b in zip(t, e) if a >= start_t * (1 - 1e-12)
          and (onset_t is None or a <= onset_t * (1 + 1e-12))]
@@ -569,7 +674,19 @@ def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastro
 
 
 def claim_inner_edge_mechanism(config):
-    """``inner_edge_mechanism``: the innermost ring's eccentricity grows by drag at apastron."""
+    """``inner_edge_mechanism``: the innermost ring's eccentricity grows by drag at apastron.
+
+    Examples
+    --------
+    The tiny mode's short run cannot confirm it:
+
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.claims.annulus_setup import claim_inner_edge_mechanism
+    >>> claim = claim_inner_edge_mechanism(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
+    >>> claim.id, claim.verdict
+    ('inner_edge_mechanism', 'not reproduced')
+    """
     records, scene = mechanism_run(config)
     rev = revolution_r1()
     dr = scene.params["dr"]
