@@ -6,10 +6,10 @@ example prints rounded values or a comparison, so no float-repr option is needed
 the first SymPy derivations and lambdified closed forms, and three short SPH runs in
 ``growth_measurement``.
 """
-import doctest
 import importlib
 
 import pytest
+from doctest_support import check_examples_run
 
 #: modules whose public functions carry runnable Examples
 MODULES = (
@@ -27,20 +27,9 @@ MODULES = (
     "ringtheory.linear",
 )
 
-FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
-
-
 @pytest.mark.parametrize("name", MODULES)
 def test_examples_run(name, capsys):
-    module = importlib.import_module(name)
-    tests = [t for t in doctest.DocTestFinder().find(module) if t.examples]
-    assert tests, f"{name} has no Examples to run"
-    runner = doctest.DocTestRunner(optionflags=FLAGS)
-    for test in tests:
-        runner.run(test)
-    report = capsys.readouterr().out
-    result = runner.summarize(verbose=False)
-    assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed:\n{report}"
+    check_examples_run(name, capsys)
 
 
 def test_public_objects_have_examples():

@@ -5,11 +5,10 @@ prints rounded values or a comparison (ELLIPSIS and NORMALIZE_WHITESPACE only). 
 examples run rings of 20 particles and a 3-ring annulus for a few steps, the ledger
 examples the theory claim eq7 in tiny mode, everything into temporary directories.
 """
-import doctest
 import importlib
-import inspect
 
 import pytest
+from doctest_support import check_examples_run, public_objects, without_examples
 
 #: modules whose public functions and classes carry runnable Examples
 MODULES = (
@@ -30,37 +29,16 @@ MODULES = (
     "ringtheory.paper",
 )
 
-FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
-
-
 @pytest.mark.parametrize("name", MODULES)
 def test_examples_run(name, capsys):
-    module = importlib.import_module(name)
-    tests = [t for t in doctest.DocTestFinder().find(module) if t.examples]
-    assert tests, f"{name} has no Examples to run"
-    runner = doctest.DocTestRunner(optionflags=FLAGS)
-    for test in tests:
-        runner.run(test)
-    report = capsys.readouterr().out
-    result = runner.summarize(verbose=False)
-    assert result.failed == 0, f"{result.failed} of {result.attempted} examples failed:\n{report}"
-
-
-def public_objects(name):
-    """The functions and classes of ``name.__all__`` defined in that module (a re-export
-    is documented where it is defined; constants carry no example)."""
-    module = importlib.import_module(name)
-    for attr in module.__all__:
-        obj = getattr(module, attr)
-        if (inspect.isfunction(obj) or inspect.isclass(obj)) and obj.__module__ == name:
-            yield attr, obj
+    check_examples_run(name, capsys)
 
 
 @pytest.mark.parametrize("name", MODULES)
 def test_public_objects_have_examples(name):
     objects = list(public_objects(name))
     assert objects, f"{name} defines nothing public"
-    missing = [attr for attr, obj in objects if ">>>" not in (obj.__doc__ or "")]
+    missing = without_examples(name)
     assert not missing, f"no Examples in {name}: {missing}"
 
 
@@ -68,6 +46,5 @@ def test_missing_example_is_caught(monkeypatch):
     """The check above fails for a public function without an example."""
     kernel_module = importlib.import_module("ringtheory.sph.kernel")   # sph.kernel is the function
     monkeypatch.setattr(kernel_module.kernel_gradient_factor, "__doc__", "No example.")
-    missing = [attr for attr, obj in public_objects("ringtheory.sph.kernel")
-               if ">>>" not in (obj.__doc__ or "")]
+    missing = without_examples("ringtheory.sph.kernel")
     assert missing == ["kernel_gradient_factor"]
