@@ -29,7 +29,23 @@ def _usage():
     return "\n".join(lines)
 
 
+__all__ = ["COMMANDS", "main"]
+
+
 def main(argv=None):
+    """``ringtheory COMMAND ...``: dispatch to the subcommand's ``main`` (:data:`COMMANDS`);
+    returns its exit code (2 for an unknown command).
+
+    Examples
+    --------
+    >>> import contextlib, io
+    >>> from ringtheory.cli import main
+    >>> out = io.StringIO()
+    >>> with contextlib.redirect_stdout(out):
+    ...     code = main(["--version"])
+    >>> code, out.getvalue().strip() == __import__("ringtheory").__version__
+    (0, True)
+    """
     argv = list(sys.argv[1:] if argv is None else argv)
     if not argv or argv[0] in ("-h", "--help"):
         print(_usage())

@@ -14,9 +14,18 @@ import time
 
 from ringtheory._report import format_checks
 
+__all__ = ["collect", "main"]
+
 
 def collect(sections=None, *, stream=None):
-    """Evaluate every row of ``sections`` (default: all); return the list of checks, in order."""
+    """Evaluate every row of ``sections`` (default: all); return the list of checks, in order.
+
+    Examples
+    --------
+    >>> from ringtheory.derive import collect
+    >>> [(c.id, c.verdict) for c in collect(["section3"])]     # the rotation period 5.4
+    [('period_5.4', 'confirmed')]
+    """
     from ringtheory import checks
 
     checks_out = []
@@ -31,6 +40,19 @@ def collect(sections=None, *, stream=None):
 
 
 def main(argv=None):
+    """``ringtheory derive [--only SECTION] [--json FILE]``: print every derived equation
+    beside the printed one, with its verdict; returns the exit code.
+
+    Examples
+    --------
+    >>> import contextlib, io
+    >>> from ringtheory.derive import main
+    >>> out = io.StringIO()
+    >>> with contextlib.redirect_stdout(out):
+    ...     code = main(["--only", "section3"])
+    >>> code, out.getvalue().splitlines()[-1]
+    (0, 'summary: 1 confirmed')
+    """
     from ringtheory.checks import SECTIONS
     from ringtheory.checks.rules import count_verdicts
 

@@ -14,6 +14,8 @@ from doctest_support import check_examples_run, public_objects, without_examples
 
 #: modules whose public functions and classes carry runnable Examples
 MODULES = (
+    "ringtheory.cli",
+    "ringtheory.derive",
     "ringtheory.sph.cli",
     "ringtheory.claims.theory",
     "ringtheory.claims.numbers",
