@@ -100,7 +100,7 @@ def ring_perturbations(positions, t, radius, *, gm=1.0):
 
     Examples
     --------
-    An 8-particle ring seeded with its k = 2 eigenmode (azimuthal-dominated, |B| = 1):
+    An 8-particle ring seeded with its k = 2 eigenmode (azimuthal-dominated, ``|B| = 1``):
 
     >>> import numpy as np
     >>> from ringtheory.growth_measurement import ring_perturbations

@@ -95,6 +95,7 @@ def reynolds_settings(config):
     number whose runs decide (the paper's 21 in ``--full``); ``convergence_rings`` the
     configuration of the convergence checks (fixed h = 1.5 dr) and ``more_rings`` the
     ring number it is compared with; ``revolutions``.
+
     Examples
     --------
     >>> from ringtheory.claims import LedgerConfig
@@ -156,6 +157,7 @@ def scan_task(out, n_rings, smoothing="fixed", h_factor=MAIN_H, reynolds_factor=
     dict
         ``observables``: the run's row of the ledger's scan table (:func:`run_summary`,
         the fields :data:`SUMMARY_FIELDS`); ``series``: its ``data["series"]`` entry.
+
     Examples
     --------
     A 3-ring annulus at ten times the G M = 1 Reynolds number (G M = 100), for a tenth
@@ -188,6 +190,7 @@ def scan_series(config):
     list of dict
         One ``long_series`` result per (configuration, Reynolds factor), each with
         ``reynolds_factor`` added.  Kept in ``config.cache``.
+
     Examples
     --------
     >>> import tempfile
@@ -233,6 +236,7 @@ def power_law(x, y):
         ``exponent`` p, ``prefactor`` A, ``range`` (the least and largest x fitted),
         ``points`` (how many), ``max_residual_log`` (the largest |ln y - ln fit|); None
         with fewer than two points.
+
     Examples
     --------
     >>> from ringtheory.claims.annulus_reynolds import power_law
@@ -328,6 +332,7 @@ def scan_laws(runs):
         ``{"fit": power_law, "local": [...]}`` against Re; ``ring_number``: for each pair of
         fixed-h configurations at the same h, the ratio of their break-up revolutions at
         the Re values both ran.
+
     Examples
     --------
     >>> import tempfile
@@ -400,6 +405,7 @@ def explanations(x):
         (the gap passed 2h no later than the break-up), ``lead_revolutions``; ``lattice``:
         ring 0's dominant m-mode at the first sample and at the break-up; ``supported``: the
         explanations the numbers support.  None when ring 0 does not break up.
+
     Examples
     --------
     A made-up run whose ring 0 is the paper's single ring (200 particles at 0.9), with a
@@ -506,6 +512,7 @@ def convergence_runs(config, factor, n_rings, more_rings, full_statement=False):
     dict
         ``{"base", "dt/2", "cut 3h", "cut 4h", "unstaggered", "phase seed 1",
         "<more_rings> rings"}`` -> run (``long_series``), at fixed h = 1.5 dr.
+
     Examples
     --------
     >>> import tempfile
@@ -539,6 +546,7 @@ def shift_tolerance(base, dt_half):
     error) and twice the sampling interval around the base run's break-up (a crossing is
     located to within one interval), relative to the base break-up.  None if either run
     did not break up.
+
     Examples
     --------
     Sampled every 0.25 revolutions around a break-up at 5 revolutions, with dt/2 moving it
