@@ -39,3 +39,10 @@ def public_objects(name):
 def without_examples(name):
     """The public objects of ``name`` (:func:`public_objects`) with no ``>>>``."""
     return [attr for attr, obj in public_objects(name) if ">>>" not in (obj.__doc__ or "")]
+
+
+def check_public_objects_have_examples(name):
+    """Module ``name`` defines something public, and every public object shows an example."""
+    assert list(public_objects(name)), f"{name} defines nothing public"
+    missing = without_examples(name)
+    assert not missing, f"no Examples in {name}: {missing}"

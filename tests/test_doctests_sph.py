@@ -8,7 +8,11 @@ examples the theory claim eq7 in tiny mode, everything into temporary directorie
 import importlib
 
 import pytest
-from doctest_support import check_examples_run, public_objects, without_examples
+from doctest_support import (
+    check_examples_run,
+    check_public_objects_have_examples,
+    without_examples,
+)
 
 #: modules whose public functions and classes carry runnable Examples
 MODULES = (
@@ -36,10 +40,7 @@ def test_examples_run(name, capsys):
 
 @pytest.mark.parametrize("name", MODULES)
 def test_public_objects_have_examples(name):
-    objects = list(public_objects(name))
-    assert objects, f"{name} defines nothing public"
-    missing = without_examples(name)
-    assert not missing, f"no Examples in {name}: {missing}"
+    check_public_objects_have_examples(name)
 
 
 def test_missing_example_is_caught(monkeypatch):
