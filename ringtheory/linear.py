@@ -42,7 +42,7 @@ import sympy as sp
 
 from ringtheory import _validation as _v
 from ringtheory._lambdify import numeric
-from ringtheory.model import kernel_expression
+from ringtheory.model import MODELS, check_model, kernel_expression
 
 __all__ = [
     # symbols
@@ -58,8 +58,6 @@ __all__ = [
     "pair_coefficients", "mode_matrix", "ring_linear_operator",
     "MODELS",
 ]
-
-MODELS = ("paper", "full")
 
 # ----------------------------------------------------------------------------- symbols
 tau = sp.Symbol("tau", real=True)
@@ -79,12 +77,6 @@ qi, qj, si, sj = sp.symbols("q_i q_j sigma_i sigma_j", real=True)
 qdi, qdj, sdi, sdj = sp.symbols("qdot_i qdot_j sigmadot_i sigmadot_j", real=True)
 _PERT = (qi, qj, si, sj, qdi, qdj, sdi, sdj)
 _DDT = {qi: qdi, qj: qdj, si: sdi, sj: sdj}
-
-
-def _check_model(model):
-    if model not in MODELS:
-        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
-    return model
 
 
 def _first_order(expr):
@@ -364,7 +356,7 @@ def pair_force(model="full"):
     >>> sorted(str(x) for x in radial.free_symbols)
     ['eta', 'g', 'h', 'qdot_i', 'qdot_j', 'sigmadot_i', 'sigmadot_j', 'zeta']
     """
-    _check_model(model)
+    check_model(model)
     alpha, c, eps_, m = sp.symbols("alpha c epsilon m", positive=True)
     kin = appendix_kinematics()
     s = kin["s"]
@@ -468,7 +460,7 @@ def mode_sum_densities(model="full"):
     >>> d["radial_odd"].subs({sym["X"]: 1, sym["Y"]: 1})          # odd parts vanish at zeta = 0
     0
     """
-    _check_model(model)
+    check_model(model)
     Fr, Ft = pair_force(model)
     w = _weight()
     e = sp.exp(sp.I * k * zeta)
@@ -841,7 +833,7 @@ def pair_coefficients(zeta_values, h_value, g_value, eta2=0.0, model="full"):
 
 def _pair_coefficients_raw(zeta_values, h_value, g_value, eta2, model):
     """:func:`pair_coefficients` as lambdified, with the float products ``0 * inf`` left in."""
-    _check_model(model)
+    check_model(model)
     f = _pair_coefficient_function(model)
     zv = _v.as_finite(zeta_values, "zeta_values")
     if np.any(np.mod(zv, 2 * np.pi) == 0):
@@ -943,7 +935,7 @@ def mode_matrix(k, n, h, g, eta2=0.0, model="full"):
     >>> M.shape, round(float(np.max(np.linalg.eigvals(M).real)), 4)
     ((4, 4), 0.3819)
     """
-    _check_model(model)
+    check_model(model)
     kk = _v.as_integer(k, "k")
     n, hv, gv, ev = _ring_args(n, h, g, eta2)
     try:
@@ -1004,7 +996,7 @@ def ring_linear_operator(n, h, g, eta2=0.0, model="full"):
     >>> bool(np.isclose(top, np.max(np.linalg.eigvals(mode_matrix(np.arange(11), 20, 0.3, 1e-3)).real)))
     True
     """
-    _check_model(model)
+    check_model(model)
     n, hv, gv, ev = _ring_args(n, h, g, eta2)
     for name, x in (("h", hv), ("g", gv), ("eta2", ev)):
         if x.ndim != 0:

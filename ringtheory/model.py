@@ -13,6 +13,10 @@
   (the toolkit's code units; the paper never gives it).
 * The default viscous softening ``eta**2 = 0.01 h**2`` (:data:`ETA2_OVER_H2`,
   :func:`default_eta2`); the paper keeps eta only "to prevent singularities".
+* The two forms of the linear theory's pair force (:data:`MODELS`,
+  :func:`check_model`): ``"full"``, the whole derived coefficient s of (A4), and
+  ``"paper"``, its first term dropped as the paper does; ``ringtheory.linear`` and
+  ``ringtheory.spectrum`` both take ``model=`` and check it here.
 
 Nothing here imports SymPy at import time.
 """
@@ -23,6 +27,8 @@ import math
 
 __all__ = [
     "ETA2_OVER_H2",
+    "MODELS",
+    "check_model",
     "default_eta2",
     "kernel",
     "kernel_expression",
@@ -33,6 +39,27 @@ __all__ = [
 
 #: eta^2 / h^2 of the viscous softening unless a caller says otherwise
 ETA2_OVER_H2 = 0.01
+
+#: the linear theory's two pair-force forms: "paper" drops the first term of (A4)'s s
+MODELS = ("paper", "full")
+
+
+def check_model(model):
+    """``model`` checked: one of :data:`MODELS` (ValueError naming ``model`` otherwise).
+
+    Examples
+    --------
+    >>> from ringtheory.model import check_model
+    >>> check_model("full")
+    'full'
+    >>> check_model("exact")
+    Traceback (most recent call last):
+    ...
+    ValueError: model must be one of ('paper', 'full'), got 'exact'
+    """
+    if model not in MODELS:
+        raise ValueError(f"model must be one of {MODELS}, got {model!r}")
+    return model
 
 
 def default_eta2(h):

@@ -47,7 +47,7 @@ from ringtheory._validation import (
     positive_scalar,
 )
 from ringtheory.lattice import lattice_sums, ring_epsilon
-from ringtheory.model import _kepler_frequency, default_eta2, rotation_period
+from ringtheory.model import _kepler_frequency, check_model, default_eta2, rotation_period
 
 __all__ = [
     "ring_g",
@@ -62,16 +62,9 @@ __all__ = [
     "h_range_prediction",
 ]
 
-_MODELS = ("paper", "full")
 #: largest g Phi for the float64 eigenvalues of the mode matrix (absolute errors ~1e-16 g Phi,
 #: so the O(1) roots keep ~8 digits there)
 _FULL_MAX = 1e8
-
-
-def _check_model(model):
-    if model not in _MODELS:
-        raise ValueError(f"model must be one of {_MODELS}, got {model!r}")
-    return model
 
 
 def _params(n, radius, h, alpha, c, eta2):
@@ -357,7 +350,7 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper", gm=1.0):
     >>> int(s.fastest_k)
     100
     """
-    _check_model(model)
+    check_model(model)
     n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
     ru = ring_units(n, radius, h, alpha, c, eta2, gm)
     k = np.arange(n // 2 + 1)
@@ -514,7 +507,7 @@ def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full", gm=1.0):
     """
     from ringtheory.linear import mode_matrix
 
-    _check_model(model)
+    check_model(model)
     n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
     k = integer_scalar(k, "k", minimum=1)
     if k > n - 1:
