@@ -65,6 +65,7 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from ringtheory import sph
+from ringtheory.paper_setup import ANNULUS
 from ringtheory.sph import _threads
 from ringtheory.sph.integrator import step
 
@@ -334,7 +335,7 @@ def chart(args):
     import matplotlib.pyplot as plt
 
     nr = args.chart_rings
-    npart = int(round(22420 * (nr / 21) ** 2))
+    npart = int(round(ANNULUS.n_particles * (nr / ANNULUS.n_rings) ** 2))
     base = sph.annulus(nr, npart)
     dr, t_end = base.params["dr"], args.chart_t
     dt0 = sph.run(base, 0.0, progress=False).dt
@@ -430,8 +431,8 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=20, help="steady steps per repetition")
     p.add_argument("--repeat", type=int, default=3, help="interleaved repetitions")
-    p.add_argument("--n-rings", type=int, default=21)
-    p.add_argument("--n-particles", type=int, default=22420)
+    p.add_argument("--n-rings", type=int, default=ANNULUS.n_rings)
+    p.add_argument("--n-particles", type=int, default=ANNULUS.n_particles)
     p.add_argument("--against", default=None, metavar="COMMIT",
                    help="also run the integrator of COMMIT (needs the git history)")
     p.add_argument("--t-end", type=float, default=1.0, help="simulated time for --against")

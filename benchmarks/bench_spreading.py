@@ -35,6 +35,8 @@ import warnings
 
 import numpy as np
 
+from ringtheory.paper_setup import ANNULUS
+
 
 def _timed(fn, repeat=3):
     best = math.inf
@@ -57,7 +59,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     os.makedirs(args.out, exist_ok=True)
 
-    P = dict(nu=2.5e-4, r0=0.85, l=0.025, r1=0.80, r2=0.90)     # figure 1
+    P = dict(nu=ANNULUS.nu, **ANNULUS.profile)     # figure 1, in the order nu, r0, l, r1, r2
     vals = tuple(P.values())
     times = [0.5, 5.0, 50.0] if not args.quick else [0.5, 50.0]
     radii = [0.80, 0.83, 0.85, 0.88, 0.92] if not args.quick else [0.80, 0.85, 0.92]

@@ -24,6 +24,8 @@ import numpy as np
 
 from ringtheory import lattice as L
 from ringtheory import spectrum as S
+from ringtheory.model import rotation_period
+from ringtheory.paper_setup import RING
 
 # ------------------------------------------------------------------ setup
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -32,9 +34,9 @@ args = parser.parse_args()
 out = pathlib.Path(args.out)
 out.mkdir(parents=True, exist_ok=True)
 t0 = time.perf_counter()
-N, RADIUS, ALPHA, C = 200, 0.9, 0.07, 0.05
+N, RADIUS, ALPHA, C = RING.n, RING.radius, RING.alpha, RING.c
 DTH = 2 * math.pi / N
-PERIOD = 2 * math.pi * RADIUS**1.5
+PERIOD = rotation_period(RADIUS)
 
 # ------------------------------------------------------------------ tau_nu as printed
 tau = L.tau_nu_printed(ALPHA, C, 4 / 9, DTH)
@@ -114,7 +116,8 @@ x = [r["h_over_dtheta"] for r in rows]
 ax.plot(x, [r["efolding_periods"] for r in rows], "C0o-", label="exact (15)")
 ax.plot(x, [r["efolding_periods_full"] for r in rows], "C1x--", label="full linearisation")
 ax.plot(x, [r["first_order_periods"] for r in rows], "C2s:", label="first order (18)")
-ax.axhline(1.178, color="r", lw=0.8, ls=":", label="printed $\\tau_\\nu$ = 1.178")
+ax.axhline(RING.tau_nu_printed_periods, color="r", lw=0.8, ls=":",
+           label=f"printed $\\tau_\\nu$ = {RING.tau_nu_printed_periods:g}")
 ax.axhline(tau / (2 * math.pi), color="k", lw=0.8, ls=":", label="printed formula, in periods")
 ax.set_xlabel("$h/\\Delta\\Theta$")
 ax.set_ylabel("e-folding time of the fastest mode [periods]")

@@ -39,6 +39,7 @@ import scipy.special as sc
 import sympy as sp
 
 from ringtheory import spreading as S
+from ringtheory.paper_setup import ANNULUS
 
 # ----------------------------------------------------------------- setup
 ap = argparse.ArgumentParser(description="Section 1 derivations and failure maps")
@@ -46,7 +47,7 @@ ap.add_argument("--out", default="derivation_output")
 args = ap.parse_args()
 os.makedirs(args.out, exist_ok=True)
 t_start = time.perf_counter()
-P = dict(nu=2.5e-4, r0=0.85, l=0.025, r1=0.80, r2=0.90)        # figure 1
+P = dict(nu=ANNULUS.nu, **ANNULUS.profile)        # figure 1: nu, r0, l, r1, r2
 sym = S.symbols()
 r, rp, t, nu, x = sym["r"], sym["rp"], sym["t"], sym["nu"], sym["x"]
 

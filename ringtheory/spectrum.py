@@ -47,7 +47,8 @@ from ringtheory._validation import (
     positive_scalar,
 )
 from ringtheory.lattice import lattice_sums, ring_epsilon
-from ringtheory.model import _kepler_frequency, check_model, default_eta2, rotation_period
+from ringtheory.model import MODELS, _kepler_frequency, check_model, default_eta2, rotation_period
+from ringtheory.paper_setup import RING
 
 __all__ = [
     "ring_g",
@@ -763,8 +764,8 @@ def _h_range_prediction(h_over_dtheta, n, radius, alpha, c, models, gm=1.0):
     return rows
 
 
-def h_range_prediction(h_over_dtheta=(0.5, 0.75, 1.0, 1.5, 2.0, 3.0), n=200, radius=0.9,
-                       alpha=0.07, c=0.05, models=("paper", "full"), gm=1.0):
+def h_range_prediction(h_over_dtheta=(0.5, 0.75, 1.0, 1.5, 2.0, 3.0), n=RING.n, radius=RING.radius,
+                       alpha=RING.alpha, c=RING.c, models=MODELS, gm=1.0):
     """Exact spectrum of the paper's ring (section 3) over a range of smoothing lengths.
 
     The paper does not state h; this covers ``h_over_dtheta`` (h in units of the
