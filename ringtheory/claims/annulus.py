@@ -13,7 +13,6 @@ from ringtheory.checks.rules import criterion, measurement
 from ringtheory.claims import Claim
 from ringtheory.claims.annulus_analysis import (
     BREAKUP_SCATTER,
-    DECIDED_SCATTER,
     L1_TOLERANCE,
     MAIN_H,
     ONSET_FACTOR,
@@ -43,6 +42,7 @@ from ringtheory.claims.annulus_plots import (
     plot_l1_all,
     plot_resolution,
 )
+from ringtheory.criteria import INNER_EDGE_THRESHOLDS, NU_RTOL
 from ringtheory.paper_setup import ANNULUS
 
 __all__ = [
@@ -73,13 +73,6 @@ __all__ = [
 
 #: "good agreement" (:data:`~ringtheory.claims.annulus_analysis.L1_TOLERANCE`)
 FIG1_L1 = L1_TOLERANCE
-#: the fitted nu agrees with alpha h c / 8 within 5 % (a fit through 11 ring points of a
-#: profile whose L1 error is ~1-4 %)
-NU_RTOL = 0.05
-#: the scatter thresholds (dr) at which the inner-edge rule must hold: 0.1 dr is the
-#: break-up criterion, 0.3 dr a visibly broken ring; 0.03 dr is not used because the
-#: steady m = 6 lattice response of the ring set-up crosses it without any break-up
-INNER_EDGE_THRESHOLDS = (BREAKUP_SCATTER, DECIDED_SCATTER)
 
 
 def fig1_assessment(series):

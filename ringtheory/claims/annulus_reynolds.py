@@ -54,6 +54,7 @@ from ringtheory.claims.annulus_analysis import (
     long_series,
     series_times,
 )
+from ringtheory.criteria import LINEAR_MARGIN
 from ringtheory.paper_setup import ANNULUS
 
 __all__ = [
@@ -80,11 +81,6 @@ SCAN_REVOLUTIONS = 30.0
 CUTS = (3.0, 4.0)
 #: the seed of the other lattice phase in the convergence check
 PHASE_SEED = 1
-#: the section-2 prediction stands for a measured break-up that lies between 0.8 times its
-#: earliest time (the fastest mode seeded with ring 0's whole scatter) and 1.25 times its
-#: latest (seeded with its share over the ring's modes): the margins are the 0.25-revolution
-#: sampling of the break-up over the 1-5 revolutions where it falls
-LINEAR_MARGIN = (0.8, 1.25)
 
 
 def reynolds_settings(config):

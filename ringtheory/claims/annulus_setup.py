@@ -48,6 +48,13 @@ from ringtheory.claims.annulus_analysis import (
     series_times,
     smoothed_exact_profile,
 )
+from ringtheory.criteria import (
+    APSIS_COS,
+    GROWTH_SIGNIFICANCE,
+    ISOLATION_GAP,
+    L1_LEVELS,
+    TORQUE_RTOL,
+)
 from ringtheory.paper_setup import ANNULUS
 from ringtheory.thresholds import first_crossing
 
@@ -74,24 +81,9 @@ __all__ = [
 #: question "does it agree until the break-up" is answered, and past it the rings are
 #: no longer where the exact solution has them)
 L1_STOP = 0.2
-#: the first L1 levels whose crossing is reported
-L1_LEVELS = (0.05, 0.1)
-#: the SPH "reproduces the viscous torque" at a sample when the interior rings' torque
-#: fraction (mass-weighted slope of SPH on continuum ring torques) is within 10 % of 1:
-#: at t = 0 it is 0.990 / 1.022 / 0.996 at 7 / 11 / 21 rings (h = 1.5 dr) and single
-#: interior rings scatter by up to 9 % at 7 rings (the few-ring Gaussian), so 10 % is
-#: what the method reaches where it works; h = dr (0.87-0.89) falls outside
-TORQUE_RTOL = 0.10
 #: the mechanism run ends when ring 0's scatter passes this many dr (well after its
 #: break-up at 0.1 dr: the growth of the eccentricity up to the break-up is what is read)
 MECHANISM_STOP_SCATTER = 1.0
-#: particles "near apastron" / "near periastron": cos(true anomaly) below -0.5 / above
-#: 0.5 (within 60 degrees of either apsis)
-APSIS_COS = 0.5
-#: ring 0 is "separated from the remaining rings" once its gap to ring 1 exceeds this many
-#: h: the kernel's radius of influence (the paper's 2h), where the SPH viscous coupling of
-#: two rings has fallen to ~0.1 (tests/test_sph_annulus_setup.py)
-ISOLATION_GAP = 2.0
 #: cap of every run here, in revolutions at r1 (the paper's ten and room beyond)
 MAX_REVOLUTIONS = 12.0
 #: "until the break-up after ten revolutions": an inner-edge break-up ends the agreement
@@ -613,9 +605,6 @@ def claim_annulus_torque(config):
     )
 
 
-#: The eccentricity "grows" only if its fitted rise over the window exceeds this many
-#: times the rms scatter of the samples about the fitted line (a two-sigma rise).
-GROWTH_SIGNIFICANCE = 2.0
 
 
 def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastron,

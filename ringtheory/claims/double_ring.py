@@ -37,7 +37,7 @@ import numpy as np
 from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
 from ringtheory.claims._runs import checkpointed_series
-from ringtheory.claims.annulus_analysis import ONSET_FACTOR
+from ringtheory.criteria import ABOUT_FACTOR, DOUBLE_PHASE_RTOL, DOUBLE_TOGETHER_RTOL
 from ringtheory.model import rotation_period
 from ringtheory.paper_setup import DOUBLE_RING, RING
 from ringtheory.thresholds import first_crossing
@@ -45,11 +45,6 @@ from ringtheory.thresholds import first_crossing
 __all__ = ["ABOUT_FACTOR", "double_ring_run", "double_ring_verdict", "claim_double_ring_2h",
            "onset_window"]
 
-#: "after four rotation periods": an inner-ring onset counts as the paper's when it lies
-#: within this factor of the printed figure, either side -- the window the annulus uses
-#: for its "after ten revolutions" (:data:`ringtheory.claims.annulus_analysis.ONSET_FACTOR`:
-#: the paper gives one significant figure and no threshold)
-ABOUT_FACTOR = ONSET_FACTOR
 
 
 #: the smoothing modes run (the verdict reads the first)
@@ -147,13 +142,13 @@ def _merged_by_printed(r):
 
 def _together(r):
     a, b = r["onset_periods"]
-    return a is not None and b is not None and abs(a - b) <= 0.1 * max(a, b)
+    return a is not None and b is not None and abs(a - b) <= DOUBLE_TOGETHER_RTOL * max(a, b)
 
 
 def _inner_first_same_phase(r):
     a, b = r["onset_own_periods"]
     ta, tb = r["onset_periods"]
-    return a is not None and b is not None and ta < tb and abs(a - b) <= 0.15 * a
+    return a is not None and b is not None and ta < tb and abs(a - b) <= DOUBLE_PHASE_RTOL * a
 
 
 def double_ring_verdict(rows):

@@ -22,6 +22,7 @@ import numpy as np
 from ringtheory.checks.rules import criterion, measurement
 from ringtheory.claims import Claim
 from ringtheory.claims._runs import checkpointed_series, load_json, save_json
+from ringtheory.criteria import GROWTH_RTOL, ONSET_RTOL, ONSET_WIDTH_OVER_H, PLAUSIBLE_NOISE
 from ringtheory.model import ETA2_OVER_H2, rotation_period
 from ringtheory.paper_setup import RING
 from ringtheory.thresholds import first_crossing
@@ -39,20 +40,6 @@ __all__ = [
     "claim_fig2",
 ]
 
-#: onset = the ring's rms radial width reaches this fraction of h (the fastest modes are
-#: mostly azimuthal, |sigma| ~ 3 |q|, so at 0.1 h the azimuthal displacements are ~1/4
-#: of the particle spacing: still close to linear, already visible as a broadened ring)
-ONSET_WIDTH_OVER_H = 0.1
-#: measured growth rates agree with a prediction when within this relative deviation (the
-#: measurement itself reaches ~0.2 % at the default dt: 200 steps per orbit; halving dt
-#: brings k = 5 from -0.19 % to -0.03 %)
-GROWTH_RTOL = 0.01
-#: a measured onset agrees with its prediction within this relative deviation: the onset is
-#: a threshold crossing of a noisy, finite-n sum over modes (seed-to-seed scatter of a few
-#: %), of which the prediction gives the expectation
-ONSET_RTOL = 0.10
-#: noise amplitudes a set-up could plausibly carry (round-off .. visibly perturbed)
-PLAUSIBLE_NOISE = (1e-13, 1e-2)
 
 
 def _ring_text():
