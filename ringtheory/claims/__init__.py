@@ -26,11 +26,10 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
-import pathlib
-import sys
 from dataclasses import dataclass, field
 
 from ringtheory._report import VERDICTS
+from ringtheory.experiments.config import LedgerConfig
 
 NOT_REPRODUCED = VERDICTS[-1]
 
@@ -244,77 +243,6 @@ def claim_from_check(check, *, id=None, claim=None, extra_evidence=""):
         evidence=evidence.strip(),
         data=dict(getattr(check, "data", {}) or {}),
     )
-
-
-@dataclass
-class LedgerConfig:
-    """How much work each claim may do, and where it writes.
-
-    Attributes
-    ----------
-    full : bool
-        ``False`` (quick default): reduced resolution / duration, stated in
-        each claim's evidence.  ``True``: the paper's resolution.
-    out : pathlib.Path
-        Report directory (PNGs are written here; SPH runs cached in ``out/runs``).
-    progress : bool
-        Progress lines on ``stream`` (stderr by default).
-    tiny : bool
-        A framework-test configuration: the smallest runs that exercise every
-        code path (verdicts from it are not meant to be read).
-    run_budget_s : float, optional
-        Cap, in seconds of integration wall time (cumulative over resumed sessions), on
-        each long annulus run of ``fig1`` and ``inner_edge_onset``.  A run past it
-        pauses at a checkpoint and the claims read it as far as it went: the
-        run's entry says ``"paused": true``, the claim lists it in
-        ``data["incomplete_runs"]`` and says whether the rest of the run could change
-        its verdict (``data["undecided_runs"]``), and the claim is recomputed on the
-        next call, which resumes the run if the budget allows.  Default: no cap.
-    cache : dict
-        In-process results that several claims share (the annulus analysis);
-        :meth:`clear_cache` empties it.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> from ringtheory.claims import LedgerConfig
-    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
-    >>> config.tiny, config.full, config.out.is_dir()
-    (True, False, True)
-    """
-
-    full: bool = False
-    out: pathlib.Path = pathlib.Path("paper_report")
-    progress: bool = True
-    tiny: bool = False
-    stream: object = None
-    run_budget_s: float | None = None
-    cache: dict = field(default_factory=dict, repr=False, compare=False)
-
-    def __post_init__(self):
-        self.out = pathlib.Path(self.out)
-        if self.run_budget_s is not None:
-            from ringtheory._validation import positive_scalar
-
-            self.run_budget_s = positive_scalar(self.run_budget_s, "run_budget_s")
-
-    def clear_cache(self):
-        """Forget the in-process analysis shared between claims (the runs on disk stay)."""
-        self.cache.clear()
-
-    @property
-    def mode(self):
-        return "tiny" if self.tiny else ("full" if self.full else "quick")
-
-    def log(self, msg):
-        if self.progress:
-            print(msg, file=self.stream or sys.stderr, flush=True)
-
-    @property
-    def run_dir(self):
-        path = self.out / "runs"
-        path.mkdir(parents=True, exist_ok=True)
-        return path
 
 
 #: (claim id, module under ringtheory.claims, function name), in the paper's order
