@@ -17,7 +17,11 @@ from doctest_support import (
 #: modules whose public functions and classes carry runnable Examples
 MODULES = (
     "ringtheory.sph.kernel",
-    "ringtheory.sph.scenes",
+    "ringtheory.sph.scenes.base",
+    "ringtheory.sph.scenes.ring_scene",
+    "ringtheory.sph.scenes.double_ring_scene",
+    "ringtheory.sph.scenes.annulus_scene",
+    "ringtheory.sph.scenes.registry",
     "ringtheory.sph.forces",
     "ringtheory.sph.neighbours",
     "ringtheory.sph.integrator",

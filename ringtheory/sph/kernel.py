@@ -24,14 +24,28 @@ the paper's "radius of influence 2h" would lose 9.2 % of it (and 1.8 % of the
 kernel's mass).  The price of 4h over 3h is (4/3)^2 = 1.8 times more pairs.
 The rings keep 4h; the annulus is cut at 3.5h (``scenes.ANNULUS_SUPPORT``,
 where the measured effect of 3h and 3.5h is stated).
+
+The hot paths (:mod:`.forces`, :mod:`.stability`, :mod:`.scenes`) evaluate the kernel
+through the unchecked helpers at the end of this module, so the Gaussian is written
+once: :func:`_gaussian` (``exp(-r^2/h^2)``, cut or not, optionally in place),
+:func:`_norm` (``W(0) = 1/(pi h^2)``), :func:`_gradient_norm` (``-2/(pi h^4)``, so
+that ``grad_i W_ij = _gradient_norm(h) e_ij r_ij``) and :func:`_ring_epsilon` (a
+particle's ``n_i h^2`` from its neighbour distances).  Each performs the floating-point
+operations its callers performed before, so every result is bit-identical
+(``tests/test_sph_kernel_helpers.py``).  :func:`lone_particle_term` is the number
+density of a particle alone, ``n_i h^2 = (1 - e^{-R^2})/pi`` for the kernel shifted
+to zero at the cut ``R = support`` (:mod:`.smoothing`).
 """
 from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from .._validation import as_nonnegative, positive_scalar
 
-__all__ = ["KERNEL_SUPPORT", "kernel", "kernel_gradient_factor", "truncation_cost"]
+__all__ = ["KERNEL_SUPPORT", "kernel", "kernel_gradient_factor", "lone_particle_term",
+           "truncation_cost"]
 
 #: Cut-off radius of the Gaussian kernel in units of h (see module docstring).
 KERNEL_SUPPORT = 4.0
@@ -124,3 +138,60 @@ def truncation_cost(support=KERNEL_SUPPORT):
         "missing_viscosity": math.exp(-R2) * (1.0 + R2),
         "relative_pairs": (R / 3.0) ** 2,
     }
+
+
+def lone_particle_term(support=KERNEL_SUPPORT):
+    """``n_i h_i^2`` of a particle with no neighbour: ``(1 - e^{-R^2})/pi``, R = ``support``.
+
+    The self term of the number density of the kernel shifted to zero at its cut,
+    ``(e^{-r^2/h^2} - e^{-R^2})_+ / (pi h^2)`` (:mod:`.smoothing`); an adaptive
+    ``eta_h^2`` must exceed it (:class:`~ringtheory.sph.Scene`).
+
+    Examples
+    --------
+    >>> from ringtheory.sph.kernel import lone_particle_term
+    >>> round(lone_particle_term(4.0), 9), round(lone_particle_term(1.0), 6)
+    (0.31830985, 0.20121)
+    """
+    support = positive_scalar(support, "support")
+    if not math.isfinite(support * support):
+        raise ValueError(f"support={support!r} is out of range: support^2 must be a finite float")
+    return _lone_particle_term(support)
+
+
+# --------------------------------------------------------------------------
+# unchecked helpers of the hot paths (same operations as the code they replaced)
+# --------------------------------------------------------------------------
+
+def _lone_particle_term(support):
+    """:func:`lone_particle_term` without the checks."""
+    return (1.0 - math.exp(-support * support)) / math.pi
+
+
+def _gaussian(r2, h, cut2=None, out=None):
+    """``e = exp(-r2/h^2)`` per pair, times ``(r2 < cut2)`` when ``cut2`` is given.
+
+    Evaluated as ``r2 * (-1/(h*h))``, then ``exp`` in place (into ``out`` if given,
+    which may be ``r2`` itself only when ``cut2`` is None), then the cut.
+    """
+    e = np.multiply(r2, -1.0 / (h * h), out=out)
+    np.exp(e, out=e)
+    if cut2 is not None:
+        e *= r2 < cut2
+    return e
+
+
+def _norm(h):
+    """``W(0) = 1/(pi h^2)``: ``W_ij = _norm(h) e_ij``."""
+    return 1.0 / (math.pi * h * h)
+
+
+def _gradient_norm(h):
+    """``-2/(pi h^4)``: ``grad_i W_ij = _gradient_norm(h) e_ij r_ij``."""
+    return -2.0 / (math.pi * h ** 4)
+
+
+def _ring_epsilon(d, h, support):
+    """``(1 + sum_{d_j < support h} exp(-(d_j/h)^2)) / pi``: ``n_i h^2`` (self term
+    included, the paper's epsilon) of a particle from its neighbours' distances ``d``."""
+    return (1.0 + np.sum(np.exp(-(d / h) ** 2)[d < support * h])) / math.pi
