@@ -7,9 +7,10 @@ its verdict rule (:func:`fig1_verdict`, :func:`nu_verdict`,
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from ringtheory.checks.rules import criterion, measurement
 from ringtheory.claims import Claim
 from ringtheory.claims.annulus_analysis import (
     BREAKUP_SCATTER,
@@ -42,11 +43,16 @@ from ringtheory.claims.annulus_plots import (
     plot_l1_all,
     plot_resolution,
 )
+from ringtheory.claims.rules import AnyRun, RatioWithin, Rule, WithinUntil
 from ringtheory.criteria import INNER_EDGE_THRESHOLDS, NU_RTOL
 from ringtheory.paper_setup import ANNULUS
 
 __all__ = [
     "BREAKUP_SCATTER",
+    "FIG1_RULE",
+    "INNER_EDGE_RULE",
+    "InnerEdgeFirst",
+    "NU_RULE",
     "annulus_particles",
     "annulus_settings",
     "breakup_pattern",
@@ -71,8 +77,87 @@ __all__ = [
     "smoothed_exact_profile",
 ]
 
-#: "good agreement" (:data:`~ringtheory.claims.annulus_analysis.L1_TOLERANCE`)
+#: "good agreement" (:data:`ringtheory.criteria.L1_TOLERANCE`)
 FIG1_L1 = L1_TOLERANCE
+
+#: why one run of the series stands for the paper's statement (``fig1``, ``inner_edge_onset``)
+ANY_RUN_WHY = ("the runs differ only in what the paper does not state (h, and whether it is "
+               "fixed or adaptive) and in the ring number where the mode reduces it; the "
+               "paper's own run is one such choice, so a run that meets the statement is the "
+               "paper's method in one reading of its unstated set-up (the evidence names it)")
+
+#: ``fig1``'s rule: some run follows the exact solution until its break-up after ten
+#: revolutions (:func:`fig1_assessment` on each run)
+FIG1_RULE = AnyRun(
+    "run",
+    WithinUntil("L1", FIG1_L1,
+                until=(f"its inner-edge break-up or {ANNULUS.breakup_revolutions:g} "
+                       "revolutions at r1, whichever is first"),
+                late=(f"{ANNULUS.breakup_revolutions / ONSET_FACTOR:.1f} revolutions "
+                      f"({ANNULUS.breakup_revolutions:g} over {ONSET_FACTOR:g}, the "
+                      "inner_edge_onset window: agreement up to a break-up at 0.2 revolutions "
+                      "is not agreement until the break-up after ten)")),
+    why=ANY_RUN_WHY)
+
+
+@dataclass(frozen=True)
+class InnerEdgeFirst(Rule):
+    """The ``inner_edge_onset`` rule on one run: at every threshold of ``thresholds`` (dr)
+    the innermost ring crosses first and within a factor ``factor`` of ``revolutions``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus import InnerEdgeFirst
+    >>> rule = InnerEdgeFirst((0.1, 0.3), revolutions=10.0, factor=1.5)
+    >>> run = {"onsets": {"0.1": [9.0, 10.0], "0.3": [10.0, 11.0]}}
+    >>> rule.holds(run), rule.holds({"onsets": {"0.1": [9.0, 8.0], "0.3": [10.0, 11.0]}})
+    (True, False)
+    >>> rule.describe()[:62]
+    'at 0.1 and 0.3 dr the innermost ring crosses first and within '
+    """
+
+    thresholds: tuple
+    revolutions: float
+    factor: float
+
+    @property
+    def window(self):
+        return (self.revolutions / self.factor, self.revolutions * self.factor)
+
+    def describe(self):
+        low, high = self.window
+        return ("at " + " and ".join(f"{t:g}" for t in self.thresholds)
+                + f" dr the innermost ring crosses first and within a factor {self.factor:g} "
+                f"of {self.revolutions:g} revolutions ({low:.1f}-{high:.0f} rev: the paper gives "
+                "one figure and no threshold; two thresholds so that a single crossing does not "
+                "decide; a run that ends without a break-up cannot meet it)")
+
+    def holds(self, series):
+        if series.get("skipped"):
+            return False
+        low, high = self.window
+        for thr in self.thresholds:
+            crossing = series["onsets"][f"{thr:g}"]
+            r0 = crossing[0]
+            others = [x for x in crossing[1:] if x is not None]
+            if r0 is None or not all(r0 <= x * (1 + 1e-12) for x in others):
+                return False
+            if not low <= r0 <= high:
+                return False
+        return True
+
+    def __call__(self, series):
+        return self.holds(series)
+
+
+#: ``inner_edge_onset``'s rule: some run breaks up at the inner edge near ten revolutions
+INNER_EDGE_RULE = AnyRun(
+    "run", InnerEdgeFirst(INNER_EDGE_THRESHOLDS, ANNULUS.breakup_revolutions, ONSET_FACTOR),
+    why=ANY_RUN_WHY)
+
+#: ``nu_alpha_h_c_over_8``'s rule
+NU_RULE = RatioWithin("the mean ratio", NU_RTOL,
+                      correction="the measured nu_eff is the correction")
 
 
 def fig1_assessment(series):
@@ -139,7 +224,7 @@ def fig1_verdict(series):
     'not reproduced'
     """
     checks = [None if x.get("skipped") else fig1_assessment(x) for x in series]
-    return criterion(any(c is not None and c["holds"] for c in checks)), checks
+    return FIG1_RULE([c is not None and c["holds"] for c in checks]), checks
 
 
 def nu_fitted(mean_ratio):
@@ -173,8 +258,7 @@ def nu_verdict(mean_ratio):
     >>> nu_verdict(1.02), nu_verdict(1.3), nu_verdict(None)
     ('confirmed', 'corrected', 'not reproduced')
     """
-    fitted = nu_fitted(mean_ratio)
-    return measurement(fitted and abs(float(mean_ratio) - 1.0) <= NU_RTOL, fitted)
+    return NU_RULE(mean_ratio)
 
 
 def _mean_ratio(rows):
@@ -259,9 +343,7 @@ def inner_edge_holds(series):
     """The ``inner_edge_onset`` rule on one run: at every threshold of
     :data:`INNER_EDGE_THRESHOLDS` its innermost ring crosses first and within a factor
     :data:`ONSET_FACTOR` of the paper's ten revolutions (False for a skipped run)."""
-    if series.get("skipped"):
-        return False
-    return all(all(inner_edge_assessment(series, thr)[:2]) for thr in INNER_EDGE_THRESHOLDS)
+    return INNER_EDGE_RULE.per_run.holds(series)
 
 
 def inner_edge_verdict(series):
@@ -284,7 +366,7 @@ def inner_edge_verdict(series):
     >>> inner_edge_verdict([good, bad]), inner_edge_verdict([bad])
     ('confirmed', 'not reproduced')
     """
-    return criterion(any(inner_edge_holds(x) for x in series))
+    return INNER_EDGE_RULE([inner_edge_holds(x) for x in series])
 
 
 def _name(x):
@@ -463,6 +545,7 @@ def claim_fig1(config):
     results = fig_results(config)
     rev = revolution_r1()
     verdict, checks = fig1_verdict(series)
+    meets = [c is not None and c["holds"] for c in checks]
     figs = [plot_fig1(config, ran), plot_l1_all(config, ran),
             plot_resolution(config, results, s), plot_breakup_snapshot(config, ran)]
     scaling = departure_scaling(series)
@@ -525,15 +608,12 @@ def claim_fig1(config):
                   + paused_text + _follows_text(series) + _scaling_text(scaling, remedy)
                   + "Resolution study at h = " + f"{MAIN_H:g} dr, t <= "
                   + f"{max(s['late_times']):g}: " + "; ".join(res_lines) + ". "
-                  "Verdict rule: confirmed if some run stays within L1 <= 0.05 at every "
-                  "sampled time until its break-up or ten revolutions at r1, whichever is "
-                  "first, reached that time, and that time is no earlier than "
-                  f"{onset_window()[0]:.1f} revolutions (ten over {ONSET_FACTOR:g}, the "
-                  "inner_edge_onset window: agreement up to a break-up at 0.2 revolutions is "
-                  "not agreement until the break-up after ten); data['series'] holds t, L1 "
-                  "and the break-up of every run."),
+                  + FIG1_RULE.evidence([_name(x) for x in series], meets) + " "
+                  + FIG1_RULE.sentence()[:-1] + "; data['series'] holds t, L1 and the "
+                  "break-up of every run."),
         data={"series": series_data(series), "assessment": checks,
               "tolerance_l1": FIG1_L1,
+              "runs_meeting_rule": FIG1_RULE.passing([_name(x) for x in series], meets),
               "follows_to_inner_edge_breakup": follows_to_inner_edge_breakup(series),
               "departure_scaling": scaling, "remedy1": remedy,
               "resolution": {str(n): {"n_particles": r["n_particles"], "h": r["h"],
@@ -596,11 +676,8 @@ def claim_nu(config):
                   + ", ".join(f"{n} rings {fmt(v)}" for n, v in by_res.items())
                   + ". At later times (rings > 2h apart) the fit gives "
                   + ", ".join(f"{fmt(r['nu_ratio'])} at t = {r['t']:g}" for r in late)
-                  + f": no longer a viscosity. Verdict rule: confirmed if the mean ratio is "
-                  f"measured (finite, > 0) and |mean ratio - 1| <= {NU_RTOL:g}; corrected if "
-                  f"it is measured but further off (the measured nu_eff is the correction); "
-                  f"not reproduced if no ratio was measured (no fit, NaN or infinite)."
-                  " Continuum theory (ringtheory.linear): "
+                  + ": no longer a viscosity. " + NU_RULE.sentence()
+                  + " Continuum theory (ringtheory.linear): "
                   + ("; ".join(theory) if theory else "no viscosity check found")),
         data={"ratios": ratios, "mean_ratio": mean_ratio, "by_resolution": by_res,
               "rtol": NU_RTOL},
@@ -672,6 +749,7 @@ def claim_inner_edge_onset(config):
             + f"; order: {pattern}; gap rings 0-1 at ring 0's onset "
             f"{_fmt(x['gap01_over_h_at_onset'])} h; " + _modes_text(x))
     verdict = inner_edge_verdict(series)
+    meets = [inner_edge_holds(x) for x in series]
     paused_text, paused_data = paused_runs(
         config, series, [_name(x) for x in series if inner_edge_undecided(x)])
     value = "; ".join(
@@ -691,15 +769,12 @@ def claim_inner_edge_onset(config):
                   + ", ".join(f"{t:g}" for t in ONSET_THRESHOLDS)
                   + " dr; azimuthal m-mode amplitudes of the innermost rings' radial "
                   "displacements. " + _h_choice_text() + "Runs: " + "; ".join(lines)
-                  + ". " + paused_text + "Verdict rule: confirmed if, for some run, at "
-                  + " and ".join(f"{t:g}" for t in INNER_EDGE_THRESHOLDS)
-                  + f" dr the innermost ring crosses first and within a factor {ONSET_FACTOR:g} "
-                  f"of ten revolutions ({ANNULUS.breakup_revolutions / ONSET_FACTOR:.1f}-"
-                  f"{ANNULUS.breakup_revolutions * ONSET_FACTOR:.0f} rev: the paper gives one "
-                  "figure and no threshold; two thresholds so that a single crossing does not "
-                  "decide). A run that ends without a break-up cannot confirm."),
+                  + ". " + paused_text
+                  + INNER_EDGE_RULE.evidence([_name(x) for x in series], meets) + " "
+                  + INNER_EDGE_RULE.sentence()),
         data={"series": series_data(series), "thresholds_dr": list(ONSET_THRESHOLDS),
               "verdict_thresholds_dr": list(INNER_EDGE_THRESHOLDS),
+              "runs_meeting_rule": INNER_EDGE_RULE.passing([_name(x) for x in series], meets),
               "onset_window_revolutions": list(onset_window()),
               "follows_to_inner_edge_breakup": follows_to_inner_edge_breakup(series),
               **paused_data},

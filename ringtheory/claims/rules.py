@@ -1,0 +1,297 @@
+"""Rules of the measured claims as objects: each holds its constants and writes its own sentence.
+
+A measured claim's verdict is what its rule returns, and the "Verdict rule:" sentence of
+its evidence is the rule's :meth:`Rule.describe`, built from the same constants the test
+reads (the tolerances of :mod:`ringtheory.criteria`, the printed numbers of
+:mod:`ringtheory.paper_setup`), so the two cannot drift.  The theory checks have the same
+kind of object in :mod:`ringtheory.checks.rules`.
+
+``Rule``        the base: ``describe()`` and ``sentence()`` (``"Verdict rule: ... ."``);
+``Window``      the stretch of a time series a rule reads: up to a horizon, which the run
+                must reach and which must come late enough (no rule passes on a
+                sub-interval of what the paper describes);
+``WithinUntil`` a quantity within a tolerance at every sample of a :class:`Window`
+                (``fig1``'s L1, ``annulus_torque``'s torque fraction);
+``AnyRun``      the best-of-N rules: confirmed if some run meets a per-run rule, with the
+                reason why one run stands for the paper's statement, and the names of
+                the runs that do;
+``RatioWithin`` a measured ratio against the printed law (``nu_alpha_h_c_over_8``);
+``AllOf``       several named tests that must all hold, each stated in words.
+
+Examples
+--------
+>>> from ringtheory.claims.rules import Window, WithinUntil
+>>> rule = WithinUntil("L1", 0.05, until="the break-up")
+>>> rule.describe()
+'L1 <= 0.05 at every sample until the break-up, and the run reaches that time'
+>>> rule.assess([0.0, 1.0, 2.0], [0.01, 0.02, 0.03], Window(2.0))["holds"]
+True
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ringtheory.checks.rules import CONFIRMED, CORRECTED, NOT_REPRODUCED, criterion, measurement
+
+__all__ = ["AllOf", "AnyRun", "RatioWithin", "Rule", "Window", "WithinUntil"]
+
+#: relative slack when a sample time is compared with a horizon (t = k dt round-off)
+_T_SLACK = 1e-12
+#: relative slack of "the run reached its horizon" (a last checkpoint a hair short of it)
+_REACH_SLACK = 1e-9
+
+
+class Rule:
+    """The base of a measured claim's rule: a callable with :meth:`describe`.
+
+    A subclass holds its constants as (frozen dataclass) fields, returns a verdict from
+    ``__call__`` and says the test in words in :meth:`describe`; :meth:`sentence` is what
+    the claim's evidence prints.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.rules import Rule
+    >>> class Positive(Rule):
+    ...     def describe(self):
+    ...         return "confirmed if the value is above 0, else not reproduced"
+    ...     def __call__(self, x):
+    ...         return "confirmed" if x > 0 else "not reproduced"
+    >>> Positive()(2.0), Positive().sentence()
+    ('confirmed', 'Verdict rule: confirmed if the value is above 0, else not reproduced.')
+    """
+
+    def describe(self):  # pragma: no cover - every rule overrides it
+        raise NotImplementedError
+
+    def sentence(self):
+        """``"Verdict rule: <describe()>."``, the sentence of the claim's evidence."""
+        return f"Verdict rule: {self.describe()}."
+
+
+@dataclass(frozen=True)
+class Window:
+    """The stretch of a time series a rule reads: every sample up to ``horizon_t``.
+
+    ``earliest_t`` (optional): the horizon counts only if it comes no earlier than this
+    (a run whose break-up ends the window after 0.2 revolutions has not followed the
+    solution "for ten revolutions").  Times in code units.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.rules import Window
+    >>> w = Window(2.0, earliest_t=1.5)
+    >>> w.samples([0.0, 1.0, 2.0, 3.0], "abcd"), w.reached([0.0, 1.0, 2.0]), w.late_enough
+    ([(0.0, 'a'), (1.0, 'b'), (2.0, 'c')], True, True)
+    >>> w.reached([0.0, 1.0]), Window(1.0, earliest_t=1.5).late_enough
+    (False, False)
+    """
+
+    horizon_t: float
+    earliest_t: float | None = None
+
+    def samples(self, t, values):
+        """``[(t, value)]`` of the samples at or before the horizon."""
+        return [(a, b) for a, b in zip(t, values) if a <= self.horizon_t * (1 + _T_SLACK)]
+
+    def reached(self, t):
+        """True if the samples ``t`` reach the horizon (the run got there)."""
+        t = list(t)
+        return bool(t) and t[-1] >= self.horizon_t * (1 - _REACH_SLACK)
+
+    @property
+    def late_enough(self):
+        """True if the horizon is no earlier than ``earliest_t`` (always, without one)."""
+        return self.earliest_t is None or self.horizon_t >= self.earliest_t * (1 - _T_SLACK)
+
+
+@dataclass(frozen=True)
+class WithinUntil(Rule):
+    """Criterion on one time series: ``quantity`` within ``tolerance`` at every sample of a
+    :class:`Window`, which the run reaches and which comes late enough.
+
+    ``target=None``: the test is ``value <= tolerance``; else ``|value - target| <=
+    tolerance`` (``percent`` writes the tolerance as a percentage of the target).
+    ``until`` names the horizon in words, ``late`` the lower bound on it (or "").  A
+    NaN never passes.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.rules import Window, WithinUntil
+    >>> rule = WithinUntil("the torque fraction", 0.1, target=1.0, percent=True,
+    ...                    until="its horizon")
+    >>> rule.describe()
+    'the torque fraction within 10% of 1 at every sample until its horizon, and the run reaches that time'
+    >>> a = rule.assess([0.0, 1.0, 2.0], [1.0, 1.5, 1.0], Window(2.0))
+    >>> a["holds"], a["first_off_t"], rule(a)
+    (False, 1.0, 'not reproduced')
+    """
+
+    quantity: str
+    tolerance: float
+    target: float | None = None
+    percent: bool = False
+    until: str = "its horizon"
+    late: str = ""
+
+    def passes(self, value):
+        if self.target is None:
+            return value <= self.tolerance
+        return abs(value - self.target) <= self.tolerance
+
+    def describe(self):
+        if self.target is None:
+            test = f"{self.quantity} <= {self.tolerance:g}"
+        elif self.percent:
+            test = f"{self.quantity} within {self.tolerance:.0%} of {self.target:g}"
+        else:
+            test = f"{self.quantity} within {self.tolerance:g} of {self.target:g}"
+        return (f"{test} at every sample until {self.until}, and the run reaches that time"
+                + (f", which is no earlier than {self.late}" if self.late else ""))
+
+    def assess(self, t, values, window, paused=False):
+        """The rule on one series.
+
+        Returns
+        -------
+        dict
+            ``horizon_t``, ``reached`` (the samples reach the horizon), ``late_enough``,
+            ``holds`` (reached, late enough, some sample and none off), ``worst`` (the
+            largest value up to the horizon, None without samples), ``held_until_t`` (the
+            last sample before the first one off; None if the first is off),
+            ``first_off_t`` (None if none), ``undecided`` (``paused`` before the horizon
+            with no sample off: the rest of the run could still make it hold).
+        """
+        t = list(t)
+        within = window.samples(t, values)
+        off = [a for a, b in within if not self.passes(b)]
+        first = off[0] if off else None
+        held = [a for a, _ in within if first is None or a < first]
+        reached = window.reached(t)
+        late = window.late_enough
+        return {"horizon_t": window.horizon_t, "reached": reached, "late_enough": bool(late),
+                "holds": bool(reached and late and within and first is None),
+                "worst": max((b for _, b in within), default=None),
+                "held_until_t": held[-1] if held else None, "first_off_t": first,
+                "undecided": bool(paused and not reached and first is None)}
+
+    def __call__(self, assessment):
+        """The verdict of one :meth:`assess` result."""
+        return criterion(assessment["holds"])
+
+
+@dataclass(frozen=True)
+class AnyRun(Rule):
+    """A best-of-N rule: confirmed if some run meets ``per_run``, else not reproduced.
+
+    ``runs`` names what is run (e.g. "run of the series"), ``per_run`` says the test on one
+    run (a string or an object with ``describe()``), ``why`` why any one run stands for the
+    paper's statement: the runs differ only in what the paper does not state, so a run
+    that meets it is the paper's method in one reading of its unstated set-up.
+    :meth:`passing` names the runs that meet it, for the evidence.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.rules import AnyRun
+    >>> rule = AnyRun("run", "L1 stays within 5 %", why="the paper states no h")
+    >>> rule([False, True]), rule([False, False]), rule([])
+    ('confirmed', 'not reproduced', 'not reproduced')
+    >>> rule.passing(["h = 1 dr", "h = 2 dr"], [False, True])
+    ['h = 2 dr']
+    >>> print(rule.describe())           # doctest: +NORMALIZE_WHITESPACE
+    confirmed if, for some run, L1 stays within 5 %, else not reproduced; any one run
+    stands for the statement: the paper states no h
+    """
+
+    runs: str
+    per_run: object
+    why: str
+
+    def describe(self):
+        test = self.per_run if isinstance(self.per_run, str) else self.per_run.describe()
+        return (f"confirmed if, for some {self.runs}, {test}, else not reproduced; any one run "
+                f"stands for the statement: {self.why}")
+
+    def __call__(self, holds):
+        return criterion(any(bool(h) for h in holds))
+
+    @staticmethod
+    def passing(names, holds):
+        """The names of the runs that meet the per-run rule."""
+        return [n for n, h in zip(names, holds) if h]
+
+    def evidence(self, names, holds):
+        """The sentence naming the runs that meet the rule (or that none does)."""
+        got = self.passing(names, holds)
+        if got:
+            return f"Runs that meet the rule: {', '.join(got)}."
+        return "No run meets the rule."
+
+
+@dataclass(frozen=True)
+class RatioWithin(Rule):
+    """A measured ratio (measured / printed law) against 1.
+
+    ``confirmed`` if it is a measured ratio (finite, > 0) within ``rtol`` of 1;
+    ``corrected`` if measured but further off (the measurement is then the correction);
+    ``not reproduced`` if nothing was measured (None, NaN, infinite or non-positive).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.rules import RatioWithin
+    >>> rule = RatioWithin("the mean ratio", 0.05)
+    >>> rule(1.02), rule(1.3), rule(float("nan")), rule(None)
+    ('confirmed', 'corrected', 'not reproduced', 'not reproduced')
+    """
+
+    quantity: str
+    rtol: float
+    correction: str = "the measurement is the correction"
+
+    @staticmethod
+    def measured(ratio):
+        """True if ``ratio`` is a finite number above zero."""
+        import math
+
+        try:
+            x = float(ratio)
+        except (TypeError, ValueError):
+            return False
+        return math.isfinite(x) and x > 0.0
+
+    def describe(self):
+        return (f"{CONFIRMED} if {self.quantity} is measured (finite, > 0) and within "
+                f"{self.rtol:g} of 1; {CORRECTED} if it is measured but "
+                f"further off ({self.correction}); {NOT_REPRODUCED} if no ratio was measured "
+                f"(no fit, NaN or infinite)")
+
+    def __call__(self, ratio):
+        fitted = self.measured(ratio)
+        return measurement(fitted and abs(float(ratio) - 1.0) <= self.rtol, fitted)
+
+
+@dataclass(frozen=True)
+class AllOf(Rule):
+    """Criterion: every named test holds.  ``tests`` is ``((name, words), ...)``; the rule
+    reads a ``{name: bool}`` dict, a missing name counts as failing.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.rules import AllOf
+    >>> rule = AllOf((("grows", "e_rms rises"), ("drag", "the drag is largest at apastron")))
+    >>> rule({"grows": True, "drag": True}), rule({"grows": True})
+    ('confirmed', 'not reproduced')
+    >>> rule.describe()
+    'confirmed if e_rms rises and the drag is largest at apastron, else not reproduced'
+    """
+
+    tests: tuple
+    preamble: str = ""
+
+    def describe(self):
+        words = [w for _, w in self.tests]
+        joined = ", ".join(words[:-1]) + (" and " if len(words) > 1 else "") + words[-1]
+        return (f"confirmed if {self.preamble + ' ' if self.preamble else ''}{joined}, "
+                "else not reproduced")
+
+    def __call__(self, results):
+        return criterion(all(bool(results.get(name)) for name, _ in self.tests))
