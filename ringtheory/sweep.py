@@ -491,7 +491,11 @@ OBSERVABLES = {
     "eccentricity_rms": (_obs_eccentricity_rms, {}, "rms osculating eccentricity"),
 }
 
-SCENES = ("ring", "double_ring", "annulus")
+def _scene_registry():
+    """The scenes a spec may name: :data:`ringtheory.sph.scenes.REGISTRY` (read at each call)."""
+    from ringtheory.sph import scenes
+
+    return scenes.REGISTRY
 
 
 def observable_column(spec):
@@ -507,7 +511,8 @@ def sph_run(scene, params, t_end, observables, snapshot=None):
     Parameters
     ----------
     scene : str
-        ``"ring"``, ``"double_ring"`` or ``"annulus"`` (builders of :mod:`ringtheory.sph`).
+        A name (or alias) of :data:`ringtheory.sph.scenes.REGISTRY`: ``"ring"``,
+        ``"double_ring"`` or ``"annulus"``.
     params : dict
         Keywords of the builder (seeds included).
     t_end : float
@@ -533,9 +538,7 @@ def sph_run(scene, params, t_end, observables, snapshot=None):
     """
     from ringtheory import sph
 
-    if scene not in SCENES:
-        raise ValueError(f"scene must be one of {SCENES}, got {scene!r}")
-    initial = getattr(sph, scene)(**params)
+    initial = _scene_registry()[_scene_registry().canonical(scene)](**params)
     state = sph.run(initial, t_end, progress=False)
     values = {}
     for ob in observables:
@@ -646,7 +649,8 @@ def load_spec(path):
 
     Fields::
 
-        scene        "ring" | "double_ring" | "annulus"   (a builder of ringtheory.sph)
+        scene        a name of ringtheory.sph.scenes.REGISTRY: "ring" | "double_ring"
+                     | "annulus" ("double-ring" is read as "double_ring")
         experiment   instead of scene (and without t_end): one of :data:`EXPERIMENTS`,
                      e.g. "annulus_reynolds"; fixed and axes are then keywords of its
                      task function, observables fields of its summary (default all)
@@ -681,8 +685,6 @@ def load_spec(path):
     >>> spec["observables"], spec["save_snapshots"]
     ([{'name': 'ring_width'}], True)
     """
-    import inspect
-
     path = pathlib.Path(path)
     if not path.is_file():
         raise SpecError(f"spec {str(path)!r} is not a file")
@@ -713,12 +715,13 @@ def load_spec(path):
     for name in ("scene", "t_end", "observables"):
         if name not in spec:
             raise SpecError(f"spec field {name!r} is missing")
-    if spec["scene"] not in SCENES:
-        raise SpecError(f"spec field 'scene' must be one of {list(SCENES)}, got {spec['scene']!r}")
-    from ringtheory import sph
-
-    allowed = set(inspect.signature(getattr(sph, spec["scene"])).parameters)
-    fixed, axes = _grid(spec, allowed, f"ringtheory.sph.{spec['scene']}")
+    try:
+        name = _scene_registry().canonical(spec["scene"])     # an alias reads as its name
+    except ValueError as exc:
+        raise SpecError(f"spec field 'scene': {exc}") from None
+    entry = _scene_registry()[name]
+    allowed = set(entry.parameters())
+    fixed, axes = _grid(spec, allowed, entry.label)
     for kw, value in list(fixed.items()) + [(f"{k}[]", v) for k, vs in axes.items() for v in vs]:
         try:
             _canonical(value)
@@ -757,7 +760,7 @@ def load_spec(path):
     save = spec.get("save_snapshots", True)
     if not isinstance(save, bool):
         raise SpecError(f"spec field 'save_snapshots' must be true or false, got {save!r}")
-    return {"scene": spec["scene"], "fixed": dict(fixed), "axes": dict(axes), "t_end": t_end,
+    return {"scene": name, "fixed": dict(fixed), "axes": dict(axes), "t_end": t_end,
             "observables": norm, "save_snapshots": save}
 
 

@@ -1,11 +1,16 @@
-"""``ringtheory simulate ring|double-ring|annulus [options]``: run a scene, write
-snapshots (.npz) and a PNG.
+"""``ringtheory simulate SCENE [options]``: run a scene, write snapshots (.npz) and a PNG.
+
+The scenes, their options and their defaults come from the scene registry,
+:data:`ringtheory.sph.scenes.REGISTRY` (``ring``, ``double_ring``, ``annulus``; the
+former spelling ``double-ring`` is an alias, read as ``double_ring``).  A scene option
+left out takes its builder's default (the paper's numbers, :mod:`ringtheory.paper_setup`);
+an option the scene does not take is refused.
 
 Examples::
 
     ringtheory simulate ring --orbits 6 --noise 1e-4 --seed 1 --out sph_ring
     ringtheory simulate ring --mode 50 --amplitude 1e-7 --orbits 1
-    ringtheory simulate double-ring --separation 3 --orbits 8
+    ringtheory simulate double_ring --separation 3 --orbits 8
     ringtheory simulate annulus --n-rings 7 --n-particles 2500 --orbits 1
     ringtheory simulate annulus --n-rings 7 --n-particles 2491 --smoothing adaptive --orbits 1
     ringtheory simulate annulus --n-rings 7 --n-particles 2491 --gm 4 --nu 5e-4 --orbits 1
@@ -35,45 +40,71 @@ from ringtheory.model import rotation_period
 __all__ = ["main", "build_parser"]
 
 
-def build_parser():
+def _registry(registry):
+    if registry is None:
+        from ringtheory.sph.scenes import REGISTRY
+
+        return REGISTRY
+    return registry
+
+
+def _default_text(value):
+    return "none" if value is None else repr(value)
+
+
+def _option_help(keyword, registry):
+    """An option's help with, per scene that takes it, the builder's default."""
+    first = registry.options()[keyword]
+    per = {}
+    for entry in registry.values():
+        if any(o.keyword == keyword for o in entry.options):
+            per.setdefault(_default_text(entry.default(keyword)), []).append(entry.name)
+    defaults = "; ".join(f"{', '.join(names)}: {value}" for value, names in per.items())
+    return f"{first.help} [default {defaults}]" if first.help else f"[default {defaults}]"
+
+
+def build_parser(registry=None):
     """The ``ringtheory simulate`` argument parser (scene, its options, run length, output).
+
+    The scene choices and the scene options come from ``registry`` (default
+    :data:`ringtheory.sph.scenes.REGISTRY`): one flag per builder keyword an entry
+    offers, default None, which means the builder's own default (shown in ``--help``).
 
     Examples
     --------
     >>> from ringtheory.sph.cli import build_parser
     >>> args = build_parser().parse_args(["ring", "--n", "20", "--orbits", "0.1"])
     >>> args.scene, args.n, args.orbits, args.smoothing, args.out
-    ('ring', 20, 0.1, 'fixed', 'sph_output')
+    ('ring', 20, 0.1, None, 'sph_output')
+    >>> build_parser().parse_args(["double-ring"]).scene        # the alias, read as the name
+    'double_ring'
     """
-    p = argparse.ArgumentParser(prog="ringtheory simulate",
-                                description="Run one of the paper's SPH scenes.")
-    p.add_argument("scene", choices=["ring", "double-ring", "annulus"])
-    p.add_argument("--n", type=int, default=200, help="particles per ring (ring, double-ring)")
-    p.add_argument("--radius", type=float, default=0.9, help="ring radius (ring, double-ring)")
-    p.add_argument("--separation", type=float, default=3.0,
-                   help="double-ring separation in units of h")
-    p.add_argument("--h", type=float, default=None, help="smoothing length (default: spacing)")
-    p.add_argument("--alpha", type=float, default=None,
-                   help="viscosity coefficient (ring default 0.07, annulus 1)")
-    p.add_argument("--c", type=float, default=0.05, help="sound speed (ring, double-ring)")
-    p.add_argument("--eta2", type=float, default=None, help="eta^2 (default 0.01 h^2)")
-    p.add_argument("--beta", type=float, default=0.0)
-    p.add_argument("--switch", action="store_true", help="Monaghan's approaching-pairs switch")
-    p.add_argument("--pressure", action="store_true", help="isothermal pressure P = c^2 rho")
-    p.add_argument("--smoothing", choices=["fixed", "adaptive"], default="fixed",
-                   help="fixed h, or h_i from the number density (section 4's remedy)")
-    p.add_argument("--noise", type=float, default=0.0, help="relative random displacement")
-    p.add_argument("--seed", type=int, default=None)
-    p.add_argument("--mode", type=int, default=None, help="seed linear eigenmode k (ring)")
-    p.add_argument("--amplitude", type=float, default=1e-6, help="eigenmode amplitude")
-    p.add_argument("--n-rings", type=int, default=21, help="annulus rings")
-    p.add_argument("--n-particles", type=int, default=22420, help="annulus particles")
-    p.add_argument("--nu", type=float, default=2.5e-4, help="annulus viscosity")
-    p.add_argument("--gm", type=float, default=1.0,
-                   help="G M of the central mass (default 1, the code units of the paper's "
-                        "numbers); orbits last 2 pi r^1.5 / sqrt(gm)")
+    registry = _registry(registry)
+    scenes = "; ".join(f"{e.name}: {e.summary}" for e in registry.values())
+    aliases = ", ".join(f"{a!r} is read as {n!r}" for a, n in registry.aliases.items())
+    p = argparse.ArgumentParser(
+        prog="ringtheory simulate",
+        description="Run one of the paper's SPH scenes (ringtheory.sph.scenes.REGISTRY). "
+                    "A scene option left out takes the scene builder's default.")
+
+    def scene_name(text):
+        try:
+            return registry.canonical(text)
+        except ValueError:
+            return text             # argparse refuses it among the choices
+
+    p.add_argument("scene", type=scene_name, choices=list(registry),
+                   help=f"{scenes}" + (f" (alias: {aliases}, the same scene)" if aliases else ""))
+    for keyword, opt in registry.options().items():
+        if opt.type is bool:
+            p.add_argument(opt.flag, dest=keyword, action="store_true", default=None,
+                           help=_option_help(keyword, registry))
+        else:
+            p.add_argument(opt.flag, dest=keyword, type=opt.type, default=None,
+                           choices=opt.choices, help=_option_help(keyword, registry))
     p.add_argument("--orbits", type=float, default=1.0,
-                   help="run length in orbits at the ring radius (annulus: at r1)")
+                   help="run length in rotation periods at the scene's reference radius "
+                        "(rings: their radius; annulus: r1)")
     p.add_argument("--t-end", type=float, default=None, help="run length in code time")
     p.add_argument("--dt", type=float, default=None, help="fixed step (default: automatic)")
     p.add_argument("--snapshot-every", type=int, default=100, help="steps between snapshots")
@@ -83,41 +114,38 @@ def build_parser():
     return p
 
 
-def _scene(args):
-    from ringtheory import sph
-
-    common = dict(h=args.h, eta2=args.eta2, beta=args.beta, switch=args.switch,
-                  pressure=args.pressure, smoothing=args.smoothing, gm=args.gm)
-    if args.scene == "ring":
-        alpha = 0.07 if args.alpha is None else args.alpha
-        return sph.ring(args.n, args.radius, alpha=alpha, c=args.c, noise=args.noise,
-                        seed=args.seed, mode=args.mode, amplitude=args.amplitude, **common)
-    if args.scene == "double-ring":
-        alpha = 0.07 if args.alpha is None else args.alpha
-        return sph.double_ring(args.separation, args.n, args.radius, alpha=alpha, c=args.c,
-                               noise=args.noise, seed=args.seed, **common)
-    alpha = 1.0 if args.alpha is None else args.alpha
-    return sph.annulus(args.n_rings, args.n_particles, nu=args.nu, alpha=alpha, **common)
+def _given(args, registry):
+    """The scene options given on the command line: ``{keyword: value}``."""
+    return {k: getattr(args, k) for k in registry.options() if getattr(args, k) is not None}
 
 
-#: options that build a new scene (refused with --resume, which continues the snapshot's)
-_SCENE_OPTIONS = ("n", "radius", "separation", "h", "alpha", "c", "eta2", "beta", "switch",
-                  "pressure", "noise", "seed", "mode", "amplitude", "n_rings", "n_particles", "nu",
-                  "smoothing", "gm")
+def _scene(args, registry):
+    """The scene ``args`` name, built from the options given (the rest: builder defaults)."""
+    entry = registry[args.scene]
+    given = _given(args, registry)
+    offered = {o.keyword for o in entry.options}
+    foreign = [k for k in given if k not in offered]
+    if foreign:
+        flags = ", ".join(registry.options()[k].flag for k in foreign)
+        own = ", ".join(o.flag for o in entry.options)
+        raise ValueError(f"{flags} do(es) not apply to the scene {entry.name!r} (its options: "
+                         f"{own})")
+    return entry(**given)
+
+
 _SNAPSHOT_NAME = re.compile(r"snapshot_(\d+)\.npz")
 
 
-def _check_resume(parser, args, start):
+def _check_resume(registry, args, start):
     """Refuse a resume whose command line asks for another scene or new scene options."""
-    given = [d for d in _SCENE_OPTIONS if getattr(args, d) != parser.get_default(d)]
+    given = _given(args, registry)
     if given:
-        flags = ", ".join("--" + d.replace("_", "-") for d in given)
+        flags = ", ".join(registry.options()[k].flag for k in given)
         raise ValueError(f"--resume continues the snapshot's own scene; {flags} would build a new "
                          f"scene and cannot be combined with it")
-    want = args.scene.replace("-", "_")
-    if start.scene.name != want:
+    if start.scene.name != args.scene:
         raise ValueError(f"--resume {args.resume} holds a {start.scene.name!r} scene, not "
-                         f"{want!r}: run `ringtheory simulate {start.scene.name.replace('_', '-')}"
+                         f"{args.scene!r}: run `ringtheory simulate {start.scene.name}"
                          f" --resume ...` to continue it")
 
 
@@ -148,10 +176,14 @@ def _check_out(out, resume, start):
                      f"that two runs are not mixed")
 
 
-def _reference_radius(scene):
-    if scene.name == "annulus":
-        return float(scene.params["r1"])
-    return float(scene.params.get("radius", scene.ring_radii.min()))
+def _reference_radius(scene, registry):
+    """The radius at which ``--orbits`` counts periods: the registry entry's
+    ``orbit_radius`` parameter, else the innermost ring's radius."""
+    entry = registry.get(scene.name)
+    key = entry.orbit_radius if entry is not None else None
+    if key in scene.params:
+        return float(scene.params[key])
+    return float(scene.ring_radii.min())
 
 
 def plot_state(scene, state, path):
@@ -201,11 +233,12 @@ def plot_state(scene, state, path):
     return path
 
 
-def main(argv=None):
+def main(argv=None, *, registry=None):
     """Run ``ringtheory simulate`` with ``argv``; return the exit code.
 
     0 on success, 2 for a refused argument or an unwritable output, 3 when the state
-    turns non-finite (the message goes to stderr).
+    turns non-finite (the message goes to stderr).  ``registry``: the scenes to offer
+    (default :data:`ringtheory.sph.scenes.REGISTRY`).
 
     Examples
     --------
@@ -223,7 +256,8 @@ def main(argv=None):
     >>> main(["ring", "--gm", "-1", "--out", out])           # refused: exit code 2
     2
     """
-    parser = build_parser()
+    registry = _registry(registry)
+    parser = build_parser(registry)
     args = parser.parse_args(argv)
     from ringtheory import sph
 
@@ -231,20 +265,21 @@ def main(argv=None):
     try:
         from ringtheory._validation import positive_scalar
 
-        positive_scalar(args.gm, "--gm")
+        if getattr(args, "gm", None) is not None:
+            positive_scalar(args.gm, "--gm")
         if args.resume:
             start = sph.load_snapshot(args.resume)
-            _check_resume(parser, args, start)
+            _check_resume(registry, args, start)
             scene = start.scene
         else:
-            scene = _scene(args)
+            scene = _scene(args, registry)
             start = scene
         _check_out(out, args.resume, start)
         try:
             out.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise ValueError(f"--out {str(out)!r} cannot be created: {exc.strerror or exc}") from None
-        a = _reference_radius(scene)
+        a = _reference_radius(scene, registry)
         period = rotation_period(a, scene.gm)
         t_end = args.t_end if args.t_end is not None else args.orbits * period
         t0 = time.perf_counter()

@@ -55,9 +55,10 @@ class Option:
 
 #: the physics keywords that every scene of the paper takes (see :class:`~.Scene`)
 PHYSICS_OPTIONS = (
-    Option("h", float, "smoothing length (default: the scene's own, see its builder)"),
+    Option("h", float, "smoothing length (none: the scene's own, the spacing 2 pi a / n of a ring, "
+                      "1.5 dr in the annulus)"),
     Option("alpha", float, "viscosity coefficient"),
-    Option("eta2", float, "eta^2 of the viscous term (default 0.01 h^2)"),
+    Option("eta2", float, "eta^2 of the viscous term (none: 0.01 h^2)"),
     Option("beta", float, "quadratic viscosity coefficient"),
     Option("switch", bool, "Monaghan's approaching-pairs switch"),
     Option("pressure", bool, "isothermal pressure P = c^2 rho"),
