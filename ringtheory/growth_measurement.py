@@ -462,7 +462,9 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
         raise ValueError(f"efolds={efolds!r} is too short for the fit: the window [{t_skip:.6g}, "
                          f"{t_end:.6g}] holds {in_window} of the samples={samples} sample times "
                          f"(at least 3 needed); raise efolds or samples, or lower skip_efolds")
-    scene = ring(n, radius, h=h, alpha=alpha, c=c, eta2=eta2, mode=k, amplitude=amplitude, gm=gm)
+    # the eigenmode held above seeds the ring (ring() would solve the same mode again)
+    scene = ring(n, radius, h=h, alpha=alpha, c=c, eta2=eta2, mode=k, amplitude=amplitude, gm=gm,
+                 eigenmode=mode)
     A, B = complex(mode.A), complex(mode.B)
     steps = steps_at_restart = 0
 

@@ -226,3 +226,41 @@ def test_scene_rejects_bad_arrays():
         sph.double_ring(0.0)
     with pytest.raises(ValueError, match="n_particles"):
         sph.annulus(n_rings=5, n_particles=3)
+
+
+@pytest.mark.parametrize("kw", [dict(n=200, radius=0.9, h=0.02217, alpha=0.07, c=0.05, k=100),
+                                dict(n=60, radius=1.1, h=0.1, alpha=0.1, c=0.08, k=7,
+                                     eta2=2e-4, gm=2.5, model="paper")])
+def test_ring_seeded_with_the_callers_eigenmode_is_bit_identical(kw):
+    """ring(eigenmode=em) (the measurement's path) gives the scene ring(mode=k) computes."""
+    from ringtheory.spectrum import eigenmode
+
+    kw = dict(kw)
+    k, model, gm, eta2 = kw.pop("k"), kw.pop("model", "full"), kw.pop("gm", 1.0), kw.pop("eta2", None)
+    n, radius, h, alpha, c = (kw[x] for x in ("n", "radius", "h", "alpha", "c"))
+    em = eigenmode(n, radius, h, alpha, c, k, eta2=eta2, model=model, gm=gm)
+    build = dict(h=h, alpha=alpha, c=c, eta2=eta2, mode=k, amplitude=1e-7, mode_model=model,
+                 gm=gm)
+    own = sph.ring(n, radius, **build)
+    held = sph.ring(n, radius, eigenmode=em, **build)
+    for a in ("positions", "velocities", "masses", "theta0"):
+        assert np.array_equal(getattr(own, a), getattr(held, a)), a
+    assert own.params_json() == held.params_json()
+    # mode defaults to the eigenmode's k
+    assert sph.ring(n, radius, eigenmode=em, **{**build, "mode": None}).params_json() == \
+        own.params_json()
+
+
+def test_ring_refuses_another_rings_eigenmode():
+    from ringtheory.spectrum import eigenmode
+
+    em = eigenmode(40, 0.9, 0.14, 0.07, 0.05, 5)
+    with pytest.raises(ValueError, match="eigenmode is not this ring's: its n is 40, the ring's "
+                                         "n is 41"):
+        sph.ring(41, 0.9, h=0.14, eigenmode=em)
+    with pytest.raises(ValueError, match="its k is 5, the ring's mode is 6"):
+        sph.ring(40, 0.9, h=0.14, mode=6, eigenmode=em)
+    with pytest.raises(ValueError, match="its model is 'full', the ring's mode_model is 'paper'"):
+        sph.ring(40, 0.9, h=0.14, mode_model="paper", eigenmode=em)
+    with pytest.raises(ValueError, match="eigenmode must be a ringtheory.spectrum.Eigenmode"):
+        sph.ring(40, 0.9, eigenmode=5)
