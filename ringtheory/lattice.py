@@ -116,23 +116,38 @@ def _check_aliases(n, h, what):
                          f"(the direct sum) there")
 
 
+# The Gaussian of the lattice sums, for any float h.  The SPH hot paths evaluate the
+# same kernel through ringtheory.sph.kernel (_gaussian, _norm), a layer above this one,
+# so these two forms (r2 / h^2 here, r2 * (-1/h^2) there) are the kernel's only homes.
+
+def _h2_in_range(h2):
+    """h^2 a finite normal float (no OverflowError of ``h**2``, no 0/0 of an underflow)."""
+    return 0.0 < h2 < math.inf and h2 >= np.finfo(float).tiny
+
+
 def _over_h2(r2, h):
     """``r2 / h^2`` without the OverflowError of the Python float ``h**2`` (h = 1e160)
     and without the 0/0 of an underflowed ``h^2`` (h = 1e-200)."""
     h2 = h * h
-    if 0.0 < h2 < math.inf and h2 >= np.finfo(float).tiny:
+    if _h2_in_range(h2):
         return r2 / h2
     with np.errstate(over="ignore"):
         return (r2 / h) / h
 
 
+def _gaussian(r2, h):
+    """``exp(-r^2/h^2)`` for any float h > 0 (0 where it underflows)."""
+    with np.errstate(under="ignore"):
+        return np.exp(-_over_h2(r2, h))
+
+
 def _kernel(r2, h):
     """``W = exp(-r^2/h^2)/(pi h^2)`` for any float h > 0 (0 where it underflows)."""
     h2 = h * h
-    if 0.0 < h2 < math.inf and h2 >= np.finfo(float).tiny:
-        return np.exp(-r2 / h2) / (np.pi * h2)
+    if _h2_in_range(h2):
+        return _gaussian(r2, h) / (np.pi * h2)
     with np.errstate(over="ignore", under="ignore"):
-        return np.exp(-(r2 / h) / h) / (np.pi * h) / h
+        return _gaussian(r2, h) / (np.pi * h) / h
 
 
 # --------------------------------------------------------------------------
@@ -248,7 +263,7 @@ def ring_epsilon(n, h):
     n, h = _ring_args(n, h)
     j = np.arange(1, n)
     r2 = 4.0 * np.sin(np.pi * j / n) ** 2
-    return float((1.0 + np.sum(np.exp(-_over_h2(r2, h)))) / np.pi)
+    return float((1.0 + np.sum(_gaussian(r2, h))) / np.pi)
 
 
 def h_for_epsilon(n, epsilon=RING.epsilon):

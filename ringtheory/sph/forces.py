@@ -64,7 +64,7 @@ import numpy as np
 from .. import _validation as V
 from . import _checks as C
 from ._threads import run_pieces as _map
-from .kernel import KERNEL_SUPPORT
+from .kernel import KERNEL_SUPPORT, _gaussian, _gradient_norm, _norm
 from .neighbours import _check_pair_list
 
 __all__ = [
@@ -137,9 +137,7 @@ def _pair_geometry(positions, pairs, cutoff, h):
     """
     i, j = pairs.i, pairs.j
     dx, dy, r2 = _separations(positions, i, j)
-    e = np.exp(r2 * (-1.0 / (h * h)))
-    e *= r2 < cutoff * cutoff
-    return i, j, dx, dy, r2, e
+    return i, j, dx, dy, r2, _gaussian(r2, h, cutoff * cutoff)
 
 
 def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT):
@@ -187,7 +185,7 @@ def _scatter(idx, weights, n):
 
 def _density(masses, i, j, e, h):
     n = len(masses)
-    norm = 1.0 / (math.pi * h * h)
+    norm = _norm(h)
     rho = np.array(masses, dtype=float)          # self term, W(0) = norm
     rho += _scatter(i, masses[j] * e, n)
     rho += _scatter(j, masses[i] * e, n)
@@ -395,7 +393,6 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
     chunks = pairs.chunks()
     mm, fill_mm = _pair_masses(pairs, m, fill=False)
     cut2 = (support * h) ** 2
-    c1 = -1.0 / (h * h)
     jall = pairs.j
     iall = pairs.i
     kept = [None] * len(chunks)
@@ -408,9 +405,7 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
         dx, dy = dz.real, dz.imag
         r2 = dx * dx
         r2 += dy * dy
-        we = r2 * c1
-        np.exp(we, out=we)
-        we *= r2 < cut2
+        we = _gaussian(r2, h, cut2)
         if fill_mm:                                # a new list: its m_i m_j, once
             np.multiply(np.take(m, il), np.take(m, jall[a:b]), out=mm[a:b])
         we *= mm[a:b]                              # m_i m_j exp(-r^2/h^2)
@@ -425,7 +420,7 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
         rho[ch[5]] += own
         rho[ch[7]:ch[7] + ch[8]] += oth
     rho /= m
-    rho *= 1.0 / (math.pi * h * h)
+    rho *= _norm(h)
     viscous = alpha != 0.0 or beta != 0.0
     fused = viscous and beta == 0.0 and not pressure   # Pi_ij = 2 h alpha c x shape
 
@@ -484,7 +479,7 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
                 t[own] += t_own
                 t[sl] += t_oth
         # grad_i W_ij = (-2/h^2) W_ij r_ij, W = e / (pi h^2); a_i = sum / m_i
-        acc *= (-2.0 / (math.pi * h ** 4)) * (2.0 * h * alpha * c if fused else 1.0)
+        acc *= _gradient_norm(h) * (2.0 * h * alpha * c if fused else 1.0)
         acc /= m[:, None]
     if gravity:
         acc += _central_gravity(x, softening, gm)
