@@ -135,6 +135,75 @@ def test_a_few_large_h_do_not_widen_every_particles_skin():
     assert len(pl.i) > len(ref.i)            # the large-h particles' own pairs are there
 
 
+def _sheared(x, tau, noise, seed=2):
+    """``x`` rotated by the Kepler flow over ``tau`` (G M = 1), plus a radial drift and
+    random displacements of size ``noise``: what a list's model flow partly misses."""
+    rng = np.random.default_rng(seed)
+    rho = np.hypot(*x.T)
+    th = np.arctan2(x[:, 1], x[:, 0]) + rho ** -1.5 * tau
+    rho = rho + tau * (0.02 - 0.05 * (rho - rho.mean()))
+    y = np.stack((rho * np.cos(th), rho * np.sin(th)), axis=1)
+    return y + noise * rng.standard_normal(x.shape)
+
+
+@pytest.mark.parametrize("tau, noise", [(0.0, 0.0), (0.01, 0.1), (0.01, 0.2), (0.1, 0.05),
+                                        (0.1, 0.2), (0.3, 0.05)])
+def test_allowed_radii_hold_every_pair_the_list_needs(tau, noise):
+    """The per-particle validity of an adaptive list: every pair now closer than
+    ``max(A_a, A_b)`` is in the list (brute force over all pairs), with h_i spread
+    over a factor 3; A is the cover for a list at its own positions, and where the
+    whole-list test fails (every case here but the first) it is the per-particle
+    bound, below the cover and above zero."""
+    sc = _noisy_scene(n=40)
+    rng = np.random.default_rng(7)
+    hs = sc.h * rng.uniform(0.6, 1.8, sc.n)
+    pl = build_adaptive_pairs(sc.positions, hs, sc.support, 0.5, velocities=sc.velocities)
+    x = _sheared(sc.positions, tau, noise * sc.h)
+    A = pl.allowed_radii(x, tau)
+    assert A.shape == (sc.n,) and np.all(A >= 0) and np.all(A <= pl.cover)
+    if tau == 0.0:
+        np.testing.assert_array_equal(A, pl.cover)
+        return
+    assert not pl.valid_for(x, tau) and 0 < A.min() and np.any(A < pl.cover)
+    have = set(zip(pl.i.tolist(), pl.j.tolist()))
+    allp = brute_force_pairs(x, float(A.max()))
+    r = np.hypot(*(x[allp[:, 0]] - x[allp[:, 1]]).T)
+    need = [tuple(p) for p, rr in zip(allp.tolist(), r) if rr < max(A[p[0]], A[p[1]])]
+    missing = [p for p in need if p not in have]
+    assert not missing, f"{len(missing)} pairs within the allowed radii are not in the list"
+    assert len(need) > 0.5 * len(have) * (A.max() / (pl.cover.max() + pl.skin)) ** 2
+    assert np.all(A[A > 0] < pl.cover[A > 0] + pl.skin)
+
+
+def test_allowed_radii_shrink_below_the_need_once_the_list_is_stale():
+    """Displacements beyond the skin leave a list that no longer covers the scene's
+    support h: the step rebuilds it (the bound is not vacuous)."""
+    sc = _noisy_scene(n=40)
+    hs = np.full(sc.n, sc.h)
+    pl = build_adaptive_pairs(sc.positions, hs, sc.support, 0.5, velocities=sc.velocities)
+    x = _sheared(sc.positions, 0.0, 0.5 * sc.h)             # random kicks of a skin's size
+    assert np.any(pl.allowed_radii(x, 0.0) < sc.support * sc.h)
+
+
+@pytest.mark.parametrize("density_from", [1, 2, 50])
+def test_h_solve_density_is_the_summation_density_at_the_solved_h(density_from):
+    """The density that the solve sums from its own evaluations (or, when it ends
+    sooner, from the kept exponentials) is the brute-force density at the solved h."""
+    from ringtheory.sph.smoothing import _solve_smoothing_lengths
+
+    sc = _noisy_scene()
+    cap = np.full(sc.n, 8 * sc.h)
+    pl = build_adaptive_pairs(sc.positions, cap, sc.support, 0.0, margin=0.0)
+    sol = _solve_smoothing_lengths(sc.positions, pl, np.full(sc.n, 1.2 * sc.h), sc.eta_h,
+                                   support=sc.support, cap=cap, masses=sc.masses,
+                                   density_from=density_from)
+    assert sol.iterations > 1
+    _, rho_bf = brute_force_adaptive_accelerations(sc.positions, sc.velocities, sc.masses, sol.h,
+                                                   **sc.physics())
+    # the same sum in another order: round-off
+    np.testing.assert_allclose(sol.rho, rho_bf, rtol=1e-12, atol=0)
+
+
 def test_uniform_ring_gets_back_the_scene_h():
     sc = sph.ring(200, 0.9, smoothing="adaptive")
     # eta_h^2 is the ring's n h^2, the same for every particle: the paper's

@@ -95,7 +95,7 @@ from scipy.spatial import cKDTree
 from .. import _validation as V
 from . import _checks as C
 from ._threads import run_pieces
-from .forces import _central_gravity, _checked_physics, _separations
+from .forces import _central_gravity, _checked_physics, _pair_masses, _separations
 from .kernel import KERNEL_SUPPORT
 from .neighbours import (
     PairList,
@@ -104,6 +104,7 @@ from .neighbours import (
     _key_pairs,
     _pair_keys,
     _radial_drift,
+    _sheared_distance_bound,
 )
 
 __all__ = [
@@ -227,39 +228,59 @@ def _pair_sums(pairs, n, count, fn, threads=None):
     return outs
 
 
-def _g_terms(r2, pairs, h, support, n, threads=None):
+def _g_terms(r2, pairs, h, support, n, threads=None, masses=None):
     """``g_k = n_k h_k^2`` and ``dg_k/dln h_k`` per particle (the number-density
     kernel, shifted to be continuous at the cut), and the per-pair
     ``e^(i) = exp(-r^2/h_i^2)``, ``e^(j) = exp(-r^2/h_j^2)`` (0 beyond each cut;
-    the force kernel, unshifted)."""
+    the force kernel, unshifted).
+
+    With ``masses`` it also returns the summation density
+    ``rho_k = sum_j m_j W(r_kj, h_k)`` (self term included) from the same
+    exponentials, ``(g, dg, e_i, e_j, rho)``: the density of the h solve's last
+    evaluation, without a pass of its own.  The per-particle factors (``1/h_k^2``
+    of u, of rho) are applied to the particles' sums, not to every pair.
+    """
     R2 = support * support
     shift = math.exp(-R2)
     i, j = pairs.i, pairs.j
+    inv2 = 1.0 / (h * h)
     ei = np.empty_like(r2)
     ej = np.empty_like(r2)
+    dens = masses is not None
+
+    def side(k, e, rr):
+        u = np.take(inv2, k)
+        u *= rr                                    # u = r^2 / h_k^2
+        inside = u < R2
+        np.negative(u, out=e)
+        np.exp(e, out=e)
+        e *= inside                                # the force kernel: 0 beyond the cut
+        u *= e                                     # u e^{-u}: the slope in ln h is 2 u e^{-u}
+        s_ = e - shift
+        s_ *= inside                               # e^{-u} - e^{-R^2} inside the cut
+        return s_, u
 
     def chunk(a, b):
-        hi = np.take(h, i[a:b])
-        hj = np.take(h, j[a:b])
-        ui = r2[a:b] / (hi * hi)
-        uj = r2[a:b] / (hj * hj)
-        ini = ui < R2
-        inj = uj < R2
-        e_i, e_j = ei[a:b], ej[a:b]
-        np.negative(ui, out=e_i)
-        np.exp(e_i, out=e_i)
-        e_i *= ini
-        np.negative(uj, out=e_j)
-        np.exp(e_j, out=e_j)
-        e_j *= inj
-        # sum over neighbours of (e^{-u} - e^{-R^2}); its slope in ln h is 2 u e^{-u}
-        return [(e_i - shift * ini, e_j - shift * inj), (ui * e_i, uj * e_j)]
+        ic, jc, rr = i[a:b], j[a:b], r2[a:b]
+        si, ui = side(ic, ei[a:b], rr)
+        sj, uj = side(jc, ej[a:b], rr)
+        out = [(si, sj), (ui, uj)]
+        if dens:
+            out.append((np.take(masses, jc) * ei[a:b], np.take(masses, ic) * ej[a:b]))
+        return out
 
-    g, dg = _pair_sums(pairs, n, 2, chunk, threads)
+    sums = _pair_sums(pairs, n, 3 if dens else 2, chunk, threads)
+    g, dg = sums[0], sums[1]
     g += 1.0 - shift                                 # self term 1 - e^{-R^2}
     g /= math.pi
     dg *= 2.0 / math.pi
-    return g, dg, ei, ej
+    if not dens:
+        return g, dg, ei, ej
+    rho = sums[2]
+    rho += masses                                    # self term, W(0) = 1/(pi h^2)
+    rho *= inv2
+    rho /= math.pi
+    return g, dg, ei, ej, rho
 
 
 def number_density(positions, pairs, smoothing_lengths, support=KERNEL_SUPPORT):
@@ -367,6 +388,9 @@ class SmoothingSolution:
         ``n_i h_i^2`` and ``d(n_i h_i^2)/d ln h_i`` at the returned h.
     terms : tuple
         Per-pair ``(dx, dy, r2, e_i, e_j)`` at the returned h (for the forces).
+    rho : (n,) array or None
+        The summation density at the returned h, when the solve was given the
+        masses (the integrator's path: the density comes from the last evaluation).
 
     Examples
     --------
@@ -389,6 +413,7 @@ class SmoothingSolution:
     g: np.ndarray
     dg: np.ndarray
     terms: tuple
+    rho: np.ndarray = None
 
 
 def solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support=KERNEL_SUPPORT, cap,
@@ -446,9 +471,18 @@ def solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support=KERNEL_SU
 
 
 def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
-                             tol=H_TOLERANCE, max_iterations=MAX_ITERATIONS, threads=None):
+                             tol=H_TOLERANCE, max_iterations=MAX_ITERATIONS, threads=None,
+                             masses=None, density_from=2):
     """:func:`solve_smoothing_lengths` without the checks (the integrator's hot path;
-    ``threads`` as for the force, the result the same bit for bit with any number)."""
+    ``threads`` as for the force, the result the same bit for bit with any number).
+
+    With ``masses`` the solution carries the summation density at the returned h:
+    evaluations from the ``density_from``-th on sum it from their own exponentials
+    (an evaluation costs little more with it), and a solve that ends sooner gets
+    it from one pass over the kept exponentials (:func:`_adaptive_density`).  With
+    the second-order start the solve takes two evaluations in most steps, hence
+    the default 2; a caller whose last solve took one passes 1.
+    """
     x = np.asarray(positions, float)
     n = len(x)
     i, j = pairs.i, pairs.j
@@ -459,7 +493,9 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
     lo = np.zeros(n)                    # g(lo) < target (or lo = 0)
     hi = np.full(n, np.inf)             # g(hi) > target
     for it in range(1, max_iterations + 1):
-        g, dg, ei, ej = _g_terms(r2, pairs, h, support, n, threads)
+        dens = masses is not None and it >= density_from
+        ev = _g_terms(r2, pairs, h, support, n, threads, masses if dens else None)
+        g, dg, ei, ej = ev[:4]
         f = g - target
         done = np.abs(f) <= tol * target
         done |= hi - lo <= 4e-16 * h                     # bracket at round-off (g jumps)
@@ -468,8 +504,12 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
         if settled.all():
             ok = ~capped
             res = float(np.max(np.abs(f[ok]))) / target if ok.any() else 0.0
+            terms = (dx, dy, r2, ei, ej)
+            rho = None
+            if masses is not None:
+                rho = ev[4] if dens else _adaptive_density(masses, h, pairs, terms, threads)
             return SmoothingSolution(h=h, iterations=it, capped=capped, residual=res, g=g,
-                                     dg=dg, terms=(dx, dy, r2, ei, ej))
+                                     dg=dg, terms=terms, rho=rho)
         lo = np.where(f < 0, h, lo)
         hi = np.where(f > 0, h, hi)
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -499,17 +539,18 @@ def _pair_kernel_gradient(terms, h, i, j):
 
 
 def _adaptive_density(masses, h, pairs, terms, threads=None):
+    """``rho_i = sum_j m_j W(r_ij, h_i)`` (self term included) from the kept
+    exponentials ``terms[3:5]`` (the h solve's last evaluation)."""
     n = len(masses)
     i, j = pairs.i, pairs.j
     _, _, _, ei, ej = terms
 
     def chunk(a, b):
-        hi, hj = np.take(h, i[a:b]), np.take(h, j[a:b])
-        return [(np.take(masses, j[a:b]) * ei[a:b] / (hi * hi),
-                 np.take(masses, i[a:b]) * ej[a:b] / (hj * hj))]
+        return [(np.take(masses, j[a:b]) * ei[a:b], np.take(masses, i[a:b]) * ej[a:b])]
 
     (rho,) = _pair_sums(pairs, n, 1, chunk, threads)
-    rho += masses / (h * h)                                 # self term
+    rho += masses                                           # self term
+    rho /= h * h
     rho /= math.pi
     return rho
 
@@ -532,47 +573,85 @@ def _viscous_pair_factor(vr, r2, rho_i, rho_j, hij, *, h, alpha, c, eta2, beta, 
 
 def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alpha, c, eta2,
                      beta=0.0, switch=False, pressure=False, softening=0.0,
-                     support=KERNEL_SUPPORT, gravity=True, gm=1.0, dg=None, threads=None):
-    """Accelerations, densities and (if ``dg`` is given) ``d ln h_i / dt``."""
+                     support=KERNEL_SUPPORT, gravity=True, gm=1.0, dg=None, threads=None,
+                     rho=None):
+    """Accelerations, densities and (if ``dg`` is given) ``d ln h_i / dt``.
+
+    ``rho`` (optional) is the summation density at these h (the h solve's last
+    evaluation gives it); without it a density pass runs first.  As in the fixed-h
+    force (:func:`.forces._sph_accelerations`) the pair terms carry ``m_i m_j``
+    (one weight array serves both sides; the sums are divided by ``m_i`` once)
+    and, with ``beta = 0`` and no pressure, the pair coefficient
+    ``alpha c h (v.r) / (r^2 + eta^2) * 2 / (rho_i + rho_j)`` (``h_ij`` cancels
+    from ``alpha c_ij h_ij = alpha c h``) has its constant applied to the sums.
+    """
     n = len(masses)
     i, j = pairs.i, pairs.j
     dx, dy, r2, ei, ej = terms
-    rho = _adaptive_density(masses, h, pairs, terms, threads)
-    vx = np.ascontiguousarray(velocities[:, 0])
-    vy = np.ascontiguousarray(velocities[:, 1])
+    if rho is None:
+        rho = _adaptive_density(masses, h, pairs, terms, threads)
+    m = np.ascontiguousarray(masses, dtype=float)
+    w = np.ascontiguousarray(velocities, dtype=float).view(complex)[:, 0]
+    inv2 = 1.0 / (h * h)
+    inv4 = inv2 * inv2
     viscous = alpha != 0.0 or beta != 0.0
+    fused = viscous and beta == 0.0 and not pressure
     rate_wanted = dg is not None
+    mm, fill_mm = _pair_masses(pairs, m, fill=False)
 
     def chunk(a, b):
         ic, jc = i[a:b], j[a:b]
-        vr = (np.take(vx, ic) - np.take(vx, jc)) * dx[a:b]
-        vr += (np.take(vy, ic) - np.take(vy, jc)) * dy[a:b]
-        rho_i, rho_j = np.take(rho, ic), np.take(rho, jc)
-        hi, hj = np.take(h, ic), np.take(h, jc)
-        if viscous:
-            f = _viscous_pair_factor(vr, r2[a:b], rho_i, rho_j, 0.5 * (hi + hj), h=h0,
-                                     alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch)
+        if fill_mm:                                   # a new list: its m_i m_j, once
+            np.multiply(np.take(m, ic), np.take(m, jc), out=mm[a:b])
+        dv = np.take(w, ic)
+        dv -= np.take(w, jc)
+        vr = dv.real * dx[a:b]
+        vr += dv.imag * dy[a:b]                       # v_ij . r_ij
+        if fused:
+            rs = np.take(rho, ic)
+            rs += np.take(rho, jc)
+            rs *= r2[a:b] + eta2
+            f = np.minimum(vr, 0.0) if switch else vr.copy()
+            f /= rs
         else:
-            f = np.zeros(b - a)
-        if pressure:
-            f = f - (c * c) * (1.0 / rho_i + 1.0 / rho_j)
-        f *= _kernel_gradient_factor(ei[a:b], ej[a:b], hi, hj)
-        fi = np.take(masses, jc) * f
-        fj = np.take(masses, ic) * f
-        fj *= -1.0
-        out = [(fi * dx[a:b], fj * dx[a:b]), (fi * dy[a:b], fj * dy[a:b])]
+            rho_i, rho_j = np.take(rho, ic), np.take(rho, jc)
+            if viscous:
+                hij = 0.5 * (np.take(h, ic) + np.take(h, jc))
+                f = _viscous_pair_factor(vr, r2[a:b], rho_i, rho_j, hij, h=h0, alpha=alpha,
+                                         c=c, eta2=eta2, beta=beta, switch=switch)
+            else:
+                f = np.zeros(b - a)
+            if pressure:
+                f = f - (c * c) * (1.0 / rho_i + 1.0 / rho_j)
+        # the kernel average's gradient factor, up to -1/pi: e_i/h_i^4 + e_j/h_j^4
+        G = np.take(inv4, ic)
+        G *= ei[a:b]
+        G += np.take(inv4, jc) * ej[a:b]
+        f *= G
+        f *= mm[a:b]                                  # m_i m_j f_ij G_ij
+        gx = f * dx[a:b]
+        gy = f * dy[a:b]
+        gx_j = -gx
+        gy_j = -gy
+        out = [(gx, gx_j), (gy, gy_j)]
         if rate_wanted:
-            # dg_i/dt = (1/pi) sum_j e^(i) (-2 r_ij . v_ij / h_i^2), at fixed h
-            out.append((ei[a:b] * vr / (hi * hi), ej[a:b] * vr / (hj * hj)))
+            # dg_i/dt = (1/pi) sum_j e^(i) (-2 r_ij . v_ij / h_i^2), at fixed h (the 1/h_i^2
+            # is applied to the sums)
+            out.append((ei[a:b] * vr, ej[a:b] * vr))
         return out
 
     sums = _pair_sums(pairs, n, 3 if rate_wanted else 2, chunk, threads)
+    if fill_mm:
+        pairs._mm = (np.array(m, copy=True), mm)
     acc = np.stack((sums[0], sums[1]), axis=1)
+    acc *= (-1.0 / math.pi) * (2.0 * alpha * c * h0 if fused else 1.0)
+    acc /= m[:, None]
     if gravity:
         acc += _central_gravity(positions, softening, gm)
     rate = None
     if rate_wanted:
         dgdt = sums[2]
+        dgdt *= inv2
         dgdt *= -2.0 / math.pi
         with np.errstate(divide="ignore", invalid="ignore"):
             rate = np.where(dg > 0, -dgdt / dg, 0.0)
@@ -691,6 +770,64 @@ class AdaptivePairList(PairList):
         """True if every ``support * h_i <= cover_i``."""
         return bool(np.all(support * np.asarray(smoothing_lengths) <= self.cover))
 
+    def allowed_radii(self, positions, time):
+        """Per particle, a radius ``A_i <= cover_i`` such that the list now holds every
+        pair closer than ``max(A_a, A_b)``: the list is valid for smoothing lengths
+        with ``support h_i <= A_i``.
+
+        Where the band test of :class:`.neighbours.PairList` holds for ``C = max
+        cover``, ``A = cover``.  Otherwise, per particle: a pair (a, b) not in the
+        list had ``s >= max(cover_a, cover_b) + S`` at the reference, so now (the
+        model-flow bound of :mod:`.neighbours`, ``B`` increasing in s)
+        ``|x_a - x_b| >= kappa B(cover_a + S) - d_a - d_b``, and
+
+        .. math::
+
+            A_i = \\kappa\\, B(\\mathrm{cover}_i + S) - d_i - \\max_k d_k
+
+        bounds it from below for both particles.  Each particle keeps its own
+        cover, and its own rotation and drift bounds over the radii of its
+        possible partners (``|rho_a - rho_b| <= (max cover + 2 max d) / stretch``,
+        nearer than the whole list's ``rho_min``, ``rho_max``), so the few
+        particles with a large h (and cover) no longer set the shear loss of all
+        (on the 11-ring annulus at t ~ 1 the largest cover is 8 h against a
+        median of 6 h: the whole-list test failed every second step); the solve
+        caps h_i at ``A_i / support`` and asks for a new list when a root lies
+        beyond.  Zeros where the bound fails (shear >= 1, kappa <= 0, non-finite
+        positions).
+        """
+        x = np.asarray(positions, dtype=float)
+        cover = np.asarray(self.cover, dtype=float)
+        n = len(self._rho)
+        if n < 2 or self.valid_for(x, time):
+            return cover.copy()
+        zero = np.zeros(n)
+        rho = self._rho
+        r0, r1 = float(rho.min()), float(rho.max())
+        if r0 == 0.0:
+            return zero
+        tau = time - self.time
+        g0, g1 = self.drift
+        stretch = 1.0 + tau * g1
+        miss = self._misses(x, time)
+        worst = float(miss.max())
+        if stretch <= 0.0 or not math.isfinite(worst):
+            return zero
+        # a partner b of particle a that is not radially apart has |rho_a - rho_b| <= w
+        # (|x_b| - |x_a| >= (rho_b - rho_a) stretch - d_a - d_b, module docstring of
+        # .neighbours): the rotation and drift bounds are taken over [rho_a - w, rho_a + w]
+        w = (float(cover.max()) + 2.0 * worst) / stretch
+        lo = np.maximum(rho - w, r0)
+        hi = np.minimum(rho + w, r1)
+        kappa = np.minimum(np.minimum(1.0, stretch),
+                           np.minimum(1.0 + tau * (g0 / lo + g1), 1.0 + tau * (g0 / hi + g1)))
+        shear = (1.5 * math.sqrt(self.gm) * abs(tau)) * lo ** -2.5 * hi
+        allowed = kappa * _sheared_distance_bound(cover + self.skin, shear, hi - lo)
+        allowed -= miss
+        allowed -= worst
+        allowed[(shear >= 1.0) | (kappa <= 0.0)] = 0.0
+        return np.clip(allowed, 0.0, cover)
+
 
 def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, builds=1,
                          margin=COVER_MARGIN, velocities=None, gm=1.0):
@@ -783,11 +920,15 @@ def _build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0,
 # ----------------------------------------------------------------------------
 # the integrator's adaptive evaluation
 # ----------------------------------------------------------------------------
-def _cap(scene, pairs):
-    return np.minimum(pairs.cover / scene.support, H_CAP * scene.h)
+def _cap(scene, pairs, allowed=None):
+    """The h solve's cap: ``cover / support`` (or ``allowed / support``, the list's
+    per-particle validity, :meth:`AdaptivePairList.allowed_radii`) and at most H_CAP h."""
+    reach = pairs.cover if allowed is None else allowed
+    return np.minimum(reach / scene.support, H_CAP * scene.h)
 
 
-def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time, threads=None):
+def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time, threads=None, density_from=2,
+                       allowed=None):
     """Solve h at positions ``x`` (rebuilding the list while some root lies beyond
     what it covers) and evaluate the forces with velocities ``v``.
 
@@ -795,24 +936,33 @@ def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time, threads=None):
     -------
     pairs, h, acc, rho, rate, iterations
         ``iterations`` counts every evaluation of n_i, across rebuilds.
+
+    ``density_from``: the h solve sums the density from its evaluations from this
+    one on (:func:`_solve_smoothing_lengths`).  ``allowed``: the list's per-particle
+    valid radii at ``x`` (default its cover, for a list built at ``x``).
     """
     skin = pairs.skin_factor
     total = 0
     h_guess = np.minimum(guess, H_CAP * scene.h)
     while True:
+        cap = _cap(scene, pairs, allowed)
         sol = _solve_smoothing_lengths(x, pairs, h_guess, scene.eta_h, support=scene.support,
-                                       cap=_cap(scene, pairs), threads=threads)
+                                       cap=cap, tol=H_TOLERANCE, threads=threads,
+                                       masses=masses, density_from=density_from)
         total += sol.iterations
         grow = sol.capped & (sol.h < H_CAP * scene.h)
         if not grow.any():
             break
-        h_guess = np.where(grow, np.minimum(1.5 * sol.h, H_CAP * scene.h), sol.h)
+        # a root beyond the cover: room to grow; beyond the list's validity only: a new list
+        beyond = grow & (sol.h * scene.support >= pairs.cover * (1 - 1e-12))
+        h_guess = np.where(beyond, np.minimum(1.5 * sol.h, H_CAP * scene.h), sol.h)
         pairs = _build_adaptive_pairs(x, h_guess, scene.support, skin, time,
                                       builds=pairs.builds + 1, velocities=v, gm=scene.gm)
+        allowed = None
     phys = scene.physics()
     h0 = phys.pop("h")
     acc, rho, rate = _adaptive_forces(x, v, masses, pairs, sol.h, sol.terms, h0=h0, dg=sol.dg,
-                                      threads=threads, **phys)
+                                      threads=threads, rho=sol.rho, **phys)
     return pairs, sol.h, acc, rho, rate, total
 
 
@@ -839,20 +989,24 @@ def _adaptive_step_forces(state, x, v_pred, t_new, dt, threads=None):
     last step (second order: on the 7-ring annulus the start's largest residual
     in ``n_i h_i^2`` falls from ~1e-4 to ~5e-6, so one Newton step meets
     :data:`H_TOLERANCE` in 98 % of steps against 51 %, 2.0 evaluations per step
-    against 2.5), starts the solve; the list is rebuilt when the displacement
-    test fails (at the current h)."""
+    against 2.5), starts the solve; the list is rebuilt when its per-particle
+    validity (:meth:`AdaptivePairList.allowed_radii`) no longer allows the larger
+    of the last and the started h, and the solve caps h_i at what it allows."""
     sc = state.scene
     pl = state.pairs
     advance = dt * state.h_rate
     if state.h_rate_slope is not None:
         advance = advance + (0.5 * dt * dt) * state.h_rate_slope
     guess = state.h_values * np.exp(np.clip(advance, -0.5, 0.5))
-    if not pl.valid_for(x, t_new):
+    allowed = pl.allowed_radii(x, t_new)
+    if not np.all(sc.support * np.maximum(state.h_values, guess) <= allowed):
         pl = _build_adaptive_pairs(x, np.maximum(state.h_values, guess), sc.support,
                                    pl.skin_factor, t_new, builds=pl.builds + 1, velocities=v_pred,
                                    gm=sc.gm)
+        allowed = None
     pl, h, acc, rho, rate, it = _adaptive_evaluate(x, v_pred, state.masses, sc, pl, guess, t_new,
-                                                   threads)
+                                                   threads, 1 if state.h_iterations == 1 else 2,
+                                                   allowed)
     state.h_rate_slope = (rate - state.h_rate) / dt
     state.h_values, state.h_rate, state.h_iterations = h, rate, it
     return pl, acc, rho
