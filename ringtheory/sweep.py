@@ -577,8 +577,8 @@ _SPEC_FIELDS = {"scene", "experiment", "fixed", "axes", "t_end", "observables",
 #: run code, so a study gives the ledger's numbers), and the fields of its summary that a
 #: spec may take as observables
 EXPERIMENTS = {
-    "annulus_reynolds": ("ringtheory.claims.annulus_reynolds:scan_task",
-                         "ringtheory.claims.annulus_reynolds:SUMMARY_FIELDS"),
+    "annulus_reynolds": ("ringtheory.experiments.annulus_reynolds:scan_task",
+                         "ringtheory.experiments.annulus_reynolds:SUMMARY_FIELDS"),
 }
 
 

@@ -5,9 +5,9 @@ from ringtheory.claims.annulus import INNER_EDGE_THRESHOLDS, ONSET_FACTOR
 from ringtheory.claims.annulus_cut import (
     claim_breakup_kernel_cut,
     converged_onset,
-    cut_onsets,
     kernel_cut_verdict,
 )
+from ringtheory.experiments.annulus_cut import cut_onsets
 from ringtheory.paper_setup import ANNULUS
 
 

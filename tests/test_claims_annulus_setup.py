@@ -123,7 +123,9 @@ def test_tiny_setup_claims_run_and_resume(tmp_path):
     for cid, fn in CLAIMS.items():
         assert fn(again).ledger_entry() == got[cid].ledger_entry()
     labels = [x["label"] for x in got["annulus_setup_variants"].data["series"]]
-    assert len(labels) == len(A.setup_settings(config)["variants"])
+    from ringtheory.experiments.annulus_setup import setup_settings
+
+    assert len(labels) == len(setup_settings(config)["variants"])
 
 
 @pytest.mark.slow

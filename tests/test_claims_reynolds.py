@@ -13,7 +13,7 @@ from ringtheory.claims.annulus_analysis import (
     reynolds_number,
     series_times,
 )
-from ringtheory.claims.annulus_reynolds import power_law, shift_tolerance
+from ringtheory.experiments.annulus_reynolds import power_law, shift_tolerance
 from ringtheory.claims.reynolds import BreakupOrigin, HoldsForSomeGM, PrintedStatement, _intervals
 
 
@@ -174,7 +174,7 @@ def test_the_scan_run_at_gm_1_is_the_long_series_run_itself(tiny_claims):
 
 
 def test_run_summary_has_exactly_the_declared_fields(tiny_claims):
-    from ringtheory.claims.annulus_reynolds import SUMMARY_FIELDS
+    from ringtheory.experiments.annulus_reynolds import SUMMARY_FIELDS
 
     _, units, _ = tiny_claims
     for row in units.data["table"]:
@@ -247,7 +247,7 @@ def _ring_run(breakup_rev, gap_rev):
 
 
 def test_each_explanation_is_supported_only_when_its_timing_fits():
-    from ringtheory.claims.annulus_reynolds import explanations
+    from ringtheory.experiments.annulus_reynolds import explanations
     from ringtheory.spectrum import growth_rates
 
     spec = growth_rates(n=200, radius=0.9, h=2 * math.pi * 0.9 / 200, alpha=0.07, c=0.05)
@@ -266,7 +266,7 @@ def test_each_explanation_is_supported_only_when_its_timing_fits():
 def test_a_decided_run_stops_at_the_window_end_when_ring_0_has_not_broken(tmp_path, monkeypatch):
     # with the onset window's end moved to 0.1 revolutions, a 3-ring run (no break-up in
     # 0.3 revolutions) stops at the first sample at or past 0.1 rev, and says so
-    from ringtheory.claims import annulus_analysis as A
+    from ringtheory.experiments import annulus as A
 
     monkeypatch.setattr(A, "onset_window", lambda: (0.05, 0.1))
     config = LedgerConfig(tiny=True, out=tmp_path, progress=False)

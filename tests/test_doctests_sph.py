@@ -32,7 +32,7 @@ MODULES = (
     "ringtheory.sph.smoothing",
     "ringtheory.sweep",
     "ringtheory.claims",
-    "ringtheory.claims.annulus_reynolds",
+    "ringtheory.experiments.annulus_reynolds",
     "ringtheory.claims.reynolds",
     "ringtheory.paper",
 )

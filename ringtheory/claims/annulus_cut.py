@@ -5,9 +5,10 @@ somewhere.  A truncated Gaussian jumps by ``e^{-R^2}`` of its peak at the cut
 ``R h``, so a pair crossing the cut gives the particles a kick of that
 relative size.  If the inner-edge break-up grows from such kicks, its time
 depends on R (a smaller seed needs more e-folds), until the seed falls below
-round-off.  :func:`claim_breakup_kernel_cut` measures the innermost ring's
-break-up time against the cut, on the fixed-h annulus of the ``inner_edge_onset``
-claim (h = :data:`~ringtheory.claims.annulus_analysis.MAIN_H` dr), and applies
+round-off.  :func:`claim_breakup_kernel_cut` reads the innermost ring's break-up time
+against the cut, measured on the fixed-h annulus of the ``inner_edge_onset`` claim
+(h = :data:`~ringtheory.experiments.annulus.MAIN_H` dr) by the experiment
+:mod:`ringtheory.experiments.annulus_cut`, and applies
 that claim's rule (inner edge within a factor
 :data:`~ringtheory.claims.annulus.ONSET_FACTOR` of ten revolutions, at both
 :data:`~ringtheory.claims.annulus.INNER_EDGE_THRESHOLDS`) to the break-up time
@@ -21,61 +22,20 @@ import numpy as np
 
 from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
-from ringtheory.claims._runs import checkpointed_series
 from ringtheory.claims.annulus import (
     INNER_EDGE_THRESHOLDS,
     ONSET_FACTOR,
     near_ten_revolutions,
     onset_window,
 )
-from ringtheory.claims.annulus_analysis import MAIN_H, inner_edge_onset, make_scene, revolution_r1
+from ringtheory.experiments.annulus import MAIN_H
+from ringtheory.experiments.annulus_cut import (
+    SAMPLE_REVOLUTIONS,
+    cut_runs,
+    cut_settings,
+)
 
-__all__ = ["CUTS", "SAMPLE_REVOLUTIONS", "claim_breakup_kernel_cut", "cut_onsets",
-           "converged_onset", "kernel_cut_verdict"]
-
-#: Kernel cuts (units of h) run: from the annulus's cheapest to past the round-off floor
-#: (e^{-36} = 2.3e-16 at 6h).
-CUTS = (3.0, 4.0, 5.0, 6.0, 7.0)
-#: Checkpoint spacing, in revolutions at r1.
-SAMPLE_REVOLUTIONS = 0.05
-#: The longest run, in revolutions at r1 (the paper's ten and a margin).
-MAX_REVOLUTIONS = 12.0
-
-
-def _settings(config):
-    if config.tiny:
-        return {"n_rings": 3, "cuts": (3.0, 4.0), "max_rev": 0.3}
-    return {"n_rings": 21 if config.full else 7, "cuts": CUTS, "max_rev": MAX_REVOLUTIONS}
-
-
-def _ring_scatter(state):
-    """Each ring's rms radial scatter about its mean radius (code units)."""
-    idx = np.asarray(state.scene.ring_index)
-    r = np.hypot(state.positions[:, 0], state.positions[:, 1])
-    count = np.bincount(idx)
-    mean = np.bincount(idx, weights=r) / count
-    var = np.bincount(idx, weights=(r - mean[idx]) ** 2) / count
-    return {"scatter": [float(s) for s in np.sqrt(var)]}
-
-
-def cut_onsets(records, dr, thresholds=INNER_EDGE_THRESHOLDS):
-    """Ring 0's crossing of each threshold (units of dr), in revolutions at r1 (None: never),
-    by :func:`~ringtheory.claims.annulus_analysis.inner_edge_onset`.
-
-    Examples
-    --------
-    >>> from ringtheory.claims.annulus_cut import cut_onsets
-    >>> records = [{"t": 0.0, "scatter": [0.001, 0.0]}, {"t": 45.0, "scatter": [0.01, 0.0]},
-    ...            {"t": 90.0, "scatter": [0.1, 0.001]}]
-    >>> {k: round(v, 2) for k, v in cut_onsets(records, dr=0.1).items()}   # t = 45: 10 revolutions
-    {'0.1': 10.01, '0.3': 14.78}
-    """
-    rev = revolution_r1()
-    out = {}
-    for thr in thresholds:
-        c = inner_edge_onset(records, dr, thr) if records else None
-        out[f"{thr:g}"] = None if c is None else c / rev
-    return out
+__all__ = ["claim_breakup_kernel_cut", "converged_onset", "kernel_cut_verdict"]
 
 
 def converged_onset(runs, threshold, tolerance):
@@ -144,28 +104,10 @@ def claim_breakup_kernel_cut(config):
     >>> claim.id, claim.verdict
     ('breakup_kernel_cut', 'not reproduced')
     """
-    s = _settings(config)
+    s = cut_settings(config)
     nr = s["n_rings"]
-    rev = revolution_r1()
-    base = make_scene(nr, MAIN_H)
-    dr = base.params["dr"]
-    times = [k * SAMPLE_REVOLUTIONS * rev
-             for k in range(1, int(round(s["max_rev"] / SAMPLE_REVOLUTIONS)) + 1)]
     top = max(INNER_EDGE_THRESHOLDS)
-    runs = []
-    for cut in s["cuts"]:
-        def scene(cut=cut):
-            return make_scene(nr, MAIN_H).with_(support=cut)
-
-        key = f"breakup_cut_v1_n{nr}_h{MAIN_H:g}dr_cut{cut:g}h_n{len(times)}"
-        records, _ = checkpointed_series(
-            config, key, scene, times, _ring_scatter, label=f"annulus {nr} rings, cut {cut:g}h",
-            stop=lambda recs: recs[-1]["scatter"][0] >= top * dr)
-        cpu = records[-1]["wall"] if records else 0.0
-        runs.append({"cut": float(cut), "seed": math.exp(-cut * cut),
-                     "onsets": cut_onsets(records, dr), "end_revolutions":
-                     records[-1]["t"] / rev if records else 0.0,
-                     "steps": records[-1]["step"] if records else 0, "wall_s": cpu})
+    runs = cut_runs(config)
     tol = 2 * SAMPLE_REVOLUTIONS
     verdict = kernel_cut_verdict(runs, tol)
     conv = {f"{thr:g}": converged_onset(runs, thr, tol) for thr in INNER_EDGE_THRESHOLDS}
@@ -209,3 +151,7 @@ def claim_breakup_kernel_cut(config):
               "thresholds_dr": list(INNER_EDGE_THRESHOLDS),
               "onset_window_revolutions": list(onset_window())},
     )
+
+
+#: this module's claims, in the paper's order (:data:`ringtheory.claims.REGISTRY` collects them)
+CLAIMS = (("breakup_kernel_cut", claim_breakup_kernel_cut),)

@@ -1,14 +1,14 @@
 """The figures of the annulus claims: Fig. 1, L1(t), the resolution study, the inner edge and
 the x-y snapshot at the break-up.
 
-Each takes the analysis of :mod:`ringtheory.claims.annulus_analysis` and writes
+Each takes the analysis of :mod:`ringtheory.experiments.annulus` and writes
 one PNG into the report directory, returning its file name.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ringtheory.claims.annulus_analysis import (
+from ringtheory.experiments.annulus import (
     BREAKUP_SCATTER,
     revolution_r1,
     smoothed_exact_profile,
@@ -38,7 +38,7 @@ def plot_fig1(config, series, panels=6, name="fig1_annulus.png"):
 
     >>> import tempfile
     >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_analysis import long_series, series_times
+    >>> from ringtheory.experiments.annulus import long_series, series_times
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> x = long_series(config, 3, "fixed", 1.5, None, series_times(0.2))   # 0.2 revolution
     >>> from ringtheory.claims.annulus_plots import plot_fig1
@@ -51,7 +51,7 @@ def plot_fig1(config, series, panels=6, name="fig1_annulus.png"):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ringtheory.claims.annulus_analysis import horizon_time, lagrangian_profile
+    from ringtheory.experiments.annulus import horizon_time, lagrangian_profile
 
     picks = []
     for kind in ("fixed", "adaptive"):
@@ -101,7 +101,7 @@ def plot_l1_all(config, series):
 
     >>> import tempfile
     >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_analysis import long_series, series_times
+    >>> from ringtheory.experiments.annulus import long_series, series_times
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> x = long_series(config, 3, "fixed", 1.5, None, series_times(0.2))   # 0.2 revolution
     >>> from ringtheory.claims.annulus_plots import plot_l1_all
@@ -150,7 +150,7 @@ def plot_resolution(config, results, s):
 
     >>> import tempfile
     >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_analysis import annulus_settings, fig_results
+    >>> from ringtheory.experiments.annulus import annulus_settings, fig_results
     >>> from ringtheory.claims.annulus_plots import plot_resolution
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> name = plot_resolution(config, fig_results(config), annulus_settings(config))
@@ -188,7 +188,7 @@ def plot_inner_edge(config, x):
 
     >>> import tempfile
     >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_analysis import long_series, series_times
+    >>> from ringtheory.experiments.annulus import long_series, series_times
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> x = long_series(config, 3, "fixed", 1.5, None, series_times(0.2))   # 0.2 revolution
     >>> from ringtheory.claims.annulus_plots import plot_inner_edge
@@ -201,7 +201,7 @@ def plot_inner_edge(config, x):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ringtheory.claims.annulus_analysis import ONSET_THRESHOLDS
+    from ringtheory.experiments.annulus import ONSET_THRESHOLDS
 
     records, dr, h, n_rings = x["records"], x["dr"], x["h"], x["n_rings"]
     t = np.asarray(x["revolutions"])
@@ -260,7 +260,7 @@ def plot_breakup_snapshot(config, series, name="annulus_breakup_xy.png"):
 
     >>> import tempfile
     >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_analysis import long_series, series_times
+    >>> from ringtheory.experiments.annulus import long_series, series_times
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> x = long_series(config, 3, "fixed", 1.5, None, series_times(0.2))   # 0.2 revolution
     >>> from ringtheory.claims.annulus_plots import plot_breakup_snapshot
@@ -311,7 +311,7 @@ def plot_reynolds_scan(config, runs, name="reynolds_scan.png"):
     >>> import tempfile
     >>> from ringtheory.claims import LedgerConfig
     >>> from ringtheory.claims.annulus_plots import plot_reynolds_scan
-    >>> from ringtheory.claims.annulus_reynolds import scan_series
+    >>> from ringtheory.experiments.annulus_reynolds import scan_series
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> name = plot_reynolds_scan(config, scan_series(config))
     >>> name, (config.out / name).is_file()
@@ -322,8 +322,8 @@ def plot_reynolds_scan(config, runs, name="reynolds_scan.png"):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ringtheory.claims.annulus_analysis import onset_window
-    from ringtheory.claims.annulus_reynolds import by_configuration, run_summary
+    from ringtheory.experiments.annulus import onset_window
+    from ringtheory.experiments.annulus_reynolds import by_configuration, run_summary
 
     fig, ax = plt.subplots(figsize=(7.5, 5))
     lo, hi = onset_window()

@@ -1,8 +1,8 @@
 """The spreading annulus's set-up and the paper's inner-edge mechanism, as ledger claims.
 
-Three claims about section 1 and section 4 of the paper, each measured on
-checkpointed SPH runs (:func:`ringtheory.claims._runs.checkpointed_series`) of
-``ringtheory.sph.annulus`` with the Fig. 1 parameters:
+Three claims about section 1 and section 4 of the paper, each reading the runs of the
+experiment :mod:`ringtheory.experiments.annulus_setup` (checkpointed SPH runs of
+``ringtheory.sph.annulus`` with the Fig. 1 parameters; nothing here runs one):
 
 ``annulus_torque``
     The paper's statement that the SPH annulus follows standard viscous theory
@@ -27,249 +27,54 @@ quick mode, h = 1.5 dr, Pringle's v_r), recorded once with both diagnostics.
 from __future__ import annotations
 
 import math
-import time as _time
 
 import numpy as np
 
 from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
-from ringtheory.claims._runs import checkpointed_series
 from ringtheory.claims.annulus_analysis import (
     BREAKUP_SCATTER,
     L1_TOLERANCE,
     MAIN_H,
     ONSET_FACTOR,
     agreement,
-    annulus_particles,
     horizon_time,
-    inner_edge_onset,
-    lagrangian_profile,
     revolution_r1,
-    series_times,
-    smoothed_exact_profile,
 )
 from ringtheory.criteria import (
     APSIS_COS,
     GROWTH_SIGNIFICANCE,
     ISOLATION_GAP,
-    L1_LEVELS,
     TORQUE_RTOL,
+)
+from ringtheory.experiments.annulus_setup import (
+    L1_STOP,
+    MAX_REVOLUTIONS,
+    MECHANISM_STOP_SCATTER,
+    breakup_time,
+    mechanism_run,
+    variant_runs,
 )
 from ringtheory.paper_setup import ANNULUS
 from ringtheory.thresholds import first_crossing
 
 __all__ = [
     "L1_TOLERANCE",
-    "L1_STOP",
     "TORQUE_RTOL",
-    "VARIANTS",
     "agreement",
     "claim_annulus_setup_variants",
     "claim_annulus_torque",
     "claim_inner_edge_mechanism",
     "horizon_reached",
-    "make_scene",
-    "mechanism_run",
     "mechanism_verdict",
-    "setup_settings",
     "torque_verdict",
-    "variant_series",
     "variants_verdict",
 ]
 
-#: a set-up variant's run ends once L1 passes this (four times the tolerance: the
-#: question "does it agree until the break-up" is answered, and past it the rings are
-#: no longer where the exact solution has them)
-L1_STOP = 0.2
-#: the mechanism run ends when ring 0's scatter passes this many dr (well after its
-#: break-up at 0.1 dr: the growth of the eccentricity up to the break-up is what is read)
-MECHANISM_STOP_SCATTER = 1.0
-#: cap of every run here, in revolutions at r1 (the paper's ten and room beyond)
-MAX_REVOLUTIONS = 12.0
 #: "until the break-up after ten revolutions": an inner-edge break-up ends the agreement
 #: window only if it comes no earlier than ten revolutions over this factor (the rule is
 #: :func:`~ringtheory.claims.annulus_analysis.agreement`, shared with fig1)
 BREAKUP_FACTOR = ONSET_FACTOR
-
-#: the set-up variants: (label, radial_velocity, switch, h in ring spacings)
-VARIANTS = (
-    ("v_r Pringle, h = 1.5 dr", "pringle", False, 1.5),
-    ("v_r = 0, h = 1.5 dr", "zero", False, 1.5),
-    ("v_r from the SPH torque, h = 1.5 dr", "torque", False, 1.5),
-    ("Monaghan switch, h = 1.5 dr", "pringle", True, 1.5),
-    ("h = 1 dr", "pringle", False, 1.0),
-    ("h = 2 dr", "pringle", False, 2.0),
-    ("h = 3 dr", "pringle", False, 3.0),
-)
-
-
-def setup_settings(config):
-    """Ring numbers and sample times for the configuration's mode.
-
-    ``variant_rings``: the resolutions of ``annulus_setup_variants`` (7 quick; 11 and 21
-    in ``--full``); ``variant_times``: every 0.05 revolutions at r1 to one revolution,
-    then every 0.25 to :data:`MAX_REVOLUTIONS`; ``mechanism_rings`` and
-    ``mechanism_times`` (every 0.05 revolutions to 4) for the torque and mechanism run.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_setup import setup_settings
-    >>> s = setup_settings(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
-    >>> s["variant_rings"], [v[0] for v in s["variants"]], s["mechanism_rings"]
-    ((3,), ['v_r Pringle, h = 1.5 dr', 'v_r = 0, h = 1.5 dr', 'h = 1 dr'], 3)
-    """
-    if config.tiny:
-        return {"variant_rings": (3,), "variants": VARIANTS[:2] + VARIANTS[4:5],
-                "variant_times": series_times(0.3, dense_until=0.2, dense_step=0.1, step=0.1),
-                "mechanism_rings": 3,
-                "mechanism_times": series_times(0.3, dense_until=0.3, dense_step=0.1)}
-    rings = (11, 21) if config.full else (7,)
-    return {"variant_rings": rings, "variants": VARIANTS,
-            "variant_times": series_times(MAX_REVOLUTIONS),
-            "mechanism_rings": 21 if config.full else 7,
-            "mechanism_times": series_times(4.0, dense_until=4.0, dense_step=0.05)}
-
-
-def make_scene(n_rings, h_factor=MAIN_H, radial_velocity="pringle", switch=False):
-    """The paper's annulus at ``n_rings`` rings (paper number density), h = ``h_factor`` dr.
-
-    Examples
-    --------
-    >>> from ringtheory.claims.annulus_setup import make_scene
-    >>> scene = make_scene(3)                         # Pringle's v_r, h = 1.5 dr
-    >>> scene.n, round(scene.h, 4)
-    (458, 0.05)
-    >>> make_scene(3, radial_velocity="zero").n
-    458
-    """
-    from ringtheory.sph import annulus
-
-    dr = (ANNULUS.r2 - ANNULUS.r1) / n_rings
-    return annulus(n_rings, annulus_particles(n_rings), r1=ANNULUS.r1, r2=ANNULUS.r2,
-                   r0=ANNULUS.r0, l=ANNULUS.l, nu=ANNULUS.nu, h=h_factor * dr,
-                   radial_velocity=radial_velocity, switch=switch)
-
-
-def _profile_l1(R, ring_masses, t):
-    """L1 of the Lagrangian ring profile against the exact solution at the ring radii
-    (the fig1 definition: sum |S_sph - S| / sum S)."""
-    R = np.asarray(R, float)
-    S = lagrangian_profile(R, ring_masses)
-    exact = smoothed_exact_profile(R, t, ANNULUS.nu, 0.0)
-    return float(np.sum(np.abs(S - exact)) / np.sum(np.abs(exact)))
-
-
-def _ring_radii_and_scatter(state):
-    x = np.asarray(state.positions)
-    r = np.hypot(x[:, 0], x[:, 1])
-    idx = np.asarray(state.scene.ring_index)
-    cnt = np.bincount(idx)
-    R = np.bincount(idx, weights=r) / cnt
-    scatter = np.sqrt(np.bincount(idx, weights=(r - R[idx]) ** 2) / cnt)
-    return R, scatter
-
-
-def _cpu_clock():
-    clock = {"last": _time.process_time()}
-
-    def lap():
-        now = _time.process_time()
-        out, clock["last"] = now - clock["last"], now
-        return out
-
-    return lap
-
-
-# ---------------------------------------------------------------------------
-# annulus_setup_variants
-# ---------------------------------------------------------------------------
-def _variant_key(n_rings, vr, switch, h_factor, times):
-    return (f"annulus_setup_v2_n{n_rings}_vr{vr}_{'switch' if switch else 'allpairs'}_"
-            f"h{h_factor:g}dr_stopL1{L1_STOP:g}_breakup{BREAKUP_SCATTER:g}_n{len(times)}_"
-            f"tmax{times[-1]:.5g}")
-
-
-def variant_series(config, n_rings, label, radial_velocity, switch, h_factor, times):
-    """One set-up variant's run, to L1 > :data:`L1_STOP`, the break-up or the last time.
-
-    Returns
-    -------
-    dict
-        ``label``, ``n_rings``, ``radial_velocity``, ``switch``, ``h_over_dr``, ``t``,
-        ``revolutions``, ``l1``, ``first_above`` (L1 levels -> first time in revolutions,
-        None if not reached), ``breakup_revolutions`` (the inner-edge break-up: ring 0
-        passes :data:`BREAKUP_SCATTER` dr; None if not before the run ended),
-        ``first_breakup_revolutions`` and ``first_breakup_ring`` (the first ring of any to
-        pass it: at 21 rings and h = dr the outermost ring's steady m = 6 lattice response
-        crosses at 0.22 revolutions),
-        ``stopped`` (why the run ended), ``max_gap_over_h``, ``agreement``
-        (:func:`agreement`), ``ring0_radius`` (mean radius of the innermost ring at each
-        sample), ``cost``.
-
-    Examples
-    --------
-    The tiny mode's times for the variant v_r = 0 at 3 rings:
-
-    >>> import tempfile
-    >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_setup import setup_settings, variant_series
-    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
-    >>> times = setup_settings(config)["variant_times"]
-    >>> x = variant_series(config, 3, "v_r = 0", "zero", False, 1.5, times)
-    >>> x["label"], x["n_rings"], x["radial_velocity"], "agreement" in x
-    ('v_r = 0', 3, 'zero', True)
-    """
-    scene = make_scene(n_rings, h_factor, radial_velocity, switch)
-    dr, h = scene.params["dr"], scene.h
-    masses = np.bincount(scene.ring_index, weights=scene.masses)
-    lap = _cpu_clock()
-
-    def diagnose(state):
-        R, scatter = _ring_radii_and_scatter(state)
-        return {"R": R.tolist(), "scatter": scatter.tolist(),
-                "l1": _profile_l1(R, masses, state.time), "cpu": lap()}
-
-    def answered(records):
-        last = records[-1]
-        return last["l1"] > L1_STOP or last["scatter"][0] > BREAKUP_SCATTER * dr
-
-    records, _ = checkpointed_series(
-        config, _variant_key(n_rings, radial_velocity, switch, h_factor, times), lambda: scene,
-        times, diagnose, label=f"annulus set-up {n_rings} rings, {label}", stop=answered)
-    rev = revolution_r1()
-    t = [r["t"] for r in records]
-    l1 = [r["l1"] for r in records]
-    crossings = [inner_edge_onset(records, dr, BREAKUP_SCATTER, ring=k) for k in range(n_rings)]
-    got = [(c, k) for k, c in enumerate(crossings) if c is not None]
-    first_t, first_ring = min(got) if got else (None, None)
-    breakup_t = crossings[0]
-    last = records[-1]
-    if last["l1"] > L1_STOP:
-        stopped = f"L1 > {L1_STOP:g}"
-    elif last["scatter"][0] > BREAKUP_SCATTER * dr:
-        stopped = "inner-edge break-up"
-    else:
-        stopped = f"{t[-1] / rev:.2f} revolutions (the last sample)"
-    gaps = [float(np.max(np.diff(r["R"])) / h) for r in records]
-    first = {}
-    for level in L1_LEVELS:
-        x = first_crossing(t, l1, level)
-        first[f"{level:g}"] = None if x is None else x / rev
-    return {"label": label, "n_rings": int(n_rings), "n_particles": int(scene.n),
-            "radial_velocity": radial_velocity, "switch": bool(switch),
-            "h_over_dr": float(h_factor), "t": t, "revolutions": [x / rev for x in t],
-            "l1": l1, "first_above": first,
-            "breakup_revolutions": None if breakup_t is None else breakup_t / rev,
-            "first_breakup_revolutions": None if first_t is None else first_t / rev,
-            "first_breakup_ring": first_ring, "stopped": stopped, "max_gap_over_h": max(gaps),
-            "gap_over_h": gaps, "agreement": agreement(t, l1, breakup_t),
-            "ring0_radius": [r["R"][0] for r in records],
-            "cost": {"cpu_s": float(sum(r.get("cpu", 0.0) for r in records)),
-                     "wall_s": float(last["wall"]), "steps": int(last["step"]),
-                     "end_revolutions": t[-1] / rev}}
-
 
 def variants_verdict(series):
     """``confirmed`` if some variant follows the exact solution (L1 <= :data:`L1_TOLERANCE`
@@ -289,12 +94,19 @@ def variants_verdict(series):
 
 
 def _variants(config):
-    s = setup_settings(config)
-    key = ("annulus_setup_variants", str(config.out), config.mode)
-    if key not in config.cache:
-        config.cache[key] = [variant_series(config, n, *v, s["variant_times"])
-                             for n in s["variant_rings"] for v in s["variants"]]
-    return config.cache[key]
+    """The set-up variants' runs (:func:`ringtheory.experiments.annulus_setup.variant_runs`),
+    each with the agreement rule's answer (:func:`agreement`) in place of its raw
+    inner-edge break-up time."""
+    out = []
+    for x in variant_runs(config):
+        row = {}
+        for k, v in x.items():
+            if k == "breakup_t":
+                row["agreement"] = agreement(x["t"], x["l1"], v)
+            else:
+                row[k] = v
+        out.append(row)
+    return out
 
 
 def _f(x, digits=2):
@@ -383,88 +195,6 @@ def claim_annulus_setup_variants(config):
     )
 
 
-# ---------------------------------------------------------------------------
-# the torque and mechanism run
-# ---------------------------------------------------------------------------
-def _mechanism_record(state):
-    from ringtheory.sph.diagnostics import ring_eccentricity, ring_torques
-
-    tq = ring_torques(state)
-    _, scatter = _ring_radii_and_scatter(state)
-    ec = ring_eccentricity(state, 0)
-    apo, peri = ec.cos_anomaly < -APSIS_COS, ec.cos_anomaly > APSIS_COS
-    rec = {"R": tq.radius.tolist(), "scatter": scatter.tolist(),
-           "torque_sph": tq.sph.tolist(), "torque_continuum": tq.continuum.tolist(),
-           "torque_ratio": tq.ratio.tolist(), "torque_fraction": tq.interior_slope,
-           "gap_over_h": tq.gap_over_h.tolist(),
-           "e_rms": ec.rms, "e_coherent": ec.magnitude, "e_breathing": ec.breathing,
-           "e_incoherent": ec.incoherent, "apastron_phase": ec.apastron_phase,
-           "gap_at_apastron_phase_h": ec.gap_at_apastron_phase,
-           "gap_at_periastron_phase_h": ec.gap_at_periastron_phase}
-    for name, sel in (("apo", apo), ("peri", peri)):
-        rec[f"n_{name}"] = int(sel.sum())
-        rec[f"drag_sum_{name}"] = float(ec.drag[sel].sum())
-        rec[f"dedt_sum_{name}"] = float(ec.dedt[sel].sum())
-        rec[f"gap_sum_{name}"] = float(ec.gap[sel].sum())
-    return rec
-
-
-def mechanism_run(config):
-    """The run shared by ``annulus_torque`` and ``inner_edge_mechanism``, computed once.
-
-    The mode's ring number at h = :data:`MAIN_H` dr with Pringle's v_r, sampled every
-    0.05 revolutions at r1 to 4, ending once ring 0's scatter passes
-    :data:`MECHANISM_STOP_SCATTER` dr.  Returns ``(records, scene)``.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_setup import mechanism_run
-    >>> records, scene = mechanism_run(LedgerConfig(tiny=True, out=tempfile.mkdtemp(),
-    ...                                             progress=False))
-    >>> scene.n, "torque_fraction" in records[-1], "e_rms" in records[-1]
-    (458, True, True)
-    """
-    s = setup_settings(config)
-    n = s["mechanism_rings"]
-    times = s["mechanism_times"]
-    key = ("annulus_setup_mechanism", str(config.out), config.mode)
-    if key in config.cache:
-        return config.cache[key]
-    scene = make_scene(n)
-    dr = scene.params["dr"]
-    lap = _cpu_clock()
-
-    def diagnose(state):
-        rec = _mechanism_record(state)
-        rec["cpu"] = lap()
-        return rec
-
-    records, _ = checkpointed_series(
-        config, f"annulus_mechanism_v2_n{n}_h{MAIN_H:g}dr_pringle_stop{MECHANISM_STOP_SCATTER:g}dr"
-                f"_n{len(times)}_tmax{times[-1]:.5g}",
-        lambda: scene, times, diagnose, label=f"annulus torque/mechanism {n} rings",
-        stop=lambda recs: recs[-1]["scatter"][0] > MECHANISM_STOP_SCATTER * dr)
-    t0 = {"t": 0.0, "step": 0, "wall": 0.0, "cpu": 0.0, **_mechanism_record_scene(scene)}
-    config.cache[key] = ([t0] + list(records), scene)
-    return config.cache[key]
-
-
-def _mechanism_record_scene(scene):
-    from ringtheory.sph import initial_state
-
-    return _mechanism_record(initial_state(scene))
-
-
-def _breakup_t(records, dr, ring=None):
-    """First time a ring (any, or ``ring``) passes :data:`BREAKUP_SCATTER` dr."""
-    rings = range(len(records[0]["scatter"])) if ring is None else [ring]
-    got = [c for c in (inner_edge_onset(records, dr, BREAKUP_SCATTER, ring=k) for k in rings)
-           if c is not None]
-    return min(got) if got else None
-
-
 def horizon_reached(t, horizon_t):
     """True if the samples ``t`` reach ``horizon_t`` (the test of
     :func:`~ringtheory.claims.annulus_analysis.agreement`'s ``reached``).
@@ -524,7 +254,7 @@ def claim_annulus_torque(config):
     dr, n = scene.params["dr"], len(scene.ring_radii)
     t = [r["t"] for r in records]
     frac = [r["torque_fraction"] for r in records]
-    breakup = _breakup_t(records, dr, ring=0)             # the inner-edge break-up
+    breakup = breakup_time(records, dr, ring=0)             # the inner-edge break-up
     # the break-up, or ten revolutions at r1 if earlier (fig1's horizon); the run must get
     # there, or the rule cannot confirm
     horizon = horizon_time(None if breakup is None else breakup / rev)
@@ -680,7 +410,7 @@ def claim_inner_edge_mechanism(config):
     rev = revolution_r1()
     dr = scene.params["dr"]
     t = [r["t"] for r in records]
-    onset = _breakup_t(records, dr, ring=0)
+    onset = breakup_time(records, dr, ring=0)
     gap01 = [r["gap_over_h"][0] for r in records]
     isolated = first_crossing(t, gap01, ISOLATION_GAP)
     start = isolated if isolated is not None and (onset is None or isolated < onset) else 0.0
@@ -779,3 +509,9 @@ def claim_inner_edge_mechanism(config):
               "dedt_apastron": dedt_a, "dedt_periastron": dedt_p, "tests": tests,
               "cpu_s": cpu},
     )
+
+
+#: this module's claims, in the paper's order (:data:`ringtheory.claims.REGISTRY` collects them)
+CLAIMS = (("annulus_torque", claim_annulus_torque),
+          ("annulus_setup_variants", claim_annulus_setup_variants),
+          ("inner_edge_mechanism", claim_inner_edge_mechanism))

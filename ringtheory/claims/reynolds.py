@@ -6,7 +6,7 @@ question (genuine instability or artifact of the method?).
 ``breakup_origin``  the inner-edge break-up is the method's (discrete rings under SPH
                     viscosity, the paper's section-4 reading), not a genuine instability.
 
-The runs and their numbers are :mod:`ringtheory.claims.annulus_reynolds`.  Each rule is an
+The runs and their numbers are :mod:`ringtheory.experiments.annulus_reynolds`.  Each rule is an
 object that holds its constants and writes its own sentence (``describe()``), which the
 ledger prints, so the text cannot drift from the test.  ``fig1`` and ``inner_edge_onset``
 stay as they are, at G M = 1 (the toolkit's units).
@@ -27,7 +27,7 @@ from ringtheory.claims.annulus_analysis import (
     onset_window,
     series_data,
 )
-from ringtheory.claims.annulus_reynolds import (
+from ringtheory.experiments.annulus_reynolds import (
     LINEAR_MARGIN,
     by_configuration,
     configuration_name,
@@ -435,3 +435,7 @@ def claim_breakup_origin(config):
         figures=(plot_breakup_snapshot(config, [conv["base"]], name="breakup_origin_xy.png"),)
         if conv else (),
     )
+
+
+#: this module's claims, in the paper's order (:data:`ringtheory.claims.REGISTRY` collects them)
+CLAIMS = (("fig1_reynolds", claim_fig1_reynolds), ("breakup_origin", claim_breakup_origin))

@@ -17,15 +17,21 @@ scaling symmetry of the equations ((G M, nu) at t equals (K^2 G M, K nu) at t / 
 tests/test_gm_scaling.py) a scan in G M at the printed nu is a scan in nu at G M = 1:
 the ledger states both readings.
 
-Each run is :func:`ringtheory.claims.annulus_analysis.long_series` (the runs of ``fig1``),
+Each run is :func:`ringtheory.experiments.annulus.long_series` (the runs of ``fig1``),
 so every field of ``data["series"]`` is there, with ``gm``, ``nu`` and ``reynolds``.
 
-Run it alone::
+Run it alone (the tiny scan, two runs at 3 rings, a few seconds)::
 
-    ringtheory paper --only fig1_reynolds --only breakup_origin
+    from ringtheory.experiments.config import LedgerConfig
+    from ringtheory.experiments.annulus_reynolds import scan_laws, scan_series
+    runs = scan_series(LedgerConfig(tiny=True, out="reynolds_runs"))
+    laws = scan_laws(runs)
 
-or as a study, ``ringtheory sweep studies/reynolds.json`` (the same task code,
-:func:`scan_task`).
+or one run as the sweep's task, :func:`scan_task` (``ringtheory sweep
+studies/reynolds.json`` runs the same code), or ``python -m
+ringtheory.experiments.annulus_reynolds --help``; the claims that read it, with the
+ledger: ``ringtheory paper --only fig1_reynolds --only breakup_origin``.  No verdicts
+here: the rules are in :mod:`ringtheory.claims.reynolds`.
 
 The break-up's two explanations (:func:`explanations`), for every run that breaks up:
 
@@ -47,14 +53,13 @@ import math
 
 import numpy as np
 
-from ringtheory.claims.annulus_analysis import (
-    BREAKUP_SCATTER,
+from ringtheory.criteria import BREAKUP_SCATTER, LINEAR_MARGIN
+from ringtheory.experiments.annulus import (
     MAIN_H,
     breakup_pattern,
     long_series,
     series_times,
 )
-from ringtheory.criteria import LINEAR_MARGIN
 from ringtheory.paper_setup import ANNULUS
 
 __all__ = [
@@ -94,8 +99,8 @@ def reynolds_settings(config):
 
     Examples
     --------
-    >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_reynolds import reynolds_settings
+    >>> from ringtheory.experiments.config import LedgerConfig
+    >>> from ringtheory.experiments.annulus_reynolds import reynolds_settings
     >>> s = reynolds_settings(LedgerConfig(progress=False))       # quick mode
     >>> s["configs"], s["main_rings"], s["more_rings"]
     (((7, 'fixed', 1.5, (1, 3, 10, 30, 100)),), 7, 11)
@@ -140,7 +145,7 @@ def scan_task(out, n_rings, smoothing="fixed", h_factor=MAIN_H, reynolds_factor=
         Report directory; the run is checkpointed under ``out/runs`` exactly as the
         ledger's (``ringtheory paper --out`` the same directory reuses it).
     n_rings, smoothing, h_factor
-        The configuration (:func:`ringtheory.claims.annulus_analysis.long_series`).
+        The configuration (:func:`ringtheory.experiments.annulus.long_series`).
     reynolds_factor : float > 0
         K: Re = K Re_1 (Re_1 = 3,578, G M = 1), G M = K^2 at the printed nu.
     revolutions : float > 0
@@ -160,15 +165,15 @@ def scan_task(out, n_rings, smoothing="fixed", h_factor=MAIN_H, reynolds_factor=
     of a revolution:
 
     >>> import tempfile
-    >>> from ringtheory.claims.annulus_reynolds import scan_task
+    >>> from ringtheory.experiments.annulus_reynolds import scan_task
     >>> r = scan_task(tempfile.mkdtemp(), n_rings=3, reynolds_factor=10, revolutions=0.1)
     >>> o = r["observables"]
     >>> round(o["reynolds"]), o["gm"], o["end_revolutions"], o["breakup_01_revolutions"]
     (35777, 100.0, 0.1, None)
     """
     from ringtheory._validation import positive_scalar
-    from ringtheory.claims import LedgerConfig
-    from ringtheory.claims.annulus_analysis import series_data
+    from ringtheory.experiments.annulus import series_data
+    from ringtheory.experiments.config import LedgerConfig
 
     factor = positive_scalar(reynolds_factor, "reynolds_factor")
     settings = {"revolutions": positive_scalar(revolutions, "revolutions")}
@@ -190,8 +195,8 @@ def scan_series(config):
     Examples
     --------
     >>> import tempfile
-    >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_reynolds import scan_series
+    >>> from ringtheory.experiments.config import LedgerConfig
+    >>> from ringtheory.experiments.annulus_reynolds import scan_series
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> [(x["n_rings"], x["reynolds_factor"], x["gm"]) for x in scan_series(config)]
     [(3, 1.0, 1.0), (3, 30.0, 900.0)]
@@ -235,7 +240,7 @@ def power_law(x, y):
 
     Examples
     --------
-    >>> from ringtheory.claims.annulus_reynolds import power_law
+    >>> from ringtheory.experiments.annulus_reynolds import power_law
     >>> fit = power_law([1e3, 1e4, 1e5], [2.0, 4.0, 8.0])     # doubles per decade
     >>> round(fit["exponent"], 4), round(fit["prefactor"], 4), fit["points"]
     (0.301, 0.25, 3)
@@ -332,8 +337,8 @@ def scan_laws(runs):
     Examples
     --------
     >>> import tempfile
-    >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_reynolds import scan_laws, scan_series
+    >>> from ringtheory.experiments.config import LedgerConfig
+    >>> from ringtheory.experiments.annulus_reynolds import scan_laws, scan_series
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> laws = scan_laws(scan_series(config))
     >>> sorted(laws["configurations"]["3 rings, h = 1.5 dr"])
@@ -385,7 +390,7 @@ def explanations(x):
     Linear (section 2): the fastest-growing mode of an isolated ring with ring 0's
     particle number, initial radius, h, alpha, c and G M (``spectrum.growth_rates``,
     the cubic (15) with the exact lattice sums), grown at its rate from ring 0's rms
-    scatter at the first sample to the break-up scatter :data:`BREAKUP_SCATTER` dr:
+    scatter at the first sample to the break-up scatter :data:`~ringtheory.criteria.BREAKUP_SCATTER` dr:
     ``t_lin = t_1 + ln(0.1 dr / s_1) / rate``, and at the latest ``t_lin + ln(n0) /
     (2 rate)`` (the mode seeded with its share of the scatter); it is ``consistent`` with
     the measured break-up within :data:`LINEAR_MARGIN`.  Coupling (section 3): the first
@@ -410,7 +415,7 @@ def explanations(x):
     loss of coupling fits:
 
     >>> import math
-    >>> from ringtheory.claims.annulus_reynolds import explanations
+    >>> from ringtheory.experiments.annulus_reynolds import explanations
     >>> revs = [0.05 * k for k in range(1, 201)]
     >>> period = 2 * math.pi * 0.8 ** 1.5
     >>> x = {"t": [r * period for r in revs], "revolutions": revs,
@@ -476,7 +481,7 @@ def convergence_reynolds(runs, n_rings):
 
     Examples
     --------
-    >>> from ringtheory.claims.annulus_reynolds import convergence_reynolds
+    >>> from ringtheory.experiments.annulus_reynolds import convergence_reynolds
     >>> runs = [{"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5, "reynolds_factor": k,
     ...          "onsets": {"0.1": [b]}} for k, b in ((100, 5.0), (200, 8.7), (300, 12.4))]
     >>> convergence_reynolds(runs, 21)           # none reproduces: break-up nearest ten
@@ -512,8 +517,8 @@ def convergence_runs(config, factor, n_rings, more_rings, full_statement=False):
     Examples
     --------
     >>> import tempfile
-    >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.annulus_reynolds import convergence_runs
+    >>> from ringtheory.experiments.config import LedgerConfig
+    >>> from ringtheory.experiments.annulus_reynolds import convergence_runs
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> runs = convergence_runs(config, 30, 3, 4)
     >>> list(runs)
@@ -548,7 +553,7 @@ def shift_tolerance(base, dt_half):
     Sampled every 0.25 revolutions around a break-up at 5 revolutions, with dt/2 moving it
     by 0.05: the sampling sets the tolerance, 2 x 0.25 / 5:
 
-    >>> from ringtheory.claims.annulus_reynolds import shift_tolerance
+    >>> from ringtheory.experiments.annulus_reynolds import shift_tolerance
     >>> revs = [0.25 * k for k in range(1, 41)]
     >>> base = {"onsets": {"0.1": [5.0]}, "revolutions": revs}
     >>> half = {"onsets": {"0.1": [5.05]}, "revolutions": revs}
