@@ -59,15 +59,14 @@ each; an adaptive particle-step about ten times that, so the five adaptive runs 
 from __future__ import annotations
 
 import argparse
-import contextlib
-import hashlib
 import json
 import pathlib
 import sys
 import time
 import traceback
 
-from ringtheory._io import atomic_write_text
+from ringtheory import engine
+from ringtheory._io import WriteFailed, atomic_write_text
 from ringtheory.checks.rules import count_verdicts
 from ringtheory.claims import (
     LEDGER_FIELDS,
@@ -116,7 +115,9 @@ def result_digest(claim_dict, claim_id, mode):
 
     A result file whose claim no longer matches its digest was edited or damaged
     after it was written; the ledger then recomputes the claim rather than trust it.
-    (An integrity check against accidents and hand edits, not a signature.)
+    (An integrity check against accidents and hand edits, not a signature.)  It is the
+    run engine's one stamp, :func:`ringtheory.engine.digest`, of
+    ``{"id", "mode", "version", "claim"}`` (the same value as before the engine).
 
     Examples
     --------
@@ -129,9 +130,8 @@ def result_digest(claim_dict, claim_id, mode):
     """
     from ringtheory import __version__
 
-    payload = {"id": claim_id, "mode": mode, "version": __version__, "claim": claim_dict}
-    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), default=str)
-    return hashlib.sha256(text.encode()).hexdigest()
+    return engine.digest({"id": claim_id, "mode": mode, "version": __version__,
+                          "claim": claim_dict})
 
 
 def _load_saved(config, claim_id):
@@ -185,6 +185,8 @@ def _compute(config, cid):
     """Run one claim; ``(claim, error)``, a failure turned into an honest entry."""
     try:
         return get_claim_function(cid)(config), False
+    except WriteFailed:
+        raise  # the disk failed, not the claim: the ledger stops, what it wrote stays
     except ImportError as exc:
         # a piece of the toolkit is absent: say so, and retry on resume
         return failed_claim(cid, f"could not run: a toolkit module is missing ({exc})."), True
@@ -193,26 +195,23 @@ def _compute(config, cid):
         return failed_claim(cid, f"the check raised {type(exc).__name__}: {exc}. {tb}"), True
 
 
-def _cluster_run(folder, fn):
-    """Run one SPH run as a cluster task named after its folder (computed once)."""
-    from distributed import worker_client
-
-    name = hashlib.sha256(str(pathlib.Path(folder).resolve()).encode()).hexdigest()[:24]
-    # worker_client secedes this claim from the worker's thread pool while it waits
-    with worker_client() as client:
-        return client.submit(fn, key=f"ringtheory-run-{name}", pure=False).result()
-
-
 def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budget_s=None):
     """One claim on a dask worker: the task function of the distributed ledger.
 
     Builds its own :class:`LedgerConfig` (no stream: it does not pickle, and the
-    client shows the progress); its SPH runs go through :func:`_cluster_run`.
+    client shows the progress) with the executor of a task
+    (:func:`ringtheory.engine.task_executor`): on a worker each SPH run becomes a
+    cluster task of its own, elsewhere it is integrated here.
 
     Returns
     -------
     dict
         ``claim`` (as the result file stores it) and ``error`` (bool).
+
+    Raises
+    ------
+    ringtheory._io.WriteFailed
+        A checkpoint or result could not be written.
 
     Examples
     --------
@@ -222,27 +221,16 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budg
     >>> result["error"], result["claim"]["verdict"]
     (False, 'confirmed')
     """
-    from ringtheory.claims import _runs
-
     config = LedgerConfig(full=full, out=pathlib.Path(out), progress=False, tiny=tiny,
                           run_budget_s=run_budget_s)
     # (a fresh config has an empty in-process analysis cache: a long-lived worker
     # never serves a previous ledger's analysis of runs deleted or changed since)
-    try:
-        from distributed import get_worker
-
-        get_worker()
-        _runs.RUN_EXECUTOR = _cluster_run
-    except (ImportError, ValueError):
-        _runs.RUN_EXECUTOR = None  # called outside a worker: integrate here
-    try:
-        claim, error = _compute(config, claim_id)
-    finally:
-        _runs.RUN_EXECUTOR = None
+    config.executor = engine.task_executor()
+    claim, error = _compute(config, claim_id)
     return {"claim": _stored_form(claim), "error": error}
 
 
-def run_ledger(config, ids=None, *, fresh=False, client=None, engine="serial"):
+def run_ledger(config, ids=None, *, fresh=False, executor=None):
     """Compute (or load) every claim; return the list of :class:`Claim`.
 
     Parameters
@@ -253,12 +241,22 @@ def run_ledger(config, ids=None, *, fresh=False, client=None, engine="serial"):
     fresh : bool
         Ignore saved claim results in ``config.out/results`` (the SPH runs
         checkpointed in ``config.out/runs`` are still reused).
-    client : distributed.Client, optional
-        Compute the claims as tasks on this cluster (see :mod:`ringtheory.sweep`);
-        ``config.out`` must then be on a filesystem every worker sees.  Default:
-        in this process, one after the other.
-    engine : str
-        What ran it, stored in each result file ("serial", "dask LocalCluster, ...").
+    executor : ringtheory.engine.SerialExecutor or ClusterExecutor, optional
+        Where the claims run (:func:`ringtheory.engine.open_executor`); default
+        ``config.executor``, else serially in this process.  On a cluster each claim is
+        a task (:func:`compute_claim`) and ``config.out`` must be on a filesystem every
+        worker sees.  ``executor.description`` is stored in each result file.
+
+    Progress goes to ``config.stream``: a line per claim, and the ledger's one
+    progress line (:class:`ringtheory.engine.LedgerProgress`: claims done of total,
+    runs in flight, the estimate of the time left).
+
+    Raises
+    ------
+    ringtheory.engine.EngineUnavailable
+        The cluster's scheduler was lost (the claims finished before stay saved).
+    ringtheory._io.WriteFailed
+        A result or checkpoint could not be written (a full disk).
 
     Examples
     --------
@@ -276,53 +274,71 @@ def run_ledger(config, ids=None, *, fresh=False, client=None, engine="serial"):
     for cid in ids:
         if cid not in known:
             raise ValueError(f"ids must name registered claims ({known}), got {cid!r}")
+    executor = executor or getattr(config, "executor", None) or engine.SerialExecutor()
+    where = executor.description
     config.out.mkdir(parents=True, exist_ok=True)
     if fresh:
         config.clear_cache()  # in-process analysis shared between claims (annulus runs)
     found = {}
     t_all = time.perf_counter()
+    bar = engine.LedgerProgress(len(ids), executor, enabled=config.progress,
+                                stream=config.stream)
     todo = []
     for number, cid in enumerate(ids, 1):
         saved, why = (None, None) if fresh else _load_saved(config, cid)
         if saved is not None:
             config.log(f"[{number}/{len(ids)}] {cid}: resumed from saved result ({saved.verdict})")
             found[cid] = saved
+            bar.done += 1
             continue
         if why:
             config.log(f"[{number}/{len(ids)}] {cid}: saved result not used: {why}; recomputing")
         todo.append((number, cid))
-    if client is None:
-        for number, cid in todo:
-            config.log(f"[{number}/{len(ids)}] {cid}: computing ({config.mode}) ...")
-            t0 = time.perf_counter()
-            claim, error = _compute(config, cid)
-            seconds = time.perf_counter() - t0
-            _save(config, claim, seconds, error=error, engine=engine)
-            config.log(f"[{number}/{len(ids)}] {cid}: {claim.verdict} ({seconds:.1f} s)")
-            found[cid] = claim
+    bar.show(force=True)
+    if executor.client is None:
+        previous = getattr(config, "executor", None)
+        config.executor = executor  # the claims' runs go through it
+        executor.listeners.append(bar.show)
+        try:
+            for number, cid in todo:
+                config.log(f"[{number}/{len(ids)}] {cid}: computing ({config.mode}) ...")
+                t0 = time.perf_counter()
+                claim, error = _compute(config, cid)
+                seconds = time.perf_counter() - t0
+                _save(config, claim, seconds, error=error, engine=where)
+                config.log(f"[{number}/{len(ids)}] {cid}: {claim.verdict} ({seconds:.1f} s)")
+                found[cid] = claim
+                bar.finished(seconds)
+        finally:
+            executor.listeners.remove(bar.show)
+            config.executor = previous
     elif todo:
-        from ringtheory.sweep import Task, run_sweep
-
-        config.log(f"ledger: {len(todo)} claims on {engine} ({config.mode}) ...")
-        tasks = [Task(key=cid, func="ringtheory.paper:compute_claim",
-                      kwargs={"claim_id": cid, "full": config.full, "tiny": config.tiny,
-                              "out": str(config.out.resolve()),
-                              "run_budget_s": config.run_budget_s}) for _, cid in todo]
+        config.log(f"ledger: {len(todo)} claims on {where} ({config.mode}) ...")
+        tasks = [engine.Task(key=cid, func=compute_claim,
+                             kwargs={"claim_id": cid, "full": config.full, "tiny": config.tiny,
+                                     "out": str(config.out.resolve()),
+                                     "run_budget_s": config.run_budget_s}) for _, cid in todo]
+        numbers = {cid: number for number, cid in todo}
 
         def arrived(task, res):
             cid = task.key
             if res.ok:
                 claim, error = Claim.from_dict(res.value["claim"]), res.value["error"]
+            elif res.error.startswith(f"{WriteFailed.__name__}:"):
+                raise WriteFailed(res.error)  # a full disk on the worker: stop, keep the rest
             else:  # the engine lost the task: an honest entry, retried on resume
                 claim = failed_claim(cid, f"the task failed on the cluster: {res.error}")
                 error = True
-            _save(config, claim, res.seconds, error=error, engine=engine)
+            _save(config, claim, res.seconds, error=error, engine=where)
+            config.log(f"[{numbers[cid]}/{len(ids)}] {cid}: {claim.verdict} "
+                       f"({res.seconds:.1f} s on {res.worker or 'the cluster'})")
             found[cid] = claim
+            bar.finished(res.seconds)
 
-        run_sweep(tasks, client=client, progress=config.progress, stream=config.stream,
-                  on_result=arrived, label="ledger")
+        engine.run_tasks(tasks, executor, progress=False, on_result=arrived, label="ledger",
+                         heartbeat=bar.show)
     claims = [found[cid] for cid in ids]
-    config.log(f"ledger: {len(claims)} claims in {time.perf_counter() - t_all:.1f} s ({engine})")
+    config.log(f"ledger: {len(claims)} claims in {time.perf_counter() - t_all:.1f} s ({where})")
     return claims
 
 
@@ -500,46 +516,24 @@ def _fail(message, code=1):
 LOCK_FILE = ".ringtheory-paper.lock"
 
 
-class ReportBusy(RuntimeError):
+class ReportBusy(engine.DirectoryBusy):
     """Another ``ringtheory paper`` process is writing into the same report directory."""
 
 
-@contextlib.contextmanager
 def report_lock(out):
     """Hold ``out/.ringtheory-paper.lock`` for the length of a ledger run.
 
-    An advisory ``fcntl.flock`` on the open file: the kernel releases it when the
-    process ends in any way (a kill included), so a dead process never leaves it
-    stuck; the file itself stays and is reused.  It records the holder's pid, host
-    and start time for the message of the process that is refused.
+    :func:`ringtheory.engine.directory_lock`: an advisory ``fcntl.flock`` on the open
+    file, which the kernel releases when the process ends in any way (a kill
+    included), so a dead process never leaves it stuck; it records the holder's pid,
+    host and start time for the message of the process that is refused.
 
     Raises
     ------
     ReportBusy
         When another process holds it.
     """
-    import fcntl
-    import os
-    import socket
-    import time as _time
-
-    out = pathlib.Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    path = out / LOCK_FILE
-    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-    try:
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            holder = os.pread(fd, 200, 0).decode(errors="replace").strip() or "another process"
-            raise ReportBusy(f"{str(out)!r} is in use by {holder}: wait for it to finish, or "
-                             f"give another --out") from None
-        os.ftruncate(fd, 0)
-        os.pwrite(fd, (f"process {os.getpid()} on {socket.gethostname()} since "
-                       f"{_time.strftime('%Y-%m-%d %H:%M:%S')}\n").encode(), 0)
-        yield path
-    finally:
-        os.close(fd)  # releases the lock
+    return engine.directory_lock(out, LOCK_FILE, error=ReportBusy)
 
 
 def main(argv=None):
@@ -610,21 +604,21 @@ def main(argv=None):
             parser.error(str(exc))
     config = LedgerConfig(full=args.full, out=out, progress=not args.quiet, tiny=args.tiny,
                           run_budget_s=budget_s)
-    from ringtheory.sweep import MISSING_EXTRA, EngineUnavailable, engine
-
     try:
-        with report_lock(out), engine(args.workers, args.scheduler) as (client, where):
-            claims = run_ledger(config, args.only, fresh=args.fresh, client=client,
-                                engine=where)
+        with report_lock(out), engine.open_executor(args.workers, args.scheduler) as executor:
+            where = executor.description
+            claims = run_ledger(config, args.only, fresh=args.fresh, executor=executor)
             json_path, md_path = write_report(claims, config, engine=where)
     except ReportBusy as exc:
         return _fail(str(exc))
     except ValueError as exc:
         parser.error(str(exc))
-    except EngineUnavailable as exc:
+    except engine.EngineUnavailable as exc:
         flag = "--workers" if args.workers is not None else "--scheduler"
-        return _fail(f"{flag} {exc}" if exc.args[0] == MISSING_EXTRA else str(exc))
+        return _fail(f"{flag} {exc}" if exc.args[0] == engine.MISSING_EXTRA else str(exc))
     except OSError as exc:
+        # a full disk included: every file is replaced whole, so the previous ledger and
+        # the finished claims and checkpoints stay readable, and the same command resumes
         return _fail(f"cannot write the report into {str(out)!r}: {exc}")
     print(_summary(claims))
     print(f"engine: {where}")

@@ -1,48 +1,35 @@
-"""Sweeps of independent tasks: in-process, or on a ``dask.distributed`` cluster.
-
-A :class:`Task` is a small frozen record -- a key, the name of an importable
-function ``"module:function"`` and its keyword arguments (JSON values) -- so it
-pickles in a few hundred bytes and means the same thing on any worker.  Seeds
-belong in the keyword arguments: a task gives the same numbers wherever it runs.
-A task returns a small JSON value (observables, paths of the snapshots it
-saved), never a whole SPH state: big arrays stay where they were computed.
-
-:func:`run_sweep` runs a list of tasks
-
-* serially in this process (``client=None``), or
-* on a ``dask.distributed.Client`` (``pip install "ringtheory[distributed]"``),
-
-returns one :class:`TaskResult` per task in submission order, and writes each
-finished task to ``out/<key>.json`` the moment it completes (written to a
-temporary file and renamed), so a killed sweep, run again with the same
-``out``, computes only the tasks that have no checkpoint.  A checkpoint is
-reused only for the same function and keyword arguments (a digest of both is
-stored with it).  A task that raises is reported with its traceback in its
-result; the others go on, and a failed task is retried by the next run.
+"""Sweeps of SPH runs: a spec file, its grid of tasks, the observables, and the command.
 
 ``ringtheory sweep SPEC --out DIR`` (:func:`main`) runs a grid of SPH scenes
-described in a JSON (or, on Python >= 3.11, TOML) file; see :func:`load_spec`.
+described in a JSON (or, on Python >= 3.11, TOML) file (see :func:`load_spec`), or of an
+experiment's task (:data:`EXPERIMENTS`), serially or on ``dask.distributed``, and writes
+``table.csv``, ``table.json`` and a chart per observable.  The runs themselves go through
+the run engine, :mod:`ringtheory.engine`: each grid point is a :class:`Task` (a key, the
+task function -- :func:`sph_run` or the experiment's -- and JSON keyword arguments,
+seeds included, so a task gives the same numbers wherever it runs), checkpointed to
+``DIR/tasks/<key>.json`` the moment it completes with a digest of its function and
+arguments, so a killed sweep, run again with the same ``DIR``, computes only the tasks
+that have no matching checkpoint.  A task returns a small JSON value (observables, the
+path of the snapshot it saved), never a whole SPH state.  ``DIR`` is held by one sweep at
+a time (``DIR/.ringtheory-sweep.lock``), as ``ringtheory paper`` holds its report.
+
+:func:`run_sweep` (``client=None``: serial; a ``dask.distributed.Client``: on its
+cluster) is :func:`ringtheory.engine.run_tasks`; :class:`Task`, :class:`TaskResult` and
+:class:`EngineUnavailable` are the engine's, re-exported.
 """
 from __future__ import annotations
 
 import argparse
-import contextlib
-import hashlib
-import importlib
+import io
 import itertools
 import json
 import math
-import os
 import pathlib
-import re
-import socket
 import sys
-import time
-import traceback
-import uuid
-from dataclasses import dataclass, field
 
+from ringtheory import engine as _engine
 from ringtheory._io import atomic_write_text
+from ringtheory.engine import MISSING_EXTRA, EngineUnavailable, Task, TaskResult
 
 __all__ = [
     "Task",
@@ -51,7 +38,6 @@ __all__ = [
     "EXPERIMENTS",
     "OBSERVABLES",
     "SpecError",
-    "engine",
     "load_spec",
     "main",
     "run_sweep",
@@ -59,207 +45,24 @@ __all__ = [
     "sweep_tasks",
 ]
 
-_KEY_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._=+,-]{0,150}$")
-_FUNC_RE = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_]\w*$")
-
-#: the one line every command prints when the optional extra is absent
-MISSING_EXTRA = ('needs the optional dask extra, which is not installed: '
-                 'pip install "ringtheory[distributed]"')
+#: the file in a sweep's output directory that one ``ringtheory sweep`` process holds
+LOCK_FILE = ".ringtheory-sweep.lock"
 
 
-class EngineUnavailable(RuntimeError):
-    """The distributed engine cannot be used (extra missing, scheduler unreachable).
-
-    Examples
-    --------
-    >>> from ringtheory.sweep import EngineUnavailable
-    >>> issubclass(EngineUnavailable, RuntimeError)
-    True
-    """
+class SweepBusy(_engine.DirectoryBusy):
+    """Another ``ringtheory sweep`` process is writing into the same output directory."""
 
 
 def _canonical(obj):
-    return json.dumps(obj, sort_keys=True, separators=(",", ":"), allow_nan=True)
-
-
-@dataclass(frozen=True)
-class Task:
-    """One independent unit of work.
-
-    Attributes
-    ----------
-    key : str
-        Unique within a sweep; letters, digits and ``._=+,-`` (it names the
-        checkpoint file ``<key>.json``).
-    func : str
-        ``"package.module:function"``, importable on every worker.
-    kwargs : dict
-        Keyword arguments of ``func``: JSON values only (numbers, strings,
-        booleans, None, lists, dicts), so the checkpoint can record them and a
-        worker rebuilds everything (seeds included) from them.
-
-    Examples
-    --------
-    >>> from ringtheory.sweep import Task
-    >>> task = Task("ring20", "ringtheory.sweep:sph_run",
-    ...             {"scene": "ring", "params": {"n": 20}, "t_end": 0.1,
-    ...              "observables": [{"name": "angular_momentum_drift"}]})
-    >>> task.key, task.func
-    ('ring20', 'ringtheory.sweep:sph_run')
-    """
-
-    key: str
-    func: str
-    kwargs: dict = field(default_factory=dict)
-
-    def __post_init__(self):
-        if not isinstance(self.key, str) or not _KEY_RE.match(self.key):
-            raise ValueError(f"key must be 1-151 characters of letters, digits and ._=+,- "
-                             f"starting with a letter or digit, got {self.key!r}")
-        if not isinstance(self.func, str) or not _FUNC_RE.match(self.func):
-            raise ValueError(f"func must be 'module:function', got {self.func!r}")
-        if not isinstance(self.kwargs, dict):
-            raise ValueError(f"kwargs must be a dict, got {type(self.kwargs).__name__}")
-        try:
-            _canonical(self.kwargs)
-        except (TypeError, ValueError) as exc:
-            raise ValueError(f"kwargs must hold JSON values only ({exc})") from None
-
-    @property
-    def digest(self):
-        """sha256 of the function name and keyword arguments (what the checkpoint must match)."""
-        return hashlib.sha256(_canonical({"func": self.func, "kwargs": self.kwargs})
-                              .encode()).hexdigest()
-
-
-@dataclass(frozen=True)
-class TaskResult:
-    """What became of one task.
-
-    ``ok`` False means it raised: ``error`` is ``"ExceptionType: message"`` and
-    ``traceback`` the formatted traceback.  ``resumed`` True means it was read
-    from its checkpoint, not computed in this call.  ``seconds`` is the task's
-    own compute time (from the checkpoint when resumed), ``worker`` where it ran.
-
-    Examples
-    --------
-    >>> import tempfile
-    >>> from ringtheory.sweep import Task, run_sweep
-    >>> task = Task("ring20", "ringtheory.sweep:sph_run",
-    ...             {"scene": "ring", "params": {"n": 20}, "t_end": 0.1,
-    ...              "observables": [{"name": "ring_width"}]})
-    >>> out = tempfile.mkdtemp()
-    >>> [first] = run_sweep([task], out=out, progress=False)
-    >>> first.ok, first.resumed, first.error
-    (True, False, '')
-    >>> [again] = run_sweep([task], out=out, progress=False)   # read from its checkpoint
-    >>> again.ok, again.resumed, again.value == first.value
-    (True, True, True)
-    """
-
-    key: str
-    ok: bool
-    value: object = None
-    error: str = ""
-    traceback: str = ""
-    seconds: float = 0.0
-    worker: str = ""
-    resumed: bool = False
-
-
-def _resolve(func):
-    module, name = func.split(":")
-    return getattr(importlib.import_module(module), name)
-
-
-def _worker_name():
-    try:
-        from distributed import get_worker
-
-        return str(get_worker().address)
-    except (ImportError, ValueError):
-        return f"{socket.gethostname()}:{os.getpid()}"
-
-
-def execute(task):
-    """Run one task here; never raises for an error of the task itself.
-
-    Returns a dict with ``ok``, ``value``, ``error``, ``traceback``, ``seconds``,
-    ``worker``.  A value that is not JSON-serialisable counts as a failure (the
-    checkpoint could not hold it).
-    """
-    t0 = time.perf_counter()
-    out = {"ok": True, "value": None, "error": "", "traceback": "", "worker": _worker_name()}
-    try:
-        value = _resolve(task.func)(**task.kwargs)
-        json.dumps(value, allow_nan=True)
-        out["value"] = value
-    except Exception as exc:  # reported with its traceback, the sweep goes on
-        out.update(ok=False, error=f"{type(exc).__name__}: {exc}",
-                   traceback=traceback.format_exc())
-    out["seconds"] = time.perf_counter() - t0
-    return out
-
-
-def _atomic_write_json(path, obj):
-    atomic_write_text(path, json.dumps(obj, indent=1, allow_nan=True))
-
-
-def _checkpoint_path(out, task):
-    return pathlib.Path(out) / f"{task.key}.json"
-
-
-def _load_checkpoint(out, task):
-    """The saved result of ``task`` or None (absent, damaged, another task, or failed)."""
-    path = _checkpoint_path(out, task)
-    if not path.is_file():
-        return None
-    try:
-        saved = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return None
-    if (not isinstance(saved, dict) or saved.get("digest") != task.digest
-            or saved.get("ok") is not True or "value" not in saved):
-        return None
-    return TaskResult(key=task.key, ok=True, value=saved["value"],
-                      seconds=float(saved.get("seconds", 0.0) or 0.0),
-                      worker=str(saved.get("worker", "")), resumed=True)
-
-
-def _save_checkpoint(out, task, raw):
-    _atomic_write_json(_checkpoint_path(out, task),
-                       {"key": task.key, "func": task.func, "kwargs": task.kwargs,
-                        "digest": task.digest, **raw})
-
-
-class _Progress:
-    """One line per finished task on stderr, with the count, the time and an estimate."""
-
-    def __init__(self, total, enabled, stream=None, label="sweep"):
-        self.total, self.enabled, self.label = total, enabled, label
-        self.stream = stream
-        self.done = 0
-        self.t0 = time.perf_counter()
-
-    def log(self, text):
-        if self.enabled:
-            print(text, file=self.stream or sys.stderr, flush=True)
-
-    def finished(self, result):
-        self.done += 1
-        elapsed = time.perf_counter() - self.t0
-        what = ("resumed" if result.resumed else
-                f"done in {result.seconds:.1f} s" if result.ok else f"FAILED ({result.error})")
-        left = ""
-        if 0 < self.done < self.total and not result.resumed:
-            left = f", about {elapsed / self.done * (self.total - self.done):.0f} s left"
-        self.log(f"[{self.label} {self.done}/{self.total}] {result.key}: {what} "
-                 f"({elapsed:.1f} s elapsed{left})")
+    return _engine.canonical_json(obj)
 
 
 def run_sweep(tasks, *, client=None, out=None, progress=True, stream=None, on_result=None,
               label="sweep"):
     """Run independent tasks; return their :class:`TaskResult` in submission order.
+
+    :func:`ringtheory.engine.run_tasks` on a :class:`ringtheory.engine.ClusterExecutor` of
+    ``client`` (default: serially in this process).
 
     Parameters
     ----------
@@ -282,11 +85,11 @@ def run_sweep(tasks, *, client=None, out=None, progress=True, stream=None, on_re
     Examples
     --------
     >>> import os, tempfile
-    >>> from ringtheory.sweep import Task, run_sweep
-    >>> tasks = [Task("ring20", "ringtheory.sweep:sph_run",
+    >>> from ringtheory.sweep import Task, run_sweep, sph_run
+    >>> tasks = [Task("ring20", sph_run,
     ...               {"scene": "ring", "params": {"n": 20}, "t_end": 0.1,
     ...                "observables": [{"name": "angular_momentum_drift"}]}),
-    ...          Task("broken", "ringtheory.sweep:sph_run",
+    ...          Task("broken", sph_run,
     ...               {"scene": "ring", "params": {"n": -1}, "t_end": 0.1, "observables": []})]
     >>> out = tempfile.mkdtemp()
     >>> results = run_sweep(tasks, out=out, progress=False)
@@ -298,142 +101,9 @@ def run_sweep(tasks, *, client=None, out=None, progress=True, stream=None, on_re
     >>> sorted(os.listdir(out))          # one record each; the failed one is run again next time
     ['broken.json', 'ring20.json']
     """
-    tasks = list(tasks)
-    for i, t in enumerate(tasks):
-        if not isinstance(t, Task):
-            raise ValueError(f"tasks[{i}] must be a ringtheory.sweep.Task, got {type(t).__name__}")
-    keys = [t.key for t in tasks]
-    if len(set(keys)) != len(keys):
-        dup = sorted({k for k in keys if keys.count(k) > 1})
-        raise ValueError(f"tasks must have distinct keys, repeated: {dup}")
-    if out is not None:
-        out = pathlib.Path(out)
-        if out.exists() and not out.is_dir():
-            raise ValueError(f"out must be a directory, {str(out)!r} is a file")
-        out.mkdir(parents=True, exist_ok=True)
-    bar = _Progress(len(tasks), progress, stream, label)
-    results = [None] * len(tasks)
-
-    def finish(i, raw):
-        if out is not None:
-            _save_checkpoint(out, tasks[i], raw)
-        res = TaskResult(key=tasks[i].key, **raw)
-        results[i] = res
-        bar.finished(res)
-        if on_result is not None:
-            on_result(tasks[i], res)
-
-    pending = []
-    for i, t in enumerate(tasks):
-        saved = _load_checkpoint(out, t) if out is not None else None
-        if saved is not None:
-            results[i] = saved
-            bar.finished(saved)
-            if on_result is not None:
-                on_result(t, saved)
-        else:
-            pending.append(i)
-    if client is None:
-        for i in pending:
-            finish(i, execute(tasks[i]))
-        return results
-    from distributed import as_completed
-
-    run_id = uuid.uuid4().hex[:8]
-    futures = {}
-    for i in pending:
-        fut = client.submit(execute, tasks[i], key=f"ringtheory-{tasks[i].key}-{run_id}",
-                            pure=False)
-        futures[fut] = i
-    try:
-        for fut in as_completed(list(futures)):
-            i = futures[fut]
-            try:
-                raw = fut.result()
-            except Exception as exc:  # the engine lost the task (worker died, ...)
-                raw = {"ok": False, "value": None, "error": f"{type(exc).__name__}: {exc}",
-                       "traceback": "".join(traceback.format_exception(exc)),
-                       "seconds": 0.0, "worker": ""}
-            finish(i, raw)
-    finally:
-        for fut in futures:
-            fut.release()
-    return results
-
-
-# --------------------------------------------------------------------------------------
-# engines
-# --------------------------------------------------------------------------------------
-
-def _import_distributed():
-    try:
-        import distributed
-    except ImportError:
-        raise EngineUnavailable(MISSING_EXTRA) from None
-    return distributed
-
-
-@contextlib.contextmanager
-def engine(workers=None, scheduler=None):
-    """Yield ``(client, description)``: serial, a LocalCluster, or a running scheduler.
-
-    Parameters
-    ----------
-    workers : int, optional
-        Start a ``LocalCluster`` of this many worker processes (one thread each).
-    scheduler : str, optional
-        Address of a running scheduler, ``tcp://HOST:PORT``.
-    Neither: ``(None, "serial")``.
-
-    Raises
-    ------
-    EngineUnavailable
-        ``dask.distributed`` is not installed, or the scheduler cannot be reached.
-
-    Examples
-    --------
-    >>> from ringtheory.sweep import engine
-    >>> with engine() as (client, description):       # neither workers nor scheduler
-    ...     print(client, description)
-    None serial
-    """
-    if workers is not None and scheduler is not None:
-        raise ValueError("workers and scheduler exclude each other; give one")
-    if workers is None and scheduler is None:
-        yield None, "serial"
-        return
-    if workers is not None:
-        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-            raise ValueError(f"workers must be a positive integer, got {workers!r}")
-    distributed = _import_distributed()
-    import logging
-
-    if workers is not None:
-        import dask
-
-        # no dashboard is started, so the workers' sampling profiler (which interrupts
-        # the computing thread every 10 ms to record its stack) would serve nothing
-        with dask.config.set({"distributed.worker.profile.enabled": False}):
-            cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
-                                               processes=True, dashboard_address=None,
-                                               silence_logs=logging.ERROR)
-        try:
-            with distributed.Client(cluster) as client:
-                yield client, f"dask LocalCluster, {workers} worker processes"
-        finally:
-            cluster.close()
-        return
-    if not isinstance(scheduler, str) or "://" not in scheduler:
-        raise ValueError(f"scheduler must be an address like tcp://HOST:PORT, got {scheduler!r}")
-    try:
-        client = distributed.Client(scheduler, timeout="10s")
-    except (OSError, TimeoutError) as exc:
-        raise EngineUnavailable(f"cannot reach the dask scheduler at {scheduler} ({exc})") from None
-    try:
-        n = len(client.scheduler_info().get("workers", {}))
-        yield client, f"dask scheduler {scheduler} ({n} workers at start)"
-    finally:
-        client.close()
+    executor = None if client is None else _engine.ClusterExecutor(client)
+    return _engine.run_tasks(tasks, executor, out=out, progress=progress, stream=stream,
+                             on_result=on_result, label=label)
 
 
 # --------------------------------------------------------------------------------------
@@ -573,22 +243,27 @@ class SpecError(ValueError):
 _SPEC_FIELDS = {"scene", "experiment", "fixed", "axes", "t_end", "observables",
                 "save_snapshots"}
 
-#: the experiments a spec may name instead of a scene: the task function (the ledger's own
-#: run code, so a study gives the ledger's numbers), and the fields of its summary that a
-#: spec may take as observables
+#: the experiments a spec may name instead of a scene, and what each is; its task function
+#: (the ledger's own run code, so a study gives the ledger's numbers) and the fields of
+#: its summary that a spec may take as observables come from :func:`_experiment`
 EXPERIMENTS = {
-    "annulus_reynolds": ("ringtheory.experiments.annulus_reynolds:scan_task",
-                         "ringtheory.experiments.annulus_reynolds:SUMMARY_FIELDS"),
+    "annulus_reynolds": "the annulus across its Reynolds number "
+                        "(ringtheory.experiments.annulus_reynolds.scan_task)",
 }
 
 
 def _experiment(name):
-    """``(task function name, its keywords, its summary fields)`` of experiment ``name``."""
+    """``(task function, its keywords, its summary fields)`` of experiment ``name``."""
     import inspect
 
-    func, fields = EXPERIMENTS[name]
-    keywords = set(inspect.signature(_resolve(func)).parameters) - {"out"}
-    return func, keywords, tuple(_resolve(fields))
+    if name == "annulus_reynolds":
+        from ringtheory.experiments import annulus_reynolds
+
+        func, fields = annulus_reynolds.scan_task, annulus_reynolds.SUMMARY_FIELDS
+    else:
+        raise KeyError(name)
+    keywords = set(inspect.signature(func).parameters) - {"out"}
+    return func, keywords, tuple(fields)
 
 
 def _grid(spec, keywords, owner):
@@ -796,7 +471,7 @@ def sweep_tasks(spec, out):
             continue
         snap = (str((out / "snapshots" / f"{key}.npz").resolve())
                 if spec["save_snapshots"] else None)
-        tasks.append(Task(key=key, func="ringtheory.sweep:sph_run",
+        tasks.append(Task(key=key, func=sph_run,
                           kwargs={"scene": spec["scene"], "params": {**spec["fixed"], **point},
                                   "t_end": spec["t_end"], "observables": spec["observables"],
                                   "snapshot": snap}))
@@ -819,15 +494,14 @@ def _write_table(out, spec, points, results):
                        snapshot=value.get("snapshot"))
         row.update(seconds=round(res.seconds, 3), ok=res.ok, error=res.error)
         rows.append(row)
-    _atomic_write_json(out / "table.json", rows)
+    atomic_write_text(out / "table.json", json.dumps(rows, indent=1, allow_nan=True))
     header = list(rows[0]) if rows else ["key"]
-    tmp = out / ".table.csv.tmp"
-    with tmp.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=header)
-        w.writeheader()
-        for row in rows:
-            w.writerow({k: ("" if v is None else v) for k, v in row.items()})
-    os.replace(tmp, out / "table.csv")
+    text = io.StringIO(newline="")
+    w = csv.DictWriter(text, fieldnames=header)
+    w.writeheader()
+    for row in rows:
+        w.writerow({k: ("" if v is None else v) for k, v in row.items()})
+    atomic_write_text(out / "table.csv", text.getvalue())
     return rows, cols
 
 
@@ -899,8 +573,8 @@ def main(argv=None):
     >>> main([path, "--out", os.path.join(out, "sweep"), "--quiet"])   # doctest: +ELLIPSIS
     table: ...table.csv and ...table.json; charts: ring_width.png
     0
-    >>> sorted(os.listdir(os.path.join(out, "sweep")))
-    ['ring_width.png', 'snapshots', 'table.csv', 'table.json', 'tasks']
+    >>> sorted(os.listdir(os.path.join(out, "sweep")))   # the lock file stays, unlocked
+    ['.ringtheory-sweep.lock', 'ring_width.png', 'snapshots', 'table.csv', 'table.json', 'tasks']
     """
     prog = "ringtheory sweep"
     parser = argparse.ArgumentParser(
@@ -926,15 +600,21 @@ def main(argv=None):
     if out.exists() and not out.is_dir():
         return _fail(prog, f"--out {str(out)!r} is an existing file, not a directory")
     try:
-        (out / "snapshots").mkdir(parents=True, exist_ok=True)
-        tasks, points = sweep_tasks(spec, out)
-        with engine(args.workers, args.scheduler) as (client, where):
-            if not args.quiet:
-                print(f"{prog}: {len(tasks)} runs on {where}", file=sys.stderr)
-            results = run_sweep(tasks, client=client, out=out / "tasks",
-                                progress=not args.quiet)
-        rows, cols = _write_table(out, spec, points, results)
-        charts = _plot(out, spec, rows, cols)
+        # one sweep per DIR: two would compute every task twice (no file is corrupted,
+        # each is replaced whole, but the CPU-hours of a long grid are spent twice)
+        with _engine.directory_lock(out, LOCK_FILE, error=SweepBusy):
+            (out / "snapshots").mkdir(parents=True, exist_ok=True)
+            tasks, points = sweep_tasks(spec, out)
+            with _engine.open_executor(args.workers, args.scheduler) as executor:
+                if not args.quiet:
+                    print(f"{prog}: {len(tasks)} runs on {executor.description}",
+                          file=sys.stderr)
+                results = _engine.run_tasks(tasks, executor, out=out / "tasks",
+                                            progress=not args.quiet)
+            rows, cols = _write_table(out, spec, points, results)
+            charts = _plot(out, spec, rows, cols)
+    except SweepBusy as exc:
+        return _fail(prog, str(exc))
     except EngineUnavailable as exc:
         flag = "--workers" if args.workers is not None else "--scheduler"
         return _fail(prog, f"{flag} {exc}" if exc.args[0] == MISSING_EXTRA else str(exc))

@@ -13,9 +13,9 @@ import time
 
 import pytest
 
-from ringtheory import sweep
+from ringtheory import engine, sweep
 from ringtheory.claims import LedgerConfig
-from ringtheory.sweep import Task, run_sweep
+from ringtheory.sweep import Task, run_sweep, sph_run
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 # worker processes and subprocesses must import this checkout of ringtheory
@@ -55,12 +55,12 @@ def small_ring_tasks(out=None):
     for seed in (1, 2):
         for alpha in (0.05, 0.1):
             snap = None if out is None else str(out / f"s{seed}_a{alpha}.npz")
-            tasks.append(Task(key=f"seed{seed}_alpha{alpha}", func="ringtheory.sweep:sph_run",
+            tasks.append(Task(key=f"seed{seed}_alpha{alpha}", func=sph_run,
                               kwargs={"scene": "ring",
                                       "params": {"n": 40, "noise": 1e-4, "seed": seed,
                                                  "alpha": alpha},
                                       "t_end": 1.5, "observables": obs, "snapshot": snap}))
-    tasks.insert(2, Task(key="bad", func="ringtheory.sweep:sph_run",
+    tasks.insert(2, Task(key="bad", func=sph_run,
                          kwargs={"scene": "ring", "params": {"n": -3}, "t_end": 1.0,
                                  "observables": obs}))
     return tasks
@@ -89,6 +89,28 @@ def client():
 def test_task_rejects_bad_fields(kwargs, name):
     with pytest.raises(ValueError, match=name):
         Task(**kwargs)
+
+
+def test_task_names_its_function_as_checkpoints_before_the_engine_did(tmp_path):
+    """A task holds its function (no import by name); its checkpoint digest is the one
+    the string form "module:function" had, so sweep checkpoints written before the
+    engine are still resumed."""
+    kwargs = {"scene": "ring", "params": {"n": 20}, "t_end": 0.1,
+              "observables": [{"name": "ring_width"}]}
+    by_object = Task("r", sph_run, kwargs)
+    by_name = Task("r", "ringtheory.sweep:sph_run", kwargs)
+    assert by_object.digest == by_name.digest and by_object.resolve() is by_name.resolve()
+    # the digest as the pre-engine sweep wrote it: sha256 of the canonical JSON
+    import hashlib
+
+    old = hashlib.sha256(json.dumps({"func": "ringtheory.sweep:sph_run", "kwargs": kwargs},
+                                    sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+    assert by_object.digest == old
+    first = run_sweep([by_name], out=tmp_path, progress=False)[0]
+    again = run_sweep([by_object], out=tmp_path, progress=False)[0]
+    assert again.resumed and again.value == first.value
+    with pytest.raises(ValueError, match="module-level function"):
+        Task("l", lambda: 1)
 
 
 def test_run_sweep_rejects_repeated_keys_and_non_tasks(tmp_path):
@@ -149,7 +171,8 @@ def test_ledger_on_local_cluster_equals_serial(client, tmp_path, ids):
 
     serial = paper.run_ledger(LedgerConfig(out=tmp_path / "s", progress=False, tiny=True), ids)
     config = LedgerConfig(out=tmp_path / "d", progress=False, tiny=True)
-    dist = paper.run_ledger(config, ids, client=client, engine="dask test cluster")
+    dist = paper.run_ledger(config, ids,
+                            executor=engine.ClusterExecutor(client, "dask test cluster"))
     assert masked([c.ledger_entry() for c in dist]) == masked([c.ledger_entry() for c in serial])
     saved = json.loads((tmp_path / "d" / "results" / f"{ids[-1]}.json").read_text())
     assert saved["engine"] == "dask test cluster"
@@ -168,7 +191,7 @@ def test_claims_sharing_runs_compute_each_run_once(client, tmp_path):
     serial = paper.run_ledger(LedgerConfig(out=tmp_path / "s", progress=False, tiny=True), ids)
     with get_task_stream(client) as ts:
         dist = paper.run_ledger(LedgerConfig(out=tmp_path / "d", progress=False, tiny=True),
-                                ids, client=client)
+                                ids, executor=engine.ClusterExecutor(client))
     runs = [d["key"] for d in ts.data if str(d["key"]).startswith("ringtheory-run-")]
     n_runs = len(list((tmp_path / "d" / "runs").iterdir()))
     from ringtheory.claims.annulus_analysis import annulus_settings
@@ -424,8 +447,8 @@ def test_killed_sweep_resumes_and_computes_only_the_rest(tmp_path):
 
 def test_the_run_budget_reaches_the_claims_on_a_cluster(tmp_path, monkeypatch):
     """run_ledger passes config.run_budget_s to every claim task, and compute_claim (the
-    task function) applies it: fig1's runs pause there as in the serial ledger."""
-    import ringtheory.sweep as sweep
+    task function, passed as the function itself) applies it: fig1's runs pause there as
+    in the serial ledger."""
     from ringtheory import paper
 
     seen = []
@@ -433,15 +456,19 @@ def test_the_run_budget_reaches_the_claims_on_a_cluster(tmp_path, monkeypatch):
     class Sent(Exception):
         pass
 
-    def capture(tasks, **kw):
+    def capture(tasks, executor, **kw):
         seen.extend(tasks)
         raise Sent
 
-    monkeypatch.setattr(sweep, "run_sweep", capture)
+    class Cluster(engine.SerialExecutor):
+        client = object()   # looks like a cluster: the claims go to run_tasks
+
+    monkeypatch.setattr(engine, "run_tasks", capture)
     config = LedgerConfig(out=tmp_path / "d", progress=False, tiny=True, run_budget_s=1e-9)
     with pytest.raises(Sent):
-        paper.run_ledger(config, ["fig1"], client=object())
+        paper.run_ledger(config, ["fig1"], executor=Cluster())
     assert [t.kwargs["run_budget_s"] for t in seen] == [1e-9]
+    assert seen[0].func is paper.compute_claim and seen[0].name == "ringtheory.paper:compute_claim"
     got = paper.compute_claim(**seen[0].kwargs)
     assert not got["error"] and got["claim"]["data"]["incomplete_runs"]
     serial = paper.run_ledger(LedgerConfig(out=tmp_path / "s", progress=False, tiny=True,
