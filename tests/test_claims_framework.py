@@ -30,6 +30,41 @@ def test_registry_covers_every_required_id():
         assert callable(claims_pkg.get_claim_function(cid))
 
 
+def test_registry_is_the_modules_claims_rows_in_order(monkeypatch):
+    # the registry is built from each module's CLAIMS rows, in CLAIM_MODULES order, so a
+    # claim added to a module's rows is registered with no other edit
+    import importlib
+
+    rows = [(cid, m, fn.__name__) for m in claims_pkg.CLAIM_MODULES
+            for cid, fn in importlib.import_module(f"ringtheory.claims.{m}").CLAIMS]
+    assert list(claims_pkg.REGISTRY) == rows
+    numbers = importlib.import_module("ringtheory.claims.numbers")
+
+    def claim_new(config):
+        return Claim("new_claim", "c", "p", "t", "confirmed", "e")
+
+    monkeypatch.setattr(numbers, "CLAIMS", numbers.CLAIMS + (("new_claim", claim_new),))
+    registry = claims_pkg.ClaimRegistry(claims_pkg.CLAIM_MODULES)
+    ids = [cid for cid, _, _ in registry]
+    assert ids.index("new_claim") == ids.index("period_5.4") + 1
+    assert registry.function("new_claim") is claim_new
+    monkeypatch.setattr(numbers, "CLAIMS", numbers.CLAIMS + (("eq7", claim_new),))
+    with pytest.raises(ValueError, match="unique"):
+        len(claims_pkg.ClaimRegistry(claims_pkg.CLAIM_MODULES))
+
+
+def test_claims_import_and_a_theory_claim_import_no_measured_claim_module():
+    # the registry is read lazily: importing ringtheory.claims and fetching a theory claim
+    # import neither the SPH claims modules nor the SPH package
+    code = ("import sys; from ringtheory.claims import REGISTRY, get_claim_function; "
+            "get_claim_function('eq7'); "
+            "print(' '.join(sorted(m for m in sys.modules if m.startswith(("
+            "'ringtheory.claims.', 'ringtheory.sph')))))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.split() == ["ringtheory.claims.theory"]
+
+
 def test_claim_rejects_unknown_verdict_and_unknown_id():
     with pytest.raises(ValueError, match="verdict"):
         Claim("x", "c", "p", "t", "differs", "e")

@@ -15,9 +15,10 @@ One module per group of claims:
 ``reynolds``     the annulus across its Reynolds number (G M): Fig. 1 for some G M, and
                  the paper's question, genuine instability or artifact of the method.
 
-Each claim is a function ``claim_fn(config) -> Claim``; :data:`REGISTRY` lists
-them in the paper's order.  A :class:`Claim` carries the six text fields
-``id, claim, paper_value, toolkit_value, verdict, evidence``, ``data`` (the
+Each claim is a function ``claim_fn(config) -> Claim``, listed by its module's ``CLAIMS``
+rows; :data:`REGISTRY` collects them in the paper's order (:data:`CLAIM_MODULES`).  A
+:class:`Claim` carries the six text fields ``id, claim, paper_value, toolkit_value,
+verdict, evidence``, ``data`` (the
 numbers behind the evidence, so that a reader can recheck the verdict's rule)
 and ``figures`` (PNG file names written into the report directory).  The JSON
 report's entry is the six text fields, plus ``data`` when a claim has any.
@@ -26,6 +27,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from ringtheory._report import VERDICTS
@@ -34,7 +36,9 @@ from ringtheory.experiments.config import LedgerConfig
 NOT_REPRODUCED = VERDICTS[-1]
 
 __all__ = [
+    "CLAIM_MODULES",
     "Claim",
+    "ClaimRegistry",
     "LedgerConfig",
     "LEDGER_FIELDS",
     "LEDGER_VERDICTS",
@@ -245,49 +249,74 @@ def claim_from_check(check, *, id=None, claim=None, extra_evidence=""):
     )
 
 
+#: the claims modules under ringtheory.claims, in the paper's order; each lists its own
+#: claims, in order, as ``CLAIMS = ((claim_id, claim_fn), ...)`` beside their functions, so
+#: that adding a claim to a module is one edit there (a new module adds its name here)
+CLAIM_MODULES = ("theory", "numbers", "ring", "double_ring", "annulus", "reynolds",
+                 "annulus_cut", "annulus_setup")
+
+
+def _module_claims(module):
+    """``CLAIMS`` of ``ringtheory.claims.<module>`` (imports it)."""
+    return importlib.import_module(f"ringtheory.claims.{module}").CLAIMS
+
+
+class ClaimRegistry(Sequence):
+    """Every claim as ``(claim id, module under ringtheory.claims, function name)``, in the
+    paper's order: the ``CLAIMS`` rows of the :data:`CLAIM_MODULES`, collected on first use.
+
+    Importing :mod:`ringtheory.claims` imports no claims module; reading the registry
+    imports them all (the ledger runs them all anyway), while :func:`get_claim_function`
+    imports only the modules up to the one that holds the claim.
+
+    Examples
+    --------
+    >>> from ringtheory.claims import REGISTRY
+    >>> REGISTRY[0], len(REGISTRY) > 30
+    (('greens_function_solution', 'theory', 'claim_greens_function_solution'), True)
+    >>> [cid for cid, module, _ in REGISTRY if module == "annulus"]
+    ['fig1', 'nu_alpha_h_c_over_8', 'inner_edge_onset']
+    """
+
+    def __init__(self, modules):
+        self._modules = tuple(modules)
+        self._rows = None
+
+    def _all(self):
+        if self._rows is None:
+            rows = [(cid, module, fn.__name__) for module in self._modules
+                    for cid, fn in _module_claims(module)]
+            ids = [r[0] for r in rows]
+            repeated = sorted({c for c in ids if ids.count(c) > 1})
+            if repeated:
+                raise ValueError(f"claim ids must be unique, repeated: {repeated}")
+            self._rows = tuple(rows)
+        return self._rows
+
+    def __getitem__(self, index):
+        return self._all()[index]
+
+    def __len__(self):
+        return len(self._all())
+
+    def __repr__(self):
+        return f"ClaimRegistry({list(self._modules)})"
+
+    def function(self, claim_id):
+        """The function of claim ``claim_id``, importing the modules in order up to its own
+        (read as the module's attribute of the row's function name, so that replacing
+        the module's function, as the tests do, replaces the claim)."""
+        for module in self._modules:
+            for cid, fn in _module_claims(module):
+                if cid == claim_id:
+                    mod = importlib.import_module(f"ringtheory.claims.{module}")
+                    return getattr(mod, fn.__name__, fn)
+        raise ValueError(f"claim_id must be one of {[c for c, _, _ in self]}, "
+                         f"got {claim_id!r}")
+
+
 #: (claim id, module under ringtheory.claims, function name), in the paper's order
-REGISTRY = (
-    ("greens_function_solution", "theory", "claim_greens_function_solution"),
-    ("eq2", "theory", "claim_eq2"),
-    ("pringle_vr", "theory", "claim_pringle_vr"),
-    ("eq5", "theory", "claim_eq5"),
-    ("eq6", "theory", "claim_eq6"),
-    ("eq7", "theory", "claim_eq7"),
-    ("eq8", "theory", "claim_eq8"),
-    ("eq11", "theory", "claim_eq11"),
-    ("eq12", "theory", "claim_eq12"),
-    ("eq13", "theory", "claim_eq13"),
-    ("eq14", "theory", "claim_eq14"),
-    ("eq15", "theory", "claim_eq15"),
-    ("eq15_full", "theory", "claim_eq15_full"),
-    ("k0_force", "theory", "claim_k0_force"),
-    ("eq16", "theory", "claim_eq16"),
-    ("eq17", "theory", "claim_eq17"),
-    ("eq18", "theory", "claim_eq18"),
-    ("eq19", "theory", "claim_eq19"),
-    ("eq20", "theory", "claim_eq20"),
-    ("stability_2Phi_minus_Psi", "theory", "claim_stability_2Phi_minus_Psi"),
-    ("stability_2Phi_plus_Psi", "theory", "claim_stability_2Phi_plus_Psi"),
-    ("epsilon_4_9", "theory", "claim_epsilon_4_9"),
-    ("short_wavelength_fastest", "theory", "claim_short_wavelength_fastest"),
-    ("A4", "theory", "claim_A4"),
-    ("A4_reduction", "theory", "claim_A4_reduction"),
-    ("tau_nu", "numbers", "claim_tau_nu"),
-    ("period_5.4", "numbers", "claim_period"),
-    ("ring_growth_sph", "ring", "claim_ring_growth"),
-    ("ring_onset", "ring", "claim_ring_onset"),
-    ("fig2", "ring", "claim_fig2"),
-    ("double_ring_2h", "double_ring", "claim_double_ring_2h"),
-    ("fig1", "annulus", "claim_fig1"),
-    ("nu_alpha_h_c_over_8", "annulus", "claim_nu"),
-    ("inner_edge_onset", "annulus", "claim_inner_edge_onset"),
-    ("fig1_reynolds", "reynolds", "claim_fig1_reynolds"),
-    ("breakup_origin", "reynolds", "claim_breakup_origin"),
-    ("breakup_kernel_cut", "annulus_cut", "claim_breakup_kernel_cut"),
-    ("annulus_torque", "annulus_setup", "claim_annulus_torque"),
-    ("annulus_setup_variants", "annulus_setup", "claim_annulus_setup_variants"),
-    ("inner_edge_mechanism", "annulus_setup", "claim_inner_edge_mechanism"),
-)
+REGISTRY = ClaimRegistry(CLAIM_MODULES)
 
 
 def get_claim_function(claim_id):
@@ -301,7 +330,4 @@ def get_claim_function(claim_id):
     >>> claim_fn(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)).verdict
     'confirmed'
     """
-    for cid, module, name in REGISTRY:
-        if cid == claim_id:
-            return getattr(importlib.import_module(f"ringtheory.claims.{module}"), name)
-    raise ValueError(f"claim_id must be one of {[c for c, _, _ in REGISTRY]}, got {claim_id!r}")
+    return REGISTRY.function(claim_id)

@@ -780,3 +780,8 @@ def claim_inner_edge_onset(config):
               **paused_data},
         figures=figs,
     )
+
+
+#: this module's claims, in the paper's order (:data:`ringtheory.claims.REGISTRY` collects them)
+CLAIMS = (("fig1", claim_fig1), ("nu_alpha_h_c_over_8", claim_nu),
+          ("inner_edge_onset", claim_inner_edge_onset))

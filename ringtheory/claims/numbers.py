@@ -52,3 +52,7 @@ def claim_tau_nu(config):
         checks.result("tau_nu"),
         claim="Time scale of the long-wavelength viscous instability, tau_nu ~ eps sqrt(pi) "
               "dTheta/(6 alpha c), is about 1.178 rotation periods")
+
+
+#: this module's claims, in the paper's order (:data:`ringtheory.claims.REGISTRY` collects them)
+CLAIMS = (("tau_nu", claim_tau_nu), ("period_5.4", claim_period))

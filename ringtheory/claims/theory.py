@@ -122,3 +122,7 @@ def __getattr__(name):
     if name.startswith("claim_") and name[len("claim_"):] in THEORY_CLAIMS:
         return claim_function(name[len("claim_"):])
     raise AttributeError(f"module 'ringtheory.claims.theory' has no attribute {name!r}")
+
+
+#: this module's claims, in the paper's order (:data:`ringtheory.claims.REGISTRY` collects them)
+CLAIMS = tuple((cid, claim_function(cid)) for cid in THEORY_CLAIMS)
