@@ -20,8 +20,23 @@ __all__ = [
     "positive_scalar",
     "nonnegative_scalar",
     "integer_scalar",
+    "ring_particles",
+    "RING_MINIMUM",
     "check_shape",
 ]
+
+#: The fewest particles a ring may have, one minimum per meaning (checked by
+#: :func:`ring_particles`, the one check of a ring's n):
+#:
+#: * ``"particles"`` (2): a ring of SPH particles (``sph.ring``, ``sph.double_ring``):
+#:   its default h, the spacing ``2 pi a / n``, needs two particles;
+#: * ``"linear"`` (3): a ring of the linear theory (``lattice``, ``linear``, ``spectrum``,
+#:   the growth measurement, a scene's seeded mode): at n = 2 the one neighbour sits at
+#:   zeta = pi, where ``1 + cos zeta = sin zeta = 0``, so the sums Phi, Psi after (14)
+#:   vanish and the ring has no modes to speak of.
+RING_MINIMUM = {"particles": 2, "linear": 3}
+_RING_MEANING = {"particles": "a ring of SPH particles",
+                 "linear": "a ring of the linear theory: at n = 2 its sums Phi, Psi vanish"}
 
 
 def as_finite(x, name, *, dtype=float):
@@ -113,6 +128,26 @@ def integer_scalar(x, name, *, minimum=None):
     val = int(val)
     if minimum is not None and val < minimum:
         raise ValueError(f"{name} must be >= {minimum}, got {val}")
+    return val
+
+
+def ring_particles(n, name="n", *, meaning="linear"):
+    """A ring's particle number: a Python int ``>= RING_MINIMUM[meaning]``.
+
+    Examples
+    --------
+    >>> from ringtheory._validation import ring_particles
+    >>> ring_particles(200), ring_particles(2, meaning="particles")
+    (200, 2)
+    >>> ring_particles(2)
+    Traceback (most recent call last):
+    ...
+    ValueError: n must be >= 3 (a ring of the linear theory: at n = 2 its sums Phi, Psi vanish), got 2
+    """
+    minimum = RING_MINIMUM[meaning]
+    val = integer_scalar(n, name)
+    if val < minimum:
+        raise ValueError(f"{name} must be >= {minimum} ({_RING_MEANING[meaning]}), got {val}")
     return val
 
 

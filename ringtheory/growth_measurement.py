@@ -37,6 +37,7 @@ from ringtheory._validation import (
     integer_scalar,
     nonnegative_scalar,
     positive_scalar,
+    ring_particles,
 )
 from ringtheory.model import _kepler_frequency, rotation_period
 
@@ -368,7 +369,7 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
 
     Parameters
     ----------
-    n : int >= 4
+    n : int >= 3 (``ringtheory._validation.RING_MINIMUM["linear"]``)
         Particles in the ring (paper: 200).
     radius : float
         Ring radius a in code units (paper: 0.9).
@@ -427,7 +428,7 @@ def measure_growth(n, radius, h, alpha, c, k, *, eta2=None, amplitude=1e-7, efol
     from ringtheory.sph.integrator import run
     from ringtheory.sph.scenes import ring
 
-    n = integer_scalar(n, "n", minimum=4)
+    n = ring_particles(n)
     radius = positive_scalar(radius, "radius")
     gm = positive_scalar(gm, "gm")
     h = positive_scalar(h, "h")

@@ -57,9 +57,9 @@ import numpy as np
 from ringtheory._validation import (
     as_integer,
     as_positive,
-    integer_scalar,
     nonnegative_scalar,
     positive_scalar,
+    ring_particles,
 )
 from ringtheory.model import kernel_expression
 from ringtheory.paper_setup import RING
@@ -90,7 +90,7 @@ _BLOCK_ELEMENTS = 4_000_000
 
 
 def _ring_args(n, h):
-    n = integer_scalar(n, "n", minimum=3)
+    n = ring_particles(n)
     h = positive_scalar(h, "h")
     return n, h
 
@@ -202,6 +202,11 @@ def lattice_sums(k, n, h, eta2=0.0):
     k = as_integer(k, "k")
     n, h = _ring_args(n, h)
     eta2 = nonnegative_scalar(eta2, "eta2")
+    return _lattice_sums(k, n, h, eta2)
+
+
+def _lattice_sums(k, n, h, eta2):
+    """:func:`lattice_sums` without the checks (``k`` an int64 array, n, h, eta2 checked)."""
     j = np.arange(1, n, dtype=np.int64)
     half = np.pi * j / n                        # zeta / 2
     r2 = 4.0 * np.sin(half) ** 2                # 2 (1 - cos zeta)
@@ -261,6 +266,11 @@ def ring_epsilon(n, h):
     0.02463
     """
     n, h = _ring_args(n, h)
+    return _ring_epsilon(n, h)
+
+
+def _ring_epsilon(n, h):
+    """:func:`ring_epsilon` without the checks."""
     j = np.arange(1, n)
     r2 = 4.0 * np.sin(np.pi * j / n) ** 2
     return float((1.0 + np.sum(_gaussian(r2, h))) / np.pi)
@@ -287,7 +297,7 @@ def h_for_epsilon(n, epsilon=RING.epsilon):
     """
     from scipy.optimize import brentq
 
-    n = integer_scalar(n, "n", minimum=3)
+    n = ring_particles(n)
     epsilon = positive_scalar(epsilon, "epsilon")
     if not 1.0 / np.pi < epsilon < n / np.pi:
         raise ValueError(f"epsilon must lie in (1/pi, n/pi) = ({1/np.pi:.4g}, {n/np.pi:.4g}), "
@@ -955,7 +965,7 @@ def stability_scan(n_values=(6, 12, 50, 200, 1000), h_over_dtheta=None, eta2_ove
     """
     if h_over_dtheta is None:
         h_over_dtheta = (0.2, 0.3, 0.5, 0.79, 1.0, 1.5, 2.0, 3.0, 5.0)
-    n_values = [integer_scalar(v, "n_values", minimum=3) for v in np.atleast_1d(n_values)]
+    n_values = [ring_particles(v, "n_values") for v in np.atleast_1d(n_values)]
     hs = as_positive(h_over_dtheta, "h_over_dtheta").ravel()
     eta2_over_h2 = nonnegative_scalar(eta2_over_h2, "eta2_over_h2")
     worst = {"minus": (np.inf, None), "plus": (np.inf, None)}

@@ -885,7 +885,7 @@ def _finite_coefficients(zeta_values, h_value, g_value, eta2, model):
 
 
 def _ring_args(n, h_value, g_value, eta2):
-    n = _v.integer_scalar(n, "n", minimum=2)
+    n = _v.ring_particles(n)
     hv = _v.as_positive(h_value, "h")
     gv = _v.as_nonnegative(g_value, "g")
     ev = _v.as_nonnegative(eta2, "eta2")
@@ -911,7 +911,7 @@ def mode_matrix(k, n, h, g, eta2=0.0, model="full"):
     k : int or int array (...)
         Wave number(s).
     n : int
-        Number of particles (>= 2).
+        Number of particles (>= 3: at n = 2 the sums Phi, Psi vanish).
     h : float or array broadcasting with k
         Smoothing length in ring units (> 0).
     g : float or array broadcasting with k
@@ -974,7 +974,7 @@ def ring_linear_operator(n, h, g, eta2=0.0, model="full"):
     Parameters
     ----------
     n : int
-        Number of particles (>= 2).
+        Number of particles (>= 3: at n = 2 the sums Phi, Psi vanish).
     h, g, eta2 : float
         Smoothing length, ``2 alpha c h / epsilon`` and ``eta**2``, ring units.
     model : {"full", "paper"}

@@ -45,8 +45,9 @@ from ringtheory._validation import (
     integer_scalar,
     nonnegative_scalar,
     positive_scalar,
+    ring_particles,
 )
-from ringtheory.lattice import lattice_sums, ring_epsilon
+from ringtheory.lattice import _lattice_sums, _ring_epsilon
 from ringtheory.model import MODELS, _kepler_frequency, check_model, default_eta2, rotation_period
 from ringtheory.paper_setup import RING
 
@@ -70,7 +71,7 @@ _FULL_MAX = 1e8
 
 def _params(n, radius, h, alpha, c, eta2):
     """The code-unit parameters checked (gm is checked by :func:`ring_units`)."""
-    n = integer_scalar(n, "n", minimum=3)
+    n = ring_particles(n)
     radius = positive_scalar(radius, "radius")
     h = positive_scalar(h, "h")
     alpha = positive_scalar(alpha, "alpha")
@@ -111,7 +112,11 @@ def ring_units(n, radius, h, alpha, c, eta2=None, gm=1.0):
     (0.02463, 0.4445, 0.000368, 5.3647)
     """
     n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
-    gm = positive_scalar(gm, "gm")
+    return _ring_units(n, radius, h, alpha, c, eta2, positive_scalar(gm, "gm"))
+
+
+def _ring_units(n, radius, h, alpha, c, eta2, gm):
+    """:func:`ring_units` of parameters checked by :func:`_params` (and gm > 0)."""
     with np.errstate(all="ignore"):                 # float64, no Python OverflowError
         R = np.float64(radius)
         G = np.float64(gm)
@@ -126,7 +131,7 @@ def ring_units(n, radius, h, alpha, c, eta2=None, gm=1.0):
                              f"h={h!r}, c={c!r}, gm={gm!r})")
     if not out["eta2"] < math.inf:
         raise ValueError(f"eta2 / radius**2 overflows (eta2={eta2!r}, radius={radius!r})")
-    eps = ring_epsilon(n, hr)
+    eps = _ring_epsilon(n, hr)                      # (n and h / radius > 0 checked above)
     with np.errstate(all="ignore"):
         out["g"] = float(2.0 * alpha * np.float64(out["c"]) * hr / eps)
     if not 0.0 < out["g"] < math.inf:
@@ -353,9 +358,9 @@ def growth_rates(n, radius, h, alpha, c, eta2=None, model="paper", gm=1.0):
     """
     check_model(model)
     n, radius, h, alpha, c, eta2 = _params(n, radius, h, alpha, c, eta2)
-    ru = ring_units(n, radius, h, alpha, c, eta2, gm)
+    ru = _ring_units(n, radius, h, alpha, c, eta2, positive_scalar(gm, "gm"))
     k = np.arange(n // 2 + 1)
-    Phi, Psi = lattice_sums(k, n, ru["h"], eta2=ru["eta2"])
+    Phi, Psi = _lattice_sums(k.astype(np.int64), n, ru["h"], ru["eta2"])
     big = ru["g"] * max(float(np.max(np.abs(Phi))), float(np.max(np.abs(Psi))))
     if not big <= 1e300:
         raise ValueError(f"alpha, c, h give g = {ru['g']:.3g} and g * Phi = {big:.3g} > 1e300: "
@@ -513,8 +518,8 @@ def eigenmode(n, radius, h, alpha, c, k, *, eta2=None, model="full", gm=1.0):
     k = integer_scalar(k, "k", minimum=1)
     if k > n - 1:
         raise ValueError(f"k must be <= n - 1 = {n - 1}, got {k}")
-    ru = ring_units(n, radius, h, alpha, c, eta2, gm)
-    Phi_k, Psi_k = lattice_sums(k, n, ru["h"], eta2=ru["eta2"])
+    ru = _ring_units(n, radius, h, alpha, c, eta2, positive_scalar(gm, "gm"))
+    Phi_k, Psi_k = _lattice_sums(np.asarray(k, dtype=np.int64), n, ru["h"], ru["eta2"])
     big = ru["g"] * max(abs(float(Phi_k)), abs(float(Psi_k)))
     if big > _FULL_MAX:
         raise ValueError(f"g * Phi = {big:.3g} > {_FULL_MAX:g}: the float64 eigenvector would lose "
@@ -790,7 +795,7 @@ def h_range_prediction(h_over_dtheta=(0.5, 0.75, 1.0, 1.5, 2.0, 3.0), n=RING.n, 
     (0.4217, 0.3516)
     """
     hs = tuple(float(positive_scalar(x, "h_over_dtheta")) for x in np.atleast_1d(h_over_dtheta))
-    return [dict(r) for r in _h_range_prediction(hs, integer_scalar(n, "n", minimum=3),
+    return [dict(r) for r in _h_range_prediction(hs, ring_particles(n),
                                                  positive_scalar(radius, "radius"),
                                                  positive_scalar(alpha, "alpha"),
                                                  positive_scalar(c, "c"), tuple(models),

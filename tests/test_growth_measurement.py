@@ -92,7 +92,7 @@ def test_keep_modes_keeps_k_and_removes_the_rest():
 
 
 @pytest.mark.parametrize("bad, match", [
-    (dict(n=3), "n must"), (dict(k=0), "k must"), (dict(k=101), "k must"),
+    (dict(n=2), "n must be >= 3"), (dict(k=0), "k must"), (dict(k=101), "k must"),
     (dict(h=-1.0), "h must"), (dict(alpha=float("nan")), "alpha must"),
     (dict(amplitude=0.0), "amplitude must"), (dict(k=2.5), "k must"),
 ])

@@ -131,7 +131,7 @@ def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, et
     """
     check_smoothing(smoothing)
     gm = V.positive_scalar(gm, "gm")
-    n = V.integer_scalar(n, "n", minimum=2)
+    n = V.ring_particles(n, meaning="particles")
     radius = C.orbit_radius(radius, "radius", gm)
     h = _default_h(h, 2.0 * math.pi * radius / n, "the default 2 pi radius / n")
     eta2 = _eta2(eta2, h)
