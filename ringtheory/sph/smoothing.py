@@ -228,7 +228,23 @@ def _pair_sums(pairs, n, count, fn, threads=None):
     return outs
 
 
-def _g_terms(r2, pairs, h, support, n, threads=None, masses=None):
+#: Largest ``|t|`` of :func:`_g_terms`'s Taylor re-evaluation ``exp(-u - t) =
+#: exp(-u) exp(-t)``: its degree-6 series then errs by ``t^7/7! < 2e-18``, below round-off.
+TAYLOR_REACH = 0.01
+_EXP_SERIES = tuple(1.0 / math.factorial(k) for k in range(6, -1, -1))   # c6 .. c0
+
+
+def _exp_small(t):
+    """``exp(-t)`` for ``|t| <= TAYLOR_REACH`` by its degree-6 series (Horner), in place."""
+    x = np.negative(t, out=t)
+    p = np.full_like(x, _EXP_SERIES[0])
+    for c in _EXP_SERIES[1:]:
+        p *= x
+        p += c
+    return p
+
+
+def _g_terms(r2, pairs, h, support, n, threads=None, masses=None, keep=None, start=None):
     """``g_k = n_k h_k^2`` and ``dg_k/dln h_k`` per particle (the number-density
     kernel, shifted to be continuous at the cut), and the per-pair
     ``e^(i) = exp(-r^2/h_i^2)``, ``e^(j) = exp(-r^2/h_j^2)`` (0 beyond each cut;
@@ -239,6 +255,16 @@ def _g_terms(r2, pairs, h, support, n, threads=None, masses=None):
     exponentials, ``(g, dg, e_i, e_j, rho)``: the density of the h solve's last
     evaluation, without a pass of its own.  The per-particle factors (``1/h_k^2``
     of u, of rho) are applied to the particles' sums, not to every pair.
+
+    ``keep`` (a list) receives ``(h, u_i, u_j, E_i, E_j)``: the per-pair ``u = r^2/h^2``
+    and ``E = exp(-u)`` before the cut.  ``start`` (such a tuple, of an evaluation at
+    other h) re-evaluates without an exponential per pair: with
+    ``eps_k = h_old,k^2 / h_k^2 - 1`` and ``t = u_old eps``, ``u = u_old + t`` and
+    ``E = E_old exp(-t)``, the last by its series; the caller passes it only when
+    ``max |eps| support^2 (1 + max|eps|) <= TAYLOR_REACH``, so that every pair inside
+    the cut has ``|t| <= TAYLOR_REACH`` (pairs outside are cut whatever their E).
+    On a machine whose NumPy has no SIMD exp this halves the cost of the h solve's
+    second evaluation (np.exp measured 19 ns per element, a multiply 0.5 ns).
     """
     R2 = support * support
     shift = math.exp(-R2)
@@ -247,13 +273,30 @@ def _g_terms(r2, pairs, h, support, n, threads=None, masses=None):
     ei = np.empty_like(r2)
     ej = np.empty_like(r2)
     dens = masses is not None
+    if keep is not None:
+        raw = (np.empty_like(r2), np.empty_like(r2), np.empty_like(r2), np.empty_like(r2))
+        keep.append((h,) + raw)
+    if start is not None:
+        h_old = start[0]
+        eps = (h_old * h_old) * inv2
+        eps -= 1.0
 
-    def side(k, e, rr):
-        u = np.take(inv2, k)
-        u *= rr                                    # u = r^2 / h_k^2
+    def side(k, e, rr, a, b, s):
+        if start is None:
+            u = np.take(inv2, k)
+            u *= rr                                # u = r^2 / h_k^2
+            np.negative(u, out=e)
+            np.exp(e, out=e)
+        else:
+            u0 = start[1 + s][a:b]
+            t = np.take(eps, k)
+            t *= u0
+            u = u0 + t
+            np.multiply(start[3 + s][a:b], _exp_small(t), out=e)
+        if keep is not None:
+            raw[s][a:b] = u
+            raw[2 + s][a:b] = e
         inside = u < R2
-        np.negative(u, out=e)
-        np.exp(e, out=e)
         e *= inside                                # the force kernel: 0 beyond the cut
         u *= e                                     # u e^{-u}: the slope in ln h is 2 u e^{-u}
         s_ = e - shift
@@ -262,8 +305,8 @@ def _g_terms(r2, pairs, h, support, n, threads=None, masses=None):
 
     def chunk(a, b):
         ic, jc, rr = i[a:b], j[a:b], r2[a:b]
-        si, ui = side(ic, ei[a:b], rr)
-        sj, uj = side(jc, ej[a:b], rr)
+        si, ui = side(ic, ei[a:b], rr, a, b, 0)
+        sj, uj = side(jc, ej[a:b], rr, a, b, 1)
         out = [(si, sj), (ui, uj)]
         if dens:
             out.append((np.take(masses, jc) * ei[a:b], np.take(masses, ic) * ej[a:b]))
@@ -492,9 +535,21 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
     h = np.minimum(np.array(guess, dtype=float), cap)
     lo = np.zeros(n)                    # g(lo) < target (or lo = 0)
     hi = np.full(n, np.inf)             # g(hi) > target
+    R2 = support * support
+    kept = []
     for it in range(1, max_iterations + 1):
         dens = masses is not None and it >= density_from
-        ev = _g_terms(r2, pairs, h, support, n, threads, masses if dens else None)
+        start = None
+        if kept:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                eps = float(np.max(np.abs(kept[-1][0] / h - 1.0)))
+            # |h_old^2/h^2 - 1| <= 2 eps + eps^2: every pair inside the cut has |t| <= reach
+            eps = 2.0 * eps + eps * eps
+            if eps * R2 * (1.0 + eps) <= TAYLOR_REACH:
+                start = kept[-1]
+        keep = []
+        ev = _g_terms(r2, pairs, h, support, n, threads, masses if dens else None, keep, start)
+        kept = keep
         g, dg, ei, ej = ev[:4]
         f = g - target
         done = np.abs(f) <= tol * target
