@@ -26,7 +26,7 @@ def _mean_radii(state):
 
 
 def _run_pair(separation, periods, seed):
-    from ringtheory.claims.ring import noise_for_onset, paper_ring_h
+    from ringtheory.experiments.ring import noise_for_onset, paper_ring_h
 
     h = paper_ring_h()
     noise = noise_for_onset(4.0, h, 0.1 * h)

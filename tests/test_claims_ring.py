@@ -67,7 +67,7 @@ def test_onset_verdict_confirmed_against_predict_onset():
 
 
 def test_noise_for_four_period_onset():
-    from ringtheory.claims.ring import noise_for_onset, paper_ring_h
+    from ringtheory.experiments.ring import noise_for_onset, paper_ring_h
     from ringtheory.spectrum import growth_rates, predict_onset
 
     h = paper_ring_h()
@@ -81,7 +81,7 @@ def test_noise_for_four_period_onset():
 
 def test_fig2_sequence_confirmed():
     # fig2 is 'confirmed': intact at 0.2, broadened near 4.1, much broader and eccentric at 5.8
-    from ringtheory.claims.ring import noise_for_onset, paper_ring_h
+    from ringtheory.experiments.ring import noise_for_onset, paper_ring_h
 
     h = paper_ring_h()
     amp = noise_for_onset(4.0, h, 0.1 * h)

@@ -1,4 +1,4 @@
-"""The ``Examples`` sections of the claims modules and the ``simulate`` CLI run as written.
+"""The ``Examples`` sections of the claims and experiments modules and the ``simulate`` CLI run as written.
 
 In the style of ``tests/test_doctests_sph.py`` (stdlib doctest, ELLIPSIS and
 NORMALIZE_WHITESPACE only; every example prints rounded values or a comparison).  The
@@ -30,6 +30,12 @@ MODULES = (
     "ringtheory.claims.annulus_plots",
     "ringtheory.claims.annulus_cut",
     "ringtheory.claims.annulus_setup",
+    "ringtheory.experiments.config",
+    "ringtheory.experiments.ring",
+    "ringtheory.experiments.double_ring",
+    "ringtheory.experiments.annulus",
+    "ringtheory.experiments.annulus_setup",
+    "ringtheory.experiments.annulus_cut",
 )
 
 @pytest.mark.parametrize("name", MODULES)
@@ -44,7 +50,7 @@ def test_public_objects_have_examples(name):
 
 def test_missing_example_is_caught(monkeypatch):
     """The check above fails for a public function without an example."""
-    ring_module = importlib.import_module("ringtheory.claims.ring")
+    ring_module = importlib.import_module("ringtheory.experiments.ring")
     monkeypatch.setattr(ring_module.onset_time, "__doc__", "No example.")
-    missing = without_examples("ringtheory.claims.ring")
+    missing = without_examples("ringtheory.experiments.ring")
     assert missing == ["onset_time"]

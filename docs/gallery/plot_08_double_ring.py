@@ -14,7 +14,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ringtheory import sph
-from ringtheory.claims.ring import ONSET_WIDTH_OVER_H, noise_for_onset, paper_ring_h
+from ringtheory.criteria import ONSET_WIDTH_OVER_H
+from ringtheory.experiments.ring import noise_for_onset, paper_ring_h
 from ringtheory.model import rotation_period
 from ringtheory.paper_setup import RING
 

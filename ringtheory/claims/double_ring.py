@@ -6,9 +6,10 @@ disturbed in a similar manner as was the one ring system"; with separation
 the outer ring at its equivalent rotational phase. The two rings were
 indistinguishable after eight orbits."
 
-Runs: ``ringtheory.sph.double_ring(separation, n=200, radius=0.9)`` with the
+Runs (the experiment :mod:`ringtheory.experiments.double_ring`; nothing here runs one):
+``ringtheory.sph.double_ring(separation, n=200, radius=0.9)`` with the
 single ring's h (epsilon = 4/9), alpha = 0.07, c = 0.05 and the noise that
-gives the single ring its 4-period onset (``ringtheory.claims.ring``), for
+gives the single ring its 4-period onset (``ringtheory.experiments.ring``), for
 separations 1, 1.5 (< 2h) and 2.5, 3 (> 2h), to 10 rotation periods, with the
 fixed h; and again with the adaptive h of section 4 (quick mode: at 1.5 and 2.5 h) (``smoothing="adaptive"``:
 h_i from the number density, calibrated so that h_i = h at t = 0; the separation is
@@ -32,83 +33,14 @@ of 2h.  Tiny mode (a framework test) shrinks the runs, not the rule.
 """
 from __future__ import annotations
 
-import numpy as np
-
 from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
-from ringtheory.claims._runs import checkpointed_series
 from ringtheory.criteria import ABOUT_FACTOR, DOUBLE_PHASE_RTOL, DOUBLE_TOGETHER_RTOL
-from ringtheory.model import rotation_period
-from ringtheory.paper_setup import DOUBLE_RING, RING
-from ringtheory.thresholds import first_crossing
+from ringtheory.experiments.double_ring import double_ring_series
+from ringtheory.paper_setup import DOUBLE_RING
 
-__all__ = ["ABOUT_FACTOR", "double_ring_run", "double_ring_verdict", "claim_double_ring_2h",
-           "onset_window"]
+__all__ = ["ABOUT_FACTOR", "double_ring_verdict", "claim_double_ring_2h", "onset_window"]
 
-
-
-#: the smoothing modes run (the verdict reads the first)
-SMOOTHINGS = ("fixed", "adaptive")
-
-
-def _settings(config):
-    """Separations (in h) and run length; ``adaptive_separations`` are the adaptive runs'
-    (quick mode: the two nearest 2h on either side, to keep the quick ledger short -- an
-    adaptive step costs several fixed ones; ``--full``: all four).  The quick and full
-    runs go to 10 periods, past the printed 8 orbits the rule reads; the tiny framework
-    test's 2 periods do not reach them (its verdict is not meant to be read; the rule is
-    the same)."""
-    if config.tiny:
-        return {"separations": (1.0, 3.0), "adaptive_separations": (1.0, 3.0), "periods": 2.0}
-    if config.full:
-        return {"separations": (1.0, 1.5, 2.5, 3.0), "adaptive_separations": (1.0, 1.5, 2.5, 3.0),
-                "periods": 10.0}
-    return {"separations": (1.0, 1.5, 2.5, 3.0), "adaptive_separations": (1.5, 2.5),
-            "periods": 10.0}
-
-
-def _record(state):
-    from ringtheory.sph import ring_width
-
-    x = np.asarray(state.positions)
-    r = np.hypot(x[:, 0], x[:, 1])
-    idx = np.asarray(state.scene.ring_index)
-    return {"width": [float(w) for w in ring_width(state)],
-            "R": [float(r[idx == k].mean()) for k in (0, 1)]}
-
-
-def double_ring_run(config, separation, periods, h, noise, seed=1, smoothing="fixed"):
-    """Checkpointed double-ring run; records every 0.05 periods (at radius 0.9).
-
-    ``smoothing="adaptive"``: per-particle h (nominal ``h``), see :mod:`ringtheory.sph`.
-
-    Examples
-    --------
-    Rings 3 h apart (about radius 0.9) for 0.1 period, two records:
-
-    >>> import tempfile
-    >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims.double_ring import double_ring_run
-    >>> from ringtheory.claims.ring import paper_ring_h
-    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
-    >>> recs = double_ring_run(config, 3.0, 0.1, paper_ring_h(), noise=1e-4)
-    >>> len(recs), round(recs[-1]["t"], 4), [round(r, 4) for r in recs[-1]["R"]]
-    (2, 0.5365, [0.8668, 0.9333])
-    """
-    from ringtheory.sph import double_ring
-
-    if smoothing not in SMOOTHINGS:
-        raise ValueError(f"smoothing must be one of {SMOOTHINGS}, got {smoothing!r}")
-    per = rotation_period(RING.radius)
-    times = [per * 0.05 * i for i in range(1, int(round(periods / 0.05)) + 1)]
-    key = (f"double_ring_s{separation:g}_h{h:.8g}_noise{noise:.6e}_seed{seed}_T{periods:g}"
-           + ("" if smoothing == "fixed" else f"_{smoothing}"))
-    kw = {} if smoothing == "fixed" else {"smoothing": smoothing}
-    return checkpointed_series(
-        config, key,
-        lambda: double_ring(separation, n=RING.n, radius=RING.radius, h=h, alpha=RING.alpha,
-                            c=RING.c, noise=noise, seed=seed, **kw),
-        times, _record, label=f"double ring {separation:g} h {smoothing}")[0]
 
 
 def onset_window():
@@ -197,56 +129,22 @@ def double_ring_verdict(rows):
     return criterion(all(tests.values())), tests
 
 
-def _rows(config, s, h, noise, width, smoothing):
-    """One row of measurements per separation, for one smoothing mode."""
-    per = rotation_period(RING.radius)
-    rows = []
-    for sep in s["separations" if smoothing == "fixed" else "adaptive_separations"]:
-        recs = double_ring_run(config, sep, s["periods"], h, noise, smoothing=smoothing)
-        t = np.array([r["t"] for r in recs])
-        w = np.array([r["width"] for r in recs])
-        R = np.array([r["R"] for r in recs])
-        radii = (RING.radius - 0.5 * sep * h, RING.radius + 0.5 * sep * h)
-        on = [first_crossing(t, w[:, k], width) for k in (0, 1)]
-        dist = np.abs(R[:, 1] - R[:, 0])
-        merged = np.flatnonzero(dist <= 2.0 * np.sqrt(0.5 * (w[:, 0] ** 2 + w[:, 1] ** 2)))
-        t_merge = float(t[merged[0]]) if merged.size else None
-        rows.append({
-            "separation_h": sep,
-            "smoothing": smoothing,
-            "onset_periods": [None if x is None else x / per for x in on],
-            "onset_own_periods": [None if x is None else x / rotation_period(a)
-                                  for x, a in zip(on, radii)],
-            "indistinguishable_periods": None if t_merge is None else t_merge / per,
-            "final_separation_h": float(dist[-1] / h),
-            "max_separation_h": float(dist.max() / h),
-            "final_distance_over_widths": float(dist[-1] / np.sqrt(0.5 * (w[-1, 0] ** 2
-                                                                         + w[-1, 1] ** 2))),
-            "cost": {"steps": int(recs[-1]["step"]), "wall_s": float(recs[-1]["wall"])},
-        })
-    return rows
-
-
 def claim_double_ring_2h(config):
     """``double_ring_2h``: rings < 2h apart act as one; > 2h apart break up inner first.
 
     Examples
     --------
-    Even the tiny mode runs four double rings (~6 s); :func:`double_ring_run` shows one
-    run, :func:`double_ring_verdict` the rule.  The ledger finds the claim by its id:
+    Even the tiny mode runs four double rings (~6 s);
+    :func:`ringtheory.experiments.double_ring.double_ring_run` shows one run,
+    :func:`double_ring_verdict` the rule.  The ledger finds the claim by its id:
 
     >>> from ringtheory.claims import get_claim_function
     >>> from ringtheory.claims.double_ring import claim_double_ring_2h
     >>> get_claim_function("double_ring_2h") is claim_double_ring_2h
     True
     """
-    from ringtheory.claims.ring import ONSET_WIDTH_OVER_H, noise_for_onset, paper_ring_h
-
-    s = _settings(config)
-    h = paper_ring_h()
-    width = ONSET_WIDTH_OVER_H * h
-    noise = noise_for_onset(RING.onset_periods, h, width)
-    runs = {mode: _rows(config, s, h, noise, width, mode) for mode in SMOOTHINGS}
+    x = double_ring_series(config)
+    s, h, width, noise, runs = x["settings"], x["h"], x["width"], x["noise"], x["runs"]
     rows = runs["fixed"]
     verdict, tests = double_ring_verdict(rows)
     verdict_ad, tests_ad = double_ring_verdict(runs["adaptive"])

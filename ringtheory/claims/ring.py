@@ -1,4 +1,7 @@
-"""The single ring of sections 2-3: measured growth rates, noisy break-up, Fig. 2.
+"""The single ring of sections 2-3 as ledger claims: measured growth rates, noisy break-up, Fig. 2.
+
+The runs, the measurements and the predictions beside them are the experiment
+:mod:`ringtheory.experiments.ring`; here are the rules, the evidence and the figures.
 
 * ``ring_growth_sph``: the SPH ring seeded with linear eigenmodes
   (:func:`ringtheory.growth_measurement.measure_growth`) grows at the rate of
@@ -21,17 +24,13 @@ import numpy as np
 
 from ringtheory.checks.rules import criterion, measurement
 from ringtheory.claims import Claim
-from ringtheory.claims._runs import checkpointed_series, load_json, save_json
 from ringtheory.criteria import GROWTH_RTOL, ONSET_RTOL, ONSET_WIDTH_OVER_H, PLAUSIBLE_NOISE
-from ringtheory.model import ETA2_OVER_H2, rotation_period
+from ringtheory.experiments.ring import fig2_run, growth_table, onset_results
+from ringtheory.model import ETA2_OVER_H2
 from ringtheory.paper_setup import RING
-from ringtheory.thresholds import first_crossing
 
 __all__ = [
-    "paper_ring_h",
-    "growth_table",
     "growth_verdict",
-    "onset_time",
     "onset_verdict",
     "fig2_at_printed_times",
     "fig2_verdict",
@@ -46,96 +45,9 @@ def _ring_text():
     return f"n={RING.n}, a={RING.radius:g}, alpha={RING.alpha:g}, c={RING.c:g}"
 
 
-def period():
-    """Rotation period of the paper's ring (code units)."""
-    return rotation_period(RING.radius)
-
-
-def paper_ring_h():
-    """h (code units) giving the paper's epsilon = 4/9 on the n = 200 ring at radius 0.9.
-
-    Examples
-    --------
-    >>> from ringtheory.claims.ring import paper_ring_h
-    >>> from ringtheory.paper_setup import RING
-    >>> h = paper_ring_h()
-    >>> round(h, 5), round(h / (RING.dtheta * RING.radius), 3)      # in particle spacings
-    (0.02217, 0.784)
-    """
-    from ringtheory.lattice import h_for_epsilon
-
-    return h_for_epsilon(RING.n, RING.epsilon) * RING.radius
-
-
 # --------------------------------------------------------------------------------------
 # linear growth rates
 # --------------------------------------------------------------------------------------
-
-def _growth_settings(config):
-    if config.tiny:
-        return {"h_factors": (1.0,), "ks": (50, 100)}
-    return {"h_factors": (1.0, 1.5), "ks": (5, 10, 20, 50, 100)}
-
-
-def growth_table(config):
-    """Measured and predicted growth rates for every (h, k) of the mode's settings.
-
-    Each measurement is cached in ``out/runs/growth_*.json`` as it completes.
-
-    Returns
-    -------
-    list of dict
-        ``h_factor, k, measured, stderr, paper, full, first_order, seconds, steps, filters``.
-
-    Examples
-    --------
-    A measurement already in ``out/runs`` is not run again; here the tiny mode's two
-    (h = 1 spacing, k = 50 and 100) are made-up rates 0.2 % above (15), so only the
-    predictions are computed:
-
-    >>> import tempfile
-    >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims._runs import save_json
-    >>> from ringtheory.claims.ring import growth_table
-    >>> from ringtheory.paper_setup import RING
-    >>> from ringtheory.spectrum import growth_rates
-    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
-    >>> spec = growth_rates(RING.n, RING.radius, RING.dtheta * RING.radius, RING.alpha, RING.c,
-    ...                     model="paper")
-    >>> for k in (50, 100):
-    ...     save_json(config.run_dir / f"growth_n200_h1_k{k}.json",
-    ...               {"measured": 1.002 * float(spec.growth_rate[k]), "stderr": 1e-5})
-    >>> [(r["h_factor"], r["k"], round(r["measured"] / r["paper"], 4)) for r in growth_table(config)]
-    [(1.0, 50, 1.002), (1.0, 100, 1.002)]
-    """
-    from ringtheory.growth_measurement import measure_growth
-    from ringtheory.spectrum import first_order_growth, growth_rates
-
-    spacing = RING.dtheta * RING.radius
-    s = _growth_settings(config)
-    rows = []
-    for f in s["h_factors"]:
-        h = f * spacing
-        spec_paper = growth_rates(RING.n, RING.radius, h, RING.alpha, RING.c, model="paper")
-        spec_full = growth_rates(RING.n, RING.radius, h, RING.alpha, RING.c, model="full")
-        first = first_order_growth(spec_paper)
-        for k in s["ks"]:
-            path = config.run_dir / f"growth_n{RING.n}_h{f:g}_k{k}.json"
-            saved = load_json(path)
-            if saved is None:
-                config.log(f"    growth h={f:g} spacing, k={k}: running")
-                m = measure_growth(RING.n, RING.radius, h, RING.alpha, RING.c, k,
-                                   progress=config.progress)
-                saved = {"measured": m.rate, "stderr": m.rate_stderr, "seconds": m.seconds,
-                         "steps": m.steps, "filters": m.filters, "dt": m.dt,
-                         "window": list(m.window)}
-                save_json(path, saved)
-            rows.append({"h_factor": f, "k": k, **saved,
-                         "paper": float(spec_paper.growth_rate[k]),
-                         "full": float(spec_full.growth_rate[k]),
-                         "first_order": float(first[k])})
-    return rows
-
 
 def _plot_growth(config, rows):
     import matplotlib
@@ -206,8 +118,8 @@ def claim_ring_growth(config):
     >>> spec = growth_rates(RING.n, RING.radius, RING.dtheta * RING.radius, RING.alpha, RING.c,
     ...                     model="paper")
     >>> for k in (50, 100):
-    ...     save_json(config.run_dir / f"growth_n200_h1_k{k}.json",
-    ...               {"measured": 1.002 * float(spec.growth_rate[k]), "stderr": 1e-5})
+    ...     _ = save_json(config.run_dir / f"growth_n200_h1_k{k}.json",
+    ...                   {"measured": 1.002 * float(spec.growth_rate[k]), "stderr": 1e-5})
     >>> claim = claim_ring_growth(config)
     >>> claim.id, claim.verdict, claim.figures
     ('ring_growth_sph', 'confirmed', ('ring_growth_rates.png',))
@@ -253,96 +165,6 @@ def claim_ring_growth(config):
 # noise-seeded break-up and Fig. 2
 # --------------------------------------------------------------------------------------
 
-def _ring_record(state):
-    from ringtheory.sph import eccentricities, ring_width
-
-    return {"width": float(ring_width(state, 0)),
-            "ecc_rms": float(np.sqrt(np.mean(eccentricities(state) ** 2)))}
-
-
-def onset_time(records, width):
-    """First time the recorded ring width reaches ``width``.
-
-    :func:`ringtheory.thresholds.first_crossing`: ``width >= level``, log-linear interpolation.
-
-    Returns
-    -------
-    float or None
-
-    Examples
-    --------
-    >>> from ringtheory.claims.ring import onset_time
-    >>> records = [{"t": 0.0, "width": 1e-4}, {"t": 1.0, "width": 1e-3}, {"t": 2.0, "width": 1e-2}]
-    >>> round(onset_time(records, 3e-3), 4)           # log-linear between t = 1 and 2
-    1.4771
-    >>> onset_time(records[:2], 3e-3) is None         # never reached
-    True
-    """
-    return first_crossing([r["t"] for r in records], [r["width"] for r in records], width)
-
-
-def _ring_spectrum(h):
-    from ringtheory.spectrum import growth_rates
-
-    return growth_rates(RING.n, RING.radius, h, RING.alpha, RING.c, model="full")
-
-
-def noise_for_onset(periods, h, width):
-    """Noise amplitude whose predicted onset (``predict_onset``) is ``periods`` rotations."""
-    from scipy.optimize import brentq
-
-    from ringtheory.spectrum import predict_onset
-
-    spec = _ring_spectrum(h)
-
-    def gap(log_amp):
-        return predict_onset(spec, math.exp(log_amp), width).periods - periods
-
-    return math.exp(brentq(gap, math.log(1e-15), math.log(width / RING.radius / 2),
-                           xtol=1e-4))
-
-
-def _noisy_ring_series(config, noise, seed, n_periods, h, label):
-    from ringtheory.sph import ring
-
-    per = period()
-    samples = int(round(n_periods / 0.05))
-    times = [per * 0.05 * i for i in range(1, samples + 1)]
-    key = f"ring_noise{noise:.6e}_seed{seed}_h{h:.8g}_T{n_periods:g}"
-    return checkpointed_series(
-        config, key,
-        lambda: ring(RING.n, RING.radius, h=h, alpha=RING.alpha, c=RING.c, noise=noise, seed=seed),
-        times, _ring_record, label=label)[0]
-
-
-def _onset_settings(config):
-    if config.tiny:
-        return {"amplitudes": (1e-4,), "seeds": (1,), "periods": 3.0}
-    return {"amplitudes": (1e-9, 1e-6, None), "seeds": (1, 2), "periods": 7.0}
-
-
-def _onset_results(config):
-    from ringtheory.spectrum import predict_onset
-
-    h = paper_ring_h()
-    width = ONSET_WIDTH_OVER_H * h
-    s = _onset_settings(config)
-    amp4 = noise_for_onset(RING.onset_periods, h, width)
-    spec = _ring_spectrum(h)
-    rows = []
-    for amp in s["amplitudes"]:
-        a = amp4 if amp is None else amp
-        pred = predict_onset(spec, a, width)
-        for seed in s["seeds"]:
-            recs = _noisy_ring_series(config, a, seed, s["periods"], h,
-                                      f"noisy ring {a:.2e} seed {seed}")
-            t_on = onset_time(recs, width)
-            rows.append({"amplitude": a, "seed": seed, "predicted_periods": pred.periods,
-                         "measured_periods": None if t_on is None else t_on / period(),
-                         "is_4_orbit_amplitude": amp is None})
-    return {"h": h, "width": width, "amp4": amp4, "rows": rows, "periods": s["periods"]}
-
-
 def onset_verdict(rows, amp4):
     """``confirmed`` if every measured onset is within :data:`ONSET_RTOL` of its prediction
     and the noise ``amp4`` that gives the paper's onset is plausible (:data:`PLAUSIBLE_NOISE`);
@@ -382,7 +204,7 @@ def claim_ring_onset(config):
     ...  for r in claim.data["rows"]]
     [(0.0001, 1.17, 1.14)]
     """
-    res = _onset_results(config)
+    res = onset_results(config)
     rows = res["rows"]
     devs = [(r["measured_periods"] / r["predicted_periods"] - 1) if r["measured_periods"]
             else math.inf for r in rows]
@@ -479,24 +301,9 @@ def claim_fig2(config):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ringtheory.sph import eccentricities, ring, run
-
-    h = paper_ring_h()
-    width = ONSET_WIDTH_OVER_H * h
-    amp = noise_for_onset(RING.onset_periods, h, width)
-    per = period()
-    fig_periods = RING.fig2_periods if not config.tiny else (0.2, 1.0)
-    scene = ring(RING.n, RING.radius, h=h, alpha=RING.alpha, c=RING.c, noise=amp, seed=1)
-    records = checkpointed_series(config, f"fig2_noise{amp:.6e}_h{h:.8g}",
-                                  lambda: scene, [per * x for x in fig_periods], _ring_record,
-                                  label="Fig. 2 ring")[0]
-    # positions for the plot (cheap: the same run again, in memory)
-    states = []
-    state = scene
-    for x in fig_periods:
-        state = run(state, per * x, progress=False)
-        states.append((x, np.array(state.positions), float(np.sqrt(np.mean(
-            eccentricities(state) ** 2)))))
+    x = fig2_run(config)
+    h, width, amp, fig_periods = x["h"], x["width"], x["noise"], x["periods"]
+    records, states = x["records"], x["snapshots"]
     fig, axes = plt.subplots(2, len(fig_periods), figsize=(4 * len(fig_periods), 7.5))
     for col, (x, pos, ecc) in enumerate(states):
         ax = axes[0, col]
