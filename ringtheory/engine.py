@@ -52,6 +52,7 @@ from ringtheory._validation import positive_scalar
 __all__ = [
     "END_FILE",
     "RESUMES_FILE",
+    "RUN_FILE",
     "ClusterExecutor",
     "DirectoryBusy",
     "EngineUnavailable",
@@ -68,6 +69,7 @@ __all__ = [
     "execute",
     "load_json",
     "open_executor",
+    "run_time_left",
     "run_tasks",
     "save_json",
     "spent",
@@ -83,6 +85,9 @@ MISSING_EXTRA = ('needs the optional dask extra, which is not installed: '
 END_FILE = "stopped_early"
 #: the file in a run's folder that lists every session that resumed it (t, step, checkpoint)
 RESUMES_FILE = "resumes.json"
+#: the file in a run's folder that says what the run is for (its checkpoint times, label,
+#: budget): what the progress line's estimate reads
+RUN_FILE = "run.json"
 #: prefix of the dask key of an SPH run (the rest is a hash of its folder)
 RUN_KEY_PREFIX = "ringtheory-run-"
 #: seconds between two looks at the cluster while a task runs (progress, a lost scheduler)
@@ -194,7 +199,7 @@ class SerialExecutor:
     slots = 1
 
     def __init__(self):
-        self._in_flight = 0
+        self._folders = []
         self.listeners = []
 
     def _changed(self):
@@ -202,16 +207,24 @@ class SerialExecutor:
             listener()
 
     def run(self, folder, fn):
-        self._in_flight += 1
+        self._folders.append(pathlib.Path(folder))
         self._changed()
         try:
             return fn()
         finally:
-            self._in_flight -= 1
+            self._folders.remove(pathlib.Path(folder))
             self._changed()
 
+    def checkpointed(self, folder):
+        """A run wrote a checkpoint (the listeners may redraw)."""
+        self._changed()
+
     def runs_in_flight(self):
-        return self._in_flight
+        return len(self._folders)
+
+    def folders_in_flight(self, runs_dir=None):
+        """The folders of the runs being integrated now."""
+        return list(self._folders)
 
     def for_tasks(self):
         """The executor the runs of a task use (here: this one)."""
@@ -304,13 +317,27 @@ class ClusterExecutor:
     def run(self, folder, fn):
         return self.client.submit(fn, key=run_key(folder), pure=False).result()
 
-    def runs_in_flight(self):
+    def _run_keys(self):
         try:
             processing = self.client.processing()
         except Exception:  # the scheduler is gone: the next wait says so
-            return 0
-        return sum(str(k).startswith(RUN_KEY_PREFIX) for keys in processing.values()
-                   for k in keys)
+            return []
+        return [str(k) for keys in processing.values() for k in keys
+                if str(k).startswith(RUN_KEY_PREFIX)]
+
+    def runs_in_flight(self):
+        return len(self._run_keys())
+
+    def folders_in_flight(self, runs_dir):
+        """The folders under ``runs_dir`` of the run tasks being processed now (a run
+        whose folder is elsewhere counts as None)."""
+        keys = self._run_keys()
+        if not keys:
+            return []
+        runs_dir = pathlib.Path(runs_dir)
+        known = ({run_key(f): f for f in runs_dir.iterdir() if f.is_dir()}
+                 if runs_dir.is_dir() else {})
+        return [known.get(k) for k in keys]
 
     def for_tasks(self):
         return WorkerExecutor()
@@ -559,6 +586,11 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
             records, done = [], 0
     if state is None:
         state = make_scene()
+    manifest = {"key": key, "label": label, "times": times, "budget_s": budget_s, "dt": dt}
+    if load_json(folder / RUN_FILE) != manifest:
+        save_json(folder / RUN_FILE, manifest)
+    executor = getattr(config, "executor", None)
+    checkpointed = getattr(executor, "checkpointed", None)
     t0 = time.perf_counter()
     clock = {"cpu": time.process_time()}  # in the process that integrates (a cluster worker)
     wall0 = records[-1].get("wall", 0.0) if records else 0.0
@@ -598,6 +630,8 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
         save_json(rec_path, records)
         config.log(f"    {label or key}: checkpoint {number}/{len(times)} t = {t:.4g} "
                    f"step {state.step} ({time.perf_counter() - t0:.1f} s)")
+        if checkpointed is not None:
+            checkpointed(folder)
         if stop is not None and stop(records):
             save_json(done_path, {"stopped_at": t})
             config.log(f"    {label or key}: stopped early at t = {t:.4g} (question answered)")
@@ -955,16 +989,61 @@ def _run_on_cluster(executor, tasks, pending, finish, heartbeat):
 # the progress line of a ledger
 # --------------------------------------------------------------------------------------
 
+def run_time_left(folder):
+    """Measured seconds the run in ``folder`` still needs to its last checkpoint, or None.
+
+    Its own rate so far: the integration wall time of its records (over every session)
+    per unit of simulated time, times the simulated time left to the last of the
+    checkpoint times its ``run.json`` lists (capped by its budget).  None before its
+    first checkpoint.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from ringtheory.engine import run_time_left, save_json
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> _ = save_json(folder / "run.json", {"times": [1.0, 2.0, 4.0], "budget_s": None})
+    >>> _ = save_json(folder / "records.json", [{"t": 1.0, "wall": 3.0}])
+    >>> run_time_left(folder)            # 3 s per unit of time, 3 units left
+    9.0
+    """
+    folder = pathlib.Path(folder)
+    records = load_json(folder / "records.json", default=None)
+    manifest = load_json(folder / RUN_FILE, default=None)
+    if not records or not isinstance(manifest, dict) or not manifest.get("times"):
+        return None
+    last = records[-1]
+    t, wall = float(last.get("t", 0.0)), float(last.get("wall", 0.0))
+    t_end = float(manifest["times"][-1])
+    if t <= 0.0:   # (a scene starts at t = 0)
+        return None
+    left = wall / t * max(0.0, t_end - t)
+    budget = manifest.get("budget_s")
+    if budget is not None:
+        left = min(left, max(0.0, float(budget) - wall))
+    return left
+
+
 class LedgerProgress:
     """One progress line for a whole ledger, on stderr.
 
     ``[ledger] D/N claims done, R runs in flight, E s elapsed, eta T s``: D claims
     finished (resumed ones included) of N, R SPH runs being integrated now (asked of
-    the executor), and the estimate T = (N - D) * (mean measured seconds of the claims
-    computed so far, their SPH runs included) / (the executor's slots); ``eta ?``
-    before any claim has been measured, ``eta 0 s`` at the end.  A line is drawn when
-    a claim starts or ends, when a run starts or ends (serial), and on a cluster at a
-    heartbeat when the counts changed.
+    the executor), E the wall time since the ledger started, and the estimate
+
+    .. math:: T = \\left(\\max\\left(\\sum_{\\rm runs\\ in\\ flight} t_{\\rm left},
+              \\sum_{\\rm claims\\ running} (\\bar c - a)_+\\right) + W \\bar c\\right) / s
+
+    from the measured costs so far: :func:`run_time_left` of each run in flight (its own
+    wall time per unit of simulated time), :math:`\\bar c` the mean measured wall time of
+    the claims computed so far (their SPH runs included), a the age of a claim being
+    computed, W the claims still waiting (neither done nor being computed), s the
+    executor's slots (worker threads).  ``eta ?`` while nothing measured can tell (no
+    claim measured yet, or a claim older than the mean whose runs have no checkpoint
+    yet), ``eta 0 s`` at the end.  A line is
+    drawn when a claim ends, when a run starts or ends (serial), and otherwise (a
+    checkpoint in this process, a heartbeat of the cluster) when the counts changed or
+    :data:`PERIOD_S` seconds have passed.
 
     Examples
     --------
@@ -973,7 +1052,7 @@ class LedgerProgress:
     >>> stream = io.StringIO()
     >>> bar = LedgerProgress(3, SerialExecutor(), stream=stream)
     >>> bar.finished(None)                 # resumed: no cost measured
-    >>> bar.finished(2.0)                  # computed in 2 s
+    >>> bar.finished(2.0)                  # computed in 2 s: one claim left, 2 s each
     >>> print(stream.getvalue().splitlines()[-1])      # doctest: +ELLIPSIS
     [ledger] 2/3 claims done, 0 runs in flight, ... s elapsed, eta 2 s
     """
@@ -981,49 +1060,91 @@ class LedgerProgress:
     PATTERN = re.compile(r"\[(?P<label>[\w-]+)\] (?P<done>\d+)/(?P<total>\d+) claims done, "
                          r"(?P<runs>\d+) runs? in flight, (?P<elapsed>[\d.]+) s elapsed, "
                          r"eta (?P<eta>\?|\d+ s)")
+    #: at most this many seconds between two lines while work goes on
+    PERIOD_S = 10.0
 
-    def __init__(self, total, executor=None, *, enabled=True, stream=None, label="ledger"):
+    def __init__(self, total, executor=None, *, runs_dir=None, enabled=True, stream=None,
+                 label="ledger"):
         self.total, self.executor, self.enabled = total, executor, enabled
+        self.runs_dir = None if runs_dir is None else pathlib.Path(runs_dir)
         self.stream, self.label = stream, label
         self.done = 0
+        self.running = 0   # claims being computed now (serial: 0 or 1)
+        self._since = []   # when each of them started
         self.costs = []
         self.t0 = time.perf_counter()
         self._last = None
+        self._last_time = -float("inf")
+
+    @property
+    def slots(self):
+        return max(1, int(getattr(self.executor, "slots", 1) or 1))
+
+    def started(self):
+        """A claim is being computed from now on."""
+        self.running += 1
+        self._since.append(time.perf_counter())
 
     def finished(self, seconds):
         """A claim finished: ``seconds`` its measured cost, None when it was resumed."""
         self.done += 1
+        self.running = max(0, self.running - 1)
+        if self._since:
+            self._since.pop(0)
         if seconds is not None:
             self.costs.append(float(seconds))
         self.show(force=True)
 
-    def eta(self):
-        """Seconds left, or None before any claim was measured."""
-        left = self.total - self.done
-        if left <= 0:
+    def _in_flight(self):
+        ex = self.executor
+        if ex is None:
+            return []
+        folders = getattr(ex, "folders_in_flight", None)
+        if folders is not None and self.runs_dir is not None:
+            return folders(self.runs_dir)
+        return [None] * ex.runs_in_flight()
+
+    def eta(self, in_flight=None):
+        """Seconds left (see the class), or None when it cannot be told yet."""
+        if self.done >= self.total:
             return 0.0
-        if not self.costs:
+        in_flight = self._in_flight() if in_flight is None else in_flight
+        known = [x for x in (run_time_left(f) for f in in_flight if f is not None)
+                 if x is not None]
+        waiting = max(0, self.total - self.done - self.running)
+        if not self.costs and (waiting or (self.running and not known)):
             return None
-        slots = max(1, getattr(self.executor, "slots", 1) or 1)
-        return left * (sum(self.costs) / len(self.costs)) / min(slots, left)
+        mean = sum(self.costs) / len(self.costs) if self.costs else 0.0
+        # a claim being computed: the mean cost less the time it has run already, or what
+        # its runs say, if more
+        now = time.perf_counter()
+        ages = [now - t for t in self._since] + [0.0] * (self.running - len(self._since))
+        if not known and any(age >= mean for age in ages):
+            return None   # a claim past the mean cost, and no run of it measured yet
+        running = sum(max(0.0, mean - age) for age in ages)
+        return (max(sum(known), running) + waiting * mean) / self.slots
 
     def line(self):
-        runs = self.executor.runs_in_flight() if self.executor is not None else 0
-        eta = self.eta()
+        in_flight = self._in_flight()
+        runs = len(in_flight)
+        eta = self.eta(in_flight)
         return (f"[{self.label}] {self.done}/{self.total} claims done, {runs} "
                 f"run{'' if runs == 1 else 's'} in flight, "
                 f"{time.perf_counter() - self.t0:.1f} s elapsed, "
                 f"eta {'?' if eta is None else f'{eta:.0f} s'}")
 
     def show(self, force=False):
-        """Draw the line (unless nothing but the clock changed since the last one)."""
+        """Draw the line: always when ``force``, else when the counts changed or
+        :data:`PERIOD_S` passed since the last line."""
         if not self.enabled:
             return
         text = self.line()
-        state = self.PATTERN.sub(lambda m: f"{m['done']}/{m['runs']}", text)
-        if not force and state == self._last:
+        m = self.PATTERN.match(text)
+        state = (m["done"], m["runs"])
+        now = time.perf_counter()
+        if not force and state == self._last and now - self._last_time < self.PERIOD_S:
             return
-        self._last = state
+        self._last, self._last_time = state, now
         print(text, file=self.stream or sys.stderr, flush=True)
 
 

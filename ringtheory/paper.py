@@ -281,8 +281,8 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
         config.clear_cache()  # in-process analysis shared between claims (annulus runs)
     found = {}
     t_all = time.perf_counter()
-    bar = engine.LedgerProgress(len(ids), executor, enabled=config.progress,
-                                stream=config.stream)
+    bar = engine.LedgerProgress(len(ids), executor, runs_dir=config.out / "runs",
+                                enabled=config.progress, stream=config.stream)
     todo = []
     for number, cid in enumerate(ids, 1):
         saved, why = (None, None) if fresh else _load_saved(config, cid)
@@ -302,6 +302,7 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
         try:
             for number, cid in todo:
                 config.log(f"[{number}/{len(ids)}] {cid}: computing ({config.mode}) ...")
+                bar.started()
                 t0 = time.perf_counter()
                 claim, error = _compute(config, cid)
                 seconds = time.perf_counter() - t0
@@ -319,6 +320,9 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
                                      "out": str(config.out.resolve()),
                                      "run_budget_s": config.run_budget_s}) for _, cid in todo]
         numbers = {cid: number for number, cid in todo}
+        unfinished = [len(todo)]
+        for _ in range(min(bar.slots, len(todo))):   # one claim per worker thread at a time
+            bar.started()
 
         def arrived(task, res):
             cid = task.key
@@ -333,7 +337,10 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
             config.log(f"[{numbers[cid]}/{len(ids)}] {cid}: {claim.verdict} "
                        f"({res.seconds:.1f} s on {res.worker or 'the cluster'})")
             found[cid] = claim
+            unfinished[0] -= 1
             bar.finished(res.seconds)
+            if bar.running < min(bar.slots, unfinished[0]):
+                bar.started()   # the thread it freed takes the next claim
 
         engine.run_tasks(tasks, executor, progress=False, on_result=arrived, label="ledger",
                          heartbeat=bar.show)
