@@ -117,7 +117,8 @@ def test_tiny_setup_claims_run_and_resume(tmp_path):
         json.dumps(c.data)                                  # the ledger can store it
         _recheck(cid, c.data, c.verdict)
     # the torque rule's sentence states the horizon test
-    assert "confirmed if the run reached its horizon" in got["annulus_torque"].evidence
+    assert A.TORQUE_RULE.sentence() in got["annulus_torque"].evidence
+    assert "and the run reaches that time" in A.TORQUE_RULE.sentence()
     # a second configuration on the same directory reads the runs back
     again = LedgerConfig(out=tmp_path, progress=False, tiny=True)
     for cid, fn in CLAIMS.items():

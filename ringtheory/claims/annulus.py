@@ -13,6 +13,7 @@ import numpy as np
 
 from ringtheory.claims import Claim
 from ringtheory.claims.annulus_analysis import (
+    AGREEMENT,
     BREAKUP_SCATTER,
     L1_TOLERANCE,
     MAIN_H,
@@ -43,7 +44,7 @@ from ringtheory.claims.annulus_plots import (
     plot_l1_all,
     plot_resolution,
 )
-from ringtheory.claims.rules import AnyRun, RatioWithin, Rule, WithinUntil
+from ringtheory.claims.rules import AnyRun, RatioWithin, Rule
 from ringtheory.criteria import INNER_EDGE_THRESHOLDS, NU_RTOL
 from ringtheory.paper_setup import ANNULUS
 
@@ -87,17 +88,9 @@ ANY_RUN_WHY = ("the runs differ only in what the paper does not state (h, and wh
                "paper's method in one reading of its unstated set-up (the evidence names it)")
 
 #: ``fig1``'s rule: some run follows the exact solution until its break-up after ten
-#: revolutions (:func:`fig1_assessment` on each run)
-FIG1_RULE = AnyRun(
-    "run",
-    WithinUntil("L1", FIG1_L1,
-                until=(f"its inner-edge break-up or {ANNULUS.breakup_revolutions:g} "
-                       "revolutions at r1, whichever is first"),
-                late=(f"{ANNULUS.breakup_revolutions / ONSET_FACTOR:.1f} revolutions "
-                      f"({ANNULUS.breakup_revolutions:g} over {ONSET_FACTOR:g}, the "
-                      "inner_edge_onset window: agreement up to a break-up at 0.2 revolutions "
-                      "is not agreement until the break-up after ten)")),
-    why=ANY_RUN_WHY)
+#: revolutions (:data:`~ringtheory.claims.annulus_analysis.AGREEMENT` on each run,
+#: :func:`fig1_assessment`)
+FIG1_RULE = AnyRun("run", AGREEMENT, why=ANY_RUN_WHY)
 
 
 @dataclass(frozen=True)
@@ -112,7 +105,7 @@ class InnerEdgeFirst(Rule):
     >>> run = {"onsets": {"0.1": [9.0, 10.0], "0.3": [10.0, 11.0]}}
     >>> rule.holds(run), rule.holds({"onsets": {"0.1": [9.0, 8.0], "0.3": [10.0, 11.0]}})
     (True, False)
-    >>> rule.describe()[:62]
+    >>> rule.statement()[:62]
     'at 0.1 and 0.3 dr the innermost ring crosses first and within '
     """
 
@@ -125,6 +118,11 @@ class InnerEdgeFirst(Rule):
         return (self.revolutions / self.factor, self.revolutions * self.factor)
 
     def describe(self):
+        return f"confirmed if {self.statement()}, else not reproduced"
+
+    def statement(self):
+        """The test on one run, in words (what :class:`~ringtheory.claims.rules.AnyRun`
+        quotes)."""
         low, high = self.window
         return ("at " + " and ".join(f"{t:g}" for t in self.thresholds)
                 + f" dr the innermost ring crosses first and within a factor {self.factor:g} "

@@ -8,6 +8,7 @@ imports.  Nothing here runs a simulation.
 """
 from __future__ import annotations
 
+from ringtheory.claims.rules import Window, WithinUntil
 from ringtheory.criteria import L1_TOLERANCE
 from ringtheory.experiments.annulus import (  # noqa: F401  (re-exported: the experiment's names)
     BREAKUP_SCATTER,
@@ -46,10 +47,13 @@ from ringtheory.experiments.annulus import (  # noqa: F401  (re-exported: the ex
     smoothed_exact_profile,
     split_times,
 )
+from ringtheory.paper_setup import ANNULUS
 
 __all__ = [
+    "AGREEMENT",
     "L1_TOLERANCE",
     "agreement",
+    "annulus_window",
     "BREAKUP_SCATTER",
     "DECIDED_SCATTER",
     "L1_LEVELS",
@@ -83,6 +87,38 @@ __all__ = [
     "split_times",
 ]
 
+
+
+#: the agreement rule on one run ("good agreement ... until the inner edge breaks up after ten
+#: revolutions"): ``fig1``'s and ``annulus_setup_variants``'s per-run rule, read through
+#: :func:`annulus_window`
+AGREEMENT = WithinUntil(
+    "L1", L1_TOLERANCE,
+    until=(f"its inner-edge break-up or {ANNULUS.breakup_revolutions:g} revolutions at r1, "
+           "whichever is first"),
+    late=(f"{ANNULUS.breakup_revolutions / ONSET_FACTOR:.1f} revolutions "
+          f"({ANNULUS.breakup_revolutions:g} over {ONSET_FACTOR:g}, the inner_edge_onset "
+          "window: agreement up to a break-up at 0.2 revolutions is not agreement until the "
+          "break-up after ten)"))
+
+
+def annulus_window(breakup_t, gm=1.0):
+    """The :class:`~ringtheory.claims.rules.Window` of the annulus's time-series rules: up to
+    the inner-edge break-up ``breakup_t`` (code units; None if none) or ten revolutions at
+    r1, whichever is first (:func:`horizon_time`), and no earlier than
+    :func:`onset_window`'s lower end.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import annulus_window, revolution_r1
+    >>> rev = revolution_r1()
+    >>> w = annulus_window(11 * rev)
+    >>> round(w.horizon_t / rev, 6), w.late_enough, annulus_window(0.2 * rev).late_enough
+    (10.0, True, False)
+    """
+    rev = revolution_r1(gm)
+    return Window(horizon_time(None if breakup_t is None else breakup_t / rev, gm),
+                  earliest_t=onset_window()[0] * rev)
 
 
 def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE, paused=False, gm=1.0):
@@ -127,19 +163,14 @@ def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE, paused=False, gm=1.0):
     >>> a["holds"], round(a["first_above_t"] / rev, 6)
     (False, 5.0)
     """
-    rev = revolution_r1(gm)
-    t, l1 = list(t), list(l1)
-    horizon = horizon_time(None if breakup_t is None else breakup_t / rev, gm)
-    within = [(a, b) for a, b in zip(t, l1) if a <= horizon * (1 + 1e-12)]
-    reached = bool(t) and t[-1] >= horizon * (1 - 1e-9)
-    late = horizon >= onset_window()[0] * rev * (1 - 1e-12)
-    above = [a for a, b in within if not b <= tolerance]
-    first = above[0] if above else None
-    held = [a for a, _ in within if first is None or a < first]
-    return {"horizon_t": horizon, "reached": reached, "late_enough": bool(late),
-            "holds": bool(reached and late and within and first is None),
-            "worst_l1": max((b for _, b in within), default=None),
-            "held_until_t": held[-1] if held else None, "first_above_t": first,
-            "undecided": bool(paused and not reached and first is None)}
+    import dataclasses
+
+    rule = (AGREEMENT if tolerance == AGREEMENT.tolerance
+            else dataclasses.replace(AGREEMENT, tolerance=tolerance))
+    a = rule.assess(list(t), list(l1), annulus_window(breakup_t, gm), paused=paused)
+    return {"horizon_t": a["horizon_t"], "reached": a["reached"],
+            "late_enough": a["late_enough"], "holds": a["holds"], "worst_l1": a["worst"],
+            "held_until_t": a["held_until_t"], "first_above_t": a["first_off_t"],
+            "undecided": a["undecided"]}
 
 

@@ -30,9 +30,9 @@ import math
 
 import numpy as np
 
-from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
 from ringtheory.claims.annulus_analysis import (
+    AGREEMENT,
     BREAKUP_SCATTER,
     L1_TOLERANCE,
     MAIN_H,
@@ -41,6 +41,7 @@ from ringtheory.claims.annulus_analysis import (
     horizon_time,
     revolution_r1,
 )
+from ringtheory.claims.rules import AllOf, AnyRun, Window, WithinUntil
 from ringtheory.criteria import (
     APSIS_COS,
     GROWTH_SIGNIFICANCE,
@@ -60,7 +61,10 @@ from ringtheory.thresholds import first_crossing
 
 __all__ = [
     "L1_TOLERANCE",
+    "MECHANISM_RULE",
     "TORQUE_RTOL",
+    "TORQUE_RULE",
+    "VARIANTS_RULE",
     "agreement",
     "claim_annulus_setup_variants",
     "claim_annulus_torque",
@@ -76,6 +80,22 @@ __all__ = [
 #: :func:`~ringtheory.claims.annulus_analysis.agreement`, shared with fig1)
 BREAKUP_FACTOR = ONSET_FACTOR
 
+#: ``annulus_setup_variants``'s rule: some variant meets the agreement rule of fig1
+VARIANTS_RULE = AnyRun(
+    "variant", AGREEMENT,
+    why=("the claim asks whether any set-up does: each variant is one choice of what the "
+         "paper leaves open (h, Monaghan's switch) or of the initial v_r (Pringle's as "
+         "printed, zero, the SPH torque's), and the evidence names the variant that meets "
+         "it, so a confirmation resting on a v_r other than the printed one is seen as such"))
+
+#: ``annulus_torque``'s rule, on the horizon of fig1 (the inner-edge break-up, or ten
+#: revolutions at r1 if earlier or if there is none), which the run must reach
+TORQUE_RULE = WithinUntil(
+    "the interior torque fraction", TORQUE_RTOL, target=1.0, percent=True,
+    until=(f"its horizon (the inner-edge break-up, or {ANNULUS.breakup_revolutions:g} "
+           "revolutions at r1 if earlier or if there is none; a run that ends before it "
+           "cannot confirm)"))
+
 def variants_verdict(series):
     """``confirmed`` if some variant follows the exact solution (L1 <= :data:`L1_TOLERANCE`
     at every sample) to its inner-edge break-up or ten revolutions at r1, reached that
@@ -90,7 +110,7 @@ def variants_verdict(series):
     >>> variants_verdict([{"agreement": {"holds": False}}])
     'not reproduced'
     """
-    return criterion(any(x["agreement"]["holds"] for x in series))
+    return VARIANTS_RULE([x["agreement"]["holds"] for x in series])
 
 
 def _variants(config):
@@ -139,6 +159,8 @@ def claim_annulus_setup_variants(config):
     series = _variants(config)
     rev = revolution_r1()
     verdict = variants_verdict(series)
+    names = [f"{x['n_rings']} rings, {x['label']}" for x in series]
+    meets = [x["agreement"]["holds"] for x in series]
     lines = []
     for x in series:
         a = x["agreement"]
@@ -183,13 +205,10 @@ def claim_annulus_setup_variants(config):
                   f"{MAX_REVOLUTIONS:g} "
                   f"revolutions, so a break-up after L1 > {L1_STOP:g} is not measured here "
                   f"(fig1 and inner_edge_onset run longer). Runs: " + "; ".join(lines)
-                  + f". {longest}. CPU of all variants: {cpu:.0f} s. Verdict rule: confirmed if "
-                  f"some variant keeps L1 <= {L1_TOLERANCE:g} at every sample until its "
-                  f"inner-edge break-up or ten revolutions at r1, whichever is first, reached "
-                  f"that time, and that time is no earlier than "
-                  f"{ANNULUS.breakup_revolutions / BREAKUP_FACTOR:.1f} revolutions (a break-up "
-                  f"far before ten revolutions is not the paper's)."),
+                  + f". {longest}. CPU of all variants: {cpu:.0f} s. "
+                  + VARIANTS_RULE.evidence(names, meets) + " " + VARIANTS_RULE.sentence()),
         data={"series": series, "tolerance_l1": L1_TOLERANCE, "stop_l1": L1_STOP,
+              "runs_meeting_rule": VARIANTS_RULE.passing(names, meets),
               "breakup_scatter_dr": BREAKUP_SCATTER, "breakup_factor": BREAKUP_FACTOR,
               "cpu_s": cpu},
     )
@@ -205,8 +224,7 @@ def horizon_reached(t, horizon_t):
     >>> horizon_reached([0.0, 1.0, 2.0], 2.0), horizon_reached([0.0, 1.0], 2.0)
     (True, False)
     """
-    t = list(t)
-    return bool(t) and t[-1] >= horizon_t * (1 - 1e-9)
+    return Window(horizon_t).reached(t)
 
 
 def torque_verdict(t, fraction, horizon_t):
@@ -227,12 +245,8 @@ def torque_verdict(t, fraction, horizon_t):
     >>> torque_verdict([0.0, 1.0], [1.0, 1.0], horizon_t=2.0)              # ended too early
     ('not reproduced', 1.0, None)
     """
-    within = [(a, f) for a, f in zip(t, fraction) if a <= horizon_t * (1 + 1e-12)]
-    off = [a for a, f in within if not abs(f - 1.0) <= TORQUE_RTOL]
-    first = off[0] if off else None
-    held = [a for a, _ in within if first is None or a < first]
-    return (criterion(horizon_reached(t, horizon_t) and bool(within) and first is None),
-            (held[-1] if held else None), first)
+    a = TORQUE_RULE.assess(t, fraction, Window(horizon_t))
+    return TORQUE_RULE(a), a["held_until_t"], a["first_off_t"]
 
 
 def claim_annulus_torque(config):
@@ -321,9 +335,7 @@ def claim_annulus_torque(config):
                   f"or if there is none), "
                   + ("reached" if reached else f"NOT reached (the run ended at "
                                                 f"{t[-1] / rev:.2f} rev)")
-                  + f". Verdict rule: confirmed if the run reached its horizon and the "
-                  f"fraction is within {TORQUE_RTOL:.0%} of 1 at every sample up to it; a run "
-                  f"that ends before its horizon cannot confirm. CPU {cpu:.0f} s."),
+                  + ". " + TORQUE_RULE.sentence() + f" CPU {cpu:.0f} s."),
         data={"n_rings": n, "h_over_dr": MAIN_H, "t": t, "revolutions": [x / rev for x in t],
               "torque_fraction": frac, "median_gap_over_h": med_gap, "max_gap_over_h": max_gap,
               "torque_ratio_by_ring": [r["torque_ratio"] for r in records],
@@ -335,6 +347,19 @@ def claim_annulus_torque(config):
     )
 
 
+
+
+#: ``inner_edge_mechanism``'s rule: the three tests of :func:`mechanism_verdict`, on ring 0's
+#: samples from its isolation to its break-up
+MECHANISM_RULE = AllOf(
+    (("apastron_near_neighbour", "the particles are nearer ring 1 near apastron than near "
+      "periastron"),
+     ("drag_at_apastron", "the drag near apastron exceeds that near periastron"),
+     ("grows", "e_rms rises (positive fitted slope, a higher last value, and a fitted rise of "
+      f"more than {GROWTH_SIGNIFICANCE:g} times the samples' rms scatter about the fit)")),
+    preamble=(f"from ring 0's isolation (gap to ring 1 > {ISOLATION_GAP:g} h, the paper's "
+              "'somewhat separated'; t = 0 if it never is before the break-up) to its "
+              f"break-up (scatter > {BREAKUP_SCATTER:g} dr),"))
 
 
 def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastron,
@@ -388,8 +413,7 @@ def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastro
     tests.update(drag_ratio=ratio, drag_at_apastron=bool(ratio is not None and ratio > 1.0))
     tests["apastron_near_neighbour"] = bool(gap_apastron is not None and gap_periastron
                                             is not None and gap_apastron < gap_periastron)
-    return criterion(tests["grows"] and tests["drag_at_apastron"]
-                     and tests["apastron_near_neighbour"]), tests
+    return MECHANISM_RULE(tests), tests
 
 
 def claim_inner_edge_mechanism(config):
@@ -483,16 +507,9 @@ def claim_inner_edge_mechanism(config):
                   f"{_f(drag_a, 5)}, near periastron (cos f > {APSIS_COS:g}, {n_p}) "
                   f"{_f(drag_p, 5)}; de/dt from the SPH force there {_f(dedt_a, 5)} / "
                   f"{_f(dedt_p, 5)} (drag, gaps and de/dt pooled over the rule's window). "
-                  f"Verdict rule: confirmed if, from ring 0's isolation (gap to ring 1 > "
-                  f"{ISOLATION_GAP:g} h, the paper's 'somewhat separated'; t = 0 if it never is "
-                  f"before the break-up) to its break-up (scatter > {BREAKUP_SCATTER:g} dr), "
-                  f"the particles are nearer "
-                  f"ring 1 near apastron than near periastron, the drag near apastron exceeds "
-                  f"that near periastron, and e_rms rises (positive fitted slope, a higher "
-                  f"last value, and a fitted rise of more than {GROWTH_SIGNIFICANCE:g} times "
-                  f"the samples' rms scatter about the fit; here rise "
-                  f"{_f(tests.get('rise'), 4)} against scatter {_f(tests.get('scatter'), 4)})."
-                  f" CPU: shared with annulus_torque."),
+                  + MECHANISM_RULE.sentence()[:-1] + f" (here rise {_f(tests.get('rise'), 4)} "
+                  f"against scatter {_f(tests.get('scatter'), 4)}). CPU: shared with "
+                  "annulus_torque."),
         data={"t": t, "revolutions": [x / rev for x in t], "e_rms": e,
               "e_coherent": [r["e_coherent"] for r in records],
               "e_breathing": [r["e_breathing"] for r in records],

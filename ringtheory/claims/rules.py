@@ -22,7 +22,7 @@ Examples
 --------
 >>> from ringtheory.claims.rules import Window, WithinUntil
 >>> rule = WithinUntil("L1", 0.05, until="the break-up")
->>> rule.describe()
+>>> rule.statement()
 'L1 <= 0.05 at every sample until the break-up, and the run reaches that time'
 >>> rule.assess([0.0, 1.0, 2.0], [0.01, 0.02, 0.03], Window(2.0))["holds"]
 True
@@ -119,7 +119,7 @@ class WithinUntil(Rule):
     >>> from ringtheory.claims.rules import Window, WithinUntil
     >>> rule = WithinUntil("the torque fraction", 0.1, target=1.0, percent=True,
     ...                    until="its horizon")
-    >>> rule.describe()
+    >>> rule.statement()
     'the torque fraction within 10% of 1 at every sample until its horizon, and the run reaches that time'
     >>> a = rule.assess([0.0, 1.0, 2.0], [1.0, 1.5, 1.0], Window(2.0))
     >>> a["holds"], a["first_off_t"], rule(a)
@@ -139,6 +139,10 @@ class WithinUntil(Rule):
         return abs(value - self.target) <= self.tolerance
 
     def describe(self):
+        return f"confirmed if {self.statement()}, else not reproduced"
+
+    def statement(self):
+        """The test on one series, in words (what :class:`AnyRun` quotes)."""
         if self.target is None:
             test = f"{self.quantity} <= {self.tolerance:g}"
         elif self.percent:
@@ -184,7 +188,7 @@ class AnyRun(Rule):
     """A best-of-N rule: confirmed if some run meets ``per_run``, else not reproduced.
 
     ``runs`` names what is run (e.g. "run of the series"), ``per_run`` says the test on one
-    run (a string or an object with ``describe()``), ``why`` why any one run stands for the
+    run (a string or an object with ``statement()``), ``why`` why any one run stands for the
     paper's statement: the runs differ only in what the paper does not state, so a run
     that meets it is the paper's method in one reading of its unstated set-up.
     :meth:`passing` names the runs that meet it, for the evidence.
@@ -207,7 +211,7 @@ class AnyRun(Rule):
     why: str
 
     def describe(self):
-        test = self.per_run if isinstance(self.per_run, str) else self.per_run.describe()
+        test = self.per_run if isinstance(self.per_run, str) else self.per_run.statement()
         return (f"confirmed if, for some {self.runs}, {test}, else not reproduced; any one run "
                 f"stands for the statement: {self.why}")
 
