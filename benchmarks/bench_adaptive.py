@@ -8,6 +8,22 @@ the cost per step of each, their ratio (median over rounds), the number of
 evaluations of the number density n_i that the h solve takes per step, and
 the candidate pairs of both lists.  Only the in-run ratio means anything.
 
+Revolutions (``--revolutions R``).  The same comparison over the first R
+revolutions at r1 (the annulus's inner edge, ``ringtheory.paper_setup.ANNULUS.r1``
+as the scene builder takes it; period ``ringtheory.model.rotation_period``), in
+interleaved blocks of ``--block`` steps, from t = 0: per code the ms per step,
+the microseconds per particle-step (wall and CPU), the pair-list builds and the
+h-solve evaluations, and the ratio adaptive / fixed of the whole run.  At
+paper resolution two revolutions are ~920 steps of each code (a few minutes).
+
+Cost chart (``--chart-cost PNG``).  For the adaptive path, the cost per step
+against the h-solve tolerance (``--tolerances``) and the pair-list skin
+(``--skins``, in units of h), each run from t = 0 over ``--revolutions``
+(default 2) revolutions at r1 of an annulus (default 11 rings), with the fixed-h
+run of the same scene as the baseline, and beside it the L1 error at the end
+as the claims ledger measures it.  The L1 depends on the tolerance only (the
+skin changes which zero-weight pairs the list carries, not the force).
+
 Chart (``--chart PNG``).  Runs an adaptive annulus (default 11 rings,
 6,152 particles, h = 1.5 dr) to the times ``--times``, checkpointed as
 snapshots in ``--out`` (an interrupted chart resumes from them), and plots
@@ -19,6 +35,8 @@ exactly as the claims ledger measures them for fixed h
 (``ringtheory.claims.annulus``).
 
 Run:  python benchmarks/bench_adaptive.py [--steps 6 --rounds 3] [--n-rings 21 --n-particles 22420]
+      python benchmarks/bench_adaptive.py --revolutions 2
+      python benchmarks/bench_adaptive.py --chart-cost cost.png [--n-rings 11]
       python benchmarks/bench_adaptive.py --chart h_vs_r.png --times 0 0.5 1 2 4 8 16
 The cost part takes about a minute at paper resolution; the chart about
 1.5 s per step on a loaded machine (700 steps to t = 16 at 11 rings).
@@ -26,7 +44,6 @@ The cost part takes about a minute at paper resolution; the chart about
 from __future__ import annotations
 
 import argparse
-import math
 import statistics
 import time
 from pathlib import Path
@@ -34,8 +51,16 @@ from pathlib import Path
 import numpy as np
 
 from ringtheory import sph
+from ringtheory.model import rotation_period
+from ringtheory.paper_setup import ANNULUS
+from ringtheory.sph import smoothing
 from ringtheory.sph.integrator import step
 from ringtheory.sph.state import DEFAULT_SKIN, _ensure_forces
+
+
+def _revolution(scene):
+    """The rotation period at r1, the annulus's inner edge (the scene builder's default)."""
+    return rotation_period(ANNULUS.r1, scene.gm)
 
 
 def _scene(n_rings, n_particles, h_over_dr, smoothing):
@@ -43,15 +68,168 @@ def _scene(n_rings, n_particles, h_over_dr, smoothing):
     return sph.annulus(n_rings, n_particles, h=h_over_dr * dr, smoothing=smoothing)
 
 
-def _advance(state, dt, steps):
-    """Wall time of ``steps`` steps, and the h-solve evaluations of each."""
+def _advance(state, dt, steps, skin=DEFAULT_SKIN, cpu=False):
+    """Wall time of ``steps`` steps, and the h-solve evaluations of each (and, with
+    ``cpu``, the process CPU time as a third value)."""
     iters = []
+    c0 = time.process_time()
     t0 = time.perf_counter()
     for _ in range(steps):
-        step(state, dt)
+        step(state, dt, skin)
         state.time += dt
         iters.append(state.h_iterations)
-    return time.perf_counter() - t0, iters
+    wall = time.perf_counter() - t0
+    if cpu:
+        return wall, iters, time.process_time() - c0
+    return wall, iters
+
+
+def revolutions(args):
+    """Fixed and adaptive h from t = 0 over ``args.revolutions`` revolutions at r1,
+    interleaved in blocks of ``args.block`` steps."""
+    fixed = _scene(args.n_rings, args.n_particles, args.h_over_dr, "fixed")
+    adaptive = fixed.with_(smoothing="adaptive")
+    dt = sph.stability_limits(fixed)["dt_default"]
+    t_end = args.revolutions * _revolution(fixed)
+    total = max(1, round(t_end / dt))
+    states = {"fixed": sph.initial_state(fixed), "adaptive": sph.initial_state(adaptive)}
+    wall = {k: 0.0 for k in states}
+    cpu = {k: 0.0 for k in states}
+    evals = []
+    for name, st in states.items():           # the first list and force, timed as a step's
+        c0, t0 = time.process_time(), time.perf_counter()
+        _ensure_forces(st, args.skin)
+        wall[name] += time.perf_counter() - t0
+        cpu[name] += time.process_time() - c0
+    done = 0
+    blocks = []
+    pair_steps = {k: 0 for k in states}            # candidate pairs summed over the steps
+    while done < total:
+        k = min(args.block, total - done)
+        per = {}
+        for name, st in states.items():
+            before = len(st.pairs.i)
+            w, it, c = _advance(st, dt, k, args.skin, cpu=True)
+            pair_steps[name] += k * 0.5 * (before + len(st.pairs.i))
+            wall[name] += w
+            cpu[name] += c
+            per[name] = w
+            if name == "adaptive":
+                evals += it
+        blocks.append(per["adaptive"] / per["fixed"])
+        done += k
+        if not args.no_progress:
+            print(f"  step {done}/{total}: adaptive / fixed {blocks[-1]:.2f} in this block, "
+                  f"{wall['adaptive'] / wall['fixed']:.2f} so far", flush=True)
+    n = fixed.n
+    h = states["adaptive"].smoothing_lengths / fixed.h
+    print(f"annulus {args.n_rings} rings, {n} particles, h = {args.h_over_dr:g} dr, dt = {dt:.4g}, "
+          f"skin = {args.skin:g} h: {total} steps of each code to t = {total * dt:.4g} = "
+          f"{total * dt / _revolution(fixed):.3f} revolutions at r1, interleaved in blocks of "
+          f"{args.block}")
+    for name, st in states.items():
+        extra = ""
+        if name == "adaptive":
+            extra = (f", {np.mean(evals):.2f} h-solve evaluations of n_i per step "
+                     f"({sum(evals)} in all, max {max(evals)}), h_i / h in "
+                     f"[{h.min():.3f}, {h.max():.3f}] at the end")
+        print(f"{name + ' h:':12s}{1e3 * wall[name] / total:8.1f} ms/step, "
+              f"{1e6 * wall[name] / (total * n):6.2f} us/particle-step wall, "
+              f"{1e6 * cpu[name] / (total * n):6.2f} us CPU; {st.pairs.builds} list builds, "
+              f"{pair_steps[name] / total:.0f} candidate pairs per step on average "
+              f"({len(st.pairs.i)} at the end), {1e9 * wall[name] / pair_steps[name]:.0f} ns "
+              f"wall per candidate pair-step{extra}")
+    print(f"adaptive / fixed per particle-step: {wall['adaptive'] / wall['fixed']:.2f} wall, "
+          f"{cpu['adaptive'] / cpu['fixed']:.2f} CPU (whole run); blocks: median "
+          f"{statistics.median(blocks):.2f}, range {min(blocks):.2f}..{max(blocks):.2f}")
+    per_pair = (wall["adaptive"] / pair_steps["adaptive"]) / (wall["fixed"] / pair_steps["fixed"])
+    print(f"adaptive / fixed per candidate pair-step: {per_pair:.2f} wall (the adaptive h keeps "
+          f"its neighbour number as the annulus spreads; the fixed h's falls)")
+    return {"ratio_wall": wall["adaptive"] / wall["fixed"], "ratio_cpu": cpu["adaptive"] / cpu["fixed"]}
+
+
+def _timed_run(scene, dt, t_end, skin, tol=None):
+    """Run ``scene`` from t = 0 to ``t_end`` by fixed steps; (state, s per step, evals per step)."""
+    old = smoothing.H_TOLERANCE
+    if tol is not None:
+        smoothing.H_TOLERANCE = tol               # read by the integrator's h solve at each call
+    try:
+        state = sph.initial_state(scene)
+        steps = max(1, round(t_end / dt))
+        t0 = time.perf_counter()
+        _ensure_forces(state, skin)
+        ev = []
+        for k in range(steps):
+            step(state, dt, skin)
+            state.time = (k + 1) * dt
+            ev.append(state.h_iterations)
+        return state, (time.perf_counter() - t0) / steps, float(np.mean(ev))
+    finally:
+        smoothing.H_TOLERANCE = old
+
+
+def chart_cost(args):
+    """Adaptive step cost against the h-solve tolerance and the skin, and the L1 at
+    the end, over ``args.revolutions`` revolutions at r1."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fixed = _scene(args.n_rings, args.n_particles, args.h_over_dr, "fixed")
+    adaptive = fixed.with_(smoothing="adaptive")
+    dt = sph.stability_limits(fixed)["dt_default"]
+    t_end = args.revolutions * _revolution(fixed)
+    print(f"cost chart: annulus {args.n_rings} rings, {fixed.n} particles, h = "
+          f"{args.h_over_dr:g} dr, dt = {dt:.4g}, {round(t_end / dt)} steps to t = {t_end:.4g} "
+          f"({args.revolutions:g} revolutions at r1)", flush=True)
+    rows = []
+    base = {}
+    for tol in args.tolerances:
+        for skin in args.skins:
+            if skin not in base:                 # the fixed-h baseline at this skin, just before
+                st_f, sf, _ = _timed_run(fixed, dt, t_end, skin)
+                base[skin] = (sf, _ring_stats(st_f, st_f.smoothing_lengths)["L1"])
+                print(f"  fixed h, skin {skin:g}: {1e3 * sf:.1f} ms/step, "
+                      f"L1 = {base[skin][1]:.5f}", flush=True)
+            st, sa, ev = _timed_run(adaptive, dt, t_end, skin, tol)
+            l1 = _ring_stats(st, st.smoothing_lengths)["L1"]
+            rows.append((tol, skin, sa, ev, st.pairs.builds, l1))
+            print(f"  adaptive tol {tol:g}, skin {skin:g}: {1e3 * sa:.1f} ms/step "
+                  f"({sa / base[skin][0]:.2f} x fixed), {ev:.2f} evaluations/step, "
+                  f"{st.pairs.builds} list builds, L1 = {l1:.8f}", flush=True)
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.5))
+    tols = sorted(set(r[0] for r in rows))
+    for skin in args.skins:
+        sel = [r for r in rows if r[1] == skin]
+        sel.sort()
+        ax.semilogx([r[0] for r in sel], [1e3 * r[2] for r in sel], "o-",
+                    label=f"skin {skin:g} h ({np.mean([r[4] for r in sel]):.0f} list builds)")
+        for r in sel:                             # h-solve evaluations per step at each point
+            ax.annotate(f"{r[3]:.2f}", (r[0], 1e3 * r[2]), fontsize=7, xytext=(3, 3),
+                        textcoords="offset points")
+    for skin, (sf, _) in base.items():
+        ax.axhline(1e3 * sf, ls=":", color="gray")
+    ax.axhline(1e3 * 2 * base[DEFAULT_SKIN if DEFAULT_SKIN in base else args.skins[0]][0],
+               ls="--", color="k", lw=0.8, label="2 x fixed h (target)")
+    ax.set_xlabel("h-solve tolerance on n_i h_i^2")
+    ax.set_ylabel("ms per step (adaptive, labels: h-solve evaluations per step; "
+                  "dotted: fixed h)", fontsize=8)
+    ax.set_title(f"adaptive step cost, {args.n_rings} rings, {fixed.n} particles")
+    ax.legend(fontsize=8)
+    l1 = [np.mean([r[5] for r in rows if r[0] == t]) for t in tols]
+    bx.semilogx(tols, l1, "s-", label="adaptive h")
+    bx.axhline(base[args.skins[0]][1], ls=":", color="gray", label="fixed h")
+    bx.set_xlabel("h-solve tolerance on n_i h_i^2")
+    bx.set_ylabel(f"L1 at t = {t_end:.3g} ({args.revolutions:g} rev at r1)")
+    bx.set_title("L1 against the exact solution (as the claims ledger)")
+    bx.ticklabel_format(axis="y", useOffset=False)
+    bx.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(args.chart_cost, dpi=110)
+    plt.close(fig)
+    print(f"chart {args.chart_cost}")
+    return rows
 
 
 def cost(args):
@@ -123,7 +301,7 @@ def chart(args):
     if n_particles is None:
         n_particles = round(22420 * (args.n_rings / 21) ** 2)
     scene = _scene(args.n_rings, n_particles, args.h_over_dr, "adaptive")
-    rev = 2 * math.pi * 0.8 ** 1.5
+    rev = _revolution(scene)
     state = sph.initial_state(scene)
     _ensure_forces(state, DEFAULT_SKIN)
     fig, ax = plt.subplots(figsize=(8, 5))
@@ -176,7 +354,32 @@ def main(argv=None):
     p.add_argument("--snapshot-every", type=int, default=100)
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--cost", action="store_true", help="with --chart: measure the cost too")
+    p.add_argument("--revolutions", type=float, default=None,
+                   help="compare the codes over this many revolutions at r1 from t = 0 "
+                        "(with --chart-cost: the run length, default 2)")
+    p.add_argument("--block", type=int, default=10, help="steps per interleaved block")
+    p.add_argument("--skin", type=float, default=DEFAULT_SKIN, help="pair-list skin in h")
+    p.add_argument("--chart-cost", default=None,
+                   help="write the adaptive cost against tolerance and skin (and L1) to this PNG")
+    p.add_argument("--tolerances", type=float, nargs="+", default=[1e-10, 1e-8, 1e-6, 1e-4])
+    p.add_argument("--skins", type=float, nargs="+", default=[0.25, 0.5, 1.0])
     args = p.parse_args(argv)
+    if args.chart_cost:
+        if args.n_rings is None:
+            args.n_rings = 11
+        if args.n_particles is None:
+            args.n_particles = round(22420 * (args.n_rings / 21) ** 2)
+        if args.revolutions is None:
+            args.revolutions = 2.0
+        chart_cost(args)
+        return
+    if args.revolutions is not None:
+        if args.n_rings is None:
+            args.n_rings = 21
+        if args.n_particles is None:
+            args.n_particles = round(22420 * (args.n_rings / 21) ** 2)
+        revolutions(args)
+        return
     if args.chart:
         if args.n_rings is None:
             args.n_rings = 11

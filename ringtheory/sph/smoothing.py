@@ -34,7 +34,7 @@ previous h advanced by its rate ``d ln h/dt = -(dg/dt)/(dg/dln h)`` (from the
 velocities of the last force evaluation) and, to second order, by the rate's
 change over the last step (``State.h_rate_slope``), and stopped when
 ``|g_i - eta_h^2| <= H_TOLERANCE eta_h^2`` for every particle (or its bracket
-has shrunk to round-off).  The forces then use the
+has shrunk to round-off).  The density and the forces then use the
 kernel values of that last evaluation, so they use exactly the accepted h_i.
 
 Calibration.  ``eta_h^2`` is the mean of ``g_i(h)`` at the scene's h over the
@@ -79,10 +79,18 @@ by 12-15 % and break ``nu = alpha h c / 8``.
 Pair lists.  A particle's neighbours lie within ``support h_i``; a list built
 at reference positions holds every pair closer than ``max(C_i, C_j) + S``
 with ``C_i = (1 + COVER_MARGIN) support h_i`` and skin ``S = skin median(h)``.
-It stays valid while the displacement test of :class:`.neighbours.PairList`
-holds for ``C = max C_i`` and every ``support h_i <= C_i``; the h solve never
-lets h_i pass ``C_i / support`` (nor ``H_CAP h``) and asks for a new list
+It is valid for smoothing lengths with ``support h_i <= A_i``, the per-particle
+radii of :meth:`AdaptivePairList.allowed_radii` (the cover ``C_i`` while the
+displacement test of :class:`.neighbours.PairList` holds for ``C = max C_i``;
+after that each particle's own cover and local shear bound); the h solve never
+lets h_i pass ``A_i / support`` (nor ``H_CAP h``) and asks for a new list
 when a root lies beyond it.
+
+Cost.  Per step the h solve evaluates n_i about twice (the second-order start),
+the last evaluation also sums the density, and the force pass reuses its
+exponentials; the second evaluation re-uses the first one's exponentials
+(:func:`_g_terms`, ``start``).  The pair passes are the fixed path's: fixed
+chunks of the list on the thread pool, summed in chunk order.
 """
 from __future__ import annotations
 
