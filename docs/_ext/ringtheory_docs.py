@@ -58,6 +58,7 @@ API_MODULES = (
     "ringtheory.sph.diagnostics",
     "ringtheory.sph.cli",
     "ringtheory.growth_measurement",
+    "ringtheory.engine",
     "ringtheory.checks",
     "ringtheory.checks.rules",
     "ringtheory.checks.section1",
