@@ -54,7 +54,11 @@ h = 1.5 and 2 dr at K = 1 ... 3000, adaptive h at five K, the convergence runs a
 and 41) adds about 7 CPU-hours more (estimated, not run whole: the measured 21-ring fixed
 runs cost 2.3-2.7 us per particle-step over up to 6,000 steps to 30 revolutions, ~250 s
 each; an adaptive particle-step about ten times that, so the five adaptive runs are about
-4.7 of the 7 hours).  Progress goes to stderr, the summary to stdout.
+4.7 of the 7 hours).  Progress goes to stderr -- a line per claim and per run checkpoint,
+and the ledger's one progress line, ``[ledger] D/N claims done, R runs in flight, E s
+elapsed, eta T s`` (:class:`ringtheory.engine.LedgerProgress`) --, the summary to stdout.
+The claims and their runs go through the run engine (:mod:`ringtheory.engine`) on the
+executor that ``--workers`` / ``--scheduler`` choose (default: serial).
 """
 from __future__ import annotations
 

@@ -29,7 +29,13 @@ import sys
 
 from ringtheory import engine as _engine
 from ringtheory._io import atomic_write_text
-from ringtheory.engine import MISSING_EXTRA, EngineUnavailable, Task, TaskResult
+from ringtheory.engine import (  # execute: re-exported, as before the engine
+    MISSING_EXTRA,
+    EngineUnavailable,
+    Task,
+    TaskResult,
+    execute,  # noqa: F401
+)
 
 __all__ = [
     "Task",

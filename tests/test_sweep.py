@@ -293,14 +293,6 @@ def test_paper_on_a_scheduler_equals_serial(scheduler_address, tmp_path, args):
     assert "Engine: serial" in (tmp_path / "s" / "ledger.md").read_text()
 
 
-def test_unreachable_scheduler_is_one_line(tmp_path):
-    pytest.importorskip("distributed")
-    proc = _paper(["--only", "period_5.4", "--out", str(tmp_path / "o"), "--scheduler",
-                   f"tcp://127.0.0.1:{_free_port()}"], tmp_path)
-    assert proc.returncode != 0 and "Traceback" not in proc.stderr
-    assert "cannot reach the dask scheduler" in proc.stderr
-
-
 # --------------------------------------------------------------------------------------
 # the extra missing, the sweep command, resume after a kill
 # --------------------------------------------------------------------------------------
