@@ -22,7 +22,8 @@ from __future__ import annotations
 
 __all__ = [
     "ABOUT_FACTOR", "APSIS_COS", "BREAKUP_SCATTER", "DECIDED_SCATTER", "DOUBLE_TOGETHER_RTOL",
-    "DOUBLE_PHASE_RTOL", "GROWTH_RTOL", "GROWTH_SIGNIFICANCE", "INNER_EDGE_THRESHOLDS",
+    "DOUBLE_PHASE_RTOL", "FIG2_BROADENED_FRACTION", "FIG2_GROWTH_FACTOR",
+    "GROWTH_RTOL", "GROWTH_SIGNIFICANCE", "INNER_EDGE_THRESHOLDS",
     "ISOLATION_GAP", "L1_LEVELS", "L1_TOLERANCE", "LINEAR_MARGIN", "NU_RTOL", "ONSET_FACTOR",
     "ONSET_RTOL", "ONSET_WIDTH_OVER_H", "PLAUSIBLE_NOISE", "TORQUE_RTOL",
 ]
@@ -90,6 +91,13 @@ GROWTH_RTOL = 0.01
 ONSET_RTOL = 0.10
 #: noise amplitudes a set-up could plausibly carry (round-off .. visibly perturbed)
 PLAUSIBLE_NOISE = (1e-13, 1e-2)
+#: Fig. 2's "broadened" at 4.1 periods: the ring's rms width is at least this fraction of
+#: the onset width (the onset, 4 periods, falls just before the snapshot)
+FIG2_BROADENED_FRACTION = 0.5
+#: Fig. 2's "broadened significantly ... eccentric orbits" at 5.8 periods: the width grows by
+#: this factor from 4.1 periods, and the rms eccentricity by it from 0.2 periods (against
+#: the leapfrog's shadow-orbit floor, ~3e-4, which the 0.2-period value measures)
+FIG2_GROWTH_FACTOR = 3.0
 #: "after four rotation periods": an inner-ring onset counts as the paper's when it lies
 #: within this factor of the printed figure, either side -- the annulus's window for its
 #: "after ten revolutions" (the paper gives one significant figure and no threshold)

@@ -33,13 +33,111 @@ of 2h.  Tiny mode (a framework test) shrinks the runs, not the rule.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
+from ringtheory.claims.rules import Rule
 from ringtheory.criteria import ABOUT_FACTOR, DOUBLE_PHASE_RTOL, DOUBLE_TOGETHER_RTOL
 from ringtheory.experiments.double_ring import double_ring_series
 from ringtheory.paper_setup import DOUBLE_RING
 
-__all__ = ["ABOUT_FACTOR", "double_ring_verdict", "claim_double_ring_2h", "onset_window"]
+__all__ = ["ABOUT_FACTOR", "DOUBLE_RING_RULE", "DoubleRingRule", "double_ring_verdict",
+           "claim_double_ring_2h", "onset_window"]
+
+
+@dataclass(frozen=True)
+class DoubleRingRule(Rule):
+    """The ``double_ring_2h`` rule: the paper's sentences on two rings either side of 2h,
+    with the printed numbers of :data:`~ringtheory.paper_setup.DOUBLE_RING` and the
+    tolerances of :mod:`ringtheory.criteria`.
+
+    :meth:`tests` gives the five tests on the rows (each over the runs on its side of
+    ``threshold_h``; a side without runs fails), the call the verdict from them.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.double_ring import DoubleRingRule
+    >>> rule = DoubleRingRule()
+    >>> below = {"separation_h": 1.0, "onset_periods": [4.0, 4.1], "max_separation_h": 1.1}
+    >>> above = {"separation_h": 3.0, "onset_periods": [3.9, 4.6],
+    ...          "onset_own_periods": [4.1, 4.3], "indistinguishable_periods": 7.5}
+    >>> rule(rule.tests([below, above])), rule(rule.tests([below]))
+    ('confirmed', 'not reproduced')
+    >>> "within 10 %" in DoubleRingRule(together_rtol=0.1).describe()
+    True
+    """
+
+    threshold_h: float = DOUBLE_RING.threshold_h
+    onset_periods: float = DOUBLE_RING.onset_periods
+    merged_orbits: float = DOUBLE_RING.indistinguishable_orbits
+    about_factor: float = ABOUT_FACTOR
+    together_rtol: float = DOUBLE_TOGETHER_RTOL
+    phase_rtol: float = DOUBLE_PHASE_RTOL
+
+    @property
+    def window(self):
+        """``(low, high)`` in the inner ring's own periods: "after about four"."""
+        return (self.onset_periods / self.about_factor, self.onset_periods * self.about_factor)
+
+    def describe(self):
+        low, high = self.window
+        two_h = f"{self.threshold_h:g}h"
+        return (f"confirmed if below {two_h} the two onsets agree within "
+                f"{self.together_rtol * 100:g} % and the rings never drift more than {two_h} apart "
+                f"(one band), and above {two_h} the inner ring breaks up first, after about "
+                f"{self.onset_periods:g} rotation periods (its onset in its own periods "
+                f"within {low:.2f}-{high:g}: a factor {self.about_factor:g} either side, the "
+                "window the annulus uses for its 'after ten revolutions'), both onsets agree "
+                f"within {self.phase_rtol * 100:g} % in their own rotation periods (the outer 'at "
+                "its equivalent rotational phase') and the rings are indistinguishable (one "
+                "radial peak: |R1 - R0| <= 2 sqrt((w0^2 + w1^2)/2)) by the printed "
+                f"{self.merged_orbits:g} orbits (periods at 0.9); each side of {two_h} needs "
+                "at least one run; else not reproduced")
+
+    def _together(self, r):
+        a, b = r["onset_periods"]
+        return a is not None and b is not None and abs(a - b) <= self.together_rtol * max(a, b)
+
+    def _inner_about_four(self, r):
+        low, high = self.window
+        a, b = r["onset_periods"]
+        own = r["onset_own_periods"][0]
+        return (a is not None and own is not None and (b is None or a < b)
+                and low <= own <= high)
+
+    def _inner_first_same_phase(self, r):
+        a, b = r["onset_own_periods"]
+        ta, tb = r["onset_periods"]
+        return (a is not None and b is not None and ta < tb
+                and abs(a - b) <= self.phase_rtol * a)
+
+    def _merged_by_printed(self, r):
+        t = r["indistinguishable_periods"]
+        return t is not None and t <= self.merged_orbits * (1 + 1e-12)
+
+    def tests(self, rows):
+        """``{"together_below", "one_band_below", "onset_above", "phase_above",
+        "merged_above"}`` -> bool over ``rows``."""
+        two_h = self.threshold_h
+        below = [r for r in rows if r["separation_h"] < two_h]
+        above = [r for r in rows if r["separation_h"] > two_h]
+        return {
+            "together_below": bool(below) and all(self._together(r) for r in below),
+            "one_band_below": bool(below) and all(r["max_separation_h"] < two_h
+                                                  for r in below),
+            "onset_above": bool(above) and all(self._inner_about_four(r) for r in above),
+            "phase_above": bool(above) and all(self._inner_first_same_phase(r)
+                                               for r in above),
+            "merged_above": bool(above) and all(self._merged_by_printed(r) for r in above),
+        }
+
+    def __call__(self, tests):
+        return criterion(all(tests.values()))
+
+
+#: the rule of ``double_ring_2h``
+DOUBLE_RING_RULE = DoubleRingRule()
 
 
 
@@ -54,33 +152,7 @@ def onset_window():
     >>> [round(x, 3) for x in onset_window()]         # 4 periods, a factor 1.5 either side
     [2.667, 6.0]
     """
-    return (DOUBLE_RING.onset_periods / ABOUT_FACTOR, DOUBLE_RING.onset_periods * ABOUT_FACTOR)
-
-
-def _inner_about_four(r):
-    """The inner ring breaks up first, within :func:`onset_window` of its own periods."""
-    low, high = onset_window()
-    a, b = r["onset_periods"]
-    own = r["onset_own_periods"][0]
-    return (a is not None and own is not None and (b is None or a < b)
-            and low <= own <= high)
-
-
-def _merged_by_printed(r):
-    """The rings are one radial peak no later than the printed eight orbits."""
-    t = r["indistinguishable_periods"]
-    return t is not None and t <= DOUBLE_RING.indistinguishable_orbits * (1 + 1e-12)
-
-
-def _together(r):
-    a, b = r["onset_periods"]
-    return a is not None and b is not None and abs(a - b) <= DOUBLE_TOGETHER_RTOL * max(a, b)
-
-
-def _inner_first_same_phase(r):
-    a, b = r["onset_own_periods"]
-    ta, tb = r["onset_periods"]
-    return a is not None and b is not None and ta < tb and abs(a - b) <= DOUBLE_PHASE_RTOL * a
+    return DOUBLE_RING_RULE.window
 
 
 def double_ring_verdict(rows):
@@ -116,17 +188,8 @@ def double_ring_verdict(rows):
     >>> verdict, tests["onset_above"]
     ('not reproduced', False)
     """
-    two_h = DOUBLE_RING.threshold_h
-    below = [r for r in rows if r["separation_h"] < two_h]
-    above = [r for r in rows if r["separation_h"] > two_h]
-    tests = {
-        "together_below": bool(below) and all(_together(r) for r in below),
-        "one_band_below": bool(below) and all(r["max_separation_h"] < two_h for r in below),
-        "onset_above": bool(above) and all(_inner_about_four(r) for r in above),
-        "phase_above": bool(above) and all(_inner_first_same_phase(r) for r in above),
-        "merged_above": bool(above) and all(_merged_by_printed(r) for r in above),
-    }
-    return criterion(all(tests.values())), tests
+    tests = DOUBLE_RING_RULE.tests(rows)
+    return DOUBLE_RING_RULE(tests), tests
 
 
 def claim_double_ring_2h(config):
@@ -205,16 +268,7 @@ def claim_double_ring_2h(config):
                   f"noise), seed 1, run to {s['periods']:g} periods. Onset = a ring's rms "
                   f"radial width about its own mean radius reaching {width:.3g} (0.1 h). "
                   + "; ".join(lines)
-                  + ". Verdict rule: confirmed if below 2h the two onsets agree within 10 % and "
-                  "the rings never drift more than 2h apart (one band), and above 2h the inner "
-                  f"ring breaks up first, after about {four:g} rotation periods (its onset in "
-                  f"its own periods within {low:.2f}-{high:g}: a factor {ABOUT_FACTOR:g} either "
-                  "side, the window the annulus uses for its 'after ten revolutions'), both "
-                  "onsets agree within 15 % in their own rotation periods (the outer 'at its "
-                  "equivalent rotational phase') and the rings are indistinguishable (one "
-                  "radial peak: |R1 - R0| <= 2 sqrt((w0^2 + w1^2)/2)) by the printed "
-                  f"{eight:g} orbits (periods at 0.9); each side of 2h needs at least one run."
-                  + adaptive_text),
+                  + ". " + DOUBLE_RING_RULE.sentence() + adaptive_text),
         data={"rows": rows, "h": h, "noise": noise, "tests": tests,
               "onset_window_own_periods": [low, high],
               "indistinguishable_orbits": eight,

@@ -19,17 +19,32 @@ rates use h = 1 and 1.5 spacings.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from ringtheory.checks.rules import criterion, measurement
 from ringtheory.claims import Claim
-from ringtheory.criteria import GROWTH_RTOL, ONSET_RTOL, ONSET_WIDTH_OVER_H, PLAUSIBLE_NOISE
+from ringtheory.claims.rules import Rule
+from ringtheory.criteria import (
+    FIG2_BROADENED_FRACTION,
+    FIG2_GROWTH_FACTOR,
+    GROWTH_RTOL,
+    ONSET_RTOL,
+    ONSET_WIDTH_OVER_H,
+    PLAUSIBLE_NOISE,
+)
 from ringtheory.experiments.ring import fig2_run, growth_table, onset_results
 from ringtheory.model import ETA2_OVER_H2
 from ringtheory.paper_setup import RING
 
 __all__ = [
+    "FIG2_RULE",
+    "Fig2Rule",
+    "GROWTH_RULE",
+    "GrowthRule",
+    "ONSET_RULE",
+    "OnsetRule",
     "growth_verdict",
     "onset_verdict",
     "fig2_at_printed_times",
@@ -78,6 +93,104 @@ def _plot_growth(config, rows):
     return name
 
 
+@dataclass(frozen=True)
+class GrowthRule(Rule):
+    """``ring_growth_sph``: the measured rates against (15) and the full linearisation.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.ring import GrowthRule
+    >>> rule = GrowthRule(rtol=0.01)
+    >>> rule([{"measured": 1.0, "paper": 1.005, "full": 0.999}]), rule.describe()[:46]
+    ('confirmed', 'confirmed if every measured rate is within 1 %')
+    """
+
+    rtol: float = GROWTH_RTOL
+
+    def describe(self):
+        return (f"confirmed if every measured rate is within {self.rtol * 100:g} % of (15), "
+                f"the paper's dispersion relation; corrected if only the full linearisation "
+                f"is (its rates are then the correction); else not reproduced")
+
+    def __call__(self, rows):
+        worst_paper = max(abs(r["measured"] / r["paper"] - 1) for r in rows)
+        worst_full = max(abs(r["measured"] / r["full"] - 1) for r in rows)
+        return measurement(worst_paper <= self.rtol, worst_full <= self.rtol)
+
+
+@dataclass(frozen=True)
+class OnsetRule(Rule):
+    """``ring_onset``: each measured onset against its prediction, and the noise that gives
+    the printed onset a plausible one.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.ring import OnsetRule
+    >>> rule = OnsetRule()
+    >>> rows = [{"measured_periods": 4.1, "predicted_periods": 4.0}]
+    >>> rule(rows, 1e-7), rule(rows, 0.5), "within 10 %" in rule.describe()
+    ('confirmed', 'not reproduced', True)
+    """
+
+    rtol: float = ONSET_RTOL
+    noise: tuple = PLAUSIBLE_NOISE
+    periods: float = RING.onset_periods
+
+    def describe(self):
+        lo, hi = self.noise
+        return (f"confirmed if every measured onset is within {self.rtol * 100:g} % of its "
+                f"prediction and the noise that gives {self.periods:g} periods is a plausible "
+                f"set-up noise ({lo:g} .. {hi:g}), else not reproduced")
+
+    def __call__(self, rows, amp4):
+        devs = [(r["measured_periods"] / r["predicted_periods"] - 1) if r["measured_periods"]
+                else math.inf for r in rows]
+        lo, hi = self.noise
+        return criterion(max(abs(d) for d in devs) <= self.rtol and lo <= amp4 <= hi)
+
+
+@dataclass(frozen=True)
+class Fig2Rule(Rule):
+    """``fig2``: the snapshots at the printed times, intact, broadened, then broadened
+    significantly with eccentric orbits (:func:`fig2_verdict`).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.ring import Fig2Rule
+    >>> rule = Fig2Rule()
+    >>> rule([1e-4, 2e-3, 1e-2], [3e-4, 5e-4, 2e-3], 2.2e-3, (0.2, 4.1, 5.8))
+    'confirmed'
+    >>> "grows 4x" in Fig2Rule(growth=4.0).describe()
+    True
+    """
+
+    periods: tuple = RING.fig2_periods
+    broadened: float = FIG2_BROADENED_FRACTION
+    growth: float = FIG2_GROWTH_FACTOR
+
+    def describe(self):
+        p = self.periods
+        return (f"confirmed if the snapshots are at the printed {p[0]:g}, {p[1]:g} and "
+                f"{p[2]:g} periods, the ring is narrower than the onset width at {p[0]:g} "
+                f"periods, at least {self.broadened:g} of it at {p[1]:g}, its width grows "
+                f"{self.growth:g}x or more from {p[1]:g} to {p[2]:g} periods and its rms "
+                f"eccentricity is {self.growth:g}x or more the {p[0]:g}-period value (the "
+                f"leapfrog's shadow-orbit floor, ~3e-4) at {p[2]:g}, else not reproduced")
+
+    def __call__(self, width, ecc, onset_width, periods):
+        w, e = list(width), list(ecc)
+        if not fig2_at_printed_times(periods, w, e, self.periods):
+            return criterion(False)
+        return criterion(w[0] < onset_width <= w[1] / self.broadened
+                         and w[2] >= self.growth * w[1] and e[2] >= self.growth * e[0])
+
+
+#: the rules of ``ring_growth_sph``, ``ring_onset`` and ``fig2``
+GROWTH_RULE = GrowthRule()
+ONSET_RULE = OnsetRule()
+FIG2_RULE = Fig2Rule()
+
+
 def growth_verdict(rows):
     """Verdict of the growth measurements: each row's ``measured`` against ``paper`` / ``full``.
 
@@ -95,9 +208,7 @@ def growth_verdict(rows):
     >>> growth_verdict([{"measured": 1.0, "paper": 1.05, "full": 1.05}])
     'not reproduced'
     """
-    worst_paper = max(abs(r["measured"] / r["paper"] - 1) for r in rows)
-    worst_full = max(abs(r["measured"] / r["full"] - 1) for r in rows)
-    return measurement(worst_paper <= GROWTH_RTOL, worst_full <= GROWTH_RTOL)
+    return GROWTH_RULE(rows)
 
 
 def claim_ring_growth(config):
@@ -155,7 +266,8 @@ def claim_ring_growth(config):
                   + ". Both the paper's (15) (first term of (A4) dropped) and the full "
                   "linearisation agree with the measurement to 1 %: the dropped term changes the "
                   "rate by less than the measurement error here. The first-order 3 g Phi (18) is "
-                  "good at long wavelength but overestimates the short-wavelength rates."),
+                  "good at long wavelength but overestimates the short-wavelength rates. "
+                  + GROWTH_RULE.sentence()),
         data={"rows": rows},
         figures=(fig,),
     )
@@ -181,10 +293,7 @@ def onset_verdict(rows, amp4):
     >>> onset_verdict([{"measured_periods": None, "predicted_periods": 4.0}], amp4=1e-7)
     'not reproduced'
     """
-    devs = [(r["measured_periods"] / r["predicted_periods"] - 1) if r["measured_periods"]
-            else math.inf for r in rows]
-    lo, hi = PLAUSIBLE_NOISE
-    return criterion(max(abs(d) for d in devs) <= ONSET_RTOL and lo <= amp4 <= hi)
+    return ONSET_RULE(rows, amp4)
 
 
 def claim_ring_onset(config):
@@ -234,14 +343,13 @@ def claim_ring_onset(config):
                   f"= {res['width']:.3g}; prediction = ringtheory.spectrum.predict_onset (every "
                   f"mode with its exact linear propagator, model 'full'). " + table
                   + ". The onset time depends on the unstated noise only logarithmically "
-                  "(about one e-folding of the fastest mode, 0.2 periods, per factor e). Verdict "
-                  "rule: confirmed if every measured onset is within 10 % of its prediction and "
-                  "the noise that gives 4 periods is a plausible set-up noise (1e-13 .. 1e-2)."),
+                  "(about one e-folding of the fastest mode, 0.2 periods, per factor e). "
+                  + ONSET_RULE.sentence()),
         data=res,
     )
 
 
-def fig2_at_printed_times(periods, width, ecc):
+def fig2_at_printed_times(periods, width, ecc, printed=RING.fig2_periods):
     """True if the snapshots are Fig. 2's: one width and one eccentricity at each of
     :data:`RING`'s ``fig2_periods`` (0.2, 4.1, 5.8 rotation periods), in that order.
 
@@ -253,7 +361,7 @@ def fig2_at_printed_times(periods, width, ecc):
     >>> fig2_at_printed_times((0.2, 1.0), [1, 2], [1, 2])      # the tiny mode's snapshots
     False
     """
-    printed = tuple(RING.fig2_periods)
+    printed = tuple(printed)
     return (len(periods) == len(printed) and len(list(width)) == len(list(ecc)) == len(printed)
             and all(abs(a - b) <= 1e-9 * b for a, b in zip(periods, printed)))
 
@@ -276,10 +384,7 @@ def fig2_verdict(width, ecc, onset_width, periods=RING.fig2_periods):
     >>> fig2_verdict([1e-4, 2e-3, 3e-3], [3e-4, 5e-4, 2e-3], onset_width=2.2e-3)  # no growth
     'not reproduced'
     """
-    w, e = list(width), list(ecc)
-    if not fig2_at_printed_times(periods, w, e):
-        return criterion(False)
-    return criterion(w[0] < onset_width <= 2 * w[1] and w[2] >= 3 * w[1] and e[2] >= 3 * e[0])
+    return FIG2_RULE(width, ecc, onset_width, periods)
 
 
 def claim_fig2(config):
@@ -335,13 +440,9 @@ def claim_fig2(config):
                           f"{x:g}" for x in fig_periods) + " periods",
         verdict=verdict,
         evidence=(f"Noise {amp:.3g} (the amplitude whose predicted onset is 4 periods, see "
-                  f"ring_onset), seed 1, h = {h:.5f}. Onset width {width:.3g}. Verdict rule: "
-                  "confirmed if the snapshots are at the printed 0.2, 4.1 and 5.8 periods, "
-                  "the ring is narrower than the onset width at 0.2 periods, at "
-                  "least half of it at 4.1, its width grows 3x or more from 4.1 to 5.8 periods "
-                  "and its rms eccentricity is 3x or more the 0.2-period value (the leapfrog's "
-                  "shadow-orbit floor, ~3e-4) at 5.8. The growth after 4.1 periods is "
-                  "non-linear and not fixed by the choice of noise."),
+                  f"ring_onset), seed 1, h = {h:.5f}. Onset width {width:.3g}. "
+                  + FIG2_RULE.sentence() + " The growth after 4.1 periods is non-linear and "
+                  "not fixed by the choice of noise."),
         data={"width": w, "ecc_rms": e, "noise": amp, "periods": list(fig_periods)},
         figures=(name,),
     )
