@@ -1,9 +1,12 @@
-"""The package's layers, read from the source: theory -> numerics -> SPH -> checks -> ledger/CLI.
+"""The package's layers, read from the source: theory -> numerics -> SPH -> experiments ->
+checks and claims -> ledger/CLI.
 
 Every ``import`` in every module of ``ringtheory`` is collected with ``ast`` --
 at module level and inside functions -- and the resulting graph between the
 package's modules must have no cycle; the physics modules must not import the
-checks, the claims, the ledger or the command line.
+experiments, the checks, the claims, the ledger or the command line; the experiments
+(the SPH campaigns) must not import the checks, the claims, the ledger or the command
+line; and a claims module runs no simulation (it reads an experiment's result).
 """
 import ast
 import pathlib
@@ -19,9 +22,18 @@ PHYSICS = ("ringtheory.linear", "ringtheory.dispersion", "ringtheory.lattice",
            "ringtheory.spectrum", "ringtheory.spreading", "ringtheory.spreading_solver",
            "ringtheory.model", "ringtheory.thresholds", "ringtheory.paper_setup",
            "ringtheory.sph")
-#: the layers above them
-UPPER = ("ringtheory.checks", "ringtheory.claims", "ringtheory.paper", "ringtheory.derive",
-         "ringtheory.cli", "ringtheory.sweep")
+#: the SPH campaigns: scenes, runs, series, profiles, fits and cost, no verdicts
+EXPERIMENTS = "ringtheory.experiments"
+#: the layers above the experiments
+ABOVE_EXPERIMENTS = ("ringtheory.checks", "ringtheory.claims", "ringtheory.paper",
+                     "ringtheory.derive", "ringtheory.cli", "ringtheory.sweep")
+#: the layers above the physics
+UPPER = (EXPERIMENTS,) + ABOVE_EXPERIMENTS
+#: the run engine's old home, now a re-export of ``ringtheory.engine``
+RUN_ENGINE_SHIM = "ringtheory.claims._runs"
+#: what running a simulation takes: the particles, the growth measurement, the run engine
+SIMULATION = ("ringtheory.sph", "ringtheory.growth_measurement", "ringtheory.engine",
+              RUN_ENGINE_SHIM)
 
 
 def _module_name(path):
@@ -114,3 +126,34 @@ def test_physics_layers_do_not_import_the_layers_above(graph, layer):
             bad = sorted(t for t in targets
                          if any(t == u or t.startswith(u + ".") for u in UPPER))
             assert not bad, f"{module} imports {bad}"
+
+
+def _within(name, layers):
+    return any(name == u or name.startswith(u + ".") for u in layers)
+
+
+def test_the_experiments_layer_exists(graph):
+    mods = [m for m in graph if _within(m, (EXPERIMENTS,))]
+    assert {f"{EXPERIMENTS}.{x}" for x in ("annulus", "annulus_setup", "annulus_cut",
+                                           "annulus_reynolds", "ring", "double_ring",
+                                           "config")} <= set(mods)
+
+
+def test_experiments_do_not_import_the_layers_above(graph):
+    for module, targets in graph.items():
+        if _within(module, (EXPERIMENTS,)):
+            bad = sorted(t for t in targets if _within(t, ABOVE_EXPERIMENTS))
+            assert not bad, f"{module} imports {bad}"
+
+
+def test_claims_read_experiments_and_run_nothing(graph):
+    # a measured claim reads an experiment's result: no claims module (but the engine's
+    # re-export itself) imports the particles, the growth measurement or the run engine
+    for module, targets in graph.items():
+        if _within(module, ("ringtheory.claims",)) and module != RUN_ENGINE_SHIM:
+            bad = sorted(t for t in targets if _within(t, SIMULATION))
+            assert not bad, f"{module} imports {bad}"
+    readers = {m for m, ts in graph.items() if _within(m, ("ringtheory.claims",))
+               and any(_within(t, (EXPERIMENTS,)) for t in ts)}
+    assert {"ringtheory.claims.ring", "ringtheory.claims.double_ring",
+            "ringtheory.claims.annulus_setup", "ringtheory.claims.reynolds"} <= readers

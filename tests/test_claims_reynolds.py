@@ -13,8 +13,8 @@ from ringtheory.claims.annulus_analysis import (
     reynolds_number,
     series_times,
 )
-from ringtheory.experiments.annulus_reynolds import power_law, shift_tolerance
 from ringtheory.claims.reynolds import BreakupOrigin, HoldsForSomeGM, PrintedStatement, _intervals
+from ringtheory.experiments.annulus_reynolds import power_law, shift_tolerance
 
 
 def test_reynolds_number_of_the_printed_annulus_and_its_inverse():

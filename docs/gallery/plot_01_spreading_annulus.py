@@ -9,7 +9,7 @@ paper's 21 and 22,420), integrated with :func:`ringtheory.sph.run`, and its surf
 density beside the Lynden-Bell & Pringle solution after eq. (1)
 (:func:`ringtheory.surface_density`).  The rings stay thin and move as wholes, so the
 SPH profile is the rings' Lagrangian surface density :math:`M_k/(2\pi R_k\,dR_k)`
-(:func:`ringtheory.claims.annulus_analysis.lagrangian_profile`, the ledger's "heavy
+(:func:`ringtheory.experiments.annulus.lagrangian_profile`, the ledger's "heavy
 points" of Fig. 1).
 
 The ledger's ``fig1`` claim does the same at 7 to 41 rings and over ten revolutions.
@@ -23,7 +23,7 @@ import numpy as np
 
 import ringtheory as rt
 from ringtheory import sph
-from ringtheory.claims.annulus_analysis import lagrangian_profile
+from ringtheory.experiments.annulus import lagrangian_profile
 from ringtheory.model import rotation_period
 from ringtheory.paper_setup import ANNULUS
 

@@ -5,9 +5,9 @@ Sections 1 and 4: the annulus across its Reynolds number (a reduced scan)
 The paper never gives :math:`G M`, so the annulus's Reynolds number
 :math:`Re = r_1^2\Omega(r_1)/\nu = \sqrt{G M r_1}/\nu` (3,578 at :math:`G M = 1`) is
 open.  The ledger's ``fig1_reynolds`` and ``breakup_origin`` claims scan it
-(:mod:`ringtheory.claims.annulus_reynolds`): :math:`Re = K\,Re_1` with
+(:mod:`ringtheory.experiments.annulus_reynolds`): :math:`Re = K\,Re_1` with
 :math:`G M = K^2` at the printed :math:`\nu`.  Here the same run code,
-:func:`~ringtheory.claims.annulus_reynolds.scan_task`, at 5 rings for a few K and six
+:func:`~ringtheory.experiments.annulus_reynolds.scan_task`, at 5 rings for a few K and six
 revolutions at :math:`r_1` (the ledger: 7 to 21 rings, 15 revolutions).
 """
 
@@ -18,8 +18,8 @@ import tempfile
 
 import matplotlib.pyplot as plt
 
-from ringtheory.claims.annulus_analysis import BREAKUP_SCATTER
-from ringtheory.claims.annulus_reynolds import scan_task
+from ringtheory.criteria import BREAKUP_SCATTER
+from ringtheory.experiments.annulus_reynolds import scan_task
 
 out = pathlib.Path(os.environ.get("RINGTHEORY_GALLERY_OUT") or tempfile.mkdtemp()) / "reynolds"
 factors = (0.5, 1, 2, 4)

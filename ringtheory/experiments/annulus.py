@@ -70,8 +70,8 @@ import math
 
 import numpy as np
 
-from ringtheory.claims._runs import checkpointed_series, ended
 from ringtheory.criteria import BREAKUP_SCATTER, DECIDED_SCATTER, L1_LEVELS, ONSET_FACTOR
+from ringtheory.engine import checkpointed_series, ended
 from ringtheory.model import rotation_period
 from ringtheory.paper_setup import ANNULUS
 from ringtheory.thresholds import first_crossing
@@ -1164,3 +1164,19 @@ def breakup_pattern(crossing, first_rings):
     if crossing[0] < mid and crossing[-1] < mid:
         return "both edges before the middle"
     return "no order across the rings"
+
+
+def _alone(config):
+    return {"series": series_data(annulus_series(config)), "fig": fig_results(config)}
+
+
+def main(argv=None):
+    """Run the long runs and the Fig. 1 analysis alone (``python -m ringtheory.experiments.annulus
+    --help``); returns the exit code."""
+    from ringtheory.experiments._cli import run_alone
+
+    return run_alone(argv, name="annulus", doc=__doc__, compute=_alone)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -31,8 +31,8 @@ import math
 
 import numpy as np
 
-from ringtheory.claims._runs import checkpointed_series
 from ringtheory.criteria import INNER_EDGE_THRESHOLDS
+from ringtheory.engine import checkpointed_series
 from ringtheory.experiments.annulus import MAIN_H, inner_edge_onset, make_scene, revolution_r1
 
 __all__ = ["CUTS", "MAX_REVOLUTIONS", "SAMPLE_REVOLUTIONS", "cut_onsets", "cut_runs",
@@ -136,3 +136,19 @@ def cut_runs(config):
                      records[-1]["t"] / rev if records else 0.0,
                      "steps": records[-1]["step"] if records else 0, "wall_s": cpu})
     return runs
+
+
+def _alone(config):
+    return {"settings": cut_settings(config), "runs": cut_runs(config)}
+
+
+def main(argv=None):
+    """Run the kernel-cut runs alone (``python -m ringtheory.experiments.annulus_cut
+    --help``); returns the exit code."""
+    from ringtheory.experiments._cli import run_alone
+
+    return run_alone(argv, name="annulus_cut", doc=__doc__, compute=_alone)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,26 +1,28 @@
 """The annulus in its Reynolds number: the scan, its laws, the Re interval, and the two
 explanations of the break-up (runs and numbers; no verdicts, no plots).
 
-The paper gives nu = 2.5e-4 and the lengths of Fig. 1 but never G M, so the one
-dimensionless number of the SPH annulus, its Reynolds number
+Equations.  The paper gives nu = 2.5e-4 and the lengths of Fig. 1 but never G M, so the
+one dimensionless number of the SPH annulus, its Reynolds number
 
     Re = r1^2 Omega(r1) / nu = sqrt(G M r1) / nu        (3,578 at G M = 1),
 
 is not fixed by the paper.  The exact solution depends on nu t alone; the SPH run on the
-orbit too. Here nu stays the printed one and G M is scanned: ``Re = K Re_1`` with ``G M
-= K^2`` (exact in floating point for the integer K of the scan), each run until every
-ring's scatter has reached 0.3 dr (the long runs' ``"decided"`` rule: every rule that
-reads the break-up is settled then; a departure of the profile that would come only
-after it is not measured), to 15 revolutions at r1 if ring 0 has not broken up by then,
-and to :data:`SCAN_REVOLUTIONS` at most. By the
-scaling symmetry of the equations ((G M, nu) at t equals (K^2 G M, K nu) at t / K,
-tests/test_gm_scaling.py) a scan in G M at the printed nu is a scan in nu at G M = 1:
-the ledger states both readings.
+orbit too.
+
+What it measures (:func:`scan_series`, :func:`scan_laws`). Here nu stays the printed one
+and G M is scanned: ``Re = K Re_1`` with ``G M = K^2`` (exact in floating point for the
+integer K of the scan), each run until every ring's scatter has reached 0.3 dr (the long
+runs' ``"decided"`` rule: every rule that reads the break-up is settled then; a
+departure of the profile that would come only after it is not measured), to 15
+revolutions at r1 if ring 0 has not broken up by then, and to :data:`SCAN_REVOLUTIONS`
+at most. By the scaling symmetry of the equations ((G M, nu) at t equals (K^2 G M, K nu)
+at t / K, tests/test_gm_scaling.py) a scan in G M at the printed nu is a scan in nu at G
+M = 1: the ledger states both readings.
 
 Each run is :func:`ringtheory.experiments.annulus.long_series` (the runs of ``fig1``),
 so every field of ``data["series"]`` is there, with ``gm``, ``nu`` and ``reynolds``.
 
-Run it alone (the tiny scan, two runs at 3 rings, a few seconds)::
+Run alone (the tiny scan, two runs at 3 rings, a few seconds)::
 
     from ringtheory.experiments.config import LedgerConfig
     from ringtheory.experiments.annulus_reynolds import scan_laws, scan_series
@@ -567,3 +569,23 @@ def shift_tolerance(base, dt_half):
     i = int(np.searchsorted(revs, b - 1e-12))
     interval = revs[i] - revs[i - 1] if 0 < i < len(revs) else revs[0]
     return max(2.0 * abs(d - b), 2.0 * interval) / b
+
+
+def _alone(config):
+    from ringtheory.experiments.annulus import series_data
+
+    runs = scan_series(config)
+    return {"settings": reynolds_settings(config), "runs": series_data(runs),
+            "laws": scan_laws(runs)}
+
+
+def main(argv=None):
+    """Run the Reynolds scan and its laws alone (``python -m ringtheory.experiments.annulus_reynolds
+    --help``); returns the exit code."""
+    from ringtheory.experiments._cli import run_alone
+
+    return run_alone(argv, name="annulus_reynolds", doc=__doc__, compute=_alone)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

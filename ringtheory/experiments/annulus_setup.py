@@ -45,8 +45,8 @@ import time as _time
 
 import numpy as np
 
-from ringtheory.claims._runs import checkpointed_series
 from ringtheory.criteria import APSIS_COS, BREAKUP_SCATTER, L1_LEVELS
+from ringtheory.engine import checkpointed_series
 from ringtheory.experiments.annulus import (
     MAIN_H,
     inner_edge_onset,
@@ -345,3 +345,22 @@ def breakup_time(records, dr, ring=None):
     got = [c for c in (inner_edge_onset(records, dr, BREAKUP_SCATTER, ring=k) for k in rings)
            if c is not None]
     return min(got) if got else None
+
+
+def _alone(config):
+    records, scene = mechanism_run(config)
+    return {"variants": variant_runs(config),
+            "mechanism": {"n_rings": len(scene.ring_radii), "n_particles": int(scene.n),
+                          "records": records}}
+
+
+def main(argv=None):
+    """Run the set-up variants and the mechanism run alone (``python -m ringtheory.experiments.annulus_setup
+    --help``); returns the exit code."""
+    from ringtheory.experiments._cli import run_alone
+
+    return run_alone(argv, name="annulus_setup", doc=__doc__, compute=_alone)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -34,8 +34,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ringtheory.claims._runs import checkpointed_series
 from ringtheory.criteria import ONSET_WIDTH_OVER_H
+from ringtheory.engine import checkpointed_series
 from ringtheory.model import rotation_period
 from ringtheory.paper_setup import RING
 from ringtheory.thresholds import first_crossing
@@ -198,3 +198,19 @@ def double_ring_series(config):
     noise = noise_for_onset(RING.onset_periods, h, width)
     runs = {mode: double_ring_rows(config, s, h, noise, width, mode) for mode in SMOOTHINGS}
     return {"settings": s, "h": h, "width": width, "noise": noise, "runs": runs}
+
+
+def _alone(config):
+    return double_ring_series(config)
+
+
+def main(argv=None):
+    """Run every double-ring run alone (``python -m ringtheory.experiments.double_ring
+    --help``); returns the exit code."""
+    from ringtheory.experiments._cli import run_alone
+
+    return run_alone(argv, name="double_ring", doc=__doc__, compute=_alone)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

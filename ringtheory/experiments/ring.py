@@ -43,8 +43,8 @@ import math
 
 import numpy as np
 
-from ringtheory.claims._runs import checkpointed_series, load_json, save_json
 from ringtheory.criteria import ONSET_WIDTH_OVER_H
+from ringtheory.engine import checkpointed_series, load_json, save_json
 from ringtheory.model import rotation_period
 from ringtheory.paper_setup import RING
 from ringtheory.thresholds import first_crossing
@@ -124,7 +124,7 @@ def growth_table(config):
 
     >>> import tempfile
     >>> from ringtheory.experiments.config import LedgerConfig
-    >>> from ringtheory.claims._runs import save_json
+    >>> from ringtheory.engine import save_json
     >>> from ringtheory.experiments.ring import growth_table
     >>> from ringtheory.paper_setup import RING
     >>> from ringtheory.spectrum import growth_rates
@@ -342,3 +342,20 @@ def fig2_run(config):
             eccentricities(state) ** 2)))))
     return {"h": h, "width": width, "noise": amp, "periods": fig_periods, "records": records,
             "snapshots": states}
+
+
+def _alone(config):
+    fig2 = {k: v for k, v in fig2_run(config).items() if k != "snapshots"}
+    return {"growth": growth_table(config), "onsets": onset_results(config), "fig2": fig2}
+
+
+def main(argv=None):
+    """Run the growth grid, the noisy-ring series and the Fig. 2 run alone
+    (``python -m ringtheory.experiments.ring --help``); returns the exit code."""
+    from ringtheory.experiments._cli import run_alone
+
+    return run_alone(argv, name="ring", doc=__doc__, compute=_alone)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
