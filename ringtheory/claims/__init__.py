@@ -33,8 +33,6 @@ from dataclasses import dataclass, field
 from ringtheory._report import VERDICTS
 from ringtheory.experiments.config import LedgerConfig
 
-NOT_REPRODUCED = VERDICTS[-1]
-
 __all__ = [
     "CLAIM_MODULES",
     "Claim",
@@ -216,6 +214,8 @@ def failed_claim(claim_id, evidence):
     >>> claim.verdict, claim.evidence
     ('not reproduced', 'the run was killed')
     """
+    from ringtheory.checks.rules import NOT_REPRODUCED  # (not at import: ~10 ms)
+
     return Claim(id=claim_id, claim=f"(claim {claim_id})", paper_value="", toolkit_value="",
                  verdict=NOT_REPRODUCED, evidence=evidence)
 

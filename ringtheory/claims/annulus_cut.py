@@ -17,6 +17,7 @@ the cut no longer changes.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -25,17 +26,18 @@ from ringtheory.claims import Claim
 from ringtheory.claims.annulus import (
     INNER_EDGE_THRESHOLDS,
     ONSET_FACTOR,
-    near_ten_revolutions,
     onset_window,
 )
+from ringtheory.claims.rules import Rule
 from ringtheory.experiments.annulus import MAIN_H
 from ringtheory.experiments.annulus_cut import (
     SAMPLE_REVOLUTIONS,
     cut_runs,
     cut_settings,
 )
+from ringtheory.paper_setup import ANNULUS
 
-__all__ = ["claim_breakup_kernel_cut", "converged_onset", "kernel_cut_verdict"]
+__all__ = ["KernelCutRule", "claim_breakup_kernel_cut", "converged_onset", "kernel_cut_verdict"]
 
 
 def converged_onset(runs, threshold, tolerance):
@@ -62,6 +64,43 @@ def converged_onset(runs, threshold, tolerance):
     return b
 
 
+@dataclass(frozen=True)
+class KernelCutRule(Rule):
+    """``breakup_kernel_cut``: at every threshold the break-up time is converged in the cut
+    (:func:`converged_onset` within ``tolerance`` revolutions) and lies within a factor
+    ``factor`` of ``revolutions`` (the ``inner_edge_onset`` window).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_cut import KernelCutRule
+    >>> rule = KernelCutRule(tolerance=0.1)
+    >>> runs = [{"onsets": {"0.1": 10.0, "0.3": 11.0}}, {"onsets": {"0.1": 10.05, "0.3": 11.0}}]
+    >>> rule(runs), rule(runs[:1]), "within 0.1 revolution" in rule.describe()
+    ('confirmed', 'not reproduced', True)
+    """
+
+    tolerance: float
+    thresholds: tuple = INNER_EDGE_THRESHOLDS
+    revolutions: float = ANNULUS.breakup_revolutions
+    factor: float = ONSET_FACTOR
+
+    def describe(self):
+        return ("confirmed if, at " + " and ".join(f"{t:g}" for t in self.thresholds)
+                + f" dr, the two largest cuts' onsets agree within {self.tolerance:g} "
+                f"revolution (converged) and the converged onset lies within a factor "
+                f"{self.factor:g} of {self.revolutions:g} revolutions (the inner_edge_onset "
+                "rule), else not reproduced")
+
+    def __call__(self, runs):
+        low, high = self.revolutions / self.factor, self.revolutions * self.factor
+
+        def near(onset):
+            return onset is not None and low <= onset <= high
+
+        return criterion(len(runs) >= 2 and all(
+            near(converged_onset(runs, thr, self.tolerance)) for thr in self.thresholds))
+
+
 def kernel_cut_verdict(runs, tolerance):
     """``confirmed`` if at every threshold the break-up time is converged in the cut and
     lies within a factor :data:`ONSET_FACTOR` of the paper's ten revolutions.
@@ -74,9 +113,7 @@ def kernel_cut_verdict(runs, tolerance):
     >>> kernel_cut_verdict(runs, tolerance=0.2), kernel_cut_verdict(runs[:2], tolerance=0.2)
     ('confirmed', 'not reproduced')
     """
-    return criterion(len(runs) >= 2 and all(
-        near_ten_revolutions(converged_onset(runs, thr, tolerance))
-        for thr in INNER_EDGE_THRESHOLDS))
+    return KernelCutRule(tolerance)(runs)
 
 
 def _seed_slope(runs, threshold):
@@ -141,11 +178,7 @@ def claim_breakup_kernel_cut(config):
                      f"{slope:.3f} rev per unit R^2, i.e. with ln(1/seed): the break-up grows "
                      "from the kicks of pairs crossing the cut, and its time is set by their "
                      "size until round-off takes over. ")
-                  + "Verdict rule: confirmed if, at "
-                  + " and ".join(f"{t:g}" for t in INNER_EDGE_THRESHOLDS)
-                  + f" dr, the two largest cuts' onsets agree within {tol:g} revolution "
-                  f"(converged) and the converged onset lies within a factor {ONSET_FACTOR:g} "
-                  "of ten revolutions (the inner_edge_onset rule)."),
+                  + KernelCutRule(tol).sentence()),
         data={"n_rings": nr, "h_over_dr": MAIN_H, "runs": runs, "converged": conv,
               "tolerance_revolutions": tol, "onset_slope_per_R2": slope,
               "thresholds_dr": list(INNER_EDGE_THRESHOLDS),
