@@ -4,7 +4,7 @@ Each subcommand lives in its own module with a ``main(argv) -> int``; this
 file only dispatches, so ``ringtheory --help`` imports nothing heavy.
 
     ringtheory derive              re-derive the paper's equations, with verdicts
-    ringtheory simulate SCENE ...  run an SPH scene (ring, double-ring, annulus)
+    ringtheory simulate SCENE ...  run an SPH scene (ring, double_ring, annulus)
     ringtheory paper [--full]      check every claim of the paper, write a report
     ringtheory sweep SPEC --out D  run a grid of SPH scenes, serially or on dask
 """
@@ -16,7 +16,7 @@ import sys
 #: subcommand -> (module with main(argv), one-line help)
 COMMANDS = {
     "derive": ("ringtheory.derive", "re-derive the paper's equations and print verdicts"),
-    "simulate": ("ringtheory.sph.cli", "run an SPH scene: ring | double-ring | annulus"),
+    "simulate": ("ringtheory.sph.cli", "run an SPH scene: ring | double_ring | annulus"),
     "paper": ("ringtheory.paper", "check every claim of the paper and write a report"),
     "sweep": ("ringtheory.sweep", "run a grid of SPH scenes (JSON/TOML spec), serially or on dask"),
 }

@@ -13,7 +13,7 @@ share, and :mod:`.registry` the :class:`SceneEntry` of each scene: :data:`REGIST
 below is the list the command line (``ringtheory simulate``) and the sweep
 (``ringtheory sweep``) read their choices, options and defaults from.  Adding a
 scene is one module that defines its builder and its ``SCENE`` entry, and one line
-here (CONTRIBUTING.md, "Add a scene").  ``double-ring`` is an alias of
+here (CONTRIBUTING.md, "Worked example: add a scene").  ``double-ring`` is an alias of
 ``double_ring``: everywhere a scene is named, it is read as the canonical name.
 
 A :class:`Scene` is positions, velocities, masses and the SPH parameters,
