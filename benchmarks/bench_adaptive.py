@@ -17,8 +17,8 @@ h-solve evaluations, and the ratio adaptive / fixed of the whole run.  At
 paper resolution two revolutions are ~920 steps of each code (a few minutes).
 
 Cost chart (``--chart-cost PNG``).  For the adaptive path, the cost per step
-against the h-solve tolerance (``--tolerances``) and the pair-list skin
-(``--skins``, in units of h), each run from t = 0 over ``--revolutions``
+(CPU time) against the h-solve tolerance (``--tolerances``) and the pair-list
+skin (``--skins``, in units of h), each run from t = 0 over ``--revolutions``
 (default 2) revolutions at r1 of an annulus (default 11 rings), with the fixed-h
 run of the same scene as the baseline, and beside it the L1 error at the end
 as the claims ledger measures it.  The L1 depends on the tolerance only (the
@@ -149,21 +149,23 @@ def revolutions(args):
 
 
 def _timed_run(scene, dt, t_end, skin, tol=None):
-    """Run ``scene`` from t = 0 to ``t_end`` by fixed steps; (state, s per step, evals per step)."""
+    """Run ``scene`` from t = 0 to ``t_end`` by fixed steps; (state, CPU s per step, evals per
+    step).  CPU time (both threads), not wall: on a shared machine the wall time of runs
+    made one after the other measures the other loads as much as the code."""
     old = smoothing.H_TOLERANCE
     if tol is not None:
         smoothing.H_TOLERANCE = tol               # read by the integrator's h solve at each call
     try:
         state = sph.initial_state(scene)
         steps = max(1, round(t_end / dt))
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         _ensure_forces(state, skin)
         ev = []
         for k in range(steps):
             step(state, dt, skin)
             state.time = (k + 1) * dt
             ev.append(state.h_iterations)
-        return state, (time.perf_counter() - t0) / steps, float(np.mean(ev))
+        return state, (time.process_time() - t0) / steps, float(np.mean(ev))
     finally:
         smoothing.H_TOLERANCE = old
 
@@ -190,12 +192,12 @@ def chart_cost(args):
             if skin not in base:                 # the fixed-h baseline at this skin, just before
                 st_f, sf, _ = _timed_run(fixed, dt, t_end, skin)
                 base[skin] = (sf, _ring_stats(st_f, st_f.smoothing_lengths)["L1"])
-                print(f"  fixed h, skin {skin:g}: {1e3 * sf:.1f} ms/step, "
+                print(f"  fixed h, skin {skin:g}: {1e3 * sf:.1f} CPU ms/step, "
                       f"L1 = {base[skin][1]:.5f}", flush=True)
             st, sa, ev = _timed_run(adaptive, dt, t_end, skin, tol)
             l1 = _ring_stats(st, st.smoothing_lengths)["L1"]
             rows.append((tol, skin, sa, ev, st.pairs.builds, l1))
-            print(f"  adaptive tol {tol:g}, skin {skin:g}: {1e3 * sa:.1f} ms/step "
+            print(f"  adaptive tol {tol:g}, skin {skin:g}: {1e3 * sa:.1f} CPU ms/step "
                   f"({sa / base[skin][0]:.2f} x fixed), {ev:.2f} evaluations/step, "
                   f"{st.pairs.builds} list builds, L1 = {l1:.8f}", flush=True)
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -213,7 +215,7 @@ def chart_cost(args):
     ax.axhline(1e3 * 2 * base[DEFAULT_SKIN if DEFAULT_SKIN in base else args.skins[0]][0],
                ls="--", color="k", lw=0.8, label="2 x fixed h (target)")
     ax.set_xlabel("h-solve tolerance on n_i h_i^2")
-    ax.set_ylabel("ms per step (adaptive, labels: h-solve evaluations per step; "
+    ax.set_ylabel("CPU ms per step (adaptive, labels: h-solve evaluations per step; "
                   "dotted: fixed h)", fontsize=8)
     ax.set_title(f"adaptive step cost, {args.n_rings} rings, {fixed.n} particles")
     ax.legend(fontsize=8)
@@ -263,7 +265,7 @@ def cost(args):
 
 
 def _ring_stats(state, hs):
-    from ringtheory.claims.annulus_analysis import (
+    from ringtheory.experiments.annulus import (
         _l1,
         fit_effective_nu,
         lagrangian_profile,
