@@ -20,6 +20,7 @@ MODULES = (
     "ringtheory.spectrum",
     "ringtheory.growth_measurement",
     "ringtheory.paper_setup",
+    "ringtheory.criteria",
     "ringtheory.thresholds",
     "ringtheory.checks",
     "ringtheory.checks.rules",

@@ -30,6 +30,7 @@ MODULES = (
     "ringtheory.claims.annulus_plots",
     "ringtheory.claims.annulus_cut",
     "ringtheory.claims.annulus_setup",
+    "ringtheory.claims.rules",
     "ringtheory.experiments.config",
     "ringtheory.experiments.ring",
     "ringtheory.experiments.double_ring",
