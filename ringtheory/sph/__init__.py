@@ -9,7 +9,8 @@ switch, the beta term, isothermal pressure), KDK leapfrog with a velocity
 predictor, cKDTree pair lists with a skin.
 
 One job per module: :mod:`.kernel` (the kernel and its cut), :mod:`.scenes`
-(initial conditions), :mod:`.neighbours` (pair lists), :mod:`.forces`
+(initial conditions: one module per scene, and the registry that ``ringtheory simulate``
+and ``ringtheory sweep`` read), :mod:`.neighbours` (pair lists), :mod:`.forces`
 (gravity, density, the viscous pair coefficient), :mod:`.smoothing`
 (adaptive h_i from the number density, ``smoothing="adaptive"``, and its
 per-particle-h force), :mod:`.state` (the state of
