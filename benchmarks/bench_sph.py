@@ -149,11 +149,7 @@ def _timed_steps(st, k, threads=None, cpu=None):
 
 
 def _ring_l1(scene, positions, t):
-    from ringtheory.claims.annulus_analysis import (
-        _l1,
-        lagrangian_profile,
-        smoothed_exact_profile,
-    )
+    from ringtheory.experiments.annulus import _l1, lagrangian_profile, smoothed_exact_profile
 
     idx = np.asarray(scene.ring_index)
     r = np.hypot(positions[:, 0], positions[:, 1])

@@ -134,7 +134,7 @@ def _check_series_data(data):
         assert len(x["t"]) == len(x["l1"]) >= 5
         assert set(x["first_above"]) == {"0.05", "0.1"}
         # the fig1 horizon is the INNER-edge break-up (ring 0), not the first ring of any
-        from ringtheory.claims.annulus_analysis import BREAKUP_SCATTER
+        from ringtheory.experiments.annulus import BREAKUP_SCATTER
 
         assert x["breakup_revolutions"] == x["onsets"][f"{BREAKUP_SCATTER:g}"][0]
         crossed = [v for v in x["onsets"][f"{BREAKUP_SCATTER:g}"] if v is not None]

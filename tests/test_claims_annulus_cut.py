@@ -32,7 +32,7 @@ def test_rule_needs_a_converged_onset_near_ten_revolutions():
 
 
 def test_onsets_from_records():
-    from ringtheory.claims.annulus_analysis import revolution_r1
+    from ringtheory.experiments.annulus import revolution_r1
 
     rev = revolution_r1()
     recs = [{"t": k * rev, "scatter": [0.01 * 3 ** k]} for k in range(5)]

@@ -7,7 +7,7 @@ import pytest
 
 from ringtheory.claims import LedgerConfig
 from ringtheory.claims import annulus_setup as A
-from ringtheory.claims.annulus_analysis import revolution_r1
+from ringtheory.experiments.annulus import revolution_r1
 
 REV = revolution_r1()
 

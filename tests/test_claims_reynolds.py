@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 
 from ringtheory.claims import LedgerConfig
-from ringtheory.claims.annulus_analysis import (
+from ringtheory.claims.reynolds import BreakupOrigin, HoldsForSomeGM, PrintedStatement, _intervals
+from ringtheory.experiments.annulus import (
     gm_for_reynolds,
     onset_window,
     reynolds_number,
     series_times,
 )
-from ringtheory.claims.reynolds import BreakupOrigin, HoldsForSomeGM, PrintedStatement, _intervals
 from ringtheory.experiments.annulus_reynolds import power_law, shift_tolerance
 
 

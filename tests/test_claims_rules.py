@@ -222,7 +222,7 @@ def test_claim_nu_verdict_from_its_rule(monkeypatch, tmp_path, ratios, want):
 
 def _departed(n, t_dep, interval=0.05 * REV, steps_per_time=50.0, cpu_us=10.0):
     # a fixed h = 1.5 dr run that first reaches L1 = 0.1 at t_dep
-    from ringtheory.claims.annulus_analysis import annulus_particles
+    from ringtheory.experiments.annulus import annulus_particles
 
     fa = {"t": t_dep, "revolutions": t_dep / REV, "sample_interval_t": interval}
     return {"n_rings": n, "smoothing": "fixed", "h_over_dr": 1.5, "t": [t_dep],
@@ -247,7 +247,7 @@ def test_departure_scaling_and_remedy1_cost():
     central = rc["needed"][0]
     assert central["n_rings"] == pytest.approx(56.0)
     # CPU = cost per particle-step x particles x steps per unit time x ten revolutions
-    from ringtheory.claims.annulus_analysis import annulus_particles
+    from ringtheory.experiments.annulus import annulus_particles
 
     want = 10e-6 * annulus_particles(56) * 50.0 * (56 / 7) ** 2 * 10 * REV
     assert central["cpu_s"] == pytest.approx(want, rel=1e-3)  # particles rounded to int

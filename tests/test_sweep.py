@@ -194,7 +194,7 @@ def test_claims_sharing_runs_compute_each_run_once(client, tmp_path):
                                 ids, executor=engine.ClusterExecutor(client))
     runs = [d["key"] for d in ts.data if str(d["key"]).startswith("ringtheory-run-")]
     n_runs = len(list((tmp_path / "d" / "runs").iterdir()))
-    from ringtheory.claims.annulus_analysis import annulus_settings
+    from ringtheory.experiments.annulus import annulus_settings
 
     st = annulus_settings(LedgerConfig(tiny=True))
     # the long series and the Fig. 1 resolutions: each run once, as one task

@@ -1,9 +1,10 @@
 """The spreading annulus of section 1 as ledger claims: Fig. 1, nu = alpha h c / 8, the inner edge.
 
-The runs and their analysis are :mod:`ringtheory.claims.annulus_analysis`, the
-figures :mod:`ringtheory.claims.annulus_plots`; this module states each claim,
-its verdict rule (:func:`fig1_verdict`, :func:`nu_verdict`,
-:func:`inner_edge_verdict`) and the evidence.
+The runs and their analysis are the experiment :mod:`ringtheory.experiments.annulus`
+(nothing here runs one), the per-run agreement rule :mod:`ringtheory.claims.annulus_analysis`,
+the figures :mod:`ringtheory.claims.annulus_plots`; this module states each claim, its
+verdict rule (:func:`fig1_verdict`, :func:`nu_verdict`, :func:`inner_edge_verdict`) and
+the evidence.
 """
 from __future__ import annotations
 
@@ -12,14 +13,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from ringtheory.claims import Claim
-from ringtheory.claims.annulus_analysis import (
-    AGREEMENT,
+from ringtheory.claims.annulus_analysis import AGREEMENT, L1_TOLERANCE, agreement
+from ringtheory.claims.annulus_plots import (
+    plot_breakup_snapshot,
+    plot_fig1,
+    plot_inner_edge,
+    plot_l1_all,
+    plot_resolution,
+)
+from ringtheory.claims.rules import AnyRun, RatioWithin, Rule
+from ringtheory.criteria import INNER_EDGE_THRESHOLDS, NU_RTOL
+from ringtheory.experiments.annulus import (
     BREAKUP_SCATTER,
-    L1_TOLERANCE,
     MAIN_H,
     ONSET_FACTOR,
     ONSET_THRESHOLDS,
-    agreement,
     annulus_particles,
     annulus_series,
     annulus_settings,
@@ -37,15 +45,6 @@ from ringtheory.claims.annulus_analysis import (
     smoothed_exact_profile,
     split_times,
 )
-from ringtheory.claims.annulus_plots import (
-    plot_breakup_snapshot,
-    plot_fig1,
-    plot_inner_edge,
-    plot_l1_all,
-    plot_resolution,
-)
-from ringtheory.claims.rules import AnyRun, RatioWithin, Rule
-from ringtheory.criteria import INNER_EDGE_THRESHOLDS, NU_RTOL
 from ringtheory.paper_setup import ANNULUS
 
 __all__ = [
@@ -172,7 +171,7 @@ def fig1_assessment(series):
     Two made-up runs sampled every revolution: one as the paper prints it, one departing
     after 3 revolutions and breaking up early, not at the inner edge:
 
-    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> from ringtheory.experiments.annulus import revolution_r1
     >>> rev = revolution_r1()
     >>> good = {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
     ...         "t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_revolutions": 10.5,
@@ -207,7 +206,7 @@ def fig1_verdict(series):
     Two made-up runs sampled every revolution: one as the paper prints it, one departing
     after 3 revolutions and breaking up early, not at the inner edge:
 
-    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> from ringtheory.experiments.annulus import revolution_r1
     >>> rev = revolution_r1()
     >>> good = {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
     ...         "t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_revolutions": 10.5,
@@ -292,7 +291,7 @@ def inner_edge_assessment(series, threshold):
     Two made-up runs sampled every revolution: one as the paper prints it, one departing
     after 3 revolutions and breaking up early, not at the inner edge:
 
-    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> from ringtheory.experiments.annulus import revolution_r1
     >>> rev = revolution_r1()
     >>> good = {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
     ...         "t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_revolutions": 10.5,
@@ -353,7 +352,7 @@ def inner_edge_verdict(series):
     Two made-up runs sampled every revolution: one as the paper prints it, one departing
     after 3 revolutions and breaking up early, not at the inner edge:
 
-    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> from ringtheory.experiments.annulus import revolution_r1
     >>> rev = revolution_r1()
     >>> good = {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
     ...         "t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_revolutions": 10.5,
@@ -435,7 +434,7 @@ def follows_to_inner_edge_breakup(series):
     Two made-up runs sampled every revolution: one as the paper prints it, one departing
     after 3 revolutions and breaking up early, not at the inner edge:
 
-    >>> from ringtheory.claims.annulus_analysis import revolution_r1
+    >>> from ringtheory.experiments.annulus import revolution_r1
     >>> rev = revolution_r1()
     >>> good = {"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
     ...         "t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_revolutions": 10.5,

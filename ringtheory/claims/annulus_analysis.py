@@ -2,51 +2,14 @@
 
 The runs, profiles, fits and break-up times this rule reads are the experiment
 :mod:`ringtheory.experiments.annulus` (the one annulus scene factory, the long runs, the
-Lagrangian profile, the nu fit, the departure scaling and the cost); its names are
-re-exported here so that the claims and tests written against this module keep their
-imports.  Nothing here runs a simulation.
+Lagrangian profile, the nu fit, the departure scaling and the cost).  Nothing here runs a
+simulation.
 """
 from __future__ import annotations
 
 from ringtheory.claims.rules import Window, WithinUntil
-from ringtheory.criteria import L1_TOLERANCE
-from ringtheory.experiments.annulus import (  # noqa: F401  (re-exported: the experiment's names)
-    BREAKUP_SCATTER,
-    DECIDED_SCATTER,
-    DEPARTED_L1,
-    L1_LEVELS,
-    MAIN_H,
-    MODE_MAX,
-    MODE_RINGS,
-    ONSET_FACTOR,
-    ONSET_THRESHOLDS,
-    SNAPSHOT_SCATTER,
-    STOP_RULES,
-    adaptive_supported,
-    analyse_fig,
-    annulus_particles,
-    annulus_series,
-    annulus_settings,
-    breakup_pattern,
-    departure_scaling,
-    fig_results,
-    fit_effective_nu,
-    gm_for_reynolds,
-    horizon_time,
-    inner_edge_onset,
-    lagrangian_profile,
-    long_series,
-    make_scene,
-    onset_window,
-    remedy1_cost,
-    revolution_r1,
-    reynolds_number,
-    ring_profile,
-    series_data,
-    series_times,
-    smoothed_exact_profile,
-    split_times,
-)
+from ringtheory.criteria import L1_TOLERANCE, ONSET_FACTOR
+from ringtheory.experiments.annulus import horizon_time, onset_window, revolution_r1
 from ringtheory.paper_setup import ANNULUS
 
 __all__ = [
@@ -54,37 +17,6 @@ __all__ = [
     "L1_TOLERANCE",
     "agreement",
     "annulus_window",
-    "BREAKUP_SCATTER",
-    "DECIDED_SCATTER",
-    "L1_LEVELS",
-    "MAIN_H",
-    "ONSET_FACTOR",
-    "ONSET_THRESHOLDS",
-    "SNAPSHOT_SCATTER",
-    "STOP_RULES",
-    "adaptive_supported",
-    "annulus_particles",
-    "annulus_series",
-    "annulus_settings",
-    "breakup_pattern",
-    "departure_scaling",
-    "fig_results",
-    "fit_effective_nu",
-    "gm_for_reynolds",
-    "horizon_time",
-    "inner_edge_onset",
-    "lagrangian_profile",
-    "long_series",
-    "make_scene",
-    "onset_window",
-    "remedy1_cost",
-    "revolution_r1",
-    "reynolds_number",
-    "ring_profile",
-    "series_data",
-    "series_times",
-    "smoothed_exact_profile",
-    "split_times",
 ]
 
 

@@ -31,22 +31,20 @@ import math
 import numpy as np
 
 from ringtheory.claims import Claim
-from ringtheory.claims.annulus_analysis import (
-    AGREEMENT,
-    BREAKUP_SCATTER,
-    L1_TOLERANCE,
-    MAIN_H,
-    ONSET_FACTOR,
-    agreement,
-    horizon_time,
-    revolution_r1,
-)
+from ringtheory.claims.annulus_analysis import AGREEMENT, L1_TOLERANCE, agreement
 from ringtheory.claims.rules import AllOf, AnyRun, Window, WithinUntil
 from ringtheory.criteria import (
     APSIS_COS,
     GROWTH_SIGNIFICANCE,
     ISOLATION_GAP,
     TORQUE_RTOL,
+)
+from ringtheory.experiments.annulus import (
+    BREAKUP_SCATTER,
+    MAIN_H,
+    ONSET_FACTOR,
+    horizon_time,
+    revolution_r1,
 )
 from ringtheory.experiments.annulus_setup import (
     L1_STOP,
@@ -230,7 +228,7 @@ def horizon_reached(t, horizon_t):
 def torque_verdict(t, fraction, horizon_t):
     """``confirmed`` if the run reached ``horizon_t`` (:func:`horizon_reached`; the claim's
     horizon is the inner-edge break-up, or ten revolutions at r1 if earlier or if there is
-    none: :func:`~ringtheory.claims.annulus_analysis.horizon_time`) and the interior torque
+    none: :func:`~ringtheory.experiments.annulus.horizon_time`) and the interior torque
     fraction is within :data:`TORQUE_RTOL` of 1 at every sample up to it; else ``not
     reproduced`` (a run that ends before its horizon cannot confirm: the rest of it is
     unread).  Returns ``(verdict, held_until_t, first_off_t)``.

@@ -19,9 +19,9 @@ from dataclasses import dataclass
 from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
 from ringtheory.claims.annulus import fig1_assessment, inner_edge_holds
-from ringtheory.claims.annulus_analysis import (
+from ringtheory.claims.annulus_analysis import L1_TOLERANCE
+from ringtheory.experiments.annulus import (
     BREAKUP_SCATTER,
-    L1_TOLERANCE,
     MAIN_H,
     breakup_pattern,
     onset_window,
