@@ -956,8 +956,9 @@ def _run_on_cluster(executor, tasks, pending, finish, heartbeat):
                                                   return_when="FIRST_COMPLETED")
                 except TimeoutError:
                     done = set()
-                except Exception:  # the futures were cancelled: the scheduler went away
-                    done = set()
+                except Exception:  # futures cancelled (the scheduler went away, or a user)
+                    done = {f for f in left if f.done()}
+                    left = left - done
                 if executor.lost():
                     raise EngineUnavailable(
                         f"lost the dask scheduler at {where} with {len(left)} of "

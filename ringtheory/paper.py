@@ -302,7 +302,8 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
     if executor.client is None:
         previous = getattr(config, "executor", None)
         config.executor = executor  # the claims' runs go through it
-        executor.listeners.append(bar.show)
+        listeners = getattr(executor, "listeners", [])
+        listeners.append(bar.show)
         try:
             for number, cid in todo:
                 config.log(f"[{number}/{len(ids)}] {cid}: computing ({config.mode}) ...")
@@ -315,7 +316,7 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
                 found[cid] = claim
                 bar.finished(seconds)
         finally:
-            executor.listeners.remove(bar.show)
+            listeners.remove(bar.show)
             config.executor = previous
     elif todo:
         config.log(f"ledger: {len(todo)} claims on {where} ({config.mode}) ...")
