@@ -9,7 +9,7 @@ import dataclasses
 import pytest
 
 from ringtheory import criteria
-from ringtheory.claims import annulus, annulus_cut, annulus_setup, double_ring, ring
+from ringtheory.claims import annulus, annulus_cut, annulus_setup, double_ring, reynolds, ring
 from ringtheory.claims.annulus_analysis import AGREEMENT, agreement, annulus_window
 from ringtheory.claims.rules import AllOf, AnyRun, RatioWithin, Rule, Window, WithinUntil
 from ringtheory.experiments.annulus import revolution_r1
@@ -57,6 +57,8 @@ def test_every_rule_is_a_rule_with_a_sentence(claim_id):
     (ring.ONSET_RULE, "rtol", 0.25, "within 25 % of its prediction"),
     (ring.ONSET_RULE, "noise", (1e-10, 1e-3), "(1e-10 .. 0.001)"),
     (ring.FIG2_RULE, "growth", 4.0, "grows 4x or more"),
+    (reynolds.PrintedStatement(), "tolerance", 0.07, "L1 <= 0.07"),
+    (reynolds.BreakupOrigin(("cut 3h",)), "method_variants", ("dt/2",), "changes (dt/2;"),
 ])
 def test_describe_names_the_values_of_its_constants(rule, field, value, words):
     assert words not in rule.describe()

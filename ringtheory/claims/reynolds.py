@@ -20,6 +20,8 @@ from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
 from ringtheory.claims.annulus import fig1_assessment, inner_edge_holds
 from ringtheory.claims.annulus_analysis import L1_TOLERANCE
+from ringtheory.claims.rules import Rule
+from ringtheory.criteria import INNER_EDGE_THRESHOLDS
 from ringtheory.experiments.annulus import (
     BREAKUP_SCATTER,
     MAIN_H,
@@ -51,7 +53,7 @@ OUTWARD = "marches outward from the inner edge"
 
 
 @dataclass(frozen=True)
-class PrintedStatement:
+class PrintedStatement(Rule):
     """The Fig. 1 statement as printed, on one run: L1 <= ``tolerance`` at every sample until
     the inner-edge break-up (``fig1``'s rule, with its horizon guards), that break-up in the
     onset window with ring 0 first at 0.1 and 0.3 dr (``inner_edge_onset``'s rule), and the
@@ -72,7 +74,8 @@ class PrintedStatement:
     def describe(self):
         return (f"L1 <= {self.tolerance:g} at every sample until the inner-edge break-up, which "
                 f"lies in {self.window[0]:.1f}-{self.window[1]:.0f} revolutions at r1 with ring 0 "
-                f"first (at 0.1 and 0.3 dr), and the break-up {OUTWARD}")
+                f"first (at {' and '.join(f'{t:g}' for t in INNER_EDGE_THRESHOLDS)} dr), and the "
+                f"break-up {OUTWARD}")
 
     def parts(self, x):
         """``{"agreement", "inner_edge", "outward"}`` -> bool for run ``x``."""
@@ -87,7 +90,7 @@ class PrintedStatement:
 
 
 @dataclass(frozen=True)
-class HoldsForSomeGM:
+class HoldsForSomeGM(Rule):
     """``fig1_reynolds``: confirmed if the printed statement holds for some run of the main
     configuration of the scan and, at that Reynolds number, for every convergence variant.
 
@@ -116,7 +119,7 @@ class HoldsForSomeGM:
 
 
 @dataclass(frozen=True)
-class BreakupOrigin:
+class BreakupOrigin(Rule):
     """``breakup_origin``: the break-up is the method's if it moves with a parameter of the
     method alone (the kernel cut, the ring lattice) by more than ``shift_tolerance``.
 
@@ -136,8 +139,9 @@ class BreakupOrigin:
     method_variants: tuple
 
     def describe(self):
-        return ("the break-up is an artifact of the method if ring 0's break-up (0.1 dr) moves, "
-                "relative to the base run, by more than the tolerance (twice the larger of its "
+        return ("the break-up is an artifact of the method if ring 0's break-up "
+                f"({BREAKUP_SCATTER:g} dr) moves, relative to the base run, by more than the "
+                "tolerance (twice the larger of its "
                 "dt/2 shift and the sampling interval at the break-up) when only a parameter of "
                 "the method changes (" + ", ".join(self.method_variants) + "; a variant that "
                 "does not break up by the end of its run has moved); genuine if it moves with "
@@ -147,17 +151,18 @@ class BreakupOrigin:
 
     def answer(self, base, variants, tolerance, more):
         """``(answer, moved)`` from the break-up of the base run and of each variant."""
-        b = base["onsets"]["0.1"][0]
+        key = f"{BREAKUP_SCATTER:g}"
+        b = base["onsets"][key][0]
         if b is None or tolerance is None:
             return "undetermined", []
         moved = []
         for name in self.method_variants:
-            v = variants[name]["onsets"]["0.1"][0]
+            v = variants[name]["onsets"][key][0]
             if v is None or abs(v - b) / b > tolerance:
                 moved.append(name)
         if moved:
             return "artifact of the method", moved
-        m = more["onsets"]["0.1"][0]
+        m = more["onsets"][key][0]
         if m is not None and abs(m - b) / b <= tolerance:
             return "genuine (converged in every parameter of the method)", moved
         return "undetermined", moved
