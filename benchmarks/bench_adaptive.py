@@ -215,8 +215,8 @@ def chart_cost(args):
     ax.axhline(1e3 * 2 * base[DEFAULT_SKIN if DEFAULT_SKIN in base else args.skins[0]][0],
                ls="--", color="k", lw=0.8, label="2 x fixed h (target)")
     ax.set_xlabel("h-solve tolerance on n_i h_i^2")
-    ax.set_ylabel("CPU ms per step (adaptive, labels: h-solve evaluations per step; "
-                  "dotted: fixed h)", fontsize=8)
+    ax.set_ylabel("CPU ms per step (dotted: fixed h)")
+    ax.text(0.02, 0.02, "labels: h-solve evaluations per step", transform=ax.transAxes, fontsize=8)
     ax.set_title(f"adaptive step cost, {args.n_rings} rings, {fixed.n} particles")
     ax.legend(fontsize=8)
     l1 = [np.mean([r[5] for r in rows if r[0] == t]) for t in tols]
