@@ -5,7 +5,8 @@ NORMALIZE_WHITESPACE only; every example prints rounded values or a comparison).
 verdict functions run on small made-up inputs; the claims run in the tiny framework mode
 (``LedgerConfig(tiny=True)``, 3-ring annuli over fractions of a revolution) into temporary
 directories, or, where even that takes more than a few seconds, show a cheaper part.  The whole
-file takes about 31 s on an idle core (measured: 21 tests, 30.9 s).
+file took about 31 s on an idle core before the experiments modules were added (measured: 21
+tests, 30.9 s); their 12 tests took 25.6 s more on the shared, loaded machine.
 """
 import importlib
 
