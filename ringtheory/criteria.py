@@ -78,7 +78,7 @@ LINEAR_MARGIN = (0.8, 1.25)
 
 # --- the single ring and the double ring (section 3) ---------------------------------------
 #: onset = the ring's rms radial width reaches this fraction of h (the fastest modes are
-#: mostly azimuthal, |sigma| ~ 3 |q|, so at 0.1 h the azimuthal displacements are ~1/4
+#: mostly azimuthal, ``|sigma| ~ 3 |q|``, so at 0.1 h the azimuthal displacements are ~1/4
 #: of the particle spacing: still close to linear, already visible as a broadened ring)
 ONSET_WIDTH_OVER_H = 0.1
 #: measured growth rates agree with a prediction when within this relative deviation (the

@@ -38,6 +38,7 @@ logger = logging.getLogger(__name__)
 API_MODULES = (
     "ringtheory.model",
     "ringtheory.paper_setup",
+    "ringtheory.criteria",
     "ringtheory.thresholds",
     "ringtheory.linear",
     "ringtheory.lattice",
@@ -80,6 +81,7 @@ API_MODULES = (
     "ringtheory.checks.section3",
     "ringtheory.checks.appendix",
     "ringtheory.claims",
+    "ringtheory.claims.rules",
     "ringtheory.claims.theory",
     "ringtheory.claims.numbers",
     "ringtheory.claims.ring",
