@@ -40,6 +40,10 @@ __all__ = [
 #: eta^2 / h^2 of the viscous softening unless a caller says otherwise
 ETA2_OVER_H2 = 0.01
 
+#: the annulus's default smoothing length in ring spacings, h = 1.5 dr (the paper states no
+#: h; why 1.5: :func:`ringtheory.sph.annulus`), read by the scene and by its experiments
+ANNULUS_H_OVER_DR = 1.5
+
 #: the linear theory's two pair-force forms: "paper" drops the first term of (A4)'s s
 MODELS = ("paper", "full")
 

@@ -72,7 +72,7 @@ import numpy as np
 
 from ringtheory.criteria import BREAKUP_SCATTER, DECIDED_SCATTER, L1_LEVELS, ONSET_FACTOR
 from ringtheory.engine import checkpointed_series, ended
-from ringtheory.model import rotation_period
+from ringtheory.model import ANNULUS_H_OVER_DR, rotation_period
 from ringtheory.paper_setup import ANNULUS
 from ringtheory.thresholds import first_crossing
 
@@ -245,20 +245,23 @@ def annulus_settings(config):
                            (11, "fixed", 1.5, "broken"), (11, "adaptive", 1.5, "broken"),
                            (11, "fixed", 1.0, "broken"), (11, "fixed", 2.0, "broken"),
                            (41, "fixed", 1.5, "broken"), (41, "adaptive", 1.5, "broken")),
-                "series_times": series_times(12.0)}
+                "series_times": series_times(MAX_REVOLUTIONS)}
     return {"fig_rings": 11, "fig_times": (0.25, 0.5, 1.0), "late_times": (2.0, 4.0),
             "resolution": (5, 7, 11),
             "series": ((7, "fixed", 1.5, None), (7, "adaptive", 1.5, None),
                        (7, "fixed", 1.0, "broken"), (7, "fixed", 2.0, "broken"),
                        (11, "fixed", 1.5, "departed")),
-            "series_times": series_times(12.0)}
+            "series_times": series_times(MAX_REVOLUTIONS)}
 
 
 #: the main smoothing length, in ring spacings: the scene's default.  At t = 0 the SPH
 #: viscous torque on the interior rings is 0.98-1.06 of the continuum torque at 1.5 dr,
 #: against 0.87-0.90 at h = dr (spacing-limited) and 1.00-1.14 at 2 dr (smoothing over
 #: h/l); measured in tests/test_sph_scenes.py and the ``ringtheory.sph.annulus`` docstring
-MAIN_H = 1.5
+MAIN_H = ANNULUS_H_OVER_DR
+#: the longest annulus run, in revolutions at r1 (the paper's ten and room beyond): the
+#: long series here, the set-up variants and the kernel-cut runs
+MAX_REVOLUTIONS = 12.0
 
 #: number of innermost rings whose azimuthal m-mode amplitudes are recorded
 MODE_RINGS = 3

@@ -33,7 +33,13 @@ import numpy as np
 
 from ringtheory.criteria import INNER_EDGE_THRESHOLDS
 from ringtheory.engine import checkpointed_series
-from ringtheory.experiments.annulus import MAIN_H, inner_edge_onset, make_scene, revolution_r1
+from ringtheory.experiments.annulus import (
+    MAIN_H,
+    MAX_REVOLUTIONS,
+    inner_edge_onset,
+    make_scene,
+    revolution_r1,
+)
 
 __all__ = ["CUTS", "MAX_REVOLUTIONS", "SAMPLE_REVOLUTIONS", "cut_onsets", "cut_runs",
            "cut_settings"]
@@ -43,8 +49,6 @@ __all__ = ["CUTS", "MAX_REVOLUTIONS", "SAMPLE_REVOLUTIONS", "cut_onsets", "cut_r
 CUTS = (3.0, 4.0, 5.0, 6.0, 7.0)
 #: Checkpoint spacing, in revolutions at r1.
 SAMPLE_REVOLUTIONS = 0.05
-#: The longest run, in revolutions at r1 (the paper's ten and a margin).
-MAX_REVOLUTIONS = 12.0
 
 
 def cut_settings(config):

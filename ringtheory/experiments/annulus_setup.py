@@ -49,6 +49,7 @@ from ringtheory.criteria import APSIS_COS, BREAKUP_SCATTER, L1_LEVELS
 from ringtheory.engine import checkpointed_series
 from ringtheory.experiments.annulus import (
     MAIN_H,
+    MAX_REVOLUTIONS,
     inner_edge_onset,
     lagrangian_profile,
     make_scene,
@@ -78,8 +79,6 @@ L1_STOP = 0.2
 #: the mechanism run ends when ring 0's scatter passes this many dr (well after its
 #: break-up at 0.1 dr: the growth of the eccentricity up to the break-up is what is read)
 MECHANISM_STOP_SCATTER = 1.0
-#: cap of every run here, in revolutions at r1 (the paper's ten and room beyond)
-MAX_REVOLUTIONS = 12.0
 #: the set-up variants: (label, radial_velocity, switch, h in ring spacings)
 VARIANTS = (
     ("v_r Pringle, h = 1.5 dr", "pringle", False, 1.5),

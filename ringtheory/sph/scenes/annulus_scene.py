@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from ... import _validation as V
+from ...model import ANNULUS_H_OVER_DR
 from ...paper_setup import ANNULUS
 from .. import _checks as C
 from ..smoothing import check_smoothing
@@ -166,7 +167,8 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
     stagger = C.boolean(stagger, "stagger")
     switch, pressure = C.boolean(switch, "switch"), C.boolean(pressure, "pressure")
     dr = (r2 - r1) / n_rings
-    h = _default_h(h, 1.5 * dr, "the default 1.5 (r2 - r1) / n_rings")
+    h = _default_h(h, ANNULUS_H_OVER_DR * dr,
+                   f"the default {ANNULUS_H_OVER_DR:g} (r2 - r1) / n_rings")
     eta2 = _eta2(eta2, h)
     c = 8.0 * nu / (alpha * h)
     if not math.isfinite(c):
