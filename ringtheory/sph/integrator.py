@@ -250,6 +250,34 @@ def _recheck_orbital_limit(state, dt, snapshot_path):
               f" >= 1 (Kepler orbits escape under KDK leapfrog from Omega dt ~ 1.05)")
 
 
+def _non_finite_start(state, skin, threads, snapshot_path):
+    """Raise for a non-finite a(x, v) at the start of a run.
+
+    At rest (the same positions, v = 0) the forces finite: the velocities overflow the
+    viscous terms (one particle at 1e307, say), a non-finite state as after a step, so
+    :class:`NonFiniteStateError` with the given state saved as ``last_good.npz``.
+    Otherwise the positions are at fault: ``ValueError``.
+    """
+    still = state.copy()
+    still.velocities = np.zeros_like(still.velocities)
+    still.acceleration = still.density = still.pairs = None
+    still.h_rate = still.h_rate_slope = None
+    with np.errstate(all="ignore"):
+        _ensure_forces(still, skin, threads)
+    if not np.all(np.isfinite(still.acceleration)):
+        raise ValueError("scene_or_state has a non-finite acceleration (a particle at the "
+                         "unsoftened centre, or two at one point with eta2 = 0?)")
+    path = None
+    if snapshot_path is not None:
+        good = state.copy()
+        good.acceleration = good.density = None      # the velocities' a(x, v) overflowed
+        path = save_snapshot(good, snapshot_path / "last_good.npz")
+    raise NonFiniteStateError(
+        f"the velocities overflow the forces at step {state.step} (t = {state.time:.6g}): "
+        f"|v| up to {float(np.abs(state.velocities).max()):.3g}, a(x, v) non-finite, a(x, 0) "
+        "finite" + (f"; state saved to {path}" if path else ""), state=state, path=path)
+
+
 def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
         snapshot_path=None, skin=DEFAULT_SKIN, allow_unstable=False, max_steps=MAX_STEPS,
         threads=None):
@@ -341,8 +369,7 @@ def run(scene_or_state, t_end, *, dt=None, progress=True, snapshot_every=None,
                              f"{exc.strerror or exc}") from None
     _ensure_forces(state, skin, threads)
     if not np.all(np.isfinite(state.acceleration)):
-        raise ValueError("scene_or_state has a non-finite acceleration (a particle at the "
-                         "unsoftened centre, or two at one point with eta2 = 0?)")
+        _non_finite_start(state, skin, threads, snapshot_path)
     if dt is not None:
         dt = V.positive_scalar(dt, "dt")
     elif state.dt is not None:
