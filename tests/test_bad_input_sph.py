@@ -378,6 +378,17 @@ def test_one_velocity_that_overflows_the_pair_search_ends_in_non_finite_state_er
     assert saved.step == 0 and np.array_equal(saved.velocities, v)
 
 
+@pytest.mark.parametrize("smoothing", ["fixed", "adaptive"])
+def test_a_particle_at_the_centre_is_bad_input_not_a_non_finite_state(smoothing):
+    # the other side of the start check: forces non-finite at rest too (gravity at r = 0),
+    # so the positions are at fault -- ValueError, not NonFiniteStateError
+    scene = sph.ring(50, noise=1e-6, seed=1, smoothing=smoothing)
+    x = np.array(scene.positions)
+    x[3] = [0.0, 0.0]
+    with np.errstate(all="ignore"), pytest.raises(ValueError, match="non-finite acceleration"):
+        sph.run(scene.with_(positions=x), 0.1, progress=False)
+
+
 # ---------------------------------------------------------------------------
 # damaged snapshot files: a ValueError naming the path and the fault
 # ---------------------------------------------------------------------------
