@@ -52,7 +52,8 @@ _PUBLIC = {
 _SUBMODULES = {
     "linear", "dispersion", "lattice", "spectrum", "spreading",
     "spreading_solver", "sph", "growth_measurement", "paper", "derive",
-    "checks", "claims", "model", "paper_setup", "thresholds",
+    "checks", "claims", "model", "paper_setup", "thresholds", "criteria",
+    "engine", "experiments", "sweep",
 }
 
 __all__ = sorted(_PUBLIC) + sorted(_SUBMODULES)
