@@ -225,11 +225,10 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budg
     >>> result["error"], result["claim"]["verdict"]
     (False, 'confirmed')
     """
-    config = LedgerConfig(full=full, out=pathlib.Path(out), progress=False, tiny=tiny,
-                          run_budget_s=run_budget_s)
     # (a fresh config has an empty in-process analysis cache: a long-lived worker
     # never serves a previous ledger's analysis of runs deleted or changed since)
-    config.executor = engine.task_executor()
+    config = LedgerConfig(full=full, out=pathlib.Path(out), progress=False, tiny=tiny,
+                          run_budget_s=run_budget_s, executor=engine.task_executor())
     claim, error = _compute(config, claim_id)
     return {"claim": _stored_form(claim), "error": error}
 

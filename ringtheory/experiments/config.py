@@ -46,6 +46,11 @@ class LedgerConfig:
     cache : dict
         In-process results that several claims share (the annulus analysis);
         :meth:`clear_cache` empties it.
+    executor : object, optional
+        Where the SPH runs go (:func:`ringtheory.engine.checkpointed_series` reads it): a
+        :class:`ringtheory.engine.SerialExecutor`, or on a dask worker a
+        :class:`ringtheory.engine.WorkerExecutor` (each run a cluster task of its own).
+        None: in this process.  ``ringtheory paper`` sets it for the length of a ledger.
 
     Examples
     --------
@@ -63,6 +68,7 @@ class LedgerConfig:
     stream: object = None
     run_budget_s: float | None = None
     cache: dict = field(default_factory=dict, repr=False, compare=False)
+    executor: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         self.out = pathlib.Path(self.out)
