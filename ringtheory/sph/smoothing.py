@@ -149,6 +149,10 @@ H_CAP = 8.0
 COVER_MARGIN = 0.1
 #: Most iterations of the h solve.
 MAX_ITERATIONS = 100
+#: An h-solve evaluation after the first re-uses the last np.exp evaluation's
+#: exponentials (the series of :func:`_g_terms`) while at most this fraction of the
+#: particles has moved too far for the series (their pairs then get np.exp).
+FAR_FRACTION = 0.05
 
 
 def check_smoothing(value):
@@ -215,44 +219,70 @@ def _pair_sums(pairs, n, count, fn, threads=None):
     whose j is k.  The i-side is a ``reduceat`` over the chunk's contiguous
     segments, the j-side a ``bincount`` over the chunk's j span; the chunks'
     sums are added in chunk order, so the result is the same with any thread
-    count (as in :func:`.forces.sph_accelerations`).
+    count (as in :func:`.forces.sph_accelerations`).  ``w_j`` may be
+    :data:`_MINUS`: the j-side weight is then ``-w_i``, summed from ``w_i`` and
+    subtracted (no negated copy per pair).
     """
     chunks = pairs.chunks()
 
     def work(k):
         _, _, a, b, _, _, starts, _, span, jl = chunks[k]
         return [(None if wi is None else np.add.reduceat(wi, starts),
-                 None if wj is None else np.bincount(jl, weights=wj, minlength=span))
+                 None if wj is None else np.bincount(jl, weights=wi if wj is _MINUS else wj,
+                                                     minlength=span), wj is _MINUS)
                 for wi, wj in fn(a, b)]
 
     outs = [np.zeros(n) for _ in range(count)]
     for ch, parts in zip(chunks, run_pieces(work, range(len(chunks)), threads)):
         own, sl = ch[5], slice(ch[7], ch[7] + ch[8])
-        for out, (si, sj) in zip(outs, parts):
+        for out, (si, sj, minus) in zip(outs, parts):
             if si is not None:
                 out[own] += si
             if sj is not None:
-                out[sl] += sj
+                if minus:
+                    out[sl] -= sj
+                else:
+                    out[sl] += sj
     return outs
+
+
+_MINUS = object()     # a j-side weight of :func:`_pair_sums` that is minus the i-side's
 
 
 #: Largest ``|t|`` of :func:`_g_terms`'s Taylor re-evaluation ``exp(-u - t) =
 #: exp(-u) exp(-t)``: its degree-6 series then errs by ``t^7/7! < 2e-18``, below round-off.
 TAYLOR_REACH = 0.01
-_EXP_SERIES = tuple(1.0 / math.factorial(k) for k in range(6, -1, -1))   # c6 .. c0
+#: Bound on the series' relative error ``|t|^(d+1)/(d+1)!`` (the degree d is the
+#: lowest that meets it for the evaluation's largest ``|t|``; 6 at TAYLOR_REACH).
+_SERIES_ERROR = 2e-18
 
 
-def _exp_small(t):
-    """``exp(-t)`` for ``|t| <= TAYLOR_REACH`` by its degree-6 series (Horner), in place."""
+def _series_degree(t_max):
+    """The lowest degree d <= 6 of the series of exp(-t) with ``t_max^(d+1)/(d+1)!``
+    below :data:`_SERIES_ERROR` (6 when none is)."""
+    for d in range(1, 6):
+        if t_max ** (d + 1) / math.factorial(d + 1) <= _SERIES_ERROR:
+            return d
+    return 6
+
+
+def _exp_small(t, degree=6):
+    """``exp(-t)`` for ``|t| <= TAYLOR_REACH`` by its degree-``degree`` series (Horner;
+    ``t`` is overwritten)."""
     x = np.negative(t, out=t)
-    p = np.full_like(x, _EXP_SERIES[0])
-    for c in _EXP_SERIES[1:]:
+    if degree == 1:
+        x += 1.0
+        return x
+    p = x * (1.0 / math.factorial(degree))
+    for k in range(degree - 1, 0, -1):
+        p += 1.0 / math.factorial(k)
         p *= x
-        p += c
+    p += 1.0
     return p
 
 
-def _g_terms(r2, pairs, h, support, n, threads=None, masses=None, keep=None, start=None):
+def _g_terms(r2, pairs, h, support, n, threads=None, masses=None, keep=None, start=None,
+             far=False):
     """``g_k = n_k h_k^2`` and ``dg_k/dln h_k`` per particle (the number-density
     kernel, shifted to be continuous at the cut), and the per-pair
     ``e^(i) = exp(-r^2/h_i^2)``, ``e^(j) = exp(-r^2/h_j^2)`` (0 beyond each cut;
@@ -268,11 +298,18 @@ def _g_terms(r2, pairs, h, support, n, threads=None, masses=None, keep=None, sta
     and ``E = exp(-u)`` before the cut.  ``start`` (such a tuple, of an evaluation at
     other h) re-evaluates without an exponential per pair: with
     ``eps_k = h_old,k^2 / h_k^2 - 1`` and ``t = u_old eps``, ``u = u_old + t`` and
-    ``E = E_old exp(-t)``, the last by its series; the caller passes it only when
-    ``max |eps| support^2 (1 + max|eps|) <= TAYLOR_REACH``, so that every pair inside
-    the cut has ``|t| <= TAYLOR_REACH`` (pairs outside are cut whatever their E).
-    On a machine whose NumPy has no SIMD exp this halves the cost of the h solve's
-    second evaluation (np.exp measured 19 ns per element, a multiply 0.5 ns).
+    ``E = E_old exp(-t)``, the last by its series, of the lowest degree whose error
+    ``|t|^(d+1)/(d+1)!`` is below 2e-18 for the largest ``|t|`` inside the cut (degree 3
+    for the h solve's usual second evaluation, ``|t| ~ 1e-4``).  With ``far`` some
+    particles' ``eps`` is too large for the series: the pair sides with
+    ``|t| > TAYLOR_REACH`` get ``np.exp``, the others the series of degree 6 (so one
+    particle whose h moves far no longer costs every pair an exponential).  Without
+    ``far`` the caller has checked that every pair inside the cut has
+    ``|t| <= TAYLOR_REACH`` (pairs outside are cut whatever their E).  np.exp costs
+    ~6 ns per element here (NumPy 2.4 without AVX-512), a multiply ~0.4 ns.
+
+    The shifted weight ``(e^{-u} - e^{-R^2})`` inside the cut is ``max(e - e^{-R^2}, 0)``
+    of the cut kernel e (e is at least ``e^{-R^2}`` inside the cut and 0 beyond it).
     """
     R2 = support * support
     shift = math.exp(-R2)
@@ -284,32 +321,44 @@ def _g_terms(r2, pairs, h, support, n, threads=None, masses=None, keep=None, sta
     if keep is not None:
         raw = (np.empty_like(r2), np.empty_like(r2), np.empty_like(r2), np.empty_like(r2))
         keep.append((h,) + raw)
+    degree = 6
     if start is not None:
         h_old = start[0]
         eps = (h_old * h_old) * inv2
         eps -= 1.0
+        if not far:
+            # inside the cut |t| = u_old |eps| < R2 |eps| / (1 + eps), and the caller's
+            # |eps| <= TAYLOR_REACH / R2 makes 1 / (1 + eps) < 1.01
+            degree = _series_degree(float(np.max(np.abs(eps), initial=0.0)) * R2 * 1.01)
 
     def side(k, e, rr, a, b, s):
+        kept = start is None and keep is not None       # u and E go to the kept arrays
         if start is None:
-            u = np.take(inv2, k)
-            u *= rr                                # u = r^2 / h_k^2
-            np.negative(u, out=e)
-            np.exp(e, out=e)
+            if kept:
+                u, E = raw[s][a:b], raw[2 + s][a:b]
+                np.multiply(np.take(inv2, k), rr, out=u)   # u = r^2 / h_k^2
+            else:
+                u = np.take(inv2, k)
+                u *= rr
+                E = np.empty_like(u)
+            np.negative(u, out=E)
+            np.exp(E, out=E)
         else:
             u0 = start[1 + s][a:b]
             t = np.take(eps, k)
             t *= u0
             u = u0 + t
-            np.multiply(start[3 + s][a:b], _exp_small(t), out=e)
-        if keep is not None:
-            raw[s][a:b] = u
-            raw[2 + s][a:b] = e
+            out = np.flatnonzero(np.abs(t) > TAYLOR_REACH) if far else ()
+            with np.errstate(over="ignore", invalid="ignore"):
+                E = np.multiply(start[3 + s][a:b], _exp_small(t, degree))
+            if len(out):
+                E[out] = np.exp(-u[out])             # beyond the series' reach: np.exp
         inside = u < R2
-        e *= inside                                # the force kernel: 0 beyond the cut
-        u *= e                                     # u e^{-u}: the slope in ln h is 2 u e^{-u}
-        s_ = e - shift
-        s_ *= inside                               # e^{-u} - e^{-R^2} inside the cut
-        return s_, u
+        np.multiply(E, inside, out=e)              # the force kernel: 0 beyond the cut
+        w = np.multiply(u, e, out=None if kept else u)   # u e^{-u}: the slope in ln h is 2 u e^{-u}
+        sh = np.subtract(e, shift, out=None if kept else E)
+        np.maximum(sh, 0.0, out=sh)                # e^{-u} - e^{-R^2} inside the cut
+        return sh, w
 
     def chunk(a, b):
         ic, jc, rr = i[a:b], j[a:b], r2[a:b]
@@ -544,20 +593,24 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
     lo = np.zeros(n)                    # g(lo) < target (or lo = 0)
     hi = np.full(n, np.inf)             # g(hi) > target
     R2 = support * support
-    kept = []
+    kept = None                         # the last evaluation by np.exp: (h, u_i, u_j, E_i, E_j)
     for it in range(1, max_iterations + 1):
         dens = masses is not None and it >= density_from
-        start = None
-        if kept:
+        start, far = None, False
+        if kept is not None:
             with np.errstate(divide="ignore", invalid="ignore"):
-                eps = float(np.max(np.abs(kept[-1][0] / h - 1.0)))
+                eps = np.abs(kept[0] / h - 1.0)
             # |h_old^2/h^2 - 1| <= 2 eps + eps^2: every pair inside the cut has |t| <= reach
             eps = 2.0 * eps + eps * eps
-            if eps * R2 * (1.0 + eps) <= TAYLOR_REACH:
-                start = kept[-1]
-        keep = []
-        ev = _g_terms(r2, pairs, h, support, n, threads, masses if dens else None, keep, start)
-        kept = keep
+            wide = ~(eps * R2 * (1.0 + eps) <= TAYLOR_REACH)
+            # a few particles beyond the series' reach: np.exp for their pairs only
+            if not wide.any() or np.count_nonzero(wide) <= FAR_FRACTION * n:
+                start, far = kept, bool(wide.any())
+        keep = [] if start is None else None
+        ev = _g_terms(r2, pairs, h, support, n, threads, masses if dens else None, keep, start,
+                      far)
+        if keep:
+            kept = keep[0]
         g, dg, ei, ej = ev[:4]
         f = g - target
         done = np.abs(f) <= tol * target
@@ -693,10 +746,8 @@ def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alph
         f *= G
         f *= mm[a:b]                                  # m_i m_j f_ij G_ij
         gx = f * dx[a:b]
-        gy = f * dy[a:b]
-        gx_j = -gx
-        gy_j = -gy
-        out = [(gx, gx_j), (gy, gy_j)]
+        gy = np.multiply(f, dy[a:b], out=f)
+        out = [(gx, _MINUS), (gy, _MINUS)]            # the pair force is antisymmetric
         if rate_wanted:
             # dg_i/dt = (1/pi) sum_j e^(i) (-2 r_ij . v_ij / h_i^2), at fixed h (the 1/h_i^2
             # is applied to the sums)
