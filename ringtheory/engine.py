@@ -464,8 +464,9 @@ def checkpointed_series(config, key, make_scene, times, diagnose, *, label=None,
         Name in the progress lines.
     stop : callable (list of records) -> bool, optional
         Checked after each checkpoint; True ends the run early (the question is
-        answered).  An early end is remembered, so a resumed run returns the
-        same, shorter list.  A run whose dt becomes unstable on the way
+        answered); a non-empty string does too and says why (kept as ``"reason"`` in
+        the run's end file, :data:`END_FILE`).  An early end is remembered, so a resumed
+        run returns the same, shorter list.  A run whose dt becomes unstable on the way
         (:class:`ringtheory.sph.UnstableStepError`) also ends the list early; its
         last record then says so under ``"ended"``.
     history : bool
@@ -632,9 +633,13 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
                    f"step {state.step} ({time.perf_counter() - t0:.1f} s)")
         if checkpointed is not None:
             checkpointed(folder)
-        if stop is not None and stop(records):
-            save_json(done_path, {"stopped_at": t})
-            config.log(f"    {label or key}: stopped early at t = {t:.4g} (question answered)")
+        answered = None if stop is None else stop(records)
+        if answered:
+            # a stop rule that returns a string names why: it goes into the end file
+            save_json(done_path, {"stopped_at": t, **({"reason": answered}
+                                                      if isinstance(answered, str) else {})})
+            config.log(f"    {label or key}: stopped early at t = {t:.4g} "
+                       f"({answered if isinstance(answered, str) else 'question answered'})")
             break
         if number < len(times) and spent(records, budget_s):
             config.log(f"    {label or key}: paused at t = {t:.4g}: its {budget_s:.4g} s "

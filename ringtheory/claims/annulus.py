@@ -394,7 +394,9 @@ def _cost(x):
             f"{c['cpu_s']:.0f} s CPU, {c['particle_steps']:.3g} particle-steps, "
             f"{c['cpu_us_per_particle_step']:.2f} us CPU per particle-step")
     if c["stopped_early"]:
-        text += f" ({_STOP_TEXT[x['stop_rule']]})"
+        # the run's own reason (its end file, experiments.annulus.stop_reason), else its rule's
+        text += f" (stopped: {x['stop_reason']})" if x.get("stop_reason") else (
+            f" ({_STOP_TEXT[x['stop_rule']]})")
     if c.get("ended"):
         text += f" ({c['ended']})"
     if x.get("paused"):

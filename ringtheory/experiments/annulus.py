@@ -35,10 +35,13 @@ What it measures.
   (the fit at 11), 11, 21, 41 in ``--full``.
 * Long runs (:func:`long_series`, :func:`annulus_series`), read by the claims ``fig1``
   and ``inner_edge_onset`` (sampled every 0.05 revolutions at r1 to one revolution, then
-  every 0.25): the main fixed h and the adaptive h to 12 revolutions at r1, the h
-  variants until every ring has broken up, and a run at more rings until its profile
-  departs (L1 > 0.1).  Per run: the L1 error at every sample, each ring's break-up (rms
-  radial scatter past :data:`ONSET_THRESHOLDS` ring spacings; :func:`inner_edge_onset`),
+  every 0.25): the main fixed h, the adaptive h and the h variants up to 12 revolutions
+  at r1, each stopping once every rule and figure that reads it is decided (the
+  ``"claims"`` stop rule, :func:`readers_decided`; ``RINGTHEORY_CLAIMS_STOP=0`` gives the
+  old rules: the main runs to the end, the h variants until every ring has broken up),
+  and a run at more rings until its profile departs (L1 > 0.1).  Per run: the L1 error
+  at every sample, each ring's break-up (rms radial scatter past
+  :data:`ONSET_THRESHOLDS` ring spacings; :func:`inner_edge_onset`),
   the gaps between rings over h, the m-mode amplitudes of the innermost rings, the
   particle positions at the break-up (the x-y snapshot) and the measured cost.  Quick
   mode: 7 rings, and 11 to the departure; ``--full``: 21 rings (the paper's 22,420
@@ -67,11 +70,18 @@ or ``python -m ringtheory.experiments.annulus --help``.
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 
-from ringtheory.criteria import BREAKUP_SCATTER, DECIDED_SCATTER, L1_LEVELS, ONSET_FACTOR
-from ringtheory.engine import checkpointed_series, ended
+from ringtheory.criteria import (
+    BREAKUP_SCATTER,
+    DECIDED_SCATTER,
+    INNER_EDGE_THRESHOLDS,
+    L1_LEVELS,
+    ONSET_FACTOR,
+)
+from ringtheory.engine import END_FILE, checkpointed_series, ended, load_json
 from ringtheory.model import ANNULUS_H_OVER_DR, rotation_period
 from ringtheory.paper_setup import ANNULUS
 from ringtheory.thresholds import first_crossing
@@ -84,7 +94,11 @@ __all__ = [
     "ONSET_THRESHOLDS",
     "SNAPSHOT_SCATTER",
     "STOP_RULES",
+    "CLAIMS_STOP_ENV",
     "adaptive_supported",
+    "claims_stop_enabled",
+    "readers_decided",
+    "stop_reason",
     "departure_scaling",
     "remedy1_cost",
     "annulus_series",
@@ -201,8 +215,28 @@ def series_times(revolutions, dense_until=1.0, dense_step=0.05, step=0.25, gm=1.
 #: dr, the agreement up to ring 0's break-up) is settled then; and at the end of the
 #: onset window (15 revolutions) if ring 0 has not reached 0.1 dr; ``"inner"`` as
 #: ``"decided"`` for ring 0 alone (a run that only times the inner-edge break-up, as the
-#: convergence runs of ``breakup_origin`` do)
-STOP_RULES = (None, "broken", "departed", "decided", "inner")
+#: convergence runs of ``breakup_origin`` do); ``"claims"`` once every reader of the run
+#: is decided (:func:`readers_decided`: the stop rule computed from the rules' own
+#: horizon, thresholds, levels and onset window, and the figures' snapshot), the rule of
+#: the series of :func:`annulus_settings` unless :data:`CLAIMS_STOP_ENV` is ``"0"``
+STOP_RULES = (None, "broken", "departed", "decided", "inner", "claims")
+#: environment variable that switches the ``"claims"`` stop rule off for the series of
+#: :func:`annulus_settings` (``RINGTHEORY_CLAIMS_STOP=0``: the old rules, None and
+#: ``"broken"``, and their run folders); any other value, or none, leaves it on
+CLAIMS_STOP_ENV = "RINGTHEORY_CLAIMS_STOP"
+
+
+def claims_stop_enabled():
+    """True unless :data:`CLAIMS_STOP_ENV` is ``"0"`` (read when the settings are made).
+
+    Examples
+    --------
+    >>> import os
+    >>> from ringtheory.experiments.annulus import CLAIMS_STOP_ENV, claims_stop_enabled
+    >>> claims_stop_enabled() == (os.environ.get(CLAIMS_STOP_ENV, "1").strip() != "0")
+    True
+    """
+    return os.environ.get(CLAIMS_STOP_ENV, "1").strip() != "0"
 #: the L1 level at which a ``"departed"`` run stops (the larger of :data:`~ringtheory.criteria.L1_LEVELS`)
 DEPARTED_L1 = 0.1
 
@@ -227,9 +261,24 @@ def annulus_settings(config):
     >>> s = annulus_settings(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
     >>> s["fig_rings"], s["fig_times"], s["resolution"]
     (3, (0.25, 0.5), (3, 5))
-    >>> s["series"]
-    ((3, 'fixed', 1.5, None), (3, 'adaptive', 1.5, 'broken'), (4, 'fixed', 1.5, 'departed'))
+    >>> s["series"]                       # with the claims' stop rule on (the default)
+    ((3, 'fixed', 1.5, 'claims'), (3, 'adaptive', 1.5, 'claims'), (4, 'fixed', 1.5, 'departed'))
+
+    The runs that went to the end or until every ring was broken (None, ``"broken"``)
+    stop by ``"claims"`` (:func:`readers_decided`) unless the environment variable
+    :data:`CLAIMS_STOP_ENV` is ``"0"``; the ``"departed"`` run keeps its rule (its end, L1
+    past the larger of :data:`~ringtheory.criteria.L1_LEVELS`, is what it is for).  A run's
+    stop rule is in its folder name, so switching the rule computes (or reads) the other
+    folder.
     """
+    out = _settings(config)
+    if claims_stop_enabled():
+        out["series"] = tuple((n, sm, hf, "claims" if stop in (None, "broken") else stop)
+                              for n, sm, hf, stop in out["series"])
+    return out
+
+
+def _settings(config):
     if config.tiny:
         return {"fig_rings": 3, "fig_times": (0.25, 0.5), "late_times": (1.0,),
                 "resolution": (3, 5),
@@ -765,19 +814,39 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
         return _l1(R, lagrangian_profile(R, masses),
                    smoothed_exact_profile(R, rec["t"], ANNULUS.nu, 0.0))
 
+    # the fixed runs at the main h feed the departure scaling (its L1 levels)
+    reads_l1 = smoothing == "fixed" and abs(h_factor - MAIN_H) < 1e-12
+
+    l1_seen = {}
+
+    def _l1_at(rec):  # each sample's L1 once (the exact profile is an integral per radius)
+        if rec["t"] not in l1_seen:
+            l1_seen[rec["t"]] = l1_of(rec)
+        return l1_seen[rec["t"]]
+
     def should_stop(records):
+        """False to go on, else the reason (a string) that the run's end file keeps."""
+        now = records[-1]["t"]
+        if stop == "claims":
+            readers = readers_decided(
+                [r["t"] for r in records], [np.asarray(r["scatter"]) / dr for r in records],
+                [_l1_at(r) for r in records] if reads_l1 else None, gm)
+            return (all(readers.values()) and stop_reason(stop, now, readers, gm)) or False
         if stop in ("broken", "decided") and min(records[-1]["scatter"]) > dr:
-            return True  # every ring's scatter beyond a whole ring spacing
+            # every ring's scatter beyond a whole ring spacing
+            return stop_reason("broken", now, gm=gm)
         if stop in ("decided", "inner"):
             worst = np.max([r["scatter"] for r in records], axis=0)
             # every ring (or, for "inner", ring 0) has crossed the largest threshold a rule reads
             if np.all((worst if stop == "decided" else worst[:1]) >= DECIDED_SCATTER * dr):
-                return True
+                return stop_reason(stop, now, gm=gm)
             # or ring 0 has not broken up by the onset window's end: no later sample can
             # put its break-up "after ten revolutions"
-            late = records[-1]["t"] >= onset_window()[1] * revolution_r1(gm) * (1 - 1e-12)
-            return bool(late and worst[0] < BREAKUP_SCATTER * dr)
-        return stop == "departed" and l1_of(records[-1]) > DEPARTED_L1
+            late = now >= onset_window()[1] * revolution_r1(gm) * (1 - 1e-12)
+            return bool(late and worst[0] < BREAKUP_SCATTER * dr) and stop_reason(stop, now,
+                                                                                   gm=gm)
+        return (stop == "departed" and l1_of(records[-1]) > DEPARTED_L1
+                and stop_reason(stop, now, gm=gm))
 
     key = _series_key(n_rings, smoothing, h_factor, stop, times, scene.support, gm, dt_factor,
                       stagger, phase_seed)
@@ -790,6 +859,7 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
     # short of its last checkpoint with no end written down (its stop rule or an unstable
     # dt write one): the run budget paused it, and a later call may resume it
     paused = len(records) < len(times) and not ended(config.run_dir / key)
+    why = _why_it_ended(config.run_dir / key, stop, records, times, paused, gm)
     rev = revolution_r1(gm)
     t = [float(r["t"]) for r in records]
     l1, gaps = [], []
@@ -847,7 +917,8 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
     snaps += [{"t": float(r["t"]), "why": r["xy_at"], "xy": r["xy"]} for r in records
               if "xy" in r]
     return dict(
-        base, **variant, paused=paused, t=t, l1=l1, revolutions=[x / rev for x in t],
+        base, **variant, paused=paused, stop_reason=why, t=t, l1=l1,
+        revolutions=[x / rev for x in t],
         gap01_over_h=gap01_series,
         gap01_over_2h_revolutions=over[0] / rev if over else None,
         ring0_scatter_dr=[float(r["scatter"][0] / dr) for r in records],
@@ -872,6 +943,23 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
               "paused": paused,
               "ended": records[-1].get("ended")},
         records=records, snapshots=snaps, ring_index=[int(k) for k in scene.ring_index])
+
+
+def _why_it_ended(folder, stop, records, times, paused, gm):
+    """Why a long run ended where it did: its stop rule's reason from the end file (the
+    rule's own sentence for a folder written before the rules named it), the unstable dt's,
+    its pause or its last checkpoint."""
+    if paused:
+        return f"paused by its run budget at t = {records[-1]['t']:.4g}"
+    if len(records) >= len(times):
+        return f"ran to its last checkpoint (t = {records[-1]['t']:.4g})"
+    end = load_json(folder / END_FILE, default={}) or {}
+    if records[-1].get("ended"):
+        return records[-1]["ended"]
+    if end.get("reason"):
+        return end["reason"]
+    at = end.get("stopped_at", records[-1]["t"])
+    return stop_reason(stop, at, gm=gm) if stop in _RULE_REASONS else f"stopped at t = {at:.4g}"
 
 
 def _dt_limits(scene):
@@ -1087,6 +1175,140 @@ def onset_window():
             ANNULUS.breakup_revolutions * ONSET_FACTOR)
 
 
+#: the end file's reason of a run stopped early by an older rule (folders written before the
+#: stop rules named why): what each rule's stop means
+_RULE_REASONS = {
+    "broken": "every ring's rms scatter beyond one dr",
+    "departed": f"its profile departed: L1 > {DEPARTED_L1:g}",
+    "decided": (f"every ring's scatter reached {DECIDED_SCATTER:g} dr (or ring 0 had not "
+                "reached the break-up by the onset window's end)"),
+    "inner": (f"ring 0's scatter reached {DECIDED_SCATTER:g} dr (or it had not reached the "
+              "break-up by the onset window's end)"),
+    "claims": "every reader decided",
+}
+
+
+def readers_decided(t, scatter_dr, l1=None, gm=1.0):
+    """Which readers of a long run its samples so far have decided: the ``"claims"`` stop.
+
+    Each rule that reads a run of the series, and each figure drawn from it, looks at the
+    run up to a time that the run itself fixes; once every one is past it, no later sample
+    can change a verdict or a number the rules read.  From the rules' own constants:
+
+    * ``fig1`` (its per-run rule ``AGREEMENT`` over ``annulus_window``) reads L1 at every
+      sample up to :func:`horizon_time`: ring 0's crossing of
+      :data:`~ringtheory.criteria.BREAKUP_SCATTER` dr, or ten revolutions at r1
+      (``ANNULUS.breakup_revolutions``) if earlier; decided at the first sample at or
+      past it (the run has "reached" its horizon).
+    * ``inner_edge_onset`` reads every ring's crossing of each of
+      :data:`~ringtheory.criteria.INNER_EDGE_THRESHOLDS`: decided at a threshold once
+      every ring has crossed it, or once the run is past :func:`onset_window`'s upper end
+      (ten revolutions times :data:`~ringtheory.criteria.ONSET_FACTOR`) with ring 0 not
+      across (a later crossing is not "after ten revolutions").
+    * the departure scaling (``departure_scaling``, read by ``fig1``: the fixed runs at
+      :data:`MAIN_H`; pass ``l1`` for those) reads L1's first crossing of each of
+      :data:`~ringtheory.criteria.L1_LEVELS`: decided once L1 has reached the largest.
+    * the figures' margin: the break-up snapshot (``annulus_breakup_xy.png``) shows the
+      first sample at which some ring's scatter reaches each of :data:`SNAPSHOT_SCATTER`
+      (a whole dr the last); decided once the largest is reached.  ``fig1``'s profile
+      panels stop at the horizon above.
+
+    Parameters
+    ----------
+    t : (k,) array
+        Sample times (code units).
+    scatter_dr : (k, n_rings) array
+        Each ring's rms radial scatter over the initial ring spacing, at each sample.
+    l1 : (k,) array, optional
+        The L1 error at each sample, for a run the departure scaling reads.
+    gm : float
+        G M of the central mass (the revolutions at r1).
+
+    Returns
+    -------
+    dict
+        Reader -> why it is decided (str), or None when a later sample can still change
+        what it reads.
+
+    Examples
+    --------
+    Two made-up rings sampled every revolution, ring 0 breaking up first:
+
+    >>> import numpy as np
+    >>> from ringtheory.experiments.annulus import readers_decided, revolution_r1
+    >>> rev = revolution_r1()
+    >>> t = rev * np.arange(1.0, 10.0)
+    >>> sc = np.array([[0.01, 0.01]] * 6 + [[0.2, 0.05], [0.5, 0.4], [1.2, 0.6]])
+    >>> d = readers_decided(t[:7], sc[:7])
+    >>> [k for k, v in d.items() if v is None]          # after 7 revolutions
+    ['inner_edge_onset', 'figures']
+    >>> all(readers_decided(t, sc).values())            # after 9: every reader decided
+    True
+    >>> readers_decided(t, sc)["fig1"][:60]
+    'agreement window ended at the inner-edge break-up (ring 0 at'
+    """
+    t = np.asarray(t, dtype=float)
+    sc = np.asarray(scatter_dr, dtype=float).reshape(len(t), -1)
+    rev = revolution_r1(gm)
+    now = t[-1]
+    worst = sc.max(axis=0)
+    out = {}
+    b = first_crossing(t, sc[:, 0], BREAKUP_SCATTER)
+    horizon = horizon_time(None if b is None else b / rev, gm)
+    if now >= horizon * (1 - 1e-9):
+        out["fig1"] = ("agreement window ended at "
+                       + (f"the inner-edge break-up (ring 0 at {BREAKUP_SCATTER:g} dr, t = "
+                          f"{horizon:.4g}, {horizon / rev:.2f} rev)" if b is not None
+                          and b <= horizon * (1 + 1e-12) else
+                          f"{ANNULUS.breakup_revolutions:g} revolutions at r1 (t = {horizon:.4g})"))
+    else:
+        out["fig1"] = None
+    late = now >= onset_window()[1] * rev * (1 - 1e-12)
+    why = []
+    for thr in INNER_EDGE_THRESHOLDS:
+        if np.all(worst >= thr):
+            last = max(first_crossing(t, sc[:, k], thr) for k in range(sc.shape[1]))
+            why.append(f"{thr:g} dr crossed by every ring (the last at {last / rev:.2f} rev)")
+        elif late and worst[0] < thr:
+            why.append(f"ring 0 not at {thr:g} dr by the onset window's end "
+                       f"({onset_window()[1]:g} rev)")
+        else:
+            why = None
+            break
+    out["inner_edge_onset"] = None if why is None else "; ".join(why)
+    if l1 is not None:
+        top = max(L1_LEVELS)
+        x = first_crossing(t, np.asarray(l1, dtype=float), top)
+        out["departure_scaling"] = (None if x is None else
+                                    "L1 past " + " and ".join(f"{v:g}" for v in L1_LEVELS)
+                                    + f" (past {top:g} at {x / rev:.2f} rev)")
+    snap = max(SNAPSHOT_SCATTER)
+    hit = np.flatnonzero(sc.max(axis=1) >= snap)
+    out["figures"] = (None if hit.size == 0 else
+                      f"break-up snapshot at {snap:g} dr kept ({t[hit[0]] / rev:.2f} rev)")
+    return out
+
+
+def stop_reason(stop, decided_at=None, readers=None, gm=1.0):
+    """The sentence a run's end file keeps for why ``stop`` ended it (``readers``: the
+    ``"claims"`` rule's :func:`readers_decided`, ``decided_at``: the sample time).
+
+    Examples
+    --------
+    >>> from ringtheory.experiments.annulus import stop_reason
+    >>> stop_reason("broken")
+    "every ring's rms scatter beyond one dr"
+    >>> stop_reason("claims", 10.0, {"fig1": "window ended", "figures": "snapshot kept"})
+    'every reader decided at t = 10 (2.22 rev): fig1: window ended; figures: snapshot kept'
+    """
+    text = _RULE_REASONS[stop]
+    if decided_at is not None:
+        text += f" at t = {decided_at:.4g} ({decided_at / revolution_r1(gm):.2f} rev)"
+    if readers:
+        text += ": " + "; ".join(f"{k}: {v}" for k, v in readers.items())
+    return text
+
+
 def annulus_series(config):
     """Every long run of the mode (:func:`annulus_settings` ``series``), computed once.
 
@@ -1101,7 +1323,7 @@ def annulus_series(config):
     >>> from ringtheory.experiments.annulus import annulus_series
     >>> series = annulus_series(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
     >>> [(x["n_rings"], x["smoothing"], x["stop_rule"]) for x in series]
-    [(3, 'fixed', None), (3, 'adaptive', 'broken'), (4, 'fixed', 'departed')]
+    [(3, 'fixed', 'claims'), (3, 'adaptive', 'claims'), (4, 'fixed', 'departed')]
     """
     key = ("annulus_series", str(config.out), config.mode)
     if key not in config.cache:
