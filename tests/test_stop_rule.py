@@ -5,8 +5,8 @@ the verdicts and every number the rules read are the same with the rule on and o
 The tiny ledger's runs are too short to break up, so there the rule lets every run go to
 its end; the second tiny comparison moves the paper's "ten revolutions" to 0.1 (one
 constant, read by the rules and the stop alike) and the snapshot scatter to 0.001 dr, so
-that the rule stops the runs at 0.2 of their 0.5 revolutions.  About 40 s on the loaded
-machine.
+that the rule stops the runs at 0.2 of their 0.5 revolutions.  About 30 s of CPU (100 s
+wall on the loaded 2-core machine), nearly all in the two tiny comparisons.
 """
 import dataclasses
 import importlib.util
