@@ -29,11 +29,8 @@ ABOVE_EXPERIMENTS = ("ringtheory.checks", "ringtheory.claims", "ringtheory.paper
                      "ringtheory.derive", "ringtheory.cli", "ringtheory.sweep")
 #: the layers above the physics
 UPPER = (EXPERIMENTS,) + ABOVE_EXPERIMENTS
-#: the run engine's old home, now a re-export of ``ringtheory.engine``
-RUN_ENGINE_SHIM = "ringtheory.claims._runs"
 #: what running a simulation takes: the particles, the growth measurement, the run engine
-SIMULATION = ("ringtheory.sph", "ringtheory.growth_measurement", "ringtheory.engine",
-              RUN_ENGINE_SHIM)
+SIMULATION = ("ringtheory.sph", "ringtheory.growth_measurement", "ringtheory.engine")
 
 
 def _module_name(path):
@@ -147,10 +144,10 @@ def test_experiments_do_not_import_the_layers_above(graph):
 
 
 def test_claims_read_experiments_and_run_nothing(graph):
-    # a measured claim reads an experiment's result: no claims module (but the engine's
-    # re-export itself) imports the particles, the growth measurement or the run engine
+    # a measured claim reads an experiment's result: no claims module imports the
+    # particles, the growth measurement or the run engine
     for module, targets in graph.items():
-        if _within(module, ("ringtheory.claims",)) and module != RUN_ENGINE_SHIM:
+        if _within(module, ("ringtheory.claims",)):
             bad = sorted(t for t in targets if _within(t, SIMULATION))
             assert not bad, f"{module} imports {bad}"
     readers = {m for m, ts in graph.items() if _within(m, ("ringtheory.claims",))

@@ -178,7 +178,7 @@ def test_a_run_whose_dt_becomes_unstable_ends_its_series_and_says_so(tmp_path, m
     checkpoint, whose record says why under "ended"; a resumed ledger returns the same."""
     import ringtheory.sph as sph
     from ringtheory.claims import LedgerConfig
-    from ringtheory.claims._runs import checkpointed_series
+    from ringtheory.engine import checkpointed_series
 
     real = sph.run
     calls = []
@@ -208,7 +208,7 @@ def test_a_run_budget_pauses_a_series_and_a_larger_one_resumes_it(tmp_path):
     resumes it to the end with the records of an uninterrupted run."""
     import ringtheory.sph as sph
     from ringtheory.claims import LedgerConfig
-    from ringtheory.claims._runs import checkpointed_series
+    from ringtheory.engine import checkpointed_series
 
     def diag(st):
         return {"r": float(np.hypot(*st.positions.T).mean())}
@@ -232,7 +232,7 @@ def test_a_run_budget_pauses_a_series_and_a_larger_one_resumes_it(tmp_path):
 def test_a_run_budget_must_be_a_positive_finite_number(tmp_path, bad):
     import ringtheory.sph as sph
     from ringtheory.claims import LedgerConfig
-    from ringtheory.claims._runs import checkpointed_series
+    from ringtheory.engine import checkpointed_series
 
     with pytest.raises(ValueError, match="run_budget_s"):
         LedgerConfig(out=tmp_path, run_budget_s=bad)

@@ -221,7 +221,7 @@ def claim_ring_growth(config):
 
     >>> import tempfile
     >>> from ringtheory.claims import LedgerConfig
-    >>> from ringtheory.claims._runs import save_json
+    >>> from ringtheory.engine import save_json
     >>> from ringtheory.claims.ring import claim_ring_growth
     >>> from ringtheory.paper_setup import RING
     >>> from ringtheory.spectrum import growth_rates
