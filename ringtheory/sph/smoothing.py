@@ -88,8 +88,10 @@ when a root lies beyond it.
 
 Cost.  Per step the h solve evaluates n_i about twice (the second-order start),
 the last evaluation also sums the density, and the force pass reuses its
-exponentials; the second evaluation re-uses the first one's exponentials
-(:func:`_g_terms`, ``start``).  The pair passes are the fixed path's: fixed
+exponentials; the later evaluations re-use the exponentials of the last one
+made by np.exp (:func:`_g_terms`, ``start``: a series of the lowest degree that
+is exact to 2e-18, np.exp only for the pairs of the few particles whose h moved
+beyond its reach).  The pair passes are the fixed path's: fixed
 chunks of the list on the thread pool, summed in chunk order.
 """
 from __future__ import annotations
@@ -145,8 +147,12 @@ H_TOLERANCE = 1e-8
 #: Largest h_i in units of the scene's h (a particle that would need more is
 #: effectively isolated; it keeps H_CAP h and its n_i h_i^2 stays < eta_h^2).
 H_CAP = 8.0
-#: Headroom of a pair list over the smoothing lengths it was built for.
-COVER_MARGIN = 0.1
+#: Headroom of a pair list over the smoothing lengths it was built for.  Every
+#: candidate pair costs the h solve and the force alike, so the headroom is small:
+#: on the 11-ring annulus over two revolutions at r1, 0.03 against 0.1 took 0.92
+#: of the CPU time per step (0.90 of the candidate pairs, 137 list builds
+#: against 116; the displacement test, not the growth of h, rebuilds most lists).
+COVER_MARGIN = 0.03
 #: Most iterations of the h solve.
 MAX_ITERATIONS = 100
 #: An h-solve evaluation after the first re-uses the last np.exp evaluation's
@@ -299,8 +305,9 @@ def _g_terms(r2, pairs, h, support, n, threads=None, masses=None, keep=None, sta
     other h) re-evaluates without an exponential per pair: with
     ``eps_k = h_old,k^2 / h_k^2 - 1`` and ``t = u_old eps``, ``u = u_old + t`` and
     ``E = E_old exp(-t)``, the last by its series, of the lowest degree whose error
-    ``|t|^(d+1)/(d+1)!`` is below 2e-18 for the largest ``|t|`` inside the cut (degree 3
-    for the h solve's usual second evaluation, ``|t| ~ 1e-4``).  With ``far`` some
+    ``|t|^(d+1)/(d+1)!`` is below 2e-18 for the largest ``|t|`` inside the cut (degree 4
+    for most second evaluations of the h solve, ``|t|`` 1e-4 to 4e-4, 5 or 6 for the
+    rest: measured over the first 60 steps of the 11-ring annulus).  With ``far`` some
     particles' ``eps`` is too large for the series: the pair sides with
     ``|t| > TAYLOR_REACH`` get ``np.exp``, the others the series of degree 6 (so one
     particle whose h moves far no longer costs every pair an exponential).  Without
@@ -969,7 +976,7 @@ def build_adaptive_pairs(positions, smoothing_lengths, support, skin, time=0.0, 
     >>> pairs = build_adaptive_pairs(scene.positions, h, scene.support, 0.5)
     >>> type(pairs).__name__, bool(np.all(pairs.i < pairs.j))
     ('AdaptivePairList', True)
-    >>> bool(np.allclose(pairs.cover, 1.1 * scene.support * scene.h))   # margin 0.1
+    >>> bool(np.allclose(pairs.cover, 1.03 * scene.support * scene.h))   # margin 0.03
     True
     """
     x = C.particle_positions(positions, "positions")
