@@ -204,6 +204,33 @@ def test_h_solve_density_is_the_summation_density_at_the_solved_h(density_from):
     np.testing.assert_allclose(sol.rho, rho_bf, rtol=1e-12, atol=0)
 
 
+@pytest.mark.parametrize("far", [False, True])
+def test_series_re_evaluation_is_the_np_exp_evaluation(far):
+    """An h-solve evaluation from kept exponentials (the series of the lowest degree
+    that is exact to 2e-18 for its largest |t|; with ``far``, three particles moved by
+    20 % and np.exp for their pairs only) gives what np.exp gives at the same h."""
+    from ringtheory.sph.forces import _separations
+    from ringtheory.sph.smoothing import TAYLOR_REACH, _g_terms
+
+    sc = _noisy_scene()
+    rng = np.random.default_rng(7)
+    h0 = sc.h * rng.uniform(0.8, 1.2, sc.n)
+    pl = build_adaptive_pairs(sc.positions, 1.5 * h0, sc.support, 0.5)
+    _, _, r2 = _separations(sc.positions, pl.i, pl.j)
+    keep = []
+    _g_terms(r2, pl, h0, sc.support, sc.n, keep=keep)
+    h = h0 * (1.0 + 1e-4 * rng.uniform(-1.0, 1.0, sc.n))        # |t| <= 3.1e-3: degree 5
+    if far:
+        h[[0, 5, sc.n - 1]] *= [1.2, 0.8, 1.2]                   # |t| ~ 5 on their pairs
+        assert np.max(np.abs(h0 ** 2 / h ** 2 - 1)) * sc.support ** 2 > TAYLOR_REACH
+    ser = _g_terms(r2, pl, h, sc.support, sc.n, masses=sc.masses, start=keep[0], far=far)
+    ref = _g_terms(r2, pl, h, sc.support, sc.n, masses=sc.masses)
+    # the series errs by < 2e-18 per term; what is left is the round-off of u = u_old (1 + eps)
+    # and of E_old exp(-t) against exp(-u): a few ulps per pair term
+    for a, b in zip(ser, ref):
+        np.testing.assert_allclose(a, b, rtol=1e-13, atol=1e-15 * np.abs(b).max())
+
+
 def test_uniform_ring_gets_back_the_scene_h():
     sc = sph.ring(200, 0.9, smoothing="adaptive")
     # eta_h^2 is the ring's n h^2, the same for every particle: the paper's
