@@ -152,6 +152,10 @@ H_CAP = 8.0
 #: on the 11-ring annulus over two revolutions at r1, 0.03 against 0.1 took 0.92
 #: of the CPU time per step (0.90 of the candidate pairs, 137 list builds
 #: against 116; the displacement test, not the growth of h, rebuilds most lists).
+#: Against 0.03 in the same way: 0.05 took 1.08, 0.015 0.96 (154 builds; within
+#: the noise of the loaded machine, and each 1.5 % of growth of h beyond a list
+#: is a new list); 0 rebuilt the list at almost every step (h grows ~0.4 % per
+#: step early on), over 20 times slower.
 COVER_MARGIN = 0.03
 #: Most iterations of the h solve.
 MAX_ITERATIONS = 100
