@@ -155,7 +155,7 @@ H_CAP = 8.0
 #: Against 0.03 in the same way: 0.05 took 1.08, 0.015 0.96 (154 builds; within
 #: the noise of the loaded machine, and each 1.5 % of growth of h beyond a list
 #: is a new list); 0 rebuilt the list at almost every step (h grows ~0.4 % per
-#: step early on), over 20 times slower.
+#: step early on): 200 steps not done after 200 CPU-s, against 11 s at 0.1.
 COVER_MARGIN = 0.03
 #: Most iterations of the h solve.
 MAX_ITERATIONS = 100
