@@ -106,7 +106,7 @@ from .. import _validation as V
 from . import _checks as C
 from ._threads import run_pieces
 from .forces import _central_gravity, _checked_physics, _pair_masses, _separations
-from .kernel import KERNEL_SUPPORT
+from .kernel import KERNEL_SUPPORT, _lone_particle_term
 from .neighbours import (
     PairList,
     _build_pairs,
@@ -475,7 +475,7 @@ def calibrate_eta_h(positions, h, support=KERNEL_SUPPORT, reference=None):
     g = _number_density(x, pl, h, support) * h * h
     sel = g if reference is None else g[ref]
     eta2 = float(np.mean(sel))
-    if not eta2 > (1.0 + 1e-9) * (1.0 - math.exp(-support * support)) / math.pi:
+    if not eta2 > (1.0 + 1e-9) * _lone_particle_term(support):
         raise ValueError(f"eta_h: particles have no neighbours within {support} h "
                          f"(n h^2 = {eta2:.6g}, a lone particle's value), so no smoothing length can "
                          "be solved")
@@ -571,7 +571,7 @@ def solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support=KERNEL_SU
     cap = _smoothing_lengths(cap, n, "cap")
     tol = V.positive_scalar(tol, "tol")
     max_iterations = V.integer_scalar(max_iterations, "max_iterations", minimum=1)
-    lone = (1.0 - math.exp(-support * support)) / math.pi
+    lone = _lone_particle_term(support)
     if not eta_h * eta_h > lone:
         raise ValueError(f"eta_h must be > {math.sqrt(lone):.6g}: a particle alone has "
                          f"n_i h_i^2 = (1 - e^(-support^2))/pi, got {eta_h}")
