@@ -58,6 +58,11 @@ from ringtheory.sph.integrator import step
 from ringtheory.sph.state import DEFAULT_SKIN, _ensure_forces
 
 
+def _paper_density(n_rings):
+    """Particles of an n_rings annulus at the paper's density (22,420 in 21 rings)."""
+    return round(ANNULUS.n_particles * (n_rings / ANNULUS.n_rings) ** 2)
+
+
 def _revolution(scene):
     """The rotation period at r1, the annulus's inner edge (the scene builder's default)."""
     return rotation_period(ANNULUS.r1, scene.gm)
@@ -301,7 +306,7 @@ def chart(args):
     out.mkdir(parents=True, exist_ok=True)
     n_particles = args.n_particles
     if n_particles is None:
-        n_particles = round(22420 * (args.n_rings / 21) ** 2)
+        n_particles = _paper_density(args.n_rings)
     scene = _scene(args.n_rings, n_particles, args.h_over_dr, "adaptive")
     rev = _revolution(scene)
     state = sph.initial_state(scene)
@@ -370,7 +375,7 @@ def main(argv=None):
         if args.n_rings is None:
             args.n_rings = 11
         if args.n_particles is None:
-            args.n_particles = round(22420 * (args.n_rings / 21) ** 2)
+            args.n_particles = _paper_density(args.n_rings)
         if args.revolutions is None:
             args.revolutions = 2.0
         chart_cost(args)
@@ -379,7 +384,7 @@ def main(argv=None):
         if args.n_rings is None:
             args.n_rings = 21
         if args.n_particles is None:
-            args.n_particles = round(22420 * (args.n_rings / 21) ** 2)
+            args.n_particles = _paper_density(args.n_rings)
         revolutions(args)
         return
     if args.chart:
@@ -390,7 +395,7 @@ def main(argv=None):
         if args.n_rings is None:
             args.n_rings = 21
         if args.n_particles is None:
-            args.n_particles = round(22420 * (args.n_rings / 21) ** 2)
+            args.n_particles = _paper_density(args.n_rings)
         cost(args)
 
 
