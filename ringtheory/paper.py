@@ -22,14 +22,17 @@ writes into the report directory (``--out DIR``, default ``paper_report``):
 Each claim's result is saved the moment it completes, and every SPH run is
 checkpointed as it goes, so an interrupted run resumed with the same ``--out``
 recomputes only what is missing.  The quick default uses reduced resolution,
-stated in each claim's evidence: the annulus at 7 rings, fixed h = 1.5 dr and the
-adaptive h to twelve revolutions at r1, h = dr and 2 dr until every ring has broken
-up, and 11 rings at 1.5 dr to the profile's departure (L1 > 0.1); the double ring
+stated in each claim's evidence: the annulus at 7 rings, fixed h = 1.5 dr, dr and 2 dr
+and adaptive h, each run until no later sample can change a verdict it feeds (the
+``"claims"`` stop rule, :func:`ringtheory.experiments.annulus.readers_decided`, derived
+from the rules' horizon, thresholds and onset window; ``RINGTHEORY_CLAIMS_STOP=0`` runs
+them to twelve revolutions at r1, or until every ring has broken up, as before), and
+11 rings at 1.5 dr to the profile's departure (L1 > 0.1); the double ring
 with fixed h at four separations and adaptive h at two; the annulus across its Reynolds
 number (``fig1_reynolds``, ``breakup_origin``: G M = K^2 at the printed nu, 7 rings at
-K = 1, 3, 10, 30, 100, the convergence runs at 7 rings and 11; 185 CPU-s measured).
-Measured (2-core machine, shared): about 10 minutes, of which the adaptive 7-ring annulus
-run takes 5 (an adaptive particle-step costs about ten fixed ones).
+K = 1, 3, 10, 30, 100, the convergence runs at 7 rings and 11).  Measured from a fresh
+clone on an idle 2-core machine: 4 min 11 s (323 CPU-s), 35 s more to install; the
+Reynolds scan is the largest claim (115 s), then fig1 (32 s).
 
 ``--full`` runs the annulus at the paper's 21 rings (22,420 particles; fixed h = 1.5,
 1 and 2 dr and adaptive), at 7 and 11 rings (the same set) and at 41 rings (fixed
@@ -51,10 +54,11 @@ calls too): a run past it pauses at a checkpoint, ``fig1`` and ``inner_edge_onse
 it as far as it went and say whether the rest could change their verdicts, and a later
 call with a larger budget resumes it.  The Reynolds scan of ``--full`` (11 and 21 rings,
 h = 1.5 and 2 dr at K = 1 ... 3000, adaptive h at five K, the convergence runs at 21 rings
-and 41) adds about 7 CPU-hours more (estimated, not run whole: the measured 21-ring fixed
-runs cost 2.3-2.7 us per particle-step over up to 6,000 steps to 30 revolutions, ~250 s
-each; an adaptive particle-step about ten times that, so the five adaptive runs are about
-4.7 of the 7 hours).  Progress goes to stderr -- a line per claim and per run checkpoint,
+and 41) adds about 2.2 CPU-hours, the sum of its runs as each was measured (with
+``ringtheory sweep`` on the ledger's task code, not yet in one ``--full`` call): 21 rings
+fixed 1.5 dr 1,206 CPU-s (23-232 s a run), adaptive 2,809 (260-788 s, 9-12 us per
+particle-step), h = 2 dr 2,367, 11 rings 341, the convergence runs about 1,100.
+Progress goes to stderr -- a line per claim and per run checkpoint,
 and the ledger's one progress line, ``[ledger] D/N claims done, R runs in flight, E s
 elapsed, eta T s`` (:class:`ringtheory.engine.LedgerProgress`) --, the summary to stdout.
 The claims and their runs go through the run engine (:mod:`ringtheory.engine`) on the
