@@ -57,7 +57,7 @@ h = 1.5 and 2 dr at K = 1 ... 3000, adaptive h at five K, the convergence runs a
 and 41) adds about 2.1 CPU-hours, the sum of its runs as each was measured (with
 ``ringtheory sweep`` on the ledger's task code, not yet in one ``--full`` call): 21 rings
 fixed 1.5 dr 1,206 CPU-s (23-232 s a run), adaptive 2,809 (260-788 s, 9-12 us per
-particle-step), h = 2 dr 2,367, 11 rings 341, the seven convergence runs 736.
+particle-step), h = 2 dr 2,367, 11 rings 341, the six convergence variants 736.
 Progress goes to stderr -- a line per claim and per run checkpoint,
 and the ledger's one progress line, ``[ledger] D/N claims done, R runs in flight, E s
 elapsed, eta T s`` (:class:`ringtheory.engine.LedgerProgress`) --, the summary to stdout.
