@@ -15,6 +15,12 @@ interleaved blocks of ``--block`` steps, from t = 0: per code the ms per step,
 the microseconds per particle-step (wall and CPU), the pair-list builds and the
 h-solve evaluations, and the ratio adaptive / fixed of the whole run.  At
 paper resolution two revolutions are ~920 steps of each code (a few minutes).
+It also counts, at each block's end, the pairs that interact (closer than
+``support h``, or ``support max(h_i, h_j)``): every code must visit them, so their
+ratio is the floor of adaptive / fixed per particle-step for a code whose cost per
+interacting pair is the fixed path's.  The adaptive h keeps each particle's
+neighbour number as the annulus spreads, the fixed h's falls, so on this scene the
+floor grows with time; the code's own share is the cost per interacting pair-step.
 
 Cost chart (``--chart-cost PNG``).  For the adaptive path, the cost per step
 (CPU time) against the h-solve tolerance (``--tolerances``) and the pair-list
@@ -89,6 +95,18 @@ def _advance(state, dt, steps, skin=DEFAULT_SKIN, cpu=False):
     return wall, iters
 
 
+def _interacting_pairs(state):
+    """Pairs of the state's list that interact: closer than ``support h`` (fixed) or
+    ``support max(h_i, h_j)`` (adaptive), the pairs any code must visit."""
+    from ringtheory.sph.forces import _separations
+
+    i, j = state.pairs.i, state.pairs.j
+    _, _, r2 = _separations(state.positions, i, j)
+    h = np.broadcast_to(np.asarray(state.smoothing_lengths, float), (state.n,))
+    lim = state.scene.support * np.maximum(np.take(h, i), np.take(h, j))
+    return int(np.count_nonzero(r2 < lim * lim))
+
+
 def revolutions(args):
     """Fixed and adaptive h from t = 0 over ``args.revolutions`` revolutions at r1,
     interleaved in blocks of ``args.block`` steps."""
@@ -109,6 +127,8 @@ def revolutions(args):
     done = 0
     blocks = []
     pair_steps = {k: 0 for k in states}            # candidate pairs summed over the steps
+    # interacting pairs, sampled at each block's end (untimed) and weighted by its steps
+    inter = {k: 0.0 for k in states}
     while done < total:
         k = min(args.block, total - done)
         per = {}
@@ -121,6 +141,7 @@ def revolutions(args):
             per[name] = w
             if name == "adaptive":
                 evals += it
+            inter[name] += k * _interacting_pairs(st)
         blocks.append(per["adaptive"] / per["fixed"])
         done += k
         if not args.no_progress:
@@ -150,7 +171,18 @@ def revolutions(args):
     per_pair = (wall["adaptive"] / pair_steps["adaptive"]) / (wall["fixed"] / pair_steps["fixed"])
     print(f"adaptive / fixed per candidate pair-step: {per_pair:.2f} wall (the adaptive h keeps "
           f"its neighbour number as the annulus spreads; the fixed h's falls)")
-    return {"ratio_wall": wall["adaptive"] / wall["fixed"], "ratio_cpu": cpu["adaptive"] / cpu["fixed"]}
+    # The floor: a code must visit every interacting pair, so adaptive / fixed per
+    # particle-step is at least (interacting pairs ratio) x (cost per interacting pair
+    # ratio); the first factor is the physics of the two h, the second the code's.
+    floor = inter["adaptive"] / inter["fixed"]
+    per_inter = (wall["adaptive"] / inter["adaptive"]) / (wall["fixed"] / inter["fixed"])
+    print(f"interacting pairs per step (sampled at each block's end): fixed "
+          f"{inter['fixed'] / total:.0f}, adaptive {inter['adaptive'] / total:.0f}; adaptive / "
+          f"fixed {floor:.2f}: the ratio per particle-step if an adaptive interacting pair "
+          f"cost what a fixed one does; per interacting pair-step the adaptive code costs "
+          f"{per_inter:.2f} x the fixed one (wall)")
+    return {"ratio_wall": wall["adaptive"] / wall["fixed"], "ratio_cpu": cpu["adaptive"] / cpu["fixed"],
+            "interacting_ratio": floor, "per_interacting_pair": per_inter}
 
 
 def _timed_run(scene, dt, t_end, skin, tol=None):
