@@ -3,8 +3,9 @@
 Issue 23 target 2.  The annulus's long runs stop by ``"claims"``
 (:func:`ringtheory.experiments.annulus.readers_decided`: once ``fig1``'s agreement window,
 ``inner_edge_onset``'s thresholds, the departure scaling's L1 levels and the break-up
-snapshot are all past) unless ``RINGTHEORY_CLAIMS_STOP=0``, which gives the old rules
-(to the end, or until every ring is broken).  This script compares two report directories
+snapshot are all past) unless ``RINGTHEORY_CLAIMS_STOP=0`` (the default of
+``LedgerConfig.claims_stop``, which a caller in Python sets directly), which gives the old
+rules (to the end, or until every ring is broken).  This script compares two report directories
 written with the rule on and off::
 
     RINGTHEORY_CLAIMS_STOP=0 ringtheory paper --only fig1 --only nu_alpha_h_c_over_8 \\

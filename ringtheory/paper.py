@@ -25,8 +25,10 @@ recomputes only what is missing.  The quick default uses reduced resolution,
 stated in each claim's evidence: the annulus at 7 rings, fixed h = 1.5 dr, dr and 2 dr
 and adaptive h, each run until no later sample can change a verdict it feeds (the
 ``"claims"`` stop rule, :func:`ringtheory.experiments.annulus.readers_decided`, derived
-from the rules' horizon, thresholds and onset window; ``RINGTHEORY_CLAIMS_STOP=0`` runs
-them to twelve revolutions at r1, or until every ring has broken up, as before), and
+from the rules' horizon, thresholds and onset window; ``RINGTHEORY_CLAIMS_STOP=0``, which
+sets the default of ``LedgerConfig.claims_stop``, runs them to twelve revolutions at r1,
+or until every ring has broken up, as before; a saved claim read from runs of the other
+setting is recomputed, not resumed), and
 11 rings at 1.5 dr to the profile's departure (L1 > 0.1); the double ring
 with fixed h at four separations and adaptive h at two; the annulus across its Reynolds
 number (``fig1_reynolds``, ``breakup_origin``: G M = K^2 at the printed nu, 7 rings at
@@ -170,6 +172,15 @@ def _load_saved(config, claim_id):
                       "another toolkit version)")
     if stored.get("id") != claim_id:
         return None, f"{path} holds claim {stored.get('id')!r}, not {claim_id!r}"
+    # the file is named by the claim and its digest covers id, mode and version only: the
+    # stop rules of the runs it read (in its digested data) say which claims_stop made it
+    from ringtheory.experiments.annulus import claims_stop_of
+
+    used = claims_stop_of((stored.get("data") or {}).get("series"))
+    if used is not None and used != config.claims_stop:
+        return None, (f"{path} was computed with the claims' stop rule "
+                      f"{'on' if used else 'off'}, this ledger has it "
+                      f"{'on' if config.claims_stop else 'off'}")
     missing = [f for f in LEDGER_FIELDS if not isinstance(stored.get(f), str)]
     if missing:
         return None, f"{path} lacks the field(s) {missing}"
@@ -203,11 +214,14 @@ def _compute(config, cid):
         return failed_claim(cid, f"the check raised {type(exc).__name__}: {exc}. {tb}"), True
 
 
-def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budget_s=None):
+def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budget_s=None,
+                  claims_stop=None):
     """One claim on a dask worker: the task function of the distributed ledger.
 
     Builds its own :class:`LedgerConfig` (no stream: it does not pickle, and the
-    client shows the progress) with the executor of a task
+    client shows the progress; ``claims_stop`` None: the configuration's default, from
+    the environment of the process it runs in, so :func:`run_ledger` passes the ledger's
+    own) with the executor of a task
     (:func:`ringtheory.engine.task_executor`): on a worker each SPH run becomes a
     cluster task of its own, elsewhere it is integrated here.
 
@@ -231,8 +245,9 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budg
     """
     # (a fresh config has an empty in-process analysis cache: a long-lived worker
     # never serves a previous ledger's analysis of runs deleted or changed since)
+    switch = {} if claims_stop is None else {"claims_stop": claims_stop}
     config = LedgerConfig(full=full, out=pathlib.Path(out), progress=False, tiny=tiny,
-                          run_budget_s=run_budget_s, executor=engine.task_executor())
+                          run_budget_s=run_budget_s, executor=engine.task_executor(), **switch)
     claim, error = _compute(config, claim_id)
     return {"claim": _stored_form(claim), "error": error}
 
@@ -253,6 +268,13 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
         ``config.executor``, else serially in this process.  On a cluster each claim is
         a task (:func:`compute_claim`) and ``config.out`` must be on a filesystem every
         worker sees.  ``executor.description`` is stored in each result file.
+
+    A claim's saved result (``config.out/results/<id>.json``) is resumed when it was
+    computed in ``config.mode`` by this toolkit version (its digest), finished, from runs
+    the budget did not pause, and -- for the claims that read the long annulus runs,
+    ``fig1`` and ``inner_edge_onset`` -- with ``config.claims_stop`` (told by the stop
+    rules of its ``data["series"]``, :func:`ringtheory.experiments.annulus.claims_stop_of`);
+    otherwise it is recomputed and the log says why.
 
     Progress goes to ``config.stream``: a line per claim, and the ledger's one
     progress line (:class:`ringtheory.engine.LedgerProgress`: claims done of total,
@@ -326,7 +348,8 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
         tasks = [engine.Task(key=cid, func=compute_claim,
                              kwargs={"claim_id": cid, "full": config.full, "tiny": config.tiny,
                                      "out": str(config.out.resolve()),
-                                     "run_budget_s": config.run_budget_s}) for _, cid in todo]
+                                     "run_budget_s": config.run_budget_s,
+                                     "claims_stop": config.claims_stop}) for _, cid in todo]
         numbers = {cid: number for number, cid in todo}
         unfinished = [len(todo)]
         for _ in range(min(bar.slots, len(todo))):   # one claim per worker thread at a time

@@ -5,8 +5,10 @@ the verdicts and every number the rules read are the same with the rule on and o
 The tiny ledger's runs are too short to break up, so there the rule lets every run go to
 its end; the second tiny comparison moves the paper's "ten revolutions" to 0.1 (one
 constant, read by the rules and the stop alike) and the snapshot scatter to 0.001 dr, so
-that the rule stops the runs at 0.2 of their 0.5 revolutions.  About 30 s of CPU (100 s
-wall on the loaded 2-core machine), nearly all in the two tiny comparisons.
+that the rule stops the runs at 0.2 of their 0.5 revolutions.  The switch is
+``LedgerConfig.claims_stop`` (default from ``RINGTHEORY_CLAIMS_STOP``), and a saved claim
+resumes only under the setting that made it.  About 35 s of CPU (measured: 34 s user for
+the file), nearly all in the tiny comparisons and the resume check.
 """
 import dataclasses
 import importlib.util
@@ -27,22 +29,106 @@ def _bench():
     return bench
 
 
-def _ledger(out):
+def _ledger(out, claims_stop):
     from ringtheory.claims import get_claim_function
     from ringtheory.experiments.config import LedgerConfig
 
-    config = LedgerConfig(tiny=True, out=out, progress=False)
+    config = LedgerConfig(tiny=True, out=out, progress=False, claims_stop=claims_stop)
     return [get_claim_function(cid)(config).ledger_entry() for cid in CLAIM_IDS]
 
 
 def _on_off(tmp_path, monkeypatch):
-    from ringtheory.experiments.annulus import CLAIMS_STOP_ENV
+    # the switch is the configuration's field: the environment says the opposite, unheard
+    from ringtheory.experiments.config import CLAIMS_STOP_ENV
 
-    monkeypatch.setenv(CLAIMS_STOP_ENV, "0")
-    off = _ledger(tmp_path / "off")
     monkeypatch.setenv(CLAIMS_STOP_ENV, "1")
-    on = _ledger(tmp_path / "on")
+    off = _ledger(tmp_path / "off", claims_stop=False)
+    monkeypatch.setenv(CLAIMS_STOP_ENV, "0")
+    on = _ledger(tmp_path / "on", claims_stop=True)
     return off, on
+
+
+@pytest.mark.parametrize("value, expected", [(None, True), ("1", True), ("0", False),
+                                             (" 0 ", False), ("", True), ("off", True)])
+def test_the_environment_gives_the_configs_default_only(monkeypatch, value, expected):
+    """RINGTHEORY_CLAIMS_STOP sets the default of LedgerConfig.claims_stop (so the CLI and
+    bench_stop_rule keep it as their switch), read when the configuration is made; an
+    explicit claims_stop wins, and annulus_settings reads the field, not the environment."""
+    from ringtheory.experiments.annulus import annulus_settings
+    from ringtheory.experiments.config import CLAIMS_STOP_ENV, LedgerConfig
+
+    if value is None:
+        monkeypatch.delenv(CLAIMS_STOP_ENV, raising=False)
+    else:
+        monkeypatch.setenv(CLAIMS_STOP_ENV, value)
+    config = LedgerConfig(tiny=True, progress=False)
+    assert config.claims_stop is expected
+    monkeypatch.setenv(CLAIMS_STOP_ENV, "1" if value == "0" else "0")  # read once, at construction
+    assert config.claims_stop is expected
+    rules = [stop for *_, stop in annulus_settings(config)["series"]]
+    assert rules == (["claims", "claims", "departed"] if expected
+                     else [None, "broken", "departed"])
+    for explicit in (True, False):
+        assert LedgerConfig(tiny=True, progress=False, claims_stop=explicit).claims_stop is explicit
+    with pytest.raises(ValueError, match="claims_stop"):
+        LedgerConfig(tiny=True, claims_stop="0")
+
+
+def test_a_saved_claim_resumes_only_under_its_own_stop_rule(tmp_path):
+    """results/<id>.json is keyed by the claim id, the mode and the toolkit version only; a
+    fig1 saved with the rule on is not resumed by a ledger with it off (nor the reverse):
+    its data["series"] stop rules tell.  A claim that reads no long run resumes either way."""
+    import io
+
+    from ringtheory.experiments.config import LedgerConfig
+    from ringtheory.paper import run_ledger
+
+    def ledger(claims_stop):
+        log = io.StringIO()
+        config = LedgerConfig(tiny=True, out=tmp_path, stream=log, claims_stop=claims_stop)
+        claims = {c.id: c for c in run_ledger(config, ["eq7", "fig1"])}
+        return claims, log.getvalue()
+
+    on, _ = ledger(True)
+    off, log = ledger(False)
+    assert "eq7: resumed from saved result" in log
+    assert "fig1: saved result not used" in log and "stop rule on, this ledger has it off" in log
+    assert [x["stop_rule"] for x in off["fig1"].data["series"]] == [None, "broken", "departed"]
+    again, log = ledger(True)          # the runs of both settings are on disk by now
+    assert "stop rule off, this ledger has it on" in log
+    assert [x["stop_rule"] for x in again["fig1"].data["series"]] == [
+        x["stop_rule"] for x in on["fig1"].data["series"]] == ["claims", "claims", "departed"]
+    _, log = ledger(True)
+    assert "fig1: resumed from saved result" in log
+
+
+def test_the_switch_reaches_the_claims_on_a_cluster(tmp_path, monkeypatch):
+    """run_ledger gives each claim task the ledger's claims_stop: a worker does not take
+    it from its own environment."""
+    from ringtheory import engine, paper
+    from ringtheory.experiments.config import CLAIMS_STOP_ENV, LedgerConfig
+
+    seen = []
+
+    class Sent(Exception):
+        pass
+
+    def capture(tasks, executor, **kw):
+        seen.extend(tasks)
+        raise Sent
+
+    class Cluster(engine.SerialExecutor):
+        client = object()   # looks like a cluster: the claims go to run_tasks
+
+    monkeypatch.setattr(engine, "run_tasks", capture)
+    config = LedgerConfig(out=tmp_path, progress=False, tiny=True, claims_stop=False)
+    with pytest.raises(Sent):
+        paper.run_ledger(config, ["fig1"], executor=Cluster())
+    assert [t.kwargs["claims_stop"] for t in seen] == [False]
+    monkeypatch.setenv(CLAIMS_STOP_ENV, "1")     # the worker's environment says on
+    got = paper.compute_claim(**seen[0].kwargs)
+    assert [x["stop_rule"] for x in got["claim"]["data"]["series"]] == [
+        None, "broken", "departed"]
 
 
 def _series(entries):

@@ -37,8 +37,9 @@ What it measures.
   and ``inner_edge_onset`` (sampled every 0.05 revolutions at r1 to one revolution, then
   every 0.25): the main fixed h, the adaptive h and the h variants up to 12 revolutions
   at r1, each stopping once every rule and figure that reads it is decided (the
-  ``"claims"`` stop rule, :func:`readers_decided`; ``RINGTHEORY_CLAIMS_STOP=0`` gives the
-  old rules: the main runs to the end, the h variants until every ring has broken up),
+  ``"claims"`` stop rule, :func:`readers_decided`; ``LedgerConfig(claims_stop=False)``,
+  or ``RINGTHEORY_CLAIMS_STOP=0`` for its default, gives the old rules: the main runs to
+  the end, the h variants until every ring has broken up),
   and a run at more rings until its profile departs (L1 > 0.1).  Per run: the L1 error
   at every sample, each ring's break-up (rms radial scatter past
   :data:`ONSET_THRESHOLDS` ring spacings; :func:`inner_edge_onset`),
@@ -70,7 +71,6 @@ or ``python -m ringtheory.experiments.annulus --help``.
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
 
@@ -82,6 +82,7 @@ from ringtheory.criteria import (
     ONSET_FACTOR,
 )
 from ringtheory.engine import END_FILE, checkpointed_series, ended, load_json
+from ringtheory.experiments.config import CLAIMS_STOP_ENV
 from ringtheory.model import ANNULUS_H_OVER_DR, rotation_period
 from ringtheory.paper_setup import ANNULUS
 from ringtheory.thresholds import first_crossing
@@ -96,7 +97,7 @@ __all__ = [
     "STOP_RULES",
     "CLAIMS_STOP_ENV",
     "adaptive_supported",
-    "claims_stop_enabled",
+    "claims_stop_of",
     "readers_decided",
     "stop_reason",
     "departure_scaling",
@@ -218,25 +219,38 @@ def series_times(revolutions, dense_until=1.0, dense_step=0.05, step=0.25, gm=1.
 #: convergence runs of ``breakup_origin`` do); ``"claims"`` once every reader of the run
 #: is decided (:func:`readers_decided`: the stop rule computed from the rules' own
 #: horizon, thresholds, levels and onset window, and the figures' snapshot), the rule of
-#: the series of :func:`annulus_settings` unless :data:`CLAIMS_STOP_ENV` is ``"0"``
+#: the series of :func:`annulus_settings` when the configuration's ``claims_stop`` is True
+#: (its default, unless :data:`CLAIMS_STOP_ENV` is ``"0"``)
 STOP_RULES = (None, "broken", "departed", "decided", "inner", "claims")
-#: environment variable that switches the ``"claims"`` stop rule off for the series of
-#: :func:`annulus_settings` (``RINGTHEORY_CLAIMS_STOP=0``: the old rules, None and
-#: ``"broken"``, and their run folders); any other value, or none, leaves it on
-CLAIMS_STOP_ENV = "RINGTHEORY_CLAIMS_STOP"
+#: the stop rules of :func:`annulus_settings` that ``claims_stop`` replaces by ``"claims"``
+_SWITCHED_RULES = (None, "broken")
 
 
-def claims_stop_enabled():
-    """True unless :data:`CLAIMS_STOP_ENV` is ``"0"`` (read when the settings are made).
+def claims_stop_of(series):
+    """The ``claims_stop`` that made the long runs ``series`` (a claim's ``data["series"]``,
+    or :func:`annulus_series`): True if a run stopped by ``"claims"``, False if one kept a
+    rule that ``claims_stop`` replaces (None or ``"broken"``), None if no run tells (none
+    ran, or every run keeps its rule either way, as ``"departed"`` and the Reynolds scan's
+    ``"decided"`` and ``"inner"`` do).  What the ledger checks before it resumes a saved
+    claim (:func:`ringtheory.paper.run_ledger`).
 
     Examples
     --------
-    >>> import os
-    >>> from ringtheory.experiments.annulus import CLAIMS_STOP_ENV, claims_stop_enabled
-    >>> claims_stop_enabled() == (os.environ.get(CLAIMS_STOP_ENV, "1").strip() != "0")
+    >>> from ringtheory.experiments.annulus import claims_stop_of
+    >>> claims_stop_of([{"stop_rule": "claims"}, {"stop_rule": "departed"}])
+    True
+    >>> claims_stop_of([{"stop_rule": None}, {"stop_rule": "broken"}])
+    False
+    >>> claims_stop_of([{"stop_rule": "decided"}, {"skipped": "no adaptive h"}]) is None
     True
     """
-    return os.environ.get(CLAIMS_STOP_ENV, "1").strip() != "0"
+    rules = {x["stop_rule"] for x in series or ()
+             if isinstance(x, dict) and "stop_rule" in x and not x.get("skipped")}
+    if "claims" in rules:
+        return True
+    if rules & set(_SWITCHED_RULES):
+        return False
+    return None
 #: the L1 level at which a ``"departed"`` run stops (the larger of :data:`~ringtheory.criteria.L1_LEVELS`)
 DEPARTED_L1 = 0.1
 
@@ -265,15 +279,19 @@ def annulus_settings(config):
     ((3, 'fixed', 1.5, 'claims'), (3, 'adaptive', 1.5, 'claims'), (4, 'fixed', 1.5, 'departed'))
 
     The runs that went to the end or until every ring was broken (None, ``"broken"``)
-    stop by ``"claims"`` (:func:`readers_decided`) unless the environment variable
-    :data:`CLAIMS_STOP_ENV` is ``"0"``; the ``"departed"`` run keeps its rule (its end, L1
-    past the larger of :data:`~ringtheory.criteria.L1_LEVELS`, is what it is for).  A run's
-    stop rule is in its folder name, so switching the rule computes (or reads) the other
-    folder.
+    stop by ``"claims"`` (:func:`readers_decided`) when ``config.claims_stop`` is True (its
+    default, unless the environment variable :data:`CLAIMS_STOP_ENV` is ``"0"`` when the
+    configuration is made); the ``"departed"`` run keeps its rule (its end, L1 past the
+    larger of :data:`~ringtheory.criteria.L1_LEVELS`, is what it is for).  A run's stop
+    rule is in its folder name, so switching the rule computes (or reads) the other folder:
+
+    >>> off = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False, claims_stop=False)
+    >>> annulus_settings(off)["series"]
+    ((3, 'fixed', 1.5, None), (3, 'adaptive', 1.5, 'broken'), (4, 'fixed', 1.5, 'departed'))
     """
     out = _settings(config)
-    if claims_stop_enabled():
-        out["series"] = tuple((n, sm, hf, "claims" if stop in (None, "broken") else stop)
+    if config.claims_stop:
+        out["series"] = tuple((n, sm, hf, "claims" if stop in _SWITCHED_RULES else stop)
                               for n, sm, hf, stop in out["series"])
     return out
 
@@ -1325,7 +1343,8 @@ def annulus_series(config):
     >>> [(x["n_rings"], x["smoothing"], x["stop_rule"]) for x in series]
     [(3, 'fixed', 'claims'), (3, 'adaptive', 'claims'), (4, 'fixed', 'departed')]
     """
-    key = ("annulus_series", str(config.out), config.mode)
+    # claims_stop too: the same configuration object switched gets the other runs
+    key = ("annulus_series", str(config.out), config.mode, config.claims_stop)
     if key not in config.cache:
         s = annulus_settings(config)
         config.cache[key] = [long_series(config, *cfg, s["series_times"]) for cfg in s["series"]]

@@ -4,7 +4,8 @@
 :mod:`ringtheory.experiments` and of every claim in :mod:`ringtheory.claims`
 (re-exported there as ``ringtheory.claims.LedgerConfig``): the mode (quick, ``full``,
 ``tiny``), the report directory (runs checkpointed under ``out/runs``), the run budget,
-the progress stream and the in-process cache that claims reading the same runs share.
+the progress stream, the switch of the annulus's ``"claims"`` stop rule
+(``claims_stop``) and the in-process cache that claims reading the same runs share.
 It lives below the claims so that an experiment can be run alone, without the ledger.
 
 Run alone: ``LedgerConfig(tiny=True, out="some_dir", progress=False)`` and pass it to
@@ -12,11 +13,32 @@ any experiment function (e.g. :func:`ringtheory.experiments.annulus.annulus_seri
 """
 from __future__ import annotations
 
+import os
 import pathlib
 import sys
 from dataclasses import dataclass, field
 
-__all__ = ["LedgerConfig"]
+__all__ = ["CLAIMS_STOP_ENV", "LedgerConfig", "claims_stop_from_environment"]
+
+#: environment variable that gives :attr:`LedgerConfig.claims_stop` its default: ``"0"``
+#: turns the ``"claims"`` stop rule of the long annulus runs off (the old rules, None and
+#: ``"broken"``, and their run folders); any other value, or none, leaves it on.  Read
+#: once, when a configuration is made (``ringtheory paper`` makes one per call)
+CLAIMS_STOP_ENV = "RINGTHEORY_CLAIMS_STOP"
+
+
+def claims_stop_from_environment():
+    """The default of :attr:`LedgerConfig.claims_stop`: False when :data:`CLAIMS_STOP_ENV`
+    is ``"0"`` (spaces ignored), True otherwise (unset included).
+
+    Examples
+    --------
+    >>> import os
+    >>> from ringtheory.experiments.config import CLAIMS_STOP_ENV, claims_stop_from_environment
+    >>> claims_stop_from_environment() == (os.environ.get(CLAIMS_STOP_ENV, "1").strip() != "0")
+    True
+    """
+    return os.environ.get(CLAIMS_STOP_ENV, "1").strip() != "0"
 
 
 @dataclass
@@ -43,6 +65,15 @@ class LedgerConfig:
         ``data["incomplete_runs"]`` and says whether the rest of the run could change
         its verdict (``data["undecided_runs"]``), and the claim is recomputed on the
         next call, which resumes the run if the budget allows.  Default: no cap.
+    claims_stop : bool
+        The long annulus runs of ``fig1`` and ``inner_edge_onset``
+        (:func:`ringtheory.experiments.annulus.annulus_settings`) stop by the ``"claims"``
+        rule, once every reader of the run is decided (True), or by the old rules, to the
+        end or until every ring has broken up (False).  The verdicts and the numbers the
+        rules read are the same either way (``tests/test_stop_rule.py``); the runs' folders
+        differ.  Default: :func:`claims_stop_from_environment` at construction
+        (``RINGTHEORY_CLAIMS_STOP=0`` gives False), so ``ringtheory paper`` keeps the
+        environment variable as its switch.
     cache : dict
         In-process results that several claims share (the annulus analysis);
         :meth:`clear_cache` empties it.
@@ -59,6 +90,8 @@ class LedgerConfig:
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> config.tiny, config.full, config.out.is_dir()
     (True, False, True)
+    >>> LedgerConfig(tiny=True, claims_stop=False).claims_stop     # whatever the environment
+    False
     """
 
     full: bool = False
@@ -67,6 +100,7 @@ class LedgerConfig:
     tiny: bool = False
     stream: object = None
     run_budget_s: float | None = None
+    claims_stop: bool = field(default_factory=claims_stop_from_environment)
     cache: dict = field(default_factory=dict, repr=False, compare=False)
     executor: object = field(default=None, repr=False, compare=False)
 
@@ -76,6 +110,8 @@ class LedgerConfig:
             from ringtheory._validation import positive_scalar
 
             self.run_budget_s = positive_scalar(self.run_budget_s, "run_budget_s")
+        if not isinstance(self.claims_stop, bool):   # a "0" or 0 would read as a switch
+            raise ValueError(f"claims_stop must be True or False, got {self.claims_stop!r}")
 
     def clear_cache(self):
         """Forget the in-process analysis shared between claims (the runs on disk stay)."""
