@@ -72,6 +72,7 @@ __all__ = [
     "run_time_left",
     "run_tasks",
     "save_json",
+    "saved_result",
     "spent",
     "task_executor",
 ]
@@ -824,6 +825,26 @@ def _load_checkpoint(out, task):
     return TaskResult(key=task.key, ok=True, value=saved["value"],
                       seconds=float(saved.get("seconds", 0.0) or 0.0),
                       worker=str(saved.get("worker", "")), resumed=True)
+
+
+def saved_result(out, task):
+    """The :class:`TaskResult` that :func:`run_tasks` would resume ``task`` from in the
+    checkpoint folder ``out`` (``resumed`` True), or None: no ``<key>.json``, damaged, of
+    other arguments (another digest), or a failure (run again).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.engine import Task, run_tasks, saved_result
+    >>> out = tempfile.mkdtemp()
+    >>> task = Task("d", dict, {"a": 1})
+    >>> saved_result(out, task) is None
+    True
+    >>> _ = run_tasks([task], out=out, progress=False)
+    >>> saved_result(out, task).value, saved_result(out, Task("d", dict, {"a": 2})) is None
+    ({'a': 1}, True)
+    """
+    return _load_checkpoint(out, task)
 
 
 def _save_checkpoint(out, task, raw):

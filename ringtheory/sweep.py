@@ -9,9 +9,13 @@ task function -- :func:`sph_run` or the experiment's -- and JSON keyword argumen
 seeds included, so a task gives the same numbers wherever it runs), checkpointed to
 ``DIR/tasks/<key>.json`` the moment it completes with a digest of its function and
 arguments, so a killed sweep, run again with the same ``DIR``, computes only the tasks
-that have no matching checkpoint.  A task returns a small JSON value (observables, the
-path of the snapshot it saved), never a whole SPH state.  ``DIR`` is held by one sweep at
-a time (``DIR/.ringtheory-sweep.lock``), as ``ringtheory paper`` holds its report.
+that have no matching checkpoint.  A grid point's key is ``run-`` and its task's digest
+(:func:`task_key`), not its place in the grid, so several specs may share one ``DIR``:
+their different runs never take each other's files, and a run they share is computed
+once (``table.csv``, ``table.json`` and the charts are the last sweep's).  A task returns
+a small JSON value (observables, the path of the snapshot it saved), never a whole SPH
+state.  ``DIR`` is held by one sweep at a time (``DIR/.ringtheory-sweep.lock``), as
+``ringtheory paper`` holds its report.
 
 :func:`run_sweep` (``client=None``: serial; a ``dask.distributed.Client``: on its
 cluster) is :func:`ringtheory.engine.run_tasks`; :class:`Task`, :class:`TaskResult` and
@@ -49,6 +53,7 @@ __all__ = [
     "run_sweep",
     "sph_run",
     "sweep_tasks",
+    "task_key",
 ]
 
 #: the file in a sweep's output directory that one ``ringtheory sweep`` process holds
@@ -445,42 +450,99 @@ def load_spec(path):
             "observables": norm, "save_snapshots": save}
 
 
+#: hex digits of the task's digest in its key (96 bits, as many as the engine's run keys)
+KEY_DIGITS = 24
+
+
+def task_key(func, kwargs):
+    """``run-`` and the first :data:`KEY_DIGITS` hex digits of the digest of a sweep task
+    (:func:`ringtheory.engine.digest` of its function's name and keywords), with the
+    keywords that only follow from the output directory left out: an experiment's ``out``,
+    and an SPH run's ``snapshot`` path (whether it saves one stays in).  So the key does
+    not depend on its own file names or on where ``DIR`` is, and two tasks share a key
+    only when they are the same run.
+
+    Examples
+    --------
+    >>> from ringtheory.sweep import sph_run, task_key
+    >>> kw = {"scene": "ring", "params": {"n": 20}, "t_end": 0.1, "observables": [],
+    ...       "snapshot": "/a/snapshots/x.npz"}
+    >>> key = task_key(sph_run, kw)
+    >>> key.startswith("run-"), len(key)
+    (True, 28)
+    >>> key == task_key(sph_run, {**kw, "snapshot": "/elsewhere/y.npz"})   # only its path
+    True
+    >>> key == task_key(sph_run, {**kw, "snapshot": None})                 # saves none
+    False
+    >>> key == task_key(sph_run, {**kw, "t_end": 0.2})
+    False
+    """
+    kw = dict(kwargs)
+    if func is sph_run:
+        kw["snapshot"] = kw.get("snapshot") is not None
+    else:
+        kw.pop("out", None)
+    name = Task("key", func).name
+    return "run-" + _engine.digest({"func": name, "kwargs": kw})[:KEY_DIGITS]
+
+
+def _legacy_task(spec, out, i, point):
+    """Grid point ``i`` as sweeps named it before :func:`task_key`: ``run{i:04d}``, its
+    snapshot ``snapshots/run{i:04d}.npz``."""
+    key = f"run{i:04d}"
+    return Task(key=key, func=spec.get("func", sph_run), kwargs=_kwargs(spec, out, point, key))
+
+
+def _kwargs(spec, out, point, key):
+    if "experiment" in spec:
+        # the experiment checkpoints its runs under out/runs, as the ledger does
+        return {"out": str(out.resolve()), **spec["fixed"], **point}
+    snap = (str((out / "snapshots" / f"{key}.npz").resolve())
+            if spec["save_snapshots"] else None)
+    return {"scene": spec["scene"], "params": {**spec["fixed"], **point},
+            "t_end": spec["t_end"], "observables": spec["observables"], "snapshot": snap}
+
+
 def sweep_tasks(spec, out):
     """The grid of a validated spec as tasks, with the axis values of each.
+
+    Each task's key is :func:`task_key` (``run-<digest>``; a point given twice in the
+    grid gets ``-2``, ``-3``, ... after it), and an SPH run saves its final state to
+    ``out/snapshots/<key>.npz``.  A point that a sweep of an older version finished in
+    ``out/tasks`` under its grid number (``run0000.json``, with the same arguments)
+    keeps that name, so such a ``DIR`` resumes without computing it again.
 
     Examples
     --------
     >>> import json, os, tempfile
-    >>> from ringtheory.sweep import load_spec, sweep_tasks
+    >>> from ringtheory.sweep import load_spec, sweep_tasks, task_key
     >>> out = tempfile.mkdtemp()
     >>> path = os.path.join(out, "spec.json")
     >>> with open(path, "w") as f:
     ...     json.dump({"scene": "ring", "fixed": {"n": 20}, "axes": {"alpha": [0.05, 0.1]},
     ...                "t_end": 0.1, "observables": ["ring_width"]}, f)
     >>> tasks, axes = sweep_tasks(load_spec(path), out)
-    >>> [t.key for t in tasks], axes
-    (['run0000', 'run0001'], [{'alpha': 0.05}, {'alpha': 0.1}])
-    >>> tasks[1].kwargs["params"]
-    {'n': 20, 'alpha': 0.1}
+    >>> [t.key == task_key(t.func, t.kwargs) for t in tasks], axes
+    ([True, True], [{'alpha': 0.05}, {'alpha': 0.1}])
+    >>> tasks[1].kwargs["params"], tasks[1].kwargs["snapshot"].endswith(tasks[1].key + ".npz")
+    ({'n': 20, 'alpha': 0.1}, True)
     """
     out = pathlib.Path(out)
     names = list(spec["axes"])
-    tasks, points = [], []
+    func = spec.get("func", sph_run)
+    tasks, points, seen = [], [], {}
     for i, values in enumerate(itertools.product(*(spec["axes"][n] for n in names))):
         point = dict(zip(names, values))
-        key = f"run{i:04d}"
-        if "experiment" in spec:
-            # the experiment checkpoints its runs under out/runs, as the ledger does
-            tasks.append(Task(key=key, func=spec["func"],
-                              kwargs={"out": str(out.resolve()), **spec["fixed"], **point}))
+        legacy = _legacy_task(spec, out, i, point)
+        if _engine.saved_result(out / "tasks", legacy) is not None:
+            tasks.append(legacy)   # finished by an older sweep: read, not recomputed
             points.append(point)
             continue
-        snap = (str((out / "snapshots" / f"{key}.npz").resolve())
-                if spec["save_snapshots"] else None)
-        tasks.append(Task(key=key, func=sph_run,
-                          kwargs={"scene": spec["scene"], "params": {**spec["fixed"], **point},
-                                  "t_end": spec["t_end"], "observables": spec["observables"],
-                                  "snapshot": snap}))
+        key = task_key(func, _kwargs(spec, out, point, "key"))
+        seen[key] = seen.get(key, 0) + 1
+        if seen[key] > 1:          # the same run twice in the grid: keys must be distinct
+            key = f"{key}-{seen[key]}"
+        tasks.append(Task(key=key, func=func, kwargs=_kwargs(spec, out, point, key)))
         points.append(point)
     return tasks, points
 
