@@ -504,6 +504,13 @@ DAMAGED_ADAPTIVE = {
     "h_rate_slope without h_values": (
         lambda src, dst: _edited(src, dst, h_values=None, h_rate=None),
         "'h_rate_slope' needs 'h_values' and 'h_rate'"),
+    "NaN h_correction": (lambda src, dst: _scaled(src, dst, h_correction=np.nan),
+                         "h_correction must be finite"),
+    "h_correction of 3 particles": (lambda src, dst: _edited(src, dst, h_correction=np.ones(3)),
+                                    r"h_correction must have shape \(150\)"),
+    "h_correction without h_values": (
+        lambda src, dst: _edited(src, dst, h_values=None, h_rate=None, h_rate_slope=None),
+        "'h_correction' needs 'h_values' and 'h_rate'"),
     "eta_h without the mode": (lambda src, dst: _edited(src, dst, scene_smoothing=None),
                                "must be stored together"),
     "unknown smoothing mode": (lambda src, dst: _edited(src, dst, scene_smoothing="variable"),
@@ -555,6 +562,7 @@ def test_an_intact_adaptive_snapshot_loads(adaptive_snapshot):
     assert st.scene.smoothing == "adaptive" and st.step == 4
     assert st.smoothing_lengths.shape == (150,) and st.pairs.cover.shape == (150,)
     assert st.h_rate_slope.shape == (150,)          # the second-order start is kept
+    assert st.h_correction.shape == (150,)          # and the last solve's untaken step
 
 
 def test_an_intact_snapshot_still_loads(good_snapshot):

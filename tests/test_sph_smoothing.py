@@ -345,6 +345,11 @@ def test_resume_from_snapshot_is_bit_identical(tmp_path):
     assert first.h_rate_slope is not None
     first.h_rate_slope = None
     assert not np.array_equal(sph.run(first, 1.0, progress=False).velocities, full.velocities)
+    # control: so does the continuation without the last solve's untaken Newton step
+    plain = sph.load_snapshot(tmp_path / "a" / "snapshot_00000015.npz")
+    assert plain.h_correction is not None
+    plain.h_correction = None
+    assert not np.array_equal(sph.run(plain, 1.0, progress=False).velocities, full.velocities)
     # control: without the stored h and its rate the continuation differs
     mid.h_values = None
     mid.h_rate = None
@@ -426,12 +431,44 @@ def test_shrinking_h_rechecks_the_viscous_limit(tmp_path, monkeypatch):
     assert len(calls) == out.step > 0
 
 
-def test_second_order_start_saves_an_evaluation_of_the_h_solve():
-    """The solve starts from h advanced by its rate and the rate's change over the last
-    step: one Newton step then meets the tolerance, so a step costs 2 evaluations of n_i
-    instead of 3 (measured 3.0 -> 2.0 on this annulus, 3.0 -> 2.04 on 7 rings)."""
+def test_untaken_newton_step_lets_one_evaluation_meet_the_tolerance(monkeypatch):
+    """A particle that meets the tolerance keeps its residual; without the last solve's
+    untaken Newton step (``State.h_correction``) the next start inherits it, so the start's
+    residual sits at the tolerance and every step takes two evaluations of n_i.  With it,
+    at a tolerance of 1e-5 on 7 rings (the paper's density), the steps after the first
+    ~42 (while h grows ~0.7 % a step, the rate's own error is above 1e-5) take one
+    (measured: two in steps 1-42, one in each of steps 43-120; two in every step without
+    it; 1.13 per step over the first 150 steps on 21 rings)."""
+    from ringtheory.sph import smoothing
     from ringtheory.sph.integrator import step
 
+    monkeypatch.setattr(smoothing, "H_TOLERANCE", 1e-5)
+    sc = sph.annulus(7, 2491, h=1.5 * 0.1 / 7, smoothing="adaptive")
+    mean = {}
+    for corrected in (True, False):
+        st = sph.run(sc, 0.0, progress=False)
+        its = []
+        for _ in range(70):
+            if not corrected:
+                st.h_correction = None
+            step(st, st.dt)
+            st.time += st.dt
+            its.append(st.h_iterations)
+        mean[corrected] = float(np.mean(its[50:]))
+    # without it: two in every step (the start's residual is at the tolerance); with it one
+    # in each of the last 20 measured, so 1.5 leaves room for a step of the machine's own
+    assert mean[False] == 2.0 and mean[True] <= 1.5, mean
+
+
+def test_second_order_start_saves_an_evaluation_of_the_h_solve(monkeypatch):
+    """The solve starts from h advanced by its rate and the rate's change over the last
+    step: one Newton step then meets a tolerance of 1e-8, so a step costs 2 evaluations
+    of n_i instead of 3 (measured 3.0 -> 2.0 on this annulus, 3.0 -> 2.04 on 7 rings).
+    At 1e-8, the tolerance this was measured at (the default is now looser)."""
+    from ringtheory.sph import smoothing
+    from ringtheory.sph.integrator import step
+
+    monkeypatch.setattr(smoothing, "H_TOLERANCE", 1e-8)
     sc = sph.annulus(3, 200, smoothing="adaptive")
     mean = {}
     for order in (1, 2):

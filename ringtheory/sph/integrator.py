@@ -261,7 +261,7 @@ def _non_finite_start(state, skin, threads, snapshot_path):
     still = state.copy()
     still.velocities = np.zeros_like(still.velocities)
     still.acceleration = still.density = still.pairs = None
-    still.h_rate = still.h_rate_slope = None
+    still.h_rate = still.h_rate_slope = still.h_correction = None
     with np.errstate(all="ignore"):
         _ensure_forces(still, skin, threads)
     if not np.all(np.isfinite(still.acceleration)):

@@ -86,9 +86,11 @@ after that each particle's own cover and local shear bound); the h solve never
 lets h_i pass ``A_i / support`` (nor ``H_CAP h``) and asks for a new list
 when a root lies beyond it.
 
-Cost.  Per step the h solve evaluates n_i about twice (the second-order start),
+Cost.  Per step the h solve evaluates n_i about once on the paper's annulus
+(1.10 times a step over its first two revolutions at 21 rings; the second-order
+start, plus the Newton step the last solve left untaken, :func:`_residual_step`),
 the last evaluation also sums the density, and the force pass reuses its
-exponentials; the later evaluations re-use the exponentials of the last one
+exponentials; the later evaluations, where there are any, re-use the exponentials of the last one
 made by np.exp (:func:`_g_terms`, ``start``: a series of the lowest degree that
 is exact to 2e-18, np.exp only for the pairs of the few particles whose h moved
 beyond its reach).  The pair passes are the fixed path's: fixed
@@ -139,11 +141,16 @@ __all__ = [
 #: The smoothing modes of a Scene.
 SMOOTHING_MODES = ("fixed", "adaptive")
 #: Relative tolerance on ``n_i h_i^2 = eta_h^2``.  The force changes by about
-#: as much; 1e-8 keeps that far below round-off-free physics (viscous torques
-#: are compared at the percent level) and costs about 2 evaluations per step
-#: with the second-order start (measured on 3, 7 and 11 rings; with the
-#: first-order start it cost 3, and 2.1 at 1e-6, on 7 rings).
-H_TOLERANCE = 1e-8
+#: as much, which is far below what the physics resolves (viscous torques are
+#: compared at the percent level; Phantom's default is 1e-4).  On the paper's
+#: 21-ring annulus over two revolutions at r1 (``benchmarks/bench_adaptive.py
+#: --chart-cost``, each tolerance run from t = 0, CPU time in one process):
+#: 1e-8 took 2.00 evaluations of n_i per step and 5.72 x the fixed-h step, 1e-6
+#: 1.55 and 5.20 x, 1e-5 1.10 and 4.59 x, 3e-5 1.02 and 4.25 x; the L1 error at
+#: the end was 0.20625726, 0.20625733, 0.20625662 and 0.20625574 (fixed h: 0.73067),
+#: so 1e-5 moves L1 by 6e-7, 3e-6 of itself.  (Before :func:`_residual_step` every
+#: tolerance down to 1e-5 took 2.00: the start inherited the accepted residual.)
+H_TOLERANCE = 1e-5
 #: Largest h_i in units of the scene's h (a particle that would need more is
 #: effectively isolated; it keeps H_CAP h and its n_i h_i^2 stays < eta_h^2).
 H_CAP = 8.0
@@ -590,9 +597,10 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
     With ``masses`` the solution carries the summation density at the returned h:
     evaluations from the ``density_from``-th on sum it from their own exponentials
     (an evaluation costs little more with it), and a solve that ends sooner gets
-    it from one pass over the kept exponentials (:func:`_adaptive_density`).  With
-    the second-order start the solve takes two evaluations in most steps, hence
-    the default 2; a caller whose last solve took one passes 1.
+    it from one pass over the kept exponentials (:func:`_adaptive_density`).  The
+    default 2 is for a solve expected to take two evaluations; the integrator passes
+    1 when the last solve took one (most steps of the paper's annulus at
+    :data:`H_TOLERANCE`, see :func:`_residual_step`).
     """
     x = np.asarray(positions, float)
     n = len(x)
@@ -1059,8 +1067,9 @@ def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time, threads=None, de
 
     Returns
     -------
-    pairs, h, acc, rho, rate, iterations
-        ``iterations`` counts every evaluation of n_i, across rebuilds.
+    pairs, h, acc, rho, rate, iterations, correction
+        ``iterations`` counts every evaluation of n_i, across rebuilds;
+        ``correction`` is :func:`_residual_step` of the accepted solution.
 
     ``density_from``: the h solve sums the density from its evaluations from this
     one on (:func:`_solve_smoothing_lengths`).  ``allowed``: the list's per-particle
@@ -1088,7 +1097,30 @@ def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time, threads=None, de
     h0 = phys.pop("h")
     acc, rho, rate = _adaptive_forces(x, v, masses, pairs, sol.h, sol.terms, h0=h0, dg=sol.dg,
                                       threads=threads, rho=sol.rho, **phys)
-    return pairs, sol.h, acc, rho, rate, total
+    return pairs, sol.h, acc, rho, rate, total, _residual_step(sol, scene.eta_h)
+
+
+#: Largest ``|ln h|`` step of :func:`_residual_step` (a residual at the tolerance moves
+#: ln h by ~``H_TOLERANCE / 2``; larger ones come from a bracket at round-off, where g jumps).
+RESIDUAL_STEP_CAP = 1e-3
+
+
+def _residual_step(sol, eta_h):
+    """The Newton step in ln h that the accepted solution leaves untaken:
+    ``-(g_i - eta_h^2) / (dg_i/d ln h_i)`` at the returned h (0 for capped particles and
+    where the slope is not positive), clipped to :data:`RESIDUAL_STEP_CAP`.
+
+    A particle that met the tolerance keeps its h and its residual (up to the tolerance);
+    the next step's start advances that h by its rate, so without this step the residual
+    is carried into the start and the start's residual sits at the tolerance (measured on
+    the 21-ring annulus at a tolerance of 1e-5: a first evaluation's largest residual
+    1.18e-5, every step two evaluations).  Added to the next start, it leaves the start's
+    error that of the rate alone."""
+    f = sol.g - eta_h * eta_h
+    ok = (sol.dg > 0) & ~sol.capped
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step = np.where(ok, -f / np.where(ok, sol.dg, 1.0), 0.0)
+    return np.clip(step, -RESIDUAL_STEP_CAP, RESIDUAL_STEP_CAP)
 
 
 def _ensure_adaptive(state, skin, threads=None):
@@ -1099,11 +1131,11 @@ def _ensure_adaptive(state, skin, threads=None):
         state.pairs = _build_adaptive_pairs(state.positions, guess, sc.support, skin, state.time,
                                             velocities=state.velocities, gm=sc.gm)
     if state.acceleration is None or state.h_values is None or state.h_rate is None:
-        pl, h, acc, rho, rate, it = _adaptive_evaluate(state.positions, state.velocities,
-                                                       state.masses, sc, state.pairs, guess,
-                                                       state.time, threads)
+        pl, h, acc, rho, rate, it, corr = _adaptive_evaluate(state.positions, state.velocities,
+                                                             state.masses, sc, state.pairs, guess,
+                                                             state.time, threads)
         state.pairs, state.h_values, state.acceleration, state.density = pl, h, acc, rho
-        state.h_rate, state.h_iterations = rate, it
+        state.h_rate, state.h_iterations, state.h_correction = rate, it, corr
         state.h_rate_slope = None           # (a fresh rate: no last step to difference)
 
 
@@ -1112,9 +1144,11 @@ def _adaptive_step_forces(state, x, v_pred, t_new, dt, threads=None):
 
     The previous h, advanced over dt by its rate and the rate's change over the
     last step (second order: on the 7-ring annulus the start's largest residual
-    in ``n_i h_i^2`` falls from ~1e-4 to ~5e-6, so one Newton step meets
-    :data:`H_TOLERANCE` in 98 % of steps against 51 %, 2.0 evaluations per step
-    against 2.5), starts the solve; the list is rebuilt when its per-particle
+    in ``n_i h_i^2`` falls from ~1e-4 to ~5e-6, so one Newton step meets a tolerance
+    of 1e-8 in 98 % of steps against 51 %, 2.0 evaluations per step against 2.5),
+    and by the Newton step the last solve left untaken (``State.h_correction``,
+    :func:`_residual_step`: the start then meets :data:`H_TOLERANCE` without a
+    Newton step in most steps), starts the solve; the list is rebuilt when its per-particle
     validity (:meth:`AdaptivePairList.allowed_radii`) no longer allows the larger
     of the last and the started h, and the solve caps h_i at what it allows."""
     sc = state.scene
@@ -1122,6 +1156,8 @@ def _adaptive_step_forces(state, x, v_pred, t_new, dt, threads=None):
     advance = dt * state.h_rate
     if state.h_rate_slope is not None:
         advance = advance + (0.5 * dt * dt) * state.h_rate_slope
+    if state.h_correction is not None:
+        advance = advance + state.h_correction
     guess = state.h_values * np.exp(np.clip(advance, -0.5, 0.5))
     allowed = pl.allowed_radii(x, t_new)
     if not np.all(sc.support * np.maximum(state.h_values, guess) <= allowed):
@@ -1129,9 +1165,11 @@ def _adaptive_step_forces(state, x, v_pred, t_new, dt, threads=None):
                                    pl.skin_factor, t_new, builds=pl.builds + 1, velocities=v_pred,
                                    gm=sc.gm)
         allowed = None
-    pl, h, acc, rho, rate, it = _adaptive_evaluate(x, v_pred, state.masses, sc, pl, guess, t_new,
-                                                   threads, 1 if state.h_iterations == 1 else 2,
-                                                   allowed)
+    pl, h, acc, rho, rate, it, corr = _adaptive_evaluate(x, v_pred, state.masses, sc, pl, guess,
+                                                         t_new, threads,
+                                                         1 if state.h_iterations == 1 else 2,
+                                                         allowed)
     state.h_rate_slope = (rate - state.h_rate) / dt
     state.h_values, state.h_rate, state.h_iterations = h, rate, it
+    state.h_correction = corr
     return pl, acc, rho

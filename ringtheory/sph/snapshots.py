@@ -94,6 +94,8 @@ def save_snapshot(state, path):
             data["h_rate"] = state.h_rate
             if state.h_rate_slope is not None:
                 data["h_rate_slope"] = state.h_rate_slope
+            if state.h_correction is not None:
+                data["h_correction"] = state.h_correction
     pl = state.pairs
     if sc.smoothing == "adaptive" and not isinstance(pl, AdaptivePairList):
         pl = None          # a fixed-h list is replaced on the next step: nothing to keep
@@ -294,7 +296,7 @@ def _state_from(data):
                          f"(missing entries {list(_PAIR_KEYS)})")
     if ("acceleration" in data) != ("density" in data):
         raise ValueError("entries 'acceleration' and 'density' must be stored together")
-    h_values = h_rate = h_rate_slope = None
+    h_values = h_rate = h_rate_slope = h_correction = None
     if _together(data, _H_KEYS):
         if scene.smoothing != "adaptive":
             raise ValueError(f"entries 'h_values' and 'h_rate' belong to adaptive smoothing, but "
@@ -302,12 +304,16 @@ def _state_from(data):
         h_values, h_rate = data["h_values"], data["h_rate"]
         # (optional: absent in snapshots from before it, whose next solve starts first order)
         h_rate_slope = data.get("h_rate_slope")
-    elif "h_rate_slope" in data:
-        raise ValueError("entry 'h_rate_slope' needs 'h_values' and 'h_rate'")
+        h_correction = data.get("h_correction")
+    else:
+        for key in ("h_rate_slope", "h_correction"):
+            if key in data:
+                raise ValueError(f"entry {key!r} needs 'h_values' and 'h_rate'")
     state = State(time=_scalar(data, "time"), positions=data["positions"],
                   velocities=data["velocities"], masses=data["masses"], scene=scene, step=step,
                   dt=dt, acceleration=data.get("acceleration"), density=data.get("density"),
-                  pairs=pairs, h_values=h_values, h_rate=h_rate, h_rate_slope=h_rate_slope)
+                  pairs=pairs, h_values=h_values, h_rate=h_rate, h_rate_slope=h_rate_slope,
+                  h_correction=h_correction)
     _check_state(state, "its state")
     if state.acceleration is not None and not np.all(np.isfinite(state.acceleration)):
         raise ValueError("its state: acceleration must be finite")

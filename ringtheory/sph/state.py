@@ -55,6 +55,11 @@ class State:
         Adaptive smoothing only: the change of ``h_rate`` over the last step per
         unit time (the second-order term of the next solve's start; None before
         a first step, when the start is first order).
+    h_correction : (n,) array or None
+        Adaptive smoothing only: the Newton step in ``ln h_i`` that the last solve
+        left untaken (its accepted residual, to within the tolerance); the next
+        solve's start adds it, so a residual is not carried from step to step.
+        None before a first solve, or in a snapshot from before it.
     h_iterations : int
         Evaluations of n_i that the last h solve took (0 in fixed mode).
 
@@ -81,6 +86,7 @@ class State:
     h_values: np.ndarray = None
     h_rate: np.ndarray = None
     h_rate_slope: np.ndarray = None
+    h_correction: np.ndarray = None
     h_iterations: int = 0
     # the dt that a run checked against the stability limits; not saved in
     # snapshots, so the dt of a loaded or hand-made state is checked again
@@ -121,7 +127,7 @@ class State:
         new = replace(self, positions=cp(self.positions), velocities=cp(self.velocities),
                       acceleration=cp(self.acceleration), density=cp(self.density),
                       h_values=cp(self.h_values), h_rate=cp(self.h_rate),
-                      h_rate_slope=cp(self.h_rate_slope))
+                      h_rate_slope=cp(self.h_rate_slope), h_correction=cp(self.h_correction))
         new._checked_dt = self._checked_dt
         return new
 
@@ -197,16 +203,20 @@ def _check_state(state, name="scene_or_state"):
             V.check_shape(V.as_positive(state.density, "density"), "density", (n,))
         adaptive = state.scene.smoothing == "adaptive"
         if (state.h_values is not None or state.h_rate is not None
-                or state.h_rate_slope is not None):
+                or state.h_rate_slope is not None or state.h_correction is not None):
             if not adaptive:
-                raise ValueError("h_values, h_rate and h_rate_slope must be None with "
-                                 "smoothing='fixed' (the smoothing lengths are the scene's h)")
+                raise ValueError("h_values, h_rate, h_rate_slope and h_correction must be None "
+                                 "with smoothing='fixed' (the smoothing lengths are the "
+                                 "scene's h)")
             if state.h_values is not None:
                 V.check_shape(V.as_positive(state.h_values, "h_values"), "h_values", (n,))
             if state.h_rate is not None:
                 V.check_shape(V.as_finite(state.h_rate, "h_rate"), "h_rate", (n,))
             if state.h_rate_slope is not None:
                 V.check_shape(V.as_finite(state.h_rate_slope, "h_rate_slope"), "h_rate_slope",
+                              (n,))
+            if state.h_correction is not None:
+                V.check_shape(V.as_finite(state.h_correction, "h_correction"), "h_correction",
                               (n,))
         if state.pairs is not None:
             pl = _check_pair_list(state.pairs, n)
