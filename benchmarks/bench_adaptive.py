@@ -400,7 +400,7 @@ def main(argv=None):
     p.add_argument("--skin", type=float, default=DEFAULT_SKIN, help="pair-list skin in h")
     p.add_argument("--chart-cost", default=None,
                    help="write the adaptive cost against tolerance and skin (and L1) to this PNG")
-    p.add_argument("--tolerances", type=float, nargs="+", default=[1e-10, 1e-8, 1e-6, 1e-4])
+    p.add_argument("--tolerances", type=float, nargs="+", default=[1e-8, 1e-6, 1e-5, 3e-5, 1e-4])
     p.add_argument("--skins", type=float, nargs="+", default=[0.25, 0.5, 1.0])
     args = p.parse_args(argv)
     if args.chart_cost:
