@@ -375,6 +375,52 @@ def _quiet_distributed():
         lg.setLevel(level)
 
 
+#: Variables that dask's nanny sets in a worker's environment before it starts
+#: (``distributed.nanny.pre-spawn-environ``) and that a LocalCluster of this engine's
+#: does not.  ``MALLOC_TRIM_THRESHOLD_=65536`` (dask's default, to hand freed memory back
+#: to the system) also switches off glibc's dynamic mmap threshold, so every NumPy
+#: temporary above 128 kB is mapped, page-faulted and unmapped anew: the SPH step of
+#: the 21-ring annulus took 3.9 (fixed h) and 3.75 (adaptive h) times the CPU in such
+#: a worker that it takes in the main process, and as much in the main process with
+#: the variable set (``benchmarks/bench_worker_env.py``).  A worker of ``--scheduler`` is started by its
+#: owner; :func:`worker_environment_warning` names the variable there.
+WORKER_ENVIRON_UNSET = ("MALLOC_TRIM_THRESHOLD_",)
+
+
+def worker_environment_warning(environ=None):
+    """A one-line warning if ``environ`` (default this process's) sets a variable of
+    :data:`WORKER_ENVIRON_UNSET`, else None.
+
+    Examples
+    --------
+    >>> from ringtheory.engine import worker_environment_warning
+    >>> worker_environment_warning({}) is None
+    True
+    >>> print(worker_environment_warning({"MALLOC_TRIM_THRESHOLD_": "65536"}))  # doctest: +ELLIPSIS
+    MALLOC_TRIM_THRESHOLD_=65536 in this worker's environment: ...
+    """
+    env = os.environ if environ is None else environ
+    found = [f"{k}={env[k]}" for k in WORKER_ENVIRON_UNSET if k in env]
+    if not found:
+        return None
+    return (f"{', '.join(found)} in this worker's environment: NumPy's large temporaries are "
+            "then mapped and unmapped at every use (the SPH step costs ~3.7 times the CPU); "
+            "start the workers with distributed.nanny.pre-spawn-environ."
+            f"{WORKER_ENVIRON_UNSET[0]} set to null in the dask config")
+
+
+def _warn_worker_environment(client, stream=None):
+    """Print :func:`worker_environment_warning` of each worker of ``client`` that has one
+    (a diagnostic: a worker that cannot answer is passed over)."""
+    try:
+        found = client.run(worker_environment_warning)
+    except Exception:  # noqa: BLE001 (a diagnostic never stops the ledger)
+        return
+    for address, message in sorted(found.items()):
+        if message:
+            print(f"[engine] worker {address}: {message}", file=stream or sys.stderr, flush=True)
+
+
 @contextlib.contextmanager
 def open_executor(workers=None, scheduler=None):
     """Yield the executor: serial, a ``LocalCluster`` of ``workers`` processes, or a
@@ -407,8 +453,11 @@ def open_executor(workers=None, scheduler=None):
         import dask
 
         # no dashboard is started, so the workers' sampling profiler (which interrupts
-        # the computing thread every 10 ms to record its stack) would serve nothing
-        with dask.config.set({"distributed.worker.profile.enabled": False}):
+        # the computing thread every 10 ms to record its stack) would serve nothing; and
+        # the nanny's MALLOC_TRIM_THRESHOLD_ is dropped (WORKER_ENVIRON_UNSET)
+        with dask.config.set({"distributed.worker.profile.enabled": False,
+                              **{f"distributed.nanny.pre-spawn-environ.{k}": None
+                                 for k in WORKER_ENVIRON_UNSET}}):
             cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
                                                processes=True, dashboard_address=None,
                                                silence_logs=logging.ERROR)
@@ -428,6 +477,7 @@ def open_executor(workers=None, scheduler=None):
                                     f"({exc})") from None
         try:
             n = len(client.scheduler_info().get("workers", {}))
+            _warn_worker_environment(client)
             yield ClusterExecutor(client, f"dask scheduler {scheduler} ({n} workers at start)",
                                   address=scheduler)
         finally:

@@ -291,6 +291,30 @@ def test_paper_on_a_scheduler_equals_serial(scheduler_address, tmp_path, args):
     assert docs[1]["meta"]["engine"].startswith(f"dask scheduler {scheduler_address}")
     assert f"Engine: dask scheduler {scheduler_address}" in (tmp_path / "d" / "ledger.md").read_text()
     assert "Engine: serial" in (tmp_path / "s" / "ledger.md").read_text()
+    # the fixture's worker is started by `dask worker`, whose nanny sets the trim variable
+    assert "MALLOC_TRIM_THRESHOLD_=65536 in this worker's environment" in dist.stderr
+
+
+def test_local_cluster_workers_do_not_get_the_nannys_trim_threshold():
+    """dask's nanny sets MALLOC_TRIM_THRESHOLD_=65536 in each worker, which makes NumPy's
+    large temporaries cost a mapping each (the SPH step ~3.7 times the CPU,
+    benchmarks/bench_worker_env.py); the engine's LocalCluster drops it."""
+    distributed = pytest.importorskip("distributed")
+    from ringtheory.engine import WORKER_ENVIRON_UNSET, open_executor, worker_environment_warning
+
+    def env():
+        return {k: os.environ.get(k) for k in WORKER_ENVIRON_UNSET}
+
+    with open_executor(workers=1) as ex:
+        seen = ex.client.run(env)
+        warned = ex.client.run(worker_environment_warning)
+    assert list(seen.values()) == [{k: os.environ.get(k) for k in WORKER_ENVIRON_UNSET}]
+    assert list(warned.values()) == [worker_environment_warning()]
+    # control: a LocalCluster with dask's defaults does set it (so the check can fail)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cl, distributed.Client(cl) as c:
+        plain = c.run(env)
+    assert list(plain.values())[0]["MALLOC_TRIM_THRESHOLD_"] == "65536"
 
 
 # --------------------------------------------------------------------------------------
