@@ -21,6 +21,34 @@ def repo_root():
     return ROOT
 
 
+@pytest.fixture
+def cluster_claim_tasks(monkeypatch):
+    """``capture(config, ids)``: the claim tasks that ``paper.run_ledger`` gives a cluster
+    executor, captured instead of run (what a worker would be sent)."""
+    from ringtheory import engine, paper
+
+    class Sent(Exception):
+        pass
+
+    class Cluster(engine.SerialExecutor):
+        client = object()   # looks like a cluster: the claims go to run_tasks
+
+    def capture(config, ids):
+        seen = []
+
+        def run_tasks(tasks, executor, **kw):
+            seen.extend(tasks)
+            raise Sent
+
+        with monkeypatch.context() as m:
+            m.setattr(engine, "run_tasks", run_tasks)
+            with pytest.raises(Sent):
+                paper.run_ledger(config, ids, executor=Cluster())
+        return seen
+
+    return capture
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _every_ledger_matches_its_schema(tmp_path_factory):
     yield

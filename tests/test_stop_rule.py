@@ -102,28 +102,14 @@ def test_a_saved_claim_resumes_only_under_its_own_stop_rule(tmp_path):
     assert "fig1: resumed from saved result" in log
 
 
-def test_the_switch_reaches_the_claims_on_a_cluster(tmp_path, monkeypatch):
+def test_the_switch_reaches_the_claims_on_a_cluster(tmp_path, monkeypatch, cluster_claim_tasks):
     """run_ledger gives each claim task the ledger's claims_stop: a worker does not take
     it from its own environment."""
-    from ringtheory import engine, paper
+    from ringtheory import paper
     from ringtheory.experiments.config import CLAIMS_STOP_ENV, LedgerConfig
 
-    seen = []
-
-    class Sent(Exception):
-        pass
-
-    def capture(tasks, executor, **kw):
-        seen.extend(tasks)
-        raise Sent
-
-    class Cluster(engine.SerialExecutor):
-        client = object()   # looks like a cluster: the claims go to run_tasks
-
-    monkeypatch.setattr(engine, "run_tasks", capture)
     config = LedgerConfig(out=tmp_path, progress=False, tiny=True, claims_stop=False)
-    with pytest.raises(Sent):
-        paper.run_ledger(config, ["fig1"], executor=Cluster())
+    seen = cluster_claim_tasks(config, ["fig1"])
     assert [t.kwargs["claims_stop"] for t in seen] == [False]
     monkeypatch.setenv(CLAIMS_STOP_ENV, "1")     # the worker's environment says on
     got = paper.compute_claim(**seen[0].kwargs)

@@ -461,28 +461,14 @@ def test_killed_sweep_resumes_and_computes_only_the_rest(tmp_path):
     assert len(json.loads((out / "table.json").read_text())) == 6
 
 
-def test_the_run_budget_reaches_the_claims_on_a_cluster(tmp_path, monkeypatch):
+def test_the_run_budget_reaches_the_claims_on_a_cluster(tmp_path, cluster_claim_tasks):
     """run_ledger passes config.run_budget_s to every claim task, and compute_claim (the
     task function, passed as the function itself) applies it: fig1's runs pause there as
     in the serial ledger."""
     from ringtheory import paper
 
-    seen = []
-
-    class Sent(Exception):
-        pass
-
-    def capture(tasks, executor, **kw):
-        seen.extend(tasks)
-        raise Sent
-
-    class Cluster(engine.SerialExecutor):
-        client = object()   # looks like a cluster: the claims go to run_tasks
-
-    monkeypatch.setattr(engine, "run_tasks", capture)
     config = LedgerConfig(out=tmp_path / "d", progress=False, tiny=True, run_budget_s=1e-9)
-    with pytest.raises(Sent):
-        paper.run_ledger(config, ["fig1"], executor=Cluster())
+    seen = cluster_claim_tasks(config, ["fig1"])
     assert [t.kwargs["run_budget_s"] for t in seen] == [1e-9]
     assert seen[0].func is paper.compute_claim and seen[0].name == "ringtheory.paper:compute_claim"
     got = paper.compute_claim(**seen[0].kwargs)
