@@ -39,18 +39,15 @@ Reynolds scan is the largest claim (115 s), then fig1 (32 s).
 ``--full`` runs the annulus at the paper's 21 rings (22,420 particles; fixed h = 1.5,
 1 and 2 dr and adaptive), at 7 and 11 rings (the same set) and at 41 rings (fixed
 1.5 dr and adaptive), the main runs to twelve revolutions, the others until every ring
-has broken up.  Estimated from the measured CPU per particle-step (fixed h: 3.1 us at
-21 rings, 5.1-5.5 us at 7-11; adaptive: 50 us over the whole 21-ring run, 43 us over
-the first 8 steps of the 41-ring run with the median-h skin of a85f7d6) and the
-integrator's step (0.0094 at 21 rings, ~ N^-2 beyond): about 13 CPU-hours, 9-11 of
-them the 41-ring adaptive run (85,460 particles, ~8,400 steps to ~5 revolutions); the
-21-ring fixed 1.5 dr run about 7 CPU-minutes (5,760 steps).  The 41-ring fixed 1.5 dr
-run, estimated at half an hour, took 2,774 CPU-s (measured: 6,912 steps to t = 17.98,
-where every ring had broken; 4.7 us per particle-step).  The 41-ring adaptive run took
-10,629 CPU-s (9,268 s wall on 2 threads, 26 us per particle-step) to t = 12.36 (2.75
-revolutions), where ``--run-budget 2.5`` paused it with 7 of its 41 rings broken (the
-rest of it is the bulk of the estimate above).  A run that does not break up
-goes on to twelve revolutions and costs up to 2.4 times its estimate.  ``--run-budget
+has broken up.  Measured from an empty directory with ``--workers 2`` on an idle 2-core
+machine (df2e4ac): 36 of the 40 claims in 60 minutes (6,982 CPU-s), ``fig1`` and
+``inner_edge_onset`` then in their last run, the 41-ring adaptive one (85,460 particles,
+started at minute 21, 0.46 s a step, 2.5 revolutions reached with 7 of 41 rings broken:
+20-80 minutes more, until every ring has broken or to twelve revolutions), and the
+Reynolds claims in the scan's 21-ring h = 2 dr runs.  ``fig1`` computes its long runs
+one after another, the 41-ring adaptive run last: that chain is the critical path.
+The 41-ring fixed 1.5 dr run took 2,774 CPU-s serially (6,912 steps to t = 17.98).
+``--run-budget
 HOURS`` caps each of these long runs at that much integration wall time (over resumed
 calls too): a run past it pauses at a checkpoint, ``fig1`` and ``inner_edge_onset`` read
 it as far as it went and say whether the rest could change their verdicts, and a later
@@ -597,9 +594,9 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--full", action="store_true",
                         help="paper resolution: the annulus at 7, 11, 21 and 41 rings over the "
-                             "whole run (estimated about 13 CPU-hours from the measured cost "
-                             "per particle-step, 9-11 of them the 41-ring adaptive run; not part "
-                             "of the tests); default: quick reduced runs (about 10 minutes)")
+                             "whole run (over an hour on 2 workers: 36 of 40 claims in the "
+                             "first 60 minutes, measured; not part of the tests); default: "
+                             "quick reduced runs (about 5 minutes)")
     parser.add_argument("--out", default="paper_report", metavar="DIR",
                         help="report directory (default: paper_report); reuse it to resume")
     parser.add_argument("--only", action="append", metavar="ID",
