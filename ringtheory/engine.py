@@ -404,7 +404,7 @@ def worker_environment_warning(environ=None):
     if not found:
         return None
     return (f"{', '.join(found)} in this worker's environment: NumPy's large temporaries are "
-            "then mapped and unmapped at every use (the SPH step costs ~3.7 times the CPU); "
+            "then mapped and unmapped at every use (the SPH step costs 3.75-3.9 times the CPU); "
             "start the workers with distributed.nanny.pre-spawn-environ."
             f"{WORKER_ENVIRON_UNSET[0]} set to null in the dask config")
 

@@ -43,7 +43,8 @@ has broken up.  Measured from an empty directory with ``--workers 2`` on an idle
 machine (df2e4ac): 36 of the 40 claims in 60 minutes (6,982 CPU-s), ``fig1`` and
 ``inner_edge_onset`` then in their last run, the 41-ring adaptive one (85,460 particles,
 started at minute 21, 0.46 s a step, 2.5 revolutions reached with 7 of 41 rings broken:
-20-80 minutes more, until every ring has broken or to twelve revolutions), and the
+20 minutes more if every ring has broken by ~4 revolutions, as at 21 rings, 2 hours if
+it runs to twelve), and the
 Reynolds claims in the scan's 21-ring h = 2 dr runs.  ``fig1`` computes its long runs
 one after another, the 41-ring adaptive run last: that chain is the critical path.
 The 41-ring fixed 1.5 dr run took 2,774 CPU-s serially (6,912 steps to t = 17.98).
