@@ -19,9 +19,7 @@ precessing eccentricity, locally a free epicyclic oscillation.  Its growth per u
 the epicyclic branch's Re s at the same k.
 
 Roots are numbers from the SymPy coefficients (:func:`ringtheory._lambdify.numeric`): the
-companion matrix's eigenvalues, Newton-polished.  Root order: ``[epicyclic Im > 0,
-epicyclic Im < 0, secular]``; when all three are real, ``[two largest |s|, Re descending;
-smallest |s|]`` (the secular root's continuation).
+companion matrix's eigenvalues, Newton-polished, in the order of :func:`growth_rates`.
 """
 from __future__ import annotations
 
@@ -441,8 +439,9 @@ def growth_rates(k, *, omega, nu, zeta_over_nu=2.0, beta=0.0, c=0.0, q=1.5, conv
 
     Returns
     -------
-    complex ndarray of shape ``broadcast + (3,)``: ``[epicyclic +, epicyclic -, secular]``
-    (module docstring for the all-real case).
+    complex ndarray of shape ``broadcast + (3,)``: ``[epicyclic Im > 0, epicyclic Im < 0,
+    secular (real)]``; when all three are real (no pressure, ``nu k^2 >~ Omega``), ``[the two
+    largest |s|, Re descending; the smallest |s|]``, the secular root's continuation.
 
     Examples
     --------
@@ -482,6 +481,11 @@ def operator_eigenvalues(k, *, omega, nu, zeta_over_nu=2.0, beta=0.0, c=0.0, q=1
 
 def small_nu_rates(k, *, omega, nu, zeta_over_nu=2.0, beta=0.0, c=0.0, q=1.5, convention="2d"):
     """First order in ``nu k^2 / Omega`` of the three roots, in the order of :func:`growth_rates`.
+
+    ``D(-s; -nu) = -D(s; nu)``, so Re s is odd in nu and Im s even: these rates are wrong by
+    ``O((nu k^2/Omega)^3) Omega`` in Re s and by an ``O((nu k^2/Omega)^2) Omega`` frequency
+    shift in Im s.  For zeta = 2 nu, beta = 0, c = 0 (the SPH operator) the cubic factorises,
+    ``(s + 3 nu k^2)(s^2 + nu k^2 s + Omega^2)``: the rates are then exact at every k.
 
     Examples
     --------

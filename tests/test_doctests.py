@@ -26,6 +26,7 @@ MODULES = (
     "ringtheory.checks.rules",
     "ringtheory.spreading_solver",
     "ringtheory.linear",
+    "ringtheory.shearing_sheet",
 )
 
 @pytest.mark.parametrize("name", MODULES)
