@@ -11,12 +11,14 @@ perturbations ``exp(i k x + s t)`` (Re s > 0 grows) give a cubic in s: the epicy
 ``s ~ +-i sqrt(kappa^2 + c^2 k^2)``, ``kappa^2 = 2 (2 - q) Omega^2``, and the secular root
 ``s ~ 0``.  The uniform sheet has no accretion flow: Pringle's ``v_r ~ nu / r`` is dropped.
 
-Why the axisymmetric relation governs the m = 1 eccentric mode: non-axisymmetric local waves
-are sheared (``k_x(t) = k_x0 + q Omega k_y t``) and only transient, but an m = 1 mode of
-radial wavenumber k >> 1/r has ``m/r << k``, so it is locally axisymmetric; its Doppler
-shifted frequency ``omega - Omega ~ -kappa`` (Keplerian: kappa = Omega) makes it a slowly
-precessing eccentricity, locally a free epicyclic oscillation.  Its growth per unit time is
-the epicyclic branch's Re s at the same k.
+Why the axisymmetric relation governs the m = 1 eccentric mode: a non-axisymmetric sheet wave
+is sheared, ``k_x(t) = k_x0 + q Omega k_y t``, and only transient; but a tightly wound m-armed
+free oscillation of the slow branch (local frequency ``m Omega - kappa``) winds at ``dk/dt =
+-d(m Omega - kappa)/dr``: for m = 1 zero in a Keplerian disc, kappa = Omega (the sheet, with
+constant kappa, keeps the shear ``q Omega m / r`` and misses the cancellation).  A slowly
+precessing m = 1 mode with ``k >> 1/r`` is thus locally an axisymmetric free epicyclic
+oscillation (``omega - Omega = -kappa``): it grows at the epicyclic branch's Re s at the same
+k, which is why no shearing-wave solution is given here.
 
 Roots are numbers from the SymPy coefficients (:func:`ringtheory._lambdify.numeric`): the
 companion matrix's eigenvalues, Newton-polished, in the order of :func:`growth_rates`.
@@ -633,6 +635,25 @@ class AnnulusLocalGrowth:
     efolds_fit: float
     fastest: FastestGrowth
     efolds_fastest: float
+
+    def as_dict(self):
+        """JSON-ready numbers (roots as ``[re, im]`` pairs), for a claim's ``data``.
+
+        Examples
+        --------
+        >>> from ringtheory.shearing_sheet import annulus_local_growth
+        >>> d = annulus_local_growth().as_dict()
+        >>> sorted(d)[:4], d["fastest"]["grows"]
+        (['efolds_fastest', 'efolds_fit', 'fastest', 'k_fit'], False)
+        """
+        from dataclasses import asdict
+
+        out = {name: getattr(self, name) for name in
+               ("width", "radius", "omega", "period", "k_fit", "rate_fit", "efolds_fit",
+                "efolds_fastest")}
+        out["rates"] = [[float(s.real), float(s.imag)] for s in self.rates]
+        out["fastest"] = asdict(self.fastest) | {"k_range": list(self.fastest.k_range)}
+        return out
 
 
 def annulus_local_growth(width=None, *, radius=None, nu=None, zeta_over_nu=2.0, beta=0.0,

@@ -43,6 +43,17 @@ def test_inviscid_relation_is_epicyclic_and_acoustic():
     assert sp.expand(D.subs(S.nu, 0) - S.s * (S.s**2 + kappa2 + S.c**2 * S.k**2)) == 0
 
 
+@pytest.mark.parametrize("convention,longitudinal", [("2d", 1), ("3d", sp.Rational(4, 3))])
+def test_without_rotation_the_sheet_damps_shear_and_compression_waves(convention, longitudinal):
+    # Omega = 0: a transverse (shear) wave decays at nu k^2, a longitudinal (compression) wave
+    # obeys s^2 + (longitudinal nu + zeta) k^2 s + c^2 k^2 = 0: the two damping rates that a
+    # measurement of the SPH force on such waves gives (nu and zeta in this convention)
+    D = SS.dispersion_relation_symbolic(convention).subs(S.Omega, 0)
+    want = (S.s + S.nu * S.k**2) * (S.s**2 + (longitudinal + S.zeta_over_nu) * S.nu * S.k**2 * S.s
+                                    + S.c**2 * S.k**2)
+    assert sp.expand(D - want) == 0
+
+
 def test_hypothesis_of_the_issue_is_the_pressureless_keplerian_limit():
     derived = SS.epicyclic_growth_symbolic("2d")
     assert sp.simplify(derived.subs(KEPLER) - SS.hypothesis_growth()) == 0
@@ -297,6 +308,10 @@ def test_annulus_local_growth_at_the_longest_wavelength_that_fits():
     assert np.array_equal(g.rates, s) and g.rate_fit == s.real.max()
     assert g.efolds_fit == pytest.approx(g.rate_fit * rotation_period(ANNULUS.r1))
     assert g.fastest.k >= g.k_fit and g.fastest.rate >= g.rate_fit
+    d = g.as_dict()
+    import json
+
+    assert json.loads(json.dumps(d)) == d and d["rates"][0] == [s[0].real, s[0].imag]
 
 
 def test_annulus_local_growth_keeps_the_reynolds_symmetry():
