@@ -11,7 +11,8 @@ the functions the tests call:
    -(k^2/2)[zeta - nu (1 + 3 beta)]; the critical beta; the SPH stress's factorisation;
 5. a table at the paper's annulus (nu = 2.5e-4, r0 = 0.85, l = 0.025, G M = 1; c = 0, as the
    SPH, and c = 0.05, the paper's sound speed as an isothermal pressure);
-6. the local rate of the annulus (k = pi / width at r1) across the Reynolds scan (G M = K^2).
+6. the local rate of the annulus (k = pi / width at r1) across the Reynolds scan (G M = K^2);
+7. the same for the width of the Lynden-Bell & Pringle profile at the printed break-up time.
 
 Writes ``shearing_sheet_growth.png``: Re s of the fastest root against nu k^2 / Omega.
 
@@ -28,6 +29,7 @@ from ringtheory import shearing_sheet as SS
 from ringtheory.experiments.annulus import reynolds_number
 from ringtheory.model import kepler_frequency, rotation_period
 from ringtheory.paper_setup import ANNULUS, RING
+from ringtheory.spreading import surface_density
 
 # ------------------------------------------------------------------ setup
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -140,6 +142,22 @@ print("   e-folds per period at r1 at k = pi / width (in brackets: the fastest k
 print("   '(edge)': no maximum inside the k range, the supremum is approached at its end)")
 print("   c = 0: s / Omega depends on nu k^2 / Omega alone, so the fastest local rate per period")
 print("   does not depend on Re; only its wavenumber does, k* ~ sqrt(Omega / nu) ~ Re^(1/2).\n")
+
+# ------------------------------------------------------------------ 7. the spread profile
+print("7. The Lynden-Bell & Pringle profile at the printed break-up time (10 revolutions at r1):")
+print("   width = its full width at half maximum (the Gaussian truncated at r1, r2 as in the SPH);")
+print("   local rate at k = pi / width, c = 0, beta = 0, e-folds per period at r1")
+r = np.linspace(0.05, 2.0, 3901)
+print(f"   {'K':>5} {'t':>8} {'width':>7} {'k':>6} | " + " | ".join(f"{n[:22]:>22}" for n, _ in CASES))
+for K in (1, 10, 100, 1000):
+    t_b = ANNULUS.breakup_revolutions * rotation_period(ANNULUS.r1, K**2)
+    sig = surface_density(r, t_b, nu=ANNULUS.nu, **ANNULUS.profile)
+    above = r[sig >= sig.max() / 2]
+    width = float(above.max() - above.min())
+    cells = [f"{SS.annulus_local_growth(width, zeta_over_nu=z, gm=K**2).efolds_fit:22.4f}"
+             for _, z in CASES]
+    print(f"   {K:5d} {t_b:8.3f} {width:7.4f} {np.pi / width:6.1f} | " + " | ".join(cells))
+print()
 
 # ------------------------------------------------------------------ figure
 import matplotlib  # noqa: E402
