@@ -53,7 +53,7 @@ _SUBMODULES = {
     "linear", "dispersion", "lattice", "spectrum", "spreading",
     "spreading_solver", "sph", "growth_measurement", "paper", "derive",
     "checks", "claims", "model", "paper_setup", "thresholds", "criteria",
-    "engine", "experiments", "sweep",
+    "engine", "experiments", "sweep", "shearing_sheet",
 }
 
 __all__ = sorted(_PUBLIC) + sorted(_SUBMODULES)

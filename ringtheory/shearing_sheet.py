@@ -56,8 +56,8 @@ __all__ = [
     "AnnulusLocalGrowth",
 ]
 
-#: stress convention -> the coefficient lambda of ``-lambda I div v`` in the shear part
-CONVENTIONS = {"2d": 1, "3d": "2/3"}
+#: stress convention -> the coefficient lambda (an exact fraction) of ``-lambda I div v``
+CONVENTIONS = {"2d": "1", "3d": "2/3"}
 
 
 @dataclass(frozen=True)
