@@ -351,3 +351,63 @@ def test_fastest_growth_bad_input(kwargs, name):
 def test_annulus_local_growth_bad_input(kwargs, name):
     with pytest.raises(ValueError, match=name):
         SS.annulus_local_growth(**kwargs)
+
+
+# ------------------------------------------------------------------ an independent method
+
+def _sheet_rhs(k, omega, nu0, z, beta, c, q, lam, n):
+    """The axisymmetric sheet's full (nonlinear) equations on a periodic grid of n points over
+    one wavelength, written by hand in flux form (Sigma, u_x, w = v_y + q Omega x), with
+    Fourier derivatives: independent of the SymPy linearisation.  State (..., 3, n)."""
+    kk = k * np.fft.fftfreq(n, d=1.0 / n)
+
+    def dx(f):
+        return np.fft.ifft(1j * kk * np.fft.fft(f, axis=-1), axis=-1).real
+
+    def rhs(state):
+        sigma, u, w = state[..., 0, :], state[..., 1, :], state[..., 2, :]
+        nu = nu0 * sigma**beta                                  # Sigma_0 = 1
+        zeta = z * nu
+        txx = sigma * (nu * (2 - lam) + zeta) * dx(u)           # Sigma nu (2 u_x - lam u_x) + ...
+        txy = sigma * nu * (dx(w) - q * omega)                  # Sigma nu d v_y / dx
+        ds = -dx(sigma * u)
+        du = -u * dx(u) + 2 * omega * w - c**2 * dx(sigma) / sigma + dx(txx) / sigma
+        dw = -u * dx(w) - (2 - q) * omega * u + dx(txy) / sigma
+        return np.stack([ds, du, dw], axis=-2)
+
+    return rhs
+
+
+def _propagator_rates(k, omega, nu, z, beta, c, q, lam, T=1.0, steps=500, n=8, amp=1e-5):
+    """s from the eigenvalues of the k-component propagator over T (three runs at once: a
+    perturbation amp cos(k x) of one field each)."""
+    rhs = _sheet_rhs(k, omega, nu, z, beta, c, q, lam, n)
+    x = np.arange(n) / n * 2 * np.pi / k
+    background = np.zeros((3, 3, n))
+    background[:, 0, :] = 1.0
+    y = background + amp * np.eye(3)[:, :, None] * np.cos(k * x)
+    dt = T / steps
+    for _ in range(steps):                                       # classical RK4
+        k1 = rhs(y)
+        k2 = rhs(y + dt / 2 * k1)
+        k3 = rhs(y + dt / 2 * k2)
+        k4 = rhs(y + dt * k3)
+        y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    P = (2 * np.fft.fft(y - background, axis=-1)[..., 1] / n / amp).T   # P[:, j]: run j
+    return np.log(np.linalg.eigvals(P)) / T
+
+
+@pytest.mark.parametrize("convention,lam", [("2d", 1.0), ("3d", 2 / 3)])
+@pytest.mark.parametrize("params", [dict(k=1.0, omega=1.0, nu=0.2, z=0.5, beta=0.7, c=0.3, q=1.5),
+                                    dict(k=2.0, omega=1.3, nu=0.05, z=2.0, beta=-0.5, c=0.0, q=1.5),
+                                    dict(k=1.5, omega=0.8, nu=0.1, z=0.0, beta=1.0, c=0.1, q=1.0)])
+def test_roots_match_the_full_equations_integrated_in_time(params, convention, lam):
+    p = dict(params)
+    ours = SS.growth_rates(p["k"], omega=p["omega"], nu=p["nu"], zeta_over_nu=p["z"],
+                           beta=p["beta"], c=p["c"], q=p["q"], convention=convention)
+    got = _propagator_rates(p["k"], p["omega"], p["nu"], p["z"], p["beta"], p["c"], p["q"], lam)
+    # the k component is odd in the amplitude, so the nonlinear feedback is ~ amp^2 = 1e-10
+    # relative; rounding of the O(1) background ~ 1e-16 / amp per step over 500 steps
+    # ~ 2e-10; RK4 at |s| dt ~ 2e-3 ~ 1e-11: 2e-9 absolute on rates of order 0.1-1
+    d = np.abs(ours[:, None] - got[None, :]).min(axis=1)
+    assert np.all(d <= 2e-9), (p, convention, ours, got, d)
