@@ -254,6 +254,18 @@ def test_epicyclic_growth_changes_sign_at_the_critical_beta(conv, z):
         shifts[1] / shifts[2], 4, rtol=0.02), shifts
 
 
+@pytest.mark.parametrize("beta", [0.0, 1.0])
+def test_epicyclic_growth_changes_sign_at_the_critical_zeta(beta):
+    # first order: zeta_c = nu (1 + 3 beta) (2d); at nu k^2 / Omega = 1e-3 the exact roots
+    # shift it by O(1e-6) (Re s odd in nu), far inside +-2 %
+    zc = 1 + 3 * beta
+    assert float(sp.solve(SS.epicyclic_growth_symbolic().subs(KEPLER | {S.beta: beta}),
+                          S.zeta_over_nu)[0]) == pytest.approx(zc, rel=1e-15)
+    s = SS.growth_rates(1.0, omega=1.0, nu=1e-3, zeta_over_nu=np.array([0.98, 1.02]) * zc,
+                        beta=beta)
+    assert s[0, 0].real > 0 > s[1, 0].real
+
+
 def test_sph_stress_is_stable_and_navier_stokes_overstable():
     kw = dict(omega=1.0, nu=1e-4, beta=0.0)
     k = np.geomspace(1, 300, 50)
