@@ -578,7 +578,9 @@ def fastest_growth(*, omega, nu, zeta_over_nu=2.0, beta=0.0, c=0.0, q=1.5, conve
     if k_range is None:
         scales = [math.sqrt(omega / nu)] + ([omega / kw["c"]] if kw["c"] > 0 else [])
         k_range = (1e-3 * min(scales), 1e3 * max(scales))
-    lo, hi = (_v.positive_scalar(x, "k_range") for x in np.asarray(k_range, dtype=object))
+    if np.shape(k_range) != (2,):
+        raise ValueError(f"k_range must be (k_min, k_max), got {k_range!r}")
+    lo, hi = (_v.positive_scalar(x, "k_range") for x in k_range)
     if not lo < hi:
         raise ValueError(f"k_range must be (k_min, k_max) with k_min < k_max, got {k_range!r}")
     grid = np.linspace(math.log(lo), math.log(hi), points)

@@ -352,6 +352,9 @@ def test_bad_input_names_the_argument(func, kwargs, name):
 
 @pytest.mark.parametrize("kwargs,name", [(dict(nu=0.0), "nu"), (dict(k_range=(1.0, 0.5)), "k_range"),
                                          (dict(k_range=(0.0, 1.0)), "k_range"),
+                                         (dict(k_range=5.0), "k_range"),
+                                         (dict(k_range=(1.0, np.nan)), "k_range"),
+                                         (dict(convention="2D"), "convention"),
                                          (dict(points=3), "points"), (dict(omega=-1.0), "omega")])
 def test_fastest_growth_bad_input(kwargs, name):
     with pytest.raises(ValueError, match=name):
