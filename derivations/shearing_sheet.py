@@ -100,7 +100,8 @@ for name, z in CASES:
     print(f"     {name:<42} zeta/nu (2d) = {z:.4g}: beta_c = {float(bc2.subs(S.zeta_over_nu, z)):+.4f}")
 D_sph = SS.dispersion_relation_symbolic().subs(KEPLER | {S.zeta_over_nu: 2, S.beta: 0})
 show("SPH stress (z = 2, beta = 0, c = 0)", sp.factor(D_sph))
-print("   => the SPH operator's epicyclic damping nu k^2 / 2 and secular rate -3 nu k^2 are exact.\n")
+print("   => the SPH operator's epicyclic damping nu k^2 / 2 (while nu k^2 < 2 Omega) and secular")
+print("      rate -3 nu k^2 are exact.\n")
 
 # ------------------------------------------------------------------ 5. table
 omega0 = kepler_frequency(ANNULUS.r0)

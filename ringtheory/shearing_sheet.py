@@ -487,7 +487,8 @@ def small_nu_rates(k, *, omega, nu, zeta_over_nu=2.0, beta=0.0, c=0.0, q=1.5, co
     ``D(-s; -nu) = -D(s; nu)``, so Re s is odd in nu and Im s even: these rates are wrong by
     ``O((nu k^2/Omega)^3) Omega`` in Re s and by an ``O((nu k^2/Omega)^2) Omega`` frequency
     shift in Im s.  For zeta = 2 nu, beta = 0, c = 0 (the SPH operator) the cubic factorises,
-    ``(s + 3 nu k^2)(s^2 + nu k^2 s + Omega^2)``: the rates are then exact at every k.
+    ``(s + 3 nu k^2)(s^2 + nu k^2 s + Omega^2)``: its rates Re s are then exact while
+    ``nu k^2 < 2 Omega`` (beyond, the pair is real).
 
     Examples
     --------

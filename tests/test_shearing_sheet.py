@@ -224,7 +224,8 @@ def test_parity_in_nu():
 
 def test_sph_stress_factorises_the_cubic():
     # zeta = 2 nu, beta = 0, c = 0, Keplerian: D = (s + 3 nu k^2)(s^2 + nu k^2 s + Omega^2),
-    # so the epicyclic damping nu k^2 / 2 and the secular -3 nu k^2 hold at every k
+    # so the secular -3 nu k^2 holds at every k, the epicyclic damping nu k^2 / 2 while
+    # nu k^2 < 2 Omega (here nu k^2 / Omega <= 0.9)
     D = SS.dispersion_relation_symbolic().subs(KEPLER | {S.zeta_over_nu: 2, S.beta: 0})
     x = S.nu * S.k**2
     assert sp.expand(D - (S.s + 3 * x) * (S.s**2 + x * S.s + S.Omega**2)) == 0
