@@ -37,6 +37,11 @@ class Check:
         One of :data:`VERDICTS`.
     note : str
         Why: the evidence, the size of a dropped term, the corrected factor.
+    falsifiable : bool or None
+        Whether some stated mutation of the evidence would change the verdict
+        (:func:`ringtheory.checks.rules.falsification`); None: none declared.
+    mutation : str
+        What would flip it, in words.
     """
 
     id: str
@@ -46,6 +51,8 @@ class Check:
     verdict: str
     note: str = ""
     data: dict = field(default_factory=dict, compare=False)
+    falsifiable: bool | None = field(default=None, compare=False)
+    mutation: str = field(default="", compare=False)
 
     def __post_init__(self):
         if self.verdict not in VERDICTS:

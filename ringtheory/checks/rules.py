@@ -13,7 +13,9 @@ verdict.  Two kinds of rule:
 
 Passing ``derived=`` or ``printed=`` to :meth:`Row.evaluate` replaces the
 computed or printed side, which is how the tests show that each rule can give
-either answer.
+either answer.  Falsifiability as data: a :class:`Mutation` is a named change of a
+rule's input that would make the paper wrong, and :func:`falsification` applies a
+rule's mutations to its evidence (falsifiable: some mutation changes the verdict).
 """
 from __future__ import annotations
 
@@ -24,9 +26,9 @@ from ringtheory._report import VERDICTS, Check
 
 __all__ = [
     "CONFIRMED", "CORRECTED", "NOT_REPRODUCED",
-    "Close", "Equal", "Holds", "Row", "SymbolicEqual",
-    "comparison", "count_verdicts", "criterion", "least_favourable", "measurement",
-    "symbolic_equal",
+    "Close", "Equal", "Holds", "Mutation", "Row", "SymbolicEqual",
+    "comparison", "count_verdicts", "criterion", "falsification", "least_favourable",
+    "measurement", "printed_changed", "symbolic_equal",
 ]
 
 CONFIRMED, CORRECTED, NOT_REPRODUCED = VERDICTS
@@ -248,6 +250,145 @@ class Holds:
         return f"confirmed if {self.statement}, else not reproduced"
 
 
+@dataclass(frozen=True)
+class Mutation:
+    """A named change of a rule's input under which the paper would be wrong.
+
+    ``apply(*args)`` returns the changed arguments of the verdict function, as a tuple
+    (a one-argument rule returns a 1-tuple).  ``name`` says the change in a few words
+    ("growth rates x 0.8"); it is what the ledger's ``mutation`` column quotes.
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import Mutation
+    >>> m = Mutation("x 0.8", lambda x: (0.8 * x,))
+    >>> m(2.0), m.name
+    ((1.6,), 'x 0.8')
+    """
+
+    name: str
+    apply: Callable
+
+    def __call__(self, *args):
+        out = self.apply(*args)
+        if not isinstance(out, tuple):
+            raise TypeError(f"mutation {self.name!r} must return the arguments as a tuple")
+        return out
+
+
+def _mutation_text(tested_on, results, falsifiable):
+    flips = [f"{r['name']} (-> {r['verdict']})" for r in results if r["flips"]]
+    keeps = [r["name"] for r in results if not r["flips"]]
+    if falsifiable is None:
+        return "no mutation declared"
+    parts = []
+    if flips:
+        parts.append("flips it: " + "; ".join(flips))
+    if keeps:
+        parts.append("does not flip it: " + "; ".join(keeps))
+    text = ", ".join(parts)
+    if tested_on:
+        text += f" (on {tested_on})"
+    if not falsifiable:
+        text = "cannot fail at this tolerance: " + text
+    return text
+
+
+def falsification(verdict, args, mutations, reference=None):
+    """Whether a rule can fail: its verdict under each stated mutation of its input.
+
+    ``verdict(*args)`` is the rule on the claim's own evidence ``args``; ``mutations``
+    (:class:`Mutation`) change that input the way the paper would be wrong.  If the
+    verdict is ``confirmed`` they are applied to ``args`` (the claim's own evidence);
+    otherwise to ``reference`` (made-up input of the same shape on which the paper's
+    statement holds), if given, to record what would flip it there.  ``falsifiable``:
+    True if the verdict on the own evidence is not ``confirmed`` (the rule failed, so it
+    can fail) or if some mutation of the own evidence changes it; False if it is
+    confirmed and survives every mutation ("cannot fail at this tolerance"); None if no
+    mutation is declared.
+
+    Returns
+    -------
+    dict
+        ``falsifiable``, ``verdict`` (on the own evidence), ``tested_on`` ("its own
+        evidence", "made-up input where the paper's statement holds" or None),
+        ``mutations`` (``[{"name", "verdict", "flips"}]``) and ``mutation`` (the text of
+        the ledger's column).
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import Mutation, criterion, falsification
+    >>> rule = lambda x: criterion(abs(x - 1) <= 0.1)
+    >>> scale = [Mutation("x 0.8", lambda x: (0.8 * x,)), Mutation("x 1.05", lambda x: (1.05 * x,))]
+    >>> f = falsification(rule, (1.0,), scale)
+    >>> f["falsifiable"], f["mutation"]
+    (True, 'flips it: x 0.8 (-> not reproduced), does not flip it: x 1.05 (on its own evidence)')
+    >>> falsification(rule, (1.0,), scale[1:])["falsifiable"]     # survives every mutation
+    False
+    >>> falsification(rule, (2.0,), scale, reference=(1.0,))["tested_on"]
+    "made-up input where the paper's statement holds"
+    """
+    base = verdict(*args)
+    if not mutations:
+        return {"falsifiable": None, "verdict": base, "tested_on": None, "mutations": [],
+                "mutation": _mutation_text(None, [], None)}
+    if base == CONFIRMED:
+        on, tested_on = args, "its own evidence"
+    elif reference is not None:
+        on, tested_on = tuple(reference), "made-up input where the paper's statement holds"
+    else:
+        on, tested_on = None, None
+    results = []
+    if on is not None:
+        start = verdict(*on)
+        for m in mutations:
+            v = verdict(*m(*on))
+            results.append({"name": m.name, "verdict": v, "flips": v != start})
+    falsifiable = base != CONFIRMED or any(r["flips"] for r in results)
+    text = _mutation_text(tested_on, results, falsifiable)
+    if on is None:
+        text = ("its verdict on its own evidence is not confirmed; mutations not applied: "
+                + ", ".join(m.name for m in mutations))
+    return {"falsifiable": bool(falsifiable), "verdict": base, "tested_on": tested_on,
+            "mutations": results, "mutation": text}
+
+
+def _perturbed(value, rule):
+    """A printed form that differs from ``value`` by more than ``rule`` allows."""
+    import numpy as np
+
+    if isinstance(rule, Close):
+        v = np.asarray(value, dtype=complex)
+        return v + 10 * (rule.atol + rule.rtol * float(np.max(np.abs(v)))) + 1e-3 * (1 + np.abs(v))
+    if isinstance(rule, Equal):
+        return ("not", value)
+    if isinstance(value, dict):
+        first = next(iter(value))
+        return {**value, first: _perturbed(value[first], rule)}
+    if isinstance(value, (tuple, list)):
+        return (_perturbed(value[0], rule),) + tuple(value[1:])
+    import sympy as sp
+
+    return sp.sympify(value) + sp.Symbol("mutation")
+
+
+def printed_changed(rule):
+    """The comparisons' one mutation: the printed form changed beyond ``rule``'s tolerance
+    (a fresh symbol added to a SymPy form, ``("not", x)`` for an exact one, a shift of ten
+    tolerances for a number): the paper would then print something the derivation does not
+    give.
+
+    Examples
+    --------
+    >>> from ringtheory.checks.rules import Close, falsification, printed_changed
+    >>> rule = Close(atol=0.05)
+    >>> falsification(rule, (5.36, 5.4), (printed_changed(rule),))["falsifiable"]
+    True
+    """
+    return Mutation("the printed form changed beyond the tolerance",
+                    lambda d, p: (d, _perturbed(p, rule)))
+
+
 def _no_data(derived, printed):
     return {}
 
@@ -269,6 +410,11 @@ class Row:
         The words of the report, built from the same objects the rule saw.
     data : callable (derived, printed) -> dict
         Numbers behind the evidence (JSON-serialisable).
+    mutations : tuple of Mutation
+        Changes of ``(derived, printed)`` under which the paper would be wrong; a
+        comparison without any has :func:`printed_changed`.  :meth:`evaluate` applies
+        them (:func:`falsification`) and the check carries ``falsifiable`` and
+        ``mutation``.
 
     Examples
     --------
@@ -289,6 +435,15 @@ class Row:
     rule: Callable[[Any, Any], str]
     describe: Callable[[Any, Any], tuple]
     data: Callable[[Any, Any], dict] = field(default=_no_data)
+    mutations: tuple = ()
+
+    def row_mutations(self):
+        """The declared mutations, or :func:`printed_changed` for a comparison."""
+        if self.mutations:
+            return tuple(self.mutations)
+        if isinstance(self.rule, (SymbolicEqual, Equal, Close)):
+            return (printed_changed(self.rule),)
+        return ()
 
     def evaluate(self, *, derived=None, printed=None):
         """Apply the rule; ``derived=`` / ``printed=`` replace either side (tests use this).
@@ -304,6 +459,8 @@ class Row:
         rule_text = self.rule.describe() if hasattr(self.rule, "describe") else ""
         if rule_text:
             note = (note + " " if note else "") + f"Rule: {rule_text}."
+        f = falsification(self.rule, (d, p), self.row_mutations())
         return Check(id=self.id, title=self.title, printed=str(printed_text),
                      derived=str(derived_text), verdict=verdict, note=note,
-                     data=dict(self.data(d, p)))
+                     data=dict(self.data(d, p)), falsifiable=f["falsifiable"],
+                     mutation=f["mutation"])

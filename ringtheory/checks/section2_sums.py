@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ringtheory.checks.rules import Close, Holds, Row, SymbolicEqual
+from ringtheory.checks.rules import Close, Holds, Mutation, Row, SymbolicEqual
 from ringtheory.model import ETA2_OVER_H2
 from ringtheory.paper_setup import RING
 
@@ -265,26 +265,51 @@ STAB_PLUS = _stability_row("stability_2Phi_plus_Psi", "plus",
 
 
 # --------------------------------------------------------------------------- epsilon = 4/9
-def _epsilon():
-    h49 = _lat().h_for_epsilon(RING.n, RING.epsilon)
+#: the rule's bounds on h / dTheta ("particle spacing of order h")
+_EPS_H_RANGE = (0.5, 2.0)
+#: the mutations of the printed epsilon: a plausible epsilon 20 % lower or higher, and twice
+#: it (half of it, 0.22, is below 1/pi, which no h reaches)
+_EPS_FACTORS = (0.8, 1.25, 2.0)
+
+
+def _epsilon(epsilon=RING.epsilon):
+    h49 = _lat().h_for_epsilon(RING.n, epsilon)
     dth = RING.dtheta
-    return {"h_over_dtheta": h49 / dth, "h": h49, "continuum": h49 / (math.sqrt(math.pi) * dth)}
+    lo, hi = (_lat().ring_epsilon(RING.n, f * dth) for f in _EPS_H_RANGE)
+    return {"h_over_dtheta": h49 / dth, "h": h49, "continuum": h49 / (math.sqrt(math.pi) * dth),
+            "epsilon": epsilon, "passing_epsilon": [lo, hi], "epsilon_floor": 1 / math.pi}
+
+
+def _epsilon_text(d, p):
+    lo, hi = d["passing_epsilon"]
+    return (p,
+            f"epsilon(n=200, h) = {d['epsilon']:.4g} at h = {d['h_over_dtheta']:.4f} dTheta = "
+            f"{d['h']:.5f} a (continuum epsilon = h/(sqrt(pi) dTheta) would give "
+            f"{d['continuum']:.4f} there)",
+            "epsilon = (1/pi) sum_j exp(-r_ij^2/h^2) with the self term (1/pi) "
+            "included; it equals 4/9 only for h close to 0.79 dTheta, i.e. a "
+            "smoothing length about 0.8 of the particle spacing. This is an inversion, and it "
+            f"cannot fail for any plausible epsilon: the rule holds for every epsilon from "
+            f"{lo:.3f} (h = {_EPS_H_RANGE[0]:g} dTheta) to {hi:.3f} (h = {_EPS_H_RANGE[1]:g} "
+            f"dTheta), and no h gives an epsilon below 1/pi = {d['epsilon_floor']:.3f} (the self "
+            f"term), so it would fail only for an epsilon in {d['epsilon_floor']:.3f}-{lo:.3f} "
+            f"or above {hi:.3f}; it checks that some h of the order of the spacing gives 4/9, "
+            "not that the paper's runs had it.")
 
 
 EPSILON = Row(
     "epsilon_4_9", "epsilon ~ 4/9 from the summation density",
     derived=_epsilon, printed=lambda: "epsilon ~ 4/9 (h not stated)",
-    rule=Holds(lambda d, p: 0.5 <= d["h_over_dtheta"] <= 2.0,
+    rule=Holds(lambda d, p: _EPS_H_RANGE[0] <= d["h_over_dtheta"] <= _EPS_H_RANGE[1],
                "the h giving epsilon = 4/9 on the n = 200 ring is of the order of the particle "
                "spacing (0.5 to 2 dTheta: the paper's 'particle spacing of order h')"),
-    describe=lambda d, p: (p,
-                           f"epsilon(n=200, h) = 4/9 at h = {d['h_over_dtheta']:.4f} dTheta = "
-                           f"{d['h']:.5f} a (continuum epsilon = h/(sqrt(pi) dTheta) would give "
-                           f"{d['continuum']:.4f} there)",
-                           "epsilon = (1/pi) sum_j exp(-r_ij^2/h^2) with the self term (1/pi) "
-                           "included; it equals 4/9 only for h close to 0.79 dTheta, i.e. a "
-                           "smoothing length about 0.8 of the particle spacing."),
-    data=lambda d, p: {"h_over_dtheta": d["h_over_dtheta"], "h": d["h"]},
+    describe=_epsilon_text,
+    data=lambda d, p: {"h_over_dtheta": d["h_over_dtheta"], "h": d["h"],
+                       "passing_epsilon": d["passing_epsilon"],
+                       "epsilon_floor": d["epsilon_floor"]},
+    mutations=tuple(Mutation(f"epsilon x {f:g} ({f * RING.epsilon:.3f})",
+                             lambda d, p, f=f: (_epsilon(f * d["epsilon"]), p))
+                    for f in _EPS_FACTORS),
 )
 
 

@@ -19,9 +19,11 @@ Each claim is a function ``claim_fn(config) -> Claim``, listed by its module's `
 rows; :data:`REGISTRY` collects them in the paper's order (:data:`CLAIM_MODULES`).  A
 :class:`Claim` carries the six text fields ``id, claim, paper_value, toolkit_value,
 verdict, evidence``, ``data`` (the
-numbers behind the evidence, so that a reader can recheck the verdict's rule)
-and ``figures`` (PNG file names written into the report directory).  The JSON
-report's entry is the six text fields, plus ``data`` when a claim has any.
+numbers behind the evidence, so that a reader can recheck the verdict's rule),
+``falsifiable`` and ``mutation`` (whether some stated mutation of the evidence would
+change the verdict, and what: :meth:`ringtheory.claims.rules.Rule.falsification`) and
+``figures`` (PNG file names written into the report directory).  The JSON report's
+entry is the six text fields, the two falsifiability fields, and ``data``.
 """
 from __future__ import annotations
 
@@ -39,6 +41,7 @@ __all__ = [
     "ClaimRegistry",
     "LedgerConfig",
     "LEDGER_FIELDS",
+    "LEDGER_FLAGS",
     "LEDGER_VERDICTS",
     "REGISTRY",
     "claim_from_check",
@@ -50,6 +53,13 @@ __all__ = [
 #: the text fields of one ledger entry, in order (every JSON entry holds these; an entry
 #: whose claim has numbers behind it holds ``data`` as well)
 LEDGER_FIELDS = ("id", "claim", "paper_value", "toolkit_value", "verdict", "evidence")
+
+#: the falsifiability fields of every ledger entry: ``falsifiable`` (true: some stated
+#: mutation of the evidence, or the evidence itself, gives another verdict; false: the
+#: rule is confirmed and survives every mutation, "cannot fail at this tolerance"; null:
+#: no mutation declared, or the claim could not be computed) and ``mutation`` (what
+#: would flip it, in words)
+LEDGER_FLAGS = ("falsifiable", "mutation")
 
 #: ``confirmed``: the toolkit's computation agrees with the printed statement;
 #: ``corrected``: it disagrees and ``toolkit_value`` is the corrected form;
@@ -83,6 +93,12 @@ class Claim:
     data : dict
         Numbers behind the evidence (JSON-serialisable); part of the ledger entry when
         not empty (:meth:`ledger_entry`).
+    falsifiable : bool or None
+        True if some stated mutation of the evidence would change the verdict (or the
+        verdict is not confirmed), False if the rule survives every one ("cannot fail at
+        this tolerance": not counted among the confirmations), None if none is declared.
+    mutation : str
+        What would flip the verdict, in words.
     figures : tuple of str
         PNG file names (relative to the report directory).
 
@@ -106,10 +122,19 @@ class Claim:
     evidence: str
     data: dict = field(default_factory=dict, compare=False)
     figures: tuple = field(default=(), compare=False)
+    falsifiable: bool | None = field(default=None, compare=False)
+    mutation: str = field(default="", compare=False)
 
     def __post_init__(self):
         if self.verdict not in LEDGER_VERDICTS:
             raise ValueError(f"verdict must be one of {LEDGER_VERDICTS}, got {self.verdict!r}")
+        if self.falsifiable not in (True, False, None):
+            raise ValueError(f"falsifiable must be True, False or None, got {self.falsifiable!r}")
+
+    @property
+    def cannot_fail(self):
+        """True for a confirmation by a rule that survives every stated mutation."""
+        return self.verdict == LEDGER_VERDICTS[0] and self.falsifiable is False
 
     # Check-compatible aliases
     @property
@@ -129,12 +154,13 @@ class Claim:
         return self.evidence
 
     def ledger_entry(self):
-        """The JSON report's entry: the six text fields, and ``data`` when it is not empty.
+        """The JSON report's entry: the six text fields, ``falsifiable`` and ``mutation``,
+        and ``data`` when it is not empty.
 
         ``data`` goes through :func:`jsonable` (NaN and infinities become null), so the
         entry is strict JSON.
         """
-        entry = {name: getattr(self, name) for name in LEDGER_FIELDS}
+        entry = {name: getattr(self, name) for name in LEDGER_FIELDS + LEDGER_FLAGS}
         if self.data:
             entry["data"] = jsonable(self.data)
         return entry
@@ -246,6 +272,8 @@ def claim_from_check(check, *, id=None, claim=None, extra_evidence=""):
         verdict=check.verdict,
         evidence=evidence.strip(),
         data=dict(getattr(check, "data", {}) or {}),
+        falsifiable=getattr(check, "falsifiable", None),
+        mutation=getattr(check, "mutation", ""),
     )
 
 

@@ -6,7 +6,10 @@ reads (the tolerances of :mod:`ringtheory.criteria`, the printed numbers of
 :mod:`ringtheory.paper_setup`), so the two cannot drift.  The theory checks have the same
 kind of object in :mod:`ringtheory.checks.rules`.
 
-* :class:`Rule`: the base, ``describe()`` and ``sentence()`` (``"Verdict rule: ... ."``);
+* :class:`Rule`: the base, ``describe()`` and ``sentence()`` (``"Verdict rule: ... ."``),
+  and falsifiability as data: ``mutations()`` (the changes of its input under which the
+  paper would be wrong), ``reference()`` (made-up input on which the paper holds) and
+  ``falsification()`` (whether some mutation flips the verdict);
 * :class:`Window`: the stretch of a time series a rule reads, up to a horizon, which the
   run must reach and which must come late enough (no rule passes on a sub-interval of
   what the paper describes);
@@ -29,11 +32,20 @@ True
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from ringtheory.checks.rules import CONFIRMED, CORRECTED, NOT_REPRODUCED, criterion, measurement
+from ringtheory.checks.rules import (
+    CONFIRMED,
+    CORRECTED,
+    NOT_REPRODUCED,
+    Mutation,
+    criterion,
+    falsification,
+    measurement,
+)
 
-__all__ = ["AllOf", "AnyRun", "RatioWithin", "Rule", "Window", "WithinUntil"]
+__all__ = ["AllOf", "AnyRun", "Mutation", "RatioWithin", "Rule", "Window", "WithinUntil",
+           "cannot_fail_sentence", "flag_fields"]
 
 #: relative slack when a sample time is compared with a horizon (t = k dt round-off)
 _T_SLACK = 1e-12
@@ -58,6 +70,18 @@ class Rule:
     ...         return "confirmed" if x > 0 else "not reproduced"
     >>> Positive()(2.0), Positive().sentence()
     ('confirmed', 'Verdict rule: confirmed if the value is above 0, else not reproduced.')
+
+    A rule declares its mutations (a subclass overrides :meth:`mutations`, or a rule
+    object is given them in its ``mutate`` field), and :meth:`falsification` applies them:
+
+    >>> from ringtheory.claims.rules import Mutation
+    >>> class Near1(Positive):
+    ...     def __call__(self, x):
+    ...         return "confirmed" if abs(x - 1) <= 0.1 else "not reproduced"
+    ...     def mutations(self):
+    ...         return (Mutation("x 0.8", lambda x: (0.8 * x,)),)
+    >>> Near1().falsification(1.02)["falsifiable"], Positive().falsification(2.0)["falsifiable"]
+    (True, None)
     """
 
     def describe(self):  # pragma: no cover - every rule overrides it
@@ -66,6 +90,27 @@ class Rule:
     def sentence(self):
         """``"Verdict rule: <describe()>."``, the sentence of the claim's evidence."""
         return f"Verdict rule: {self.describe()}."
+
+    def mutations(self):
+        """The :class:`Mutation` s of the rule's input under which the paper would be wrong
+        (default: those of a ``mutate`` field, else none)."""
+        return tuple(getattr(self, "mutate", ()) or ())
+
+    def reference(self):
+        """Made-up input (a tuple of the verdict function's arguments) on which the paper's
+        statement holds, to show what the mutations would flip when the claim's own
+        evidence is not confirmed (default: a ``made_up`` field, else None)."""
+        made_up = getattr(self, "made_up", None)
+        return None if made_up is None else tuple(made_up)
+
+    def falsification(self, *args, verdict=None):
+        """:func:`ringtheory.checks.rules.falsification` of this rule on ``args``.
+
+        ``verdict`` (default: the rule itself) is the function from ``args`` to the
+        verdict, for a rule whose call reads digested input (an :class:`AnyRun` reads one
+        bool per run, its claim a list of runs): the mutations change ``args``.
+        """
+        return falsification(verdict or self, args, self.mutations(), self.reference())
 
 
 @dataclass(frozen=True)
@@ -132,6 +177,8 @@ class WithinUntil(Rule):
     percent: bool = False
     until: str = "its horizon"
     late: str = ""
+    mutate: tuple = field(default=(), compare=False)
+    made_up: tuple | None = field(default=None, compare=False)
 
     def passes(self, value):
         if self.target is None:
@@ -209,6 +256,8 @@ class AnyRun(Rule):
     runs: str
     per_run: object
     why: str
+    mutate: tuple = field(default=(), compare=False)
+    made_up: tuple | None = field(default=None, compare=False)
 
     def describe(self):
         test = self.per_run if isinstance(self.per_run, str) else self.per_run.statement()
@@ -250,6 +299,8 @@ class RatioWithin(Rule):
     quantity: str
     rtol: float
     correction: str = "the measurement is the correction"
+    mutate: tuple = field(default=(), compare=False)
+    made_up: tuple | None = field(default=None, compare=False)
 
     @staticmethod
     def measured(ratio):
@@ -290,6 +341,8 @@ class AllOf(Rule):
 
     tests: tuple
     preamble: str = ""
+    mutate: tuple = field(default=(), compare=False)
+    made_up: tuple | None = field(default=None, compare=False)
 
     def describe(self):
         words = [w for _, w in self.tests]
@@ -299,3 +352,36 @@ class AllOf(Rule):
 
     def __call__(self, results):
         return criterion(all(bool(results.get(name)) for name, _ in self.tests))
+
+
+def flag_fields(f):
+    """``{"falsifiable", "mutation"}`` of a :meth:`Rule.falsification` result ``f``, the
+    keyword arguments a claim passes to :class:`~ringtheory.claims.Claim`.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.rules import flag_fields
+    >>> flag_fields({"falsifiable": False, "mutation": "cannot fail at this tolerance: ..."})
+    {'falsifiable': False, 'mutation': 'cannot fail at this tolerance: ...'}
+    """
+    return {"falsifiable": f["falsifiable"], "mutation": f["mutation"]}
+
+
+def cannot_fail_sentence(f):
+    """The evidence's sentence on a falsification result ``f``: "" if the rule can fail,
+    else that it cannot at this tolerance, with the mutations it survives.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.rules import cannot_fail_sentence
+    >>> cannot_fail_sentence({"falsifiable": True, "mutation": "flips it: x 0.8"})
+    ''
+    >>> cannot_fail_sentence({"falsifiable": False, "mutation": "cannot fail at this "
+    ...                       "tolerance: does not flip it: x 10"})[:47]
+    ' This rule cannot fail at this tolerance (it is'
+    """
+    if f["falsifiable"] is not False:
+        return ""
+    return (" This rule cannot fail at this tolerance (it is not counted among the "
+            "confirmations): " + f["mutation"].removeprefix("cannot fail at this tolerance: ")
+            + ".")

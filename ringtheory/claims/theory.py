@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from ringtheory.claims import Claim, claim_from_check
 
-__all__ = ["THEORY_CLAIMS", "STATEMENTS", "claim_function", "equation_claim"]
+__all__ = ["THEORY_CLAIMS", "STATEMENTS", "claim_function", "combined_falsifiability",
+           "equation_claim"]
 
 #: ledger claim id -> (the statement, the check ids it rests on), in the paper's order
 THEORY_CLAIMS = {
@@ -80,7 +81,9 @@ def equation_claim(claim_id):
         return Claim(id=claim_id, claim=statement, paper_value=only.paper_value,
                      toolkit_value=only.toolkit_value, verdict=only.verdict,
                      evidence=f"check [{found[0].id}]: {only.evidence}",
-                     data={"checks": [found[0].id]})
+                     data={"checks": [found[0].id]}, falsifiable=only.falsifiable,
+                     mutation=only.mutation)
+    falsifiable, mutation = combined_falsifiability(found)
     evidence = " ".join(f"[{chk.id}] {c.verdict}: {c.evidence}" for chk, c in zip(found, claims))
     return Claim(
         id=claim_id, claim=statement,
@@ -88,8 +91,36 @@ def equation_claim(claim_id):
         toolkit_value=" ; ".join(f"[{chk.id}] {c.toolkit_value}" for chk, c in zip(found, claims)),
         verdict=least_favourable(c.verdict for c in claims),
         evidence=f"{len(found)} checks, the least favourable verdict stands. " + evidence,
-        data={"checks": [c.id for c in found]},
+        data={"checks": [c.id for c in found]}, falsifiable=falsifiable, mutation=mutation,
     )
+
+
+def combined_falsifiability(parts):
+    """``(falsifiable, mutation)`` of a claim resting on several checks (``parts``, each with
+    ``verdict``, ``falsifiable``, ``mutation`` and ``id``), whose verdict is the least
+    favourable of theirs: falsifiable if one of them is not confirmed or can fail (a
+    mutation that flips one part flips the least favourable verdict); None if none
+    declares a mutation.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as S
+    >>> from ringtheory.claims.theory import combined_falsifiability
+    >>> a = S(id="a", verdict="confirmed", falsifiable=False, mutation="cannot fail")
+    >>> b = S(id="b", verdict="confirmed", falsifiable=True, mutation="x 2 flips it")
+    >>> combined_falsifiability([a, b])
+    (True, '[a] cannot fail; [b] x 2 flips it')
+    >>> combined_falsifiability([a])[0]
+    False
+    """
+    flags = [p.falsifiable for p in parts]
+    if any(p.verdict != "confirmed" for p in parts) or any(f is True for f in flags):
+        falsifiable = True
+    elif all(f is None for f in flags):
+        falsifiable = None
+    else:
+        falsifiable = False
+    return falsifiable, "; ".join(f"[{p.id}] {p.mutation}" for p in parts)
 
 
 def claim_function(claim_id):
