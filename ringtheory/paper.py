@@ -10,11 +10,15 @@ writes into the report directory (``--out DIR``, default ``paper_report``):
                   version, git commit, mode, engine, date (UTC), library versions,
                   code units and verdict counts; ``claims`` one entry per claim with
                   the fields ``id, claim, paper_value, toolkit_value, verdict,
-                  evidence`` and, for a claim with numbers behind its verdict (every
+                  evidence, falsifiable, mutation`` (whether some stated mutation of the
+                  evidence would change the verdict, and what; a confirmation by a rule
+                  that survives every one "cannot fail at this tolerance" and is not
+                  counted among the confirmations) and, for a claim with numbers behind
+                  its verdict (every
                   SPH claim), ``data``: enough to recheck the verdict's rule (strict
                   JSON: null where a number is missing);
-``ledger.md``     the same document as a Markdown report (``meta`` at its top), with
-                  the figures;
+``ledger.md``     the same document as a Markdown report (``meta`` at its top, a table
+                  of every claim's falsifiable flag and mutation), with the figures;
 ``*.png``         Fig. 1, Fig. 2 and the diagnostic charts;
 ``results/``      one JSON file per finished claim (the resume state);
 ``runs/``         cached SPH runs.
@@ -75,9 +79,9 @@ import traceback
 
 from ringtheory import engine
 from ringtheory._io import WriteFailed, atomic_write_text
-from ringtheory.checks.rules import count_verdicts
 from ringtheory.claims import (
     LEDGER_FIELDS,
+    LEDGER_FLAGS,
     REGISTRY,
     Claim,
     LedgerConfig,
@@ -86,8 +90,8 @@ from ringtheory.claims import (
     jsonable,
 )
 
-__all__ = ["LEDGER_SCHEMA", "compute_claim", "ledger_document", "ledger_meta", "main",
-           "result_digest", "run_ledger", "write_report"]
+__all__ = ["CANNOT_FAIL", "LEDGER_SCHEMA", "compute_claim", "ledger_document", "ledger_meta",
+           "main", "result_digest", "run_ledger", "summary_counts", "write_report"]
 
 #: the JSON Schema of ``ledger.json`` (package data; the tests validate every ledger they
 #: write against it)
@@ -102,6 +106,48 @@ CODE_UNITS = {
 }
 #: the libraries whose versions ``meta["versions"]`` records, beside Python
 LIBRARIES = ("numpy", "scipy", "sympy", "mpmath")
+#: the summary's count of confirmations by a rule that cannot fail at its tolerance
+#: (:attr:`ringtheory.claims.Claim.cannot_fail`), which are not counted as confirmed
+CANNOT_FAIL = "cannot fail"
+
+
+def summary_counts(claims):
+    """``{verdict: count, "cannot fail": count}``: each verdict's claims, zeros included,
+    except that a confirmation by a rule that cannot fail at its tolerance (``falsifiable``
+    False) counts under ``"cannot fail"``, not under ``"confirmed"``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims import Claim
+    >>> from ringtheory.paper import summary_counts
+    >>> def claim(verdict, falsifiable):
+    ...     return Claim("x", "c", "p", "t", verdict, "e", falsifiable=falsifiable)
+    >>> summary_counts([claim("confirmed", True), claim("confirmed", False),
+    ...                 claim("not reproduced", True)])
+    {'confirmed': 1, 'corrected': 0, 'not reproduced': 1, 'cannot fail': 1}
+    """
+    from ringtheory.claims import LEDGER_VERDICTS
+
+    counts = {v: 0 for v in LEDGER_VERDICTS}
+    counts[CANNOT_FAIL] = 0
+    for c in claims:
+        counts[CANNOT_FAIL if c.cannot_fail else c.verdict] += 1
+    return counts
+
+
+def _summary_text(claims, zeros=False):
+    """The summary in words: each verdict's count (confirmations by a rule that cannot
+    fail apart, with their ids), and how many rules cannot fail."""
+    counts = summary_counts(claims)
+    shown = [f"{n} {v}" for v, n in counts.items() if v != CANNOT_FAIL and (zeros or n)]
+    text = ", ".join(shown) if shown else "no claims"
+    ids = [c.id for c in claims if c.cannot_fail]
+    if ids:
+        text += (f"; {len(ids)} more confirmed by a rule that cannot fail at its tolerance, "
+                 f"not counted among the confirmations ({', '.join(ids)})")
+    elif zeros:
+        text += "; 0 rules that cannot fail at their tolerance"
+    return text
 
 
 
@@ -182,6 +228,8 @@ def _load_saved(config, claim_id):
     missing = [f for f in LEDGER_FIELDS if not isinstance(stored.get(f), str)]
     if missing:
         return None, f"{path} lacks the field(s) {missing}"
+    if any(f not in stored for f in LEDGER_FLAGS):
+        return None, f"{path} was saved before the claims recorded whether they can fail"
     try:
         return Claim.from_dict(stored), None
     except (TypeError, ValueError) as exc:
@@ -413,7 +461,8 @@ def ledger_meta(claims, config, engine="serial"):
     ``mode`` (quick / full / tiny), ``engine`` (as ``ledger.md`` records it: "serial",
     "dask LocalCluster, N worker processes", "dask scheduler ADDR"), ``date`` (UTC, ISO
     8601, to the second), ``versions`` (Python and :data:`LIBRARIES`), ``units``
-    (:data:`CODE_UNITS`) and ``summary`` (the count of each verdict, zeros included).
+    (:data:`CODE_UNITS`) and ``summary`` (:func:`summary_counts`: the count of each
+    verdict, zeros included, confirmations by a rule that cannot fail counted apart).
 
     Examples
     --------
@@ -433,7 +482,6 @@ def ledger_meta(claims, config, engine="serial"):
     import platform
 
     from ringtheory import __version__
-    from ringtheory.claims import LEDGER_VERDICTS
 
     versions = {"python": platform.python_version()}
     for lib in LIBRARIES:
@@ -442,7 +490,6 @@ def ledger_meta(claims, config, engine="serial"):
         except importlib.metadata.PackageNotFoundError:
             versions[lib] = None
     commit, dirty = _git_commit()
-    counts = count_verdicts(claims)
     return {
         "version": __version__,
         "git_commit": commit,
@@ -452,7 +499,7 @@ def ledger_meta(claims, config, engine="serial"):
         "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
         "versions": versions,
         "units": dict(CODE_UNITS),
-        "summary": {v: counts.get(v, 0) for v in LEDGER_VERDICTS},
+        "summary": summary_counts(claims),
     }
 
 
@@ -477,7 +524,7 @@ def ledger_document(claims, config, engine="serial"):
             "claims": [c.ledger_entry() for c in claims]}
 
 
-def _md_meta(meta, config):
+def _md_meta(meta, config, claims):
     versions = ", ".join(f"{k} {v}" for k, v in meta["versions"].items())
     commit = ("not a git checkout" if meta["git_commit"] is None else
               f"git {meta['git_commit']}" + (" (with uncommitted changes)"
@@ -491,8 +538,13 @@ def _md_meta(meta, config):
         "",
         f"ringtheory {meta['version']} ({commit}); {versions}. Written {meta['date']}.",
         "",
-        "Summary: " + ", ".join(f"{v} {k}" for k, v in meta["summary"].items()),
+        "Summary: " + _summary_text(claims, zeros=True),
     ]
+
+
+def _flag_word(falsifiable):
+    return {True: "true", False: "**false** (cannot fail at this tolerance)",
+            None: "null (no mutation declared)"}[falsifiable]
 
 
 def write_report(claims, config, engine="serial"):
@@ -517,17 +569,29 @@ def write_report(claims, config, engine="serial"):
     json_path = config.out / "ledger.json"
     atomic_write_text(json_path, json.dumps(doc, indent=1, allow_nan=False))
     lines = ["# Claims ledger: Maddison, Murray & Monaghan (1995)", "",
-             *_md_meta(doc["meta"], config), "",
+             *_md_meta(doc["meta"], config, claims), "",
              "| id | claim | paper | toolkit | verdict |",
              "|---|---|---|---|---|"]
     for e in doc["claims"]:
         lines.append(f"| {e['id']} | {_md_escape(e['claim'])} | {_md_escape(e['paper_value'])} | "
                      f"{_md_escape(e['toolkit_value'])} | **{e['verdict']}** |")
+    lines += ["", "## Falsifiability", "",
+              "Whether each rule can fail: its verdict under the stated mutations of its "
+              "input, the changes under which the paper would be wrong (on the claim's own "
+              "evidence when it is confirmed; else on made-up input where the paper holds). "
+              "A confirmation by a rule that survives every mutation cannot fail at its "
+              "tolerance and is not counted among the confirmations.", "",
+              "| id | verdict | falsifiable | mutation |", "|---|---|---|---|"]
+    for e in doc["claims"]:
+        lines.append(f"| {e['id']} | {e['verdict']} | {_flag_word(e['falsifiable'])} | "
+                     f"{_md_escape(e['mutation'])} |")
     lines.append("")
     for e, c in zip(doc["claims"], claims):
         lines += [f"## {e['id']}: {e['claim']}", "",
                   f"- paper: {e['paper_value']}", f"- toolkit: {e['toolkit_value']}",
-                  f"- verdict: **{e['verdict']}**", "", e["evidence"], ""]
+                  f"- verdict: **{e['verdict']}**",
+                  f"- falsifiable: {_flag_word(e['falsifiable'])}; mutation: {e['mutation']}",
+                  "", e["evidence"], ""]
         for fig in c.figures:
             lines += [f"![{e['id']}]({fig})", ""]
     md_path = config.out / "ledger.md"
@@ -537,9 +601,10 @@ def write_report(claims, config, engine="serial"):
 
 def _summary(claims):
     width = max((len(c.id) for c in claims), default=4)
-    lines = [f"{c.id:<{width}}  {c.verdict:<15} {c.toolkit_value[:90]}" for c in claims]
-    counts = count_verdicts(claims)
-    lines.append("summary: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
+    lines = [f"{c.id:<{width}}  {c.verdict:<15} "
+             + ("[cannot fail] " if c.cannot_fail else "") + c.toolkit_value[:90]
+             for c in claims]
+    lines.append("summary: " + _summary_text(claims))
     return "\n".join(lines)
 
 

@@ -14,12 +14,12 @@ import pytest
 from ledger_schema import errors, ledger_errors, load_schema
 
 from ringtheory import __version__, paper
-from ringtheory.claims import LEDGER_FIELDS, LEDGER_VERDICTS, Claim, LedgerConfig
+from ringtheory.claims import LEDGER_FIELDS, LEDGER_FLAGS, LEDGER_VERDICTS, Claim, LedgerConfig
 
 
-def _claim(cid, verdict, data=None):
+def _claim(cid, verdict, data=None, falsifiable=None, mutation=""):
     return Claim(id=cid, claim="c", paper_value="p", toolkit_value="t", verdict=verdict,
-                 evidence="e", data=data or {})
+                 evidence="e", data=data or {}, falsifiable=falsifiable, mutation=mutation)
 
 
 CLAIMS = [_claim("a", "confirmed"), _claim("b", "not reproduced", {"x": [1.0, float("nan")]}),
@@ -30,15 +30,16 @@ def test_the_schema_is_package_data_and_names_the_codes_fields():
     assert importlib.resources.files("ringtheory").joinpath("ledger.schema.json").is_file()
     schema = load_schema()
     item = schema["properties"]["claims"]["items"]
-    assert tuple(item["required"]) == LEDGER_FIELDS
-    assert set(item["properties"]) == set(LEDGER_FIELDS) | {"data"}
+    assert tuple(item["required"]) == LEDGER_FIELDS + LEDGER_FLAGS
+    assert set(item["properties"]) == set(LEDGER_FIELDS) | set(LEDGER_FLAGS) | {"data"}
     assert item["properties"]["verdict"]["enum"] == list(LEDGER_VERDICTS)
     meta = schema["properties"]["meta"]
     got = paper.ledger_meta(CLAIMS, LedgerConfig(progress=False))
     assert set(meta["required"]) == set(meta["properties"]) == set(got)
     assert set(meta["properties"]["versions"]["required"]) == {"python", *paper.LIBRARIES}
     assert set(meta["properties"]["units"]["required"]) == set(paper.CODE_UNITS)
-    assert meta["properties"]["summary"]["required"] == list(LEDGER_VERDICTS)
+    assert meta["properties"]["summary"]["required"] == [*LEDGER_VERDICTS, paper.CANNOT_FAIL]
+    assert list(got["summary"]) == meta["properties"]["summary"]["required"]
 
 
 def test_write_report_writes_the_document(tmp_path):
@@ -53,7 +54,8 @@ def test_write_report_writes_the_document(tmp_path):
     meta = doc["meta"]
     assert meta["version"] == __version__ and meta["mode"] == "tiny"
     assert meta["engine"] == "dask test cluster"
-    assert meta["summary"] == {"confirmed": 2, "corrected": 0, "not reproduced": 1}
+    assert meta["summary"] == {"confirmed": 2, "corrected": 0, "not reproduced": 1,
+                               "cannot fail": 0}
     assert meta["units"]["G M"] == 1 and "2 pi r^1.5 / sqrt(G M)" in meta["units"]["time"]
     date = datetime.datetime.fromisoformat(meta["date"])
     assert date.utcoffset() == datetime.timedelta(0)
@@ -104,6 +106,9 @@ def _doc():
     (lambda d: d["meta"].update(git_commit=3), "is not of type"),                # type string/null
     (lambda d: d.update(claims={}), "is not of type"),                           # type array
     (lambda d: d["claims"][0].update(data=[1]), "is not of type"),               # type object
+    (lambda d: d["claims"][0].update(falsifiable="yes"), "is not of type"),      # boolean/null
+    (lambda d: d["claims"][0].pop("mutation"), "lacks 'mutation'"),              # required
+    (lambda d: d["meta"]["summary"].pop("cannot fail"), "lacks 'cannot fail'"),  # required
 ])
 def test_the_validator_catches_each_kind_of_violation(break_it, word):
     schema = load_schema()
@@ -133,3 +138,31 @@ def test_the_old_bare_list_and_non_strict_json_fail(tmp_path):
 def test_the_validator_refuses_keywords_it_does_not_implement():
     with pytest.raises(ValueError, match="minimum"):
         errors(1, {"type": "integer", "minimum": 0})
+
+
+def test_a_rule_that_cannot_fail_is_flagged_and_not_counted_as_confirmed(tmp_path):
+    claims = [_claim("a", "confirmed", falsifiable=True, mutation="flips it: x 0.8"),
+              _claim("eps", "confirmed", falsifiable=False,
+                     mutation="cannot fail at this tolerance: does not flip it: x 1.25"),
+              _claim("b", "not reproduced", falsifiable=True, mutation="flips it: -30 %")]
+    config = LedgerConfig(out=tmp_path, progress=False, tiny=True)
+    json_path, md_path = paper.write_report(claims, config)
+    assert ledger_errors(json_path) == []
+    doc = json.loads(json_path.read_text())
+    assert [(e["falsifiable"], e["mutation"][:12]) for e in doc["claims"]] == [
+        (True, "flips it: x "), (False, "cannot fail "), (True, "flips it: -3")]
+    assert doc["meta"]["summary"] == {"confirmed": 1, "corrected": 0, "not reproduced": 1,
+                                      "cannot fail": 1}
+    md = md_path.read_text()
+    assert ("Summary: 1 confirmed, 0 corrected, 1 not reproduced; 1 more confirmed by a rule "
+            "that cannot fail at its tolerance, not counted among the confirmations (eps)") in md
+    table = md.split("## Falsifiability")[1].split("\n## ")[0]
+    assert "| id | verdict | falsifiable | mutation |" in table
+    for e in doc["claims"]:
+        assert f"| {e['id']} | {e['verdict']} |" in table
+    assert "| eps | confirmed | **false** (cannot fail at this tolerance) |" in table
+    printed = paper._summary(claims)
+    assert "[cannot fail]" in printed.splitlines()[1]
+    assert printed.splitlines()[-1] == (
+        "summary: 1 confirmed, 1 not reproduced; 1 more confirmed by a rule that cannot fail "
+        "at its tolerance, not counted among the confirmations (eps)")

@@ -243,7 +243,8 @@ def failed_claim(claim_id, evidence):
     from ringtheory.checks.rules import NOT_REPRODUCED  # (not at import: ~10 ms)
 
     return Claim(id=claim_id, claim=f"(claim {claim_id})", paper_value="", toolkit_value="",
-                 verdict=NOT_REPRODUCED, evidence=evidence)
+                 verdict=NOT_REPRODUCED, evidence=evidence, falsifiable=None,
+                 mutation="not assessed: the claim could not be computed")
 
 
 def claim_from_check(check, *, id=None, claim=None, extra_evidence=""):
