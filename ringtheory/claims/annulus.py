@@ -13,7 +13,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ringtheory.claims import Claim
-from ringtheory.claims.annulus_analysis import AGREEMENT, L1_TOLERANCE, agreement
+from ringtheory.claims.annulus_analysis import (
+    AGREEMENT,
+    L1_TOLERANCE,
+    agreement,
+    thin_disc_sentence,
+    thin_disc_validity,
+)
 from ringtheory.claims.annulus_plots import (
     plot_breakup_snapshot,
     plot_fig1,
@@ -21,7 +27,14 @@ from ringtheory.claims.annulus_plots import (
     plot_l1_all,
     plot_resolution,
 )
-from ringtheory.claims.rules import AnyRun, RatioWithin, Rule
+from ringtheory.claims.rules import (
+    AnyRun,
+    Mutation,
+    RatioWithin,
+    Rule,
+    cannot_fail_sentence,
+    flag_fields,
+)
 from ringtheory.criteria import INNER_EDGE_THRESHOLDS, NU_RTOL
 from ringtheory.experiments.annulus import (
     BREAKUP_SCATTER,
@@ -86,10 +99,50 @@ ANY_RUN_WHY = ("the runs differ only in what the paper does not state (h, and wh
                "paper's own run is one such choice, so a run that meets the statement is the "
                "paper's method in one reading of its unstated set-up (the evidence names it)")
 
+
+
+def _scale_onsets(x, f):
+    """Run ``x`` with every ring's threshold crossing (revolutions) and its inner-edge
+    break-up times ``f``: the break-up ``f`` times as late."""
+    onsets = {k: [None if v is None else f * v for v in vals]
+              for k, vals in x.get("onsets", {}).items()}
+    b = x.get("breakup_revolutions")
+    return dict(x, onsets=onsets, breakup_revolutions=None if b is None else f * b)
+
+
+def _series_mutation(name, one):
+    """A :class:`Mutation` of a list of runs that changes each run (not a skipped one)."""
+    return Mutation(name, lambda series: ([x if x.get("skipped") else one(x) for x in series],))
+
+
+def _made_up_runs():
+    """One made-up run of the annulus as the paper describes it: L1 0.01 at every
+    revolution to 12, ring 0 breaking up first at 10.5 revolutions at r1."""
+    rev = revolution_r1()
+    return [{"n_rings": 21, "smoothing": "fixed", "h_over_dr": 1.5,
+             "t": [k * rev for k in range(13)], "revolutions": [float(k) for k in range(13)],
+             "l1": [0.01] * 13, "breakup_revolutions": 10.5, "breakup_rings": [0],
+             "onsets": {"0.1": [10.5, 11.0, 12.0], "0.3": [11.0, 11.5, None]}}]
+
+
+def _later(f):
+    return _series_mutation(f"break-up x {f:g}", lambda x: _scale_onsets(x, f))
+
+
+#: the mutations of the break-up time: half as late flips the rules, 30 % either way is
+#: inside their factor-1.5 window
+BREAKUP_MUTATIONS = (_later(0.5), _later(1.3), _later(0.7))
+
 #: ``fig1``'s rule: some run follows the exact solution until its break-up after ten
 #: revolutions (:data:`~ringtheory.claims.annulus_analysis.AGREEMENT` on each run,
-#: :func:`fig1_assessment`)
-FIG1_RULE = AnyRun("run", AGREEMENT, why=ANY_RUN_WHY)
+#: :func:`fig1_assessment`); mutations: the profile 0.05 further off the solution (L1 +
+#: 0.05 at every sample), the break-up at half the time or 30 % later or earlier
+FIG1_RULE = AnyRun(
+    "run", AGREEMENT, why=ANY_RUN_WHY,
+    mutate=(_series_mutation("L1 + 0.05 (the profile further off the solution)",
+                             lambda x: dict(x, l1=[None if v is None else v + 0.05
+                                                   for v in x["l1"]])),) + BREAKUP_MUTATIONS,
+    made_up=(_made_up_runs(),))
 
 
 @dataclass(frozen=True)
@@ -147,10 +200,27 @@ class InnerEdgeFirst(Rule):
         return self.holds(series)
 
 
-#: ``inner_edge_onset``'s rule: some run breaks up at the inner edge near ten revolutions
+def _ring1_first(x):
+    """Run ``x`` with ring 1 crossing each threshold 10 % before ring 0 does: the break-up
+    starts one ring in, not at the inner edge."""
+    onsets = {}
+    for k, vals in x["onsets"].items():
+        vals = list(vals)
+        if len(vals) > 1 and vals[0] is not None:
+            vals[1] = 0.9 * vals[0]
+        onsets[k] = vals
+    return dict(x, onsets=onsets)
+
+
+#: ``inner_edge_onset``'s rule: some run breaks up at the inner edge near ten revolutions;
+#: mutations: ring 1 breaking up first, the break-up at half the time or 30 % later or
+#: earlier
 INNER_EDGE_RULE = AnyRun(
     "run", InnerEdgeFirst(INNER_EDGE_THRESHOLDS, ANNULUS.breakup_revolutions, ONSET_FACTOR),
-    why=ANY_RUN_WHY)
+    why=ANY_RUN_WHY,
+    mutate=(_series_mutation("ring 1 breaks up 10 % before ring 0", _ring1_first),)
+    + BREAKUP_MUTATIONS,
+    made_up=(_made_up_runs(),))
 
 #: ``nu_alpha_h_c_over_8``'s rule
 NU_RULE = RatioWithin("the mean ratio", NU_RTOL,
@@ -544,6 +614,8 @@ def claim_fig1(config):
     results = fig_results(config)
     rev = revolution_r1()
     verdict, checks = fig1_verdict(series)
+    falsified = FIG1_RULE.falsification(series, verdict=lambda xs: fig1_verdict(xs)[0])
+    thin = thin_disc_validity(series[0].get("gm", 1.0) if series else 1.0)
     meets = [c is not None and c["holds"] for c in checks]
     figs = [plot_fig1(config, ran), plot_l1_all(config, ran),
             plot_resolution(config, results, s), plot_breakup_snapshot(config, ran)]
@@ -609,8 +681,12 @@ def claim_fig1(config):
                   + f"{max(s['late_times']):g}: " + "; ".join(res_lines) + ". "
                   + FIG1_RULE.evidence([_name(x) for x in series], meets) + " "
                   + FIG1_RULE.sentence()[:-1] + "; data['series'] holds t, L1 and the "
-                  "break-up of every run."),
+                  "break-up of every run. " + thin_disc_sentence(thin)
+                  + cannot_fail_sentence(falsified) + "Mutations: " + falsified["mutation"]
+                  + "."),
+        **flag_fields(falsified),
         data={"series": series_data(series), "assessment": checks,
+              "thin_disc": thin, "falsification": falsified,
               "tolerance_l1": FIG1_L1,
               "runs_meeting_rule": FIG1_RULE.passing([_name(x) for x in series], meets),
               "follows_to_inner_edge_breakup": follows_to_inner_edge_breakup(series),
@@ -748,6 +824,8 @@ def claim_inner_edge_onset(config):
             + f"; order: {pattern}; gap rings 0-1 at ring 0's onset "
             f"{_fmt(x['gap01_over_h_at_onset'])} h; " + _modes_text(x))
     verdict = inner_edge_verdict(series)
+    falsified = INNER_EDGE_RULE.falsification(series, verdict=inner_edge_verdict)
+    thin = thin_disc_validity(series[0].get("gm", 1.0) if series else 1.0)
     meets = [inner_edge_holds(x) for x in series]
     paused_text, paused_data = paused_runs(
         config, series, [_name(x) for x in series if inner_edge_undecided(x)])
@@ -770,8 +848,12 @@ def claim_inner_edge_onset(config):
                   "displacements. " + _h_choice_text() + "Runs: " + "; ".join(lines)
                   + ". " + paused_text
                   + INNER_EDGE_RULE.evidence([_name(x) for x in series], meets) + " "
-                  + INNER_EDGE_RULE.sentence()),
+                  + INNER_EDGE_RULE.sentence() + " " + thin_disc_sentence(thin)
+                  + cannot_fail_sentence(falsified) + "Mutations: " + falsified["mutation"]
+                  + "."),
+        **flag_fields(falsified),
         data={"series": series_data(series), "thresholds_dr": list(ONSET_THRESHOLDS),
+              "thin_disc": thin, "falsification": falsified,
               "verdict_thresholds_dr": list(INNER_EDGE_THRESHOLDS),
               "runs_meeting_rule": INNER_EDGE_RULE.passing([_name(x) for x in series], meets),
               "onset_window_revolutions": list(onset_window()),

@@ -17,6 +17,8 @@ __all__ = [
     "L1_TOLERANCE",
     "agreement",
     "annulus_window",
+    "thin_disc_sentence",
+    "thin_disc_validity",
 ]
 
 
@@ -106,3 +108,75 @@ def agreement(t, l1, breakup_t, tolerance=L1_TOLERANCE, paused=False, gm=1.0):
             "undecided": a["undecided"]}
 
 
+
+
+def thin_disc_validity(gm=1.0, tolerance=L1_TOLERANCE):
+    """How well the thin-disc theory behind the exact solution holds for the Fig. 1 annulus
+    at G M = ``gm`` (the printed nu, l, r0, r1), and the G M from which it holds to
+    ``tolerance``.
+
+    Lynden-Bell & Pringle's diffusion equation assumes the viscous evolution slow against
+    the orbit: ``nu / (l^2 Omega(r0))`` (one orbit against the viscous time across the
+    Gaussian's width) and Pringle's v_r at the inner edge over the Kepler speed there,
+    ``|v_r(r1)| / v_K(r1)``, small.  Both scale as ``1/sqrt(G M)`` at fixed nu, as the
+    Reynolds number ``Re = sqrt(G M r1) / nu`` grows.  The theory's neglected terms are of
+    their order, so the printed "good agreement" (L1 <= ``tolerance``) is a fair test only
+    where both are below ``tolerance``: from ``gm_fair`` (``reynolds_fair``) on.
+
+    Returns
+    -------
+    dict
+        ``gm``, ``reynolds``, ``nu_over_l2_omega``, ``edge_vr_over_vk``, ``tolerance``,
+        ``holds`` (both at most ``tolerance``), ``gm_fair`` and ``reynolds_fair``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import thin_disc_validity
+    >>> d = thin_disc_validity()
+    >>> round(d["nu_over_l2_omega"], 2), round(d["edge_vr_over_vk"], 3), d["holds"]
+    (0.31, 0.108, False)
+    >>> round(d["reynolds"]), round(d["reynolds_fair"], -2), thin_disc_validity(100.0)["holds"]
+    (3578, 22400.0, True)
+    """
+    import math
+
+    from ringtheory._validation import positive_scalar
+    from ringtheory.model import kepler_frequency
+    from ringtheory.spreading import initial_radial_velocity
+
+    gm = positive_scalar(gm, "gm")
+    tolerance = positive_scalar(tolerance, "tolerance")
+    a = ANNULUS
+    ratio = a.nu / (a.l ** 2 * float(kepler_frequency(a.r0, gm)))
+    edge = abs(float(initial_radial_velocity(a.r1, nu=a.nu, r0=a.r0, l=a.l))) / math.sqrt(
+        gm / a.r1)
+    # both fall as 1/sqrt(G M): they reach the tolerance at G M (worst / tolerance)^2
+    gm_fair = gm * (max(ratio, edge) / tolerance) ** 2
+    return {"gm": gm, "reynolds": math.sqrt(gm * a.r1) / a.nu, "nu_over_l2_omega": ratio,
+            "edge_vr_over_vk": edge, "tolerance": tolerance,
+            "holds": bool(ratio <= tolerance and edge <= tolerance), "gm_fair": gm_fair,
+            "reynolds_fair": math.sqrt(gm_fair * a.r1) / a.nu}
+
+
+def thin_disc_sentence(d):
+    """The evidence's sentence on :func:`thin_disc_validity` ``d``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_analysis import thin_disc_sentence, thin_disc_validity
+    >>> thin_disc_sentence(thin_disc_validity())[:62]
+    'At G M = 1 (Re = 3,578) the thin-disc theory itself fails here'
+    """
+    if d["holds"]:
+        return (f"At G M = {d['gm']:g} (Re = {d['reynolds']:,.0f}) thin-disc theory holds to the "
+                f"agreement tolerance: nu/(l^2 Omega(r0)) = {d['nu_over_l2_omega']:.3g}, edge "
+                f"|v_r|/v_K = {d['edge_vr_over_vk']:.3g}, both <= {d['tolerance']:g}. ")
+    return (f"At G M = {d['gm']:g} (Re = {d['reynolds']:,.0f}) the thin-disc theory itself fails "
+            f"here: nu/(l^2 Omega(r0)) = {d['nu_over_l2_omega']:.2f} and Pringle's v_r at the "
+            f"inner edge is {d['edge_vr_over_vk']:.2f} of the Kepler speed, so the viscous "
+            "evolution is not slow against the orbit and the exact solution is not the "
+            "benchmark the paper's statement needs; a verdict here answers the units, not the "
+            f"paper. Both fall as 1/sqrt(G M) and are below the L1 tolerance {d['tolerance']:g} "
+            f"from G M = {d['gm_fair']:.3g} (Re = {d['reynolds_fair']:,.0f}) on: the printed "
+            "statement is tested fairly there, by fig1_reynolds, which scans Re at the printed "
+            "nu. ")

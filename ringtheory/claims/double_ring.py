@@ -25,11 +25,14 @@ their centres are at most 2w apart; with two widths the criterion used is
 ``|R_1 - R_0| <= 2 sqrt((w_0^2 + w_1^2)/2)``.
 
 The rule (:func:`double_ring_verdict`) tests the printed numbers of
-:data:`ringtheory.paper_setup.DOUBLE_RING`: above 2h the inner ring's onset lies within
-a factor 1.5 of four of its own rotation periods (the window the annulus uses for its
-"after ten revolutions"), the outer's at the same phase of its own periods, and the
-rings are one radial peak by eight orbits; every test needs at least one run on its side
-of 2h.  Tiny mode (a framework test) shrinks the runs, not the rule.
+:data:`ringtheory.paper_setup.DOUBLE_RING`: below 2h the two onsets agree (the rings
+"acted as one"); above 2h the inner ring's onset lies within a factor 1.5 of four of its
+own rotation periods (the window the annulus uses for its "after ten revolutions"), the
+outer's at the same phase of its own periods, and the rings are one radial peak by eight
+orbits (the paper's "indistinguishable after eight orbits"); every test needs at least
+one run on its side of 2h.  How far the rings below 2h drift apart is measured and
+reported but is not part of the rule: the paper does not print that they stay within 2h.
+Tiny mode (a framework test) shrinks the runs, not the rule.
 """
 from __future__ import annotations
 
@@ -37,7 +40,7 @@ from dataclasses import dataclass
 
 from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
-from ringtheory.claims.rules import Rule
+from ringtheory.claims.rules import Mutation, Rule, cannot_fail_sentence, flag_fields
 from ringtheory.criteria import ABOUT_FACTOR, DOUBLE_PHASE_RTOL, DOUBLE_TOGETHER_RTOL
 from ringtheory.experiments.double_ring import double_ring_series
 from ringtheory.paper_setup import DOUBLE_RING
@@ -52,8 +55,11 @@ class DoubleRingRule(Rule):
     with the printed numbers of :data:`~ringtheory.paper_setup.DOUBLE_RING` and the
     tolerances of :mod:`ringtheory.criteria`.
 
-    :meth:`tests` gives the five tests on the rows (each over the runs on its side of
-    ``threshold_h``; a side without runs fails), the call the verdict from them.
+    :meth:`tests` gives the four tests of the rule on the rows (each over the runs on its
+    side of ``threshold_h``; a side without runs fails) and, for the evidence only,
+    ``one_band_below`` (the rings below 2h never drift more than 2h apart: a reading the
+    paper does not print, so not part of the verdict); the call gives the verdict from the
+    rule's four.
 
     Examples
     --------
@@ -64,6 +70,9 @@ class DoubleRingRule(Rule):
     ...          "onset_own_periods": [4.1, 4.3], "indistinguishable_periods": 7.5}
     >>> rule(rule.tests([below, above])), rule(rule.tests([below]))
     ('confirmed', 'not reproduced')
+    >>> far = dict(below, max_separation_h=2.6)     # drifted past 2h: reported, not tested
+    >>> rule.tests([far, above])["one_band_below"], rule.of_rows([far, above])
+    (False, 'confirmed')
     >>> "within 10 %" in DoubleRingRule(together_rtol=0.1).describe()
     True
     """
@@ -84,8 +93,8 @@ class DoubleRingRule(Rule):
         low, high = self.window
         two_h = f"{self.threshold_h:g}h"
         return (f"confirmed if below {two_h} the two onsets agree within "
-                f"{self.together_rtol * 100:g} % and the rings never drift more than {two_h} apart "
-                f"(one band), and above {two_h} the inner ring breaks up first, after about "
+                f"{self.together_rtol * 100:g} % (the rings 'acted as one'), and above {two_h} "
+                "the inner ring breaks up first, after about "
                 f"{self.onset_periods:g} rotation periods (its onset in its own periods "
                 f"within {low:.2f}-{high:g}: a factor {self.about_factor:g} either side, the "
                 "window the annulus uses for its 'after ten revolutions'), both onsets agree "
@@ -93,7 +102,9 @@ class DoubleRingRule(Rule):
                 "its equivalent rotational phase') and the rings are indistinguishable (one "
                 "radial peak: |R1 - R0| <= 2 sqrt((w0^2 + w1^2)/2)) by the printed "
                 f"{self.merged_orbits:g} orbits (periods at 0.9); each side of {two_h} needs "
-                "at least one run; else not reproduced")
+                "at least one run; else not reproduced (how far the rings below "
+                f"{two_h} drift apart is reported, not tested: the paper does not print that "
+                f"they stay within {two_h})")
 
     def _together(self, r):
         a, b = r["onset_periods"]
@@ -116,9 +127,13 @@ class DoubleRingRule(Rule):
         t = r["indistinguishable_periods"]
         return t is not None and t <= self.merged_orbits * (1 + 1e-12)
 
+    #: the tests the verdict reads (``one_band_below`` is reported, not tested)
+    RULE_TESTS = ("together_below", "onset_above", "phase_above", "merged_above")
+
     def tests(self, rows):
         """``{"together_below", "one_band_below", "onset_above", "phase_above",
-        "merged_above"}`` -> bool over ``rows``."""
+        "merged_above"}`` -> bool over ``rows`` (the verdict reads all but
+        ``one_band_below``)."""
         two_h = self.threshold_h
         below = [r for r in rows if r["separation_h"] < two_h]
         above = [r for r in rows if r["separation_h"] > two_h]
@@ -133,7 +148,54 @@ class DoubleRingRule(Rule):
         }
 
     def __call__(self, tests):
-        return criterion(all(tests.values()))
+        return criterion(all(tests.get(name, False) for name in self.RULE_TESTS))
+
+    def of_rows(self, rows):
+        """The verdict of the rows (``self(self.tests(rows))``)."""
+        return self(self.tests(rows))
+
+    def mutations(self):
+        """Changes of the rows (the runs) under which the paper would be wrong: the rings
+        above 2h never merge (each still apart at the end, as measured); the rings below 2h
+        break up apart (the outer ring's onset 30 % later); and, which the factor-1.5
+        window tolerates, both break-ups 30 % later or earlier."""
+        two_h = self.threshold_h
+
+        def above(r):
+            return r["separation_h"] > two_h
+
+        def scaled(r, f):
+            return dict(r, onset_periods=[None if x is None else f * x
+                                          for x in r["onset_periods"]],
+                        onset_own_periods=[None if x is None else f * x
+                                           for x in r["onset_own_periods"]])
+
+        def never_merged(rows):
+            return ([dict(r, indistinguishable_periods=None) if above(r) else r
+                     for r in rows],)
+
+        def apart_below(rows):
+            out = []
+            for r in rows:
+                if not above(r):
+                    a, b = r["onset_periods"]
+                    r = dict(r, onset_periods=[a, None if b is None else 1.3 * b])
+                out.append(r)
+            return (out,)
+
+        return (Mutation("rings > 2h apart never merge", never_merged),
+                Mutation("rings < 2h apart break up apart (outer onset +30 %)", apart_below),
+                Mutation("break-up times +30 %", lambda rows: ([scaled(r, 1.3) for r in rows],)),
+                Mutation("break-up times -30 %", lambda rows: ([scaled(r, 0.7) for r in rows],)))
+
+    def reference(self):
+        """Made-up runs, one each side of 2h, as the paper describes them."""
+        below = {"separation_h": 1.0, "onset_periods": [4.0, 4.1], "max_separation_h": 1.1,
+                 "onset_own_periods": [4.1, 4.2], "indistinguishable_periods": None}
+        above = {"separation_h": 3.0, "onset_periods": [3.9, 4.6],
+                 "onset_own_periods": [4.1, 4.3], "indistinguishable_periods": 7.5,
+                 "max_separation_h": 3.2}
+        return ([below, above],)
 
 
 #: the rule of ``double_ring_2h``
@@ -159,8 +221,8 @@ def double_ring_verdict(rows):
     """Verdict of the double-ring runs, and the five tests it combines.
 
     The printed numbers are :data:`ringtheory.paper_setup.DOUBLE_RING`'s.  Below 2h
-    (``threshold_h``) the two onsets must agree within 10 % and the rings never drift
-    more than 2h apart (one band).  Above 2h the inner ring breaks up first "after four
+    (``threshold_h``) the two onsets must agree within 10 % (whether the rings drift more
+    than 2h apart, ``one_band_below``, is reported, not tested).  Above 2h the inner ring breaks up first "after four
     rotation periods" (``onset_periods``: its onset, in its own periods, within
     :func:`onset_window`, a factor :data:`ABOUT_FACTOR` either side), the outer follows
     "at its equivalent rotational phase" (both onsets within 15 % in their own periods)
@@ -210,6 +272,7 @@ def claim_double_ring_2h(config):
     s, h, width, noise, runs = x["settings"], x["h"], x["width"], x["noise"], x["runs"]
     rows = runs["fixed"]
     verdict, tests = double_ring_verdict(rows)
+    falsified = DOUBLE_RING_RULE.falsification(rows, verdict=DOUBLE_RING_RULE.of_rows)
     verdict_ad, tests_ad = double_ring_verdict(runs["adaptive"])
     low, high = onset_window()
     four, eight = DOUBLE_RING.onset_periods, DOUBLE_RING.indistinguishable_orbits
@@ -236,11 +299,23 @@ def claim_double_ring_2h(config):
         return "yes" if flag else "no"
 
     def summarise(tests):
-        return (f"< 2h: onsets within 10 %: {yn(tests['together_below'])}, rings stay within "
-                f"2h: {yn(tests['one_band_below'])}; > 2h: inner first after ~{four:g} "
-                f"periods: {yn(tests['onset_above'])}, outer at its equivalent phase: "
-                f"{yn(tests['phase_above'])}, indistinguishable by {eight:g} orbits: "
-                f"{yn(tests['merged_above'])}")
+        return (f"< 2h: onsets within 10 %: {yn(tests['together_below'])}; > 2h: inner first "
+                f"after ~{four:g} periods: {yn(tests['onset_above'])}, outer at its equivalent "
+                f"phase: {yn(tests['phase_above'])}, indistinguishable by {eight:g} orbits: "
+                f"{yn(tests['merged_above'])} (not tested: rings < 2h stay within 2h: "
+                f"{yn(tests['one_band_below'])})")
+
+    def failing(tests):
+        return [name for name in DOUBLE_RING_RULE.RULE_TESTS if not tests[name]]
+
+    above = [r for r in rows if r["separation_h"] > DOUBLE_RING.threshold_h]
+    apart = [r["final_distance_over_widths"] for r in above
+             if r["indistinguishable_periods"] is None]
+    stands = ("The verdict stands on " + (", ".join(failing(tests)) or "every test holding")
+              + (f": above 2h the rings never merged, still {min(apart):.1f}-{max(apart):.1f} "
+                 f"rms widths apart at {s['periods']:g} periods, against the paper's "
+                 f"'indistinguishable after {eight:g} orbits'" if apart else "")
+              + ". ")
 
     summary = summarise(tests)
     same = verdict_ad == verdict
@@ -268,12 +343,15 @@ def claim_double_ring_2h(config):
                   f"noise), seed 1, run to {s['periods']:g} periods. Onset = a ring's rms "
                   f"radial width about its own mean radius reaching {width:.3g} (0.1 h). "
                   + "; ".join(lines)
-                  + ". " + DOUBLE_RING_RULE.sentence() + adaptive_text),
+                  + ". " + stands + DOUBLE_RING_RULE.sentence() + cannot_fail_sentence(falsified)
+                  + " Mutations: " + falsified["mutation"] + "." + adaptive_text),
         data={"rows": rows, "h": h, "noise": noise, "tests": tests,
               "onset_window_own_periods": [low, high],
               "indistinguishable_orbits": eight,
               "rows_adaptive": runs["adaptive"], "tests_adaptive": tests_ad,
-              "verdict_adaptive": verdict_ad, "adaptive_changes_verdict": not same},
+              "verdict_adaptive": verdict_ad, "adaptive_changes_verdict": not same,
+              "failing_tests": failing(tests), "falsification": falsified},
+        **flag_fields(falsified),
     )
 
 

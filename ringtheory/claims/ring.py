@@ -25,7 +25,7 @@ import numpy as np
 
 from ringtheory.checks.rules import criterion, measurement
 from ringtheory.claims import Claim
-from ringtheory.claims.rules import Rule
+from ringtheory.claims.rules import Mutation, Rule, cannot_fail_sentence, flag_fields
 from ringtheory.criteria import (
     FIG2_BROADENED_FRACTION,
     FIG2_GROWTH_FACTOR,
@@ -117,6 +117,17 @@ class GrowthRule(Rule):
         worst_full = max(abs(r["measured"] / r["full"] - 1) for r in rows)
         return measurement(worst_paper <= self.rtol, worst_full <= self.rtol)
 
+    def mutations(self):
+        """Every measured growth rate 20 % lower or higher: (15) would then be wrong."""
+        return tuple(Mutation(f"measured growth rates x {f:g}",
+                              lambda rows, f=f: ([dict(r, measured=f * r["measured"])
+                                                  for r in rows],))
+                     for f in (0.8, 1.2))
+
+    def reference(self):
+        """One made-up rate exactly on (15) and the full linearisation."""
+        return ([{"measured": 1.0, "paper": 1.0, "full": 1.0}],)
+
 
 @dataclass(frozen=True)
 class OnsetRule(Rule):
@@ -147,6 +158,28 @@ class OnsetRule(Rule):
                 else math.inf for r in rows]
         lo, hi = self.noise
         return criterion(max(abs(d) for d in devs) <= self.rtol and lo <= amp4 <= hi)
+
+    def mutations(self):
+        """The growth rate 20 % higher or lower (every measured onset / 1.2 or / 0.8: an
+        e-folding time set by the rate, the seed unchanged), and the noise that gives the
+        printed onset 10 times larger or smaller (the paper's 'about four periods' reached
+        from another noise)."""
+        def rate(f):
+            return Mutation(f"growth rate x {f:g} (measured onsets / {f:g})",
+                            lambda rows, amp4: ([dict(r, measured_periods=None if
+                                                      r["measured_periods"] is None else
+                                                      r["measured_periods"] / f)
+                                                 for r in rows], amp4))
+
+        def noise(f):
+            return Mutation(f"noise x {f:g} (the 4-period noise)",
+                            lambda rows, amp4: (rows, f * amp4))
+
+        return (rate(1.2), rate(0.8), noise(10.0), noise(0.1))
+
+    def reference(self):
+        """A made-up onset on its prediction at a plausible noise."""
+        return ([{"measured_periods": 4.0, "predicted_periods": 4.0}], 1e-7)
 
 
 @dataclass(frozen=True)
@@ -183,6 +216,36 @@ class Fig2Rule(Rule):
             return criterion(False)
         return criterion(w[0] < onset_width <= w[1] / self.broadened
                          and w[2] >= self.growth * w[1] and e[2] >= self.growth * e[0])
+
+    def mutations(self):
+        """The break-up 30 % later or earlier (of the printed four periods): the width at
+        the middle snapshot as it would be that much earlier or later on its growth, at the
+        rate measured between the first two snapshots (no saturation assumed); and the noise
+        10 times larger or smaller (the first two widths, still linear, scaled by it)."""
+        shift = 0.3 * RING.onset_periods
+
+        def later(sign):
+            def apply(width, ecc, onset_width, periods):
+                w = list(width)
+                if len(w) < 2 or len(periods) < 2 or not (w[0] > 0 and w[1] > 0):
+                    return width, ecc, onset_width, periods
+                rate = math.log(w[1] / w[0]) / (periods[1] - periods[0])
+                w[1] = w[1] * math.exp(-sign * rate * shift)
+                return w, ecc, onset_width, periods
+            return Mutation(f"break-up time {'+' if sign > 0 else '-'}30 % ("
+                            f"{'+' if sign > 0 else '-'}{shift:g} periods)", apply)
+
+        def noise(f):
+            def apply(width, ecc, onset_width, periods):
+                w = list(width)
+                return [f * x if i < 2 else x for i, x in enumerate(w)], ecc, onset_width, periods
+            return Mutation(f"noise x {f:g}", apply)
+
+        return (later(1), later(-1), noise(10.0), noise(0.1))
+
+    def reference(self):
+        """Made-up snapshots as the paper describes them, at the printed times."""
+        return ([1e-4, 2e-3, 1e-2], [3e-4, 5e-4, 2e-3], 2.2e-3, self.periods)
 
 
 #: the rules of ``ring_growth_sph``, ``ring_onset`` and ``fig2``
@@ -248,6 +311,7 @@ def claim_ring_growth(config):
         f"3gPhi {r['first_order']:.6g} ({d1:+.1%} vs exact)"
         for r, dp, df, d1 in zip(rows, dev_paper, dev_full, dev_first))
     verdict = growth_verdict(rows)
+    falsified = GROWTH_RULE.falsification(rows)
     return Claim(
         id="ring_growth_sph",
         claim="Linear stability of the viscous SPH ring: the omega ~ gamma mode is unstable for "
@@ -267,9 +331,10 @@ def claim_ring_growth(config):
                   "linearisation agree with the measurement to 1 %: the dropped term changes the "
                   "rate by less than the measurement error here. The first-order 3 g Phi (18) is "
                   "good at long wavelength but overestimates the short-wavelength rates. "
-                  + GROWTH_RULE.sentence()),
-        data={"rows": rows},
+                  + GROWTH_RULE.sentence() + cannot_fail_sentence(falsified)),
+        data={"rows": rows, "falsification": falsified},
         figures=(fig,),
+        **flag_fields(falsified),
     )
 
 
@@ -326,6 +391,7 @@ def claim_ring_onset(config):
         + f", predicted {r['predicted_periods']:.3f} periods"
         for r in rows)
     verdict = onset_verdict(rows, res["amp4"])
+    falsified = ONSET_RULE.falsification(rows, res["amp4"])
     return Claim(
         id="ring_onset",
         claim="A single ring of ~200 particles at r = 0.9 (alpha=0.07, c=0.05) becomes unstable "
@@ -344,8 +410,10 @@ def claim_ring_onset(config):
                   f"mode with its exact linear propagator, model 'full'). " + table
                   + ". The onset time depends on the unstated noise only logarithmically "
                   "(about one e-folding of the fastest mode, 0.2 periods, per factor e). "
-                  + ONSET_RULE.sentence()),
-        data=res,
+                  + ONSET_RULE.sentence() + cannot_fail_sentence(falsified)
+                  + " Mutations: " + falsified["mutation"] + "."),
+        data={**res, "falsification": falsified},
+        **flag_fields(falsified),
     )
 
 
@@ -430,6 +498,7 @@ def claim_fig2(config):
     w = [r["width"] for r in records]
     e = [r["ecc_rms"] for r in records]
     verdict = fig2_verdict(w, e, width, fig_periods)
+    falsified = FIG2_RULE.falsification(w, e, width, tuple(fig_periods))
     return Claim(
         id="fig2",
         claim="Fig. 2: the ring at 0.2, 4.1 and 5.8 rotation periods: slight oscillation, "
@@ -442,9 +511,12 @@ def claim_fig2(config):
         evidence=(f"Noise {amp:.3g} (the amplitude whose predicted onset is 4 periods, see "
                   f"ring_onset), seed 1, h = {h:.5f}. Onset width {width:.3g}. "
                   + FIG2_RULE.sentence() + " The growth after 4.1 periods is non-linear and "
-                  "not fixed by the choice of noise."),
-        data={"width": w, "ecc_rms": e, "noise": amp, "periods": list(fig_periods)},
+                  "not fixed by the choice of noise." + cannot_fail_sentence(falsified)
+                  + " Mutations: " + falsified["mutation"] + "."),
+        data={"width": w, "ecc_rms": e, "noise": amp, "periods": list(fig_periods),
+              "falsification": falsified},
         figures=(name,),
+        **flag_fields(falsified),
     )
 
 
