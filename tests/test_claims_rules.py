@@ -60,9 +60,15 @@ def test_double_ring_verdict():
     good = [_dr_row(1.0, [4.0, 4.1], [4.2, 4.0], 1.0, 1.5),
             _dr_row(3.0, [3.8, 4.3], [4.1, 4.2], 7.5, 4.0)]
     assert double_ring.double_ring_verdict(good)[0] == "confirmed"
-    drift = [dict(good[0], max_separation_h=2.5), good[1]]          # the quick ledger's failure
+    # the rings below 2h drifting past 2h (as in the quick ledger) is reported, not tested:
+    # the paper does not print that they stay within 2h
+    drift = [dict(good[0], max_separation_h=2.5), good[1]]
     verdict, tests = double_ring.double_ring_verdict(drift)
-    assert verdict == "not reproduced" and not tests["one_band_below"]
+    assert verdict == "confirmed" and not tests["one_band_below"]
+    # the quick ledger's failure the verdict stands on: the rings above 2h never merge
+    never = [good[0], dict(good[1], indistinguishable_periods=None)]
+    verdict, tests = double_ring.double_ring_verdict(never)
+    assert verdict == "not reproduced" and not tests["merged_above"]
     outer_first = [good[0], dict(good[1], onset_periods=[4.3, 3.8])]
     assert double_ring.double_ring_verdict(outer_first)[0] == "not reproduced"
     # "indistinguishable after eight orbits": one peak by 8 orbits, not by 10

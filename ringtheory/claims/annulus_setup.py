@@ -31,8 +31,22 @@ import math
 import numpy as np
 
 from ringtheory.claims import Claim
-from ringtheory.claims.annulus_analysis import AGREEMENT, L1_TOLERANCE, agreement
-from ringtheory.claims.rules import AllOf, AnyRun, Window, WithinUntil
+from ringtheory.claims.annulus_analysis import (
+    AGREEMENT,
+    L1_TOLERANCE,
+    agreement,
+    thin_disc_sentence,
+    thin_disc_validity,
+)
+from ringtheory.claims.rules import (
+    AllOf,
+    AnyRun,
+    Mutation,
+    Window,
+    WithinUntil,
+    cannot_fail_sentence,
+    flag_fields,
+)
 from ringtheory.criteria import (
     APSIS_COS,
     GROWTH_SIGNIFICANCE,
@@ -68,6 +82,8 @@ __all__ = [
     "claim_annulus_torque",
     "claim_inner_edge_mechanism",
     "horizon_reached",
+    "variants_falsification",
+    "with_agreement",
     "mechanism_verdict",
     "torque_verdict",
     "variants_verdict",
@@ -78,13 +94,36 @@ __all__ = [
 #: :func:`~ringtheory.claims.annulus_analysis.agreement`, shared with fig1)
 BREAKUP_FACTOR = ONSET_FACTOR
 
-#: ``annulus_setup_variants``'s rule: some variant meets the agreement rule of fig1
+def _made_up_variant():
+    """One made-up set-up variant as the paper describes the annulus: L1 0.01 at every
+    revolution to 12, the inner-edge break-up at 10.5 revolutions at r1."""
+    rev = revolution_r1()
+    return {"t": [k * rev for k in range(13)], "l1": [0.01] * 13, "breakup_t": 10.5 * rev}
+
+
+def _each_variant(name, one):
+    return Mutation(name, lambda runs: ([one(x) for x in runs],))
+
+
+def _breakup_times(f):
+    return _each_variant(f"break-up x {f:g}", lambda x: dict(
+        x, breakup_t=None if x["breakup_t"] is None else f * x["breakup_t"]))
+
+
+#: ``annulus_setup_variants``'s rule: some variant meets the agreement rule of fig1;
+#: mutations (of the variants' runs, :func:`with_agreement`): the profile 0.05 further off
+#: the solution, the break-up at half the time, 30 % later or earlier
 VARIANTS_RULE = AnyRun(
     "variant", AGREEMENT,
     why=("the claim asks whether any set-up does: each variant is one choice of what the "
          "paper leaves open (h, Monaghan's switch) or of the initial v_r (Pringle's as "
          "printed, zero, the SPH torque's), and the evidence names the variant that meets "
-         "it, so a confirmation resting on a v_r other than the printed one is seen as such"))
+         "it, so a confirmation resting on a v_r other than the printed one is seen as such"),
+    mutate=(_each_variant("L1 + 0.05 (the profile further off the solution)",
+                          lambda x: dict(x, l1=[None if v is None else v + 0.05
+                                                for v in x["l1"]])),
+            _breakup_times(0.5), _breakup_times(1.3), _breakup_times(0.7)),
+    made_up=([_made_up_variant()],))
 
 #: ``annulus_torque``'s rule, on the horizon of fig1 (the inner-edge break-up, or ten
 #: revolutions at r1 if earlier or if there is none), which the run must reach
@@ -92,7 +131,51 @@ TORQUE_RULE = WithinUntil(
     "the interior torque fraction", TORQUE_RTOL, target=1.0, percent=True,
     until=(f"its horizon (the inner-edge break-up, or {ANNULUS.breakup_revolutions:g} "
            "revolutions at r1 if earlier or if there is none; a run that ends before it "
-           "cannot confirm)"))
+           "cannot confirm)"),
+    # the SPH torque (proportional to its viscosity) 20 % lower or 25 % higher: the SPH
+    # force would then not carry the continuum torque; the arguments of torque_verdict
+    mutate=tuple(Mutation(f"SPH torque x {f:g}",
+                          lambda t, fraction, horizon_t, f=f: (t, [f * x for x in fraction],
+                                                               horizon_t))
+                 for f in (0.8, 1.25)),
+    made_up=([0.0, 1.0, 2.0], [1.0, 1.0, 1.0], 2.0))
+
+def with_agreement(runs):
+    """The set-up variants' runs (:func:`ringtheory.experiments.annulus_setup.variant_runs`),
+    each with the agreement rule's answer (:func:`agreement`) in place of its raw
+    inner-edge break-up time ``breakup_t``.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_setup import _made_up_variant, with_agreement
+    >>> [x["agreement"]["holds"] for x in with_agreement([_made_up_variant()])]
+    [True]
+    """
+    out = []
+    for x in runs:
+        row = {}
+        for k, v in x.items():
+            if k == "breakup_t":
+                row["agreement"] = agreement(x["t"], x["l1"], v)
+            else:
+                row[k] = v
+        out.append(row)
+    return out
+
+
+def variants_falsification(runs):
+    """:meth:`~ringtheory.claims.rules.Rule.falsification` of :data:`VARIANTS_RULE` on the
+    raw variant runs (the mutations change their L1 and break-up times).
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_setup import _made_up_variant, variants_falsification
+    >>> variants_falsification([_made_up_variant()])["falsifiable"]
+    True
+    """
+    return VARIANTS_RULE.falsification(runs, verdict=lambda xs: variants_verdict(
+        with_agreement(xs)))
+
 
 def variants_verdict(series):
     """``confirmed`` if some variant follows the exact solution (L1 <= :data:`L1_TOLERANCE`
@@ -112,19 +195,9 @@ def variants_verdict(series):
 
 
 def _variants(config):
-    """The set-up variants' runs (:func:`ringtheory.experiments.annulus_setup.variant_runs`),
-    each with the agreement rule's answer (:func:`agreement`) in place of its raw
-    inner-edge break-up time."""
-    out = []
-    for x in variant_runs(config):
-        row = {}
-        for k, v in x.items():
-            if k == "breakup_t":
-                row["agreement"] = agreement(x["t"], x["l1"], v)
-            else:
-                row[k] = v
-        out.append(row)
-    return out
+    """The set-up variants' runs and :func:`with_agreement` of them."""
+    raw = variant_runs(config)
+    return raw, with_agreement(raw)
 
 
 def _f(x, digits=2):
@@ -154,9 +227,11 @@ def claim_annulus_setup_variants(config):
     >>> claim.id, claim.verdict
     ('annulus_setup_variants', 'not reproduced')
     """
-    series = _variants(config)
+    raw, series = _variants(config)
     rev = revolution_r1()
     verdict = variants_verdict(series)
+    falsified = variants_falsification(raw)
+    thin = thin_disc_validity()
     names = [f"{x['n_rings']} rings, {x['label']}" for x in series]
     meets = [x["agreement"]["holds"] for x in series]
     lines = []
@@ -204,8 +279,12 @@ def claim_annulus_setup_variants(config):
                   f"revolutions, so a break-up after L1 > {L1_STOP:g} is not measured here "
                   f"(fig1 and inner_edge_onset run longer). Runs: " + "; ".join(lines)
                   + f". {longest}. CPU of all variants: {cpu:.0f} s. "
-                  + VARIANTS_RULE.evidence(names, meets) + " " + VARIANTS_RULE.sentence()),
+                  + VARIANTS_RULE.evidence(names, meets) + " " + VARIANTS_RULE.sentence()
+                  + " " + thin_disc_sentence(thin) + cannot_fail_sentence(falsified)
+                  + "Mutations: " + falsified["mutation"] + "."),
+        **flag_fields(falsified),
         data={"series": series, "tolerance_l1": L1_TOLERANCE, "stop_l1": L1_STOP,
+              "thin_disc": thin, "falsification": falsified,
               "runs_meeting_rule": VARIANTS_RULE.passing(names, meets),
               "breakup_scatter_dr": BREAKUP_SCATTER, "breakup_factor": BREAKUP_FACTOR,
               "cpu_s": cpu},
@@ -272,6 +351,8 @@ def claim_annulus_torque(config):
     horizon = horizon_time(None if breakup is None else breakup / rev)
     reached = horizon_reached(t, horizon)
     verdict, held, first = torque_verdict(t, frac, horizon)
+    falsified = TORQUE_RULE.falsification(t, frac, horizon,
+                                          verdict=lambda *a: torque_verdict(*a)[0])
     med_gap = [float(np.median(r["gap_over_h"])) for r in records]
     max_gap = [float(np.max(r["gap_over_h"])) for r in records]
 
@@ -333,8 +414,11 @@ def claim_annulus_torque(config):
                   f"or if there is none), "
                   + ("reached" if reached else f"NOT reached (the run ended at "
                                                 f"{t[-1] / rev:.2f} rev)")
-                  + ". " + TORQUE_RULE.sentence() + f" CPU {cpu:.0f} s."),
+                  + ". " + TORQUE_RULE.sentence() + cannot_fail_sentence(falsified)
+                  + " Mutations: " + falsified["mutation"] + f". CPU {cpu:.0f} s."),
+        **flag_fields(falsified),
         data={"n_rings": n, "h_over_dr": MAIN_H, "t": t, "revolutions": [x / rev for x in t],
+              "falsification": falsified,
               "torque_fraction": frac, "median_gap_over_h": med_gap, "max_gap_over_h": max_gap,
               "torque_ratio_by_ring": [r["torque_ratio"] for r in records],
               "gap_over_h_by_ring": [r["gap_over_h"] for r in records],
@@ -357,7 +441,17 @@ MECHANISM_RULE = AllOf(
       f"more than {GROWTH_SIGNIFICANCE:g} times the samples' rms scatter about the fit)")),
     preamble=(f"from ring 0's isolation (gap to ring 1 > {ISOLATION_GAP:g} h, the paper's "
               "'somewhat separated'; t = 0 if it never is before the break-up) to its "
-              f"break-up (scatter > {BREAKUP_SCATTER:g} dr),"))
+              f"break-up (scatter > {BREAKUP_SCATTER:g} dr),"),
+    # the arguments of mechanism_verdict: t, e, onset_t, drag_apastron, drag_periastron,
+    # gap_apastron, gap_periastron, start_t
+    mutate=(Mutation("the same drag at apastron as at periastron",
+                     lambda t, e, o, da, dp, ga, gp, s: (t, e, o, dp, dp, ga, gp, s)),
+            Mutation("e_rms constant (not forced into more eccentric orbits)",
+                     lambda t, e, o, da, dp, ga, gp, s: (t, [e[0]] * len(e) if e else e, o, da,
+                                                         dp, ga, gp, s)),
+            Mutation("apastron and periastron gaps exchanged",
+                     lambda t, e, o, da, dp, ga, gp, s: (t, e, o, da, dp, gp, ga, s))),
+    made_up=([0.0, 1.0, 2.0, 3.0], [0.01, 0.02, 0.03, 0.04], None, 2.0, 1.0, 0.5, 0.8, 0.0))
 
 
 def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastron,
@@ -448,6 +542,8 @@ def claim_inner_edge_mechanism(config):
     drag_p, dedt_p, gap_p, n_p = pooled("peri")
     e = [r["e_rms"] for r in records]
     verdict, tests = mechanism_verdict(t, e, onset, drag_a, drag_p, gap_a, gap_p, start)
+    falsified = MECHANISM_RULE.falsification(t, e, onset, drag_a, drag_p, gap_a, gap_p, start,
+                                             verdict=lambda *a: mechanism_verdict(*a)[0])
     upto = [x for a, x in zip(t, e) if onset is None or a <= onset * (1 + 1e-12)]
     whole = {"e_rms": [upto[0], upto[-1]],
              "slope": float(np.polyfit(t[:len(upto)], upto, 1)[0]) if len(upto) > 1 else None}
@@ -506,8 +602,10 @@ def claim_inner_edge_mechanism(config):
                   f"{_f(drag_p, 5)}; de/dt from the SPH force there {_f(dedt_a, 5)} / "
                   f"{_f(dedt_p, 5)} (drag, gaps and de/dt pooled over the rule's window). "
                   + MECHANISM_RULE.sentence()[:-1] + f" (here rise {_f(tests.get('rise'), 4)} "
-                  f"against scatter {_f(tests.get('scatter'), 4)}). CPU: shared with "
-                  "annulus_torque."),
+                  f"against scatter {_f(tests.get('scatter'), 4)})."
+                  + cannot_fail_sentence(falsified) + " Mutations: " + falsified["mutation"]
+                  + ". CPU: shared with annulus_torque."),
+        **flag_fields(falsified),
         data={"t": t, "revolutions": [x / rev for x in t], "e_rms": e,
               "e_coherent": [r["e_coherent"] for r in records],
               "e_breathing": [r["e_breathing"] for r in records],
@@ -522,7 +620,7 @@ def claim_inner_edge_mechanism(config):
               "window": late_trend, "window_start_t": start, "from_t0": whole,
               "drag_apastron": drag_a, "drag_periastron": drag_p,
               "dedt_apastron": dedt_a, "dedt_periastron": dedt_p, "tests": tests,
-              "cpu_s": cpu},
+              "cpu_s": cpu, "falsification": falsified},
     )
 
 
