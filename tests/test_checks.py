@@ -121,3 +121,32 @@ def test_rule_helpers():
     assert Close(rtol=1e-3)(1.002, 1.0) == "corrected"
     assert Close(atol=0.05)(5.36, 5.4) == "confirmed"
     assert Close()(np.ones(2), np.ones(3)) == "corrected"      # shapes differ
+
+
+def test_every_row_states_whether_it_can_fail():
+    # each criterion declares the mutations under which the paper would be wrong (a
+    # comparison has one: the printed form changed), so no row is left unassessed
+    for cid, row in checks.rows().items():
+        assert row.row_mutations(), cid
+        check = checks.result(cid)
+        assert check.falsifiable in (True, False), cid
+        assert check.mutation, cid
+
+
+def test_epsilon_4_9_cannot_fail_for_any_plausible_epsilon():
+    check = checks.result("epsilon_4_9")
+    assert check.verdict == "confirmed" and check.falsifiable is False
+    assert check.mutation.startswith("cannot fail at this tolerance")
+    # the passing range of epsilon is computed: 1/pi (no h gives less) to about 1.13
+    lo, hi = check.data["passing_epsilon"]
+    assert check.data["epsilon_floor"] == pytest.approx(1 / np.pi)
+    assert 1 / np.pi < lo < 0.34 and 1.1 < hi < 1.15
+    assert "cannot fail for any plausible epsilon" in check.note
+    # each mutation still gives an h of order the spacing
+    row = checks.get("epsilon_4_9")
+    d, p = row.derived(), row.printed()
+    for m in row.row_mutations():
+        assert row.rule(*m(d, p)) == "confirmed", m.name
+    # while an epsilon above the range would fail it: the rule is an inversion, not a test
+    from ringtheory.checks.section2_sums import _epsilon
+    assert row.rule(_epsilon(1.2 * hi), p) == "not reproduced"

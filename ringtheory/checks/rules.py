@@ -304,8 +304,8 @@ def falsification(verdict, args, mutations, reference=None):
     statement holds), if given, to record what would flip it there.  ``falsifiable``:
     True if the verdict on the own evidence is not ``confirmed`` (the rule failed, so it
     can fail) or if some mutation of the own evidence changes it; False if it is
-    confirmed and survives every mutation ("cannot fail at this tolerance"); None if no
-    mutation is declared.
+    confirmed and survives every mutation ("cannot fail at this tolerance"); None if it
+    is confirmed and no mutation is declared.
 
     Returns
     -------
@@ -330,8 +330,11 @@ def falsification(verdict, args, mutations, reference=None):
     """
     base = verdict(*args)
     if not mutations:
-        return {"falsifiable": None, "verdict": base, "tested_on": None, "mutations": [],
-                "mutation": _mutation_text(None, [], None)}
+        failed = base != CONFIRMED
+        return {"falsifiable": True if failed else None, "verdict": base, "tested_on": None,
+                "mutations": [],
+                "mutation": ("its verdict on its own evidence is not confirmed; no mutation "
+                             "declared" if failed else _mutation_text(None, [], None))}
     if base == CONFIRMED:
         on, tested_on = args, "its own evidence"
     elif reference is not None:

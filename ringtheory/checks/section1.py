@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from ringtheory.checks.rules import Holds, Row, SymbolicEqual
+from ringtheory.checks.rules import Holds, Mutation, Row, SymbolicEqual
 from ringtheory.model import rotation_period
 from ringtheory.paper_setup import ANNULUS
 
@@ -61,6 +61,9 @@ GREENS = Row(
                "8-12x per decade of t (linear in t)"),
     describe=_greens_text,
     data=lambda d, p: {k: d[k] for k in ("residual", "t", "max_dev")},
+    # the integral leaving a residual in the diffusion equation: not its solution
+    mutations=(Mutation("a non-zero PDE residual", lambda d, p: (
+        {**d, "residual": ["nu*t"] * len(d["residual"]), "solves": False}, p)),),
 )
 
 
@@ -189,6 +192,9 @@ PRINGLE = Row(
                "printed v_r to 1e-4 relative (Richardson error ~1e-5)"),
     describe=_pringle_text,
     data=lambda d, p: {"rel_rate_diff": _pringle_rel(d)},
+    # the solution's initial rate 1 % off the printed v_r's: the printed v_r not the one
+    mutations=(Mutation("the solution's dSigma/dt 1 % off the printed v_r's", lambda d, p: (
+        {**d, "from_solution": d["from_vr"] * 1.01}, p)),),
 )
 
 #: the checks of section 1, in the paper's order

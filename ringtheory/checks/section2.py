@@ -11,7 +11,7 @@ import functools
 
 import numpy as np
 
-from ringtheory.checks.rules import Close, Equal, Holds, Row, SymbolicEqual
+from ringtheory.checks.rules import Close, Equal, Holds, Mutation, Row, SymbolicEqual
 
 __all__ = ["ROWS"]
 
@@ -340,6 +340,9 @@ EQ18_EXACT = Row(
     rule=Holds(lambda d, p: d["min_growing"] >= 1 and d["ratio_min"] > 0,
                "every grid point has a growing root and the gamma branch grows everywhere"),
     describe=_eq18_exact_text, data=lambda d, p: dict(d),
+    # one grid point without a growing root: "unstable for all values of k" would be wrong
+    mutations=(Mutation("a grid point without a growing root",
+                        lambda d, p: ({**d, "min_growing": 0}, p)),),
 )
 
 
@@ -369,6 +372,9 @@ EQ18_VALIDITY = Row(
                            "relative error is ~ 2 g |Psi| for small g; map: "
                            "derivations/root_accuracy.py"),
     data=lambda d, p: dict(d),
+    # the error of (18) at small g 1.5 times the estimate: not vanishing as the estimate says
+    mutations=(Mutation("the error of (18) 1.5 times the second-order estimate",
+                        lambda d, p: ({**d, "err_small": 1.5 * d["second_order_estimate"]}, p)),),
 )
 
 #: the checks of section 2 (equations of motion to the roots), in the paper's order

@@ -128,6 +128,9 @@ CONTINUUM = Row(
                "the integral (local continuum) is within 10 % of the exact Phi for every k of "
                "the paper's ring"),
     describe=_continuum_text, data=lambda d, p: dict(d),
+    # the integral 20 % off the exact sum: "replaced by an integral" would not hold
+    mutations=(Mutation("the integral 20 % off the exact Phi",
+                        lambda d, p: ({**d, "local": 0.2}, p)),),
 )
 
 
@@ -254,6 +257,12 @@ def _stability_row(cid, name, text):
                           "the continuum bracket is a sum of non-negative terms (SymPy), the exact "
                           "sums have no counterexample and every exact root of the branch is damped"),
                describe=describe,
+               # a counterexample in the exact sums, or a growing exact root: the mode
+               # would not be stable for all k
+               mutations=(Mutation("one counterexample in the exact sums",
+                                   lambda d, p: ({**d, "counterexamples": 1}, p)),
+                          Mutation("an exact root of the branch growing (rate +1e-3)",
+                                   lambda d, p: ({**d, "worst_exact_rate": 1e-3}, p))),
                data=lambda d, p: {"scan": _scans()[0], "scan_eta": _scans()[1],
                                   "worst_exact_rate": d["worst_exact_rate"]})
 
@@ -445,6 +454,9 @@ GAMMA_SMALL = Row(
         "have hk > 2, where gamma is not small and the first-order root (18) overestimates the "
         "growth."),
     data=lambda d, p: {k: d[k] for k in ("printed_condition", "gamma_fastest", "first_order_error")},
+    # (18) 20 % off the exact rate at the fastest mode: |gamma| << 1 would not hold there
+    mutations=(Mutation("(18) 20 % off the exact rate",
+                        lambda d, p: ({**d, "first_order_error": 0.2}, p)),),
 )
 
 
@@ -477,6 +489,9 @@ SHORT_WAVES = Row(
                            "the shortest wavelength the lattice carries, lambda = 2 dTheta, for "
                            "h/dTheta up to at least 2; the local limit (1-exp(-(hk)^2/4))/(sqrt(pi) "
                            "h dTheta) would place it at hk >> 1."),
+    # Phi peaking at a longer wavelength for one h: not the shortest the lattice carries
+    mutations=(Mutation("Phi peaking at k = n/2 - 1 for the first h",
+                        lambda d, p: ([d[0] - 1] + list(d[1:]), p)),),
 )
 
 #: the lattice-sum checks of section 2, in the paper's order

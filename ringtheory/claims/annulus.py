@@ -728,6 +728,7 @@ def claim_nu(config):
     fitted = nu_fitted(mean_ratio)
     spread = float(np.std(ratios)) if fitted else None
     verdict = nu_verdict(mean_ratio)
+    falsified = NU_RULE.falsification(mean_ratio)
 
     def fmt(x):
         return f"{x:.3f}" if nu_fitted(x) else ("no fit" if x is None else str(x))
@@ -755,7 +756,8 @@ def claim_nu(config):
                   + " Continuum theory (ringtheory.linear): "
                   + ("; ".join(theory) if theory else "no viscosity check found")),
         data={"ratios": ratios, "mean_ratio": mean_ratio, "by_resolution": by_res,
-              "rtol": NU_RTOL},
+              "rtol": NU_RTOL, "falsification": falsified},
+        **flag_fields(falsified),
     )
 
 

@@ -28,7 +28,7 @@ from ringtheory.claims.annulus import (
     ONSET_FACTOR,
     onset_window,
 )
-from ringtheory.claims.rules import Rule
+from ringtheory.claims.rules import Mutation, Rule, cannot_fail_sentence, flag_fields
 from ringtheory.experiments.annulus import MAIN_H
 from ringtheory.experiments.annulus_cut import (
     SAMPLE_REVOLUTIONS,
@@ -100,6 +100,31 @@ class KernelCutRule(Rule):
         return criterion(len(runs) >= 2 and all(
             near(converged_onset(runs, thr, self.tolerance)) for thr in self.thresholds))
 
+    def mutations(self):
+        """The largest cut's onsets moved by three tolerances (the break-up not converged
+        in the cut), and every onset at half the time, or 30 % later or earlier (inside the
+        factor-1.5 window)."""
+        def scaled(f):
+            return Mutation(f"break-up x {f:g} at every cut", lambda runs: (
+                [dict(r, onsets={k: None if v is None else f * v
+                                 for k, v in r["onsets"].items()}) for r in runs],))
+
+        def moved(runs):
+            if not runs:
+                return (runs,)
+            last = runs[-1]
+            shift = 3 * self.tolerance
+            return (list(runs[:-1]) + [dict(last, onsets={
+                k: None if v is None else v + shift for k, v in last["onsets"].items()})],)
+
+        return (Mutation("the largest cut's onsets moved by 3 tolerances", moved),
+                scaled(0.5), scaled(1.3), scaled(0.7))
+
+    def reference(self):
+        """Two made-up cuts whose onsets agree, at ten and eleven revolutions."""
+        return ([{"onsets": {f"{t:g}": 10.0 + i for i, t in enumerate(self.thresholds)}},
+                 {"onsets": {f"{t:g}": 10.0 + i for i, t in enumerate(self.thresholds)}}],)
+
 
 def kernel_cut_verdict(runs, tolerance):
     """``confirmed`` if at every threshold the break-up time is converged in the cut and
@@ -147,6 +172,7 @@ def claim_breakup_kernel_cut(config):
     runs = cut_runs(config)
     tol = 2 * SAMPLE_REVOLUTIONS
     verdict = kernel_cut_verdict(runs, tol)
+    falsified = KernelCutRule(tol).falsification(runs)
     conv = {f"{thr:g}": converged_onset(runs, thr, tol) for thr in INNER_EDGE_THRESHOLDS}
     slope = _seed_slope(runs, min(INNER_EDGE_THRESHOLDS))
 
@@ -178,8 +204,11 @@ def claim_breakup_kernel_cut(config):
                      f"{slope:.3f} rev per unit R^2, i.e. with ln(1/seed): the break-up grows "
                      "from the kicks of pairs crossing the cut, and its time is set by their "
                      "size until round-off takes over. ")
-                  + KernelCutRule(tol).sentence()),
+                  + KernelCutRule(tol).sentence() + cannot_fail_sentence(falsified)
+                  + " Mutations: " + falsified["mutation"] + "."),
+        **flag_fields(falsified),
         data={"n_rings": nr, "h_over_dr": MAIN_H, "runs": runs, "converged": conv,
+              "falsification": falsified,
               "tolerance_revolutions": tol, "onset_slope_per_R2": slope,
               "thresholds_dr": list(INNER_EDGE_THRESHOLDS),
               "onset_window_revolutions": list(onset_window())},

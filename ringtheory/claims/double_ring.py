@@ -222,8 +222,8 @@ def double_ring_verdict(rows):
 
     The printed numbers are :data:`ringtheory.paper_setup.DOUBLE_RING`'s.  Below 2h
     (``threshold_h``) the two onsets must agree within 10 % (whether the rings drift more
-    than 2h apart, ``one_band_below``, is reported, not tested).  Above 2h the inner ring breaks up first "after four
-    rotation periods" (``onset_periods``: its onset, in its own periods, within
+    than 2h apart, ``one_band_below``, is reported, not tested).  Above 2h the inner ring
+    breaks up first "after four rotation periods" (``onset_periods``: its onset, in its own periods, within
     :func:`onset_window`, a factor :data:`ABOUT_FACTOR` either side), the outer follows
     "at its equivalent rotational phase" (both onsets within 15 % in their own periods)
     and the rings are "indistinguishable after eight orbits" (one radial peak no later
@@ -312,7 +312,7 @@ def claim_double_ring_2h(config):
     apart = [r["final_distance_over_widths"] for r in above
              if r["indistinguishable_periods"] is None]
     stands = ("The verdict stands on " + (", ".join(failing(tests)) or "every test holding")
-              + (f": above 2h the rings never merged, still {min(apart):.1f}-{max(apart):.1f} "
+              + (f": above 2h the rings never merged, still {min(apart):.2f}-{max(apart):.2f} "
                  f"rms widths apart at {s['periods']:g} periods, against the paper's "
                  f"'indistinguishable after {eight:g} orbits'" if apart else "")
               + ". ")

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 from ringtheory.checks.rules import criterion
 from ringtheory.claims import Claim
-from ringtheory.claims.annulus import fig1_assessment, inner_edge_holds
+from ringtheory.claims.annulus import FIG1_RULE, _made_up_runs, fig1_assessment, inner_edge_holds
 from ringtheory.claims.annulus_analysis import L1_TOLERANCE
-from ringtheory.claims.rules import Rule
+from ringtheory.claims.rules import Mutation, Rule, cannot_fail_sentence, flag_fields
 from ringtheory.criteria import INNER_EDGE_THRESHOLDS
 from ringtheory.experiments.annulus import (
     BREAKUP_SCATTER,
@@ -116,6 +116,35 @@ class HoldsForSomeGM(Rule):
 
     def __call__(self, holding_main, variants_hold):
         return criterion(bool(holding_main) and bool(variants_hold) and all(variants_hold.values()))
+
+    def of_runs(self, main_runs, factor, variants):
+        """The verdict from the runs: the main configuration's scan ``main_runs``, the
+        convergence factor ``factor`` and its variants' runs ``variants`` (name -> run),
+        read only when the main run at ``factor`` meets the statement (as the claim does)."""
+        holding = [x for x in main_runs if self.statement(x)]
+        chosen = next((x for x in main_runs if x.get("reynolds_factor") == factor), None)
+        hold = ({k: self.statement(v) for k, v in variants.items()}
+                if chosen is not None and self.statement(chosen) else {})
+        return self(holding, hold)
+
+    def mutations(self):
+        """``fig1``'s mutations (the profile 0.05 further off the solution, the break-up at
+        half the time, 30 % later or earlier), applied to every run of the scan and of the
+        convergence check."""
+        def every(m):
+            def apply(main_runs, factor, variants):
+                names = list(variants)
+                (main2,) = m(main_runs)
+                (vals,) = m([variants[k] for k in names])
+                return main2, factor, dict(zip(names, vals))
+            return Mutation(f"{m.name} in every run", apply)
+
+        return tuple(every(m) for m in FIG1_RULE.mutations())
+
+    def reference(self):
+        """One made-up run as the paper describes it (``fig1``'s), and a variant alike."""
+        run = dict(_made_up_runs()[0], reynolds_factor=1)
+        return ([run], 1, {name: dict(run) for name in self.variants or ("dt/2",)})
 
 
 @dataclass(frozen=True)
@@ -269,6 +298,9 @@ def claim_fig1_reynolds(config):
     variants_hold = ({k: statement(v) for k, v in conv.items() if k != "base"}
                      if chosen is not None and chosen["reproduces"] else {})
     verdict = rule(holding_main, variants_hold)
+    falsified = rule.falsification(groups.get(main, []), factor,
+                                   {k: v for k, v in conv.items() if k != "base"},
+                                   verdict=rule.of_runs)
     intervals = {name: _intervals(xs, statement) for name, xs in groups.items()}
     # how much of the statement held where all of it did not: the Re interval of each part
     parts_held = {name: {part: _intervals(xs, lambda x, p=part: statement.parts(x)[p])
@@ -317,8 +349,12 @@ def claim_fig1_reynolds(config):
                   f"run to {s['revolutions']:g} revolutions at r1 or until every ring's scatter "
                   "exceeds dr. Runs: " + " || ".join(text) + ". Laws: "
                   + " || ".join(_law_text(n, v) for n, v in laws["configurations"].items())
-                  + ". Convergence " + conv_text + ". Verdict rule: " + rule.describe() + "."),
+                  + ". Convergence " + conv_text + ". Verdict rule: " + rule.describe() + "."
+                  + cannot_fail_sentence(falsified) + " Mutations: " + falsified["mutation"]
+                  + "."),
+        **flag_fields(falsified),
         data={"series": series_data(runs), "rule": rule.describe(),
+              "falsification": falsified,
               "reproduces": {configuration_name(x) + f" Re {x['reynolds']:.4g}": x["reproduces"]
                              for x in runs},
               "parts": {configuration_name(x) + f" Re {x['reynolds']:.4g}": statement.parts(x)
@@ -370,6 +406,7 @@ def claim_breakup_origin(config):
         tol = shift_tolerance(conv["base"], conv["dt/2"])
         answer, moved = rule.answer(conv["base"], conv, tol, conv[f"{s['more_rings']} rings"])
     verdict = rule(answer)
+    falsified = rule.falsification(answer)
     conv_expl = {k: explanations(v) for k, v in conv.items()}
     broke = [e for e in expl if e["breakup_revolutions"] is not None]
     support = {name: sum(name in e["supported"] for e in broke)
@@ -431,8 +468,10 @@ def claim_breakup_origin(config):
                       + (f", measured ~ predicted^{v['fit']['exponent']:.2f}" if v["fit"]
                          else "") for n, v in sorted(tracking.items()) if v["ratio_range"])
                   + ". Convergence " + conv_text + ". Rule: "
-                  + rule.describe() + "."),
+                  + rule.describe() + "." + cannot_fail_sentence(falsified)),
+        **flag_fields(falsified),
         data={"answer": answer, "moved_with": moved, "tolerance": tol, "support": support,
+              "falsification": falsified,
               "linear_tracking": tracking,
               "convergence_reynolds_factor": factor, "rule": rule.describe(),
               "explanations": expl, "convergence_explanations": conv_expl,
