@@ -33,6 +33,24 @@ RULES = {
 }
 
 
+#: rules that another change rewrites: they carry the hook (none declared here)
+HOOK_ONLY = {"nu_alpha_h_c_over_8"}
+
+
+@pytest.mark.parametrize("claim_id", sorted(RULES))
+def test_every_rule_declares_its_mutations_and_a_made_up_input(claim_id):
+    from ringtheory.checks.rules import Mutation
+
+    rule = RULES[claim_id]
+    if claim_id in HOOK_ONLY:
+        assert rule.mutations() == ()
+        return
+    mutations = rule.mutations()
+    assert mutations and all(isinstance(m, Mutation) and m.name for m in mutations)
+    assert len({m.name for m in mutations}) == len(mutations)
+    assert isinstance(rule.reference(), tuple)
+
+
 @pytest.mark.parametrize("claim_id", sorted(RULES))
 def test_every_rule_is_a_rule_with_a_sentence(claim_id):
     rule = RULES[claim_id]

@@ -310,8 +310,20 @@ def test_quick_ledger_runs(tmp_path):
     assert required <= set(ids)
     for e in entries:
         assert set(e) - {"data"} == {"id", "claim", "paper_value", "toolkit_value", "verdict",
-                                     "evidence"}
+                                     "evidence", "falsifiable", "mutation"}
         assert e["verdict"] in ("confirmed", "corrected", "not reproduced")
+    # whether each rule can fail: epsilon_4_9 cannot (an inversion), and it is not counted
+    # among the confirmations; every other claim of this run states its mutation
+    assert ids["epsilon_4_9"]["falsifiable"] is False
+    assert doc["meta"]["summary"]["cannot fail"] == sum(
+        e["falsifiable"] is False and e["verdict"] == "confirmed" for e in entries) >= 1
+    assert doc["meta"]["summary"]["confirmed"] == sum(
+        e["falsifiable"] is not False and e["verdict"] == "confirmed" for e in entries)
+    for cid in ("ring_growth_sph", "ring_onset", "fig2", "double_ring_2h", "fig1_reynolds"):
+        assert ids[cid]["falsifiable"] is True, cid
+        assert ids[cid]["mutation"].startswith("flips it: "), cid
+    md = (out / "ledger.md").read_text()
+    assert "## Falsifiability" in md and "| epsilon_4_9 | confirmed | **false**" in md
     # every SPH claim carries the numbers behind its verdict in the ledger itself
     for cid in ("ring_growth_sph", "ring_onset", "fig2", "double_ring_2h"):
         assert ids[cid].get("data"), cid

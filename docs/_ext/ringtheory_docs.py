@@ -347,8 +347,9 @@ def _rule_of(evidence):
 class LedgerVerdicts(SphinxDirective):
     """``.. ledger-verdicts:: section2``: the ledger's claims of one paper section.
 
-    A summary table (id, claim, verdict), then each claim's paper value, toolkit value
-    and evidence (with the rule that decided the verdict).
+    A summary table (id, claim, verdict, falsifiable), then each claim's paper value,
+    toolkit value, whether its rule can fail and the mutation that would flip it, and the
+    evidence (with the rule that decided the verdict).
     """
 
     required_arguments = 1
@@ -384,15 +385,16 @@ class LedgerVerdicts(SphinxDirective):
                     + ", ".join(f"``ringtheory.claims.{m}``" for m in FAST_MODULES)
                     + ", which need no SPH run).", ""]
         if present:
-            rst += [".. list-table::", "   :header-rows: 1", "   :widths: 18 62 20",
-                    "   :class: ledger-table", "", "   * - id", "     - claim", "     - verdict"]
+            rst += [".. list-table::", "   :header-rows: 1", "   :widths: 18 52 16 14",
+                    "   :class: ledger-table", "", "   * - id", "     - claim", "     - verdict",
+                    "     - falsifiable"]
             for claim_id, _ in present:
                 e = ledger["claims"][claim_id]
                 verdict = e.get("verdict", "")
                 rst += [f"   * - :ref:`{claim_id} <claim-{_slug(claim_id)}>`",
                         f"     - {_inline(e.get('claim', ''))}",
                         f"     - :verdict-{VERDICT_CLASS.get(verdict, 'not-reproduced')}:"
-                        f"`{verdict}`"]
+                        f"`{verdict}`", f"     - {_falsifiable_word(e)}"]
             rst.append("")
         if missing:
             names = ", ".join(f"``{c}``" for c, _ in missing)
@@ -411,7 +413,9 @@ class LedgerVerdicts(SphinxDirective):
                     f"(``{_function_of(claim_id)}`` in :mod:`ringtheory.claims.{module}`)", "",
                     f":Verdict: **{e.get('verdict', '')}**",
                     f":Paper: {_inline(e.get('paper_value', ''))}",
-                    f":Toolkit: {_inline(e.get('toolkit_value', ''))}"]
+                    f":Toolkit: {_inline(e.get('toolkit_value', ''))}",
+                    f":Falsifiable: {_falsifiable_word(e)}",
+                    f":Mutation: {_inline(e.get('mutation', '')) or 'not recorded'}"]
             if rule:
                 rst.append(f":Rule: {_inline(rule)}")
             rst += [f":Evidence: {_inline(e.get('evidence', ''))}", ""]
@@ -419,6 +423,15 @@ class LedgerVerdicts(SphinxDirective):
         node.document = self.state.document
         self.state.nested_parse(StringList(rst, source="ledger"), self.content_offset, node)
         return node.children
+
+
+def _falsifiable_word(entry):
+    """The ledger entry's ``falsifiable`` flag in words (a ledger written before the flag
+    was recorded has none)."""
+    if "falsifiable" not in entry:
+        return "not recorded"
+    return {True: "true", False: "**false**: cannot fail at this tolerance",
+            None: "null: no mutation declared"}.get(entry["falsifiable"], "not recorded")
 
 
 def _function_of(claim_id):
