@@ -145,8 +145,11 @@ def _summary_text(claims, zeros=False):
     if ids:
         text += (f"; {len(ids)} more confirmed by a rule that cannot fail at its tolerance, "
                  f"not counted among the confirmations ({', '.join(ids)})")
-    elif zeros:
-        text += "; 0 rules that cannot fail at their tolerance"
+    else:
+        text += "; no rule that cannot fail at its tolerance"
+    unassessed = [c.id for c in claims if c.falsifiable is None]
+    if unassessed:
+        text += (f"; {len(unassessed)} without a declared mutation ({', '.join(unassessed)})")
     return text
 
 
@@ -649,7 +652,7 @@ def main(argv=None):
     >>> out = tempfile.mkdtemp()
     >>> main(["--only", "eq7", "--out", out, "--quiet"])     # doctest: +ELLIPSIS
     eq7  confirmed ...
-    summary: 1 confirmed
+    summary: 1 confirmed; no rule that cannot fail at its tolerance
     engine: serial
     report: ...ledger.md and ...ledger.json
     0

@@ -15,7 +15,14 @@ from ringtheory import claims as claims_pkg
 from ringtheory import paper
 from ringtheory._report import Check
 from ringtheory.checks.rules import Close, Holds, Row
-from ringtheory.claims import LEDGER_FIELDS, LEDGER_VERDICTS, Claim, LedgerConfig, claim_from_check
+from ringtheory.claims import (
+    LEDGER_FIELDS,
+    LEDGER_FLAGS,
+    LEDGER_VERDICTS,
+    Claim,
+    LedgerConfig,
+    claim_from_check,
+)
 
 REQUIRED_IDS = {"eq2", "eq5", "eq6", *(f"eq{n}" for n in range(11, 21)), "tau_nu",
                 "nu_alpha_h_c_over_8", "period_5.4", "ring_onset", "double_ring_2h", "fig1",
@@ -112,9 +119,11 @@ def test_report_json_has_the_ledger_fields_and_data(tmp_path):
     entries = doc["claims"]
     assert [e["id"] for e in entries] == ["period_5.4", "tau_nu", "x_data"]
     for e, c in zip(entries, got + [with_data]):
-        # the six text fields, in order, then data when the claim has numbers behind it
+        # the six text fields, in order, the two falsifiability fields, then data when the
+        # claim has numbers behind it
         assert tuple(e)[:6] == LEDGER_FIELDS
-        assert tuple(e)[6:] == (("data",) if c.data else ())
+        assert tuple(e)[6:8] == LEDGER_FLAGS
+        assert tuple(e)[8:] == (("data",) if c.data else ())
         assert e["verdict"] in LEDGER_VERDICTS
         assert all(isinstance(e[f], str) and e[f] for f in LEDGER_FIELDS)
     # NaN and infinity become null, NumPy values plain numbers, int keys strings

@@ -67,7 +67,8 @@ def test_write_report_writes_the_document(tmp_path):
     # the Markdown report renders the same meta block at its top
     head = md_path.read_text().split("| id |")[0]
     for text in ("Mode: **tiny**", "Engine: dask test cluster.", f"ringtheory {__version__}",
-                 meta["date"], "Summary: 2 confirmed, 0 corrected, 1 not reproduced",
+                 meta["date"], "Summary: 2 confirmed, 0 corrected, 1 not reproduced; no rule "
+                 "that cannot fail at its tolerance; 3 without a declared mutation (a, b, c)",
                  f"numpy {numpy.__version__}", meta["units"]["time"]):
         assert text in head, text
 
