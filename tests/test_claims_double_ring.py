@@ -1,11 +1,12 @@
 """Double-ring claim (section 3): its verdict re-obtained independently.
 
-``double_ring_2h`` is 'not reproduced': two rings 1h apart (inside the paper's
-2h) do not stay one band -- the viscous shear pushes them apart and after the
-break-up their centres are more than 2h apart; rings 3h apart do break up
-inner-first at the same phase of their own orbits, but after 10 periods they
-are still two radial peaks, not "indistinguishable after eight orbits".
-Checked with the SPH module's own scene and diagnostics, another noise seed.
+``double_ring_2h`` is 'not reproduced', and the verdict stands on the paper's own
+statement: rings 3h apart do break up inner-first at the same phase of their own
+orbits, but after 10 periods they are still two radial peaks, not "indistinguishable
+after eight orbits" (never merged).  Also measured, not part of the rule (the paper
+does not print it): two rings 1h apart (inside the paper's 2h) do not stay one band --
+the viscous shear pushes them apart and after the break-up their centres are more than
+2h apart.  Checked with the SPH module's own scene and diagnostics, another noise seed.
 """
 import math
 
@@ -78,5 +79,7 @@ def test_ledger_double_ring_verdict_quick(tmp_path):
         assert a < b
     # ... after about four of its own periods (3.98 and 3.99 measured)
     assert got.data["tests"]["onset_above"] and got.data["tests"]["phase_above"]
-    # what is not: one peak by the printed eight orbits
+    # what is not: one peak by the printed eight orbits; the verdict stands on it alone
     assert not got.data["tests"]["merged_above"]
+    assert got.data["failing_tests"] == ["merged_above"]
+    assert "never merged" in got.evidence and got.falsifiable is True
