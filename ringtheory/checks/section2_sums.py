@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from ringtheory.checks.rules import Close, Holds, Row, SymbolicEqual
+from ringtheory.checks.rules import Close, Holds, Mutation, Row, SymbolicEqual
 from ringtheory.model import ETA2_OVER_H2
 from ringtheory.paper_setup import RING
 
@@ -128,6 +128,9 @@ CONTINUUM = Row(
                "the integral (local continuum) is within 10 % of the exact Phi for every k of "
                "the paper's ring"),
     describe=_continuum_text, data=lambda d, p: dict(d),
+    # the integral 20 % off the exact sum: "replaced by an integral" would not hold
+    mutations=(Mutation("the integral 20 % off the exact Phi",
+                        lambda d, p: ({**d, "local": 0.2}, p)),),
 )
 
 
@@ -254,6 +257,12 @@ def _stability_row(cid, name, text):
                           "the continuum bracket is a sum of non-negative terms (SymPy), the exact "
                           "sums have no counterexample and every exact root of the branch is damped"),
                describe=describe,
+               # a counterexample in the exact sums, or a growing exact root: the mode
+               # would not be stable for all k
+               mutations=(Mutation("one counterexample in the exact sums",
+                                   lambda d, p: ({**d, "counterexamples": 1}, p)),
+                          Mutation("an exact root of the branch growing (rate +1e-3)",
+                                   lambda d, p: ({**d, "worst_exact_rate": 1e-3}, p))),
                data=lambda d, p: {"scan": _scans()[0], "scan_eta": _scans()[1],
                                   "worst_exact_rate": d["worst_exact_rate"]})
 
@@ -265,26 +274,51 @@ STAB_PLUS = _stability_row("stability_2Phi_plus_Psi", "plus",
 
 
 # --------------------------------------------------------------------------- epsilon = 4/9
-def _epsilon():
-    h49 = _lat().h_for_epsilon(RING.n, RING.epsilon)
+#: the rule's bounds on h / dTheta ("particle spacing of order h")
+_EPS_H_RANGE = (0.5, 2.0)
+#: the mutations of the printed epsilon: a plausible epsilon 20 % lower or higher, and twice
+#: it (half of it, 0.22, is below 1/pi, which no h reaches)
+_EPS_FACTORS = (0.8, 1.25, 2.0)
+
+
+def _epsilon(epsilon=RING.epsilon):
+    h49 = _lat().h_for_epsilon(RING.n, epsilon)
     dth = RING.dtheta
-    return {"h_over_dtheta": h49 / dth, "h": h49, "continuum": h49 / (math.sqrt(math.pi) * dth)}
+    lo, hi = (_lat().ring_epsilon(RING.n, f * dth) for f in _EPS_H_RANGE)
+    return {"h_over_dtheta": h49 / dth, "h": h49, "continuum": h49 / (math.sqrt(math.pi) * dth),
+            "epsilon": epsilon, "passing_epsilon": [lo, hi], "epsilon_floor": 1 / math.pi}
+
+
+def _epsilon_text(d, p):
+    lo, hi = d["passing_epsilon"]
+    return (p,
+            f"epsilon(n=200, h) = {d['epsilon']:.4g} at h = {d['h_over_dtheta']:.4f} dTheta = "
+            f"{d['h']:.5f} a (continuum epsilon = h/(sqrt(pi) dTheta) would give "
+            f"{d['continuum']:.4f} there)",
+            "epsilon = (1/pi) sum_j exp(-r_ij^2/h^2) with the self term (1/pi) "
+            "included; it equals 4/9 only for h close to 0.79 dTheta, i.e. a "
+            "smoothing length about 0.8 of the particle spacing. This is an inversion, and it "
+            f"cannot fail for any plausible epsilon: the rule holds for every epsilon from "
+            f"{lo:.3f} (h = {_EPS_H_RANGE[0]:g} dTheta) to {hi:.3f} (h = {_EPS_H_RANGE[1]:g} "
+            f"dTheta), and no h gives an epsilon below 1/pi = {d['epsilon_floor']:.3f} (the self "
+            f"term), so it would fail only for an epsilon in {d['epsilon_floor']:.3f}-{lo:.3f} "
+            f"or above {hi:.3f}; it checks that some h of the order of the spacing gives 4/9, "
+            "not that the paper's runs had it.")
 
 
 EPSILON = Row(
     "epsilon_4_9", "epsilon ~ 4/9 from the summation density",
     derived=_epsilon, printed=lambda: "epsilon ~ 4/9 (h not stated)",
-    rule=Holds(lambda d, p: 0.5 <= d["h_over_dtheta"] <= 2.0,
+    rule=Holds(lambda d, p: _EPS_H_RANGE[0] <= d["h_over_dtheta"] <= _EPS_H_RANGE[1],
                "the h giving epsilon = 4/9 on the n = 200 ring is of the order of the particle "
                "spacing (0.5 to 2 dTheta: the paper's 'particle spacing of order h')"),
-    describe=lambda d, p: (p,
-                           f"epsilon(n=200, h) = 4/9 at h = {d['h_over_dtheta']:.4f} dTheta = "
-                           f"{d['h']:.5f} a (continuum epsilon = h/(sqrt(pi) dTheta) would give "
-                           f"{d['continuum']:.4f} there)",
-                           "epsilon = (1/pi) sum_j exp(-r_ij^2/h^2) with the self term (1/pi) "
-                           "included; it equals 4/9 only for h close to 0.79 dTheta, i.e. a "
-                           "smoothing length about 0.8 of the particle spacing."),
-    data=lambda d, p: {"h_over_dtheta": d["h_over_dtheta"], "h": d["h"]},
+    describe=_epsilon_text,
+    data=lambda d, p: {"h_over_dtheta": d["h_over_dtheta"], "h": d["h"],
+                       "passing_epsilon": d["passing_epsilon"],
+                       "epsilon_floor": d["epsilon_floor"]},
+    mutations=tuple(Mutation(f"epsilon x {f:g} ({f * RING.epsilon:.3f})",
+                             lambda d, p, f=f: (_epsilon(f * d["epsilon"]), p))
+                    for f in _EPS_FACTORS),
 )
 
 
@@ -420,6 +454,9 @@ GAMMA_SMALL = Row(
         "have hk > 2, where gamma is not small and the first-order root (18) overestimates the "
         "growth."),
     data=lambda d, p: {k: d[k] for k in ("printed_condition", "gamma_fastest", "first_order_error")},
+    # (18) 20 % off the exact rate at the fastest mode: |gamma| << 1 would not hold there
+    mutations=(Mutation("(18) 20 % off the exact rate",
+                        lambda d, p: ({**d, "first_order_error": 0.2}, p)),),
 )
 
 
@@ -452,6 +489,9 @@ SHORT_WAVES = Row(
                            "the shortest wavelength the lattice carries, lambda = 2 dTheta, for "
                            "h/dTheta up to at least 2; the local limit (1-exp(-(hk)^2/4))/(sqrt(pi) "
                            "h dTheta) would place it at hk >> 1."),
+    # Phi peaking at a longer wavelength for one h: not the shortest the lattice carries
+    mutations=(Mutation("Phi peaking at k = n/2 - 1 for the first h",
+                        lambda d, p: ([d[0] - 1] + list(d[1:]), p)),),
 )
 
 #: the lattice-sum checks of section 2, in the paper's order
