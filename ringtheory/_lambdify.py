@@ -20,8 +20,16 @@ def _module_map():
         "besselj": sc.jv,
         "erf": sc.erf,
         "erfc": sc.erfc,
+        "expint": _expint,
         "gamma": sc.gamma,
     }
+
+
+def _expint(n, x):
+    """SymPy's ``expint(n, x)`` (``E_n(x)``) for integer order n: SciPy's ``expn``."""
+    import scipy.special as sc
+
+    return sc.expn(n, x)
 
 
 def numeric(args, expr, *, modules=None, cse=True):
