@@ -62,7 +62,7 @@ def rule_read(entry):
     d = entry.get("data") or {}
     out = {"verdict": entry["verdict"]}
     if entry["id"] == "nu_alpha_h_c_over_8":
-        out.update({k: d.get(k) for k in ("ratios", "mean_ratio", "by_resolution", "rtol")})
+        out.update({k: d.get(k) for k in ("ratios", "rtol")})
         return out
     out["runs"] = {_name(x): _run_read(x) for x in d.get("series", [])}
     for k in ("runs_meeting_rule", "follows_to_inner_edge_breakup", "undecided_runs",

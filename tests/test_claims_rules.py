@@ -183,41 +183,17 @@ def test_inner_edge_undecided_reads_what_the_rest_of_a_paused_run_could_change(o
 
 
 def test_nu_verdict():
-    assert annulus.nu_verdict(0.955) == "confirmed"
-    assert annulus.nu_verdict(1.049) == "confirmed"
-    # a finite measured ratio off by more than 5 %: the measurement is the correction
-    assert annulus.nu_verdict(0.90) == "corrected"
-    assert annulus.nu_verdict(3.0) == "corrected"
-    # no measured ratio: nothing to correct the printed law with
+    good = {"patch": 0.955, "decay": 1.049, "torque": 1.0}
+    assert annulus.nu_verdict(good) == "confirmed"
+    # one measurement off by more than 5 %: the SPH force has another viscosity
+    for name in good:
+        for off in (0.90, 3.0):
+            assert annulus.nu_verdict(dict(good, **{name: off})) == "not reproduced"
+    # a measurement missing or not a number: the law was not tested
     for unfitted in (None, float("nan"), float("inf"), -float("inf"), 0.0, -1.0):
-        assert annulus.nu_verdict(unfitted) == "not reproduced", unfitted
-
-
-def _fake_fig_results(ratios_by_rings, fig_times, late_times=(5.0,)):
-    def rows(ratios):
-        return ([{"t": t, "nu_ratio": x} for t, x in zip(fig_times, ratios)]
-                + [{"t": t, "nu_ratio": 0.5} for t in late_times])
-    return {n: {"rows": rows(r)} for n, r in ratios_by_rings.items()}
-
-
-@pytest.mark.parametrize("ratios, want", [
-    ([0.99, 0.98, 0.95], "confirmed"),
-    ([0.80, 0.85, 0.82], "corrected"),
-    ([0.99, float("nan"), 0.95], "not reproduced"),     # a fit that gave NaN
-    ([], "not reproduced"),                             # no fit at the Fig. 1 times
-])
-def test_claim_nu_verdict_from_its_rule(monkeypatch, tmp_path, ratios, want):
-    from ringtheory.claims import LedgerConfig
-
-    config = LedgerConfig(out=tmp_path, progress=False, tiny=True)
-    s = annulus.annulus_settings(config)
-    fig_times = list(s["fig_times"])[:len(ratios)]
-    fake = _fake_fig_results({s["fig_rings"]: ratios}, fig_times)
-    monkeypatch.setattr(annulus, "fig_results", lambda cfg: fake)
-    got = annulus.claim_nu(config)
-    assert got.verdict == want
-    assert annulus.nu_verdict(got.data["mean_ratio"]) == want      # recomputed from its data
-    assert "not reproduced if no ratio was measured" in got.evidence
+        assert annulus.nu_verdict(dict(good, torque=unfitted)) == "not reproduced", unfitted
+    assert annulus.nu_verdict({"patch": 1.0, "decay": 1.0}) == "not reproduced"
+    assert annulus.nu_verdict(None) == "not reproduced"
 
 
 def _departed(n, t_dep, interval=0.05 * REV, steps_per_time=50.0, cpu_us=10.0):

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ringtheory.checks.rules import CONFIRMED, NOT_REPRODUCED
 from ringtheory.claims import Claim
 from ringtheory.claims.annulus_analysis import AGREEMENT, L1_TOLERANCE, agreement
 from ringtheory.claims.annulus_plots import (
@@ -43,8 +44,8 @@ from ringtheory.experiments.annulus import (
     ring_profile,
     series_data,
     smoothed_exact_profile,
-    split_times,
 )
+from ringtheory.experiments.viscosity import nu_evidence
 from ringtheory.paper_setup import ANNULUS
 
 __all__ = [
@@ -53,6 +54,7 @@ __all__ = [
     "INNER_EDGE_RULE",
     "InnerEdgeFirst",
     "NU_RULE",
+    "NuMeasured",
     "annulus_particles",
     "annulus_settings",
     "breakup_pattern",
@@ -69,7 +71,6 @@ __all__ = [
     "inner_edge_verdict",
     "lagrangian_profile",
     "near_ten_revolutions",
-    "nu_fitted",
     "nu_verdict",
     "onset_window",
     "remedy1_cost",
@@ -152,9 +153,49 @@ INNER_EDGE_RULE = AnyRun(
     "run", InnerEdgeFirst(INNER_EDGE_THRESHOLDS, ANNULUS.breakup_revolutions, ONSET_FACTOR),
     why=ANY_RUN_WHY)
 
+@dataclass(frozen=True)
+class NuMeasured(Rule):
+    """``nu_alpha_h_c_over_8``'s rule: every measurement of nu agrees with alpha h c / 8.
+
+    Reads ``{name: ratio}`` (measured nu over the printed ``alpha h c / 8``, one entry per
+    name of ``measurements``): ``confirmed`` if every ratio is measured (finite, > 0) and
+    within ``rtol`` of 1; ``not reproduced`` otherwise -- a ratio further off means the
+    SPH force has another viscosity than the printed law (no correction is offered: the
+    law is the claim), and a missing one means it was not tested.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus import NuMeasured
+    >>> rule = NuMeasured(0.05)
+    >>> rule({"patch": 0.977, "decay": 0.977, "torque": 1.02})
+    'confirmed'
+    >>> rule({"patch": 0.78, "decay": 0.78, "torque": 0.82}), rule({"patch": 1.0})
+    ('not reproduced', 'not reproduced')
+    """
+
+    rtol: float
+    measurements: tuple = (
+        ("patch", "the periodic patch's shear-wave force at t = 0 (the annulus's lattice and "
+                  "h/dr, k -> 0)"),
+        ("decay", "the shear wave's decay in time on that patch"),
+        ("torque", "the SPH viscous torque on the annulus's interior rings at t = 0"))
+
+    def describe(self):
+        names = "; ".join(f"{n} ({w})" for n, w in self.measurements)
+        return (f"{CONFIRMED} if nu / (alpha h c / 8) is measured (finite, > 0) and within "
+                f"{self.rtol:g} of 1 by each of: {names}; {NOT_REPRODUCED} if any ratio is "
+                f"further off (the SPH force would have another viscosity than the printed "
+                f"law) or was not measured")
+
+    def __call__(self, ratios):
+        ratios = ratios or {}
+        ok = all(RatioWithin.measured(ratios.get(n)) and abs(float(ratios[n]) - 1.0)
+                 <= self.rtol for n, _ in self.measurements)
+        return CONFIRMED if ok else NOT_REPRODUCED
+
+
 #: ``nu_alpha_h_c_over_8``'s rule
-NU_RULE = RatioWithin("the mean ratio", NU_RTOL,
-                      correction="the measured nu_eff is the correction")
+NU_RULE = NuMeasured(NU_RTOL)
 
 
 def fig1_assessment(series):
@@ -224,45 +265,18 @@ def fig1_verdict(series):
     return FIG1_RULE([c is not None and c["holds"] for c in checks]), checks
 
 
-def nu_fitted(mean_ratio):
-    """True if ``mean_ratio`` is a measured viscosity ratio: a finite number above zero
-    (None -- nothing fitted --, NaN, an infinity or a non-positive value is not).
-
-    Examples
-    --------
-    >>> from ringtheory.claims.annulus import nu_fitted
-    >>> nu_fitted(1.02), nu_fitted(None), nu_fitted(float("nan")), nu_fitted(-1.0)
-    (True, False, False, False)
-    """
-    try:
-        x = float(mean_ratio)
-    except (TypeError, ValueError):
-        return False
-    return bool(np.isfinite(x) and x > 0.0)
-
-
-def nu_verdict(mean_ratio):
-    """The verdict of the fitted nu_eff / (alpha h c / 8), ``mean_ratio``.
-
-    ``confirmed`` if it is a measured ratio (:func:`nu_fitted`) within :data:`NU_RTOL` of
-    1; ``corrected`` if it is a measured ratio further off (the measured nu_eff is then the
-    toolkit's correction of alpha h c / 8); ``not reproduced`` if no ratio was measured
-    (None, NaN, infinite or non-positive: there is nothing to correct the printed law with).
+def nu_verdict(ratios):
+    """The verdict of the measured ``{name: nu / (alpha h c / 8)}``: :data:`NU_RULE`.
 
     Examples
     --------
     >>> from ringtheory.claims.annulus import nu_verdict
-    >>> nu_verdict(1.02), nu_verdict(1.3), nu_verdict(None)
-    ('confirmed', 'corrected', 'not reproduced')
+    >>> nu_verdict({"patch": 0.98, "decay": 0.98, "torque": 1.02})
+    'confirmed'
+    >>> nu_verdict({"patch": 0.98, "decay": 0.98, "torque": 1.3}), nu_verdict(None)
+    ('not reproduced', 'not reproduced')
     """
-    return NU_RULE(mean_ratio)
-
-
-def _mean_ratio(rows):
-    """Mean ``nu_ratio`` of ``rows``; None if there is none (no fit at the Fig. 1 times);
-    NaN if a fit gave NaN (:func:`nu_verdict` reads both as not measured)."""
-    ratios = [np.nan if r["nu_ratio"] is None else float(r["nu_ratio"]) for r in rows]
-    return float(np.mean(ratios)) if ratios else None
+    return NU_RULE(ratios)
 
 
 def near_ten_revolutions(onset):
@@ -627,59 +641,67 @@ def claim_fig1(config):
 def claim_nu(config):
     """``nu_alpha_h_c_over_8``: the SPH viscous force acts as nu = alpha h c / 8.
 
+    The evidence is :func:`ringtheory.experiments.viscosity.nu_evidence` (a periodic patch
+    and the annulus at t = 0: ~3 s), the rule :data:`NU_RULE`.
+
     Examples
     --------
-    Even the tiny claim runs for ~4 s; :func:`nu_verdict` shows the rule; the ledger
-    finds the claim by its id:
-
     >>> from ringtheory.claims import get_claim_function
     >>> from ringtheory.claims.annulus import claim_nu
     >>> get_claim_function("nu_alpha_h_c_over_8") is claim_nu
     True
     """
-    s = annulus_settings(config)
-    results = fig_results(config)
-    main = results[s["fig_rings"]]
-    early, late = split_times(main["rows"], s["fig_times"])
-    ratios = [r["nu_ratio"] for r in early]
-    mean_ratio = _mean_ratio(early)
-    by_res = {n: _mean_ratio(split_times(results[n]["rows"], s["fig_times"])[0])
-              for n in sorted(results)}
     from ringtheory import checks
 
+    ev = nu_evidence(config)
+    ratios = {"patch": ev["patch_ratio"], "decay": ev["decay_ratio"],
+              "torque": ev["torque_ratio"]}
+    verdict = nu_verdict(ratios)
     theory = [f"[{c.id}] {c.verdict}: {c.derived}"
               for c in checks.results(("nu_alpha_h_c_over_8",))]
-    fitted = nu_fitted(mean_ratio)
-    spread = float(np.std(ratios)) if fitted else None
-    verdict = nu_verdict(mean_ratio)
-
-    def fmt(x):
-        return f"{x:.3f}" if nu_fitted(x) else ("no fit" if x is None else str(x))
-
-    value = (f"nu_eff / (alpha h c / 8) = {mean_ratio:.3f} (spread {spread:.3f}; "
-             if fitted else f"nu_eff / (alpha h c / 8) not measured ({fmt(mean_ratio)}; ")
+    p, hx, d, tq = ev["patch"], ev["hexagonal"], ev["decay"], ev["torque"]
+    res = ", ".join(f"{r['ratio']:.4f} at h = {r['h_over_dr']:g} dr" for r in ev["resolution"])
+    scale = ("" if ev["alpha_scale"] == 1.0 else
+             f" The SPH force was evaluated with alpha x {ev['alpha_scale']:g} (a mutation "
+             f"test): the ratios are against the unscaled alpha h c / 8.")
+    value = (f"nu / (alpha h c / 8) = {ratios['patch']:.3f} (periodic patch), "
+             f"{ratios['decay']:.3f} (shear-wave decay), {ratios['torque']:.3f} (t = 0 torque, "
+             f"{tq['n_rings']} rings); zeta / nu = {ev['zeta_over_nu']:.3f}")
     return Claim(
         id="nu_alpha_h_c_over_8",
         claim="The kinematic viscosity of the SPH viscous force is nu = alpha h c / 8",
         paper_value="nu = alpha h c / 8",
-        toolkit_value=value + f"{s['fig_rings']} rings, t <= {max(s['fig_times']):g})",
+        toolkit_value=value,
         verdict=verdict,
-        evidence=(f"Mode {config.mode}. nu_eff fitted at t = "
-                  + ", ".join(f"{r['t']:g}" for r in early) + " to the SPH Lagrangian ring "
-                  "profile with the exact solution as model: ratios "
-                  + (", ".join(fmt(x) for x in ratios) or "none")
-                  + f". h = {MAIN_H:g} dr (the scene's default: at t = 0 its SPH viscous torque "
-                  "on the interior rings is 0.98-1.06 of the continuum torque, against 0.87-0.90 "
-                  "at h = dr, so the fit tests the force law rather than its discretisation). "
-                  "Mean ratio by resolution: "
-                  + ", ".join(f"{n} rings {fmt(v)}" for n, v in by_res.items())
-                  + ". At later times (rings > 2h apart) the fit gives "
-                  + ", ".join(f"{fmt(r['nu_ratio'])} at t = {r['t']:g}" for r in late)
-                  + ": no longer a viscosity. " + NU_RULE.sentence()
+        evidence=(f"Mode {config.mode}. Continuum limit (ringtheory.viscous_stress): the pair "
+                  f"force is nu lap v + zeta grad div v with nu = (alpha h c / 8) f, f = "
+                  f"{ev['viscosity_factor']:.5f} at eta^2 = {ev['eta2_over_h2']:g} h^2 and the "
+                  f"{ev['support']:g} h cut (f = 1 - e + e^2 e^e E1(e) uncut), and zeta = 2 nu "
+                  f"(2D convention; 5 nu / 3 in the Navier-Stokes one). Periodic patch without "
+                  f"gravity, the annulus's {p['lattice']} lattice (rows dr apart, every other "
+                  f"one shifted by half a spacing) at h = {p['h_over_dr']:g} dr: the force of a "
+                  f"shear wave v_x = A sin(k y) projected on it at kh = "
+                  + ", ".join(f"{x:.3f}" for x in p["kh"])
+                  + f", extrapolated to k -> 0, gives nu = {p['ratio']:.4f} alpha h c / 8 "
+                  f"({p['ratio'] / ev['viscosity_factor']:.4f} of the continuum nu: the "
+                  f"lattice's rank-4 anisotropy, which falls with h/dr: {res}; on the "
+                  f"hexagonal lattice, isotropic to rank 4, {hx['ratio']:.4f}, i.e. "
+                  f"{hx['ratio'] / ev['viscosity_factor']:.4f} of the continuum), and the "
+                  f"compression wave zeta / nu = {p['zeta_over_nu']:.4f} "
+                  f"({hx['zeta_over_nu']:.4f} hexagonal). Its decay in time (RK4, "
+                  f"{d['steps']} steps, kh = {d['kh']:.3f}, divided by the continuum's own "
+                  f"finite-k factor {d['continuum_k_factor']:.5f}): {ratios['decay']:.4f}. "
+                  f"The annulus ({tq['n_rings']} rings, h = {MAIN_H:g} dr) at t = 0: interior "
+                  f"SPH torque / continuum torque of the scene's nu = {tq['interior_slope']:.4f}, "
+                  f"times nu_scene / (alpha h c / 8) = "
+                  f"{tq['nu_scene'] / tq['alpha_h_c_over_8']:.5f}: {ratios['torque']:.4f}."
+                  + scale + " The former rule, nu fitted to the radial drift at t <= 1, is "
+                  "not used: over t < 1/Omega a torque moves a ring radially only at O(t^3), "
+                  "and that fit moves opposite to the true nu when the SPH viscosity is "
+                  "scaled. " + NU_RULE.sentence()
                   + " Continuum theory (ringtheory.linear): "
                   + ("; ".join(theory) if theory else "no viscosity check found")),
-        data={"ratios": ratios, "mean_ratio": mean_ratio, "by_resolution": by_res,
-              "rtol": NU_RTOL},
+        data={"ratios": ratios, "rtol": NU_RTOL, "measurements": ev},
     )
 
 
