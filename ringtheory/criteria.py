@@ -56,9 +56,9 @@ ONSET_FACTOR = 1.5
 NU_RTOL = 0.05
 #: the SPH "reproduces the viscous torque" at a sample when the interior rings' torque
 #: fraction (mass-weighted slope of SPH on continuum ring torques) is within 10 % of 1:
-#: at t = 0 it is 0.990 / 1.022 / 0.996 at 7 / 11 / 21 rings (h = 1.5 dr) and single
+#: at t = 0 it is 1.000 / 1.033 / 1.007 at 7 / 11 / 21 rings (h = 1.5 dr) and single
 #: interior rings scatter by up to 9 % at 7 rings (the few-ring Gaussian), so 10 % is
-#: what the method reaches where it works; h = dr (0.87-0.89) falls outside
+#: what the method reaches where it works; h = dr (0.88-0.90) falls outside
 TORQUE_RTOL = 0.10
 #: particles "near apastron" / "near periastron": cos(true anomaly) below -0.5 / above
 #: 0.5 (within 60 degrees of either apsis)

@@ -99,12 +99,14 @@ def moment_factor_expression(truncated=False):
             raise ArithmeticError(f"the fourth moment {derived} is not {closed}")
         return closed
     parts = sp.apart(u**2 / (u + e), u)
-    if sp.simplify(parts - (u - e + e**2 / (u + e))) != 0:
+    poly = sp.Poly(sp.expand(parts - e**2 / (u + e)), u)       # u - e
+    if poly.degree() != 1 or sp.simplify(parts - poly.as_expr() - e**2 / (u + e)) != 0:
         raise ArithmeticError(f"unexpected partial fractions {parts}")
-    poly = sp.integrate((u - e) * sp.exp(-u), (u, 0, S))
+    moments = [sp.integrate(u**p * sp.exp(-u), (u, 0, S)) for p in (1, 0)]
+    lead = sum(cf * m for cf, m in zip(poly.all_coeffs(), moments))
     # int_0^S e^-u / (u + e) du = e^e int_e^(e+S) e^-w / w dw = e^e (E1(e) - E1(e + S))
     tail = e**2 * sp.exp(e) * (sp.expint(1, e) - sp.expint(1, e + S))
-    return (sp.simplify(poly) + tail) / (1 - sp.exp(-S))
+    return (lead + tail) / (1 - sp.exp(-S))
 
 
 @functools.cache
@@ -179,14 +181,15 @@ def continuum_force():
 
 
 @functools.cache
-def _factor_functions():
+def _factor_function(truncated, e_zero=False):
+    """The lambdified factor: uncut f(e), cut f(e, S), or cut at e = 0, f(S)."""
     from ringtheory._lambdify import numeric
 
     s = stress_symbols()
-    full = numeric([s["e"]], moment_factor_expression())
-    cut = numeric([s["e"], s["S"]], moment_factor_expression(truncated=True))
-    cut0 = numeric([s["S"]], moment_factor_expression(truncated=True).subs(s["e"], 0))
-    return full, cut, cut0
+    expr = moment_factor_expression(truncated)
+    if e_zero:
+        return numeric([s["S"]], expr.subs(s["e"], 0))
+    return numeric([s["e"], s["S"]] if truncated else [s["e"]], expr, cse=False)
 
 
 def viscosity_factor(eta2_over_h2=ETA2_OVER_H2, support=None):
@@ -213,14 +216,14 @@ def viscosity_factor(eta2_over_h2=ETA2_OVER_H2, support=None):
     0.990349
     """
     e = V.as_nonnegative(eta2_over_h2, "eta2_over_h2")
-    full, cut, cut0 = _factor_functions()
     zero = e == 0
     safe = np.where(zero, 1.0, e)                  # e^e E1(e) is infinite at e = 0
     if support is None:
-        out = np.where(zero, 1.0, full(safe))
+        out = np.where(zero, 1.0, _factor_function(False)(safe))
     else:
         S = V.positive_scalar(support, "support") ** 2
-        out = np.where(zero, cut0(S), cut(safe, S))
+        cut0 = _factor_function(True, e_zero=True)(S) if np.any(zero) else 0.0
+        out = np.where(zero, cut0, _factor_function(True)(safe, S))
     return float(out) if out.ndim == 0 else out
 
 

@@ -153,8 +153,8 @@ def test_sph_ring_torque_against_a_hand_computation():
 @pytest.mark.parametrize("n_rings", [7, 21])
 def test_sph_torque_matches_the_continuum_at_t0(n_rings):
     """h = 1.5 dr: the interior rings carry the continuum torque (mass-weighted slope,
-    measured 0.990 at 7 rings, 0.996 at 21, 1.022 at 11; the few-ring discretisation
-    of the Gaussian moves it by ~2 %); h = dr carries only 0.87-0.89 (spacing-limited)."""
+    measured 1.000 at 7 rings, 1.007 at 21, 1.033 at 11; the few-ring discretisation
+    of the Gaussian moves it by ~2 %); h = dr carries only 0.88-0.90 (spacing-limited)."""
     n = int(round(22420 * (n_rings / 21) ** 2))
     good = ring_torques(sph.annulus(n_rings, n, radial_velocity="zero"))
     assert abs(good.interior_slope - 1.0) < 0.03, good.interior_slope

@@ -66,8 +66,14 @@ def test_annulus_paper_case_counts_and_surface_density():
     counts = np.array(p["n_per_ring"])
     share = 22420 * sc.ring_radii / sc.ring_radii.sum()
     assert np.all(np.abs(counts - share) < 1)
-    # nu = alpha h c / 8 with the documented choice h = 1.5 dr, alpha = 1
-    np.testing.assert_allclose(sc.alpha * sc.h * sc.c / 8, 2.5e-4, rtol=1e-14)
+    # the operator's nu = (alpha h c / 8) f(eta^2/h^2) (3.5 h cut) is the asked 2.5e-4 with
+    # the documented choice h = 1.5 dr, alpha = 1; the paper's alpha h c / 8 is 2.5e-4 / f
+    from ringtheory.viscous_stress import sph_viscosity, viscosity_factor
+
+    assert sph_viscosity(sc.alpha, sc.c, sc.h, sc.eta2, sc.support) == pytest.approx(
+        2.5e-4, rel=1e-14)
+    np.testing.assert_allclose(sc.alpha * sc.h * sc.c / 8,
+                               2.5e-4 / viscosity_factor(0.01, support=3.5), rtol=1e-14)
     assert sc.h == pytest.approx(1.5 * 0.1 / 21)
     # binned Sigma on the ring cells equals eq. (1) at the cell centres (exactly:
     # each cell's area is 2 pi r_k dr), normalised to peak 1 like the spreading module
@@ -117,12 +123,13 @@ def _azimuthal_viscous_force_ratio(sc):
     return per_ring[mid] / F[mid]
 
 
-@pytest.mark.parametrize("h_over_dr, lo, hi", [(1.0, 0.85, 0.92), (1.5, 0.96, 1.08)])
+@pytest.mark.parametrize("h_over_dr, lo, hi", [(1.0, 0.86, 0.93), (1.5, 0.97, 1.09)])
 def test_annulus_viscosity_against_continuum_torque(h_over_dr, lo, hi):
-    """The paper's nu = alpha h c / 8 is the continuum value; the discrete annulus
-    with h = dr carries only 0.87-0.90 of the continuum viscous torque (the
-    spacing is not << h), h = 1.5 dr (the default) 0.98-1.06.  Measured ranges
-    over the central rings; the bounds allow ~2 % either side."""
+    """The scene's c gives the SPH operator's continuum nu = (alpha h c / 8) f the asked
+    value (ringtheory.viscous_stress); the discrete annulus with h = dr carries only
+    0.88-0.91 of the continuum viscous torque (the spacing is not << h), h = 1.5 dr (the
+    default) 0.99-1.07.  Measured ranges over the central rings; the bounds allow ~2 %
+    either side."""
     sc = sph.annulus(radial_velocity=False, h=h_over_dr * 0.1 / 21)
     ratio = _azimuthal_viscous_force_ratio(sc)
     assert lo < ratio.min() and ratio.max() < hi, ratio

@@ -530,7 +530,7 @@ def _scaling_text(scaling, remedy):
 def _h_choice_text():
     return (f"Smoothing length: the main run uses h = {MAIN_H:g} dr, the scene's default "
             f"(ringtheory.sph.annulus), because at t = 0 the SPH viscous torque on the interior "
-            f"rings is 0.98-1.06 of the continuum torque there, against 0.87-0.90 at h = dr "
+            f"rings is 0.99-1.07 of the continuum torque there, against 0.88-0.91 at h = dr "
             f"(spacing-limited); h = 1 and 2 dr are run beside it, and an adaptive h (the "
             f"section-4 remedy: ringtheory.sph.annulus(smoothing='adaptive'), h_i = eta_h "
             f"n_i^(-1/2) from the number density, calibrated so that the middle ring has "

@@ -12,9 +12,10 @@ Scene (:func:`make_scene`, the one factory of every annulus run in this package)
 ``ringtheory.sph.annulus`` (concentric rings of uniform number density, masses
 proportional to eq. (1), Keplerian plus Pringle's v_r, ``h = 1.5 dr``
 (:data:`MAIN_H`, the scene's default; 1 and 2 dr and an adaptive h as variants),
-``c = 8 nu / (alpha h)``), with the Fig. 1 parameters of
-:data:`ringtheory.paper_setup.ANNULUS`; its variants (G M, the kernel cut, the ring
-lattice, the initial v_r, Monaghan's switch) are keywords of the same factory.
+``c = 8 nu / (alpha h f)``, f the eta^2 factor of :mod:`ringtheory.viscous_stress`),
+with the Fig. 1 parameters of :data:`ringtheory.paper_setup.ANNULUS`; its variants (G M,
+the kernel cut, the ring lattice, the initial v_r, Monaghan's switch) are keywords of the
+same factory.
 
 SPH profile.  The rings stay thin and move radially as wholes, so a binned
 histogram of particle masses is a comb.  The "heavy points" of Fig. 1 are the
@@ -322,8 +323,8 @@ def _settings(config):
 
 
 #: the main smoothing length, in ring spacings: the scene's default.  At t = 0 the SPH
-#: viscous torque on the interior rings is 0.98-1.06 of the continuum torque at 1.5 dr,
-#: against 0.87-0.90 at h = dr (spacing-limited) and 1.00-1.14 at 2 dr (smoothing over
+#: viscous torque on the interior rings is 0.99-1.07 of the continuum torque at 1.5 dr,
+#: against 0.88-0.91 at h = dr (spacing-limited) and 1.01-1.15 at 2 dr (smoothing over
 #: h/l); measured in tests/test_sph_scenes.py and the ``ringtheory.sph.annulus`` docstring
 MAIN_H = ANNULUS_H_OVER_DR
 #: the longest annulus run, in revolutions at r1 (the paper's ten and room beyond): the

@@ -491,7 +491,7 @@ def ring_torques(state_or_scene):
     >>> from ringtheory.sph.diagnostics import ring_torques
     >>> torques = ring_torques(sph.annulus(3, 200))
     >>> [round(float(x), 2) for x in torques.ratio]   # SPH / continuum, per ring
-    [0.46, 0.45, 0.46]
+    [0.47, 0.46, 0.47]
     >>> torques.time
     0.0
     """

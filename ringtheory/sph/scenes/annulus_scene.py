@@ -17,6 +17,7 @@ import numpy as np
 from ... import _validation as V
 from ...model import ANNULUS_H_OVER_DR
 from ...paper_setup import ANNULUS
+from ...viscous_stress import viscosity_factor
 from .. import _checks as C
 from ..smoothing import check_smoothing
 from ._setup import _check_placed, _default_h, _eta2, _place, _ring_particles
@@ -79,15 +80,18 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
     gm = 1: Re = 3578).
 
     The choice of SPH parameters (not stated in the paper): ``h = 1.5 dr``,
-    ``alpha = 1`` and then ``c = 8 nu / (alpha h)`` so that the continuum
-    viscosity is ``nu = alpha h c / 8`` (paper case: h = 0.00714, c = 0.28).
+    ``alpha = 1`` and then ``c = 8 nu / (alpha h f)`` so that the continuum
+    viscosity of the SPH operator, ``(alpha h c / 8) f``, is the asked nu: f =
+    :func:`ringtheory.viscous_stress.viscosity_factor` of ``eta^2/h^2`` and the
+    kernel cut (0.99035 at 0.01 and 3.5 h; the paper's ``nu = alpha h c / 8``
+    ignores eta).  Paper case: h = 0.00714, c = 0.2827 (0.2800 without f).
     Only the product ``alpha c h`` enters the force when there is no pressure.
     Why 1.5 dr: the discrete SPH shear viscosity equals ``alpha h c / 8`` only
     when the particle spacing is << h and h << l.  Measured on this annulus
     at t = 0 (azimuthal viscous force per ring against the continuum
     ``(1/(Sigma r^2)) d/dr(nu Sigma r^3 dOmega/dr)``, tests/test_sph_scenes.py):
-    h = dr gives 0.87-0.90 of it (spacing-limited, the same at 42 rings),
-    h = 1.5 dr gives 0.98-1.06, h = 2 dr 1.00-1.14 (smoothing over h/l).
+    h = dr gives 0.88-0.91 of it (spacing-limited, the same at 42 rings),
+    h = 1.5 dr gives 0.99-1.07, h = 2 dr 1.01-1.15 (smoothing over h/l).
     1.5 dr is also the cheapest per orbit (the viscous step limit scales as
     h^2 / nu).
 
@@ -170,10 +174,16 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
     h = _default_h(h, ANNULUS_H_OVER_DR * dr,
                    f"the default {ANNULUS_H_OVER_DR:g} (r2 - r1) / n_rings")
     eta2 = _eta2(eta2, h)
-    c = 8.0 * nu / (alpha * h)
-    if not math.isfinite(c):
+    support = V.positive_scalar(support, "support")
+    # the SPH operator's nu is (alpha h c / 8) f(eta^2/h^2) with the cut kernel's moments
+    # (ringtheory.viscous_stress): c is the sound speed that gives the asked nu
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        e = eta2 / (h * h)
+        factor = float(viscosity_factor(e, support)) if math.isfinite(e) else math.nan
+        c = 8.0 * nu / (alpha * h * factor)
+    if not math.isfinite(c) or c <= 0:
         raise ValueError(f"nu={nu!r}, alpha={alpha!r} and h={h!r} give a non-finite sound speed "
-                         f"c = 8 nu / (alpha h)")
+                         f"c = 8 nu / (alpha h f)")
     radii = r1 + (np.arange(n_rings) + 0.5) * dr
     share = n_particles * radii / radii.sum()
     counts = np.floor(share).astype(int)
@@ -257,6 +267,6 @@ SCENE = SceneEntry(
     "annulus", annulus, "the spreading Gaussian annulus of section 1 (figure 1)",
     options=(Option("n_rings", int, "annulus rings"),
              Option("n_particles", int, "annulus particles"),
-             Option("nu", float, "kinematic viscosity (c = 8 nu / (alpha h))"),
+             Option("nu", float, "kinematic viscosity (c = 8 nu / (alpha h f))"),
              *PHYSICS_OPTIONS),
     orbit_radius="r1")
