@@ -107,3 +107,20 @@ def test_alpha_scales_the_measured_viscosity():
 def test_bad_input(call):
     with pytest.raises(ValueError):
         call()
+
+
+def test_single_k_error_falls_with_kh():
+    # without the k -> 0 extrapolation Gamma / k^2 carries the continuum's finite-k error,
+    # ~(kh)^2/12 (shear) and 5 (kh)^2/36 (compression): on the hexagonal lattice at
+    # h = 1.5 dr it is within 1 % of nu (3 nu) for kh <= 0.3 (shear) and kh <= 0.25
+    # (compression), and grows with kh
+    h = 1.5
+    nu = _closed(h)
+    for wave, target, kh_max in (("shear", 1.0, 0.3), ("compression", 3.0, 0.25)):
+        errs = []
+        for mode in (1, 2, 4):
+            d = P.wave_damping(wave, h, mode=mode, n_wave=64, n_across=4, lattice="hexagonal")
+            errs.append((d.kh, abs(d.nu_measured / (target * nu) - 1)))
+        assert all(b[1] > a[1] for a, b in zip(errs, errs[1:])), errs
+        assert all(e < 0.01 for kh, e in errs if kh <= kh_max), errs
+        assert errs[-1][1] > 0.02, errs                    # kh = 0.63: visibly off

@@ -25,7 +25,8 @@ its equations, what it measures and how to run it alone.
   (the scan, its laws, the two explanations, the convergence runs; the sweep's task);
 * :mod:`~ringtheory.experiments.ring`: the single ring -- the growth measurement grid, the
   noisy-ring series and the Fig. 2 run;
-* :mod:`~ringtheory.experiments.double_ring`: two rings closer and farther than 2h.
+* :mod:`~ringtheory.experiments.double_ring`: two rings closer and farther than 2h;
+* :mod:`~ringtheory.experiments.viscosity`: nu measured by a periodic patch and a torque.
 
 Nothing is imported at ``import ringtheory.experiments``; import the module you need.
 """
