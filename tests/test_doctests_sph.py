@@ -30,6 +30,7 @@ MODULES = (
     "ringtheory.sph.snapshots",
     "ringtheory.sph.diagnostics",
     "ringtheory.sph.smoothing",
+    "ringtheory.sph.periodic",
     "ringtheory.engine",
     "ringtheory.sweep",
     "ringtheory.claims",

@@ -155,7 +155,14 @@ class WaveDamping(NamedTuple):
     ``gamma`` the damping rate; ``k`` the wavenumber; ``nu_measured = gamma / k^2``
     (nu for the shear wave, nu + zeta for the compression wave); ``h``, ``dr``, ``kh``;
     ``leak`` the largest force component not along the wave, over ``gamma A`` (0 up to
-    round-off on a square lattice, by its symmetry).
+    round-off on these lattices, by their symmetry).
+
+    Examples
+    --------
+    >>> from ringtheory.sph.periodic import wave_damping
+    >>> d = wave_damping("compression", 1.5, n_wave=32, n_across=4, lattice="hexagonal")
+    >>> d.wave, round(d.nu_measured / (3 * 1.5 / 8), 2), d.leak < 1e-10   # nu + zeta ~ 3 nu
+    ('compression', 0.98, True)
     """
 
     wave: str
