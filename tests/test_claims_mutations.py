@@ -98,8 +98,7 @@ CASES = {
                       {"break-up x 1.3 in every run", "break-up x 0.7 in every run"}),
 }
 
-#: SPH-backed claims whose rule another change rewrites: they carry the hook, and their
-#: new rules declare their mutations (the nu claim's: SPH nu x 0.8 and x 1.25)
+#: SPH-backed claims whose mutations are tested by a test of their own below
 HOOK_ONLY = {"nu_alpha_h_c_over_8": annulus.NU_RULE,
              "breakup_origin": reynolds.BreakupOrigin(("cut 3h", "cut 4h"))}
 
@@ -189,16 +188,18 @@ def test_double_ring_stands_on_never_merged_not_on_the_2h_drift():
 
 
 # --- the hook for rules rewritten elsewhere ----------------------------------------------------
-def test_the_nu_rule_takes_its_mutations_through_the_hook():
+def test_the_nu_rule_declares_the_sph_viscosity_scaled():
+    """SPH nu x 0.8 and x 1.25 (every measured ratio scales with the force's coefficient)
+    flip the confirmed verdict; the measured ratios themselves under those alphas are
+    tested in tests/test_claims_nu.py."""
     rule = annulus.NU_RULE
-    assert rule.falsification(1.0)["falsifiable"] is None     # none declared yet
-    declared = dataclasses.replace(rule, mutate=tuple(
-        Mutation(f"SPH nu x {f:g}", lambda r, f=f: (f * r,)) for f in (0.8, 1.25)))
-    f = declared.falsification(1.0)
+    measured = {"patch": 0.977, "decay": 0.977, "torque": 1.023}
+    f = rule.falsification(measured)
     assert f["falsifiable"] is True
-    assert [m["verdict"] for m in f["mutations"]] == ["corrected", "corrected"]
+    assert [m["name"] for m in f["mutations"]] == ["SPH nu x 0.8", "SPH nu x 1.25"]
+    assert [m["verdict"] for m in f["mutations"]] == ["not reproduced", "not reproduced"]
     # a rule that failed on its own evidence can fail, whatever it declares
-    assert rule.falsification(1.5)["falsifiable"] is True
+    assert rule.falsification({"patch": 0.7})["falsifiable"] is True
 
 
 def test_breakup_origin_carries_the_hook():

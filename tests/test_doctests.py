@@ -27,6 +27,7 @@ MODULES = (
     "ringtheory.spreading_solver",
     "ringtheory.linear",
     "ringtheory.shearing_sheet",
+    "ringtheory.viscous_stress",
 )
 
 @pytest.mark.parametrize("name", MODULES)
