@@ -22,7 +22,8 @@ from __future__ import annotations
 
 __all__ = [
     "ABOUT_FACTOR", "APSIS_COS", "BREAKUP_SCATTER", "DECIDED_SCATTER", "DOUBLE_TOGETHER_RTOL",
-    "DOUBLE_PHASE_RTOL", "FIG2_BROADENED_FRACTION", "FIG2_GROWTH_FACTOR",
+    "DOUBLE_PHASE_RTOL", "EXPONENTIAL_MIN_EFOLDS", "EXPONENTIAL_RESIDUAL",
+    "FIG2_BROADENED_FRACTION", "FIG2_GROWTH_FACTOR", "GROWTH_SATURATION_DR",
     "GROWTH_RTOL", "GROWTH_SIGNIFICANCE", "INNER_EDGE_THRESHOLDS",
     "ISOLATION_GAP", "L1_LEVELS", "L1_TOLERANCE", "LINEAR_MARGIN", "NU_RTOL", "ONSET_FACTOR",
     "ONSET_RTOL", "ONSET_WIDTH_OVER_H", "PLAUSIBLE_NOISE", "TORQUE_RTOL",
@@ -75,6 +76,17 @@ GROWTH_SIGNIFICANCE = 2.0
 #: latest (seeded with its share over the ring's modes): the margins are the 0.25-revolution
 #: sampling of the break-up over the 1-5 revolutions where it falls (``breakup_origin``)
 LINEAR_MARGIN = (0.8, 1.25)
+#: a mode of ring 0 has left its linear phase once its radial amplitude reaches this many
+#: dr (a tenth of the break-up scatter; its azimuthal displacement, ~3 times the radial
+#: for the fast section-2 modes, is then ~3 % of the particle spacing)
+GROWTH_SATURATION_DR = 0.01
+#: an exponential phase: one exponential fits every sample of it with an rms residual of
+#: ln(amplitude) at most 0.1 (10 % in amplitude; the recorded amplitudes carry 3
+#: significant digits, and the radial amplitude of a growing mode beats with its
+#: epicyclic partner by a few % between samples)
+EXPONENTIAL_RESIDUAL = 0.1
+#: ... spanning at least this many e-folds (fewer cannot tell growth from a transient)
+EXPONENTIAL_MIN_EFOLDS = 2.0
 
 # --- the single ring and the double ring (section 3) ---------------------------------------
 #: onset = the ring's rms radial width reaches this fraction of h (the fastest modes are

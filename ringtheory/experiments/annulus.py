@@ -334,6 +334,9 @@ MAX_REVOLUTIONS = 12.0
 MODE_RINGS = 3
 #: highest azimuthal mode number recorded
 MODE_MAX = 32
+#: significant digits of the recorded lattice spectrum of ring 0 (its growth is read on a
+#: logarithmic scale over ~15 e-folds: 3 digits put 1e-3 relative error on each sample)
+SPECTRUM_DIGITS = 3
 
 
 def adaptive_supported():
@@ -435,7 +438,14 @@ def ring_profile(state):
     dict
         ``R`` (n_rings,) mean radii, ``rho`` (n_rings,) mean summation density,
         ``rho_std`` (n_rings,), ``scatter`` (n_rings,) rms radial scatter of each
-        ring about its mean radius, ``ecc`` (n_rings,) rms eccentricity.
+        ring about its mean radius, ``ecc`` (n_rings,) rms eccentricity; ``modes``
+        (MODE_RINGS, MODE_MAX): the innermost rings' amplitudes of the radial displacement
+        (in dr) at m = 1..MODE_MAX in azimuth; ``spectrum0`` (n0 // 2 + 1,): ring 0's
+        radial displacement (dr) at every lattice wavenumber k = 0..n0 // 2 of its
+        particles taken in their set-up order (the section-2 k: particle j at phase
+        2 pi j k / n0), :data:`SPECTRUM_DIGITS` digits; ``lattice_peak`` (n_rings, 2):
+        ``[k, amplitude]`` of its largest lattice wavenumber above
+        MODE_MAX (the short waves ``modes`` cannot see), for every ring.
 
     Examples
     --------
@@ -443,7 +453,9 @@ def ring_profile(state):
     >>> from ringtheory.sph import run
     >>> p = ring_profile(run(make_scene(3), 0.05, progress=False))
     >>> sorted(p)
-    ['R', 'ecc', 'h', 'modes', 'rho', 'rho_std', 'scatter']
+    ['R', 'ecc', 'h', 'lattice_peak', 'modes', 'rho', 'rho_std', 'scatter', 'spectrum0']
+    >>> len(p["spectrum0"]) == int((make_scene(3).ring_index == 0).sum()) // 2 + 1
+    True
     >>> [round(float(r), 3) for r in p["R"]]
     [0.813, 0.85, 0.887]
     """
@@ -469,14 +481,23 @@ def ring_profile(state):
         hs = np.broadcast_to(np.asarray(hs, dtype=float), r.shape)
         out_h = [float(hs[idx == k].mean()) for k in range(len(sc.ring_radii))]
     m = np.arange(1, MODE_MAX + 1)
-    out = {key: [] for key in ("R", "rho", "rho_std", "scatter", "ecc", "modes")}
+    out = {key: [] for key in ("R", "rho", "rho_std", "scatter", "ecc", "modes",
+                               "lattice_peak")}
+    theta0 = np.asarray(sc.theta0)
     for k in range(nr):
         sel = idx == k
         rk = r[sel]
+        d = (rk - rk.mean()) / dr
         if k < MODE_RINGS:
-            d = (rk - rk.mean()) / dr
             amp = 2.0 / d.size * np.abs(np.exp(-1j * np.outer(m, phi[sel])) @ d)
             out["modes"].append([float(a) for a in amp])
+        # the same displacement over the ring's lattice (particles in set-up order)
+        lat = 2.0 / d.size * np.abs(np.fft.rfft(d[np.argsort(theta0[sel], kind="stable")]))
+        if k == 0:
+            out["spectrum0"] = [float(f"{a:.{SPECTRUM_DIGITS}g}") for a in lat]
+        top = (MODE_MAX + 1 + int(np.argmax(lat[MODE_MAX + 1:])) if lat.size > MODE_MAX + 1
+               else int(np.argmax(lat)))
+        out["lattice_peak"].append([top, float(f"{lat[top]:.4g}")])
         out["R"].append(float(rk.mean()))
         out["rho"].append(float(np.mean(rho[sel])))
         out["rho_std"].append(float(np.std(rho[sel])))
