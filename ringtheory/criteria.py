@@ -21,12 +21,14 @@ Examples
 from __future__ import annotations
 
 __all__ = [
-    "ABOUT_FACTOR", "APSIS_COS", "BREAKUP_SCATTER", "DECIDED_SCATTER", "DOUBLE_TOGETHER_RTOL",
+    "ABOUT_FACTOR", "APSIS_COS", "BREAKUP_SCATTER", "CONTINUUM_RATE_RTOL",
+    "CONTINUUM_SLOWER_FACTOR", "DECIDED_SCATTER", "DOUBLE_TOGETHER_RTOL",
     "DOUBLE_PHASE_RTOL", "EXPONENTIAL_MIN_EFOLDS", "EXPONENTIAL_RESIDUAL",
     "FIG2_BROADENED_FRACTION", "FIG2_GROWTH_FACTOR", "GROWTH_SATURATION_DR",
     "GROWTH_RTOL", "GROWTH_SIGNIFICANCE", "INNER_EDGE_THRESHOLDS",
-    "ISOLATION_GAP", "L1_LEVELS", "L1_TOLERANCE", "LINEAR_MARGIN", "NU_RTOL", "ONSET_FACTOR",
-    "ONSET_RTOL", "ONSET_WIDTH_OVER_H", "PLAUSIBLE_NOISE", "TORQUE_RTOL",
+    "ISOLATION_GAP", "L1_LEVELS", "L1_TOLERANCE", "LATTICE_K_OVER_N", "LINEAR_MARGIN",
+    "NU_RTOL", "ONSET_FACTOR", "ONSET_RTOL", "ONSET_WIDTH_OVER_H", "PLAUSIBLE_NOISE",
+    "SECTION2_COUPLED_RTOL", "SPIRAL_OVER_SPREADING", "TORQUE_RTOL",
 ]
 
 # --- the annulus (section 1) -------------------------------------------------------------
@@ -87,6 +89,31 @@ GROWTH_SATURATION_DR = 0.01
 EXPONENTIAL_RESIDUAL = 0.1
 #: ... spanning at least this many e-folds (fewer cannot tell growth from a transient)
 EXPONENTIAL_MIN_EFOLDS = 2.0
+#: the SPH mode "follows the particle lattice" (``breakup_origin``) when its wavenumber on
+#: its ring is at least this fraction of the ring's particle number n (k near n/2: a
+#: wavelength of at most 3.3 particle spacings), the band where section 2's rate is within
+#: 12 % of its fastest (k = n/2) for ring 0 of the annulus at h = 1.5 dr
+LATTICE_K_OVER_N = 0.3
+#: the measured growth rate is "section 2's with the measured coupling" when within 30 %
+#: of the cubic (15) at ring 0's measured epsilon: the single-ring model takes the
+#: neighbours in only through the density (epsilon with them is ~1.7 times the isolated
+#: ring's), not their own displacements, which carry the same k at comparable amplitude;
+#: 30 % is below half the isolated-to-coupled change of the rate (1.5-1.4 times), so the
+#: test tells the coupled ring from the isolated one
+SECTION2_COUPLED_RTOL = 0.3
+#: the continuum's rate agrees with the SPH measurement (``breakup_origin``, "genuine")
+#: within 25 %: the continuum mode is that of the frozen initial Gaussian while the SPH
+#: mode grows on the profile spread by then (ring 0 some 0.03-0.05 r1 further in), and
+#: the fitted SPH rates carry 1-2 % errors and move ~10 % between resolutions
+CONTINUUM_RATE_RTOL = 0.25
+#: "artifact": the continuum with the SPH's stress is stable, or its fastest
+#: non-axisymmetric mode grows at least this many times slower than the SPH mode (issue 29)
+CONTINUUM_SLOWER_FACTOR = 10.0
+#: a continuum spiral (m >= 1) mode counts as present (``lyubarskij_spiral``) when it grows
+#: faster than this many times the rate at which its frozen background changes, 3 nu / l^2
+#: (Sigma diffuses with coefficient 3 nu in the thin-disc equation; the Gaussian's width
+#: is l): slower growth is not a mode of the spreading annulus
+SPIRAL_OVER_SPREADING = 1.0
 
 # --- the single ring and the double ring (section 3) ---------------------------------------
 #: onset = the ring's rms radial width reaches this fraction of h (the fastest modes are

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from ringtheory.claims import LedgerConfig
-from ringtheory.claims.reynolds import BreakupOrigin, HoldsForSomeGM, PrintedStatement, _intervals
+from ringtheory.claims.reynolds import HoldsForSomeGM, OnsetShift, PrintedStatement, _intervals
 from ringtheory.experiments.annulus import (
     gm_for_reynolds,
     onset_window,
@@ -80,8 +80,8 @@ def test_the_units_rule_needs_the_main_run_and_every_convergence_variant():
     assert "dt/2, cut 3h" in rule.describe()
 
 
-def test_the_origin_rule_tells_a_method_artifact_from_a_converged_break_up():
-    rule = BreakupOrigin(("cut 3h", "cut 4h"))
+def test_the_onset_shift_reading_tells_a_moved_break_up_from_a_converged_one():
+    rule = OnsetShift(("cut 3h", "cut 4h"))
     base = _run(0.01, 5.0)
     same = _run(0.01, 5.1)
     moved = _run(0.01, 7.0)
@@ -235,32 +235,26 @@ def test_the_study_files_in_the_repository_load():
         assert spec["experiment"] == "annulus_reynolds"
 
 
-def _ring_run(breakup_rev, gap_rev):
-    """A synthetic run whose ring 0 is the paper's single ring (200 particles at 0.9)."""
-    rev = 2 * math.pi * 0.8 ** 1.5
-    revs = [0.05 * k for k in range(1, 201)]
-    return {"t": [r * rev for r in revs], "revolutions": revs,
-            "onsets": {"0.1": [breakup_rev, breakup_rev + 1.0]},
-            "ring0_scatter_dr": [1e-3] * len(revs), "ring0_particles": 200, "ring0_radius": 0.9,
-            "h": 2 * math.pi * 0.9 / 200, "alpha": 0.07, "c": 0.05, "gm": 1.0,
-            "gap01_over_2h_revolutions": gap_rev, "modes": []}
-
-
 def test_each_explanation_is_supported_only_when_its_timing_fits():
-    from ringtheory.experiments.annulus_reynolds import explanations
-    from ringtheory.spectrum import growth_rates
+    from edge_growth_support import synthetic_run
 
-    spec = growth_rates(n=200, radius=0.9, h=2 * math.pi * 0.9 / 200, alpha=0.07, c=0.05)
-    rate = spec.growth_rate[spec.fastest_k]
-    rev = 2 * math.pi * 0.8 ** 1.5
-    earliest = (0.05 * rev + math.log(0.1 / 1e-3) / rate) / rev
-    fits = explanations(_ring_run(earliest * 1.1, gap_rev=None))
-    assert fits["linear"]["predicted_revolutions"] == pytest.approx(earliest, rel=1e-12)
-    assert fits["supported"] == ["section-2 linear instability of the isolated ring"]
-    late = explanations(_ring_run(earliest * 5.0, gap_rev=earliest))
-    assert late["supported"] == ["loss of coupling (gap > 2h)"]
-    assert late["coupling"]["lead_revolutions"] == pytest.approx(4 * earliest)
-    assert explanations(dict(_ring_run(1.0, None), onsets={"0.1": [None, None]})) is None
+    from ringtheory.experiments.annulus_reynolds import (
+        COUPLING_EXPLANATION,
+        LINEAR_EXPLANATION,
+        explanations,
+    )
+
+    probe = explanations(synthetic_run(breakup_rev=5.0))
+    predicted = probe["linear"]["predicted_revolutions"]
+    fits = explanations(synthetic_run(breakup_rev=predicted * 1.1, gap_rev=None))
+    assert fits["supported"] == [LINEAR_EXPLANATION]
+    late = explanations(synthetic_run(breakup_rev=predicted * 3.0, gap_rev=predicted))
+    assert late["supported"] == [COUPLING_EXPLANATION]
+    assert late["coupling"]["lead_revolutions"] == pytest.approx(2 * predicted)
+    # seeded with the growing mode's own amplitude, not ring 0's scatter (the steady
+    # response): the prediction is where the synthetic mode reaches sqrt(2) 0.1 dr
+    assert fits["linear"]["seed_dr"] < 1e-3 * fits["linear"]["steady_dr"]
+    assert explanations(synthetic_run(breakup_rev=None)) is None
 
 
 def test_a_decided_run_stops_at_the_window_end_when_ring_0_has_not_broken(tmp_path, monkeypatch):

@@ -58,7 +58,11 @@ def test_every_rule_is_a_rule_with_a_sentence(claim_id):
     (ring.ONSET_RULE, "noise", (1e-10, 1e-3), "(1e-10 .. 0.001)"),
     (ring.FIG2_RULE, "growth", 4.0, "grows 4x or more"),
     (reynolds.PrintedStatement(), "tolerance", 0.07, "L1 <= 0.07"),
-    (reynolds.BreakupOrigin(("cut 3h",)), "method_variants", ("dt/2",), "changes (dt/2;"),
+    (reynolds.OnsetShift(("cut 3h",)), "method_variants", ("dt/2",), "changes (dt/2;"),
+    (reynolds.BreakupOrigin(), "slower", 20.0, "grows at least 20x slower"),
+    (reynolds.BreakupOrigin(), "k_over_n", 0.4, "k >= 0.4 n"),
+    (reynolds.BreakupOrigin(), "continuum_rtol", 0.5, "within 50% of the SPH rate"),
+    (reynolds.SpiralPresent(), "over_spreading", 3.0, "faster than 3 x 3 nu"),
 ])
 def test_describe_names_the_values_of_its_constants(rule, field, value, words):
     assert words not in rule.describe()

@@ -37,10 +37,11 @@ here: the rules are in :mod:`ringtheory.claims.reynolds`.
 
 The break-up's two explanations (:func:`explanations`), for every run that breaks up:
 
-1. the section-2 linear instability of the innermost ring: the fastest mode of the
-   cubic (15) for an isolated ring of ring 0's particle number, radius, h, alpha and c
-   (``ringtheory.spectrum.growth_rates(..., gm=)``: its g scales as nu / (a^2 Omega)),
-   grown from ring 0's measured scatter at the first sample to the break-up scatter;
+1. the section-2 linear instability of the innermost ring with its neighbours: ring 0's
+   growing mode measured in the run (:mod:`ringtheory.experiments.edge_growth`: its k and
+   its seed, apart from the steady lattice response), grown at the rate of the cubic (15)
+   at that k for ring 0's measured epsilon = rho h^2 / m (``spectrum.growth_rates`` with
+   g rescaled) to the break-up scatter;
 2. loss of coupling: the gap from ring 0 to ring 1 passing 2h (the double ring's
    criterion of section 3), and the lattice's forcing (ring 0's dominant m-mode at the
    set-up and at the break-up).
@@ -65,6 +66,8 @@ from ringtheory.experiments.annulus import (
 from ringtheory.paper_setup import ANNULUS
 
 __all__ = [
+    "COUPLING_EXPLANATION",
+    "LINEAR_EXPLANATION",
     "SCAN_REVOLUTIONS",
     "SUMMARY_FIELDS",
     "convergence_reynolds",
@@ -386,93 +389,115 @@ def _mode_at(x, revolutions):
     return {"revolutions": x["revolutions"][i], "m": m, "amplitude_dr": float(amp[m - 1])}
 
 
+#: the two explanations of :func:`explanations`, by name (the claim counts each)
+LINEAR_EXPLANATION = "section-2 instability of ring 0 with its measured neighbours"
+COUPLING_EXPLANATION = "loss of coupling (gap > 2h)"
+
+
 def explanations(x):
     """The two explanations of one run's inner-edge break-up, with their numbers.
 
-    Linear (section 2): the fastest-growing mode of an isolated ring with ring 0's
-    particle number, initial radius, h, alpha, c and G M (``spectrum.growth_rates``,
-    the cubic (15) with the exact lattice sums), grown at its rate from ring 0's rms
-    scatter at the first sample to the break-up scatter :data:`~ringtheory.criteria.BREAKUP_SCATTER` dr:
-    ``t_lin = t_1 + ln(0.1 dr / s_1) / rate``, and at the latest ``t_lin + ln(n0) /
-    (2 rate)`` (the mode seeded with its share of the scatter); it is ``consistent`` with
-    the measured break-up within :data:`LINEAR_MARGIN`.  Coupling (section 3): the first
-    sample at which the gap from ring 0 to ring 1 exceeds 2h; it explains the break-up
-    when it comes no later.
+    Linear (section 2): the growing mode of ring 0 measured in the run
+    (:func:`ringtheory.experiments.edge_growth.edge_growth`: its lattice wavenumber k, and
+    its amplitude where its exponential phase begins, the seed -- not ring 0's total
+    scatter, which is mostly the steady response to the ring lattice), grown at section
+    2's rate for ring 0 with its measured epsilon = rho h^2 / m (the cubic (15) at k,
+    ``edge_growth.section2_rate``) to the break-up scatter: one mode of amplitude A has
+    rms A / sqrt 2, so ``t_lin = t_seed + ln(sqrt(2) 0.1 dr / seed) / rate``; it is
+    ``consistent`` with the measured break-up within :data:`LINEAR_MARGIN` of t_lin.
+    Coupling (section 3): the first sample at which the gap from ring 0 to ring 1
+    exceeds 2h; it explains the break-up when it comes no later.
 
     Returns
     -------
     dict or None
-        ``breakup_revolutions`` (measured), ``linear``: ``growth_rate`` (per code time),
-        ``fastest_k``, ``g``, ``seed_scatter_dr``, ``predicted_revolutions``, ``ratio``
-        (measured / predicted); ``coupling``: ``gap_over_2h_revolutions``, ``before_breakup``
-        (the gap passed 2h no later than the break-up), ``lead_revolutions``; ``lattice``:
-        ring 0's dominant m-mode at the first sample and at the break-up; ``supported``: the
-        explanations the numbers support.  None when ring 0 does not break up.
+        ``breakup_revolutions`` (measured), ``linear`` (None when the run's records carry
+        no lattice spectrum or ring 0's mode has no exponential phase; else
+        ``growth_rate`` (coupled, per code time), ``measured_rate``, ``isolated_rate``,
+        ``k``, ``k_over_n``, ``epsilon``, ``epsilon_isolated``, ``seed_dr``,
+        ``seed_revolutions``, ``steady_dr``, ``predicted_revolutions``, ``ratio``
+        (measured / predicted), ``consistent``), ``growth`` (the full measurement),
+        ``coupling``: ``gap_over_2h_revolutions``, ``before_breakup`` (the gap passed 2h
+        no later than the break-up), ``lead_revolutions``; ``lattice``: ring 0's dominant
+        m-mode (m <= MODE_MAX) at the first sample and at the break-up; ``supported``:
+        the explanations the numbers support.  None when ring 0 does not break up.
 
     Examples
     --------
-    A made-up run whose ring 0 is the paper's single ring (200 particles at 0.9), with a
-    scatter of 1e-3 dr, breaking up at 6 revolutions, after its gap to ring 1 passed 2h
-    at 2.5: the isolated ring would have broken up by 2.1-3.4 revolutions, so only the
-    loss of coupling fits:
+    A made-up run with no lattice spectrum in its records, breaking up at 6 revolutions
+    after its gap to ring 1 passed 2h at 2.5: only the loss of coupling can be judged:
 
-    >>> import math
     >>> from ringtheory.experiments.annulus_reynolds import explanations
-    >>> revs = [0.05 * k for k in range(1, 201)]
-    >>> period = 2 * math.pi * 0.8 ** 1.5
-    >>> x = {"t": [r * period for r in revs], "revolutions": revs,
-    ...      "onsets": {"0.1": [6.0, 7.0]}, "ring0_scatter_dr": [1e-3] * 200,
-    ...      "ring0_particles": 200, "ring0_radius": 0.9, "h": 2 * math.pi * 0.9 / 200,
-    ...      "alpha": 0.07, "c": 0.05, "gm": 1.0, "gap01_over_2h_revolutions": 2.5,
-    ...      "modes": []}
+    >>> x = {"onsets": {"0.1": [6.0, 7.0]}, "gap01_over_2h_revolutions": 2.5, "modes": [],
+    ...      "records": [{"t": 0.1}], "revolutions": [0.1], "t": [0.5]}
     >>> e = explanations(x)
-    >>> lin = e["linear"]
-    >>> round(lin["predicted_revolutions"], 2), round(lin["predicted_latest_revolutions"], 2)
-    (2.14, 3.35)
-    >>> e["supported"]
-    ['loss of coupling (gap > 2h)']
+    >>> e["linear"] is None, e["supported"]
+    (True, ['loss of coupling (gap > 2h)'])
     """
-    from ringtheory.spectrum import growth_rates
+    from ringtheory.experiments.edge_growth import edge_growth
 
     b = x["onsets"][f"{BREAKUP_SCATTER:g}"][0]
     if b is None or x.get("skipped"):
         return None
     rev = x["t"][-1] / x["revolutions"][-1]
-    n0 = x["ring0_particles"]
-    sc = x["ring0_scatter_dr"]
-    first = next((i for i, s in enumerate(sc) if s > 0), None)
+    growth = edge_growth(x)
     linear = None
-    if first is not None and n0:
-        spec = growth_rates(n=n0, radius=x["ring0_radius"], h=x["h"], alpha=x["alpha"],
-                            c=x["c"], gm=x["gm"], model="paper")
-        rate = float(spec.growth_rate[spec.fastest_k])
-        t1 = x["t"][first]
-        pred = late = None
-        if rate > 0:
-            pred = t1 + math.log(BREAKUP_SCATTER / sc[first]) / rate
-            # the latest the fastest mode could take: seeded with only its share of the
-            # scatter, spread evenly over the ring's n0 modes (1/sqrt(n0) of the rms)
-            late = pred + 0.5 * math.log(n0) / rate
-        consistent = (pred is not None and LINEAR_MARGIN[0] * pred / rev <= b
-                      <= LINEAR_MARGIN[1] * late / rev)
-        linear = {"growth_rate": rate, "fastest_k": int(spec.fastest_k), "g": float(spec.g),
+    if growth is not None and growth["fit"] is not None:
+        coupled = growth["section2"]["coupled"]
+        rate = coupled["rate"]
+        t_seed = growth["fit"]["window"][0]
+        seed = growth["seed_dr"]
+        pred = t_seed + math.log(math.sqrt(2.0) * BREAKUP_SCATTER / seed) / rate if rate > 0 \
+            else None
+        consistent = (pred is not None
+                      and LINEAR_MARGIN[0] * pred / rev <= b <= LINEAR_MARGIN[1] * pred / rev)
+        linear = {"growth_rate": rate, "measured_rate": growth["rate"],
+                  "isolated_rate": growth["section2"]["isolated"]["rate"],
+                  "k": growth["k"], "k_over_n": growth["k_over_n"],
+                  "epsilon": growth["epsilon"], "epsilon_isolated": growth["epsilon_isolated"],
                   "efolding_revolutions": (1.0 / rate) / rev if rate > 0 else None,
-                  "seed_scatter_dr": float(sc[first]), "seed_revolutions": t1 / rev,
+                  "measured_efolding_revolutions": growth["efolding_revolutions"],
+                  "seed_dr": seed, "seed_revolutions": t_seed / rev,
+                  "steady_dr": growth["steady"]["amplitude_dr"] if growth["steady"] else None,
                   "predicted_revolutions": None if pred is None else pred / rev,
-                  "predicted_latest_revolutions": None if late is None else late / rev,
                   "ratio": None if pred is None else b / (pred / rev),
                   "consistent": bool(consistent)}
     g2 = x.get("gap01_over_2h_revolutions")
+    previous = _isolated_scatter_reading(x, b, rev)
     coupling = {"gap_over_2h_revolutions": g2,
                 "before_breakup": bool(g2 is not None and g2 <= b * (1 + 1e-12)),
                 "lead_revolutions": None if g2 is None else b - g2}
     lattice = {"start": _mode_at(x, 0.0), "breakup": _mode_at(x, b)}
-    supported = [name for name, ok in (("section-2 linear instability of the isolated ring",
+    supported = [name for name, ok in ((LINEAR_EXPLANATION,
                                         linear is not None and linear["consistent"]),
-                                       ("loss of coupling (gap > 2h)", coupling["before_breakup"]))
+                                       (COUPLING_EXPLANATION, coupling["before_breakup"]))
                  if ok]
-    return {"breakup_revolutions": b, "linear": linear, "coupling": coupling,
-            "lattice": lattice, "supported": supported}
+    return {"breakup_revolutions": b, "linear": linear, "growth": growth,
+            "previous_linear": previous, "coupling": coupling, "lattice": lattice,
+            "supported": supported}
+
+
+def _isolated_scatter_reading(x, b, rev):
+    """The reading :func:`explanations` gave before it measured the growing mode (kept
+    to say how the count changes): the isolated ring's fastest section-2 rate, seeded
+    with ring 0's whole rms scatter at the first sample, consistent between 0.8 times
+    that time and 1.25 times the time with the mode's 1/sqrt(n0) share of it."""
+    from ringtheory.experiments.edge_growth import section2_rate
+
+    sc = x.get("ring0_scatter_dr") or []
+    first = next((i for i, v in enumerate(sc) if v > 0), None)
+    n0 = x.get("ring0_particles")
+    if first is None or not n0:
+        return None
+    rate = section2_rate(n0, x["ring0_radius"], x["h"], x["alpha"], x["c"],
+                         gm=x["gm"])["fastest_rate"]
+    if rate <= 0:
+        return None
+    pred = x["t"][first] + math.log(BREAKUP_SCATTER / sc[first]) / rate
+    late = pred + 0.5 * math.log(n0) / rate
+    return {"growth_rate": rate, "seed_scatter_dr": float(sc[first]),
+            "predicted_revolutions": pred / rev, "predicted_latest_revolutions": late / rev,
+            "consistent": bool(LINEAR_MARGIN[0] * pred / rev <= b <= LINEAR_MARGIN[1] * late / rev)}
 
 
 def convergence_reynolds(runs, n_rings):

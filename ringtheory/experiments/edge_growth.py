@@ -48,8 +48,9 @@ def exponential_phase(t, amplitude, *, ceiling=GROWTH_SATURATION_DR,
     The phase ends at the last sample before the amplitude first reaches ``ceiling`` (the
     linear regime's end; the last sample if it never does) and reaches back, one sample at
     a time, as long as one exponential fits every sample of it with an rms residual of
-    ``ln amplitude`` at most ``residual``: where it stops is the floor (the seed's plateau,
-    the set-up transient or the steady response).  It counts only if it spans at least
+    ``ln amplitude`` at most ``residual`` and each new sample lies within twice
+    ``residual`` of the exponential fitted without it: where it stops is the floor (the
+    seed's plateau, the set-up transient or the steady response).  It counts only if it spans at least
     ``min_efolds`` e-folds and :data:`MIN_SAMPLES` samples.
 
     Parameters
@@ -70,8 +71,7 @@ def exponential_phase(t, amplitude, *, ceiling=GROWTH_SATURATION_DR,
     Examples
     --------
     A plateau at 1e-8 until t = 2, then growth at 1.5 per unit time to 1: the phase ends
-    below 0.01 and takes in the plateau's last point or two (within the 10 % residual),
-    which costs the rate 0.4 %:
+    below 0.01 and begins at the corner:
 
     >>> import numpy as np
     >>> from ringtheory.experiments.edge_growth import exponential_phase
@@ -79,7 +79,7 @@ def exponential_phase(t, amplitude, *, ceiling=GROWTH_SATURATION_DR,
     >>> a = np.maximum(1e-8, 1e-8 * np.exp(1.5 * (t - 2.0)))
     >>> p = exponential_phase(t, a, ceiling=0.01)
     >>> round(p["rate"], 3), round(p["window"][0], 2), round(p["window"][1], 2)
-    (1.494, 1.75, 11.0)
+    (1.5, 2.0, 11.0)
     >>> exponential_phase(t, np.full(t.size, 1e-8)) is None     # nothing grows
     True
     """
@@ -97,6 +97,10 @@ def exponential_phase(t, amplitude, *, ceiling=GROWTH_SATURATION_DR,
     y = np.log(a)
     best = None
     for start in range(end - MIN_SAMPLES + 1, -1, -1):
+        # the new sample must lie on the exponential fitted without it (within twice the
+        # residual: a corner into the floor does not), and the whole stretch fit it
+        if best is not None and abs(y[start] - (best[1] * t[start] + best[2])) > 2 * residual:
+            break
         tt, yy = t[start:end + 1], y[start:end + 1]
         p, q = np.polyfit(tt, yy, 1)
         rms = float(np.sqrt(np.mean((yy - (p * tt + q)) ** 2)))
