@@ -83,10 +83,13 @@ LINEAR_MARGIN = (0.8, 1.25)
 #: for the fast section-2 modes, is then ~3 % of the particle spacing)
 GROWTH_SATURATION_DR = 0.01
 #: an exponential phase: one exponential fits every sample of it with an rms residual of
-#: ln(amplitude) at most 0.1 (10 % in amplitude; the recorded amplitudes carry 3
-#: significant digits, and the radial amplitude of a growing mode beats with its
-#: epicyclic partner by a few % between samples)
-EXPONENTIAL_RESIDUAL = 0.1
+#: ln(amplitude) at most 0.2 (20 % in amplitude).  The radial amplitude of the growing
+#: mode beats with the epicyclic branches seeded with it, and the records are 0.25
+#: revolutions apart after the first revolution: at 41 rings and Re 1.07e5 ring 0's mode
+#: grows two e-folds per sample, and no four samples fit within 10 % (at 7-21 rings both
+#: 0.1 and 0.2 find a phase, their rates 4-9 % apart); over the >= 4 e-folds the phases
+#: span, 0.2 leaves the rate a few % of standard error (reported with each fit)
+EXPONENTIAL_RESIDUAL = 0.2
 #: ... spanning at least this many e-folds (fewer cannot tell growth from a transient)
 EXPONENTIAL_MIN_EFOLDS = 2.0
 #: the SPH mode "follows the particle lattice" (``breakup_origin``) when its wavenumber on

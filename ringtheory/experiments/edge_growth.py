@@ -48,8 +48,8 @@ def exponential_phase(t, amplitude, *, ceiling=GROWTH_SATURATION_DR,
     The phase ends at the last sample before the amplitude first reaches ``ceiling`` (the
     linear regime's end; the last sample if it never does) and reaches back, one sample at
     a time, as long as one exponential fits every sample of it with an rms residual of
-    ``ln amplitude`` at most ``residual`` and each new sample lies within twice
-    ``residual`` of the exponential fitted without it: where it stops is the floor (the
+    ``ln amplitude`` at most ``residual`` and each new sample lies within ``residual``
+    of the exponential fitted without it: where it stops is the floor (the
     seed's plateau, the set-up transient or the steady response).  It counts only if it spans at least
     ``min_efolds`` e-folds and :data:`MIN_SAMPLES` samples.
 
@@ -97,9 +97,9 @@ def exponential_phase(t, amplitude, *, ceiling=GROWTH_SATURATION_DR,
     y = np.log(a)
     best = None
     for start in range(end - MIN_SAMPLES + 1, -1, -1):
-        # the new sample must lie on the exponential fitted without it (within twice the
+        # the new sample must lie on the exponential fitted without it (within the
         # residual: a corner into the floor does not), and the whole stretch fit it
-        if best is not None and abs(y[start] - (best[1] * t[start] + best[2])) > 2 * residual:
+        if best is not None and abs(y[start] - (best[1] * t[start] + best[2])) > residual:
             break
         tt, yy = t[start:end + 1], y[start:end + 1]
         p, q = np.polyfit(tt, yy, 1)
