@@ -38,6 +38,7 @@ MODULES = (
     "ringtheory.experiments.annulus",
     "ringtheory.experiments.annulus_setup",
     "ringtheory.experiments.annulus_cut",
+    "ringtheory.experiments.edge_growth",
 )
 
 @pytest.mark.parametrize("name", MODULES)

@@ -621,6 +621,9 @@ def claim_breakup_origin(config):
         continuum = _continuum(config, conv["base"], rule.zeta_over_nu)
     answer, per = rule.answer(measured, continuum) if measured else (UNDETERMINED, {})
     verdict = rule(answer)
+    # a continuum mode's rate does not depend on the resolution; the lattice mode's does
+    got = [(n, m["rate"]) for n, m in measured.items() if m]
+    by_rings = power_law([n for n, _ in got], [r for _, r in got])
     conv_expl = {k: explanations(v) for k, v in conv.items()}
     broke = [e for e in expl if e["breakup_revolutions"] is not None]
     support = {name: sum(name in e["supported"] for e in broke)
@@ -689,6 +692,10 @@ def claim_breakup_origin(config):
         evidence=(f"Mode {config.mode}. Growth of ring 0's perturbation at the convergence "
                   f"Reynolds number (from each run's lattice spectrum of ring 0): "
                   + ("; ".join(_growth_text(n, g) for n, g in growth.items()) or "none")
+                  + (f". The SPH rate against the ring number at this Re: ~ n_rings^"
+                     f"{by_rings['exponent']:.2f} over {by_rings['points']} resolutions (a "
+                     "continuum mode's rate would not move with the resolution)"
+                     if by_rings else "")
                   + ". Continuum: " + cont_text + ". Per resolution: " + (per_text or "-")
                   + ". Explanations for every run that breaks up: "
                   + "; ".join(lines) + ". Of the " + str(len(broke)) + " runs that break up, "
@@ -708,6 +715,7 @@ def claim_breakup_origin(config):
                   "cannot answer 'genuine' for an instability seeded by the method's noise): "
                   + conv_text + ". " + rule.sentence()),
         data={"answer": answer, "per_resolution": per, "measured": measured,
+              "rate_against_rings": by_rings,
               "growth": growth, "continuum": _spectrum_data(continuum),
               "onset_shift": {"answer": shift, "moved_with": moved, "tolerance": tol,
                               "rule": shift_rule.describe()},

@@ -235,6 +235,15 @@ def edge_growth(x):
         recorded ring's short-wave envelope: its peak k, particles, saturation time and
         fit); ``place`` (the recorded ring whose envelope saturates first) and
         ``first_breakup_rings`` (every ring's 0.1 dr crossing, from the run).
+
+    Examples
+    --------
+    A run whose records predate the lattice spectrum has nothing to measure (a made-up
+    run with one growing mode is measured in tests/test_edge_growth.py):
+
+    >>> from ringtheory.experiments.edge_growth import edge_growth
+    >>> edge_growth({"records": [{"t": 0.1, "modes": [[0.0]]}]}) is None
+    True
     """
     records = x.get("records") or []
     if not records or "spectrum0" not in records[0]:
