@@ -59,3 +59,12 @@ def test_bench_adaptive_runs(tmp_path):
                  "--out", str(tmp_path / "runs"), "--no-progress"], tmp_path)
     assert "adaptive / fixed cost per step" in text and "evaluations of n_i per step" in text
     assert "max gap" in text and (tmp_path / "h.png").exists()
+
+
+def test_bench_edge_growth_runs(tmp_path):
+    # 3 rings for a tenth of a revolution: no break-up, so no phase, but every line
+    text = _run([str(ROOT / "benchmarks" / "bench_edge_growth.py"), "--rings", "3", "4",
+                 "--factor", "30", "--revolutions", "0.1", "--out", str(tmp_path / "eg")],
+                tmp_path)
+    assert "3 rings, Re 1.07e+05" in text and "rate ~ n_rings^" in text
+    assert (tmp_path / "eg" / "edge_growth.json").exists()
