@@ -398,13 +398,15 @@ def explanations(x):
     """The two explanations of one run's inner-edge break-up, with their numbers.
 
     Linear (section 2): the growing mode of ring 0 measured in the run
-    (:func:`ringtheory.experiments.edge_growth.edge_growth`: its lattice wavenumber k, and
-    its amplitude where its exponential phase begins, the seed -- not ring 0's total
-    scatter, which is mostly the steady response to the ring lattice), grown at section
-    2's rate for ring 0 with its measured epsilon = rho h^2 / m (the cubic (15) at k,
-    ``edge_growth.section2_rate``) to the break-up scatter: one mode of amplitude A has
-    rms A / sqrt 2, so ``t_lin = t_seed + ln(sqrt(2) 0.1 dr / seed) / rate``; it is
+    (:func:`ringtheory.experiments.edge_growth.edge_growth`: its lattice wavenumber k and
+    its own amplitude at the first sample, the seed -- not ring 0's total scatter, which
+    is mostly the steady response to the ring lattice), grown at section 2's rate for
+    ring 0 with its measured radius and epsilon = rho h^2 / m at every sample (the cubic
+    (15) at k, ``edge_growth.grown_from_first_sample``) to the break-up scatter (one mode
+    of amplitude A has rms A / sqrt 2: A = sqrt(2) 0.1 dr), at t_lin; it is
     ``consistent`` with the measured break-up within :data:`LINEAR_MARGIN` of t_lin.
+    Beside it (``phase_predicted_revolutions``), the same from the start of the mode's
+    exponential phase at the phase's coupled rate, which tests the rate alone.
     Coupling (section 3): the first sample at which the gap from ring 0 to ring 1
     exceeds 2h; it explains the break-up when it comes no later.
 
@@ -414,9 +416,10 @@ def explanations(x):
         ``breakup_revolutions`` (measured), ``linear`` (None when the run's records carry
         no lattice spectrum or ring 0's mode has no exponential phase; else
         ``growth_rate`` (coupled, per code time), ``measured_rate``, ``isolated_rate``,
-        ``k``, ``k_over_n``, ``epsilon``, ``epsilon_isolated``, ``seed_dr``,
-        ``seed_revolutions``, ``steady_dr``, ``predicted_revolutions``, ``ratio``
-        (measured / predicted), ``consistent``), ``growth`` (the full measurement),
+        ``k``, ``k_over_n``, ``epsilon``, ``epsilon_isolated``, ``first_amplitude_dr``,
+        ``history_mean_rate``, ``seed_dr``, ``seed_revolutions``, ``steady_dr``,
+        ``predicted_revolutions``, ``phase_predicted_revolutions``, ``ratio`` (measured /
+        predicted), ``consistent``), ``growth`` (the full measurement),
         ``coupling``: ``gap_over_2h_revolutions``, ``before_breakup`` (the gap passed 2h
         no later than the break-up), ``lead_revolutions``; ``lattice``: ring 0's dominant
         m-mode (m <= MODE_MAX) at the first sample and at the break-up; ``supported``:
@@ -434,7 +437,7 @@ def explanations(x):
     >>> e["linear"] is None, e["supported"]
     (True, ['loss of coupling (gap > 2h)'])
     """
-    from ringtheory.experiments.edge_growth import edge_growth
+    from ringtheory.experiments.edge_growth import edge_growth, grown_from_first_sample
 
     b = x["onsets"][f"{BREAKUP_SCATTER:g}"][0]
     if b is None or x.get("skipped"):
@@ -447,8 +450,14 @@ def explanations(x):
         rate = coupled["rate"]
         t_seed = growth["fit"]["window"][0]
         seed = growth["seed_dr"]
-        pred = t_seed + math.log(math.sqrt(2.0) * BREAKUP_SCATTER / seed) / rate if rate > 0 \
-            else None
+        target = math.sqrt(2.0) * BREAKUP_SCATTER
+        # from the mode's own amplitude at the first sample, at the rate of every sample's
+        # measured radius and epsilon: the prediction
+        grown = (grown_from_first_sample(x, growth["k"], growth["first_amplitude_dr"], target)
+                 if growth["first_amplitude_dr"] > 0 else {"t": None, "mean_rate": None})
+        pred = grown["t"]
+        # from the start of its exponential phase at the phase's coupled rate: the rate alone
+        phase = t_seed + math.log(target / seed) / rate if rate > 0 else None
         consistent = (pred is not None
                       and LINEAR_MARGIN[0] * pred / rev <= b <= LINEAR_MARGIN[1] * pred / rev)
         linear = {"growth_rate": rate, "measured_rate": growth["rate"],
@@ -457,6 +466,9 @@ def explanations(x):
                   "epsilon": growth["epsilon"], "epsilon_isolated": growth["epsilon_isolated"],
                   "efolding_revolutions": (1.0 / rate) / rev if rate > 0 else None,
                   "measured_efolding_revolutions": growth["efolding_revolutions"],
+                  "first_amplitude_dr": growth["first_amplitude_dr"],
+                  "history_mean_rate": grown["mean_rate"],
+                  "phase_predicted_revolutions": None if phase is None else phase / rev,
                   "seed_dr": seed, "seed_revolutions": t_seed / rev,
                   "steady_dr": growth["steady"]["amplitude_dr"] if growth["steady"] else None,
                   "predicted_revolutions": None if pred is None else pred / rev,

@@ -32,7 +32,7 @@ from ringtheory.criteria import (
 )
 
 __all__ = ["CONTINUUM_M", "continuum_spectrum", "edge_growth", "exponential_phase",
-           "section2_rate"]
+           "grown_from_first_sample", "section2_history", "section2_rate"]
 
 #: the azimuthal numbers of the continuum spectrum asked for (issue 29: m = 0..16; m >= 1
 #: are the non-axisymmetric ones the break-up and the spiral claim are about)
@@ -165,6 +165,86 @@ def section2_rate(n, radius, h, alpha, c, *, gm=1.0, epsilon=None, k=None):
             "epsilon_isolated": float(spec.epsilon)}
 
 
+def section2_history(x, k):
+    """Section 2's rate (per code time) at lattice wavenumber ``k`` for ring 0 at every
+    sample of run ``x``: its measured mean radius and epsilon = rho h^2 / m there.
+
+    The same cubic (15) as :func:`section2_rate` (exact lattice sums with eta^2 = 0.01
+    h^2, g = 2 alpha c h / epsilon in ring units), for the one k.
+
+    Returns
+    -------
+    (m,) array
+
+    Examples
+    --------
+    >>> from ringtheory.experiments.edge_growth import section2_history, section2_rate
+    >>> x = {"records": [{"R": [0.9], "rho": [0.01]}], "ring0_particles": 200,
+    ...      "ring_masses": [2e-3], "h": 0.02217, "alpha": 0.07, "c": 0.05, "gm": 1.0}
+    >>> eps = 0.01 * 0.02217 ** 2 / 1e-5
+    >>> rate = section2_history(x, 100)[0]
+    >>> bool(abs(rate / section2_rate(200, 0.9, 0.02217, 0.07, 0.05, epsilon=eps,
+    ...                               k=100)["rate"] - 1) < 1e-12)
+    True
+    """
+    from ringtheory.dispersion import dispersion_roots
+    from ringtheory.lattice import lattice_sums
+    from ringtheory.model import kepler_frequency
+
+    n0 = int(x["ring0_particles"])
+    m0 = x["ring_masses"][0] / n0
+    h, gm = float(x["h"]), float(x["gm"])
+    out = []
+    for rec in x["records"]:
+        a = float(rec["R"][0])
+        eps = float(rec["rho"][0]) * h * h / m0
+        hr = h / a
+        phi, psi = lattice_sums(int(k), n0, hr, 0.01 * hr * hr)
+        g = 2.0 * x["alpha"] * x["c"] * math.sqrt(a / gm) * hr / eps
+        omega = np.asarray(dispersion_roots(g, phi, psi), dtype=complex)
+        out.append(float(np.max(-omega.imag)) * float(kepler_frequency(a, gm)))
+    return np.asarray(out)
+
+
+def grown_from_first_sample(x, k, amplitude, target):
+    """When ring 0's mode ``k`` reaches ``target`` (dr) grown from ``amplitude`` at the
+    first sample at section 2's rate with the measured radius and epsilon of every sample
+    (:func:`section2_history`, trapezoidal in t; past the last sample at its rate).
+
+    Returns
+    -------
+    dict
+        ``t`` (code time; None if the rate is not positive at the end and the target is
+        not reached), ``mean_rate`` (the history's mean rate up to ``t``).
+
+    Examples
+    --------
+    >>> from ringtheory.experiments.edge_growth import grown_from_first_sample
+    >>> x = {"t": [0.0, 1.0], "records": [{"R": [0.9], "rho": [0.01]}] * 2,
+    ...      "ring0_particles": 200, "ring_masses": [2e-3], "h": 0.02217, "alpha": 0.07,
+    ...      "c": 0.05, "gm": 1.0}
+    >>> g = grown_from_first_sample(x, 100, 1e-8, 1e-8 * math.e ** 5)
+    >>> round(g["t"] * g["mean_rate"], 6)           # five e-folds
+    5.0
+    """
+    t = np.asarray(x["t"], dtype=float)
+    rate = section2_history(x, k)
+    need = math.log(target / amplitude)
+    grown = np.concatenate(([0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t))))
+    above = np.nonzero(grown >= need)[0]
+    if above.size:
+        i = int(above[0])
+        if i == 0:
+            return {"t": float(t[0]), "mean_rate": float(rate[0])}
+        f = (need - grown[i - 1]) / (grown[i] - grown[i - 1])
+        when = float(t[i - 1] + f * (t[i] - t[i - 1]))
+    elif rate[-1] > 0:
+        when = float(t[-1] + (need - grown[-1]) / rate[-1])
+    else:
+        return {"t": None, "mean_rate": float(np.mean(rate))}
+    return {"t": when, "mean_rate": float(need / (when - t[0])) if when > t[0] else float(rate[0])}
+
+
 def continuum_spectrum(run, zeta_over_nu, m_values=CONTINUUM_M):
     """The continuum's global modes for the run's annulus, or None without the solver.
 
@@ -223,7 +303,8 @@ def edge_growth(x):
     dict or None
         None when the records carry no lattice spectrum (a run made before ring_profile
         recorded it: rerun it in a fresh ``--out``).  Else ``n0``; ``k``, ``k_over_n``,
-        ``wavelength_spacings`` of ring 0's saturating mode; ``saturated`` (it reached
+        ``wavelength_spacings`` of ring 0's saturating mode, ``first_t`` and
+        ``first_amplitude_dr`` (its amplitude at the first sample); ``saturated`` (it reached
         :data:`GROWTH_SATURATION_DR`), ``saturation_revolutions``; ``fit``
         (:func:`exponential_phase`, or None), ``rate``, ``efolding_revolutions``,
         ``rate_per_rev_r1``, ``seed_dr`` and ``seed_t0_dr``; ``steady`` (``k`` and
@@ -294,6 +375,7 @@ def edge_growth(x):
     crossed = [v for v in onsets if v is not None]
     first = [i for i, v in enumerate(onsets) if v is not None and v <= min(crossed) * (1 + 1e-12)]
     return {"n0": n0, "k": k, "k_over_n": k / n0, "wavelength_spacings": n0 / k,
+            "first_t": float(t[0]), "first_amplitude_dr": float(spec[0, k]),
             "saturated": saturated,
             "saturation_revolutions": float(t[i_sat] / rev) if saturated else None,
             "fit": fit, "rate": rate,
