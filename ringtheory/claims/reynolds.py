@@ -651,10 +651,13 @@ def claim_breakup_origin(config):
             f"{e['breakup_revolutions']:.2f} rev; section 2 with the neighbours: "
             + ("no measured mode" if lin is None else
                f"k = {lin['k']} (k/n {lin['k_over_n']:.2f}), epsilon {lin['epsilon']:.3f}, "
-               f"e-folding {_fmt(lin['efolding_revolutions'], 3)} rev (measured "
-               f"{_fmt(lin['measured_efolding_revolutions'], 3)}), from the seed "
-               f"{lin['seed_dr']:.2g} dr at {lin['seed_revolutions']:.2f} rev predicts "
-               f"{_fmt(lin['predicted_revolutions'])} rev (measured/predicted {_fmt(lin['ratio'])})")
+               f"e-folding {_fmt(lin['efolding_revolutions'], 3)} rev over the phase (measured "
+               f"{_fmt(lin['measured_efolding_revolutions'], 3)}); from the mode's "
+               f"{lin['first_amplitude_dr']:.2g} dr at the first sample (steady response "
+               f"{_g(lin['steady_dr'])} dr) at every sample's measured epsilon predicts "
+               f"{_fmt(lin['predicted_revolutions'])} rev (measured/predicted {_fmt(lin['ratio'])}; "
+               f"from the phase start {lin['seed_dr']:.2g} dr at {lin['seed_revolutions']:.2f} "
+               f"rev: {_fmt(lin['phase_predicted_revolutions'])})")
             + ("" if old is None else
                f"; before (isolated ring from the total scatter {old['seed_scatter_dr']:.2g} dr): "
                f"{_fmt(old['predicted_revolutions'])}-{_fmt(old['predicted_latest_revolutions'])}"
@@ -704,8 +707,10 @@ def claim_breakup_origin(config):
                   f"{LINEAR_MARGIN[1]:g}x of its time; coupling when the gap passed 2h "
                   f"no later than the break-up); before the growth was measured, {previous} "
                   "supported the isolated ring's instability seeded with ring 0's total "
-                  "scatter, which is mostly the steady lattice response, not the growing "
-                  "mode's seed, and whose isolated-ring rate is faster than the coupled one. "
+                  "scatter: that scatter is mostly the steady lattice response (k = 6), "
+                  "orders of magnitude above the growing mode's own amplitude, and the "
+                  "isolated ring's rate is faster than the coupled ring's, so that reading "
+                  "predicted break-ups far too early. "
                   "Measured against the section-2 time across Re: " + ("; ".join(
                       f"{n}: ratio {v['ratio_range'][0]:.2f}-{v['ratio_range'][1]:.2f}"
                       + (f", measured ~ predicted^{v['fit']['exponent']:.2f}" if v["fit"]
