@@ -47,6 +47,13 @@ def test_a_rate_changed_by_20_percent_is_measured_as_changed(factor):
     assert exponential_phase(t, a)["rate"] == pytest.approx(2.0 * factor, rel=0.01)
 
 
+def test_a_zero_sample_before_the_phase_does_not_hide_it():
+    t = np.linspace(0.0, 20.0, 81)
+    a = np.maximum(1e-9, 1e-9 * np.exp(2.0 * (t - 5.0)))
+    a[:3] = 0.0                                  # e.g. a mode absent from the set-up
+    assert exponential_phase(t, a)["rate"] == pytest.approx(2.0, rel=0.01)
+
+
 def test_noise_or_too_few_e_folds_is_no_phase():
     t = np.linspace(0.0, 10.0, 41)
     rng = np.random.default_rng(0)

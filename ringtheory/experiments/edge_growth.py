@@ -92,11 +92,17 @@ def exponential_phase(t, amplitude, *, ceiling=GROWTH_SATURATION_DR,
     residual = positive_scalar(residual, "residual")
     over = np.nonzero(a >= ceiling)[0]
     end = (int(over[0]) - 1) if over.size else t.size - 1
-    if end + 1 < MIN_SAMPLES or np.any(a[: end + 1] <= 0):
+    if end + 1 < MIN_SAMPLES:
         return None
-    y = np.log(a)
+    # the phase reaches back no further than the last non-positive sample (no logarithm)
+    zero = np.nonzero(a[: end + 1] <= 0)[0]
+    first = int(zero[-1]) + 1 if zero.size else 0
+    if end + 1 - first < MIN_SAMPLES:
+        return None
+    y = np.full(a.shape, -np.inf)
+    y[a > 0] = np.log(a[a > 0])
     best = None
-    for start in range(end - MIN_SAMPLES + 1, -1, -1):
+    for start in range(end - MIN_SAMPLES + 1, first - 1, -1):
         # the new sample must lie on the exponential fitted without it (within the
         # residual: a corner into the floor does not), and the whole stretch fit it
         if best is not None and abs(y[start] - (best[1] * t[start] + best[2])) > residual:
