@@ -649,15 +649,19 @@ def claim_breakup_origin(config):
         lines.append(
             f"{e['configuration']} Re {e['reynolds']:.3g}: breaks at "
             f"{e['breakup_revolutions']:.2f} rev; section 2 with the neighbours: "
-            + ("no measured mode" if lin is None else
+            + ("no lattice spectrum recorded" if lin is None else
                f"k = {lin['k']} (k/n {lin['k_over_n']:.2f}), epsilon {lin['epsilon']:.3f}, "
-               f"e-folding {_fmt(lin['efolding_revolutions'], 3)} rev over the phase (measured "
-               f"{_fmt(lin['measured_efolding_revolutions'], 3)}); from the mode's "
-               f"{lin['first_amplitude_dr']:.2g} dr at the first sample (steady response "
-               f"{_g(lin['steady_dr'])} dr) at every sample's measured epsilon predicts "
-               f"{_fmt(lin['predicted_revolutions'])} rev (measured/predicted {_fmt(lin['ratio'])}; "
-               f"from the phase start {lin['seed_dr']:.2g} dr at {lin['seed_revolutions']:.2f} "
-               f"rev: {_fmt(lin['phase_predicted_revolutions'])})")
+               + ("no exponential phase" if lin["seed_dr"] is None else
+                  f"e-folding {_fmt(lin['efolding_revolutions'], 3)} rev over the phase "
+                  f"(measured {_fmt(lin['measured_efolding_revolutions'], 3)})")
+               + f"; from the mode's {lin['first_amplitude_dr']:.2g} dr at the first sample "
+               f"(steady response {_g(lin['steady_dr'])} dr) at every sample's measured "
+               f"epsilon predicts {_fmt(lin['predicted_revolutions'])} rev (measured/predicted "
+               f"{_fmt(lin['ratio'])}"
+               + ("" if lin["seed_dr"] is None else
+                  f"; from the phase start {lin['seed_dr']:.2g} dr at "
+                  f"{lin['seed_revolutions']:.2f} rev: {_fmt(lin['phase_predicted_revolutions'])}")
+               + ")")
             + ("" if old is None else
                f"; before (isolated ring from the total scatter {old['seed_scatter_dr']:.2g} dr): "
                f"{_fmt(old['predicted_revolutions'])}-{_fmt(old['predicted_latest_revolutions'])}"

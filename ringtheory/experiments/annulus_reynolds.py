@@ -414,7 +414,8 @@ def explanations(x):
     -------
     dict or None
         ``breakup_revolutions`` (measured), ``linear`` (None when the run's records carry
-        no lattice spectrum or ring 0's mode has no exponential phase; else
+        no lattice spectrum; the phase's numbers None when ring 0's mode has no
+        exponential phase; else
         ``growth_rate`` (coupled, per code time), ``measured_rate``, ``isolated_rate``,
         ``k``, ``k_over_n``, ``epsilon``, ``epsilon_isolated``, ``first_amplitude_dr``,
         ``history_mean_rate``, ``seed_dr``, ``seed_revolutions``, ``steady_dr``,
@@ -445,31 +446,32 @@ def explanations(x):
     rev = x["t"][-1] / x["revolutions"][-1]
     growth = edge_growth(x)
     linear = None
-    if growth is not None and growth["fit"] is not None:
-        coupled = growth["section2"]["coupled"]
-        rate = coupled["rate"]
-        t_seed = growth["fit"]["window"][0]
-        seed = growth["seed_dr"]
+    if growth is not None:
+        fit = growth["fit"]
+        rate = growth["section2"]["coupled"]["rate"]
         target = math.sqrt(2.0) * BREAKUP_SCATTER
         # from the mode's own amplitude at the first sample, at the rate of every sample's
-        # measured radius and epsilon: the prediction
+        # measured radius and epsilon: the prediction (no exponential phase needed)
         grown = (grown_from_first_sample(x, growth["k"], growth["first_amplitude_dr"], target)
                  if growth["first_amplitude_dr"] > 0 else {"t": None, "mean_rate": None})
         pred = grown["t"]
         # from the start of its exponential phase at the phase's coupled rate: the rate alone
-        phase = t_seed + math.log(target / seed) / rate if rate > 0 else None
+        t_seed = fit["window"][0] if fit else None
+        phase = (t_seed + math.log(target / growth["seed_dr"]) / rate
+                 if fit and rate > 0 else None)
         consistent = (pred is not None
                       and LINEAR_MARGIN[0] * pred / rev <= b <= LINEAR_MARGIN[1] * pred / rev)
-        linear = {"growth_rate": rate, "measured_rate": growth["rate"],
-                  "isolated_rate": growth["section2"]["isolated"]["rate"],
+        linear = {"growth_rate": rate if fit else None, "measured_rate": growth["rate"],
+                  "isolated_rate": growth["section2"]["isolated"]["rate"] if fit else None,
                   "k": growth["k"], "k_over_n": growth["k_over_n"],
                   "epsilon": growth["epsilon"], "epsilon_isolated": growth["epsilon_isolated"],
-                  "efolding_revolutions": (1.0 / rate) / rev if rate > 0 else None,
+                  "efolding_revolutions": (1.0 / rate) / rev if fit and rate > 0 else None,
                   "measured_efolding_revolutions": growth["efolding_revolutions"],
                   "first_amplitude_dr": growth["first_amplitude_dr"],
                   "history_mean_rate": grown["mean_rate"],
                   "phase_predicted_revolutions": None if phase is None else phase / rev,
-                  "seed_dr": seed, "seed_revolutions": t_seed / rev,
+                  "seed_dr": growth["seed_dr"],
+                  "seed_revolutions": None if t_seed is None else t_seed / rev,
                   "steady_dr": growth["steady"]["amplitude_dr"] if growth["steady"] else None,
                   "predicted_revolutions": None if pred is None else pred / rev,
                   "ratio": None if pred is None else b / (pred / rev),
