@@ -94,6 +94,21 @@ def test_edge_growth_of_records_without_a_spectrum_is_none():
     assert edge_growth(x) is None
 
 
+def test_section2_rate_is_the_spectrums_cubic_and_its_one_k_path_the_same_root():
+    from ringtheory.spectrum import growth_rates
+
+    spec = growth_rates(338, 0.755, 0.0214, 0.07, 0.0747, gm=900.0)
+    full = section2_rate(338, 0.755, 0.0214, 0.07, 0.0747, gm=900.0, epsilon=1.3)
+    iso = section2_rate(338, 0.755, 0.0214, 0.07, 0.0747, gm=900.0)
+    assert iso["fastest_k"] == spec.fastest_k
+    assert iso["fastest_rate"] == pytest.approx(spec.growth_rate[spec.fastest_k], rel=1e-12)
+    one = section2_rate(338, 0.755, 0.0214, 0.07, 0.0747, gm=900.0, epsilon=1.3, k=126,
+                        fastest=False)
+    at = section2_rate(338, 0.755, 0.0214, 0.07, 0.0747, gm=900.0, epsilon=1.3, k=126)
+    assert one["rate"] == pytest.approx(at["rate"], rel=1e-12) and one["fastest_k"] is None
+    assert full["fastest_rate"] < iso["fastest_rate"]
+
+
 def test_section2_rate_with_a_denser_ring_is_slower_and_refuses_a_bad_epsilon():
     a = section2_rate(200, 0.9, 0.0283, 0.07, 0.05)
     b = section2_rate(200, 0.9, 0.0283, 0.07, 0.05, epsilon=1.5 * a["epsilon"])

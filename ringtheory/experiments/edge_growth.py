@@ -129,13 +129,15 @@ def exponential_phase(t, amplitude, *, ceiling=GROWTH_SATURATION_DR,
             "seed_t0": float(math.exp(q)), "start": int(start), "end": int(end)}
 
 
-def section2_rate(n, radius, h, alpha, c, *, gm=1.0, epsilon=None, k=None):
+def section2_rate(n, radius, h, alpha, c, *, gm=1.0, epsilon=None, k=None, fastest=True):
     """Section 2's growth rate (per code time) for a ring whose epsilon = rho h^2 / m is
     ``epsilon`` (its measured value with its neighbours; default the isolated ring's).
 
-    The cubic (15) with the exact lattice sums (``spectrum.growth_rates``), its g =
-    2 alpha c h / epsilon rescaled by epsilon_isolated / ``epsilon`` (the m_j / rho_j =
-    h^2 / epsilon of the SPH force) and solved again (``dispersion.dispersion_roots``).
+    The cubic (15) with the exact lattice sums (as ``spectrum.growth_rates``: ring units
+    of ``spectrum.ring_units``, eta^2 = 0.01 h^2), its g = 2 alpha c h / epsilon
+    rescaled by epsilon_isolated / ``epsilon`` (the m_j / rho_j = h^2 / epsilon of the
+    SPH force), solved by ``dispersion.dispersion_roots`` for every k = 0..n // 2, or at
+    ``k`` alone with ``fastest=False`` (then ``fastest_k`` and ``fastest_rate`` are None).
 
     Returns
     -------
@@ -156,27 +158,33 @@ def section2_rate(n, radius, h, alpha, c, *, gm=1.0, epsilon=None, k=None):
     """
     from ringtheory._validation import positive_scalar
     from ringtheory.dispersion import dispersion_roots
-    from ringtheory.model import kepler_frequency
-    from ringtheory.spectrum import growth_rates
+    from ringtheory.lattice import lattice_sums
+    from ringtheory.spectrum import ring_units
 
-    spec = growth_rates(n=n, radius=radius, h=h, alpha=alpha, c=c, gm=gm, model="paper")
-    eps = spec.epsilon if epsilon is None else positive_scalar(epsilon, "epsilon")
-    g = spec.g * spec.epsilon / eps
-    omega = np.asarray(dispersion_roots(g, spec.Phi, spec.Psi), dtype=complex)
-    rate = np.max(-omega.imag, axis=-1) * float(kepler_frequency(radius, gm))
-    fastest = int(1 + np.argmax(rate[1:]))
-    kk = fastest if k is None else int(k)
-    return {"rate": float(rate[kk]), "k": kk, "fastest_k": fastest,
-            "fastest_rate": float(rate[fastest]), "g": float(g), "epsilon": float(eps),
-            "epsilon_isolated": float(spec.epsilon)}
+    ru = ring_units(n, radius, h, alpha, c, gm=gm)
+    eps = ru["epsilon"] if epsilon is None else positive_scalar(epsilon, "epsilon")
+    g = ru["g"] * ru["epsilon"] / eps
+    if k is None and not fastest:
+        raise ValueError("k must be given when fastest is False")
+    ks = np.arange(int(n) // 2 + 1) if fastest else np.array([int(k)])
+    phi, psi = lattice_sums(ks, int(n), ru["h"], ru["eta2"])
+    omega = np.asarray(dispersion_roots(g, phi, psi), dtype=complex)
+    rate = np.max(-omega.imag, axis=-1) * ru["Omega"]
+    top = int(1 + np.argmax(rate[1:])) if fastest else None
+    kk = top if k is None else int(k)
+    at = float(rate[kk]) if fastest else float(rate[0])
+    return {"rate": at, "k": kk, "fastest_k": top,
+            "fastest_rate": float(rate[top]) if fastest else None, "g": float(g),
+            "epsilon": float(eps), "epsilon_isolated": float(ru["epsilon"])}
 
 
-def section2_history(x, k):
+def section2_history(x, k, stop=None):
     """Section 2's rate (per code time) at lattice wavenumber ``k`` for ring 0 at every
     sample of run ``x``: its measured mean radius and epsilon = rho h^2 / m there.
 
     The same cubic (15) as :func:`section2_rate` (exact lattice sums with eta^2 = 0.01
-    h^2, g = 2 alpha c h / epsilon in ring units), for the one k.
+    h^2, g = 2 alpha c h / epsilon in ring units), for the one k.  ``stop(i, rates)``,
+    if given, is asked after each sample and ends the history early when true.
 
     Returns
     -------
@@ -209,6 +217,8 @@ def section2_history(x, k):
         g = 2.0 * x["alpha"] * x["c"] * math.sqrt(a / gm) * hr / eps
         omega = np.asarray(dispersion_roots(g, phi, psi), dtype=complex)
         out.append(float(np.max(-omega.imag)) * float(kepler_frequency(a, gm)))
+        if stop is not None and stop(len(out) - 1, out):
+            break
     return np.asarray(out)
 
 
@@ -234,8 +244,16 @@ def grown_from_first_sample(x, k, amplitude, target):
     5.0
     """
     t = np.asarray(x["t"], dtype=float)
-    rate = section2_history(x, k)
     need = math.log(target / amplitude)
+    total = [0.0]
+
+    def reached(i, rates):             # the history is read only until the target
+        if i:
+            total[0] += 0.5 * (rates[i] + rates[i - 1]) * (t[i] - t[i - 1])
+        return total[0] >= need
+
+    rate = section2_history(x, k, stop=reached)
+    t = t[: rate.size]
     grown = np.concatenate(([0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(t))))
     above = np.nonzero(grown >= need)[0]
     if above.size:
@@ -359,7 +377,7 @@ def edge_growth(x):
     eps = float(np.mean(rho0)) * x["h"] ** 2 / m0
     args = dict(n=n0, radius=radius, h=x["h"], alpha=x["alpha"], c=x["c"], gm=x["gm"], k=k)
     coupled = section2_rate(**args, epsilon=eps)
-    isolated = section2_rate(**args)
+    isolated = section2_rate(**args, fastest=False)
     period_r1 = rev
     rate = fit["rate"] if fit else None
     counts = _ring_counts(x)
