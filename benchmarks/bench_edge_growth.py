@@ -15,7 +15,8 @@ the run and of the measurement.  Writes ``edge_growth.json`` into ``--out``.
     python benchmarks/bench_edge_growth.py --rings 7 11 21 41 --factor 30 --out DIR \
         --save benchmarks/edge_growth_K30.txt
 
-(7-41 rings at K = 30: about 190 s of CPU for the four runs, 0.4-1.8 s per measurement;
+(7-41 rings at K = 30: about 190 s of CPU for the four runs, 0.1-0.2 s per measurement
+(the first also imports, ~1 s);
 the measured table is ``benchmarks/edge_growth_K30.txt``.)
 """
 from __future__ import annotations
