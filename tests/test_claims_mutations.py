@@ -100,7 +100,8 @@ CASES = {
 
 #: SPH-backed claims whose mutations are tested by a test of their own below
 HOOK_ONLY = {"nu_alpha_h_c_over_8": annulus.NU_RULE,
-             "breakup_origin": reynolds.BreakupOrigin(("cut 3h", "cut 4h"))}
+             "breakup_origin": reynolds.BreakupOrigin(),
+             "lyubarskij_spiral": reynolds.SpiralPresent()}
 
 
 def test_every_sph_claim_is_covered():
@@ -202,10 +203,23 @@ def test_the_nu_rule_declares_the_sph_viscosity_scaled():
     assert rule.falsification({"patch": 0.7})["falsifiable"] is True
 
 
-def test_breakup_origin_carries_the_hook():
-    rule = HOOK_ONLY["breakup_origin"]
-    assert rule.falsification("artifact of the method")["falsifiable"] is None
-    assert rule.falsification("undetermined")["falsifiable"] is True
+def test_breakup_origin_mutations_flip_the_artifact_reading():
+    """On made-up evidence where the paper's reading holds (a lattice mode at section 2's
+    rate, a quiet continuum), each declared mutation makes it not confirmed."""
+    rule = reynolds.BreakupOrigin()
+    args = rule.reference()
+    assert rule.of_evidence(*args) == CONFIRMED
+    f = rule.falsification(*args, verdict=rule.of_evidence)
+    assert f["falsifiable"] is True
+    assert all(m["flips"] for m in f["mutations"]), f["mutations"]
+    # with no continuum spectrum the answer is undetermined: not confirmed, so falsifiable
+    assert rule.falsification(args[0], None, verdict=rule.of_evidence)["falsifiable"] is True
+
+
+def test_lyubarskij_spiral_rule_can_answer_both_ways():
+    rule = reynolds.SpiralPresent()
+    assert rule.present([{"m": 1, "rate": 2.0}], spreading_rate=1.2) != rule.present(
+        [{"m": 1, "rate": 0.1}], spreading_rate=1.2)
 
 
 # --- a rule that cannot fail -------------------------------------------------------------------

@@ -39,6 +39,7 @@ MODULES = (
     "ringtheory.experiments.annulus_setup",
     "ringtheory.experiments.annulus_cut",
     "ringtheory.experiments.viscosity",
+    "ringtheory.experiments.edge_growth",
 )
 
 @pytest.mark.parametrize("name", MODULES)
