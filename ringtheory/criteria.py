@@ -25,7 +25,7 @@ __all__ = [
     "DOUBLE_PHASE_RTOL", "FIG2_BROADENED_FRACTION", "FIG2_GROWTH_FACTOR",
     "GROWTH_RTOL", "GROWTH_SIGNIFICANCE", "INNER_EDGE_THRESHOLDS",
     "ISOLATION_GAP", "L1_LEVELS", "L1_TOLERANCE", "LINEAR_MARGIN", "NU_RTOL", "ONSET_FACTOR",
-    "ONSET_RTOL", "ONSET_WIDTH_OVER_H", "PLAUSIBLE_NOISE", "TORQUE_RTOL",
+    "ONSET_RTOL", "ONSET_WIDTH_OVER_H", "TORQUE_RTOL",
 ]
 
 # --- the annulus (section 1) -------------------------------------------------------------
@@ -89,8 +89,6 @@ GROWTH_RTOL = 0.01
 #: a threshold crossing of a noisy, finite-n sum over modes (seed-to-seed scatter of a few
 #: %), of which the prediction gives the expectation
 ONSET_RTOL = 0.10
-#: noise amplitudes a set-up could plausibly carry (round-off .. visibly perturbed)
-PLAUSIBLE_NOISE = (1e-13, 1e-2)
 #: Fig. 2's "broadened" at 4.1 periods: the ring's rms width is at least this fraction of
 #: the onset width (the onset, 4 periods, falls just before the snapshot)
 FIG2_BROADENED_FRACTION = 0.5

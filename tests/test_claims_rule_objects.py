@@ -29,7 +29,7 @@ RULES = {
     "double_ring_2h": double_ring.DOUBLE_RING_RULE,
     "ring_growth_sph": ring.GROWTH_RULE,
     "ring_onset": ring.ONSET_RULE,
-    "fig2": ring.FIG2_RULE,
+    "fig2": ring.FIG2_ROUNDOFF_RULE,
 }
 
 
@@ -54,8 +54,8 @@ def test_every_rule_is_a_rule_with_a_sentence(claim_id):
     (double_ring.DOUBLE_RING_RULE, "about_factor", 2.0, "within 2.00-8: a factor 2"),
     (double_ring.DOUBLE_RING_RULE, "together_rtol", 0.2, "agree within 20 %"),
     (ring.GROWTH_RULE, "rtol", 0.02, "within 2 % of (15)"),
-    (ring.ONSET_RULE, "rtol", 0.25, "within 25 % of its prediction"),
-    (ring.ONSET_RULE, "noise", (1e-10, 1e-3), "(1e-10 .. 0.001)"),
+    (ring.ONSET_RULE, "rtol", 0.25, "within 25 % of the linear prediction"),
+    (ring.ONSET_RULE, "factor", 2.0, "factor 2 of the printed 4 periods (2 .. 8)"),
     (ring.FIG2_RULE, "growth", 4.0, "grows 4x or more"),
     (reynolds.PrintedStatement(), "tolerance", 0.07, "L1 <= 0.07"),
     (reynolds.BreakupOrigin(("cut 3h",)), "method_variants", ("dt/2",), "changes (dt/2;"),
@@ -74,6 +74,7 @@ def test_the_sentences_hold_the_criteria_and_the_printed_numbers():
     assert AGREEMENT.statement() in annulus_setup.VARIANTS_RULE.describe()  # one per-run rule
     assert f"after about {DOUBLE_RING.onset_periods:g}" in double_ring.DOUBLE_RING_RULE.describe()
     assert f"{RING.fig2_periods[2]:g} periods" in ring.FIG2_RULE.describe()
+    assert ring.FIG2_RULE.describe()[13:] in ring.FIG2_ROUNDOFF_RULE.describe()
     assert f"> {criteria.ISOLATION_GAP:g} h" in annulus_setup.MECHANISM_RULE.describe()
 
 
@@ -184,8 +185,10 @@ def test_ring_rules_give_each_verdict():
     assert ring.GROWTH_RULE([dict(rows[0], paper=1.05)]) == "corrected"
     assert ring.GROWTH_RULE([dict(rows[0], paper=1.05, full=1.05)]) == "not reproduced"
     onset = [{"measured_periods": 4.1, "predicted_periods": 4.0}]
-    assert ring.ONSET_RULE(onset, 1e-7) == "confirmed"
-    assert ring.ONSET_RULE(onset, 0.5) == "not reproduced"
+    f32 = {"precision": "float32", "measured_periods": 4.9, "predicted_periods": 5.0}
+    assert ring.ONSET_RULE(onset, [f32]) == "confirmed"
+    assert ring.ONSET_RULE(onset, [dict(f32, measured_periods=6.2)]) == "not reproduced"
+    assert ring.ONSET_RULE(onset, []) == "not reproduced"          # no round-off seed read
     w, e, p = [1e-4, 2e-3, 1e-2], [3e-4, 5e-4, 2e-3], (0.2, 4.1, 5.8)
     assert ring.FIG2_RULE(w, e, 2.2e-3, p) == "confirmed"
     assert ring.FIG2_RULE(w, e, 2.2e-3, (0.2, 1.0, 5.8)) == "not reproduced"    # not printed

@@ -29,12 +29,20 @@ def _onset_rows(ratio):
             {"measured_periods": 3.9, "predicted_periods": 4.0}]
 
 
+def _roundoff(measured, precision="float32"):
+    return [{"precision": precision, "measured_periods": measured,
+             "predicted_periods": measured}]
+
+
 def test_onset_verdict():
-    assert ring.onset_verdict(_onset_rows(1.02), 1.7e-7) == "confirmed"
-    assert ring.onset_verdict(_onset_rows(1.2), 1.7e-7) == "not reproduced"       # 20 % late
-    assert ring.onset_verdict(_onset_rows(1.02), 0.5) == "not reproduced"         # implausible noise
+    assert ring.onset_verdict(_onset_rows(1.02), _roundoff(4.9)) == "confirmed"
+    assert ring.onset_verdict(_onset_rows(1.2), _roundoff(4.9)) == "not reproduced"  # 20 % late
+    # the round-off-seeded ring breaks up too late (float64: ~13 periods) or too early
+    assert ring.onset_verdict(_onset_rows(1.02), _roundoff(12.6, "float64")) == "not reproduced"
+    assert ring.onset_verdict(_onset_rows(1.02), _roundoff(2.5)) == "not reproduced"
     never = [{"measured_periods": None, "predicted_periods": 4.0}]
-    assert ring.onset_verdict(never, 1.7e-7) == "not reproduced"
+    assert ring.onset_verdict(never, _roundoff(4.9)) == "not reproduced"
+    assert ring.onset_verdict(_onset_rows(1.02), _roundoff(None)) == "not reproduced"
 
 
 def test_fig2_verdict():

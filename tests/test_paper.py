@@ -324,7 +324,7 @@ def test_quick_ledger_runs(tmp_path):
     # each of these is re-obtained independently in tests/test_claims_*.py and above
     expected = {"period_5.4": "confirmed", "tau_nu": "corrected", "eq2": "corrected",
                 "eq19": "corrected", "eq20": "corrected", "eq15": "confirmed",
-                "ring_growth_sph": "confirmed", "ring_onset": "confirmed", "fig2": "confirmed",
+                "ring_growth_sph": "confirmed", "ring_onset": "confirmed", "fig2": "not reproduced",
                 "double_ring_2h": "not reproduced"}
     assert {k: ids[k]["verdict"] for k in expected} == expected
     for png in ("fig2_ring.png", "ring_growth_rates.png"):

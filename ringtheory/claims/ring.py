@@ -6,10 +6,10 @@ The runs, the measurements and the predictions beside them are the experiment
 * ``ring_growth_sph``: the SPH ring seeded with linear eigenmodes
   (:func:`ringtheory.growth_measurement.measure_growth`) grows at the rate of
   the dispersion relation (15); the first-order rate 3 g Phi (18) beside it.
-* ``ring_onset``: a noise-seeded ring breaks up when the linear prediction
-  (:func:`ringtheory.spectrum.predict_onset`) says; the noise amplitude that
-  gives the paper's onset of about four rotation periods.
-* ``fig2``: the paper's ring at 0.2, 4.1 and 5.8 rotation periods.
+* ``ring_onset``: a seeded ring breaks up when the linear prediction
+  (:func:`ringtheory.spectrum.predict_onset`) says, and the noise-free ring seeded by
+  its own set-up's round-off (float64 or float32) breaks up after about four periods.
+* ``fig2``: the round-off-seeded ring at 0.2, 4.1 and 5.8 rotation periods.
 
 The paper's ring: n = 200 at radius 0.9, alpha = 0.07, c = 0.05.  It states
 epsilon ~ 4/9 but not h; the break-up runs use the h that gives epsilon = 4/9
@@ -27,12 +27,12 @@ from ringtheory.checks.rules import criterion, measurement
 from ringtheory.claims import Claim
 from ringtheory.claims.rules import Rule
 from ringtheory.criteria import (
+    ABOUT_FACTOR,
     FIG2_BROADENED_FRACTION,
     FIG2_GROWTH_FACTOR,
     GROWTH_RTOL,
     ONSET_RTOL,
     ONSET_WIDTH_OVER_H,
-    PLAUSIBLE_NOISE,
 )
 from ringtheory.experiments.ring import fig2_run, growth_table, onset_results
 from ringtheory.model import ETA2_OVER_H2
@@ -40,7 +40,9 @@ from ringtheory.paper_setup import RING
 
 __all__ = [
     "FIG2_RULE",
+    "FIG2_ROUNDOFF_RULE",
     "Fig2Rule",
+    "Fig2RoundoffRule",
     "GROWTH_RULE",
     "GrowthRule",
     "ONSET_RULE",
@@ -118,35 +120,59 @@ class GrowthRule(Rule):
         return measurement(worst_paper <= self.rtol, worst_full <= self.rtol)
 
 
+def _onset_deviation(row):
+    """|measured / predicted - 1| of an onset row (inf if it never broke up)."""
+    m = row["measured_periods"]
+    return abs(m / row["predicted_periods"] - 1) if m else math.inf
+
+
 @dataclass(frozen=True)
 class OnsetRule(Rule):
-    """``ring_onset``: each measured onset against its prediction, and the noise that gives
-    the printed onset a plausible one.
+    """``ring_onset``: each measured onset against the linear prediction from its seed, and
+    the onset of the ring seeded only by its set-up's round-off against the printed one.
+
+    The seeds are stated before the run (white noise of a given rms; the round-off of the
+    noise-free lattice in float64 or float32, :func:`ringtheory.experiments.ring.roundoff_seed`),
+    never fitted to the printed four periods.
 
     Examples
     --------
     >>> from ringtheory.claims.ring import OnsetRule
     >>> rule = OnsetRule()
-    >>> rows = [{"measured_periods": 4.1, "predicted_periods": 4.0}]
-    >>> rule(rows, 1e-7), rule(rows, 0.5), "within 10 %" in rule.describe()
+    >>> rows = [{"measured_periods": 3.2, "predicted_periods": 3.23}]
+    >>> f32 = {"precision": "float32", "measured_periods": 4.9, "predicted_periods": 5.0}
+    >>> f64 = {"precision": "float64", "measured_periods": 12.6, "predicted_periods": 13.4}
+    >>> rule(rows, [f64, f32]), rule(rows, [f64]), "2.67 .. 6" in rule.describe()
     ('confirmed', 'not reproduced', True)
     """
 
     rtol: float = ONSET_RTOL
-    noise: tuple = PLAUSIBLE_NOISE
+    factor: float = ABOUT_FACTOR
     periods: float = RING.onset_periods
 
-    def describe(self):
-        lo, hi = self.noise
-        return (f"confirmed if every measured onset is within {self.rtol * 100:g} % of its "
-                f"prediction and the noise that gives {self.periods:g} periods is a plausible "
-                f"set-up noise ({lo:g} .. {hi:g}), else not reproduced")
+    @property
+    def window(self):
+        """The onsets (rotation periods) that count as "approximately" the printed one."""
+        return self.periods / self.factor, self.periods * self.factor
 
-    def __call__(self, rows, amp4):
-        devs = [(r["measured_periods"] / r["predicted_periods"] - 1) if r["measured_periods"]
-                else math.inf for r in rows]
-        lo, hi = self.noise
-        return criterion(max(abs(d) for d in devs) <= self.rtol and lo <= amp4 <= hi)
+    def describe(self):
+        lo, hi = self.window
+        return (f"confirmed if every measured onset (white-noise and round-off seeds) is within "
+                f"{self.rtol * 100:g} % of the linear prediction from its seed, and the ring "
+                f"seeded only by the round-off of its own set-up, in float64 or in float32 (the "
+                f"paper does not state its precision), breaks up within a factor "
+                f"{self.factor:g} of the printed {self.periods:g} periods ({lo:.3g} .. "
+                f"{hi:.3g}), else not reproduced")
+
+    def about(self, roundoff):
+        """The precisions whose round-off-seeded ring breaks up within :attr:`window`."""
+        lo, hi = self.window
+        return [r["precision"] for r in roundoff
+                if r["measured_periods"] is not None and lo <= r["measured_periods"] <= hi]
+
+    def __call__(self, rows, roundoff):
+        agree = all(_onset_deviation(r) <= self.rtol for r in [*rows, *roundoff])
+        return criterion(agree and bool(self.about(roundoff)))
 
 
 @dataclass(frozen=True)
@@ -185,10 +211,36 @@ class Fig2Rule(Rule):
                          and w[2] >= self.growth * w[1] and e[2] >= self.growth * e[0])
 
 
+@dataclass(frozen=True)
+class Fig2RoundoffRule(Rule):
+    """``fig2`` over the round-off-seeded rings: :class:`Fig2Rule` on each precision's run.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.ring import Fig2RoundoffRule
+    >>> rule = Fig2RoundoffRule()
+    >>> good = ([1e-4, 2e-3, 1e-2], [3e-4, 5e-4, 2e-3])
+    >>> late = ([1e-7, 3e-4, 1e-2], [3e-4, 2e-4, 2e-3])     # broadened only after 4.1
+    >>> rule([late, good], 2.2e-3, (0.2, 4.1, 5.8)), rule([late], 2.2e-3, (0.2, 4.1, 5.8))
+    ('confirmed', 'not reproduced')
+    """
+
+    single: Fig2Rule = Fig2Rule()
+
+    def describe(self):
+        return ("confirmed if, for the ring seeded by the round-off of its own set-up in "
+                "float64 or in float32 (either), " + self.single.describe()[len("confirmed if "):])
+
+    def __call__(self, runs, onset_width, periods):
+        return criterion(any(self.single(w, e, onset_width, periods) == "confirmed"
+                             for w, e in runs))
+
+
 #: the rules of ``ring_growth_sph``, ``ring_onset`` and ``fig2``
 GROWTH_RULE = GrowthRule()
 ONSET_RULE = OnsetRule()
 FIG2_RULE = Fig2Rule()
+FIG2_ROUNDOFF_RULE = Fig2RoundoffRule(FIG2_RULE)
 
 
 def growth_verdict(rows):
@@ -277,31 +329,33 @@ def claim_ring_growth(config):
 # noise-seeded break-up and Fig. 2
 # --------------------------------------------------------------------------------------
 
-def onset_verdict(rows, amp4):
-    """``confirmed`` if every measured onset is within :data:`ONSET_RTOL` of its prediction
-    and the noise ``amp4`` that gives the paper's onset is plausible (:data:`PLAUSIBLE_NOISE`);
-    else ``not reproduced``.
+def onset_verdict(rows, roundoff):
+    """:data:`ONSET_RULE` on the noise series ``rows`` and the round-off-seeded rings
+    ``roundoff`` (each with ``measured_periods`` and ``predicted_periods``).
 
     Examples
     --------
     >>> from ringtheory.claims.ring import onset_verdict
-    >>> rows = [{"measured_periods": 4.1, "predicted_periods": 4.0}]
-    >>> onset_verdict(rows, amp4=1e-7)
+    >>> rows = [{"measured_periods": 3.2, "predicted_periods": 3.23}]
+    >>> f32 = {"precision": "float32", "measured_periods": 4.9, "predicted_periods": 5.0}
+    >>> onset_verdict(rows, [f32])
     'confirmed'
-    >>> onset_verdict(rows, amp4=0.5)                  # implausibly large set-up noise
+    >>> onset_verdict(rows, [dict(f32, measured_periods=6.5, predicted_periods=6.6)])  # late
     'not reproduced'
-    >>> onset_verdict([{"measured_periods": None, "predicted_periods": 4.0}], amp4=1e-7)
+    >>> onset_verdict([{"measured_periods": None, "predicted_periods": 4.0}], [f32])
     'not reproduced'
     """
-    return ONSET_RULE(rows, amp4)
+    return ONSET_RULE(rows, roundoff)
 
 
 def claim_ring_onset(config):
-    """``ring_onset``: the noisy ring's instability sets in after ~4 rotation periods.
+    """``ring_onset``: the ring's instability, seeded by its own round-off, sets in after
+    ~4 rotation periods.
 
     Examples
     --------
-    The tiny mode runs one ring at noise 1e-4 for 3 periods (about 2 s):
+    The tiny mode runs one ring at noise 1e-4 for 3 periods and the float32 set-up for 6
+    (a few seconds; the float64 set-up, which needs 16, is left out):
 
     >>> import tempfile
     >>> from ringtheory.claims import LedgerConfig
@@ -309,41 +363,63 @@ def claim_ring_onset(config):
     >>> claim = claim_ring_onset(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
     >>> claim.id, claim.verdict
     ('ring_onset', 'confirmed')
-    >>> [(r["amplitude"], round(r["predicted_periods"], 2), round(r["measured_periods"], 2))
-    ...  for r in claim.data["rows"]]
-    [(0.0001, 1.17, 1.14)]
+    >>> [(r["precision"], round(r["measured_periods"], 1)) for r in claim.data["roundoff"]]
+    [('float32', 4.9)]
     """
     res = onset_results(config)
-    rows = res["rows"]
-    devs = [(r["measured_periods"] / r["predicted_periods"] - 1) if r["measured_periods"]
-            else math.inf for r in rows]
-    worst = max(abs(d) for d in devs)
-    four = [r for r in rows if r["is_4_orbit_amplitude"]]
-    measured4 = [r["measured_periods"] for r in four]
+    rows, roundoff = res["rows"], res["roundoff"]
+    worst = max(_onset_deviation(r) for r in [*rows, *roundoff])
     table = "; ".join(
         f"noise {r['amplitude']:.3g} (seed {r['seed']}): measured "
         + ("never" if r["measured_periods"] is None else f"{r['measured_periods']:.3f}")
         + f", predicted {r['predicted_periods']:.3f} periods"
         for r in rows)
-    verdict = onset_verdict(rows, res["amp4"])
+
+    def _onset(r):
+        return "never" if r["measured_periods"] is None else f"{r['measured_periods']:.2f}"
+
+    seeds = "; ".join(
+        f"{r['precision']} set-up: round-off q rms {r['q_rms']:.2e}, sigma rms "
+        f"{r['sigma_rms']:.2e} (velocities dq {r['dq_rms']:.1e}, dsigma {r['dsigma_rms']:.1e}, "
+        f"left out of the prediction), power in the fastest modes (k = "
+        f"{r['fast_band_k'][0]}..{r['fast_band_k'][1]}) {r['fast_band_power']:.2f} x white; "
+        f"onset measured {_onset(r)}, predicted {r['predicted_periods']:.2f} periods; width "
+        f"e-folds at {r['fitted_rate']:.3f} per period (fastest linear mode "
+        f"{r['fastest_rate']:.3f})" if r["fitted_rate"] is not None else
+        f"{r['precision']} set-up: round-off q rms {r['q_rms']:.2e}; onset measured "
+        f"{_onset(r)}, predicted {r['predicted_periods']:.2f} periods"
+        for r in roundoff)
+    need = res["noise_for_printed_onset"]
+    ratios = ", ".join(f"{need / r['q_rms']:.3g} x the {r['precision']} round-off"
+                       for r in roundoff)
+    about = ONSET_RULE.about(roundoff)
+    fastest = roundoff[0]["fastest_rate"]           # per rotation period
+    lo, hi = ONSET_RULE.window
+    decades = (hi - lo) * fastest / math.log(10)
+    verdict = onset_verdict(rows, roundoff)
     return Claim(
         id="ring_onset",
         claim="A single ring of ~200 particles at r = 0.9 (alpha=0.07, c=0.05) becomes unstable "
               "after approximately four rotation periods",
         paper_value="onset after ~4 rotation periods (ring broadened); noise level not stated",
-        toolkit_value=(f"noise amplitude {res['amp4']:.3g} (rms q and sigma) gives onset at "
-                       + ", ".join(f"{m:.2f}" for m in measured4 if m is not None)
-                       + " periods (predicted 4.00); measured/predicted within "
-                       f"{worst:.1%} over all amplitudes"),
+        toolkit_value=("noise-free ring seeded by its set-up's round-off: onset at "
+                       + ", ".join(f"{_onset(r)} periods ({r['precision']})" for r in roundoff)
+                       + f"; measured/predicted within {worst:.1%} over all seeds"),
         verdict=verdict,
         evidence=(f"Ring n={RING.n}, a={RING.radius:g}, h = {res['h']:.5f} (epsilon = 4/9), "
-                  f"eta^2 = {ETA2_OVER_H2:g} h^2, "
-                  f"white noise of rms `noise` in q_i and sigma_i (ringtheory.sph.ring), no "
-                  f"velocity noise. Onset = the rms radial width reaching {ONSET_WIDTH_OVER_H} h "
-                  f"= {res['width']:.3g}; prediction = ringtheory.spectrum.predict_onset (every "
-                  f"mode with its exact linear propagator, model 'full'). " + table
-                  + ". The onset time depends on the unstated noise only logarithmically "
-                  "(about one e-folding of the fastest mode, 0.2 periods, per factor e). "
+                  f"eta^2 = {ETA2_OVER_H2:g} h^2. Onset = the rms radial width reaching "
+                  f"{ONSET_WIDTH_OVER_H} h = {res['width']:.3g}; prediction = "
+                  f"ringtheory.spectrum.predict_onset (every mode with its exact linear "
+                  f"propagator, model 'full') from the seed's rms q and sigma. The seed is "
+                  f"not fitted to the printed four periods: white noise of stated rms in q_i and "
+                  f"sigma_i (" + table + "), and the noise-free lattice with only the round-off "
+                  "of its positions and velocities, measured against the exact lattice in "
+                  "30 digits (" + seeds + "). The printed four periods would need white noise "
+                  f"{need:.3g} ({ratios}): the onset moves by one e-folding of the fastest mode "
+                  f"({1 / fastest:.2f} periods) per factor e in the seed, so 'about four' (the "
+                  f"rule's window) admits seeds over {decades:.1f} decades; "
+                  + (f"the {' and '.join(about)} set-up's onset is about four periods. "
+                     if about else "neither precision's onset is about four periods. ")
                   + ONSET_RULE.sentence()),
         data=res,
     )
@@ -388,7 +464,7 @@ def fig2_verdict(width, ecc, onset_width, periods=RING.fig2_periods):
 
 
 def claim_fig2(config):
-    """``fig2``: the noisy ring at 0.2, 4.1 and 5.8 rotation periods.
+    """``fig2``: the round-off-seeded ring at 0.2, 4.1 and 5.8 rotation periods.
 
     Examples
     --------
@@ -407,43 +483,56 @@ def claim_fig2(config):
     import matplotlib.pyplot as plt
 
     x = fig2_run(config)
-    h, width, amp, fig_periods = x["h"], x["width"], x["noise"], x["periods"]
-    records, states = x["records"], x["snapshots"]
-    fig, axes = plt.subplots(2, len(fig_periods), figsize=(4 * len(fig_periods), 7.5))
-    for col, (x, pos, ecc) in enumerate(states):
-        ax = axes[0, col]
-        ax.plot(pos[:, 0], pos[:, 1], ".", ms=3)
-        ax.set_aspect("equal")
-        ax.set_xlim(-1.1, 1.1)
-        ax.set_ylim(-1.1, 1.1)
-        ax.set_title(f"{x:g} rotation periods")
-        ax2 = axes[1, col]
-        phi = np.arctan2(pos[:, 1], pos[:, 0])
-        ax2.plot(phi, np.hypot(pos[:, 0], pos[:, 1]) - RING.radius, ".", ms=3)
-        ax2.set_xlabel("azimuth")
-        ax2.set_ylabel("r - a")
-        ax2.set_title(f"rms width {records[col]['width']:.2e}, rms e {ecc:.2e}", fontsize=9)
-    fig.suptitle(f"Fig. 2: single ring, {_ring_text()}, noise {amp:.2e}")
+    h, width, fig_periods, runs = x["h"], x["width"], x["periods"], x["runs"]
+    fig, axes = plt.subplots(2 * len(runs), len(fig_periods),
+                             figsize=(4 * len(fig_periods), 3.75 * 2 * len(runs)), squeeze=False)
+    for row, r in enumerate(runs):
+        for col, (t, pos, ecc) in enumerate(r["snapshots"]):
+            ax = axes[2 * row, col]
+            ax.plot(pos[:, 0], pos[:, 1], ".", ms=3)
+            ax.set_aspect("equal")
+            ax.set_xlim(-1.1, 1.1)
+            ax.set_ylim(-1.1, 1.1)
+            ax.set_title(f"{r['precision']} set-up, {t:g} rotation periods", fontsize=9)
+            ax2 = axes[2 * row + 1, col]
+            phi = np.arctan2(pos[:, 1], pos[:, 0])
+            ax2.plot(phi, np.hypot(pos[:, 0], pos[:, 1]) - RING.radius, ".", ms=3)
+            ax2.set_xlabel("azimuth")
+            ax2.set_ylabel("r - a")
+            ax2.set_title(f"rms width {r['records'][col]['width']:.2e}, rms e {ecc:.2e}",
+                          fontsize=9)
+    fig.suptitle(f"Fig. 2: single ring, {_ring_text()}, seeded by its set-up's round-off")
     name = "fig2_ring.png"
     fig.savefig(config.out / name, dpi=100, bbox_inches="tight")
     plt.close(fig)
-    w = [r["width"] for r in records]
-    e = [r["ecc_rms"] for r in records]
-    verdict = fig2_verdict(w, e, width, fig_periods)
+    series = [([q["width"] for q in r["records"]], [q["ecc_rms"] for q in r["records"]])
+              for r in runs]
+    per_run = {r["precision"]: {"width": w, "ecc_rms": e,
+                                "verdict": FIG2_RULE(w, e, width, fig_periods),
+                                "seed_q_rms": r["seed"]["q_rms"]}
+               for r, (w, e) in zip(runs, series)}
+    verdict = FIG2_ROUNDOFF_RULE(series, width, fig_periods)
     return Claim(
         id="fig2",
         claim="Fig. 2: the ring at 0.2, 4.1 and 5.8 rotation periods: slight oscillation, "
               "broadened, then broadened significantly with particles on eccentric orbits",
         paper_value="snapshots at 0.2, 4.1, 5.8 rotation periods",
-        toolkit_value="rms width " + ", ".join(f"{x:.2e}" for x in w) + "; rms eccentricity "
-                      + ", ".join(f"{x:.2e}" for x in e) + " at " + ", ".join(
-                          f"{x:g}" for x in fig_periods) + " periods",
+        toolkit_value="; ".join(
+            f"{p}: rms width " + ", ".join(f"{v:.2e}" for v in d["width"]) + ", rms e "
+            + ", ".join(f"{v:.2e}" for v in d["ecc_rms"]) for p, d in per_run.items())
+        + " at " + ", ".join(f"{v:g}" for v in fig_periods) + " periods",
         verdict=verdict,
-        evidence=(f"Noise {amp:.3g} (the amplitude whose predicted onset is 4 periods, see "
-                  f"ring_onset), seed 1, h = {h:.5f}. Onset width {width:.3g}. "
-                  + FIG2_RULE.sentence() + " The growth after 4.1 periods is non-linear and "
-                  "not fixed by the choice of noise."),
-        data={"width": w, "ecc_rms": e, "noise": amp, "periods": list(fig_periods)},
+        evidence=("The noise-free ring seeded only by the round-off of its set-up "
+                  "(ringtheory.experiments.ring.roundoff_seed, as in ring_onset; no noise "
+                  f"fitted to the printed times), h = {h:.5f}. Onset width {width:.3g}. "
+                  + "; ".join(f"{p} set-up (seed q rms {d['seed_q_rms']:.2e}): "
+                              f"{d['verdict']}, width at {fig_periods[1]:g} periods "
+                              f"{d['width'][1] / width:.2g} of the onset width"
+                              for p, d in per_run.items() if len(d["width"]) > 1)
+                  + ". " + FIG2_ROUNDOFF_RULE.sentence() + " The growth after the onset is "
+                  "non-linear and not fixed by the seed."),
+        data={"width": series[0][0] if series else [], "runs": per_run,
+              "periods": list(fig_periods)},
         figures=(name,),
     )
 

@@ -10,6 +10,8 @@ states epsilon ~ 4/9 but not h; the break-up runs use the h that gives epsilon =
 A ring seeded with white noise of rms ``noise`` in q and sigma reaches the onset width
 ``w = 0.1 h`` (:data:`~ringtheory.criteria.ONSET_WIDTH_OVER_H`) at the time
 :func:`ringtheory.spectrum.predict_onset` gives from every mode's exact linear propagator.
+The paper states no noise: the seed of the break-up runs is the set-up's own round-off
+(:func:`roundoff_seed`: the noise-free lattice in float64, or rounded to float32).
 
 What it measures.
 
@@ -18,12 +20,13 @@ What it measures.
   h = 1 and 1.5 particle spacings and k = 5 ... 100, beside (15) in both models and (18).
   Each measurement is cached in ``out/runs/growth_*.json``.
 * :func:`onset_results`: the noisy-ring series -- the ring at h for epsilon = 4/9 with
-  noise 1e-9, 1e-6 and the amplitude whose predicted onset is the paper's four periods
-  (:func:`noise_for_onset`), two seeds each, sampled every 0.05 periods to 7; its
-  measured onset (:func:`onset_time`) against the prediction.
-* :func:`fig2_run`: the same ring at the four-period noise, seed 1, at Fig. 2's 0.2, 4.1
-  and 5.8 rotation periods (0.2 and 1 in tiny mode): rms width, rms eccentricity and the
-  particle positions.
+  noise 1e-9 and 1e-6, two seeds each, sampled every 0.05 periods to 7, and the
+  noise-free ring seeded by its own round-off (:data:`SEED_PRECISIONS`); each measured
+  onset (:func:`onset_time`) against the prediction from its (measured) seed.
+  :func:`noise_for_onset` (the noise whose onset is the printed four periods) is
+  reported beside, not used as a seed.
+* :func:`fig2_run`: the round-off-seeded rings at Fig. 2's 0.2, 4.1 and 5.8 rotation
+  periods (0.2 and 1 in tiny mode): rms width, rms eccentricity and the positions.
 
 No verdicts here: the rules are in :mod:`ringtheory.claims.ring`.
 
@@ -50,6 +53,7 @@ from ringtheory.paper_setup import RING
 from ringtheory.thresholds import first_crossing
 
 __all__ = [
+    "SEED_PRECISIONS",
     "fig2_run",
     "growth_settings",
     "growth_table",
@@ -59,7 +63,12 @@ __all__ = [
     "onset_time",
     "paper_ring_h",
     "period",
+    "roundoff_seed",
 ]
+
+#: the machine precisions whose round-off of the noise-free ring set-up seeds the break-up
+#: runs: the paper does not state its code's precision, so both of the two candidates
+SEED_PRECISIONS = ("float64", "float32")
 
 
 def period():
@@ -236,9 +245,93 @@ def _noisy_ring_series(config, noise, seed, n_periods, h, label):
         times, _ring_record, label=label)[0]
 
 
+def _lattice_perturbation(scene):
+    """(q, sigma, dq, dsigma) of a single-ring scene against its exact lattice.
+
+    The lattice ``a (cos Theta_i, sin Theta_i)``, ``Theta_i = 2 pi i / n``, and its circular
+    velocity are computed in 30 digits (mpmath), so that float64 round-off (~1e-16) is
+    resolved: displacements projected on the exact radial and azimuthal directions, / a;
+    velocity errors / (a Omega).
+    """
+    import mpmath
+
+    n = len(scene.positions)
+    with mpmath.workdps(30):
+        a = mpmath.mpf(scene.ring_radii[0])
+        vk = mpmath.sqrt(mpmath.mpf(scene.gm) / a)          # circular speed, a Omega
+        pert = []
+        for (x, y), (u, v), i in zip(scene.positions.tolist(), scene.velocities.tolist(),
+                                     range(n)):
+            th = 2 * mpmath.pi * i / n
+            c, s = mpmath.cos(th), mpmath.sin(th)
+            dx, dy = mpmath.mpf(x) - a * c, mpmath.mpf(y) - a * s
+            du, dv = mpmath.mpf(u) + vk * s, mpmath.mpf(v) - vk * c
+            pert.append([float((dx * c + dy * s) / a), float((-dx * s + dy * c) / a),
+                         float((du * c + dv * s) / vk), float((-du * s + dv * c) / vk)])
+    return tuple(np.array(pert).T)
+
+
+def roundoff_seed(h, precision="float64"):
+    """The paper's ring without noise, positions and velocities rounded to ``precision``,
+    and the perturbation that rounding leaves: the set-up's own seed of the break-up.
+
+    The exact lattice (``a (cos Theta_i, sin Theta_i)``, circular speed) is computed in
+    30-digit arithmetic (mpmath) and the scene's positions and velocities measured
+    against it: ``q_i`` and ``sigma_i`` are the radial and azimuthal displacements / a,
+    ``dq_i``, ``dsigma_i`` the velocity errors / (a Omega).  ``"float32"`` rounds the
+    float64 scene's positions and velocities to single precision (a set-up stored in
+    single precision; the run itself stays float64).
+
+    Parameters
+    ----------
+    h : float > 0
+        Smoothing length.
+    precision : {"float64", "float32"}
+
+    Returns
+    -------
+    (Scene, dict)
+        The scene and its seed: ``precision``, ``q_rms``, ``sigma_rms``, ``dq_rms``,
+        ``dsigma_rms`` and ``fast_band_power`` (mean ``|Q_k|^2 + |S_k|^2`` over the modes
+        within 10 % of the fastest growth rate, over its mean for all k = 1 ... n-1: 1
+        for white noise, which :func:`ringtheory.spectrum.predict_onset` assumes).
+
+    Examples
+    --------
+    >>> from ringtheory.experiments.ring import paper_ring_h, roundoff_seed
+    >>> scene, seed = roundoff_seed(paper_ring_h(), "float32")
+    >>> 1e-9 < seed["q_rms"] < 1e-7, 1e-9 < seed["sigma_rms"] < 1e-7    # ~ 2^-24 / sqrt(3)
+    (True, True)
+    >>> _, seed64 = roundoff_seed(paper_ring_h())
+    >>> 1e-18 < seed64["q_rms"] < 1e-15
+    True
+    """
+    from ringtheory import _validation as V
+    from ringtheory.sph import ring
+
+    h = V.positive_scalar(h, "h")
+    if precision not in SEED_PRECISIONS:
+        raise ValueError(f"precision must be one of {SEED_PRECISIONS}, got {precision!r}")
+    scene = ring(RING.n, RING.radius, h=h, alpha=RING.alpha, c=RING.c)
+    if precision == "float32":
+        scene = scene.with_(
+            positions=np.asarray(scene.positions, np.float32).astype(float),
+            velocities=np.asarray(scene.velocities, np.float32).astype(float))
+    q, sigma, dq, dsigma = _lattice_perturbation(scene)
+    rates = _ring_spectrum(h).growth_rate
+    k = np.arange(1, RING.n)
+    power = (np.abs(np.fft.fft(q)) ** 2 + np.abs(np.fft.fft(sigma)) ** 2)[1:]
+    fast = rates[np.minimum(k, RING.n - k)] >= 0.9 * np.max(rates)    # (rates of k = n - k)
+    rms = lambda z: float(np.sqrt(np.mean(z ** 2)))  # noqa: E731
+    return scene, {"precision": precision, "q_rms": rms(q), "sigma_rms": rms(sigma),
+                   "dq_rms": rms(dq), "dsigma_rms": rms(dsigma),
+                   "fast_band_power": float(np.mean(power[fast]) / np.mean(power)),
+                   "fast_band_k": [int(k[fast][0]), int(k[fast][-1])]}
+
+
 def onset_settings(config):
-    """Noise amplitudes (None: the four-period amplitude), seeds and run length (rotation
-    periods) of the noisy-ring series in the configuration's mode.
+    """Noise amplitudes, seeds and run length (rotation periods) of the noisy-ring series,
+    and the run lengths of the round-off-seeded rings, in the configuration's mode.
 
     Examples
     --------
@@ -246,28 +339,57 @@ def onset_settings(config):
     >>> from ringtheory.experiments.config import LedgerConfig
     >>> from ringtheory.experiments.ring import onset_settings
     >>> onset_settings(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
-    {'amplitudes': (0.0001,), 'seeds': (1,), 'periods': 3.0}
+    {'amplitudes': (0.0001,), 'seeds': (1,), 'periods': 3.0, 'roundoff_periods': {'float32': 6.0}}
     """
     if config.tiny:
-        return {"amplitudes": (1e-4,), "seeds": (1,), "periods": 3.0}
-    return {"amplitudes": (1e-9, 1e-6, None), "seeds": (1, 2), "periods": 7.0}
+        return {"amplitudes": (1e-4,), "seeds": (1,), "periods": 3.0,
+                "roundoff_periods": {"float32": 6.0}}
+    # float64 round-off (~1e-16) takes ~13 periods to the onset width, float32 ~5
+    return {"amplitudes": (1e-9, 1e-6), "seeds": (1, 2), "periods": 7.0,
+            "roundoff_periods": {"float64": 16.0, "float32": 8.0}}
+
+
+def _fitted_rate(records, width):
+    """Least-squares e-folding rate (per code time) of the rms width between 1e-3 and 0.3
+    of the onset ``width`` (the exponential phase: above the round-off floor's first
+    transient, below the non-linear break-up), or None with fewer than 3 samples there."""
+    t = np.array([r["t"] for r in records])
+    w = np.array([r["width"] for r in records])
+    sel = (w >= 1e-3 * width) & (w <= 0.3 * width)
+    if np.count_nonzero(sel) < 3:
+        return None
+    return float(np.polyfit(t[sel], np.log(w[sel]), 1)[0])
+
+
+def _roundoff_series(config, precision, n_periods, h, scene):
+    per = period()
+    times = [per * 0.05 * i for i in range(1, int(round(n_periods / 0.05)) + 1)]
+    key = f"ring_roundoff_{precision}_h{h:.8g}_T{n_periods:g}"
+    return checkpointed_series(config, key, lambda: scene, times, _ring_record,
+                               label=f"noise-free ring, {precision} set-up")[0]
 
 
 def onset_results(config):
-    """The noisy-ring series of the configuration's mode (:func:`onset_settings`): per noise
-    amplitude and seed, the measured onset (rms width first at 0.1 h) and its prediction.
+    """The noisy-ring series and the round-off-seeded rings of the configuration's mode
+    (:func:`onset_settings`): each measured onset (rms width first at 0.1 h) and its
+    prediction from its seed.
 
     Returns
     -------
     dict
-        ``h``, ``width`` (the onset width), ``amp4`` (the noise whose predicted onset is
-        the paper's four periods), ``rows`` (``amplitude``, ``seed``,
-        ``predicted_periods``, ``measured_periods`` (None: never), ``is_4_orbit_amplitude``)
-        and ``periods`` (the run length).
+        ``h``, ``width`` (the onset width), ``rows`` (the noise series: ``amplitude``,
+        ``seed``, ``predicted_periods``, ``measured_periods`` (None: never)),
+        ``roundoff`` (per precision: the :func:`roundoff_seed` record, its
+        ``predicted_periods`` and ``measured_periods``, the fitted e-folding rate of the
+        width ``fitted_rate`` beside the fastest linear rate ``fastest_rate``, both per
+        rotation period), ``periods`` (the noise series' run length) and
+        ``noise_for_printed_onset`` (the white noise whose predicted onset is the printed
+        four periods: reported, not used).
 
     Examples
     --------
-    The tiny mode's one ring at noise 1e-4 for 3 periods (about 2 s):
+    The tiny mode's one ring at noise 1e-4 for 3 periods and the float32 set-up for 6
+    (a few seconds):
 
     >>> import tempfile
     >>> from ringtheory.experiments.config import LedgerConfig
@@ -276,42 +398,55 @@ def onset_results(config):
     >>> [(r["amplitude"], round(r["predicted_periods"], 2), round(r["measured_periods"], 2))
     ...  for r in res["rows"]]
     [(0.0001, 1.17, 1.14)]
+    >>> [(r["precision"], round(r["predicted_periods"], 1), round(r["measured_periods"], 1))
+    ...  for r in res["roundoff"]]
+    [('float32', 5.0, 4.9)]
     """
     from ringtheory.spectrum import predict_onset
 
     h = paper_ring_h()
     width = ONSET_WIDTH_OVER_H * h
     s = onset_settings(config)
-    amp4 = noise_for_onset(RING.onset_periods, h, width)
     spec = _ring_spectrum(h)
+    per = period()
     rows = []
-    for amp in s["amplitudes"]:
-        a = amp4 if amp is None else amp
+    for a in s["amplitudes"]:
         pred = predict_onset(spec, a, width)
         for seed in s["seeds"]:
             recs = _noisy_ring_series(config, a, seed, s["periods"], h,
                                       f"noisy ring {a:.2e} seed {seed}")
             t_on = onset_time(recs, width)
             rows.append({"amplitude": a, "seed": seed, "predicted_periods": pred.periods,
-                         "measured_periods": None if t_on is None else t_on / period(),
-                         "is_4_orbit_amplitude": amp is None})
-    return {"h": h, "width": width, "amp4": amp4, "rows": rows, "periods": s["periods"]}
-
-
+                         "measured_periods": None if t_on is None else t_on / per})
+    roundoff = []
+    for precision, n_periods in s["roundoff_periods"].items():
+        scene, info = roundoff_seed(h, precision)
+        pred = predict_onset(spec, info["q_rms"], width, azimuthal_amplitude=info["sigma_rms"])
+        recs = _roundoff_series(config, precision, n_periods, h, scene)
+        t_on = onset_time(recs, width)
+        rate = _fitted_rate(recs, width)
+        roundoff.append({**info, "predicted_periods": float(pred.periods),
+                         "measured_periods": None if t_on is None else t_on / per,
+                         "fitted_rate": None if rate is None else rate * per,
+                         "fastest_rate": float(np.max(spec.growth_rate)) * per,
+                         "run_periods": n_periods})
+    return {"h": h, "width": width, "rows": rows, "roundoff": roundoff, "periods": s["periods"],
+            "noise_for_printed_onset": noise_for_onset(RING.onset_periods, h, width)}
 
 
 def fig2_run(config):
-    """The noisy ring of Fig. 2: the four-period noise (:func:`noise_for_onset`), seed 1,
-    h for epsilon = 4/9, at the printed 0.2, 4.1 and 5.8 rotation periods (tiny mode: 0.2
-    and 1).
+    """The round-off-seeded rings of Fig. 2 (:func:`roundoff_seed`, every precision of
+    :data:`SEED_PRECISIONS`), h for epsilon = 4/9, at the printed 0.2, 4.1 and 5.8
+    rotation periods (tiny mode: float32 only, at 0.2 and 1).
 
     Returns
     -------
     dict
-        ``h``, ``width`` (the onset width 0.1 h), ``noise``, ``periods`` (the snapshot
-        times in rotation periods), ``records`` (the checkpointed run's rms ``width`` and
-        ``ecc_rms`` at each) and ``snapshots`` (``(periods, positions (n, 2) array, rms
-        eccentricity)`` at each, from the same run again in memory, for the plot).
+        ``h``, ``width`` (the onset width 0.1 h), ``periods`` (the snapshot times in
+        rotation periods) and ``runs``: per precision ``precision``, ``seed`` (the
+        :func:`roundoff_seed` record), ``records`` (the checkpointed run's rms ``width``
+        and ``ecc_rms`` at each time) and ``snapshots`` (``(periods, positions (n, 2)
+        array, rms eccentricity)`` at each, from the same run again in memory, for the plot).
 
     Examples
     --------
@@ -319,33 +454,38 @@ def fig2_run(config):
     >>> from ringtheory.experiments.config import LedgerConfig
     >>> from ringtheory.experiments.ring import fig2_run
     >>> x = fig2_run(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
-    >>> x["periods"], len(x["records"]), x["snapshots"][0][1].shape
-    ((0.2, 1.0), 2, (200, 2))
+    >>> run = x["runs"][0]
+    >>> x["periods"], run["precision"], len(run["records"]), run["snapshots"][0][1].shape
+    ((0.2, 1.0), 'float32', 2, (200, 2))
     """
-    from ringtheory.sph import eccentricities, ring, run
+    from ringtheory.sph import eccentricities, run
 
     h = paper_ring_h()
     width = ONSET_WIDTH_OVER_H * h
-    amp = noise_for_onset(RING.onset_periods, h, width)
     per = period()
     fig_periods = RING.fig2_periods if not config.tiny else (0.2, 1.0)
-    scene = ring(RING.n, RING.radius, h=h, alpha=RING.alpha, c=RING.c, noise=amp, seed=1)
-    records = checkpointed_series(config, f"fig2_noise{amp:.6e}_h{h:.8g}",
-                                  lambda: scene, [per * x for x in fig_periods], _ring_record,
-                                  label="Fig. 2 ring")[0]
-    # positions for the plot (cheap: the same run again, in memory)
-    states = []
-    state = scene
-    for x in fig_periods:
-        state = run(state, per * x, progress=False)
-        states.append((x, np.array(state.positions), float(np.sqrt(np.mean(
-            eccentricities(state) ** 2)))))
-    return {"h": h, "width": width, "noise": amp, "periods": fig_periods, "records": records,
-            "snapshots": states}
+    precisions = SEED_PRECISIONS if not config.tiny else ("float32",)
+    runs = []
+    for precision in precisions:
+        scene, info = roundoff_seed(h, precision)
+        records = checkpointed_series(config, f"fig2_roundoff_{precision}_h{h:.8g}",
+                                      lambda sc=scene: sc, [per * x for x in fig_periods],
+                                      _ring_record, label=f"Fig. 2 ring, {precision} set-up")[0]
+        # positions for the plot (cheap: the same run again, in memory)
+        states = []
+        state = scene
+        for x in fig_periods:
+            state = run(state, per * x, progress=False)
+            states.append((x, np.array(state.positions), float(np.sqrt(np.mean(
+                eccentricities(state) ** 2)))))
+        runs.append({"precision": precision, "seed": info, "records": records,
+                     "snapshots": states})
+    return {"h": h, "width": width, "periods": fig_periods, "runs": runs}
 
 
 def _alone(config):
-    fig2 = {k: v for k, v in fig2_run(config).items() if k != "snapshots"}
+    fig2 = fig2_run(config)
+    fig2["runs"] = [{k: v for k, v in r.items() if k != "snapshots"} for r in fig2["runs"]]
     return {"growth": growth_table(config), "onsets": onset_results(config), "fig2": fig2}
 
 
