@@ -15,12 +15,13 @@ from ringtheory.sph import (
 
 def brute_force_accelerations(positions, velocities, masses, *, h, alpha, c, eta2,
                               beta=0.0, switch=False, pressure=False, softening=0.0,
-                              support=KERNEL_SUPPORT, gravity=True, gm=1.0):
+                              support=KERNEL_SUPPORT, gravity=True, gm=1.0, kernel="cut"):
     """The SPH accelerations by an explicit double loop over particles.
 
     Written independently of :func:`ringtheory.sph.sph_accelerations` from the formulas in
     the module docstring, in the paper's per-particle form
-    ``a_i = sum_j m_j Pi_ij grad_i W_ij``.
+    ``a_i = sum_j m_j Pi_ij grad_i W_ij``.  ``kernel="shifted"``: the density's
+    kernel is ``W(r) - W(support h)`` inside the cut (the gradient is W's).
     """
     x = np.asarray(positions, float)
     v = np.asarray(velocities, float)
@@ -31,13 +32,14 @@ def brute_force_accelerations(positions, velocities, masses, *, h, alpha, c, eta
     def W(d2):
         return math.exp(-d2 / h ** 2) / (math.pi * h ** 2)
 
+    w_cut = W(rc2) if kernel == "shifted" else 0.0
     rho = np.zeros(n)
     for a in range(n):
         for b in range(n):
             d = x[a] - x[b]
             d2 = float(d @ d)
             if d2 < rc2:
-                rho[a] += m[b] * W(d2)
+                rho[a] += m[b] * (W(d2) - w_cut)
     acc = np.zeros((n, 2))
     for a in range(n):
         for b in range(n):
@@ -94,14 +96,15 @@ def brute_force_number_density(positions, smoothing_lengths, support=KERNEL_SUPP
 def brute_force_adaptive_accelerations(positions, velocities, masses, smoothing_lengths, *, h,
                                        alpha, c, eta2, beta=0.0, switch=False, pressure=False,
                                        softening=0.0, support=KERNEL_SUPPORT, gravity=True,
-                                       gm=1.0):
+                                       gm=1.0, kernel="cut"):
     """The adaptive-h accelerations by a double loop, in per-particle form.
 
     From the formulas of ``ringtheory.sph.smoothing``: ``rho_a = sum_b m_b W(r_ab, h_a)``;
     ``a_a = sum_b m_b Pi_ab (grad_a W(r_ab, h_a) + grad_a W(r_ab, h_b)) / 2`` with
     ``Pi_ab = (alpha c_ab + beta |mu_ab|) mu_ab / rho_bar_ab``,
     ``mu_ab = h_ab v_ab . r_ab / (r_ab^2 + eta^2)``, ``h_ab = (h_a + h_b)/2``
-    and the sound speed rescaled so that ``c_ab h_ab = c h``.
+    and the sound speed rescaled so that ``c_ab h_ab = c h``.  ``kernel="shifted"``: the
+    density's kernel is ``W(r, h_a) - W(support h_a, h_a)`` inside the cut.
     """
     x = np.asarray(positions, float)
     v = np.asarray(velocities, float)
@@ -116,9 +119,12 @@ def brute_force_adaptive_accelerations(positions, velocities, masses, smoothing_
 
     rho = np.zeros(n)
     for a in range(n):
+        w_cut = math.exp(-support ** 2) / (math.pi * hs[a] ** 2) if kernel == "shifted" else 0.0
         for b in range(n):
             d = x[a] - x[b]
-            rho[a] += m[b] * W(float(d @ d), hs[a])
+            d2 = float(d @ d)
+            if d2 < (support * hs[a]) ** 2:
+                rho[a] += m[b] * (W(d2, hs[a]) - w_cut)
     acc = np.zeros((n, 2))
     for a in range(n):
         for b in range(n):
@@ -151,4 +157,6 @@ FORCE_OPTIONS = [
     dict(pressure=True, softening=0.05),
     dict(support=2.0),
     dict(gm=4.0, softening=0.05),       # G M != 1: the gravity of the scene's gm
+    dict(kernel="shifted"),             # the density's kernel shifted to zero at the cut
+    dict(kernel="shifted", support=2.0, beta=2.0),   # a shift large enough to matter
 ]

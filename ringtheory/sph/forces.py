@@ -64,7 +64,7 @@ import numpy as np
 from .. import _validation as V
 from . import _checks as C
 from ._threads import run_pieces as _map
-from .kernel import KERNEL_SUPPORT, _gaussian, _gradient_norm, _norm
+from .kernel import KERNEL_SUPPORT, _density_shift, _gaussian, _gradient_norm, _norm, check_kernel
 from .neighbours import _check_pair_list
 
 __all__ = [
@@ -140,7 +140,7 @@ def _pair_geometry(positions, pairs, cutoff, h):
     return i, j, dx, dy, r2, _gaussian(r2, h, cutoff * cutoff)
 
 
-def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT):
+def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT, kernel="cut"):
     """Summation density ``rho_i = sum_j m_j W_ij``, self term included.
 
     Parameters
@@ -152,6 +152,8 @@ def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT):
     h : float
     support : float
         Kernel cut-off in units of h.
+    kernel : {"cut", "shifted"}
+        W cut sharply at ``support h``, or shifted to zero there (:mod:`.kernel`).
 
     Returns
     -------
@@ -167,15 +169,22 @@ def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT):
     >>> rho = sph.summation_density(scene.positions, scene.masses, pairs, scene.h)
     >>> rho.shape, bool(np.ptp(rho) < 1e-12)        # every particle of a ring alike
     ((20,), True)
+    >>> shifted = sph.summation_density(scene.positions, scene.masses, pairs, scene.h,
+    ...                                 kernel="shifted")
+    >>> bool(np.all(shifted < rho))                  # e^-16 / (pi h^2) less per particle
+    True
     """
     positions = C.particle_positions(positions, "positions")
     n = len(positions)
     masses = V.check_shape(V.as_positive(masses, "masses"), "masses", (n,))
     h = C.smoothing_length(h, "h")
     support = V.positive_scalar(support, "support")
+    shift = _density_shift(check_kernel(kernel), support)
     _check_pair_list(pairs, n, min_cutoff=support * h)
-    i, j, _, _, _, e = _pair_geometry(positions, pairs, support * h, h)
-    return _density(masses, i, j, e, h)
+    i, j, _, _, r2, e = _pair_geometry(positions, pairs, support * h, h)
+    if shift:
+        e = e - shift * (r2 < (support * h) ** 2)
+    return _density(masses, i, j, e, h, shift)
 
 
 def _scatter(idx, weights, n):
@@ -183,10 +192,12 @@ def _scatter(idx, weights, n):
     return np.bincount(idx, weights=weights, minlength=n).astype(float, copy=False)
 
 
-def _density(masses, i, j, e, h):
+def _density(masses, i, j, e, h, shift=0.0):
     n = len(masses)
     norm = _norm(h)
     rho = np.array(masses, dtype=float)          # self term, W(0) = norm
+    if shift:
+        rho *= 1.0 - shift                       # the shifted kernel's W(0)
     rho += _scatter(i, masses[j] * e, n)
     rho += _scatter(j, masses[i] * e, n)
     rho *= norm
@@ -307,7 +318,8 @@ def _checked_physics(h, alpha, c, eta2, beta, switch, pressure, softening, suppo
 
 def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2,
                       beta=0.0, switch=False, pressure=False, softening=0.0,
-                      support=KERNEL_SUPPORT, gravity=True, gm=1.0, threads=None):
+                      support=KERNEL_SUPPORT, gravity=True, gm=1.0, threads=None,
+                      kernel="cut"):
     """Total acceleration: central gravity + SPH viscosity (+ optional pressure).
 
     Parameters
@@ -337,6 +349,9 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     threads : int, optional
         Threads for the pair chunks (default :data:`~._threads.DEFAULT_THREADS`); the
         result is the same bit for bit with any number.
+    kernel : {"cut", "shifted"}
+        The summation density's kernel (:mod:`.kernel`): the shift lowers rho by
+        ``e^{-R^2}/(pi h^2)`` per unit mass inside the cut; the gradient is unchanged.
 
     Returns
     -------
@@ -368,16 +383,17 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
                          gm))
     if threads is not None:
         threads = V.integer_scalar(threads, "threads", minimum=1)
+    kernel = check_kernel(kernel)
     _check_pair_list(pairs, n, min_cutoff=support * h)
     return _sph_accelerations(positions, velocities, masses, pairs, h=h, alpha=alpha, c=c,
                               eta2=eta2, beta=beta, switch=switch, pressure=pressure,
                               softening=softening, support=support, gravity=gravity, gm=gm,
-                              threads=threads)
+                              threads=threads, kernel=kernel)
 
 
 def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2, beta=0.0,
                        switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT,
-                       gravity=True, gm=1.0, threads=None, rate_bound=False):
+                       gravity=True, gm=1.0, threads=None, rate_bound=False, kernel="cut"):
     """:func:`sph_accelerations` without the checks (the integrator's hot path: its
     inputs come from a validated Scene and its own pair lists).
 
@@ -393,6 +409,7 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
     chunks = pairs.chunks()
     mm, fill_mm = _pair_masses(pairs, m, fill=False)
     cut2 = (support * h) ** 2
+    shift = _density_shift(kernel, support)
     jall = pairs.j
     iall = pairs.i
     kept = [None] * len(chunks)
@@ -410,12 +427,19 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
             np.multiply(np.take(m, il), np.take(m, jall[a:b]), out=mm[a:b])
         we *= mm[a:b]                              # m_i m_j exp(-r^2/h^2)
         kept[k] = (dz, r2, we)
-        return (np.add.reduceat(we, starts), np.bincount(jl, weights=we, minlength=span))
+        wd = we
+        if shift:                                  # the density's shifted kernel
+            wd = mm[a:b] * (r2 < cut2)
+            wd *= -shift
+            wd += we
+        return (np.add.reduceat(wd, starts), np.bincount(jl, weights=wd, minlength=span))
 
     parts = _map(density, range(len(chunks)), threads)
     if fill_mm:                                    # complete now: keep it on the list
         pairs._mm = (np.array(m, copy=True), mm)
     rho = m * m                                    # self terms, W(0) = 1/(pi h^2)
+    if shift:
+        rho *= 1.0 - shift                         # the shifted kernel's W(0)
     for ch, (own, oth) in zip(chunks, parts):     # in chunk order: same bits always
         rho[ch[5]] += own
         rho[ch[7]:ch[7] + ch[8]] += oth

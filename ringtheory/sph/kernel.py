@@ -25,6 +25,15 @@ kernel's mass).  The price of 4h over 3h is (4/3)^2 = 1.8 times more pairs.
 The rings keep 4h; the annulus is cut at 3.5h (``scenes.ANNULUS_SUPPORT``,
 where the measured effect of 3h and 3.5h is stated).
 
+The cut's jump.  A neighbour crossing ``R h`` changes the density sum by
+``m_j e^{-R^2}/(pi h^2)`` at once (5e-6 of a term at 3.5h).  ``kernel="shifted"``
+(:data:`KERNELS`, a :class:`~ringtheory.sph.Scene` field) uses in the summation
+density ``W_s = (e^{-r^2/h^2} - e^{-R^2})/(pi h^2)`` inside the cut, 0 outside,
+not renormalised: ``rho_i`` drops by ``e^{-R^2}/(pi h^2)`` times the mass inside
+the cut, self term included, and is continuous in the positions.  Its gradient
+is the Gaussian's inside the cut, so the pair force keeps its form (and its jump
+``2 R e^{-R^2}`` of the pair gradient at the cut); only rho_bar_ij in Pi_ij changes.
+
 The hot paths (:mod:`.forces`, :mod:`.stability`, :mod:`.scenes`) evaluate the kernel
 through the unchecked helpers at the end of this module, so the Gaussian is written
 once: :func:`_gaussian` (``exp(-r^2/h^2)``, cut or not, optionally in place),
@@ -44,11 +53,34 @@ import numpy as np
 
 from .._validation import as_nonnegative, positive_scalar
 
-__all__ = ["KERNEL_SUPPORT", "kernel", "kernel_gradient_factor", "lone_particle_term",
-           "truncation_cost"]
+__all__ = ["KERNELS", "KERNEL_SUPPORT", "check_kernel", "kernel", "kernel_gradient_factor",
+           "lone_particle_term", "truncation_cost"]
 
 #: Cut-off radius of the Gaussian kernel in units of h (see module docstring).
 KERNEL_SUPPORT = 4.0
+
+#: the kernel of the summation density: the Gaussian cut sharply at ``support h``
+#: (``"cut"``, the default) or shifted to zero there (``"shifted"``, module docstring)
+KERNELS = ("cut", "shifted")
+
+
+def check_kernel(value):
+    """``value`` if it is one of :data:`KERNELS`, else ValueError naming ``kernel``.
+
+    Examples
+    --------
+    >>> from ringtheory.sph.kernel import check_kernel
+    >>> check_kernel("shifted")
+    'shifted'
+    """
+    if not isinstance(value, str) or value not in KERNELS:
+        raise ValueError(f"kernel must be one of {KERNELS}, got {value!r}")
+    return value
+
+
+def _density_shift(kernel, support):
+    """``e^{-R^2}`` for the shifted kernel, 0.0 for the cut one (unchecked)."""
+    return math.exp(-support * support) if kernel == "shifted" else 0.0
 
 
 def kernel(r2, h):

@@ -108,7 +108,7 @@ from .. import _validation as V
 from . import _checks as C
 from ._threads import run_pieces
 from .forces import _central_gravity, _checked_physics, _pair_masses, _separations
-from .kernel import KERNEL_SUPPORT, _lone_particle_term
+from .kernel import KERNEL_SUPPORT, _density_shift, _lone_particle_term, check_kernel
 from .neighbours import (
     PairList,
     _build_pairs,
@@ -299,7 +299,7 @@ def _exp_small(t, degree=6):
 
 
 def _g_terms(r2, pairs, h, support, n, threads=None, masses=None, keep=None, start=None,
-             far=False):
+             far=False, density_shift=0.0):
     """``g_k = n_k h_k^2`` and ``dg_k/dln h_k`` per particle (the number-density
     kernel, shifted to be continuous at the cut), and the per-pair
     ``e^(i) = exp(-r^2/h_i^2)``, ``e^(j) = exp(-r^2/h_j^2)`` (0 beyond each cut;
@@ -308,7 +308,9 @@ def _g_terms(r2, pairs, h, support, n, threads=None, masses=None, keep=None, sta
     With ``masses`` it also returns the summation density
     ``rho_k = sum_j m_j W(r_kj, h_k)`` (self term included) from the same
     exponentials, ``(g, dg, e_i, e_j, rho)``: the density of the h solve's last
-    evaluation, without a pass of its own.  The per-particle factors (``1/h_k^2``
+    evaluation, without a pass of its own.  ``density_shift`` (``e^{-R^2}`` for the
+    shifted kernel, :mod:`.kernel`; it is the number density's shift) makes that
+    density's kernel the shifted one.  The per-particle factors (``1/h_k^2``
     of u, of rho) are applied to the particles' sums, not to every pair.
 
     ``keep`` (a list) receives ``(h, u_i, u_j, E_i, E_j)``: the per-pair ``u = r^2/h^2``
@@ -383,7 +385,9 @@ def _g_terms(r2, pairs, h, support, n, threads=None, masses=None, keep=None, sta
         si, ui = side(ic, ei[a:b], rr, a, b, 0)
         sj, uj = side(jc, ej[a:b], rr, a, b, 1)
         out = [(si, sj), (ui, uj)]
-        if dens:
+        if dens and density_shift:                 # the shifted weights of the number density
+            out.append((np.take(masses, jc) * si, np.take(masses, ic) * sj))
+        elif dens:
             out.append((np.take(masses, jc) * ei[a:b], np.take(masses, ic) * ej[a:b]))
         return out
 
@@ -395,7 +399,7 @@ def _g_terms(r2, pairs, h, support, n, threads=None, masses=None, keep=None, sta
     if not dens:
         return g, dg, ei, ej
     rho = sums[2]
-    rho += masses                                    # self term, W(0) = 1/(pi h^2)
+    rho += masses * (1.0 - density_shift) if density_shift else masses   # self term, W(0)
     rho *= inv2
     rho /= math.pi
     return g, dg, ei, ej, rho
@@ -590,7 +594,7 @@ def solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support=KERNEL_SU
 
 def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
                              tol=H_TOLERANCE, max_iterations=MAX_ITERATIONS, threads=None,
-                             masses=None, density_from=2):
+                             masses=None, density_from=2, density_shift=0.0):
     """:func:`solve_smoothing_lengths` without the checks (the integrator's hot path;
     ``threads`` as for the force, the result the same bit for bit with any number).
 
@@ -600,7 +604,8 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
     it from one pass over the kept exponentials (:func:`_adaptive_density`).  The
     default 2 is for a solve expected to take two evaluations; the integrator passes
     1 when the last solve took one (most steps of the paper's annulus at
-    :data:`H_TOLERANCE`, see :func:`_residual_step`).
+    :data:`H_TOLERANCE`, see :func:`_residual_step`).  ``density_shift``: that
+    density's kernel shifted by ``e^{-R^2}`` (``kernel="shifted"``, :mod:`.kernel`).
     """
     x = np.asarray(positions, float)
     n = len(x)
@@ -627,7 +632,7 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
                 start, far = kept, bool(wide.any())
         keep = [] if start is None else None
         ev = _g_terms(r2, pairs, h, support, n, threads, masses if dens else None, keep, start,
-                      far)
+                      far, density_shift)
         if keep:
             kept = keep[0]
         g, dg, ei, ej = ev[:4]
@@ -642,7 +647,8 @@ def _solve_smoothing_lengths(positions, pairs, guess, eta_h, *, support, cap,
             terms = (dx, dy, r2, ei, ej)
             rho = None
             if masses is not None:
-                rho = ev[4] if dens else _adaptive_density(masses, h, pairs, terms, threads)
+                rho = ev[4] if dens else _adaptive_density(masses, h, pairs, terms, threads,
+                                                           density_shift)
             return SmoothingSolution(h=h, iterations=it, capped=capped, residual=res, g=g,
                                      dg=dg, terms=terms, rho=rho)
         lo = np.where(f < 0, h, lo)
@@ -673,18 +679,22 @@ def _pair_kernel_gradient(terms, h, i, j):
     return _kernel_gradient_factor(ei, ej, np.take(h, i), np.take(h, j))
 
 
-def _adaptive_density(masses, h, pairs, terms, threads=None):
+def _adaptive_density(masses, h, pairs, terms, threads=None, shift=0.0):
     """``rho_i = sum_j m_j W(r_ij, h_i)`` (self term included) from the kept
-    exponentials ``terms[3:5]`` (the h solve's last evaluation)."""
+    exponentials ``terms[3:5]`` (the h solve's last evaluation); ``shift``
+    (``e^{-R^2}``): the shifted kernel's ``(e - e^{-R^2})_+`` (e is 0 beyond the cut)."""
     n = len(masses)
     i, j = pairs.i, pairs.j
     _, _, _, ei, ej = terms
 
     def chunk(a, b):
+        if shift:
+            return [(np.take(masses, j[a:b]) * np.maximum(ei[a:b] - shift, 0.0),
+                     np.take(masses, i[a:b]) * np.maximum(ej[a:b] - shift, 0.0))]
         return [(np.take(masses, j[a:b]) * ei[a:b], np.take(masses, i[a:b]) * ej[a:b])]
 
     (rho,) = _pair_sums(pairs, n, 1, chunk, threads)
-    rho += masses                                           # self term
+    rho += masses * (1.0 - shift) if shift else masses     # self term
     rho /= h * h
     rho /= math.pi
     return rho
@@ -709,7 +719,7 @@ def _viscous_pair_factor(vr, r2, rho_i, rho_j, hij, *, h, alpha, c, eta2, beta, 
 def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alpha, c, eta2,
                      beta=0.0, switch=False, pressure=False, softening=0.0,
                      support=KERNEL_SUPPORT, gravity=True, gm=1.0, dg=None, threads=None,
-                     rho=None):
+                     rho=None, kernel="cut"):
     """Accelerations, densities and (if ``dg`` is given) ``d ln h_i / dt``.
 
     ``rho`` (optional) is the summation density at these h (the h solve's last
@@ -724,7 +734,7 @@ def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alph
     i, j = pairs.i, pairs.j
     dx, dy, r2, ei, ej = terms
     if rho is None:
-        rho = _adaptive_density(masses, h, pairs, terms, threads)
+        rho = _adaptive_density(masses, h, pairs, terms, threads, _density_shift(kernel, support))
     m = np.ascontiguousarray(masses, dtype=float)
     w = np.ascontiguousarray(velocities, dtype=float).view(complex)[:, 0]
     inv2 = 1.0 / (h * h)
@@ -793,7 +803,8 @@ def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alph
 
 def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengths, *, h,
                            alpha, c, eta2, beta=0.0, switch=False, pressure=False,
-                           softening=0.0, support=KERNEL_SUPPORT, gravity=True, gm=1.0):
+                           softening=0.0, support=KERNEL_SUPPORT, gravity=True, gm=1.0,
+                           kernel="cut"):
     """Accelerations with per-particle smoothing lengths (given, not solved here).
 
     Parameters
@@ -806,7 +817,7 @@ def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengt
         h_i of each particle.
     h : float
         The scene's h: the pair coefficient is held at ``alpha c_ij h_ij = alpha c h``.
-    alpha, c, eta2, beta, switch, pressure, softening, support, gravity, gm
+    alpha, c, eta2, beta, switch, pressure, softening, support, gravity, gm, kernel
         As for :func:`.forces.sph_accelerations` (gm: G M of the central mass, default 1).
 
     Returns
@@ -850,7 +861,7 @@ def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengt
     acc, rho, _ = _adaptive_forces(x, velocities, masses, pairs, hs, (dx, dy, r2, ei, ej), h0=h,
                                    alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch,
                                    pressure=pressure, softening=softening, support=support,
-                                   gravity=gravity, gm=gm)
+                                   gravity=gravity, gm=gm, kernel=check_kernel(kernel))
     return acc, rho
 
 
@@ -1082,7 +1093,8 @@ def _adaptive_evaluate(x, v, masses, scene, pairs, guess, time, threads=None, de
         cap = _cap(scene, pairs, allowed)
         sol = _solve_smoothing_lengths(x, pairs, h_guess, scene.eta_h, support=scene.support,
                                        cap=cap, tol=H_TOLERANCE, threads=threads,
-                                       masses=masses, density_from=density_from)
+                                       masses=masses, density_from=density_from,
+                                       density_shift=_density_shift(scene.kernel, scene.support))
         total += sol.iterations
         grow = sol.capped & (sol.h < H_CAP * scene.h)
         if not grow.any():

@@ -81,6 +81,8 @@ def save_snapshot(state, path):
         data["scene_" + k] = np.array(getattr(sc, k))
     for k in _SCENE_BOOLS:
         data["scene_" + k] = np.array(bool(getattr(sc, k)))
+    if sc.kernel != "cut":                     # (absent: the default cut kernel)
+        data["scene_kernel"] = np.array(sc.kernel)
     if state.acceleration is not None:
         data["acceleration"] = state.acceleration
         data["density"] = state.density
@@ -232,6 +234,8 @@ def _state_from(data):
     kw.update({k: _scalar(data, "scene_" + k, bool) for k in _SCENE_BOOLS})
     # (a snapshot from before gm was a parameter: G M = 1, the code units it was run in)
     kw["gm"] = _scalar(data, "scene_gm") if "scene_gm" in data else 1.0
+    # (absent: the cut kernel, the only one before the shifted kernel was an option)
+    kw["kernel"] = _scalar(data, "scene_kernel", str) if "scene_kernel" in data else "cut"
     if _together(data, _ADAPTIVE_SCENE_KEYS):
         kw.update(smoothing=_scalar(data, "scene_smoothing", str),
                   eta_h=_scalar(data, "scene_eta_h"))

@@ -13,6 +13,7 @@ import numpy as np
 from ... import _validation as V
 from ...model import _kepler_frequency, default_eta2
 from .. import _checks as C
+from ..kernel import check_kernel
 
 
 def _eta2(eta2, h):
@@ -57,8 +58,8 @@ def _place(radius, theta, q, sigma, dq, dsigma, gm=1.0):
     return pos, vel
 
 
-def _common(alpha, c, beta, softening, support):
+def _common(alpha, c, beta, softening, support, kernel="cut"):
     return dict(alpha=V.nonnegative_scalar(alpha, "alpha"), c=V.nonnegative_scalar(c, "c"),
                 beta=V.nonnegative_scalar(beta, "beta"),
                 softening=V.nonnegative_scalar(softening, "softening"),
-                support=V.positive_scalar(support, "support"))
+                support=V.positive_scalar(support, "support"), kernel=check_kernel(kernel))

@@ -60,7 +60,7 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
             r2=ANNULUS.r2, r0=ANNULUS.r0, l=ANNULUS.l, nu=ANNULUS.nu,
             alpha=1.0, h=None, eta2=None, radial_velocity="pringle", stagger=True, beta=0.0,
             switch=False, pressure=False, softening=0.0, support=ANNULUS_SUPPORT,
-            smoothing="fixed", gm=1.0):
+            smoothing="fixed", gm=1.0, kernel="cut"):
     """The spreading Gaussian annulus of section 1 (figure 1).
 
     ``n_rings`` concentric rings at the midpoints ``r_k = r1 + (k + 1/2) dr``
@@ -134,6 +134,9 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
         their missing outer neighbours).
     gm : float > 0
         G M of the central mass (default 1): Keplerian speeds ``sqrt(gm / r)``.
+    kernel : {"cut", "shifted"}
+        The summation density's kernel, cut sharply or shifted to zero at the cut
+        (:class:`Scene`, :mod:`ringtheory.sph.kernel`).
 
     Returns
     -------
@@ -216,7 +219,8 @@ def annulus(n_rings=ANNULUS.n_rings, n_particles=ANNULUS.n_particles, *, r1=ANNU
     scene = Scene("annulus", np.concatenate(pos), np.concatenate(vel), np.concatenate(mass),
                   smoothing=smoothing, gm=gm,
                   h=h, alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch, pressure=pressure,
-                  softening=softening, support=support, ring_index=np.concatenate(index),
+                  softening=softening, support=support, kernel=kernel,
+                  ring_index=np.concatenate(index),
                   theta0=np.concatenate(theta0), ring_radii=radii, params=params)
     if radial_velocity == "torque":
         scene = _with_torque_radial_velocity(scene)

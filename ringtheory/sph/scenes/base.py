@@ -16,7 +16,7 @@ import numpy as np
 
 from ... import _validation as V
 from .. import _checks as C
-from ..kernel import KERNEL_SUPPORT, lone_particle_term
+from ..kernel import KERNEL_SUPPORT, check_kernel, lone_particle_term
 from ..smoothing import check_smoothing
 
 __all__ = ["Scene"]
@@ -52,6 +52,10 @@ class Scene:
         Softening length of the central mass.
     support : float
         Kernel cut-off in units of h.
+    kernel : {"cut", "shifted"}
+        The summation density's kernel: the Gaussian cut sharply at ``support h``
+        (default) or shifted to zero there (:mod:`ringtheory.sph.kernel`; the forces'
+        gradient is the same); fixed and adaptive h alike.
     ring_index : (n,) int array
         Ring to which each particle belongs (0 for a single ring).
     theta0 : (n,) array
@@ -106,6 +110,7 @@ class Scene:
     smoothing: str = "fixed"
     eta_h: float = None
     gm: float = 1.0
+    kernel: str = "cut"
 
     def __post_init__(self):
         if not isinstance(self.name, str):
@@ -126,6 +131,7 @@ class Scene:
         set_(self, "softening", V.nonnegative_scalar(self.softening, "softening"))
         set_(self, "support", V.positive_scalar(self.support, "support"))
         set_(self, "gm", V.positive_scalar(self.gm, "gm"))
+        set_(self, "kernel", check_kernel(self.kernel))
         set_(self, "switch", C.boolean(self.switch, "switch"))
         set_(self, "pressure", C.boolean(self.pressure, "pressure"))
         if self.pressure and self.c == 0:
@@ -194,7 +200,7 @@ class Scene:
         """The keyword arguments of :func:`~.forces.sph_accelerations` (gm included)."""
         return dict(h=self.h, alpha=self.alpha, c=self.c, eta2=self.eta2, beta=self.beta,
                     switch=self.switch, pressure=self.pressure, softening=self.softening,
-                    support=self.support, gm=self.gm)
+                    support=self.support, gm=self.gm, kernel=self.kernel)
 
     def params_json(self):
         return json.dumps(self.params, sort_keys=True, default=float)

@@ -29,7 +29,8 @@ SEPARATION = 1.5 * DOUBLE_RING.threshold_h
 
 def double_ring(separation=SEPARATION, n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha,
                 c=RING.c, eta2=None, noise=0.0, seed=None, beta=0.0, switch=False, pressure=False,
-                softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed", gm=1.0):
+                softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed", gm=1.0,
+                kernel="cut"):
     """Two concentric rings ``separation * h`` apart, centred on ``radius`` (section 3).
 
     Parameters
@@ -43,7 +44,7 @@ def double_ring(separation=SEPARATION, n=RING.n, radius=RING.radius, *, h=None, 
         Mean radius; the rings sit at ``radius -+ separation h / 2``.
     h : float, optional
         Default the particle spacing ``2 pi radius / n``.
-    alpha, c, eta2, noise, seed, beta, switch, pressure, softening, support, smoothing, gm
+    alpha, c, eta2, noise, seed, beta, switch, pressure, softening, support, smoothing, gm, kernel
         As for :func:`ring` (noise draws independent displacements for all 2n;
         adaptive eta_h is calibrated on the outer ring).
 
@@ -74,7 +75,7 @@ def double_ring(separation=SEPARATION, n=RING.n, radius=RING.radius, *, h=None, 
     switch, pressure = C.boolean(switch, "switch"), C.boolean(pressure, "pressure")
     if seed is not None:
         seed = V.integer_scalar(seed, "seed", minimum=0)
-    com = _common(alpha, c, beta, softening, support)
+    com = _common(alpha, c, beta, softening, support, kernel)
     radii = np.array([radius - 0.5 * separation * h, radius + 0.5 * separation * h])
     if radii[0] <= 0:
         raise ValueError(f"separation too large: inner ring radius {radii[0]} <= 0")

@@ -61,7 +61,7 @@ def _ring_perturbation(n, radius, h, alpha, c, eta2, theta, noise, seed, mode, a
 def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, eta2=None,
          noise=0.0, seed=None, mode=None, amplitude=1e-6, mode_model="full", mass=None, beta=0.0,
          switch=False, pressure=False, softening=0.0, support=KERNEL_SUPPORT, smoothing="fixed",
-         gm=1.0, eigenmode=None):
+         gm=1.0, eigenmode=None, kernel="cut"):
     """A single ring of ``n`` equally spaced equal-mass particles (sections 2-3).
 
     Parameters
@@ -106,7 +106,7 @@ def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, et
     mass : float, optional
         Particle mass; default ``1/n`` (no self-gravity, so only the ratios
         ``m/rho`` matter).
-    beta, switch, pressure, softening, support, smoothing
+    beta, switch, pressure, softening, support, smoothing, kernel
         See :class:`Scene` (``smoothing="adaptive"``: h_i from the number
         density, calibrated so that this uniform ring keeps h_i = h).
     gm : float > 0
@@ -149,7 +149,7 @@ def ring(n=RING.n, radius=RING.radius, *, h=None, alpha=RING.alpha, c=RING.c, et
         if mode > n - 1:
             raise ValueError(f"mode must be <= n - 1 = {n - 1}, got {mode}")
     mass = 1.0 / n if mass is None else V.positive_scalar(mass, "mass")
-    com = _common(alpha, c, beta, softening, support)
+    com = _common(alpha, c, beta, softening, support, kernel)
     theta = _ring_particles(n, radius)
     q, sigma, dq, dsigma, info = _ring_perturbation(n, radius, h, com["alpha"], com["c"], eta2,
                                                     theta, noise, seed, mode, amplitude,
