@@ -1,6 +1,7 @@
 """The annulus set-up claims (ringtheory.claims.annulus_setup): their verdict rules give
 either answer when the evidence is pushed past them, and the claims run."""
 import json
+import math
 
 import numpy as np
 import pytest
@@ -83,6 +84,31 @@ def test_mechanism_verdict():
     assert A.mechanism_verdict(t, late_up, 3.0, 2.0, 1.0, 1.0, 2.0, 1.0)[0] == "confirmed"
 
 
+def test_mechanism_reads_the_nonaxisymmetric_eccentricity():
+    # the quick run's shape in the window: e_rms ~ 0.045 is the m = 0 breathing, wobbling;
+    # the m >= 1 part (E and the residual) rises 24x.  The rule reads the latter.
+    t = [0.0, 1.0, 2.0, 3.0, 4.0]
+    breathing = [0.0446, 0.0475, 0.0431, 0.0468, 0.0472]
+    rest = [1.4e-4, 3e-4, 6e-4, 1.5e-3, 3.4e-3]
+    recs = [{"e_coherent": 1e-9, "e_incoherent": x, "e_breathing": b} for x, b in
+            zip(rest, breathing)]
+    e_na = [A.nonaxisymmetric_eccentricity(r) for r in recs]
+    e_rms = [math.hypot(b, x) for b, x in zip(breathing, rest)]     # the fit is orthogonal
+    assert A.mechanism_verdict(t, e_na, 4.0, 2.0, 1.0, 1.0, 2.0)[0] == "confirmed"
+    assert A.mechanism_verdict(t, e_rms, 4.0, 2.0, 1.0, 1.0, 2.0)[0] == "not reproduced"
+    # mutation: the non-axisymmetric part not growing (flat, or falling) -> not reproduced,
+    # whatever the breathing does
+    for flat in ([1e-3] * 5, rest[::-1]):
+        recs = [{"e_coherent": 0.0, "e_incoherent": x, "e_breathing": 0.01 * (1 + k)}
+                for k, x in enumerate(flat)]
+        e_na = [A.nonaxisymmetric_eccentricity(r) for r in recs]
+        assert A.mechanism_verdict(t, e_na, 4.0, 2.0, 1.0, 1.0, 2.0)[0] == "not reproduced"
+    # the m = 1 part counts too: a growing fixed ellipse is non-axisymmetric
+    recs = [{"e_coherent": x, "e_incoherent": 0.0, "e_breathing": 0.05} for x in rest]
+    assert A.mechanism_verdict(t, [A.nonaxisymmetric_eccentricity(r) for r in recs], 4.0,
+                               2.0, 1.0, 1.0, 2.0)[0] == "confirmed"
+
+
 def _recheck(cid, data, verdict):
     """Each claim's verdict recomputed from its own data."""
     if cid == "annulus_setup_variants":
@@ -97,7 +123,8 @@ def _recheck(cid, data, verdict):
         want = "confirmed" if (ts["grows"] and ts["drag_at_apastron"]
                                and ts["apastron_near_neighbour"]) else "not reproduced"
         assert want == verdict
-        assert A.mechanism_verdict(data["t"], data["e_rms"], None if data["onset_revolutions"]
+        assert A.mechanism_verdict(data["t"], data["e_nonaxisymmetric"],
+                                   None if data["onset_revolutions"]
                                    is None else data["onset_revolutions"] * REV,
                                    data["drag_apastron"], data["drag_periastron"],
                                    data["gap_near_apastron_h"], data["gap_near_periastron_h"],

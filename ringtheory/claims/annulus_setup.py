@@ -69,6 +69,7 @@ __all__ = [
     "claim_inner_edge_mechanism",
     "horizon_reached",
     "mechanism_verdict",
+    "nonaxisymmetric_eccentricity",
     "torque_verdict",
     "variants_verdict",
 ]
@@ -353,7 +354,9 @@ MECHANISM_RULE = AllOf(
     (("apastron_near_neighbour", "the particles are nearer ring 1 near apastron than near "
       "periastron"),
      ("drag_at_apastron", "the drag near apastron exceeds that near periastron"),
-     ("grows", "e_rms rises (positive fitted slope, a higher last value, and a fitted rise of "
+     ("grows", "the non-axisymmetric eccentricity e_na (the rms of the particles' "
+      "eccentricity vectors less the m = 0 breathing that Pringle's v_r sets up) rises "
+      "(positive fitted slope, a higher last value, and a fitted rise of "
       f"more than {GROWTH_SIGNIFICANCE:g} times the samples' rms scatter about the fit)")),
     preamble=(f"from ring 0's isolation (gap to ring 1 > {ISOLATION_GAP:g} h, the paper's "
               "'somewhat separated'; t = 0 if it never is before the break-up) to its "
@@ -368,12 +371,13 @@ def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastro
     ring ... somewhat separated from the remaining rings", and before that the
     osculating eccentricity is the initial v_r's (Pringle's v_r starts every particle at
     e = |v_r|/v_K, which is drift, not an epicycle).  The drag and gap arguments are the
-    pooled values over the same window.
+    pooled values over the same window.  ``e`` is the eccentricity the rule reads: the
+    claim passes the non-axisymmetric part (:func:`nonaxisymmetric_eccentricity`).
 
     ``apastron_near_neighbour``: ring 0's particles near apastron are nearer ring 1 than
     those near periastron (mean gaps).  ``drag_at_apastron``: the mean SPH drag on
     particles near apastron exceeds that near periastron (Lyubarskij et al.'s condition).
-    ``grows``: the rms eccentricity of ring 0's particles rises over the window (positive
+    ``grows``: the eccentricity ``e`` of ring 0's particles rises over the window (positive
     least-squares slope of e against t, e at the last sample above e at the first, and the
     fitted rise over the window more than :data:`GROWTH_SIGNIFICANCE` times the rms
     scatter of the samples about the fit: "forced into more eccentric orbits").  Returns
@@ -414,6 +418,25 @@ def mechanism_verdict(t, e, onset_t, drag_apastron, drag_periastron, gap_apastro
     return MECHANISM_RULE(tests), tests
 
 
+def nonaxisymmetric_eccentricity(record):
+    """The m >= 1 part of ring 0's eccentricity: ``sqrt(e_coherent^2 + e_incoherent^2)``.
+
+    The particles' eccentricity vectors are fitted as ``E + B e^{i phi}``
+    (:func:`ringtheory.sph.diagnostics.ring_eccentricity`); without the breathing
+    ``B e^{i phi}`` (m = 0, every particle at one epicyclic phase, as Pringle's uniform v_r
+    starts them) what remains is ``E`` plus the residual, orthogonal to the constant ``E``
+    in the least-squares fit, so its rms is exactly this.
+
+    Examples
+    --------
+    >>> from ringtheory.claims.annulus_setup import nonaxisymmetric_eccentricity
+    >>> nonaxisymmetric_eccentricity({"e_coherent": 3e-4, "e_incoherent": 4e-4,
+    ...                               "e_breathing": 0.05})
+    0.0005
+    """
+    return float(math.hypot(record["e_coherent"], record["e_incoherent"]))
+
+
 def claim_inner_edge_mechanism(config):
     """``inner_edge_mechanism``: the innermost ring's eccentricity grows by drag at apastron.
 
@@ -446,9 +469,11 @@ def claim_inner_edge_mechanism(config):
 
     drag_a, dedt_a, gap_a, n_a = pooled("apo")
     drag_p, dedt_p, gap_p, n_p = pooled("peri")
-    e = [r["e_rms"] for r in records]
+    e_all = [r["e_rms"] for r in records]
+    e = [nonaxisymmetric_eccentricity(r) for r in records]       # what the rule reads
     verdict, tests = mechanism_verdict(t, e, onset, drag_a, drag_p, gap_a, gap_p, start)
-    upto = [x for a, x in zip(t, e) if onset is None or a <= onset * (1 + 1e-12)]
+    old_tests = mechanism_verdict(t, e_all, onset, drag_a, drag_p, gap_a, gap_p, start)[1]
+    upto = [x for a, x in zip(t, e_all) if onset is None or a <= onset * (1 + 1e-12)]
     whole = {"e_rms": [upto[0], upto[-1]],
              "slope": float(np.polyfit(t[:len(upto)], upto, 1)[0]) if len(upto) > 1 else None}
 
@@ -464,18 +489,32 @@ def claim_inner_edge_mechanism(config):
                       f"{records[i]['gap_over_h'][0]:.2f} h" for i in picks)
     late_trend = None
     if len(win) >= 2:
-        late_trend = {key: [win[0][key], win[-1][key]] for key in ("e_rms", "e_incoherent")}
+        late_trend = {key: [win[0][key], win[-1][key]]
+                      for key in ("e_rms", "e_incoherent", "e_coherent")}
+        late_trend["e_na"] = [nonaxisymmetric_eccentricity(win[0]),
+                              nonaxisymmetric_eccentricity(win[-1])]
         late_trend["revolutions"] = [win[0]["t"] / rev, win[-1]["t"] / rev]
     late_txt = ("" if late_trend is None else
                 f"In the rule's window ({late_trend['revolutions'][0]:.2f}-"
-                f"{late_trend['revolutions'][1]:.2f} rev) e_rms goes {late_trend['e_rms'][0]:.4f}"
-                f" -> {late_trend['e_rms'][1]:.4f} while the non-axisymmetric rest goes "
-                f"{late_trend['e_incoherent'][0]:.2g} -> {late_trend['e_incoherent'][1]:.2g}; "
-                f"from t = 0 e_rms goes {whole['e_rms'][0]:.4f} -> {whole['e_rms'][1]:.4f}. ")
-    value = (f"ring 0 rms eccentricity {_f(tests['e_first'], 4)} -> {_f(tests['e_last'], 4)} "
+                f"{late_trend['revolutions'][1]:.2f} rev) the non-axisymmetric e_na (what the "
+                f"rule reads) goes {late_trend['e_na'][0]:.3g} -> {late_trend['e_na'][1]:.3g} "
+                f"({late_trend['e_na'][1] / late_trend['e_na'][0]:.3g} x), the residual "
+                f"beyond m = 1 {late_trend['e_incoherent'][0]:.2g} -> "
+                f"{late_trend['e_incoherent'][1]:.2g} and the m = 1 ellipse "
+                f"{late_trend['e_coherent'][0]:.2g} -> {late_trend['e_coherent'][1]:.2g} (so "
+                f"the rise is in the m >= 2 modes that break the ring up), while e_rms, "
+                f"dominated by the m = 0 "
+                f"breathing, goes {late_trend['e_rms'][0]:.4f} -> {late_trend['e_rms'][1]:.4f} "
+                f"(read instead of e_na it would give grows = {old_tests['grows']}); from "
+                f"t = 0 e_rms goes {whole['e_rms'][0]:.4f} -> {whole['e_rms'][1]:.4f}. ")
+    def _g(x):
+        return "-" if x is None else f"{x:.3g}"
+
+    value = (f"ring 0 non-axisymmetric eccentricity {_g(tests['e_first'])} -> "
+             f"{_g(tests['e_last'])} "
              f"from its isolation at {_f(start / rev)} rev to its break-up at "
              f"{_f(None if onset is None else onset / rev)} rev (slope "
-             f"{_f(tests['slope'], 4)} per unit time); drag near apastron / near periastron "
+             f"{_g(tests['slope'])} per unit time); drag near apastron / near periastron "
              f"{_f(tests['drag_ratio'], 2)}; gap to ring 1 near apastron / periastron "
              f"{_f(gap_a)} / {_f(gap_p)} h")
     cpu = float(sum(r.get("cpu", 0.0) for r in records))
@@ -505,10 +544,11 @@ def claim_inner_edge_mechanism(config):
                   f"{_f(drag_a, 5)}, near periastron (cos f > {APSIS_COS:g}, {n_p}) "
                   f"{_f(drag_p, 5)}; de/dt from the SPH force there {_f(dedt_a, 5)} / "
                   f"{_f(dedt_p, 5)} (drag, gaps and de/dt pooled over the rule's window). "
-                  + MECHANISM_RULE.sentence()[:-1] + f" (here rise {_f(tests.get('rise'), 4)} "
-                  f"against scatter {_f(tests.get('scatter'), 4)}). CPU: shared with "
+                  + MECHANISM_RULE.sentence()[:-1] + f" (here rise {_g(tests.get('rise'))} "
+                  f"against scatter {_g(tests.get('scatter'))}). CPU: shared with "
                   "annulus_torque."),
-        data={"t": t, "revolutions": [x / rev for x in t], "e_rms": e,
+        data={"t": t, "revolutions": [x / rev for x in t], "e_rms": e_all,
+              "e_nonaxisymmetric": e, "tests_on_e_rms": old_tests,
               "e_coherent": [r["e_coherent"] for r in records],
               "e_breathing": [r["e_breathing"] for r in records],
               "e_incoherent": [r["e_incoherent"] for r in records],
