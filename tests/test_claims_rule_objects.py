@@ -50,6 +50,8 @@ def test_every_rule_is_a_rule_with_a_sentence(claim_id):
     (annulus.INNER_EDGE_RULE.per_run, "factor", 2.0, "within a factor 2 of 10 revolutions (5.0-20"),
     (annulus.INNER_EDGE_RULE.per_run, "thresholds", (0.2, 0.5), "at 0.2 and 0.5 dr"),
     (annulus_cut.KernelCutRule(0.1), "tolerance", 0.3, "agree within 0.3 revolution"),
+    (annulus_cut.KernelCutRule(0.1), "rate_rtol", 0.2, "within 20 % of the largest"),
+    (annulus_cut.KernelCutRule(0.1), "seed_exponent", 0.8, "with p below 0.8"),
     (double_ring.DOUBLE_RING_RULE, "merged_orbits", 9.0, "by the printed 9 orbits"),
     (double_ring.DOUBLE_RING_RULE, "about_factor", 2.0, "within 2.00-8: a factor 2"),
     (double_ring.DOUBLE_RING_RULE, "together_rtol", 0.2, "agree within 20 %"),
@@ -159,10 +161,12 @@ def test_inner_edge_rule_gives_both_verdicts():
 
 
 def test_kernel_cut_rule_gives_both_verdicts():
-    runs = [{"onsets": {"0.1": 9.0, "0.3": 10.0}}, {"onsets": {"0.1": 9.05, "0.3": 10.0}}]
+    g = {"rate_per_rev": 7.3, "seed_dr": 1e-9}
+    runs = [{"cut": 3.0, "onsets": {"0.1": 9.0, "0.3": 10.0}, "growth": g},
+            {"cut": 4.0, "onsets": {"0.1": 9.05, "0.3": 10.0}, "growth": g}]
     assert annulus_cut.KernelCutRule(0.1)(runs) == "confirmed"
     assert annulus_cut.KernelCutRule(0.01)(runs) == "not reproduced"        # not converged
-    far = [{"onsets": {"0.1": 30.0, "0.3": 31.0}}] * 2
+    far = [dict(r, onsets={"0.1": 30.0, "0.3": 31.0}) for r in runs]
     assert annulus_cut.KernelCutRule(0.1)(far) == "not reproduced"           # not near ten
 
 

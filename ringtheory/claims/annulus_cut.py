@@ -31,13 +31,34 @@ from ringtheory.claims.annulus import (
 from ringtheory.claims.rules import Rule
 from ringtheory.experiments.annulus import MAIN_H
 from ringtheory.experiments.annulus_cut import (
+    LINEAR_AMPLITUDE,
     SAMPLE_REVOLUTIONS,
     cut_runs,
     cut_settings,
 )
 from ringtheory.paper_setup import ANNULUS
 
-__all__ = ["KernelCutRule", "claim_breakup_kernel_cut", "converged_onset", "kernel_cut_verdict"]
+__all__ = ["KernelCutRule", "ROUNDOFF_JUMP", "RATE_RTOL", "SEED_EXPONENT", "claim_breakup_kernel_cut",
+           "converged_onset", "cut_readings", "kernel_cut_verdict"]
+
+#: a cut's jump e^{-R^2} below this cannot be told from round-off: ring 0's growing mode
+#: starts at ~1.5e-15 dr at 6 and 7h (and ~8e-3 e^{-R^2} dr above it), i.e. at the jump of
+#: a ~5.5h cut; 1e-14 keeps 3-5h and leaves out 6h (2.3e-16)
+ROUNDOFF_JUMP = 1e-14
+#: the growing mode's rate is "converged in the cut" when every cut's fitted rate is within
+#: this fraction of the largest cut's: the mode picked at the break-up differs from cut to
+#: cut (m = 120-168 at 7 rings, all in the fast band), and single modes' least-squares
+#: rates over the common window scatter by up to 12 % (7.25-8.12 per revolution)
+RATE_RTOL = 0.15
+#: the seed "follows the cut" when, over the cuts above round-off, ln(seed) falls with R^2
+#: at least half as fast as the jump e^{-R^2} itself (seed ~ e^{-p R^2}, p >= 0.5); a seed
+#: that is the model's own (not the cut's) has p ~ 0
+SEED_EXPONENT = 0.5
+
+
+def _cut_kernel_runs(runs):
+    """The runs of the sharply cut kernel (the convergence series), increasing cut."""
+    return [r for r in runs if r.get("kernel", "cut") == "cut"]
 
 
 def converged_onset(runs, threshold, tolerance):
@@ -45,7 +66,8 @@ def converged_onset(runs, threshold, tolerance):
 
     ``runs`` (increasing cut) each carry ``onsets``; converged if the two largest
     cuts' ring-0 onsets at ``threshold`` both exist and differ by at most
-    ``tolerance`` revolutions; the value is the largest cut's.
+    ``tolerance`` revolutions; the value is the largest cut's.  Runs of the shifted
+    kernel (``kernel="shifted"``) are not part of the series.
 
     Examples
     --------
@@ -58,58 +80,123 @@ def converged_onset(runs, threshold, tolerance):
     >>> converged_onset(runs[:2], 0.1, tolerance=0.2) is None        # still moving by 1
     True
     """
-    a, b = (r["onsets"][f"{threshold:g}"] for r in runs[-2:])
+    a, b = (r["onsets"][f"{threshold:g}"] for r in _cut_kernel_runs(runs)[-2:])
     if a is None or b is None or abs(a - b) > tolerance:
         return None
     return b
 
 
-@dataclass(frozen=True)
-class KernelCutRule(Rule):
-    """``breakup_kernel_cut``: at every threshold the break-up time is converged in the cut
-    (:func:`converged_onset` within ``tolerance`` revolutions) and lies within a factor
-    ``factor`` of ``revolutions`` (the ``inner_edge_onset`` window).
+def cut_readings(runs):
+    """The growing mode's rate and seed read across the cuts (the cut kernel's runs).
+
+    ``rates``: each cut's fitted rate (e-folds per revolution, :func:`~ringtheory.
+    experiments.annulus_cut.growing_mode`), ``rate_spread``: the largest
+    ``|rate / rate_of_largest_cut - 1|``; ``seed_exponent`` p: minus the least-squares
+    slope of ``ln(seed)`` against R^2 over the cuts whose jump e^{-R^2} is above
+    :data:`ROUNDOFF_JUMP` (None with fewer than two), so that ``seed ~ e^{-p R^2}``;
+    ``roundoff_seeds``: the seeds (dr) of the cuts below it.
 
     Examples
     --------
+    >>> import math
+    >>> from ringtheory.claims.annulus_cut import cut_readings
+    >>> runs = [{"cut": c, "growth": {"rate_per_rev": 7.3, "seed_dr": 8e-3 * math.exp(-c * c)}}
+    ...         for c in (3.0, 4.0, 5.0)]
+    >>> x = cut_readings(runs)
+    >>> round(x["seed_exponent"], 6), x["rate_spread"]
+    (1.0, 0.0)
+    """
+    cut = [r for r in _cut_kernel_runs(runs) if r.get("growth")]
+    rates = [r["growth"]["rate_per_rev"] for r in cut]
+    spread = (max(abs(x / rates[-1] - 1) for x in rates)
+              if rates and rates[-1] > 0 else None)
+    above = [(r["cut"] ** 2, math.log(r["growth"]["seed_dr"])) for r in cut
+             if math.exp(-r["cut"] ** 2) > ROUNDOFF_JUMP and r["growth"]["seed_dr"] > 0]
+    p = None
+    if len(above) >= 2:
+        x, y = np.array(above).T
+        p = -float(np.polyfit(x, y, 1)[0])
+    return {"cuts": [r["cut"] for r in cut], "rates": rates, "rate_spread": spread,
+            "seed_exponent": p,
+            "seeds": [r["growth"]["seed_dr"] for r in cut],
+            "roundoff_seeds": [r["growth"]["seed_dr"] for r in cut
+                               if math.exp(-r["cut"] ** 2) <= ROUNDOFF_JUMP]}
+
+
+@dataclass(frozen=True)
+class KernelCutRule(Rule):
+    """``breakup_kernel_cut``: the break-up is the model's if its growth rate is converged in
+    the cut, its seed is not the cut's jump, and the converged onset lies within a factor
+    ``factor`` of ``revolutions`` at every threshold.
+
+    The rate and the seed are read separately (:func:`cut_readings`): an onset that stops
+    moving with the cut only because the seed reached round-off is set by the precision,
+    not by the physics.
+
+    Examples
+    --------
+    >>> import math
     >>> from ringtheory.claims.annulus_cut import KernelCutRule
     >>> rule = KernelCutRule(tolerance=0.1)
-    >>> runs = [{"onsets": {"0.1": 10.0, "0.3": 11.0}}, {"onsets": {"0.1": 10.05, "0.3": 11.0}}]
-    >>> rule(runs), rule(runs[:1]), "within 0.1 revolution" in rule.describe()
-    ('confirmed', 'not reproduced', True)
+    >>> def runs(seed, rates=(7.3, 7.3)):
+    ...     return [{"cut": c, "onsets": {"0.1": 10.0, "0.3": 11.0},
+    ...              "growth": {"rate_per_rev": k, "seed_dr": seed(c)}}
+    ...             for c, k in zip((3.0, 4.0), rates)]
+    >>> own = runs(lambda c: 1e-9)                          # the same seed at every cut
+    >>> cut = runs(lambda c: 8e-3 * math.exp(-c * c))       # the cut's jump
+    >>> rule(own), rule(cut), rule(runs(lambda c: 1e-9, (7.3, 9.0)))
+    ('confirmed', 'not reproduced', 'not reproduced')
     """
 
     tolerance: float
     thresholds: tuple = INNER_EDGE_THRESHOLDS
     revolutions: float = ANNULUS.breakup_revolutions
     factor: float = ONSET_FACTOR
+    rate_rtol: float = RATE_RTOL
+    seed_exponent: float = SEED_EXPONENT
 
     def describe(self):
-        return ("confirmed if, at " + " and ".join(f"{t:g}" for t in self.thresholds)
-                + f" dr, the two largest cuts' onsets agree within {self.tolerance:g} "
-                f"revolution (converged) and the converged onset lies within a factor "
-                f"{self.factor:g} of {self.revolutions:g} revolutions (the inner_edge_onset "
-                "rule), else not reproduced")
+        return ("confirmed if ring 0's growing mode grows at a rate converged in the cut "
+                f"(every cut's fitted rate within {self.rate_rtol * 100:g} % of the largest "
+                f"cut's), its seed is not the cut's jump (seed ~ e^(-p R^2) over the cuts "
+                f"whose jump is above {ROUNDOFF_JUMP:g}, with p below {self.seed_exponent:g}), "
+                "and at " + " and ".join(f"{t:g}" for t in self.thresholds)
+                + f" dr the two largest cuts' onsets agree within {self.tolerance:g} "
+                f"revolution (converged) and lie within a factor {self.factor:g} of "
+                f"{self.revolutions:g} revolutions (the inner_edge_onset rule), else not "
+                "reproduced")
 
-    def __call__(self, runs):
+    def tests(self, runs):
+        """The three readings behind the verdict, by name."""
+        x = cut_readings(runs)
         low, high = self.revolutions / self.factor, self.revolutions * self.factor
 
         def near(onset):
             return onset is not None and low <= onset <= high
 
-        return criterion(len(runs) >= 2 and all(
-            near(converged_onset(runs, thr, self.tolerance)) for thr in self.thresholds))
+        return {"rate_converged": x["rate_spread"] is not None
+                and x["rate_spread"] <= self.rate_rtol,
+                "seed_follows_cut": x["seed_exponent"] is not None
+                and x["seed_exponent"] >= self.seed_exponent,
+                "onset_converged_near": len(_cut_kernel_runs(runs)) >= 2 and all(
+                    near(converged_onset(runs, thr, self.tolerance))
+                    for thr in self.thresholds)}
+
+    def __call__(self, runs):
+        t = self.tests(runs)
+        return criterion(t["rate_converged"] and not t["seed_follows_cut"]
+                         and t["onset_converged_near"])
 
 
 def kernel_cut_verdict(runs, tolerance):
-    """``confirmed`` if at every threshold the break-up time is converged in the cut and
-    lies within a factor :data:`ONSET_FACTOR` of the paper's ten revolutions.
+    """:class:`KernelCutRule` with the onset ``tolerance`` (revolutions) on ``runs``.
 
     Examples
     --------
     >>> from ringtheory.claims.annulus_cut import kernel_cut_verdict
-    >>> runs = [{"onsets": {"0.1": 9.0, "0.3": 10.0}}, {"onsets": {"0.1": 10.0, "0.3": 11.0}},
-    ...         {"onsets": {"0.1": 10.1, "0.3": 11.05}}]
+    >>> g = {"rate_per_rev": 7.3, "seed_dr": 1e-9}
+    >>> runs = [{"cut": 3.0 + k, "onsets": {"0.1": o, "0.3": o + 1}, "growth": g}
+    ...         for k, o in enumerate((9.0, 10.0, 10.1))]
     >>> kernel_cut_verdict(runs, tolerance=0.2), kernel_cut_verdict(runs[:2], tolerance=0.2)
     ('confirmed', 'not reproduced')
     """
@@ -118,8 +205,9 @@ def kernel_cut_verdict(runs, tolerance):
 
 def _seed_slope(runs, threshold):
     """Least-squares d(onset)/d(R^2) over the cuts whose seed e^{-R^2} is above 1e-14."""
-    pts = [(r["cut"] ** 2, r["onsets"][f"{threshold:g}"]) for r in runs
-           if r["onsets"][f"{threshold:g}"] is not None and math.exp(-r["cut"] ** 2) > 1e-14]
+    pts = [(r["cut"] ** 2, r["onsets"][f"{threshold:g}"]) for r in _cut_kernel_runs(runs)
+           if r["onsets"][f"{threshold:g}"] is not None
+           and math.exp(-r["cut"] ** 2) > ROUNDOFF_JUMP]
     if len(pts) < 2:
         return None
     x, y = np.array(pts).T
@@ -146,41 +234,88 @@ def claim_breakup_kernel_cut(config):
     top = max(INNER_EDGE_THRESHOLDS)
     runs = cut_runs(config)
     tol = 2 * SAMPLE_REVOLUTIONS
-    verdict = kernel_cut_verdict(runs, tol)
+    rule = KernelCutRule(tol)
+    verdict = rule(runs)
+    tests = rule.tests(runs)
+    readings = cut_readings(runs)
     conv = {f"{thr:g}": converged_onset(runs, thr, tol) for thr in INNER_EDGE_THRESHOLDS}
     slope = _seed_slope(runs, min(INNER_EDGE_THRESHOLDS))
 
     def fmt(v):
         return "never" if v is None else f"{v:.2f}"
 
+    def grown(r):
+        g = r.get("growth")
+        if not g:
+            return "growing mode: too few samples"
+        return (f"growing mode m = {g['m']}: {g['rate_per_rev']:.2f} e-folds per rev over "
+                f"{g['window_rev'][0]:.2f}-{g['window_rev'][1]:.2f} rev, seed (fit at t = 0) "
+                f"{g['seed_dr']:.1e} dr, first sample {g['first_dr']:.1e} dr")
+
     rows = "; ".join(
-        f"{r['cut']:g}h (seed e^-R^2 = {r['seed']:.1e}): ring 0 at "
+        f"{r['kernel']} kernel at {r['cut']:g}h (jump e^-R^2 = {r['seed']:.1e}): ring 0 at "
         + ", ".join(f"{thr} dr {fmt(v)} rev" for thr, v in r["onsets"].items())
-        + f" ({r['steps']} steps to {r['end_revolutions']:.2f} rev, {r['wall_s']:.0f} s)"
+        + f", {grown(r)} ({r['steps']} steps to {r['end_revolutions']:.2f} rev, "
+        f"{r['wall_s']:.0f} s)"
         for r in runs)
     conv_txt = ", ".join(f"{thr} dr: " + ("not converged" if v is None else f"{v:.2f} rev")
                          for thr, v in conv.items())
+    low = min(INNER_EDGE_THRESHOLDS)
+    by_cut = {r["cut"]: r for r in runs if r["kernel"] == "cut"}
+    shifted = [(r, by_cut.get(r["cut"])) for r in runs if r["kernel"] == "shifted"]
+    shifted_txt = "; ".join(
+        f"at {r['cut']:g}h {fmt(r['onsets'][f'{low:g}'])} rev shifted against "
+        f"{fmt(c['onsets'][f'{low:g}'])} cut" for r, c in shifted if c)
+    p = readings["seed_exponent"]
+    spread = readings["rate_spread"]
+    reading = ("Read separately: the growing mode's rate "
+               + ("is not measured" if spread is None else
+                  f"spreads by {spread:.1%} over the cuts ("
+                  + ", ".join(f"{k:.2f}" for k in readings["rates"]) + " per rev: "
+                  + ("converged" if tests["rate_converged"] else "not converged") + ")")
+               + "; its seed " + ("cannot be fitted" if p is None else
+                                   f"scales as e^(-{p:.2f} R^2) over the cuts above round-off "
+                                   + ("(it is the cut's jump)" if tests["seed_follows_cut"]
+                                      else "(not the cut's jump)"))
+               + (", and at the cuts below round-off it is "
+                  + ", ".join(f"{x:.1e}" for x in readings["roundoff_seeds"])
+                  + " dr: the onset stops moving with the cut because the seed is "
+                  "float64 round-off, not because the break-up is the model's"
+                  if readings["roundoff_seeds"] else "") + ". ")
     return Claim(
         id="breakup_kernel_cut",
         claim="The inner-edge break-up after about ten revolutions at r1 is a property of the "
               "SPH model of the annulus, not of where its Gaussian kernel is cut",
         paper_value="~10 revolutions at r1 (the paper states no kernel cut)",
-        toolkit_value=f"converged break-up time: {conv_txt}",
+        toolkit_value=(f"converged break-up time: {conv_txt}; growing-mode rate spread "
+                       + ("-" if spread is None else f"{spread:.1%}") + ", seed ~ e^(-p R^2) "
+                       "with p = " + ("-" if p is None else f"{p:.2f}")),
         verdict=verdict,
         evidence=(f"Mode {config.mode}: {nr} rings, fixed h = {MAIN_H:g} dr, the scene's other "
                   f"defaults, the kernel cut R h for R = "
                   + ", ".join(f"{c:g}" for c in s["cuts"])
-                  + f"; ring 0's rms radial scatter sampled every {SAMPLE_REVOLUTIONS:g} "
-                  f"revolution, each run ended once it reaches {top:g} dr or at "
-                  f"{s['max_rev']:g} revolutions. {rows}. "
+                  + (", and the density's kernel shifted to zero at the cut (kernel='shifted': "
+                     "W - W(R h), the gradient unchanged) at R = "
+                     + ", ".join(f"{c:g}" for c in s["shifted_cuts"]) if s["shifted_cuts"]
+                     else "")
+                  + f"; ring 0's rms radial scatter and its azimuthal modes sampled every "
+                  f"{SAMPLE_REVOLUTIONS:g} revolution, each run ended once it reaches {top:g} "
+                  f"dr or at {s['max_rev']:g} revolutions; the growing mode is ring 0's "
+                  f"largest at its break-up, fitted (ln amplitude against t) over the runs' "
+                  f"common linear stretch (to the first time any run's growing mode reaches "
+                  f"{LINEAR_AMPLITUDE:g} dr). {rows}. "
                   + ("" if slope is None else
-                     f"Over the cuts whose jump e^-R^2 is above round-off the onset grows by "
-                     f"{slope:.3f} rev per unit R^2, i.e. with ln(1/seed): the break-up grows "
-                     "from the kicks of pairs crossing the cut, and its time is set by their "
-                     "size until round-off takes over. ")
-                  + KernelCutRule(tol).sentence()),
+                     f"Over the cuts whose jump e^-R^2 is above {ROUNDOFF_JUMP:g} the onset grows "
+                     f"by {slope:.3f} rev per unit R^2. ")
+                  + reading
+                  + ("" if not shifted_txt else
+                     f"The shifted kernel breaks up as the cut one ({shifted_txt}): the "
+                     "density's jump is not the seed; the pair force's jump at the cut "
+                     "(2 R e^-R^2 of the gradient), which the shift keeps, can be. ")
+                  + rule.sentence()),
         data={"n_rings": nr, "h_over_dr": MAIN_H, "runs": runs, "converged": conv,
               "tolerance_revolutions": tol, "onset_slope_per_R2": slope,
+              "readings": readings, "tests": tests,
               "thresholds_dr": list(INNER_EDGE_THRESHOLDS),
               "onset_window_revolutions": list(onset_window())},
     )

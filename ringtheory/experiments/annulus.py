@@ -454,7 +454,7 @@ def ring_profile(state):
     rho = state.density
     if rho is None:
         rho = summation_density(x, state.masses, build_pairs(x, sc.support * sc.h, 0.0), sc.h,
-                                sc.support)
+                                sc.support, sc.kernel)
     r = np.hypot(x[:, 0], x[:, 1])
     e = eccentricities(state)
     idx = np.asarray(sc.ring_index)
