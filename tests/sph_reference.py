@@ -21,7 +21,8 @@ def brute_force_accelerations(positions, velocities, masses, *, h, alpha, c, eta
     Written independently of :func:`ringtheory.sph.sph_accelerations` from the formulas in
     the module docstring, in the paper's per-particle form
     ``a_i = sum_j m_j Pi_ij grad_i W_ij``.  ``kernel="shifted"``: the density's
-    kernel is ``W(r) - W(support h)`` inside the cut (the gradient is W's).
+    kernel is ``W(r) - W(support h)`` inside the cut (the gradient is W's);
+    ``"shifted_force"``: ``W(r) - W(R h) - (r - R h) W'(R h)`` for density and gradient.
     """
     x = np.asarray(positions, float)
     v = np.asarray(velocities, float)
@@ -32,14 +33,29 @@ def brute_force_accelerations(positions, velocities, masses, *, h, alpha, c, eta
     def W(d2):
         return math.exp(-d2 / h ** 2) / (math.pi * h ** 2)
 
-    w_cut = W(rc2) if kernel == "shifted" else 0.0
+    rc = support * h
+    dW_cut = -2.0 * rc / h ** 2 * W(rc2)           # dW/dr at the cut
+
+    def Wd(d2):                                      # the density's kernel
+        if kernel == "shifted":
+            return W(d2) - W(rc2)
+        if kernel == "shifted_force":
+            return W(d2) - W(rc2) - (math.sqrt(d2) - rc) * dW_cut
+        return W(d2)
+
+    def gradW(d, d2):
+        g = -2.0 * d / h ** 2 * W(d2)
+        if kernel == "shifted_force" and d2 > 0:
+            g = g - dW_cut * d / math.sqrt(d2)
+        return g
+
     rho = np.zeros(n)
     for a in range(n):
         for b in range(n):
             d = x[a] - x[b]
             d2 = float(d @ d)
             if d2 < rc2:
-                rho[a] += m[b] * (W(d2) - w_cut)
+                rho[a] += m[b] * Wd(d2)
     acc = np.zeros((n, 2))
     for a in range(n):
         for b in range(n):
@@ -49,14 +65,14 @@ def brute_force_accelerations(positions, velocities, masses, *, h, alpha, c, eta
             d2 = float(d @ d)
             if d2 >= rc2:
                 continue
-            gradW = -2.0 * d / h ** 2 * W(d2)
+            grad = gradW(d, d2)
             mu = h * float((v[a] - v[b]) @ d) / (d2 + eta2)
             if switch and mu > 0:
                 mu = 0.0
             visc = (alpha * c + beta * abs(mu)) * mu / (0.5 * (rho[a] + rho[b]))
-            acc[a] += m[b] * visc * gradW
+            acc[a] += m[b] * visc * grad
             if pressure:
-                acc[a] -= m[b] * (c ** 2 / rho[a] + c ** 2 / rho[b]) * gradW
+                acc[a] -= m[b] * (c ** 2 / rho[a] + c ** 2 / rho[b]) * grad
         if gravity:
             r2 = float(x[a] @ x[a]) + softening ** 2
             acc[a] -= gm * x[a] / r2 ** 1.5
@@ -159,4 +175,10 @@ FORCE_OPTIONS = [
     dict(gm=4.0, softening=0.05),       # G M != 1: the gravity of the scene's gm
     dict(kernel="shifted"),             # the density's kernel shifted to zero at the cut
     dict(kernel="shifted", support=2.0, beta=2.0),   # a shift large enough to matter
+]
+
+#: the options of the fixed-h force only (the adaptive path refuses them)
+FIXED_FORCE_OPTIONS = FORCE_OPTIONS + [
+    dict(kernel="shifted_force"),
+    dict(kernel="shifted_force", support=2.0, beta=2.0, pressure=True),
 ]

@@ -101,8 +101,23 @@ def test_tiny_claim_runs_and_its_verdict_follows_from_its_data(tmp_path):
     c = claim_breakup_kernel_cut(cfg)
     assert c.id == "breakup_kernel_cut"
     assert [(r["kernel"], r["cut"]) for r in c.data["runs"]] == [
-        ("cut", 3.0), ("cut", 4.0), ("shifted", 3.0)]
+        ("cut", 3.0), ("cut", 4.0), ("shifted_force", 3.0)]
     assert c.verdict == kernel_cut_verdict(c.data["runs"], c.data["tolerance_revolutions"])
     # resumed from its checkpoints: the same claim
     again = claim_breakup_kernel_cut(cfg)
     assert again.data == c.data and again.verdict == c.verdict
+
+
+def test_other_kernels_are_read_beside_the_cut_one():
+    from ringtheory.claims.annulus_cut import _kernel_reading
+
+    def run(kernel, onset, seed):
+        return {"kernel": kernel, "cut": 3.0, "onsets": {f"{t:g}": onset
+                                                         for t in INNER_EDGE_THRESHOLDS},
+                "growth": {"rate_per_rev": 7.3, "seed_dr": seed}}
+
+    cut = run("cut", 1.29, 1e-6)
+    assert "is not the seed" in _kernel_reading(run("shifted", 1.28, 1.1e-6), cut, 0.1)
+    got = _kernel_reading(run("shifted_force", 1.71, 4.8e-8), cut, 0.1)
+    assert "is a seed" in got and "21 x lower" in got and "+0.42 rev later" in got
+    assert "not decided" in _kernel_reading(run("shifted", None, 1e-6), cut, 0.1)

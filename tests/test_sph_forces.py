@@ -4,7 +4,7 @@ import math
 import mpmath
 import numpy as np
 import pytest
-from sph_reference import FORCE_OPTIONS, brute_force_accelerations, brute_force_pairs
+from sph_reference import FIXED_FORCE_OPTIONS, brute_force_accelerations, brute_force_pairs
 
 from ringtheory import sph
 from ringtheory.sph.forces import sph_accelerations
@@ -20,7 +20,7 @@ def _small_scene(seed=3, n=24, **kw):
     return sc.with_(velocities=v, masses=m)
 
 
-OPTIONS = FORCE_OPTIONS
+OPTIONS = FIXED_FORCE_OPTIONS
 
 
 @pytest.mark.parametrize("opts", OPTIONS, ids=[str(o) for o in OPTIONS])

@@ -122,3 +122,58 @@ def test_bad_kernel_is_refused_by_name():
                                            **{**sc.physics(), "kernel": 3})):
         with pytest.raises(ValueError, match="kernel must be one of"):
             call()
+
+
+# --- the shifted-force kernel (fixed h): the pair force also vanishes at the cut -----------
+
+def _pair(sep, kernel, support=3.0):
+    """Two particles ``sep`` h apart, approaching: the SPH acceleration of the first, and
+    its density (the same for both)."""
+    h = 0.1
+    x = np.array([[1.0, 0.0], [1.0 + sep * h, 0.0]])
+    v = np.array([[0.01, 0.0], [-0.01, 0.0]])
+    sc = sph.Scene("pair", x, v, np.ones(2), h=h, alpha=1.0, c=0.1, eta2=1e-4 * h * h,
+                   support=support, kernel=kernel)
+    pairs = build_pairs(sc.positions, support * h, 0.0)
+    acc, rho = sph_accelerations(sc.positions, sc.velocities, sc.masses, pairs,
+                                 **sc.physics(), gravity=False)
+    return acc[0, 0], rho[0]
+
+
+def test_shifted_force_vanishes_continuously_at_the_cut():
+    inside, _ = _pair(3.0 - 1e-6, "shifted_force")
+    cut_inside, _ = _pair(3.0 - 1e-6, "cut")
+    # the cut kernel's force jumps at 3h by 2 R e^-R^2 of its gradient scale; the
+    # shifted-force one goes to zero linearly: 1e-6 h inside it is ~1e-6 of the jump
+    assert abs(cut_inside) > 0 and abs(inside) < 1e-5 * abs(cut_inside)
+    assert _pair(3.0 + 1e-6, "shifted_force")[0] == 0.0
+    # at 2h: the gradient loses R h e^-R^2 / r of e^(-r^2/h^2), i.e. 3 e^-9 e^4 / 2 of
+    # itself, and Pi_ij ~ 1/rho_bar changes with the density
+    sf, rho_sf = _pair(2.0, "shifted_force")
+    cut, rho_cut = _pair(2.0, "cut")
+    want = (1 - 3.0 * math.exp(-9.0) * math.exp(4.0) / 2.0) * rho_cut / rho_sf
+    assert sf / cut == pytest.approx(want, rel=1e-9)
+    # the shifted-force density: W(0) = (1 - e^-9 (1 + 18)) / (pi h^2) and the neighbour's
+    # (e^-4 - e^-9 + 6 e^-9 (2 - 3)) / (pi h^2)
+    w = (1 - 19 * math.exp(-9.0) + math.exp(-4.0) - 7 * math.exp(-9.0)) / (math.pi * 0.01)
+    assert rho_sf == pytest.approx(w, rel=1e-12)
+
+
+def test_shifted_force_runs_and_the_adaptive_path_refuses_it():
+    sc = sph.ring(40, 0.9, noise=1e-4, seed=2, kernel="shifted_force", support=2.5)
+    state = sph.run(sc, 0.5, progress=False)
+    assert np.all(np.isfinite(state.positions))
+    assert not np.array_equal(state.positions,
+                              sph.run(sc.with_(kernel="shifted"), 0.5, progress=False).positions)
+    from ringtheory.sph.stability import stability_limits
+
+    assert stability_limits(state)["dt_viscous"] > 0
+    with pytest.raises(ValueError, match="fixed"):
+        sph.ring(40, 0.9, kernel="shifted_force", smoothing="adaptive")
+    from ringtheory.sph.smoothing import adaptive_accelerations
+
+    hs = np.full(sc.n, sc.h)
+    pl = build_adaptive_pairs(sc.positions, hs, sc.support, 0.5)
+    with pytest.raises(ValueError, match="fixed"):
+        adaptive_accelerations(sc.positions, sc.velocities, sc.masses, pl, hs,
+                               **sc.physics())

@@ -59,7 +59,7 @@ def test_measured_instability_threshold_matches_linear_operator():
     assert sph.stability_limits(sc)["dt_viscous"] < dt_star
 
 
-@pytest.mark.parametrize("name", ["ring", "double_ring", "annulus", "beta"])
+@pytest.mark.parametrize("name", ["ring", "double_ring", "annulus", "beta", "shifted_force"])
 def test_viscous_rate_bound_is_an_upper_bound(name):
     """The one-pass bound of run()'s start-up never lies below lambda_max (dense
     eigenvalues of the velocity Jacobian), and is close to it where the
@@ -70,7 +70,9 @@ def test_viscous_rate_bound_is_an_upper_bound(name):
     scenes = {"ring": sph.ring(n=40, radius=0.9, alpha=5.0, c=1.0),
               "double_ring": sph.double_ring(1.5, n=30, alpha=2.0, c=0.5),
               "annulus": sph.annulus(n_rings=3, n_particles=120),
-              "beta": sph.ring(n=40, radius=0.9, alpha=1.0, c=0.5, beta=2.0, noise=1e-2, seed=4)}
+              "beta": sph.ring(n=40, radius=0.9, alpha=1.0, c=0.5, beta=2.0, noise=1e-2, seed=4),
+              "shifted_force": sph.double_ring(1.5, n=30, alpha=2.0, c=0.5, support=2.5,
+                                               kernel="shifted_force")}
     sc = scenes[name]
     st = sph.initial_state(sc)
     _ensure_forces(st, 0.5)
@@ -113,15 +115,16 @@ def test_start_up_takes_the_rate_bound_from_the_first_force_pass(make, monkeypat
     assert not calls and again.dt == st.dt
 
 
-@pytest.mark.parametrize("smoothing", ["fixed", "adaptive"])
-def test_viscous_jacobian_is_the_velocity_derivative_of_the_force(smoothing):
+@pytest.mark.parametrize("smoothing, kernel", [("fixed", "cut"), ("adaptive", "cut"),
+                                               ("fixed", "shifted_force")])
+def test_viscous_jacobian_is_the_velocity_derivative_of_the_force(smoothing, kernel):
     """The Lanczos operator is d a / d v: with beta = 0 and no switch the viscous force
     is linear in v, so ``a(x, v + w) - a(x, v)`` is ``J w`` to round-off, on an annulus
     whose list also holds the skin's pairs beyond the cut (which the operator drops)."""
     from ringtheory.sph.smoothing import adaptive_accelerations
     from ringtheory.sph.stability import _viscous_jacobian
 
-    sc = sph.annulus(n_rings=5, n_particles=400, smoothing=smoothing)
+    sc = sph.annulus(n_rings=5, n_particles=400, smoothing=smoothing, kernel=kernel)
     st = sph.run(sc, 0.0, progress=False)
     apply = _viscous_jacobian(st)
     w = np.random.default_rng(2).standard_normal((st.n, 2)) * 1e-2

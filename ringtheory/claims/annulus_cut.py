@@ -214,6 +214,23 @@ def _seed_slope(runs, threshold):
     return float(np.polyfit(x, y, 1)[0])
 
 
+def _kernel_reading(run, cut_run, tolerance):
+    """What a run of another kernel says beside the cut kernel's at the same cut."""
+    low = f"{min(INNER_EDGE_THRESHOLDS):g}"
+    a, b = run["onsets"][low], cut_run["onsets"][low]
+    g, gc = run.get("growth"), cut_run.get("growth")
+    what = {"shifted": "the density's jump (kernel 'shifted' removes it, keeps the gradient)",
+            "shifted_force": "the pair force's jump (kernel 'shifted_force' removes it and the "
+                             "density's)"}[run["kernel"]]
+    if a is None or b is None or not (g and gc):
+        return f"At {run['cut']:g}h, {what}: not decided (no break-up or no fit)."
+    if abs(a - b) <= tolerance:
+        return f"At {run['cut']:g}h, {what} is not the seed: the break-up does not move."
+    return (f"At {run['cut']:g}h, {what} is a seed: without it the growing mode starts "
+            f"{gc['seed_dr'] / g['seed_dr']:.2g} x lower and ring 0 breaks up "
+            f"{a - b:+.2f} rev later.")
+
+
 def claim_breakup_kernel_cut(config):
     """``breakup_kernel_cut``: the inner-edge break-up time against the kernel cut.
 
@@ -262,10 +279,17 @@ def claim_breakup_kernel_cut(config):
                          for thr, v in conv.items())
     low = min(INNER_EDGE_THRESHOLDS)
     by_cut = {r["cut"]: r for r in runs if r["kernel"] == "cut"}
-    shifted = [(r, by_cut.get(r["cut"])) for r in runs if r["kernel"] == "shifted"]
-    shifted_txt = "; ".join(
-        f"at {r['cut']:g}h {fmt(r['onsets'][f'{low:g}'])} rev shifted against "
-        f"{fmt(c['onsets'][f'{low:g}'])} cut" for r, c in shifted if c)
+
+    def beside(r):
+        c = by_cut.get(r["cut"])
+        g, gc = r.get("growth"), (c or {}).get("growth")
+        seeds = ("" if not (g and gc) else
+                 f", seed {g['seed_dr']:.1e} against {gc['seed_dr']:.1e} dr "
+                 f"({gc['seed_dr'] / g['seed_dr']:.2g} x smaller)")
+        return (f"{r['kernel']} at {r['cut']:g}h: onset {fmt(r['onsets'][f'{low:g}'])} rev "
+                f"against {fmt(c['onsets'][f'{low:g}'])} cut" + seeds) if c else ""
+
+    shifted_txt = "; ".join(x for x in (beside(r) for r in runs if r["kernel"] != "cut") if x)
     p = readings["seed_exponent"]
     spread = readings["rate_spread"]
     reading = ("Read separately: the growing mode's rate "
@@ -294,10 +318,8 @@ def claim_breakup_kernel_cut(config):
         evidence=(f"Mode {config.mode}: {nr} rings, fixed h = {MAIN_H:g} dr, the scene's other "
                   f"defaults, the kernel cut R h for R = "
                   + ", ".join(f"{c:g}" for c in s["cuts"])
-                  + (", and the density's kernel shifted to zero at the cut (kernel='shifted': "
-                     "W - W(R h), the gradient unchanged) at R = "
-                     + ", ".join(f"{c:g}" for c in s["shifted_cuts"]) if s["shifted_cuts"]
-                     else "")
+                  + "".join(f", kernel '{k}' at R = " + ", ".join(f"{c:g}" for c in cuts)
+                            for k, cuts in s["shifted_cuts"].items())
                   + f"; ring 0's rms radial scatter and its azimuthal modes sampled every "
                   f"{SAMPLE_REVOLUTIONS:g} revolution, each run ended once it reaches {top:g} "
                   f"dr or at {s['max_rev']:g} revolutions; the growing mode is ring 0's "
@@ -309,9 +331,9 @@ def claim_breakup_kernel_cut(config):
                      f"by {slope:.3f} rev per unit R^2. ")
                   + reading
                   + ("" if not shifted_txt else
-                     f"The shifted kernel breaks up as the cut one ({shifted_txt}): the "
-                     "density's jump is not the seed; the pair force's jump at the cut "
-                     "(2 R e^-R^2 of the gradient), which the shift keeps, can be. ")
+                     f"The other kernels at the same cut ({shifted_txt}). "
+                     + " ".join(_kernel_reading(r, by_cut.get(r["cut"]), tol) for r in runs
+                                if r["kernel"] != "cut" and by_cut.get(r["cut"])) + " ")
                   + rule.sentence()),
         data={"n_rings": nr, "h_over_dr": MAIN_H, "runs": runs, "converged": conv,
               "tolerance_revolutions": tol, "onset_slope_per_R2": slope,

@@ -47,9 +47,11 @@ __all__ = ["CUTS", "LINEAR_AMPLITUDE", "MAX_REVOLUTIONS", "SAMPLE_REVOLUTIONS", 
 #: Kernel cuts (units of h) run: from the annulus's cheapest to past the round-off floor
 #: (e^{-36} = 2.3e-16 at 6h).
 CUTS = (3.0, 4.0, 5.0, 6.0, 7.0)
-#: Cuts (units of h) also run with the density's kernel shifted to zero at the cut
-#: (``kernel="shifted"``, :mod:`ringtheory.sph.kernel`): is the density's jump the seed?
-SHIFTED_CUTS = (3.0, 4.0)
+#: Cuts (units of h) also run with the other kernels of :mod:`ringtheory.sph.kernel`, per
+#: kernel: ``"shifted"`` (the density's W - W(R h): is the density's jump the seed?) and
+#: ``"shifted_force"`` (density and pair force both zero at the cut: is the force's jump
+#: the seed?); quick mode runs the first cut only (3h: a few seconds each)
+SHIFTED_CUTS = {"shifted": (3.0, 4.0), "shifted_force": (3.0, 4.0)}
 #: ring 0's growing mode is linear up to this amplitude (dr): a tenth of the break-up
 #: scatter :data:`~ringtheory.criteria.BREAKUP_SCATTER`
 LINEAR_AMPLITUDE = 0.1 * BREAKUP_SCATTER
@@ -66,11 +68,14 @@ def cut_settings(config):
     >>> from ringtheory.experiments.config import LedgerConfig
     >>> from ringtheory.experiments.annulus_cut import cut_settings
     >>> cut_settings(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
-    {'n_rings': 3, 'cuts': (3.0, 4.0), 'shifted_cuts': (3.0,), 'max_rev': 0.3}
+    {'n_rings': 3, 'cuts': (3.0, 4.0), 'shifted_cuts': {'shifted_force': (3.0,)}, 'max_rev': 0.3}
     """
     if config.tiny:
-        return {"n_rings": 3, "cuts": (3.0, 4.0), "shifted_cuts": (3.0,), "max_rev": 0.3}
-    return {"n_rings": 21 if config.full else 7, "cuts": CUTS, "shifted_cuts": SHIFTED_CUTS,
+        return {"n_rings": 3, "cuts": (3.0, 4.0), "shifted_cuts": {"shifted_force": (3.0,)},
+                "max_rev": 0.3}
+    variants = (SHIFTED_CUTS if config.full else
+                {k: v[:1] for k, v in SHIFTED_CUTS.items()})
+    return {"n_rings": 21 if config.full else 7, "cuts": CUTS, "shifted_cuts": variants,
             "max_rev": MAX_REVOLUTIONS}
 
 
@@ -181,13 +186,13 @@ def growing_mode(records, dr, t_end):
 
 
 def cut_runs(config):
-    """One run per kernel cut of :func:`cut_settings`, increasing cut, then the shifted
-    kernel's runs (``shifted_cuts``).
+    """One run per kernel cut of :func:`cut_settings`, increasing cut, then the other
+    kernels' runs (``shifted_cuts``).
 
     Returns
     -------
     list of dict
-        Per run: ``kernel`` (``"cut"`` or ``"shifted"``), ``cut`` (R), ``seed``
+        Per run: ``kernel`` (``"cut"``, ``"shifted"``, ``"shifted_force"``), ``cut`` (R), ``seed``
         (``e^{-R^2}``), ``onsets`` (:func:`cut_onsets`), ``growth``
         (:func:`growing_mode` over the runs' common linear window: up to the earliest
         :func:`linear_end`), ``linear_end_revolutions``, ``end_revolutions``, ``steps``,
@@ -203,7 +208,7 @@ def cut_runs(config):
     >>> runs = cut_runs(LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False))
     >>> [(r["kernel"], r["cut"], r["onsets"]["0.1"], round(r["end_revolutions"], 3))
     ...  for r in runs]
-    [('cut', 3.0, None, 0.3), ('cut', 4.0, None, 0.3), ('shifted', 3.0, None, 0.3)]
+    [('cut', 3.0, None, 0.3), ('cut', 4.0, None, 0.3), ('shifted_force', 3.0, None, 0.3)]
     """
     s = cut_settings(config)
     nr = s["n_rings"]
@@ -215,11 +220,11 @@ def cut_runs(config):
     top = max(INNER_EDGE_THRESHOLDS)
     runs, kept = [], []
     for kernel, cut in ([("cut", c) for c in s["cuts"]]
-                        + [("shifted", c) for c in s["shifted_cuts"]]):
+                        + [(k, c) for k, cuts in s["shifted_cuts"].items() for c in cuts]):
         def scene(cut=cut, kernel=kernel):
             return make_scene(nr, MAIN_H).with_(support=cut, kernel=kernel)
 
-        name = "" if kernel == "cut" else "_shifted"
+        name = "" if kernel == "cut" else f"_{kernel}"
         key = f"breakup_cut_v2_n{nr}_h{MAIN_H:g}dr_cut{cut:g}h{name}_n{len(times)}"
         records, _ = checkpointed_series(
             config, key, scene, times, _ring_scatter,

@@ -64,7 +64,16 @@ import numpy as np
 from .. import _validation as V
 from . import _checks as C
 from ._threads import run_pieces as _map
-from .kernel import KERNEL_SUPPORT, _density_shift, _gaussian, _gradient_norm, _norm, check_kernel
+from .kernel import (
+    KERNEL_SUPPORT,
+    _density_shift,
+    _gaussian,
+    _gradient_norm,
+    _norm,
+    _self_weight,
+    _shifted_force_terms,
+    check_kernel,
+)
 from .neighbours import _check_pair_list
 
 __all__ = [
@@ -152,8 +161,9 @@ def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT, kerne
     h : float
     support : float
         Kernel cut-off in units of h.
-    kernel : {"cut", "shifted"}
-        W cut sharply at ``support h``, or shifted to zero there (:mod:`.kernel`).
+    kernel : {"cut", "shifted", "shifted_force"}
+        W cut sharply at ``support h``, shifted to zero there, or shifted to zero with
+        zero slope (:mod:`.kernel`).
 
     Returns
     -------
@@ -179,12 +189,15 @@ def summation_density(positions, masses, pairs, h, support=KERNEL_SUPPORT, kerne
     masses = V.check_shape(V.as_positive(masses, "masses"), "masses", (n,))
     h = C.smoothing_length(h, "h")
     support = V.positive_scalar(support, "support")
-    shift = _density_shift(check_kernel(kernel), support)
+    kernel = check_kernel(kernel)
     _check_pair_list(pairs, n, min_cutoff=support * h)
     i, j, _, _, r2, e = _pair_geometry(positions, pairs, support * h, h)
-    if shift:
-        e = e - shift * (r2 < (support * h) ** 2)
-    return _density(masses, i, j, e, h, shift)
+    inside = r2 < (support * h) ** 2
+    if kernel == "shifted":
+        e = e - _density_shift(kernel, support) * inside
+    elif kernel == "shifted_force":
+        e = e + _shifted_force_terms(r2, inside, h, support)[0]
+    return _density(masses, i, j, e, h, _self_weight(kernel, support))
 
 
 def _scatter(idx, weights, n):
@@ -192,12 +205,12 @@ def _scatter(idx, weights, n):
     return np.bincount(idx, weights=weights, minlength=n).astype(float, copy=False)
 
 
-def _density(masses, i, j, e, h, shift=0.0):
+def _density(masses, i, j, e, h, self_weight=1.0):
     n = len(masses)
     norm = _norm(h)
     rho = np.array(masses, dtype=float)          # self term, W(0) = norm
-    if shift:
-        rho *= 1.0 - shift                       # the shifted kernel's W(0)
+    if self_weight != 1.0:
+        rho *= self_weight                       # a shifted kernel's W(0)
     rho += _scatter(i, masses[j] * e, n)
     rho += _scatter(j, masses[i] * e, n)
     rho *= norm
@@ -349,9 +362,11 @@ def sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta2
     threads : int, optional
         Threads for the pair chunks (default :data:`~._threads.DEFAULT_THREADS`); the
         result is the same bit for bit with any number.
-    kernel : {"cut", "shifted"}
-        The summation density's kernel (:mod:`.kernel`): the shift lowers rho by
-        ``e^{-R^2}/(pi h^2)`` per unit mass inside the cut; the gradient is unchanged.
+    kernel : {"cut", "shifted", "shifted_force"}
+        The kernel (:mod:`.kernel`): ``"shifted"`` lowers rho by ``e^{-R^2}/(pi h^2)`` per
+        unit mass inside the cut and leaves the gradient; ``"shifted_force"`` also takes
+        ``2 R e^{-R^2}/(pi h^3)`` off the gradient's magnitude, so the pair force goes to
+        zero at the cut.
 
     Returns
     -------
@@ -409,7 +424,8 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
     chunks = pairs.chunks()
     mm, fill_mm = _pair_masses(pairs, m, fill=False)
     cut2 = (support * h) ** 2
-    shift = _density_shift(kernel, support)
+    shift = _density_shift(kernel, support) if kernel == "shifted" else 0.0
+    sforce = kernel == "shifted_force"
     jall = pairs.j
     iall = pairs.i
     kept = [None] * len(chunks)
@@ -426,20 +442,26 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
         if fill_mm:                                # a new list: its m_i m_j, once
             np.multiply(np.take(m, il), np.take(m, jall[a:b]), out=mm[a:b])
         we *= mm[a:b]                              # m_i m_j exp(-r^2/h^2)
-        kept[k] = (dz, r2, we)
         wd = we
         if shift:                                  # the density's shifted kernel
             wd = mm[a:b] * (r2 < cut2)
             wd *= -shift
             wd += we
+        elif sforce:                               # shifted force: density and gradient
+            add_d, add_g = _shifted_force_terms(r2, r2 < cut2, h, support)
+            wd = add_d * mm[a:b]
+            wd += we
+            add_g *= mm[a:b]
+            we = we + add_g
+        kept[k] = (dz, r2, we)
         return (np.add.reduceat(wd, starts), np.bincount(jl, weights=wd, minlength=span))
 
     parts = _map(density, range(len(chunks)), threads)
     if fill_mm:                                    # complete now: keep it on the list
         pairs._mm = (np.array(m, copy=True), mm)
     rho = m * m                                    # self terms, W(0) = 1/(pi h^2)
-    if shift:
-        rho *= 1.0 - shift                         # the shifted kernel's W(0)
+    if kernel != "cut":
+        rho *= _self_weight(kernel, support)       # a shifted kernel's W(0)
     for ch, (own, oth) in zip(chunks, parts):     # in chunk order: same bits always
         rho[ch[5]] += own
         rho[ch[7]:ch[7] + ch[8]] += oth
@@ -475,7 +497,7 @@ def _sph_accelerations(positions, velocities, masses, pairs, *, h, alpha, c, eta
         if tensors:
             # the pair slope m_i m_j |dPi/d(v.r)| (2/h^2) W of the rate bound
             # (:mod:`.stability`), up to the constant applied below: we / rho_sum
-            kp = we / rho_sum
+            kp = (np.abs(we) if sforce else we) / rho_sum
             for comp in (dz.real * dz.real, dz.imag * dz.imag, dz.real * dz.imag):
                 comp *= kp
                 out.append((np.add.reduceat(comp, starts),

@@ -33,6 +33,12 @@ not renormalised: ``rho_i`` drops by ``e^{-R^2}/(pi h^2)`` times the mass inside
 the cut, self term included, and is continuous in the positions.  Its gradient
 is the Gaussian's inside the cut, so the pair force keeps its form (and its jump
 ``2 R e^{-R^2}`` of the pair gradient at the cut); only rho_bar_ij in Pi_ij changes.
+``kernel="shifted_force"`` (fixed h only) also removes that jump: ``W_sf = (e^{-r^2/h^2}
+- e^{-R^2} + 2 R e^{-R^2} (r/h - R))/(pi h^2)`` inside the cut, zero with zero slope
+at it (the shifted-force form of molecular dynamics); its gradient is the Gaussian's
+less ``2 R e^{-R^2}/(pi h^3)`` along r_ij, so ``grad_i W = -(2/h^2)(e^{-r^2/h^2} -
+R h e^{-R^2}/r) r_ij/(pi h^2)``, of the wrong sign only for ``r e^{-r^2/h^2} < R h
+e^{-R^2}`` (``r < 4e-4 h`` at 3h); the density and the force both change.
 
 The hot paths (:mod:`.forces`, :mod:`.stability`, :mod:`.scenes`) evaluate the kernel
 through the unchecked helpers at the end of this module, so the Gaussian is written
@@ -61,7 +67,7 @@ KERNEL_SUPPORT = 4.0
 
 #: the kernel of the summation density: the Gaussian cut sharply at ``support h``
 #: (``"cut"``, the default) or shifted to zero there (``"shifted"``, module docstring)
-KERNELS = ("cut", "shifted")
+KERNELS = ("cut", "shifted", "shifted_force")
 
 
 def check_kernel(value):
@@ -79,8 +85,32 @@ def check_kernel(value):
 
 
 def _density_shift(kernel, support):
-    """``e^{-R^2}`` for the shifted kernel, 0.0 for the cut one (unchecked)."""
-    return math.exp(-support * support) if kernel == "shifted" else 0.0
+    """``e^{-R^2}`` for the shifted kernels, 0.0 for the cut one (unchecked)."""
+    return math.exp(-support * support) if kernel != "cut" else 0.0
+
+
+def _self_weight(kernel, support):
+    """``pi h^2 W(0)`` of the density's kernel: 1, ``1 - e^{-R^2}`` (shifted) or
+    ``1 - e^{-R^2} (1 + 2 R^2)`` (shifted_force)."""
+    if kernel == "cut":
+        return 1.0
+    eR = math.exp(-support * support)
+    return 1.0 - eR if kernel == "shifted" else 1.0 - eR * (1.0 + 2.0 * support * support)
+
+
+def _shifted_force_terms(r2, inside, h, support):
+    """Per pair, for ``kernel="shifted_force"``: the density weight's addition to the cut
+    ``e`` (``-e^{-R^2} + 2 R e^{-R^2} (r/h - R)`` inside the cut) and the gradient weight's
+    (``-R h e^{-R^2} / r``, 0 at r = 0 where r_ij vanishes anyway); both 0 outside."""
+    eR = math.exp(-support * support)
+    r = np.sqrt(r2)
+    dens = (2.0 * support * eR / h) * r
+    dens -= eR * (1.0 + 2.0 * support * support)
+    dens *= inside
+    with np.errstate(divide="ignore"):
+        grad = np.where(r > 0, (-support * h * eR) / np.where(r > 0, r, 1.0), 0.0)
+    grad *= inside
+    return dens, grad
 
 
 def kernel(r2, h):

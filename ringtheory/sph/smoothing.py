@@ -801,6 +801,13 @@ def _adaptive_forces(positions, velocities, masses, pairs, h, terms, *, h0, alph
     return acc, rho, rate
 
 
+def _adaptive_kernel(kernel):
+    """``kernel`` checked, and one the adaptive path has (not ``"shifted_force"``)."""
+    if check_kernel(kernel) == "shifted_force":
+        raise ValueError("kernel 'shifted_force' is implemented for fixed smoothing only")
+    return kernel
+
+
 def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengths, *, h,
                            alpha, c, eta2, beta=0.0, switch=False, pressure=False,
                            softening=0.0, support=KERNEL_SUPPORT, gravity=True, gm=1.0,
@@ -861,7 +868,7 @@ def adaptive_accelerations(positions, velocities, masses, pairs, smoothing_lengt
     acc, rho, _ = _adaptive_forces(x, velocities, masses, pairs, hs, (dx, dy, r2, ei, ej), h0=h,
                                    alpha=alpha, c=c, eta2=eta2, beta=beta, switch=switch,
                                    pressure=pressure, softening=softening, support=support,
-                                   gravity=gravity, gm=gm, kernel=check_kernel(kernel))
+                                   gravity=gravity, gm=gm, kernel=_adaptive_kernel(kernel))
     return acc, rho
 
 

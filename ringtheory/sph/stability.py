@@ -42,7 +42,7 @@ from .. import _validation as V
 from ..model import _kepler_frequency, rotation_period
 from ._threads import run_pieces as _map
 from .forces import _pair_geometry, _pair_masses, _scatter, _tensor_bound, viscous_pair_coefficient
-from .kernel import _gaussian, _gradient_norm
+from .kernel import _gaussian, _gradient_norm, _shifted_force_terms
 from .smoothing import _adaptive_jacobian_pairs
 from .snapshots import _as_state
 from .state import DEFAULT_SKIN, _check_state, _ensure_forces
@@ -131,7 +131,10 @@ def _viscous_rate_bound(state, threads=None):
                                          h=h, alpha=sc.alpha, c=sc.c, eta2=sc.eta2,
                                          beta=sc.beta, switch=sc.switch, slope=True)
         # k_p = m_i m_j |f'|, f' = slope (-2/h^2) W, W = e / (pi h^2)
-        kp = np.abs(slope) * _gaussian(r2, h, cut2) * mm[a:b]
+        e = _gaussian(r2, h, cut2)
+        if sc.kernel == "shifted_force":          # its gradient weight, in magnitude
+            e = np.abs(e + _shifted_force_terms(r2, r2 < cut2, h, sc.support)[1])
+        kp = np.abs(slope) * e * mm[a:b]
         kp *= -_gradient_norm(h)                    # 2 / (pi h^4)
         out = []
         for comp in (dx * dx, dy * dy, dx * dy):
@@ -187,6 +190,8 @@ def _viscous_jacobian(state):
                                          eta2=sc.eta2, beta=sc.beta, switch=sc.switch,
                                          slope=True)
         # grad_i W_ij = (-2/h^2) W_ij r_ij, W_ij = e_ij / (pi h^2)
+        if sc.kernel == "shifted_force":          # its gradient weight
+            e = e + _shifted_force_terms(r2, r2 < (sc.support * h) ** 2, h, sc.support)[1]
         fprime = slope * e * _gradient_norm(h)
     n = len(m)
     # Only the pairs inside the cut act; the skin's pairs (20-24 % of the list on the

@@ -52,10 +52,12 @@ class Scene:
         Softening length of the central mass.
     support : float
         Kernel cut-off in units of h.
-    kernel : {"cut", "shifted"}
-        The summation density's kernel: the Gaussian cut sharply at ``support h``
-        (default) or shifted to zero there (:mod:`ringtheory.sph.kernel`; the forces'
-        gradient is the same); fixed and adaptive h alike.
+    kernel : {"cut", "shifted", "shifted_force"}
+        The Gaussian cut sharply at ``support h`` (default); shifted to zero there in
+        the summation density (``"shifted"``: the forces' gradient is the same; fixed
+        and adaptive h); or shifted to zero with zero slope (``"shifted_force"``: the
+        density and the pair force both vanish continuously at the cut; fixed h only).
+        See :mod:`ringtheory.sph.kernel`.
     ring_index : (n,) int array
         Ring to which each particle belongs (0 for a single ring).
     theta0 : (n,) array
@@ -167,6 +169,9 @@ class Scene:
         from ..smoothing import calibrate_eta_h
 
         check_smoothing(self.smoothing)
+        if self.kernel == "shifted_force" and self.smoothing != "fixed":
+            raise ValueError("kernel 'shifted_force' is implemented for smoothing='fixed' only, "
+                             f"got smoothing={self.smoothing!r}")
         if self.smoothing == "fixed":
             set_(self, "eta_h", None)
         elif self.eta_h is None:
