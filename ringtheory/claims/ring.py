@@ -531,8 +531,7 @@ def claim_fig2(config):
                               for p, d in per_run.items() if len(d["width"]) > 1)
                   + ". " + FIG2_ROUNDOFF_RULE.sentence() + " The growth after the onset is "
                   "non-linear and not fixed by the seed."),
-        data={"width": series[0][0] if series else [], "runs": per_run,
-              "periods": list(fig_periods)},
+        data={"onset_width": width, "runs": per_run, "periods": list(fig_periods)},
         figures=(name,),
     )
 
