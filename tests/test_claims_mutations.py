@@ -60,14 +60,19 @@ CASES = {
     "ring_growth_sph": (ring.GROWTH_RULE, None,
                         {"measured growth rates x 0.8", "measured growth rates x 1.2"}, set()),
     "ring_onset": (ring.ONSET_RULE, None,
-                   {"growth rate x 1.2 (measured onsets / 1.2)",
-                    "growth rate x 0.8 (measured onsets / 0.8)"},
-                   # the noise fitted to the printed four periods: a tenfold change of it
-                   # stays inside the plausible window, so "about four periods" cannot fail
-                   {"noise x 10 (the 4-period noise)", "noise x 0.1 (the 4-period noise)"}),
-    "fig2": (ring.FIG2_RULE, None,
+                   {"SPH onsets x 1.2 (off the linear prediction)",
+                    "SPH onsets x 0.8 (off the linear prediction)"},
+                   # at the printed four periods the factor-1.5 window ("about four") holds
+                   # the onset under +-20 % in the rate (3.3, 5.0) and a tenfold seed (one
+                   # period per decade at 2.37 e-folds per period): on the measured float32
+                   # onset (4.9) the slower rate flips it (below)
+                   {"growth rate x 1.2 (every onset and its prediction / 1.2)",
+                    "growth rate x 0.8 (every onset and its prediction / 0.8)",
+                    "round-off seed x 10 (its onsets - ln 10 / the fastest rate)",
+                    "round-off seed x 0.1 (its onsets + ln 10 / the fastest rate)"}),
+    "fig2": (ring.FIG2_ROUNDOFF_RULE, None,
              {"break-up time +30 % (+1.2 periods)", "break-up time -30 % (-1.2 periods)",
-              "noise x 10", "noise x 0.1"}, set()),
+              "seed x 10", "seed x 0.1"}, set()),
     "double_ring_2h": (double_ring.DOUBLE_RING_RULE, double_ring.DOUBLE_RING_RULE.of_rows,
                        {"rings > 2h apart never merge",
                         "rings < 2h apart break up apart (outer onset +30 %)"},
@@ -86,10 +91,13 @@ CASES = {
                        {"SPH torque x 0.8", "SPH torque x 1.25"}, set()),
     "inner_edge_mechanism": (annulus_setup.MECHANISM_RULE, _mechanism,
                              {"the same drag at apastron as at periastron",
-                              "e_rms constant (not forced into more eccentric orbits)",
+                              "e_na constant (the non-axisymmetric eccentricity not forced "
+                              "to grow)",
                               "apastron and periastron gaps exchanged"}, set()),
     "breakup_kernel_cut": (annulus_cut.KernelCutRule(0.1), None,
-                           {"the largest cut's onsets moved by 3 tolerances",
+                           {"the smaller cuts' growth rates x 0.7 (rate not converged)",
+                            "every seed x e^(-R^2) (the seed follows the cut's jump)",
+                            "the largest cut's onsets moved by 3 tolerances",
                             "break-up x 0.5 at every cut"},
                            {"break-up x 1.3 at every cut", "break-up x 0.7 at every cut"}),
     "fig1_reynolds": (_REYNOLDS, _REYNOLDS.of_runs,
@@ -127,38 +135,60 @@ def test_the_mutations_flip_the_verdict_where_the_paper_would_be_wrong(claim_id)
 
 
 # --- the quick ledger's measured numbers ------------------------------------------------------
-#: ring_onset's rows as the quick ledger measured them (noise 1e-9, 1e-6 and the 4-period
-#: noise 1.73e-7, two seeds each), and the 4-period noise
+#: ring_onset's white-noise rows as the quick ledger measured them (noise 1e-9 and 1e-6, two
+#: seeds each), and its round-off-seeded rings (float64, float32; fastest linear mode 2.37
+#: e-folds per rotation period)
 ONSET_ROWS = [{"measured_periods": m, "predicted_periods": p}
-              for m, p in ((6.247, 6.221), (6.090, 6.221), (3.234, 3.235), (3.099, 3.235),
-                           (4.009, 4.000), (3.868, 4.000))]
-AMP4 = 1.73e-7
+              for m, p in ((6.247, 6.221), (6.090, 6.221), (3.234, 3.235), (3.099, 3.235))]
+ROUNDOFF = [{"precision": p, "measured_periods": m, "predicted_periods": q, "fastest_rate": 2.37}
+            for p, m, q in (("float64", 12.6, 13.4), ("float32", 4.9, 5.0))]
 
 
 def test_ring_onset_on_the_quick_ledger_numbers():
     rule = ring.ONSET_RULE
-    assert rule(ONSET_ROWS, AMP4) == CONFIRMED
-    got = _verdicts(rule, (ONSET_ROWS, AMP4))
-    # the comparison with the linear prediction is a real test: +-20 % in the rate flips it
-    assert got["growth rate x 1.2 (measured onsets / 1.2)"] == "not reproduced"
-    assert got["growth rate x 0.8 (measured onsets / 0.8)"] == "not reproduced"
-    # the printed four periods are reached from a noise fitted to them: x 10 keeps it
-    assert got["noise x 10 (the 4-period noise)"] == CONFIRMED
-    assert got["noise x 0.1 (the 4-period noise)"] == CONFIRMED
-    f = rule.falsification(ONSET_ROWS, AMP4)
-    assert f["falsifiable"] is True and "does not flip it: noise x 10" in f["mutation"]
+    assert rule(ONSET_ROWS, ROUNDOFF) == CONFIRMED
+    got = _verdicts(rule, (ONSET_ROWS, ROUNDOFF))
+    # the float32 onset 4.9 is near the window's upper edge (6): 20 % slower growth takes
+    # it to 6.1 periods, past it; 20 % faster (4.1) stays
+    assert got["growth rate x 0.8 (every onset and its prediction / 0.8)"] == "not reproduced"
+    assert got["growth rate x 1.2 (every onset and its prediction / 1.2)"] == CONFIRMED
+    # a tenfold seed moves it by ln 10 / 2.37 = 0.97 periods: 3.9 and 5.9, both inside
+    # (the full propagator puts the tenth seed's prediction at 6.0, on the edge:
+    # tests/test_claims_ring.py::test_onset_window_edge_at_a_tenth_of_the_seed)
+    seeds = [rule.mutations()[i](ONSET_ROWS, ROUNDOFF)[1][1] for i in (2, 3)]
+    assert [round(r["measured_periods"], 2) for r in seeds] == [3.93, 5.87]
+    assert got["round-off seed x 10 (its onsets - ln 10 / the fastest rate)"] == CONFIRMED
+    assert got["round-off seed x 0.1 (its onsets + ln 10 / the fastest rate)"] == CONFIRMED
+    # the comparison with the linear prediction is a real test: SPH 20 % off flips it
+    assert got["SPH onsets x 1.2 (off the linear prediction)"] == "not reproduced"
+    assert got["SPH onsets x 0.8 (off the linear prediction)"] == "not reproduced"
+    # the float64 ring alone (13 periods) is not about four, whatever its seed x 10
+    assert rule(ONSET_ROWS, ROUNDOFF[:1]) == "not reproduced"
+    f = rule.falsification(ONSET_ROWS, ROUNDOFF)
+    assert f["falsifiable"] is True and f["tested_on"] == "its own evidence"
+    assert "does not flip it: growth rate x 1.2" in f["mutation"]
 
 
-def test_fig2_on_the_quick_ledger_numbers():
-    w, e, onset = [4.44e-7, 2.59e-3, 1.25e-2], [2.90e-4, 9.53e-4, 1.91e-3], 2.217e-3
-    args = (w, e, onset, (0.2, 4.1, 5.8))
-    assert ring.FIG2_RULE(*args) == CONFIRMED
-    got = _verdicts(ring.FIG2_RULE, args)
-    assert set(got.values()) == {"not reproduced"}, got
-    # a break-up 30 % later: the ring not yet broadened at 4.1 periods, at the growth rate
-    # measured between 0.2 and 4.1 periods (2.2 e-folds per period)
+def test_fig2_on_a_run_shaped_like_the_float32_roundoff_ring():
+    # made up in the shape of the quick ledger's float32 round-off run (tests/test_claims_ring.py
+    # measures it: 0.05-0.3 of the onset width at 4.1 periods, broad and eccentric at 5.8)
+    onset = 2.217e-3
+    w, e = [2e-8, 0.14 * onset, 1.2e-2], [2.9e-4, 3.0e-4, 1.9e-3]
+    args = ([(w, e)], onset, (0.2, 4.1, 5.8))
+    rule = ring.FIG2_ROUNDOFF_RULE
+    assert rule(*args) == "not reproduced"           # not yet broadened at 4.1 periods
+    got = _verdicts(rule, args)
+    # a tenfold seed (the first two widths x 10) brings the onset before 4.1: the paper's
+    # sequence, as the simulation with 10x the float32 round-off shows
+    assert got["seed x 10"] == CONFIRMED and got["seed x 0.1"] == "not reproduced", got
+    # not confirmed on its own evidence, so falsifiable; the mutations shown on made-up runs
+    f = rule.falsification(*args)
+    assert f["falsifiable"] is True and f["tested_on"].startswith("made-up")
+    # a break-up 30 % later on the paper-like run: not broadened at 4.1 periods, at the
+    # growth rate measured between its first two snapshots
+    ref = ring.FIG2_RULE.reference()
     later = ring.FIG2_RULE.mutations()[0]
-    assert later(*args)[0][1] < 0.5 * onset
+    assert later(*ref)[0][1] < 0.5 * ref[2]
 
 
 #: the quick ledger's double rings (fixed h): separations, onsets at 0.9 and in own periods

@@ -29,7 +29,7 @@ RULES = {
     "double_ring_2h": double_ring.DOUBLE_RING_RULE,
     "ring_growth_sph": ring.GROWTH_RULE,
     "ring_onset": ring.ONSET_RULE,
-    "fig2": ring.FIG2_RULE,
+    "fig2": ring.FIG2_ROUNDOFF_RULE,
 }
 
 
@@ -68,12 +68,14 @@ def test_every_rule_is_a_rule_with_a_sentence(claim_id):
     (annulus.INNER_EDGE_RULE.per_run, "factor", 2.0, "within a factor 2 of 10 revolutions (5.0-20"),
     (annulus.INNER_EDGE_RULE.per_run, "thresholds", (0.2, 0.5), "at 0.2 and 0.5 dr"),
     (annulus_cut.KernelCutRule(0.1), "tolerance", 0.3, "agree within 0.3 revolution"),
+    (annulus_cut.KernelCutRule(0.1), "rate_rtol", 0.2, "within 20 % of the largest"),
+    (annulus_cut.KernelCutRule(0.1), "seed_exponent", 0.8, "with p below 0.8"),
     (double_ring.DOUBLE_RING_RULE, "merged_orbits", 9.0, "by the printed 9 orbits"),
     (double_ring.DOUBLE_RING_RULE, "about_factor", 2.0, "within 2.00-8: a factor 2"),
     (double_ring.DOUBLE_RING_RULE, "together_rtol", 0.2, "agree within 20 %"),
     (ring.GROWTH_RULE, "rtol", 0.02, "within 2 % of (15)"),
-    (ring.ONSET_RULE, "rtol", 0.25, "within 25 % of its prediction"),
-    (ring.ONSET_RULE, "noise", (1e-10, 1e-3), "(1e-10 .. 0.001)"),
+    (ring.ONSET_RULE, "rtol", 0.25, "within 25 % of the linear prediction"),
+    (ring.ONSET_RULE, "factor", 2.0, "factor 2 of the printed 4 periods (2 .. 8)"),
     (ring.FIG2_RULE, "growth", 4.0, "grows 4x or more"),
     (reynolds.PrintedStatement(), "tolerance", 0.07, "L1 <= 0.07"),
     (reynolds.BreakupOrigin(("cut 3h",)), "method_variants", ("dt/2",), "changes (dt/2;"),
@@ -92,6 +94,7 @@ def test_the_sentences_hold_the_criteria_and_the_printed_numbers():
     assert AGREEMENT.statement() in annulus_setup.VARIANTS_RULE.describe()  # one per-run rule
     assert f"after about {DOUBLE_RING.onset_periods:g}" in double_ring.DOUBLE_RING_RULE.describe()
     assert f"{RING.fig2_periods[2]:g} periods" in ring.FIG2_RULE.describe()
+    assert ring.FIG2_RULE.describe()[13:] in ring.FIG2_ROUNDOFF_RULE.describe()
     assert f"> {criteria.ISOLATION_GAP:g} h" in annulus_setup.MECHANISM_RULE.describe()
 
 
@@ -176,10 +179,12 @@ def test_inner_edge_rule_gives_both_verdicts():
 
 
 def test_kernel_cut_rule_gives_both_verdicts():
-    runs = [{"onsets": {"0.1": 9.0, "0.3": 10.0}}, {"onsets": {"0.1": 9.05, "0.3": 10.0}}]
+    g = {"rate_per_rev": 7.3, "seed_dr": 1e-9}
+    runs = [{"cut": 3.0, "onsets": {"0.1": 9.0, "0.3": 10.0}, "growth": g},
+            {"cut": 4.0, "onsets": {"0.1": 9.05, "0.3": 10.0}, "growth": g}]
     assert annulus_cut.KernelCutRule(0.1)(runs) == "confirmed"
     assert annulus_cut.KernelCutRule(0.01)(runs) == "not reproduced"        # not converged
-    far = [{"onsets": {"0.1": 30.0, "0.3": 31.0}}] * 2
+    far = [dict(r, onsets={"0.1": 30.0, "0.3": 31.0}) for r in runs]
     assert annulus_cut.KernelCutRule(0.1)(far) == "not reproduced"           # not near ten
 
 
@@ -202,8 +207,10 @@ def test_ring_rules_give_each_verdict():
     assert ring.GROWTH_RULE([dict(rows[0], paper=1.05)]) == "corrected"
     assert ring.GROWTH_RULE([dict(rows[0], paper=1.05, full=1.05)]) == "not reproduced"
     onset = [{"measured_periods": 4.1, "predicted_periods": 4.0}]
-    assert ring.ONSET_RULE(onset, 1e-7) == "confirmed"
-    assert ring.ONSET_RULE(onset, 0.5) == "not reproduced"
+    f32 = {"precision": "float32", "measured_periods": 4.9, "predicted_periods": 5.0}
+    assert ring.ONSET_RULE(onset, [f32]) == "confirmed"
+    assert ring.ONSET_RULE(onset, [dict(f32, measured_periods=6.2)]) == "not reproduced"
+    assert ring.ONSET_RULE(onset, []) == "not reproduced"          # no round-off seed read
     w, e, p = [1e-4, 2e-3, 1e-2], [3e-4, 5e-4, 2e-3], (0.2, 4.1, 5.8)
     assert ring.FIG2_RULE(w, e, 2.2e-3, p) == "confirmed"
     assert ring.FIG2_RULE(w, e, 2.2e-3, (0.2, 1.0, 5.8)) == "not reproduced"    # not printed
