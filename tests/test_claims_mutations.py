@@ -141,22 +141,22 @@ def test_the_mutations_flip_the_verdict_where_the_paper_would_be_wrong(claim_id)
 ONSET_ROWS = [{"measured_periods": m, "predicted_periods": p}
               for m, p in ((6.247, 6.221), (6.090, 6.221), (3.234, 3.235), (3.099, 3.235))]
 ROUNDOFF = [{"precision": p, "measured_periods": m, "predicted_periods": q, "fastest_rate": 2.37}
-            for p, m, q in (("float64", 12.6, 13.4), ("float32", 4.9, 5.0))]
+            for p, m, q in (("float64", 12.59, 13.43), ("float32", 4.87, 5.02))]
 
 
 def test_ring_onset_on_the_quick_ledger_numbers():
     rule = ring.ONSET_RULE
     assert rule(ONSET_ROWS, ROUNDOFF) == CONFIRMED
     got = _verdicts(rule, (ONSET_ROWS, ROUNDOFF))
-    # the float32 onset 4.9 is near the window's upper edge (6): 20 % slower growth takes
-    # it to 6.1 periods, past it; 20 % faster (4.1) stays
+    # the float32 onset 4.87 is near the window's upper edge (6): 20 % slower growth takes
+    # it to 6.09 periods, past it; 20 % faster (4.06) stays
     assert got["growth rate x 0.8 (every onset and its prediction / 0.8)"] == "not reproduced"
     assert got["growth rate x 1.2 (every onset and its prediction / 1.2)"] == CONFIRMED
-    # a tenfold seed moves it by ln 10 / 2.37 = 0.97 periods: 3.9 and 5.9, both inside
+    # a tenfold seed moves it by ln 10 / 2.37 = 0.97 periods: 3.90 and 5.84, both inside
     # (the full propagator puts the tenth seed's prediction at 6.0, on the edge:
     # tests/test_claims_ring.py::test_onset_window_edge_at_a_tenth_of_the_seed)
     seeds = [rule.mutations()[i](ONSET_ROWS, ROUNDOFF)[1][1] for i in (2, 3)]
-    assert [round(r["measured_periods"], 2) for r in seeds] == [3.93, 5.87]
+    assert [round(r["measured_periods"], 2) for r in seeds] == [3.9, 5.84]
     assert got["round-off seed x 10 (its onsets - ln 10 / the fastest rate)"] == CONFIRMED
     assert got["round-off seed x 0.1 (its onsets + ln 10 / the fastest rate)"] == CONFIRMED
     # the comparison with the linear prediction is a real test: SPH 20 % off flips it
@@ -169,19 +169,21 @@ def test_ring_onset_on_the_quick_ledger_numbers():
     assert "does not flip it: growth rate x 1.2" in f["mutation"]
 
 
-def test_fig2_on_a_run_shaped_like_the_float32_roundoff_ring():
-    # made up in the shape of the quick ledger's float32 round-off run (tests/test_claims_ring.py
-    # measures it: 0.05-0.3 of the onset width at 4.1 periods, broad and eccentric at 5.8)
+def test_fig2_on_the_quick_ledger_numbers():
+    # the quick ledger's float32 round-off run (the float64 one is 1e-12 wide at 4.1 periods)
     onset = 2.217e-3
-    w, e = [2e-8, 0.14 * onset, 1.2e-2], [2.9e-4, 3.0e-4, 1.9e-3]
+    w, e = [4.20e-8, 3.07e-4, 8.52e-3], [2.90e-4, 2.05e-4, 2.00e-3]
     args = ([(w, e)], onset, (0.2, 4.1, 5.8))
     rule = ring.FIG2_ROUNDOFF_RULE
-    assert rule(*args) == "not reproduced"           # not yet broadened at 4.1 periods
+    assert rule(*args) == "not reproduced"           # 0.14 of the onset width at 4.1 periods
     got = _verdicts(rule, args)
-    # a tenfold seed (the first two widths x 10) brings the onset before 4.1: the paper's
-    # sequence, as the simulation with 10x the float32 round-off shows
-    assert got["seed x 10"] == CONFIRMED and got["seed x 0.1"] == "not reproduced", got
-    # not confirmed on its own evidence, so falsifiable; the mutations shown on made-up runs
+    # the mutation scales the linear widths only: a tenfold seed broadens the ring by 4.1
+    # (3.07e-3 > the onset width) but keeps the non-linear 5.8-period width, now under 3x
+    # it, so the mutated run stays not reproduced (the simulation with ten times the
+    # float32 round-off, tests/test_claims_ring.py, is confirmed)
+    assert 10 * w[1] >= onset and w[2] < ring.FIG2_RULE.growth * 10 * w[1]
+    assert set(got.values()) == {"not reproduced"}, got
+    # not confirmed on its own evidence, so falsifiable; the mutations shown on a made-up run
     f = rule.falsification(*args)
     assert f["falsifiable"] is True and f["tested_on"].startswith("made-up")
     # a break-up 30 % later on the paper-like run: not broadened at 4.1 periods, at the
