@@ -27,7 +27,7 @@ __all__ = [
     "FIG2_BROADENED_FRACTION", "FIG2_GROWTH_FACTOR", "GROWTH_SATURATION_DR",
     "GROWTH_RTOL", "GROWTH_SIGNIFICANCE", "INNER_EDGE_THRESHOLDS",
     "ISOLATION_GAP", "L1_LEVELS", "L1_TOLERANCE", "LATTICE_K_OVER_N", "LINEAR_MARGIN",
-    "NU_RTOL", "ONSET_FACTOR", "ONSET_RTOL", "ONSET_WIDTH_OVER_H", "PLAUSIBLE_NOISE",
+    "NU_RTOL", "ONSET_FACTOR", "ONSET_RTOL", "ONSET_WIDTH_OVER_H",
     "SECTION2_COUPLED_RTOL", "SPIRAL_OVER_SPREADING", "TORQUE_RTOL",
 ]
 
@@ -131,8 +131,6 @@ GROWTH_RTOL = 0.01
 #: a threshold crossing of a noisy, finite-n sum over modes (seed-to-seed scatter of a few
 #: %), of which the prediction gives the expectation
 ONSET_RTOL = 0.10
-#: noise amplitudes a set-up could plausibly carry (round-off .. visibly perturbed)
-PLAUSIBLE_NOISE = (1e-13, 1e-2)
 #: Fig. 2's "broadened" at 4.1 periods: the ring's rms width is at least this fraction of
 #: the onset width (the onset, 4 periods, falls just before the snapshot)
 FIG2_BROADENED_FRACTION = 0.5
