@@ -51,7 +51,7 @@ _PUBLIC = {
 
 _SUBMODULES = {
     "linear", "dispersion", "lattice", "spectrum", "spreading",
-    "spreading_solver", "sph", "growth_measurement", "paper", "derive",
+    "spreading_solver", "global_modes", "sph", "growth_measurement", "paper", "derive",
     "checks", "claims", "model", "paper_setup", "thresholds", "criteria",
     "engine", "experiments", "sweep",
 }

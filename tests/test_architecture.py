@@ -20,6 +20,7 @@ ROOT = pathlib.Path(ringtheory.__file__).parent
 #: the physics and numerics layers (SymPy theory, numbers from it, particles)
 PHYSICS = ("ringtheory.linear", "ringtheory.dispersion", "ringtheory.lattice",
            "ringtheory.spectrum", "ringtheory.spreading", "ringtheory.spreading_solver",
+           "ringtheory.global_modes",
            "ringtheory.model", "ringtheory.thresholds", "ringtheory.paper_setup",
            "ringtheory.sph")
 #: the SPH campaigns: scenes, runs, series, profiles, fits and cost, no verdicts

@@ -25,6 +25,7 @@ MODULES = (
     "ringtheory.checks",
     "ringtheory.checks.rules",
     "ringtheory.spreading_solver",
+    "ringtheory.global_modes",
     "ringtheory.linear",
 )
 
