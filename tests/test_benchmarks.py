@@ -59,3 +59,12 @@ def test_bench_adaptive_runs(tmp_path):
                  "--out", str(tmp_path / "runs"), "--no-progress"], tmp_path)
     assert "adaptive / fixed cost per step" in text and "evaluations of n_i per step" in text
     assert "max gap" in text and (tmp_path / "h.png").exists()
+
+
+def test_bench_global_modes_runs(tmp_path):
+    text = _run([str(ROOT / "benchmarks" / "bench_global_modes.py"), "--quick",
+                 "--out", str(tmp_path / "bench")], tmp_path)
+    assert "ledger set" in text and "cost ratio" in text
+    for name in ("RESULTS_global_modes.md", "global_modes.json", "bench_global_modes.png",
+                 "global_modes_spectrum.png"):
+        assert (tmp_path / "bench" / name).exists(), name
