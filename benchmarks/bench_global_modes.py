@@ -121,6 +121,24 @@ def _fmt_modes(title, spectra):
     return lines
 
 
+def _summary(title, spectra):
+    """Per K and stress: the fastest converged m, its rate against the spreading rate."""
+    lines = [f"### {title}: the fastest converged mode", "",
+             "| K | stress | fastest m | rate | e/rev at r1 | rate / spreading | r_peak | "
+             "growing m (converged) | not converged |", "|---|---|---|---|---|---|---|---|---|"]
+    for (k, label), (modes, _) in spectra.items():
+        ok = [g for g in modes if g.converged]
+        bad = [g.m for g in modes if not g.converged]
+        grow = [g.m for g in ok if g.rate > 0]
+        if not ok:
+            lines.append(f"| {k} | {label} | - | - | - | - | - | - | {bad} |")
+            continue
+        g = max(ok, key=lambda x: x.rate)
+        lines.append(f"| {k} | {label} | {g.m} | {g.rate:.4g} | {g.rate_per_rev_r1:.3g} | "
+                     f"{g.rate / g.spreading_rate:.3g} | {g.r_peak:.3f} | {grow} | {bad} |")
+    return lines + [""]
+
+
 def _json_modes(spectra):
     rows = []
     for (k, label), (modes, _) in spectra.items():
@@ -216,6 +234,8 @@ def main(argv=None):
               f"needed): wall {wall1:.1f} s, CPU {cpu1:.1f} s; at n_r = "
               f"{int(round(1.5 * n_def))}: wall {wall2:.1f} s, CPU {cpu2:.1f} s "
               f"(ratio {cpu2 / max(cpu1, 1e-9):.2f}).", ""]
+    lines += _summary("Gaussian", gauss)
+    lines += _summary("LBP ring at 10 revolutions at r1", lbp_spectra)
     lines += _fmt_modes("Growth spectra, the paper's Gaussian (untruncated, frozen)", gauss)
     lines += _fmt_modes("Growth spectra, LBP ring at 10 revolutions at r1 (frozen)",
                         lbp_spectra)

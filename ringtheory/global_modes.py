@@ -609,7 +609,8 @@ def plot_growth_spectrum(spectra, sph_points=None, path="growth_spectrum.png", *
         ``per_rev``, else 1/time).
     path : str or path
     per_rev : bool
-        Plot e-folds per rotation period at r1 (else Re s in code units).
+        Plot e-folds per rotation period at r1 (else Re s in code units).  Modes not
+        converged to three digits are drawn as open circles.
 
     Returns
     -------
@@ -635,9 +636,13 @@ def plot_growth_spectrum(spectra, sph_points=None, path="growth_spectrum.png", *
         raise ValueError("spectra must not be empty")
     fig, ax = plt.subplots(figsize=(7.5, 4.8))
     for label, modes in spectra.items():
-        ms = [g.m for g in modes]
-        ys = [g.rate_per_rev_r1 if per_rev else g.rate for g in modes]
-        ax.plot(ms, ys, marker="o", ms=3, lw=1.2, label=label)
+        ms = np.array([g.m for g in modes])
+        ys = np.array([g.rate_per_rev_r1 if per_rev else g.rate for g in modes])
+        ok = np.array([g.converged for g in modes], dtype=bool)
+        line, = ax.plot(ms, ys, lw=1.0, label=label)
+        ax.plot(ms[ok], ys[ok], "o", ms=3.5, color=line.get_color())
+        # not converged to three digits at n_max: open markers
+        ax.plot(ms[~ok], ys[~ok], "o", ms=5, mfc="none", color=line.get_color())
     if sph_points:
         pts = np.asarray(sph_points, dtype=float)
         ax.plot(pts[:, 0], pts[:, 1], "k*", ms=9, label="SPH measured")
@@ -645,7 +650,9 @@ def plot_growth_spectrum(spectra, sph_points=None, path="growth_spectrum.png", *
     ax.set_xlabel("azimuthal number m")
     ax.set_ylabel("growth rate Re s [e-folds per rotation at r1]" if per_rev
                   else "growth rate Re s [1 / code time]")
-    ax.set_title(title or "Global modes of the viscous annulus (frozen profile)")
+    ax.set_title(title or "Global modes of the viscous annulus (frozen profile)", fontsize=10)
+    ax.text(0.01, 0.01, "open circles: not converged to 3 digits", transform=ax.transAxes,
+            fontsize=7, color="0.4")
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     fig.tight_layout()
     out = pathlib.Path(path)
