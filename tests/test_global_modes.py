@@ -150,3 +150,50 @@ def test_bad_spectrum_input():
         G.fastest_mode(1, n_r=16, n_max=20)
     with pytest.raises(ValueError, match="spectra"):
         G.plot_growth_spectrum({})
+
+
+def _local_max_rate(nu, zeta, omega):
+    """Fastest growth of the axisymmetric pressureless shearing sheet (Keplerian, beta = 0),
+    written independently of the module: sigma = dSigma/Sigma, (u, v) the velocity,
+    s sigma = -i k u; s u = 2 Omega v - (nu + zeta) k^2 u;
+    s v = -(Omega/2) u - nu k^2 v - (3/2) i k nu Omega sigma; maximised over k."""
+    best = -np.inf
+    for k in np.logspace(0, 4, 1500):
+        mat = np.array([[0, -1j * k, 0], [0, -(nu + zeta) * k**2, 2 * omega],
+                        [-1.5j * k * nu * omega, -omega / 2, -nu * k**2]])
+        best = max(best, np.linalg.eigvals(mat).real.max())
+    return best
+
+
+@pytest.mark.parametrize("zeta", [0.0, 1 / 3, 2.0])
+def test_uniform_annulus_against_the_local_relation(zeta):
+    """A steady 'uniform' annulus (Sigma0 ~ r^-1/2 on [0.8, 0.9], G M = 1e4): the global
+    m = 0 rate is bounded by the local shearing-sheet maximum at the inner edge (where
+    Omega, and so the local rate ~ 0.075 Omega, is largest) and has its sign: overstable
+    for zeta < nu, stable for zeta = 2 nu.  It does not reach the local value (measured:
+    0.77 of it for zeta = 0, 0.54 for 1/3): Omega varies by 3 % over one overstable
+    wavelength, which detunes a global mode; the bound, not equality, is what is tested."""
+    nu, gm = ANNULUS.nu, 1e4
+    g = G.fastest_mode(0, profile=lambda r: r**-0.5, domain=(0.8, 0.9), nu=nu, gm=gm,
+                       zeta_over_nu=zeta, n_r=64)
+    local = _local_max_rate(nu, zeta * nu, math.sqrt(gm) * 0.8**-1.5)
+    if zeta < 1:
+        assert g.converged and 0.5 * local < g.rate <= local
+    else:
+        # stable; not "converged": real eigenvalues creep up to 0 from below as n_r grows
+        # (-0.17, -0.011, -0.002 at n_r = 64, 128, 192: the neutral orbit-shift family
+        # of the inviscid problem), so a finer grid always has a slightly faster one
+        assert local <= 0 and g.rate <= 1e-9
+
+
+def test_isothermal_pressure_enters():
+    """c > 0 (isothermal) enters the background rotation and the perturbation.  At the
+    overstable wavelength (k ~ 400) c k / Omega = 0.16 for c = 0.05, so pressure lowers
+    the m = 1 rate (measured 4.8 %); the change goes as c^2, so c = 0.005 moves it by
+    < 1e-3."""
+    g0 = G.fastest_mode(1, gm=1e4, zeta_over_nu=0.0, n_r=48)
+    g1 = G.fastest_mode(1, gm=1e4, zeta_over_nu=0.0, n_r=48, c=0.005)
+    g2 = G.fastest_mode(1, gm=1e4, zeta_over_nu=0.0, n_r=48, c=0.05)
+    assert g1.converged and g2.converged
+    assert g1.rate == pytest.approx(g0.rate, rel=1e-3)
+    assert g2.rate < g0.rate * 0.99
