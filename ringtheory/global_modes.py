@@ -278,6 +278,12 @@ def _operator(m, prof, n, p, bc):
                 raise RuntimeError("the s-terms are not diagonal")   # derivation check
             if j == i:
                 bdiag[i * size:(i + 1) * size] = bj
+    if p.get("continuity", "log") == "absolute":
+        # linearised in dSigma instead: + q d ln Sigma0/dt, the frozen background's own
+        # rate of change, appears as growth (or decay) of the perturbation
+        _, _, spread_fn = _coefficient_functions()
+        rate = np.broadcast_to(np.asarray(spread_fn(r, p["nu"], p["beta"], *logs)), r.shape)
+        amat[:size, :size] -= np.diag(rate.astype(complex)) * bdiag[:size, None]
     mmat = -amat / bdiag[:, None]
     # boundary rows: u and v at both ends
     bidx = np.array([size, 2 * size - 1, 2 * size, 3 * size - 1])
@@ -298,8 +304,10 @@ def _operator(m, prof, n, p, bc):
     return red, r, full
 
 
-def _params(nu, gm, zeta_over_nu, beta, c):
-    return {"nu": V.positive_scalar(nu, "nu"), "gm": V.positive_scalar(gm, "gm"),
+def _params(nu, gm, zeta_over_nu, beta, c, continuity="log"):
+    if continuity not in ("log", "absolute"):
+        raise ValueError(f"continuity must be 'log' or 'absolute', got {continuity!r}")
+    return {"continuity": continuity, "nu": V.positive_scalar(nu, "nu"), "gm": V.positive_scalar(gm, "gm"),
             "zeta_over_nu": V.nonnegative_scalar(zeta_over_nu, "zeta_over_nu"),
             "beta": V.finite_scalar(beta, "beta"), "c": V.nonnegative_scalar(c, "c")}
 
@@ -420,9 +428,9 @@ class GlobalMode:
 _DIGITS = 3.0
 
 
-def _setup(m, profile, nu, gm, zeta_over_nu, beta, c, n_r, domain, bc):
+def _setup(m, profile, nu, gm, zeta_over_nu, beta, c, n_r, domain, bc, continuity):
     m, n_r = _check_common(m, n_r, bc)
-    p = _params(nu, gm, zeta_over_nu, beta, c)
+    p = _params(nu, gm, zeta_over_nu, beta, c, continuity)
     prof = _profile(profile, p["nu"], _check_domain(domain))
     omega = kepler_frequency(0.5 * (prof.domain[0] + prof.domain[1]), p["gm"])
     return m, n_r, p, prof, omega
@@ -463,7 +471,8 @@ def _digits(a, b):
 
 
 def global_modes(m, *, profile="gaussian", nu=ANNULUS.nu, gm=1.0, zeta_over_nu=2.0,
-                 beta=0.0, c=0.0, n_r=DEFAULT_N_R, domain=None, bc="dirichlet"):
+                 beta=0.0, c=0.0, n_r=DEFAULT_N_R, domain=None, bc="dirichlet",
+                 continuity="log"):
     """Resolution-checked eigenvalues and eigenfunctions of azimuthal number ``m``.
 
     Parameters
@@ -485,6 +494,11 @@ def global_modes(m, *, profile="gaussian", nu=ANNULUS.nu, gm=1.0, zeta_over_nu=2
         Chebyshev intervals; ~1.5 n_r checks each eigenvalue (kept only where they agree).
     domain : (r_in, r_out), optional
     bc : "dirichlet" or "free"
+    continuity : "log" or "absolute"
+        "log" (default): continuity linearised as d ln Sigma/dt + v.grad ln Sigma + div v
+        = 0, exact about the spreading background.  "absolute": linearised in dSigma with
+        the background frozen, which adds ``q d ln Sigma0/dt`` (large in the tails) -- for
+        comparison with codes that perturb Sigma itself.
 
     Returns
     -------
@@ -498,7 +512,7 @@ def global_modes(m, *, profile="gaussian", nu=ANNULUS.nu, gm=1.0, zeta_over_nu=2
     (True, True)
     """
     m, n_r, p, prof, omega = _setup(m, profile, nu, gm, zeta_over_nu, beta, c, n_r, domain,
-                                    bc)
+                                    bc, continuity)
     s_lo, op = _eigvals(m, prof, n_r, p, bc)
     s_hi, _ = _eigvals(m, prof, int(round(1.5 * n_r)), p, bc)
     s_keep, s_chk = _match(s_lo, s_hi, _MATCH_TOL * omega * (1 + m))
@@ -512,7 +526,7 @@ def global_modes(m, *, profile="gaussian", nu=ANNULUS.nu, gm=1.0, zeta_over_nu=2
 
 def fastest_mode(m, *, profile="gaussian", nu=ANNULUS.nu, gm=1.0, zeta_over_nu=2.0,
                  beta=0.0, c=0.0, n_r=DEFAULT_N_R, n_max=None, domain=None,
-                 bc="dirichlet"):
+                 bc="dirichlet", continuity="log"):
     """The fastest growing (largest Re s) resolved mode of ``m``, as a :class:`GlobalMode`.
 
     Parameters are those of :func:`global_modes`, and ``n_max`` (default 3.4 n_r): the
@@ -530,7 +544,7 @@ def fastest_mode(m, *, profile="gaussian", nu=ANNULUS.nu, gm=1.0, zeta_over_nu=2
     (1, True, 4.37)
     """
     m, n_r, p, prof, omega = _setup(m, profile, nu, gm, zeta_over_nu, beta, c, n_r, domain,
-                                    bc)
+                                    bc, continuity)
     n_max = V.integer_scalar(n_max if n_max is not None else int(3.4 * n_r), "n_max",
                              minimum=n_r)
     levels = [n_r]

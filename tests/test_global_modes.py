@@ -197,3 +197,21 @@ def test_isothermal_pressure_enters():
     assert g1.converged and g2.converged
     assert g1.rate == pytest.approx(g0.rate, rel=1e-3)
     assert g2.rate < g0.rate * 0.99
+
+
+def test_continuity_forms_agree_only_on_a_steady_background():
+    """'absolute' (dSigma perturbed about a frozen Sigma0) differs from the default 'log'
+    form by q d ln Sigma0/dt: identical on the steady r^-1/2 ring (d ln Sigma0/dt = 0 to
+    round-off), different on the spreading Gaussian -- there the m = 1 eccentric rate of
+    the SPH stress changes sign (measured 1.85e-4 log, -5.7e-4 absolute): a rate below the
+    spreading rate is not decided by a frozen profile."""
+    kw = dict(profile=lambda r: r**-0.5, domain=(0.8, 0.9), gm=1e4, zeta_over_nu=0.0,
+              n_r=48)
+    a = G.fastest_mode(1, **kw)
+    b = G.fastest_mode(1, continuity="absolute", **kw)
+    assert a.rate == pytest.approx(b.rate, rel=1e-9)
+    log = G.fastest_mode(1, gm=1e4, zeta_over_nu=2.0, n_r=48)
+    ab = G.fastest_mode(1, gm=1e4, zeta_over_nu=2.0, n_r=48, continuity="absolute")
+    assert log.slower_than_spreading and abs(log.rate - ab.rate) > abs(log.rate)
+    with pytest.raises(ValueError, match="continuity"):
+        G.fastest_mode(1, n_r=16, continuity="mass")
