@@ -68,3 +68,12 @@ def test_bench_edge_growth_runs(tmp_path):
                 tmp_path)
     assert "3 rings, Re 1.07e+05" in text and "rate ~ n_rings^" in text
     assert (tmp_path / "eg" / "edge_growth.json").exists()
+
+
+def test_bench_global_modes_runs(tmp_path):
+    text = _run([str(ROOT / "benchmarks" / "bench_global_modes.py"), "--quick",
+                 "--out", str(tmp_path / "bench")], tmp_path)
+    assert "ledger set" in text and "cost ratio" in text
+    for name in ("RESULTS_global_modes.md", "global_modes.json", "bench_global_modes.png",
+                 "global_modes_spectrum.png"):
+        assert (tmp_path / "bench" / name).exists(), name
