@@ -221,8 +221,8 @@ class OnsetShift(Rule):
 ARTIFACT = "artifact of the method"
 GENUINE = "genuine instability"
 UNDETERMINED = "undetermined"
-#: the SPH operator's stress: bulk viscosity zeta = 2 nu in the 2D convention (helper A's
-#: derivation of the pair viscosity's continuum limit); the Navier-Stokes stress with no
+#: the SPH operator's stress: bulk viscosity zeta = 2 nu in the 2D convention (the
+#: pair viscosity's continuum limit, ringtheory.viscous_stress); the Navier-Stokes stress with no
 #: bulk viscosity in the 3D convention is zeta = nu / 3 in the 2D one
 SPH_ZETA_OVER_NU = 2.0
 NAVIER_STOKES_ZETA_OVER_NU = 1.0 / 3.0
