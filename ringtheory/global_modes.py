@@ -660,6 +660,11 @@ def plot_growth_spectrum(spectra, sph_points=None, path="growth_spectrum.png", *
     if sph_points:
         pts = np.asarray(sph_points, dtype=float)
         ax.plot(pts[:, 0], pts[:, 1], "k*", ms=9, label="SPH measured")
+        if pts[:, 0].max() > 4 * max(max(g.m for g in v) for v in spectra.values()):
+            # the SPH lattice modes sit at m ~ n/2, far beyond the continuum's m: log-like
+            # axes so both show (linear within |m| < 1 and |rate| < 1e-3)
+            ax.set_xscale("symlog", linthresh=1.0)
+            ax.set_yscale("symlog", linthresh=1e-3)
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xlabel("azimuthal number m")
     ax.set_ylabel("growth rate Re s [e-folds per rotation at r1]" if per_rev

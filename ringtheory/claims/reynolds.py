@@ -803,9 +803,38 @@ def claim_breakup_origin(config):
               "convergence_reynolds_factor": factor, "rule": rule.describe(),
               "explanations": expl, "convergence_explanations": conv_expl,
               "convergence": {k: run_summary(v) for k, v in conv.items()}},
-        figures=(plot_breakup_snapshot(config, [conv["base"]], name="breakup_origin_xy.png"),)
+        figures=(plot_breakup_snapshot(config, [conv["base"]], name="breakup_origin_xy.png"),
+                 *_growth_figure(config, conv["base"], measured, continuum))
         if conv else (),
     )
+
+
+#: the continuum stresses the growth figure compares (2D convention): the SPH operator's,
+#: Navier-Stokes with no bulk viscosity in the 3D convention, and no bulk in the 2D one
+FIGURE_STRESSES = (("zeta = 2 nu (SPH operator)", SPH_ZETA_OVER_NU),
+                   ("zeta = nu/3 (Navier-Stokes)", NAVIER_STOKES_ZETA_OVER_NU),
+                   ("zeta = 0", 0.0))
+
+
+def _growth_figure(config, run, measured, continuum):
+    """``breakup_origin_growth.png``: the continuum's growth rate against m for each stress
+    of :data:`FIGURE_STRESSES` at the convergence Reynolds number, with the SPH modes
+    measured at each resolution (k, rate) on it; nothing without the solver."""
+    if continuum is None:
+        return ()
+    from ringtheory.global_modes import plot_growth_spectrum
+    from ringtheory.model import rotation_period
+
+    spectra = {label: _continuum(config, run, z) for label, z in FIGURE_STRESSES}
+    if any(v is None for v in spectra.values()):
+        return ()
+    period = rotation_period(ANNULUS.r1, gm=float(run["gm"]))
+    points = [(m["k"], m["rate"] * period) for m in measured.values() if m]
+    path = plot_growth_spectrum(
+        spectra, sph_points=points, path=config.out / "breakup_origin_growth.png",
+        title=f"Continuum global modes (frozen Gaussian) and the SPH inner-edge modes, "
+              f"Re {run['reynolds']:.3g}")
+    return (path.name,)
 
 
 def claim_lyubarskij_spiral(config):
@@ -847,6 +876,7 @@ def claim_lyubarskij_spiral(config):
         present[name] = None if any(g is None for g in got) or not got else any(got)
     sph = present["SPH (zeta = 2 nu)"]
     verdict = rule(sph)
+    falsified = rule.falsification(sph)
 
     def said(v):
         return "not computed" if v is None else ("present" if v else "absent")
@@ -872,8 +902,11 @@ def claim_lyubarskij_spiral(config):
         evidence=(f"Mode {config.mode}. Continuum global modes (frozen initial Gaussian, m = "
                   "1-16, constant nu) at every G M of the Reynolds scan: " + text
                   + ". Whether the SPH break-up is that mode (its m and rate) is "
-                  "breakup_origin's question. " + rule.sentence()),
-        data={"present": present, "table": table, "rule": rule.describe()},
+                  "breakup_origin's question. " + rule.sentence()
+                  + cannot_fail_sentence(falsified)),
+        **flag_fields(falsified),
+        data={"present": present, "table": table, "rule": rule.describe(),
+              "falsification": falsified},
     )
 
 
