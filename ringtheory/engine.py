@@ -8,7 +8,8 @@ the campaigns of the claims:
   records so far (``records.json``) are written to ``<out>/runs/<key>/``, so an
   interrupted run, called again, continues from its last checkpoint.  A run that
   resumes says so in ``resumes.json`` of its folder (the time, step and checkpoint it
-  resumed at).
+  resumed at); a damaged ``state.npz`` or ``records.json`` is named on stderr and the run
+  starts again from its scene.
 * :func:`run_tasks` runs a list of :class:`Task` (a key, a function and JSON keyword
   arguments) and writes each finished one to ``<out>/<key>.json``, stamped with
   :func:`digest` of its function and arguments, so a rerun computes only the tasks that
@@ -605,6 +606,30 @@ def _note_resume(folder, state, done, total):
     save_json(path, resumes)
 
 
+def _load_records(path):
+    """``(records, None)`` from a run's ``records.json`` ([] when absent), or ``([], why)``
+    when the file is there but damaged (truncated, not JSON, not a list of records)."""
+    if not path.exists():
+        return [], None
+    try:
+        records = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        return [], f"the records {path} are damaged ({type(exc).__name__}: {exc})"
+    if not isinstance(records, list) or not all(
+            isinstance(r, dict) and isinstance(r.get("t"), (int, float)) for r in records):
+        return [], f"the records {path} are damaged (not a list of records with a time 't')"
+    return records, None
+
+
+def _restart(config, folder, name, why):
+    """Say on the console (whatever the progress setting) that a run's checkpoint is
+    damaged and that the run starts again from its scene; forget its early end."""
+    message = f"warning: run {name}: {why}; starting the run again from t = 0"
+    warn = getattr(config, "warn", None)
+    (warn or config.log)(message)
+    (folder / END_FILE).unlink(missing_ok=True)
+
+
 def _series(config, key, make_scene, times, diagnose, label, stop, history=False,
             budget_s=None, dt=None):
     from ringtheory.sph import Scene, UnstableStepError, load_snapshot, run, save_snapshot
@@ -613,7 +638,10 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
     folder.mkdir(parents=True, exist_ok=True)
     rec_path, snap_path = folder / "records.json", folder / "state.npz"
     done_path = folder / END_FILE
-    records = load_json(rec_path, default=[]) or []
+    records, damaged = _load_records(rec_path)
+    if damaged:
+        _restart(config, folder, label or key, damaged)
+        records = []
     if records and ended(folder):
         return records, 0.0
     times = [float(t) for t in times]
@@ -629,8 +657,11 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
                        f"({done}/{len(times)} checkpoints): its {budget_s:.4g} s budget is "
                        "spent")
             return records, 0.0
-        if snap_path.exists():
-            state = load_snapshot(snap_path)
+        try:
+            state = load_snapshot(snap_path) if snap_path.exists() else None
+        except ValueError as exc:   # truncated or damaged: never read on into a verdict
+            _restart(config, folder, label or key, f"the checkpoint is damaged: {exc}")
+        if state is not None:
             config.log(f"    {label or key}: resuming at t = {state.time:.4g} "
                        f"({done}/{len(times)} checkpoints done)")
             _note_resume(folder, state, done, len(times))

@@ -125,6 +125,11 @@ class LedgerConfig:
         if self.progress:
             print(msg, file=self.stream or sys.stderr, flush=True)
 
+    def warn(self, msg):
+        """Print ``msg`` to ``stream`` (stderr) even with ``progress`` off: a damaged
+        checkpoint, for one, is named whatever the progress setting."""
+        print(msg, file=self.stream or sys.stderr, flush=True)
+
     @property
     def run_dir(self):
         path = self.out / "runs"
