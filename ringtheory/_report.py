@@ -10,13 +10,18 @@ from __future__ import annotations
 import textwrap
 from dataclasses import asdict, dataclass, field
 
-__all__ = ["Check", "VERDICTS", "format_checks"]
+__all__ = ["Check", "ERROR", "OUTCOMES", "VERDICTS", "format_checks"]
 
 #: ``confirmed``: the derivation or measurement agrees with the printed form;
 #: ``corrected``: it disagrees and ``derived`` holds the corrected form;
 #: ``not reproduced``: a stated criterion that the toolkit's computation fails.
 #: The order is from most to least favourable.
 VERDICTS = ("confirmed", "corrected", "not reproduced")
+#: ``error``: the computation raised, so no verdict was reached (the record says why);
+#: not a finding about the paper, and never counted as one of :data:`VERDICTS`.
+ERROR = "error"
+#: what a record may hold: a verdict, or :data:`ERROR`
+OUTCOMES = VERDICTS + (ERROR,)
 
 
 @dataclass(frozen=True)
@@ -34,7 +39,7 @@ class Check:
     derived : str
         The toolkit's form / value, obtained by computation in this run.
     verdict : str
-        One of :data:`VERDICTS`.
+        One of :data:`VERDICTS`, or :data:`ERROR` when the row's computation raised.
     note : str
         Why: the evidence, the size of a dropped term, the corrected factor.
     """
@@ -48,8 +53,8 @@ class Check:
     data: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self):
-        if self.verdict not in VERDICTS:
-            raise ValueError(f"verdict must be one of {VERDICTS}, got {self.verdict!r}")
+        if self.verdict not in OUTCOMES:
+            raise ValueError(f"verdict must be one of {OUTCOMES}, got {self.verdict!r}")
 
     def as_dict(self):
         return asdict(self)

@@ -160,8 +160,10 @@ def _load_saved(config, claim_id):
         return None, f"{path} is damaged ({type(exc).__name__})"
     if not isinstance(saved, dict) or not isinstance(saved.get("claim"), dict):
         return None, f"{path} holds no result entry (expected an object with a 'claim')"
-    if saved.get("mode") != config.mode or saved.get("error"):
+    if saved.get("mode") != config.mode:
         return None, None
+    if saved.get("error"):
+        return None, f"its last attempt ended in an error ({path} holds the traceback)"
     if saved.get("incomplete"):
         return None, f"{path} was computed from runs the run budget paused"
     stored = saved["claim"]
@@ -188,28 +190,39 @@ def _load_saved(config, claim_id):
         return None, f"{path} holds no valid claim ({exc})"
 
 
-def _save(config, claim, seconds, error=False, engine="serial"):
+def _save(config, claim, seconds, error=False, engine="serial", traceback_text=""):
     stored = _stored_form(claim)
     # a claim read from runs the budget paused is kept for the report, not for resuming
     incomplete = bool((claim.data or {}).get("incomplete_runs"))
     payload = {"mode": config.mode, "seconds": seconds, "error": error,
                "incomplete": incomplete, "engine": engine,
                "digest": result_digest(stored, claim.id, config.mode), "claim": stored}
+    if error:
+        payload["traceback"] = traceback_text
     atomic_write_text(_result_path(config, claim.id), json.dumps(payload, indent=2))
 
 
 def _compute(config, cid):
-    """Run one claim; ``(claim, error)``, a failure turned into an honest entry."""
+    """Run one claim; ``(claim, traceback)``: a claim that raises becomes an ``error``
+    entry (:func:`ringtheory.claims.failed_claim`) whose evidence is the exception, with
+    its formatted traceback ("" for a claim that ran) for the result file."""
     try:
-        return get_claim_function(cid)(config), False
+        return get_claim_function(cid)(config), ""
     except WriteFailed:
         raise  # the disk failed, not the claim: the ledger stops, what it wrote stays
     except ImportError as exc:
         # a piece of the toolkit is absent: say so, and retry on resume
-        return failed_claim(cid, f"could not run: a toolkit module is missing ({exc})."), True
+        return (failed_claim(cid, f"could not run: a toolkit module is missing ({exc})."),
+                traceback.format_exc())
     except Exception as exc:  # report the failure honestly, keep going
-        tb = traceback.format_exc(limit=3)
-        return failed_claim(cid, f"the check raised {type(exc).__name__}: {exc}. {tb}"), True
+        return (failed_claim(cid, f"the computation raised {type(exc).__name__}: {exc}"),
+                traceback.format_exc())
+
+
+def _reason(claim):
+    """The one-line reason of an ``error`` entry, for the console."""
+    line = " ".join(claim.evidence.split())
+    return line if len(line) <= 160 else line[:159] + "\u2026"
 
 
 def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budget_s=None,
@@ -226,7 +239,8 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budg
     Returns
     -------
     dict
-        ``claim`` (as the result file stores it) and ``error`` (bool).
+        ``claim`` (as the result file stores it), ``error`` (bool: the claim raised, its
+        verdict is ``error``) and ``traceback`` ("" unless it raised).
 
     Raises
     ------
@@ -246,8 +260,8 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budg
     switch = {} if claims_stop is None else {"claims_stop": claims_stop}
     config = LedgerConfig(full=full, out=pathlib.Path(out), progress=False, tiny=tiny,
                           run_budget_s=run_budget_s, executor=engine.task_executor(), **switch)
-    claim, error = _compute(config, claim_id)
-    return {"claim": _stored_form(claim), "error": error}
+    claim, tb = _compute(config, claim_id)
+    return {"claim": _stored_form(claim), "error": bool(tb), "traceback": tb}
 
 
 def run_ledger(config, ids=None, *, fresh=False, executor=None):
@@ -332,9 +346,9 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
                 config.log(f"[{number}/{len(ids)}] {cid}: computing ({config.mode}) ...")
                 bar.started()
                 t0 = time.perf_counter()
-                claim, error = _compute(config, cid)
+                claim, tb = _compute(config, cid)
                 seconds = time.perf_counter() - t0
-                _save(config, claim, seconds, error=error, engine=where)
+                _save(config, claim, seconds, error=bool(tb), engine=where, traceback_text=tb)
                 config.log(f"[{number}/{len(ids)}] {cid}: {claim.verdict} ({seconds:.1f} s)")
                 found[cid] = claim
                 bar.finished(seconds)
@@ -357,12 +371,13 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
             cid = task.key
             if res.ok:
                 claim, error = Claim.from_dict(res.value["claim"]), res.value["error"]
+                tb = res.value.get("traceback", "")
             elif res.error.startswith(f"{WriteFailed.__name__}:"):
                 raise WriteFailed(res.error)  # a full disk on the worker: stop, keep the rest
             else:  # the engine lost the task: an honest entry, retried on resume
                 claim = failed_claim(cid, f"the task failed on the cluster: {res.error}")
-                error = True
-            _save(config, claim, res.seconds, error=error, engine=where)
+                error, tb = True, res.traceback
+            _save(config, claim, res.seconds, error=error, engine=where, traceback_text=tb)
             config.log(f"[{numbers[cid]}/{len(ids)}] {cid}: {claim.verdict} "
                        f"({res.seconds:.1f} s on {res.worker or 'the cluster'})")
             found[cid] = claim
@@ -575,7 +590,10 @@ def report_lock(out):
 def main(argv=None):
     """``ringtheory paper [--full] [--out DIR] [--only ID] ...``: the ledger and its report.
 
-    Returns the exit code (0 when the report was written).
+    Returns the exit code: 0 when the report was written and every claim has a verdict;
+    1 when a claim's computation raised (its verdict is ``error``; the report is written,
+    the console names each with a one-line reason, and ``results/<id>.json`` holds the
+    traceback) or the report could not be written.
 
     Examples
     --------
@@ -659,4 +677,10 @@ def main(argv=None):
     print(_summary(claims))
     print(f"engine: {where}")
     print(f"report: {md_path} and {json_path}")
-    return 0
+    from ringtheory._report import ERROR
+
+    failed = [c for c in claims if c.verdict == ERROR]
+    for c in failed:
+        print(f"ringtheory paper: {c.id}: error: {_reason(c)} (traceback in "
+              f"{_result_path(config, c.id)})", file=sys.stderr)
+    return 1 if failed else 0

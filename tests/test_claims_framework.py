@@ -139,7 +139,7 @@ def test_resume_reuses_saved_results_and_retries_failures(tmp_path, monkeypatch)
     # a different mode does not reuse the quick result
     full = LedgerConfig(out=tmp_path, progress=False, full=True)
     failed = paper.run_ledger(full, ["period_5.4"])
-    assert calls and failed[0].verdict == "not reproduced" and "AssertionError" in failed[0].evidence
+    assert calls and failed[0].verdict == "error" and "AssertionError" in failed[0].evidence
     # a failed claim is retried on the next resume, not frozen into the ledger
     monkeypatch.undo()
     retried = paper.run_ledger(full, ["period_5.4"])

@@ -53,7 +53,7 @@ def test_write_report_writes_the_document(tmp_path):
     meta = doc["meta"]
     assert meta["version"] == __version__ and meta["mode"] == "tiny"
     assert meta["engine"] == "dask test cluster"
-    assert meta["summary"] == {"confirmed": 2, "corrected": 0, "not reproduced": 1}
+    assert meta["summary"] == {"confirmed": 2, "corrected": 0, "not reproduced": 1, "error": 0}
     assert meta["units"]["G M"] == 1 and "2 pi r^1.5 / sqrt(G M)" in meta["units"]["time"]
     date = datetime.datetime.fromisoformat(meta["date"])
     assert date.utcoffset() == datetime.timedelta(0)

@@ -30,7 +30,7 @@ import importlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from ringtheory._report import VERDICTS
+from ringtheory._report import ERROR, OUTCOMES
 from ringtheory.experiments.config import LedgerConfig
 
 __all__ = [
@@ -54,8 +54,10 @@ LEDGER_FIELDS = ("id", "claim", "paper_value", "toolkit_value", "verdict", "evid
 #: ``confirmed``: the toolkit's computation agrees with the printed statement;
 #: ``corrected``: it disagrees and ``toolkit_value`` is the corrected form;
 #: ``not reproduced``: the toolkit's simulation/computation does not show what is
-#: claimed (``evidence`` says why).  The same three words as the checks'.
-LEDGER_VERDICTS = VERDICTS
+#: claimed (``evidence`` says why).  The same three words as the checks', and
+#: ``error``: the claim's computation raised, so it has no verdict (:func:`failed_claim`;
+#: counted apart, and ``ringtheory paper`` then exits non-zero).
+LEDGER_VERDICTS = OUTCOMES
 
 
 @dataclass(frozen=True)
@@ -64,7 +66,7 @@ class Claim:
 
     Compatible with :class:`ringtheory._report.Check` (``id``; ``claim`` ~
     ``title``; ``paper_value`` ~ ``printed``; ``toolkit_value`` ~ ``derived``;
-    ``evidence`` ~ ``note``) but restricted to the three ledger verdicts.
+    ``evidence`` ~ ``note``) with the three verdicts and ``error``.
 
     Attributes
     ----------
@@ -205,19 +207,18 @@ def jsonable(obj):
 def failed_claim(claim_id, evidence):
     """The ledger entry of a claim whose computation could not finish (``evidence`` says why).
 
-    A claim the toolkit could not compute is, by definition, not reproduced.
+    Its verdict is ``error``: a crash says nothing about the paper, so it is never
+    recorded as one of the three findings.
 
     Examples
     --------
     >>> from ringtheory.claims import failed_claim
     >>> claim = failed_claim("fig1", "the run was killed")
     >>> claim.verdict, claim.evidence
-    ('not reproduced', 'the run was killed')
+    ('error', 'the run was killed')
     """
-    from ringtheory.checks.rules import NOT_REPRODUCED  # (not at import: ~10 ms)
-
     return Claim(id=claim_id, claim=f"(claim {claim_id})", paper_value="", toolkit_value="",
-                 verdict=NOT_REPRODUCED, evidence=evidence)
+                 verdict=ERROR, evidence=evidence)
 
 
 def claim_from_check(check, *, id=None, claim=None, extra_evidence=""):
