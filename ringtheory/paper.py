@@ -87,7 +87,7 @@ from ringtheory.claims import (
 )
 
 __all__ = ["LEDGER_SCHEMA", "compute_claim", "ledger_document", "ledger_meta", "main",
-           "result_digest", "run_ledger", "write_report"]
+           "report_claims", "result_digest", "run_ledger", "write_report"]
 
 #: the JSON Schema of ``ledger.json`` (package data; the tests validate every ledger they
 #: write against it)
@@ -264,7 +264,7 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budg
     return {"claim": _stored_form(claim), "error": bool(tb), "traceback": tb}
 
 
-def run_ledger(config, ids=None, *, fresh=False, executor=None):
+def run_ledger(config, ids=None, *, fresh=False, executor=None, recomputed=None):
     """Compute (or load) every claim; return the list of :class:`Claim`.
 
     Parameters
@@ -280,6 +280,9 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
         ``config.executor``, else serially in this process.  On a cluster each claim is
         a task (:func:`compute_claim`) and ``config.out`` must be on a filesystem every
         worker sees.  ``executor.description`` is stored in each result file.
+    recomputed : list, optional
+        When given, the ids of the claims computed in this call (not resumed) are
+        appended to it, in order.
 
     A claim's saved result (``config.out/results/<id>.json``) is resumed when it was
     computed in ``config.mode`` by this toolkit version (its digest), finished, from runs
@@ -335,6 +338,8 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
         if why:
             config.log(f"[{number}/{len(ids)}] {cid}: saved result not used: {why}; recomputing")
         todo.append((number, cid))
+    if recomputed is not None:
+        recomputed.extend(cid for _, cid in todo)
     bar.show(force=True)
     if executor.client is None:
         previous = getattr(config, "executor", None)
@@ -391,6 +396,52 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
     claims = [found[cid] for cid in ids]
     config.log(f"ledger: {len(claims)} claims in {time.perf_counter() - t_all:.1f} s ({where})")
     return claims
+
+
+def report_claims(config, claims):
+    """Every claim the report directory holds: ``claims`` (just computed or resumed) and,
+    in the registry's order, the saved result of each other registered claim in
+    ``config.mode`` -- so a ``--only`` call adds to a report and never shrinks it.
+
+    A saved result is used when :func:`run_ledger` would resume it, or when it is the
+    ``error`` entry of a failed attempt (the report shows the failure); a result of
+    another mode, damaged or edited, is left out.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.paper import report_claims, run_ledger
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> _ = run_ledger(config, ["eq7", "eq8"])
+    >>> [c.id for c in report_claims(config, run_ledger(config, ["eq8"]))]
+    ['eq7', 'eq8']
+    """
+    have = {c.id: c for c in claims}
+    out = []
+    for cid, *_ in REGISTRY:
+        if cid in have:
+            out.append(have[cid])
+            continue
+        saved, _ = _load_saved(config, cid)
+        if saved is None:
+            saved = _saved_error(config, cid)
+        if saved is not None:
+            out.append(saved)
+    return out
+
+
+def _saved_error(config, cid):
+    """The ``error`` entry a failed attempt in ``config.mode`` saved, else None."""
+    try:
+        saved = json.loads(_result_path(config, cid).read_text())
+        if saved.get("mode") == config.mode and saved.get("error"):
+            claim = Claim.from_dict(saved["claim"])
+            return claim if claim.id == cid else None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, AttributeError, TypeError,
+            ValueError, KeyError):
+        pass
+    return None
 
 
 def _md_escape(text):
@@ -604,6 +655,7 @@ def main(argv=None):
     eq7  confirmed ...
     summary: 1 confirmed
     engine: serial
+    recomputed: eq7 (1 of 1 asked for; the rest resumed from ...results)
     report: ...ledger.md and ...ledger.json
     0
     >>> sorted(os.listdir(out))          # the lock file stays; its flock went with the process
@@ -661,8 +713,12 @@ def main(argv=None):
     try:
         with report_lock(out), engine.open_executor(args.workers, args.scheduler) as executor:
             where = executor.description
-            claims = run_ledger(config, args.only, fresh=args.fresh, executor=executor)
-            json_path, md_path = write_report(claims, config, engine=where)
+            recomputed = []
+            claims = run_ledger(config, args.only, fresh=args.fresh, executor=executor,
+                                recomputed=recomputed)
+            # --only adds to the report: ledger.json / .md hold every result in DIR
+            report = report_claims(config, claims) if args.only else claims
+            json_path, md_path = write_report(report, config, engine=where)
     except ReportBusy as exc:
         return _fail(str(exc))
     except ValueError as exc:
@@ -676,6 +732,12 @@ def main(argv=None):
         return _fail(f"cannot write the report into {str(out)!r}: {exc}")
     print(_summary(claims))
     print(f"engine: {where}")
+    print(f"recomputed: {', '.join(recomputed) if recomputed else 'none'} "
+          f"({len(recomputed)} of {len(claims)} asked for; the rest resumed from "
+          f"{config.out / 'results'})")
+    if len(report) != len(claims):
+        print(f"report: {len(report)} claims, {len(report) - len(claims)} of them from earlier "
+              "calls in the same directory")
     print(f"report: {md_path} and {json_path}")
     from ringtheory._report import ERROR
 
