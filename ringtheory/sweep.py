@@ -656,8 +656,10 @@ def main(argv=None):
                        help="start a local dask cluster of N worker processes")
     group.add_argument("--scheduler", metavar="ADDR",
                        help="use a running dask scheduler, tcp://HOST:PORT")
-    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    args = parser.parse_args(argv)
+    from ringtheory._options import add_progress_flags, check_writable, negative_values
+
+    add_progress_flags(parser)
+    args = parser.parse_args(negative_values(sys.argv[1:] if argv is None else argv))
     if args.workers is not None and args.workers < 1:
         parser.error(f"--workers must be a positive integer, got {args.workers}")
     try:
@@ -667,6 +669,10 @@ def main(argv=None):
     out = pathlib.Path(args.out)
     if out.exists() and not out.is_dir():
         return _fail(prog, f"--out {str(out)!r} is an existing file, not a directory")
+    try:      # before any run starts
+        check_writable(out, "--out", kind="dir")
+    except ValueError as exc:
+        return _fail(prog, f"cannot write into {str(out)!r}: {exc}")
     try:
         # one sweep per DIR: two would compute every task twice (no file is corrupted,
         # each is replaced whole, but the CPU-hours of a long grid are spent twice)
@@ -695,6 +701,8 @@ def main(argv=None):
           f"from {out / 'tasks'}, {len(failed)} failed", file=sys.stderr)
     for r in failed:
         print(f"{prog}: {r.key} failed: {r.error}", file=sys.stderr)
+        if args.verbose:
+            print(r.traceback, file=sys.stderr)
     print(f"table: {out / 'table.csv'} and {out / 'table.json'}; charts: "
           + ", ".join(p.name for p in charts))
     return 1 if failed else 0

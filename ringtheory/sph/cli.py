@@ -91,9 +91,14 @@ def build_parser(registry=None):
         try:
             return registry.canonical(text)
         except ValueError:
-            return text             # argparse refuses it among the choices
+            from ringtheory._options import did_you_mean
 
-    p.add_argument("scene", type=scene_name, choices=list(registry),
+            names = list(registry) + list(registry.aliases)
+            raise argparse.ArgumentTypeError(
+                f"unknown scene {text!r}{did_you_mean(text, names)}; the scenes: "
+                f"{', '.join(registry)}") from None
+
+    p.add_argument("scene", type=scene_name, metavar="{" + ",".join(registry) + "}",
                    help=f"{scenes}" + (f" (alias: {aliases}, the same scene)" if aliases else ""))
     for keyword, opt in registry.options().items():
         if opt.type is bool:
@@ -110,7 +115,9 @@ def build_parser(registry=None):
     p.add_argument("--snapshot-every", type=int, default=100, help="steps between snapshots")
     p.add_argument("--out", default="sph_output", help="output directory")
     p.add_argument("--resume", default=None, help="continue from this snapshot .npz")
-    p.add_argument("--no-progress", action="store_true")
+    from ringtheory._options import add_progress_flags
+
+    add_progress_flags(p)
     return p
 
 
@@ -233,6 +240,17 @@ def plot_state(scene, state, path):
     return path
 
 
+def _remove_empty(created):
+    """Remove the folders of ``created`` (made by this call, deepest first) that hold no
+    file: an empty ``snapshots/`` included."""
+    for folder in created:
+        for sub in (folder / "snapshots", folder):
+            try:
+                sub.rmdir()          # only an empty folder goes
+            except OSError:
+                pass
+
+
 def main(argv=None, *, registry=None):
     """Run ``ringtheory simulate`` with ``argv``; return the exit code.
 
@@ -256,12 +274,16 @@ def main(argv=None, *, registry=None):
     >>> main(["ring", "--gm", "-1", "--out", out])           # refused: exit code 2
     2
     """
+    from ringtheory._options import negative_values
+
     registry = _registry(registry)
     parser = build_parser(registry)
-    args = parser.parse_args(argv)
+    args = parser.parse_args(negative_values(sys.argv[1:] if argv is None else argv))
     from ringtheory import sph
 
     out = Path(args.out)
+    # a refused run leaves no folder behind: the ones this call creates are removed
+    created = [p for p in (out, *out.parents) if not p.exists()]
     try:
         from ringtheory._validation import positive_scalar
 
@@ -283,9 +305,10 @@ def main(argv=None, *, registry=None):
         period = rotation_period(a, scene.gm)
         t_end = args.t_end if args.t_end is not None else args.orbits * period
         t0 = time.perf_counter()
-        state = sph.run(start, t_end, dt=args.dt, progress=not args.no_progress,
+        state = sph.run(start, t_end, dt=args.dt, progress=not args.quiet,
                         snapshot_every=args.snapshot_every, snapshot_path=out / "snapshots")
     except ValueError as exc:
+        _remove_empty(created)
         print(f"ringtheory simulate: {exc}", file=sys.stderr)
         return 2
     except sph.NonFiniteStateError as exc:
