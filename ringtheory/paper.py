@@ -75,6 +75,7 @@ import traceback
 
 from ringtheory import engine
 from ringtheory._io import WriteFailed, atomic_write_text
+from ringtheory._options import add_progress_flags, check_writable, negative_values
 from ringtheory.checks.rules import count_verdicts
 from ringtheory.claims import (
     LEDGER_FIELDS,
@@ -317,7 +318,10 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None, recomputed=None)
     ids = known if ids is None else list(dict.fromkeys(ids))
     for cid in ids:
         if cid not in known:
-            raise ValueError(f"ids must name registered claims ({known}), got {cid!r}")
+            from ringtheory._options import did_you_mean
+
+            raise ValueError(f"ids must name registered claims: {cid!r} is not one"
+                             f"{did_you_mean(cid, known)}; the claims: {', '.join(known)}")
     executor = executor or getattr(config, "executor", None) or engine.SerialExecutor()
     where = executor.description
     config.out.mkdir(parents=True, exist_ok=True)
@@ -429,6 +433,13 @@ def report_claims(config, claims):
         if saved is not None:
             out.append(saved)
     return out
+
+
+def _saved_traceback(config, cid):
+    try:
+        return json.loads(_result_path(config, cid).read_text()).get("traceback", "")
+    except (OSError, ValueError, AttributeError):
+        return ""
 
 
 def _saved_error(config, cid):
@@ -689,9 +700,9 @@ def main(argv=None):
                              "it pauses at a checkpoint, the two claims read it as far as it "
                              "went and say whether the rest could change their verdict, and "
                              "the next call with a larger budget resumes it; default: no cap")
-    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    add_progress_flags(parser)
     parser.add_argument("--tiny", action="store_true", help=argparse.SUPPRESS)
-    args = parser.parse_args(argv)
+    args = parser.parse_args(negative_values(sys.argv[1:] if argv is None else argv))
     if args.workers is not None and args.workers < 1:
         parser.error(f"--workers must be a positive integer, got {args.workers}")
     out = pathlib.Path(args.out)
@@ -700,6 +711,10 @@ def main(argv=None):
     for name in ("ledger.json", "ledger.md"):
         if (out / name).is_dir():
             return _fail(f"cannot write the report: {str(out / name)!r} is a directory")
+    try:      # before any claim is computed
+        check_writable(out, "--out", kind="dir")
+    except ValueError as exc:
+        return _fail(str(exc))
     budget_s = None
     if args.run_budget is not None:
         from ringtheory._validation import positive_scalar
@@ -745,4 +760,6 @@ def main(argv=None):
     for c in failed:
         print(f"ringtheory paper: {c.id}: error: {_reason(c)} (traceback in "
               f"{_result_path(config, c.id)})", file=sys.stderr)
+        if args.verbose:
+            print(_saved_traceback(config, c.id), file=sys.stderr)
     return 1 if failed else 0
