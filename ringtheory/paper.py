@@ -88,7 +88,7 @@ from ringtheory.claims import (
 )
 
 __all__ = ["LEDGER_SCHEMA", "compute_claim", "ledger_document", "ledger_meta", "main",
-           "report_claims", "result_digest", "run_ledger", "write_report"]
+           "report_claims", "result_digest", "run_ledger", "source_digest", "write_report"]
 
 #: the JSON Schema of ``ledger.json`` (package data; the tests validate every ledger they
 #: write against it)
@@ -482,10 +482,37 @@ def _git_commit():
     return commit or None, dirty
 
 
+def source_digest():
+    """``"sha256:<hex>"`` of the package's own source: every ``.py`` and ``.json`` file
+    under the installed ``ringtheory`` folder, by relative path and content, in path
+    order.  It names the code that wrote a ledger however the package was installed
+    (``pip install .`` from a clone has no git commit), and equals the digest of the
+    checkout it came from.
+
+    Examples
+    --------
+    >>> from ringtheory.paper import source_digest
+    >>> d = source_digest()
+    >>> d.startswith("sha256:"), len(d)
+    (True, 71)
+    """
+    import hashlib
+
+    root = pathlib.Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    files = sorted(p for p in root.rglob("*") if p.suffix in (".py", ".json") and p.is_file()
+                   and "__pycache__" not in p.parts)
+    for p in files:
+        h.update(p.relative_to(root).as_posix().encode() + b"\0")
+        h.update(p.read_bytes() + b"\0")
+    return "sha256:" + h.hexdigest()
+
+
 def ledger_meta(claims, config, engine="serial"):
     """The ``meta`` block of ``ledger.json``: what produced the ledger, and its verdicts.
 
-    ``version`` (``ringtheory.__version__``), ``git_commit`` and ``git_dirty`` (tracked
+    ``version`` (``ringtheory.__version__``), ``source_digest`` (:func:`source_digest`,
+    there however the package was installed), ``git_commit`` and ``git_dirty`` (tracked
     files changed since that commit; both null outside a git checkout of the package),
     ``mode`` (quick / full / tiny), ``engine`` (as ``ledger.md`` records it: "serial",
     "dask LocalCluster, N worker processes", "dask scheduler ADDR"), ``date`` (UTC, ISO
@@ -502,8 +529,8 @@ def ledger_meta(claims, config, engine="serial"):
     >>> meta["mode"], meta["engine"]
     ('tiny', 'serial')
     >>> sorted(meta)            # doctest: +NORMALIZE_WHITESPACE
-    ['date', 'engine', 'git_commit', 'git_dirty', 'mode', 'summary', 'units', 'version',
-     'versions']
+    ['date', 'engine', 'git_commit', 'git_dirty', 'mode', 'source_digest', 'summary', 'units',
+     'version', 'versions']
     """
     import datetime
     import importlib.metadata
@@ -522,6 +549,7 @@ def ledger_meta(claims, config, engine="serial"):
     counts = count_verdicts(claims)
     return {
         "version": __version__,
+        "source_digest": source_digest(),
         "git_commit": commit,
         "git_dirty": dirty,
         "mode": config.mode,
@@ -559,6 +587,7 @@ def _md_meta(meta, config):
     commit = ("not a git checkout" if meta["git_commit"] is None else
               f"git {meta['git_commit']}" + (" (with uncommitted changes)"
                                              if meta["git_dirty"] else ""))
+    commit += f"; source {meta['source_digest']}"
     units = meta["units"]
     return [
         f"Mode: **{meta['mode']}** (`ringtheory paper{' --full' if config.full else ''}`). "
