@@ -115,10 +115,101 @@ def build_parser(registry=None):
     p.add_argument("--snapshot-every", type=int, default=100, help="steps between snapshots")
     p.add_argument("--out", default="sph_output", help="output directory")
     p.add_argument("--resume", default=None, help="continue from this snapshot .npz")
+    p.add_argument("--force", action="store_true",
+                   help="run even when the estimate of its memory (pairs x bytes per pair, "
+                        "ringtheory.sph.cost) exceeds what the machine has free")
     from ringtheory._options import add_progress_flags
 
     add_progress_flags(p)
     return p
+
+
+def _planned_rings(name, kw):
+    """``(radii, counts, h, reference radius)`` of a scene of the paper from its keywords,
+    without building it (None for a scene the estimate does not know)."""
+    import math
+
+    if name == "ring":
+        n, a = int(kw["n"]), float(kw["radius"])
+        h = kw["h"] if kw["h"] is not None else 2.0 * math.pi * a / n
+        return [a], [n], float(h), a
+    if name == "double_ring":
+        n, a = int(kw["n"]), float(kw["radius"])
+        h = float(kw["h"] if kw["h"] is not None else 2.0 * math.pi * a / n)
+        gap = 0.5 * float(kw["separation"]) * h
+        return [a - gap, a + gap], [n, n], h, a
+    if name == "annulus":
+        from ringtheory.model import ANNULUS_H_OVER_DR
+
+        k, n = int(kw["n_rings"]), int(kw["n_particles"])
+        r1, r2 = float(kw["r1"]), float(kw["r2"])
+        dr = (r2 - r1) / k
+        radii = [r1 + (i + 0.5) * dr for i in range(k)]
+        counts = [n * r / sum(radii) for r in radii]
+        h = float(kw["h"] if kw["h"] is not None else ANNULUS_H_OVER_DR * dr)
+        return radii, counts, h, r1
+    return None
+
+
+def estimate_cost(args, registry=None):
+    """The :class:`ringtheory.sph.cost.RunCost` of the run ``args`` asks for, from the
+    scene's keywords alone (nothing of the run's size is allocated); None when the scene
+    is not one the estimate knows or its keywords are not valid (the builder then says
+    what is wrong).  Steps: the run length over the default step's orbital bound (or
+    ``--dt``), so the time is a lower bound where the viscous limit is smaller.
+
+    Examples
+    --------
+    >>> from ringtheory.sph.cli import build_parser, estimate_cost
+    >>> cost = estimate_cost(build_parser().parse_args(["ring", "--n", "100000000"]))
+    >>> cost.particles, cost.memory > 1e10
+    (100000000, True)
+    """
+    import math
+
+    from ringtheory.sph.cost import run_cost
+    from ringtheory.sph.state import DEFAULT_SKIN
+
+    registry = _registry(registry)
+    entry = registry[args.scene]
+    kw = {k: p.default for k, p in entry.parameters().items()}
+    kw.update(_given(args, registry))
+    try:
+        planned = _planned_rings(entry.name, kw)
+        if planned is None:
+            return None
+        radii, counts, h, a = planned
+        gm = float(kw.get("gm", 1.0))
+        if min(radii) <= 0 or h <= 0 or gm <= 0 or min(counts) < 1:
+            return None
+        t_end = args.t_end if args.t_end is not None else args.orbits * rotation_period(a, gm)
+        dt = args.dt or 2.0 * math.pi * min(radii) ** 1.5 / (200.0 * math.sqrt(gm))
+        if not (t_end > 0 and dt > 0):
+            return None
+        return run_cost(radii, counts, h, float(kw["support"]), DEFAULT_SKIN,
+                        math.ceil(t_end / dt), smoothing=kw.get("smoothing") or "fixed")
+    except (KeyError, TypeError, ValueError, OverflowError, ZeroDivisionError):
+        return None
+
+
+def _check_cost(args, registry):
+    """Print the estimate of a run over a minute (any run with --verbose); refuse one
+    whose memory estimate exceeds what the machine has free, unless --force."""
+    from ringtheory.sph.cost import _bytes, available_memory
+
+    cost = estimate_cost(args, registry)
+    if cost is None:
+        return
+    free = available_memory()
+    too_big = free is not None and cost.memory > free
+    if too_big or args.verbose or (cost.seconds > 60 and not args.quiet):
+        print(f"ringtheory simulate: estimate: {cost.describe()}", file=sys.stderr)
+    if too_big:
+        message = (f"the run would need ~{_bytes(cost.memory)} of memory, more than the "
+                   f"{_bytes(free)} free")
+        if not args.force:
+            raise ValueError(f"refused: {message}; --force runs it anyway")
+        print(f"ringtheory simulate: warning: {message}; running it (--force)", file=sys.stderr)
 
 
 def _given(args, registry):
@@ -294,6 +385,7 @@ def main(argv=None, *, registry=None):
             _check_resume(registry, args, start)
             scene = start.scene
         else:
+            _check_cost(args, registry)     # before anything of the run's size exists
             scene = _scene(args, registry)
             start = scene
         _check_out(out, args.resume, start)
