@@ -31,6 +31,7 @@ from .diagnostics import (
     fourier_amplitudes,
     linear_momentum,
     ring_displacements,
+    ring_surface_density,
     ring_width,
     total_mass,
 )
@@ -86,4 +87,5 @@ __all__ = [
     "FourierAmplitudes",
     "ring_width",
     "binned_surface_density",
+    "ring_surface_density",
 ]

@@ -284,49 +284,98 @@ def _reference_radius(scene, registry):
     return float(scene.ring_radii.min())
 
 
+def annulus_profile(scene, state):
+    """What the Sigma(r) panel of ``simulate annulus`` shows: the ring-based profile
+    (:func:`ringtheory.sph.ring_surface_density`, the ledger's), the exact solution at the
+    ring radii and their L1 error ``sum |S_sph - S| / sum S`` (the ledger's definition).
+
+    Returns
+    -------
+    dict
+        ``R``, ``sigma`` (the rings), ``exact`` (at ``R``) and ``l1``.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.cli import annulus_profile
+    >>> scene = sph.annulus(7, 2491)
+    >>> round(annulus_profile(scene, scene)["l1"], 2)       # the rings sample eq. (1) at t = 0
+    0.0
+    """
+    import numpy as np
+
+    from ringtheory import sph
+    from ringtheory.spreading import initial_surface_density, surface_density
+
+    p = scene.params
+    R, sigma = sph.ring_surface_density(state)
+    shape = {"r0": p["r0"], "l": p["l"], "r1": p["r1"], "r2": p["r2"]}
+    exact = (surface_density(R, state.time, nu=p["nu"], **shape) if state.time > 0
+             else initial_surface_density(R, **shape))
+    exact = np.asarray(exact, float)
+    return {"R": R, "sigma": sigma, "exact": exact,
+            "l1": float(np.sum(np.abs(sigma - exact)) / np.sum(np.abs(exact)))}
+
+
+def _plot_profile(ax, scene, state):
+    import numpy as np
+
+    from ringtheory import sph
+    from ringtheory.spreading import initial_surface_density, surface_density
+
+    p = scene.params
+    prof = annulus_profile(scene, state)
+    R = prof["R"]
+    ax.plot(R, prof["sigma"], "ko", ms=4, label="SPH: ring masses / (2 pi R dR)")
+    lo, hi = min(R.min(), p["r1"]) - 2 * p["dr"], max(R.max(), p["r2"]) + 2 * p["dr"]
+    grid = np.linspace(max(lo, 1e-6), hi, 400)
+    shape = {"r0": p["r0"], "l": p["l"], "r1": p["r1"], "r2": p["r2"]}
+    theory = (surface_density(grid, state.time, nu=p["nu"], **shape) if state.time > 0
+              else initial_surface_density(grid, **shape))
+    ax.plot(grid, theory, "-", label="exact (Lynden-Bell & Pringle)")
+    # bins of fixed width alias with rings spread further apart than a bin: binned
+    # points only where the cells (width dr) are wider than the local ring spacing
+    spacing = np.gradient(R)
+    edges = np.linspace(p["r1"], p["r2"], p["n_rings"] + 1)
+    centres, binned = sph.binned_surface_density(state, edges=edges)
+    wide = p["dr"] > np.interp(centres, R, spacing)
+    if wide.any():
+        ax.plot(centres[wide], binned[wide], "s", mfc="none", ms=5, color="tab:gray",
+                label="SPH: mass in cells of width dr")
+    ax.set_title(f"Sigma(r), t = {state.time:.4g}: L1 = {prof['l1']:.3f}")
+    ax.set_xlabel("r")
+    ax.set_ylabel("Sigma")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.15), frameon=False)
+
+
 def plot_state(scene, state, path):
-    """Two panels (t = 0 and now) of particle positions, plus Sigma(r) for an annulus."""
+    """Two panels (t = 0 and now) of particle positions, plus Sigma(r) for an annulus
+    (:func:`annulus_profile`: the rings' profile, the exact solution, their L1)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ringtheory import sph
 
     panels = 3 if scene.name == "annulus" else 2
+    from matplotlib.ticker import MaxNLocator
+
     fig, axes = plt.subplots(1, panels, figsize=(5 * panels, 5))
+    axes[1].sharex(axes[0])     # the two times on one scale: radii compare across panels
+    axes[1].sharey(axes[0])
     for ax, obj, label in ((axes[0], scene, "t = 0"), (axes[1], state, f"t = {state.time:.4g}")):
         x = obj.positions
         ax.scatter(x[:, 0], x[:, 1], s=1, c=scene.ring_index, cmap="viridis")
         ax.set_aspect("equal")
+        ax.xaxis.set_major_locator(MaxNLocator(5))
+        ax.yaxis.set_major_locator(MaxNLocator(5))
         ax.set_title(f"{scene.name}, {label}")
         ax.set_xlabel("x")
         ax.set_ylabel("y")
     if scene.name == "annulus":
-        import numpy as np
-
-        from ringtheory.spreading import surface_density
-
-        p = scene.params
-        rr = np.hypot(*state.positions.T)
-        lo, hi = min(rr.min(), p["r1"]), max(rr.max(), p["r2"])
-        # bins of the initial cell width over the particles' current extent
-        nb = max(1, int(round((hi - lo) / p["dr"])))
-        edges = np.linspace(lo, hi * (1 + 1e-12), nb + 1)
-        r, S = sph.binned_surface_density(state, edges=edges)
-        ax = axes[2]
-        ax.plot(r, S, "ko", ms=3, label="SPH (cells of width dr)")
-        grid = np.linspace(lo, hi, 400)
-        if state.time > 0:
-            theory = surface_density(grid, state.time, nu=p["nu"], r0=p["r0"], l=p["l"],
-                                     r1=p["r1"], r2=p["r2"])
-            ax.plot(grid, theory, "-", label="Lynden-Bell & Pringle")
-        ax.set_title(f"Sigma(r), t = {state.time:.4g}")
-        ax.set_xlabel("r")
-        ax.set_ylabel("Sigma")
-        ax.legend()
+        _plot_profile(axes[2], scene, state)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=100, bbox_inches="tight")
     plt.close(fig)
     return path
 

@@ -24,6 +24,7 @@ __all__ = [
     "ring_variables",
     "ring_displacements",
     "fourier_amplitudes",
+    "ring_surface_density",
     "FourierAmplitudes",
     "ring_width",
     "binned_surface_density",
@@ -288,6 +289,33 @@ def ring_width(state_or_scene, ring=None):
         rk = r[scene.ring_index == k]
         out.append(float(np.sqrt(np.mean((rk - rk.mean()) ** 2))))
     return out[0] if ring is not None else np.array(out)
+
+
+def ring_surface_density(state_or_scene):
+    """Surface density of the rings as thin annuli: ``M_k / (2 pi R_k dR_k)`` at each
+    ring's mean radius ``R_k`` (``dR = numpy.gradient(R)``), the profile the claims
+    ledger compares with the exact solution (its Lagrangian profile).  Unlike bins of a
+    fixed width it does not alias with rings that have spread apart.
+
+    Returns
+    -------
+    R : (n_rings,) array, Sigma : (n_rings,) array
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> R, sigma = sph.ring_surface_density(sph.annulus(3, 200))
+    >>> [round(float(r), 4) for r in R]
+    [0.8167, 0.85, 0.8833]
+    """
+    x, _, m, scene, _ = _arrays(state_or_scene)
+    idx = np.asarray(scene.ring_index)
+    if len(scene.ring_radii) < 2:
+        raise ValueError("state_or_scene must hold at least two rings")
+    r = np.hypot(x[:, 0], x[:, 1])
+    counts = np.bincount(idx)
+    R = np.bincount(idx, weights=r) / counts
+    return R, np.bincount(idx, weights=m) / (2.0 * math.pi * R * np.gradient(R))
 
 
 def binned_surface_density(state_or_scene, edges=None, bins=None):
