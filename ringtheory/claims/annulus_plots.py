@@ -206,7 +206,7 @@ def plot_inner_edge(config, x):
     records, dr, h, n_rings = x["records"], x["dr"], x["h"], x["n_rings"]
     t = np.asarray(x["revolutions"])
     sc = np.array([r["scatter"] for r in records]) / dr
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4))
+    fig, ax = plt.subplots(1, 3, figsize=(15, 5), layout="constrained")
     colors = plt.cm.plasma(np.linspace(0, 0.85, n_rings))
     for k in range(n_rings):
         ax[0].semilogy(t, np.maximum(sc[:, k], 1e-12), color=colors[k], lw=1,
@@ -216,19 +216,23 @@ def plot_inner_edge(config, x):
     ax[0].axhline(BREAKUP_SCATTER, color="k", ls="--", lw=1)
     ax[0].set_xlabel("revolutions at r1")
     ax[0].set_ylabel("rms radial scatter / dr")
-    ax[0].legend(fontsize=7)
+    ax[0].set_title("dotted: onset thresholds; dashed: break-up", fontsize=8)
+    # legends below the panels, never over the curves
+    ax[0].legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=4)
     if n_rings > 1:
         ax[1].plot(t, [(r["R"][1] - r["R"][0]) / h for r in records])
         ax[1].axhline(2.0, color="k", ls=":", lw=1)
         ax[1].set_ylabel("gap between rings 0 and 1 / h")
         ax[1].set_xlabel("revolutions at r1")
+        ax[1].set_title("dotted: 2h, the paper's separation", fontsize=8)
     amp = np.array([m[0] for m in x["modes"]])  # (samples, MODE_MAX), ring 0
     for m in (1, 2, 4, 6, 8, 12, 16, 24):
         if m <= amp.shape[1]:
             ax[2].semilogy(t, np.maximum(amp[:, m - 1], 1e-12), lw=1, label=f"m = {m}")
     ax[2].set_xlabel("revolutions at r1")
     ax[2].set_ylabel("ring 0: |A_m| / dr")
-    ax[2].legend(fontsize=7, ncol=2)
+    ax[2].set_title("ring 0's azimuthal modes", fontsize=8)
+    ax[2].legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.15))
     fig.suptitle(f"Inner-edge break-up diagnostic ({_label(x)})")
     name = "annulus_inner_edge.png"
     fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
@@ -275,8 +279,9 @@ def plot_breakup_snapshot(config, series, name="annulus_breakup_xy.png"):
 
     picks = _snapshot_runs(series)
     cols = max((len(x["snapshots"]) for x in picks), default=1)
-    fig, axes = plt.subplots(max(len(picks), 1), cols, figsize=(4.2 * cols, 4.2 * max(len(picks), 1)),
-                             squeeze=False)
+    # one x-y scale for every panel, so that radii compare across times and runs
+    fig, axes = plt.subplots(max(len(picks), 1), cols, figsize=(4.2 * cols, 4.4 * max(len(picks), 1)),
+                             squeeze=False, sharex=True, sharey=True, layout="constrained")
     for row, x in zip(axes, picks):
         rev = revolution_r1(x.get("gm", 1.0))
         ring = np.asarray(x["ring_index"])
@@ -289,7 +294,9 @@ def plot_breakup_snapshot(config, series, name="annulus_breakup_xy.png"):
             what = ("start" if why == "start" else "; ".join(
                 "end of run" if w == "end" else f"a ring's scatter >= {w:g} dr" for w in why))
             ax.set_title(f"{_label(x)}\n{snap['t'] / rev:.2f} rev at r1 ({what})", fontsize=8)
-            ax.tick_params(labelsize=7)
+            ax.tick_params(labelsize=7, labelbottom=True, labelleft=True)
+            ax.set_xlabel("x", fontsize=8)
+            ax.set_ylabel("y", fontsize=8)
         for ax in row[len(x["snapshots"]):]:
             ax.axis("off")
     fig.suptitle("Annulus at the inner-edge break-up (x-y; colour: ring, inner dark)",
@@ -325,7 +332,7 @@ def plot_reynolds_scan(config, runs, name="reynolds_scan.png"):
     from ringtheory.experiments.annulus import onset_window
     from ringtheory.experiments.annulus_reynolds import by_configuration, run_summary
 
-    fig, ax = plt.subplots(figsize=(7.5, 5))
+    fig, ax = plt.subplots(figsize=(11, 5), layout="constrained")
     lo, hi = onset_window()
     ax.axhspan(lo, hi, color="0.9", label=f"onset window {lo:.1f}-{hi:.0f} rev")
     ax.axhline(ANNULUS.breakup_revolutions, color="k", lw=0.8, ls=":",
@@ -350,8 +357,9 @@ def plot_reynolds_scan(config, runs, name="reynolds_scan.png"):
     ax.set_yscale("log")
     ax.set_xlabel("Re = r1^2 Omega(r1) / nu  (nu = 2.5e-4; G M = (Re nu)^2 / r1)")
     ax.set_ylabel("revolutions at r1")
-    ax.set_title("The annulus against its Reynolds number", fontsize=9)
-    ax.legend(fontsize=7)
+    ax.set_title("The annulus against its Reynolds number\n(dashed, circles: departure, "
+                 "L1 first > 0.05; solid, squares: ring 0 breaks up)", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))   # beside the data
     fig.savefig(config.out / name, dpi=110, bbox_inches="tight")
     plt.close(fig)
     return name

@@ -409,20 +409,30 @@ def claim_fig2(config):
     x = fig2_run(config)
     h, width, amp, fig_periods = x["h"], x["width"], x["noise"], x["periods"]
     records, states = x["records"], x["snapshots"]
-    fig, axes = plt.subplots(2, len(fig_periods), figsize=(4 * len(fig_periods), 7.5))
+    # constrained layout keeps each panel's labels clear of its neighbours' ticks; the
+    # lower row is r - a in units of h, so no axis needs an offset (a bare "1.5e-4" above
+    # the axis read as unexplained) and the rows compare on one scale (shared y)
+    fig, axes = plt.subplots(2, len(fig_periods), figsize=(4 * len(fig_periods), 7.5),
+                             layout="constrained", sharey="row", squeeze=False)
     for col, (x, pos, ecc) in enumerate(states):
         ax = axes[0, col]
         ax.plot(pos[:, 0], pos[:, 1], ".", ms=3)
         ax.set_aspect("equal")
         ax.set_xlim(-1.1, 1.1)
         ax.set_ylim(-1.1, 1.1)
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
         ax.set_title(f"{x:g} rotation periods")
         ax2 = axes[1, col]
         phi = np.arctan2(pos[:, 1], pos[:, 0])
-        ax2.plot(phi, np.hypot(pos[:, 0], pos[:, 1]) - RING.radius, ".", ms=3)
-        ax2.set_xlabel("azimuth")
-        ax2.set_ylabel("r - a")
-        ax2.set_title(f"rms width {records[col]['width']:.2e}, rms e {ecc:.2e}", fontsize=9)
+        r = np.hypot(pos[:, 0], pos[:, 1])
+        # about the ring's own mean radius, whose drift from a is in the title
+        ax2.plot(phi, (r - r.mean()) / h, ".", ms=3)
+        ax2.ticklabel_format(axis="y", useOffset=False)
+        ax2.set_xlabel("azimuth (rad)")
+        ax2.set_ylabel("(r - mean r) / h")
+        ax2.set_title(f"rms width {records[col]['width']:.2e}, rms e {ecc:.2e}\n"
+                      f"mean r - a = {r.mean() - RING.radius:.2e}", fontsize=9)
     fig.suptitle(f"Fig. 2: single ring, {_ring_text()}, noise {amp:.2e}")
     name = "fig2_ring.png"
     fig.savefig(config.out / name, dpi=100, bbox_inches="tight")
