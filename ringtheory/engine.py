@@ -937,8 +937,9 @@ def _save_checkpoint(out, task, raw):
 class _TaskLines:
     """One line per finished task on stderr, with the count, the time and an estimate."""
 
-    def __init__(self, total, enabled, stream=None, label="sweep"):
+    def __init__(self, total, enabled, stream=None, label="sweep", names=None):
         self.total, self.enabled, self.label = total, enabled, label
+        self.names = names or {}
         self.stream = stream
         self.done = 0
         self.t0 = time.perf_counter()
@@ -955,12 +956,13 @@ class _TaskLines:
         left = ""
         if 0 < self.done < self.total and not result.resumed:
             left = f", about {elapsed / self.done * (self.total - self.done):.0f} s left"
-        self.log(f"[{self.label} {self.done}/{self.total}] {result.key}: {what} "
+        self.log(f"[{self.label} {self.done}/{self.total}] "
+                 f"{self.names.get(result.key, result.key)}: {what} "
                  f"({elapsed:.1f} s elapsed{left})")
 
 
 def run_tasks(tasks, executor=None, *, out=None, progress=True, stream=None, on_result=None,
-              label="sweep", heartbeat=None):
+              label="sweep", heartbeat=None, names=None):
     """Run independent tasks on ``executor``; return their :class:`TaskResult` in
     submission order.
 
@@ -979,6 +981,9 @@ def run_tasks(tasks, executor=None, *, out=None, progress=True, stream=None, on_
         Called in this process as each task finishes (completion order).
     heartbeat : callable () -> None, optional
         Called every :data:`HEARTBEAT_S` seconds while cluster tasks run.
+    names : dict, optional
+        ``{key: text}``: how the progress lines name a task (a sweep gives its
+        parameters); default its key.
 
     Raises
     ------
@@ -1017,7 +1022,7 @@ def run_tasks(tasks, executor=None, *, out=None, progress=True, stream=None, on_
         if out.exists() and not out.is_dir():
             raise ValueError(f"out must be a directory, {str(out)!r} is a file")
         out.mkdir(parents=True, exist_ok=True)
-    bar = _TaskLines(len(tasks), progress, stream, label)
+    bar = _TaskLines(len(tasks), progress, stream, label, names)
     results = [None] * len(tasks)
 
     def finish(i, raw, saved=None):

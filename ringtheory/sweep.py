@@ -594,16 +594,23 @@ def _plot(out, spec, rows, cols):
                 groups.setdefault(tuple(row[o] for o in others), []).append(row)
             numeric_x = all(isinstance(r[x_name], (int, float)) and not isinstance(r[x_name], bool)
                             for r in rows)
+            # a seed (or any value that is not a number) names a run, it is not a quantity:
+            # its points are not joined, and its ticks are its values
+            categorical = not numeric_x or "seed" in x_name.lower()
             for gkey, grp in groups.items():
                 pts = [(r[x_name], r[col]) for r in grp
                        if isinstance(r[col], (int, float)) and not isinstance(r[col], bool)]
                 if not pts:
                     continue
-                xs = [p[0] if numeric_x else str(p[0]) for p in pts]
+                xs = [str(p[0]) if categorical else p[0] for p in pts]
                 label = ", ".join(f"{o}={v}" for o, v in zip(others, gkey)) or None
-                ax.plot(xs, [p[1] for p in pts], "o-", label=label)
-            ax.set_xlabel(x_name)
-            if numeric_x and all(r[x_name] > 0 for r in rows):
+                ax.plot(xs, [p[1] for p in pts], "o" if categorical else "o-", label=label)
+            if numeric_x and not categorical and all(isinstance(r[x_name], int) for r in rows):
+                from matplotlib.ticker import MaxNLocator
+
+                ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+            ax.set_xlabel(x_name + (" (each a separate run)" if categorical else ""))
+            if numeric_x and not categorical and all(r[x_name] > 0 for r in rows):
                 span = max(r[x_name] for r in rows) / min(r[x_name] for r in rows)
                 if span >= 100:
                     ax.set_xscale("log")
@@ -683,8 +690,13 @@ def main(argv=None):
                 if not args.quiet:
                     print(f"{prog}: {len(tasks)} runs on {executor.description}",
                           file=sys.stderr)
+                # progress names each run by its parameters (its key only with --verbose)
+                names = {t.key: ", ".join(f"{k}={v}" for k, v in p.items()) or t.key
+                         for t, p in zip(tasks, points)}
+                if args.verbose:
+                    names = {k: f"{v} ({k})" for k, v in names.items()}
                 results = _engine.run_tasks(tasks, executor, out=out / "tasks",
-                                            progress=not args.quiet)
+                                            progress=not args.quiet, names=names)
             rows, cols = _write_table(out, spec, points, results)
             charts = _plot(out, spec, rows, cols)
     except SweepBusy as exc:
