@@ -220,10 +220,15 @@ def _compute(config, cid):
                 traceback.format_exc())
 
 
+def _clip(text, width):
+    """``text`` on one line, cut to ``width`` characters with an ellipsis when longer."""
+    line = " ".join(str(text).split())
+    return line if len(line) <= width else line[:width - 1] + "\u2026"
+
+
 def _reason(claim):
     """The one-line reason of an ``error`` entry, for the console."""
-    line = " ".join(claim.evidence.split())
-    return line if len(line) <= 160 else line[:159] + "\u2026"
+    return _clip(claim.evidence, 160)
 
 
 def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budget_s=None,
@@ -643,7 +648,7 @@ def write_report(claims, config, engine="serial"):
 
 def _summary(claims):
     width = max((len(c.id) for c in claims), default=4)
-    lines = [f"{c.id:<{width}}  {c.verdict:<15} {c.toolkit_value[:90]}" for c in claims]
+    lines = [f"{c.id:<{width}}  {c.verdict:<15} {_clip(c.toolkit_value, 90)}" for c in claims]
     counts = count_verdicts(claims)
     lines.append("summary: " + ", ".join(f"{v} {k}" for k, v in counts.items()))
     return "\n".join(lines)
@@ -695,7 +700,7 @@ def main(argv=None):
     eq7  confirmed ...
     summary: 1 confirmed
     engine: serial
-    recomputed: eq7 (1 of 1 asked for; the rest resumed from ...results)
+    recomputed: all 1 claims asked for
     report: ...ledger.md and ...ledger.json
     0
     >>> sorted(os.listdir(out))          # the lock file stays; its flock went with the process
@@ -776,9 +781,12 @@ def main(argv=None):
         return _fail(f"cannot write the report into {str(out)!r}: {exc}")
     print(_summary(claims))
     print(f"engine: {where}")
-    print(f"recomputed: {', '.join(recomputed) if recomputed else 'none'} "
-          f"({len(recomputed)} of {len(claims)} asked for; the rest resumed from "
-          f"{config.out / 'results'})")
+    if recomputed and len(recomputed) == len(claims):
+        print(f"recomputed: all {len(claims)} claims asked for")
+    else:
+        names = ", ".join(recomputed[:8]) + (", \u2026" if len(recomputed) > 8 else "")
+        print(f"recomputed: {names or 'none'} ({len(recomputed)} of {len(claims)} asked "
+              f"for; the rest resumed from {config.out / 'results'})")
     if len(report) != len(claims):
         print(f"report: {len(report)} claims, {len(report) - len(claims)} of them from earlier "
               "calls in the same directory")
