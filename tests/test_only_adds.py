@@ -20,7 +20,7 @@ def test_only_adds_to_the_report_and_says_what_it_recomputed(tmp_path, capsys):
     capsys.readouterr()
     assert paper.main(base + ["--only", "eq8", "--fresh"]) == 0
     text = capsys.readouterr().out
-    assert "recomputed: eq8 (1 of 1 asked for" in text
+    assert "recomputed: all 1 claims asked for" in text
     assert "report: 2 claims, 1 of them from earlier calls" in text
     assert _ids(out) == ["eq7", "eq8"]
     assert "| eq7 |" in (out / "ledger.md").read_text()
