@@ -21,7 +21,11 @@ writes into the report directory (``--out DIR``, default ``paper_report``):
 
 Each claim's result is saved the moment it completes, and every SPH run is
 checkpointed as it goes, so an interrupted run resumed with the same ``--out``
-recomputes only what is missing.  The quick default uses reduced resolution,
+recomputes only what is missing (a damaged checkpoint is named and its run started
+again).  ``--only ID`` computes the claims named and rewrites ``ledger.json`` /
+``ledger.md`` from every result in the directory.  A claim whose computation raises is
+entered as ``error`` (no verdict), named on stderr with its reason, its traceback in
+``results/<id>.json``, and the command exits 1.  The quick default uses reduced resolution,
 stated in each claim's evidence: the annulus at 7 rings, fixed h = 1.5 dr, dr and 2 dr
 and adaptive h, each run until no later sample can change a verdict it feeds (the
 ``"claims"`` stop rule, :func:`ringtheory.experiments.annulus.readers_decided`, derived
