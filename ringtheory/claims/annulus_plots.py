@@ -280,7 +280,7 @@ def plot_breakup_snapshot(config, series, name="annulus_breakup_xy.png"):
     picks = _snapshot_runs(series)
     cols = max((len(x["snapshots"]) for x in picks), default=1)
     # one x-y scale for every panel, so that radii compare across times and runs
-    fig, axes = plt.subplots(max(len(picks), 1), cols, figsize=(4.2 * cols, 4.4 * max(len(picks), 1)),
+    fig, axes = plt.subplots(max(len(picks), 1), cols, figsize=(4.2 * cols, 4.8 * max(len(picks), 1)),
                              squeeze=False, sharex=True, sharey=True, layout="constrained")
     for row, x in zip(axes, picks):
         rev = revolution_r1(x.get("gm", 1.0))
