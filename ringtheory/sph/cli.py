@@ -310,7 +310,8 @@ def annulus_profile(scene, state):
     p = scene.params
     R, sigma = sph.ring_surface_density(state)
     shape = {"r0": p["r0"], "l": p["l"], "r1": p["r1"], "r2": p["r2"]}
-    exact = (surface_density(R, state.time, nu=p["nu"], **shape) if state.time > 0
+    t = float(getattr(state, "time", 0.0))      # a Scene is the state at t = 0
+    exact = (surface_density(R, t, nu=p["nu"], **shape) if t > 0
              else initial_surface_density(R, **shape))
     exact = np.asarray(exact, float)
     return {"R": R, "sigma": sigma, "exact": exact,
