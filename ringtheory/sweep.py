@@ -628,6 +628,43 @@ def _plot(out, spec, rows, cols):
     return paths
 
 
+def _check_cost(spec, args, prog):
+    """Estimate every SPH run of the grid (:func:`ringtheory.sph.cli.estimate_scene_cost`)
+    before any starts: print the total past a minute (any with --verbose), and refuse a
+    grid with a run whose memory exceeds what the machine has free (unless --force)."""
+    import itertools
+
+    if "experiment" in spec:
+        return
+    from ringtheory.sph.cli import estimate_scene_cost
+    from ringtheory.sph.cost import _bytes, _duration, available_memory
+
+    names = list(spec["axes"])
+    costs = []
+    for values in itertools.product(*(spec["axes"][n] for n in names)):
+        point = dict(zip(names, values))
+        cost = estimate_scene_cost(spec["scene"], {**spec["fixed"], **point},
+                                   t_end=spec["t_end"])
+        if cost is not None:
+            costs.append((point, cost))
+    if not costs:
+        return
+    total = sum(c.seconds for _, c in costs)
+    point, big = max(costs, key=lambda pc: pc[1].memory)
+    what = ", ".join(f"{k}={v}" for k, v in point.items()) or "the run"
+    free = available_memory()
+    too_big = free is not None and big.memory > free
+    if too_big or args.verbose or (total > 60 and not args.quiet):
+        print(f"{prog}: estimate: ~{_duration(total)} of CPU for {len(costs)} runs; the "
+              f"largest ({what}): {big.describe()}", file=sys.stderr)
+    if too_big:
+        message = (f"the run {what} would need ~{_bytes(big.memory)} of memory, more than "
+                   f"the {_bytes(free)} free")
+        if not args.force:
+            raise ValueError(f"refused: {message}; --force runs the grid anyway")
+        print(f"{prog}: warning: {message}; running it (--force)", file=sys.stderr)
+
+
 def _fail(prog, message, code=1):
     print(f"{prog}: {message}", file=sys.stderr)
     return code
@@ -665,6 +702,9 @@ def main(argv=None):
                        help="use a running dask scheduler, tcp://HOST:PORT")
     from ringtheory._options import add_progress_flags, check_writable, negative_values
 
+    parser.add_argument("--force", action="store_true",
+                        help="run even when a run's memory estimate (ringtheory.sph.cost) "
+                             "exceeds what the machine has free")
     add_progress_flags(parser)
     args = parser.parse_args(negative_values(sys.argv[1:] if argv is None else argv))
     if args.workers is not None and args.workers < 1:
@@ -680,6 +720,10 @@ def main(argv=None):
         check_writable(out, "--out", kind="dir")
     except ValueError as exc:
         return _fail(prog, f"cannot write into {str(out)!r}: {exc}")
+    try:
+        _check_cost(spec, args, prog)
+    except ValueError as exc:
+        return _fail(prog, str(exc), 2)
     try:
         # one sweep per DIR: two would compute every task twice (no file is corrupted,
         # each is replaced whole, but the CPU-hours of a long grid are spent twice)

@@ -64,3 +64,21 @@ def test_a_long_run_prints_its_estimate_and_a_short_one_does_not(capsys):
     assert cli.estimate_cost(short).seconds < 1
     cli._check_cost(short, None)
     assert capsys.readouterr().err == ""
+
+
+def test_a_sweep_with_a_run_that_cannot_fit_is_refused_before_any_run(tmp_path, capsys,
+                                                                      monkeypatch):
+    import json
+
+    from ringtheory import sweep
+
+    monkeypatch.setattr(cost, "available_memory", lambda: 16e9)
+    spec = tmp_path / "spec.json"
+    spec.write_text(json.dumps({"scene": "ring", "axes": {"n": [20, 100000000]},
+                                "t_end": 0.1, "observables": ["ring_width"]}))
+    t0 = time.process_time()
+    assert sweep.main([str(spec), "--out", str(tmp_path / "out")]) == 2
+    assert time.process_time() - t0 < 2.0
+    err = capsys.readouterr().err
+    assert "refused: the run n=100000000 would need" in err and "--force" in err
+    assert not (tmp_path / "out").exists()

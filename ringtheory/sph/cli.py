@@ -37,7 +37,7 @@ from pathlib import Path
 
 from ringtheory.model import rotation_period
 
-__all__ = ["main", "build_parser"]
+__all__ = ["annulus_profile", "build_parser", "estimate_cost", "estimate_scene_cost", "main"]
 
 
 def _registry(registry):
@@ -151,17 +151,19 @@ def _planned_rings(name, kw):
     return None
 
 
-def estimate_cost(args, registry=None):
-    """The :class:`ringtheory.sph.cost.RunCost` of the run ``args`` asks for, from the
-    scene's keywords alone (nothing of the run's size is allocated); None when the scene
-    is not one the estimate knows or its keywords are not valid (the builder then says
-    what is wrong).  Steps: the run length over the default step's orbital bound (or
-    ``--dt``), so the time is a lower bound where the viscous limit is smaller.
+def estimate_scene_cost(scene, params, *, t_end=None, orbits=1.0, dt=None, registry=None):
+    """The :class:`ringtheory.sph.cost.RunCost` of a run of ``scene`` built from
+    ``params`` (its other keywords: the builder's defaults) to ``t_end`` (default
+    ``orbits`` rotation periods at the scene's reference radius), from the keywords alone:
+    nothing of the run's size is allocated.  None when the scene is not one the estimate
+    knows or its keywords are not valid (the builder then says what is wrong).  Steps:
+    the run length over the default step's orbital bound (or ``dt``), so the time is a
+    lower bound where the viscous limit is smaller.
 
     Examples
     --------
-    >>> from ringtheory.sph.cli import build_parser, estimate_cost
-    >>> cost = estimate_cost(build_parser().parse_args(["ring", "--n", "100000000"]))
+    >>> from ringtheory.sph.cli import estimate_scene_cost
+    >>> cost = estimate_scene_cost("ring", {"n": 100_000_000})
     >>> cost.particles, cost.memory > 1e10
     (100000000, True)
     """
@@ -171,10 +173,10 @@ def estimate_cost(args, registry=None):
     from ringtheory.sph.state import DEFAULT_SKIN
 
     registry = _registry(registry)
-    entry = registry[args.scene]
-    kw = {k: p.default for k, p in entry.parameters().items()}
-    kw.update(_given(args, registry))
     try:
+        entry = registry[registry.canonical(scene)]
+        kw = {k: p.default for k, p in entry.parameters().items()}
+        kw.update(params)
         planned = _planned_rings(entry.name, kw)
         if planned is None:
             return None
@@ -182,14 +184,29 @@ def estimate_cost(args, registry=None):
         gm = float(kw.get("gm", 1.0))
         if min(radii) <= 0 or h <= 0 or gm <= 0 or min(counts) < 1:
             return None
-        t_end = args.t_end if args.t_end is not None else args.orbits * rotation_period(a, gm)
-        dt = args.dt or 2.0 * math.pi * min(radii) ** 1.5 / (200.0 * math.sqrt(gm))
+        t_end = t_end if t_end is not None else orbits * rotation_period(a, gm)
+        dt = dt or 2.0 * math.pi * min(radii) ** 1.5 / (200.0 * math.sqrt(gm))
         if not (t_end > 0 and dt > 0):
             return None
         return run_cost(radii, counts, h, float(kw["support"]), DEFAULT_SKIN,
                         math.ceil(t_end / dt), smoothing=kw.get("smoothing") or "fixed")
     except (KeyError, TypeError, ValueError, OverflowError, ZeroDivisionError):
         return None
+
+
+def estimate_cost(args, registry=None):
+    """:func:`estimate_scene_cost` of the run that ``ringtheory simulate`` arguments ask for.
+
+    Examples
+    --------
+    >>> from ringtheory.sph.cli import build_parser, estimate_cost
+    >>> cost = estimate_cost(build_parser().parse_args(["ring", "--n", "100000000"]))
+    >>> cost.particles, cost.memory > 1e10
+    (100000000, True)
+    """
+    registry = _registry(registry)
+    return estimate_scene_cost(args.scene, _given(args, registry), t_end=args.t_end,
+                               orbits=args.orbits, dt=args.dt, registry=registry)
 
 
 def _check_cost(args, registry):
