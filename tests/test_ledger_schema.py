@@ -14,6 +14,7 @@ import pytest
 from ledger_schema import errors, ledger_errors, load_schema
 
 from ringtheory import __version__, paper
+from ringtheory._report import ERROR, VERDICTS
 from ringtheory.claims import LEDGER_FIELDS, LEDGER_FLAGS, LEDGER_VERDICTS, Claim, LedgerConfig
 
 
@@ -38,7 +39,10 @@ def test_the_schema_is_package_data_and_names_the_codes_fields():
     assert set(meta["required"]) == set(meta["properties"]) == set(got)
     assert set(meta["properties"]["versions"]["required"]) == {"python", *paper.LIBRARIES}
     assert set(meta["properties"]["units"]["required"]) == set(paper.CODE_UNITS)
-    assert meta["properties"]["summary"]["required"] == [*LEDGER_VERDICTS, paper.CANNOT_FAIL]
+    # the verdicts, then the confirmations that cannot fail, then the errors (no verdict)
+    assert meta["properties"]["summary"]["required"] == [*VERDICTS, paper.CANNOT_FAIL, ERROR]
+    assert list(paper.summary_counts([])) == meta["properties"]["summary"]["required"]
+    assert set(LEDGER_VERDICTS) == {*VERDICTS, ERROR}
     assert list(got["summary"]) == meta["properties"]["summary"]["required"]
 
 
@@ -55,7 +59,7 @@ def test_write_report_writes_the_document(tmp_path):
     assert meta["version"] == __version__ and meta["mode"] == "tiny"
     assert meta["engine"] == "dask test cluster"
     assert meta["summary"] == {"confirmed": 2, "corrected": 0, "not reproduced": 1,
-                               "cannot fail": 0}
+                               "cannot fail": 0, "error": 0}
     assert meta["units"]["G M"] == 1 and "2 pi r^1.5 / sqrt(G M)" in meta["units"]["time"]
     date = datetime.datetime.fromisoformat(meta["date"])
     assert date.utcoffset() == datetime.timedelta(0)
@@ -67,7 +71,7 @@ def test_write_report_writes_the_document(tmp_path):
     # the Markdown report renders the same meta block at its top
     head = md_path.read_text().split("| id |")[0]
     for text in ("Mode: **tiny**", "Engine: dask test cluster.", f"ringtheory {__version__}",
-                 meta["date"], "Summary: 2 confirmed, 0 corrected, 1 not reproduced; no rule "
+                 meta["date"], "Summary: 2 confirmed, 0 corrected, 1 not reproduced, 0 error; no rule "
                  "that cannot fail at its tolerance; 3 without a declared mutation (a, b, c)",
                  f"numpy {numpy.__version__}", meta["units"]["time"]):
         assert text in head, text
@@ -110,6 +114,7 @@ def _doc():
     (lambda d: d["claims"][0].update(falsifiable="yes"), "is not of type"),      # boolean/null
     (lambda d: d["claims"][0].pop("mutation"), "lacks 'mutation'"),              # required
     (lambda d: d["meta"]["summary"].pop("cannot fail"), "lacks 'cannot fail'"),  # required
+    (lambda d: d["meta"]["summary"].pop("error"), "lacks 'error'"),              # required
 ])
 def test_the_validator_catches_each_kind_of_violation(break_it, word):
     schema = load_schema()
@@ -153,9 +158,9 @@ def test_a_rule_that_cannot_fail_is_flagged_and_not_counted_as_confirmed(tmp_pat
     assert [(e["falsifiable"], e["mutation"][:12]) for e in doc["claims"]] == [
         (True, "flips it: x "), (False, "cannot fail "), (True, "flips it: -3")]
     assert doc["meta"]["summary"] == {"confirmed": 1, "corrected": 0, "not reproduced": 1,
-                                      "cannot fail": 1}
+                                      "cannot fail": 1, "error": 0}
     md = md_path.read_text()
-    assert ("Summary: 1 confirmed, 0 corrected, 1 not reproduced; 1 more confirmed by a rule "
+    assert ("Summary: 1 confirmed, 0 corrected, 1 not reproduced, 0 error; 1 more confirmed by a rule "
             "that cannot fail at its tolerance, not counted among the confirmations (eps)") in md
     table = md.split("## Falsifiability")[1].split("\n## ")[0]
     assert "| id | verdict | falsifiable | mutation |" in table

@@ -428,6 +428,8 @@ class LedgerVerdicts(SphinxDirective):
 def _falsifiable_word(entry):
     """The ledger entry's ``falsifiable`` flag in words (a ledger written before the flag
     was recorded has none)."""
+    if entry.get("verdict") == "error":
+        return "null: not assessed, the computation raised"
     if "falsifiable" not in entry:
         return "not recorded"
     return {True: "true", False: "**false**: cannot fail at this tolerance",

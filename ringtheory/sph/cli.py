@@ -37,7 +37,7 @@ from pathlib import Path
 
 from ringtheory.model import rotation_period
 
-__all__ = ["main", "build_parser"]
+__all__ = ["annulus_profile", "build_parser", "estimate_cost", "estimate_scene_cost", "main"]
 
 
 def _registry(registry):
@@ -91,9 +91,14 @@ def build_parser(registry=None):
         try:
             return registry.canonical(text)
         except ValueError:
-            return text             # argparse refuses it among the choices
+            from ringtheory._options import did_you_mean
 
-    p.add_argument("scene", type=scene_name, choices=list(registry),
+            names = list(registry) + list(registry.aliases)
+            raise argparse.ArgumentTypeError(
+                f"unknown scene {text!r}{did_you_mean(text, names)}; the scenes: "
+                f"{', '.join(registry)}") from None
+
+    p.add_argument("scene", type=scene_name, metavar="{" + ",".join(registry) + "}",
                    help=f"{scenes}" + (f" (alias: {aliases}, the same scene)" if aliases else ""))
     for keyword, opt in registry.options().items():
         if opt.type is bool:
@@ -110,8 +115,118 @@ def build_parser(registry=None):
     p.add_argument("--snapshot-every", type=int, default=100, help="steps between snapshots")
     p.add_argument("--out", default="sph_output", help="output directory")
     p.add_argument("--resume", default=None, help="continue from this snapshot .npz")
-    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--force", action="store_true",
+                   help="run even when the estimate of its memory (pairs x bytes per pair, "
+                        "ringtheory.sph.cost) exceeds what the machine has free")
+    from ringtheory._options import add_progress_flags
+
+    add_progress_flags(p)
     return p
+
+
+def _planned_rings(name, kw):
+    """``(radii, counts, h, reference radius)`` of a scene of the paper from its keywords,
+    without building it (None for a scene the estimate does not know)."""
+    import math
+
+    if name == "ring":
+        n, a = int(kw["n"]), float(kw["radius"])
+        h = kw["h"] if kw["h"] is not None else 2.0 * math.pi * a / n
+        return [a], [n], float(h), a
+    if name == "double_ring":
+        n, a = int(kw["n"]), float(kw["radius"])
+        h = float(kw["h"] if kw["h"] is not None else 2.0 * math.pi * a / n)
+        gap = 0.5 * float(kw["separation"]) * h
+        return [a - gap, a + gap], [n, n], h, a
+    if name == "annulus":
+        from ringtheory.model import ANNULUS_H_OVER_DR
+
+        k, n = int(kw["n_rings"]), int(kw["n_particles"])
+        r1, r2 = float(kw["r1"]), float(kw["r2"])
+        dr = (r2 - r1) / k
+        radii = [r1 + (i + 0.5) * dr for i in range(k)]
+        counts = [n * r / sum(radii) for r in radii]
+        h = float(kw["h"] if kw["h"] is not None else ANNULUS_H_OVER_DR * dr)
+        return radii, counts, h, r1
+    return None
+
+
+def estimate_scene_cost(scene, params, *, t_end=None, orbits=1.0, dt=None, registry=None):
+    """The :class:`ringtheory.sph.cost.RunCost` of a run of ``scene`` built from
+    ``params`` (its other keywords: the builder's defaults) to ``t_end`` (default
+    ``orbits`` rotation periods at the scene's reference radius), from the keywords alone:
+    nothing of the run's size is allocated.  None when the scene is not one the estimate
+    knows or its keywords are not valid (the builder then says what is wrong).  Steps:
+    the run length over the default step's orbital bound (or ``dt``), so the time is a
+    lower bound where the viscous limit is smaller.
+
+    Examples
+    --------
+    >>> from ringtheory.sph.cli import estimate_scene_cost
+    >>> cost = estimate_scene_cost("ring", {"n": 100_000_000})
+    >>> cost.particles, cost.memory > 1e10
+    (100000000, True)
+    """
+    import math
+
+    from ringtheory.sph.cost import run_cost
+    from ringtheory.sph.state import DEFAULT_SKIN
+
+    registry = _registry(registry)
+    try:
+        entry = registry[registry.canonical(scene)]
+        kw = {k: p.default for k, p in entry.parameters().items()}
+        kw.update(params)
+        planned = _planned_rings(entry.name, kw)
+        if planned is None:
+            return None
+        radii, counts, h, a = planned
+        gm = float(kw.get("gm", 1.0))
+        if min(radii) <= 0 or h <= 0 or gm <= 0 or min(counts) < 1:
+            return None
+        t_end = t_end if t_end is not None else orbits * rotation_period(a, gm)
+        dt = dt or 2.0 * math.pi * min(radii) ** 1.5 / (200.0 * math.sqrt(gm))
+        if not (t_end > 0 and dt > 0):
+            return None
+        return run_cost(radii, counts, h, float(kw["support"]), DEFAULT_SKIN,
+                        math.ceil(t_end / dt), smoothing=kw.get("smoothing") or "fixed")
+    except (KeyError, TypeError, ValueError, OverflowError, ZeroDivisionError):
+        return None
+
+
+def estimate_cost(args, registry=None):
+    """:func:`estimate_scene_cost` of the run that ``ringtheory simulate`` arguments ask for.
+
+    Examples
+    --------
+    >>> from ringtheory.sph.cli import build_parser, estimate_cost
+    >>> cost = estimate_cost(build_parser().parse_args(["ring", "--n", "100000000"]))
+    >>> cost.particles, cost.memory > 1e10
+    (100000000, True)
+    """
+    registry = _registry(registry)
+    return estimate_scene_cost(args.scene, _given(args, registry), t_end=args.t_end,
+                               orbits=args.orbits, dt=args.dt, registry=registry)
+
+
+def _check_cost(args, registry):
+    """Print the estimate of a run over a minute (any run with --verbose); refuse one
+    whose memory estimate exceeds what the machine has free, unless --force."""
+    from ringtheory.sph.cost import _bytes, available_memory
+
+    cost = estimate_cost(args, registry)
+    if cost is None:
+        return
+    free = available_memory()
+    too_big = free is not None and cost.memory > free
+    if too_big or args.verbose or (cost.seconds > 60 and not args.quiet):
+        print(f"ringtheory simulate: estimate: {cost.describe()}", file=sys.stderr)
+    if too_big:
+        message = (f"the run would need ~{_bytes(cost.memory)} of memory, more than the "
+                   f"{_bytes(free)} free")
+        if not args.force:
+            raise ValueError(f"refused: {message}; --force runs it anyway")
+        print(f"ringtheory simulate: warning: {message}; running it (--force)", file=sys.stderr)
 
 
 def _given(args, registry):
@@ -186,51 +301,112 @@ def _reference_radius(scene, registry):
     return float(scene.ring_radii.min())
 
 
+def annulus_profile(scene, state):
+    """What the Sigma(r) panel of ``simulate annulus`` shows: the ring-based profile
+    (:func:`ringtheory.sph.ring_surface_density`, the ledger's), the exact solution at the
+    ring radii and their L1 error ``sum |S_sph - S| / sum S`` (the ledger's definition).
+
+    Returns
+    -------
+    dict
+        ``R``, ``sigma`` (the rings), ``exact`` (at ``R``) and ``l1``.
+
+    Examples
+    --------
+    >>> from ringtheory import sph
+    >>> from ringtheory.sph.cli import annulus_profile
+    >>> scene = sph.annulus(7, 2491)
+    >>> round(annulus_profile(scene, scene)["l1"], 2)       # the rings sample eq. (1) at t = 0
+    0.0
+    """
+    import numpy as np
+
+    from ringtheory import sph
+    from ringtheory.spreading import initial_surface_density, surface_density
+
+    p = scene.params
+    R, sigma = sph.ring_surface_density(state)
+    shape = {"r0": p["r0"], "l": p["l"], "r1": p["r1"], "r2": p["r2"]}
+    t = float(getattr(state, "time", 0.0))      # a Scene is the state at t = 0
+    exact = (surface_density(R, t, nu=p["nu"], **shape) if t > 0
+             else initial_surface_density(R, **shape))
+    exact = np.asarray(exact, float)
+    return {"R": R, "sigma": sigma, "exact": exact,
+            "l1": float(np.sum(np.abs(sigma - exact)) / np.sum(np.abs(exact)))}
+
+
+def _plot_profile(ax, scene, state):
+    import numpy as np
+
+    from ringtheory import sph
+    from ringtheory.spreading import initial_surface_density, surface_density
+
+    p = scene.params
+    prof = annulus_profile(scene, state)
+    R = prof["R"]
+    ax.plot(R, prof["sigma"], "ko", ms=4, label="SPH: ring masses / (2 pi R dR)")
+    lo, hi = min(R.min(), p["r1"]) - 2 * p["dr"], max(R.max(), p["r2"]) + 2 * p["dr"]
+    grid = np.linspace(max(lo, 1e-6), hi, 400)
+    shape = {"r0": p["r0"], "l": p["l"], "r1": p["r1"], "r2": p["r2"]}
+    theory = (surface_density(grid, state.time, nu=p["nu"], **shape) if state.time > 0
+              else initial_surface_density(grid, **shape))
+    ax.plot(grid, theory, "-", label="exact (Lynden-Bell & Pringle)")
+    # bins of fixed width alias with rings spread further apart than a bin: binned
+    # points only where the cells (width dr) are wider than the local ring spacing
+    spacing = np.gradient(R)
+    edges = np.linspace(p["r1"], p["r2"], p["n_rings"] + 1)
+    centres, binned = sph.binned_surface_density(state, edges=edges)
+    wide = p["dr"] > np.interp(centres, R, spacing)
+    if wide.any():
+        ax.plot(centres[wide], binned[wide], "s", mfc="none", ms=5, color="tab:gray",
+                label="SPH: mass in cells of width dr")
+    ax.set_title(f"Sigma(r), t = {state.time:.4g}: L1 = {prof['l1']:.3f}")
+    ax.set_xlabel("r")
+    ax.set_ylabel("Sigma")
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(0.0, -0.15), frameon=False)
+
+
 def plot_state(scene, state, path):
-    """Two panels (t = 0 and now) of particle positions, plus Sigma(r) for an annulus."""
+    """Two panels (t = 0 and now) of particle positions, plus Sigma(r) for an annulus
+    (:func:`annulus_profile`: the rings' profile, the exact solution, their L1)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ringtheory import sph
 
     panels = 3 if scene.name == "annulus" else 2
+    from matplotlib.ticker import MaxNLocator
+
     fig, axes = plt.subplots(1, panels, figsize=(5 * panels, 5))
+    axes[1].sharex(axes[0])     # the two times on one scale: radii compare across panels
+    axes[1].sharey(axes[0])
     for ax, obj, label in ((axes[0], scene, "t = 0"), (axes[1], state, f"t = {state.time:.4g}")):
         x = obj.positions
         ax.scatter(x[:, 0], x[:, 1], s=1, c=scene.ring_index, cmap="viridis")
         ax.set_aspect("equal")
+        ax.xaxis.set_major_locator(MaxNLocator(5))
+        ax.yaxis.set_major_locator(MaxNLocator(5))
         ax.set_title(f"{scene.name}, {label}")
         ax.set_xlabel("x")
         ax.set_ylabel("y")
     if scene.name == "annulus":
-        import numpy as np
-
-        from ringtheory.spreading import surface_density
-
-        p = scene.params
-        rr = np.hypot(*state.positions.T)
-        lo, hi = min(rr.min(), p["r1"]), max(rr.max(), p["r2"])
-        # bins of the initial cell width over the particles' current extent
-        nb = max(1, int(round((hi - lo) / p["dr"])))
-        edges = np.linspace(lo, hi * (1 + 1e-12), nb + 1)
-        r, S = sph.binned_surface_density(state, edges=edges)
-        ax = axes[2]
-        ax.plot(r, S, "ko", ms=3, label="SPH (cells of width dr)")
-        grid = np.linspace(lo, hi, 400)
-        if state.time > 0:
-            theory = surface_density(grid, state.time, nu=p["nu"], r0=p["r0"], l=p["l"],
-                                     r1=p["r1"], r2=p["r2"])
-            ax.plot(grid, theory, "-", label="Lynden-Bell & Pringle")
-        ax.set_title(f"Sigma(r), t = {state.time:.4g}")
-        ax.set_xlabel("r")
-        ax.set_ylabel("Sigma")
-        ax.legend()
+        _plot_profile(axes[2], scene, state)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    fig.savefig(path, dpi=100, bbox_inches="tight")
     plt.close(fig)
     return path
+
+
+def _remove_empty(created):
+    """Remove the folders of ``created`` (made by this call, deepest first) that hold no
+    file: an empty ``snapshots/`` included."""
+    for folder in created:
+        for sub in (folder / "snapshots", folder):
+            try:
+                sub.rmdir()          # only an empty folder goes
+            except OSError:
+                pass
 
 
 def main(argv=None, *, registry=None):
@@ -256,12 +432,16 @@ def main(argv=None, *, registry=None):
     >>> main(["ring", "--gm", "-1", "--out", out])           # refused: exit code 2
     2
     """
+    from ringtheory._options import negative_values
+
     registry = _registry(registry)
     parser = build_parser(registry)
-    args = parser.parse_args(argv)
+    args = parser.parse_args(negative_values(sys.argv[1:] if argv is None else argv))
     from ringtheory import sph
 
     out = Path(args.out)
+    # a refused run leaves no folder behind: the ones this call creates are removed
+    created = [p for p in (out, *out.parents) if not p.exists()]
     try:
         from ringtheory._validation import positive_scalar
 
@@ -272,6 +452,7 @@ def main(argv=None, *, registry=None):
             _check_resume(registry, args, start)
             scene = start.scene
         else:
+            _check_cost(args, registry)     # before anything of the run's size exists
             scene = _scene(args, registry)
             start = scene
         _check_out(out, args.resume, start)
@@ -283,9 +464,10 @@ def main(argv=None, *, registry=None):
         period = rotation_period(a, scene.gm)
         t_end = args.t_end if args.t_end is not None else args.orbits * period
         t0 = time.perf_counter()
-        state = sph.run(start, t_end, dt=args.dt, progress=not args.no_progress,
+        state = sph.run(start, t_end, dt=args.dt, progress=not args.quiet,
                         snapshot_every=args.snapshot_every, snapshot_path=out / "snapshots")
     except ValueError as exc:
+        _remove_empty(created)
         print(f"ringtheory simulate: {exc}", file=sys.stderr)
         return 2
     except sph.NonFiniteStateError as exc:
