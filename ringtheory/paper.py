@@ -25,7 +25,11 @@ writes into the report directory (``--out DIR``, default ``paper_report``):
 
 Each claim's result is saved the moment it completes, and every SPH run is
 checkpointed as it goes, so an interrupted run resumed with the same ``--out``
-recomputes only what is missing.  The quick default uses reduced resolution,
+recomputes only what is missing (a damaged checkpoint is named and its run started
+again).  ``--only ID`` computes the claims named and rewrites ``ledger.json`` /
+``ledger.md`` from every result in the directory.  A claim whose computation raises is
+entered as ``error`` (no verdict), named on stderr with its reason, its traceback in
+``results/<id>.json``, and the command exits 1.  The quick default uses reduced resolution,
 stated in each claim's evidence: the annulus at 7 rings, fixed h = 1.5 dr, dr and 2 dr
 and adaptive h, each run until no later sample can change a verdict it feeds (the
 ``"claims"`` stop rule, :func:`ringtheory.experiments.annulus.readers_decided`, derived
@@ -79,6 +83,7 @@ import traceback
 
 from ringtheory import engine
 from ringtheory._io import WriteFailed, atomic_write_text
+from ringtheory._options import add_progress_flags, check_writable, negative_values
 from ringtheory.claims import (
     LEDGER_FIELDS,
     LEDGER_FLAGS,
@@ -91,7 +96,8 @@ from ringtheory.claims import (
 )
 
 __all__ = ["CANNOT_FAIL", "LEDGER_SCHEMA", "compute_claim", "ledger_document", "ledger_meta",
-           "main", "result_digest", "run_ledger", "summary_counts", "write_report"]
+           "main", "report_claims", "result_digest", "run_ledger", "source_digest",
+           "summary_counts", "write_report"]
 
 #: the JSON Schema of ``ledger.json`` (package data; the tests validate every ledger they
 #: write against it)
@@ -112,9 +118,11 @@ CANNOT_FAIL = "cannot fail"
 
 
 def summary_counts(claims):
-    """``{verdict: count, "cannot fail": count}``: each verdict's claims, zeros included,
-    except that a confirmation by a rule that cannot fail at its tolerance (``falsifiable``
-    False) counts under ``"cannot fail"``, not under ``"confirmed"``.
+    """``{verdict: count, "cannot fail": count, "error": count}``: each verdict's claims,
+    zeros included, except that a confirmation by a rule that cannot fail at its tolerance
+    (``falsifiable`` False) counts under ``"cannot fail"``, not under ``"confirmed"``; a
+    claim whose computation raised counts under ``"error"`` (no verdict, and outside the
+    falsifiability counts).
 
     Examples
     --------
@@ -123,13 +131,14 @@ def summary_counts(claims):
     >>> def claim(verdict, falsifiable):
     ...     return Claim("x", "c", "p", "t", verdict, "e", falsifiable=falsifiable)
     >>> summary_counts([claim("confirmed", True), claim("confirmed", False),
-    ...                 claim("not reproduced", True)])
-    {'confirmed': 1, 'corrected': 0, 'not reproduced': 1, 'cannot fail': 1}
+    ...                 claim("not reproduced", True), claim("error", None)])
+    {'confirmed': 1, 'corrected': 0, 'not reproduced': 1, 'cannot fail': 1, 'error': 1}
     """
-    from ringtheory.claims import LEDGER_VERDICTS
+    from ringtheory._report import ERROR, VERDICTS
 
-    counts = {v: 0 for v in LEDGER_VERDICTS}
+    counts = {v: 0 for v in VERDICTS}
     counts[CANNOT_FAIL] = 0
+    counts[ERROR] = 0
     for c in claims:
         counts[CANNOT_FAIL if c.cannot_fail else c.verdict] += 1
     return counts
@@ -137,7 +146,10 @@ def summary_counts(claims):
 
 def _summary_text(claims, zeros=False):
     """The summary in words: each verdict's count (confirmations by a rule that cannot
-    fail apart, with their ids), and how many rules cannot fail."""
+    fail apart, with their ids; errors counted, outside the falsifiability counts), and
+    how many rules cannot fail."""
+    from ringtheory._report import ERROR
+
     counts = summary_counts(claims)
     shown = [f"{n} {v}" for v, n in counts.items() if v != CANNOT_FAIL and (zeros or n)]
     text = ", ".join(shown) if shown else "no claims"
@@ -147,7 +159,7 @@ def _summary_text(claims, zeros=False):
                  f"not counted among the confirmations ({', '.join(ids)})")
     else:
         text += "; no rule that cannot fail at its tolerance"
-    unassessed = [c.id for c in claims if c.falsifiable is None]
+    unassessed = [c.id for c in claims if c.falsifiable is None and c.verdict != ERROR]
     if unassessed:
         text += (f"; {len(unassessed)} without a declared mutation ({', '.join(unassessed)})")
     return text
@@ -209,8 +221,10 @@ def _load_saved(config, claim_id):
         return None, f"{path} is damaged ({type(exc).__name__})"
     if not isinstance(saved, dict) or not isinstance(saved.get("claim"), dict):
         return None, f"{path} holds no result entry (expected an object with a 'claim')"
-    if saved.get("mode") != config.mode or saved.get("error"):
+    if saved.get("mode") != config.mode:
         return None, None
+    if saved.get("error"):
+        return None, f"its last attempt ended in an error ({path} holds the traceback)"
     if saved.get("incomplete"):
         return None, f"{path} was computed from runs the run budget paused"
     stored = saved["claim"]
@@ -239,28 +253,44 @@ def _load_saved(config, claim_id):
         return None, f"{path} holds no valid claim ({exc})"
 
 
-def _save(config, claim, seconds, error=False, engine="serial"):
+def _save(config, claim, seconds, error=False, engine="serial", traceback_text=""):
     stored = _stored_form(claim)
     # a claim read from runs the budget paused is kept for the report, not for resuming
     incomplete = bool((claim.data or {}).get("incomplete_runs"))
     payload = {"mode": config.mode, "seconds": seconds, "error": error,
                "incomplete": incomplete, "engine": engine,
                "digest": result_digest(stored, claim.id, config.mode), "claim": stored}
+    if error:
+        payload["traceback"] = traceback_text
     atomic_write_text(_result_path(config, claim.id), json.dumps(payload, indent=2))
 
 
 def _compute(config, cid):
-    """Run one claim; ``(claim, error)``, a failure turned into an honest entry."""
+    """Run one claim; ``(claim, traceback)``: a claim that raises becomes an ``error``
+    entry (:func:`ringtheory.claims.failed_claim`) whose evidence is the exception, with
+    its formatted traceback ("" for a claim that ran) for the result file."""
     try:
-        return get_claim_function(cid)(config), False
+        return get_claim_function(cid)(config), ""
     except WriteFailed:
         raise  # the disk failed, not the claim: the ledger stops, what it wrote stays
     except ImportError as exc:
         # a piece of the toolkit is absent: say so, and retry on resume
-        return failed_claim(cid, f"could not run: a toolkit module is missing ({exc})."), True
+        return (failed_claim(cid, f"could not run: a toolkit module is missing ({exc})."),
+                traceback.format_exc())
     except Exception as exc:  # report the failure honestly, keep going
-        tb = traceback.format_exc(limit=3)
-        return failed_claim(cid, f"the check raised {type(exc).__name__}: {exc}. {tb}"), True
+        return (failed_claim(cid, f"the computation raised {type(exc).__name__}: {exc}"),
+                traceback.format_exc())
+
+
+def _clip(text, width):
+    """``text`` on one line, cut to ``width`` characters with an ellipsis when longer."""
+    line = " ".join(str(text).split())
+    return line if len(line) <= width else line[:width - 1] + "\u2026"
+
+
+def _reason(claim):
+    """The one-line reason of an ``error`` entry, for the console."""
+    return _clip(claim.evidence, 160)
 
 
 def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budget_s=None,
@@ -277,7 +307,8 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budg
     Returns
     -------
     dict
-        ``claim`` (as the result file stores it) and ``error`` (bool).
+        ``claim`` (as the result file stores it), ``error`` (bool: the claim raised, its
+        verdict is ``error``) and ``traceback`` ("" unless it raised).
 
     Raises
     ------
@@ -297,11 +328,11 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budg
     switch = {} if claims_stop is None else {"claims_stop": claims_stop}
     config = LedgerConfig(full=full, out=pathlib.Path(out), progress=False, tiny=tiny,
                           run_budget_s=run_budget_s, executor=engine.task_executor(), **switch)
-    claim, error = _compute(config, claim_id)
-    return {"claim": _stored_form(claim), "error": error}
+    claim, tb = _compute(config, claim_id)
+    return {"claim": _stored_form(claim), "error": bool(tb), "traceback": tb}
 
 
-def run_ledger(config, ids=None, *, fresh=False, executor=None):
+def run_ledger(config, ids=None, *, fresh=False, executor=None, recomputed=None):
     """Compute (or load) every claim; return the list of :class:`Claim`.
 
     Parameters
@@ -317,6 +348,9 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
         ``config.executor``, else serially in this process.  On a cluster each claim is
         a task (:func:`compute_claim`) and ``config.out`` must be on a filesystem every
         worker sees.  ``executor.description`` is stored in each result file.
+    recomputed : list, optional
+        When given, the ids of the claims computed in this call (not resumed) are
+        appended to it, in order.
 
     A claim's saved result (``config.out/results/<id>.json``) is resumed when it was
     computed in ``config.mode`` by this toolkit version (its digest), finished, from runs
@@ -351,7 +385,10 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
     ids = known if ids is None else list(dict.fromkeys(ids))
     for cid in ids:
         if cid not in known:
-            raise ValueError(f"ids must name registered claims ({known}), got {cid!r}")
+            from ringtheory._options import did_you_mean
+
+            raise ValueError(f"ids must name registered claims: {cid!r} is not one"
+                             f"{did_you_mean(cid, known)}; the claims: {', '.join(known)}")
     executor = executor or getattr(config, "executor", None) or engine.SerialExecutor()
     where = executor.description
     config.out.mkdir(parents=True, exist_ok=True)
@@ -372,6 +409,8 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
         if why:
             config.log(f"[{number}/{len(ids)}] {cid}: saved result not used: {why}; recomputing")
         todo.append((number, cid))
+    if recomputed is not None:
+        recomputed.extend(cid for _, cid in todo)
     bar.show(force=True)
     if executor.client is None:
         previous = getattr(config, "executor", None)
@@ -383,9 +422,9 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
                 config.log(f"[{number}/{len(ids)}] {cid}: computing ({config.mode}) ...")
                 bar.started()
                 t0 = time.perf_counter()
-                claim, error = _compute(config, cid)
+                claim, tb = _compute(config, cid)
                 seconds = time.perf_counter() - t0
-                _save(config, claim, seconds, error=error, engine=where)
+                _save(config, claim, seconds, error=bool(tb), engine=where, traceback_text=tb)
                 config.log(f"[{number}/{len(ids)}] {cid}: {claim.verdict} ({seconds:.1f} s)")
                 found[cid] = claim
                 bar.finished(seconds)
@@ -408,12 +447,13 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
             cid = task.key
             if res.ok:
                 claim, error = Claim.from_dict(res.value["claim"]), res.value["error"]
+                tb = res.value.get("traceback", "")
             elif res.error.startswith(f"{WriteFailed.__name__}:"):
                 raise WriteFailed(res.error)  # a full disk on the worker: stop, keep the rest
             else:  # the engine lost the task: an honest entry, retried on resume
                 claim = failed_claim(cid, f"the task failed on the cluster: {res.error}")
-                error = True
-            _save(config, claim, res.seconds, error=error, engine=where)
+                error, tb = True, res.traceback
+            _save(config, claim, res.seconds, error=error, engine=where, traceback_text=tb)
             config.log(f"[{numbers[cid]}/{len(ids)}] {cid}: {claim.verdict} "
                        f"({res.seconds:.1f} s on {res.worker or 'the cluster'})")
             found[cid] = claim
@@ -427,6 +467,59 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None):
     claims = [found[cid] for cid in ids]
     config.log(f"ledger: {len(claims)} claims in {time.perf_counter() - t_all:.1f} s ({where})")
     return claims
+
+
+def report_claims(config, claims):
+    """Every claim the report directory holds: ``claims`` (just computed or resumed) and,
+    in the registry's order, the saved result of each other registered claim in
+    ``config.mode`` -- so a ``--only`` call adds to a report and never shrinks it.
+
+    A saved result is used when :func:`run_ledger` would resume it, or when it is the
+    ``error`` entry of a failed attempt (the report shows the failure); a result of
+    another mode, damaged or edited, is left out.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.claims import LedgerConfig
+    >>> from ringtheory.paper import report_claims, run_ledger
+    >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
+    >>> _ = run_ledger(config, ["eq7", "eq8"])
+    >>> [c.id for c in report_claims(config, run_ledger(config, ["eq8"]))]
+    ['eq7', 'eq8']
+    """
+    have = {c.id: c for c in claims}
+    out = []
+    for cid, *_ in REGISTRY:
+        if cid in have:
+            out.append(have[cid])
+            continue
+        saved, _ = _load_saved(config, cid)
+        if saved is None:
+            saved = _saved_error(config, cid)
+        if saved is not None:
+            out.append(saved)
+    return out
+
+
+def _saved_traceback(config, cid):
+    try:
+        return json.loads(_result_path(config, cid).read_text()).get("traceback", "")
+    except (OSError, ValueError, AttributeError):
+        return ""
+
+
+def _saved_error(config, cid):
+    """The ``error`` entry a failed attempt in ``config.mode`` saved, else None."""
+    try:
+        saved = json.loads(_result_path(config, cid).read_text())
+        if saved.get("mode") == config.mode and saved.get("error"):
+            claim = Claim.from_dict(saved["claim"])
+            return claim if claim.id == cid else None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, AttributeError, TypeError,
+            ValueError, KeyError):
+        pass
+    return None
 
 
 def _md_escape(text):
@@ -456,10 +549,37 @@ def _git_commit():
     return commit or None, dirty
 
 
+def source_digest():
+    """``"sha256:<hex>"`` of the package's own source: every ``.py`` and ``.json`` file
+    under the installed ``ringtheory`` folder, by relative path and content, in path
+    order.  It names the code that wrote a ledger however the package was installed
+    (``pip install .`` from a clone has no git commit), and equals the digest of the
+    checkout it came from.
+
+    Examples
+    --------
+    >>> from ringtheory.paper import source_digest
+    >>> d = source_digest()
+    >>> d.startswith("sha256:"), len(d)
+    (True, 71)
+    """
+    import hashlib
+
+    root = pathlib.Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    files = sorted(p for p in root.rglob("*") if p.suffix in (".py", ".json") and p.is_file()
+                   and "__pycache__" not in p.parts)
+    for p in files:
+        h.update(p.relative_to(root).as_posix().encode() + b"\0")
+        h.update(p.read_bytes() + b"\0")
+    return "sha256:" + h.hexdigest()
+
+
 def ledger_meta(claims, config, engine="serial"):
     """The ``meta`` block of ``ledger.json``: what produced the ledger, and its verdicts.
 
-    ``version`` (``ringtheory.__version__``), ``git_commit`` and ``git_dirty`` (tracked
+    ``version`` (``ringtheory.__version__``), ``source_digest`` (:func:`source_digest`,
+    there however the package was installed), ``git_commit`` and ``git_dirty`` (tracked
     files changed since that commit; both null outside a git checkout of the package),
     ``mode`` (quick / full / tiny), ``engine`` (as ``ledger.md`` records it: "serial",
     "dask LocalCluster, N worker processes", "dask scheduler ADDR"), ``date`` (UTC, ISO
@@ -477,8 +597,8 @@ def ledger_meta(claims, config, engine="serial"):
     >>> meta["mode"], meta["engine"]
     ('tiny', 'serial')
     >>> sorted(meta)            # doctest: +NORMALIZE_WHITESPACE
-    ['date', 'engine', 'git_commit', 'git_dirty', 'mode', 'summary', 'units', 'version',
-     'versions']
+    ['date', 'engine', 'git_commit', 'git_dirty', 'mode', 'source_digest', 'summary', 'units',
+     'version', 'versions']
     """
     import datetime
     import importlib.metadata
@@ -495,6 +615,7 @@ def ledger_meta(claims, config, engine="serial"):
     commit, dirty = _git_commit()
     return {
         "version": __version__,
+        "source_digest": source_digest(),
         "git_commit": commit,
         "git_dirty": dirty,
         "mode": config.mode,
@@ -532,6 +653,7 @@ def _md_meta(meta, config, claims):
     commit = ("not a git checkout" if meta["git_commit"] is None else
               f"git {meta['git_commit']}" + (" (with uncommitted changes)"
                                              if meta["git_dirty"] else ""))
+    commit += f"; source {meta['source_digest']}"
     units = meta["units"]
     return [
         f"Mode: **{meta['mode']}** (`ringtheory paper{' --full' if config.full else ''}`). "
@@ -545,7 +667,11 @@ def _md_meta(meta, config, claims):
     ]
 
 
-def _flag_word(falsifiable):
+def _flag_word(falsifiable, verdict=None):
+    from ringtheory._report import ERROR
+
+    if verdict == ERROR:
+        return "null (not assessed: the computation raised)"
     return {True: "true", False: "**false** (cannot fail at this tolerance)",
             None: "null (no mutation declared)"}[falsifiable]
 
@@ -586,14 +712,14 @@ def write_report(claims, config, engine="serial"):
               "tolerance and is not counted among the confirmations.", "",
               "| id | verdict | falsifiable | mutation |", "|---|---|---|---|"]
     for e in doc["claims"]:
-        lines.append(f"| {e['id']} | {e['verdict']} | {_flag_word(e['falsifiable'])} | "
+        lines.append(f"| {e['id']} | {e['verdict']} | {_flag_word(e['falsifiable'], e['verdict'])} | "
                      f"{_md_escape(e['mutation'])} |")
     lines.append("")
     for e, c in zip(doc["claims"], claims):
         lines += [f"## {e['id']}: {e['claim']}", "",
                   f"- paper: {e['paper_value']}", f"- toolkit: {e['toolkit_value']}",
                   f"- verdict: **{e['verdict']}**",
-                  f"- falsifiable: {_flag_word(e['falsifiable'])}; mutation: {e['mutation']}",
+                  f"- falsifiable: {_flag_word(e['falsifiable'], e['verdict'])}; mutation: {e['mutation']}",
                   "", e["evidence"], ""]
         for fig in c.figures:
             lines += [f"![{e['id']}]({fig})", ""]
@@ -605,7 +731,7 @@ def write_report(claims, config, engine="serial"):
 def _summary(claims):
     width = max((len(c.id) for c in claims), default=4)
     lines = [f"{c.id:<{width}}  {c.verdict:<15} "
-             + ("[cannot fail] " if c.cannot_fail else "") + c.toolkit_value[:90]
+             + ("[cannot fail] " if c.cannot_fail else "") + _clip(c.toolkit_value, 90)
              for c in claims]
     lines.append("summary: " + _summary_text(claims))
     return "\n".join(lines)
@@ -643,7 +769,10 @@ def report_lock(out):
 def main(argv=None):
     """``ringtheory paper [--full] [--out DIR] [--only ID] ...``: the ledger and its report.
 
-    Returns the exit code (0 when the report was written).
+    Returns the exit code: 0 when the report was written and every claim has a verdict;
+    1 when a claim's computation raised (its verdict is ``error``; the report is written,
+    the console names each with a one-line reason, and ``results/<id>.json`` holds the
+    traceback) or the report could not be written.
 
     Examples
     --------
@@ -654,6 +783,7 @@ def main(argv=None):
     eq7  confirmed ...
     summary: 1 confirmed; no rule that cannot fail at its tolerance
     engine: serial
+    recomputed: all 1 claims asked for
     report: ...ledger.md and ...ledger.json
     0
     >>> sorted(os.listdir(out))          # the lock file stays; its flock went with the process
@@ -687,9 +817,9 @@ def main(argv=None):
                              "it pauses at a checkpoint, the two claims read it as far as it "
                              "went and say whether the rest could change their verdict, and "
                              "the next call with a larger budget resumes it; default: no cap")
-    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    add_progress_flags(parser)
     parser.add_argument("--tiny", action="store_true", help=argparse.SUPPRESS)
-    args = parser.parse_args(argv)
+    args = parser.parse_args(negative_values(sys.argv[1:] if argv is None else argv))
     if args.workers is not None and args.workers < 1:
         parser.error(f"--workers must be a positive integer, got {args.workers}")
     out = pathlib.Path(args.out)
@@ -698,6 +828,10 @@ def main(argv=None):
     for name in ("ledger.json", "ledger.md"):
         if (out / name).is_dir():
             return _fail(f"cannot write the report: {str(out / name)!r} is a directory")
+    try:      # before any claim is computed
+        check_writable(out, "--out", kind="dir")
+    except ValueError as exc:
+        return _fail(str(exc))
     budget_s = None
     if args.run_budget is not None:
         from ringtheory._validation import positive_scalar
@@ -711,8 +845,12 @@ def main(argv=None):
     try:
         with report_lock(out), engine.open_executor(args.workers, args.scheduler) as executor:
             where = executor.description
-            claims = run_ledger(config, args.only, fresh=args.fresh, executor=executor)
-            json_path, md_path = write_report(claims, config, engine=where)
+            recomputed = []
+            claims = run_ledger(config, args.only, fresh=args.fresh, executor=executor,
+                                recomputed=recomputed)
+            # --only adds to the report: ledger.json / .md hold every result in DIR
+            report = report_claims(config, claims) if args.only else claims
+            json_path, md_path = write_report(report, config, engine=where)
     except ReportBusy as exc:
         return _fail(str(exc))
     except ValueError as exc:
@@ -726,5 +864,22 @@ def main(argv=None):
         return _fail(f"cannot write the report into {str(out)!r}: {exc}")
     print(_summary(claims))
     print(f"engine: {where}")
+    if recomputed and len(recomputed) == len(claims):
+        print(f"recomputed: all {len(claims)} claims asked for")
+    else:
+        names = ", ".join(recomputed[:8]) + (", \u2026" if len(recomputed) > 8 else "")
+        print(f"recomputed: {names or 'none'} ({len(recomputed)} of {len(claims)} asked "
+              f"for; the rest resumed from {config.out / 'results'})")
+    if len(report) != len(claims):
+        print(f"report: {len(report)} claims, {len(report) - len(claims)} of them from earlier "
+              "calls in the same directory")
     print(f"report: {md_path} and {json_path}")
-    return 0
+    from ringtheory._report import ERROR
+
+    failed = [c for c in claims if c.verdict == ERROR]
+    for c in failed:
+        print(f"ringtheory paper: {c.id}: error: {_reason(c)} (traceback in "
+              f"{_result_path(config, c.id)})", file=sys.stderr)
+        if args.verbose:
+            print(_saved_traceback(config, c.id), file=sys.stderr)
+    return 1 if failed else 0

@@ -594,16 +594,23 @@ def _plot(out, spec, rows, cols):
                 groups.setdefault(tuple(row[o] for o in others), []).append(row)
             numeric_x = all(isinstance(r[x_name], (int, float)) and not isinstance(r[x_name], bool)
                             for r in rows)
+            # a seed (or any value that is not a number) names a run, it is not a quantity:
+            # its points are not joined, and its ticks are its values
+            categorical = not numeric_x or "seed" in x_name.lower()
             for gkey, grp in groups.items():
                 pts = [(r[x_name], r[col]) for r in grp
                        if isinstance(r[col], (int, float)) and not isinstance(r[col], bool)]
                 if not pts:
                     continue
-                xs = [p[0] if numeric_x else str(p[0]) for p in pts]
+                xs = [str(p[0]) if categorical else p[0] for p in pts]
                 label = ", ".join(f"{o}={v}" for o, v in zip(others, gkey)) or None
-                ax.plot(xs, [p[1] for p in pts], "o-", label=label)
-            ax.set_xlabel(x_name)
-            if numeric_x and all(r[x_name] > 0 for r in rows):
+                ax.plot(xs, [p[1] for p in pts], "o" if categorical else "o-", label=label)
+            if numeric_x and not categorical and all(isinstance(r[x_name], int) for r in rows):
+                from matplotlib.ticker import MaxNLocator
+
+                ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+            ax.set_xlabel(x_name + (" (each a separate run)" if categorical else ""))
+            if numeric_x and not categorical and all(r[x_name] > 0 for r in rows):
                 span = max(r[x_name] for r in rows) / min(r[x_name] for r in rows)
                 if span >= 100:
                     ax.set_xscale("log")
@@ -619,6 +626,43 @@ def _plot(out, spec, rows, cols):
         plt.close(fig)
         paths.append(path)
     return paths
+
+
+def _check_cost(spec, args, prog):
+    """Estimate every SPH run of the grid (:func:`ringtheory.sph.cli.estimate_scene_cost`)
+    before any starts: print the total past a minute (any with --verbose), and refuse a
+    grid with a run whose memory exceeds what the machine has free (unless --force)."""
+    import itertools
+
+    if "experiment" in spec:
+        return
+    from ringtheory.sph.cli import estimate_scene_cost
+    from ringtheory.sph.cost import _bytes, _duration, available_memory
+
+    names = list(spec["axes"])
+    costs = []
+    for values in itertools.product(*(spec["axes"][n] for n in names)):
+        point = dict(zip(names, values))
+        cost = estimate_scene_cost(spec["scene"], {**spec["fixed"], **point},
+                                   t_end=spec["t_end"])
+        if cost is not None:
+            costs.append((point, cost))
+    if not costs:
+        return
+    total = sum(c.seconds for _, c in costs)
+    point, big = max(costs, key=lambda pc: pc[1].memory)
+    what = ", ".join(f"{k}={v}" for k, v in point.items()) or "the run"
+    free = available_memory()
+    too_big = free is not None and big.memory > free
+    if too_big or args.verbose or (total > 60 and not args.quiet):
+        print(f"{prog}: estimate: ~{_duration(total)} of CPU for {len(costs)} runs; the "
+              f"largest ({what}): {big.describe()}", file=sys.stderr)
+    if too_big:
+        message = (f"the run {what} would need ~{_bytes(big.memory)} of memory, more than "
+                   f"the {_bytes(free)} free")
+        if not args.force:
+            raise ValueError(f"refused: {message}; --force runs the grid anyway")
+        print(f"{prog}: warning: {message}; running it (--force)", file=sys.stderr)
 
 
 def _fail(prog, message, code=1):
@@ -656,8 +700,13 @@ def main(argv=None):
                        help="start a local dask cluster of N worker processes")
     group.add_argument("--scheduler", metavar="ADDR",
                        help="use a running dask scheduler, tcp://HOST:PORT")
-    parser.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    args = parser.parse_args(argv)
+    from ringtheory._options import add_progress_flags, check_writable, negative_values
+
+    parser.add_argument("--force", action="store_true",
+                        help="run even when a run's memory estimate (ringtheory.sph.cost) "
+                             "exceeds what the machine has free")
+    add_progress_flags(parser)
+    args = parser.parse_args(negative_values(sys.argv[1:] if argv is None else argv))
     if args.workers is not None and args.workers < 1:
         parser.error(f"--workers must be a positive integer, got {args.workers}")
     try:
@@ -667,6 +716,14 @@ def main(argv=None):
     out = pathlib.Path(args.out)
     if out.exists() and not out.is_dir():
         return _fail(prog, f"--out {str(out)!r} is an existing file, not a directory")
+    try:      # before any run starts
+        check_writable(out, "--out", kind="dir")
+    except ValueError as exc:
+        return _fail(prog, f"cannot write into {str(out)!r}: {exc}")
+    try:
+        _check_cost(spec, args, prog)
+    except ValueError as exc:
+        return _fail(prog, str(exc), 2)
     try:
         # one sweep per DIR: two would compute every task twice (no file is corrupted,
         # each is replaced whole, but the CPU-hours of a long grid are spent twice)
@@ -677,8 +734,13 @@ def main(argv=None):
                 if not args.quiet:
                     print(f"{prog}: {len(tasks)} runs on {executor.description}",
                           file=sys.stderr)
+                # progress names each run by its parameters (its key only with --verbose)
+                names = {t.key: ", ".join(f"{k}={v}" for k, v in p.items()) or t.key
+                         for t, p in zip(tasks, points)}
+                if args.verbose:
+                    names = {k: f"{v} ({k})" for k, v in names.items()}
                 results = _engine.run_tasks(tasks, executor, out=out / "tasks",
-                                            progress=not args.quiet)
+                                            progress=not args.quiet, names=names)
             rows, cols = _write_table(out, spec, points, results)
             charts = _plot(out, spec, rows, cols)
     except SweepBusy as exc:
@@ -695,6 +757,8 @@ def main(argv=None):
           f"from {out / 'tasks'}, {len(failed)} failed", file=sys.stderr)
     for r in failed:
         print(f"{prog}: {r.key} failed: {r.error}", file=sys.stderr)
+        if args.verbose:
+            print(r.traceback, file=sys.stderr)
     print(f"table: {out / 'table.csv'} and {out / 'table.json'}; charts: "
           + ", ".join(p.name for p in charts))
     return 1 if failed else 0

@@ -595,8 +595,12 @@ def claim_fig2(config):
 
     x = fig2_run(config)
     h, width, fig_periods, runs = x["h"], x["width"], x["periods"], x["runs"]
+    # constrained layout keeps each panel's labels clear of its neighbours' ticks; the
+    # lower rows are r - mean r in units of h, so no axis needs an offset (a bare "1.5e-4"
+    # above the axis read as unexplained) and each row compares on one scale (shared y)
     fig, axes = plt.subplots(2 * len(runs), len(fig_periods),
-                             figsize=(4 * len(fig_periods), 3.75 * 2 * len(runs)), squeeze=False)
+                             figsize=(4 * len(fig_periods), 3.75 * 2 * len(runs)),
+                             layout="constrained", sharey="row", squeeze=False)
     for row, r in enumerate(runs):
         for col, (t, pos, ecc) in enumerate(r["snapshots"]):
             ax = axes[2 * row, col]
@@ -604,14 +608,19 @@ def claim_fig2(config):
             ax.set_aspect("equal")
             ax.set_xlim(-1.1, 1.1)
             ax.set_ylim(-1.1, 1.1)
+            ax.set_xlabel("x")
+            ax.set_ylabel("y")
             ax.set_title(f"{r['precision']} set-up, {t:g} rotation periods", fontsize=9)
             ax2 = axes[2 * row + 1, col]
             phi = np.arctan2(pos[:, 1], pos[:, 0])
-            ax2.plot(phi, np.hypot(pos[:, 0], pos[:, 1]) - RING.radius, ".", ms=3)
-            ax2.set_xlabel("azimuth")
-            ax2.set_ylabel("r - a")
-            ax2.set_title(f"rms width {r['records'][col]['width']:.2e}, rms e {ecc:.2e}",
-                          fontsize=9)
+            rad = np.hypot(pos[:, 0], pos[:, 1])
+            # about the ring's own mean radius, whose drift from a is in the title
+            ax2.plot(phi, (rad - rad.mean()) / h, ".", ms=3)
+            ax2.ticklabel_format(axis="y", useOffset=False)
+            ax2.set_xlabel("azimuth (rad)")
+            ax2.set_ylabel("(r - mean r) / h")
+            ax2.set_title(f"rms width {r['records'][col]['width']:.2e}, rms e {ecc:.2e}\n"
+                          f"mean r - a = {rad.mean() - RING.radius:.2e}", fontsize=9)
     fig.suptitle(f"Fig. 2: single ring, {_ring_text()}, seeded by its set-up's round-off")
     name = "fig2_ring.png"
     fig.savefig(config.out / name, dpi=100, bbox_inches="tight")
