@@ -637,7 +637,7 @@ def _check_cost(spec, args, prog):
     if "experiment" in spec:
         return
     from ringtheory.sph.cli import estimate_scene_cost
-    from ringtheory.sph.cost import _bytes, _duration, available_memory
+    from ringtheory.sph.cost import _duration, check_fits
 
     names = list(spec["axes"])
     costs = []
@@ -652,17 +652,9 @@ def _check_cost(spec, args, prog):
     total = sum(c.seconds for _, c in costs)
     point, big = max(costs, key=lambda pc: pc[1].memory)
     what = ", ".join(f"{k}={v}" for k, v in point.items()) or "the run"
-    free = available_memory()
-    too_big = free is not None and big.memory > free
-    if too_big or args.verbose or (total > 60 and not args.quiet):
-        print(f"{prog}: estimate: ~{_duration(total)} of CPU for {len(costs)} runs; the "
-              f"largest ({what}): {big.describe()}", file=sys.stderr)
-    if too_big:
-        message = (f"the run {what} would need ~{_bytes(big.memory)} of memory, more than "
-                   f"the {_bytes(free)} free")
-        if not args.force:
-            raise ValueError(f"refused: {message}; --force runs the grid anyway")
-        print(f"{prog}: warning: {message}; running it (--force)", file=sys.stderr)
+    check_fits(big.memory, f"~{_duration(total)} of CPU for {len(costs)} runs; the largest "
+               f"({what}): {big.describe()}", total, prog=prog, what=f"the run {what}",
+               force=args.force, verbose=args.verbose, quiet=args.quiet)
 
 
 def _fail(prog, message, code=1):

@@ -212,21 +212,13 @@ def estimate_cost(args, registry=None):
 def _check_cost(args, registry):
     """Print the estimate of a run over a minute (any run with --verbose); refuse one
     whose memory estimate exceeds what the machine has free, unless --force."""
-    from ringtheory.sph.cost import _bytes, available_memory
+    from ringtheory.sph.cost import check_fits
 
     cost = estimate_cost(args, registry)
     if cost is None:
         return
-    free = available_memory()
-    too_big = free is not None and cost.memory > free
-    if too_big or args.verbose or (cost.seconds > 60 and not args.quiet):
-        print(f"ringtheory simulate: estimate: {cost.describe()}", file=sys.stderr)
-    if too_big:
-        message = (f"the run would need ~{_bytes(cost.memory)} of memory, more than the "
-                   f"{_bytes(free)} free")
-        if not args.force:
-            raise ValueError(f"refused: {message}; --force runs it anyway")
-        print(f"ringtheory simulate: warning: {message}; running it (--force)", file=sys.stderr)
+    check_fits(cost.memory, cost.describe(), cost.seconds, prog="ringtheory simulate",
+               force=args.force, verbose=args.verbose, quiet=args.quiet)
 
 
 def _given(args, registry):

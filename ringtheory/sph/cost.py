@@ -134,3 +134,33 @@ def available_memory():
         return float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
     except (ValueError, OSError, AttributeError):
         return None
+
+
+def check_fits(memory, estimate, seconds, *, prog, what="the run", force=False, verbose=False,
+               quiet=False, free=None):
+    """Print ``estimate`` for work over a minute (any with ``verbose``) and refuse work whose
+    ``memory`` (bytes) exceeds the memory free (:func:`available_memory`, or ``free``)
+    with a ValueError, unless ``force`` (then a warning).  The one guard of ``simulate``
+    and ``sweep``.
+
+    Examples
+    --------
+    >>> from ringtheory.sph.cost import check_fits
+    >>> try:
+    ...     check_fits(1e15, "1 PB", 10.0, prog="demo", free=1e9)
+    ... except ValueError as e:
+    ...     print(e)
+    refused: the run would need ~1e+03 TB of memory, more than the 1 GB free; --force runs it anyway
+    """
+    import sys
+
+    free = available_memory() if free is None else free
+    too_big = free is not None and memory > free
+    if too_big or verbose or (seconds > 60 and not quiet):
+        print(f"{prog}: estimate: {estimate}", file=sys.stderr)
+    if too_big:
+        message = (f"{what} would need ~{_bytes(memory)} of memory, more than the "
+                   f"{_bytes(free)} free")
+        if not force:
+            raise ValueError(f"refused: {message}; --force runs it anyway")
+        print(f"{prog}: warning: {message}; running it (--force)", file=sys.stderr)
