@@ -43,6 +43,7 @@ from ringtheory.experiments.annulus_reynolds import (
     COUPLING_EXPLANATION,
     LINEAR_EXPLANATION,
     LINEAR_MARGIN,
+    SHIFTED_VARIANT,
     by_configuration,
     configuration_name,
     convergence_reynolds,
@@ -664,7 +665,8 @@ def claim_breakup_origin(config):
     statement = PrintedStatement()
     runs = _reproduces(scan_series(config), statement)
     factor = convergence_reynolds(runs, s["main_rings"])
-    method = tuple(f"cut {c:g}h" for c in (3.0, 4.0)) + ("unstaggered", "phase seed 1")
+    method = tuple(f"cut {c:g}h" for c in (3.0, 4.0)) + ("unstaggered", "phase seed 1",
+                                                         SHIFTED_VARIANT)
     shift_rule = OnsetShift(method)
     rule = BreakupOrigin()
     expl = [{"configuration": configuration_name(x), "reynolds": x["reynolds"],

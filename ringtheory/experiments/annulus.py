@@ -357,7 +357,8 @@ def adaptive_supported():
 
 
 def make_scene(n_rings, h_factor=MAIN_H, smoothing="fixed", *, gm=1.0, support=None,
-               stagger=True, phase_seed=None, radial_velocity="pringle", switch=False):
+               stagger=True, phase_seed=None, radial_velocity="pringle", switch=False,
+               kernel="cut"):
     """The paper's annulus at ``n_rings`` rings, ``h = h_factor`` ring spacings: the one
     scene factory of every annulus experiment.
 
@@ -370,7 +371,8 @@ def make_scene(n_rings, h_factor=MAIN_H, smoothing="fixed", *, gm=1.0, support=N
     over one particle spacing), another lattice of the same rings; ``radial_velocity``
     (``"pringle"``, ``"zero"`` or ``"torque"``) and ``switch`` (Monaghan's) as for
     :func:`ringtheory.sph.annulus`, the set-up variants of
-    :mod:`ringtheory.experiments.annulus_setup`.
+    :mod:`ringtheory.experiments.annulus_setup`; ``kernel`` (``"cut"``, ``"shifted"``,
+    ``"shifted_force"``) as for :class:`ringtheory.sph.Scene`.
 
     Examples
     --------
@@ -393,6 +395,8 @@ def make_scene(n_rings, h_factor=MAIN_H, smoothing="fixed", *, gm=1.0, support=N
         kw["gm"] = gm
     if support is not None:
         kw["support"] = support
+    if kernel != "cut":
+        kw["kernel"] = kernel
     if not stagger:
         kw["stagger"] = False
     if radial_velocity != "pringle":
@@ -714,14 +718,15 @@ def inner_edge_onset(records, dr, threshold=BREAKUP_SCATTER, ring=0):
 
 
 def _series_key(n_rings, smoothing, h_factor, stop, times, support, gm=1.0, dt_factor=1.0,
-                stagger=True, phase_seed=None):
+                stagger=True, phase_seed=None, kernel="cut"):
     # v4: records carry the particle positions at and after the break-up.  The G M, dt and
     # lattice variants are named only when they differ from the default, so that the runs
     # at G M = 1 keep their folders (and a resumed ledger its runs)
     extra = "".join((f"_gm{gm:.6g}" if gm != 1.0 else "",
                      f"_dt{dt_factor:g}" if dt_factor != 1.0 else "",
                      "_nostagger" if not stagger else "",
-                     f"_phase{phase_seed}" if phase_seed is not None else ""))
+                     f"_phase{phase_seed}" if phase_seed is not None else "",
+                     f"_{kernel}" if kernel != "cut" else ""))
     return (f"annulus_series_v4_n{n_rings}_{smoothing}_h{h_factor:g}dr_cut{support:g}h_"
             f"{stop or 'nostop'}_n{len(times)}_tmax{times[-1]:.5g}{extra}")
 
@@ -747,7 +752,7 @@ def _first_rings(crossing):
 
 
 def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, support=None,
-                dt_factor=1.0, stagger=True, phase_seed=None):
+                dt_factor=1.0, stagger=True, phase_seed=None, kernel="cut"):
     """One long annulus run and everything ``fig1`` and ``inner_edge_onset`` read from it.
 
     Parameters
@@ -772,6 +777,9 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
         time-step convergence check).
     stagger, phase_seed
         The ring lattice (:func:`make_scene`).
+    kernel : {"cut", "shifted", "shifted_force"}
+        The kernel at its cut (:class:`ringtheory.sph.Scene`); named in the run's key only
+        when it is not the default.
 
     Returns
     -------
@@ -819,14 +827,14 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
             "nominal_h_over_dr": float(h_factor), "stop_rule": stop}
     variant = {"gm": float(gm), "nu": ANNULUS.nu, "reynolds": reynolds_number(gm),
                "dt_factor": float(dt_factor), "stagger": bool(stagger),
-               "phase_seed": phase_seed}
+               "phase_seed": phase_seed, "kernel": kernel}
     if smoothing == "adaptive" and not adaptive_supported():
         reason = ("ringtheory.sph.annulus has no 'smoothing' argument in this build, so no "
                   "adaptive-h annulus can be made")
         config.log(f"    annulus {n_rings} rings adaptive h: skipped ({reason})")
         return dict(base, skipped=reason)
     scene = make_scene(n_rings, h_factor, smoothing, gm=gm, support=support, stagger=stagger,
-                       phase_seed=phase_seed)
+                       phase_seed=phase_seed, kernel=kernel)
     variant["support"] = float(scene.support)
     dr, h = scene.params["dr"], scene.h
     masses = np.bincount(np.asarray(scene.ring_index), weights=np.asarray(scene.masses))
@@ -889,7 +897,7 @@ def long_series(config, n_rings, smoothing, h_factor, stop, times, *, gm=1.0, su
                 and stop_reason(stop, now, gm=gm))
 
     key = _series_key(n_rings, smoothing, h_factor, stop, times, scene.support, gm, dt_factor,
-                      stagger, phase_seed)
+                      stagger, phase_seed, kernel)
     label = f"annulus {n_rings} rings {smoothing} h={h_factor:g}dr" + (
         f" Re={variant['reynolds']:.3g}" if gm != 1.0 else "")
     records, _ = checkpointed_series(

@@ -541,6 +541,10 @@ def convergence_reynolds(runs, n_rings):
     return best["reynolds_factor"]
 
 
+#: the convergence variant with the kernel and its force shifted to zero at the cut
+SHIFTED_VARIANT = "shifted force"
+
+
 def convergence_runs(config, factor, n_rings, more_rings, full_statement=False):
     """The convergence checks at Reynolds factor ``factor``: the base run and its variants.
 
@@ -553,7 +557,8 @@ def convergence_runs(config, factor, n_rings, more_rings, full_statement=False):
     -------
     dict
         ``{"base", "dt/2", "cut 3h", "cut 4h", "unstaggered", "phase seed 1",
-        "<more_rings> rings"}`` -> run (``long_series``), at fixed h = 1.5 dr.
+        "shifted force", "<more_rings> rings"}`` -> run (``long_series``), at fixed
+        h = 1.5 dr.
 
     Examples
     --------
@@ -563,7 +568,7 @@ def convergence_runs(config, factor, n_rings, more_rings, full_statement=False):
     >>> config = LedgerConfig(tiny=True, out=tempfile.mkdtemp(), progress=False)
     >>> runs = convergence_runs(config, 30, 3, 4)
     >>> list(runs)
-    ['base', 'dt/2', 'cut 3h', 'cut 4h', 'unstaggered', 'phase seed 1', '4 rings']
+    ['base', 'dt/2', 'cut 3h', 'cut 4h', 'unstaggered', 'phase seed 1', 'shifted force', '4 rings']
     >>> runs["cut 3h"]["support"], runs["dt/2"]["dt_factor"], runs["4 rings"]["n_rings"]
     (3.0, 0.5, 4)
     """
@@ -574,6 +579,9 @@ def convergence_runs(config, factor, n_rings, more_rings, full_statement=False):
         variants[f"cut {cut:g}h"] = {"support": cut}
     variants["unstaggered"] = {"stagger": False}
     variants[f"phase seed {PHASE_SEED}"] = {"phase_seed": PHASE_SEED}
+    # the kernel and its force shifted to zero at the cut: the cut's jump, a seed of the
+    # break-up, removed (ringtheory.sph.kernel)
+    variants[SHIFTED_VARIANT] = {"kernel": "shifted_force"}
     out = {"base": _run(config, s, n_rings, "fixed", MAIN_H, factor)}
     out.update({name: _run(config, s, n_rings, "fixed", MAIN_H, factor, stop=stop, **kw)
                 for name, kw in variants.items()})
