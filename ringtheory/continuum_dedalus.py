@@ -30,7 +30,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ringtheory import _validation as V
-from ringtheory.model import kepler_frequency, rotation_period
+from ringtheory.model import rotation_period
 from ringtheory.paper_setup import ANNULUS
 
 __all__ = ["ContinuumSetup", "LeadingMode", "eigenmodes", "leading_modes", "compare_with"]
@@ -258,9 +258,8 @@ class LeadingMode:
     tail, ring_fraction : float
         Its resolution and its share of mass-weighted energy in [r1, r2].
     spreading_rate : float
-        The frozen profile's own rate of change, max over [r1, r2] of ``|d ln Sigma0/dt|``
-        from the continuity equation: a growth much slower than this is not a fair
-        answer of the frozen-background problem.
+        The frozen profile's own rate of change (:func:`spreading_rate`): a growth much
+        slower than this is not a fair answer of the frozen-background problem.
     """
 
     m: int
@@ -277,19 +276,21 @@ class LeadingMode:
 
 
 def spreading_rate(setup):
-    """Max over [r1, r2] of ``|d ln Sigma0/dt| = |u_r0 dq0/dr + (1/r) d(r u_r0)/dr|``.
+    """The frozen profile's own rate of change: the mass-weighted rms over [r1, r2] of
+    ``d ln Sigma0/dt = -(u_r0 dq0/dr + (1/r) d(r u_r0)/dr)`` (continuity, axisymmetric).
 
     Examples
     --------
     >>> from ringtheory.continuum_dedalus import ContinuumSetup, spreading_rate
-    >>> round(spreading_rate(ContinuumSetup()), 3)     # ~ 12 nu / l^2 (4.8) at the edges
-    6.244
+    >>> round(spreading_rate(ContinuumSetup()), 2)     # the paper's Gaussian at t = 0
+    3.06
     """
     r = np.linspace(ANNULUS.r1, ANNULUS.r2, 2001)
     ur, _ = setup.background(r)
-    flux = r * ur
-    dflux = np.gradient(flux, r, edge_order=2)
-    return float(np.max(np.abs(ur * setup.dlog_sigma(r) + dflux / r)))
+    dflux = np.gradient(r * ur, r, edge_order=2)
+    rate = ur * setup.dlog_sigma(r) + dflux / r
+    w = np.exp(setup.log_sigma(r)) * r
+    return float(np.sqrt(np.trapezoid(w * rate**2, r) / np.trapezoid(w, r)))
 
 
 def _analyse(solver, f, sp, setup, nr, candidates):
@@ -421,7 +422,7 @@ def leading_modes(ms=range(17), *, nr=96, setup=None, candidates=40, **kw):
     return out
 
 
-def compare_with(rates_by_m, *, nr=96, setup=None, **kw):
+def compare_with(rates_by_m, *, nr=96, setup=None, ours=None, **kw):
     """Relative differences between other growth rates and this module's, m by m.
 
     Parameters
@@ -432,6 +433,8 @@ def compare_with(rates_by_m, *, nr=96, setup=None, **kw):
         discretisation of the same problem (for example ``ringtheory.global_modes``).
     nr, setup, **kw
         The problem, as :func:`leading_modes` (it must be the same background and stress).
+    ours : dict, optional
+        A :func:`leading_modes` result to compare with instead of computing one.
 
     Returns
     -------
@@ -455,7 +458,11 @@ def compare_with(rates_by_m, *, nr=96, setup=None, **kw):
             others[m] = complex(V.as_finite(v, f"rates_by_m[{m}]", dtype=complex))
         else:
             others[m] = complex(V.finite_scalar(v, f"rates_by_m[{m}]"))
-    ours = leading_modes(sorted(others), nr=nr, setup=setup, **kw)
+    if ours is None:
+        ours = leading_modes(sorted(others), nr=nr, setup=setup, **kw)
+    missing = sorted(set(others) - set(ours))
+    if missing:
+        raise ValueError(f"ours has no mode for m = {missing}")
     table = {}
     for m, o in others.items():
         mode = ours[m]

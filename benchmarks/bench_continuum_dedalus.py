@@ -1,0 +1,87 @@
+"""Growth rates of the annulus's modes from the Dedalus eigenvalue problem, and their cost.
+
+For each bulk-over-shear ratio zeta/nu (2D convention), each G M (Re = sqrt(G M r1)/nu at
+the paper's nu) and each radial resolution nr, the fastest-growing resolved mode in [r1, r2]
+of every m (``ringtheory.continuum_dedalus.leading_modes``) and the seconds each m took
+(building Dedalus's matrices dominates; the machine's load makes them noisy).  Writes
+``OUT/continuum_dedalus.json`` and prints one table row per (zeta/nu, gm, m) with the rate
+at each nr and the relative change between the two highest nr (the convergence).
+
+Run (about 10 s per m and nr on a loaded core; the default set is ~40 minutes)::
+
+    OMP_NUM_THREADS=1 python benchmarks/bench_continuum_dedalus.py --out benchmarks/out
+    python benchmarks/bench_continuum_dedalus.py --ms 0 1 --gm 1 --nr 32 48 --zeta 2  # tiny
+"""
+import argparse
+import json
+import math
+import pathlib
+import time
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--ms", type=int, nargs="+", default=list(range(17)))
+    p.add_argument("--gm", type=float, nargs="+", default=[1.0, 100.0, 900.0])
+    p.add_argument("--zeta", type=float, nargs="+", default=[2.0, 1 / 3, 0.0])
+    p.add_argument("--nr", type=int, nargs="+", default=[96, 128])
+    p.add_argument("--out", default="bench_out")
+    a = p.parse_args(argv)
+
+    from ringtheory.continuum_dedalus import ContinuumSetup, leading_modes, spreading_rate
+
+    out = pathlib.Path(a.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for z in a.zeta:
+        for gm in a.gm:
+            setup = ContinuumSetup(zeta_over_nu=z, gm=gm)
+            per_nr = {}
+            for nr in a.nr:
+                for m in a.ms:
+                    t0 = time.perf_counter()
+                    mode = leading_modes([m], nr=nr, setup=setup)[m]
+                    dt = time.perf_counter() - t0
+                    per_nr.setdefault(nr, {})[m] = (mode, dt)
+            for m in a.ms:
+                rates = {nr: per_nr[nr][m][0] for nr in a.nr}
+                row = {"zeta_over_nu": z, "gm": gm, "reynolds": setup.reynolds, "m": m,
+                       "spreading_rate": spreading_rate(setup),
+                       "seconds": {str(nr): per_nr[nr][m][1] for nr in a.nr}}
+                for nr, mode in rates.items():
+                    row[f"s_nr{nr}"] = None if mode is None else [mode.s.real, mode.s.imag]
+                    row[f"efolds_per_period_nr{nr}"] = None if mode is None else \
+                        mode.efolds_per_period
+                hi = [rates[nr] for nr in sorted(a.nr)[-2:]]
+                if len(a.nr) > 1 and all(x is not None for x in hi):
+                    row["relative_change"] = abs(hi[1].s - hi[0].s) / abs(hi[1].s)
+                else:
+                    row["relative_change"] = None
+                rows.append(row)
+                best = rates[max(a.nr)]
+                rate = "none" if best is None else f"{best.s.real:+.6e}"
+                ef = "" if best is None else f"{best.efolds_per_period:+.4f}"
+                rc = row["relative_change"]
+                rcs = "-" if rc is None else f"{rc:.1e}"
+                secs = " ".join(f"{per_nr[nr][m][1]:.1f}" for nr in a.nr)
+                print(f"zeta/nu={z:.3f} gm={gm:g} Re={setup.reynolds:.0f} m={m:2d} "
+                      f"Re(s)={rate} e-folds/rev(r1)={ef} change={rcs} seconds={secs}",
+                      flush=True)
+    meta = {"nu": ContinuumSetup().nu, "ms": a.ms, "nr": a.nr,
+            "note": "Re(s) > 0 grows; e-folds per rotation period at r1; relative_change "
+                    "|s(nr_max) - s(nr_prev)| / |s(nr_max)|"}
+    (out / "continuum_dedalus.json").write_text(json.dumps({"meta": meta, "rows": rows},
+                                                           indent=1, default=_num))
+    print(f"wrote {out / 'continuum_dedalus.json'}")
+
+
+def _num(x):
+    if isinstance(x, complex):
+        return [x.real, x.imag]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    raise TypeError(type(x))
+
+
+if __name__ == "__main__":
+    main()
