@@ -7,9 +7,11 @@ of every m (``ringtheory.continuum_dedalus.leading_modes``) and the seconds each
 ``OUT/continuum_dedalus.json`` and prints one table row per (zeta/nu, gm, m) with the rate
 at each nr and the relative change between the two highest nr (the convergence).
 
-Run (about 10 s per m and nr on a loaded core; the default set is ~40 minutes)::
+Run (3-10 s per m and nr; 153 cases per nr by default)::
 
-    OMP_NUM_THREADS=1 python benchmarks/bench_continuum_dedalus.py --out benchmarks/out
+    OMP_NUM_THREADS=1 python benchmarks/bench_continuum_dedalus.py --nr 96 --out a
+    OMP_NUM_THREADS=1 python benchmarks/bench_continuum_dedalus.py --nr 128 --out b \
+        --against a/continuum_dedalus.json
     python benchmarks/bench_continuum_dedalus.py --ms 0 1 --gm 1 --nr 32 48 --zeta 2  # tiny
 """
 import argparse
@@ -26,10 +28,19 @@ def main(argv=None):
     p.add_argument("--zeta", type=float, nargs="+", default=[2.0, 1 / 3, 0.0])
     p.add_argument("--nr", type=int, nargs="+", default=[96, 128])
     p.add_argument("--out", default="bench_out")
+    p.add_argument("--against", default=None,
+                   help="a previous run's continuum_dedalus.json (another nr): each row's "
+                        "relative change is taken against its rate of the same case")
     a = p.parse_args(argv)
 
     from ringtheory.continuum_dedalus import ContinuumSetup, leading_modes, spreading_rate
 
+    before = {}
+    if a.against:
+        for row in json.loads(pathlib.Path(a.against).read_text())["rows"]:
+            key = [k for k in row if k.startswith("s_nr") and row[k] is not None]
+            if key:
+                before[(row["zeta_over_nu"], row["gm"], row["m"])] = complex(*row[key[-1]])
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
@@ -53,8 +64,11 @@ def main(argv=None):
                     row[f"efolds_per_period_nr{nr}"] = None if mode is None else \
                         mode.efolds_per_period
                 hi = [rates[nr] for nr in sorted(a.nr)[-2:]]
+                prev = before.get((z, gm, m))
                 if len(a.nr) > 1 and all(x is not None for x in hi):
                     row["relative_change"] = abs(hi[1].s - hi[0].s) / abs(hi[1].s)
+                elif prev is not None and hi[-1] is not None:
+                    row["relative_change"] = abs(hi[-1].s - prev) / abs(hi[-1].s)
                 else:
                     row["relative_change"] = None
                 rows.append(row)

@@ -33,7 +33,8 @@ from ringtheory import _validation as V
 from ringtheory.model import rotation_period
 from ringtheory.paper_setup import ANNULUS
 
-__all__ = ["ContinuumSetup", "LeadingMode", "eigenmodes", "leading_modes", "compare_with"]
+__all__ = ["ContinuumSetup", "LeadingMode", "eigenmodes", "leading_modes", "compare_with", "spreading_rate",
+           "RESOLVED_TAIL", "RING_SHARE"]
 
 
 @dataclass(frozen=True)
@@ -64,6 +65,15 @@ class ContinuumSetup:
         (solid body, a test case) or 0.
     radial_flow : bool
         Pringle's ``u_r0 = -3 nu [(1 + beta) dq/dr + 1/(2r)]`` (True) or 0.
+    inner, outer : float, optional
+        Explicit domain radii (instead of ``r0 -+ half_width l``).
+
+    Examples
+    --------
+    >>> from ringtheory.continuum_dedalus import ContinuumSetup
+    >>> s = ContinuumSetup(gm=100.0, zeta_over_nu=0.0)
+    >>> round(s.reynolds), s.radii                    # Re = 10 Re_1; r0 -+ 5 l
+    (35777, (0.725, 0.975))
     """
 
     nu: float = ANNULUS.nu
@@ -260,6 +270,14 @@ class LeadingMode:
     spreading_rate : float
         The frozen profile's own rate of change (:func:`spreading_rate`): a growth much
         slower than this is not a fair answer of the frozen-background problem.
+
+    Examples
+    --------
+    >>> from ringtheory.continuum_dedalus import LeadingMode
+    >>> mode = LeadingMode(m=1, s=2.5e-4 - 2.2e-4j, efolds_per_period=1.1e-3, tail=1e-9,
+    ...                    ring_fraction=0.995, spreading_rate=3.06)
+    >>> mode.rate
+    0.00025
     """
 
     m: int

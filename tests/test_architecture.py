@@ -21,7 +21,7 @@ ROOT = pathlib.Path(ringtheory.__file__).parent
 PHYSICS = ("ringtheory.linear", "ringtheory.dispersion", "ringtheory.lattice",
            "ringtheory.spectrum", "ringtheory.spreading", "ringtheory.spreading_solver",
            "ringtheory.model", "ringtheory.thresholds", "ringtheory.paper_setup",
-           "ringtheory.sph")
+           "ringtheory.sph", "ringtheory.continuum_dedalus")
 #: the SPH campaigns: scenes, runs, series, profiles, fits and cost, no verdicts
 EXPERIMENTS = "ringtheory.experiments"
 #: the layers above the experiments

@@ -26,6 +26,7 @@ MODULES = (
     "ringtheory.checks.rules",
     "ringtheory.spreading_solver",
     "ringtheory.linear",
+    "ringtheory.continuum_dedalus",
 )
 
 @pytest.mark.parametrize("name", MODULES)

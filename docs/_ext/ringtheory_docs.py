@@ -46,6 +46,7 @@ API_MODULES = (
     "ringtheory.spectrum",
     "ringtheory.spreading",
     "ringtheory.spreading_solver",
+    "ringtheory.continuum_dedalus",
     "ringtheory.sph",
     "ringtheory.sph.kernel",
     "ringtheory.sph.neighbours",
