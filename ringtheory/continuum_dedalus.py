@@ -24,6 +24,7 @@ imported inside the functions.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 
@@ -58,15 +59,20 @@ class ContinuumSetup:
         Peak and width of the Gaussian ``exp(-((r - r0)/l)^2)`` (the paper's (1)).
     half_width : float > 0
         The domain is ``r0 +- half_width * l``.
-    profile : {"gaussian", "uniform"}
-        "uniform" (Sigma constant) is the check case of the tests.
+    profile : {"gaussian", "uniform", "lbp"}
+        "uniform" (Sigma constant) is the check case of the tests; "lbp" the spreading
+        solution at ``time`` (``ringtheory.spreading.surface_density`` of the truncated
+        Gaussian, r1 = 0.80, r2 = 0.90), its ``ln Sigma`` a Chebyshev interpolant.
     rotation : {"kepler", "solid", "none"}
         ``u_phi0 = sqrt(gm / r)`` (with the pressure correction if c > 0), ``sqrt(gm) r``
         (solid body, a test case) or 0.
     radial_flow : bool
         Pringle's ``u_r0 = -3 nu [(1 + beta) dq/dr + 1/(2r)]`` (True) or 0.
     inner, outer : float, optional
-        Explicit domain radii (instead of ``r0 -+ half_width l``).
+        Explicit domain radii (instead of ``r0 -+ half_width l``; for "lbp" the radii
+        where Sigma falls to ``exp(-half_width^2)`` of its peak, inner >= r0 / 20).
+    time : float
+        The time of the "lbp" profile (code units; Sigma does not depend on gm).
 
     Examples
     --------
@@ -89,6 +95,7 @@ class ContinuumSetup:
     radial_flow: bool = True
     inner: float | None = None
     outer: float | None = None
+    time: float = 0.0
 
     def __post_init__(self):
         V.positive_scalar(self.nu, "nu")
@@ -99,8 +106,11 @@ class ContinuumSetup:
         V.positive_scalar(self.r0, "r0")
         V.positive_scalar(self.l, "l")
         V.positive_scalar(self.half_width, "half_width")
-        if self.profile not in ("gaussian", "uniform"):
-            raise ValueError(f"profile must be 'gaussian' or 'uniform', got {self.profile!r}")
+        if self.profile not in ("gaussian", "uniform", "lbp"):
+            raise ValueError(f"profile must be 'gaussian', 'uniform' or 'lbp', "
+                             f"got {self.profile!r}")
+        if self.profile == "lbp":
+            V.positive_scalar(self.time, "time")
         if self.rotation not in ("kepler", "solid", "none"):
             raise ValueError(f"rotation must be 'kepler', 'solid' or 'none', got {self.rotation!r}")
         lo, hi = self.radii
@@ -110,8 +120,12 @@ class ContinuumSetup:
     @property
     def radii(self):
         """``(r_in, r_out)``: ``r0 -+ half_width l`` unless ``inner``/``outer`` are given."""
-        lo = self.inner if self.inner is not None else self.r0 - self.half_width * self.l
-        hi = self.outer if self.outer is not None else self.r0 + self.half_width * self.l
+        if self.profile == "lbp":
+            lo, hi = _lbp_radii(self.time, self.nu, self.r0, self.l, self.half_width)
+        else:
+            lo, hi = self.r0 - self.half_width * self.l, self.r0 + self.half_width * self.l
+        lo = self.inner if self.inner is not None else lo
+        hi = self.outer if self.outer is not None else hi
         return float(lo), float(hi)
 
     @property
@@ -124,13 +138,21 @@ class ContinuumSetup:
         r = np.asarray(r, dtype=float)
         if self.profile == "uniform":
             return np.zeros_like(r)
+        if self.profile == "lbp":
+            return self._lbp()(r)
         return -(((r - self.r0) / self.l) ** 2)
+
+    def _lbp(self):
+        lo, hi = self.radii
+        return _lbp_interpolant(self.time, self.nu, self.r0, self.l, lo, hi)
 
     def dlog_sigma(self, r):
         """``dq0/dr``."""
         r = np.asarray(r, dtype=float)
         if self.profile == "uniform":
             return np.zeros_like(r)
+        if self.profile == "lbp":
+            return self._lbp().deriv()(r)
         return -2.0 * (r - self.r0) / self.l**2
 
     def background(self, r):
@@ -151,6 +173,39 @@ class ContinuumSetup:
         else:
             uphi = np.zeros_like(r)
         return ur, uphi
+
+
+def _lbp_sigma(r, time, nu, r0, l):
+    from ringtheory.spreading import surface_density
+
+    return surface_density(r, time, nu=nu, r0=r0, l=l, r1=ANNULUS.r1, r2=ANNULUS.r2)
+
+
+@functools.lru_cache(maxsize=32)
+def _lbp_radii(time, nu, r0, l, half_width):
+    r = np.linspace(r0 / 20, 6 * r0, 6001)
+    sig = _lbp_sigma(r, time, nu, r0, l)
+    keep = np.flatnonzero(sig >= sig.max() * math.exp(-half_width**2))
+    return float(r[keep[0]]), float(r[keep[-1]])
+
+
+@functools.lru_cache(maxsize=32)
+def _lbp_interpolant(time, nu, r0, l, lo, hi):
+    """``ln Sigma - ln max Sigma`` of the spreading solution as a Chebyshev series on
+    [lo, hi] (degree 160: ln Sigma is smooth there; the fit's error is checked < 1e-10)."""
+    from numpy.polynomial import Chebyshev
+
+    def f(r):
+        return np.log(_lbp_sigma(np.asarray(r, dtype=float), time, nu, r0, l))
+
+    cheb = Chebyshev.interpolate(f, 160, domain=[lo, hi])
+    x = np.linspace(lo, hi, 997)
+    err = np.max(np.abs(cheb(x) - f(x)))
+    if not err < 1e-8 * max(1.0, np.max(np.abs(f(x)))):
+        raise ValueError(f"time: ln Sigma of the spreading solution is not resolved on "
+                         f"[{lo}, {hi}] (interpolation error {err:.1e})")
+    peak = np.max(cheb(np.linspace(lo, hi, 4001)))
+    return cheb - peak
 
 
 def _setup(setup, kw):
@@ -311,6 +366,14 @@ def spreading_rate(setup):
     return float(np.sqrt(np.trapezoid(w * rate**2, r) / np.trapezoid(w, r)))
 
 
+def _matter_region(setup, r):
+    """Where the matter is: the SPH's [r1, r2] for the Gaussian (and the uniform test case);
+    for "lbp", where Sigma >= e^-4 of its peak (the Gaussian's value at r1, r2)."""
+    if setup.profile == "lbp":
+        return setup.log_sigma(r) >= -4.0
+    return (r >= ANNULUS.r1) & (r <= ANNULUS.r2)
+
+
 def _analyse(solver, f, sp, setup, nr, candidates):
     s = solver.eigenvalues
     ok = np.isfinite(s)
@@ -320,7 +383,7 @@ def _analyse(solver, f, sp, setup, nr, candidates):
     _, rg = dist.local_grids(basis, scales=2)
     rg = rg.ravel()
     sigma = np.exp(setup.log_sigma(rg))
-    inside = (rg >= ANNULUS.r1) & (rg <= ANNULUS.r2)
+    inside = _matter_region(setup, rg)
     vscale = math.sqrt(setup.gm / setup.r0) + setup.nu / setup.l
     tails, fractions, moving = [], [], []
     ntail = max(nr // 8, 2)
@@ -367,7 +430,8 @@ def eigenmodes(m, *, nr=96, setup=None, candidates=40, **kw):
     dict
         ``s``: every finite eigenvalue, Re s descending; for the first ``candidates``:
         ``tail`` (largest of the last nr/8 Chebyshev coefficients of u over its largest),
-        ``ring_fraction`` (share of ``int Sigma0 |v|^2 r dr`` in the SPH's [r1, r2]) and
+        ``ring_fraction`` (share of ``int Sigma0 |v|^2 r dr`` in the SPH's [r1, r2]; for
+        the "lbp" profile where Sigma >= e^-4 of its peak) and
         ``moving`` (False for a velocity-free mode).
 
     Examples

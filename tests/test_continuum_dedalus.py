@@ -43,10 +43,31 @@ def test_spreading_rate_is_the_gaussians():
     assert s2 == pytest.approx(2 * s1, rel=1e-12)
 
 
+def test_lbp_profile_is_the_spreading_solution():
+    """profile="lbp": ln Sigma is a Chebyshev interpolant of ``spreading.surface_density``
+    (checked against it off the interpolation nodes), and that background spreads ~30 times
+    slower after one revolution at r1 than the Gaussian at t = 0."""
+    from ringtheory.model import rotation_period
+    from ringtheory.spreading import surface_density
+
+    t = rotation_period(ANNULUS.r1)
+    setup = ContinuumSetup(profile="lbp", time=t)
+    lo, hi = setup.radii
+    r = np.linspace(lo, hi, 301)[1:-1] + 1e-4
+    sig = surface_density(r, t, nu=setup.nu, **ANNULUS.profile)
+    ref = np.log(sig)
+    got = setup.log_sigma(r)
+    # the same function up to its normalisation (peak 0): the interpolant's error is < 1e-8
+    np.testing.assert_allclose(got - got.max(), ref - ref.max(), atol=1e-7)
+    assert setup.log_sigma(lo) == pytest.approx(-25.0, abs=0.5)
+    assert spreading_rate(setup) < spreading_rate(ContinuumSetup()) / 30
+
+
 @pytest.mark.parametrize("bad, name", [({"nu": -1.0}, "nu"), ({"gm": float("nan")}, "gm"),
                                        ({"zeta_over_nu": -0.1}, "zeta_over_nu"),
                                        ({"half_width": 40.0}, "half_width"),
-                                       ({"profile": "lbp"}, "profile")])
+                                       ({"profile": "disc"}, "profile"),
+                                       ({"profile": "lbp"}, "time")])
 def test_bad_setup(bad, name):
     with pytest.raises(ValueError, match=name):
         ContinuumSetup(**bad)
