@@ -7,11 +7,12 @@ of every m (``ringtheory.continuum_dedalus.leading_modes``) and the seconds each
 ``OUT/continuum_dedalus.json`` and prints one table row per (zeta/nu, gm, m) with the rate
 at each nr and the relative change between the two highest nr (the convergence).
 
-Run (3-10 s per m and nr; 153 cases per nr by default)::
+Run (3-50 s per m and nr, by the machine's load; 153 cases per nr by default)::
 
     OMP_NUM_THREADS=1 python benchmarks/bench_continuum_dedalus.py --nr 96 --out a
     OMP_NUM_THREADS=1 python benchmarks/bench_continuum_dedalus.py --nr 128 --out b \
         --against a/continuum_dedalus.json
+    python benchmarks/bench_continuum_dedalus.py --table a/*.json b/*.json --out c  # merge
     python benchmarks/bench_continuum_dedalus.py --ms 0 1 --gm 1 --nr 32 48 --zeta 2  # tiny
 """
 import argparse
@@ -28,10 +29,16 @@ def main(argv=None):
     p.add_argument("--zeta", type=float, nargs="+", default=[2.0, 1 / 3, 0.0])
     p.add_argument("--nr", type=int, nargs="+", default=[96, 128])
     p.add_argument("--out", default="bench_out")
+    p.add_argument("--table", nargs="+", default=None, metavar="JSON",
+                   help="no computation: merge these runs' continuum_dedalus.json into "
+                        "OUT/continuum_dedalus.md (one row per zeta/nu, gm, m; the rate at "
+                        "each nr and the relative change between the two highest)")
     p.add_argument("--against", default=None,
                    help="a previous run's continuum_dedalus.json (another nr): each row's "
                         "relative change is taken against its rate of the same case")
     a = p.parse_args(argv)
+    if a.table:
+        return write_table(a.table, pathlib.Path(a.out))
 
     from ringtheory.continuum_dedalus import ContinuumSetup, leading_modes, spreading_rate
 
@@ -87,6 +94,44 @@ def main(argv=None):
     (out / "continuum_dedalus.json").write_text(json.dumps({"meta": meta, "rows": rows},
                                                            indent=1, default=_num))
     print(f"wrote {out / 'continuum_dedalus.json'}")
+
+
+def write_table(files, out):
+    """Merge the rows of several runs (each one nr) into one markdown table."""
+    cases, nrs = {}, set()
+    for f in files:
+        for row in json.loads(pathlib.Path(f).read_text())["rows"]:
+            key = (row["zeta_over_nu"], row["gm"], row["m"])
+            c = cases.setdefault(key, {"reynolds": row["reynolds"],
+                                       "spreading_rate": row["spreading_rate"], "s": {}})
+            for k, v in row.items():
+                if k.startswith("s_nr") and v is not None:
+                    c["s"][int(k[4:])] = complex(*v)
+                    nrs.add(int(k[4:]))
+    nrs = sorted(nrs)
+    lines = ["# Leading growth rates of the frozen Gaussian annulus (Dedalus EVP)", "",
+             "Written by `benchmarks/bench_continuum_dedalus.py --table`.  Re s > 0 grows "
+             "(1/time, code units); e/rev = Re s times the rotation period at r1; change = "
+             "|s(nr_max) - s(nr_prev)| / |s(nr_max)|; spreading = the frozen profile's own "
+             "rate (`spreading_rate`).", "",
+             "| zeta/nu | G M | Re | m | " + " | ".join(f"Re s (nr={n})" for n in nrs)
+             + " | Im s | e/rev | change | spreading |",
+             "|" + "---|" * (8 + len(nrs))]
+    from ringtheory.model import rotation_period
+    from ringtheory.paper_setup import ANNULUS
+
+    for (z, gm, m), c in sorted(cases.items(), key=lambda kv: (-kv[0][0], kv[0][1], kv[0][2])):
+        have = [n for n in nrs if n in c["s"]]
+        rates = " | ".join(f"{c['s'][n].real:+.6e}" if n in c["s"] else "-" for n in nrs)
+        best = c["s"][have[-1]] if have else None
+        change = (f"{abs(best - c['s'][have[-2]]) / abs(best):.1e}" if len(have) > 1 else "-")
+        ef = f"{best.real * rotation_period(ANNULUS.r1, gm):+.4f}" if best is not None else "-"
+        im = f"{best.imag:+.5g}" if best is not None else "-"
+        lines.append(f"| {z:.3g} | {gm:g} | {c['reynolds']:.0f} | {m} | {rates} | {im} | {ef} "
+                     f"| {change} | {c['spreading_rate']:.3g} |")
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "continuum_dedalus.md").write_text("\n".join(lines) + "\n")
+    print(f"wrote {out / 'continuum_dedalus.md'} ({len(cases)} rows)")
 
 
 def _num(x):

@@ -6,6 +6,8 @@ import pathlib
 import subprocess
 import sys
 
+import pytest
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
@@ -59,3 +61,17 @@ def test_bench_adaptive_runs(tmp_path):
                  "--out", str(tmp_path / "runs"), "--no-progress"], tmp_path)
     assert "adaptive / fixed cost per step" in text and "evaluations of n_i per step" in text
     assert "max gap" in text and (tmp_path / "h.png").exists()
+
+
+@pytest.mark.slow
+def test_bench_continuum_dedalus_runs(tmp_path):
+    """The Dedalus scan at a tiny size (nr too small to accept a mode: rows say none) and
+    its --table merge (~30 s on a loaded machine, most of it Dedalus's import and build)."""
+    pytest.importorskip("dedalus")
+    text = _run([str(ROOT / "benchmarks" / "bench_continuum_dedalus.py"), "--ms", "1",
+                 "--gm", "1", "--nr", "24", "--zeta", "2", "--out", str(tmp_path / "a")],
+                tmp_path)
+    assert "m= 1" in text and (tmp_path / "a" / "continuum_dedalus.json").exists()
+    _run([str(ROOT / "benchmarks" / "bench_continuum_dedalus.py"), "--table",
+          str(tmp_path / "a" / "continuum_dedalus.json"), "--out", str(tmp_path / "b")], tmp_path)
+    assert "| 2 | 1 | 3578 | 1 |" in (tmp_path / "b" / "continuum_dedalus.md").read_text()
