@@ -367,10 +367,12 @@ def spreading_rate(setup):
 
 
 def _matter_region(setup, r):
-    """Where the matter is: the SPH's [r1, r2] for the Gaussian (and the uniform test case);
-    for "lbp", where Sigma >= e^-4 of its peak (the Gaussian's value at r1, r2)."""
+    """Where the matter is: the SPH's [r1, r2] for the Gaussian, the whole domain for the
+    uniform disc; for "lbp", where Sigma >= e^-4 of its peak (the Gaussian's at r1, r2)."""
     if setup.profile == "lbp":
         return setup.log_sigma(r) >= -4.0
+    if setup.profile == "uniform":
+        return np.ones(np.shape(r), dtype=bool)
     return (r >= ANNULUS.r1) & (r <= ANNULUS.r2)
 
 
@@ -559,3 +561,4 @@ def compare_with(rates_by_m, *, nr=96, setup=None, ours=None, **kw):
                 row["imag_relative_difference"] = float(abs(a - b) / max(abs(a), abs(b), 1e-300))
         table[m] = row
     return table
+
