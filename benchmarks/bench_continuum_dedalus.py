@@ -88,12 +88,19 @@ def main(argv=None):
                 print(f"zeta/nu={z:.3f} gm={gm:g} Re={setup.reynolds:.0f} m={m:2d} "
                       f"Re(s)={rate} e-folds/rev(r1)={ef} change={rcs} seconds={secs}",
                       flush=True)
+            _write(out, a, rows)      # after each (zeta/nu, gm): a long run keeps its part
+    _write(out, a, rows)
+    print(f"wrote {out / 'continuum_dedalus.json'}")
+
+
+def _write(out, a, rows):
+    from ringtheory.continuum_dedalus import ContinuumSetup
+
     meta = {"nu": ContinuumSetup().nu, "ms": a.ms, "nr": a.nr,
             "note": "Re(s) > 0 grows; e-folds per rotation period at r1; relative_change "
                     "|s(nr_max) - s(nr_prev)| / |s(nr_max)|"}
     (out / "continuum_dedalus.json").write_text(json.dumps({"meta": meta, "rows": rows},
                                                            indent=1, default=_num))
-    print(f"wrote {out / 'continuum_dedalus.json'}")
 
 
 def write_table(files, out):
