@@ -73,9 +73,9 @@ def main(argv=None):
                 hi = [rates[nr] for nr in sorted(a.nr)[-2:]]
                 prev = before.get((z, gm, m))
                 if len(a.nr) > 1 and all(x is not None for x in hi):
-                    row["relative_change"] = abs(hi[1].s - hi[0].s) / abs(hi[1].s)
+                    row["relative_change"] = _change(hi[1].s, hi[0].s)
                 elif prev is not None and hi[-1] is not None:
-                    row["relative_change"] = abs(hi[-1].s - prev) / abs(hi[-1].s)
+                    row["relative_change"] = _change(hi[-1].s, prev)
                 else:
                     row["relative_change"] = None
                 rows.append(row)
@@ -103,6 +103,12 @@ def _write(out, a, rows):
                                                            indent=1, default=_num))
 
 
+def _change(s, s_prev):
+    """``|s - s_prev| / |s|``, against s_prev or its conjugate (at m = 0 the spectrum is
+    symmetric under conjugation, so either of a pair may lead)."""
+    return min(abs(s - s_prev), abs(s - s_prev.conjugate())) / abs(s)
+
+
 def write_table(files, out):
     """Merge the rows of several runs (each one nr) into one markdown table."""
     cases, nrs = {}, set()
@@ -119,8 +125,8 @@ def write_table(files, out):
     lines = ["# Leading growth rates of the frozen Gaussian annulus (Dedalus EVP)", "",
              "Written by `benchmarks/bench_continuum_dedalus.py --table`.  Re s > 0 grows "
              "(1/time, code units); e/rev = Re s times the rotation period at r1; change = "
-             "|s(nr_max) - s(nr_prev)| / |s(nr_max)|; spreading = the frozen profile's own "
-             "rate (`spreading_rate`).", "",
+             "|s(nr_max) - s(nr_prev)| / |s(nr_max)| (s_prev or its conjugate); spreading = "
+             "the frozen profile's own rate (`spreading_rate`).", "",
              "| zeta/nu | G M | Re | m | " + " | ".join(f"Re s (nr={n})" for n in nrs)
              + " | Im s | e/rev | change | spreading |",
              "|" + "---|" * (8 + len(nrs))]
@@ -131,8 +137,8 @@ def write_table(files, out):
         have = [n for n in nrs if n in c["s"]]
         rates = " | ".join(f"{c['s'][n].real:+.6e}" if n in c["s"] else "-" for n in nrs)
         best = c["s"][have[-1]] if have else None
-        change = (f"{abs(best - c['s'][have[-2]]) / abs(best):.1e}" if len(have) > 1 else "-")
-        ef = f"{best.real * rotation_period(ANNULUS.r1, gm):+.4f}" if best is not None else "-"
+        change = (f"{_change(best, c['s'][have[-2]]):.1e}" if len(have) > 1 else "-")
+        ef = f"{best.real * rotation_period(ANNULUS.r1, gm):+.4e}" if best is not None else "-"
         im = f"{best.imag:+.5g}" if best is not None else "-"
         lines.append(f"| {z:.3g} | {gm:g} | {c['reynolds']:.0f} | {m} | {rates} | {im} | {ef} "
                      f"| {change} | {c['spreading_rate']:.3g} |")

@@ -302,10 +302,11 @@ def _quiet_dedalus():
 
 #: a mode is resolved when its last nr/8 Chebyshev coefficients (of u) are below this
 #: fraction of its largest: the spectral tail that 3-digit eigenvalues need (at nr = 96 the
-#: paper's annulus modes have tails of 1e-9 and converged rates; at nr = 64, 1e-5)
+#: paper's annulus modes have tails of 1e-9 and converged rates; at nr = 64, 1e-5).  It is
+#: necessary, not sufficient: convergence is shown by a second nr (the benchmark's table)
 RESOLVED_TAIL = 1e-6
 #: a mode belongs to the SPH's annulus when at least this share of its mass-weighted
-#: kinetic energy int Sigma0 |v|^2 r dr lies in [r1, r2]
+#: kinetic energy ``int Sigma0 |v|^2 r dr`` lies in [r1, r2]
 RING_SHARE = 0.5
 
 
