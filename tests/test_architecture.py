@@ -22,7 +22,8 @@ PHYSICS = ("ringtheory.linear", "ringtheory.dispersion", "ringtheory.lattice",
            "ringtheory.spectrum", "ringtheory.spreading", "ringtheory.spreading_solver",
            "ringtheory.global_modes",
            "ringtheory.model", "ringtheory.thresholds", "ringtheory.paper_setup",
-           "ringtheory.sph", "ringtheory.shearing_sheet", "ringtheory.viscous_stress")
+           "ringtheory.sph", "ringtheory.shearing_sheet", "ringtheory.viscous_stress",
+           "ringtheory.continuum_dedalus")
 #: the SPH campaigns: scenes, runs, series, profiles, fits and cost, no verdicts
 EXPERIMENTS = "ringtheory.experiments"
 #: the layers above the experiments

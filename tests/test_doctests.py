@@ -29,6 +29,7 @@ MODULES = (
     "ringtheory.linear",
     "ringtheory.shearing_sheet",
     "ringtheory.viscous_stress",
+    "ringtheory.continuum_dedalus",
 )
 
 @pytest.mark.parametrize("name", MODULES)
