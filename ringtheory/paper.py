@@ -766,6 +766,14 @@ def report_lock(out):
     return engine.directory_lock(out, LOCK_FILE, error=ReportBusy)
 
 
+#: ``ringtheory paper --help``'s text: plain, short; the module docstring (the docs' page)
+#: has the rest, and measured run times live in ``benchmarks/`` and the README
+HELP_TEXT = """Check every claim of the paper; write ledger.json, ledger.md, the figures,
+results/ and runs/ into DIR. Rerun with the same DIR to resume; --only ID recomputes
+those claims and rewrites the report from every result in DIR. A claim that raises is
+entered as 'error' and the command exits 1."""
+
+
 def main(argv=None):
     """``ringtheory paper [--full] [--out DIR] [--only ID] ...``: the ledger and its report.
 
@@ -789,21 +797,19 @@ def main(argv=None):
     >>> sorted(os.listdir(out))          # the lock file stays; its flock went with the process
     ['.ringtheory-paper.lock', 'ledger.json', 'ledger.md', 'results']
     """
-    parser = argparse.ArgumentParser(prog="ringtheory paper", description=__doc__,
+    parser = argparse.ArgumentParser(prog="ringtheory paper", description=HELP_TEXT,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--full", action="store_true",
                         help="paper resolution: the annulus at 7, 11, 21 and 41 rings over the "
-                             "whole run (over an hour on 2 workers: 36 of 40 claims in the "
-                             "first 60 minutes, measured; not part of the tests); default: "
-                             "quick reduced runs (about 5 minutes)")
+                             "whole run (hours; not part of the tests); default: quick "
+                             "reduced runs (minutes)")
     parser.add_argument("--out", default="paper_report", metavar="DIR",
                         help="report directory (default: paper_report); reuse it to resume")
     parser.add_argument("--only", action="append", metavar="ID",
                         help="compute only this claim id (repeatable)")
     parser.add_argument("--fresh", action="store_true",
-                        help="ignore the saved claim results in DIR and recompute every claim "
-                             "(SPH runs checkpointed in DIR/runs are reused: delete that folder "
-                             "to rerun the simulations)")
+                        help="recompute every claim, ignoring saved results (the SPH runs "
+                             "in DIR/runs are reused)")
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--workers", type=int, metavar="N",
                        help="compute the claims on a local dask cluster of N worker processes "
@@ -812,11 +818,8 @@ def main(argv=None):
                        help="compute the claims on a running dask scheduler, tcp://HOST:PORT; "
                             "DIR must be on a filesystem the workers share")
     parser.add_argument("--run-budget", type=float, metavar="HOURS",
-                        help="cap each long annulus run of fig1 and inner_edge_onset at HOURS "
-                             "of integration wall time (over resumed calls too): a run past "
-                             "it pauses at a checkpoint, the two claims read it as far as it "
-                             "went and say whether the rest could change their verdict, and "
-                             "the next call with a larger budget resumes it; default: no cap")
+                        help="pause each long annulus run at HOURS of integration time "
+                             "(resumable with a larger budget); default: no cap")
     add_progress_flags(parser)
     parser.add_argument("--tiny", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args(negative_values(sys.argv[1:] if argv is None else argv))
