@@ -812,8 +812,7 @@ def main(argv=None):
                              "in DIR/runs are reused)")
     group = parser.add_mutually_exclusive_group()
     group.add_argument("--workers", type=int, metavar="N",
-                       help="compute the claims on a local dask cluster of N worker processes "
-                            '(needs pip install "ringtheory[distributed]")')
+                       help="N local dask worker processes (the distributed extra)")
     group.add_argument("--scheduler", metavar="ADDR",
                        help="compute the claims on a running dask scheduler, tcp://HOST:PORT; "
                             "DIR must be on a filesystem the workers share")
