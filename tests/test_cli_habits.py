@@ -27,6 +27,16 @@ def test_every_command_takes_the_same_progress_flags(name):
     assert "--quiet" in text and "--no-progress" in text and "--verbose" in text
 
 
+def test_paper_help_is_short_plain_text():
+    """``paper --help`` is at most 30 lines, with no Sphinx markup and no measured time."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out), pytest.raises(SystemExit):
+        paper.main(["--help"])
+    text = out.getvalue()
+    assert len(text.splitlines()) <= 30, text
+    assert "``" not in text and ":data:" not in text and "CPU-s" not in text
+
+
 @pytest.mark.parametrize("argv,text", [
     (["annulus", "--nu", "-1e-4"], "nu must be > 0"),
     (["ring", "--gm", "-1"], "--gm must be > 0"),
