@@ -3,33 +3,7 @@
 One engine serves the ledger (``ringtheory paper``), the sweeps (``ringtheory sweep``) and
 the campaigns of the claims:
 
-* :func:`checkpointed_series` integrates a scene through a list of times and records a
-  diagnostic dict at each; after every checkpoint the SPH state (``state.npz``) and the
-  records so far (``records.json``) are written to ``<out>/runs/<key>/``, so an
-  interrupted run, called again, continues from its last checkpoint.  A run that
-  resumes says so in ``resumes.json`` of its folder (the time, step and checkpoint it
-  resumed at); a damaged ``state.npz`` or ``records.json`` is named on stderr and the run
-  starts again from its scene.
-* :func:`run_tasks` runs a list of :class:`Task` (a key, a function and JSON keyword
-  arguments) and writes each finished one to ``<out>/<key>.json``, stamped with
-  :func:`digest` of its function and arguments, so a rerun computes only the tasks that
-  have no matching checkpoint.
-* An executor says where the work runs; it is passed in, never set globally:
-  :class:`SerialExecutor` (this process), :class:`ClusterExecutor` (a
-  ``dask.distributed`` client: a ``LocalCluster`` or a running scheduler, see
-  :func:`open_executor`), and :class:`WorkerExecutor`, which a task running on a dask
-  worker hands to its runs so that each run becomes a cluster task of its own, keyed by
-  its folder (claims sharing a run compute it once).  A claim receives its executor
-  through ``LedgerConfig.executor``.
-
-One integrity scheme: :func:`digest` is the sha256 of a value's canonical JSON (sorted
-keys, no spaces), used by the task checkpoints and by the ledger's per-claim results;
-every file is written by :func:`ringtheory._io.atomic_write_text` (a reader sees the
-old file or the new one).  A report directory is held by one process at a time
-(:func:`directory_lock`).
-
-This module sits above the particles (it imports :mod:`ringtheory.sph`) and below the
-claims, the ledger and the sweeps, which import it.
+Design notes: ``docs/design/engine.rst``.
 """
 from __future__ import annotations
 

@@ -1,51 +1,10 @@
-r"""Lattice sums :math:`\Phi(k)`, :math:`\Psi(k)` and :math:`\epsilon` of a discrete SPH ring.
+"""Lattice sums :math:`\\Phi(k)`, :math:`\\Psi(k)` and :math:`\\epsilon` of a discrete SPH ring.
 
 Paper, section 2, from (13) to (20).  A ring of ``n`` equally spaced particles
-(spacing :math:`\Delta\Theta = 2\pi/n`) in *ring units* (lengths divided by the
-ring radius ``a``), with the paper's Gaussian kernel on the chord distance
+(spacing :math:`\\Delta\\Theta = 2\\pi/n`) in *ring units* (lengths divided by the
+ring radius ``a``), with the paper's Gaussian kernel on the chord distance, has the sums printed after (14).
 
-.. math::
-
-    W_{ij} = \frac{e^{-r_{ij}^2/h^2}}{\pi h^2},\qquad
-    r_{ij}^2 = 2(1-\cos\zeta),\qquad \zeta = \Theta_j-\Theta_i ,
-
-has the sums printed after (14)
-
-.. math::
-
-    \Psi = \tfrac12\sum_j \sin(k\zeta)\sin\zeta\,W_{ij},\qquad
-    \Phi = \tfrac12\sum_j (1-\cos k\zeta)(1+\cos\zeta)\,W_{ij}.
-
-What this module derives (:mod:`ringtheory.checks.section2_sums` sets it beside the
-printed forms):
-
-* the exact sums for the discrete ring (:func:`lattice_sums`), optionally with
-  the factor :math:`r^2/(r^2+\eta^2)` that the force law carries before
-  :math:`\eta` is dropped;
-* an exact closed form in modified Bessel functions (aliasing sum, Poisson),
-  whose :math:`p = 0` term is the continuum limit :math:`n\to\infty`
-  (:func:`lattice_sums_bessel`);
-* the infinite straight lattice (:math:`h \ll 1`, discrete; Poisson sum over
-  aliases, :func:`lattice_sums_line`), accurate to :math:`O(h^2)` at any
-  :math:`h/\Delta\Theta`;
-* the local (straight-line, :math:`h \ll 1`) continuum limit
-  :math:`\Phi \approx (1-e^{-(hk)^2/4})/(\sqrt\pi h\Delta\Theta)` and its
-  long-wavelength form :math:`\Phi \approx k^2 h/(4\sqrt\pi\Delta\Theta)`
-  (:func:`phi_long_wavelength`), a factor 4 below the printed (19);
-* the stability conditions :math:`2\Phi\pm\Psi \ge 0`, proved in the continuum
-  limit and scanned on the exact sums (:func:`stability_scan`);
-* :math:`\epsilon = \rho h^2/m` from the summation density (:func:`ring_epsilon`)
-  and the smoothing length that gives the paper's :math:`\epsilon \approx 4/9`.
-
-G M.  Everything here is in ring units and does not depend on G M: the sums and
-epsilon are functions of n and h/a alone.  G M enters only through the viscous
-coefficient :math:`g = 2\alpha c_{ring} (h/a)/\epsilon` with the ring-unit sound speed
-:math:`c_{ring} = c\sqrt{a/GM}` (c in code units), and through the time unit
-:math:`\sqrt{a^3/GM}`: a growth rate of (20), :math:`\propto g`, is per unit
-:math:`\tau` and becomes :math:`\sqrt{GM}\,a^{-3/2}` times that per code time;
-:func:`tau_nu_printed` is in units of :math:`1/\Omega` (:math:`2\pi` of them make one
-rotation period, :math:`2\pi a^{3/2}/\sqrt{GM}` in code time).  :mod:`ringtheory.spectrum`
-converts code units for a given G M.
+Design notes: ``docs/design/lattice.rst``.
 """
 from __future__ import annotations
 

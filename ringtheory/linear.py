@@ -18,20 +18,7 @@ epsilon`` falls as ``GM^-1/2`` at fixed code-unit c; a root omega (a growth rate
 ``tau sqrt(a^3/GM)`` and a rotation period ``2 pi`` becomes ``2 pi a^1.5 / sqrt(GM)``
 (:mod:`ringtheory.spectrum` does these conversions).
 
-Two models of the linearised viscous force are provided:
-
-``model="paper"``
-    the paper's (11)-(12): the first term of (A4), ``(qdot_i + qdot_j)(1 - cos zeta)``,
-    is dropped; with ``eta2 > 0`` each pair term carries ``r**2/(r**2 + eta**2)``.
-``model="full"``
-    the complete linearisation of the SPH force ``-g sum_j [v_ij.r_ij/(r_ij**2+eta**2)] r_ij W_ij``:
-    (A4) kept in full.  It adds a radial force on ``qdot`` with the sum
-    ``Phi_q = 1/2 sum (1 + cos k zeta)(1 - cos zeta) W`` and a tangential force
-    on ``qdot`` with the sum ``Psi``.
-
-Closed forms for import: ``from ringtheory.linear import cubic`` (the printed
-form of (15) as derived, in ``omega, g, Phi, Psi``), ``cubic_full``,
-``first_order_roots``; or call the functions (all cached).
+Design notes: ``docs/design/linear.rst``.
 """
 from __future__ import annotations
 

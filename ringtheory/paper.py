@@ -5,72 +5,7 @@ theory modules, the printed numbers by arithmetic, the single-ring growth
 rates, break-up, double ring and spreading annulus by SPH simulation -- and
 writes into the report directory (``--out DIR``, default ``paper_report``):
 
-``ledger.json``   ``{"meta": {...}, "claims": [...]}`` (:func:`ledger_document`; JSON
-                  Schema ``ringtheory/ledger.schema.json``): ``meta`` the toolkit
-                  version, git commit, mode, engine, date (UTC), library versions,
-                  code units and verdict counts; ``claims`` one entry per claim with
-                  the fields ``id, claim, paper_value, toolkit_value, verdict,
-                  evidence, falsifiable, mutation`` (whether some stated mutation of the
-                  evidence would change the verdict, and what; a confirmation by a rule
-                  that survives every one "cannot fail at this tolerance" and is not
-                  counted among the confirmations) and, for a claim with numbers behind
-                  its verdict (every
-                  SPH claim), ``data``: enough to recheck the verdict's rule (strict
-                  JSON: null where a number is missing);
-``ledger.md``     the same document as a Markdown report (``meta`` at its top, a table
-                  of every claim's falsifiable flag and mutation), with the figures;
-``*.png``         Fig. 1, Fig. 2 and the diagnostic charts;
-``results/``      one JSON file per finished claim (the resume state);
-``runs/``         cached SPH runs.
-
-Each claim's result is saved the moment it completes, and every SPH run is
-checkpointed as it goes, so an interrupted run resumed with the same ``--out``
-recomputes only what is missing (a damaged checkpoint is named and its run started
-again).  ``--only ID`` computes the claims named and rewrites ``ledger.json`` /
-``ledger.md`` from every result in the directory.  A claim whose computation raises is
-entered as ``error`` (no verdict), named on stderr with its reason, its traceback in
-``results/<id>.json``, and the command exits 1.  The quick default uses reduced resolution,
-stated in each claim's evidence: the annulus at 7 rings, fixed h = 1.5 dr, dr and 2 dr
-and adaptive h, each run until no later sample can change a verdict it feeds (the
-``"claims"`` stop rule, :func:`ringtheory.experiments.annulus.readers_decided`, derived
-from the rules' horizon, thresholds and onset window; ``RINGTHEORY_CLAIMS_STOP=0``, which
-sets the default of ``LedgerConfig.claims_stop``, runs them to twelve revolutions at r1,
-or until every ring has broken up, as before; a saved claim read from runs of the other
-setting is recomputed, not resumed), and
-11 rings at 1.5 dr to the profile's departure (L1 > 0.1); the double ring
-with fixed h at four separations and adaptive h at two; the annulus across its Reynolds
-number (``fig1_reynolds``, ``breakup_origin``: G M = K^2 at the printed nu, 7 rings at
-K = 1, 3, 10, 30, 100, the convergence runs at 7 rings and 11).  Measured from a fresh
-clone on an idle 2-core machine: 4 min 11 s (323 CPU-s), 35 s more to install; the
-Reynolds scan is the largest claim (115 s), then fig1 (32 s).
-
-``--full`` runs the annulus at the paper's 21 rings (22,420 particles; fixed h = 1.5,
-1 and 2 dr and adaptive), at 7 and 11 rings (the same set) and at 41 rings (fixed
-1.5 dr and adaptive), the main runs to twelve revolutions, the others until every ring
-has broken up.  Measured from an empty directory with ``--workers 2`` on an idle 2-core
-machine (df2e4ac): 36 of the 40 claims in 60 minutes (6,982 CPU-s), ``fig1`` and
-``inner_edge_onset`` then in their last run, the 41-ring adaptive one (85,460 particles,
-started at minute 21, 0.46 s a step, 2.5 revolutions reached with 7 of 41 rings broken:
-20 minutes more if every ring has broken by ~4 revolutions, as at 21 rings, 2 hours if
-it runs to twelve), and the
-Reynolds claims in the scan's 21-ring h = 2 dr runs.  ``fig1`` computes its long runs
-one after another, the 41-ring adaptive run last: that chain is the critical path.
-The 41-ring fixed 1.5 dr run took 2,774 CPU-s serially (6,912 steps to t = 17.98).
-``--run-budget
-HOURS`` caps each of these long runs at that much integration wall time (over resumed
-calls too): a run past it pauses at a checkpoint, ``fig1`` and ``inner_edge_onset`` read
-it as far as it went and say whether the rest could change their verdicts, and a later
-call with a larger budget resumes it.  The Reynolds scan of ``--full`` (11 and 21 rings,
-h = 1.5 and 2 dr at K = 1 ... 3000, adaptive h at five K, the convergence runs at 21 rings
-and 41) adds about 2.1 CPU-hours, the sum of its runs as each was measured (with
-``ringtheory sweep`` on the ledger's task code, not yet in one ``--full`` call): 21 rings
-fixed 1.5 dr 1,206 CPU-s (23-232 s a run), adaptive 2,809 (260-788 s, 9-12 us per
-particle-step), h = 2 dr 2,367, 11 rings 341, the six convergence variants 736.
-Progress goes to stderr -- a line per claim and per run checkpoint,
-and the ledger's one progress line, ``[ledger] D/N claims done, R runs in flight, E s
-elapsed, eta T s`` (:class:`ringtheory.engine.LedgerProgress`) --, the summary to stdout.
-The claims and their runs go through the run engine (:mod:`ringtheory.engine`) on the
-executor that ``--workers`` / ``--scheduler`` choose (default: serial).
+Design notes: ``docs/design/paper.rst``.
 """
 from __future__ import annotations
 

@@ -1,37 +1,12 @@
-r"""Growth-rate spectrum of a viscous SPH ring: the exact roots of (15) for every k.
+"""Growth-rate spectrum of a viscous SPH ring: the exact roots of (15) for every k.
 
 Paper, section 2, (13)-(20).  The linear theory is written in *ring units*
-(lengths / a, times / :math:`T_0 = \sqrt{a^3/GM}`, frequencies in units of the
-orbital frequency :math:`\Omega = \sqrt{GM}\,a^{-3/2}`); the functions here take
+(lengths / a, times / :math:`T_0 = \\sqrt{a^3/GM}`, frequencies in units of the
+orbital frequency :math:`\\Omega = \\sqrt{GM}\\,a^{-3/2}`); the functions here take
 *code units* (``radius`` = a and ``h`` in code lengths, ``c`` in code velocity,
 ``gm`` = G M, default 1) and convert:
 
-.. math::
-
-    \tilde h = h/a,\qquad \tilde c = c\,\sqrt{a/GM},\qquad
-    \tilde\eta^2 = \eta^2/a^2,\qquad
-    g = \frac{2\alpha\,\tilde c\,\tilde h}{\epsilon}
-      = \frac{2\alpha\,(c\sqrt{a/GM})\,(h/a)}{\epsilon},
-
-because the viscous acceleration scales as :math:`a/T_0^2` while
-:math:`\alpha c h \nabla W` carries :math:`c h/a^2`, so
-:math:`(a^2/GM)F = (2\alpha/\epsilon)\,c\,(h/a)\,\sqrt{a/GM}\times` (the sum in
-ring units).  A perturbation goes as :math:`e^{i\omega\tau}` with
-:math:`\tau = t/T_0`, so a root :math:`\omega` grows at the rate
-:math:`-\mathrm{Im}\,\omega` per unit :math:`\tau`, i.e.
-:math:`-\mathrm{Im}\,\omega \cdot \sqrt{GM}\,a^{-3/2}` per unit code time; one
-rotation period is :math:`2\pi a^{3/2}/\sqrt{GM}` code time units.
-
-How the results scale with G M.  The roots :math:`\omega` and every ring-unit
-number depend on G M only through g, i.e. through :math:`c/\sqrt{GM}`: at fixed
-``c`` a larger G M lowers g as :math:`GM^{-1/2}`.  Of the outputs, ``omega``, the
-lattice sums, epsilon, the e-folding time in rotation periods
-(``efolding_periods``) and the eigenvectors (A, B) are functions of g alone; the
-growth rates per code time carry one more factor :math:`\Omega = \sqrt{GM}\,a^{-3/2}`
-and the code times (``efolding_time``, ``period``, an onset time) a factor
-:math:`1/\sqrt{GM}`.  So a ring with ``c`` scaled as :math:`\sqrt{GM}` has the same
-omega and the same e-folding in periods, its rates :math:`\propto\sqrt{GM}` and its
-times :math:`\propto 1/\sqrt{GM}`.
+Design notes: ``docs/design/spectrum.rst``.
 """
 from __future__ import annotations
 

@@ -15,15 +15,7 @@ One module per group of claims:
 ``reynolds``     the annulus across its Reynolds number (G M): Fig. 1 for some G M, and
                  the paper's question, genuine instability or artifact of the method.
 
-Each claim is a function ``claim_fn(config) -> Claim``, listed by its module's ``CLAIMS``
-rows; :data:`REGISTRY` collects them in the paper's order (:data:`CLAIM_MODULES`).  A
-:class:`Claim` carries the six text fields ``id, claim, paper_value, toolkit_value,
-verdict, evidence``, ``data`` (the
-numbers behind the evidence, so that a reader can recheck the verdict's rule),
-``falsifiable`` and ``mutation`` (whether some stated mutation of the evidence would
-change the verdict, and what: :meth:`ringtheory.claims.rules.Rule.falsification`) and
-``figures`` (PNG file names written into the report directory).  The JSON report's
-entry is the six text fields, the two falsifiability fields, and ``data``.
+Design notes: ``docs/design/claims.rst``.
 """
 from __future__ import annotations
 

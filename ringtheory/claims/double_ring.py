@@ -17,22 +17,7 @@ in units of that nominal h).  The verdict is the paper's statement, tested on th
 fixed-h runs (the paper's method); the evidence says whether the adaptive runs
 would give the same verdict under the same rule.
 
-Measured per ring: onset (rms radial width about the ring's own mean radius
-reaching 0.1 h), in rotation periods at 0.9 and in the ring's own periods;
-"indistinguishable": the first time the two rings' radial distributions
-merge into one peak.  Two equal Gaussians of rms w are unimodal exactly when
-their centres are at most 2w apart; with two widths the criterion used is
-``|R_1 - R_0| <= 2 sqrt((w_0^2 + w_1^2)/2)``.
-
-The rule (:func:`double_ring_verdict`) tests the printed numbers of
-:data:`ringtheory.paper_setup.DOUBLE_RING`: below 2h the two onsets agree (the rings
-"acted as one"); above 2h the inner ring's onset lies within a factor 1.5 of four of its
-own rotation periods (the window the annulus uses for its "after ten revolutions"), the
-outer's at the same phase of its own periods, and the rings are one radial peak by eight
-orbits (the paper's "indistinguishable after eight orbits"); every test needs at least
-one run on its side of 2h.  How far the rings below 2h drift apart is measured and
-reported but is not part of the rule: the paper does not print that they stay within 2h.
-Tiny mode (a framework test) shrinks the runs, not the rule.
+Design notes: ``docs/design/claims_double_ring.rst``.
 """
 from __future__ import annotations
 

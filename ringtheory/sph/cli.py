@@ -6,26 +6,7 @@ former spelling ``double-ring`` is an alias, read as ``double_ring``).  A scene 
 left out takes its builder's default (the paper's numbers, :mod:`ringtheory.paper_setup`);
 an option the scene does not take is refused.
 
-Examples::
-
-    ringtheory simulate ring --orbits 6 --noise 1e-4 --seed 1 --out sph_ring
-    ringtheory simulate ring --mode 50 --amplitude 1e-7 --orbits 1
-    ringtheory simulate double_ring --separation 3 --orbits 8
-    ringtheory simulate annulus --n-rings 7 --n-particles 2500 --orbits 1
-    ringtheory simulate annulus --n-rings 7 --n-particles 2491 --smoothing adaptive --orbits 1
-    ringtheory simulate annulus --n-rings 7 --n-particles 2491 --gm 4 --nu 5e-4 --orbits 1
-    ringtheory simulate ring --resume sph_ring/snapshots/snapshot_00000400.npz --orbits 8 --out sph_ring
-
-Resuming continues the snapshot's own scene: the scene named on the command
-line must be the snapshot's, and the options that build a scene (--n,
---alpha, --smoothing, ...) are refused with --resume.  A run never mixes its
-snapshots with another run's: an ``--out`` whose ``snapshots/`` already holds
-files is refused, except when resuming from the latest snapshot in that same
-folder (the continuation then adds later steps only).
-
-``--gm`` is G M of the central mass (default 1, the paper's code units); ``--orbits``
-counts rotation periods ``2 pi r^1.5 / sqrt(gm)``.  The annulus at (``--gm`` K^2,
-``--nu`` K nu) -- a ring at (K^2, ``--c`` K c) -- is the run at (1, nu) K times faster.
+Design notes: ``docs/design/sph_cli.rst``.
 """
 from __future__ import annotations
 

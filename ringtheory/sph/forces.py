@@ -8,52 +8,7 @@ which applies a repeated index once.  No N x N array is formed.
 How :func:`sph_accelerations` is organised for speed (each measured,
 benchmarks/bench_sph.py):
 
-* positions and velocities are read as complex numbers (a zero-copy view of
-  the (n, 2) arrays): one gather per quantity instead of two;
-* the pairs are sorted by i: the i-side is read by ``np.take`` over
-  nearly sequential indices and summed by ``reduceat`` over contiguous
-  segments; only the j-side is a scattered gather and a ``bincount``
-  (``np.repeat`` would read the i-side faster on one thread, but it holds the
-  GIL, and with it two threads ran slower than one);
-* with ``beta = 0`` and no pressure the pair coefficient is
-  ``2 h alpha c v.r / ((r^2 + eta^2)(rho_i + rho_j))``: its constant factor is
-  applied once to the per-particle sums, not to every pair;
-* the pair masses ``m_i m_j`` are kept per list, and the pair terms carry them
-  (``m_i m_j W_ij`` and ``m_i m_j f_ij r_ij``, symmetric and antisymmetric):
-  one weight array serves both sides, and the per-particle sums are divided
-  by ``m_i`` once at the end;
-* the geometry (r_ij, W_ij) of the density pass is kept for the force pass;
-* the pairs are processed in fixed chunks (:data:`~.neighbours.CHUNK_PAIRS`)
-  that stay in cache; each chunk sums into its own output and the outputs
-  are added in chunk order, so the result does not depend on how many
-  threads ran the chunks (NumPy releases the GIL in these loops).
-
-Viscous acceleration (section 2, Monaghan 1992 eq. 4.1):
-
-.. math::
-
-    \\mathbf a_i = \\sum_j \\frac{m_j}{\\bar\\rho_{ij}}\\,(\\alpha c + \\beta|\\mu_{ij}|)\\,
-        \\mu_{ij}\\,\\nabla_i W_{ij}, \\qquad
-    \\mu_{ij} = \\frac{h\\,\\mathbf v_{ij}\\cdot\\mathbf r_{ij}}{r_{ij}^2 + \\eta^2},
-    \\qquad \\nabla_i W_{ij} = -\\frac{2\\mathbf r_{ij}}{h^2} W_{ij}.
-
-With ``beta = 0`` this is the paper's force.  The paper writes ``m_j/rho_j``;
-here ``rho_bar_ij = (rho_i + rho_j)/2`` as in Monaghan's Pi_ij, so that the pair
-force is antisymmetric (``m_i a_ij = -m_j a_ji``) and directed along r_ij:
-linear and angular momentum are conserved to round-off.  For a uniform ring
-(all rho_j equal) the two forms are identical; the density of an equal-mass
-ring is ``rho = epsilon m / h^2``, the paper's epsilon.
-
-By default the force acts on *all* pairs, approaching and receding, as the
-linear analysis assumes.  ``switch=True`` gives Monaghan's (1992) form, zero for
-receding pairs (``v_ij . r_ij >= 0``).  The ``beta`` term is the quadratic
-(``mu^2``) term of Monaghan's Pi_ij: ``Pi_ij = -(alpha c + beta |mu|) mu / rho_bar``
-equals Monaghan's ``(-alpha c mu + beta mu^2)/rho_bar`` for approaching pairs
-(mu < 0), and written with ``|mu|`` it stays dissipative when it also acts on
-receding pairs (``switch=False``).
-
-Optional pressure (``pressure=True``): isothermal ``P = c^2 rho`` with the
-symmetric ``-sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2) grad_i W_ij``.  No self-gravity.
+Design notes: ``docs/design/sph_forces.rst``.
 """
 from __future__ import annotations
 

@@ -8,51 +8,7 @@ force of section 2 (:mod:`.forces`).
 The scheme (second order for velocity-dependent forces, as in Phantom or
 Gadget's predictor): with ``a_n = a(x_n, v*_n)`` kept from the previous step,
 
-.. code-block:: text
-
-    v_half  = v_n + dt/2 a_n
-    x_{n+1} = x_n + dt v_half
-    v*      = v_half + dt/2 a_n           (predicted velocity)
-    a_{n+1} = a(x_{n+1}, v*)
-    v_{n+1} = v_half + dt/2 a_{n+1}
-
-Without viscosity it is the symplectic, time-reversible KDK leapfrog.  Central
-gravity and the pairwise central viscous forces are kicked along x and r_ij,
-so the total L_z is conserved to round-off.
-
-Stability (:mod:`.stability`): the viscous part is stable exactly for
-``dt <= 1 / lambda_max`` and Kepler orbits stay bound for ``dt < 1 / Omega_max``;
-:func:`run` refuses a dt beyond either limit (such a dt is also useless for
-accuracy: at ``Omega dt = 1`` the radius wanders by 40 %).  The default dt
-(``dt=None``) is fixed for the run:
-``dt = min(2 pi r_min^{3/2} / (200 sqrt(gm)), (2/3) / bound)`` with ``bound >= lambda_max``
-the one-pass bound of :func:`~.stability.viscous_rate_bound` (about
-``0.5 / lambda_max`` on the paper's annulus).  A requested dt the bound
-proves stable is accepted without the Lanczos estimate; any other is checked
-by it and refused beyond the limits.
-
-Every ``RECHECK_STEPS`` steps the orbital limit ``Omega_max dt < 1`` of the
-innermost particle is checked again, and a run whose dt it no longer meets
-stops with :class:`UnstableStepError` (and a snapshot): particles stripped from
-a broken ring can spiral far inwards (measured: to r = 0.07, Omega dt = 1.16, by
-12 revolutions of the 7-ring adaptive annulus).  During a fixed-h run the
-one-pass bound is computed again every
-``RECHECK_STEPS`` steps; if it no longer proves dt stable, the Lanczos
-estimate decides, and a dt beyond the limit stops the run with a snapshot
-(the bound grows as the annulus spreads: 68.3 at t = 0, 99.8 at t = 3 on the
-paper's annulus, against 1/dt = 102 for the default step).
-
-With adaptive smoothing (:mod:`.smoothing`) the limits are measured with the
-h_i of the start, and measured again during the run whenever the smallest h_i
-has fallen below ``RECHECK_FRACTION`` of its value at the last check; a dt
-that has become unstable stops the run with a snapshot.  (On the spreading
-annulus the smallest h_i stays above its t = 0 value -- measured at 11 rings,
-h = 1.5 dr: min h_i / h = 1.00, 1.22, 1.35, 1.53, 1.51, 1.82, 1.92 at
-t = 0, 0.25, 0.5, 1, 2, 4, 8 -- so no re-check happens there.)
-
-Resume.  A :class:`~.state.State` carries everything the next step needs and
-snapshots (:mod:`.snapshots`) store all of it, so a resumed run repeats the
-uninterrupted one bit for bit.
+Design notes: ``docs/design/sph_integrator.rst``.
 """
 from __future__ import annotations
 

@@ -1,55 +1,6 @@
 """The paper's 2D Gaussian SPH kernel, its gradient and its truncation.
 
-.. math::
-
-    W(r, h) = \\frac{e^{-r^2/h^2}}{\\pi h^2}, \\qquad
-    \\nabla_i W_{ij} = -\\frac{2\\,\\mathbf r_{ij}}{h^2} W_{ij}
-
-(section 2 of Maddison, Murray & Monaghan 1995).  The Gaussian has no
-compact support; the integrator cuts it at ``r = KERNEL_SUPPORT * h``
-(sharply: W is used unmodified inside, zero outside).  What the cut costs is
-measured by :func:`truncation_cost`:
-
-* the kernel's missing normalisation, ``exp(-R^2)`` for ``R = r_cut/h``;
-* the missing share of the continuum shear viscosity ``nu = alpha h c / 8``,
-  which comes from the moment ``int r^3 e^{-r^2/h^2} dr`` of the kernel
-  (expand v to second order in the viscous sum and integrate):
-  ``Gamma(2, R^2)/Gamma(2) = e^{-R^2}(1 + R^2)``;
-* the relative number of pairs, ``(R / 3)^2`` against a 3h cut.
-
-With ``KERNEL_SUPPORT = 4`` the kernel loses 1.1e-7 of its mass and the
-viscosity 1.9e-6 of its value, far below the 1 % at which growth rates are
-compared with linear theory; a 3h cut would lose 1.2e-3 of the viscosity and
-the paper's "radius of influence 2h" would lose 9.2 % of it (and 1.8 % of the
-kernel's mass).  The price of 4h over 3h is (4/3)^2 = 1.8 times more pairs.
-The rings keep 4h; the annulus is cut at 3.5h (``scenes.ANNULUS_SUPPORT``,
-where the measured effect of 3h and 3.5h is stated).
-
-The cut's jump.  A neighbour crossing ``R h`` changes the density sum by
-``m_j e^{-R^2}/(pi h^2)`` at once (5e-6 of a term at 3.5h).  ``kernel="shifted"``
-(:data:`KERNELS`, a :class:`~ringtheory.sph.Scene` field) uses in the summation
-density ``W_s = (e^{-r^2/h^2} - e^{-R^2})/(pi h^2)`` inside the cut, 0 outside,
-not renormalised: ``rho_i`` drops by ``e^{-R^2}/(pi h^2)`` times the mass inside
-the cut, self term included, and is continuous in the positions.  Its gradient
-is the Gaussian's inside the cut, so the pair force keeps its form (and its jump
-``2 R e^{-R^2}`` of the pair gradient at the cut); only rho_bar_ij in Pi_ij changes.
-``kernel="shifted_force"`` (fixed h only) also removes that jump: ``W_sf = (e^{-r^2/h^2}
-- e^{-R^2} + 2 R e^{-R^2} (r/h - R))/(pi h^2)`` inside the cut, zero with zero slope
-at it (the shifted-force form of molecular dynamics); its gradient is the Gaussian's
-less ``2 R e^{-R^2}/(pi h^3)`` along r_ij, so ``grad_i W = -(2/h^2)(e^{-r^2/h^2} -
-R h e^{-R^2}/r) r_ij/(pi h^2)``, of the wrong sign only for ``r e^{-r^2/h^2} < R h
-e^{-R^2}`` (``r < 4e-4 h`` at 3h); the density and the force both change.
-
-The hot paths (:mod:`.forces`, :mod:`.stability`, :mod:`.scenes`) evaluate the kernel
-through the unchecked helpers at the end of this module, so the Gaussian is written
-once: :func:`_gaussian` (``exp(-r^2/h^2)``, cut or not, optionally in place),
-:func:`_norm` (``W(0) = 1/(pi h^2)``), :func:`_gradient_norm` (``-2/(pi h^4)``, so
-that ``grad_i W_ij = _gradient_norm(h) e_ij r_ij``) and :func:`_ring_epsilon` (a
-particle's ``n_i h^2`` from its neighbour distances).  Each performs the floating-point
-operations its callers performed before, so every result is bit-identical
-(``tests/test_sph_kernel_helpers.py``).  :func:`lone_particle_term` is the number
-density of a particle alone, ``n_i h^2 = (1 - e^{-R^2})/pi`` for the kernel shifted
-to zero at the cut ``R = support`` (:mod:`.smoothing`).
+Design notes: ``docs/design/sph_kernel.rst``.
 """
 from __future__ import annotations
 

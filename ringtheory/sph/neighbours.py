@@ -11,71 +11,7 @@ model flow: Kepler rotation plus a radial drift that depends on radius only,
     T(p) = (1 + tau g(rho)/rho) R(theta(rho)) p,   theta(rho) = sqrt(GM) rho^{-3/2} tau,
     g(rho) = g0 + g1 rho,                             rho = |p|, tau = t - t_0,
 
-with G M the list's ``gm`` (the scene's: the Kepler rotation must be the orbits' own,
-or the model misses pairs), (g0, g1) the least-squares fit of the radial velocities at
-build time (Pringle's v_r of the spreading annulus is linear in r: without the drift
-term its +-0.11 at the edges alone would use up a 0.5 h skin in two steps).
-``d_i = x_i - T(p_i)`` is what the model misses.  Rotation: for a pair with
-reference separation ``s``, ``|theta_a - theta_b| <= L |rho_a - rho_b|`` with
-``L = 1.5 sqrt(GM) tau rho_min^{-5/2}`` (the largest ``|d theta / d rho|``), so the
-rotated points are at least
-``s - L rho_max min(s, Delta rho)`` apart (Delta rho the spread of reference
-radii), and also at least ``s sqrt(1 - L rho_max - (L rho_max)^2)`` apart
-(:func:`_sheared_distance_bound`: the shear moves a pair's points across their
-separation, which shortens it by about half as much).  Drift: the radial
-map ``rho -> rho + tau g(rho)`` shrinks no distance by more than the factor
-``kappa = min(1 + tau g1, 1 + tau g(rho)/rho over [rho_min, rho_max])`` (in polar
-form ``|q_a - q_b|^2 = (rho_a - rho_b)^2 + 2 rho_a rho_b (1 - cos dphi)``
-and both terms scale by at least kappa^2).  Hence
-
-    |x_a - x_b| >= kappa B(s) - 2 max|d|,   B(s) the larger of the two bounds,
-
-increasing in s, and every pair that was farther than C + S is still
-farther than C while
-
-    kappa B(C + S) - 2 max|d| > C,
-    L rho_max < 1  and  kappa > 0.
-
-With g = 0 (no velocities given) this is the Kepler-only criterion.  A rigidly
-rotating Keplerian ring (Delta rho ~ 0) keeps its list for long; a shearing
-annulus keeps it for ~S / (1.5 Omega_max (C + S)) in time.
-
-Radial bands.  Taken over the whole list, L rho_max is set by the innermost
-reference radius and the outermost one together.  A spread annulus (or one
-whose broken inner ring has thrown particles inwards and outwards) then loses
-its skin to shear in one step although no pair near rho_min is anywhere near
-rho_max: on the paper's annulus at t = 30 the list was rebuilt every step.  So
-the criterion is applied per pair of radial bands (:meth:`PairList.valid_for`).
-The reference radii are cut into bands of width ``w = C + S`` (empty bands
-dropped); for bands k <= l with radii in [lo_k, hi_k] and [lo_l, hi_l] and
-largest misses D_k, D_l:
-
-* the pairs are *radially apart* when ``(lo_l - hi_k)(1 + tau g1) > C + D_k + D_l``:
-  ``|x_b| - |x_a| >= (rho_b - rho_a)(1 + tau g1) - |d_a| - |d_b|`` (the radial
-  model map adds ``tau g0`` to both radii), and two points whose radii differ by
-  more than C are farther apart than C;
-* otherwise the pairs not radially apart have ``|rho_a - rho_b| <= Delta_kl =
-  (C + D_k + D_l) / (1 + tau g1)``, and the bound above holds pair by pair with
-  L from lo_k, rho_max = hi_l, spread ``min(hi_l - lo_k, Delta_kl)``, kappa at lo_k
-  and hi_l (and at most 1) and ``2 max|d|`` replaced by ``D_k + D_l``.
-
-Every band pair's bound is at least the whole-list one (each of its inputs is
-at least as favourable), so the bands never rebuild a list sooner.  Bands
-further apart than ``1 + (C + 2 max|d|) / (w (1 + tau g1))`` are radially apart
-and are not visited.
-
-Pair order.  The pairs (i < j) are sorted by (i, j).  The force then reads
-the i-side of every pair with ``np.take`` (nearly sequential) and sums onto i with
-``np.add.reduceat`` over contiguous segments (both sequential), and only the
-j-side needs a gather (``np.take``) and a scatter (``np.bincount``); the
-j of consecutive pairs are close, so those stay in cache.  Indices are int64:
-``np.take`` and ``np.bincount`` convert int32 indices to intp (a copy), which
-measured slower.
-
-The pair arrays (and the reference positions, time and drift) are part of the
-integrator's state, saved in snapshots: a sum over pairs depends on their
-order in the last bits, so a resumed run must use the same list to be
-bit-identical.
+Design notes: ``docs/design/sph_neighbours.rst``.
 """
 from __future__ import annotations
 

@@ -16,21 +16,7 @@ the pair force in ``v_ij . r_ij``) and ``(a - b)^2 <= 2 a^2 + 2 b^2``,
     w^T K w = sum_p k_p ((w_i - w_j) . r_ij)^2 <= 2 sum_i w_i^T T_i w_i,
     T_i = sum_{p ni i} k_p r_ij r_ij^T,
 
-so ``lambda_max <= max_i 2 lambda_max(T_i) / m_i`` (a 2 x 2 eigenvalue per
-particle).  Measured: 1.05 lambda_max on the ring and the double ring, 1.33
-on the paper's annulus (Gershgorin's row sums give 2.26 there).  A step at
-or below ``1 / bound`` is stable for certain; only a step above it needs the
-Lanczos estimate to be accepted or refused.  The orbital part: for a
-harmonic oscillator leapfrog is stable up to ``omega dt = 2``, but the Kepler
-problem is not harmonic -- measured (tests/test_sph_integrator.py) a circular
-orbit stays bound for 1000 steps up to ``Omega dt = 1.0`` and escapes to
-positive energy from ``Omega dt = 1.1``.  The orbital limit is therefore
-``dt < 1 / Omega_max``, ``Omega_max = sqrt(gm) r_min^{-3/2}`` with gm the scene's G M.
-
-The default step is ``dt = min(2 pi r_min^{3/2} / (200 sqrt(gm)), DT_VISCOUS_FRACTION / bound)``:
-200 steps per orbit at the innermost particle, and a fraction of the largest
-step the bound proves stable (see :data:`DT_VISCOUS_FRACTION` for how it was
-chosen).
+Design notes: ``docs/design/sph_stability.rst``.
 """
 from __future__ import annotations
 

@@ -16,30 +16,7 @@ scene is one module that defines its builder and its ``SCENE`` entry, and one li
 here (CONTRIBUTING.md, "Worked example: add a scene").  ``double-ring`` is an alias of
 ``double_ring``: everywhere a scene is named, it is read as the canonical name.
 
-A :class:`Scene` is positions, velocities, masses and the SPH parameters,
-plus the labels a diagnostic needs (which ring each particle belongs to, its
-unperturbed azimuth Theta_i and the rings' unperturbed radii).  The integrator
-knows nothing about scenes beyond these fields.
-
-Resolution: each builder takes the particle numbers as arguments and defaults
-to the paper's case (200 particles per ring; 21 rings and 22,420 particles for
-the annulus).  The ring's particle number is its physics (the spectrum depends
-on n), so it is not a resolution knob.  For the annulus, 7 rings (2,491
-particles) already follow Lynden-Bell & Pringle's width to 3 % over 0.2
-orbits; at t = 2.5 the Kolmogorov distance to LBP falls 0.175 -> 0.121 ->
-0.105 for 7 -> 14 -> 21 rings (tests/test_sph_resolution.py), so questions
-about early spreading need no more than ~2,500 particles.  The smoothing length
-h is not stated in the paper; the ring's
-default is the particle spacing ``2 pi a / n`` (which gives epsilon = 0.564;
-the paper's epsilon ~ 4/9 corresponds to h ~ 0.79 spacing).
-
-G M.  Every builder takes ``gm`` (G M of the central mass, default 1, the code
-units of the paper's numbers; the paper never gives G M).  The orbits are
-Keplerian for it (``Omega = sqrt(gm) a^-1.5``), a seeded eigenmode is the one of
-the ring-unit sound speed ``c sqrt(a/gm)``, and the SPH annulus's one dimensionless
-number, its Reynolds number ``Re = r1^2 Omega(r1) / nu = sqrt(gm r1) / nu``, depends
-on it.  A run at (K^2 gm, K nu) -- for a ring (K^2 gm, K c) -- is the run at (gm, nu)
-with times divided by K and velocities multiplied by K (tests/test_gm_scaling.py).
+Design notes: ``docs/design/sph_scenes.rst``.
 """
 from __future__ import annotations
 
