@@ -352,13 +352,11 @@ def _quiet_distributed():
 
 #: Variables that dask's nanny sets in a worker's environment before it starts
 #: (``distributed.nanny.pre-spawn-environ``) and that a LocalCluster of this engine's
-#: does not.  ``MALLOC_TRIM_THRESHOLD_=65536`` (dask's default, to hand freed memory back
-#: to the system) also switches off glibc's dynamic mmap threshold, so every NumPy
-#: temporary above 128 kB is mapped, page-faulted and unmapped anew: the SPH step of
-#: the 21-ring annulus took 3.9 (fixed h) and 3.75 (adaptive h) times the CPU in such
-#: a worker that it takes in the main process, and as much in the main process with
-#: the variable set (``benchmarks/bench_worker_env.py``).  A worker of ``--scheduler`` is started by its
-#: owner; :func:`worker_environment_warning` names the variable there.
+#: does not.  ``MALLOC_TRIM_THRESHOLD_=65536`` switches off glibc's dynamic mmap threshold,
+#: so every large NumPy temporary is mapped and unmapped anew, which makes the SPH step
+#: several times dearer (``benchmarks/bench_worker_env.py``; figures:
+#: docs/design/performance.rst).  A worker of ``--scheduler`` is started by its owner;
+#: :func:`worker_environment_warning` names the variable there.
 WORKER_ENVIRON_UNSET = ("MALLOC_TRIM_THRESHOLD_",)
 
 

@@ -11,10 +11,9 @@ from __future__ import annotations
 
 __all__ = ["DEFAULT_THREADS", "run_pieces"]
 
-#: Threads used when a caller passes ``threads=None``.  2 measured faster than 1
-#: on the 2-core development machine (benchmarks/bench_sph.py prints both:
-#: 1.4-1.5x on the force of the paper's annulus on an idle machine, once the
-#: pair gathers were made GIL-free).  The result is identical with any number.
+#: Threads used when a caller passes ``threads=None``: the development machine's two
+#: cores, faster than one (``benchmarks/bench_sph.py`` prints both; figures:
+#: docs/design/performance.rst).  The result is identical with any number.
 DEFAULT_THREADS = 2
 
 _POOLS = {}

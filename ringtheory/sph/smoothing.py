@@ -54,29 +54,18 @@ __all__ = [
 
 #: The smoothing modes of a Scene.
 SMOOTHING_MODES = ("fixed", "adaptive")
-#: Relative tolerance on ``n_i h_i^2 = eta_h^2``.  The force changes by about
-#: as much, which is far below what the physics resolves (viscous torques are
-#: compared at the percent level; Phantom's default is 1e-4).  On the paper's
-#: 21-ring annulus over two revolutions at r1 (``benchmarks/bench_adaptive.py
-#: --chart-cost``, each tolerance run from t = 0, CPU time in one process):
-#: 1e-8 took 2.00 evaluations of n_i per step and 5.72 x the fixed-h step, 1e-6
-#: 1.55 and 5.20 x, 1e-5 1.10 and 4.59 x, 3e-5 1.02 and 4.25 x; the L1 error at
-#: the end was 0.20625726, 0.20625733, 0.20625662 and 0.20625574 (fixed h: 0.73067),
-#: so 1e-5 moves L1 by 6e-7, 3e-6 of itself.  (Before :func:`_residual_step` every
-#: tolerance down to 1e-5 took 2.00: the start inherited the accepted residual.)
+#: Relative tolerance on ``n_i h_i^2 = eta_h^2``.  The force changes by about as much,
+#: far below what the physics resolves (torques are compared at the percent level); 1e-5
+#: is the loosest tolerance whose L1 error stays at its tight value, chosen with
+#: ``benchmarks/bench_adaptive.py --chart-cost`` (figures: docs/design/performance.rst).
 H_TOLERANCE = 1e-5
 #: Largest h_i in units of the scene's h (a particle that would need more is
 #: effectively isolated; it keeps H_CAP h and its n_i h_i^2 stays < eta_h^2).
 H_CAP = 8.0
-#: Headroom of a pair list over the smoothing lengths it was built for.  Every
-#: candidate pair costs the h solve and the force alike, so the headroom is small:
-#: on the 11-ring annulus over two revolutions at r1, 0.03 against 0.1 took 0.92
-#: of the CPU time per step (0.90 of the candidate pairs, 137 list builds
-#: against 116; the displacement test, not the growth of h, rebuilds most lists).
-#: Against 0.03 in the same way: 0.05 took 1.08, 0.015 0.96 (154 builds; within
-#: the noise of the loaded machine, and each 1.5 % of growth of h beyond a list
-#: is a new list); 0 rebuilt the list at almost every step (h grows ~0.4 % per
-#: step early on): 200 steps not done after 200 CPU-s, against 11 s at 0.1.
+#: Headroom of a pair list over the smoothing lengths it was built for.  Every candidate
+#: pair costs the h solve and the force alike, so it is small; 0.03 was the cheapest of the
+#: margins tried on the 11-ring annulus with ``benchmarks/bench_adaptive.py`` (figures:
+#: docs/design/performance.rst).
 COVER_MARGIN = 0.03
 #: Most iterations of the h solve.
 MAX_ITERATIONS = 100
@@ -1045,9 +1034,8 @@ def _residual_step(sol, eta_h):
 
     A particle that met the tolerance keeps its h and its residual (up to the tolerance);
     the next step's start advances that h by its rate, so without this step the residual
-    is carried into the start and the start's residual sits at the tolerance (measured on
-    the 21-ring annulus at a tolerance of 1e-5: a first evaluation's largest residual
-    1.18e-5, every step two evaluations).  Added to the next start, it leaves the start's
+    is carried into the start and the start's residual sits at the tolerance (every step
+    then takes two evaluations; docs/design/performance.rst).  Added to the next start, it leaves the start's
     error that of the rate alone."""
     f = sol.g - eta_h * eta_h
     ok = (sol.dg > 0) & ~sol.capped

@@ -27,33 +27,10 @@ from .registry import PHYSICS_OPTIONS, Option, SceneEntry
 __all__ = ["annulus", "ANNULUS_SUPPORT", "RADIAL_VELOCITIES", "SCENE"]
 
 
-#: Kernel cut of the annulus, in units of h: the cheapest cut that keeps the
-#: scene's accuracy against the 4h cut (measured on the paper's annulus,
-#: 22,420 particles, same step, particle radii against 4h, with the 4h run's
-#: own time-step error against dt/2 beside them):
-#:
-#: ====  =================  =================  =================  ============
-#: cut   t = 1              t = 2              t = 3              CPU to t = 3
-#: ====  =================  =================  =================  ============
-#: 3.5h  1.3e-4 dr          9.6e-4 dr          2.6e-3 dr          0.85x of 4h
-#: 3h    2.6e-3 dr          1.9e-2 dr          4.7e-2 dr          0.67x of 4h
-#: dt    4.4e-3 dr          1.0e-2 dr          1.4e-2 dr          (4h, dt/2)
-#: ====  =================  =================  =================  ============
-#:
-#: 3h drifts from 4h by more than the time-step error from t = 2; 3.5h stays far
-#: below it.  Fig. 1 L1 changes by < 1e-4 to t = 1 at either.  The inner-edge
-#: break-up is not converged in the cut at all: at 7 rings, h = 1.5 dr, ring 0's
-#: scatter reaches 0.1 dr at 1.3, 1.7, 2.0, 2.5, 2.85 and 3.4 revolutions at r1
-#: for cuts of 3, 3.5, 4, 4.5, 5 and 6h (the same to 0.05 revolution with dt/2):
-#: the truncated Gaussian's jump at the cut, ``e^{-R^2}`` of the kernel, seeds the
-#: instability, and a smaller seed needs more e-folds to grow.  So past the
-#: break-up the cut changes the run: over the paper's ten revolutions the radii
-#: differ from 4h (commit 88145ce) by 1.7e-2 dr at t = 5 and the Fig. 1 L1 by
-#: 0.01-0.14 from t = 10 to 45, against a round-off floor (the same code with
-#: another skin) below 2e-3 (``benchmarks/bench_sph.py --against 88145ce --t-end
-#: 44.96 --floor-skin 0.55``).  The ledger's fig1 rule is decided before that
-#: (L1 passes 0.05 at 0.3 revolutions), and ``breakup_kernel_cut`` measures the
-#: break-up's dependence on the cut.
+#: Kernel cut of the annulus, in units of h: the cheapest cut whose particle radii stay
+#: below the time-step error against the 4h cut (``benchmarks/bench_sph.py``); the
+#: inner-edge break-up depends on the cut at any value, which ``breakup_kernel_cut``
+#: measures.  Figures: docs/design/performance.rst.
 ANNULUS_SUPPORT = 3.5
 
 
