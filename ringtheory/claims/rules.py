@@ -2,24 +2,9 @@
 
 A measured claim's verdict is what its rule returns, and the "Verdict rule:" sentence of
 its evidence is the rule's :meth:`Rule.describe`, built from the same constants the test
-reads (the tolerances of :mod:`ringtheory.criteria`, the printed numbers of
-:mod:`ringtheory.paper_setup`), so the two cannot drift.  The theory checks have the same
-kind of object in :mod:`ringtheory.checks.rules`.
-
-* :class:`Rule`: the base, ``describe()`` and ``sentence()`` (``"Verdict rule: ... ."``),
-  and falsifiability as data: ``mutations()`` (the changes of its input under which the
-  paper would be wrong), ``reference()`` (made-up input on which the paper holds) and
-  ``falsification()`` (whether some mutation flips the verdict);
-* :class:`Window`: the stretch of a time series a rule reads, up to a horizon, which the
-  run must reach and which must come late enough (no rule passes on a sub-interval of
-  what the paper describes);
-* :class:`WithinUntil`: a quantity within a tolerance at every sample of a
-  :class:`Window` (``fig1``'s L1, ``annulus_torque``'s torque fraction);
-* :class:`AnyRun`: the best-of-N rules, confirmed if some run meets a per-run rule, with
-  the reason why one run stands for the paper's statement and the names of the runs
-  that do;
-* :class:`RatioWithin`: a measured ratio against the printed law (``nu_alpha_h_c_over_8``);
-* :class:`AllOf`: several named tests that must all hold, each stated in words.
+reads, so the two cannot drift.  The rule classes (:class:`Rule`, :class:`Window`,
+:class:`WithinUntil`, :class:`AnyRun`, :class:`RatioWithin`, :class:`AllOf`) are
+described in ``docs/design/claims_rules.rst``.
 
 Examples
 --------

@@ -1,63 +1,15 @@
 """The spreading annulus of section 1: one scene factory, the long runs, profiles, nu fit, cost.
 
-Equations.  The exact solution is the paper's Green's-function integral (1) for an
-annulus of surface density ``Sigma_0(r) = exp(-(r - r0)^2 / l^2)`` between r1 and r2
-(:func:`ringtheory.spreading.surface_density`), with Pringle's radial velocity (2),
-``v_r = -(3 / (Sigma r^(1/2))) d(nu Sigma r^(1/2))/dr``, and the SPH viscosity
-``nu = alpha h c / 8`` (section 2).  A revolution at r1 is ``2 pi r1^(3/2) / sqrt(G M)``
-(:func:`revolution_r1`); the Reynolds number ``Re = r^2 Omega(r) / nu = sqrt(G M r) / nu``
-(:func:`reynolds_number`).
+Equations.  The exact solution is the paper's Green's-function integral (1)
+(:func:`ringtheory.spreading.surface_density`) with Pringle's radial velocity (2) and the
+SPH viscosity ``nu = alpha h c / 8``; the SPH profile is the rings' Lagrangian surface
+density (:func:`lagrangian_profile`).  Scene: :func:`make_scene`, the one factory of
+every annulus run in this package.
 
-Scene (:func:`make_scene`, the one factory of every annulus run in this package):
-``ringtheory.sph.annulus`` (concentric rings of uniform number density, masses
-proportional to eq. (1), Keplerian plus Pringle's v_r, ``h = 1.5 dr``
-(:data:`MAIN_H`, the scene's default; 1 and 2 dr and an adaptive h as variants),
-``c = 8 nu / (alpha h f)``, f the eta^2 factor of :mod:`ringtheory.viscous_stress`),
-with the Fig. 1 parameters of :data:`ringtheory.paper_setup.ANNULUS`; its variants (G M,
-the kernel cut, the ring lattice, the initial v_r, Monaghan's switch) are keywords of the
-same factory.
-
-SPH profile.  The rings stay thin and move radially as wholes, so a binned
-histogram of particle masses is a comb.  The "heavy points" of Fig. 1 are the
-rings' Lagrangian surface density ``Sigma_k = M_k / (2 pi R_k dR_k)`` (ring mass
-over the area between the midpoints to its neighbours, ``dR_k`` from
-``numpy.gradient`` of the mean radii R_k; :func:`lagrangian_profile`), which needs no
-kernel.  The SPH summation density ``rho_i = sum_j m_j W_ij`` (in 2D SPH, rho is Sigma)
-is recorded too and its L1 error ``sum |S_sph - S| / sum S`` reported beside: it is the
-profile smoothed by the kernel and, once neighbouring rings are more than ~2h apart, it
-measures a ring's own line density rather than Sigma.
-
-What it measures.
-
-* Effective viscosity (:func:`fig_results`): at each Fig. 1 time nu_eff is fitted
-  (:func:`fit_effective_nu`: least squares on the Lagrangian ring profile, bounded scalar
-  search in log nu) with the exact solution as the model, beside the nu = alpha h c / 8
-  that the scene was built with; the short runs (t <= 4) at 5, 7, 11 rings in quick mode
-  (the fit at 11), 11, 21, 41 in ``--full``.
-* Long runs (:func:`long_series`, :func:`annulus_series`), read by the claims ``fig1``
-  and ``inner_edge_onset`` (sampled every 0.05 revolutions at r1 to one revolution, then
-  every 0.25): the main fixed h, the adaptive h and the h variants up to 12 revolutions
-  at r1, each stopping once every rule and figure that reads it is decided (the
-  ``"claims"`` stop rule, :func:`readers_decided`; ``LedgerConfig(claims_stop=False)``,
-  or ``RINGTHEORY_CLAIMS_STOP=0`` for its default, gives the old rules: the main runs to
-  the end, the h variants until every ring has broken up),
-  and a run at more rings until its profile departs (L1 > 0.1).  Per run: the L1 error
-  at every sample, each ring's break-up (rms radial scatter past
-  :data:`ONSET_THRESHOLDS` ring spacings; :func:`inner_edge_onset`),
-  the gaps between rings over h, the m-mode amplitudes of the innermost rings, the
-  particle positions at the break-up (the x-y snapshot) and the measured cost.  Quick
-  mode: 7 rings, and 11 to the departure; ``--full``: 21 rings (the paper's 22,420
-  particles), 7, 11 and 41.
-* The departure-time scaling with the ring number (:func:`departure_scaling`) and the
-  cost of the paper's remedy 1, more rings (:func:`remedy1_cost`, from the measured cost
-  of each run).
-
-Particle number scales as ``22420 (n_rings/21)^2`` (uniform number density, as in the
-paper; :func:`annulus_particles`).  Every run is checkpointed under ``config.out/runs``
-(its folder name encodes all its parameters); the analysis of the Fig. 1 runs and the
-long runs is kept in the configuration's cache (``config.cache``), which the claims
-``fig1``, ``nu_alpha_h_c_over_8`` and ``inner_edge_onset`` share.  No verdicts here: the
-rules that read these results are in :mod:`ringtheory.claims.annulus`.
+What it measures: the effective viscosity (:func:`fig_results`), the long runs read by
+``fig1`` and ``inner_edge_onset`` (:func:`long_series`, :func:`annulus_series`), the
+departure-time scaling (:func:`departure_scaling`) and the cost of more rings
+(:func:`remedy1_cost`).  No verdicts here: the rules are in :mod:`ringtheory.claims.annulus`.
 
 Run alone (the tiny mode's three long runs take a few seconds)::
 
@@ -67,7 +19,8 @@ Run alone (the tiny mode's three long runs take a few seconds)::
     series = annulus_series(config)      # one dict per long run
     fig = fig_results(config)            # L1 and nu fits per ring number
 
-or ``python -m ringtheory.experiments.annulus --help``.
+or ``python -m ringtheory.experiments.annulus --help``.  Design notes:
+``docs/design/experiments_annulus.rst``.
 """
 from __future__ import annotations
 

@@ -1,21 +1,12 @@
 """The annulus's inner-edge break-up time against the kernel cut (section 1).
 
-Equations.  The paper's Gaussian kernel ``W = exp(-r^2/h^2) / (pi h^2)`` has no stated
-cut; every SPH code cuts it somewhere.  A truncated Gaussian jumps by ``e^{-R^2}`` of its
-peak at the cut ``R h``, so a pair crossing the cut gives the particles a kick of that
-relative size (the seed).  If the inner-edge break-up grows from such kicks at a rate
-gamma, its time is ``t ~ ln(1/seed) / gamma = R^2 / gamma``: it grows with R until the
-seed falls below round-off (``e^{-36} = 2.3e-16`` at 6h).
+Equations.  A Gaussian kernel truncated at ``R h`` jumps by ``e^{-R^2}`` of its peak
+there, a seed; growing from it at a rate gamma, the break-up comes at
+``t ~ ln(1/seed) / gamma = R^2 / gamma``, later as R grows, until round-off.
 
-What it measures (:func:`cut_runs`).  The fixed-h annulus of the ``inner_edge_onset``
-claim (h = :data:`~ringtheory.experiments.annulus.MAIN_H` dr, the scene of
-:func:`ringtheory.experiments.annulus.make_scene`) with its kernel cut at each R of
-:data:`CUTS`; ring 0's rms radial scatter every :data:`SAMPLE_REVOLUTIONS` revolutions at
-r1, each run ended once it reaches the largest of
-:data:`~ringtheory.criteria.INNER_EDGE_THRESHOLDS` dr or at :data:`MAX_REVOLUTIONS`
-revolutions; per cut, ring 0's crossing of each threshold (:func:`cut_onsets`).  Quick
-mode 7 rings, ``--full`` 21, tiny 3 rings at two cuts.  No verdicts here: the rule is
-in :mod:`ringtheory.claims.annulus_cut`.
+What it measures (:func:`cut_runs`, :func:`cut_onsets`): the fixed-h annulus of
+``inner_edge_onset`` at each cut of :data:`CUTS`, ring 0's crossing of each scatter
+threshold.  No verdicts here: the rule is in :mod:`ringtheory.claims.annulus_cut`.
 
 Run alone (tiny mode, a few seconds)::
 
@@ -23,7 +14,8 @@ Run alone (tiny mode, a few seconds)::
     from ringtheory.experiments.annulus_cut import cut_runs
     runs = cut_runs(LedgerConfig(tiny=True, out="cut_runs"))
 
-or ``python -m ringtheory.experiments.annulus_cut --help``.
+or ``python -m ringtheory.experiments.annulus_cut --help``.  Design notes:
+``docs/design/experiments_annulus_cut.rst``.
 """
 from __future__ import annotations
 

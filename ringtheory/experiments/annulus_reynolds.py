@@ -1,26 +1,13 @@
 """The annulus in its Reynolds number: the scan, its laws, the Re interval, and the two
 explanations of the break-up (runs and numbers; no verdicts, no plots).
 
-Equations.  The paper gives nu = 2.5e-4 and the lengths of Fig. 1 but never G M, so the
-one dimensionless number of the SPH annulus, its Reynolds number
+Equations.  The paper gives nu = 2.5e-4 but never G M, so the annulus's Reynolds number
+``Re = r1^2 Omega(r1) / nu = sqrt(G M r1) / nu`` (3,578 at G M = 1) is not fixed by it.
 
-    Re = r1^2 Omega(r1) / nu = sqrt(G M r1) / nu        (3,578 at G M = 1),
-
-is not fixed by the paper.  The exact solution depends on nu t alone; the SPH run on the
-orbit too.
-
-What it measures (:func:`scan_series`, :func:`scan_laws`). Here nu stays the printed one
-and G M is scanned: ``Re = K Re_1`` with ``G M = K^2`` (exact in floating point for the
-integer K of the scan), each run until every ring's scatter has reached 0.3 dr (the long
-runs' ``"decided"`` rule: every rule that reads the break-up is settled then; a
-departure of the profile that would come only after it is not measured), to 15
-revolutions at r1 if ring 0 has not broken up by then, and to :data:`SCAN_REVOLUTIONS`
-at most. By the scaling symmetry of the equations ((G M, nu) at t equals (K^2 G M, K nu)
-at t / K, tests/test_gm_scaling.py) a scan in G M at the printed nu is a scan in nu at G
-M = 1: the ledger states both readings.
-
-Each run is :func:`ringtheory.experiments.annulus.long_series` (the runs of ``fig1``),
-so every field of ``data["series"]`` is there, with ``gm``, ``nu`` and ``reynolds``.
+What it measures: the scan ``G M = K^2`` at the printed nu (:func:`scan_series`,
+:func:`scan_laws`), the break-up's two explanations (:func:`explanations`) and the
+convergence checks (:func:`convergence_runs`).  No verdicts here: the rules are in
+:mod:`ringtheory.claims.reynolds`.
 
 Run alone (the tiny scan, two runs at 3 rings, a few seconds)::
 
@@ -29,26 +16,8 @@ Run alone (the tiny scan, two runs at 3 rings, a few seconds)::
     runs = scan_series(LedgerConfig(tiny=True, out="reynolds_runs"))
     laws = scan_laws(runs)
 
-or one run as the sweep's task, :func:`scan_task` (``ringtheory sweep
-studies/reynolds.json`` runs the same code), or ``python -m
-ringtheory.experiments.annulus_reynolds --help``; the claims that read it, with the
-ledger: ``ringtheory paper --only fig1_reynolds --only breakup_origin``.  No verdicts
-here: the rules are in :mod:`ringtheory.claims.reynolds`.
-
-The break-up's two explanations (:func:`explanations`), for every run that breaks up:
-
-1. the section-2 linear instability of the innermost ring with its neighbours: ring 0's
-   growing mode measured in the run (:mod:`ringtheory.experiments.edge_growth`: its k and
-   its seed, apart from the steady lattice response), grown at the rate of the cubic (15)
-   at that k for ring 0's measured epsilon = rho h^2 / m (``spectrum.growth_rates`` with
-   g rescaled) to the break-up scatter;
-2. loss of coupling: the gap from ring 0 to ring 1 passing 2h (the double ring's
-   criterion of section 3), and the lattice's forcing (ring 0's dominant m-mode at the
-   set-up and at the break-up).
-
-The convergence checks (:func:`convergence_runs`) rerun the configuration chosen by
-:func:`convergence_reynolds` with dt / 2, kernel cuts of 3 and 4h (3.5h is the base),
-the rings unstaggered, another seed of the rings' phases, and more rings.
+or ``python -m ringtheory.experiments.annulus_reynolds --help``.  Design notes:
+``docs/design/experiments_annulus_reynolds.rst``.
 """
 from __future__ import annotations
 

@@ -1,33 +1,14 @@
 """The spreading annulus's set-up variants and the run of the inner-edge mechanism (sections 1, 4).
 
 Equations.  The annulus, its exact solution and its L1 error are those of
-:mod:`ringtheory.experiments.annulus` (the Lagrangian ring profile
-``Sigma_k = M_k / (2 pi R_k dR_k)`` against the Green's-function solution (1) at the
-ring radii, ``L1 = sum |Sigma_sph - Sigma| / sum Sigma``).  The torque diagnostics are
-the SPH torque per unit mass of each ring (ring mean of ``r a_phi`` from the SPH force
-alone) against the continuum ``(1/(Sigma r)) d/dr(nu Sigma r^3 dOmega/dr)``
-(:func:`ringtheory.sph.diagnostics.ring_torques`); the eccentricity diagnostics are the
-osculating Kepler orbits of the innermost ring's particles, the viscous drag near
-apastron and periastron (``cos f < -0.5`` / ``> 0.5``) and ``de/dt``
+:mod:`ringtheory.experiments.annulus`; the torque diagnostics compare the SPH torque per
+unit mass of each ring with the continuum one (:func:`ringtheory.sph.diagnostics.ring_torques`),
+the eccentricity diagnostics follow the innermost ring's osculating orbits
 (:func:`ringtheory.sph.diagnostics.ring_eccentricity`).
 
-What it measures.
-
-* :func:`variant_series`, :func:`variant_runs`: each SPH set-up of :data:`VARIANTS`
-  (the initial v_r: Pringle's as printed, zero, or the one the SPH's own torque
-  sustains; Monaghan's switch; a fixed h of 1, 1.5, 2 and 3 ring spacings), run until L1
-  passes :data:`L1_STOP`, the inner edge breaks up (ring 0's rms radial scatter past
-  0.1 dr) or 12 revolutions at r1; its L1 at every sample, its break-up, gaps and cost.
-  Read by the claim ``annulus_setup_variants``.
-* :func:`mechanism_run`: one run (7 rings in quick mode, h = 1.5 dr, Pringle's v_r,
-  every 0.05 revolutions to 4) recorded with the torque and the eccentricity
-  diagnostics at every sample, until ring 0's scatter passes
-  :data:`MECHANISM_STOP_SCATTER` dr.  Read by ``annulus_torque`` and
-  ``inner_edge_mechanism``.
-
-Every scene comes from the one annulus factory,
-:func:`ringtheory.experiments.annulus.make_scene`.  No verdicts here: the rules are in
-:mod:`ringtheory.claims.annulus_setup`.
+What it measures: each set-up of :data:`VARIANTS` (:func:`variant_series`,
+:func:`variant_runs`) and the mechanism run with both diagnostics (:func:`mechanism_run`).
+No verdicts here: the rules are in :mod:`ringtheory.claims.annulus_setup`.
 
 Run alone (tiny mode, a few seconds)::
 
@@ -37,7 +18,8 @@ Run alone (tiny mode, a few seconds)::
     records, scene = mechanism_run(config)
     variants = variant_runs(config)
 
-or ``python -m ringtheory.experiments.annulus_setup --help``.
+or ``python -m ringtheory.experiments.annulus_setup --help``.  Design notes:
+``docs/design/experiments_annulus_setup.rst``.
 """
 from __future__ import annotations
 

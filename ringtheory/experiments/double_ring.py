@@ -1,24 +1,12 @@
 """Two concentric rings closer and farther apart than 2h (section 3): the runs and what they measure.
 
-Equations.  ``ringtheory.sph.double_ring(separation, n=200, radius=0.9)``: two rings of
-200 particles at ``0.9 -+ separation h / 2`` with the single ring's h (epsilon = 4/9,
-:func:`ringtheory.experiments.ring.paper_ring_h`), alpha = 0.07, c = 0.05 and the noise
-that gives the single ring its four-period onset
-(:func:`ringtheory.experiments.ring.noise_for_onset`).  A rotation period at radius a is
-``2 pi a^(3/2)``.  Two equal Gaussians of rms w are unimodal exactly when their centres
-are at most 2w apart; with two widths the criterion used is
+Equations.  ``ringtheory.sph.double_ring(separation, n=200, radius=0.9)`` with the single
+ring's h, alpha, c and onset noise; two rings count as one when
 ``|R_1 - R_0| <= 2 sqrt((w_0^2 + w_1^2)/2)``.
 
-What it measures (:func:`double_ring_series`).  For separations 1, 1.5 (< 2h) and 2.5, 3
-(> 2h), to 10 rotation periods, with the fixed h and again with the adaptive h of
-section 4 (quick mode: at 1.5 and 2.5 h; ``smoothing="adaptive"``: h_i from the number
-density, calibrated so that h_i = h at t = 0; the separation is in units of that nominal
-h), sampled every 0.05 periods (:func:`double_ring_run`).  Per ring: the onset (rms
-radial width about the ring's own mean radius reaching
-:data:`~ringtheory.criteria.ONSET_WIDTH_OVER_H` h), in rotation periods at 0.9 and in the
-ring's own periods; "indistinguishable": the first time the two rings' radial
-distributions merge into one peak; the final and largest separation.  Tiny mode: two
-separations for 2 periods.  No verdicts here: the rule is in
+What it measures (:func:`double_ring_series`, :func:`double_ring_run`): per separation,
+with fixed and adaptive h, each ring's onset, when the two become indistinguishable, and
+the final and largest separation.  No verdicts here: the rule is in
 :mod:`ringtheory.claims.double_ring`.
 
 Run alone (tiny mode: four short double rings, a few seconds)::
@@ -28,7 +16,8 @@ Run alone (tiny mode: four short double rings, a few seconds)::
     x = double_ring_series(LedgerConfig(tiny=True, out="double_ring_runs"))
     x["runs"]["fixed"]                   # one row per separation
 
-or ``python -m ringtheory.experiments.double_ring --help``.
+or ``python -m ringtheory.experiments.double_ring --help``.  Design notes:
+``docs/design/experiments_double_ring.rst``.
 """
 from __future__ import annotations
 

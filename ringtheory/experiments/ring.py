@@ -1,33 +1,12 @@
 """The single ring of sections 2-3: the growth measurement, the noisy-ring series and the Fig. 2 run.
 
-Equations.  The paper's ring: n = 200 particles at radius a = 0.9, alpha = 0.07,
-c = 0.05 (:data:`ringtheory.paper_setup.RING`), G M = 1, so a rotation period is
-``2 pi a^(3/2)`` (:func:`period`).  A perturbation ``exp(i k theta + s t)`` grows at the
-rate of the dispersion relation (15) (:func:`ringtheory.spectrum.growth_rates`, the
-paper's model and the full linearisation), to first order ``3 g Phi`` (18).  The paper
-states epsilon ~ 4/9 but not h; the break-up runs use the h that gives epsilon = 4/9
-(:func:`paper_ring_h`, ``ringtheory.lattice.h_for_epsilon``, 0.784 particle spacings).
-A ring seeded with white noise of rms ``noise`` in q and sigma reaches the onset width
-``w = 0.1 h`` (:data:`~ringtheory.criteria.ONSET_WIDTH_OVER_H`) at the time
-:func:`ringtheory.spectrum.predict_onset` gives from every mode's exact linear propagator.
-The paper states no noise: the seed of the break-up runs is the set-up's own round-off
-(:func:`roundoff_seed`: the noise-free lattice in float64, or rounded to float32).
+Equations.  The paper's ring (:data:`ringtheory.paper_setup.RING`, G M = 1); a
+perturbation ``exp(i k theta + s t)`` grows at the rate of the dispersion relation (15)
+(:func:`ringtheory.spectrum.growth_rates`), to first order ``3 g Phi`` (18); the break-up
+runs use the h that gives epsilon = 4/9 (:func:`paper_ring_h`).
 
-What it measures.
-
-* :func:`growth_table`: the SPH ring seeded with the linear eigenmode k
-  (:func:`ringtheory.growth_measurement.measure_growth`), its measured growth rate at
-  h = 1 and 1.5 particle spacings and k = 5 ... 100, beside (15) in both models and (18).
-  Each measurement is cached in ``out/runs/growth_*.json``.
-* :func:`onset_results`: the noisy-ring series -- the ring at h for epsilon = 4/9 with
-  noise 1e-9 and 1e-6, two seeds each, sampled every 0.05 periods to 7, and the
-  noise-free ring seeded by its own round-off (:data:`SEED_PRECISIONS`); each measured
-  onset (:func:`onset_time`) against the prediction from its (measured) seed.
-  :func:`noise_for_onset` (the noise whose onset is the printed four periods) is
-  reported beside, not used as a seed.
-* :func:`fig2_run`: the round-off-seeded rings at Fig. 2's 0.2, 4.1 and 5.8 rotation
-  periods (0.2 and 1 in tiny mode): rms width, rms eccentricity and the positions.
-
+What it measures: the growth rates against (15) (:func:`growth_table`), the noisy-ring
+onsets against their predictions (:func:`onset_results`) and Fig. 2 (:func:`fig2_run`).
 No verdicts here: the rules are in :mod:`ringtheory.claims.ring`.
 
 Run alone (tiny mode: one noisy ring for 3 periods, a few seconds)::
@@ -38,7 +17,8 @@ Run alone (tiny mode: one noisy ring for 3 periods, a few seconds)::
     onsets = onset_results(config)       # measured and predicted onsets per noise and seed
     fig2 = fig2_run(config)
 
-or ``python -m ringtheory.experiments.ring --help``.
+or ``python -m ringtheory.experiments.ring --help``.  Design notes:
+``docs/design/experiments_ring.rst``.
 """
 from __future__ import annotations
 
