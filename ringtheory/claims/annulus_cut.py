@@ -6,7 +6,7 @@ somewhere.  A truncated Gaussian jumps by ``e^{-R^2}`` of its peak at the cut
 relative size.  If the inner-edge break-up grows from such kicks, its time
 depends on R (a smaller seed needs more e-folds), until the seed falls below
 round-off.  :func:`claim_breakup_kernel_cut` reads the innermost ring's break-up time
-against the cut, measured on the fixed-h annulus of the ``inner_edge_onset`` claim
+against the cut, measured with the fixed-h annulus of the ``inner_edge_onset`` claim
 (h = :data:`~ringtheory.experiments.annulus.MAIN_H` dr) by the experiment
 :mod:`ringtheory.experiments.annulus_cut`, and applies
 that claim's rule (inner edge within a factor

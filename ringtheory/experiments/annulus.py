@@ -1075,7 +1075,7 @@ def remedy1_cost(series, scaling, revolutions=None):
 
     Examples
     --------
-    The made-up runs of :func:`departure_scaling` (t_dep ~ N, 10 us per particle-step):
+    The made-up runs of :func:`departure_scaling` (t_dep ~ N, costing 10 us CPU a particle-step):
 
     >>> from ringtheory.experiments.annulus import (annulus_particles, departure_scaling,
     ...                                                 remedy1_cost, revolution_r1)

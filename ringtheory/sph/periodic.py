@@ -1,4 +1,4 @@
-"""A periodic 2D patch without gravity: the SPH viscosity measured on a uniform lattice.
+"""A periodic 2D patch without gravity: the SPH viscosity measured over a uniform lattice.
 
 A square lattice of equal-mass particles (spacing dr) in a periodic box, evaluated with
 the package's own force (:func:`~.forces.sph_accelerations`, ``gravity=False``) on the
