@@ -8,93 +8,7 @@ untouched and stays the default.
 
 Smoothing length.  Each particle's h_i follows its number density,
 
-.. math::
-
-    n_i = \\sum_j W(r_{ij}, h_i) \\quad (\\text{self term included}), \\qquad
-    h_i = \\eta_h\\, n_i^{-1/2},
-
-solved self-consistently per particle, with W here shifted by its value at
-the cut, ``W(r, h) - W(R h, h)`` for ``r < R h`` (R = ``support``): the
-truncated Gaussian jumps by ``e^{-R^2}/(pi h^2)`` when a neighbour crosses
-the cut, which at a 3h cut is 4e-5 of ``n_i h_i^2``, 4000 times
-the tolerance -- the Newton iteration then stalls and bisects to round-off
-(measured: 41 evaluations in one step of the 7-ring annulus).  The shift
-makes n_i continuous in h_i and changes it by ~1e-4 (calibrated away, as
-eta_h uses the same n_i); the forces keep the unshifted truncated Gaussian of
-the fixed-h path.  Number density, not ``m_i / rho_i``:
-the annulus's masses are proportional to Sigma0, so a mass-weighted density
-would shrink h at the light edges beside heavy rings.  With the Gaussian,
-``g_i(h) = n_i(h) h^2 = (1 - e^{-R^2} + sum_{j != i} (exp(-r_ij^2/h^2) - e^{-R^2})_+) / pi``
-increases continuously and monotonically from ``(1 - e^{-R^2})/pi``, so
-``g_i(h_i) = eta_h^2`` has exactly one root when ``eta_h^2`` is above that.
-It is found by a vectorised Newton-Raphson iteration in
-ln h (slope ``dg/dln h = (1/pi) sum 2 u e^{-u}``, ``u = r^2/h^2``) with a
-bisection safeguard on the bracket kept per particle, started from the
-previous h advanced by its rate ``d ln h/dt = -(dg/dt)/(dg/dln h)`` (from the
-velocities of the last force evaluation) and, to second order, by the rate's
-change over the last step (``State.h_rate_slope``), and stopped when
-``|g_i - eta_h^2| <= H_TOLERANCE eta_h^2`` for every particle (or its bracket
-has shrunk to round-off).  The density and the forces then use the
-kernel values of that last evaluation, so they use exactly the accepted h_i.
-
-Calibration.  ``eta_h^2`` is the mean of ``g_i(h)`` at the scene's h over the
-particles of the middle ring (``ring_index == n_rings // 2``) at t = 0: a
-uniform ring returns h_i = h exactly (all its particles are equivalent, and
-``eta_h^2`` is then the paper's epsilon), and so does the middle of an
-annulus.  Edge particles have fewer neighbours and get a larger h (at t = 0 on
-the paper's annulus with h = 1.5 dr: 1.24 h in the edge rings, 1.04 h in the
-next ones).
-
-Pair form.  The viscous force of section 2 with a kernel average,
-
-.. math::
-
-    \\mathbf a_i = \\sum_j m_j\\,\\Pi_{ij}\\,\\overline{\\nabla_i W}_{ij},\\quad
-    \\overline{\\nabla_i W}_{ij} = \\tfrac12\\big(\\nabla_i W(r_{ij}, h_i) + \\nabla_i W(r_{ij}, h_j)\\big),
-
-    \\Pi_{ij} = \\frac{(\\alpha c_{ij} + \\beta|\\mu_{ij}|)\\,\\mu_{ij}}{\\bar\\rho_{ij}},\\quad
-    \\mu_{ij} = \\frac{h_{ij}\\,\\mathbf v_{ij}\\cdot\\mathbf r_{ij}}{r_{ij}^2 + \\eta^2},\\quad
-    h_{ij} = \\tfrac12(h_i + h_j),\\quad \\alpha c_{ij} h_{ij} = \\alpha c h,
-
-with ``rho_i = sum_j m_j W(r_ij, h_i)`` (self term included),
-``rho_bar_ij = (rho_i + rho_j)/2`` and h, c, eta^2 the scene's.  The pair
-coefficient ``alpha c_ij h_ij`` is held at the scene's ``alpha c h`` (= 8 nu
-for the annulus), so the continuum viscosity ``nu = alpha h c / 8`` is the
-same constant nu everywhere, as the exact solution assumes.  Every pair term
-is symmetric in (i, j) times r_ij: the pair force is antisymmetric and along
-r_ij, so linear and angular momentum are conserved to round-off.  With all
-h_i equal to h it is the fixed-h force exactly.
-
-Why this form (measured with a 4h cut, 7 rings, 2,491 particles, to t = 4; the
-3h cut changes the 11-ring adaptive L1 by < 1e-3 up to t = 8): the kernel
-average and the kernel at the mean ``h_ij`` gave the same L1 errors to 0.3 %
-(0.0829 / 0.0824 at t = 2, 0.206 / 0.204 at t = 4 for h = 1.5 dr) and the same
-per-ring torques at t = 0 to 1 %; the average needs no third exponential per
-pair (it reuses the two of the h solve), so it is the cheaper.  Grad-h terms
-(the ``1/Omega_i`` factors of a Lagrangian derivation) are not used: there is
-no Lagrangian for a viscous force, and on this annulus ``Omega_i`` is
-0.87-0.89 in the edge rings at t = 0, so they would raise the viscosity there
-by 12-15 % and break ``nu = alpha h c / 8``.
-
-Pair lists.  A particle's neighbours lie within ``support h_i``; a list built
-at reference positions holds every pair closer than ``max(C_i, C_j) + S``
-with ``C_i = (1 + COVER_MARGIN) support h_i`` and skin ``S = skin median(h)``.
-It is valid for smoothing lengths with ``support h_i <= A_i``, the per-particle
-radii of :meth:`AdaptivePairList.allowed_radii` (the cover ``C_i`` while the
-displacement test of :class:`.neighbours.PairList` holds for ``C = max C_i``;
-after that each particle's own cover and local shear bound); the h solve never
-lets h_i pass ``A_i / support`` (nor ``H_CAP h``) and asks for a new list
-when a root lies beyond it.
-
-Cost.  Per step the h solve evaluates n_i about once on the paper's annulus
-(1.10 times a step over its first two revolutions at 21 rings; the second-order
-start, plus the Newton step the last solve left untaken, :func:`_residual_step`),
-the last evaluation also sums the density, and the force pass reuses its
-exponentials; the later evaluations, where there are any, re-use the exponentials of the last one
-made by np.exp (:func:`_g_terms`, ``start``: a series of the lowest degree that
-is exact to 2e-18, np.exp only for the pairs of the few particles whose h moved
-beyond its reach).  The pair passes are the fixed path's: fixed
-chunks of the list on the thread pool, summed in chunk order.
+Design notes: ``docs/design/sph_smoothing.rst``.
 """
 from __future__ import annotations
 
@@ -140,29 +54,18 @@ __all__ = [
 
 #: The smoothing modes of a Scene.
 SMOOTHING_MODES = ("fixed", "adaptive")
-#: Relative tolerance on ``n_i h_i^2 = eta_h^2``.  The force changes by about
-#: as much, which is far below what the physics resolves (viscous torques are
-#: compared at the percent level; Phantom's default is 1e-4).  On the paper's
-#: 21-ring annulus over two revolutions at r1 (``benchmarks/bench_adaptive.py
-#: --chart-cost``, each tolerance run from t = 0, CPU time in one process):
-#: 1e-8 took 2.00 evaluations of n_i per step and 5.72 x the fixed-h step, 1e-6
-#: 1.55 and 5.20 x, 1e-5 1.10 and 4.59 x, 3e-5 1.02 and 4.25 x; the L1 error at
-#: the end was 0.20625726, 0.20625733, 0.20625662 and 0.20625574 (fixed h: 0.73067),
-#: so 1e-5 moves L1 by 6e-7, 3e-6 of itself.  (Before :func:`_residual_step` every
-#: tolerance down to 1e-5 took 2.00: the start inherited the accepted residual.)
+#: Relative tolerance on ``n_i h_i^2 = eta_h^2``.  The force changes by about as much,
+#: far below what the physics resolves (torques are compared at the percent level); 1e-5
+#: is the loosest tolerance whose L1 error stays at its tight value, chosen with
+#: ``benchmarks/bench_adaptive.py --chart-cost`` (figures: docs/design/performance.rst).
 H_TOLERANCE = 1e-5
 #: Largest h_i in units of the scene's h (a particle that would need more is
 #: effectively isolated; it keeps H_CAP h and its n_i h_i^2 stays < eta_h^2).
 H_CAP = 8.0
-#: Headroom of a pair list over the smoothing lengths it was built for.  Every
-#: candidate pair costs the h solve and the force alike, so the headroom is small:
-#: on the 11-ring annulus over two revolutions at r1, 0.03 against 0.1 took 0.92
-#: of the CPU time per step (0.90 of the candidate pairs, 137 list builds
-#: against 116; the displacement test, not the growth of h, rebuilds most lists).
-#: Against 0.03 in the same way: 0.05 took 1.08, 0.015 0.96 (154 builds; within
-#: the noise of the loaded machine, and each 1.5 % of growth of h beyond a list
-#: is a new list); 0 rebuilt the list at almost every step (h grows ~0.4 % per
-#: step early on): 200 steps not done after 200 CPU-s, against 11 s at 0.1.
+#: Headroom of a pair list over the smoothing lengths it was built for.  Every candidate
+#: pair costs the h solve and the force alike, so it is small; 0.03 was the cheapest of the
+#: margins tried on the 11-ring annulus with ``benchmarks/bench_adaptive.py`` (figures:
+#: docs/design/performance.rst).
 COVER_MARGIN = 0.03
 #: Most iterations of the h solve.
 MAX_ITERATIONS = 100
@@ -1131,9 +1034,8 @@ def _residual_step(sol, eta_h):
 
     A particle that met the tolerance keeps its h and its residual (up to the tolerance);
     the next step's start advances that h by its rate, so without this step the residual
-    is carried into the start and the start's residual sits at the tolerance (measured on
-    the 21-ring annulus at a tolerance of 1e-5: a first evaluation's largest residual
-    1.18e-5, every step two evaluations).  Added to the next start, it leaves the start's
+    is carried into the start and the start's residual sits at the tolerance (every step
+    then takes two evaluations; docs/design/performance.rst).  Added to the next start, it leaves the start's
     error that of the rate alone."""
     f = sol.g - eta_h * eta_h
     ok = (sol.dg > 0) & ~sol.capped
