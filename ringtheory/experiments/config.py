@@ -53,7 +53,11 @@ class LedgerConfig:
     out : pathlib.Path
         Report directory (PNGs are written here; SPH runs cached in ``out/runs``).
     progress : bool
-        Progress lines on ``stream`` (stderr by default).
+        Progress on ``stream`` (stderr by default): the one progress line, the notes that
+        matter (a run paused by its budget, ended by its step) and the closing line.
+    verbose : bool
+        Also a line per claim and per run checkpoint (:meth:`detail`), and every
+        progress line the ledger asks for, unthrottled (``--verbose``).
     tiny : bool
         A framework-test configuration: the smallest runs that exercise every
         code path (verdicts from it are not meant to be read).
@@ -99,6 +103,7 @@ class LedgerConfig:
     progress: bool = True
     tiny: bool = False
     stream: object = None
+    verbose: bool = False
     run_budget_s: float | None = None
     claims_stop: bool = field(default_factory=claims_stop_from_environment)
     cache: dict = field(default_factory=dict, repr=False, compare=False)
@@ -122,13 +127,23 @@ class LedgerConfig:
         return "tiny" if self.tiny else ("full" if self.full else "quick")
 
     def log(self, msg):
+        """Print ``msg`` to ``stream`` (stderr) unless ``progress`` is off."""
         if self.progress:
-            print(msg, file=self.stream or sys.stderr, flush=True)
+            from ringtheory._progress import emit
+
+            emit(msg, self.stream or sys.stderr)
+
+    def detail(self, msg):
+        """Print ``msg`` only with ``verbose`` (and ``progress``): a checkpoint's line."""
+        if self.verbose:
+            self.log(msg)
 
     def warn(self, msg):
         """Print ``msg`` to ``stream`` (stderr) even with ``progress`` off: a damaged
         checkpoint, for one, is named whatever the progress setting."""
-        print(msg, file=self.stream or sys.stderr, flush=True)
+        from ringtheory._progress import emit
+
+        emit(msg, self.stream or sys.stderr)
 
     @property
     def run_dir(self):

@@ -161,9 +161,9 @@ def growth_table(config):
             path = config.run_dir / f"growth_n{RING.n}_h{f:g}_k{k}.json"
             saved = load_json(path)
             if saved is None:
-                config.log(f"    growth h={f:g} spacing, k={k}: running")
+                config.detail(f"    growth h={f:g} spacing, k={k}: running")
                 m = measure_growth(RING.n, RING.radius, h, RING.alpha, RING.c, k,
-                                   progress=config.progress)
+                                   progress=config.verbose and config.progress)
                 saved = {"measured": m.rate, "stderr": m.rate_stderr, "seconds": m.seconds,
                          "steps": m.steps, "filters": m.filters, "dt": m.dt,
                          "window": list(m.window)}
