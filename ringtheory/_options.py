@@ -1,16 +1,25 @@
 """Habits shared by every ``ringtheory`` command line (derive, paper, simulate, sweep).
 
 The same progress flags (:func:`add_progress_flags`), negative numbers as option values
-(:func:`negative_values`), a "did you mean" for a near-miss name (:func:`did_you_mean`)
-and writes checked before the work starts (:func:`check_writable`).
+(:func:`negative_values`), a "did you mean" for a near-miss name (:func:`did_you_mean`),
+writes checked before the work starts (:func:`check_writable`) and one Ctrl-C that stops
+the work while the clean-up runs undisturbed (:func:`interrupt_once`, exit code
+:data:`INTERRUPTED`).
 """
 from __future__ import annotations
 
+import contextlib
 import os
 import pathlib
 import re
+import signal
+import threading
 
-__all__ = ["add_progress_flags", "check_writable", "did_you_mean", "negative_values"]
+__all__ = ["INTERRUPTED", "add_progress_flags", "check_writable", "did_you_mean",
+           "interrupt_once", "negative_values"]
+
+#: the exit code of a command stopped by Ctrl-C (128 + SIGINT, as a shell reports it)
+INTERRUPTED = 130
 
 _NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.I)
 
@@ -122,3 +131,37 @@ def check_writable(path, flag, kind="file"):
     except OSError as exc:
         raise ValueError(f"{flag} {str(path)!r} cannot be written: {str(folder)!r} takes no "
                          f"new file ({exc.strerror or exc})") from None
+
+
+@contextlib.contextmanager
+def interrupt_once():
+    """Within it, the first SIGINT raises ``KeyboardInterrupt`` and every later one is
+    ignored, so that the clean-up that follows (a cluster shut down, a lock released) is
+    not cut short by a second Ctrl-C.  The previous handler is restored on exit.  Outside
+    the main thread it does nothing.
+
+    Examples
+    --------
+    >>> import os, signal, time
+    >>> from ringtheory._options import interrupt_once
+    >>> try:
+    ...     with interrupt_once():
+    ...         os.kill(os.getpid(), signal.SIGINT)
+    ...         time.sleep(1)
+    ... except KeyboardInterrupt:
+    ...     print("stopped")
+    stopped
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)

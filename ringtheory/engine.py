@@ -423,6 +423,37 @@ def _warn_worker_environment(client, stream=None):
 
 
 @contextlib.contextmanager
+def _sigint_ignored():
+    """SIGINT ignored within (in the main thread; elsewhere nothing changes)."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _end_children(timeout=3.0):
+    """Terminate (then kill) the worker processes this process started that still run."""
+    import multiprocessing
+
+    children = multiprocessing.active_children()
+    for child in children:
+        with contextlib.suppress(Exception):
+            child.terminate()
+    for child in children:
+        with contextlib.suppress(Exception):
+            child.join(timeout)
+            if child.is_alive():
+                child.kill()
+
+
+@contextlib.contextmanager
 def open_executor(workers=None, scheduler=None):
     """Yield the executor: serial, a ``LocalCluster`` of ``workers`` processes, or a
     running scheduler at ``scheduler`` (``tcp://HOST:PORT``).
@@ -456,16 +487,24 @@ def open_executor(workers=None, scheduler=None):
         # no dashboard is started, so the workers' sampling profiler (which interrupts
         # the computing thread every 10 ms to record its stack) would serve nothing; and
         # the nanny's MALLOC_TRIM_THRESHOLD_ is dropped (WORKER_ENVIRON_UNSET)
+        # the worker processes are started with SIGINT ignored (they inherit it): a Ctrl-C
+        # reaches this process alone, which then shuts the cluster down in order
         with dask.config.set({"distributed.worker.profile.enabled": False,
                               **{f"distributed.nanny.pre-spawn-environ.{k}": None
-                                 for k in WORKER_ENVIRON_UNSET}}):
+                                 for k in WORKER_ENVIRON_UNSET}}), _sigint_ignored():
             cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
                                                processes=True, dashboard_address=None,
                                                silence_logs=logging.ERROR)
         try:
             with distributed.Client(cluster) as client:
                 yield ClusterExecutor(client, f"dask LocalCluster, {workers} worker processes")
-        finally:
+        except BaseException:   # KeyboardInterrupt included: the workers must not outlive it
+            with _quiet_distributed():
+                with contextlib.suppress(Exception):
+                    cluster.close(timeout=5)
+            _end_children()
+            raise
+        else:
             cluster.close()
         return
     if not isinstance(scheduler, str) or "://" not in scheduler:
@@ -630,6 +669,11 @@ def _restart(config, folder, name, why):
     (folder / END_FILE).unlink(missing_ok=True)
 
 
+def _detail(config):
+    """``config.detail`` (a line only with ``--verbose``), else ``config.log``."""
+    return getattr(config, "detail", None) or config.log
+
+
 def _series(config, key, make_scene, times, diagnose, label, stop, history=False,
             budget_s=None, dt=None):
     from ringtheory.sph import Scene, UnstableStepError, load_snapshot, run, save_snapshot
@@ -662,7 +706,7 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
         except ValueError as exc:   # truncated or damaged: never read on into a verdict
             _restart(config, folder, label or key, f"the checkpoint is damaged: {exc}")
         if state is not None:
-            config.log(f"    {label or key}: resuming at t = {state.time:.4g} "
+            _detail(config)(f"    {label or key}: resuming at t = {state.time:.4g} "
                        f"({done}/{len(times)} checkpoints done)")
             _note_resume(folder, state, done, len(times))
         else:
@@ -711,7 +755,7 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
             raise WriteFailed(exc.errno, f"cannot write the checkpoint {snap_path}: "
                               f"{exc.strerror or exc}") from exc
         save_json(rec_path, records)
-        config.log(f"    {label or key}: checkpoint {number}/{len(times)} t = {t:.4g} "
+        _detail(config)(f"    {label or key}: checkpoint {number}/{len(times)} t = {t:.4g} "
                    f"step {state.step} ({time.perf_counter() - t0:.1f} s)")
         if checkpointed is not None:
             checkpointed(folder)
@@ -720,7 +764,7 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
             # a stop rule that returns a string names why: it goes into the end file
             save_json(done_path, {"stopped_at": t, **({"reason": answered}
                                                       if isinstance(answered, str) else {})})
-            config.log(f"    {label or key}: stopped early at t = {t:.4g} "
+            _detail(config)(f"    {label or key}: stopped early at t = {t:.4g} "
                        f"({answered if isinstance(answered, str) else 'question answered'})")
             break
         if number < len(times) and spent(records, budget_s):
@@ -935,22 +979,39 @@ def _save_checkpoint(out, task, raw):
 
 
 class _TaskLines:
-    """One line per finished task on stderr, with the count, the time and an estimate."""
+    """Progress of :func:`run_tasks`: with ``verbose`` one line per finished task, with the
+    count, the time and an estimate; otherwise one status line of the same count
+    (:class:`ringtheory._progress.StatusLine`), closed by :meth:`close`."""
 
-    def __init__(self, total, enabled, stream=None, label="sweep", names=None):
+    def __init__(self, total, enabled, stream=None, label="sweep", names=None, verbose=True):
+        from ringtheory._progress import StatusLine
+
         self.total, self.enabled, self.label = total, enabled, label
         self.names = names or {}
         self.stream = stream
-        self.done = 0
+        self.verbose = verbose
+        self.status = StatusLine(stream, every=verbose)
+        self.done = self.computed = 0
         self.t0 = time.perf_counter()
 
     def log(self, text):
         if self.enabled:
-            print(text, file=self.stream or sys.stderr, flush=True)
+            self.status.draw(text)
+
+    def _left(self):
+        elapsed = time.perf_counter() - self.t0
+        if 0 < self.computed and self.done < self.total:
+            return f", about {elapsed / self.done * (self.total - self.done):.0f} s left"
+        return ""
 
     def finished(self, result):
         self.done += 1
+        self.computed += not result.resumed
         elapsed = time.perf_counter() - self.t0
+        if not self.verbose:
+            if self.enabled:
+                self.status.draw(self.line(), force=True)
+            return
         what = ("resumed" if result.resumed else
                 f"done in {result.seconds:.1f} s" if result.ok else f"FAILED ({result.error})")
         left = ""
@@ -960,9 +1021,17 @@ class _TaskLines:
                  f"{self.names.get(result.key, result.key)}: {what} "
                  f"({elapsed:.1f} s elapsed{left})")
 
+    def line(self):
+        return (f"[{self.label}] {self.done}/{self.total} runs done, "
+                f"{time.perf_counter() - self.t0:.1f} s elapsed{self._left()}")
+
+    def close(self):
+        if self.enabled and not self.verbose:
+            self.status.close(self.line())
+
 
 def run_tasks(tasks, executor=None, *, out=None, progress=True, stream=None, on_result=None,
-              label="sweep", heartbeat=None, names=None):
+              label="sweep", heartbeat=None, names=None, verbose=True):
     """Run independent tasks on ``executor``; return their :class:`TaskResult` in
     submission order.
 
@@ -976,7 +1045,10 @@ def run_tasks(tasks, executor=None, *, out=None, progress=True, stream=None, on_
         Checkpoint folder: each finished task is written to ``out/<key>.json``
         at once, and tasks with a matching checkpoint are not run again.
     progress : bool
-        A line per finished task on ``stream`` (default stderr).
+        Progress on ``stream`` (default stderr).
+    verbose : bool
+        With ``progress``: a line per finished task (default); False: one status line
+        (rewritten in place on a terminal, else at most one line every 30 s).
     on_result : callable (Task, TaskResult) -> None, optional
         Called in this process as each task finishes (completion order).
     heartbeat : callable () -> None, optional
@@ -1022,7 +1094,7 @@ def run_tasks(tasks, executor=None, *, out=None, progress=True, stream=None, on_
         if out.exists() and not out.is_dir():
             raise ValueError(f"out must be a directory, {str(out)!r} is a file")
         out.mkdir(parents=True, exist_ok=True)
-    bar = _TaskLines(len(tasks), progress, stream, label, names)
+    bar = _TaskLines(len(tasks), progress, stream, label, names, verbose)
     results = [None] * len(tasks)
 
     def finish(i, raw, saved=None):
@@ -1043,12 +1115,21 @@ def run_tasks(tasks, executor=None, *, out=None, progress=True, stream=None, on_
             finish(i, None, saved)
         else:
             pending.append(i)
+    if bar.enabled and not verbose:
+        bar.status.draw(bar.line())
     client = getattr(executor, "client", None)
     if client is None:
         for i in pending:
             finish(i, execute(tasks[i]))
-        return results
-    _run_on_cluster(executor, tasks, pending, finish, heartbeat)
+    else:
+        beat = heartbeat
+        if bar.enabled and not verbose:
+            def beat():
+                bar.status.draw(bar.line())
+                if heartbeat is not None:
+                    heartbeat()
+        _run_on_cluster(executor, tasks, pending, finish, beat)
+    bar.close()
     return results
 
 
@@ -1177,8 +1258,12 @@ class LedgerProgress:
     PERIOD_S = 10.0
 
     def __init__(self, total, executor=None, *, runs_dir=None, enabled=True, stream=None,
-                 label="ledger"):
+                 label="ledger", verbose=True, tty=None):
+        from ringtheory._progress import StatusLine
+
         self.total, self.executor, self.enabled = total, executor, enabled
+        self.verbose = verbose
+        self._status = StatusLine(stream, every=verbose, tty=tty)
         self.runs_dir = None if runs_dir is None else pathlib.Path(runs_dir)
         self.stream, self.label = stream, label
         self.done = 0
@@ -1247,18 +1332,28 @@ class LedgerProgress:
                 f"eta {'?' if eta is None else f'{eta:.0f} s'}")
 
     def show(self, force=False):
-        """Draw the line: always when ``force``, else when the counts changed or
-        :data:`PERIOD_S` passed since the last line."""
+        """Draw the line.  ``verbose``: a line always when ``force``, else when the counts
+        changed or :data:`PERIOD_S` passed since the last line.  Otherwise one line that
+        rewrites itself on a terminal, or a line at most every
+        :data:`ringtheory._progress.PIPE_PERIOD_S` seconds elsewhere."""
         if not self.enabled:
             return
         text = self.line()
+        if not self.verbose:
+            self._status.draw(text, force=force)
+            return
         m = self.PATTERN.match(text)
         state = (m["done"], m["runs"])
         now = time.perf_counter()
         if not force and state == self._last and now - self._last_time < self.PERIOD_S:
             return
         self._last, self._last_time = state, now
-        print(text, file=self.stream or sys.stderr, flush=True)
+        self._status.draw(text)
+
+    def close(self):
+        """The last line (always drawn, unless it was the last one printed)."""
+        if self.enabled and not self.verbose:
+            self._status.close(self.line())
 
 
 # --------------------------------------------------------------------------------------

@@ -66,9 +66,10 @@ and 41) adds about 2.1 CPU-hours, the sum of its runs as each was measured (with
 ``ringtheory sweep`` on the ledger's task code, not yet in one ``--full`` call): 21 rings
 fixed 1.5 dr 1,206 CPU-s (23-232 s a run), adaptive 2,809 (260-788 s, 9-12 us per
 particle-step), h = 2 dr 2,367, 11 rings 341, the six convergence variants 736.
-Progress goes to stderr -- a line per claim and per run checkpoint,
-and the ledger's one progress line, ``[ledger] D/N claims done, R runs in flight, E s
-elapsed, eta T s`` (:class:`ringtheory.engine.LedgerProgress`) --, the summary to stdout.
+Progress goes to stderr -- the ledger's one progress line, ``[ledger] D/N claims done, R
+runs in flight, E s elapsed, eta T s`` (:class:`ringtheory.engine.LedgerProgress`),
+rewritten in place on a terminal, else every 30 s; ``--verbose`` adds a line per claim and
+per run checkpoint --, the summary to stdout.
 The claims and their runs go through the run engine (:mod:`ringtheory.engine`) on the
 executor that ``--workers`` / ``--scheduler`` choose (default: serial).
 """
@@ -83,7 +84,14 @@ import traceback
 
 from ringtheory import engine
 from ringtheory._io import WriteFailed, atomic_write_text
-from ringtheory._options import add_progress_flags, check_writable, negative_values
+from ringtheory._options import (
+    INTERRUPTED,
+    add_progress_flags,
+    check_writable,
+    interrupt_once,
+    negative_values,
+)
+from ringtheory._progress import emit
 from ringtheory.claims import (
     LEDGER_FIELDS,
     LEDGER_FLAGS,
@@ -96,7 +104,7 @@ from ringtheory.claims import (
 )
 
 __all__ = ["CANNOT_FAIL", "LEDGER_SCHEMA", "compute_claim", "ledger_document", "ledger_meta",
-           "main", "report_claims", "result_digest", "run_ledger", "source_digest",
+           "kept", "main", "report_claims", "result_digest", "run_ledger", "source_digest",
            "summary_counts", "write_report"]
 
 #: the JSON Schema of ``ledger.json`` (package data; the tests validate every ledger they
@@ -332,6 +340,14 @@ def compute_claim(claim_id, full=False, tiny=False, out="paper_report", run_budg
     return {"claim": _stored_form(claim), "error": bool(tb), "traceback": tb}
 
 
+def _verdict_line(config, claim):
+    """How a claim's closing line is printed: always for an ``error``, else only with
+    ``--verbose`` (the progress line counts the claims)."""
+    from ringtheory._report import ERROR
+
+    return config.log if claim.verdict == ERROR else config.detail
+
+
 def run_ledger(config, ids=None, *, fresh=False, executor=None, recomputed=None):
     """Compute (or load) every claim; return the list of :class:`Claim`.
 
@@ -397,17 +413,18 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None, recomputed=None)
     found = {}
     t_all = time.perf_counter()
     bar = engine.LedgerProgress(len(ids), executor, runs_dir=config.out / "runs",
-                                enabled=config.progress, stream=config.stream)
+                                enabled=config.progress, stream=config.stream,
+                                verbose=config.verbose)
     todo = []
     for number, cid in enumerate(ids, 1):
         saved, why = (None, None) if fresh else _load_saved(config, cid)
         if saved is not None:
-            config.log(f"[{number}/{len(ids)}] {cid}: resumed from saved result ({saved.verdict})")
+            config.detail(f"[{number}/{len(ids)}] {cid}: resumed from saved result ({saved.verdict})")
             found[cid] = saved
             bar.done += 1
             continue
         if why:
-            config.log(f"[{number}/{len(ids)}] {cid}: saved result not used: {why}; recomputing")
+            config.detail(f"[{number}/{len(ids)}] {cid}: saved result not used: {why}; recomputing")
         todo.append((number, cid))
     if recomputed is not None:
         recomputed.extend(cid for _, cid in todo)
@@ -419,20 +436,21 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None, recomputed=None)
         listeners.append(bar.show)
         try:
             for number, cid in todo:
-                config.log(f"[{number}/{len(ids)}] {cid}: computing ({config.mode}) ...")
+                config.detail(f"[{number}/{len(ids)}] {cid}: computing ({config.mode}) ...")
                 bar.started()
                 t0 = time.perf_counter()
                 claim, tb = _compute(config, cid)
                 seconds = time.perf_counter() - t0
                 _save(config, claim, seconds, error=bool(tb), engine=where, traceback_text=tb)
-                config.log(f"[{number}/{len(ids)}] {cid}: {claim.verdict} ({seconds:.1f} s)")
+                _verdict_line(config, claim)(f"[{number}/{len(ids)}] {cid}: {claim.verdict} "
+                                             f"({seconds:.1f} s)")
                 found[cid] = claim
                 bar.finished(seconds)
         finally:
             listeners.remove(bar.show)
             config.executor = previous
     elif todo:
-        config.log(f"ledger: {len(todo)} claims on {where} ({config.mode}) ...")
+        config.detail(f"ledger: {len(todo)} claims on {where} ({config.mode}) ...")
         tasks = [engine.Task(key=cid, func=compute_claim,
                              kwargs={"claim_id": cid, "full": config.full, "tiny": config.tiny,
                                      "out": str(config.out.resolve()),
@@ -454,8 +472,9 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None, recomputed=None)
                 claim = failed_claim(cid, f"the task failed on the cluster: {res.error}")
                 error, tb = True, res.traceback
             _save(config, claim, res.seconds, error=error, engine=where, traceback_text=tb)
-            config.log(f"[{numbers[cid]}/{len(ids)}] {cid}: {claim.verdict} "
-                       f"({res.seconds:.1f} s on {res.worker or 'the cluster'})")
+            _verdict_line(config, claim)(f"[{numbers[cid]}/{len(ids)}] {cid}: "
+                                         f"{claim.verdict} ({res.seconds:.1f} s on "
+                                         f"{res.worker or 'the cluster'})")
             found[cid] = claim
             unfinished[0] -= 1
             bar.finished(res.seconds)
@@ -465,6 +484,7 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None, recomputed=None)
         engine.run_tasks(tasks, executor, progress=False, on_result=arrived, label="ledger",
                          heartbeat=bar.show)
     claims = [found[cid] for cid in ids]
+    bar.close()
     config.log(f"ledger: {len(claims)} claims in {time.perf_counter() - t_all:.1f} s ({where})")
     return claims
 
@@ -774,10 +794,30 @@ those claims and rewrites the report from every result in DIR. A claim that rais
 entered as 'error' and the command exits 1."""
 
 
+def kept(out):
+    """``(claims, runs)`` kept in the report directory ``out``: the saved claim results,
+    and the run folders with at least one checkpoint recorded.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from ringtheory.paper import kept
+    >>> kept(tempfile.mkdtemp())
+    (0, 0)
+    """
+    out = pathlib.Path(out)
+    results, runs = out / "results", out / "runs"
+    claims = len(list(results.glob("*.json"))) if results.is_dir() else 0
+    folders = sum(1 for d in runs.iterdir() if (d / "records.json").is_file()) \
+        if runs.is_dir() else 0
+    return claims, folders
+
+
 def main(argv=None):
     """``ringtheory paper [--full] [--out DIR] [--only ID] ...``: the ledger and its report.
 
     Returns the exit code: 0 when the report was written and every claim has a verdict;
+    130 when Ctrl-C stopped it (one line says what was kept; the same command resumes);
     1 when a claim's computation raised (its verdict is ``error``; the report is written,
     the console names each with a one-line reason, and ``results/<id>.json`` holds the
     traceback) or the report could not be written.
@@ -843,9 +883,10 @@ def main(argv=None):
         except ValueError as exc:
             parser.error(str(exc))
     config = LedgerConfig(full=args.full, out=out, progress=not args.quiet, tiny=args.tiny,
-                          run_budget_s=budget_s)
+                          run_budget_s=budget_s, verbose=args.verbose)
     try:
-        with report_lock(out), engine.open_executor(args.workers, args.scheduler) as executor:
+        with interrupt_once(), report_lock(out), \
+                engine.open_executor(args.workers, args.scheduler) as executor:
             where = executor.description
             recomputed = []
             claims = run_ledger(config, args.only, fresh=args.fresh, executor=executor,
@@ -853,6 +894,12 @@ def main(argv=None):
             # --only adds to the report: ledger.json / .md hold every result in DIR
             report = report_claims(config, claims) if args.only else claims
             json_path, md_path = write_report(report, config, engine=where)
+    except KeyboardInterrupt:
+        # every result and checkpoint is replaced whole, so what is on disk is whole
+        claims_kept, runs_kept = kept(out)
+        emit(f"ringtheory paper: interrupted: {claims_kept} claims and {runs_kept} runs kept "
+             f"in {out}; run the same command to resume", sys.stderr)
+        return INTERRUPTED
     except ReportBusy as exc:
         return _fail(str(exc))
     except ValueError as exc:

@@ -716,10 +716,12 @@ def main(argv=None):
         _check_cost(spec, args, prog)
     except ValueError as exc:
         return _fail(prog, str(exc), 2)
+    from ringtheory._options import INTERRUPTED, interrupt_once
+
     try:
         # one sweep per DIR: two would compute every task twice (no file is corrupted,
         # each is replaced whole, but the CPU-hours of a long grid are spent twice)
-        with _engine.directory_lock(out, LOCK_FILE, error=SweepBusy):
+        with interrupt_once(), _engine.directory_lock(out, LOCK_FILE, error=SweepBusy):
             (out / "snapshots").mkdir(parents=True, exist_ok=True)
             tasks, points = sweep_tasks(spec, out)
             with _engine.open_executor(args.workers, args.scheduler) as executor:
@@ -732,9 +734,17 @@ def main(argv=None):
                 if args.verbose:
                     names = {k: f"{v} ({k})" for k, v in names.items()}
                 results = _engine.run_tasks(tasks, executor, out=out / "tasks",
-                                            progress=not args.quiet, names=names)
+                                            progress=not args.quiet, names=names,
+                                            verbose=args.verbose)
             rows, cols = _write_table(out, spec, points, results)
             charts = _plot(out, spec, rows, cols)
+    except KeyboardInterrupt:
+        from ringtheory._progress import emit
+
+        done = len(list((out / "tasks").glob("*.json"))) if (out / "tasks").is_dir() else 0
+        emit(f"{prog}: interrupted: {done} runs kept in {out / 'tasks'}; run the same command "
+             "to resume", sys.stderr)
+        return INTERRUPTED
     except SweepBusy as exc:
         return _fail(prog, str(exc))
     except EngineUnavailable as exc:

@@ -55,7 +55,8 @@ def _consistent(lines, total, max_runs):
 
 def test_serial_progress_line_is_consistent_with_the_claims(tmp_path):
     stream = io.StringIO()
-    config = LedgerConfig(out=tmp_path, tiny=True, progress=True, stream=stream)
+    # --verbose: a line per claim, and the progress line after each (read back below)
+    config = LedgerConfig(out=tmp_path, tiny=True, progress=True, stream=stream, verbose=True)
     paper.run_ledger(config, IDS)
     text = stream.getvalue()
     lines = _progress(text)
@@ -81,9 +82,58 @@ def test_serial_progress_line_is_consistent_with_the_claims(tmp_path):
     assert checked == len(IDS)
     # resumed: one line, everything done
     again = io.StringIO()
-    paper.run_ledger(LedgerConfig(out=tmp_path, tiny=True, progress=True, stream=again), IDS)
+    paper.run_ledger(LedgerConfig(out=tmp_path, tiny=True, progress=True, stream=again,
+                                  verbose=True), IDS)
     [(_, resumed)] = _progress(again.getvalue())
     assert (resumed["done"], resumed["runs"], resumed["eta"]) == (len(IDS), 0, 0)
+
+
+def _paper(out, *extra):
+    return subprocess.run([sys.executable, "-m", "ringtheory", "paper", "--tiny",
+                           *[a for cid in IDS for a in ("--only", cid)], "--out", str(out),
+                           *extra], capture_output=True, text=True, env=ENV, timeout=400)
+
+
+def test_a_pipe_gets_a_handful_of_lines_and_verbose_the_checkpoints(tmp_path):
+    """stderr to a pipe: the progress line at the start and at the end (the claims take
+    less than the 30 s between two lines) and the closing line; no claim or checkpoint
+    line.  ``--verbose`` brings both back.  ~15 s."""
+    quiet = _paper(tmp_path / "a")
+    assert quiet.returncode == 0, quiet.stderr
+    lines = quiet.stderr.splitlines()
+    assert len(lines) <= 4, lines
+    assert "\r" not in quiet.stderr and "checkpoint" not in quiet.stderr
+    fields = _consistent(_progress(quiet.stderr), len(IDS), max_runs=1)
+    assert fields[0]["done"] == 0
+    assert lines[-1].startswith(f"ledger: {len(IDS)} claims in ")
+    loud = _paper(tmp_path / "b", "--verbose")
+    assert loud.returncode == 0, loud.stderr
+    checkpoints = [x for x in loud.stderr.splitlines() if ": checkpoint " in x]
+    assert checkpoints, loud.stderr
+    assert len(loud.stderr.splitlines()) > len(lines) + len(checkpoints)
+    # the same verdicts either way
+    assert quiet.stdout.splitlines()[:len(IDS)] == loud.stdout.splitlines()[:len(IDS)]
+
+
+class _Tty(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_a_terminal_gets_one_line_that_rewrites_itself(tmp_path):
+    stream = _Tty()
+    paper.run_ledger(LedgerConfig(out=tmp_path, tiny=True, progress=True, stream=stream), IDS)
+    text = stream.getvalue()
+    # each draw clears the line and writes it again, without a new line
+    draws = text.split("\r\x1b[K")[1:]
+    assert len(draws) >= 1 + len(IDS), text     # the start, and at least once per claim
+    for draw in draws[:-1]:
+        assert "\n" not in draw and engine.LedgerProgress.PATTERN.fullmatch(draw), draw
+    # the last draw is ended by a new line, then the closing line
+    last, closing, empty = draws[-1].split("\n")
+    assert engine.LedgerProgress.PATTERN.fullmatch(last)
+    assert closing.startswith(f"ledger: {len(IDS)} claims in ") and empty == ""
+    assert f"{len(IDS)}/{len(IDS)} claims done" in last
 
 
 class _Fake:

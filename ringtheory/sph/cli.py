@@ -401,11 +401,27 @@ def _remove_empty(created):
                 pass
 
 
+def _interrupted(snapshots):
+    """After Ctrl-C: one line naming the last snapshot kept (and how to resume from it)."""
+    from ringtheory._options import INTERRUPTED
+    from ringtheory._progress import emit
+
+    kept = sorted(snapshots.glob("snapshot_*.npz")) if snapshots.is_dir() else []
+    if kept:
+        emit(f"ringtheory simulate: interrupted: {len(kept)} snapshots kept in {snapshots}; "
+             f"resume with --resume {kept[-1]}", sys.stderr)
+    else:
+        emit(f"ringtheory simulate: interrupted: no snapshot kept in {snapshots} "
+             "(--snapshot-every N keeps one every N steps, to resume from)", sys.stderr)
+    return INTERRUPTED
+
+
 def main(argv=None, *, registry=None):
     """Run ``ringtheory simulate`` with ``argv``; return the exit code.
 
     0 on success, 2 for a refused argument or an unwritable output, 3 when the state
-    turns non-finite (the message goes to stderr).  ``registry``: the scenes to offer
+    turns non-finite (the message goes to stderr), 130 when Ctrl-C stopped it (one line
+    names the last snapshot kept).  ``registry``: the scenes to offer
     (default :data:`ringtheory.sph.scenes.REGISTRY`).
 
     Examples
@@ -424,7 +440,7 @@ def main(argv=None, *, registry=None):
     >>> main(["ring", "--gm", "-1", "--out", out])           # refused: exit code 2
     2
     """
-    from ringtheory._options import negative_values
+    from ringtheory._options import interrupt_once, negative_values
 
     registry = _registry(registry)
     parser = build_parser(registry)
@@ -456,8 +472,11 @@ def main(argv=None, *, registry=None):
         period = rotation_period(a, scene.gm)
         t_end = args.t_end if args.t_end is not None else args.orbits * period
         t0 = time.perf_counter()
-        state = sph.run(start, t_end, dt=args.dt, progress=not args.quiet,
-                        snapshot_every=args.snapshot_every, snapshot_path=out / "snapshots")
+        with interrupt_once():
+            state = sph.run(start, t_end, dt=args.dt, progress=not args.quiet,
+                            snapshot_every=args.snapshot_every, snapshot_path=out / "snapshots")
+    except KeyboardInterrupt:
+        return _interrupted(out / "snapshots")
     except ValueError as exc:
         _remove_empty(created)
         print(f"ringtheory simulate: {exc}", file=sys.stderr)
