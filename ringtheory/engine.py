@@ -706,7 +706,7 @@ def _series(config, key, make_scene, times, diagnose, label, stop, history=False
         except ValueError as exc:   # truncated or damaged: never read on into a verdict
             _restart(config, folder, label or key, f"the checkpoint is damaged: {exc}")
         if state is not None:
-            _detail(config)(f"    {label or key}: resuming at t = {state.time:.4g} "
+            config.log(f"    {label or key}: resuming at t = {state.time:.4g} "
                        f"({done}/{len(times)} checkpoints done)")
             _note_resume(folder, state, done, len(times))
         else:

@@ -424,7 +424,7 @@ def run_ledger(config, ids=None, *, fresh=False, executor=None, recomputed=None)
             bar.done += 1
             continue
         if why:
-            config.detail(f"[{number}/{len(ids)}] {cid}: saved result not used: {why}; recomputing")
+            config.log(f"[{number}/{len(ids)}] {cid}: saved result not used: {why}; recomputing")
         todo.append((number, cid))
     if recomputed is not None:
         recomputed.extend(cid for _, cid in todo)

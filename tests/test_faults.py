@@ -361,7 +361,7 @@ def test_full_disk_during_the_ledger_write_keeps_the_previous_ledger(tmp_path, m
     assert not list(out.glob(".ledger.json.*"))
     assert (out / "results" / "eq5.json").is_file()
     log = io.StringIO()
-    config = LedgerConfig(out=out, progress=True, tiny=True, stream=log)
+    config = LedgerConfig(out=out, progress=True, tiny=True, stream=log, verbose=True)
     claims = paper.run_ledger(config, ["eq7", "eq5"])
     assert "eq5: resumed from saved result" in log.getvalue()
     paper.write_report(claims, config)

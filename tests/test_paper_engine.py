@@ -22,7 +22,8 @@ CID = "period_5.4"  # the cheapest claim: arithmetic on the printed numbers
 
 def _config(tmp_path):
     stream = io.StringIO()
-    return LedgerConfig(out=tmp_path, progress=True, stream=stream), stream
+    # verbose: the claims' own lines (resumed, recomputed) are read back
+    return LedgerConfig(out=tmp_path, progress=True, stream=stream, verbose=True), stream
 
 
 def _result(tmp_path):

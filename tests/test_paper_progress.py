@@ -176,11 +176,12 @@ def test_progress_line_on_a_local_cluster(tmp_path):
     out = tmp_path / "d"
     proc = subprocess.run([sys.executable, "-m", "ringtheory", "paper", "--tiny", "--workers",
                            "2", *[a for cid in IDS for a in ("--only", cid)], "--out",
-                           str(out)], capture_output=True, text=True, env=ENV, timeout=400)
+                           str(out), "--verbose"], capture_output=True, text=True, env=ENV,
+                          timeout=400)
     assert proc.returncode == 0, proc.stderr
     fields = _consistent(_progress(proc.stderr), len(IDS), max_runs=2)
     assert fields[0]["done"] == 0
-    # each claim's own line names the worker it ran on
+    # each claim's own line (--verbose) names the worker it ran on
     assert len(re.findall(r"\(\d+\.\d s on tcp://", proc.stderr)) == len(IDS)
     meta = json.loads((out / "ledger.json").read_text())["meta"]
     assert meta["engine"] == "dask LocalCluster, 2 worker processes"

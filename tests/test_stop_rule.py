@@ -85,7 +85,8 @@ def test_a_saved_claim_resumes_only_under_its_own_stop_rule(tmp_path):
 
     def ledger(claims_stop):
         log = io.StringIO()
-        config = LedgerConfig(tiny=True, out=tmp_path, stream=log, claims_stop=claims_stop)
+        config = LedgerConfig(tiny=True, out=tmp_path, stream=log, claims_stop=claims_stop,
+                              verbose=True)   # the claims' lines
         claims = {c.id: c for c in run_ledger(config, ["eq7", "fig1"])}
         return claims, log.getvalue()
 
