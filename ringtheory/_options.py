@@ -44,7 +44,8 @@ def add_progress_flags(parser):
                        help="no progress on stderr (--no-progress is the same flag); "
                             "warnings and errors are still printed")
     group.add_argument("--verbose", action="store_true",
-                       help="more detail on stderr than the default progress")
+                       help="a line per step of the work (claim, run, checkpoint) on stderr "
+                            "besides the one progress line")
 
 
 def negative_values(argv):

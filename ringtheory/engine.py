@@ -495,17 +495,20 @@ def open_executor(workers=None, scheduler=None):
             cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1,
                                                processes=True, dashboard_address=None,
                                                silence_logs=logging.ERROR)
+        interrupted = False
         try:
             with distributed.Client(cluster) as client:
                 yield ClusterExecutor(client, f"dask LocalCluster, {workers} worker processes")
-        except BaseException:   # KeyboardInterrupt included: the workers must not outlive it
-            with _quiet_distributed():
-                with contextlib.suppress(Exception):
-                    cluster.close(timeout=5)
-            _end_children()
+        except KeyboardInterrupt:
+            interrupted = True
             raise
-        else:
-            cluster.close()
+        finally:
+            if interrupted:   # Ctrl-C: shut down quietly, and no worker may outlive it
+                with _quiet_distributed(), contextlib.suppress(Exception):
+                    cluster.close(timeout=5)
+                _end_children()
+            else:
+                cluster.close()
         return
     if not isinstance(scheduler, str) or "://" not in scheduler:
         raise ValueError(f"scheduler must be an address like tcp://HOST:PORT, got {scheduler!r}")
