@@ -380,6 +380,14 @@ def test_sweep_command_writes_table_and_charts(tmp_path):
     for col in ("ring_width", "fourier_amplitude_k4", "energy_drift"):
         assert (tmp_path / "o" / f"{col}.png").stat().st_size > 1000
     assert _account(proc.stderr) == (6, 6, 0)
+    # stderr to a pipe: the opening line, one progress line at the start and one at the
+    # end (the six runs take less than the 30 s between two), and the account; a line per
+    # run only with --verbose
+    lines = proc.stderr.splitlines()
+    assert len(lines) <= 4 and "\r" not in proc.stderr, lines
+    assert lines[-2].startswith("[sweep] 6/6 runs done"), lines
+    loud = _sweep([str(spec), "--out", str(tmp_path / "o"), "--verbose"])
+    assert len([x for x in loud.stderr.splitlines() if x.startswith("[sweep ")]) == 6
 
 
 @pytest.mark.skipif(sys.version_info < (3, 11), reason="TOML specs need tomllib")
