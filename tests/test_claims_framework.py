@@ -171,11 +171,11 @@ def test_interrupted_run_keeps_finished_claims(tmp_path, monkeypatch):
 def test_cli_writes_report_and_summary(tmp_path):
     out = tmp_path / "rep"
     proc = subprocess.run(
-        [sys.executable, "-m", "ringtheory", "paper", "--out", str(out), "--only", "period_5.4"],
-        capture_output=True, text=True, timeout=120)
+        [sys.executable, "-m", "ringtheory", "paper", "--out", str(out), "--only", "period_5.4",
+         "--verbose"], capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert "period_5.4" in proc.stdout and "summary:" in proc.stdout
-    assert "computing" in proc.stderr  # progress goes to stderr
+    assert "computing" in proc.stderr  # progress goes to stderr (a line per claim: --verbose)
     assert (out / "ledger.json").exists() and (out / "ledger.md").exists()
     bad = subprocess.run([sys.executable, "-m", "ringtheory", "paper", "--only", "nope",
                           "--out", str(out)], capture_output=True, text=True, timeout=120)

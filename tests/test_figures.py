@@ -71,13 +71,15 @@ def test_sweep_chart_of_seeds_and_progress_by_parameters(tmp_path, monkeypatch, 
         audited = matplotlib.figure.Figure.savefig
         monkeypatch.setattr(matplotlib.figure.Figure, "savefig",
                             lambda self, *a, **k: (figs.append(self), audited(self, *a, **k))[1])
-        assert sweep.main([str(spec), "--out", str(tmp_path / "out")]) == 0
+        assert sweep.main([str(spec), "--out", str(tmp_path / "out"), "--verbose"]) == 0
     assert seen and all(not f for f in seen.values()), seen
     ax = figs[0].axes[0]
     assert all(line.get_linestyle() == "None" for line in ax.get_lines())   # not joined
     assert [t.get_text() for t in ax.get_xticklabels()] == ["1", "2", "3"]
+    # a line per run (--verbose), each named by its parameters
     lines = [x for x in capsys.readouterr().err.splitlines() if x.startswith("[sweep ")]
-    assert len(lines) == 3 and all("seed=" in x and "run-" not in x for x in lines), lines
+    # named first by its parameters (the digest, if shown, only after them)
+    assert len(lines) == 3 and all(x.split("] ", 1)[1].startswith("seed=") for x in lines), lines
 
 
 def test_stdout_table_marks_a_cut_value():
