@@ -7,6 +7,7 @@ and every piece of evidence is kept.
 """
 from __future__ import annotations
 
+from ringtheory.checks.rules import CONFIRMED
 from ringtheory.claims import Claim, claim_from_check
 
 __all__ = ["THEORY_CLAIMS", "STATEMENTS", "claim_function", "combined_falsifiability",
@@ -105,16 +106,17 @@ def combined_falsifiability(parts):
     Examples
     --------
     >>> from types import SimpleNamespace as S
+    >>> from ringtheory.checks.rules import CONFIRMED
     >>> from ringtheory.claims.theory import combined_falsifiability
-    >>> a = S(id="a", verdict="confirmed", falsifiable=False, mutation="cannot fail")
-    >>> b = S(id="b", verdict="confirmed", falsifiable=True, mutation="x 2 flips it")
+    >>> a = S(id="a", verdict=CONFIRMED, falsifiable=False, mutation="cannot fail")
+    >>> b = S(id="b", verdict=CONFIRMED, falsifiable=True, mutation="x 2 flips it")
     >>> combined_falsifiability([a, b])
     (True, '[a] cannot fail; [b] x 2 flips it')
     >>> combined_falsifiability([a])[0]
     False
     """
     flags = [p.falsifiable for p in parts]
-    if any(p.verdict != "confirmed" for p in parts) or any(f is True for f in flags):
+    if any(p.verdict != CONFIRMED for p in parts) or any(f is True for f in flags):
         falsifiable = True
     elif all(f is None for f in flags):
         falsifiable = None
