@@ -219,7 +219,8 @@ def ring_epsilon(n, h):
     --------
     >>> from ringtheory import ring_epsilon
     >>> from ringtheory.lattice import h_for_epsilon
-    >>> round(float(ring_epsilon(200, 2 * 3.141592653589793 / 200)), 4)   # h = the spacing
+    >>> import math
+    >>> round(float(ring_epsilon(200, 2 * math.pi / 200)), 4)   # h = the spacing
     0.5643
     >>> round(float(h_for_epsilon(200, 4 / 9)), 5)                        # the paper's 4/9
     0.02463

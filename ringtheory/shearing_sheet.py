@@ -321,10 +321,10 @@ def zeta_in_convention(zeta_over_nu, frm, to):
     Examples
     --------
     >>> from ringtheory.shearing_sheet import zeta_in_convention
-    >>> round(zeta_in_convention(0.0, "3d", "2d"), 12)      # Navier-Stokes, zero bulk
-    0.333333333333
-    >>> round(zeta_in_convention(2.0, "2d", "3d"), 12)      # the SPH pair operator
-    1.666666666667
+    >>> abs(zeta_in_convention(0.0, "3d", "2d") - 1 / 3) < 5e-13   # Navier-Stokes, zero bulk
+    True
+    >>> abs(zeta_in_convention(2.0, "2d", "3d") - 5 / 3) < 5e-13   # the SPH pair operator
+    True
     """
     z = _v.finite_scalar(zeta_over_nu, "zeta_over_nu")
     frm, to = _convention(frm), _convention(to)

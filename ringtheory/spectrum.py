@@ -135,8 +135,8 @@ def ring_g(n, radius, h, alpha, c, gm=1.0):
     Examples
     --------
     >>> from ringtheory import ring_g
-    >>> round(float(ring_g(200, 0.9, 0.02217, 0.07, 0.05)), 7)    # the ring of section 3
-    0.0003681
+    >>> round(float(ring_g(200, 0.9, 0.02217, 0.07, 0.05)) * 1e4, 3)   # section 3's ring, x 1e4
+    3.681
     """
     return ring_units(n, radius, h, alpha, c, 0.0, gm)["g"]
 

@@ -230,8 +230,10 @@ def initial_surface_density(r, *, r0, l, r1, r2):
     --------
     >>> from ringtheory import initial_surface_density
     >>> from ringtheory.paper_setup import ANNULUS as A
-    >>> print(initial_surface_density([0.79, 0.85, 0.875], r0=A.r0, l=A.l, r1=A.r1, r2=A.r2))
-    [0.         1.         0.36787944]
+    >>> import math
+    >>> s = initial_surface_density([0.79, 0.85, 0.875], r0=A.r0, l=A.l, r1=A.r1, r2=A.r2)
+    >>> s[:2].tolist(), abs(float(s[2]) - math.exp(-1)) < 5e-9       # one width l out: e^-1
+    ([0.0, 1.0], True)
     """
     r0, l, r1, r2 = _check_profile(r0, l, r1, r2)
     r = V.as_nonnegative(r, "r")
@@ -990,8 +992,8 @@ def surface_density(r, t, *, nu, r0, l, r1, r2, method="fast", dps=30):
         1e-3000 are returned).  No input passes through float64: ``r``, ``t``
         and the parameters may be mpf, str (read at the working precision
         ``dps + 10``), int, ``fractions.Fraction``, ``decimal.Decimal``, or
-        float, taken as its exact binary value (so ``0.3`` means
-        0.299999999999999988897769753748..., and in the far tails that is a
+        float, taken as its exact binary value (so ``0.3`` means the double nearest 0.3,
+        about 1.1e-17 below it, and in the far tails that is a
         1e-12 relative difference from ``'0.3'``); they are validated at the
         working precision (finite, ``>= 0`` or ``> 0`` as below).
         ``"quad"``: the same scaled integrand by per-point

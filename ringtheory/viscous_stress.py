@@ -269,8 +269,8 @@ def sph_bulk_viscosity(alpha, c, h, eta2=None, support=None, convention="2d"):
     >>> nu = sph_viscosity(1.0, 0.28, 0.00714)
     >>> round(sph_bulk_viscosity(1.0, 0.28, 0.00714) / nu, 12)
     2.0
-    >>> round(sph_bulk_viscosity(1.0, 0.28, 0.00714, convention="3d") / nu, 12)
-    1.666666666667
+    >>> abs(sph_bulk_viscosity(1.0, 0.28, 0.00714, convention="3d") / nu - 5 / 3) < 5e-13
+    True
     """
     if convention not in CONVENTIONS:
         raise ValueError(f"convention must be one of {CONVENTIONS}, got {convention!r}")

@@ -145,8 +145,8 @@ def estimate_scene_cost(scene, params, *, t_end=None, orbits=1.0, dt=None, regis
     --------
     >>> from ringtheory.sph.cli import estimate_scene_cost
     >>> cost = estimate_scene_cost("ring", {"n": 100_000_000})
-    >>> cost.particles, cost.memory > 1e10
-    (100000000, True)
+    >>> cost.particles == 100_000_000, cost.memory > 1e10
+    (True, True)
     """
     import math
 
@@ -181,9 +181,9 @@ def estimate_cost(args, registry=None):
     Examples
     --------
     >>> from ringtheory.sph.cli import build_parser, estimate_cost
-    >>> cost = estimate_cost(build_parser().parse_args(["ring", "--n", "100000000"]))
-    >>> cost.particles, cost.memory > 1e10
-    (100000000, True)
+    >>> cost = estimate_cost(build_parser().parse_args(["ring", "--n", str(10 ** 8)]))
+    >>> cost.particles == 10 ** 8, cost.memory > 1e10
+    (True, True)
     """
     registry = _registry(registry)
     return estimate_scene_cost(args.scene, _given(args, registry), t_end=args.t_end,

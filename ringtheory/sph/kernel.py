@@ -163,8 +163,11 @@ def lone_particle_term(support=KERNEL_SUPPORT):
     Examples
     --------
     >>> from ringtheory.sph.kernel import lone_particle_term
-    >>> round(lone_particle_term(4.0), 9), round(lone_particle_term(1.0), 6)
-    (0.31830985, 0.20121)
+    >>> import math
+    >>> abs(lone_particle_term(4.0) - (1 - math.exp(-16)) / math.pi) < 5e-10
+    True
+    >>> round(lone_particle_term(1.0), 6)
+    0.20121
     """
     support = positive_scalar(support, "support")
     if not math.isfinite(support * support):
