@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ringtheory.checks.rules import criterion, measurement
+from ringtheory.checks.rules import CONFIRMED, criterion, measurement
 from ringtheory.claims import Claim
 from ringtheory.claims.rules import Mutation, Rule, cannot_fail_sentence, flag_fields
 from ringtheory.criteria import (
@@ -322,7 +322,7 @@ class Fig2RoundoffRule(Rule):
                 "float64 or in float32 (either), " + self.single.describe()[len("confirmed if "):])
 
     def __call__(self, runs, onset_width, periods):
-        return criterion(any(self.single(w, e, onset_width, periods) == "confirmed"
+        return criterion(any(self.single(w, e, onset_width, periods) == CONFIRMED
                              for w, e in runs))
 
     def mutations(self):
